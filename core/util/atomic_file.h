@@ -1,0 +1,44 @@
+// Writing files so that a crash or an error never leaves a half-written file in
+// place of a good one: data goes to a temporary file next to the target, which
+// is flushed and renamed over the target only when complete.
+//
+//   egonav::WriteFileAtomic("session.json", text);      // all at once
+//
+//   egonav::AtomicFile out("episode_0.hdf5");           // a library writes the file
+//   WriteHdf5(out.temp_path(), ...);
+//   out.Commit();                                       // rename; dtor removes temp if not committed
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace egonav {
+
+void WriteFileAtomic(const std::filesystem::path& path, std::string_view bytes);
+
+std::string ReadFileBytes(const std::filesystem::path& path, const std::string& what);
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path target);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  const std::filesystem::path& temp_path() const { return temp_; }
+  const std::filesystem::path& target() const { return target_; }
+  // fsyncs the temporary file and renames it over the target.
+  void Commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
+// Makes `dir` (and parents); throws Error naming the directory if that fails
+// or if it is not writable.
+void EnsureWritableDirectory(const std::filesystem::path& dir, const std::string& what);
+
+}  // namespace egonav

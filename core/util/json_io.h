@@ -1,0 +1,76 @@
+// Reading JSON with errors that name the file and the field.
+//
+//   nlohmann::json doc = egonav::ReadJsonFile(path, "calibration");
+//   egonav::JsonFields f(doc, "calibration", path.string());
+//   double fx = f.Required<double>("fx");
+//   f.Optional("distortion", camera.distortion);
+//   f.RejectUnknown();   // a typo in a preset is an error, not a silent default
+#pragma once
+
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/util/error.h"
+
+namespace egonav {
+
+// Parses a JSON file; a syntax error names the file and the byte offset.
+nlohmann::json ReadJsonFile(const std::filesystem::path& path, const std::string& what);
+
+// Writes `doc` (pretty-printed) atomically.
+void WriteJsonFile(const std::filesystem::path& path, const nlohmann::json& doc);
+
+// Typed access to the fields of one JSON object. `what` and `where` prefix
+// every error ("session", "/x/session.json"); `prefix` locates nested objects
+// ("frames[12].").
+class JsonFields {
+ public:
+  JsonFields(const nlohmann::json& object, std::string what, std::string where,
+             std::string prefix = "");
+
+  bool Has(const std::string& key) const;
+
+  template <typename T>
+  T Required(const std::string& key) {
+    used_.insert(key);
+    if (!object_.contains(key)) Fail(key, "is missing");
+    return Convert<T>(key, object_.at(key));
+  }
+
+  // Leaves `value` unchanged (the default) when the key is absent.
+  template <typename T>
+  void Optional(const std::string& key, T& value) {
+    used_.insert(key);
+    if (object_.contains(key) && !object_.at(key).is_null()) value = Convert<T>(key, object_.at(key));
+  }
+
+  const nlohmann::json& Object(const std::string& key);  // required, must be an object
+  const nlohmann::json& Array(const std::string& key);   // required, must be an array
+
+  // Throws naming the first key that no Required/Optional/Object/Array call read.
+  void RejectUnknown() const;
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& problem) const;
+  std::string FieldName(const std::string& key) const { return prefix_ + key; }
+  const std::string& what() const { return what_; }
+  const std::string& where() const { return where_; }
+
+ private:
+  template <typename T>
+  T Convert(const std::string& key, const nlohmann::json& value) const {
+    try {
+      return value.get<T>();
+    } catch (const nlohmann::json::exception&) {
+      Fail(key, "has the wrong type (" + std::string(value.type_name()) + ")");
+    }
+  }
+
+  const nlohmann::json& object_;
+  std::string what_, where_, prefix_;
+  std::set<std::string> used_;
+};
+
+}  // namespace egonav

@@ -1,0 +1,1 @@
+# egonav_add_library(video ...) — filled in by the module's author

@@ -1,0 +1,62 @@
+// Frame-by-frame input from a video file (anything FFmpeg decodes) or an image
+// folder, with per-frame timestamps and rotation tags applied. Memory use does
+// not depend on the video length.
+//
+//   auto source = egonav::video::OpenFrameSource("walk.mp4", {.resize_width_px = 640});
+//   while (auto frame = source->Next()) { use(frame->image, frame->t_s); }
+//   if (!source->EndWarning().empty()) ...  // e.g. truncated file
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace egonav::video {
+
+struct VideoFrame {
+  int64_t index = 0;  // 0-based frame index in the source
+  double t_s = 0;     // presentation timestamp in seconds (from the container; VFR-safe)
+  cv::Mat image;      // BGR 8-bit (or gray if requested), rotation applied, resized if requested
+};
+
+struct VideoInfo {
+  std::string path;
+  bool is_image_folder = false;
+  int source_width = 0, source_height = 0;  // decoded size after rotation, before resize
+  int width = 0, height = 0;                // size of delivered frames
+  double nominal_fps = 0;                   // container frame rate (folders: from timestamps)
+  int64_t frame_count_hint = -1;            // container's frame count; may be wrong, -1 unknown
+  int rotation_deg = 0;                     // clockwise rotation applied (0, 90, 180, 270)
+  std::string codec;                        // FourCC or "images"
+};
+
+struct VideoReadOptions {
+  int resize_width_px = 0;  // 0 = native; otherwise height follows the aspect ratio
+  bool grayscale = false;   // deliver 8-bit single-channel frames
+};
+
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  virtual const VideoInfo& Info() const = 0;
+  // The next frame, or nullopt at the end of the stream.
+  virtual std::optional<VideoFrame> Next() = 0;
+  // Positions so that Next() returns frame `index`. Returns false past the end.
+  virtual bool Seek(int64_t index) = 0;
+  // Empty after a clean end; otherwise why the stream ended early ("truncated:
+  // decoded 812 of 1200 frames").
+  virtual std::string EndWarning() const = 0;
+};
+
+// Opens a video file or an image folder (TUM `rgb.txt`, or image files whose
+// names are timestamps in seconds, or numbered files at `folder_fps`).
+// Throws Error naming the path for missing, unreadable or undecodable input.
+std::unique_ptr<FrameSource> OpenFrameSource(const std::filesystem::path& path,
+                                             const VideoReadOptions& options = {},
+                                             double folder_fps = 30.0);
+
+}  // namespace egonav::video

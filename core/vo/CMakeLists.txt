@@ -1,0 +1,3 @@
+egonav_add_library(vo
+  SOURCES vo_options.cpp
+  DEPS egonav_features egonav_geometry ${OpenCV_LIBS})

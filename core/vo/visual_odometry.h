@@ -1,0 +1,84 @@
+// Monocular visual odometry over a frame stream (SPEC §2).
+//
+// Consecutive 60 fps frames have too little baseline for a translation
+// direction, so every frame is matched against the current keyframe: the
+// rotation is always estimated (rotation-only fit), and the translation
+// direction only once the derotated parallax to the keyframe is large enough
+// (essential matrix + recoverPose); then the frame becomes the next keyframe.
+// A keyframe interval that never reaches the parallax threshold within
+// `max_keyframe_gap_s` is labelled pure rotation or stationary instead of
+// inventing a translation. Poses are chained from the per-frame motions; the
+// trajectory has no metric scale (one unit per second of valid translation).
+//
+//   VisualOdometry vo(options, camera, *extractor, *matcher);
+//   while (auto frame = source->Next()) vo.AddFrame(frame->index, frame->t_s, gray);
+//   std::vector<VoFrame> frames = vo.Finish();
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "core/features/features.h"
+#include "core/geometry/camera.h"
+#include "core/vo/vo_types.h"
+
+namespace egonav::vo {
+
+struct VoOptions {
+  int process_width_px = 640;  // frames are resized to this width for VO (0 = native)
+  std::string ransac_method = "ransac";  // "ransac" | "magsac" (cv::USAC_MAGSAC)
+  double ransac_threshold_px = 1.0;      // epipolar inlier threshold, pixels at VO resolution
+  double ransac_confidence = 0.99999;    // RANSAC success probability
+  double recover_pose_distance = 1e4;    // recoverPose distanceThresh, in baselines (large on purpose)
+  double min_parallax_px = 6.0;          // derotated median parallax that makes a keyframe, pixels
+  double max_keyframe_gap_s = 0.5;       // longest keyframe interval before declaring no translation
+  double pure_rotation_min_deg = 1.5;    // rotation over such an interval that means "turned on the spot"
+  int min_matches = 25;                  // fewer matches to the keyframe: frame failed
+  int min_inliers = 15;                  // fewer inliers: model rejected
+  double rotation_threshold_px = 2.0;    // inlier threshold of the rotation-only fit, pixels
+
+  void Check() const;  // throws Error naming the field
+};
+
+nlohmann::json ToJson(const VoOptions& options);
+VoOptions VoOptionsFromJson(const nlohmann::json& j, const std::string& where);
+
+class VisualOdometry {
+ public:
+  // `camera` is at the resolution of the frames passed to AddFrame.
+  VisualOdometry(const VoOptions& options, const geometry::CameraIntrinsics& camera,
+                 features::FeatureExtractor& extractor, features::FeatureMatcher& matcher);
+  ~VisualOdometry();
+
+  // `gray` is 8-bit single channel at the camera's resolution.
+  void AddFrame(int64_t index, double t_s, const cv::Mat& gray);
+  // Frames whose results are final so far (the open keyframe interval is pending).
+  size_t FinalizedCount() const;
+  // Closes the open interval and returns one result per frame, in order.
+  std::vector<VoFrame> Finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Everything needed to draw why VO decided what it did for one frame pair
+// (GUI overlays, `egonav match`): keypoints, matches and the inlier mask.
+struct PairInspection {
+  features::Features features0, features1;
+  std::vector<features::Match> matches;
+  std::vector<uint8_t> inlier;  // per match: 1 = inlier of the essential matrix
+  Eigen::Matrix3d R1_from_0 = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t1_from_0 = Eigen::Vector3d::Zero();  // unit
+  double parallax_px = 0;
+  FrameStatus status = FrameStatus::kFailed;
+};
+PairInspection InspectPair(const VoOptions& options, const geometry::CameraIntrinsics& camera,
+                           features::FeatureExtractor& extractor, features::FeatureMatcher& matcher,
+                           const cv::Mat& gray0, const cv::Mat& gray1);
+
+}  // namespace egonav::vo

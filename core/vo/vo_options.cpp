@@ -1,0 +1,75 @@
+#include "core/util/json_io.h"
+#include "core/vo/visual_odometry.h"
+
+namespace egonav::vo {
+
+const char* ToString(FrameStatus status) {
+  switch (status) {
+    case FrameStatus::kOk: return "ok";
+    case FrameStatus::kLowParallax: return "low_parallax";
+    case FrameStatus::kPureRotation: return "pure_rotation";
+    case FrameStatus::kStationary: return "stationary";
+    case FrameStatus::kFailed: return "failed";
+  }
+  return "failed";
+}
+
+FrameStatus FrameStatusFromString(const std::string& name) {
+  for (FrameStatus s : {FrameStatus::kOk, FrameStatus::kLowParallax, FrameStatus::kPureRotation,
+                        FrameStatus::kStationary, FrameStatus::kFailed})
+    if (name == ToString(s)) return s;
+  throw Error("vo", "", "unknown frame status '" + name + "'");
+}
+
+void VoOptions::Check() const {
+  auto fail = [](const std::string& field, const std::string& problem) {
+    throw Error("vo options", "", "field '" + field + "' " + problem);
+  };
+  if (process_width_px < 0) fail("process_width_px", "must be >= 0");
+  if (ransac_method != "ransac" && ransac_method != "magsac")
+    fail("ransac_method", "must be \"ransac\" or \"magsac\", got \"" + ransac_method + "\"");
+  if (!(ransac_threshold_px > 0)) fail("ransac_threshold_px", "must be > 0 pixels");
+  if (!(ransac_confidence > 0 && ransac_confidence < 1)) fail("ransac_confidence", "must be in (0, 1)");
+  if (!(recover_pose_distance > 0)) fail("recover_pose_distance", "must be > 0");
+  if (!(min_parallax_px > 0)) fail("min_parallax_px", "must be > 0 pixels");
+  if (!(max_keyframe_gap_s > 0)) fail("max_keyframe_gap_s", "must be > 0 seconds");
+  if (!(pure_rotation_min_deg >= 0)) fail("pure_rotation_min_deg", "must be >= 0 degrees");
+  if (min_matches < 5) fail("min_matches", "must be >= 5 (the essential matrix needs 5)");
+  if (min_inliers < 5) fail("min_inliers", "must be >= 5");
+  if (!(rotation_threshold_px > 0)) fail("rotation_threshold_px", "must be > 0 pixels");
+}
+
+nlohmann::json ToJson(const VoOptions& o) {
+  return {{"process_width_px", o.process_width_px},
+          {"ransac_method", o.ransac_method},
+          {"ransac_threshold_px", o.ransac_threshold_px},
+          {"ransac_confidence", o.ransac_confidence},
+          {"recover_pose_distance", o.recover_pose_distance},
+          {"min_parallax_px", o.min_parallax_px},
+          {"max_keyframe_gap_s", o.max_keyframe_gap_s},
+          {"pure_rotation_min_deg", o.pure_rotation_min_deg},
+          {"min_matches", o.min_matches},
+          {"min_inliers", o.min_inliers},
+          {"rotation_threshold_px", o.rotation_threshold_px}};
+}
+
+VoOptions VoOptionsFromJson(const nlohmann::json& j, const std::string& where) {
+  JsonFields f(j, "vo options", where);
+  VoOptions o;
+  f.Optional("process_width_px", o.process_width_px);
+  f.Optional("ransac_method", o.ransac_method);
+  f.Optional("ransac_threshold_px", o.ransac_threshold_px);
+  f.Optional("ransac_confidence", o.ransac_confidence);
+  f.Optional("recover_pose_distance", o.recover_pose_distance);
+  f.Optional("min_parallax_px", o.min_parallax_px);
+  f.Optional("max_keyframe_gap_s", o.max_keyframe_gap_s);
+  f.Optional("pure_rotation_min_deg", o.pure_rotation_min_deg);
+  f.Optional("min_matches", o.min_matches);
+  f.Optional("min_inliers", o.min_inliers);
+  f.Optional("rotation_threshold_px", o.rotation_threshold_px);
+  f.RejectUnknown();
+  o.Check();
+  return o;
+}
+
+}  // namespace egonav::vo
