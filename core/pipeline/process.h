@@ -1,0 +1,51 @@
+// Jobs that chain the core stages; used by both the `egonav` CLI and the GUI.
+//
+//   egonav::pipeline::ProcessOptions options;             // defaults: ORB + MNN, default preset
+//   std::atomic<bool> cancel{false};
+//   egonav::Session session = egonav::pipeline::ProcessVideo("walk.mp4", options,
+//                                                     {egonav::StderrProgressLine(), &cancel});
+//   egonav::dataset::SaveSession(session, "out/session.json");
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "core/dataset/session.h"
+#include "core/features/features.h"
+#include "core/motion/motion_options.h"
+#include "core/util/progress.h"
+#include "core/vo/visual_odometry.h"
+
+namespace egonav::pipeline {
+
+struct ProcessOptions {
+  features::ExtractorOptions extractor;
+  features::MatcherOptions matcher;
+  vo::VoOptions vo;
+  motion::MotionOptions motion;
+  // Intrinsics: a calibration JSON (at the video's decoded size), else from the
+  // horizontal field of view below.
+  std::string calibration_path;
+  double hfov_deg = geometry::kPhoneMainCameraHfovDeg;  // used without a calibration file
+  // Learned features: folder or files holding SuperPoint / LightGlue weights.
+  std::string superpoint_weights;
+  std::string lightglue_weights;
+  double folder_fps = 30.0;   // frame rate of numbered image folders without timestamps
+  int64_t max_frames = -1;    // stop after this many frames (-1 = all)
+  std::string instruction;    // language prompt given to the default episode
+
+  void Check() const;
+};
+
+// Creates the extractor / matcher named in the options (orb, sift, superpoint;
+// mnn, lightglue). Throws Error for unknown names or missing weights.
+std::unique_ptr<features::FeatureExtractor> CreateExtractor(const ProcessOptions& options);
+std::unique_ptr<features::FeatureMatcher> CreateMatcher(const ProcessOptions& options);
+
+// Video or image folder -> VO -> motion -> a session with one episode spanning
+// the whole input. Throws Error for bad input; Cancelled when cancelled.
+dataset::Session ProcessVideo(const std::filesystem::path& input, const ProcessOptions& options,
+                              const Progress& progress = {});
+
+}  // namespace egonav::pipeline
