@@ -16,10 +16,11 @@ Eigen::Matrix3d RobotFromOpticalLevel() {
 }
 
 Eigen::Matrix3d RobotFromCamera(double pitch_down_rad, double roll_rad) {
-  // In the level optical frame, looking down is a rotation about +x (right)
-  // that turns +z (forward) towards +y (down); roll is about the optical axis.
+  // In the level optical frame (y down), looking down turns +z (forward)
+  // towards +y, a negative rotation about +x (right); roll is about the
+  // optical axis, positive turning +x (right) towards +y (down).
   Eigen::Matrix3d level_from_cam =
-      (Eigen::AngleAxisd(pitch_down_rad, Eigen::Vector3d::UnitX()) *
+      (Eigen::AngleAxisd(-pitch_down_rad, Eigen::Vector3d::UnitX()) *
        Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitZ()))
           .toRotationMatrix();
   return RobotFromOpticalLevel() * level_from_cam;

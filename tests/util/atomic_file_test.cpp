@@ -1,0 +1,91 @@
+#include "core/util/atomic_file.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "core/util/error.h"
+#include "tests/test_support.h"
+
+namespace egonav {
+namespace {
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+std::string Slurp(const fs::path& p) { return ReadFileBytes(p, "test"); }
+
+TEST(AtomicFile, WritesAndReplacesWholeFile) {
+  TempDir dir;
+  WriteFileAtomic(dir / "a.txt", "first version");
+  EXPECT_EQ(Slurp(dir / "a.txt"), "first version");
+  WriteFileAtomic(dir / "a.txt", "v2");
+  EXPECT_EQ(Slurp(dir / "a.txt"), "v2");
+  // No temporary files left behind.
+  int entries = 0;
+  for (auto& e : fs::directory_iterator(dir.path())) (void)e, ++entries;
+  EXPECT_EQ(entries, 1);
+}
+
+TEST(AtomicFile, UncommittedWriteLeavesPreviousFileIntact) {
+  TempDir dir;
+  WriteFileAtomic(dir / "session.json", "saved work");
+  {
+    AtomicFile out(dir / "session.json");
+    std::ofstream(out.temp_path()) << "half-written garbage";
+    // Simulated crash: no Commit().
+  }
+  EXPECT_EQ(Slurp(dir / "session.json"), "saved work");
+  int entries = 0;
+  for (auto& e : fs::directory_iterator(dir.path())) (void)e, ++entries;
+  EXPECT_EQ(entries, 1) << "temporary file must be removed";
+}
+
+TEST(AtomicFile, MissingDirectoryIsAClearError) {
+  TempDir dir;
+  try {
+    WriteFileAtomic(dir / "no" / "such" / "x.txt", "x");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("x.txt"), std::string::npos) << e.what();
+  }
+}
+
+TEST(AtomicFile, UnwritableDirectoryIsAClearError) {
+  // /proc is read-only even for root (CI runs as root, where chmod cannot help).
+  EXPECT_THROW(WriteFileAtomic("/proc/egonav_x.txt", "x"), Error);
+  try {
+    EnsureWritableDirectory("/proc/egonav_out", "output");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/proc/egonav_out"), std::string::npos) << e.what();
+  }
+  if (::geteuid() != 0) {
+    TempDir dir;
+    fs::create_directory(dir / "ro");
+    ::chmod((dir / "ro").c_str(), 0555);
+    EXPECT_THROW(WriteFileAtomic(dir / "ro" / "x.txt", "x"), Error);
+    EXPECT_THROW(EnsureWritableDirectory(dir / "ro", "output"), Error);
+  }
+}
+
+TEST(AtomicFile, EnsureWritableDirectoryRejectsAFile) {
+  TempDir dir;
+  WriteFileAtomic(dir / "file", "x");
+  EXPECT_THROW(EnsureWritableDirectory(dir / "file", "output"), Error);
+  EnsureWritableDirectory(dir / "new" / "nested", "output");
+  EXPECT_TRUE(fs::is_directory(dir / "new" / "nested"));
+}
+
+TEST(ReadFileBytes, NamesTheMissingFile) {
+  try {
+    ReadFileBytes("/nonexistent/egonav.bin", "weights");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "weights: /nonexistent/egonav.bin: file does not exist");
+  }
+}
+
+}  // namespace
+}  // namespace egonav

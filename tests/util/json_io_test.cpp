@@ -1,0 +1,62 @@
+#include "core/util/json_io.h"
+
+#include "core/util/atomic_file.h"
+#include "tests/test_support.h"
+
+namespace egonav {
+namespace {
+using testing::TempDir;
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(JsonIo, SyntaxErrorNamesFileAndOffset) {
+  TempDir dir;
+  WriteFileAtomic(dir / "bad.json", "{\"a\": 1,,}");
+  std::string message = ErrorOf([&] { ReadJsonFile(dir / "bad.json", "preset"); });
+  EXPECT_NE(message.find("preset: "), std::string::npos) << message;
+  EXPECT_NE(message.find("bad.json"), std::string::npos) << message;
+  EXPECT_NE(message.find("byte 9"), std::string::npos) << message;
+}
+
+TEST(JsonFields, TypedAccessAndDefaults) {
+  nlohmann::json j = {{"fx", 500.5}, {"name", "cam"}, {"n", 3}};
+  JsonFields f(j, "calibration", "c.json");
+  EXPECT_DOUBLE_EQ(f.Required<double>("fx"), 500.5);
+  int n = 0;
+  f.Optional("n", n);
+  EXPECT_EQ(n, 3);
+  std::string name = "default";
+  f.Optional("name", name);
+  EXPECT_EQ(name, "cam");
+  double absent = 7;
+  f.Optional("absent", absent);
+  EXPECT_EQ(absent, 7);
+  f.RejectUnknown();
+}
+
+TEST(JsonFields, ErrorsNameTheField) {
+  nlohmann::json j = {{"fx", "five hundred"}, {"typo_field", 1}};
+  JsonFields f(j, "calibration", "c.json", "camera.");
+  EXPECT_EQ(ErrorOf([&] { f.Required<double>("fx"); }),
+            "calibration: c.json: field 'camera.fx' has the wrong type (string)");
+  EXPECT_EQ(ErrorOf([&] { f.Required<double>("fy"); }),
+            "calibration: c.json: field 'camera.fy' is missing");
+  EXPECT_EQ(ErrorOf([&] { f.RejectUnknown(); }),
+            "calibration: c.json: field 'camera.typo_field' is not a known field");
+}
+
+TEST(JsonFields, RejectsNonObjects) {
+  nlohmann::json j = nlohmann::json::array({1, 2});
+  EXPECT_EQ(ErrorOf([&] { JsonFields f(j, "session", "s.json"); }),
+            "session: s.json: top level must be a JSON object, found array");
+}
+
+}  // namespace
+}  // namespace egonav
