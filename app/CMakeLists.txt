@@ -1,1 +1,8 @@
-# filled in later
+# Thin executables: argument parsing and calls into core/pipeline.
+add_executable(egonav main.cpp cli_common.cpp cli_process.cpp)
+target_include_directories(egonav PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(egonav PRIVATE egonav_pipeline CLI11::CLI11)
+
+if(EGONAV_BUILD_GUI)
+  include(gui.cmake OPTIONAL)
+endif()

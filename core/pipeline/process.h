@@ -34,6 +34,9 @@ struct ProcessOptions {
   double folder_fps = 30.0;   // frame rate of numbered image folders without timestamps
   int64_t max_frames = -1;    // stop after this many frames (-1 = all)
   std::string instruction;    // language prompt given to the default episode
+  // A video in which VO never sees the camera move is rejected (it would give
+  // an all-"stop" episode); set this to keep it anyway.
+  bool allow_no_motion = false;
 
   void Check() const;
 };

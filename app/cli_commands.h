@@ -1,0 +1,18 @@
+// Registration of the `egonav` subcommands. Each adds itself to the app and
+// runs in its callback; errors propagate to main() as egonav::Error.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "app/cli_common.h"
+#include "core/pipeline/process.h"
+#include "core/util/error.h"
+
+namespace egonav::cli {
+
+void AddFeatureFlags(CLI::App& command, pipeline::ProcessOptions& options);
+void AddVoFlags(CLI::App& command, pipeline::ProcessOptions& options);
+
+void AddProcessCommand(CLI::App& app);
+
+}  // namespace egonav::cli

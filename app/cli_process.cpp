@@ -1,0 +1,72 @@
+// egonav process INPUT -o DIR: video or image folder -> session + diagnostics.
+#include <filesystem>
+
+#include "app/cli_commands.h"
+#include "core/pipeline/assets.h"
+#include "core/pipeline/outputs.h"
+#include "core/pipeline/process.h"
+#include "core/pipeline/summary.h"
+
+namespace egonav::cli {
+
+void AddFeatureFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
+  cmd.add_option("--features", o.extractor.type, "Keypoint extractor: orb, sift, superpoint")
+      ->capture_default_str();
+  cmd.add_option("--matcher", o.matcher.type, "Matcher: mnn (mutual NN + ratio test), lightglue")
+      ->capture_default_str();
+  cmd.add_option("--max-keypoints", o.extractor.max_keypoints, "Keypoints per frame (-1 = all)")
+      ->capture_default_str();
+  cmd.add_option("--ratio", o.matcher.ratio, "Lowe ratio of the mnn matcher (1 = off)")->capture_default_str();
+  cmd.add_option("--superpoint-weights", o.superpoint_weights, "SuperPoint weights (.pth)");
+  cmd.add_option("--lightglue-weights", o.lightglue_weights, "LightGlue weights (.pth)");
+}
+
+void AddVoFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
+  cmd.add_option("--ransac", o.vo.ransac_method, "Essential-matrix estimator: ransac, magsac")
+      ->capture_default_str();
+  cmd.add_option("--ransac-threshold", o.vo.ransac_threshold_px, "Inlier threshold, pixels at VO resolution")
+      ->capture_default_str();
+  cmd.add_option("--process-width", o.vo.process_width_px, "Frames are resized to this width for VO (px)")
+      ->capture_default_str();
+  cmd.add_option("--calibration", o.calibration_path, "Camera intrinsics JSON (default: from --hfov)");
+  cmd.add_option("--hfov", o.hfov_deg, "Horizontal field of view without calibration, degrees")
+      ->capture_default_str();
+  cmd.add_option("--folder-fps", o.folder_fps, "Frame rate of numbered image folders")->capture_default_str();
+}
+
+void AddProcessCommand(CLI::App& app) {
+  struct Args {
+    std::string input, out_dir, preset = "default";
+    bool overwrite = false;
+    pipeline::ProcessOptions options;
+    OutputFlags output;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("process", "Video or image folder -> VO -> actions -> session");
+  cmd->add_option("INPUT", args->input, "Video file (mp4/mov, H.264/HEVC) or image folder")->required();
+  cmd->add_option("-o,--output", args->out_dir, "Output folder (session.json, diagnostics.csv, trajectory.tum)")
+      ->required();
+  cmd->add_option("--preset", args->preset, "Motion preset: a name in assets/presets or a JSON file")
+      ->capture_default_str();
+  cmd->add_option("--instruction", args->options.instruction, "Language prompt of the episode");
+  cmd->add_option("--max-frames", args->options.max_frames, "Stop after N frames");
+  cmd->add_flag("--allow-no-motion", args->options.allow_no_motion, "Keep a video in which nothing moves");
+  cmd->add_flag("--overwrite", args->overwrite, "Replace a finished output folder");
+  AddFeatureFlags(*cmd, args->options);
+  AddVoFlags(*cmd, args->options);
+  AddOutputFlags(*cmd, args->output);
+  cmd->callback([args] {
+    args->options.motion = pipeline::LoadPreset(args->preset);
+    std::filesystem::path out(args->out_dir);
+    if (pipeline::IsCompleteOutput(out) && !args->overwrite)
+      throw Error("output", out.string(), "already holds a processed session (use --overwrite to replace it)");
+    dataset::Session session = pipeline::ProcessVideo(args->input, args->options, MakeProgress(args->output));
+    pipeline::WriteProcessOutputs(session, out, args->overwrite);
+    nlohmann::json summary = pipeline::SessionSummary(session);
+    summary["output"] = out.string();
+    PrintResult(args->output, summary,
+                pipeline::FormatSummary(summary) + "  wrote " + (out / pipeline::kSessionFileName).string() + "\n");
+  });
+}
+
+}  // namespace egonav::cli

@@ -1,0 +1,32 @@
+#include "core/pipeline/assets.h"
+
+#include <cstdlib>
+
+#include "core/util/error.h"
+
+namespace egonav::pipeline {
+namespace fs = std::filesystem;
+
+fs::path AssetsDir() {
+  if (const char* env = std::getenv("EGONAV_ASSETS")) return env;
+  return EGONAV_ASSETS_DIR;
+}
+
+fs::path ResolvePresetPath(const std::string& name_or_path) {
+  fs::path as_path(name_or_path);
+  if (as_path.has_extension() || as_path.has_parent_path()) {
+    if (!fs::exists(as_path)) throw Error("preset", name_or_path, "file does not exist");
+    return as_path;
+  }
+  fs::path named = AssetsDir() / "presets" / (name_or_path + ".json");
+  if (!fs::exists(named))
+    throw Error("preset", name_or_path,
+                "no such preset (looked for " + named.string() + "; set EGONAV_ASSETS or give a path)");
+  return named;
+}
+
+motion::MotionOptions LoadPreset(const std::string& name_or_path) {
+  return motion::LoadMotionPreset(ResolvePresetPath(name_or_path).string());
+}
+
+}  // namespace egonav::pipeline

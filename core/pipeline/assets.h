@@ -1,0 +1,19 @@
+// Locating the data files egonav ships (assets/presets/*.json).
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "core/motion/motion_options.h"
+
+namespace egonav::pipeline {
+
+// $EGONAV_ASSETS, else the source tree's assets/ (set at build time).
+std::filesystem::path AssetsDir();
+
+// A preset given as a file path, or by name ("default", "paper") from
+// assets/presets/. Throws Error naming what was looked for.
+std::filesystem::path ResolvePresetPath(const std::string& name_or_path);
+motion::MotionOptions LoadPreset(const std::string& name_or_path);
+
+}  // namespace egonav::pipeline

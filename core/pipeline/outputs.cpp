@@ -1,0 +1,53 @@
+#include "core/pipeline/outputs.h"
+
+#include <cstdio>
+
+#include "core/geometry/tum.h"
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+
+namespace egonav::pipeline {
+namespace fs = std::filesystem;
+
+bool IsCompleteOutput(const fs::path& dir) { return fs::is_regular_file(dir / kSessionFileName); }
+
+void WriteDiagnosticsCsv(const dataset::Session& session, const fs::path& path) {
+  std::string text =
+      "frame,t_s,status,keypoints,matches,inliers,inlier_ratio,parallax_px,keyframe,"
+      "v_raw,w_raw_rad_s,v_clipped,w_clipped_rad_s,v_median,w_median_rad_s,v_filtered,"
+      "w_filtered_rad_s,signal_valid,discrete,automatic,final,label_source\n";
+  std::vector<motion::Action> final_actions = session.FinalActions();
+  char buf[512];
+  for (size_t k = 0; k < session.frames.size(); ++k) {
+    const dataset::FrameRecord& f = session.frames[k];
+    const motion::FrameSignals& s = f.signals;
+    std::snprintf(buf, sizeof(buf),
+                  "%lld,%.6f,%s,%d,%d,%d,%.4f,%.3f,%lld,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,",
+                  static_cast<long long>(f.index), f.t_s, vo::ToString(f.vo.status), f.vo.keypoints,
+                  f.vo.matches, f.vo.inliers, f.vo.inlier_ratio, f.vo.parallax_px,
+                  static_cast<long long>(f.vo.keyframe), s.v_raw, s.w_raw, s.v_clipped, s.w_clipped,
+                  s.v_median, s.w_median, s.v_filtered, s.w_filtered, s.valid ? 1 : 0);
+    text += buf;
+    text += motion::ToString(s.discrete) + "," + motion::ToString(s.action) + "," +
+            motion::ToString(final_actions[k]) + "," +
+            (session.SourceOf(f.index) == dataset::LabelSource::kManual ? "manual" : "automatic") + "\n";
+  }
+  WriteFileAtomic(path, text);
+}
+
+void WriteProcessOutputs(const dataset::Session& session, const fs::path& dir, bool overwrite) {
+  if (IsCompleteOutput(dir) && !overwrite)
+    throw Error("output", dir.string(),
+                "already holds a processed session (use --overwrite to replace it)");
+  EnsureWritableDirectory(dir, "output");
+  WriteDiagnosticsCsv(session, dir / "diagnostics.csv");
+  std::vector<geometry::TimedPose> poses;
+  poses.reserve(session.frames.size());
+  for (const auto& f : session.frames) poses.push_back({f.t_s, f.world_from_cam});
+  geometry::WriteTum(dir / "trajectory.tum", poses,
+                     "egonav VO trajectory of " + session.source.path +
+                         "\nT_world_cam, camera optical frame; monocular: no metric scale");
+  dataset::SaveSession(session, dir / kSessionFileName);  // last: marks the folder complete
+}
+
+}  // namespace egonav::pipeline

@@ -1,0 +1,158 @@
+#include "core/pipeline/process.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/util/error.h"
+#include "core/video/frame_source.h"
+
+namespace egonav::pipeline {
+namespace fs = std::filesystem;
+
+void ProcessOptions::Check() const {
+  extractor.Check();
+  matcher.Check();
+  vo.Check();
+  motion.Check();
+  if (calibration_path.empty() && !(hfov_deg > 1 && hfov_deg < 179))
+    throw Error("options", "", "field 'hfov_deg' must be in (1, 179) degrees");
+  if (!(folder_fps > 0)) throw Error("options", "", "field 'folder_fps' must be > 0");
+}
+
+std::unique_ptr<features::FeatureExtractor> CreateExtractor(const ProcessOptions& options) {
+  const std::string& type = options.extractor.type;
+  if (type == "orb" || type == "sift") return features::CreateClassicalExtractor(options.extractor);
+  throw Error("options", "", "unknown feature extractor '" + type + "' (known: orb, sift)");
+}
+
+std::unique_ptr<features::FeatureMatcher> CreateMatcher(const ProcessOptions& options) {
+  const std::string& type = options.matcher.type;
+  if (type == "mnn") return features::CreateClassicalMatcher(options.matcher);
+  throw Error("options", "", "unknown matcher '" + type + "' (known: mnn)");
+}
+
+namespace {
+
+// Intrinsics at the decoded size (after rotation), then scaled to the VO size.
+geometry::CameraIntrinsics CameraFor(const video::VideoInfo& info, const ProcessOptions& options) {
+  geometry::CameraIntrinsics camera;
+  if (!options.calibration_path.empty()) {
+    camera = geometry::LoadCameraJson(options.calibration_path);
+    bool same_aspect = std::abs(static_cast<double>(camera.width) / camera.height -
+                                static_cast<double>(info.source_width) / info.source_height) < 0.01;
+    bool rotated_aspect = std::abs(static_cast<double>(camera.height) / camera.width -
+                                   static_cast<double>(info.source_width) / info.source_height) < 0.01;
+    if (!same_aspect && rotated_aspect && info.rotation_deg % 180 != 0) {
+      // Calibrated on the sensor's native orientation; the video is displayed rotated.
+      camera = camera.Rotated(info.rotation_deg);
+    } else if (!same_aspect) {
+      throw Error("calibration", options.calibration_path,
+                  "is for " + std::to_string(camera.width) + "x" + std::to_string(camera.height) +
+                      " images but the video is " + std::to_string(info.source_width) + "x" +
+                      std::to_string(info.source_height));
+    }
+    camera = camera.Scaled(info.source_width, info.source_height);
+  } else {
+    camera = geometry::CameraFromHorizontalFov(info.source_width, info.source_height, options.hfov_deg);
+  }
+  return camera.Scaled(info.width, info.height);
+}
+
+// Frame rate from the timestamps (robust to variable frame rate), falling back
+// to the container's nominal rate.
+double EffectiveFps(const std::vector<vo::VoFrame>& frames, double nominal_fps) {
+  std::vector<double> dts;
+  for (size_t k = 1; k < frames.size(); ++k) {
+    double dt = frames[k].t_s - frames[k - 1].t_s;
+    if (dt > 0) dts.push_back(dt);
+  }
+  if (dts.empty()) return nominal_fps > 0 ? nominal_fps : 30.0;
+  std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
+  return 1.0 / dts[dts.size() / 2];
+}
+
+void AddSummaryWarnings(dataset::Session& session) {
+  int64_t failed = 0;
+  for (const auto& f : session.frames)
+    if (f.vo.status == vo::FrameStatus::kFailed) ++failed;
+  int64_t n = static_cast<int64_t>(session.frames.size());
+  if (n > 0 && failed * 5 > n)
+    session.warnings.push_back("VO failed on " + std::to_string(failed) + " of " + std::to_string(n) +
+                               " frames: labels there are held, not measured");
+}
+
+bool AnyMotion(const dataset::Session& session) {
+  for (const auto& f : session.frames)
+    if (f.vo.status == vo::FrameStatus::kOk || f.vo.status == vo::FrameStatus::kPureRotation) return true;
+  return false;
+}
+
+}  // namespace
+
+dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& options,
+                              const Progress& progress) {
+  options.Check();
+  auto extractor = CreateExtractor(options);
+  auto matcher = CreateMatcher(options);
+
+  video::VideoReadOptions read;
+  read.resize_width_px = options.vo.process_width_px;
+  read.grayscale = true;
+  auto source = video::OpenFrameSource(input, read, options.folder_fps);
+  const video::VideoInfo& info = source->Info();
+  geometry::CameraIntrinsics camera = CameraFor(info, options);
+
+  vo::VisualOdometry odometry(options.vo, camera, *extractor, *matcher);
+  int64_t total = info.frame_count_hint;
+  if (options.max_frames > 0) total = total > 0 ? std::min(total, options.max_frames) : options.max_frames;
+  int64_t decoded = 0;
+  while (auto frame = source->Next()) {
+    odometry.AddFrame(frame->index, frame->t_s, frame->image);
+    ++decoded;
+    progress.Update("vo", decoded, total);
+    if (options.max_frames > 0 && decoded >= options.max_frames) break;
+  }
+  if (decoded == 0) throw Error("video", input.string(), "contains no decodable frames");
+  std::vector<vo::VoFrame> vo_frames = odometry.Finish();
+
+  dataset::Session session;
+  session.source.path = fs::absolute(input).lexically_normal().string();
+  session.source.width = info.source_width;
+  session.source.height = info.source_height;
+  session.source.fps = EffectiveFps(vo_frames, info.nominal_fps);
+  session.source.frame_count = decoded;
+  session.source.rotation_deg = info.rotation_deg;
+  session.camera = camera;
+  session.extractor = options.extractor;
+  session.matcher = options.matcher;
+  session.vo = options.vo;
+  session.motion = options.motion;
+  if (!source->EndWarning().empty()) session.warnings.push_back(source->EndWarning());
+
+  session.frames.resize(vo_frames.size());
+  for (size_t k = 0; k < vo_frames.size(); ++k) {
+    dataset::FrameRecord& record = session.frames[k];
+    record.index = vo_frames[k].index;
+    record.t_s = vo_frames[k].t_s;
+    record.vo = vo_frames[k].diagnostics;
+    record.motion = vo_frames[k].motion;
+    record.world_from_cam = vo_frames[k].world_from_cam;
+  }
+  dataset::RecomputeAutomaticLabels(session);
+  AddSummaryWarnings(session);
+  if (!options.allow_no_motion && !AnyMotion(session))
+    throw Error("video", input.string(),
+                "no camera motion found in " + std::to_string(decoded) +
+                    " frames (VO saw the camera stand still or lost it throughout); "
+                    "nothing to label (use --allow-no-motion to keep it)");
+
+  dataset::Episode episode;
+  episode.id = "ep000";
+  episode.range = {session.frames.front().index, session.frames.back().index + 1};
+  episode.instruction = options.instruction;
+  episode.tags["source"] = "human";
+  session.episodes.push_back(episode);
+  return session;
+}
+
+}  // namespace egonav::pipeline

@@ -1,0 +1,60 @@
+#include "core/pipeline/summary.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace egonav::pipeline {
+
+nlohmann::json SessionSummary(const dataset::Session& session) {
+  nlohmann::json status = nlohmann::json::object();
+  for (vo::FrameStatus s : {vo::FrameStatus::kOk, vo::FrameStatus::kLowParallax,
+                            vo::FrameStatus::kPureRotation, vo::FrameStatus::kStationary,
+                            vo::FrameStatus::kFailed})
+    status[vo::ToString(s)] = 0;
+  for (const auto& f : session.frames) status[vo::ToString(f.vo.status)] = status[vo::ToString(f.vo.status)].get<int64_t>() + 1;
+
+  nlohmann::json actions = nlohmann::json::object();
+  for (int i = 0; i < motion::kNumActions; ++i) actions[motion::ToString(motion::Action::FromIndex(i))] = 0;
+  for (motion::Action a : session.FinalActions())
+    actions[motion::ToString(a)] = actions[motion::ToString(a)].get<int64_t>() + 1;
+
+  double duration = session.frames.empty() ? 0.0 : session.frames.back().t_s - session.frames.front().t_s;
+  return {{"source", session.source.path},
+          {"frames", session.frames.size()},
+          {"duration_s", duration},
+          {"fps", session.source.fps},
+          {"preset", session.motion.name},
+          {"features", session.extractor.type + "+" + session.matcher.type},
+          {"vo_status_frames", status},
+          {"action_frames", actions},
+          {"episodes", session.episodes.size()},
+          {"corrections", session.corrections.size()},
+          {"warnings", session.warnings}};
+}
+
+std::string FormatSummary(const nlohmann::json& s) {
+  std::string out;
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%s: %lld frames, %.1f s at %.2f fps, %s, preset '%s'\n",
+                s["source"].get<std::string>().c_str(), static_cast<long long>(s["frames"].get<int64_t>()),
+                s["duration_s"].get<double>(), s["fps"].get<double>(),
+                s["features"].get<std::string>().c_str(), s["preset"].get<std::string>().c_str());
+  out += buf;
+  double n = std::max<double>(1.0, s["frames"].get<double>());
+  out += "  VO status:";
+  for (auto& [name, count] : s["vo_status_frames"].items()) {
+    std::snprintf(buf, sizeof(buf), " %s %.1f%%", name.c_str(), 100.0 * count.get<double>() / n);
+    out += buf;
+  }
+  out += "\n  actions:  ";
+  for (auto& [name, count] : s["action_frames"].items()) {
+    if (count.get<int64_t>() == 0) continue;
+    std::snprintf(buf, sizeof(buf), " %s %.1f%%", name.c_str(), 100.0 * count.get<double>() / n);
+    out += buf;
+  }
+  out += "\n";
+  for (const auto& w : s["warnings"]) out += "  warning: " + w.get<std::string>() + "\n";
+  return out;
+}
+
+}  // namespace egonav::pipeline
