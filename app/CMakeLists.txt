@@ -1,5 +1,5 @@
 # Thin executables: argument parsing and calls into core/pipeline.
-add_executable(egonav main.cpp cli_common.cpp cli_process.cpp)
+add_executable(egonav main.cpp cli_common.cpp cli_process.cpp cli_batch.cpp)
 target_include_directories(egonav PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(egonav PRIVATE egonav_pipeline CLI11::CLI11)
 

@@ -14,5 +14,6 @@ void AddFeatureFlags(CLI::App& command, pipeline::ProcessOptions& options);
 void AddVoFlags(CLI::App& command, pipeline::ProcessOptions& options);
 
 void AddProcessCommand(CLI::App& app);
+void AddBatchCommand(CLI::App& app);
 
 }  // namespace egonav::cli

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   CLI::App app{"egonav: egocentric walking videos -> robot navigation episodes"};
   app.require_subcommand(1);
   egonav::cli::AddProcessCommand(app);
+  egonav::cli::AddBatchCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

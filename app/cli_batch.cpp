@@ -1,0 +1,47 @@
+// egonav batch SOURCE -o OUT_ROOT [--jobs N] [--shard i/N]
+#include "app/cli_commands.h"
+#include "core/pipeline/assets.h"
+#include "core/pipeline/batch.h"
+
+namespace egonav::cli {
+
+void AddBatchCommand(CLI::App& app) {
+  struct Args {
+    std::string source, out_root, preset = "default", shard = "0/1";
+    pipeline::ProcessOptions options;
+    pipeline::BatchOptions batch;
+    OutputFlags output;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "batch", "Process a folder or manifest of videos (resumable: finished outputs are skipped)");
+  cmd->add_option("SOURCE", args->source, "Folder of videos, or manifest (one path per line)")->required();
+  cmd->add_option("-o,--output", args->out_root, "Root folder; one subfolder per video")->required();
+  cmd->add_option("-j,--jobs", args->batch.jobs, "Videos processed at once")->capture_default_str();
+  cmd->add_option("--shard", args->shard, "Take every N-th video starting at i (cluster job arrays)")
+      ->capture_default_str();
+  cmd->add_option("--preset", args->preset, "Motion preset name or JSON file")->capture_default_str();
+  cmd->add_option("--instruction", args->options.instruction, "Language prompt of every episode");
+  cmd->add_flag("--overwrite", args->batch.overwrite, "Redo finished outputs too");
+  cmd->add_flag("--allow-no-motion", args->options.allow_no_motion, "Keep videos in which nothing moves");
+  AddFeatureFlags(*cmd, args->options);
+  AddVoFlags(*cmd, args->options);
+  AddOutputFlags(*cmd, args->output);
+  cmd->callback([args] {
+    args->options.motion = pipeline::LoadPreset(args->preset);
+    auto [shard_index, shard_count] = pipeline::ParseShard(args->shard);
+    auto items = pipeline::SelectShard(pipeline::ListBatchInputs(args->source, args->out_root),
+                                       shard_index, shard_count);
+    pipeline::BatchReport report =
+        pipeline::RunBatch(items, args->options, args->batch, MakeProgress(args->output));
+    std::string text = std::to_string(report.processed) + " processed, " +
+                       std::to_string(report.skipped) + " skipped (already done), " +
+                       std::to_string(report.failures.size()) + " failed\n";
+    for (const auto& [input, error] : report.failures) text += "  failed: " + error + "\n";
+    PrintResult(args->output, report.ToJson(), text);
+    if (!report.failures.empty())
+      throw Error("batch", args->source, std::to_string(report.failures.size()) + " inputs failed");
+  });
+}
+
+}  // namespace egonav::cli

@@ -1,0 +1,147 @@
+#include "core/pipeline/batch.h"
+
+#include <algorithm>
+#include <cctype>
+#include <atomic>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "core/pipeline/outputs.h"
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+
+namespace egonav::pipeline {
+namespace fs = std::filesystem;
+
+void BatchOptions::Check() const {
+  if (jobs < 1 || jobs > 64) throw Error("batch", "", "--jobs must be in [1, 64]");
+}
+
+nlohmann::json BatchReport::ToJson() const {
+  nlohmann::json failed = nlohmann::json::array();
+  for (const auto& [input, error] : failures) failed.push_back({{"input", input}, {"error", error}});
+  return {{"processed", processed}, {"skipped", skipped}, {"failed", failed}};
+}
+
+namespace {
+
+bool IsVideoFile(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  static const char* kExtensions[] = {".mp4", ".mov", ".m4v", ".mkv", ".avi", ".webm"};
+  return std::any_of(std::begin(kExtensions), std::end(kExtensions), [&](const char* e) { return ext == e; });
+}
+
+std::vector<std::pair<fs::path, std::string>> ReadManifest(const fs::path& manifest) {
+  std::istringstream in(ReadFileBytes(manifest, "manifest"));
+  std::vector<std::pair<fs::path, std::string>> entries;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    line = line.substr(0, line.find('#'));
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    std::string path = line, name;
+    if (auto tab = line.find('\t'); tab != std::string::npos) {
+      path = line.substr(0, tab);
+      name = line.substr(tab + 1);
+    }
+    fs::path input = fs::path(path).is_absolute() ? fs::path(path) : manifest.parent_path() / path;
+    if (!fs::exists(input))
+      throw Error("manifest", manifest.string() + ":" + std::to_string(line_no),
+                  "input '" + input.string() + "' does not exist");
+    entries.emplace_back(input, name);
+  }
+  return entries;
+}
+
+}  // namespace
+
+std::vector<BatchItem> ListBatchInputs(const fs::path& source, const fs::path& out_root) {
+  std::vector<std::pair<fs::path, std::string>> entries;
+  if (fs::is_directory(source)) {
+    for (const auto& e : fs::directory_iterator(source))
+      if (e.is_regular_file() && IsVideoFile(e.path())) entries.emplace_back(e.path(), "");
+    std::sort(entries.begin(), entries.end());
+    if (entries.empty()) throw Error("batch", source.string(), "folder contains no video files");
+  } else if (fs::is_regular_file(source)) {
+    entries = ReadManifest(source);
+    if (entries.empty()) throw Error("manifest", source.string(), "lists no inputs");
+  } else {
+    throw Error("batch", source.string(), "is neither a folder nor a manifest file");
+  }
+  std::map<std::string, int> used;
+  std::vector<BatchItem> items;
+  for (const auto& [input, given] : entries) {
+    std::string name = given.empty() ? input.stem().string() : given;
+    int n = used[name]++;
+    if (n > 0) name += "_" + std::to_string(n);
+    items.push_back({input, out_root / name});
+  }
+  return items;
+}
+
+std::vector<BatchItem> SelectShard(const std::vector<BatchItem>& items, int shard_index, int shard_count) {
+  if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count)
+    throw Error("batch", "", "shard must be i/N with 0 <= i < N");
+  std::vector<BatchItem> out;
+  for (size_t k = 0; k < items.size(); ++k)
+    if (static_cast<int>(k % shard_count) == shard_index) out.push_back(items[k]);
+  return out;
+}
+
+std::pair<int, int> ParseShard(const std::string& text) {
+  int i = -1, n = 0;
+  char slash = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d", &i, &slash, &n) != 3 || slash != '/' || n < 1 || i < 0 || i >= n)
+    throw Error("batch", "--shard", "expected i/N with 0 <= i < N, got '" + text + "'");
+  return {i, n};
+}
+
+BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& options,
+                     const BatchOptions& batch, const Progress& progress) {
+  batch.Check();
+  BatchReport report;
+  std::mutex mutex;
+  std::atomic<size_t> next{0};
+  std::atomic<int64_t> done{0};
+  const int64_t total = static_cast<int64_t>(items.size());
+  progress.Update("batch", 0, total);
+
+  auto worker = [&] {
+    for (size_t k = next++; k < items.size(); k = next++) {
+      if (progress.Cancelled()) return;
+      const BatchItem& item = items[k];
+      bool skipped = !batch.overwrite && IsCompleteOutput(item.output_dir);
+      std::string error;
+      if (!skipped) {
+        try {
+          // Per-video progress is not shown; the batch line counts videos.
+          Progress inner{nullptr, progress.cancel};
+          dataset::Session session = ProcessVideo(item.input, options, inner);
+          WriteProcessOutputs(session, item.output_dir, /*overwrite=*/true);
+        } catch (const egonav::Cancelled&) {
+          return;
+        } catch (const std::exception& e) {
+          error = e.what();
+        }
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      if (skipped) ++report.skipped;
+      else if (error.empty()) ++report.processed;
+      else report.failures.emplace_back(item.input.string(), error);
+      if (progress.report) progress.report("batch", ++done, total);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::min<int>(batch.jobs, std::max<int64_t>(1, total)); ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (progress.Cancelled()) throw egonav::Cancelled();
+  return report;
+}
+
+}  // namespace egonav::pipeline

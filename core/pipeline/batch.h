@@ -1,0 +1,56 @@
+// Batch processing of many videos: a folder or a manifest in, one `egonav
+// process` output folder per video out. Resumable (a finished output, marked by
+// its session.json, is skipped; a partial one is redone), parallel (--jobs), and
+// shardable for cluster job arrays (--shard i/N takes every N-th video).
+//
+//   auto items = ListBatchInputs("videos/", "out/");
+//   items = SelectShard(items, 3, 8);
+//   BatchReport report = RunBatch(items, process_options, {.jobs = 2}, progress);
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/pipeline/process.h"
+
+namespace egonav::pipeline {
+
+struct BatchItem {
+  std::filesystem::path input;       // video file or image folder
+  std::filesystem::path output_dir;  // where its session goes
+};
+
+struct BatchOptions {
+  int jobs = 1;            // videos processed at once
+  bool overwrite = false;  // redo finished outputs too
+  void Check() const;
+};
+
+struct BatchReport {
+  int processed = 0;
+  int skipped = 0;  // already finished
+  std::vector<std::pair<std::string, std::string>> failures;  // input, error
+  nlohmann::json ToJson() const;
+};
+
+// `source` is a folder (its video files, sorted by name; image-sequence
+// subfolders are not searched) or a manifest text file: one input path per
+// line, relative to the manifest's folder, optionally followed by a tab and an
+// output name; '#' starts a comment. Output folders are `out_root/<name>`,
+// named after the input's stem, made unique when two inputs share one.
+std::vector<BatchItem> ListBatchInputs(const std::filesystem::path& source,
+                                       const std::filesystem::path& out_root);
+
+// Items whose position k in the list has k % shard_count == shard_index.
+std::vector<BatchItem> SelectShard(const std::vector<BatchItem>& items, int shard_index, int shard_count);
+// Parses "i/N" (0 <= i < N); throws Error.
+std::pair<int, int> ParseShard(const std::string& text);
+
+// Failures of single videos are recorded, not thrown; Cancelled is thrown.
+BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& options,
+                     const BatchOptions& batch, const Progress& progress = {});
+
+}  // namespace egonav::pipeline
