@@ -1,7 +1,17 @@
 // Every parameter of the kinematic projection, smoothing and discretization
 // (SPEC §3-4), with its unit. Presets in assets/presets/*.json are this struct
-// in JSON; `Check()` rejects nonsense and `Warnings()` names settings that
-// cannot fire an action.
+// in JSON (field names = member names); `Check()` rejects nonsense and
+// `Warnings()` names settings that cannot fire an action.
+//
+// Units: w (yaw rate) is always rad/s. v (the forward signal) has the unit set
+// by `forward_signal`; every member whose name starts with `v_` and the
+// forward/backward thresholds are in that unit. ToJson also writes the derived
+// field "v_unit" ("cosine" | "unit_translations_per_s"); a preset that carries
+// it must agree with its forward_signal, so a threshold copied between presets
+// of different units is caught on load.
+//
+//   MotionOptions o = LoadMotionPreset("assets/presets/default.json");  // Error names file + field
+//   for (const std::string& w : o.Warnings(60.0)) std::cerr << w << "\n";
 #pragma once
 
 #include <string>
@@ -11,13 +21,19 @@
 
 namespace egonav::motion {
 
-// How the forward signal v is formed from the unit translation direction t_k.
+// How the forward signal v is formed from the unit translation direction t_k
+// (expressed in the robot frame of the previous step).
 enum class ForwardSignal {
-  // v = n_fwd . t_k: cosine between motion direction and robot forward,
-  // dimensionless in [-1, 1]; 0 when the camera stands still.
+  // v = cosine between the motion direction and robot forward, taken in the
+  // horizontal plane: v = t_x / max(|(t_x, t_y)|, cosine_min_horizontal_norm).
+  // Dimensionless in [-1, 1]; 0 when the camera stands still. The horizontal
+  // projection drops the vertical head bob (which otherwise tilts t by up to
+  // ~40 deg at 0.65 m/s with 3 cm bob); the floor on the norm keeps a step
+  // that is mostly vertical from counting as a full forward step.
   kCosine,
   // v = n_fwd . t_k / dt with |t_k| = 1 per frame: the literal published
-  // formula, in "unit translations per second" (60 at 60 fps going straight).
+  // formula, in "unit translations per second" (60 at 60 fps going straight,
+  // whatever the walking speed).
   kUnitTranslationPerSecond,
 };
 
@@ -25,21 +41,33 @@ enum class ForwardSignal {
 enum class TurnThresholdUnit { kRadPerSecond, kRadPerFrame };
 
 enum class Smoother {
-  kKalman,  // causal constant-velocity Kalman filter (published; lags ~R/Q^0.5 frames)
+  kKalman,  // causal random-walk Kalman filter (published; lags ~sqrt(R/Q) frames)
   kRts,     // Rauch-Tung-Striebel smoother: same model, forward-backward, zero lag
   kNone,
 };
 
+const char* ToString(ForwardSignal s);      // "cosine" | "unit_translation_per_second"
+const char* ToString(TurnThresholdUnit u);  // "rad_per_s" | "rad_per_frame"
+const char* ToString(Smoother s);           // "kalman" | "rts" | "none"
+// Unit of v for a forward signal: "cosine" | "unit_translations_per_s".
+const char* VUnit(ForwardSignal s);
+
 struct MotionOptions {
   std::string name = "default";  // preset name, recorded in outputs
+  std::string notes;             // free text: interpretation, provenance of the numbers
 
   // Projection into the robot frame.
   ForwardSignal forward_signal = ForwardSignal::kCosine;
-  bool estimate_mounting = true;   // estimate camera pitch/roll from the trajectory
-  double mounting_pitch_down_deg = 0;  // used when estimate_mounting is false; + = looking down
+  // kCosine only: floor on the horizontal norm of the unit direction (0, 1].
+  double cosine_min_horizontal_norm = 0.5;
+  bool estimate_mounting = true;       // estimate camera pitch/roll from the trajectory
+  // Used when estimate_mounting is false, passed to geometry::RobotFromCamera as is
+  // (its doc: + = looking down; note the implementation currently tilts the
+  // optical axis up for + -- reported to the geometry owner).
+  double mounting_pitch_down_deg = 0;
   double mounting_roll_deg = 0;        // used when estimate_mounting is false; + = right side down
 
-  // 1. Clipping, in the unit of the forward signal / rad/s.
+  // 1. Clipping; v in the forward-signal unit, w in rad/s.
   double v_clip_min = -1.0;
   double v_clip_max = 1.0;
   double w_clip_min_rad_s = -1.5;
@@ -49,15 +77,21 @@ struct MotionOptions {
   int median_window_frames = 5;  // odd, >= 1 (1 = off)
   bool median_centered = true;   // true: zero delay; false: causal (delay (N-1)/2 frames)
 
-  // 3. Kalman filter on x = [v, w], random-walk model.
+  // 3. Random-walk Kalman model on v and w separately. Only the ratio R/Q
+  // changes the estimate (the variances are per frame, in signal units^2).
   Smoother smoother = Smoother::kRts;
-  double kalman_q = 0.005;  // process noise variance per frame, in signal units^2
-  double kalman_r = 0.5;    // measurement noise variance, in signal units^2
+  double kalman_q = 0.005;  // process noise variance per frame
+  double kalman_r = 0.5;    // measurement noise variance
 
-  // 4. Discretization thresholds (in the unit of the forward signal).
-  double forward_threshold = 0.3;    // v > this -> forward
-  double backward_threshold = -0.3;  // v < this -> backward
-  double turn_threshold = 0.25;      // |w| > this -> turn, unit below
+  // 4. Discretization; v thresholds in the forward-signal unit.
+  // Gaze off the path: with kCosine, v = cos(gaze offset) while walking, so
+  // forward_threshold 0.5 still calls a walk with the gaze up to 60 deg off the
+  // path "forward". w is the camera's yaw rate, so a wandering gaze shows up in
+  // w; turn_threshold must sit above its rate (~0.2-0.35 rad/s for +-25 deg over
+  // 6-9 s) and below deliberate turns (0.8 rad/s in place).
+  double forward_threshold = 0.5;    // v > this -> forward
+  double backward_threshold = -0.5;  // v < this -> backward
+  double turn_threshold = 0.3;       // |w| > this -> turn, in turn_threshold_unit
   TurnThresholdUnit turn_threshold_unit = TurnThresholdUnit::kRadPerSecond;
 
   // Mode filter.
@@ -69,13 +103,16 @@ struct MotionOptions {
 
   void Check() const;  // throws Error naming the field
   // Human-readable warnings for settings that can never produce an action
-  // (e.g. forward threshold at or above the clip maximum), at the given frame rate.
+  // (e.g. forward threshold at or above the clip maximum), for thresholds in a
+  // unit that differs from the signal's, and for causal filters that delay the
+  // labels, at the given frame rate (frames per second, > 0).
   std::vector<std::string> Warnings(double fps) const;
   // Turn threshold converted to rad/s at the given frame rate.
   double TurnThresholdRadPerSecond(double fps) const;
 };
 
 nlohmann::json ToJson(const MotionOptions& options);
+// `where` (a file path or "") prefixes errors; unknown fields are errors.
 MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& where);
 MotionOptions LoadMotionPreset(const std::string& path);
 

@@ -1,11 +1,26 @@
 // The motion stage of SPEC §3-4 as pure functions, and the pipeline chaining
 // them. Every intermediate is kept per frame so tools can plot and audit it.
 //
-//   auto mount = EstimateMounting(motions);                 // or from options
-//   MotionResult r = RunMotionPipeline(motions, options, fps);
-//   r.frames[k].action   // discrete label of frame k
+//   MotionOptions options = LoadMotionPreset("assets/presets/default.json");
+//   MotionResult r = RunMotionPipeline(motions, options, fps);  // motions from VO or poses
+//   r.frames[k].action   // discrete label of frame k (the step from frame k-1 to k)
+//   r.warnings           // options.Warnings(fps) plus notes about the mounting
+//
+// Frames: motions are camera-optical (x right, y down, z forward); the signals
+// are in the robot frame (x forward, y left, z up) given by
+// robot_from_cam = geometry::RobotFromCamera(pitch, roll). Per step k:
+//   R_robot = robot_from_cam * prev_R_curr * robot_from_cam^T,
+//   w_k     = YawOf(R_robot) / dt_k                     [rad/s, + = left]
+//   t_robot = robot_from_cam * direction_in_prev        [unit]
+//   v_k     = per ForwardSignal (motion_options.h)
+// Stationary steps give v = 0. Steps whose rotation (translation) was not
+// measured keep rotation_valid (translation_valid) = false: their w (v) is
+// flagged invalid and holds the last valid value (the first valid value before
+// any), so filters see a continuous signal but the flag is never lost.
+// The first step (dt = 0) has neither.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -17,49 +32,75 @@
 namespace egonav::motion {
 
 struct FrameSignals {
-  double v_raw = 0, w_raw = 0;            // after projection (w in rad/s)
+  double v_raw = 0, w_raw = 0;            // after projection and hold (v per ForwardSignal, w in rad/s)
   double v_clipped = 0, w_clipped = 0;    // after step 1
   double v_median = 0, w_median = 0;      // after step 2
   double v_filtered = 0, w_filtered = 0;  // after step 3
-  bool valid = false;                     // v/w measured (false: held from neighbours)
+  bool valid = false;                     // v and w both measured (false: held from neighbours)
+  bool v_valid = false;                   // v measured on this step
+  bool w_valid = false;                   // w measured on this step
   Action discrete;                        // after thresholds, before the mode filter
   Action action;                          // final automatic label
 };
 
 struct Mounting {
-  double pitch_down_rad = 0;
+  double pitch_down_rad = 0;  // as taken by geometry::RobotFromCamera
   double roll_rad = 0;
-  bool estimated = false;
+  bool estimated = false;     // false: level assumed / taken from options
 };
 
 struct MotionResult {
   Mounting mounting;
-  std::vector<FrameSignals> frames;
+  std::vector<FrameSignals> frames;  // one per motion
   std::vector<std::string> warnings;
 };
 
-// Camera mounting pitch/roll from the trajectory: the up direction is the one
-// orthogonal to the translation directions (people walk on a floor), refined by
-// the dominant rotation axis (turns are about the vertical).
-Mounting EstimateMounting(const std::vector<geometry::RelativeMotion>& motions);
+// Camera mounting pitch/roll from the trajectory. The up direction (camera
+// frame) is the normal of the plane spanned by the directions of travel
+// (people walk on a floor). Directions are first summed over windows of
+// `window_s` seconds in the window's first camera frame, which cancels most of
+// the head bob (two cycles at 2 Hz); windows that are incoherent or only
+// partly moving are skipped and windows > ~6 deg off the fitted plane dropped
+// before one refit. Measured on the synthetic walk of tests/motion: within
+// 0.7 deg of the true pitch/roll. When the travel directions do not span a plane (a straight
+// walk with a steady gaze), the dominant rotation axis (turns are about the
+// vertical) made orthogonal to the travel direction is used instead; with no
+// translation at all, the dominant rotation axis alone. The sign is chosen
+// near -y of the optical frame (camera y points down). estimated = false (level)
+// when neither gives a direction.
+Mounting EstimateMounting(const std::vector<geometry::RelativeMotion>& motions, double window_s = 1.0);
+// Pitch/roll such that RobotFromCamera(pitch, roll) maps `up_in_cam` to robot +z.
+Mounting MountingFromUp(const Eigen::Vector3d& up_in_cam);
 
-// Projection: v_k (unit per ForwardSignal) and w_k (rad/s) for each step in
-// the robot frame given by `robot_from_cam`. Invalid steps get valid=false.
-void Project(const std::vector<geometry::RelativeMotion>& motions, const Eigen::Matrix3d& robot_from_cam,
-             ForwardSignal forward_signal, std::vector<double>& v, std::vector<double>& w,
-             std::vector<bool>& valid);
+struct ProjectedSignals {
+  std::vector<double> v, w;  // raw values; invalid entries are 0 (see HoldInvalid)
+  std::vector<bool> v_valid, w_valid;
+};
+ProjectedSignals Project(const std::vector<geometry::RelativeMotion>& motions,
+                         const Eigen::Matrix3d& robot_from_cam, ForwardSignal forward_signal,
+                         double cosine_min_horizontal_norm = 0.5);
 
+// Invalid entries take the last valid value before them, leading ones the
+// first valid value; all invalid -> zeros.
+std::vector<double> HoldInvalid(const std::vector<double>& x, const std::vector<bool>& valid);
 std::vector<double> Clip(const std::vector<double>& x, double lo, double hi);
+// Median over `window` samples (odd): centered = [k-h, k+h] (zero delay),
+// causal = [k-window+1, k] (delay (window-1)/2); truncated at the ends.
 std::vector<double> MedianFilter(const std::vector<double>& x, int window, bool centered);
-// Random-walk Kalman filter (x_k = x_{k-1} + q, z_k = x_k + r), causal.
+// Random-walk Kalman filter (x_k = x_{k-1} + noise(q), z_k = x_k + noise(r)),
+// causal; starts at x_0 = z_0 with variance r. Steady-state gain ~ sqrt(q/r).
 std::vector<double> KalmanFilter(const std::vector<double>& z, double q, double r);
 // Same model, forward filter then Rauch-Tung-Striebel backward pass: zero lag.
 std::vector<double> RtsSmoother(const std::vector<double>& z, double q, double r);
+// Thresholds per options (v in the forward-signal unit, w in rad/s; a turn
+// threshold in rad/frame is converted with fps).
 Action Discretize(double v, double w_rad_s, const MotionOptions& options, double fps);
-// Runs shorter than min_run take the action of the preceding run (the first run
-// the following one).
+// Runs shorter than min_run take the action of the preceding run; leading
+// short runs take the action of the first run that is at least min_run long
+// (if none is, the longest run's).
 std::vector<Action> ModeFilter(const std::vector<Action>& actions, int min_run);
 
+// Checks options and fps (> 0); throws Error for bad ones.
 MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& motions,
                                const MotionOptions& options, double fps);
 

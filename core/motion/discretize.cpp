@@ -1,0 +1,51 @@
+#include <algorithm>
+
+#include "core/motion/motion_pipeline.h"
+
+namespace egonav::motion {
+
+Action Discretize(double v, double w_rad_s, const MotionOptions& options, double fps) {
+  Action a;
+  if (v > options.forward_threshold)
+    a.linear = Linear::kForward;
+  else if (v < options.backward_threshold)
+    a.linear = Linear::kBackward;
+  const double turn = options.TurnThresholdRadPerSecond(fps);
+  if (w_rad_s > turn)
+    a.angular = Angular::kLeft;
+  else if (w_rad_s < -turn)
+    a.angular = Angular::kRight;
+  return a;
+}
+
+std::vector<Action> ModeFilter(const std::vector<Action>& actions, int min_run) {
+  struct Run {
+    Action action;
+    size_t begin, length;
+  };
+  std::vector<Run> runs;
+  for (size_t k = 0; k < actions.size(); ++k) {
+    if (runs.empty() || !(runs.back().action == actions[k]))
+      runs.push_back({actions[k], k, 0});
+    ++runs.back().length;
+  }
+  if (runs.empty()) return {};
+  const size_t min_len = static_cast<size_t>(std::max(min_run, 1));
+  // Leading short runs: the first run that is long enough (else the longest).
+  auto first_long = std::find_if(runs.begin(), runs.end(),
+                                 [&](const Run& r) { return r.length >= min_len; });
+  if (first_long == runs.end())
+    first_long = std::max_element(runs.begin(), runs.end(),
+                                  [](const Run& a, const Run& b) { return a.length < b.length; });
+  Action current = first_long->action;
+  std::vector<Action> out(actions.size());
+  for (const Run& run : runs) {
+    // `current` is the final action of the preceding run.
+    if (run.length >= min_len && run.begin >= first_long->begin) current = run.action;
+    std::fill(out.begin() + static_cast<long>(run.begin),
+              out.begin() + static_cast<long>(run.begin + run.length), current);
+  }
+  return out;
+}
+
+}  // namespace egonav::motion

@@ -1,0 +1,229 @@
+#include "core/motion/motion_options.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/util/json_io.h"
+
+namespace egonav::motion {
+namespace {
+constexpr const char* kWhat = "motion options";
+
+[[noreturn]] void Fail(const std::string& field, const std::string& problem) {
+  throw Error(kWhat, "", "field '" + field + "' " + problem);
+}
+
+void RequireFinite(const std::string& field, double value) {
+  if (!std::isfinite(value)) Fail(field, "must be a finite number");
+}
+
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+template <typename Enum, size_t N>
+Enum EnumFromString(JsonFields& f, const std::string& key, Enum current,
+                    const std::pair<Enum, const char*> (&names)[N]) {
+  std::string text = ToString(current);
+  f.Optional(key, text);
+  std::string allowed;
+  for (const auto& [value, name] : names) {
+    if (text == name) return value;
+    allowed += std::string(allowed.empty() ? "" : ", ") + name;
+  }
+  f.Fail(key, "has unknown value '" + text + "' (expected one of: " + allowed + ")");
+}
+
+constexpr std::pair<ForwardSignal, const char*> kForwardSignals[] = {
+    {ForwardSignal::kCosine, "cosine"},
+    {ForwardSignal::kUnitTranslationPerSecond, "unit_translation_per_second"}};
+constexpr std::pair<TurnThresholdUnit, const char*> kTurnUnits[] = {
+    {TurnThresholdUnit::kRadPerSecond, "rad_per_s"}, {TurnThresholdUnit::kRadPerFrame, "rad_per_frame"}};
+constexpr std::pair<Smoother, const char*> kSmoothers[] = {
+    {Smoother::kKalman, "kalman"}, {Smoother::kRts, "rts"}, {Smoother::kNone, "none"}};
+}  // namespace
+
+const char* ToString(ForwardSignal s) {
+  return s == ForwardSignal::kCosine ? "cosine" : "unit_translation_per_second";
+}
+const char* ToString(TurnThresholdUnit u) {
+  return u == TurnThresholdUnit::kRadPerSecond ? "rad_per_s" : "rad_per_frame";
+}
+const char* ToString(Smoother s) {
+  switch (s) {
+    case Smoother::kKalman: return "kalman";
+    case Smoother::kRts: return "rts";
+    case Smoother::kNone: return "none";
+  }
+  return "none";
+}
+const char* VUnit(ForwardSignal s) {
+  return s == ForwardSignal::kCosine ? "cosine" : "unit_translations_per_s";
+}
+
+void MotionOptions::Check() const {
+  if (name.empty()) Fail("name", "must not be empty");
+  for (auto [field, value] :
+       {std::pair<const char*, double>{"cosine_min_horizontal_norm", cosine_min_horizontal_norm},
+        {"mounting_pitch_down_deg", mounting_pitch_down_deg},
+        {"mounting_roll_deg", mounting_roll_deg},
+        {"v_clip_min", v_clip_min},
+        {"v_clip_max", v_clip_max},
+        {"w_clip_min_rad_s", w_clip_min_rad_s},
+        {"w_clip_max_rad_s", w_clip_max_rad_s},
+        {"kalman_q", kalman_q},
+        {"kalman_r", kalman_r},
+        {"forward_threshold", forward_threshold},
+        {"backward_threshold", backward_threshold},
+        {"turn_threshold", turn_threshold},
+        {"forward_speed_m_s", forward_speed_m_s},
+        {"turn_rate_rad_s", turn_rate_rad_s}})
+    RequireFinite(field, value);
+  if (!(cosine_min_horizontal_norm > 0 && cosine_min_horizontal_norm <= 1))
+    Fail("cosine_min_horizontal_norm", "must be in (0, 1]");
+  if (std::abs(mounting_pitch_down_deg) > 90) Fail("mounting_pitch_down_deg", "must be in [-90, 90]");
+  if (std::abs(mounting_roll_deg) > 180) Fail("mounting_roll_deg", "must be in [-180, 180]");
+  if (!(v_clip_min < v_clip_max)) Fail("v_clip_min", "must be smaller than v_clip_max");
+  if (!(w_clip_min_rad_s < w_clip_max_rad_s))
+    Fail("w_clip_min_rad_s", "must be smaller than w_clip_max_rad_s");
+  if (median_window_frames < 1 || median_window_frames % 2 == 0)
+    Fail("median_window_frames", "must be an odd number >= 1 (1 = off)");
+  if (!(kalman_q > 0)) Fail("kalman_q", "must be > 0");
+  if (!(kalman_r > 0)) Fail("kalman_r", "must be > 0");
+  if (!(backward_threshold < forward_threshold))
+    Fail("backward_threshold", "must be smaller than forward_threshold");
+  if (!(turn_threshold >= 0)) Fail("turn_threshold", "must be >= 0");
+  if (min_run_frames < 1) Fail("min_run_frames", "must be >= 1 (1 = off)");
+  if (!(forward_speed_m_s >= 0)) Fail("forward_speed_m_s", "must be >= 0");
+  if (!(turn_rate_rad_s >= 0)) Fail("turn_rate_rad_s", "must be >= 0");
+}
+
+double MotionOptions::TurnThresholdRadPerSecond(double fps) const {
+  return turn_threshold_unit == TurnThresholdUnit::kRadPerSecond ? turn_threshold
+                                                                 : turn_threshold * fps;
+}
+
+std::vector<std::string> MotionOptions::Warnings(double fps) const {
+  std::vector<std::string> out;
+  const std::string p = "preset '" + name + "': ";
+  const std::string unit = VUnit(forward_signal);
+  if (forward_threshold >= v_clip_max)
+    out.push_back(p + "forward can never fire: forward_threshold " + Num(forward_threshold) +
+                  " >= v_clip_max " + Num(v_clip_max) + " (" + unit + ")");
+  if (backward_threshold <= v_clip_min)
+    out.push_back(p + "backward can never fire: backward_threshold " + Num(backward_threshold) +
+                  " <= v_clip_min " + Num(v_clip_min) + " (" + unit + ")");
+  if (forward_signal == ForwardSignal::kCosine) {
+    if (forward_threshold >= 1)
+      out.push_back(p + "forward can never fire: forward_threshold " + Num(forward_threshold) +
+                    " >= 1, the largest cosine");
+    if (backward_threshold <= -1)
+      out.push_back(p + "backward can never fire: backward_threshold " + Num(backward_threshold) +
+                    " <= -1, the smallest cosine");
+  } else if (fps > 0) {
+    // Moving at all gives |v| = fps * cos(angle); a clip far below that leaves
+    // v saturated on every moving frame.
+    if (v_clip_max < 0.5 * fps)
+      out.push_back(p + "forward signal unit_translation_per_second is about " + Num(fps) +
+                    " per second on every moving frame at " + Num(fps) +
+                    " fps (|t| = 1 per frame), so clipping to [" + Num(v_clip_min) + ", " +
+                    Num(v_clip_max) + "] saturates it: v only says 'moving', not how much");
+  }
+  const double turn_rad_s = TurnThresholdRadPerSecond(fps);
+  if (turn_rad_s >= w_clip_max_rad_s)
+    out.push_back(p + "left turn can never fire: turn threshold " + Num(turn_rad_s) +
+                  " rad/s >= w_clip_max_rad_s " + Num(w_clip_max_rad_s));
+  if (-turn_rad_s <= w_clip_min_rad_s)
+    out.push_back(p + "right turn can never fire: turn threshold -" + Num(turn_rad_s) +
+                  " rad/s <= w_clip_min_rad_s " + Num(w_clip_min_rad_s));
+  if (turn_threshold_unit == TurnThresholdUnit::kRadPerFrame)
+    out.push_back(p + "turn_threshold is per frame (" + Num(turn_threshold) +
+                  " rad/frame) while w is per second; converted at " + Num(fps) + " fps to " +
+                  Num(turn_rad_s) + " rad/s, so the threshold changes with the frame rate");
+  if (!median_centered && median_window_frames > 1)
+    out.push_back(p + "causal median filter delays labels by " +
+                  std::to_string((median_window_frames - 1) / 2) + " frames");
+  if (smoother == Smoother::kKalman)
+    out.push_back(p + "causal Kalman filter lags labels by about " +
+                  Num(std::round(std::sqrt(kalman_r / kalman_q))) + " frames (R/Q = " +
+                  Num(kalman_r / kalman_q) + "); labels are made offline, rts has no lag");
+  return out;
+}
+
+nlohmann::json ToJson(const MotionOptions& o) {
+  nlohmann::json j = {{"name", o.name},
+                      {"notes", o.notes},
+                      {"forward_signal", ToString(o.forward_signal)},
+                      {"v_unit", VUnit(o.forward_signal)},
+                      {"cosine_min_horizontal_norm", o.cosine_min_horizontal_norm},
+                      {"estimate_mounting", o.estimate_mounting},
+                      {"mounting_pitch_down_deg", o.mounting_pitch_down_deg},
+                      {"mounting_roll_deg", o.mounting_roll_deg},
+                      {"v_clip_min", o.v_clip_min},
+                      {"v_clip_max", o.v_clip_max},
+                      {"w_clip_min_rad_s", o.w_clip_min_rad_s},
+                      {"w_clip_max_rad_s", o.w_clip_max_rad_s},
+                      {"median_window_frames", o.median_window_frames},
+                      {"median_centered", o.median_centered},
+                      {"smoother", ToString(o.smoother)},
+                      {"kalman_q", o.kalman_q},
+                      {"kalman_r", o.kalman_r},
+                      {"forward_threshold", o.forward_threshold},
+                      {"backward_threshold", o.backward_threshold},
+                      {"turn_threshold", o.turn_threshold},
+                      {"turn_threshold_unit", ToString(o.turn_threshold_unit)},
+                      {"min_run_frames", o.min_run_frames},
+                      {"forward_speed_m_s", o.forward_speed_m_s},
+                      {"turn_rate_rad_s", o.turn_rate_rad_s}};
+  return j;
+}
+
+MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& where) {
+  JsonFields f(j, kWhat, where);
+  MotionOptions o;
+  f.Optional("name", o.name);
+  f.Optional("notes", o.notes);
+  o.forward_signal = EnumFromString(f, "forward_signal", o.forward_signal, kForwardSignals);
+  if (f.Has("v_unit")) {
+    std::string v_unit;
+    f.Optional("v_unit", v_unit);
+    if (v_unit != VUnit(o.forward_signal))
+      f.Fail("v_unit", "is '" + v_unit + "' but forward_signal '" + ToString(o.forward_signal) +
+                           "' gives v in '" + VUnit(o.forward_signal) + "'");
+  }
+  f.Optional("cosine_min_horizontal_norm", o.cosine_min_horizontal_norm);
+  f.Optional("estimate_mounting", o.estimate_mounting);
+  f.Optional("mounting_pitch_down_deg", o.mounting_pitch_down_deg);
+  f.Optional("mounting_roll_deg", o.mounting_roll_deg);
+  f.Optional("v_clip_min", o.v_clip_min);
+  f.Optional("v_clip_max", o.v_clip_max);
+  f.Optional("w_clip_min_rad_s", o.w_clip_min_rad_s);
+  f.Optional("w_clip_max_rad_s", o.w_clip_max_rad_s);
+  f.Optional("median_window_frames", o.median_window_frames);
+  f.Optional("median_centered", o.median_centered);
+  o.smoother = EnumFromString(f, "smoother", o.smoother, kSmoothers);
+  f.Optional("kalman_q", o.kalman_q);
+  f.Optional("kalman_r", o.kalman_r);
+  f.Optional("forward_threshold", o.forward_threshold);
+  f.Optional("backward_threshold", o.backward_threshold);
+  f.Optional("turn_threshold", o.turn_threshold);
+  o.turn_threshold_unit = EnumFromString(f, "turn_threshold_unit", o.turn_threshold_unit, kTurnUnits);
+  f.Optional("min_run_frames", o.min_run_frames);
+  f.Optional("forward_speed_m_s", o.forward_speed_m_s);
+  f.Optional("turn_rate_rad_s", o.turn_rate_rad_s);
+  f.RejectUnknown();
+  try {
+    o.Check();
+  } catch (const Error& e) {
+    throw Error(kWhat, where, e.problem());  // Check() knows the field, not the file
+  }
+  return o;
+}
+
+MotionOptions LoadMotionPreset(const std::string& path) {
+  return MotionOptionsFromJson(ReadJsonFile(path, "motion preset"), path);
+}
+
+}  // namespace egonav::motion

@@ -1,0 +1,57 @@
+#include <gtest/gtest.h>
+
+#include "core/motion/motion_pipeline.h"
+
+namespace egonav::motion {
+namespace {
+const Action F{Linear::kForward, Angular::kStraight};
+const Action S{Linear::kStop, Angular::kStraight};
+const Action L{Linear::kStop, Angular::kLeft};
+const Action B{Linear::kBackward, Angular::kStraight};
+
+TEST(Discretize, ThresholdsAreStrictAndSigned) {
+  MotionOptions o;
+  o.forward_threshold = 0.5;
+  o.backward_threshold = -0.4;
+  o.turn_threshold = 0.3;
+  EXPECT_EQ(Discretize(0.51, 0, o, 60), F);
+  EXPECT_EQ(Discretize(0.5, 0, o, 60), S);
+  EXPECT_EQ(Discretize(-0.41, 0, o, 60), B);
+  EXPECT_EQ(Discretize(-0.4, 0, o, 60), S);
+  EXPECT_EQ(Discretize(0, 0.31, o, 60), L);
+  EXPECT_EQ(Discretize(0.9, -0.31, o, 60), (Action{Linear::kForward, Angular::kRight}));
+  EXPECT_EQ(Discretize(-0.9, 0.3, o, 60), B);
+}
+
+TEST(Discretize, PerFrameTurnThresholdScalesWithFps) {
+  MotionOptions o;
+  o.turn_threshold = 0.003;  // rad/frame: 0.18 rad/s at 60 fps, 0.09 at 30 fps
+  o.turn_threshold_unit = TurnThresholdUnit::kRadPerFrame;
+  EXPECT_EQ(Discretize(0, 0.15, o, 60).angular, Angular::kStraight);
+  EXPECT_EQ(Discretize(0, 0.15, o, 30).angular, Angular::kLeft);
+}
+
+std::vector<Action> Runs(std::initializer_list<std::pair<Action, int>> runs) {
+  std::vector<Action> out;
+  for (auto [a, n] : runs) out.insert(out.end(), static_cast<size_t>(n), a);
+  return out;
+}
+
+TEST(ModeFilter, ShortRunsTakeThePrecedingAction) {
+  EXPECT_EQ(ModeFilter(Runs({{F, 20}, {L, 5}, {F, 20}}), 12), Runs({{F, 45}}));
+  // Two short runs in a row both take the preceding long one.
+  EXPECT_EQ(ModeFilter(Runs({{S, 15}, {F, 3}, {L, 4}, {F, 15}}), 12), Runs({{S, 22}, {F, 15}}));
+  // A run of exactly min_run survives.
+  EXPECT_EQ(ModeFilter(Runs({{S, 15}, {F, 12}, {S, 1}}), 12), Runs({{S, 15}, {F, 13}}));
+}
+
+TEST(ModeFilter, LeadingShortRunsTakeTheFollowingLongRun) {
+  EXPECT_EQ(ModeFilter(Runs({{L, 3}, {S, 2}, {F, 20}, {B, 2}}), 12), Runs({{F, 27}}));
+  // No long run at all: the longest wins.
+  EXPECT_EQ(ModeFilter(Runs({{L, 3}, {F, 5}, {S, 2}}), 12), Runs({{F, 10}}));
+  EXPECT_EQ(ModeFilter({}, 12), std::vector<Action>{});
+  EXPECT_EQ(ModeFilter(Runs({{L, 3}, {F, 5}}), 1), Runs({{L, 3}, {F, 5}}));
+}
+
+}  // namespace
+}  // namespace egonav::motion

@@ -1,0 +1,68 @@
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "core/geometry/relative_motion.h"
+#include "core/geometry/rotation.h"
+#include "core/motion/motion_pipeline.h"
+#include "synthetic_walk.h"
+
+namespace egonav::motion {
+namespace {
+using testing::WalkParams;
+using testing::WalkPhase;
+constexpr double kDeg = std::numbers::pi / 180;
+
+TEST(Mounting, MountingFromUpInvertsRobotFromCamera) {
+  for (double pitch : {-0.5, -0.1, 0.0, 0.2, 0.6})
+    for (double roll : {-0.3, 0.0, 0.15}) {
+      Eigen::Vector3d up = geometry::RobotFromCamera(pitch, roll).transpose() * Eigen::Vector3d::UnitZ();
+      Mounting m = MountingFromUp(up);
+      EXPECT_NEAR(m.pitch_down_rad, pitch, 1e-9);
+      EXPECT_NEAR(m.roll_rad, roll, 1e-9);
+      EXPECT_TRUE(m.estimated);
+    }
+}
+
+void ExpectMounting(const std::vector<WalkPhase>& phases, WalkParams params, double tol_deg) {
+  for (auto [pitch, roll] : {std::pair{-0.25, 0.05}, {0.2, -0.1}, {0.0, 0.0}}) {
+    params.mount_pitch_rad = pitch;
+    params.mount_roll_rad = roll;
+    auto walk = testing::GenerateWalk(phases, params);
+    Mounting m = EstimateMounting(geometry::RelativeMotionsFromPoses(walk.poses));
+    ASSERT_TRUE(m.estimated);
+    EXPECT_NEAR(m.pitch_down_rad, pitch, tol_deg * kDeg) << "pitch " << pitch << " roll " << roll;
+    EXPECT_NEAR(m.roll_rad, roll, tol_deg * kDeg) << "pitch " << pitch << " roll " << roll;
+  }
+}
+
+TEST(Mounting, RecoveredFromARealisticWalkWithBobNodAndGaze) {
+  ExpectMounting(testing::StandardScenario(), WalkParams{}, 1.0);
+}
+
+TEST(Mounting, StraightWalkWithSteadyGazeFallsBackOnTheTurnAxis) {
+  const Action f{Linear::kForward, Angular::kStraight}, l{Linear::kStop, Angular::kLeft};
+  WalkParams p;
+  p.gaze_amplitude_deg = 0;  // travel directions lie on one line: no plane
+  p.nod_amplitude_deg = 0;
+  ExpectMounting({{f, 6, 0.65, 0}, {l, 2, 0, 0.8}}, p, 1.5);
+}
+
+TEST(Mounting, PureRotationUsesTheRotationAxis) {
+  const Action l{Linear::kStop, Angular::kLeft};
+  WalkParams p;
+  p.camera_ahead_of_neck_m = 0;  // camera on the axis: no translation at all
+  ExpectMounting({{l, 3, 0, 0.8}}, p, 0.5);
+}
+
+TEST(Mounting, NoEvidenceMeansNotEstimated) {
+  const Action s{Linear::kStop, Angular::kStraight};
+  auto walk = testing::GenerateWalk({{s, 2, 0, 0}}, WalkParams{});
+  EXPECT_FALSE(EstimateMounting(geometry::RelativeMotionsFromPoses(walk.poses)).estimated);
+  EXPECT_FALSE(EstimateMounting({}).estimated);
+}
+
+}  // namespace
+}  // namespace egonav::motion

@@ -1,0 +1,116 @@
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "core/geometry/rotation.h"
+#include "core/motion/motion_pipeline.h"
+
+namespace egonav::motion {
+namespace {
+using geometry::RelativeMotion;
+
+// Relative camera motion for a body step (rotation + translation in the robot
+// frame of the previous body pose), seen by a camera with robot_from_cam B.
+RelativeMotion BodyStep(const Eigen::Matrix3d& B, const Eigen::Matrix3d& body_R, const Eigen::Vector3d& body_t,
+                        double dt) {
+  RelativeMotion m;
+  m.dt_s = dt;
+  m.prev_R_curr = B.transpose() * body_R * B;
+  m.direction_in_prev = (B.transpose() * body_t).normalized();
+  m.rotation_valid = m.translation_valid = true;
+  return m;
+}
+
+Eigen::Matrix3d Yaw(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+TEST(Project, LevelCameraForwardAndLeftTurn) {
+  const Eigen::Matrix3d B = geometry::RobotFromOpticalLevel();
+  RelativeMotion m;
+  m.dt_s = 1.0 / 60;
+  // Left turn = positive rotation about -y of the optical frame.
+  m.prev_R_curr = Eigen::AngleAxisd(0.01, -Eigen::Vector3d::UnitY()).toRotationMatrix();
+  m.direction_in_prev = Eigen::Vector3d(0, 0, 1);
+  m.rotation_valid = m.translation_valid = true;
+  ProjectedSignals p = Project({m}, B, ForwardSignal::kCosine);
+  EXPECT_NEAR(p.w[0], 0.6, 1e-9);
+  EXPECT_NEAR(p.v[0], 1.0, 1e-12);
+  p = Project({m}, B, ForwardSignal::kUnitTranslationPerSecond);
+  EXPECT_NEAR(p.v[0], 60.0, 1e-9);
+}
+
+TEST(Project, RemovesMountingAndHeadPitchRollAndBob) {
+  const Eigen::Matrix3d B = geometry::RobotFromCamera(-0.3, 0.1);
+  const double dt = 1.0 / 30;
+  // Body: yaw 0.02 rad with a nod (pitch) and sway (roll) of the head, moving
+  // forward with a strong vertical component (bob) and 20 deg to the left.
+  Eigen::Matrix3d body_R = Yaw(0.02);
+  Eigen::Matrix3d nod = (Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitY()) *
+                         Eigen::AngleAxisd(-0.01, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  const double heading = 20 * std::numbers::pi / 180;
+  Eigen::Vector3d t(std::cos(heading), std::sin(heading), 0.6);
+  ProjectedSignals cos = Project({BodyStep(B, body_R, t, dt)}, B, ForwardSignal::kCosine);
+  EXPECT_NEAR(cos.w[0], 0.02 / dt, 1e-9);
+  // Horizontal cosine: the bob does not shrink v, the gaze offset does.
+  EXPECT_NEAR(cos.v[0], std::cos(heading), 1e-9);
+  ProjectedSignals lit = Project({BodyStep(B, body_R, t, dt)}, B, ForwardSignal::kUnitTranslationPerSecond);
+  EXPECT_NEAR(lit.v[0], std::cos(heading) / t.norm() / dt, 1e-9);
+  // Pure nod/sway: no yaw.
+  ProjectedSignals n = Project({BodyStep(B, nod, Eigen::Vector3d(1, 0, 0), dt)}, B, ForwardSignal::kCosine);
+  EXPECT_NEAR(n.w[0], 0.0, 2e-4);  // second-order coupling of two 0.01 rad rotations only
+}
+
+TEST(Project, MostlyVerticalStepIsDampedByTheNormFloor) {
+  const Eigen::Matrix3d B = geometry::RobotFromOpticalLevel();
+  RelativeMotion m = BodyStep(B, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.2, 0, 1), 0.1);
+  // |horizontal| = 0.196 < 0.5: v = t_x / 0.5.
+  EXPECT_NEAR(Project({m}, B, ForwardSignal::kCosine, 0.5).v[0], 0.2 / std::sqrt(1.04) / 0.5, 1e-9);
+}
+
+TEST(Project, BackwardGivesMinusOneAndStationaryZero) {
+  const Eigen::Matrix3d B = geometry::RobotFromOpticalLevel();
+  RelativeMotion back = BodyStep(B, Eigen::Matrix3d::Identity(), Eigen::Vector3d(-1, 0, 0), 0.1);
+  RelativeMotion still;
+  still.dt_s = 0.1;
+  still.rotation_valid = still.translation_valid = still.stationary = true;
+  ProjectedSignals p = Project({back, still}, B, ForwardSignal::kCosine);
+  EXPECT_NEAR(p.v[0], -1.0, 1e-12);
+  EXPECT_EQ(p.v[1], 0.0);
+  EXPECT_TRUE(p.v_valid[1]);
+}
+
+TEST(Project, InvalidStepsAreFlaggedPerChannel) {
+  const Eigen::Matrix3d B = geometry::RobotFromOpticalLevel();
+  RelativeMotion first;  // dt = 0
+  first.rotation_valid = first.translation_valid = true;
+  RelativeMotion no_t = BodyStep(B, Yaw(0.05), Eigen::Vector3d(1, 0, 0), 0.1);
+  no_t.translation_valid = false;  // pure rotation: direction unknown
+  RelativeMotion no_r = BodyStep(B, Yaw(0.05), Eigen::Vector3d(1, 0, 0), 0.1);
+  no_r.rotation_valid = false;
+  ProjectedSignals p = Project({first, no_t, no_r}, B, ForwardSignal::kCosine);
+  EXPECT_EQ(p.v_valid, (std::vector<bool>{false, false, true}));
+  EXPECT_EQ(p.w_valid, (std::vector<bool>{false, true, false}));
+  EXPECT_NEAR(p.w[1], 0.5, 1e-9);  // the turn is still measured without translation
+}
+
+TEST(Pipeline, InvalidStepsHoldTheLastValueAndKeepTheFlag) {
+  const Eigen::Matrix3d B = geometry::RobotFromOpticalLevel();
+  std::vector<RelativeMotion> motions;
+  for (int k = 0; k < 40; ++k) {
+    RelativeMotion m = BodyStep(B, Yaw(0.02), Eigen::Vector3d(1, 0, 0), 1.0 / 30);  // 0.6 rad/s
+    if (k >= 20) m.translation_valid = false;
+    motions.push_back(m);
+  }
+  MotionOptions o;
+  o.estimate_mounting = false;
+  MotionResult r = RunMotionPipeline(motions, o, 30);
+  EXPECT_FALSE(r.frames[30].valid);
+  EXPECT_FALSE(r.frames[30].v_valid);
+  EXPECT_TRUE(r.frames[30].w_valid);
+  EXPECT_DOUBLE_EQ(r.frames[30].v_raw, 1.0);  // held from frame 19
+  EXPECT_EQ(r.frames[39].action, (Action{Linear::kForward, Angular::kLeft}));
+}
+
+}  // namespace
+}  // namespace egonav::motion
