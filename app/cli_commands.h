@@ -15,5 +15,9 @@ void AddVoFlags(CLI::App& command, pipeline::ProcessOptions& options);
 
 void AddProcessCommand(CLI::App& app);
 void AddBatchCommand(CLI::App& app);
+void AddExportCommand(CLI::App& app);
+void AddSimCommand(CLI::App& app);
+void AddEvalCommand(CLI::App& app);
+void AddEvalRelposeCommand(CLI::App& eval);
 
 }  // namespace egonav::cli

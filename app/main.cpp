@@ -13,6 +13,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   egonav::cli::AddProcessCommand(app);
   egonav::cli::AddBatchCommand(app);
+  egonav::cli::AddExportCommand(app);
+  egonav::cli::AddSimCommand(app);
+  egonav::cli::AddEvalCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,6 +6,22 @@
 // `frames[k].signals`) and the manual corrections, spans painted by a person.
 // The final label of a frame is the last correction covering it, else the
 // automatic one. Recomputing the automatic layer never touches corrections.
+//
+//   Session s = LoadSession("out/session.json");          // throws Error naming file + field
+//   s.corrections.push_back({{120, 180}, {motion::Linear::kStop, motion::Angular::kStraight}});
+//   std::vector<motion::Action> labels = s.FinalActions();  // one pass, O(frames + corrections)
+//   SaveSession(s, "out/session.json");                    // temp file + rename
+//
+// File layout (schema_version 1): one JSON object; options, source, episodes
+// and corrections as nested objects; the per-frame records as a table
+//   "frames": {"columns": ["index", "t_s", ...], "rows": [[0, 0.0, ...], ...]}
+// written one row per line, so a 10-minute 60 fps session stays a few MB of
+// greppable text and loads in a fraction of a second. Rotations are stored as
+// quaternions [qx, qy, qz, qw] (Hamilton, as in TUM files), actions by name
+// ("forward_left"), VO status by name ("low_parallax"). Readers find columns
+// by name; a missing or unknown column is an error naming it, a bad cell names
+// the frame row and column ("field 'frames[12].t_s' has the wrong type").
+// Files with a schema_version newer than kSessionSchemaVersion are rejected.
 #pragma once
 
 #include <cstdint>
@@ -20,6 +36,7 @@
 #include "core/features/features.h"
 #include "core/geometry/camera.h"
 #include "core/motion/motion_pipeline.h"
+#include "core/util/error.h"
 #include "core/vo/visual_odometry.h"
 
 namespace egonav::dataset {
@@ -27,6 +44,7 @@ namespace egonav::dataset {
 inline constexpr int kSessionSchemaVersion = 1;
 
 enum class LabelSource { kAutomatic, kManual };
+const char* ToString(LabelSource source);  // "automatic" | "manual"
 
 // Frame ranges are half-open [begin, end) in source-video frame indices.
 struct FrameRange {
@@ -70,8 +88,8 @@ struct SourceVideo {
 };
 
 struct FrameRecord {
-  int64_t index = 0;
-  double t_s = 0;
+  int64_t index = 0;  // source-video frame index; strictly increasing over Session::frames
+  double t_s = 0;     // presentation timestamp, seconds
   vo::FrameDiagnostics vo;
   geometry::RelativeMotion motion;
   Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
@@ -91,13 +109,27 @@ struct Session {
   std::vector<FrameRecord> frames;
   std::vector<LabelCorrection> corrections;  // later entries win
   std::vector<Episode> episodes;
+  // Human-readable notes from processing. Those of the motion stage start with
+  // kMotionWarningPrefix, so RecomputeAutomaticLabels can replace them.
   std::vector<std::string> warnings;
 
+  // Label of the frame with source index `frame_index`; throws Error when the
+  // session has no such frame.
   motion::Action FinalAction(int64_t frame_index) const;
   LabelSource SourceOf(int64_t frame_index) const;
-  // Final labels for all frames, in one pass.
+  // Final labels / their sources for all frames (aligned with `frames`), in one
+  // pass: corrections are painted last-first onto not-yet-painted frames with a
+  // skip list, O(frames + corrections) up to an inverse-Ackermann factor.
   std::vector<motion::Action> FinalActions() const;
+  std::vector<LabelSource> FinalSources() const;
+  // Position in `frames` of source frame `frame_index`, nullopt if absent. O(1)
+  // when indices are contiguous (the usual case), else a binary search.
+  std::optional<size_t> FramePosition(int64_t frame_index) const;
+  // The source frames the session covers: [frames.front().index, frames.back().index + 1).
+  FrameRange FrameSpan() const;
 };
+
+inline constexpr const char* kMotionWarningPrefix = "motion: ";
 
 nlohmann::json SessionToJson(const Session& session);
 // Throws Error naming `where` and the bad field; rejects newer schema versions.
@@ -106,7 +138,12 @@ void SaveSession(const Session& session, const std::filesystem::path& path);  //
 Session LoadSession(const std::filesystem::path& path);
 
 // Re-runs the motion pipeline on the stored relative motions with
-// `session.motion`, replacing the automatic layer; corrections are untouched.
+// `session.motion`, replacing the automatic layer (frames[k].signals), the
+// mounting and the motion warnings; corrections and episodes are untouched.
+// The frame rate is source.fps, else the median frame interval.
 void RecomputeAutomaticLabels(Session& session);
+
+// The relative motions stored in the frames, in order (input of the motion stage).
+std::vector<geometry::RelativeMotion> RelativeMotions(const Session& session);
 
 }  // namespace egonav::dataset

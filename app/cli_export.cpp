@@ -1,0 +1,42 @@
+// egonav export SESSION -o OUT --format hdf5,folder,tum
+#include <sstream>
+
+#include "app/cli_commands.h"
+#include "core/pipeline/export.h"
+
+namespace egonav::cli {
+
+void AddExportCommand(CLI::App& app) {
+  struct Args {
+    std::string session, out_dir, formats = "all", episodes;
+    pipeline::ExportOptions options;
+    OutputFlags output;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("export", "Session -> episodes (Mobile-ALOHA HDF5, folder, TUM)");
+  cmd->add_option("SESSION", args->session, "Process output folder or session JSON")->required();
+  cmd->add_option("-o,--output", args->out_dir, "Output folder (hdf5/, folder/, tum/ inside)")->required();
+  cmd->add_option("--format", args->formats, "Comma-separated: hdf5, folder, tum, all")->capture_default_str();
+  cmd->add_option("--episodes", args->episodes, "Comma-separated episode ids (default: all)");
+  cmd->add_option("--rate", args->options.rate_hz, "Resampling rate of image exports, Hz")->capture_default_str();
+  cmd->add_option("--video", args->options.video_override, "Source video, if it moved since processing");
+  cmd->add_flag("--overwrite", args->options.overwrite, "Replace earlier exports");
+  AddOutputFlags(*cmd, args->output);
+  cmd->callback([args] {
+    args->options.formats = pipeline::ParseFormats(args->formats);
+    std::stringstream ids(args->episodes);
+    for (std::string id; std::getline(ids, id, ',');)
+      if (!id.empty()) args->options.episode_ids.push_back(id);
+    dataset::Session session = pipeline::LoadSessionFrom(args->session);
+    auto written = pipeline::ExportSession(session, args->out_dir, args->options, MakeProgress(args->output));
+    nlohmann::json files = nlohmann::json::array();
+    std::string text;
+    for (const auto& path : written) {
+      files.push_back(path.string());
+      text += "wrote " + path.string() + "\n";
+    }
+    PrintResult(args->output, {{"written", files}}, text);
+  });
+}
+
+}  // namespace egonav::cli

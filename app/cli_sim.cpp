@@ -1,0 +1,55 @@
+// egonav sim walk -o DIR [--duration S] [--fps F] [--size WxH] [--seed N] [--trajectory FILE.tum]
+#include "app/cli_commands.h"
+#include "core/pipeline/assets.h"
+#include "core/sim/simulate.h"
+
+namespace egonav::cli {
+
+void AddSimCommand(CLI::App& app) {
+  struct Args {
+    std::string out_dir, size = "1920x1080", trajectory, style, preset = "default";
+    sim::SimOptions options;
+    OutputFlags output;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sim = app.add_subcommand("sim", "Synthetic walks with ground truth");
+  sim->require_subcommand(1);
+  CLI::App* cmd = sim->add_subcommand("walk", "Render a walk through a room: video.mp4, groundtruth.tum, actions.csv");
+  cmd->add_option("-o,--output", args->out_dir, "Output folder")->required();
+  cmd->add_option("--duration", args->options.duration_s, "Length, seconds")->capture_default_str();
+  cmd->add_option("--fps", args->options.fps, "Frame rate")->capture_default_str();
+  cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--seed", args->options.seed, "Walk seed (intents and camera motion)")->capture_default_str();
+  cmd->add_option("--style", args->style, "Camera style: handheld (phone) or head (glasses)");
+  cmd->add_option("--hfov", args->options.hfov_deg, "Horizontal field of view, degrees")->capture_default_str();
+  cmd->add_option("--trajectory", args->trajectory,
+                  "Render along this TUM trajectory (T_world_cam, optical frame, z-up world) instead");
+  cmd->add_option("--camera-height", args->options.walker.camera_height_m,
+                  "Camera height above the floor, m (trajectory mode: below the first pose)")
+      ->capture_default_str();
+  cmd->add_option("--preset", args->preset, "Motion preset that labels a supplied trajectory")
+      ->capture_default_str();
+  cmd->add_flag("--overwrite", args->options.overwrite, "Replace an existing output folder");
+  AddOutputFlags(*cmd, args->output);
+  cmd->callback([args] {
+    std::tie(args->options.width, args->options.height) = ParseSize(args->size);
+    if (!args->style.empty()) args->options.walker.style = sim::CameraStyleFromString(args->style, "--style");
+    args->options.motion_preset_path = pipeline::ResolvePresetPath(args->preset).string();
+    Progress progress = MakeProgress(args->output);
+    sim::SimResult result =
+        args->trajectory.empty()
+            ? sim::SimulateWalk(args->options, args->out_dir, progress)
+            : sim::SimulateAlongTrajectory(args->trajectory, args->options, args->out_dir, progress);
+    nlohmann::json summary = {{"output", result.out_dir.string()},
+                              {"frames", result.poses.size()},
+                              {"render_s", result.render_s},
+                              {"total_s", result.total_s}};
+    char text[512];
+    std::snprintf(text, sizeof(text), "wrote %s: %zu frames (%dx%d at %.0f fps) in %.1f s\n",
+                  result.out_dir.c_str(), result.poses.size(), args->options.width, args->options.height,
+                  args->options.fps, result.total_s);
+    PrintResult(args->output, summary, text);
+  });
+}
+
+}  // namespace egonav::cli

@@ -1,0 +1,140 @@
+// egonav-gui ("egonav studio"): argument parsing and the window loop only; the
+// UI lives in ui/.
+//
+//   egonav-gui [SESSION.json]                       interactive (GLFW window)
+//   egonav-gui SESSION.json --frame N --screenshot out.png   one frame, no display (EGL)
+//   egonav-gui --script edits.txt                    scripted edits, no display
+//   add --window to render scripts/screenshots through GLFW (e.g. under Xvfb)
+#include <cstdio>
+#include <string>
+
+#include <CLI/CLI.hpp>
+// Our GL declarations first; GLFW must not pull in the legacy GL header.
+#include "ui/gfx/gl.h"
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <imgui.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "ui/app/app_state.h"
+#include "ui/app/offscreen_app.h"
+#include "ui/app/script.h"
+#include "ui/app/studio_app.h"
+#include "ui/gfx/imgui_host.h"
+#include "ui/gfx/offscreen_gl.h"
+
+namespace {
+
+egonav::ui::AppState* g_state = nullptr;
+
+void OnDrop(GLFWwindow*, int count, const char** paths) {
+  for (int i = 0; i < count && g_state; ++i) g_state->HandleDroppedPath(paths[i]);
+}
+
+int RunWindow(egonav::ui::AppState& state, int width, int height, const std::string& screenshot, const std::string& script) {
+  if (!glfwInit()) {
+    std::fprintf(stderr, "egonav-gui: cannot open a window (no display?); use --screenshot/--script without --window\n");
+    return 1;
+  }
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  GLFWwindow* window = glfwCreateWindow(width, height, "egonav studio", nullptr, nullptr);
+  if (!window) {
+    std::fprintf(stderr, "egonav-gui: glfwCreateWindow failed\n");
+    glfwTerminate();
+    return 1;
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(1);
+  int rc = 0;
+  {
+    egonav::ui::ImGuiHost host(false);
+    ImGui_ImplGlfw_InitForOpenGL(window, true);
+    egonav::ui::StudioApp app(state);
+    g_state = &state;
+    glfwSetDropCallback(window, OnDrop);
+    auto render_once = [&](double dt) {
+      ImGui_ImplGlfw_NewFrame();
+      host.BeginFrameExternal();
+      app.Frame(dt);
+      host.EndFrame();
+    };
+    auto grab = [&](const std::filesystem::path& png) {
+      for (int i = 0; i < 3; ++i) render_once(0);
+      int w, h;
+      glfwGetFramebufferSize(window, &w, &h);
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+      glReadBuffer(GL_BACK);
+      cv::imwrite(png.string(), egonav::ui::ReadPixelsBgr(w, h));
+    };
+    try {
+      if (!script.empty()) {
+        egonav::ui::RunScript(state, script, {grab});
+      } else if (!screenshot.empty()) {
+        grab(screenshot);
+      } else {
+        double last = glfwGetTime();
+        while (!state.quit) {
+          glfwPollEvents();
+          if (glfwWindowShouldClose(window)) {
+            glfwSetWindowShouldClose(window, GLFW_FALSE);
+            app.RequestClose();
+          }
+          const double now = glfwGetTime();
+          render_once(now - last);
+          last = now;
+          glfwSwapBuffers(window);
+        }
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "egonav-gui: %s\n", e.what());
+      rc = 1;
+    }
+    g_state = nullptr;
+    ImGui_ImplGlfw_Shutdown();
+  }
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"egonav studio: curate walking videos into robot episodes"};
+  std::string session, screenshot, script;
+  int64_t frame = -1;
+  int width = 1600, height = 1000;
+  bool window = false;
+  cli.add_option("session", session, "session JSON to open");
+  cli.add_option("--frame", frame, "frame to show (with --screenshot)");
+  cli.add_option("--screenshot", screenshot, "render one frame of the UI to this PNG and exit");
+  cli.add_option("--script", script, "run the commands in this file and exit");
+  cli.add_option("--width", width, "window / image width, pixels");
+  cli.add_option("--height", height, "window / image height, pixels");
+  cli.add_flag("--window", window, "render --screenshot/--script through a GLFW window (Xvfb) instead of EGL");
+  CLI11_PARSE(cli, argc, argv);
+
+  egonav::ui::AppState state;
+  const bool headless = !screenshot.empty() || !script.empty();
+  state.wait_for_frames = headless;
+  try {
+    if (!session.empty()) state.OpenSession(session);
+    if (headless) state.recovery_offer.clear();
+    if (frame >= 0) state.SetFrame(frame);
+    if (headless && !window) {
+      egonav::ui::OffscreenStudio studio(state, width, height);
+      if (!script.empty()) {
+        egonav::ui::RunScript(state, script, {[&](const std::filesystem::path& png) { studio.Screenshot(png); }});
+      }
+      if (!screenshot.empty()) studio.Screenshot(screenshot);
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "egonav-gui: %s\n", e.what());
+    return 1;
+  }
+  return RunWindow(state, width, height, screenshot, script);
+}

@@ -1,0 +1,107 @@
+#include "core/dataset/episodes.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <set>
+
+#include "core/util/error.h"
+
+namespace egonav::dataset {
+namespace {
+
+std::string RangeText(const FrameRange& r) {
+  return "[" + std::to_string(r.begin) + ", " + std::to_string(r.end) + ")";
+}
+
+// Prompt spans of `prompts` clipped to `range`; empty ones dropped.
+std::vector<PromptSpan> ClipPrompts(const std::vector<PromptSpan>& prompts, const FrameRange& range) {
+  std::vector<PromptSpan> out;
+  for (const PromptSpan& p : prompts) {
+    FrameRange r{std::max(p.range.begin, range.begin), std::min(p.range.end, range.end)};
+    if (r.end > r.begin) out.push_back({r, p.text});
+  }
+  return out;
+}
+
+}  // namespace
+
+size_t FindEpisode(const Session& session, const std::string& id) {
+  for (size_t i = 0; i < session.episodes.size(); ++i)
+    if (session.episodes[i].id == id) return i;
+  throw Error("episode", id, "no such episode in the session");
+}
+
+std::string NextEpisodeId(const Session& session) {
+  std::set<std::string> used;
+  for (const Episode& e : session.episodes) used.insert(e.id);
+  for (int i = 0;; ++i) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "ep%03d", i);
+    if (!used.count(buf)) return buf;
+  }
+}
+
+void CheckEpisodes(const Session& session, const std::vector<Episode>& episodes) {
+  const FrameRange span = session.FrameSpan();
+  std::set<std::string> ids;
+  for (const Episode& e : episodes) {
+    if (e.id.empty()) throw Error("episode", "", "id must not be empty");
+    if (!ids.insert(e.id).second) throw Error("episode", e.id, "id is used twice");
+    if (e.range.end <= e.range.begin) throw Error("episode", e.id, "range " + RangeText(e.range) + " is empty");
+    if (e.range.begin < span.begin || e.range.end > span.end)
+      throw Error("episode", e.id,
+                  "range " + RangeText(e.range) + " lies outside the session's frames " + RangeText(span));
+    for (const PromptSpan& p : e.prompts)
+      if (p.range.end <= p.range.begin || p.range.begin < e.range.begin || p.range.end > e.range.end)
+        throw Error("episode", e.id, "prompt '" + p.text + "' range " + RangeText(p.range) +
+                                         " is empty or outside the episode " + RangeText(e.range));
+  }
+}
+
+std::vector<Episode> SplitEpisode(const Session& session, const std::string& id, int64_t frame,
+                                  const std::string& new_id) {
+  const size_t i = FindEpisode(session, id);
+  const Episode& e = session.episodes[i];
+  if (frame <= e.range.begin || frame >= e.range.end)
+    throw Error("episode", id,
+                "cannot split at frame " + std::to_string(frame) + ": it must lie strictly inside " +
+                    RangeText(e.range) + " so that both parts are non-empty");
+  Episode first = e, second = e;
+  second.id = new_id.empty() ? NextEpisodeId(session) : new_id;
+  first.range.end = frame;
+  second.range.begin = frame;
+  first.prompts = ClipPrompts(e.prompts, first.range);
+  second.prompts = ClipPrompts(e.prompts, second.range);
+  std::vector<Episode> out = session.episodes;
+  out[i] = std::move(first);
+  out.insert(out.begin() + static_cast<std::ptrdiff_t>(i) + 1, std::move(second));
+  CheckEpisodes(session, out);
+  return out;
+}
+
+std::vector<Episode> TrimEpisode(const Session& session, const std::string& id, const FrameRange& range) {
+  const size_t i = FindEpisode(session, id);
+  std::vector<Episode> out = session.episodes;
+  if (range.end <= range.begin) throw Error("episode", id, "cannot trim to the empty range " + RangeText(range));
+  out[i].range = range;
+  out[i].prompts = ClipPrompts(out[i].prompts, range);
+  CheckEpisodes(session, out);
+  return out;
+}
+
+std::vector<Episode> AddEpisode(const Session& session, Episode episode) {
+  if (episode.id.empty()) episode.id = NextEpisodeId(session);
+  std::vector<Episode> out = session.episodes;
+  out.push_back(std::move(episode));
+  CheckEpisodes(session, out);
+  return out;
+}
+
+std::vector<Episode> RemoveEpisode(const Session& session, const std::string& id) {
+  const size_t i = FindEpisode(session, id);
+  std::vector<Episode> out = session.episodes;
+  out.erase(out.begin() + static_cast<std::ptrdiff_t>(i));
+  return out;
+}
+
+}  // namespace egonav::dataset

@@ -1,0 +1,46 @@
+// Editing the episodes of a session: pure functions that return the new
+// episode list (the GUI wraps them in undoable commands, the CLI applies them
+// directly). Each validates its arguments and throws Error naming the episode
+// and the problem; the input session is never modified.
+//
+//   session.episodes = SplitEpisode(session, "ep000", 1800);   // ep000 = [b, 1800), ep001 = [1800, e)
+//   session.episodes = TrimEpisode(session, "ep001", {1900, 3600});
+//
+// Prompt spans follow their episode: they are clipped to the new range(s) and
+// dropped where nothing remains. Ranges are half-open source frame indices and
+// must lie within Session::FrameSpan().
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/dataset/session.h"
+
+namespace egonav::dataset {
+
+// Index of the episode `id` in session.episodes; throws Error if absent.
+size_t FindEpisode(const Session& session, const std::string& id);
+
+// The first free id of the form "ep000", "ep001", ...
+std::string NextEpisodeId(const Session& session);
+
+// Splits episode `id` at source frame `frame` (begin < frame < end): the first
+// part keeps the id, the second gets `new_id` (default: NextEpisodeId), the
+// same instruction and tags, and is inserted right after the first.
+std::vector<Episode> SplitEpisode(const Session& session, const std::string& id, int64_t frame,
+                                  const std::string& new_id = "");
+
+// Sets the range of episode `id` to `range` (non-empty, within the session's frames).
+std::vector<Episode> TrimEpisode(const Session& session, const std::string& id, const FrameRange& range);
+
+// Appends an episode (id empty: NextEpisodeId); validates id and range.
+std::vector<Episode> AddEpisode(const Session& session, Episode episode);
+
+std::vector<Episode> RemoveEpisode(const Session& session, const std::string& id);
+
+// Throws Error for an invalid episode list: empty or repeated ids, empty ranges
+// or ranges outside the session's frames, prompts outside their episode.
+void CheckEpisodes(const Session& session, const std::vector<Episode>& episodes);
+
+}  // namespace egonav::dataset

@@ -1,0 +1,228 @@
+#include "core/dataset/export_common.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <set>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+
+namespace egonav::dataset {
+namespace fs = std::filesystem;
+
+namespace {
+fs::path SiblingName(const fs::path& dir, const std::string& tag) {
+  static std::atomic<unsigned> counter{0};
+  fs::path name = dir.filename();
+  if (name.empty()) name = dir.parent_path().filename();  // "out/" -> "out"
+  return dir.parent_path() / ("." + name.string() + "." + tag + "." + std::to_string(::getpid()) + "." +
+                              std::to_string(counter++));
+}
+
+fs::path WithoutTrailingSlash(fs::path p) {
+  if (p.has_filename()) return p;
+  return p.parent_path();
+}
+}  // namespace
+
+StagedOutput::StagedOutput(fs::path out_dir, bool overwrite, std::string what)
+    : out_dir_(WithoutTrailingSlash(fs::absolute(std::move(out_dir)))), what_(std::move(what)) {
+  std::error_code ec;
+  if (fs::exists(out_dir_, ec)) {
+    if (!fs::is_directory(out_dir_, ec))
+      throw Error(what_, out_dir_.string(), "exists and is not a directory");
+    if (!fs::is_empty(out_dir_, ec)) {
+      if (!overwrite)
+        throw Error(what_, out_dir_.string(),
+                    "output directory exists and is not empty; choose a new directory or enable overwrite");
+      merge_ = true;
+    }
+    if (::access(out_dir_.c_str(), W_OK) != 0) throw Error(what_, out_dir_.string(), "directory is not writable");
+  }
+  EnsureWritableDirectory(out_dir_.parent_path(), what_);
+  staging_ = SiblingName(out_dir_, "egonav-tmp");
+  fs::create_directory(staging_, ec);
+  if (ec) throw Error(what_, staging_.string(), "cannot create staging directory: " + ec.message());
+}
+
+StagedOutput::~StagedOutput() {
+  std::error_code ec;
+  if (!committed_) fs::remove_all(staging_, ec);
+}
+
+bool StagedOutput::Replaces(const std::string& name) const {
+  std::error_code ec;
+  return merge_ && fs::exists(out_dir_ / name, ec);
+}
+
+void StagedOutput::Commit() {
+  std::error_code ec;
+  if (!merge_) {
+    // rename(2) replaces an empty directory, so a new or empty out_dir gets the
+    // whole export in one step. It may have been filled meanwhile: then merge.
+    fs::rename(staging_, out_dir_, ec);
+    if (!ec) {
+      committed_ = true;
+      return;
+    }
+    if (fs::exists(out_dir_) && !fs::is_empty(out_dir_))
+      throw Error(what_, out_dir_.string(), "output directory was filled by someone else during the export");
+    throw Error(what_, out_dir_.string(), "cannot move the export into place: " + ec.message());
+  }
+  for (const fs::directory_entry& entry : fs::directory_iterator(staging_)) {
+    fs::path target = out_dir_ / entry.path().filename();
+    if (entry.is_directory() && fs::exists(target)) {
+      fs::path aside = SiblingName(target, "egonav-old");
+      fs::rename(target, aside, ec);
+      if (ec) throw Error(what_, target.string(), "cannot move the old directory aside: " + ec.message());
+      fs::rename(entry.path(), target, ec);
+      if (ec) {
+        std::error_code ignored;
+        fs::rename(aside, target, ignored);
+        throw Error(what_, target.string(), "cannot replace directory: " + ec.message());
+      }
+      fs::remove_all(aside, ec);
+    } else {
+      fs::rename(entry.path(), target, ec);
+      if (ec) throw Error(what_, target.string(), "cannot replace: " + ec.message());
+    }
+  }
+  fs::remove_all(staging_, ec);
+  committed_ = true;
+}
+
+std::vector<EpisodeSample> PlanSamples(const Session& session, const Episode& episode, double rate_hz) {
+  auto by_index = [](const FrameRecord& f, int64_t i) { return f.index < i; };
+  const auto& frames = session.frames;
+  const size_t first = std::lower_bound(frames.begin(), frames.end(), episode.range.begin, by_index) - frames.begin();
+  const size_t last = std::lower_bound(frames.begin() + first, frames.end(), episode.range.end, by_index) - frames.begin();
+  if (first >= last)
+    throw Error("episode", episode.id,
+                "range [" + std::to_string(episode.range.begin) + ", " + std::to_string(episode.range.end) +
+                    ") holds no frames of the session");
+  if (!(rate_hz >= 0) || !std::isfinite(rate_hz))
+    throw Error("export", episode.id, "sample rate must be >= 0 Hz (0 = every frame)");
+  std::vector<EpisodeSample> samples;
+  auto make = [&](size_t p) { return EpisodeSample{p, frames[p].index, frames[p].t_s}; };
+  if (rate_hz == 0) {
+    for (size_t p = first; p < last; ++p) samples.push_back(make(p));
+    return samples;
+  }
+  const double t0 = frames[first].t_s, t_end = frames[last - 1].t_s + 1e-6;
+  size_t p = first;
+  for (int64_t i = 0;; ++i) {
+    const double target = t0 + static_cast<double>(i) / rate_hz;
+    if (target > t_end) break;
+    // Timestamps increase with p: advance while the next frame is strictly nearer.
+    while (p + 1 < last && std::abs(frames[p + 1].t_s - target) < std::abs(frames[p].t_s - target)) ++p;
+    samples.push_back(make(p));
+  }
+  return samples;
+}
+
+cv::Mat CropResize(const cv::Mat& image, int width_px, int height_px) {
+  if (image.empty()) throw Error("export", "", "empty frame");
+  if (width_px <= 0 || height_px <= 0) throw Error("export", "", "output image size must be positive");
+  cv::Mat color;
+  if (image.channels() == 1)
+    cv::cvtColor(image, color, cv::COLOR_GRAY2BGR);
+  else if (image.channels() == 4)
+    cv::cvtColor(image, color, cv::COLOR_BGRA2BGR);
+  else
+    color = image;
+  // Largest centred window with the target aspect: compare w/h against W/H in integers.
+  int crop_w = color.cols, crop_h = color.rows;
+  if (static_cast<int64_t>(color.cols) * height_px > static_cast<int64_t>(color.rows) * width_px)
+    crop_w = static_cast<int>(std::lround(static_cast<double>(color.rows) * width_px / height_px));
+  else
+    crop_h = static_cast<int>(std::lround(static_cast<double>(color.cols) * height_px / width_px));
+  cv::Rect roi((color.cols - crop_w) / 2, (color.rows - crop_h) / 2, crop_w, crop_h);
+  cv::Mat cropped = color(roi);
+  if (cropped.cols == width_px && cropped.rows == height_px) return cropped.clone();
+  cv::Mat out;
+  const bool shrink = cropped.cols > width_px;
+  cv::resize(cropped, out, cv::Size(width_px, height_px), 0, 0, shrink ? cv::INTER_AREA : cv::INTER_LINEAR);
+  return out;
+}
+
+FrameCursor::FrameCursor(video::FrameSource& source, std::string where)
+    : source_(source), where_(std::move(where)) {}
+
+const video::VideoFrame& FrameCursor::At(int64_t index) {
+  if (current_ && current_->index == index) return *current_;
+  if (!current_ || index < current_->index) {
+    if (!source_.Seek(index))
+      throw Error("video", where_, "cannot seek to frame " + std::to_string(index) + " (past the end?)");
+    current_.reset();
+  }
+  while (!current_ || current_->index < index) {
+    std::optional<video::VideoFrame> frame = source_.Next();
+    if (!frame) {
+      std::string why = source_.EndWarning();
+      throw Error("video", where_,
+                  "ended before frame " + std::to_string(index) + (why.empty() ? "" : " (" + why + ")") +
+                      "; is it the video the session was made from?");
+    }
+    current_ = std::move(frame);
+  }
+  if (current_->index != index)
+    throw Error("video", where_,
+                "delivered frame " + std::to_string(current_->index) + " where frame " + std::to_string(index) +
+                    " was expected");
+  return *current_;
+}
+
+std::vector<const Episode*> SelectEpisodes(const Session& session, const std::vector<std::string>& episode_ids,
+                                           const std::string& what) {
+  std::vector<const Episode*> out;
+  if (episode_ids.empty()) {
+    for (const Episode& e : session.episodes) out.push_back(&e);
+  } else {
+    std::set<std::string> seen;
+    for (const std::string& id : episode_ids) {
+      auto it = std::find_if(session.episodes.begin(), session.episodes.end(),
+                             [&](const Episode& e) { return e.id == id; });
+      if (it == session.episodes.end()) throw Error(what, id, "no such episode in the session");
+      if (!seen.insert(id).second) throw Error(what, id, "episode selected twice");
+      out.push_back(&*it);
+    }
+  }
+  if (out.empty()) throw Error(what, session.source.path, "the session has no episodes to export");
+  return out;
+}
+
+nlohmann::json ProvenanceJson(const Session& session, const Episode& episode, const nlohmann::json& export_options) {
+  // Everything but the bulky per-frame table.
+  Session head;
+  head.egonav_version = session.egonav_version;
+  head.source = session.source;
+  head.camera = session.camera;
+  head.extractor = session.extractor;
+  head.matcher = session.matcher;
+  head.vo = session.vo;
+  head.motion = session.motion;
+  head.mounting = session.mounting;
+  nlohmann::json j = SessionToJson(head);
+  j.erase("frames");
+  j.erase("corrections");
+  j.erase("episodes");
+  j.erase("warnings");
+  j.erase("schema_version");
+  j["episode"] = {{"id", episode.id},
+                  {"range", {episode.range.begin, episode.range.end}},
+                  {"instruction", episode.instruction},
+                  {"tags", episode.tags}};
+  nlohmann::json prompts = nlohmann::json::array();
+  for (const PromptSpan& p : episode.prompts)
+    prompts.push_back({{"range", {p.range.begin, p.range.end}}, {"text", p.text}});
+  j["episode"]["prompts"] = std::move(prompts);
+  j["export"] = export_options;
+  return j;
+}
+
+}  // namespace egonav::dataset

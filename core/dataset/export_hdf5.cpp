@@ -1,0 +1,273 @@
+#include "core/dataset/export_hdf5.h"
+
+#include <cmath>
+#include <set>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/dataset/export_common.h"
+#include "core/dataset/hdf5_io.h"
+#include "core/util/json_io.h"
+
+namespace egonav::dataset {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr const char* kWhat = "aloha export";
+
+// What the re-read check compares against.
+struct Written {
+  std::vector<std::array<double, 2>> base_action;
+  std::vector<std::pair<int64_t, cv::Mat>> probe_images;  // (sample, RGB image)
+  int64_t samples = 0;
+};
+
+std::string ImagesPath(const std::string& camera) { return "/observations/images/" + camera; }
+
+Written WriteEpisode(const fs::path& path, const Session& session, const Episode& episode,
+                     const std::vector<EpisodeSample>& samples, const std::vector<motion::Action>& final_actions,
+                     FrameCursor& cursor, const AlohaExportOptions& options, const Progress& progress,
+                     int64_t& done, int64_t total) {
+  h5::Quiet quiet;
+  h5::File file = h5::File::Create(path);
+  const hsize_t T = samples.size();
+  const hsize_t H = options.image_height_px, W = options.image_width_px;
+  Written written;
+  written.samples = static_cast<int64_t>(T);
+
+  // Low-dimensional datasets.
+  std::vector<double> arms(T * kAlohaJointCount), zeros(T * kAlohaJointCount, 0.0), base(T * 2);
+  std::vector<int64_t> source_frame(T);
+  std::vector<double> t_s(T);
+  for (hsize_t i = 0; i < T; ++i) {
+    for (int j = 0; j < kAlohaJointCount; ++j) arms[i * kAlohaJointCount + j] = options.arm_rest_qpos[j];
+    motion::BaseCommand cmd = motion::ToBaseCommand(final_actions[samples[i].position],
+                                                    session.motion.forward_speed_m_s, session.motion.turn_rate_rad_s);
+    base[2 * i] = cmd.linear_m_s;
+    base[2 * i + 1] = cmd.angular_rad_s;
+    written.base_action.push_back({cmd.linear_m_s, cmd.angular_rad_s});
+    source_frame[i] = samples[i].frame;
+    t_s[i] = samples[i].t_s;
+  }
+  const std::vector<hsize_t> joints_shape{T, static_cast<hsize_t>(kAlohaJointCount)};
+  file.WriteDataset("/observations/qpos", H5T_NATIVE_DOUBLE, joints_shape, arms.data());
+  file.WriteDataset("/observations/qvel", H5T_NATIVE_DOUBLE, joints_shape, zeros.data());
+  file.WriteDataset("/observations/effort", H5T_NATIVE_DOUBLE, joints_shape, zeros.data());
+  file.WriteDataset("/action", H5T_NATIVE_DOUBLE, joints_shape, arms.data());
+  file.WriteDataset("/base_action", H5T_NATIVE_DOUBLE, {T, 2}, base.data());
+  file.WriteDataset("/egonav/source_frame", H5T_NATIVE_INT64, {T}, source_frame.data());
+  file.WriteDataset("/egonav/t_s", H5T_NATIVE_DOUBLE, {T}, t_s.data());
+
+  // Root attributes.
+  file.SetBoolAttribute("sim", false);
+  file.SetBoolAttribute("compress", false);
+  file.SetStringAttribute("instruction", episode.instruction);
+  file.SetStringAttribute("egonav_episode_id", episode.id);
+  file.SetStringAttribute("egonav_source_video", session.source.path);
+  file.SetInt64Attribute("egonav_frame_begin", episode.range.begin);
+  file.SetInt64Attribute("egonav_frame_end", episode.range.end);
+  file.SetDoubleAttribute("egonav_rate_hz", options.rate_hz);
+  file.SetStringAttribute("egonav_provenance", ProvenanceJson(session, episode, ToJson(options)).dump());
+
+  // Images, one chunk per frame, written as they are decoded.
+  {
+    h5::Handle images = file.CreateDataset(ImagesPath(options.camera_name), H5T_STD_U8LE, {T, H, W, 3}, {1, H, W, 3});
+    h5::Handle file_space(H5Dget_space(images), H5Sclose);
+    const hsize_t one[4] = {1, H, W, 3};
+    h5::Handle mem_space(H5Screate_simple(4, one, nullptr), H5Sclose);
+    const std::set<int64_t> probes{0, static_cast<int64_t>(T) / 2, static_cast<int64_t>(T) - 1};
+    for (hsize_t i = 0; i < T; ++i) {
+      const video::VideoFrame& frame = cursor.At(samples[i].frame);
+      cv::Mat bgr = CropResize(frame.image, options.image_width_px, options.image_height_px);
+      cv::Mat rgb;
+      cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+      const hsize_t start[4] = {i, 0, 0, 0};
+      file.Check(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, one, nullptr),
+                 "cannot select image " + std::to_string(i), 0);
+      file.Check(H5Dwrite(images, H5T_NATIVE_UINT8, mem_space, file_space, H5P_DEFAULT, rgb.data),
+                 "cannot write image " + std::to_string(i) + " (disk full?)", 0);
+      if (probes.count(static_cast<int64_t>(i))) written.probe_images.emplace_back(i, rgb);
+      progress.Update("export", ++done, total);
+    }
+  }
+  file.Close();
+  return written;
+}
+
+void VerifyEpisode(const fs::path& path, const Episode& episode, const Written& written,
+                   const AlohaExportOptions& options) {
+  auto fail = [&](const std::string& problem) {
+    throw Error(kWhat, path.string(), "check after writing failed: " + problem);
+  };
+  AlohaEpisode e = ReadAlohaEpisode(path, options.camera_name);
+  if (e.num_samples != written.samples)
+    fail("holds " + std::to_string(e.num_samples) + " samples, wrote " + std::to_string(written.samples));
+  if (e.image_height != options.image_height_px || e.image_width != options.image_width_px || e.image_channels != 3)
+    fail("image shape differs from " + std::to_string(options.image_height_px) + "x" +
+         std::to_string(options.image_width_px) + "x3");
+  if (e.sim || e.compressed) fail("attributes sim/compress are not False");
+  if (e.instruction != episode.instruction) fail("instruction differs");
+  if (e.base_action != written.base_action) fail("base_action differs from the labels");
+  if (e.qpos_dim != kAlohaJointCount || e.action_dim != kAlohaJointCount) fail("qpos/action are not 14 wide");
+  for (const auto& [sample, expected] : written.probe_images) {
+    cv::Mat got = ReadAlohaImage(path, sample, options.camera_name);
+    if (got.size() != expected.size() || cv::norm(got, expected, cv::NORM_INF) != 0)
+      fail("image " + std::to_string(sample) + " differs from what was written");
+  }
+}
+
+}  // namespace
+
+void AlohaExportOptions::Check() const {
+  auto fail = [](const std::string& field, const std::string& problem) {
+    throw Error("aloha export options", "", "field '" + field + "' " + problem);
+  };
+  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) fail("rate_hz", "must be > 0 Hz");
+  if (image_width_px <= 0 || image_width_px > 8192) fail("image_width_px", "must be in 1..8192 pixels");
+  if (image_height_px <= 0 || image_height_px > 8192) fail("image_height_px", "must be in 1..8192 pixels");
+  if (camera_name.empty() || camera_name.find('/') != std::string::npos)
+    fail("camera_name", "must be a non-empty name without '/'");
+  if (arm_rest_qpos.size() != kAlohaJointCount)
+    fail("arm_rest_qpos", "must hold 14 values (2 arms x 6 joints + gripper), has " +
+                              std::to_string(arm_rest_qpos.size()));
+  for (double q : arm_rest_qpos)
+    if (!std::isfinite(q)) fail("arm_rest_qpos", "must be finite");
+}
+
+nlohmann::json ToJson(const AlohaExportOptions& o) {
+  return {{"rate_hz", o.rate_hz},
+          {"image_width_px", o.image_width_px},
+          {"image_height_px", o.image_height_px},
+          {"camera_name", o.camera_name},
+          {"arm_rest_qpos", o.arm_rest_qpos},
+          {"require_instruction", o.require_instruction},
+          {"episode_ids", o.episode_ids},
+          {"overwrite", o.overwrite}};
+}
+
+AlohaExportOptions AlohaExportOptionsFromJson(const nlohmann::json& j, const std::string& where) {
+  JsonFields f(j, "aloha export options", where);
+  AlohaExportOptions o;
+  f.Optional("rate_hz", o.rate_hz);
+  f.Optional("image_width_px", o.image_width_px);
+  f.Optional("image_height_px", o.image_height_px);
+  f.Optional("camera_name", o.camera_name);
+  f.Optional("arm_rest_qpos", o.arm_rest_qpos);
+  f.Optional("require_instruction", o.require_instruction);
+  f.Optional("episode_ids", o.episode_ids);
+  f.Optional("overwrite", o.overwrite);
+  f.RejectUnknown();
+  o.Check();
+  return o;
+}
+
+std::vector<fs::path> ExportAloha(const Session& session, video::FrameSource& source, const fs::path& out_dir,
+                                  const AlohaExportOptions& options, const Progress& progress) {
+  options.Check();
+  std::vector<const Episode*> episodes = SelectEpisodes(session, options.episode_ids, kWhat);
+  std::vector<std::vector<EpisodeSample>> plans;
+  int64_t total = 0;
+  for (const Episode* e : episodes) {
+    if (options.require_instruction && e->instruction.empty())
+      throw Error(kWhat, e->id, "episode has no instruction (set one, or disable require_instruction)");
+    plans.push_back(PlanSamples(session, *e, options.rate_hz));
+    total += static_cast<int64_t>(plans.back().size());
+  }
+  const std::vector<motion::Action> final_actions = session.FinalActions();
+  StagedOutput out(out_dir, options.overwrite, kWhat);
+  FrameCursor cursor(source, source.Info().path.empty() ? session.source.path : source.Info().path);
+  std::vector<fs::path> files;
+  int64_t done = 0;
+  progress.Update("export", 0, total);
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    const std::string name = "episode_" + std::to_string(i) + ".hdf5";
+    const fs::path staged = out.staging() / name;
+    Written written =
+        WriteEpisode(staged, session, *episodes[i], plans[i], final_actions, cursor, options, progress, done, total);
+    VerifyEpisode(staged, *episodes[i], written, options);
+    files.push_back(out.out_dir() / name);
+  }
+  out.Commit();
+  return files;
+}
+
+AlohaEpisode ReadAlohaEpisode(const fs::path& path, const std::string& camera) {
+  h5::Quiet quiet;
+  h5::File file = h5::File::Open(path, "aloha episode");
+  AlohaEpisode e;
+  e.path = path;
+  std::vector<hsize_t> shape;
+  std::vector<double> base = file.ReadDoubles("/base_action", &shape);
+  if (shape.size() != 2 || shape[1] != 2) file.Fail("dataset '/base_action' must have shape (T, 2)");
+  e.num_samples = static_cast<int64_t>(shape[0]);
+  for (hsize_t i = 0; i < shape[0]; ++i) e.base_action.push_back({base[2 * i], base[2 * i + 1]});
+
+  auto read_matrix = [&](const std::string& name, std::vector<double>& data, int& dim) {
+    std::vector<hsize_t> s;
+    data = file.ReadDoubles(name, &s);
+    if (s.size() != 2 || static_cast<int64_t>(s[0]) != e.num_samples)
+      file.Fail("dataset '" + name + "' must have shape (T, n) with T = " + std::to_string(e.num_samples));
+    dim = static_cast<int>(s[1]);
+  };
+  read_matrix("/observations/qpos", e.qpos, e.qpos_dim);
+  read_matrix("/action", e.action, e.action_dim);
+
+  e.sim = file.HasAttribute("sim") && file.ReadBoolAttribute("sim");
+  e.compressed = file.HasAttribute("compress") && file.ReadBoolAttribute("compress");
+  if (file.HasAttribute("instruction")) e.instruction = file.ReadStringAttribute("instruction");
+  e.cameras = file.ListGroup("/observations/images");
+
+  h5::Handle images = file.OpenDataset(ImagesPath(camera));
+  std::vector<hsize_t> dims = file.Shape(images, ImagesPath(camera));
+  if (dims.empty() || static_cast<int64_t>(dims[0]) != e.num_samples)
+    file.Fail("dataset '" + ImagesPath(camera) + "' must hold T = " + std::to_string(e.num_samples) + " images");
+  if (!e.compressed) {
+    if (dims.size() != 4) file.Fail("dataset '" + ImagesPath(camera) + "' must have shape (T, H, W, C)");
+    e.image_height = static_cast<int>(dims[1]);
+    e.image_width = static_cast<int>(dims[2]);
+    e.image_channels = static_cast<int>(dims[3]);
+  } else if (e.num_samples > 0) {
+    images.Reset();
+    cv::Mat first = ReadAlohaImage(path, 0, camera);
+    e.image_height = first.rows;
+    e.image_width = first.cols;
+    e.image_channels = first.channels();
+  }
+  return e;
+}
+
+cv::Mat ReadAlohaImage(const fs::path& path, int64_t sample, const std::string& camera) {
+  h5::Quiet quiet;
+  h5::File file = h5::File::Open(path, "aloha episode");
+  const std::string name = ImagesPath(camera);
+  h5::Handle images = file.OpenDataset(name);
+  std::vector<hsize_t> dims = file.Shape(images, name);
+  if (dims.empty() || sample < 0 || static_cast<hsize_t>(sample) >= dims[0])
+    file.Fail("image " + std::to_string(sample) + " is out of range for '" + name + "'");
+  h5::Handle file_space(H5Dget_space(images), H5Sclose);
+  std::vector<hsize_t> start(dims.size(), 0), count = dims;
+  start[0] = static_cast<hsize_t>(sample);
+  count[0] = 1;
+  file.Check(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+             "cannot select image " + std::to_string(sample), 0);
+  h5::Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
+  size_t bytes = 1;
+  for (size_t k = 1; k < dims.size(); ++k) bytes *= dims[k];
+  std::vector<uint8_t> buffer(bytes);
+  file.Check(H5Dread(images, H5T_NATIVE_UINT8, mem_space, file_space, H5P_DEFAULT, buffer.data()),
+             "cannot read image " + std::to_string(sample) + " of '" + name + "'", 0);
+  if (dims.size() == 4) {
+    cv::Mat image(static_cast<int>(dims[1]), static_cast<int>(dims[2]), CV_8UC(static_cast<int>(dims[3])),
+                  buffer.data());
+    return image.clone();
+  }
+  if (dims.size() == 2) {  // compress=True: one zero-padded JPEG per row
+    cv::Mat decoded = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
+    if (decoded.empty()) file.Fail("image " + std::to_string(sample) + " of '" + name + "' is not a valid JPEG");
+    return decoded;
+  }
+  file.Fail("dataset '" + name + "' has an unexpected shape");
+}
+
+}  // namespace egonav::dataset

@@ -1,0 +1,468 @@
+// Session (de)serialisation. The per-frame table is the bulk of a session
+// (36000 rows for 10 minutes at 60 fps), so it is written column-named and
+// row-wise, one compact row per line, and read with direct type checks.
+#include <algorithm>
+#include <cstdio>
+#include <functional>
+#include <set>
+#include <unordered_map>
+
+#include "core/dataset/session.h"
+#include "core/util/atomic_file.h"
+#include "core/util/json_io.h"
+
+namespace egonav::dataset {
+namespace {
+
+using nlohmann::json;
+constexpr const char* kWhat = "session";
+
+// ---- per-frame table ------------------------------------------------------
+
+// How a cell of the table is read: the reader checks the JSON type before
+// converting, so a bad cell reports its row and column instead of a generic
+// nlohmann exception.
+enum class Cell { kInt, kDouble, kBool, kString };
+
+// Rotations are two quaternion columns groups; their components are gathered
+// per row here (written from, read into) and converted once per row.
+struct RowScratch {
+  Eigen::Quaterniond motion_q, world_q;
+};
+
+struct Column {
+  const char* name;
+  Cell cell;
+  std::function<void(const FrameRecord&, const RowScratch&, json&)> write;  // appends to a row
+  std::function<void(FrameRecord&, RowScratch&, const json&)> read;         // value type-checked
+};
+
+const std::vector<Column>& Columns() {
+  using F = FrameRecord;
+  using S = RowScratch;
+  static const std::vector<Column> columns = [] {
+    std::vector<Column> c;
+    auto add = [&](const char* name, Cell cell, auto write, auto read) {
+      c.push_back({name, cell, write, read});
+    };
+#define EGONAV_INT(name, member)                                                              \
+  add(name, Cell::kInt, [](const F& f, const S&, json& row) { row.push_back(static_cast<int64_t>(f.member)); }, \
+      [](F& f, S&, const json& v) { f.member = static_cast<decltype(f.member)>(v.get<int64_t>()); })
+#define EGONAV_DOUBLE(name, member)                                                 \
+  add(name, Cell::kDouble, [](const F& f, const S&, json& row) { row.push_back(f.member); }, \
+      [](F& f, S&, const json& v) { f.member = v.get<double>(); })
+#define EGONAV_BOOL(name, member)                                                 \
+  add(name, Cell::kBool, [](const F& f, const S&, json& row) { row.push_back(f.member); }, \
+      [](F& f, S&, const json& v) { f.member = v.get<bool>(); })
+#define EGONAV_QUAT(name, quat, component)                                                     \
+  add(name, Cell::kDouble, [](const F&, const S& s, json& row) { row.push_back(s.quat.component()); }, \
+      [](F&, S& s, const json& v) { s.quat.component() = v.get<double>(); })
+    EGONAV_INT("index", index);
+    EGONAV_DOUBLE("t_s", t_s);
+    // VO diagnostics
+    EGONAV_INT("vo_keypoints", vo.keypoints);
+    EGONAV_INT("vo_matches", vo.matches);
+    EGONAV_INT("vo_inliers", vo.inliers);
+    EGONAV_DOUBLE("vo_inlier_ratio", vo.inlier_ratio);
+    EGONAV_DOUBLE("vo_parallax_px", vo.parallax_px);
+    EGONAV_INT("vo_keyframe", vo.keyframe);
+    add("vo_status", Cell::kString,
+        [](const F& f, const S&, json& row) { row.push_back(vo::ToString(f.vo.status)); },
+        [](F& f, S&, const json& v) { f.vo.status = vo::FrameStatusFromString(v.get_ref<const std::string&>()); });
+    // relative motion prev_from_curr
+    EGONAV_DOUBLE("motion_t_s", motion.t_s);
+    EGONAV_DOUBLE("motion_dt_s", motion.dt_s);
+    EGONAV_QUAT("motion_qx", motion_q, x);
+    EGONAV_QUAT("motion_qy", motion_q, y);
+    EGONAV_QUAT("motion_qz", motion_q, z);
+    EGONAV_QUAT("motion_qw", motion_q, w);
+    EGONAV_DOUBLE("motion_dir_x", motion.direction_in_prev.x());
+    EGONAV_DOUBLE("motion_dir_y", motion.direction_in_prev.y());
+    EGONAV_DOUBLE("motion_dir_z", motion.direction_in_prev.z());
+    EGONAV_BOOL("motion_rotation_valid", motion.rotation_valid);
+    EGONAV_BOOL("motion_translation_valid", motion.translation_valid);
+    EGONAV_BOOL("motion_stationary", motion.stationary);
+    // pose in the VO world
+    EGONAV_DOUBLE("world_tx", world_from_cam.translation().x());
+    EGONAV_DOUBLE("world_ty", world_from_cam.translation().y());
+    EGONAV_DOUBLE("world_tz", world_from_cam.translation().z());
+    EGONAV_QUAT("world_qx", world_q, x);
+    EGONAV_QUAT("world_qy", world_q, y);
+    EGONAV_QUAT("world_qz", world_q, z);
+    EGONAV_QUAT("world_qw", world_q, w);
+    // automatic label layer
+    EGONAV_DOUBLE("v_raw", signals.v_raw);
+    EGONAV_DOUBLE("w_raw", signals.w_raw);
+    EGONAV_DOUBLE("v_clipped", signals.v_clipped);
+    EGONAV_DOUBLE("w_clipped", signals.w_clipped);
+    EGONAV_DOUBLE("v_median", signals.v_median);
+    EGONAV_DOUBLE("w_median", signals.w_median);
+    EGONAV_DOUBLE("v_filtered", signals.v_filtered);
+    EGONAV_DOUBLE("w_filtered", signals.w_filtered);
+    EGONAV_BOOL("signal_valid", signals.valid);
+    EGONAV_BOOL("signal_v_valid", signals.v_valid);
+    EGONAV_BOOL("signal_w_valid", signals.w_valid);
+    add("discrete", Cell::kString,
+        [](const F& f, const S&, json& row) { row.push_back(motion::ToString(f.signals.discrete)); },
+        [](F& f, S&, const json& v) { f.signals.discrete = motion::ActionFromString(v.get_ref<const std::string&>()); });
+    add("action", Cell::kString,
+        [](const F& f, const S&, json& row) { row.push_back(motion::ToString(f.signals.action)); },
+        [](F& f, S&, const json& v) { f.signals.action = motion::ActionFromString(v.get_ref<const std::string&>()); });
+#undef EGONAV_INT
+#undef EGONAV_DOUBLE
+#undef EGONAV_BOOL
+#undef EGONAV_QUAT
+    return c;
+  }();
+  return columns;
+}
+
+// Quaternions are written normalised; reading normalises again, so a file
+// edited by hand with rounded values still gives a rotation.
+Eigen::Matrix3d RotationOf(const Eigen::Quaterniond& q, const std::string& field, const std::string& where) {
+  if (!(q.norm() > 1e-6)) throw Error(kWhat, where, "field '" + field + "' is a zero quaternion");
+  return q.normalized().toRotationMatrix();
+}
+
+bool CellTypeOk(Cell cell, const json& v) {
+  switch (cell) {
+    case Cell::kInt: return v.is_number_integer();
+    case Cell::kDouble: return v.is_number();
+    case Cell::kBool: return v.is_boolean();
+    case Cell::kString: return v.is_string();
+  }
+  return false;
+}
+
+json FramesToJson(const std::vector<FrameRecord>& frames) {
+  const auto& columns = Columns();
+  json names = json::array();
+  for (const Column& c : columns) names.push_back(c.name);
+  json rows = json::array();
+  rows.get_ref<json::array_t&>().reserve(frames.size());
+  for (const FrameRecord& f : frames) {
+    RowScratch scratch{Eigen::Quaterniond(f.motion.prev_R_curr).normalized(),
+                       Eigen::Quaterniond(f.world_from_cam.rotation()).normalized()};
+    json row = json::array();
+    row.get_ref<json::array_t&>().reserve(columns.size());
+    for (const Column& c : columns) c.write(f, scratch, row);
+    rows.push_back(std::move(row));
+  }
+  return {{"columns", std::move(names)}, {"rows", std::move(rows)}};
+}
+
+std::vector<FrameRecord> FramesFromJson(const json& j, const std::string& where) {
+  JsonFields f(j, kWhat, where, "frames.");
+  const json& names = f.Array("columns");
+  const json& rows = f.Array("rows");
+  f.RejectUnknown();
+  const auto& columns = Columns();
+  std::unordered_map<std::string, size_t> known;
+  for (size_t i = 0; i < columns.size(); ++i) known[columns[i].name] = i;
+  // file column position -> known column
+  std::vector<const Column*> order;
+  std::set<std::string> seen;
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (!names[i].is_string())
+      throw Error(kWhat, where, "field 'frames.columns[" + std::to_string(i) + "]' must be a string");
+    const std::string& name = names[i].get_ref<const std::string&>();
+    auto it = known.find(name);
+    if (it == known.end())
+      throw Error(kWhat, where, "field 'frames.columns' names an unknown column '" + name + "'");
+    if (!seen.insert(name).second)
+      throw Error(kWhat, where, "field 'frames.columns' names column '" + name + "' twice");
+    order.push_back(&columns[it->second]);
+  }
+  for (const Column& c : columns)
+    if (!seen.count(c.name))
+      throw Error(kWhat, where, "field 'frames.columns' lacks the column '" + std::string(c.name) + "'");
+
+  std::vector<FrameRecord> frames(rows.size());
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const json& row = rows[k];
+    std::string row_name = "frames[" + std::to_string(k) + "]";
+    if (!row.is_array())
+      throw Error(kWhat, where, "field '" + row_name + "' must be an array, found " + row.type_name());
+    if (row.size() != order.size())
+      throw Error(kWhat, where,
+                  "field '" + row_name + "' has " + std::to_string(row.size()) + " values, expected " +
+                      std::to_string(order.size()) + " (one per column)");
+    FrameRecord& fr = frames[k];
+    RowScratch scratch;
+    for (size_t i = 0; i < order.size(); ++i) {
+      const Column& c = *order[i];
+      const json& v = row[i];
+      if (!CellTypeOk(c.cell, v))
+        throw Error(kWhat, where,
+                    "field '" + row_name + "." + c.name + "' has the wrong type (" + v.type_name() + ")");
+      try {
+        c.read(fr, scratch, v);
+      } catch (const Error& e) {
+        throw Error(kWhat, where, "field '" + row_name + "." + c.name + "': " + e.problem());
+      }
+    }
+    fr.motion.prev_R_curr = RotationOf(scratch.motion_q, row_name + ".motion_q", where);
+    fr.world_from_cam.linear() = RotationOf(scratch.world_q, row_name + ".world_q", where);
+    if (k > 0 && fr.index <= frames[k - 1].index)
+      throw Error(kWhat, where, "field '" + row_name + ".index' must be larger than the previous frame's (" +
+                                    std::to_string(frames[k - 1].index) + ")");
+    if (fr.index < 0) throw Error(kWhat, where, "field '" + row_name + ".index' must be >= 0");
+  }
+  return frames;
+}
+
+// ---- nested objects ---------------------------------------------------------
+
+json RangeToJson(const FrameRange& r) { return json::array({r.begin, r.end}); }
+
+FrameRange RangeFromJson(const json& j, const std::string& field, const std::string& where) {
+  if (!j.is_array() || j.size() != 2 || !j[0].is_number_integer() || !j[1].is_number_integer())
+    throw Error(kWhat, where, "field '" + field + "' must be [begin, end] (two integer frame indices)");
+  FrameRange r{j[0].get<int64_t>(), j[1].get<int64_t>()};
+  if (r.begin < 0 || r.end <= r.begin)
+    throw Error(kWhat, where,
+                "field '" + field + "' must be a non-empty range [begin, end) with 0 <= begin < end, got [" +
+                    std::to_string(r.begin) + ", " + std::to_string(r.end) + "]");
+  return r;
+}
+
+motion::Action ActionFromJson(const json& j, const std::string& field, const std::string& where) {
+  if (!j.is_string()) throw Error(kWhat, where, "field '" + field + "' must be an action name");
+  try {
+    return motion::ActionFromString(j.get<std::string>());
+  } catch (const Error& e) {
+    throw Error(kWhat, where, "field '" + field + "': " + e.problem());
+  }
+}
+
+// Runs a nested parser (options of another module) and prefixes its errors
+// with the session file and the field.
+template <typename Fn>
+auto Nested(const std::string& field, const std::string& where, Fn&& fn) {
+  try {
+    return fn();
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const Error& e) {
+    throw Error(kWhat, where, "in '" + field + "': " + e.problem());
+  }
+}
+
+json EpisodeToJson(const Episode& e) {
+  json prompts = json::array();
+  for (const PromptSpan& p : e.prompts) prompts.push_back({{"range", RangeToJson(p.range)}, {"text", p.text}});
+  return {{"id", e.id},
+          {"range", RangeToJson(e.range)},
+          {"instruction", e.instruction},
+          {"prompts", std::move(prompts)},
+          {"tags", e.tags}};
+}
+
+Episode EpisodeFromJson(const json& j, const std::string& prefix, const std::string& where) {
+  JsonFields f(j, kWhat, where, prefix);
+  Episode e;
+  e.id = f.Required<std::string>("id");
+  if (e.id.empty()) f.Fail("id", "must not be empty");
+  e.range = RangeFromJson(f.Array("range"), prefix + "range", where);
+  f.Optional("instruction", e.instruction);
+  if (f.Has("prompts")) {
+    const json& prompts = f.Array("prompts");
+    for (size_t i = 0; i < prompts.size(); ++i) {
+      std::string p_prefix = prefix + "prompts[" + std::to_string(i) + "].";
+      JsonFields pf(prompts[i], kWhat, where, p_prefix);
+      PromptSpan span;
+      span.range = RangeFromJson(pf.Array("range"), p_prefix + "range", where);
+      span.text = pf.Required<std::string>("text");
+      pf.RejectUnknown();
+      if (span.range.begin < e.range.begin || span.range.end > e.range.end)
+        pf.Fail("range", "lies outside the episode's range");
+      e.prompts.push_back(std::move(span));
+    }
+  }
+  if (f.Has("tags")) {
+    const json& tags = f.Object("tags");
+    for (auto it = tags.begin(); it != tags.end(); ++it) {
+      if (!it.value().is_string()) f.Fail("tags." + it.key(), "must be a string");
+      e.tags[it.key()] = it.value().get<std::string>();
+    }
+  }
+  f.RejectUnknown();
+  return e;
+}
+
+}  // namespace
+
+nlohmann::json SessionToJson(const Session& s) {
+  json corrections = json::array();
+  for (const LabelCorrection& c : s.corrections)
+    corrections.push_back({{"range", RangeToJson(c.range)}, {"action", motion::ToString(c.action)}});
+  json episodes = json::array();
+  for (const Episode& e : s.episodes) episodes.push_back(EpisodeToJson(e));
+  return {
+      {"schema_version", s.schema_version},
+      {"egonav_version", s.egonav_version},
+      {"source",
+       {{"path", s.source.path},
+        {"width", s.source.width},
+        {"height", s.source.height},
+        {"fps", s.source.fps},
+        {"frame_count", s.source.frame_count},
+        {"rotation_deg", s.source.rotation_deg}}},
+      {"camera", geometry::CameraToJson(s.camera)},
+      {"extractor", features::ToJson(s.extractor)},
+      {"matcher", features::ToJson(s.matcher)},
+      {"vo", vo::ToJson(s.vo)},
+      {"motion", motion::ToJson(s.motion)},
+      {"mounting",
+       {{"pitch_down_rad", s.mounting.pitch_down_rad},
+        {"roll_rad", s.mounting.roll_rad},
+        {"estimated", s.mounting.estimated}}},
+      {"warnings", s.warnings},
+      {"episodes", std::move(episodes)},
+      {"corrections", std::move(corrections)},
+      {"frames", FramesToJson(s.frames)},
+  };
+}
+
+Session SessionFromJson(const nlohmann::json& j, const std::string& where) {
+  JsonFields f(j, kWhat, where);
+  Session s;
+  s.schema_version = f.Required<int>("schema_version");
+  if (s.schema_version > kSessionSchemaVersion)
+    throw Error(kWhat, where,
+                "schema_version " + std::to_string(s.schema_version) +
+                    " is newer than this build of egonav reads (" + std::to_string(kSessionSchemaVersion) +
+                    "); update egonav");
+  if (s.schema_version < 1) f.Fail("schema_version", "must be >= 1");
+  // Files are read into the current layout; version 1 is the only one so far.
+  s.schema_version = kSessionSchemaVersion;
+  f.Optional("egonav_version", s.egonav_version);
+
+  {
+    JsonFields src(f.Object("source"), kWhat, where, "source.");
+    s.source.path = src.Required<std::string>("path");
+    s.source.width = src.Required<int>("width");
+    s.source.height = src.Required<int>("height");
+    s.source.fps = src.Required<double>("fps");
+    s.source.frame_count = src.Required<int64_t>("frame_count");
+    src.Optional("rotation_deg", s.source.rotation_deg);
+    src.RejectUnknown();
+    if (s.source.width < 0 || s.source.height < 0) src.Fail("width", "and height must be >= 0");
+    if (!(s.source.fps >= 0)) src.Fail("fps", "must be >= 0");
+    if (s.source.frame_count < 0) src.Fail("frame_count", "must be >= 0");
+    if (s.source.rotation_deg % 90 != 0 || s.source.rotation_deg < 0 || s.source.rotation_deg >= 360)
+      src.Fail("rotation_deg", "must be 0, 90, 180 or 270");
+  }
+  const json& camera = f.Object("camera");
+  s.camera = Nested("camera", where, [&] { return geometry::CameraFromJson(camera, kWhat, where); });
+  const json& extractor = f.Object("extractor");
+  s.extractor = Nested("extractor", where, [&] { return features::ExtractorOptionsFromJson(extractor, where); });
+  const json& matcher = f.Object("matcher");
+  s.matcher = Nested("matcher", where, [&] { return features::MatcherOptionsFromJson(matcher, where); });
+  const json& vo_json = f.Object("vo");
+  s.vo = Nested("vo", where, [&] { return vo::VoOptionsFromJson(vo_json, where); });
+  const json& motion_json = f.Object("motion");
+  s.motion = Nested("motion", where, [&] { return motion::MotionOptionsFromJson(motion_json, where); });
+  {
+    JsonFields m(f.Object("mounting"), kWhat, where, "mounting.");
+    s.mounting.pitch_down_rad = m.Required<double>("pitch_down_rad");
+    s.mounting.roll_rad = m.Required<double>("roll_rad");
+    s.mounting.estimated = m.Required<bool>("estimated");
+    m.RejectUnknown();
+  }
+  if (f.Has("warnings")) s.warnings = f.Required<std::vector<std::string>>("warnings");
+
+  s.frames = FramesFromJson(f.Object("frames"), where);
+  const FrameRange span = s.FrameSpan();
+
+  const json& episodes = f.Array("episodes");
+  std::set<std::string> ids;
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    std::string prefix = "episodes[" + std::to_string(i) + "].";
+    Episode e = EpisodeFromJson(episodes[i], prefix, where);
+    if (!ids.insert(e.id).second)
+      throw Error(kWhat, where, "field '" + prefix + "id' repeats the episode id '" + e.id + "'");
+    if (e.range.begin < span.begin || e.range.end > span.end)
+      throw Error(kWhat, where,
+                  "field '" + prefix + "range' [" + std::to_string(e.range.begin) + ", " +
+                      std::to_string(e.range.end) + ") lies outside the session's frames [" +
+                      std::to_string(span.begin) + ", " + std::to_string(span.end) + ")");
+    s.episodes.push_back(std::move(e));
+  }
+  const json& corrections = f.Array("corrections");
+  for (size_t i = 0; i < corrections.size(); ++i) {
+    std::string prefix = "corrections[" + std::to_string(i) + "].";
+    JsonFields cf(corrections[i], kWhat, where, prefix);
+    LabelCorrection c;
+    c.range = RangeFromJson(cf.Array("range"), prefix + "range", where);
+    c.action = ActionFromJson(cf.Required<json>("action"), prefix + "action", where);
+    cf.RejectUnknown();
+    s.corrections.push_back(c);
+  }
+  f.RejectUnknown();
+  return s;
+}
+
+namespace {
+
+// Indents every line after the first of a nested dump by `pad`.
+void AppendIndented(std::string& out, const std::string& text, const std::string& pad) {
+  for (char ch : text) {
+    out += ch;
+    if (ch == '\n') out += pad;
+  }
+}
+
+// The document as WriteJsonFile would pretty-print it, except that each frame
+// row is one compact line: a one-value-per-line table of 36000 x 40 cells is
+// neither readable nor quick.
+std::string FormatSession(const json& doc) {
+  // Version first, the bulky frame table last; nlohmann objects sort keys.
+  std::vector<std::string> keys = {"schema_version", "egonav_version", "source", "warnings", "episodes",
+                                   "corrections", "camera", "extractor", "matcher", "vo", "motion", "mounting"};
+  for (auto it = doc.begin(); it != doc.end(); ++it)
+    if (std::find(keys.begin(), keys.end(), it.key()) == keys.end() && it.key() != "frames") keys.push_back(it.key());
+  keys.push_back("frames");
+  std::string out = "{\n";
+  bool first = true;
+  for (const std::string& key : keys) {
+    auto it = doc.find(key);
+    if (it == doc.end()) continue;
+    if (!first) out += ",\n";
+    first = false;
+    out += " " + json(key).dump() + ": ";
+    if (key != "frames") {
+      AppendIndented(out, it.value().dump(1), " ");
+      continue;
+    }
+    const json& frames = it.value();
+    out += "{\n  \"columns\": " + frames.at("columns").dump() + ",\n  \"rows\": [";
+    const auto& rows = frames.at("rows").get_ref<const json::array_t&>();
+    for (size_t k = 0; k < rows.size(); ++k) {
+      out += k == 0 ? "\n   " : ",\n   ";
+      out += rows[k].dump();
+    }
+    out += rows.empty() ? "]\n }" : "\n  ]\n }";
+  }
+  out += "\n}\n";
+  return out;
+}
+
+}  // namespace
+
+void SaveSession(const Session& session, const std::filesystem::path& path) {
+  std::string text;
+  try {
+    text = FormatSession(SessionToJson(session));
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. a string that is not UTF-8; nothing has been written yet.
+    throw Error(kWhat, path.string(), std::string("cannot be saved: ") + e.what());
+  }
+  WriteFileAtomic(path, text);
+}
+
+Session LoadSession(const std::filesystem::path& path) {
+  return SessionFromJson(ReadJsonFile(path, kWhat), path.string());
+}
+
+}  // namespace egonav::dataset

@@ -1,0 +1,110 @@
+#include "core/pipeline/evaluate.h"
+
+#include <cstdio>
+#include <map>
+
+#include "core/dataset/actions_csv.h"
+#include "core/pipeline/assets.h"
+#include "core/pipeline/export.h"
+#include "core/util/error.h"
+
+namespace egonav::pipeline {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Labels {
+  std::map<int64_t, motion::Action> by_frame;
+  std::string preset;
+};
+
+Labels ReadPredicted(const fs::path& path, const std::string& preset) {
+  Labels labels;
+  // A folder export episode: actions.csv sampled at the export rate carries
+  // sample numbers, not source frames, so only sessions are scored directly.
+  if (fs::is_directory(path) && fs::exists(path / "actions.csv") && !fs::exists(path / "session.json"))
+    throw Error("eval", path.string(),
+                "is a folder export (resampled); give the process output folder or session.json");
+  dataset::Session session = LoadSessionFrom(path);
+  if (!preset.empty()) {
+    session.motion = LoadPreset(preset);
+    dataset::RecomputeAutomaticLabels(session);
+  }
+  labels.preset = session.motion.name;
+  std::vector<motion::Action> actions = session.FinalActions();
+  for (size_t k = 0; k < session.frames.size(); ++k) labels.by_frame[session.frames[k].index] = actions[k];
+  return labels;
+}
+
+std::string ShortName(motion::Action a) {
+  std::string name;
+  name += a.linear == motion::Linear::kForward ? 'F' : a.linear == motion::Linear::kStop ? 'S' : 'B';
+  name += a.angular == motion::Angular::kLeft ? 'L' : a.angular == motion::Angular::kStraight ? '-' : 'R';
+  return name;
+}
+
+}  // namespace
+
+LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request) {
+  fs::path gt_path = fs::is_directory(request.ground_truth) ? request.ground_truth / "actions.csv"
+                                                            : request.ground_truth;
+  std::vector<dataset::ActionRow> gt_rows = dataset::ReadActionsCsv(gt_path);
+  Labels predicted = ReadPredicted(request.labels, request.preset);
+
+  std::vector<motion::Action> pred, gt;
+  for (const dataset::ActionRow& row : gt_rows) {
+    auto it = predicted.by_frame.find(row.frame);
+    if (it == predicted.by_frame.end()) continue;
+    pred.push_back(it->second);
+    gt.push_back(row.action);
+  }
+  if (gt.empty())
+    throw Error("eval", request.labels.string(), "no frame in common with " + gt_path.string());
+  LabelEvalResult result;
+  result.evaluation = motion::EvaluateLabels(pred, gt, request.options);
+  result.preset = predicted.preset;
+  result.frames_compared = static_cast<int64_t>(gt.size());
+  return result;
+}
+
+nlohmann::json LabelEvalResult::ToJson() const {
+  nlohmann::json j = motion::ToJson(evaluation);
+  j["preset"] = preset;
+  j["frames_compared"] = frames_compared;
+  return j;
+}
+
+std::string LabelEvalResult::ToText() const {
+  const motion::LabelEvaluation& e = evaluation;
+  char buf[512];
+  std::snprintf(buf, sizeof(buf),
+                "labels (preset '%s') vs ground truth over %lld frames:\n"
+                "  per-frame accuracy   %.1f %%\n"
+                "  segment F1           %.3f (%lld predicted, %lld ground-truth segments, %lld matched)\n"
+                "  turn onsets          %lld, missed %lld, latency median %s frames, max %s\n"
+                "  forward/backward sign flips  %lld frames\n",
+                preset.c_str(), static_cast<long long>(frames_compared), 100.0 * e.accuracy, e.segment_f1,
+                static_cast<long long>(e.predicted_segments), static_cast<long long>(e.gt_segments),
+                static_cast<long long>(e.matched_segments), static_cast<long long>(e.turn_onsets),
+                static_cast<long long>(e.missed_turn_onsets),
+                e.onset_latency_median_frames ? std::to_string(*e.onset_latency_median_frames).c_str() : "-",
+                e.onset_latency_max_frames ? std::to_string(*e.onset_latency_max_frames).c_str() : "-",
+                static_cast<long long>(e.sign_flips));
+  std::string text = buf;
+  text += "  confusion (rows = ground truth, columns = predicted; F/S/B = forward/stop/backward,\n"
+          "  L/-/R = left/straight/right):\n                 ";
+  for (int p = 0; p < motion::kNumActions; ++p) text += "    " + ShortName(motion::Action::FromIndex(p));
+  text += "\n";
+  for (int g = 0; g < motion::kNumActions; ++g) {
+    std::snprintf(buf, sizeof(buf), "  %-15s", motion::ToString(motion::Action::FromIndex(g)).c_str());
+    text += buf;
+    for (int p = 0; p < motion::kNumActions; ++p) {
+      std::snprintf(buf, sizeof(buf), "%6lld", static_cast<long long>(e.confusion[g][p]));
+      text += buf;
+    }
+    text += "\n";
+  }
+  return text;
+}
+
+}  // namespace egonav::pipeline

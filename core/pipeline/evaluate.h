@@ -1,0 +1,36 @@
+// `egonav eval labels`: an episode's labels against the simulator's ground truth.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/motion/label_eval.h"
+#include "core/motion/motion_options.h"
+
+namespace egonav::pipeline {
+
+struct LabelEvalRequest {
+  std::filesystem::path labels;        // process output folder, session JSON, or folder export episode
+  std::filesystem::path ground_truth;  // `sim walk` folder (actions.csv) or an actions CSV
+  // Relabel the session with this preset before scoring (corrections still win);
+  // empty = score the labels as saved.
+  std::string preset;
+  motion::LabelEvalOptions options;
+};
+
+struct LabelEvalResult {
+  motion::LabelEvaluation evaluation;
+  std::string preset;      // preset whose labels were scored
+  int64_t frames_compared = 0;
+  nlohmann::json ToJson() const;
+  std::string ToText() const;
+};
+
+// Frames are aligned by source frame index; frames present on one side only are
+// not scored (and counted in the JSON). Throws Error for unreadable inputs or no overlap.
+LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request);
+
+}  // namespace egonav::pipeline

@@ -1,0 +1,91 @@
+#include "core/pipeline/export.h"
+
+#include <sstream>
+
+#include "core/dataset/export_common.h"
+#include "core/dataset/export_tum.h"
+#include "core/pipeline/outputs.h"
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+#include "core/video/frame_source.h"
+
+namespace egonav::pipeline {
+namespace fs = std::filesystem;
+
+void ExportOptions::Check() const {
+  if (formats.empty()) throw Error("export", "--format", "no format chosen (hdf5, folder, tum)");
+  if (!(rate_hz > 0)) throw Error("export", "--rate", "must be > 0 Hz");
+}
+
+std::set<std::string> ParseFormats(const std::string& list) {
+  std::set<std::string> formats;
+  std::stringstream in(list);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    if (name == "all") {
+      formats.insert({"hdf5", "folder", "tum"});
+    } else if (name == "hdf5" || name == "folder" || name == "tum") {
+      formats.insert(name);
+    } else {
+      throw Error("export", "--format", "unknown format '" + name + "' (hdf5, folder, tum, all)");
+    }
+  }
+  return formats;
+}
+
+fs::path LocateSourceVideo(const dataset::Session& session, const std::string& override_path) {
+  fs::path path = override_path.empty() ? fs::path(session.source.path) : fs::path(override_path);
+  if (!fs::exists(path))
+    throw Error("video", path.string(),
+                override_path.empty()
+                    ? "the session's source video is not there (moved?); give its new location with --video"
+                    : "does not exist");
+  return path;
+}
+
+dataset::Session LoadSessionFrom(const fs::path& path) {
+  if (fs::is_directory(path)) {
+    if (!IsCompleteOutput(path))
+      throw Error("session", path.string(), "folder has no " + std::string(kSessionFileName));
+    return dataset::LoadSession(path / kSessionFileName);
+  }
+  return dataset::LoadSession(path);
+}
+
+std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::path& out_dir,
+                                    const ExportOptions& options, const Progress& progress) {
+  options.Check();
+  EnsureWritableDirectory(out_dir, "export");
+  std::vector<fs::path> written;
+  bool needs_video = options.formats.count("hdf5") || options.formats.count("folder");
+  fs::path video = needs_video ? LocateSourceVideo(session, options.video_override) : fs::path();
+
+  if (options.formats.count("hdf5")) {
+    dataset::AlohaExportOptions aloha = options.aloha;
+    aloha.rate_hz = options.rate_hz;
+    aloha.episode_ids = options.episode_ids;
+    aloha.overwrite = options.overwrite;
+    auto source = video::OpenFrameSource(video);
+    for (auto& f : dataset::ExportAloha(session, *source, out_dir / "hdf5", aloha, progress)) written.push_back(f);
+  }
+  if (options.formats.count("folder")) {
+    dataset::FolderExportOptions folder = options.folder;
+    folder.rate_hz = options.rate_hz;
+    folder.episode_ids = options.episode_ids;
+    folder.overwrite = options.overwrite;
+    auto source = video::OpenFrameSource(video);
+    for (auto& f : dataset::ExportFolder(session, *source, out_dir / "folder", folder, progress))
+      written.push_back(f);
+  }
+  if (options.formats.count("tum")) {
+    EnsureWritableDirectory(out_dir / "tum", "export");
+    for (const dataset::Episode* episode : dataset::SelectEpisodes(session, options.episode_ids, "tum export")) {
+      fs::path file = out_dir / "tum" / (episode->id + ".tum");
+      dataset::ExportTum(session, episode->id, file, options.overwrite);
+      written.push_back(file);
+    }
+  }
+  return written;
+}
+
+}  // namespace egonav::pipeline

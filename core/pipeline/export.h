@@ -1,0 +1,47 @@
+// `egonav export`: a processed session -> episodes in the formats robot-learning
+// code loads. Layout under the output folder:
+//   hdf5/episode_<i>.hdf5   Mobile-ALOHA / CobotMagic (core/dataset/export_hdf5.h)
+//   folder/<episode id>/    open folder format (core/dataset/export_folder.h)
+//   tum/<episode id>.tum    VO trajectory (core/dataset/export_tum.h)
+#pragma once
+
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/dataset/export_folder.h"
+#include "core/dataset/export_hdf5.h"
+#include "core/dataset/session.h"
+#include "core/util/progress.h"
+
+namespace egonav::pipeline {
+
+struct ExportOptions {
+  std::set<std::string> formats = {"hdf5", "folder", "tum"};  // any of these three
+  std::vector<std::string> episode_ids;                         // empty = all
+  double rate_hz = 30.0;        // resampling rate of hdf5 and folder exports, Hz
+  bool overwrite = false;       // replace earlier exports in the output folder
+  std::string video_override;   // the source video, when it moved since processing
+  dataset::AlohaExportOptions aloha;    // rate, ids and overwrite are set from the fields above
+  dataset::FolderExportOptions folder;  // idem
+
+  void Check() const;
+};
+
+// Parses "hdf5,folder,tum"; throws Error on unknown names.
+std::set<std::string> ParseFormats(const std::string& list);
+
+// The session's video, or `override` when given; throws Error with a hint when
+// the video is missing (moved since processing).
+std::filesystem::path LocateSourceVideo(const dataset::Session& session, const std::string& override_path);
+
+// Returns the files and folders written.
+std::vector<std::filesystem::path> ExportSession(const dataset::Session& session,
+                                                 const std::filesystem::path& out_dir,
+                                                 const ExportOptions& options, const Progress& progress = {});
+
+// A session from a path that is either a session JSON or a `process` output folder.
+dataset::Session LoadSessionFrom(const std::filesystem::path& path);
+
+}  // namespace egonav::pipeline

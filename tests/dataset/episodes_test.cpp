@@ -1,0 +1,70 @@
+#include <gtest/gtest.h>
+
+#include "core/dataset/episodes.h"
+#include "dataset_fixtures.h"
+
+namespace egonav::dataset {
+namespace {
+
+TEST(Episodes, SplitKeepsMetadataAndClipsPrompts) {
+  Session s = testing::MakeSession(90);  // ep000 [0, 60) prompts [0,30) [30,60); ep001 [60, 90)
+  std::vector<Episode> out = SplitEpisode(s, "ep000", 20);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(out[0].id, "ep000");
+  EXPECT_EQ(out[0].range, (FrameRange{0, 20}));
+  EXPECT_EQ(out[1].id, "ep002");  // first free id
+  EXPECT_EQ(out[1].range, (FrameRange{20, 60}));
+  EXPECT_EQ(out[1].instruction, s.episodes[0].instruction);
+  EXPECT_EQ(out[1].tags, s.episodes[0].tags);
+  EXPECT_EQ(out[2], s.episodes[1]);
+  ASSERT_EQ(out[0].prompts.size(), 1u);
+  EXPECT_EQ(out[0].prompts[0].range, (FrameRange{0, 20}));
+  ASSERT_EQ(out[1].prompts.size(), 2u);
+  EXPECT_EQ(out[1].prompts[0].range, (FrameRange{20, 30}));
+  EXPECT_EQ(out[1].prompts[1].range, (FrameRange{30, 60}));
+  EXPECT_EQ(s.episodes.size(), 2u);  // input untouched
+  EXPECT_EQ(SplitEpisode(s, "ep000", 30, "walk_b")[1].id, "walk_b");
+}
+
+TEST(Episodes, SplitRejectsBadArguments) {
+  Session s = testing::MakeSession(90);
+  EXPECT_THROW(SplitEpisode(s, "nope", 20), Error);
+  EXPECT_THROW(SplitEpisode(s, "ep000", 0), Error);   // first part would be empty
+  EXPECT_THROW(SplitEpisode(s, "ep000", 60), Error);  // second part would be empty
+  EXPECT_THROW(SplitEpisode(s, "ep000", 20, "ep001"), Error);  // id taken
+  try {
+    SplitEpisode(s, "ep000", 75);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ep000"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("[0, 60)"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Episodes, TrimAddRemove) {
+  Session s = testing::MakeSession(90);
+  std::vector<Episode> out = TrimEpisode(s, "ep000", {10, 40});
+  EXPECT_EQ(out[0].range, (FrameRange{10, 40}));
+  ASSERT_EQ(out[0].prompts.size(), 2u);
+  EXPECT_EQ(out[0].prompts[0].range, (FrameRange{10, 30}));
+  EXPECT_EQ(out[0].prompts[1].range, (FrameRange{30, 40}));
+  EXPECT_EQ(TrimEpisode(s, "ep000", {35, 60})[0].prompts.size(), 1u);
+  EXPECT_THROW(TrimEpisode(s, "ep000", {40, 40}), Error);
+  EXPECT_THROW(TrimEpisode(s, "ep000", {-1, 40}), Error);
+  EXPECT_THROW(TrimEpisode(s, "ep000", {0, 91}), Error);
+  Episode e;
+  e.range = {5, 15};
+  out = AddEpisode(s, e);
+  EXPECT_EQ(out.back().id, "ep002");
+  EXPECT_EQ(NextEpisodeId(s), "ep002");
+  e.id = "ep001";
+  EXPECT_THROW(AddEpisode(s, e), Error);
+  out = RemoveEpisode(s, "ep000");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].id, "ep001");
+  EXPECT_THROW(RemoveEpisode(s, "zzz"), Error);
+  EXPECT_EQ(FindEpisode(s, "ep001"), 1u);
+}
+
+}  // namespace
+}  // namespace egonav::dataset

@@ -1,0 +1,253 @@
+#include <fstream>
+#include <regex>
+
+#include <gtest/gtest.h>
+
+#include "core/dataset/session.h"
+#include "core/util/atomic_file.h"
+#include "core/util/json_io.h"
+#include "dataset_fixtures.h"
+#include "tests/test_support.h"
+
+namespace egonav::dataset {
+namespace {
+
+using testing::MakeSession;
+
+void ExpectMatrixNear(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b, double tol) {
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), tol) << a << "\nvs\n" << b;
+}
+
+void ExpectSameSession(const Session& a, const Session& b) {
+  EXPECT_EQ(a.schema_version, b.schema_version);
+  EXPECT_EQ(a.egonav_version, b.egonav_version);
+  EXPECT_EQ(a.source.path, b.source.path);
+  EXPECT_EQ(a.source.width, b.source.width);
+  EXPECT_EQ(a.source.height, b.source.height);
+  EXPECT_EQ(a.source.fps, b.source.fps);
+  EXPECT_EQ(a.source.frame_count, b.source.frame_count);
+  EXPECT_EQ(a.source.rotation_deg, b.source.rotation_deg);
+  EXPECT_EQ(geometry::CameraToJson(a.camera), geometry::CameraToJson(b.camera));
+  EXPECT_EQ(features::ToJson(a.extractor), features::ToJson(b.extractor));
+  EXPECT_EQ(features::ToJson(a.matcher), features::ToJson(b.matcher));
+  EXPECT_EQ(vo::ToJson(a.vo), vo::ToJson(b.vo));
+  EXPECT_EQ(motion::ToJson(a.motion), motion::ToJson(b.motion));
+  EXPECT_EQ(a.mounting.pitch_down_rad, b.mounting.pitch_down_rad);
+  EXPECT_EQ(a.mounting.roll_rad, b.mounting.roll_rad);
+  EXPECT_EQ(a.mounting.estimated, b.mounting.estimated);
+  EXPECT_EQ(a.warnings, b.warnings);
+  EXPECT_EQ(a.episodes, b.episodes);
+  EXPECT_EQ(a.corrections, b.corrections);
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (size_t k = 0; k < a.frames.size(); ++k) {
+    SCOPED_TRACE("frame " + std::to_string(k));
+    const FrameRecord &x = a.frames[k], &y = b.frames[k];
+    EXPECT_EQ(x.index, y.index);
+    EXPECT_EQ(x.t_s, y.t_s);  // doubles round-trip exactly
+    EXPECT_EQ(x.vo.keypoints, y.vo.keypoints);
+    EXPECT_EQ(x.vo.matches, y.vo.matches);
+    EXPECT_EQ(x.vo.inliers, y.vo.inliers);
+    EXPECT_EQ(x.vo.inlier_ratio, y.vo.inlier_ratio);
+    EXPECT_EQ(x.vo.parallax_px, y.vo.parallax_px);
+    EXPECT_EQ(x.vo.keyframe, y.vo.keyframe);
+    EXPECT_EQ(x.vo.status, y.vo.status);
+    EXPECT_EQ(x.motion.t_s, y.motion.t_s);
+    EXPECT_EQ(x.motion.dt_s, y.motion.dt_s);
+    ExpectMatrixNear(x.motion.prev_R_curr, y.motion.prev_R_curr, 1e-15);
+    EXPECT_EQ(x.motion.direction_in_prev, y.motion.direction_in_prev);
+    EXPECT_EQ(x.motion.rotation_valid, y.motion.rotation_valid);
+    EXPECT_EQ(x.motion.translation_valid, y.motion.translation_valid);
+    EXPECT_EQ(x.motion.stationary, y.motion.stationary);
+    ExpectMatrixNear(x.world_from_cam.linear(), y.world_from_cam.linear(), 1e-15);
+    EXPECT_EQ(x.world_from_cam.translation(), y.world_from_cam.translation());
+    EXPECT_EQ(y.world_from_cam.matrix().row(3), Eigen::RowVector4d(0, 0, 0, 1));
+    EXPECT_EQ(x.signals.v_raw, y.signals.v_raw);
+    EXPECT_EQ(x.signals.w_raw, y.signals.w_raw);
+    EXPECT_EQ(x.signals.v_clipped, y.signals.v_clipped);
+    EXPECT_EQ(x.signals.w_clipped, y.signals.w_clipped);
+    EXPECT_EQ(x.signals.v_median, y.signals.v_median);
+    EXPECT_EQ(x.signals.w_median, y.signals.w_median);
+    EXPECT_EQ(x.signals.v_filtered, y.signals.v_filtered);
+    EXPECT_EQ(x.signals.w_filtered, y.signals.w_filtered);
+    EXPECT_EQ(x.signals.valid, y.signals.valid);
+    EXPECT_EQ(x.signals.v_valid, y.signals.v_valid);
+    EXPECT_EQ(x.signals.w_valid, y.signals.w_valid);
+    EXPECT_EQ(x.signals.discrete, y.signals.discrete);
+    EXPECT_EQ(x.signals.action, y.signals.action);
+  }
+}
+
+TEST(SessionJson, RoundTripKeepsEveryField) {
+  Session s = MakeSession(60);
+  ExpectSameSession(s, SessionFromJson(SessionToJson(s), "mem"));
+}
+
+TEST(SessionJson, SaveLoadRoundTripAndOneRowPerLine) {
+  ::egonav::testing::TempDir dir;
+  Session s = MakeSession(45);
+  SaveSession(s, dir / "s.json");
+  ExpectSameSession(s, LoadSession(dir / "s.json"));
+  // Frame rows are compact lines: the file has about one line per frame, not per value.
+  std::ifstream in(dir / "s.json");
+  int lines = 0;
+  std::string second;
+  for (std::string line; std::getline(in, line);)
+    if (++lines == 2) second = line;
+  EXPECT_EQ(second, " \"schema_version\": 1,");  // the version comes first
+  EXPECT_GT(lines, 45);
+  EXPECT_LT(lines, 45 + 200);
+  // The saved document is the JSON that SessionToJson produces.
+  EXPECT_EQ(ReadJsonFile(dir / "s.json", "test"), SessionToJson(s));
+}
+
+TEST(SessionJson, EmptySessionRoundTrips) {
+  Session s;
+  s.camera = geometry::CameraFromHorizontalFov(640, 480, 60);
+  Session back = SessionFromJson(SessionToJson(s), "mem");
+  EXPECT_TRUE(back.frames.empty());
+  EXPECT_TRUE(back.episodes.empty());
+}
+
+// Expects SessionFromJson(j) to throw an Error whose message contains every `parts`.
+void ExpectError(const nlohmann::json& j, std::initializer_list<std::string> parts) {
+  try {
+    SessionFromJson(j, "/x/s.json");
+    ADD_FAILURE() << "no error for: " << j.dump().substr(0, 200);
+  } catch (const Error& e) {
+    for (const std::string& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+}
+
+nlohmann::json ValidJson() { return SessionToJson(MakeSession(30)); }
+
+TEST(SessionJson, WrongTypeInFrameRowNamesRowAndColumn) {
+  nlohmann::json j = ValidJson();
+  auto& columns = j["frames"]["columns"];
+  size_t t_col = std::find(columns.begin(), columns.end(), "t_s") - columns.begin();
+  j["frames"]["rows"][12][t_col] = "soon";
+  ExpectError(j, {"session: /x/s.json: field 'frames[12].t_s' has the wrong type"});
+}
+
+TEST(SessionJson, BadCellsAndRowsAreNamed) {
+  auto col = [](const nlohmann::json& j, const std::string& name) {
+    const auto& c = j["frames"]["columns"];
+    return static_cast<size_t>(std::find(c.begin(), c.end(), name) - c.begin());
+  };
+  nlohmann::json j = ValidJson();
+  j["frames"]["rows"][3][col(j, "action")] = "fly_up";
+  ExpectError(j, {"frames[3].action", "fly_up"});
+  j = ValidJson();
+  j["frames"]["rows"][4][col(j, "vo_status")] = "great";
+  ExpectError(j, {"frames[4].vo_status", "great"});
+  j = ValidJson();
+  j["frames"]["rows"][5][col(j, "vo_keypoints")] = 1.5;
+  ExpectError(j, {"frames[5].vo_keypoints", "wrong type"});
+  j = ValidJson();
+  j["frames"]["rows"][6].erase(0);
+  ExpectError(j, {"frames[6]", "values, expected"});
+  j = ValidJson();
+  j["frames"]["rows"][7][col(j, "index")] = 2;
+  ExpectError(j, {"frames[7].index", "larger than the previous"});
+  j = ValidJson();
+  for (const char* q : {"world_qx", "world_qy", "world_qz", "world_qw"}) j["frames"]["rows"][8][col(j, q)] = 0.0;
+  ExpectError(j, {"frames[8].world_q", "zero quaternion"});
+}
+
+TEST(SessionJson, ColumnsAreFoundByNameAndChecked) {
+  // Reordered columns read the same.
+  nlohmann::json j = ValidJson();
+  Session expected = SessionFromJson(j, "mem");
+  std::reverse(j["frames"]["columns"].begin(), j["frames"]["columns"].end());
+  for (auto& row : j["frames"]["rows"]) std::reverse(row.begin(), row.end());
+  ExpectSameSession(expected, SessionFromJson(j, "mem"));
+
+  j = ValidJson();
+  j["frames"]["columns"][1] = "time";
+  ExpectError(j, {"frames.columns", "unknown column 'time'"});
+  j = ValidJson();
+  j["frames"]["columns"].erase(j["frames"]["columns"].size() - 1);
+  for (auto& row : j["frames"]["rows"]) row.erase(row.size() - 1);
+  ExpectError(j, {"frames.columns", "lacks the column 'action'"});
+}
+
+TEST(SessionJson, MissingAndWrongFieldsAreNamed) {
+  nlohmann::json j = ValidJson();
+  j["source"].erase("fps");
+  ExpectError(j, {"/x/s.json", "field 'source.fps' is missing"});
+  j = ValidJson();
+  j.erase("frames");
+  ExpectError(j, {"field 'frames' is missing"});
+  j = ValidJson();
+  j["episodes"][1]["range"] = {10, 5};
+  ExpectError(j, {"episodes[1].range", "non-empty"});
+  j = ValidJson();
+  j["episodes"][1]["id"] = "ep000";
+  ExpectError(j, {"episodes[1].id", "repeats"});
+  j = ValidJson();
+  j["episodes"][0]["range"] = {0, 31};
+  ExpectError(j, {"episodes[0].range", "outside the session's frames [0, 30)"});
+  j = ValidJson();
+  j["corrections"][0]["action"] = 3;
+  ExpectError(j, {"corrections[0].action"});
+  j = ValidJson();
+  j["episodes"][0]["tags"]["fruit"] = 7;
+  ExpectError(j, {"episodes[0].tags.fruit"});
+  j = ValidJson();
+  j["vo"]["min_parallax_px"] = "six";
+  ExpectError(j, {"/x/s.json", "in 'vo'", "min_parallax_px"});
+  j = ValidJson();
+  j["motion"]["kalman_q"] = -1;
+  ExpectError(j, {"/x/s.json", "in 'motion'", "kalman_q"});
+  j = ValidJson();
+  j["surprise"] = 1;
+  ExpectError(j, {"field 'surprise' is not a known field"});
+  ExpectError(nlohmann::json::array(), {"/x/s.json", "must be a JSON object"});
+}
+
+TEST(SessionJson, NewerSchemaIsRejectedNamingBothVersions) {
+  nlohmann::json j = ValidJson();
+  j["schema_version"] = kSessionSchemaVersion + 1;
+  ExpectError(j, {"/x/s.json", "schema_version " + std::to_string(kSessionSchemaVersion + 1),
+                  "(" + std::to_string(kSessionSchemaVersion) + ")"});
+  j["schema_version"] = "1";
+  ExpectError(j, {"field 'schema_version' has the wrong type"});
+}
+
+TEST(SessionJson, MalformedFileNamesFileAndOffset) {
+  ::egonav::testing::TempDir dir;
+  std::ofstream(dir / "bad.json") << "{\"schema_version\": 1, \"frames\": [";
+  try {
+    LoadSession(dir / "bad.json");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find((dir / "bad.json").string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not valid JSON"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(LoadSession(dir / "missing.json"), Error);
+}
+
+TEST(SessionJson, FailedSaveLeavesPreviousFileIntact) {
+  ::egonav::testing::TempDir dir;
+  Session s = MakeSession(20);
+  SaveSession(s, dir / "s.json");
+  const std::string before = ReadFileBytes(dir / "s.json", "test");
+  // Not UTF-8: serialisation fails part way (after the frames are formatted).
+  Session broken = s;
+  broken.episodes[0].instruction = std::string("caf\xe9", 4);
+  try {
+    SaveSession(broken, dir / "s.json");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find((dir / "s.json").string()), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ReadFileBytes(dir / "s.json", "test"), before);
+  // No temporary file left behind.
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++entries;
+  EXPECT_EQ(entries, 1);
+  // A directory that cannot take the file: clear error naming it.
+  EXPECT_THROW(SaveSession(s, dir / "no_such_dir" / "s.json"), Error);
+}
+
+}  // namespace
+}  // namespace egonav::dataset
