@@ -122,7 +122,10 @@ int main(int argc, char** argv) {
   state.wait_for_frames = headless;
   try {
     if (!session.empty()) state.OpenSession(session);
-    if (headless) state.recovery_offer.clear();
+    if (headless) {
+      state.recovery_offer.clear();
+      state.video_missing = false;  // nobody to ask; render without frames
+    }
     if (frame >= 0) state.SetFrame(frame);
     if (headless && !window) {
       egonav::ui::OffscreenStudio studio(state, width, height);

@@ -1,1 +1,32 @@
-# filled in later
+# egonav studio UI, in three layers:
+#   egonav_ui_gfx   GL context/FBO, ImGui host, textures, plots (no core beyond util)
+#   egonav_ui_model document, undo stack and session commands, review queue (no GL)
+#   egonav_ui       panels, timeline lanes, frame cache, app, script runner
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_package(glfw3 REQUIRED)
+set(OpenGL_GL_PREFERENCE GLVND)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+
+egonav_add_library(ui_gfx
+  SOURCES gfx/offscreen_gl.cpp gfx/imgui_host.cpp gfx/texture.cpp gfx/palette.cpp plot/time_plot.cpp
+  DEPS egonav_util PkgConfig::IMGUI glfw OpenGL::OpenGL OpenGL::EGL ${OpenCV_LIBS})
+
+if(TARGET egonav_dataset AND TARGET egonav_motion)
+  egonav_add_library(ui_model
+    SOURCES commands/undo_stack.cpp commands/session_commands.cpp model/document.cpp model/review.cpp
+    DEPS egonav_dataset egonav_motion egonav_util)
+else()
+  message(WARNING "egonav_ui_model needs egonav_dataset and egonav_motion; not built")
+endif()
+
+if(TARGET egonav_ui_model AND TARGET egonav_pipeline AND TARGET egonav_video AND TARGET egonav_vo)
+  egonav_add_library(ui
+    SOURCES app/app_state.cpp app/studio_app.cpp app/script.cpp app/frame_cache.cpp app/inspection_cache.cpp
+            app/workers.cpp app/offscreen_app.cpp
+            timeline/lanes.cpp timeline/timeline.cpp
+            panels/registry.cpp panels/video_panel.cpp panels/timeline_panel.cpp panels/side_panels.cpp
+    DEPS egonav_ui_model egonav_ui_gfx egonav_pipeline egonav_video egonav_vo egonav_features)
+else()
+  message(WARNING "egonav_ui needs egonav_ui_model, egonav_pipeline, egonav_video, egonav_vo; not built")
+endif()

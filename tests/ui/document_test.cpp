@@ -1,0 +1,96 @@
+// Document: save/load round trip, autosave + recovery, newer schema, moved video.
+#include <fstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "core/util/json_io.h"
+#include "tests/test_support.h"
+#include "tests/ui/session_fixture.h"
+#include "ui/commands/session_commands.h"
+#include "ui/model/document.h"
+
+namespace egonav::ui {
+namespace {
+
+using testing::kBackRight;
+using testing::kStop;
+
+TEST(Document, SaveLoadRoundTripKeepsEditsAndClearsDirty) {
+  egonav::testing::TempDir dir;
+  Document doc;
+  doc.session = testing::MakeSession();
+  doc.path = dir / "session.json";
+  doc.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{100, 150}, kBackRight));
+  doc.Do(SetInstruction(doc.session, 0, "Find the red apple."));
+  doc.Do(TrimEpisode(doc.session, 0, {10, 500}));
+  EXPECT_TRUE(doc.dirty());
+  doc.Save();
+  EXPECT_FALSE(doc.dirty());
+  Document back = OpenDocument(doc.path);
+  EXPECT_EQ(back.session.corrections, doc.session.corrections);
+  EXPECT_EQ(back.session.episodes, doc.session.episodes);
+  EXPECT_EQ(back.session.FinalActions(), doc.session.FinalActions());
+  EXPECT_EQ(back.session.FinalAction(120), kBackRight);
+  EXPECT_FALSE(back.dirty());
+}
+
+TEST(Document, AutosaveIsOfferedAfterACrashAndRemovedBySave) {
+  egonav::testing::TempDir dir;
+  Document doc;
+  doc.session = testing::MakeSession();
+  doc.path = dir / "session.json";
+  doc.Save();
+  EXPECT_FALSE(FindRecovery(doc.path));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  doc.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{0, 50}, kStop));
+  WriteAutosave(doc);
+  // "Crash": the document is gone; the session file on disk lacks the paint.
+  auto recovery = FindRecovery(doc.path);
+  ASSERT_TRUE(recovery);
+  Document restored = RecoverDocument(doc.path);
+  EXPECT_TRUE(restored.dirty());
+  EXPECT_EQ(restored.path, doc.path);
+  EXPECT_EQ(restored.session.FinalAction(10), kStop);
+  EXPECT_TRUE(OpenDocument(doc.path).session.corrections.empty());
+  restored.Save();
+  EXPECT_FALSE(FindRecovery(doc.path));
+  EXPECT_EQ(OpenDocument(doc.path).session.FinalAction(10), kStop);
+}
+
+TEST(Document, NewerSchemaGivesAClearMessage) {
+  egonav::testing::TempDir dir;
+  Document doc;
+  doc.session = testing::MakeSession();
+  doc.path = dir / "session.json";
+  doc.Save();
+  nlohmann::json j = ReadJsonFile(doc.path, "session");
+  j["schema_version"] = dataset::kSessionSchemaVersion + 1;
+  WriteJsonFile(doc.path, j);
+  try {
+    OpenDocument(doc.path);
+    FAIL() << "expected Error";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("newer egonav"), std::string::npos) << what;
+    EXPECT_NE(what.find(doc.path.string()), std::string::npos) << what;
+  }
+}
+
+TEST(Document, MovedVideoIsDetectedAndRelocatingKeepsLabels) {
+  egonav::testing::TempDir dir;
+  Document doc;
+  doc.session = testing::MakeSession();
+  doc.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{0, 50}, kStop));
+  EXPECT_TRUE(VideoMissing(doc.session));
+  const auto moved = dir / "walk.mp4";
+  std::ofstream(moved) << "x";
+  doc.Do(RelocateVideo(moved.string()));
+  EXPECT_FALSE(VideoMissing(doc.session));
+  EXPECT_EQ(doc.session.FinalAction(10), kStop);
+  doc.Undo();
+  EXPECT_TRUE(VideoMissing(doc.session));
+}
+
+}  // namespace
+}  // namespace egonav::ui

@@ -1,0 +1,41 @@
+// Frame cache over a real decoded video: right frames after seeks, decode-ahead.
+#include <chrono>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "tests/test_support.h"
+#include "tests/ui/video_fixture.h"
+#include "ui/app/frame_cache.h"
+
+namespace egonav::ui {
+namespace {
+
+TEST(FrameCache, DeliversTheRequestedFramesForwardBackwardAndAfterJumps) {
+  egonav::testing::TempDir dir;
+  const auto video = dir / "v.avi";
+  testing::WriteTestVideo(video, 100);
+  FrameCache cache(video, {.display_width_px = 320, .capacity_frames = 30, .ahead_frames = 10});
+  for (int k : {0, 1, 2, 50, 10, 99, 3, 60}) {
+    auto img = cache.Wait(k, 10.0);
+    ASSERT_TRUE(img) << "frame " << k;
+    EXPECT_EQ(testing::DecodeFrameIndex(*img), k % 60);
+  }
+  EXPECT_FALSE(cache.Wait(150, 5.0));  // past the end: no frame, no hang
+}
+
+TEST(FrameCache, DecodesAheadOfThePlayhead) {
+  egonav::testing::TempDir dir;
+  const auto video = dir / "v.avi";
+  testing::WriteTestVideo(video, 60);
+  FrameCache cache(video, {.display_width_px = 320, .capacity_frames = 40, .ahead_frames = 20});
+  ASSERT_TRUE(cache.Wait(5, 10.0));
+  // The worker keeps decoding frames 6..25 for the same target without being asked.
+  for (int i = 0; i < 500 && cache.Stats().decoded < 21; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const auto before = cache.Stats();
+  for (int k = 6; k <= 20; ++k) ASSERT_TRUE(cache.Get(k)) << k;  // all hits: no waiting
+  EXPECT_EQ(cache.Stats().hits - before.hits, 15);
+}
+
+}  // namespace
+}  // namespace egonav::ui

@@ -1,0 +1,164 @@
+// Offscreen renders of the panels, checked pixel by pixel against the session.
+#include <cmath>
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include "tests/test_support.h"
+#include "tests/ui/gl_fixture.h"
+#include "tests/ui/session_fixture.h"
+#include "tests/ui/video_fixture.h"
+#include "ui/app/app_state.h"
+#include "ui/app/offscreen_app.h"
+#include "ui/gfx/palette.h"
+#include "ui/timeline/timeline.h"
+
+namespace egonav::ui {
+namespace {
+
+bool HasColour(const cv::Mat& img, int x, int y, uint32_t colour) {
+  uint8_t r, g, b;
+  ColorToRgb(colour, r, g, b);
+  return testing::Near(testing::Px(img, x, y), r, g, b, 6);
+}
+
+struct TimelineHarness {
+  AppState app;
+  Timeline timeline;
+  TimelineLayout layout;
+  cv::Mat Render(int frames = 2, const std::function<void(int, InputFrame&)>& input = {}) {
+    return testing::RenderFrames(
+        1000, 300,
+        [&] {
+          ImGui::SetNextWindowPos(ImVec2(0, 0));
+          ImGui::SetNextWindowSize(ImVec2(1000, 300));
+          ImGui::Begin("strip", nullptr, ImGuiWindowFlags_NoDecoration);
+          app.Refresh();
+          layout = timeline.Draw(app);
+          ImGui::End();
+        },
+        frames, input);
+  }
+  float X(double pos) const { return app.view.axis.ToPixel(pos, layout.x0, layout.x1 - layout.x0); }
+};
+
+TEST(ActionStrip, FinalLaneShowsLabelColoursAtTheirFrames) {
+  TimelineHarness h;
+  Document doc;
+  doc.session = testing::MakeSession();
+  doc.session.corrections.push_back({{400, 450}, testing::kBackRight});
+  h.app.SetDocument(std::move(doc));
+  cv::Mat img = h.Render();
+  const auto& lane = h.layout.lanes[0];
+  const int y = static_cast<int>((lane.y0 + lane.y1) / 2);
+  const auto& labels = h.app.derived.labels;
+  for (int pos : {50, 150, 260, 300, 425, 470, 560}) {
+    const int x = static_cast<int>(h.X(pos + 0.5));
+    EXPECT_TRUE(HasColour(img, x, y, ActionColor(labels[pos].Index())))
+        << "frame " << pos << " label " << motion::ToString(labels[pos]) << " pixel " << testing::Px(img, x, y);
+  }
+  EXPECT_TRUE(HasColour(img, static_cast<int>(h.X(425.5)), y, ActionColor(testing::kBackRight.Index())));
+  EXPECT_TRUE(HasColour(img, static_cast<int>(h.X(260.5)), y, ActionColor(testing::kForwardLeft.Index())));
+  // The corrections lane is empty except where the correction is.
+  const auto& manual = h.layout.lanes[1];
+  const int ym = static_cast<int>((manual.y0 + manual.y1) / 2);
+  EXPECT_TRUE(HasColour(img, static_cast<int>(h.X(425.5)), ym, ActionColor(testing::kBackRight.Index())));
+  EXPECT_FALSE(HasColour(img, static_cast<int>(h.X(150.5)), ym, ActionColor(testing::kForward.Index())));
+}
+
+TEST(ActionStrip, MousePaintStrokeIsOneCorrectionAndOneUndoEntry) {
+  TimelineHarness h;
+  Document doc;
+  doc.session = testing::MakeSession();
+  h.app.SetDocument(std::move(doc));
+  h.app.view.tool = Tool::kPaint;
+  h.app.view.paint_action = testing::kStop.Index();
+  h.Render(1);  // layout
+  const float y = (h.layout.lanes[0].y0 + h.layout.lanes[0].y1) / 2;
+  const float xa = h.X(100.5), xb = h.X(180.5);
+  h.Render(8, [&](int i, InputFrame& in) {
+    in.mouse_y = y;
+    in.mouse_x = i <= 1 ? xa : std::min(xb, xa + (xb - xa) * (i - 1) / 5.0f);
+    in.mouse_down[0] = i >= 1 && i <= 6;
+  });
+  ASSERT_EQ(h.app.doc->undo.size(), 1u);
+  ASSERT_EQ(h.app.doc->session.corrections.size(), 1u);
+  const auto r = h.app.doc->session.corrections[0].range;
+  EXPECT_NEAR(static_cast<double>(r.begin), 100, 1);
+  EXPECT_NEAR(static_cast<double>(r.end), 181, 1);
+  EXPECT_EQ(h.app.doc->session.FinalAction(140), testing::kStop);
+  h.app.Undo();
+  EXPECT_TRUE(h.app.doc->session.corrections.empty());
+}
+
+TEST(Studio, FullUiShowsTheVideoFrameAndKeysLabelTheSelection) {
+  egonav::testing::TempDir dir;
+  const auto video = dir / "walk.avi";
+  testing::WriteTestVideo(video, 600);
+  testing::SyntheticSpec spec;
+  spec.video_path = video.string();
+  AppState state;
+  state.wait_for_frames = true;
+  Document doc;
+  doc.session = testing::MakeSession(spec);
+  doc.path = dir / "session.json";
+  state.SetDocument(std::move(doc));
+  state.view.show_keypoints = state.view.show_matches = state.view.show_horizon = false;
+  state.view.show_vo_status = false;
+  state.SetFrame(30);
+  OffscreenStudio studio(state, 1280, 800);
+  cv::Mat img = studio.Render(3);
+  // The video panel (top-left 62%) shows frame 30's flat colour in its top-left corner area.
+  const cv::Scalar c = testing::FrameColour(30);
+  bool found = false;
+  for (int y = 60; y < 120 && !found; y += 4)
+    for (int x = 12; x < 40 && !found; x += 4)
+      found = testing::Near(testing::Px(img, x, y), static_cast<int>(c[2]), static_cast<int>(c[1]), static_cast<int>(c[0]), 20);
+  EXPECT_TRUE(found) << testing::Px(img, 20, 80);
+  // Select 200-260 and press '5' (stop_straight in the numpad layout), then Delete on part of it.
+  state.view.selection = dataset::FrameRange{200, 260};
+  studio.Render(2, [](int i, InputFrame& in) {
+    if (i == 0) in.keys_down = {GLFW_KEY_5};
+  });
+  EXPECT_EQ(state.doc->session.FinalAction(230), testing::kStop);
+  EXPECT_TRUE(state.doc->dirty());
+  state.view.selection = dataset::FrameRange{240, 260};
+  studio.Render(2, [](int i, InputFrame& in) {
+    if (i == 0) in.keys_down = {GLFW_KEY_DELETE};
+  });
+  EXPECT_EQ(state.doc->session.SourceOf(250), dataset::LabelSource::kAutomatic);
+  // Ctrl+S saves; Ctrl+Z undoes.
+  studio.Render(2, [](int i, InputFrame& in) {
+    if (i == 0) {
+      in.keys_down = {GLFW_KEY_S};
+      in.ctrl = true;
+    }
+  });
+  EXPECT_FALSE(state.doc->dirty());
+  EXPECT_TRUE(std::filesystem::exists(dir / "session.json"));
+  studio.Render(2, [](int i, InputFrame& in) {
+    if (i == 0) {
+      in.keys_down = {GLFW_KEY_Z};
+      in.ctrl = true;
+    }
+  });
+  EXPECT_EQ(state.doc->session.SourceOf(250), dataset::LabelSource::kManual);
+}
+
+TEST(Studio, MissingVideoAndCloseWithUnsavedChangesAsk) {
+  AppState state;
+  Document doc;
+  doc.session = testing::MakeSession();  // video path does not exist
+  state.SetDocument(std::move(doc));
+  EXPECT_TRUE(state.video_missing);
+  state.PaintFrames({0, 10}, testing::kStop.Index());
+  OffscreenStudio studio(state, 1000, 700);
+  studio.app().RequestClose();
+  EXPECT_TRUE(state.confirm_close);
+  EXPECT_FALSE(state.quit);
+  studio.Render(2);
+  EXPECT_TRUE(state.doc.has_value());
+}
+
+}  // namespace
+}  // namespace egonav::ui

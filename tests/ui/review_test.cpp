@@ -1,0 +1,43 @@
+// Review statistics and queue on a synthetic session with known trouble spots.
+#include <gtest/gtest.h>
+
+#include "tests/ui/session_fixture.h"
+#include "ui/model/review.h"
+
+namespace egonav::ui {
+namespace {
+
+TEST(Review, HistogramAndStatusTimesMatchTheSyntheticWalk) {
+  dataset::Session s = testing::MakeSession();
+  const auto labels = s.FinalActions();
+  ReviewStats st = ComputeReviewStats(s, labels);
+  int64_t total = 0;
+  for (auto n : st.action_frames) total += n;
+  EXPECT_EQ(total, 600);
+  EXPECT_GT(st.action_frames[testing::kForwardLeft.Index()], 60);
+  EXPECT_NEAR(st.status_seconds[static_cast<int>(vo::FrameStatus::kStationary)], 120 / 60.0, 0.05);
+  EXPECT_EQ(st.corrected_frames, 0);
+}
+
+TEST(Review, QueueFindsVoFailureFlickerAndTurnWithoutRotation) {
+  dataset::Session s = testing::MakeSession();
+  for (int k = 100; k < 112; ++k) s.frames[k].vo.status = vo::FrameStatus::kFailed;
+  // Flicker painted by hand: alternate every 5 frames over 40 frames.
+  for (int64_t f = 400; f < 440; f += 10) s.corrections.push_back({{f, f + 5}, testing::kStop});
+  // A turn label over frames where the camera goes straight.
+  s.corrections.push_back({{20, 60}, testing::kForwardLeft});
+  const auto items = FindReviewItems(s, s.FinalActions(), {});
+  auto has = [&](ReviewKind kind, int64_t inside) {
+    for (const auto& it : items)
+      if (it.kind == kind && it.range.Contains(inside)) return true;
+    return false;
+  };
+  EXPECT_TRUE(has(ReviewKind::kVoFailure, 105));
+  EXPECT_TRUE(has(ReviewKind::kLabelFlicker, 420));
+  EXPECT_TRUE(has(ReviewKind::kTurnWithoutRotation, 40));
+  EXPECT_FALSE(has(ReviewKind::kTurnWithoutRotation, 260));  // the real turn rotates
+  for (size_t i = 1; i < items.size(); ++i) EXPECT_LE(items[i - 1].range.begin, items[i].range.begin);
+}
+
+}  // namespace
+}  // namespace egonav::ui

@@ -1,0 +1,68 @@
+// --script commands end to end: edits, undo, save, screenshot content.
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "tests/test_support.h"
+#include "tests/ui/session_fixture.h"
+#include "ui/app/app_state.h"
+#include "ui/app/offscreen_app.h"
+#include "ui/app/script.h"
+#include "ui/gfx/palette.h"
+
+namespace egonav::ui {
+namespace {
+
+TEST(Script, EditsUndoSaveAndScreenshot) {
+  egonav::testing::TempDir dir;
+  dataset::SaveSession(testing::MakeSession(), dir / "s.json");
+  std::ofstream(dir / "edit.txt") << "# scripted edits\n"
+                                  << "open " << (dir / "s.json").string() << "\n"
+                                  << "paint 100 200 stop_straight\n"
+                                  << "paint 300 320 backward_right\n"
+                                  << "undo\n"
+                                  << "instruction Find the red apple.\n"
+                                  << "set turn_threshold 1.4\n"
+                                  << "frame 150\n"
+                                  << "save\n"
+                                  << "screenshot " << (dir / "shot.png").string() << "\n";
+  AppState state;
+  state.wait_for_frames = true;
+  OffscreenStudio studio(state, 1200, 760);
+  RunScript(state, dir / "edit.txt", {[&](const std::filesystem::path& p) { studio.Screenshot(p); }});
+  dataset::Session saved = dataset::LoadSession(dir / "s.json");
+  ASSERT_EQ(saved.corrections.size(), 1u);
+  EXPECT_EQ(saved.FinalAction(150), testing::kStop);
+  EXPECT_EQ(saved.FinalAction(310), saved.frames[310].signals.action);
+  EXPECT_EQ(saved.episodes[0].instruction, "Find the red apple.");
+  EXPECT_DOUBLE_EQ(saved.motion.turn_threshold, 1.4);
+  EXPECT_EQ(saved.FinalAction(260), testing::kForward);  // recomputed: no turn now
+  cv::Mat shot = cv::imread((dir / "shot.png").string());
+  ASSERT_EQ(shot.cols, 1200);
+  // The strip shows the stop_straight correction colour somewhere in the bottom half.
+  uint8_t r, g, b;
+  ColorToRgb(ActionColor(testing::kStop.Index()), r, g, b);
+  int stop_pixels = 0;
+  for (int y = shot.rows / 2; y < shot.rows; ++y)
+    for (int x = 0; x < shot.cols; ++x) {
+      const auto p = shot.at<cv::Vec3b>(y, x);
+      stop_pixels += std::abs(p[2] - r) < 4 && std::abs(p[1] - g) < 4 && std::abs(p[0] - b) < 4;
+    }
+  EXPECT_GT(stop_pixels, 100);
+}
+
+TEST(Script, ErrorsNameFileAndLine) {
+  egonav::testing::TempDir dir;
+  std::ofstream(dir / "bad.txt") << "frame 10\n";
+  AppState state;
+  try {
+    RunScript(state, dir / "bad.txt", {});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.txt:1"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace egonav::ui

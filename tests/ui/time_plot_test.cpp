@@ -1,0 +1,116 @@
+// Time plot: min/max decimation and pixels of thresholds, series and cursor.
+#include <cmath>
+
+#include <imgui.h>
+
+#include "tests/ui/gl_fixture.h"
+#include "ui/plot/time_plot.h"
+
+namespace egonav::ui {
+namespace {
+
+TEST(Decimate, EnvelopeKeepsASingleSpikeOf36000Samples) {
+  std::vector<float> y(36000, 0.f);
+  y[17999] = 5.f;
+  y[100] = -3.f;
+  auto env = DecimateMinMax(y.data(), y.size(), 0, 36000, 1000);  // 36 frames per column
+  ASSERT_EQ(env.size(), 1000u);
+  EXPECT_FLOAT_EQ(env[17999 / 36].hi, 5.f);
+  EXPECT_FLOAT_EQ(env[100 / 36].lo, -3.f);
+  int spikes = 0;
+  for (const auto& e : env) {
+    EXPECT_TRUE(e.valid);
+    spikes += e.hi > 0;
+  }
+  EXPECT_EQ(spikes, 1);
+}
+
+TEST(Decimate, PartialViewAndColumnsPastTheDataAreInvalid) {
+  std::vector<float> y = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+  auto env = DecimateMinMax(y.data(), y.size(), 5, 15, 5);  // 2 frames per column
+  EXPECT_TRUE(env[0].valid);
+  EXPECT_FLOAT_EQ(env[0].lo, 5);
+  EXPECT_FLOAT_EQ(env[0].hi, 6);
+  EXPECT_FLOAT_EQ(env[2].first, 9);
+  EXPECT_FALSE(env[3].valid);
+  EXPECT_FALSE(env[4].valid);
+}
+
+TEST(TimeAxis, ZoomKeepsTheFrameUnderTheMouseAndClamps) {
+  TimeAxis axis;
+  axis.SetLimit(36000);
+  axis.Zoom(9000, 0.5);
+  EXPECT_NEAR(axis.span(), 18000, 1e-6);
+  EXPECT_NEAR((9000 - axis.begin) / axis.span(), 0.25, 1e-9);
+  axis.Pan(-1e6);
+  EXPECT_DOUBLE_EQ(axis.begin, 0);
+  axis.Zoom(0, 1e-9);
+  EXPECT_DOUBLE_EQ(axis.span(), axis.min_span);
+}
+
+TEST(TimePlot, ThresholdLineSeriesAndCursorAtTheirPixels) {
+  std::vector<float> y(36000, -0.5f);
+  TimeAxis axis;
+  axis.SetLimit(36000);
+  int64_t cursor = 18000;
+  PlotOptions o{.y_min = -1, .y_max = 1, .height_px = 200};
+  PlotResult result;
+  const uint32_t thr_color = IM_COL32(255, 200, 0, 255), series_color = IM_COL32(40, 120, 255, 255);
+  cv::Mat img = testing::RenderFrames(800, 260, [&] {
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(800, 260));
+    ImGui::Begin("plot", nullptr, ImGuiWindowFlags_NoDecoration);
+    PlotSeries s{"v", y.data(), y.size(), series_color, 1.0f};
+    PlotLine thr{"forward", 0.5, thr_color};
+    result = TimePlot("v", axis, cursor, {&s, 1}, {&thr, 1}, o);
+    ImGui::End();
+  });
+  const int x = static_cast<int>(result.x1) - 30;  // right side, clear of the legend
+  const int y_thr = static_cast<int>(std::floor(result.YToPixel(0.5, o)));
+  const int y_series = static_cast<int>(std::floor(result.YToPixel(-0.5, o)));
+  EXPECT_NEAR(y_thr, result.y0 + 0.25 * (result.y1 - result.y0), 1.0);
+  EXPECT_TRUE(testing::Near(testing::Px(img, x, y_thr), 255, 200, 0)) << testing::Px(img, x, y_thr);
+  EXPECT_FALSE(testing::Near(testing::Px(img, x, y_thr + 4), 255, 200, 0));
+  bool series_found = false;
+  for (int dy = -1; dy <= 1; ++dy) series_found |= testing::Near(testing::Px(img, x, y_series + dy), 40, 120, 255, 40);
+  EXPECT_TRUE(series_found);
+  // The cursor (frame 18000 of 36000) is a white line in the middle of the plot.
+  const int xc = static_cast<int>(result.x0 + (result.x1 - result.x0) * 0.5f);
+  const int y_empty = static_cast<int>(result.YToPixel(0.0, o)) - 20;
+  bool cursor_found = false;
+  for (int dx = -1; dx <= 1; ++dx) cursor_found |= testing::Px(img, xc + dx, y_empty)[0] > 200;
+  EXPECT_TRUE(cursor_found);
+}
+
+TEST(TimePlot, WheelZoomsTheSharedAxisAndLeftDragMovesTheCursor) {
+  std::vector<float> y(1000, 0.f);
+  TimeAxis axis;
+  axis.SetLimit(1000);
+  int64_t cursor = 0;
+  PlotResult result{};
+  PlotOptions o{.height_px = 100};
+  testing::RenderFrames(
+      600, 140,
+      [&] {
+        ImGui::SetNextWindowPos(ImVec2(0, 0));
+        ImGui::SetNextWindowSize(ImVec2(600, 140));
+        ImGui::Begin("plot", nullptr, ImGuiWindowFlags_NoDecoration);
+        PlotSeries s{"", y.data(), y.size()};
+        result = TimePlot("p", axis, cursor, {&s, 1}, {}, o);
+        ImGui::End();
+      },
+      5, [&](int i, InputFrame& in) {
+        if (i >= 1) {
+          in.mouse_x = result.x0 + (result.x1 - result.x0) * 0.75f;
+          in.mouse_y = (result.y0 + result.y1) / 2;
+        }
+        if (i == 2) in.wheel = 1;
+        in.mouse_down[0] = (i == 3 || i == 4);
+      });
+  EXPECT_LT(axis.span(), 1000);  // zoomed in
+  // The cursor went to the frame under the mouse: 3/4 of the zoomed view.
+  EXPECT_NEAR(static_cast<double>(cursor), axis.begin + 0.75 * axis.span(), 2.0);
+}
+
+}  // namespace
+}  // namespace egonav::ui

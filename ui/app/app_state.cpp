@@ -1,0 +1,288 @@
+#include "ui/app/app_state.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+
+#include "core/dataset/export_folder.h"
+#include "core/dataset/export_hdf5.h"
+#include "core/pipeline/process.h"
+#include "core/util/error.h"
+#include "core/video/frame_source.h"
+#include "ui/commands/session_commands.h"
+
+namespace egonav::ui {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path RecentFilesPath() {
+  const char* xdg = std::getenv("XDG_CONFIG_HOME");
+  const char* home = std::getenv("HOME");
+  fs::path dir = xdg ? fs::path(xdg) : home ? fs::path(home) / ".config" : fs::temp_directory_path();
+  return dir / "egonav" / "recent.txt";
+}
+
+std::vector<float> Column(const dataset::Session& s, double motion::FrameSignals::*field) {
+  std::vector<float> out(s.frames.size());
+  for (size_t k = 0; k < s.frames.size(); ++k) out[k] = static_cast<float>(s.frames[k].signals.*field);
+  return out;
+}
+
+}  // namespace
+
+AppState::AppState() {
+  std::ifstream in(RecentFilesPath());
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) recent_files.push_back(line);
+}
+
+AppState::~AppState() = default;
+
+void AppState::OpenSession(const fs::path& path) {
+  SetDocument(OpenDocument(path));
+  AddRecent(path);
+  if (FindRecovery(path)) recovery_offer = path;
+}
+
+void AppState::SetDocument(Document d) {
+  frames.reset();
+  inspections.reset();
+  doc.emplace(std::move(d));
+  view = ViewState{};
+  view.axis.SetLimit(static_cast<double>(frame_count()));
+  view.frame = first_frame();
+  derived = DerivedData{};
+  Refresh();
+  OpenVideo();
+}
+
+void AppState::CloseDocument() {
+  frames.reset();
+  inspections.reset();
+  doc.reset();
+  derived = DerivedData{};
+}
+
+void AppState::OpenVideo() {
+  frames.reset();
+  inspections.reset();
+  video_missing = false;
+  if (!doc) return;
+  if (VideoMissing(doc->session)) {
+    video_missing = true;
+    return;
+  }
+  try {
+    frames = std::make_unique<FrameCache>(doc->session.source.path, frame_cache_options);
+    inspections = std::make_unique<InspectionCache>(doc->session);
+  } catch (const std::exception& e) {
+    Notify(std::string("video: ") + e.what());
+  }
+}
+
+void AppState::Save() {
+  if (!doc) return;
+  doc->Save();
+  Notify("saved " + doc->path.string());
+}
+
+void AppState::SaveAs(const fs::path& path) {
+  if (!doc) return;
+  doc->Save(path);
+  AddRecent(path);
+  Notify("saved " + path.string());
+}
+
+void AppState::Do(std::unique_ptr<Command> command) {
+  if (!doc) return;
+  try {
+    doc->Do(std::move(command));
+  } catch (const std::exception& e) {
+    ShowError(e.what());
+  }
+  Refresh();
+}
+
+void AppState::Undo() {
+  if (doc && doc->Undo()) Refresh();
+}
+
+void AppState::Redo() {
+  if (doc && doc->Redo()) Refresh();
+}
+
+void AppState::PaintFrames(dataset::FrameRange range, int action_index) {
+  if (!doc || range.size() <= 0) return;
+  try {
+    doc->Do(std::make_unique<PaintActionCommand>(range, motion::Action::FromIndex(action_index)));
+  } catch (const std::exception& e) {
+    ShowError(e.what());
+  }
+  Refresh();
+}
+
+void AppState::ClearFrames(dataset::FrameRange range) {
+  if (range.size() > 0) Do(ClearCorrections(range));
+}
+
+void AppState::StartProcessing(const fs::path& video, const fs::path& session_out) {
+  job_kind = "process";
+  job.Start("process " + video.filename().string(), [this, video, session_out](const Progress& progress) {
+    pipeline::ProcessOptions options;
+    dataset::Session session = pipeline::ProcessVideo(video, options, progress);
+    dataset::SaveSession(session, session_out);
+  });
+  pending_session_ = session_out;
+}
+
+void AppState::StartExport(const std::string& format, const fs::path& out_dir) {
+  if (!doc) return;
+  if (format != "aloha" && format != "folder")
+    throw Error("export", format, "unknown format (aloha | folder)");
+  job_kind = "export";
+  // The export reads a snapshot: edits made meanwhile do not race with it.
+  auto snapshot = std::make_shared<dataset::Session>(doc->session);
+  job.Start("export " + format, [snapshot, format, out_dir](const Progress& progress) {
+    auto source = video::OpenFrameSource(snapshot->source.path);
+    if (format == "aloha") {
+      dataset::AlohaExportOptions o;
+      o.overwrite = true;
+      dataset::ExportAloha(*snapshot, *source, out_dir, o, progress);
+    } else {
+      dataset::FolderExportOptions o;
+      o.overwrite = true;
+      dataset::ExportFolder(*snapshot, *source, out_dir, o, progress);
+    }
+  });
+}
+
+void AppState::PollJobs() {
+  auto outcome = job.TakeOutcome();
+  if (!outcome) return;
+  if (!outcome->empty()) {
+    if (*outcome == "cancelled") Notify(job_kind + " cancelled");
+    else ShowError(*outcome);
+    return;
+  }
+  if (job_kind == "process" && !pending_session_.empty()) {
+    try {
+      OpenSession(pending_session_);
+      Notify("processed into " + pending_session_.string());
+    } catch (const std::exception& e) {
+      ShowError(e.what());
+    }
+    pending_session_.clear();
+  } else {
+    Notify(job_kind + " finished");
+  }
+}
+
+int64_t AppState::frame_count() const { return doc ? static_cast<int64_t>(doc->session.frames.size()) : 0; }
+
+int64_t AppState::first_frame() const {
+  return doc && !doc->session.frames.empty() ? doc->session.frames.front().index : 0;
+}
+
+int64_t AppState::Position(int64_t frame) const {
+  const int64_t n = frame_count();
+  if (n == 0) return 0;
+  return std::clamp<int64_t>(frame - first_frame(), 0, n - 1);
+}
+
+void AppState::SetFrame(int64_t frame) {
+  const int64_t n = frame_count();
+  view.frame = n ? first_frame() + Position(frame) : 0;
+}
+
+double AppState::fps() const { return doc && doc->session.source.fps > 0 ? doc->session.source.fps : 30.0; }
+
+void AppState::Tick(double dt_s) {
+  if (doc && doc->dirty() && !doc->path.empty()) {
+    since_autosave_s += dt_s;
+    if (since_autosave_s >= autosave_interval_s) {
+      since_autosave_s = 0;
+      try {
+        WriteAutosave(*doc);
+      } catch (const std::exception& e) {
+        Notify(std::string("autosave failed: ") + e.what());
+      }
+    }
+  }
+  if (!view.playing || !doc) return;
+  view.play_clock_s += dt_s * view.speed;
+  const int64_t step = static_cast<int64_t>(view.play_clock_s * fps());
+  if (step > 0) {
+    view.play_clock_s -= step / fps();
+    const int64_t last = first_frame() + frame_count() - 1;
+    SetFrame(view.frame + step);
+    if (view.frame >= last) view.playing = false;
+    view.axis.Follow(static_cast<double>(Position(view.frame)));
+  }
+}
+
+void AppState::Refresh() {
+  if (!doc) return;
+  if (derived.revision == doc->undo.revision() && derived.session == &doc->session) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  const dataset::Session& s = doc->session;
+  derived.labels = s.FinalActions();
+  derived.sources = s.FinalSources();
+  using FS = motion::FrameSignals;
+  derived.v_raw = Column(s, &FS::v_raw);
+  derived.v_clipped = Column(s, &FS::v_clipped);
+  derived.v_median = Column(s, &FS::v_median);
+  derived.v_filtered = Column(s, &FS::v_filtered);
+  derived.w_raw = Column(s, &FS::w_raw);
+  derived.w_clipped = Column(s, &FS::w_clipped);
+  derived.w_median = Column(s, &FS::w_median);
+  derived.w_filtered = Column(s, &FS::w_filtered);
+  derived.stats = ComputeReviewStats(s, derived.labels);
+  derived.review = FindReviewItems(s, derived.labels, {});
+  derived.revision = doc->undo.revision();
+  derived.session = &doc->session;
+  derived.refresh_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void AppState::Notify(std::string message) {
+  log.push_back(std::move(message));
+  if (log.size() > 200) log.erase(log.begin());
+}
+
+void AppState::ShowError(std::string message) {
+  Notify("error: " + message);
+  error_message = std::move(message);
+}
+
+void AppState::AddRecent(const fs::path& path) {
+  std::error_code ec;
+  const std::string p = fs::absolute(path, ec).string();
+  std::erase(recent_files, p);
+  recent_files.insert(recent_files.begin(), p);
+  if (recent_files.size() > 12) recent_files.resize(12);
+  const fs::path file = RecentFilesPath();
+  fs::create_directories(file.parent_path(), ec);
+  std::ofstream out(file);
+  for (const auto& r : recent_files) out << r << "\n";
+}
+
+void AppState::HandleDroppedPath(const fs::path& path) {
+  try {
+    const std::string ext = path.extension().string();
+    if (ext == ".json") {
+      OpenSession(path);
+    } else if (video_missing && doc) {
+      Do(RelocateVideo(path.string()));
+      OpenVideo();
+    } else {
+      fs::path out = path;
+      out.replace_extension(".session.json");
+      StartProcessing(path, out);
+    }
+  } catch (const std::exception& e) {
+    ShowError(e.what());
+  }
+}
+
+}  // namespace egonav::ui

@@ -1,0 +1,125 @@
+// Everything the panels share: the document (session + undo), view settings
+// kept apart from it (current frame, zoom, layers, tool), data derived from
+// the document (final labels, plot series, review queue; rebuilt when the undo
+// revision changes), the frame and inspection caches, and background jobs.
+// Panels read and edit it on the UI thread only.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/dataset/session.h"
+#include "ui/app/frame_cache.h"
+#include "ui/app/inspection_cache.h"
+#include "ui/app/workers.h"
+#include "ui/model/document.h"
+#include "ui/model/review.h"
+#include "ui/plot/time_axis.h"
+
+namespace egonav::ui {
+
+enum class Tool { kScrub, kPaint, kSelect };
+
+// View settings: never saved in the session.
+struct ViewState {
+  int64_t frame = 0;  // current source frame index
+  bool playing = false;
+  double speed = 1.0;        // playback speed factor
+  double play_clock_s = 0;   // accumulated play time not yet turned into frames
+  TimeAxis axis;             // shared by the plots and the timeline; in positions (frames - first_frame)
+  Tool tool = Tool::kScrub;
+  int paint_action = 1;      // motion::Action::Index of the brush (forward_straight)
+  std::optional<dataset::FrameRange> selection;
+  // Video overlays.
+  bool show_keypoints = true, show_matches = true, show_outliers = true, show_vo_status = true,
+       show_horizon = true;
+  // Signal plots.
+  bool show_raw = true, show_clipped = false, show_median = false, show_filtered = true;
+  bool show_help = false;
+  size_t episode = 0;        // selected episode in the episodes panel
+  size_t review_index = 0;   // position in the review queue
+};
+
+struct DerivedData {
+  uint64_t revision = ~0ull;
+  const void* session = nullptr;  // which session the data belongs to
+  std::vector<motion::Action> labels;          // final, aligned with session.frames
+  std::vector<dataset::LabelSource> sources;
+  std::vector<float> v_raw, v_clipped, v_median, v_filtered, w_raw, w_clipped, w_median, w_filtered;
+  ReviewStats stats;
+  std::vector<ReviewItem> review;
+  double refresh_ms = 0;  // time the last rebuild took
+};
+
+class AppState {
+ public:
+  AppState();
+  ~AppState();
+
+  std::optional<Document> doc;
+  ViewState view;
+  DerivedData derived;
+  std::unique_ptr<FrameCache> frames;
+  std::unique_ptr<InspectionCache> inspections;
+  FrameCacheOptions frame_cache_options;
+  bool wait_for_frames = false;  // scripts/screenshots: block until frames and overlays are ready
+
+  Job job;
+  std::string job_kind;  // "process" | "export"
+  std::vector<std::string> recent_files;
+  std::vector<std::string> log;    // messages, newest last
+  std::string error_message;       // shown in a modal until dismissed
+  bool confirm_close = false;      // unsaved-changes prompt is open
+  bool quit = false;               // the app should exit now
+  std::filesystem::path recovery_offer;  // autosave found for the session being opened
+  bool video_missing = false;      // ask for the new location
+  double autosave_interval_s = 60;
+  double since_autosave_s = 0;
+
+  // Document lifecycle. Errors are thrown (callers show them).
+  void OpenSession(const std::filesystem::path& path);
+  void SetDocument(Document doc);
+  void CloseDocument();
+  void Save();
+  void SaveAs(const std::filesystem::path& path);
+  // Opens the video of the current session into the caches (silent if missing).
+  void OpenVideo();
+
+  // Edits through the undo stack; failures become the error modal.
+  void Do(std::unique_ptr<Command> command);
+  void Undo();
+  void Redo();
+  void PaintFrames(dataset::FrameRange range, int action_index);  // part of an open group if any
+  void ClearFrames(dataset::FrameRange range);
+
+  // Background jobs.
+  void StartProcessing(const std::filesystem::path& video, const std::filesystem::path& session_out);
+  void StartExport(const std::string& format, const std::filesystem::path& out_dir);  // "aloha" | "folder"
+  void PollJobs();
+
+  // Frame helpers (positions index session.frames; frames are source indices).
+  bool has_session() const { return doc.has_value(); }
+  int64_t frame_count() const;
+  int64_t first_frame() const;
+  int64_t Position(int64_t frame) const;  // clamped into [0, frame_count)
+  void SetFrame(int64_t frame);
+  void Step(int64_t delta) { SetFrame(view.frame + delta); }
+  double fps() const;
+  // Advances playback by dt_s seconds of wall time.
+  void Tick(double dt_s);
+
+  void Refresh();  // rebuilds `derived` if the document changed
+  void Notify(std::string message);
+  void ShowError(std::string message);
+  void AddRecent(const std::filesystem::path& path);
+  void HandleDroppedPath(const std::filesystem::path& path);
+
+ private:
+  std::filesystem::path pending_session_;  // where the running process job writes its session
+};
+
+}  // namespace egonav::ui

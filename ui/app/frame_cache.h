@@ -1,0 +1,85 @@
+// Decoded video frames for the viewer: an LRU of frames at display resolution
+// filled by a background thread that decodes ahead of the playhead, so
+// stepping and playing never wait on the decoder and seeks wait once.
+//
+// The worker owns its FrameSource (core/video). Requests name the frame the
+// user looks at; the worker decodes it first, then the next `ahead_frames`.
+// Short forward jumps decode through; anything else uses FrameSource::Seek.
+//
+//   FrameCache cache(session.source.path, {});
+//   if (auto img = cache.Get(frame)) texture.Upload(*img);   // non-blocking
+//   auto img = cache.Wait(frame, 5.0);                        // scripts, screenshots
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <filesystem>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unordered_map>
+
+#include <opencv2/core.hpp>
+
+#include "core/video/frame_source.h"
+
+namespace egonav::ui {
+
+struct FrameCacheOptions {
+  int display_width_px = 1280;  // frames are resized to this width (0 = native)
+  int capacity_frames = 120;    // LRU size, frames (~330 MB at 1280x720 BGR)
+  int ahead_frames = 45;        // decoded past the requested frame, frames
+  int max_forward_decode = 90;  // a forward jump up to this decodes through instead of seeking
+};
+
+struct FrameCacheStats {
+  int64_t hits = 0, misses = 0, decoded = 0, seeks = 0;
+};
+
+class FrameCache {
+ public:
+  // Opens the video on the calling thread (throws Error naming the file).
+  FrameCache(const std::filesystem::path& video, const FrameCacheOptions& options = {});
+  ~FrameCache();
+  FrameCache(const FrameCache&) = delete;
+  FrameCache& operator=(const FrameCache&) = delete;
+
+  // The frame if decoded; otherwise null, and the worker is told to get it.
+  std::shared_ptr<const cv::Mat> Get(int64_t index);
+  // Blocks until the frame is decoded, the stream ends, or `timeout_s` passes.
+  std::shared_ptr<const cv::Mat> Wait(int64_t index, double timeout_s);
+  const video::VideoInfo& Info() const { return info_; }
+  FrameCacheStats Stats() const;
+  std::string LastError() const;
+
+ private:
+  void Run();
+  std::shared_ptr<const cv::Mat> Lookup(int64_t index);  // requires mu_
+  void Insert(int64_t index, cv::Mat image);             // requires mu_
+
+  FrameCacheOptions options_;
+  std::unique_ptr<video::FrameSource> source_;
+  video::VideoInfo info_;
+  int64_t next_index_ = 0;  // what source_->Next() returns (worker only)
+
+  mutable std::mutex mu_;
+  std::condition_variable wake_, decoded_;
+  int64_t target_ = 0;
+  uint64_t target_serial_ = 0;
+  int64_t end_index_ = -1;  // first index past the end, once known
+  std::list<int64_t> lru_;  // front = most recent
+  struct Entry {
+    std::shared_ptr<const cv::Mat> image;
+    std::list<int64_t>::iterator lru_it;
+  };
+  std::unordered_map<int64_t, Entry> frames_;
+  FrameCacheStats stats_;
+  std::string error_;
+  bool stop_ = false;
+  std::thread worker_;
+};
+
+}  // namespace egonav::ui

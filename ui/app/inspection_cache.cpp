@@ -1,0 +1,134 @@
+#include "ui/app/inspection_cache.h"
+
+#include <chrono>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/pipeline/process.h"
+#include "core/util/error.h"
+#include "core/video/frame_source.h"
+
+namespace egonav::ui {
+
+InspectionCache::InspectionCache(const dataset::Session& session, size_t capacity)
+    : video_(session.source.path), capacity_(capacity) {
+  meta_.camera = session.camera;
+  meta_.extractor = session.extractor;
+  meta_.matcher = session.matcher;
+  meta_.vo = session.vo;
+  meta_.frames.reserve(session.frames.size());
+  for (const auto& f : session.frames) {
+    dataset::FrameRecord r;
+    r.index = f.index;
+    r.vo.keyframe = f.vo.keyframe;
+    meta_.frames.push_back(r);
+  }
+  worker_ = std::thread([this] { Run(); });
+}
+
+InspectionCache::~InspectionCache() {
+  {
+    std::lock_guard lock(mu_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  worker_.join();
+}
+
+std::shared_ptr<const Inspection> InspectionCache::Get(int64_t frame) {
+  std::lock_guard lock(mu_);
+  auto it = ready_.find(frame);
+  if (it != ready_.end()) return it->second;
+  if (wanted_ != frame) {
+    wanted_ = frame;
+    wake_.notify_one();
+  }
+  return nullptr;
+}
+
+std::shared_ptr<const Inspection> InspectionCache::Wait(int64_t frame, double timeout_s) {
+  Get(frame);
+  std::unique_lock lock(mu_);
+  std::shared_ptr<const Inspection> out;
+  done_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
+    auto it = ready_.find(frame);
+    if (it != ready_.end()) out = it->second;
+    return out != nullptr || !error_.empty();
+  });
+  return out;
+}
+
+std::string InspectionCache::LastError() const {
+  std::lock_guard lock(mu_);
+  return error_;
+}
+
+void InspectionCache::Run() {
+  std::unique_ptr<video::FrameSource> source;
+  std::unique_ptr<features::FeatureExtractor> extractor;
+  std::unique_ptr<features::FeatureMatcher> matcher;
+  std::unique_lock lock(mu_);
+  while (!stop_) {
+    wake_.wait(lock, [&] { return stop_ || (wanted_ >= 0 && !ready_.count(wanted_)); });
+    if (stop_) break;
+    const int64_t frame = wanted_;
+    lock.unlock();
+    std::string error;
+    auto result = std::make_shared<Inspection>();
+    try {
+      const auto t0 = std::chrono::steady_clock::now();
+      auto pos = meta_.FramePosition(frame);
+      int64_t keyframe = pos ? meta_.frames[*pos].vo.keyframe : -1;
+      if (keyframe < 0 || keyframe >= frame) keyframe = std::max<int64_t>(0, frame - 1);
+      if (!source) {
+        video::VideoReadOptions read;
+        read.grayscale = true;
+        read.resize_width_px = meta_.camera.width;
+        source = video::OpenFrameSource(video_, read);
+        pipeline::ProcessOptions po;
+        po.extractor = meta_.extractor;
+        po.matcher = meta_.matcher;
+        extractor = pipeline::CreateExtractor(po);
+        matcher = pipeline::CreateMatcher(po);
+      }
+      cv::Mat gray0, gray1;
+      if (source->Seek(keyframe)) {
+        while (auto f = source->Next()) {
+          if (f->index == keyframe) gray0 = f->image;
+          if (f->index == frame) {
+            gray1 = f->image;
+            break;
+          }
+        }
+      }
+      if (gray0.empty() || gray1.empty()) throw Error("inspect", "frame " + std::to_string(frame), "could not decode the frame pair");
+      if (gray0.cols != meta_.camera.width || gray0.rows != meta_.camera.height) {
+        cv::resize(gray0, gray0, cv::Size(meta_.camera.width, meta_.camera.height));
+        cv::resize(gray1, gray1, cv::Size(meta_.camera.width, meta_.camera.height));
+      }
+      result->frame = frame;
+      result->keyframe = keyframe;
+      result->pair = vo::InspectPair(meta_.vo, meta_.camera, *extractor, *matcher, gray0, gray1);
+      result->compute_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    lock.lock();
+    if (!error.empty()) {
+      error_ = error;
+      wanted_ = -1;  // do not retry the same failure in a loop
+    } else {
+      error_.clear();
+      ready_[frame] = result;
+      order_.push_back(frame);
+      while (order_.size() > capacity_) {
+        ready_.erase(order_.front());
+        order_.pop_front();
+      }
+    }
+    done_.notify_all();
+  }
+}
+
+}  // namespace egonav::ui

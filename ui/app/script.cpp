@@ -1,0 +1,153 @@
+#include "ui/app/script.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "core/util/error.h"
+#include "ui/app/app_state.h"
+#include "ui/commands/session_commands.h"
+
+namespace egonav::ui {
+
+namespace {
+
+void RequireDoc(const AppState& app, const std::string& cmd) {
+  if (!app.doc) throw Error("script", cmd, "no session open (use 'open' or 'process' first)");
+}
+
+std::string Rest(std::istringstream& in) {
+  std::string rest;
+  std::getline(in, rest);
+  const auto b = rest.find_first_not_of(' ');
+  return b == std::string::npos ? "" : rest.substr(b);
+}
+
+void SetMotionParameter(motion::MotionOptions& o, const std::string& key, double value) {
+  if (key == "forward_threshold") o.forward_threshold = value;
+  else if (key == "backward_threshold") o.backward_threshold = value;
+  else if (key == "turn_threshold") o.turn_threshold = value;
+  else if (key == "median_window_frames") o.median_window_frames = static_cast<int>(value);
+  else if (key == "min_run_frames") o.min_run_frames = static_cast<int>(value);
+  else if (key == "kalman_q") o.kalman_q = value;
+  else if (key == "kalman_r") o.kalman_r = value;
+  else throw Error("script", "set " + key, "unknown motion parameter");
+}
+
+void WaitForJob(AppState& app) {
+  app.job.Join();
+  app.PollJobs();
+  if (!app.error_message.empty()) {
+    std::string e = app.error_message;
+    app.error_message.clear();
+    throw Error(e);
+  }
+}
+
+}  // namespace
+
+void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& hooks) {
+  std::istringstream in(line);
+  std::string cmd;
+  if (!(in >> cmd) || cmd[0] == '#') return;
+  auto check = [&](bool ok) {
+    if (!ok) throw Error("script", line, "bad arguments");
+  };
+  if (cmd == "open") {
+    app.OpenSession(Rest(in));
+    app.recovery_offer.clear();
+    if (app.video_missing) {
+      // No one to ask: carry on without frames (labels and plots still render).
+      app.Notify("video not found: " + app.doc->session.source.path);
+      app.video_missing = false;
+    }
+  } else if (cmd == "process") {
+    std::string video, out;
+    check(static_cast<bool>(in >> video >> out));
+    app.StartProcessing(video, out);
+    WaitForJob(app);
+  } else if (cmd == "frame") {
+    int64_t f;
+    check(static_cast<bool>(in >> f));
+    RequireDoc(app, cmd);
+    app.SetFrame(f);
+  } else if (cmd == "paint") {
+    int64_t b, e;
+    std::string action;
+    check(static_cast<bool>(in >> b >> e >> action));
+    RequireDoc(app, cmd);
+    app.doc->Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{b, e}, motion::ActionFromString(action)));
+  } else if (cmd == "clear") {
+    int64_t b, e;
+    check(static_cast<bool>(in >> b >> e));
+    RequireDoc(app, cmd);
+    app.doc->Do(ClearCorrections({b, e}));
+  } else if (cmd == "instruction" || cmd == "prompt") {
+    RequireDoc(app, cmd);
+    app.doc->Do(SetInstruction(app.doc->session, app.view.episode, Rest(in)));
+  } else if (cmd == "set") {
+    std::string key;
+    double value;
+    check(static_cast<bool>(in >> key >> value));
+    RequireDoc(app, cmd);
+    motion::MotionOptions o = app.doc->session.motion;
+    SetMotionParameter(o, key, value);
+    app.doc->Do(std::make_unique<SetMotionOptionsCommand>(o, key));
+  } else if (cmd == "trim") {
+    int64_t b, e;
+    check(static_cast<bool>(in >> b >> e));
+    RequireDoc(app, cmd);
+    app.doc->Do(TrimEpisode(app.doc->session, app.view.episode, {b, e}));
+  } else if (cmd == "split") {
+    int64_t f;
+    check(static_cast<bool>(in >> f));
+    RequireDoc(app, cmd);
+    app.doc->Do(SplitEpisode(app.doc->session, app.view.episode, f));
+  } else if (cmd == "undo") {
+    RequireDoc(app, cmd);
+    app.doc->Undo();
+  } else if (cmd == "redo") {
+    RequireDoc(app, cmd);
+    app.doc->Redo();
+  } else if (cmd == "save") {
+    RequireDoc(app, cmd);
+    const std::string path = Rest(in);
+    path.empty() ? app.Save() : app.SaveAs(path);
+  } else if (cmd == "export") {
+    std::string format, dir;
+    check(static_cast<bool>(in >> format >> dir));
+    RequireDoc(app, cmd);
+    app.StartExport(format, dir);
+    WaitForJob(app);
+  } else if (cmd == "tool") {
+    std::string t;
+    check(static_cast<bool>(in >> t));
+    app.view.tool = t == "paint" ? Tool::kPaint : t == "select" ? Tool::kSelect : Tool::kScrub;
+  } else if (cmd == "overlays") {
+    std::string on;
+    check(static_cast<bool>(in >> on));
+    const bool v = on == "on";
+    app.view.show_keypoints = app.view.show_matches = app.view.show_outliers = app.view.show_horizon = v;
+  } else if (cmd == "screenshot") {
+    const std::string path = Rest(in);
+    check(!path.empty() && static_cast<bool>(hooks.screenshot));
+    hooks.screenshot(path);
+  } else {
+    throw Error("script", cmd, "unknown command");
+  }
+  app.Refresh();
+}
+
+void RunScript(AppState& app, const std::filesystem::path& script, const ScriptHooks& hooks) {
+  std::ifstream in(script);
+  if (!in) throw Error("script", script.string(), "cannot be read");
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    try {
+      RunScriptLine(app, line, hooks);
+    } catch (const Error& e) {
+      throw Error("script", script.string() + ":" + std::to_string(n), e.what());
+    }
+  }
+}
+
+}  // namespace egonav::ui

@@ -1,0 +1,27 @@
+// `egonav-gui --script FILE`: the GUI's edits without a person. One command
+// per line, '#' comments; errors name the file and line.
+//
+//   open out/session.json        process walk.mp4 out/session.json (waits)
+//   frame 1200                   paint 100 200 stop_straight
+//   clear 150 160                instruction Find the red apple.
+//   set turn_threshold 0.4       trim 30 900      split 450
+//   undo | redo                  save [PATH]      export aloha|folder DIR (waits)
+//   screenshot shot.png          tool paint|scrub|select    overlays on|off
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+namespace egonav::ui {
+
+class AppState;
+
+struct ScriptHooks {
+  std::function<void(const std::filesystem::path&)> screenshot;  // renders the full UI to a PNG
+};
+
+void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& hooks);
+void RunScript(AppState& app, const std::filesystem::path& script, const ScriptHooks& hooks);
+
+}  // namespace egonav::ui

@@ -1,0 +1,401 @@
+#include "ui/app/studio_app.h"
+
+#include <algorithm>
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include "ui/app/app_state.h"
+#include "ui/commands/session_commands.h"
+
+namespace egonav::ui {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                         ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBringToFrontOnFocus;
+
+// Numpad layout: 7 8 9 forward left/straight/right, 4 5 6 stop, 1 2 3 backward.
+int ActionForDigit(int digit) {
+  static const int kMap[10] = {-1, 6, 7, 8, 3, 4, 5, 0, 1, 2};
+  return digit >= 1 && digit <= 9 ? kMap[digit] : -1;
+}
+
+const char* kHelp =
+    "Space            play / pause\n"
+    "Left / Right     previous / next frame (Shift: 10 frames)\n"
+    "Home / End       first / last frame\n"
+    "7 8 9            label forward left / straight / right\n"
+    "4 5 6            label stop left / straight / right\n"
+    "1 2 3            label backward left / straight / right\n"
+    "                 (on the selection, else the current frame; also sets the brush)\n"
+    "Delete           clear corrections (selection or frame) back to automatic\n"
+    "B / V / S        paint tool / scrub tool / select tool\n"
+    "Shift+drag       select a range on the strip\n"
+    "Wheel, right-drag  zoom, pan the time axis (plots and strip together)\n"
+    "N / P            next / previous item of the review queue\n"
+    "Escape           clear the selection\n"
+    "Ctrl+Z, Ctrl+Y   undo, redo (Ctrl+Shift+Z redo)\n"
+    "Ctrl+S           save      Ctrl+O  open\n"
+    "F1 or ?          this help\n";
+
+}  // namespace
+
+StudioApp::StudioApp(AppState& state) : state_(state), panels_(MakeDefaultPanels()) {
+  std::error_code ec;
+  browser_dir_ = fs::current_path(ec);
+}
+
+StudioApp::~StudioApp() = default;
+
+void StudioApp::RequestClose() {
+  if (state_.doc && state_.doc->dirty()) state_.confirm_close = true;
+  else state_.quit = true;
+}
+
+void StudioApp::Frame(double dt_s) {
+  state_.PollJobs();
+  state_.Tick(dt_s);
+  state_.Refresh();
+  HandleShortcuts();
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  DrawMenuBar();
+  const float top = ImGui::GetFrameHeight(), status_h = ImGui::GetFrameHeight() + 4;
+  const float split_x = std::floor(display.x * 0.62f), split_y = std::floor(top + (display.y - top - status_h) * 0.52f);
+  // Video.
+  for (auto& p : panels_) {
+    if (p->Slot() != PanelSlot::kVideo) continue;
+    ImGui::SetNextWindowPos(ImVec2(0, top));
+    ImGui::SetNextWindowSize(ImVec2(split_x, split_y - top));
+    if (ImGui::Begin(p->Title(), nullptr, kPanelFlags)) p->Draw(state_);
+    ImGui::End();
+  }
+  // Side tabs.
+  ImGui::SetNextWindowPos(ImVec2(split_x, top));
+  ImGui::SetNextWindowSize(ImVec2(display.x - split_x, split_y - top));
+  if (ImGui::Begin("Inspector", nullptr, kPanelFlags | ImGuiWindowFlags_NoTitleBar)) {
+    if (ImGui::BeginTabBar("side")) {
+      for (auto& p : panels_) {
+        if (p->Slot() != PanelSlot::kSide) continue;
+        if (ImGui::BeginTabItem(p->Title())) {
+          p->Draw(state_);
+          ImGui::EndTabItem();
+        }
+      }
+      ImGui::EndTabBar();
+    }
+  }
+  ImGui::End();
+  // Bottom.
+  for (auto& p : panels_) {
+    if (p->Slot() != PanelSlot::kBottom) continue;
+    ImGui::SetNextWindowPos(ImVec2(0, split_y));
+    ImGui::SetNextWindowSize(ImVec2(display.x, display.y - split_y - status_h));
+    if (ImGui::Begin(p->Title(), nullptr, kPanelFlags | ImGuiWindowFlags_NoScrollbar)) p->Draw(state_);
+    ImGui::End();
+  }
+  DrawStatusBar(display.y - status_h, display.x);
+  DrawFileBrowser();
+  DrawModals();
+  if (state_.view.show_help) DrawHelp();
+}
+
+void StudioApp::FramePanelAlone(const std::string& title) {
+  state_.Refresh();
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  for (auto& p : panels_) {
+    if (title != p->Title()) continue;
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(display);
+    if (ImGui::Begin(p->Title(), nullptr, kPanelFlags)) p->Draw(state_);
+    ImGui::End();
+  }
+}
+
+void StudioApp::DrawMenuBar() {
+  if (!ImGui::BeginMainMenuBar()) return;
+  if (ImGui::BeginMenu("File")) {
+    auto browse = [&](const char* purpose) {
+      browser_open_ = true;
+      browser_purpose_ = purpose;
+    };
+    if (ImGui::MenuItem("Open session...", "Ctrl+O")) browse("open");
+    if (ImGui::MenuItem("Process video...")) browse("process");
+    if (ImGui::BeginMenu("Recent", !state_.recent_files.empty())) {
+      for (const auto& r : state_.recent_files)
+        if (ImGui::MenuItem(r.c_str())) {
+          try {
+            state_.OpenSession(r);
+          } catch (const std::exception& e) {
+            state_.ShowError(e.what());
+          }
+        }
+      ImGui::EndMenu();
+    }
+    if (ImGui::MenuItem("Save", "Ctrl+S", false, state_.doc.has_value())) {
+      try {
+        state_.Save();
+      } catch (const std::exception& e) {
+        state_.ShowError(e.what());
+      }
+    }
+    if (ImGui::MenuItem("Save as...", nullptr, false, state_.doc.has_value())) browse("save_as");
+    ImGui::Separator();
+    if (ImGui::MenuItem("Quit")) RequestClose();
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Edit")) {
+    const bool has = state_.doc.has_value();
+    if (ImGui::MenuItem("Undo", "Ctrl+Z", false, has && state_.doc->undo.CanUndo())) state_.Undo();
+    if (ImGui::MenuItem("Redo", "Ctrl+Y", false, has && state_.doc->undo.CanRedo())) state_.Redo();
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Export", state_.doc.has_value() && !state_.job.running())) {
+    ImGui::SetNextItemWidth(200);
+    ImGui::InputText("directory", &export_dir_);
+    auto run = [&](const char* format) {
+      try {
+        state_.StartExport(format, export_dir_);
+      } catch (const std::exception& e) {
+        state_.ShowError(e.what());
+      }
+    };
+    if (ImGui::MenuItem("ALOHA HDF5 episodes")) run("aloha");
+    if (ImGui::MenuItem("Image folder + actions CSV")) run("folder");
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Help")) {
+    if (ImGui::MenuItem("Keyboard shortcuts", "F1")) state_.view.show_help = true;
+    ImGui::EndMenu();
+  }
+  if (state_.doc) {
+    ImGui::TextDisabled("  %s%s", state_.doc->path.empty() ? "(unsaved)" : state_.doc->path.filename().c_str(),
+                        state_.doc->dirty() ? " *" : "");
+  }
+  ImGui::EndMainMenuBar();
+}
+
+void StudioApp::DrawStatusBar(float y, float w) {
+  ImGui::SetNextWindowPos(ImVec2(0, y));
+  ImGui::SetNextWindowSize(ImVec2(w, ImGui::GetIO().DisplaySize.y - y));
+  ImGui::Begin("##status", nullptr, kPanelFlags | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
+  const JobSnapshot job = state_.job.Snapshot();
+  if (job.running) {
+    char overlay[128];
+    std::snprintf(overlay, sizeof(overlay), "%s: %s %lld/%lld", job.name.c_str(), job.stage.c_str(),
+                  static_cast<long long>(job.done), static_cast<long long>(job.total));
+    ImGui::ProgressBar(static_cast<float>(job.fraction()), ImVec2(w * 0.5f, 0), overlay);
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) state_.job.Cancel();
+    ImGui::SameLine();
+  }
+  if (!state_.log.empty()) ImGui::TextUnformatted(state_.log.back().c_str());
+  ImGui::End();
+}
+
+void StudioApp::HandleShortcuts() {
+  ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput) return;
+  auto pressed = [](int key) { return ImGui::IsKeyPressed(key, true); };
+  if (io.KeyCtrl) {
+    if (pressed(GLFW_KEY_Z)) io.KeyShift ? state_.Redo() : state_.Undo();
+    if (pressed(GLFW_KEY_Y)) state_.Redo();
+    if (ImGui::IsKeyPressed(GLFW_KEY_S, false) && state_.doc) {
+      try {
+        if (state_.doc->path.empty()) {
+          browser_open_ = true;
+          browser_purpose_ = "save_as";
+        } else {
+          state_.Save();
+        }
+      } catch (const std::exception& e) {
+        state_.ShowError(e.what());
+      }
+    }
+    if (ImGui::IsKeyPressed(GLFW_KEY_O, false)) {
+      browser_open_ = true;
+      browser_purpose_ = "open";
+    }
+    return;
+  }
+  if (ImGui::IsKeyPressed(GLFW_KEY_F1, false) || (io.KeyShift && ImGui::IsKeyPressed(GLFW_KEY_SLASH, false)))
+    state_.view.show_help = !state_.view.show_help;
+  if (!state_.doc) return;
+  ViewState& v = state_.view;
+  const int64_t step = io.KeyShift ? 10 : 1;
+  if (ImGui::IsKeyPressed(GLFW_KEY_SPACE, false)) v.playing = !v.playing;
+  if (pressed(GLFW_KEY_LEFT)) state_.Step(-step);
+  if (pressed(GLFW_KEY_RIGHT)) state_.Step(step);
+  if (pressed(GLFW_KEY_HOME)) state_.SetFrame(state_.first_frame());
+  if (pressed(GLFW_KEY_END)) state_.SetFrame(state_.first_frame() + state_.frame_count() - 1);
+  if (ImGui::IsKeyPressed(GLFW_KEY_B, false)) v.tool = Tool::kPaint;
+  if (ImGui::IsKeyPressed(GLFW_KEY_V, false)) v.tool = Tool::kScrub;
+  if (ImGui::IsKeyPressed(GLFW_KEY_S, false)) v.tool = Tool::kSelect;
+  if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) v.selection.reset();
+  if (ImGui::IsKeyPressed(GLFW_KEY_N, false)) ReviewJump(state_, +1);
+  if (ImGui::IsKeyPressed(GLFW_KEY_P, false)) ReviewJump(state_, -1);
+  const dataset::FrameRange target = v.selection ? *v.selection : dataset::FrameRange{v.frame, v.frame + 1};
+  for (int d = 1; d <= 9; ++d) {
+    if (!pressed(GLFW_KEY_0 + d) && !pressed(GLFW_KEY_KP_0 + d)) continue;
+    const int a = ActionForDigit(d);
+    v.paint_action = a;
+    state_.PaintFrames(target, a);
+    // Holding the key while playing extends the label frame by frame.
+  }
+  if (ImGui::IsKeyPressed(GLFW_KEY_DELETE, false) || ImGui::IsKeyPressed(GLFW_KEY_BACKSPACE, false))
+    state_.ClearFrames(target);
+}
+
+void StudioApp::DrawModals() {
+  if (!state_.error_message.empty()) ImGui::OpenPopup("Error");
+  if (ImGui::BeginPopupModal("Error", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::PushTextWrapPos(600);
+    ImGui::TextUnformatted(state_.error_message.c_str());
+    ImGui::PopTextWrapPos();
+    if (ImGui::Button("OK", ImVec2(120, 0))) {
+      state_.error_message.clear();
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+  if (state_.confirm_close) ImGui::OpenPopup("Unsaved changes");
+  if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("The session has unsaved changes.");
+    if (ImGui::Button("Save and quit")) {
+      try {
+        state_.Save();
+        state_.quit = true;
+      } catch (const std::exception& e) {
+        state_.ShowError(e.what());
+      }
+      state_.confirm_close = false;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Discard")) {
+      state_.quit = true;
+      state_.confirm_close = false;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) {
+      state_.confirm_close = false;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+  if (!state_.recovery_offer.empty()) ImGui::OpenPopup("Recover");
+  if (ImGui::BeginPopupModal("Recover", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("An autosave newer than %s exists\n(egonav-gui did not close cleanly).", state_.recovery_offer.c_str());
+    if (ImGui::Button("Restore autosave")) {
+      try {
+        state_.SetDocument(RecoverDocument(state_.recovery_offer));
+      } catch (const std::exception& e) {
+        state_.ShowError(e.what());
+      }
+      state_.recovery_offer.clear();
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Keep the saved file")) {
+      std::error_code ec;
+      fs::remove(AutosavePath(state_.recovery_offer), ec);
+      state_.recovery_offer.clear();
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+  if (state_.video_missing && state_.doc && state_.recovery_offer.empty()) ImGui::OpenPopup("Video not found");
+  if (ImGui::BeginPopupModal("Video not found", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("The session's video is not at\n  %s\nLabels are kept; point to its new location:",
+                state_.doc ? state_.doc->session.source.path.c_str() : "");
+    ImGui::SetNextItemWidth(420);
+    ImGui::InputText("##newpath", &relocate_path_);
+    if (ImGui::Button("Use this file") && fs::exists(relocate_path_)) {
+      state_.Do(RelocateVideo(relocate_path_));
+      state_.OpenVideo();
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Browse...")) {
+      browser_open_ = true;
+      browser_purpose_ = "relocate";
+      ImGui::CloseCurrentPopup();
+      state_.video_missing = false;
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Work without video")) {
+      state_.video_missing = false;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+}
+
+void StudioApp::DrawHelp() {
+  const ImVec2 d = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(d.x / 2, d.y / 2), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowBgAlpha(0.92f);
+  if (ImGui::Begin("Keyboard shortcuts", &state_.view.show_help,
+                   ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse)) {
+    ImGui::TextUnformatted(kHelp);
+  }
+  ImGui::End();
+}
+
+void StudioApp::DrawFileBrowser() {
+  if (!browser_open_) return;
+  const ImVec2 d = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(d.x / 2, d.y / 2), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowSize(ImVec2(600, 420), ImGuiCond_Appearing);
+  if (!ImGui::Begin("Files", &browser_open_, ImGuiWindowFlags_NoCollapse)) {
+    ImGui::End();
+    return;
+  }
+  ImGui::Text("%s: %s", browser_purpose_.c_str(), browser_dir_.c_str());
+  if (ImGui::Button("..")) browser_dir_ = browser_dir_.parent_path();
+  ImGui::BeginChild("entries", ImVec2(0, -ImGui::GetFrameHeightWithSpacing() * 1.5f), true);
+  std::vector<fs::directory_entry> entries;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(browser_dir_, fs::directory_options::skip_permission_denied, ec))
+    if (e.path().filename().string()[0] != '.') entries.push_back(e);
+  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+    if (a.is_directory() != b.is_directory()) return a.is_directory();
+    return a.path().filename() < b.path().filename();
+  });
+  for (const auto& e : entries) {
+    const std::string name = e.path().filename().string() + (e.is_directory() ? "/" : "");
+    if (ImGui::Selectable(name.c_str(), browser_name_ == name, ImGuiSelectableFlags_AllowDoubleClick)) {
+      if (e.is_directory()) browser_dir_ = e.path();
+      else browser_name_ = name;
+    }
+  }
+  ImGui::EndChild();
+  ImGui::SetNextItemWidth(400);
+  ImGui::InputText("##name", &browser_name_);
+  ImGui::SameLine();
+  if (ImGui::Button("OK") && !browser_name_.empty()) {
+    const fs::path chosen = browser_dir_ / browser_name_;
+    try {
+      if (browser_purpose_ == "open") state_.OpenSession(chosen);
+      else if (browser_purpose_ == "save_as") state_.SaveAs(chosen);
+      else if (browser_purpose_ == "relocate") {
+        state_.Do(RelocateVideo(chosen.string()));
+        state_.OpenVideo();
+      } else if (browser_purpose_ == "process") {
+        fs::path out = chosen;
+        out.replace_extension(".session.json");
+        state_.StartProcessing(chosen, out);
+      }
+      browser_open_ = false;
+    } catch (const std::exception& e) {
+      state_.ShowError(e.what());
+    }
+  }
+  ImGui::End();
+}
+
+}  // namespace egonav::ui

@@ -1,0 +1,52 @@
+// egonav studio: lays out the registered panels, the menu bar, status bar,
+// keyboard shortcuts, modals (errors, unsaved changes, crash recovery, moved
+// video, help) and the in-app file browser. One call per ImGui frame.
+//
+//   AppState state; StudioApp app(state);
+//   host.BeginFrame(input); app.Frame(dt); host.EndFrame();
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ui/panels/panel.h"
+
+namespace egonav::ui {
+
+class AppState;
+
+class StudioApp {
+ public:
+  explicit StudioApp(AppState& state);
+  ~StudioApp();
+  // Draws the whole UI for one frame; `dt_s` advances playback.
+  void Frame(double dt_s);
+  // Draws only the panel titled `title`, filling the display (tests).
+  void FramePanelAlone(const std::string& title);
+  // The window wants to close: quits now when clean, else asks.
+  void RequestClose();
+  const std::vector<std::unique_ptr<Panel>>& panels() const { return panels_; }
+
+ private:
+  void DrawMenuBar();
+  void DrawStatusBar(float y, float w);
+  void HandleShortcuts();
+  void DrawModals();
+  void DrawHelp();
+  void DrawFileBrowser();
+
+  AppState& state_;
+  std::vector<std::unique_ptr<Panel>> panels_;
+  // File browser.
+  bool browser_open_ = false;
+  std::string browser_purpose_;  // "open" | "process" | "relocate" | "save_as"
+  std::filesystem::path browser_dir_;
+  std::string browser_name_;
+  std::string export_dir_ = "export";
+  std::string relocate_path_;
+};
+
+}  // namespace egonav::ui

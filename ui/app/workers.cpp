@@ -1,0 +1,60 @@
+#include "ui/app/workers.h"
+
+#include "core/util/error.h"
+
+namespace egonav::ui {
+
+Job::~Job() {
+  cancel_ = true;
+  Join();
+}
+
+void Job::Start(std::string name, std::function<void(const Progress&)> work) {
+  if (running()) throw Error("job", name, "another job is running (" + Snapshot().name + ")");
+  Join();
+  cancel_ = false;
+  {
+    std::lock_guard lock(mu_);
+    snap_ = JobSnapshot{name, "starting", 0, 0, true};
+    outcome_.reset();
+  }
+  thread_ = std::thread([this, work = std::move(work)] {
+    Progress progress{[this](std::string_view stage, int64_t done, int64_t total) {
+                        std::lock_guard lock(mu_);
+                        snap_.stage = std::string(stage);
+                        snap_.done = done;
+                        snap_.total = total;
+                      },
+                      &cancel_};
+    std::string outcome;
+    try {
+      work(progress);
+    } catch (const Cancelled&) {
+      outcome = "cancelled";
+    } catch (const std::exception& e) {
+      outcome = e.what();
+    }
+    std::lock_guard lock(mu_);
+    snap_.running = false;
+    outcome_ = outcome;
+  });
+}
+
+JobSnapshot Job::Snapshot() const {
+  std::lock_guard lock(mu_);
+  return snap_;
+}
+
+std::optional<std::string> Job::TakeOutcome() {
+  std::lock_guard lock(mu_);
+  if (snap_.running) return std::nullopt;
+  auto out = outcome_;
+  outcome_.reset();
+  return out;
+}
+
+void Job::Join() {
+  if (thread_.joinable()) thread_.join();
+}
+
+}  // namespace egonav::ui

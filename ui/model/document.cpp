@@ -1,0 +1,74 @@
+#include "ui/model/document.h"
+
+#include "core/util/error.h"
+#include "core/util/json_io.h"
+
+namespace egonav::ui {
+
+namespace fs = std::filesystem;
+
+void Document::Save(const fs::path& to) {
+  const fs::path target = to.empty() ? path : to;
+  if (target.empty()) throw Error("save", "", "the session has no file name yet; use Save As");
+  dataset::SaveSession(session, target);
+  std::error_code ec;
+  fs::remove(AutosavePath(target), ec);
+  if (!path.empty() && path != target) fs::remove(AutosavePath(path), ec);
+  path = target;
+  undo.MarkClean();
+  recovered = false;
+}
+
+dataset::Session ReadSessionFile(const fs::path& path) {
+  nlohmann::json j = ReadJsonFile(path, "session");
+  if (j.is_object() && j.contains("schema_version") && j["schema_version"].is_number_integer()) {
+    const int version = j["schema_version"].get<int>();
+    if (version > dataset::kSessionSchemaVersion)
+      throw Error("session", path.string(),
+                  "was written by a newer egonav (schema " + std::to_string(version) + "); this build reads up to schema " +
+                      std::to_string(dataset::kSessionSchemaVersion) + ". Update egonav to open it.");
+  }
+  return dataset::SessionFromJson(j, path.string());
+}
+
+Document OpenDocument(const fs::path& path) {
+  Document doc;
+  doc.session = ReadSessionFile(path);
+  doc.path = path;
+  return doc;
+}
+
+fs::path AutosavePath(const fs::path& session_path) {
+  fs::path p = session_path;
+  p += ".autosave";
+  return p;
+}
+
+void WriteAutosave(const Document& doc) {
+  if (doc.path.empty()) return;
+  dataset::SaveSession(doc.session, AutosavePath(doc.path));
+}
+
+std::optional<fs::path> FindRecovery(const fs::path& session_path) {
+  const fs::path a = AutosavePath(session_path);
+  std::error_code ec;
+  if (!fs::exists(a, ec)) return std::nullopt;
+  if (fs::exists(session_path, ec) && fs::last_write_time(a, ec) < fs::last_write_time(session_path, ec))
+    return std::nullopt;
+  return a;
+}
+
+Document RecoverDocument(const fs::path& session_path) {
+  Document doc;
+  doc.session = ReadSessionFile(AutosavePath(session_path));
+  doc.path = session_path;
+  doc.recovered = true;
+  return doc;
+}
+
+bool VideoMissing(const dataset::Session& session) {
+  std::error_code ec;
+  return !session.source.path.empty() && !fs::exists(session.source.path, ec);
+}
+
+}  // namespace egonav::ui

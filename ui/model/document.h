@@ -1,0 +1,52 @@
+// The open document: a session, where it lives on disk, and its undo history.
+// View settings (current frame, zoom, visible layers) live apart, in ViewState.
+//
+//   Document doc = OpenDocument("out/session.json");   // throws Error with a clear line
+//   doc.Do(std::make_unique<PaintActionCommand>(range, action));
+//   doc.Save();                                           // atomic; clears the dirty mark
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/dataset/session.h"
+#include "ui/commands/undo_stack.h"
+
+namespace egonav::ui {
+
+struct Document {
+  dataset::Session session;
+  std::filesystem::path path;  // empty: never saved
+  UndoStack undo;
+  // Set when the document was read from an autosave (crash recovery): it
+  // differs from the file at `path` until saved.
+  bool recovered = false;
+
+  void Do(std::unique_ptr<Command> command) { undo.Push(std::move(command), session); }
+  bool Undo() { return undo.Undo(session); }
+  bool Redo() { return undo.Redo(session); }
+  bool dirty() const { return recovered || !undo.IsClean(); }
+  // Saves to `to` (default: path) atomically, removes the autosave, and marks clean.
+  void Save(const std::filesystem::path& to = {});
+};
+
+// Reads a session file. A schema newer than this build gives a clear Error
+// ("written by a newer egonav (schema 3); this build reads schema 1 ...").
+dataset::Session ReadSessionFile(const std::filesystem::path& path);
+Document OpenDocument(const std::filesystem::path& path);
+
+// Autosave lives next to the session: "<path>.autosave". Written atomically.
+std::filesystem::path AutosavePath(const std::filesystem::path& session_path);
+void WriteAutosave(const Document& doc);
+// The autosave of `session_path` if one exists and is newer than the session
+// file (what a crash left behind), else nullopt.
+std::optional<std::filesystem::path> FindRecovery(const std::filesystem::path& session_path);
+// Opens the autosave in place of the session; `path` stays the session's path.
+Document RecoverDocument(const std::filesystem::path& session_path);
+
+// True when the session's source video is not where the session says.
+bool VideoMissing(const dataset::Session& session);
+
+}  // namespace egonav::ui

@@ -1,0 +1,92 @@
+#include "ui/model/review.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace egonav::ui {
+
+const char* ToString(ReviewKind kind) {
+  switch (kind) {
+    case ReviewKind::kVoFailure: return "vo_failure";
+    case ReviewKind::kLabelFlicker: return "label_flicker";
+    case ReviewKind::kTurnWithoutRotation: return "turn_without_rotation";
+  }
+  return "?";
+}
+
+ReviewStats ComputeReviewStats(const dataset::Session& s, const std::vector<motion::Action>& labels) {
+  ReviewStats stats;
+  const auto sources = s.FinalSources();
+  for (size_t k = 0; k < s.frames.size(); ++k) {
+    if (k < labels.size()) ++stats.action_frames[labels[k].Index()];
+    if (k < sources.size() && sources[k] == dataset::LabelSource::kManual) ++stats.corrected_frames;
+    const double dt = k + 1 < s.frames.size() ? s.frames[k + 1].t_s - s.frames[k].t_s
+                                              : (s.source.fps > 0 ? 1.0 / s.source.fps : 0.0);
+    const int status = static_cast<int>(s.frames[k].vo.status);
+    if (status >= 0 && status < 5) stats.status_seconds[status] += std::max(0.0, dt);
+  }
+  return stats;
+}
+
+std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::vector<motion::Action>& labels,
+                                        const ReviewOptions& o) {
+  std::vector<ReviewItem> items;
+  const size_t n = std::min(s.frames.size(), labels.size());
+  char note[128];
+  // VO failure runs.
+  for (size_t k = 0; k < n;) {
+    if (s.frames[k].vo.status != vo::FrameStatus::kFailed) {
+      ++k;
+      continue;
+    }
+    size_t e = k;
+    while (e < n && s.frames[e].vo.status == vo::FrameStatus::kFailed) ++e;
+    if (static_cast<int64_t>(e - k) >= o.min_failure_frames) {
+      std::snprintf(note, sizeof(note), "VO failed for %.2f s", s.frames[e - 1].t_s - s.frames[k].t_s);
+      items.push_back({ReviewKind::kVoFailure, {s.frames[k].index, s.frames[e - 1].index + 1}, note});
+    }
+    k = e;
+  }
+  // Flicker: windows with too many label changes, merged into spans.
+  std::vector<size_t> changes;
+  for (size_t k = 1; k < n; ++k)
+    if (!(labels[k] == labels[k - 1])) changes.push_back(k);
+  for (size_t i = 0; i + o.flicker_changes <= changes.size();) {
+    const size_t j = i + o.flicker_changes - 1;
+    if (s.frames[changes[j]].t_s - s.frames[changes[i]].t_s <= o.flicker_window_s) {
+      size_t last = j;
+      while (last + 1 < changes.size() && s.frames[changes[last + 1]].t_s - s.frames[changes[last]].t_s <= o.flicker_window_s / (o.flicker_changes - 1))
+        ++last;
+      std::snprintf(note, sizeof(note), "%zu label changes in %.2f s", last - i + 1,
+                    s.frames[changes[last]].t_s - s.frames[changes[i]].t_s);
+      items.push_back({ReviewKind::kLabelFlicker, {s.frames[changes[i] - 1].index, s.frames[changes[last]].index + 1}, note});
+      i = last + 1;
+    } else {
+      ++i;
+    }
+  }
+  // Turn runs with little measured rotation.
+  const double fps = s.source.fps > 0 ? s.source.fps : 30.0;
+  const double turn_thr = s.motion.TurnThresholdRadPerSecond(fps);
+  for (size_t k = 0; k < n;) {
+    const motion::Angular a = labels[k].angular;
+    size_t e = k;
+    while (e < n && labels[e].angular == a) ++e;
+    if (a != motion::Angular::kStraight && static_cast<int64_t>(e - k) >= o.min_turn_frames) {
+      double sum = 0;
+      for (size_t m = k; m < e; ++m) sum += std::abs(s.frames[m].signals.w_raw);
+      const double mean = sum / (e - k);
+      if (mean < o.turn_rotation_fraction * turn_thr) {
+        std::snprintf(note, sizeof(note), "turn label, mean |w| %.2f rad/s (threshold %.2f)", mean, turn_thr);
+        items.push_back({ReviewKind::kTurnWithoutRotation, {s.frames[k].index, s.frames[e - 1].index + 1}, note});
+      }
+    }
+    k = e;
+  }
+  std::sort(items.begin(), items.end(),
+            [](const ReviewItem& a, const ReviewItem& b) { return a.range.begin < b.range.begin; });
+  return items;
+}
+
+}  // namespace egonav::ui

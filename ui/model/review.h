@@ -1,0 +1,51 @@
+// What the review panel shows: label statistics and a queue of spans a person
+// should look at, found from the session alone (no video needed).
+//
+//   ReviewStats stats = ComputeReviewStats(session, labels);
+//   for (const ReviewItem& item : FindReviewItems(session, labels, {})) jump_to(item.range.begin);
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/dataset/session.h"
+
+namespace egonav::ui {
+
+struct ReviewStats {
+  std::array<int64_t, motion::kNumActions> action_frames{};  // final labels, by Action::Index
+  std::array<double, 5> status_seconds{};                     // by vo::FrameStatus, seconds
+  int64_t corrected_frames = 0;                               // frames whose final label is manual
+};
+
+enum class ReviewKind {
+  kVoFailure,            // a run of frames where VO failed
+  kLabelFlicker,         // final label changes too often in a short window
+  kTurnWithoutRotation,  // a turn label where the camera barely rotated
+};
+const char* ToString(ReviewKind kind);
+
+struct ReviewItem {
+  ReviewKind kind;
+  dataset::FrameRange range;  // source frame indices
+  std::string note;           // one line for the queue ("VO failed for 0.8 s")
+};
+
+struct ReviewOptions {
+  int64_t min_failure_frames = 3;   // shorter VO failures are not listed
+  double flicker_window_s = 1.0;    // window for counting label changes, seconds
+  int flicker_changes = 3;          // this many changes within the window = flicker
+  // A turn run whose mean |w_raw| stays below this fraction of the turn
+  // threshold is "turn without rotation".
+  double turn_rotation_fraction = 0.5;
+  int64_t min_turn_frames = 6;      // shorter turn runs are ignored
+};
+
+// `labels` are the final labels aligned with session.frames (Session::FinalActions).
+ReviewStats ComputeReviewStats(const dataset::Session& session, const std::vector<motion::Action>& labels);
+// Items sorted by start frame.
+std::vector<ReviewItem> FindReviewItems(const dataset::Session& session, const std::vector<motion::Action>& labels,
+                                        const ReviewOptions& options);
+
+}  // namespace egonav::ui

@@ -1,0 +1,150 @@
+#include "ui/plot/time_plot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <imgui.h>
+
+namespace egonav::ui {
+
+std::vector<ColumnEnvelope> DecimateMinMax(const float* y, size_t n, double x_begin, double x_end,
+                                           int columns) {
+  std::vector<ColumnEnvelope> out(std::max(columns, 0));
+  if (columns <= 0 || n == 0 || x_end <= x_begin) return out;
+  const double per_column = (x_end - x_begin) / columns;
+  for (int c = 0; c < columns; ++c) {
+    // Frames k with x_begin + c*pc <= k < x_begin + (c+1)*pc.
+    const double lo_x = x_begin + c * per_column, hi_x = lo_x + per_column;
+    int64_t k0 = static_cast<int64_t>(std::ceil(lo_x)), k1 = static_cast<int64_t>(std::ceil(hi_x));
+    k0 = std::max<int64_t>(k0, 0);
+    k1 = std::min<int64_t>(k1, static_cast<int64_t>(n));
+    if (k0 >= k1) continue;
+    ColumnEnvelope& e = out[c];
+    e.valid = true;
+    e.first = y[k0];
+    e.last = y[k1 - 1];
+    e.lo = e.hi = y[k0];
+    for (int64_t k = k0 + 1; k < k1; ++k) {
+      e.lo = std::min(e.lo, y[k]);
+      e.hi = std::max(e.hi, y[k]);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+float ClampY(float y, float y0, float y1) { return std::clamp(y, y0, y1); }
+
+void DrawSeries(ImDrawList* dl, const PlotSeries& s, const TimeAxis& axis, const PlotResult& r,
+                const PlotOptions& o) {
+  const float width = r.x1 - r.x0;
+  const int columns = std::max(1, static_cast<int>(width));
+  const double frames_per_px = axis.span() / columns;
+  if (frames_per_px > 1.0) {
+    // Envelope: vertical min-max bar per column, joined to the neighbour.
+    auto env = DecimateMinMax(s.y, s.size, axis.begin, axis.end, columns);
+    bool have_prev = false;
+    ImVec2 prev;
+    for (int c = 0; c < columns; ++c) {
+      const ColumnEnvelope& e = env[c];
+      if (!e.valid) {
+        have_prev = false;
+        continue;
+      }
+      const float x = r.x0 + c;
+      const ImVec2 first(x, ClampY(r.YToPixel(e.first, o), r.y0, r.y1));
+      if (have_prev) dl->AddLine(prev, first, s.color, s.thickness_px);
+      const float ylo = ClampY(r.YToPixel(e.lo, o), r.y0, r.y1), yhi = ClampY(r.YToPixel(e.hi, o), r.y0, r.y1);
+      dl->AddLine(ImVec2(x, ylo), ImVec2(x, yhi - 1.0f), s.color, s.thickness_px);
+      prev = ImVec2(x, ClampY(r.YToPixel(e.last, o), r.y0, r.y1));
+      have_prev = true;
+    }
+    return;
+  }
+  const int64_t k0 = std::max<int64_t>(0, static_cast<int64_t>(std::floor(axis.begin)));
+  const int64_t k1 = std::min<int64_t>(static_cast<int64_t>(s.size), static_cast<int64_t>(std::ceil(axis.end)) + 1);
+  std::vector<ImVec2> points;
+  points.reserve(std::max<int64_t>(0, k1 - k0));
+  for (int64_t k = k0; k < k1; ++k)
+    points.emplace_back(axis.ToPixel(k, r.x0, width), ClampY(r.YToPixel(s.y[k], o), r.y0, r.y1));
+  if (points.size() >= 2) dl->AddPolyline(points.data(), static_cast<int>(points.size()), s.color, 0, s.thickness_px);
+}
+
+}  // namespace
+
+PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<const PlotSeries> series,
+                    std::span<const PlotLine> lines, const PlotOptions& o) {
+  PlotResult r;
+  ImGui::PushID(id);
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const float label_w = 70.0f;  // room for the y range labels; equals the timeline's lane labels so x lines up
+  const float width = std::max(ImGui::GetContentRegionAvail().x, label_w + 10);
+  const ImVec2 size(width, o.height_px);
+  ImGui::InvisibleButton("##plot", size, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                                             ImGuiButtonFlags_MouseButtonMiddle);
+  r.x0 = origin.x + label_w;
+  r.y0 = origin.y + 2;
+  r.x1 = origin.x + size.x;
+  r.y1 = origin.y + size.y - 2;
+  r.hovered = ImGui::IsItemHovered();
+  const float plot_w = r.x1 - r.x0;
+
+  ImGuiIO& io = ImGui::GetIO();
+  if (r.hovered && io.MouseWheel != 0) {
+    axis.Zoom(axis.FromPixel(io.MousePos.x, r.x0, plot_w), std::pow(0.8, io.MouseWheel));
+  }
+  if (ImGui::IsItemActive() && (ImGui::IsMouseDragging(ImGuiMouseButton_Right) ||
+                                ImGui::IsMouseDragging(ImGuiMouseButton_Middle))) {
+    axis.Pan(-io.MouseDelta.x / plot_w * axis.span());
+  }
+  if (ImGui::IsItemActive() && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+    const double f = axis.FromPixel(io.MousePos.x, r.x0, plot_w);
+    const int64_t k = std::clamp<int64_t>(static_cast<int64_t>(std::floor(f)), 0,
+                                          static_cast<int64_t>(axis.limit_end) - 1);
+    if (k != cursor) {
+      cursor = k;
+      r.cursor_moved = true;
+    }
+  }
+
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->AddRectFilled(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1), IM_COL32(22, 24, 28, 255));
+  dl->PushClipRect(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1), true);
+  // Zero line and thresholds under the data.
+  if (o.y_min < 0 && o.y_max > 0) {
+    const float yz = r.YToPixel(0, o);
+    dl->AddLine(ImVec2(r.x0, yz), ImVec2(r.x1, yz), IM_COL32(70, 70, 80, 255));
+  }
+  for (const PlotLine& line : lines) {
+    const float y = std::floor(r.YToPixel(line.y, o));  // AddLine adds the half-pixel itself
+    dl->AddLine(ImVec2(r.x0, y), ImVec2(r.x1, y), line.color, 1.0f);
+  }
+  for (const PlotSeries& s : series)
+    if (s.y && s.size) DrawSeries(dl, s, axis, r, o);
+  const float xc = std::floor(axis.ToPixel(cursor + 0.5, r.x0, plot_w));
+  dl->AddLine(ImVec2(xc, r.y0), ImVec2(xc, r.y1), IM_COL32(255, 255, 255, 200), 1.0f);
+  dl->PopClipRect();
+
+  // Range labels and legend (legend top-left inside the plot).
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.2g%s", o.y_max, o.y_unit.c_str());
+  dl->AddText(ImVec2(origin.x, r.y0), IM_COL32(160, 160, 170, 255), buf);
+  std::snprintf(buf, sizeof(buf), "%.2g", o.y_min);
+  dl->AddText(ImVec2(origin.x, r.y1 - ImGui::GetFontSize()), IM_COL32(160, 160, 170, 255), buf);
+  float lx = r.x0 + 6;
+  const float ly = r.y0 + 3, fs = ImGui::GetFontSize();
+  auto legend = [&](const std::string& label, uint32_t color) {
+    if (label.empty()) return;
+    dl->AddRectFilled(ImVec2(lx, ly + fs * 0.3f), ImVec2(lx + 8, ly + fs * 0.3f + 8), color);
+    dl->AddText(ImVec2(lx + 11, ly), IM_COL32(200, 200, 210, 255), label.c_str());
+    lx += 11 + ImGui::CalcTextSize(label.c_str()).x + 10;
+  };
+  for (const PlotSeries& s : series) legend(s.label, s.color);
+  for (const PlotLine& l : lines) legend(l.label, l.color);
+  ImGui::PopID();
+  return r;
+}
+
+}  // namespace egonav::ui

@@ -1,0 +1,144 @@
+#include "ui/timeline/timeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <imgui.h>
+
+#include "ui/app/app_state.h"
+#include "ui/gfx/palette.h"
+
+namespace egonav::ui {
+
+Timeline::Timeline() : lanes_(MakeDefaultLanes()) {}
+
+TimelineLayout Timeline::Draw(AppState& app) {
+  TimelineLayout layout;
+  if (!app.doc) return layout;
+  const float label_w = 70.0f, ruler_h = 16.0f;
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const float width = std::max(ImGui::GetContentRegionAvail().x, label_w + 20);
+  float height = ruler_h;
+  for (const auto& lane : lanes_) height += lane->Height() + 2;
+  ImGui::InvisibleButton("##timeline", ImVec2(width, height),
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                             ImGuiButtonFlags_MouseButtonMiddle);
+  const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
+  layout.x0 = origin.x + label_w;
+  layout.x1 = origin.x + width;
+  const float w = layout.x1 - layout.x0;
+  TimeAxis& axis = app.view.axis;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+
+  // Ruler with second ticks.
+  dl->AddRectFilled(ImVec2(layout.x0, origin.y), ImVec2(layout.x1, origin.y + ruler_h), IM_COL32(35, 37, 42, 255));
+  const double fps = app.fps();
+  const double px_per_s = w / (axis.span() / fps);
+  double tick_s = 1;
+  for (double cand : {1.0, 2.0, 5.0, 10.0, 30.0, 60.0, 120.0, 300.0})
+    if (cand * px_per_s >= 60) {
+      tick_s = cand;
+      break;
+    }
+  const double t_begin = axis.begin / fps, t_end = axis.end / fps;
+  char buf[64];
+  for (double t = std::ceil(t_begin / tick_s) * tick_s; t < t_end; t += tick_s) {
+    const float x = axis.ToPixel(t * fps, layout.x0, w);
+    dl->AddLine(ImVec2(x, origin.y + ruler_h - 5), ImVec2(x, origin.y + ruler_h), IM_COL32(150, 150, 160, 255));
+    std::snprintf(buf, sizeof(buf), "%d:%02d", static_cast<int>(t) / 60, static_cast<int>(t) % 60);
+    dl->AddText(ImVec2(x + 2, origin.y), IM_COL32(150, 150, 160, 255), buf);
+  }
+
+  float y = origin.y + ruler_h + 1;
+  const auto n = static_cast<int64_t>(app.derived.labels.size());
+  int hovered_lane = -1;
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  for (size_t i = 0; i < lanes_.size(); ++i) {
+    const LaneRect r{layout.x0, y, layout.x1, y + lanes_[i]->Height()};
+    layout.lanes.push_back(r);
+    dl->AddRectFilled(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1), IM_COL32(28, 29, 33, 255));
+    dl->AddText(ImVec2(origin.x + 2, r.y0 + (r.y1 - r.y0 - ImGui::GetFontSize()) / 2), IM_COL32(190, 190, 200, 255),
+                lanes_[i]->Name());
+    lanes_[i]->Draw(dl, r, axis, app);
+    if (mouse.y >= r.y0 && mouse.y < r.y1) hovered_lane = static_cast<int>(i);
+    y = r.y1 + 2;
+  }
+
+  // Selection and cursor over the lanes.
+  const int64_t first = app.first_frame();
+  if (app.view.selection) {
+    const float xa = axis.ToPixel(static_cast<double>(app.view.selection->begin - first), layout.x0, w);
+    const float xb = axis.ToPixel(static_cast<double>(app.view.selection->end - first), layout.x0, w);
+    dl->AddRectFilled(ImVec2(xa, origin.y), ImVec2(xb, origin.y + height), IM_COL32(255, 255, 255, 40));
+    dl->AddRect(ImVec2(xa, origin.y), ImVec2(xb, origin.y + height), IM_COL32(255, 255, 255, 160));
+  }
+  const int64_t cur = app.Position(app.view.frame);
+  const float xc = std::floor(axis.ToPixel(cur + 0.5, layout.x0, w));
+  dl->AddLine(ImVec2(xc, origin.y), ImVec2(xc, origin.y + height), IM_COL32(255, 255, 255, 230), 1.0f);
+
+  // Mouse.
+  ImGuiIO& io = ImGui::GetIO();
+  auto pos_at_mouse = [&] {
+    return std::clamp<int64_t>(static_cast<int64_t>(std::floor(axis.FromPixel(mouse.x, layout.x0, w))), 0,
+                               std::max<int64_t>(0, n - 1));
+  };
+  if (hovered && io.MouseWheel != 0) axis.Zoom(axis.FromPixel(mouse.x, layout.x0, w), std::pow(0.8, io.MouseWheel));
+  if (active && (ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle)))
+    axis.Pan(-io.MouseDelta.x / w * axis.span());
+
+  const bool on_paintable = hovered_lane >= 0 && lanes_[hovered_lane]->paintable();
+  if (ImGui::IsItemActivated() && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && mouse.x >= layout.x0) {
+    const int64_t p = pos_at_mouse();
+    if (app.view.tool == Tool::kPaint && on_paintable && !io.KeyShift) {
+      app.doc->undo.BeginGroup("paint " + motion::ToString(motion::Action::FromIndex(app.view.paint_action)));
+      stroke_open_ = true;
+      stroke_last_pos_ = p;
+      app.PaintFrames({first + p, first + p + 1}, app.view.paint_action);
+    } else if ((app.view.tool == Tool::kSelect || io.KeyShift) && hovered_lane >= 0) {
+      select_anchor_ = p;
+      app.view.selection = dataset::FrameRange{first + p, first + p + 1};
+    } else {
+      app.view.selection.reset();
+      select_anchor_ = -1;
+    }
+  }
+  if (active && ImGui::IsMouseDown(ImGuiMouseButton_Left) && mouse.x >= layout.x0) {
+    const int64_t p = pos_at_mouse();
+    if (stroke_open_) {
+      if (p != stroke_last_pos_) {
+        // Paint every frame between the last and this mouse position: fast
+        // strokes leave no gaps.
+        const int64_t a = std::min(p, stroke_last_pos_), b = std::max(p, stroke_last_pos_);
+        app.PaintFrames({first + a, first + b + 1}, app.view.paint_action);
+        stroke_last_pos_ = p;
+      }
+    } else if (select_anchor_ >= 0) {
+      app.view.selection = dataset::FrameRange{first + std::min(p, select_anchor_), first + std::max(p, select_anchor_) + 1};
+    }
+    if (!stroke_open_ && select_anchor_ < 0) app.SetFrame(first + p);
+  }
+  if (stroke_open_ && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+    app.doc->undo.EndGroup();
+    stroke_open_ = false;
+  }
+  if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) select_anchor_ = -1;
+
+  // Legend: the nine actions in their numpad layout order.
+  ImGui::Dummy(ImVec2(0, 2));
+  for (int i = 0; i < motion::kNumActions; ++i) {
+    uint8_t r, g, b;
+    ColorToRgb(ActionColor(i), r, g, b);
+    ImGui::ColorButton(("##a" + std::to_string(i)).c_str(), ImVec4(r / 255.f, g / 255.f, b / 255.f, 1),
+                       ImGuiColorEditFlags_NoTooltip, ImVec2(12, 12));
+    ImGui::SameLine(0, 3);
+    const bool brush = app.view.paint_action == i;
+    ImGui::TextColored(brush ? ImVec4(1, 1, 0.4f, 1) : ImVec4(0.8f, 0.8f, 0.85f, 1), "%s",
+                       motion::ToString(motion::Action::FromIndex(i)).c_str());
+    if (ImGui::IsItemClicked()) app.view.paint_action = i;
+    if (i + 1 < motion::kNumActions) ImGui::SameLine(0, 10);
+  }
+  return layout;
+}
+
+}  // namespace egonav::ui

@@ -1,0 +1,36 @@
+// The action strip: a ruler and the lanes over the shared TimeAxis, the
+// cursor, the selection, and mouse editing.
+//
+// Mouse: left click/drag on the ruler scrubs; on a paintable lane, the Paint
+// tool paints the brush action (one undo entry per stroke), the Select tool
+// (or Shift) selects a range, the Scrub tool scrubs; wheel zooms, right or
+// middle drag pans.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "ui/timeline/lanes.h"
+
+namespace egonav::ui {
+
+struct TimelineLayout {
+  float x0 = 0, x1 = 0;          // lane area, screen pixels
+  std::vector<LaneRect> lanes;   // per lane, in order
+};
+
+class Timeline {
+ public:
+  Timeline();
+  // Draws at the ImGui cursor, full width; returns where things were drawn.
+  TimelineLayout Draw(AppState& app);
+  const std::vector<std::unique_ptr<TimelineLane>>& lanes() const { return lanes_; }
+
+ private:
+  std::vector<std::unique_ptr<TimelineLane>> lanes_;
+  bool stroke_open_ = false;
+  int64_t stroke_last_pos_ = -1;
+  int64_t select_anchor_ = -1;
+};
+
+}  // namespace egonav::ui
