@@ -30,6 +30,7 @@ nlohmann::json ToJson(const ExtractorOptions& o) {
           {"orb_scale_factor", o.orb_scale_factor},
           {"orb_levels", o.orb_levels},
           {"orb_fast_threshold", o.orb_fast_threshold},
+          {"orb_spread", o.orb_spread},
           {"sift_contrast_threshold", o.sift_contrast_threshold},
           {"sift_edge_threshold", o.sift_edge_threshold}};
 }
@@ -46,6 +47,7 @@ ExtractorOptions ExtractorOptionsFromJson(const nlohmann::json& j, const std::st
   f.Optional("orb_scale_factor", o.orb_scale_factor);
   f.Optional("orb_levels", o.orb_levels);
   f.Optional("orb_fast_threshold", o.orb_fast_threshold);
+  f.Optional("orb_spread", o.orb_spread);
   f.Optional("sift_contrast_threshold", o.sift_contrast_threshold);
   f.Optional("sift_edge_threshold", o.sift_edge_threshold);
   f.RejectUnknown();

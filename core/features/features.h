@@ -62,6 +62,7 @@ struct ExtractorOptions {
   float orb_scale_factor = 1.2f;  // pyramid decimation ratio
   int orb_levels = 8;             // pyramid levels
   int orb_fast_threshold = 12;    // FAST threshold, grey levels
+  bool orb_spread = true;         // keep the strongest corners per grid cell so they cover the image
   // SIFT
   double sift_contrast_threshold = 0.04;  // DoG contrast threshold (OpenCV default)
   double sift_edge_threshold = 10;        // edge rejection ratio

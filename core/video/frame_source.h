@@ -19,7 +19,10 @@ namespace egonav::video {
 
 struct VideoFrame {
   int64_t index = 0;  // 0-based frame index in the source
-  double t_s = 0;     // presentation timestamp in seconds (from the container; VFR-safe)
+  // Presentation timestamp in seconds (from the container; VFR-safe). OpenCV
+  // 4.6 reports none for the last few frames drained from the decoder at the
+  // end of a video: those continue at the last frame interval.
+  double t_s = 0;
   cv::Mat image;      // BGR 8-bit (or gray if requested), rotation applied, resized if requested
 };
 

@@ -8,7 +8,12 @@
 // A keyframe interval that never reaches the parallax threshold within
 // `max_keyframe_gap_s` is labelled pure rotation or stationary instead of
 // inventing a translation. Poses are chained from the per-frame motions; the
-// trajectory has no metric scale (one unit per second of valid translation).
+// trajectory has no metric scale: world_from_cam translation advances one
+// unit per second along every valid translation direction (as if walking at a
+// constant speed of 1) and stands still where no direction is known.
+// Rotations are chained from the per-frame rotations; a failed frame holds
+// the previous pose. Only the keyframe's and the current frame's features are
+// kept, so memory does not grow with the video (results are small structs).
 //
 //   VisualOdometry vo(options, camera, *extractor, *matcher);
 //   while (auto frame = source->Next()) vo.AddFrame(frame->index, frame->t_s, gray);
@@ -40,6 +45,13 @@ struct VoOptions {
   int min_matches = 25;                  // fewer matches to the keyframe: frame failed
   int min_inliers = 15;                  // fewer inliers: model rejected
   double rotation_threshold_px = 2.0;    // inlier threshold of the rotation-only fit, pixels
+  // Forward/backward sign of t: fraction of triangulated E inliers that must
+  // prefer t over -t; below it the interval gets no translation direction.
+  double min_sign_support = 0.7;
+  // Below this support, a direction pointing against the previous interval's
+  // (more than 90 degrees apart, intervals less than 2 * max_keyframe_gap_s
+  // apart) is flipped to agree with it: people rarely reverse in a blink.
+  double sign_prior_support = 0.9;
 
   void Check() const;  // throws Error naming the field
 };
@@ -58,6 +70,13 @@ class VisualOdometry {
   void AddFrame(int64_t index, double t_s, const cv::Mat& gray);
   // Frames whose results are final so far (the open keyframe interval is pending).
   size_t FinalizedCount() const;
+
+  // Seconds spent so far in each stage, for benchmarks.
+  struct Timings {
+    double extract_s = 0, match_s = 0, geometry_s = 0;
+    int64_t frames = 0;
+  };
+  const Timings& GetTimings() const;
   // Closes the open interval and returns one result per frame, in order.
   std::vector<VoFrame> Finish();
 

@@ -37,6 +37,9 @@ void VoOptions::Check() const {
   if (min_matches < 5) fail("min_matches", "must be >= 5 (the essential matrix needs 5)");
   if (min_inliers < 5) fail("min_inliers", "must be >= 5");
   if (!(rotation_threshold_px > 0)) fail("rotation_threshold_px", "must be > 0 pixels");
+  if (!(min_sign_support >= 0.5 && min_sign_support <= 1)) fail("min_sign_support", "must be in [0.5, 1]");
+  if (!(sign_prior_support >= min_sign_support && sign_prior_support <= 1))
+    fail("sign_prior_support", "must be in [min_sign_support, 1]");
 }
 
 nlohmann::json ToJson(const VoOptions& o) {
@@ -50,7 +53,9 @@ nlohmann::json ToJson(const VoOptions& o) {
           {"pure_rotation_min_deg", o.pure_rotation_min_deg},
           {"min_matches", o.min_matches},
           {"min_inliers", o.min_inliers},
-          {"rotation_threshold_px", o.rotation_threshold_px}};
+          {"rotation_threshold_px", o.rotation_threshold_px},
+          {"min_sign_support", o.min_sign_support},
+          {"sign_prior_support", o.sign_prior_support}};
 }
 
 VoOptions VoOptionsFromJson(const nlohmann::json& j, const std::string& where) {
@@ -67,6 +72,8 @@ VoOptions VoOptionsFromJson(const nlohmann::json& j, const std::string& where) {
   f.Optional("min_matches", o.min_matches);
   f.Optional("min_inliers", o.min_inliers);
   f.Optional("rotation_threshold_px", o.rotation_threshold_px);
+  f.Optional("min_sign_support", o.min_sign_support);
+  f.Optional("sign_prior_support", o.sign_prior_support);
   f.RejectUnknown();
   o.Check();
   return o;

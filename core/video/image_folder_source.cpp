@@ -1,0 +1,161 @@
+#include "core/video/image_folder_source.h"
+
+#include <algorithm>
+#include <charconv>
+#include <fstream>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/util/error.h"
+#include "core/video/frame_convert.h"
+
+namespace egonav::video::detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool IsImageFile(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" ||
+         ext == ".tiff" || ext == ".webp";
+}
+
+// "1341847980.722988" -> seconds; nullopt unless the whole stem is a decimal number with a point.
+std::optional<double> TimestampName(const std::string& stem) {
+  if (stem.find('.') == std::string::npos) return std::nullopt;
+  double value = 0;
+  auto [end, ec] = std::from_chars(stem.data(), stem.data() + stem.size(), value);
+  if (ec != std::errc() || end != stem.data() + stem.size()) return std::nullopt;
+  return value;
+}
+
+// The last run of digits in the name ("frame_000123" -> 123); -1 if none.
+long long NumberInName(const std::string& stem) {
+  size_t end = stem.find_last_of("0123456789");
+  if (end == std::string::npos) return -1;
+  size_t begin = end;
+  while (begin > 0 && std::isdigit(static_cast<unsigned char>(stem[begin - 1]))) --begin;
+  return std::stoll(stem.substr(begin, std::min<size_t>(end - begin + 1, 18)));
+}
+
+std::vector<FolderEntry> ReadRgbTxt(const fs::path& dir) {
+  fs::path list = dir / "rgb.txt";
+  std::ifstream in(list);
+  if (!in) throw Error("video", list.string(), "cannot be read");
+  std::vector<FolderEntry> entries;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    FolderEntry e;
+    std::string name;
+    if (!(fields >> e.t_s >> name))
+      throw Error("video", list.string() + ":" + std::to_string(line_no), "expected \"timestamp file\"");
+    e.file = dir / name;
+    entries.push_back(std::move(e));
+  }
+  std::stable_sort(entries.begin(), entries.end(),
+                   [](const FolderEntry& a, const FolderEntry& b) { return a.t_s < b.t_s; });
+  return entries;
+}
+
+class ImageFolderSource : public FrameSource {
+ public:
+  ImageFolderSource(const fs::path& dir, const VideoReadOptions& options, double folder_fps)
+      : options_(options), entries_(ListImageFolder(dir, folder_fps)) {
+    cv::Mat first = cv::imread(entries_.front().file.string(), cv::IMREAD_COLOR);
+    if (first.empty()) throw Error("video", entries_.front().file.string(), "is not a readable image");
+    size_ = first.size();
+    delivered_ = DeliveredSize(size_.width, size_.height, 0, options_.resize_width_px);
+    info_.path = dir.string();
+    info_.is_image_folder = true;
+    info_.source_width = size_.width;
+    info_.source_height = size_.height;
+    info_.width = delivered_.width;
+    info_.height = delivered_.height;
+    info_.frame_count_hint = static_cast<int64_t>(entries_.size());
+    double span = entries_.back().t_s - entries_.front().t_s;
+    info_.nominal_fps = entries_.size() > 1 && span > 0 ? (entries_.size() - 1) / span : folder_fps;
+    info_.codec = "images";
+  }
+
+  const VideoInfo& Info() const override { return info_; }
+
+  std::optional<VideoFrame> Next() override {
+    if (next_ >= entries_.size() || !warning_.empty()) return std::nullopt;
+    const FolderEntry& e = entries_[next_];
+    cv::Mat image = cv::imread(e.file.string(), options_.grayscale ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+    if (image.empty() || image.size() != size_) {
+      warning_ = "stopped at frame " + std::to_string(next_) + ": " + e.file.string() +
+                 (image.empty() ? " is not a readable image" : " has a different size than the first image");
+      return std::nullopt;
+    }
+    VideoFrame frame;
+    frame.index = static_cast<int64_t>(next_++);
+    frame.t_s = e.t_s;
+    frame.image = ConvertFrame(image, 0, delivered_, options_);
+    return frame;
+  }
+
+  bool Seek(int64_t index) override {
+    if (index < 0 || index >= static_cast<int64_t>(entries_.size())) return false;
+    next_ = static_cast<size_t>(index);
+    return true;
+  }
+
+  std::string EndWarning() const override { return warning_; }
+
+ private:
+  VideoReadOptions options_;
+  std::vector<FolderEntry> entries_;
+  VideoInfo info_;
+  cv::Size size_, delivered_;
+  size_t next_ = 0;
+  std::string warning_;
+};
+
+}  // namespace
+
+std::vector<FolderEntry> ListImageFolder(const fs::path& dir, double folder_fps) {
+  if (fs::exists(dir / "rgb.txt")) {
+    auto entries = ReadRgbTxt(dir);
+    if (entries.empty()) throw Error("video", (dir / "rgb.txt").string(), "lists no image");
+    return entries;
+  }
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& item : fs::directory_iterator(dir, ec))
+    if (item.is_regular_file() && IsImageFile(item.path())) files.push_back(item.path());
+  if (ec) throw Error("video", dir.string(), "cannot be listed: " + ec.message());
+  if (files.empty())
+    throw Error("video", dir.string(), "is a folder without images (png, jpg, bmp, tif, webp) or rgb.txt");
+
+  std::vector<FolderEntry> entries;
+  bool all_timestamps = true;
+  for (const auto& f : files) {
+    auto t = TimestampName(f.stem().string());
+    if (!t) all_timestamps = false;
+    entries.push_back({f, t.value_or(0)});
+  }
+  if (all_timestamps) {
+    std::sort(entries.begin(), entries.end(), [](const FolderEntry& a, const FolderEntry& b) { return a.t_s < b.t_s; });
+    return entries;
+  }
+  if (!(folder_fps > 0)) throw Error("video", dir.string(), "numbered images need a frame rate > 0");
+  std::sort(entries.begin(), entries.end(), [](const FolderEntry& a, const FolderEntry& b) {
+    long long na = NumberInName(a.file.stem().string()), nb = NumberInName(b.file.stem().string());
+    return na != nb ? na < nb : a.file.filename() < b.file.filename();
+  });
+  for (size_t i = 0; i < entries.size(); ++i) entries[i].t_s = static_cast<double>(i) / folder_fps;
+  return entries;
+}
+
+std::unique_ptr<FrameSource> OpenImageFolder(const fs::path& dir, const VideoReadOptions& options, double folder_fps) {
+  return std::make_unique<ImageFolderSource>(dir, options, folder_fps);
+}
+
+}  // namespace egonav::video::detail

@@ -1,0 +1,176 @@
+#include "core/vo/two_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+namespace egonav::vo {
+namespace {
+
+std::vector<cv::Point2d> Undistort(const geometry::CameraIntrinsics& cam, const std::vector<cv::Point2f>& px) {
+  std::vector<cv::Point2d> out(px.begin(), px.end());
+  if (cam.distortion.empty() || px.empty()) return out;
+  cv::Mat K = (cv::Mat_<double>(3, 3) << cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
+  cv::undistortPoints(std::vector<cv::Point2d>(out), out, K, cam.distortion, cv::noArray(), K);
+  return out;
+}
+
+// Rotation R minimising sum |b1 - R b0|^2 over the given pairs (Kabsch).
+Eigen::Matrix3d Kabsch(const Correspondences& c, const std::vector<int>& ids) {
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (int i : ids) H += c.bearing1[i] * c.bearing0[i].transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
+  return svd.matrixU() * D * svd.matrixV().transpose();
+}
+
+// Reprojection error in image 1 of b0 rotated by R; infinity behind the camera.
+double RotatedError(const Correspondences& c, const geometry::CameraIntrinsics& cam, const Eigen::Matrix3d& R,
+                    size_t i) {
+  Eigen::Vector3d p = R * c.bearing0[i];
+  if (p.z() <= 1e-9) return std::numeric_limits<double>::infinity();
+  double u = cam.fx * p.x() / p.z() + cam.cx, v = cam.fy * p.y() / p.z() + cam.cy;
+  return std::hypot(u - c.px1[i].x, v - c.px1[i].y);
+}
+
+int Score(const Correspondences& c, const geometry::CameraIntrinsics& cam, const Eigen::Matrix3d& R,
+          double threshold_px, std::vector<uint8_t>* inlier) {
+  int n = 0;
+  for (size_t i = 0; i < c.size(); ++i) {
+    bool in = RotatedError(c, cam, R, i) < threshold_px;
+    if (inlier) (*inlier)[i] = in;
+    n += in;
+  }
+  return n;
+}
+
+}  // namespace
+
+Correspondences MakeCorrespondences(const geometry::CameraIntrinsics& camera0,
+                                    const geometry::CameraIntrinsics& camera1, const features::Features& f0,
+                                    const features::Features& f1, const std::vector<features::Match>& matches) {
+  std::vector<cv::Point2f> raw0, raw1;
+  for (const features::Match& m : matches) {
+    raw0.push_back(f0.keypoints_px[m.index0]);
+    raw1.push_back(f1.keypoints_px[m.index1]);
+  }
+  Correspondences c;
+  c.px0 = Undistort(camera0, raw0);
+  c.px1 = Undistort(camera1, raw1);
+  auto lift = [](const geometry::CameraIntrinsics& cam, const cv::Point2d& p, cv::Point2d* n, Eigen::Vector3d* b) {
+    *n = {(p.x - cam.cx) / cam.fx, (p.y - cam.cy) / cam.fy};
+    *b = Eigen::Vector3d(n->x, n->y, 1.0).normalized();
+  };
+  c.normalized0.resize(c.size());
+  c.normalized1.resize(c.size());
+  c.bearing0.resize(c.size());
+  c.bearing1.resize(c.size());
+  for (size_t i = 0; i < c.size(); ++i) {
+    lift(camera0, c.px0[i], &c.normalized0[i], &c.bearing0[i]);
+    lift(camera1, c.px1[i], &c.normalized1[i], &c.bearing1[i]);
+  }
+  return c;
+}
+
+RotationFit FitRotation(const Correspondences& c, const geometry::CameraIntrinsics& camera1, double threshold_px,
+                        double confidence, int min_inliers, uint64_t seed) {
+  RotationFit fit;
+  const int n = static_cast<int>(c.size());
+  fit.inlier.assign(c.size(), 0);
+  if (n < 2) return fit;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> pick(0, n - 1);
+  constexpr int kMinIterations = 30, kMaxIterations = 500;
+  int best = -1, needed = kMaxIterations;
+  Eigen::Matrix3d best_R = Eigen::Matrix3d::Identity();
+  for (int it = 0; it < needed && it < kMaxIterations; ++it) {
+    int a = pick(rng), b = pick(rng);
+    if (a == b || c.bearing0[a].cross(c.bearing0[b]).norm() < 1e-3) continue;
+    Eigen::Matrix3d R = Kabsch(c, {a, b});
+    int score = Score(c, camera1, R, threshold_px, nullptr);
+    if (score > best) {
+      best = score;
+      best_R = R;
+      double w = static_cast<double>(score) / n;
+      double denom = std::log(std::max(1e-12, 1.0 - w * w));
+      needed = denom < 0 ? std::max(kMinIterations, static_cast<int>(std::ceil(std::log(1 - confidence) / denom)))
+                         : kMinIterations;
+    }
+  }
+  if (best < 2) return fit;
+  // Refine on the inliers; two rounds settle the inlier set.
+  Eigen::Matrix3d R = best_R;
+  for (int round = 0; round < 2; ++round) {
+    Score(c, camera1, R, threshold_px, &fit.inlier);
+    std::vector<int> ids;
+    for (int i = 0; i < n; ++i)
+      if (fit.inlier[i]) ids.push_back(i);
+    if (ids.size() < 2) break;
+    R = Kabsch(c, ids);
+  }
+  fit.inliers = Score(c, camera1, R, threshold_px, &fit.inlier);
+  fit.R1_from_0 = R;
+  fit.valid = fit.inliers >= min_inliers;
+  return fit;
+}
+
+double DerotatedParallaxPx(const Correspondences& c, const geometry::CameraIntrinsics& camera1,
+                           const Eigen::Matrix3d& R1_from_0) {
+  std::vector<double> e;
+  e.reserve(c.size());
+  for (size_t i = 0; i < c.size(); ++i) {
+    double d = RotatedError(c, camera1, R1_from_0, i);
+    if (std::isfinite(d)) e.push_back(d);
+  }
+  if (e.empty()) return 0;
+  auto mid = e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2);
+  std::nth_element(e.begin(), mid, e.end());
+  return *mid;
+}
+
+EssentialFit FitEssential(const Correspondences& c, double mean_focal_px, const EssentialOptions& options) {
+  EssentialFit fit;
+  fit.inlier.assign(c.size(), 0);
+  if (c.size() < 5 || !(mean_focal_px > 0)) return fit;
+  const cv::Mat I = cv::Mat::eye(3, 3, CV_64F);
+  int method = options.method == "magsac" ? cv::USAC_MAGSAC : cv::RANSAC;
+  cv::setRNGSeed(options.seed);
+  cv::Mat mask;
+  cv::Mat E = cv::findEssentialMat(c.normalized0, c.normalized1, I, method, options.confidence,
+                                   options.threshold_px / mean_focal_px, mask);
+  if (E.empty() || E.cols != 3 || mask.empty()) return fit;
+  for (int k = 0; k + 3 <= E.rows; k += 3) {
+    cv::Mat R, t, m = mask.clone(), points;
+    int good = cv::recoverPose(E.rowRange(k, k + 3), c.normalized0, c.normalized1, I, R, t,
+                               options.distance_thresh, m, points);
+    if (good <= fit.cheiral) continue;
+    fit.valid = true;
+    fit.cheiral = good;
+    cv::cv2eigen(R, fit.R1_from_0);
+    Eigen::Vector3d tv;
+    cv::cv2eigen(t, tv);
+    fit.t1_from_0 = tv.normalized();
+    // Points behind both cameras would lie in front of both for -t.
+    fit.cheiral_flipped = 0;
+    for (int i = 0; i < points.cols; ++i) {
+      if (!mask.at<uint8_t>(i)) continue;
+      double w = points.at<double>(3, i);
+      if (std::abs(w) < 1e-12) continue;
+      Eigen::Vector3d X(points.at<double>(0, i) / w, points.at<double>(1, i) / w, points.at<double>(2, i) / w);
+      double z1 = (fit.R1_from_0 * X + tv).z();
+      if (X.z() < 0 && z1 < 0) ++fit.cheiral_flipped;
+    }
+  }
+  for (size_t i = 0; i < c.size(); ++i) fit.inlier[i] = mask.at<uint8_t>(static_cast<int>(i)) != 0;
+  fit.inliers = cv::countNonZero(mask);
+  return fit;
+}
+
+}  // namespace egonav::vo

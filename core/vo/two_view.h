@@ -1,0 +1,79 @@
+// Two-view geometry used by VO and the relative-pose evaluation: a robust
+// rotation-only fit, the derotated parallax, and the essential matrix with
+// the cheirality check. Frames: optical (x right, y down, z forward);
+// R1_from_0 maps camera-0 coordinates to camera-1 coordinates (X1 = R X0 + t),
+// the convention of cv::recoverPose.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "core/features/features.h"
+#include "core/geometry/camera.h"
+
+namespace egonav::vo {
+
+// Matched keypoints as undistorted pixels and unit bearing vectors.
+struct Correspondences {
+  std::vector<cv::Point2d> px0, px1;          // undistorted pixels
+  std::vector<cv::Point2d> normalized0, normalized1;  // (x/z, y/z) on the z = 1 plane
+  std::vector<Eigen::Vector3d> bearing0, bearing1;    // unit rays
+  size_t size() const { return px0.size(); }
+};
+
+// `camera0`/`camera1` may differ (relative-pose pairs); VO passes the same one.
+Correspondences MakeCorrespondences(const geometry::CameraIntrinsics& camera0,
+                                    const geometry::CameraIntrinsics& camera1, const features::Features& f0,
+                                    const features::Features& f1, const std::vector<features::Match>& matches);
+
+struct RotationFit {
+  bool valid = false;  // at least `min_inliers` inliers
+  Eigen::Matrix3d R1_from_0 = Eigen::Matrix3d::Identity();
+  std::vector<uint8_t> inlier;  // per correspondence
+  int inliers = 0;
+};
+
+// RANSAC over 2-point Kabsch fits of bearing pairs (b1 = R b0), scored by the
+// reprojection error in image 1 (pixels, `threshold_px`), refined by Kabsch
+// on all inliers. Deterministic for a given `seed`.
+RotationFit FitRotation(const Correspondences& c, const geometry::CameraIntrinsics& camera1, double threshold_px,
+                        double confidence, int min_inliers, uint64_t seed);
+
+// Median over correspondences of |x1 - project(R1_from_0 * b0)| in pixels:
+// the image motion that rotation does not explain (0 for pure rotation).
+double DerotatedParallaxPx(const Correspondences& c, const geometry::CameraIntrinsics& camera1,
+                           const Eigen::Matrix3d& R1_from_0);
+
+struct EssentialOptions {
+  std::string method = "ransac";    // "ransac" | "magsac"
+  double threshold_px = 1.0;        // epipolar threshold, pixels (divided by the mean focal length)
+  double confidence = 0.99999;      // RANSAC success probability
+  double distance_thresh = 1e4;     // recoverPose distanceThresh (camera-0 depth, in baselines)
+  int seed = 0;                     // cv::setRNGSeed before the RANSAC call, for determinism
+};
+
+struct EssentialFit {
+  bool valid = false;  // an E was found and at least one point passed the cheirality check
+  Eigen::Matrix3d R1_from_0 = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t1_from_0 = Eigen::Vector3d::Zero();  // unit
+  std::vector<uint8_t> inlier;  // RANSAC inliers of E, per correspondence
+  int inliers = 0;              // RANSAC inliers
+  int cheiral = 0;              // inliers triangulated in front of both cameras (recoverPose count)
+  int cheiral_flipped = 0;      // inliers behind both cameras: they would support -t
+  // Fraction of triangulated inliers that prefer t over -t (1 = unambiguous).
+  double SignSupport() const {
+    return cheiral + cheiral_flipped > 0 ? static_cast<double>(cheiral) / (cheiral + cheiral_flipped) : 0.0;
+  }
+};
+
+// cv::findEssentialMat on normalized coordinates + cv::recoverPose with an
+// explicit distanceThresh (the default of 50 drops every point of a small
+// baseline). When OpenCV returns several E candidates, keeps the one with
+// most points passing the cheirality check.
+EssentialFit FitEssential(const Correspondences& c, double mean_focal_px, const EssentialOptions& options);
+
+}  // namespace egonav::vo

@@ -1,0 +1,288 @@
+#include "core/vo/visual_odometry.h"
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "core/geometry/rotation.h"
+#include "core/util/error.h"
+#include "core/vo/two_view.h"
+
+namespace egonav::vo {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+constexpr double kPi = 3.14159265358979323846;
+
+EssentialOptions EssentialOptionsOf(const VoOptions& o, int64_t seed) {
+  EssentialOptions e;
+  e.method = o.ransac_method;
+  e.threshold_px = o.ransac_threshold_px;
+  e.confidence = o.ransac_confidence;
+  e.distance_thresh = o.recover_pose_distance;
+  e.seed = static_cast<int>(seed & 0x7fffffff);
+  return e;
+}
+
+double MeanFocal(const geometry::CameraIntrinsics& c) { return 0.5 * (c.fx + c.fy); }
+
+// A frame inside the open keyframe interval.
+struct PendingFrame {
+  int64_t index = 0;
+  double t_s = 0;
+  Eigen::Matrix3d kf_from_cur = Eigen::Matrix3d::Identity();  // rotation of this camera in the keyframe's frame
+  FrameDiagnostics diagnostics;
+  bool is_start = false;  // the first frame of the video: no previous frame
+};
+
+}  // namespace
+
+struct VisualOdometry::Impl {
+  VoOptions options;
+  geometry::CameraIntrinsics camera;
+  features::FeatureExtractor& extractor;
+  features::FeatureMatcher& matcher;
+  Timings timings;
+  std::vector<VoFrame> done;
+
+  bool has_keyframe = false;
+  features::Features kf_features;
+  int64_t kf_index = -1;
+  double kf_t_s = 0;
+  Eigen::Matrix3d world_R_kf = Eigen::Matrix3d::Identity();
+  bool interval_high_parallax = false;  // the last frame had parallax but no usable E
+  std::vector<PendingFrame> pending;
+
+  bool any_frame = false;
+  Eigen::Isometry3d last_world_from_cam = Eigen::Isometry3d::Identity();
+  double last_t_s = 0;
+  std::optional<Eigen::Vector3d> prior_direction_world;  // of the last interval with a translation
+  double prior_t_s = 0;
+
+  Impl(const VoOptions& o, const geometry::CameraIntrinsics& cam, features::FeatureExtractor& e,
+       features::FeatureMatcher& m)
+      : options(o), camera(cam), extractor(e), matcher(m) {}
+
+  void Emit(VoFrame frame) {
+    last_world_from_cam = frame.world_from_cam;
+    last_t_s = frame.t_s;
+    done.push_back(std::move(frame));
+  }
+
+  void SetKeyframe(int64_t index, double t_s, features::Features features) {
+    kf_features = std::move(features);
+    kf_index = index;
+    kf_t_s = t_s;
+    world_R_kf = last_world_from_cam.rotation();
+    has_keyframe = true;
+    interval_high_parallax = false;
+  }
+
+  // Finalises the open interval: every pending frame gets `status`, its
+  // rotation from the previous frame and, with `direction_kf`, the interval's
+  // translation direction in its previous camera's frame.
+  void CloseInterval(FrameStatus status, const std::optional<Eigen::Vector3d>& direction_kf) {
+    Eigen::Matrix3d kf_from_prev = Eigen::Matrix3d::Identity();
+    for (const PendingFrame& p : pending) {
+      VoFrame f;
+      f.index = p.index;
+      f.t_s = p.t_s;
+      f.diagnostics = p.diagnostics;
+      f.diagnostics.status = status;
+      geometry::RelativeMotion& m = f.motion;
+      m.t_s = p.t_s;
+      m.rotation_valid = true;
+      m.stationary = status == FrameStatus::kStationary;
+      f.world_from_cam = last_world_from_cam;
+      if (!p.is_start) {
+        m.dt_s = p.t_s - last_t_s;
+        m.prev_R_curr = kf_from_prev.transpose() * p.kf_from_cur;
+        f.world_from_cam.linear() = world_R_kf * p.kf_from_cur;
+        if (direction_kf) {
+          m.direction_in_prev = kf_from_prev.transpose() * *direction_kf;
+          m.translation_valid = true;
+          f.world_from_cam.translation() += world_R_kf * *direction_kf * m.dt_s;
+        }
+      }
+      kf_from_prev = p.kf_from_cur;
+      Emit(std::move(f));
+    }
+    pending.clear();
+  }
+
+  void EmitFailed(int64_t index, double t_s, FrameDiagnostics diagnostics) {
+    VoFrame f;
+    f.index = index;
+    f.t_s = t_s;
+    diagnostics.status = FrameStatus::kFailed;
+    f.diagnostics = diagnostics;
+    f.motion.t_s = t_s;
+    f.motion.dt_s = any_frame ? t_s - last_t_s : 0;
+    f.world_from_cam = last_world_from_cam;  // nothing measured: hold the pose
+    Emit(std::move(f));
+  }
+
+  // Too few matches or inliers: nothing is invented; the interval so far keeps
+  // its rotations, and this frame restarts the keyframe if it can.
+  void Fail(int64_t index, double t_s, features::Features features, FrameDiagnostics diagnostics) {
+    CloseInterval(FrameStatus::kLowParallax, std::nullopt);
+    EmitFailed(index, t_s, diagnostics);
+    if (static_cast<int>(features.size()) >= options.min_matches)
+      SetKeyframe(index, t_s, std::move(features));
+    else
+      has_keyframe = false;
+  }
+
+  // The interval's translation direction in the keyframe's frame, or nullopt
+  // when E does not determine it (few inliers, ambiguous forward/backward sign).
+  std::optional<Eigen::Vector3d> AcceptDirection(const EssentialFit& e, double t_s) const {
+    if (!e.valid || e.inliers < options.min_inliers || e.cheiral < options.min_inliers) return std::nullopt;
+    double support = e.SignSupport();
+    if (support < options.min_sign_support) return std::nullopt;
+    // Position of the current camera in the keyframe's frame: -R^T t.
+    Eigen::Vector3d d = -(e.R1_from_0.transpose() * e.t1_from_0).normalized();
+    if (prior_direction_world && support < options.sign_prior_support &&
+        t_s - prior_t_s < 2 * options.max_keyframe_gap_s &&
+        geometry::AngleBetween(world_R_kf * d, *prior_direction_world) > kPi / 2)
+      d = -d;
+    return d;
+  }
+
+  void AddFrame(int64_t index, double t_s, const cv::Mat& gray) {
+    if (!gray.empty() && (gray.cols != camera.width || gray.rows != camera.height || gray.type() != CV_8UC1))
+      throw Error("vo", "frame " + std::to_string(index),
+                  "expected an 8-bit grey image of " + std::to_string(camera.width) + "x" +
+                      std::to_string(camera.height) + ", got " + std::to_string(gray.cols) + "x" +
+                      std::to_string(gray.rows) + " with " + std::to_string(gray.channels()) + " channel(s)");
+    ++timings.frames;
+    auto start = Clock::now();
+    features::Features f = gray.empty() ? features::Features{} : extractor.Extract(gray);
+    timings.extract_s += Since(start);
+    FrameDiagnostics diag;
+    diag.keypoints = static_cast<int>(f.size());
+
+    if (!has_keyframe) {
+      bool usable = diag.keypoints >= options.min_matches;
+      if (usable && !any_frame) {
+        PendingFrame p;
+        p.index = index;
+        p.t_s = t_s;
+        p.diagnostics = diag;
+        p.diagnostics.keyframe = index;
+        p.is_start = true;
+        pending.push_back(p);
+      } else {
+        EmitFailed(index, t_s, diag);  // no keyframe to relate this frame to
+      }
+      any_frame = true;
+      if (usable) SetKeyframe(index, t_s, std::move(f));
+      return;
+    }
+    any_frame = true;
+
+    start = Clock::now();
+    std::vector<features::Match> matches = matcher.MatchFeatures(kf_features, f);
+    timings.match_s += Since(start);
+    diag.matches = static_cast<int>(matches.size());
+    diag.keyframe = kf_index;
+    if (diag.matches < options.min_matches) return Fail(index, t_s, std::move(f), diag);
+
+    start = Clock::now();
+    Correspondences c = MakeCorrespondences(camera, camera, kf_features, f, matches);
+    RotationFit rot = FitRotation(c, camera, options.rotation_threshold_px, options.ransac_confidence,
+                                  options.min_inliers, static_cast<uint64_t>(index));
+    diag.inliers = rot.inliers;
+    diag.inlier_ratio = static_cast<double>(rot.inliers) / diag.matches;
+    if (!rot.valid) {
+      timings.geometry_s += Since(start);
+      return Fail(index, t_s, std::move(f), diag);
+    }
+    diag.parallax_px = DerotatedParallaxPx(c, camera, rot.R1_from_0);
+    PendingFrame p;
+    p.index = index;
+    p.t_s = t_s;
+    p.kf_from_cur = rot.R1_from_0.transpose();
+    p.diagnostics = diag;
+
+    interval_high_parallax = diag.parallax_px >= options.min_parallax_px;
+    if (interval_high_parallax) {
+      EssentialFit e = FitEssential(c, MeanFocal(camera), EssentialOptionsOf(options, index));
+      if (auto direction = AcceptDirection(e, t_s)) {
+        p.kf_from_cur = e.R1_from_0.transpose();
+        p.diagnostics.inliers = e.inliers;
+        p.diagnostics.inlier_ratio = static_cast<double>(e.inliers) / diag.matches;
+        pending.push_back(p);
+        prior_direction_world = world_R_kf * *direction;
+        prior_t_s = t_s;
+        CloseInterval(FrameStatus::kOk, direction);
+        SetKeyframe(index, t_s, std::move(f));
+        timings.geometry_s += Since(start);
+        return;
+      }
+    }
+    pending.push_back(p);
+    if (t_s - kf_t_s >= options.max_keyframe_gap_s) {
+      double turned_deg = geometry::RotationAngle(p.kf_from_cur) * 180 / kPi;
+      FrameStatus status = interval_high_parallax                        ? FrameStatus::kLowParallax
+                           : turned_deg > options.pure_rotation_min_deg ? FrameStatus::kPureRotation
+                                                                         : FrameStatus::kStationary;
+      CloseInterval(status, std::nullopt);
+      SetKeyframe(index, t_s, std::move(f));
+    }
+    timings.geometry_s += Since(start);
+  }
+};
+
+VisualOdometry::VisualOdometry(const VoOptions& options, const geometry::CameraIntrinsics& camera,
+                               features::FeatureExtractor& extractor, features::FeatureMatcher& matcher)
+    : impl_(std::make_unique<Impl>(options, camera, extractor, matcher)) {
+  options.Check();
+  camera.Check("vo camera");
+}
+
+VisualOdometry::~VisualOdometry() = default;
+
+void VisualOdometry::AddFrame(int64_t index, double t_s, const cv::Mat& gray) { impl_->AddFrame(index, t_s, gray); }
+
+size_t VisualOdometry::FinalizedCount() const { return impl_->done.size(); }
+
+const VisualOdometry::Timings& VisualOdometry::GetTimings() const { return impl_->timings; }
+
+std::vector<VoFrame> VisualOdometry::Finish() {
+  impl_->CloseInterval(FrameStatus::kLowParallax, std::nullopt);
+  impl_->has_keyframe = false;
+  return std::move(impl_->done);
+}
+
+PairInspection InspectPair(const VoOptions& options, const geometry::CameraIntrinsics& camera,
+                           features::FeatureExtractor& extractor, features::FeatureMatcher& matcher,
+                           const cv::Mat& gray0, const cv::Mat& gray1) {
+  options.Check();
+  PairInspection out;
+  out.features0 = gray0.empty() ? features::Features{} : extractor.Extract(gray0);
+  out.features1 = gray1.empty() ? features::Features{} : extractor.Extract(gray1);
+  out.matches = matcher.MatchFeatures(out.features0, out.features1);
+  out.inlier.assign(out.matches.size(), 0);
+  if (static_cast<int>(out.matches.size()) < options.min_matches) return out;
+  Correspondences c = MakeCorrespondences(camera, camera, out.features0, out.features1, out.matches);
+  RotationFit rot = FitRotation(c, camera, options.rotation_threshold_px, options.ransac_confidence,
+                                options.min_inliers, 0);
+  if (!rot.valid) return out;
+  out.parallax_px = DerotatedParallaxPx(c, camera, rot.R1_from_0);
+  out.R1_from_0 = rot.R1_from_0;
+  out.inlier = rot.inlier;
+  out.status = FrameStatus::kLowParallax;
+  if (out.parallax_px < options.min_parallax_px) return out;
+  EssentialFit e = FitEssential(c, MeanFocal(camera), EssentialOptionsOf(options, 0));
+  if (!e.valid || e.inliers < options.min_inliers || e.cheiral < options.min_inliers ||
+      e.SignSupport() < options.min_sign_support)
+    return out;
+  out.R1_from_0 = e.R1_from_0;
+  out.t1_from_0 = e.t1_from_0;
+  out.inlier = e.inlier;
+  out.status = FrameStatus::kOk;
+  return out;
+}
+
+}  // namespace egonav::vo

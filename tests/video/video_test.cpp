@@ -1,0 +1,322 @@
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/util/error.h"
+#include "core/video/frame_source.h"
+#include "core/video/prefetch_source.h"
+#include "core/video/video_file_source.h"
+#include "tests/test_support.h"
+#include "tests/video/video_fixtures.h"
+
+namespace egonav::video {
+namespace {
+
+using egonav::testing::TempDir;
+using namespace egonav::video::testing;
+namespace fs = std::filesystem;
+
+// Frames at the end of a stream whose timestamps OpenCV 4.6 does not report
+// (decoder delay with frame threads on 2 cores).
+constexpr int kDrainedFramesMax = 4;
+
+std::vector<VideoFrame> ReadAll(FrameSource& source) {
+  std::vector<VideoFrame> frames;
+  while (auto f = source.Next()) frames.push_back(std::move(*f));
+  return frames;
+}
+
+// The message of the Error that `fn` throws ("" if none).
+template <typename Fn>
+std::string ErrorOf(Fn fn) {
+  try {
+    fn();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(VideoFile, DeliversFramesInOrderWithTimestamps) {
+  TempDir tmp;
+  MakeVideo(tmp / "cfr.mp4", 40, 20);
+  auto source = OpenFrameSource(tmp / "cfr.mp4");
+  EXPECT_EQ(source->Info().width, kWidth);
+  EXPECT_EQ(source->Info().height, kHeight);
+  EXPECT_NEAR(source->Info().nominal_fps, 20, 0.01);
+  EXPECT_EQ(source->Info().frame_count_hint, 40);
+  EXPECT_EQ(source->Info().rotation_deg, 0);
+  auto frames = ReadAll(*source);
+  ASSERT_EQ(frames.size(), 40u);
+  for (int i = 0; i < 40; ++i) {
+    EXPECT_EQ(frames[i].index, i);
+    EXPECT_EQ(DecodeIndex(frames[i].image), i);
+    EXPECT_NEAR(frames[i].t_s, i / 20.0, 1e-3);
+    EXPECT_EQ(frames[i].image.type(), CV_8UC3);
+  }
+  EXPECT_EQ(source->EndWarning(), "");
+}
+
+// Presentation timestamps of the video stream as ffprobe reports them.
+std::vector<double> FfprobePts(const fs::path& video) {
+  std::string cmd = "ffprobe -v error -select_streams v -show_entries frame=pts_time -of csv=p=0 '" +
+                    video.string() + "'";
+  std::vector<double> pts;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) return pts;
+  char line[128];
+  while (std::fgets(line, sizeof line, pipe))  // skips the empty side-data lines ffprobe adds
+    if (std::isdigit(static_cast<unsigned char>(line[0]))) pts.push_back(std::atof(line));
+  ::pclose(pipe);
+  return pts;
+}
+
+TEST(VideoFile, VariableFrameRateTimestampsComeFromTheContainer) {
+  TempDir tmp;
+  // Frames 0-9 at 30 fps, then 10 fps.
+  MakeVideo(tmp / "vfr.mp4", 20, 30,
+            "-vf \"setpts='if(lt(N,10),N/30,10/30+(N-10)/10)/TB'\" -fps_mode passthrough");
+  std::vector<double> expected = FfprobePts(tmp / "vfr.mp4");
+  ASSERT_EQ(expected.size(), 20u);
+  auto source = OpenFrameSource(tmp / "vfr.mp4");
+  auto frames = ReadAll(*source);
+  ASSERT_EQ(frames.size(), 20u);
+  // OpenCV 4.6 loses the timestamps of the last frames drained from the
+  // decoder (documented in frame_source.h): those are extrapolated.
+  const int exact = 20 - kDrainedFramesMax;
+  for (int i = 0; i < 20; ++i) {
+    if (i < exact) EXPECT_NEAR(frames[i].t_s, expected[i], 1e-3) << "frame " << i;
+    if (i > 0) EXPECT_GT(frames[i].t_s, frames[i - 1].t_s);
+    EXPECT_EQ(DecodeIndex(frames[i].image), i);
+  }
+  EXPECT_NEAR(frames[5].t_s - frames[4].t_s, 1 / 30.0, 2e-3);
+  EXPECT_NEAR(frames[14].t_s - frames[12].t_s, 0.2, 2e-3);
+}
+
+TEST(VideoFile, ResizesAndConvertsToGrey) {
+  TempDir tmp;
+  MakeVideo(tmp / "v.mp4", 5, 10);
+  auto source = OpenFrameSource(tmp / "v.mp4", {.resize_width_px = 80, .grayscale = true});
+  EXPECT_EQ(source->Info().width, 80);
+  EXPECT_EQ(source->Info().height, 60);
+  EXPECT_EQ(source->Info().source_width, kWidth);
+  auto frames = ReadAll(*source);
+  ASSERT_EQ(frames.size(), 5u);
+  EXPECT_EQ(frames[3].image.type(), CV_8UC1);
+  EXPECT_EQ(frames[3].image.size(), cv::Size(80, 60));
+  EXPECT_EQ(DecodeIndex(frames[3].image), 3);
+}
+
+TEST(VideoFile, SeeksForwardAndBackward) {
+  TempDir tmp;
+  MakeVideo(tmp / "v.mp4", 30, 10);
+  auto source = OpenFrameSource(tmp / "v.mp4");
+  ASSERT_TRUE(source->Seek(20));
+  auto f = source->Next();
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->index, 20);
+  EXPECT_EQ(DecodeIndex(f->image), 20);
+  EXPECT_NEAR(f->t_s, 2.0, 1e-3);
+  ASSERT_TRUE(source->Seek(4));
+  f = source->Next();
+  ASSERT_TRUE(f);
+  EXPECT_EQ(DecodeIndex(f->image), 4);
+  EXPECT_EQ(source->Next()->index, 5);
+  EXPECT_FALSE(source->Seek(30));
+}
+
+// Rotation tags must come out as FFmpeg's own decoder shows them (OpenCV 4.6
+// rotates the wrong way round, opencv issue 22088).
+class RotationTag : public ::testing::TestWithParam<int> {};
+
+TEST_P(RotationTag, MatchesFfmpegAutorotate) {
+  int tag = GetParam();
+  TempDir tmp;
+  MakeVideo(tmp / "base.mp4", 3, 10);
+  fs::path tagged = tmp / "tagged.mp4", reference = tmp / "ffmpeg.png";
+  ASSERT_EQ(RunShell("ffmpeg -y -i '" + (tmp / "base.mp4").string() + "' -c copy -metadata:s:v:0 rotate=" +
+                std::to_string(tag) + " '" + tagged.string() + "'"), 0);
+  ASSERT_EQ(RunShell("ffmpeg -y -i '" + tagged.string() + "' -frames:v 1 '" + reference.string() + "'"), 0);
+  cv::Mat expected = cv::imread(reference.string());
+  auto source = OpenFrameSource(tagged);
+  auto frame = source->Next();
+  ASSERT_TRUE(frame);
+  ASSERT_EQ(frame->image.size(), expected.size());
+  EXPECT_EQ(source->Info().source_width, expected.cols);
+  cv::Point2d ours = MarkerCentre(frame->image), theirs = MarkerCentre(expected);
+  EXPECT_NEAR(ours.x, theirs.x, 2);
+  EXPECT_NEAR(ours.y, theirs.y, 2);
+  // FFmpeg turns the picture counter-clockwise by the tag's angle: with tag 90
+  // the top-left marker ends bottom-left; with 270 (= -90, phones) top-right.
+  int cw = source->Info().rotation_deg;
+  EXPECT_EQ(cw, (360 - tag) % 360);
+  cv::Point2d expected_corner = cw == 90 ? cv::Point2d(kHeight - 15, 20)
+                                : cw == 180 ? cv::Point2d(kWidth - 20, kHeight - 15)
+                                            : cv::Point2d(15, kWidth - 20);
+  EXPECT_NEAR(ours.x, expected_corner.x, 2);
+  EXPECT_NEAR(ours.y, expected_corner.y, 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Tags, RotationTag, ::testing::Values(90, 180, 270));
+
+TEST(VideoFile, MetaAngleToClockwise) {
+  EXPECT_EQ(detail::ClockwiseRotationForMeta(0), 0);
+  EXPECT_EQ(detail::ClockwiseRotationForMeta(90), 270);
+  EXPECT_EQ(detail::ClockwiseRotationForMeta(-90), 90);
+  EXPECT_EQ(detail::ClockwiseRotationForMeta(270), 90);
+  EXPECT_EQ(detail::ClockwiseRotationForMeta(180), 180);
+}
+
+TEST(VideoFile, TruncatedFileKeepsFramesAndWarns) {
+  TempDir tmp;
+  MakeVideo(tmp / "full.mp4", 60, 30, "-movflags +faststart");
+  std::string bytes;
+  {
+    std::ifstream in(tmp / "full.mp4", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  {
+    std::ofstream out(tmp / "half.mp4", std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
+  }
+  auto source = OpenFrameSource(tmp / "half.mp4");
+  auto frames = ReadAll(*source);
+  EXPECT_GT(frames.size(), 0u);
+  EXPECT_LT(frames.size(), 45u);
+  for (size_t i = 0; i < frames.size(); ++i) EXPECT_EQ(DecodeIndex(frames[i].image), static_cast<int>(i));
+  EXPECT_NE(source->EndWarning().find("truncated"), std::string::npos) << source->EndWarning();
+}
+
+TEST(VideoFile, CorruptBytesInsideTheStreamDoNotCrash) {
+  TempDir tmp;
+  MakeVideo(tmp / "v.mp4", 60, 30, "-movflags +faststart");
+  {
+    std::fstream f(tmp / "v.mp4", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(tmp / "v.mp4") / 2));
+    std::string junk(2000, '\x5a');
+    f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
+  }
+  auto source = OpenFrameSource(tmp / "v.mp4");
+  auto frames = ReadAll(*source);
+  // OpenCV stops at the first decode error: the frames before it are kept and
+  // the early end is reported.
+  // The decoder conceals damage inside a frame, so only the frames before it
+  // are known to be intact; timestamps stay increasing.
+  ASSERT_GT(frames.size(), 0u);
+  EXPECT_EQ(DecodeIndex(frames.front().image), 0);
+  for (size_t i = 1; i < frames.size(); ++i) EXPECT_GT(frames[i].t_s, frames[i - 1].t_s);
+  if (frames.size() < 57u) EXPECT_NE(source->EndWarning().find("corrupt"), std::string::npos);
+}
+
+TEST(VideoFile, BadInputsThrowErrorsNamingTheFile) {
+  TempDir tmp;
+  fs::path missing = tmp / "missing.mp4";
+  EXPECT_NE(ErrorOf([&] { OpenFrameSource(missing); }).find(missing.string() + ": does not exist"), std::string::npos);
+
+  fs::path empty = tmp / "empty.mp4";
+  std::ofstream(empty).close();
+  EXPECT_NE(ErrorOf([&] { OpenFrameSource(empty); }).find("empty (0 bytes)"), std::string::npos);
+
+  fs::path junk = tmp / "junk.mp4";
+  std::ofstream(junk) << std::string(5000, 'x');
+  std::string msg = ErrorOf([&] { OpenFrameSource(junk); });
+  EXPECT_NE(msg.find(junk.string()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not a video"), std::string::npos) << msg;
+
+  fs::path no_images = tmp / "no_images";
+  fs::create_directories(no_images);
+  std::ofstream(no_images / "notes.txt") << "hello";
+  msg = ErrorOf([&] { OpenFrameSource(no_images); });
+  EXPECT_NE(msg.find("without images"), std::string::npos) << msg;
+
+  // An mp4 whose only stream is audio: it opens as a container but holds no video frame.
+  fs::path audio = tmp / "audio.mp4";
+  ASSERT_EQ(RunShell("ffmpeg -y -f lavfi -i sine=d=0.5 -c:a aac '" + audio.string() + "'"), 0);
+  msg = ErrorOf([&] { OpenFrameSource(audio); });
+  EXPECT_NE(msg.find(audio.string()), std::string::npos) << msg;
+
+  if (::geteuid() != 0) {
+    fs::path locked = tmp / "locked.mp4";
+    MakeVideo(locked, 2, 10);
+    fs::permissions(locked, fs::perms::none);
+    EXPECT_NE(ErrorOf([&] { OpenFrameSource(locked); }).find("cannot be read"), std::string::npos);
+  }
+}
+
+TEST(ImageFolder, TimestampNamesSortByTime) {
+  TempDir tmp;
+  const double stamps[] = {1341847980.722988, 1341847981.726650, 1341847982.730674, 1341847979.5};
+  for (int i = 0; i < 4; ++i) {
+    char name[64];
+    std::snprintf(name, sizeof name, "%.6f.png", stamps[i]);
+    cv::imwrite((tmp / name).string(), IndexedFrame(i));
+  }
+  auto source = OpenFrameSource(tmp.path());
+  EXPECT_TRUE(source->Info().is_image_folder);
+  auto frames = ReadAll(*source);
+  ASSERT_EQ(frames.size(), 4u);
+  const int order[] = {3, 0, 1, 2};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(DecodeIndex(frames[i].image), order[i]);
+    EXPECT_NEAR(frames[i].t_s, stamps[order[i]], 1e-6);
+  }
+  EXPECT_NEAR(source->Info().nominal_fps, 3 / (stamps[2] - stamps[3]), 1e-6);
+}
+
+TEST(ImageFolder, TumRgbTxt) {
+  TempDir tmp;
+  fs::create_directories(tmp / "rgb");
+  std::ofstream list(tmp / "rgb.txt");
+  list << "# color images\n# timestamp filename\n";
+  for (int i = 0; i < 3; ++i) {
+    std::string name = "rgb/img" + std::to_string(i) + ".png";
+    cv::imwrite((tmp / name).string(), IndexedFrame(10 + i));
+    list << 100.0 + 0.5 * i << " " << name << "\n";
+  }
+  list.close();
+  auto source = OpenFrameSource(tmp.path(), {.grayscale = true});
+  auto frames = ReadAll(*source);
+  ASSERT_EQ(frames.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(DecodeIndex(frames[i].image), 10 + i);
+    EXPECT_DOUBLE_EQ(frames[i].t_s, 100.0 + 0.5 * i);
+    EXPECT_EQ(frames[i].image.type(), CV_8UC1);
+  }
+}
+
+TEST(ImageFolder, NumberedFilesUseFolderFps) {
+  TempDir tmp;
+  for (int n : {1, 2, 10}) cv::imwrite((tmp / ("frame_" + std::to_string(n) + ".png")).string(), IndexedFrame(n));
+  auto source = OpenFrameSource(tmp.path(), {}, 25.0);
+  auto frames = ReadAll(*source);
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(DecodeIndex(frames[2].image), 10);
+  EXPECT_NEAR(frames[2].t_s, 2 / 25.0, 1e-9);
+  ASSERT_TRUE(source->Seek(1));
+  EXPECT_EQ(DecodeIndex(source->Next()->image), 2);
+}
+
+TEST(ImageFolder, UnreadableImageStopsWithWarning) {
+  TempDir tmp;
+  cv::imwrite((tmp / "0001.png").string(), IndexedFrame(1));
+  std::ofstream(tmp / "0002.png") << "not a png";
+  auto source = OpenFrameSource(tmp.path());
+  EXPECT_EQ(ReadAll(*source).size(), 1u);
+  EXPECT_NE(source->EndWarning().find("0002.png"), std::string::npos);
+}
+
+TEST(Prefetching, SameFramesAsTheWrappedSource) {
+  TempDir tmp;
+  MakeVideo(tmp / "v.mp4", 25, 25);
+  auto source = PrefetchingSource::Wrap(OpenFrameSource(tmp / "v.mp4", {.grayscale = true}), 3);
+  auto frames = ReadAll(*source);
+  ASSERT_EQ(frames.size(), 25u);
+  for (int i = 0; i < 25; ++i) EXPECT_EQ(DecodeIndex(frames[i].image), i);
+  EXPECT_GT(source->DecodeBusySeconds(), 0);
+  ASSERT_TRUE(source->Seek(7));
+  EXPECT_EQ(DecodeIndex(source->Next()->image), 7);
+}
+
+}  // namespace
+}  // namespace egonav::video

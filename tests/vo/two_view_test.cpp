@@ -1,0 +1,74 @@
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/vo/two_view.h"
+#include "tests/vo/vo_test_support.h"
+
+namespace egonav::vo {
+namespace {
+
+using testing::AngleDeg;
+using testing::TumCamera;
+
+// Synthetic correspondences: random points seen by two cameras.
+Correspondences Synthetic(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, int n, double outlier_fraction,
+                          double noise_px, uint32_t seed) {
+  auto cam = TumCamera();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1), depth(2, 8), px(0, 640);
+  std::normal_distribution<double> noise(0, noise_px);
+  features::Features f0, f1;
+  std::vector<features::Match> matches;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d X(u(rng) * 3, u(rng) * 2, depth(rng));
+    Eigen::Vector3d Y = R * X + t;
+    cv::Point2f p0(static_cast<float>(cam.fx * X.x() / X.z() + cam.cx), static_cast<float>(cam.fy * X.y() / X.z() + cam.cy));
+    cv::Point2f p1(static_cast<float>(cam.fx * Y.x() / Y.z() + cam.cx + noise(rng)),
+                   static_cast<float>(cam.fy * Y.y() / Y.z() + cam.cy + noise(rng)));
+    if (i < outlier_fraction * n) p1 = cv::Point2f(static_cast<float>(px(rng)), static_cast<float>(px(rng) * 0.75));
+    f0.keypoints_px.push_back(p0);
+    f1.keypoints_px.push_back(p1);
+    matches.push_back({i, i, 1.f});
+  }
+  return MakeCorrespondences(cam, cam, f0, f1, matches);
+}
+
+TEST(TwoView, RotationFitRecoversPureRotationDespiteOutliers) {
+  Eigen::Matrix3d R = Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.2, 1, 0.1).normalized()).toRotationMatrix();
+  Correspondences c = Synthetic(R, Eigen::Vector3d::Zero(), 300, 0.3, 0.3, 1);
+  RotationFit fit = FitRotation(c, TumCamera(), 2.0, 0.999, 15, 7);
+  ASSERT_TRUE(fit.valid);
+  EXPECT_LT(AngleDeg(fit.R1_from_0, R), 0.02);
+  EXPECT_NEAR(fit.inliers, 210, 5);
+  EXPECT_LT(DerotatedParallaxPx(c, TumCamera(), fit.R1_from_0), 1.0);
+  // Deterministic for a seed.
+  EXPECT_EQ(FitRotation(c, TumCamera(), 2.0, 0.999, 15, 7).R1_from_0, fit.R1_from_0);
+}
+
+TEST(TwoView, EssentialRecoversForwardMotionWithTheRightSign) {
+  Eigen::Matrix3d R = Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  Eigen::Vector3d position(0.05, 0.0, 0.3);  // camera 1 in camera-0 coordinates: forward and a bit right
+  Eigen::Vector3d t = -R * position;
+  Correspondences c = Synthetic(R, t, 300, 0.2, 0.3, 2);
+  RotationFit rot = FitRotation(c, TumCamera(), 2.0, 0.999, 15, 1);
+  EXPECT_GT(DerotatedParallaxPx(c, TumCamera(), rot.R1_from_0), 6.0);
+  EssentialFit e = FitEssential(c, 537.3, {});
+  ASSERT_TRUE(e.valid);
+  EXPECT_LT(AngleDeg(e.R1_from_0, R), 0.1);
+  Eigen::Vector3d est = -(e.R1_from_0.transpose() * e.t1_from_0);
+  EXPECT_LT(std::acos(est.normalized().dot(position.normalized())) * 180 / 3.14159, 2.0);
+  EXPECT_GT(e.SignSupport(), 0.95);
+  EXPECT_GT(e.inliers, 220);
+}
+
+TEST(TwoView, TooFewCorrespondencesAreNotAFit) {
+  Correspondences c = Synthetic(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 3, 0, 0, 3);
+  EXPECT_FALSE(FitEssential(c, 537.3, {}).valid);
+  EXPECT_FALSE(FitRotation(c, TumCamera(), 2.0, 0.999, 15, 1).valid);
+  EXPECT_FALSE(FitRotation(Correspondences{}, TumCamera(), 2.0, 0.999, 15, 1).valid);
+  EXPECT_EQ(DerotatedParallaxPx(Correspondences{}, TumCamera(), Eigen::Matrix3d::Identity()), 0.0);
+}
+
+}  // namespace
+}  // namespace egonav::vo
