@@ -22,7 +22,9 @@ struct RelativeMotion {
   Eigen::Vector3d direction_in_prev = Eigen::Vector3d::Zero();
   bool rotation_valid = false;     // prev_R_curr was measured
   bool translation_valid = false;  // direction_in_prev was measured (enough parallax)
-  bool stationary = false;         // the camera is known to stand still (translation zero)
+  // The camera is known not to translate (standing still or turning on the
+  // spot): translation zero to within what was measured; rotation may be valid.
+  bool stationary = false;
 };
 
 // Exact relative motions from ground-truth poses (sim, or a supplied TUM

@@ -5,6 +5,7 @@
 
 #include "core/util/error.h"
 #include "core/video/frame_source.h"
+#include "core/video/prefetch_source.h"
 
 namespace egonav::pipeline {
 namespace fs = std::filesystem;
@@ -98,7 +99,8 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
   video::VideoReadOptions read;
   read.resize_width_px = options.vo.process_width_px;
   read.grayscale = true;
-  auto source = video::OpenFrameSource(input, read, options.folder_fps);
+  // Decoding runs on its own thread, VO on this one: the two cores both work.
+  auto source = video::PrefetchingSource::Wrap(video::OpenFrameSource(input, read, options.folder_fps));
   const video::VideoInfo& info = source->Info();
   geometry::CameraIntrinsics camera = CameraFor(info, options);
 

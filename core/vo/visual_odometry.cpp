@@ -93,7 +93,9 @@ struct VisualOdometry::Impl {
       geometry::RelativeMotion& m = f.motion;
       m.t_s = p.t_s;
       m.rotation_valid = true;
-      m.stationary = status == FrameStatus::kStationary;
+      // Pure rotation: the interval never built up parallax, so the translation
+      // is zero to within what VO resolves; say so rather than leave it unknown.
+      m.stationary = status == FrameStatus::kStationary || status == FrameStatus::kPureRotation;
       f.world_from_cam = last_world_from_cam;
       if (!p.is_start) {
         m.dt_s = p.t_s - last_t_s;

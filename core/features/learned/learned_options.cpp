@@ -1,0 +1,113 @@
+#include <cstdlib>
+
+#include "core/features/learned/learned_features.h"
+#include "core/util/json_io.h"
+
+namespace egonav::features {
+namespace {
+[[noreturn]] void Fail(const std::string& what, const std::string& field, const std::string& problem) {
+  throw Error(what, "", "field '" + field + "' " + problem);
+}
+}  // namespace
+
+std::filesystem::path DefaultWeightsDir() {
+  if (const char* env = std::getenv("EGONAV_WEIGHTS"); env && *env) return env;
+  if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg)
+    return std::filesystem::path(xdg) / "egonav" / "weights";
+  const char* home = std::getenv("HOME");
+  return std::filesystem::path(home && *home ? home : ".") / ".local" / "share" / "egonav" / "weights";
+}
+
+void SuperPointOptions::Check() const {
+  const char* what = "SuperPoint options";
+  if (nms_radius_px < 0) Fail(what, "nms_radius_px", "must be >= 0");
+  if (!(keypoint_threshold > 0.f && keypoint_threshold < 1.f)) Fail(what, "keypoint_threshold", "must be in (0, 1)");
+  if (max_keypoints == 0 || max_keypoints < -1) Fail(what, "max_keypoints", "must be > 0 or -1 (all)");
+  if (remove_borders_px < 0) Fail(what, "remove_borders_px", "must be >= 0");
+  const bool native = resize_width_px == -1 && resize_height_px == -1;
+  const bool fixed = resize_width_px >= 8 && resize_height_px >= 8;
+  if (!native && !fixed)
+    Fail(what, "resize_width_px", "and resize_height_px must both be -1 (native) or both >= 8");
+  if (torch_threads < 0) Fail(what, "torch_threads", "must be >= 0");
+}
+
+std::filesystem::path SuperPointOptions::ResolvedWeightsPath() const {
+  return weights_path.empty() ? DefaultWeightsDir() / "superpoint_v1.pth" : std::filesystem::path(weights_path);
+}
+
+void LightGlueOptions::Check() const {
+  const char* what = "LightGlue options";
+  if (!(filter_threshold >= 0.f && filter_threshold < 1.f)) Fail(what, "filter_threshold", "must be in [0, 1)");
+  if (!(depth_confidence == -1.f || (depth_confidence > 0.f && depth_confidence <= 1.f)))
+    Fail(what, "depth_confidence", "must be in (0, 1] or -1 (off)");
+  if (!(width_confidence == -1.f || (width_confidence > 0.f && width_confidence <= 1.f)))
+    Fail(what, "width_confidence", "must be in (0, 1] or -1 (off)");
+  if (torch_threads < 0) Fail(what, "torch_threads", "must be >= 0");
+}
+
+std::filesystem::path LightGlueOptions::ResolvedWeightsPath() const {
+  return weights_path.empty() ? DefaultWeightsDir() / "superpoint_lightglue.pth"
+                              : std::filesystem::path(weights_path);
+}
+
+nlohmann::json ToJson(const SuperPointOptions& o) {
+  return {{"weights_path", o.weights_path},
+          {"nms_radius_px", o.nms_radius_px},
+          {"keypoint_threshold", o.keypoint_threshold},
+          {"max_keypoints", o.max_keypoints},
+          {"remove_borders_px", o.remove_borders_px},
+          {"resize_width_px", o.resize_width_px},
+          {"resize_height_px", o.resize_height_px},
+          {"torch_threads", o.torch_threads},
+          {"channels_last", o.channels_last}};
+}
+
+nlohmann::json ToJson(const LightGlueOptions& o) {
+  return {{"weights_path", o.weights_path},
+          {"filter_threshold", o.filter_threshold},
+          {"depth_confidence", o.depth_confidence},
+          {"width_confidence", o.width_confidence},
+          {"adaptive", o.adaptive},
+          {"torch_threads", o.torch_threads}};
+}
+
+SuperPointOptions SuperPointOptionsFromJson(const nlohmann::json& j, const std::string& where) {
+  JsonFields f(j, "SuperPoint options", where);
+  SuperPointOptions o;
+  f.Optional("weights_path", o.weights_path);
+  f.Optional("nms_radius_px", o.nms_radius_px);
+  f.Optional("keypoint_threshold", o.keypoint_threshold);
+  f.Optional("max_keypoints", o.max_keypoints);
+  f.Optional("remove_borders_px", o.remove_borders_px);
+  f.Optional("resize_width_px", o.resize_width_px);
+  f.Optional("resize_height_px", o.resize_height_px);
+  f.Optional("torch_threads", o.torch_threads);
+  f.Optional("channels_last", o.channels_last);
+  f.RejectUnknown();
+  o.Check();
+  return o;
+}
+
+LightGlueOptions LightGlueOptionsFromJson(const nlohmann::json& j, const std::string& where) {
+  JsonFields f(j, "LightGlue options", where);
+  LightGlueOptions o;
+  f.Optional("weights_path", o.weights_path);
+  f.Optional("filter_threshold", o.filter_threshold);
+  f.Optional("depth_confidence", o.depth_confidence);
+  f.Optional("width_confidence", o.width_confidence);
+  f.Optional("adaptive", o.adaptive);
+  f.Optional("torch_threads", o.torch_threads);
+  f.RejectUnknown();
+  o.Check();
+  return o;
+}
+
+std::unique_ptr<FeatureExtractor> CreateSuperPoint(const SuperPointOptions& options) {
+  return std::make_unique<SuperPoint>(options);
+}
+
+std::unique_ptr<FeatureMatcher> CreateLightGlue(const LightGlueOptions& options) {
+  return std::make_unique<LightGlue>(options);
+}
+
+}  // namespace egonav::features
