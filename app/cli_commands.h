@@ -19,5 +19,6 @@ void AddExportCommand(CLI::App& app);
 void AddSimCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
 void AddEvalRelposeCommand(CLI::App& eval);
+void AddInspectCommands(CLI::App& app);
 
 }  // namespace egonav::cli

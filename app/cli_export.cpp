@@ -8,7 +8,7 @@ namespace egonav::cli {
 
 void AddExportCommand(CLI::App& app) {
   struct Args {
-    std::string session, out_dir, formats = "all", episodes;
+    std::string session, out_dir, formats = "all", episodes, instruction;
     pipeline::ExportOptions options;
     OutputFlags output;
   };
@@ -20,6 +20,7 @@ void AddExportCommand(CLI::App& app) {
   cmd->add_option("--episodes", args->episodes, "Comma-separated episode ids (default: all)");
   cmd->add_option("--rate", args->options.rate_hz, "Resampling rate of image exports, Hz")->capture_default_str();
   cmd->add_option("--video", args->options.video_override, "Source video, if it moved since processing");
+  cmd->add_option("--instruction", args->instruction, "Language prompt for episodes that have none");
   cmd->add_flag("--overwrite", args->options.overwrite, "Replace earlier exports");
   AddOutputFlags(*cmd, args->output);
   cmd->callback([args] {
@@ -28,6 +29,8 @@ void AddExportCommand(CLI::App& app) {
     for (std::string id; std::getline(ids, id, ',');)
       if (!id.empty()) args->options.episode_ids.push_back(id);
     dataset::Session session = pipeline::LoadSessionFrom(args->session);
+    for (dataset::Episode& episode : session.episodes)
+      if (episode.instruction.empty()) episode.instruction = args->instruction;
     auto written = pipeline::ExportSession(session, args->out_dir, args->options, MakeProgress(args->output));
     nlohmann::json files = nlohmann::json::array();
     std::string text;

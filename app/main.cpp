@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   egonav::cli::AddExportCommand(app);
   egonav::cli::AddSimCommand(app);
   egonav::cli::AddEvalCommand(app);
+  egonav::cli::AddInspectCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

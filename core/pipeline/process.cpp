@@ -5,6 +5,9 @@
 
 #include "core/util/error.h"
 #include "core/video/frame_source.h"
+#ifdef EGONAV_HAVE_TORCH
+#include "core/features/learned/learned_features.h"
+#endif
 #include "core/video/prefetch_source.h"
 
 namespace egonav::pipeline {
@@ -20,16 +23,43 @@ void ProcessOptions::Check() const {
   if (!(folder_fps > 0)) throw Error("options", "", "field 'folder_fps' must be > 0");
 }
 
+namespace {
+[[noreturn]] void NeedsTorch(const std::string& what) {
+  throw Error("options", "", what + " needs egonav built with libtorch (cmake -DEGONAV_WITH_TORCH=ON)");
+}
+}  // namespace
+
 std::unique_ptr<features::FeatureExtractor> CreateExtractor(const ProcessOptions& options) {
   const std::string& type = options.extractor.type;
   if (type == "orb" || type == "sift") return features::CreateClassicalExtractor(options.extractor);
-  throw Error("options", "", "unknown feature extractor '" + type + "' (known: orb, sift)");
+  if (type == "superpoint") {
+#ifdef EGONAV_HAVE_TORCH
+    features::SuperPointOptions superpoint;
+    superpoint.weights_path = options.superpoint_weights;
+    superpoint.max_keypoints = options.extractor.max_keypoints;
+    return features::CreateSuperPoint(superpoint);
+#else
+    NeedsTorch("--features superpoint");
+#endif
+  }
+  throw Error("options", "", "unknown feature extractor '" + type + "' (known: orb, sift, superpoint)");
 }
 
 std::unique_ptr<features::FeatureMatcher> CreateMatcher(const ProcessOptions& options) {
   const std::string& type = options.matcher.type;
   if (type == "mnn") return features::CreateClassicalMatcher(options.matcher);
-  throw Error("options", "", "unknown matcher '" + type + "' (known: mnn)");
+  if (type == "lightglue") {
+#ifdef EGONAV_HAVE_TORCH
+    if (options.extractor.type != "superpoint")
+      throw Error("options", "", "--matcher lightglue matches SuperPoint features; use --features superpoint");
+    features::LightGlueOptions lightglue;
+    lightglue.weights_path = options.lightglue_weights;
+    return features::CreateLightGlue(lightglue);
+#else
+    NeedsTorch("--matcher lightglue");
+#endif
+  }
+  throw Error("options", "", "unknown matcher '" + type + "' (known: mnn, lightglue)");
 }
 
 namespace {

@@ -1,0 +1,40 @@
+// egonav features IMAGE -o OUT; egonav match IMAGE0 IMAGE1 -o OUT (NumPy arrays).
+#include "app/cli_commands.h"
+#include "core/pipeline/inspect.h"
+
+namespace egonav::cli {
+
+void AddInspectCommands(CLI::App& app) {
+  struct Args {
+    std::string image0, image1, out_dir;
+    pipeline::ProcessOptions options;
+    OutputFlags output;
+  };
+  auto features_args = std::make_shared<Args>();
+  CLI::App* features = app.add_subcommand("features", "Keypoints, scores, descriptors of one image as .npy");
+  features->add_option("IMAGE", features_args->image0, "Image file")->required();
+  features->add_option("-o,--output", features_args->out_dir, "Output folder")->required();
+  AddFeatureFlags(*features, features_args->options);
+  AddOutputFlags(*features, features_args->output);
+  features->callback([features_args] {
+    nlohmann::json j = pipeline::WriteFeatures(features_args->options, features_args->image0, features_args->out_dir);
+    PrintResult(features_args->output, j,
+                std::to_string(j["keypoints"].get<size_t>()) + " keypoints -> " + features_args->out_dir + "\n");
+  });
+
+  auto match_args = std::make_shared<Args>();
+  CLI::App* match = app.add_subcommand("match", "Matches, scores and the log-assignment matrix of a pair as .npy");
+  match->add_option("IMAGE0", match_args->image0, "First image")->required();
+  match->add_option("IMAGE1", match_args->image1, "Second image")->required();
+  match->add_option("-o,--output", match_args->out_dir, "Output folder")->required();
+  AddFeatureFlags(*match, match_args->options);
+  AddOutputFlags(*match, match_args->output);
+  match->callback([match_args] {
+    nlohmann::json j =
+        pipeline::WriteMatches(match_args->options, match_args->image0, match_args->image1, match_args->out_dir);
+    PrintResult(match_args->output, j,
+                std::to_string(j["matches"].get<size_t>()) + " matches -> " + match_args->out_dir + "\n");
+  });
+}
+
+}  // namespace egonav::cli
