@@ -8,7 +8,7 @@ out="$2"
 mkdir -p "$out"
 
 echo "== 1/4 simulate a 20 s hand-held phone walk (1080p60) with ground truth"
-"$egonav" sim walk -o "$out/walk" --duration 20 --fps 60 --size 1920x1080 --seed 1 --overwrite
+"$egonav" sim walk -o "$out/walk" --duration 20 --fps 60 --size 1920x1080 --seed 1 --style handheld --overwrite
 
 echo "== 2/4 visual odometry and action labels"
 "$egonav" process "$out/walk/video.mp4" -o "$out/session" --overwrite \

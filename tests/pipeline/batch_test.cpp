@@ -1,0 +1,80 @@
+#include "core/pipeline/batch.h"
+
+#include "core/pipeline/assets.h"
+#include "core/pipeline/outputs.h"
+#include "core/util/atomic_file.h"
+#include "tests/pipeline/pipeline_fixtures.h"
+
+namespace egonav::pipeline {
+namespace {
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+TEST(Batch, ListsFoldersAndManifestsWithUniqueOutputs) {
+  TempDir dir;
+  fs::create_directories(dir / "videos" / "sub");
+  for (const char* name : {"b.mp4", "a.MOV", "notes.txt"}) WriteFileAtomic(dir / "videos" / name, "x");
+  WriteFileAtomic(dir / "videos" / "sub" / "a.mp4", "x");
+  auto items = ListBatchInputs(dir / "videos", dir / "out");
+  ASSERT_EQ(items.size(), 2u);
+  EXPECT_EQ(items[0].input.filename(), "a.MOV");
+  EXPECT_EQ(items[0].output_dir, dir / "out" / "a");
+
+  WriteFileAtomic(dir / "list.txt", "# two videos with the same stem\nvideos/a.MOV\nvideos/sub/a.mp4\nvideos/b.mp4\tthird\n");
+  items = ListBatchInputs(dir / "list.txt", dir / "out");
+  ASSERT_EQ(items.size(), 3u);
+  EXPECT_EQ(items[0].output_dir.filename(), "a");
+  EXPECT_EQ(items[1].output_dir.filename(), "a_1");
+  EXPECT_EQ(items[2].output_dir.filename(), "third");
+
+  WriteFileAtomic(dir / "bad.txt", "videos/missing.mp4\n");
+  try {
+    ListBatchInputs(dir / "bad.txt", dir / "out");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.txt:1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Batch, ShardsPartitionTheList) {
+  std::vector<BatchItem> items(7);
+  for (int i = 0; i < 7; ++i) items[i].input = std::to_string(i);
+  size_t total = 0;
+  for (int s = 0; s < 3; ++s) {
+    auto shard = SelectShard(items, s, 3);
+    total += shard.size();
+    for (const auto& item : shard) EXPECT_EQ(std::stoi(item.input.string()) % 3, s);
+  }
+  EXPECT_EQ(total, 7u);
+  EXPECT_EQ(ParseShard("2/8"), (std::pair<int, int>{2, 8}));
+  EXPECT_THROW(ParseShard("8/8"), Error);
+  EXPECT_THROW(ParseShard("x"), Error);
+}
+
+TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
+  TempDir dir;
+  fs::create_directories(dir / "videos");
+  testing::StaticVideo(dir / "videos" / "one.avi", 20);
+  testing::StaticVideo(dir / "videos" / "two.avi", 20);
+  WriteFileAtomic(dir / "videos" / "broken.avi", "not a video");
+  ProcessOptions options;
+  options.motion = LoadPreset("default");
+  options.allow_no_motion = true;
+  auto items = ListBatchInputs(dir / "videos", dir / "out");
+  ASSERT_EQ(items.size(), 3u);
+
+  BatchReport first = RunBatch(items, options, {.jobs = 2});
+  EXPECT_EQ(first.processed, 2);
+  ASSERT_EQ(first.failures.size(), 1u);
+  EXPECT_NE(first.failures[0].second.find("broken.avi"), std::string::npos);
+
+  // A partial output (no session.json: the process died before the end) is redone.
+  fs::remove(dir / "out" / "two" / kSessionFileName);
+  BatchReport second = RunBatch(items, options, {.jobs = 1});
+  EXPECT_EQ(second.skipped, 1);
+  EXPECT_EQ(second.processed, 1);
+  EXPECT_TRUE(IsCompleteOutput(dir / "out" / "two"));
+}
+
+}  // namespace
+}  // namespace egonav::pipeline

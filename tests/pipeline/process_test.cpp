@@ -1,0 +1,134 @@
+#include "core/pipeline/process.h"
+
+#include <fstream>
+
+#include "core/dataset/actions_csv.h"
+#include "core/pipeline/assets.h"
+#include "core/pipeline/evaluate.h"
+#include "core/pipeline/export.h"
+#include "core/pipeline/outputs.h"
+#include "core/util/atomic_file.h"
+#include "tests/pipeline/pipeline_fixtures.h"
+
+namespace egonav::pipeline {
+namespace {
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+ProcessOptions DefaultOptions() {
+  ProcessOptions options;
+  options.motion = LoadPreset("default");
+  options.instruction = "Move to find a red apple in the room.";
+  return options;
+}
+
+// The whole headless chain on a rendered walk: process -> outputs -> export -> eval.
+TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
+  TempDir dir;
+  fs::path walk = testing::SmallWalk(dir.path());
+  dataset::Session session = ProcessVideo(walk / "video.mp4", DefaultOptions());
+
+  ASSERT_EQ(session.frames.size(), 180u);
+  EXPECT_EQ(session.source.width, 640);
+  EXPECT_NEAR(session.source.fps, 30.0, 0.01);
+  EXPECT_EQ(session.episodes.size(), 1u);
+  EXPECT_EQ(session.episodes[0].range, (dataset::FrameRange{0, 180}));
+  EXPECT_EQ(session.episodes[0].instruction, "Move to find a red apple in the room.");
+  int ok = 0;
+  for (const auto& f : session.frames) ok += f.vo.status == vo::FrameStatus::kOk;
+  EXPECT_GT(ok, 40) << "the walking parts must give translation directions";
+
+  WriteProcessOutputs(session, dir / "out", false);
+  EXPECT_TRUE(IsCompleteOutput(dir / "out"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "diagnostics.csv"));
+  EXPECT_EQ(geometry::ReadTum(dir / "out" / "trajectory.tum").size(), 180u);
+  EXPECT_THROW(WriteProcessOutputs(session, dir / "out", false), Error) << "finished output must be kept";
+
+  // Labels: the walk, the stop and the turn in place must mostly agree with ground truth.
+  LabelEvalRequest request;
+  request.labels = dir / "out";
+  request.ground_truth = walk;
+  LabelEvalResult eval = EvaluateLabelsAgainstGroundTruth(request);
+  EXPECT_EQ(eval.frames_compared, 180);
+  EXPECT_GT(eval.evaluation.accuracy, 0.75) << eval.ToText();
+  EXPECT_EQ(eval.evaluation.sign_flips, 0) << eval.ToText();
+
+  ExportOptions export_options;
+  auto written = ExportSession(LoadSessionFrom(dir / "out"), dir / "episodes", export_options);
+  ASSERT_EQ(written.size(), 3u);
+  dataset::AlohaEpisode episode = dataset::ReadAlohaEpisode(dir / "episodes" / "hdf5" / "episode_0.hdf5");
+  EXPECT_EQ(episode.num_samples, 180);  // 30 Hz source exported at 30 Hz
+  EXPECT_EQ(episode.image_width, 640);
+  EXPECT_EQ(episode.image_height, 480);
+  EXPECT_EQ(episode.instruction, "Move to find a red apple in the room.");
+  EXPECT_TRUE(fs::exists(dir / "episodes" / "folder" / "ep000" / "actions.csv"));
+  EXPECT_TRUE(fs::exists(dir / "episodes" / "tum" / "ep000.tum"));
+  // A second export into the same folder is refused without overwrite.
+  EXPECT_THROW(ExportSession(LoadSessionFrom(dir / "out"), dir / "episodes", export_options), Error);
+}
+
+TEST(Pipeline, VideoWithNoMotionIsAClearError) {
+  TempDir dir;
+  fs::path video = testing::StaticVideo(dir / "still.avi");
+  std::string message = ErrorOf([&] { ProcessVideo(video, DefaultOptions()); });
+  EXPECT_NE(message.find("still.avi"), std::string::npos) << message;
+  EXPECT_NE(message.find("no camera motion"), std::string::npos) << message;
+
+  ProcessOptions keep = DefaultOptions();
+  keep.allow_no_motion = true;
+  dataset::Session session = ProcessVideo(video, keep);
+  for (motion::Action a : session.FinalActions()) EXPECT_EQ(a.linear, motion::Linear::kStop);
+}
+
+TEST(Pipeline, BadInputsNameTheFile) {
+  TempDir dir;
+  EXPECT_NE(ErrorOf([&] { ProcessVideo(dir / "missing.mp4", DefaultOptions()); }).find("missing.mp4"),
+            std::string::npos);
+  WriteFileAtomic(dir / "junk.mp4", std::string(4096, 'x'));
+  EXPECT_NE(ErrorOf([&] { ProcessVideo(dir / "junk.mp4", DefaultOptions()); }).find("junk.mp4"),
+            std::string::npos);
+  WriteFileAtomic(dir / "empty.mp4", "");
+  EXPECT_NE(ErrorOf([&] { ProcessVideo(dir / "empty.mp4", DefaultOptions()); }).find("empty.mp4"),
+            std::string::npos);
+
+  ProcessOptions with_calibration = DefaultOptions();
+  WriteFileAtomic(dir / "cam.json", "{\"width\": 640, \"height\": \"360\"}");
+  with_calibration.calibration_path = (dir / "cam.json").string();
+  fs::path video = testing::StaticVideo(dir / "v.avi");
+  std::string message = ErrorOf([&] { ProcessVideo(video, with_calibration); });
+  EXPECT_NE(message.find("cam.json"), std::string::npos) << message;
+  EXPECT_NE(message.find("height"), std::string::npos) << message;
+
+  EXPECT_NE(ErrorOf([&] { LoadPreset("no_such_preset"); }).find("no_such_preset"), std::string::npos);
+  ProcessOptions unknown = DefaultOptions();
+  unknown.extractor.type = "brisk";
+  EXPECT_NE(ErrorOf([&] { CreateExtractor(unknown); }).find("brisk"), std::string::npos);
+}
+
+TEST(Pipeline, CalibrationForTheRotatedSensorIsRotated) {
+  TempDir dir;
+  fs::path video = testing::StaticVideo(dir / "v.avi");
+  // Calibrated at 360x640 (portrait sensor) for a 640x360 video: wrong aspect, not rotated -> error.
+  WriteFileAtomic(dir / "cam.json", R"({"width": 360, "height": 640, "fx": 500, "fy": 500, "cx": 180, "cy": 320})");
+  ProcessOptions options = DefaultOptions();
+  options.allow_no_motion = true;
+  options.calibration_path = (dir / "cam.json").string();
+  EXPECT_NE(ErrorOf([&] { ProcessVideo(video, options); }).find("360x640"), std::string::npos);
+  // Same aspect at another resolution: scaled.
+  WriteFileAtomic(dir / "cam.json", R"({"width": 1280, "height": 720, "fx": 1000, "fy": 1000, "cx": 639.5, "cy": 359.5})");
+  dataset::Session session = ProcessVideo(video, options);
+  EXPECT_NEAR(session.camera.fx, 500.0, 1e-9);
+  EXPECT_NEAR(session.camera.cx, 319.5, 1e-9);
+}
+
+}  // namespace
+}  // namespace egonav::pipeline
