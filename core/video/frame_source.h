@@ -5,6 +5,16 @@
 //   auto source = egonav::video::OpenFrameSource("walk.mp4", {.resize_width_px = 640});
 //   while (auto frame = source->Next()) { use(frame->image, frame->t_s); }
 //   if (!source->EndWarning().empty()) ...  // e.g. truncated file
+//
+// Random access (a GUI timeline): Seek(i) then Next() gives exactly the frame
+// and timestamp a sequential read gives as frame i. On a video file a seek
+// jumps to the keyframe before the target and decodes forward, which needs the
+// target's timestamp: frames already decoded once are known; for the rest, call
+// IndexFrames() once on a background thread (it may run while another thread
+// reads and seeks), otherwise a seek past the known part decodes up to it.
+//
+//   std::thread indexer([&] { source->IndexFrames(progress); });  // ~1.5-2x decode speed
+//   source->Seek(12345); auto frame = source->Next();
 #pragma once
 
 #include <cstdint>
@@ -14,6 +24,8 @@
 #include <string>
 
 #include <opencv2/core.hpp>
+
+#include "core/util/progress.h"
 
 namespace egonav::video {
 
@@ -48,8 +60,19 @@ class FrameSource {
   virtual const VideoInfo& Info() const = 0;
   // The next frame, or nullopt at the end of the stream.
   virtual std::optional<VideoFrame> Next() = 0;
-  // Positions so that Next() returns frame `index`. Returns false past the end.
+  // Positions so that Next() returns frame `index` (pixels and t_s exactly as
+  // in a sequential read). Returns false past the end (or for index < 0); the
+  // source is then at the end of the stream and Next() returns nullopt.
   virtual bool Seek(int64_t index) = 0;
+  // Learns every frame's timestamp so that later seeks anywhere are fast; the
+  // exact frame count. Video files decode without colour conversion (roughly
+  // 1.5-2x real decode speed); other sources return at once. Thread-safe
+  // against one other thread using the source; honours progress cancellation
+  // (throws Cancelled, keeping what was indexed). -1: this source cannot index.
+  virtual int64_t IndexFrames(const Progress& progress) {
+    (void)progress;
+    return -1;
+  }
   // Empty after a clean end; otherwise why the stream ended early ("truncated:
   // decoded 812 of 1200 frames").
   virtual std::string EndWarning() const = 0;

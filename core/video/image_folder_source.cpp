@@ -107,6 +107,8 @@ class ImageFolderSource : public FrameSource {
     return true;
   }
 
+  int64_t IndexFrames(const Progress&) override { return static_cast<int64_t>(entries_.size()); }
+
   std::string EndWarning() const override { return warning_; }
 
  private:

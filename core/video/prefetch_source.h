@@ -34,6 +34,8 @@ class PrefetchingSource : public FrameSource {
   // Stops the decoder thread, seeks the wrapped source and restarts.
   bool Seek(int64_t index) override;
   std::string EndWarning() const override;
+  // The wrapped source's IndexFrames (safe beside the decoder thread).
+  int64_t IndexFrames(const Progress& progress) override { return source_->IndexFrames(progress); }
 
   // Seconds the decoder thread spent inside the wrapped source's Next()
   // (decode + resize + conversion), for benchmarks.

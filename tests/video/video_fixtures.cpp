@@ -60,4 +60,13 @@ void MakeVideo(const std::filesystem::path& out, int frames, double fps, const s
   std::filesystem::remove_all(dir);
 }
 
+void MakeTestsrcVideo(const std::filesystem::path& out, int frames, double fps, int width, int height,
+                      const std::string& extra) {
+  std::string cmd = "ffmpeg -y -loglevel error -f lavfi -i testsrc2=size=" + std::to_string(width) + "x" +
+                    std::to_string(height) + ":rate=" + std::to_string(fps) + " -frames:v " +
+                    std::to_string(frames) + " -c:v libx264 -preset veryfast -pix_fmt yuv420p " + extra + " '" +
+                    out.string() + "'";
+  if (RunShell(cmd) != 0) throw std::runtime_error("ffmpeg failed: " + cmd);
+}
+
 }  // namespace egonav::video::testing

@@ -20,5 +20,10 @@ int RunShell(const std::string& command);
 // Writes `frames` indexed frames as PNGs and encodes them with libx264 at
 // `fps`; `extra` is inserted before the output name (filters, flags).
 void MakeVideo(const std::filesystem::path& out, int frames, double fps, const std::string& extra = "");
+// Encodes `frames` of FFmpeg's moving testsrc2 pattern (`width` x `height`)
+// with libx264 (B-frames on) at `fps`; `extra` goes before the output name
+// (e.g. "-g 250", a setpts filter for variable frame rate).
+void MakeTestsrcVideo(const std::filesystem::path& out, int frames, double fps, int width, int height,
+                      const std::string& extra = "");
 
 }  // namespace egonav::video::testing
