@@ -1,0 +1,107 @@
+// The egonav executable as a user runs it: exit status, one-line errors that
+// name the file, machine-readable --json output with the documented keys.
+#include <array>
+#include <cstdio>
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/util/atomic_file.h"
+#include "tests/test_support.h"
+
+namespace egonav {
+namespace {
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+struct CliRun {
+  int status = -1;
+  std::string out;  // stdout and stderr
+};
+
+CliRun Egonav(const std::string& args, bool merge_stderr = true) {
+  std::string command = std::string(EGONAV_CLI) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  CliRun run;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) run.out.append(buf.data(), n);
+  int raw = ::pclose(pipe);
+  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return run;
+}
+
+TEST(Cli, BadInputsExitNonZeroWithOneLineNamingTheFile) {
+  TempDir dir;
+  CliRun missing = Egonav("process " + (dir / "nope.mp4").string() + " -o " + (dir / "out").string() + " -q");
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.out.find("egonav: error: video: " + (dir / "nope.mp4").string()), std::string::npos)
+      << missing.out;
+
+  WriteFileAtomic(dir / "s.json", "{\"schema_version\": 99}");
+  CliRun newer = Egonav("export " + (dir / "s.json").string() + " -o " + (dir / "e").string());
+  EXPECT_EQ(newer.status, 1);
+  EXPECT_NE(newer.out.find("s.json"), std::string::npos) << newer.out;
+  EXPECT_NE(newer.out.find("newer"), std::string::npos) << newer.out;
+
+  WriteFileAtomic(dir / "broken.json", "{\"schema_version\": 1,");
+  CliRun broken = Egonav("export " + (dir / "broken.json").string() + " -o " + (dir / "e").string());
+  EXPECT_EQ(broken.status, 1);
+  EXPECT_NE(broken.out.find("broken.json"), std::string::npos) << broken.out;
+
+  CliRun unknown_preset = Egonav("process x.mp4 -o " + (dir / "o").string() + " --preset nonesuch");
+  EXPECT_EQ(unknown_preset.status, 1);
+  EXPECT_NE(unknown_preset.out.find("nonesuch"), std::string::npos);
+
+  CliRun bad_size = Egonav("sim walk -o " + (dir / "w").string() + " --size 640by360");
+  EXPECT_NE(bad_size.status, 0);
+  CliRun no_command = Egonav("");
+  EXPECT_NE(no_command.status, 0);
+}
+
+TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
+  TempDir dir;
+  std::string walk = (dir / "walk").string(), session = (dir / "session").string();
+  ASSERT_EQ(Egonav("sim walk -o " + walk + " --duration 4 --fps 30 --size 320x180 --seed 2 -q").status, 0);
+  for (const char* name : {"video.mp4", "groundtruth.tum", "actions.csv"}) EXPECT_TRUE(fs::exists(dir / "walk" / name));
+  ASSERT_EQ(Egonav("process " + walk + "/video.mp4 -o " + session + " -q --process-width 320").status, 0);
+  CliRun again = Egonav("process " + walk + "/video.mp4 -o " + session + " -q --process-width 320");
+  EXPECT_EQ(again.status, 1) << "a finished output must not be overwritten silently";
+
+  CliRun eval = Egonav("eval labels " + session + " --ground-truth " + walk + " --json", false);
+  ASSERT_EQ(eval.status, 0) << eval.out;
+  nlohmann::json j = nlohmann::json::parse(eval.out);
+  EXPECT_GE(j["accuracy"].get<double>(), 0.0);
+  EXPECT_LE(j["accuracy"].get<double>(), 1.0);
+  EXPECT_EQ(j["confusion"].size(), 9u);
+  EXPECT_TRUE(j.contains("segment_f1"));
+  EXPECT_TRUE(j.contains("turn_onset_latency_frames"));
+  int64_t total = 0;
+  for (const auto& row : j["confusion"]) for (const auto& c : row) total += c.get<int64_t>();
+  EXPECT_EQ(total, 120);
+}
+
+TEST(Cli, RelposeJsonOnRealPairs) {
+  EGONAV_REQUIRE_SHARED_DATA(tum, "tum_fr3_office");
+  TempDir dir;
+  // The first four pairs keep the test quick.
+  std::string pairs;
+  {
+    std::string all = ReadFileBytes(tum / "pairs_with_gt.txt", "pairs");
+    size_t pos = 0;
+    for (int i = 0; i < 4; ++i) pos = all.find('\n', pos) + 1;
+    pairs = all.substr(0, pos);
+  }
+  WriteFileAtomic(dir / "pairs.txt", pairs);
+  CliRun run = Egonav("eval relpose " + (dir / "pairs.txt").string() + " --images-root " + tum.string() + " --json -q",
+                   false);
+  ASSERT_EQ(run.status, 0) << run.out;
+  nlohmann::json j = nlohmann::json::parse(run.out);
+  for (const char* key : {"auc5", "auc10", "auc20", "median_rot_err_deg", "median_t_err_deg", "sign_flips", "failures"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["failures"].get<int>(), 0);
+  EXPECT_LT(j["median_rot_err_deg"].get<double>(), 2.0);
+}
+
+}  // namespace
+}  // namespace egonav
