@@ -15,6 +15,7 @@ void AddEvalRelposeCommand(CLI::App& eval) {
   };
   auto args = std::make_shared<Args>();
   args->options.extractor.type = "sift";
+  args->options.extractor.max_keypoints = -1;  // two-view benchmarks use every keypoint
   CLI::App* cmd = eval.add_subcommand("relpose", "Relative pose on image pairs with ground truth");
   cmd->add_option("PAIRS_FILE", args->pairs, "Pairs with ground truth (name0 name1 rot0 rot1 K0 K1 T_0to1)")
       ->required();

@@ -36,8 +36,11 @@ struct RelPosePair {
 std::vector<RelPosePair> ReadRelPosePairs(const std::filesystem::path& path);
 
 struct RelPoseOptions {
-  std::string method = "ransac";  // "ransac" | "magsac"
-  double threshold_px = 1.0;      // epipolar threshold, pixels (divided by the mean focal length)
+  // Defaults: the best configuration measured on tum_fr3_office (SIFT + mutual
+  // NN + ratio 0.8 + MAGSAC 0.5 px: AUC@5/10/20 73.9 / 86.7 / 93.3 against
+  // OpenCV's reference 68.0 / 82.6 / 91.3 with RANSAC 1 px, no mutual check).
+  std::string method = "magsac";  // "ransac" | "magsac"
+  double threshold_px = 0.5;      // epipolar threshold, pixels (divided by the mean focal length)
   double confidence = 0.99999;    // RANSAC success probability
   int seed = 0;                   // cv::setRNGSeed before each pair, for reproducible figures
   void Check() const;

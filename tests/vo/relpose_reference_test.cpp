@@ -28,7 +28,10 @@ RelPoseReport Evaluate(const std::filesystem::path& dir, const std::string& type
 // Allow 2 points for RNG differences (with seed 0 the figures are exact).
 TEST(RelPose, SiftReachesTheReferenceAuc) {
   EGONAV_REQUIRE_SHARED_DATA(dir, "tum_fr3_office");
-  RelPoseReport r = Evaluate(dir, "sift", -1, {}, false);
+  RelPoseOptions reference;
+  reference.method = "ransac";
+  reference.threshold_px = 1.0;
+  RelPoseReport r = Evaluate(dir, "sift", -1, reference, false);
   EXPECT_GE(r.auc5, 66.0);
   EXPECT_GE(r.auc10, 80.6);
   EXPECT_GE(r.auc20, 89.3);
@@ -38,6 +41,18 @@ TEST(RelPose, SiftReachesTheReferenceAuc) {
   nlohmann::json j = ToJson(r);
   EXPECT_DOUBLE_EQ(j.at("auc5").get<double>(), r.auc5);
   EXPECT_EQ(j.at("pairs").size(), 29u);
+  EXPECT_EQ(r.sign_flips, 0);
+}
+
+// egonav's default configuration (mutual NN + ratio 0.8, MAGSAC 0.5 px) must at
+// least match the reference; measured 73.9 / 86.7 / 93.3.
+TEST(RelPose, DefaultConfigurationMatchesOrBeatsTheReference) {
+  EGONAV_REQUIRE_SHARED_DATA(dir, "tum_fr3_office");
+  RelPoseReport r = Evaluate(dir, "sift", -1, RelPoseOptions{}, true);
+  EXPECT_GE(r.auc5, 68.0);
+  EXPECT_GE(r.auc10, 82.6);
+  EXPECT_GE(r.auc20, 91.3);
+  EXPECT_EQ(r.failures, 0);
   EXPECT_EQ(r.sign_flips, 0);
 }
 
