@@ -108,13 +108,13 @@ TEST(Studio, FullUiShowsTheVideoFrameAndKeysLabelTheSelection) {
   state.SetFrame(30);
   OffscreenStudio studio(state, 1280, 800);
   cv::Mat img = studio.Render(3);
-  // The video panel (top-left 62%) shows frame 30's flat colour in its top-left corner area.
+  // The video picture shows frame 30's flat colour in its (untextured) top-left corner.
   const cv::Scalar c = testing::FrameColour(30);
-  bool found = false;
-  for (int y = 60; y < 120 && !found; y += 4)
-    for (int x = 12; x < 40 && !found; x += 4)
-      found = testing::Near(testing::Px(img, x, y), static_cast<int>(c[2]), static_cast<int>(c[1]), static_cast<int>(c[0]), 20);
-  EXPECT_TRUE(found) << testing::Px(img, 20, 80);
+  const auto& g = state.geometry;
+  ASSERT_GT(g.video_x1 - g.video_x0, 100);
+  const int cx = static_cast<int>(g.video_x0) + 4, cy = static_cast<int>(g.video_y0) + 4;
+  EXPECT_TRUE(testing::Near(testing::Px(img, cx, cy), static_cast<int>(c[2]), static_cast<int>(c[1]), static_cast<int>(c[0]), 20))
+      << testing::Px(img, cx, cy);
   // Select 200-260 and press '5' (stop_straight in the numpad layout), then Delete on part of it.
   state.view.selection = dataset::FrameRange{200, 260};
   studio.Render(2, [](int i, InputFrame& in) {

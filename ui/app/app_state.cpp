@@ -1,11 +1,12 @@
 #include "ui/app/app_state.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 
-#include "core/dataset/export_folder.h"
-#include "core/dataset/export_hdf5.h"
+#include "core/geometry/rotation.h"
+#include "core/pipeline/export.h"
 #include "core/pipeline/process.h"
 #include "core/util/error.h"
 #include "core/video/frame_source.h"
@@ -32,6 +33,26 @@ std::vector<float> Column(const dataset::Session& s, double motion::FrameSignals
 
 }  // namespace
 
+void ComputePaths(const dataset::Session& s, const std::vector<motion::Action>& labels,
+                  std::vector<std::array<double, 2>>& vo, std::vector<std::array<double, 2>>& unicycle) {
+  const Eigen::Matrix3d robot_from_cam = geometry::RobotFromCamera(s.mounting.pitch_down_rad, s.mounting.roll_rad);
+  vo.resize(s.frames.size());
+  unicycle.resize(s.frames.size());
+  double x = 0, y = 0, th = 0;
+  for (size_t k = 0; k < s.frames.size(); ++k) {
+    const Eigen::Vector3d p = robot_from_cam * s.frames[k].world_from_cam.translation();
+    vo[k] = {p.x(), p.y()};
+    if (k > 0 && k - 1 < labels.size()) {
+      const double dt = s.frames[k].t_s - s.frames[k - 1].t_s;
+      const auto cmd = motion::ToBaseCommand(labels[k - 1], s.motion.forward_speed_m_s, s.motion.turn_rate_rad_s);
+      x += cmd.linear_m_s * std::cos(th) * dt;
+      y += cmd.linear_m_s * std::sin(th) * dt;
+      th += cmd.angular_rad_s * dt;
+    }
+    unicycle[k] = {x, y};
+  }
+}
+
 AppState::AppState() {
   std::ifstream in(RecentFilesPath());
   for (std::string line; std::getline(in, line);)
@@ -49,6 +70,7 @@ void AppState::OpenSession(const fs::path& path) {
 void AppState::SetDocument(Document d) {
   frames.reset();
   inspections.reset();
+  thumbnails.reset();
   doc.emplace(std::move(d));
   view = ViewState{};
   view.axis.SetLimit(static_cast<double>(frame_count()));
@@ -61,6 +83,7 @@ void AppState::SetDocument(Document d) {
 void AppState::CloseDocument() {
   frames.reset();
   inspections.reset();
+  thumbnails.reset();
   doc.reset();
   derived = DerivedData{};
 }
@@ -68,6 +91,7 @@ void AppState::CloseDocument() {
 void AppState::OpenVideo() {
   frames.reset();
   inspections.reset();
+  thumbnails.reset();
   video_missing = false;
   if (!doc) return;
   if (VideoMissing(doc->session)) {
@@ -77,6 +101,7 @@ void AppState::OpenVideo() {
   try {
     frames = std::make_unique<FrameCache>(doc->session.source.path, frame_cache_options);
     inspections = std::make_unique<InspectionCache>(doc->session);
+    thumbnails = std::make_unique<ThumbnailCache>(doc->session.source.path, thumbnail_options);
   } catch (const std::exception& e) {
     Notify(std::string("video: ") + e.what());
   }
@@ -129,32 +154,29 @@ void AppState::ClearFrames(dataset::FrameRange range) {
 
 void AppState::StartProcessing(const fs::path& video, const fs::path& session_out) {
   job_kind = "process";
-  job.Start("process " + video.filename().string(), [this, video, session_out](const Progress& progress) {
-    pipeline::ProcessOptions options;
+  job.Start("process " + video.filename().string(), [options = process_options, video, session_out](const Progress& progress) {
     dataset::Session session = pipeline::ProcessVideo(video, options, progress);
     dataset::SaveSession(session, session_out);
   });
   pending_session_ = session_out;
 }
 
+pipeline::ExportOptions GuiExportOptions(const std::string& format) {
+  pipeline::ExportOptions o;
+  o.formats = pipeline::ParseFormats(format == "aloha" ? "hdf5" : format);
+  o.overwrite = true;
+  return o;
+}
+
 void AppState::StartExport(const std::string& format, const fs::path& out_dir) {
   if (!doc) return;
-  if (format != "aloha" && format != "folder")
-    throw Error("export", format, "unknown format (aloha | folder)");
+  const pipeline::ExportOptions options = GuiExportOptions(format);  // throws on an unknown format
   job_kind = "export";
-  // The export reads a snapshot: edits made meanwhile do not race with it.
+  // The export reads a snapshot: edits made meanwhile do not race with it. It
+  // runs the same pipeline::ExportSession as `egonav export`.
   auto snapshot = std::make_shared<dataset::Session>(doc->session);
-  job.Start("export " + format, [snapshot, format, out_dir](const Progress& progress) {
-    auto source = video::OpenFrameSource(snapshot->source.path);
-    if (format == "aloha") {
-      dataset::AlohaExportOptions o;
-      o.overwrite = true;
-      dataset::ExportAloha(*snapshot, *source, out_dir, o, progress);
-    } else {
-      dataset::FolderExportOptions o;
-      o.overwrite = true;
-      dataset::ExportFolder(*snapshot, *source, out_dir, o, progress);
-    }
+  job.Start("export " + format, [snapshot, options, out_dir](const Progress& progress) {
+    pipeline::ExportSession(*snapshot, out_dir, options, progress);
   });
 }
 
@@ -240,6 +262,7 @@ void AppState::Refresh() {
   derived.w_filtered = Column(s, &FS::w_filtered);
   derived.stats = ComputeReviewStats(s, derived.labels);
   derived.review = FindReviewItems(s, derived.labels, {});
+  ComputePaths(s, derived.labels, derived.path_vo, derived.path_unicycle);
   derived.revision = doc->undo.revision();
   derived.session = &doc->session;
   derived.refresh_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -5,6 +5,7 @@
 // Panels read and edit it on the UI thread only.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -13,8 +14,11 @@
 #include <vector>
 
 #include "core/dataset/session.h"
+#include "core/pipeline/export.h"
+#include "core/pipeline/process.h"
 #include "ui/app/frame_cache.h"
 #include "ui/app/inspection_cache.h"
+#include "ui/app/thumbnail_cache.h"
 #include "ui/app/workers.h"
 #include "ui/model/document.h"
 #include "ui/model/review.h"
@@ -40,8 +44,36 @@ struct ViewState {
   // Signal plots.
   bool show_raw = true, show_clipped = false, show_median = false, show_filtered = true;
   bool show_help = false;
+  bool show_thumbnails = true;
   size_t episode = 0;        // selected episode in the episodes panel
   size_t review_index = 0;   // position in the review queue
+  std::string side_tab;      // side tab to bring to front on the next frame ("" = leave)
+};
+
+// Maps robot-frame ground positions (metres or VO units; x forward, y left) to
+// screen pixels: forward is up, left is left.
+struct PlanMap {
+  float center_x = 0, center_y = 0;  // screen pixels of `mid`
+  double mid_x = 0, mid_y = 0, scale_px = 1;
+  void ToScreen(double x, double y, float& sx, float& sy) const {
+    sx = center_x - static_cast<float>((y - mid_y) * scale_px);
+    sy = center_y - static_cast<float>((x - mid_x) * scale_px);
+  }
+};
+
+// Where the last UI frame drew things, in screen pixels (rows: vertical
+// centres). Written by the panels; read by tests, scripts and the benchmark.
+struct UiGeometry {
+  float video_x0 = 0, video_y0 = 0, video_x1 = 0, video_y1 = 0;  // the picture
+  bool video_on_gpu = false;               // drawn by VideoCanvas (shaders/); else ImDrawList
+  size_t overlay_points = 0, overlay_lines = 0;
+  PlanMap trajectory_vo, trajectory_unicycle;
+  std::vector<float> history_rows;         // "(opened)" first, then each entry
+  std::vector<float> review_rows;          // review queue items, in order
+  std::array<float, 9> histogram_bar_x1{};  // right end of each action's bar
+  std::array<float, 9> histogram_bar_y{};
+  float histogram_bar_x0 = 0;
+  float thumbs_x0 = 0, thumbs_y0 = 0, thumbs_y1 = 0;  // thumbnail strip: left end of the axis, rows (0 when hidden)
 };
 
 struct DerivedData {
@@ -52,8 +84,21 @@ struct DerivedData {
   std::vector<float> v_raw, v_clipped, v_median, v_filtered, w_raw, w_clipped, w_median, w_filtered;
   ReviewStats stats;
   std::vector<ReviewItem> review;
+  // Bird's-eye paths in the robot frame of the first camera (x forward, y left):
+  // the VO camera centres (VO units) and the unicycle integrated from the final
+  // actions at the preset's speeds (metres).
+  std::vector<std::array<double, 2>> path_vo, path_unicycle;
   double refresh_ms = 0;  // time the last rebuild took
 };
+
+// The options the GUI's export uses: `format` is "hdf5" (alias "aloha"),
+// "folder", "tum" or a comma list; overwrite on. Same as `egonav export
+// --formats <format> --overwrite`, so GUI and CLI exports are identical.
+pipeline::ExportOptions GuiExportOptions(const std::string& format);
+
+// The trajectory panel's paths (see DerivedData::path_vo / path_unicycle).
+void ComputePaths(const dataset::Session& session, const std::vector<motion::Action>& labels,
+                  std::vector<std::array<double, 2>>& vo, std::vector<std::array<double, 2>>& unicycle);
 
 class AppState {
  public:
@@ -63,9 +108,13 @@ class AppState {
   std::optional<Document> doc;
   ViewState view;
   DerivedData derived;
+  UiGeometry geometry;
   std::unique_ptr<FrameCache> frames;
   std::unique_ptr<InspectionCache> inspections;
+  std::unique_ptr<ThumbnailCache> thumbnails;
   FrameCacheOptions frame_cache_options;
+  ThumbnailOptions thumbnail_options;
+  pipeline::ProcessOptions process_options;  // what StartProcessing runs with
   bool wait_for_frames = false;  // scripts/screenshots: block until frames and overlays are ready
 
   Job job;
@@ -98,7 +147,8 @@ class AppState {
 
   // Background jobs.
   void StartProcessing(const std::filesystem::path& video, const std::filesystem::path& session_out);
-  void StartExport(const std::string& format, const std::filesystem::path& out_dir);  // "aloha" | "folder"
+  // pipeline::ExportSession into out_dir with GuiExportOptions(format), on the job thread.
+  void StartExport(const std::string& format, const std::filesystem::path& out_dir);
   void PollJobs();
 
   // Frame helpers (positions index session.frames; frames are source indices).

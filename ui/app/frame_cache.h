@@ -32,7 +32,9 @@ struct FrameCacheOptions {
   int display_width_px = 1280;  // frames are resized to this width (0 = native)
   int capacity_frames = 120;    // LRU size, frames (~330 MB at 1280x720 BGR)
   int ahead_frames = 45;        // decoded past the requested frame, frames
-  int max_forward_decode = 90;  // a forward jump up to this decodes through instead of seeking
+  // A forward jump up to this decodes through; longer ones Seek (which skips
+  // the colour conversion and resize of the frames in between).
+  int max_forward_decode = 12;
 };
 
 struct FrameCacheStats {

@@ -1,5 +1,7 @@
 #include "ui/app/offscreen_app.h"
 
+#include <chrono>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/util/error.h"
@@ -29,6 +31,23 @@ cv::Mat OffscreenStudio::Render(int frames, const std::function<void(int, InputF
     host_->EndFrame();
   }
   return fbo_->ReadBgr();
+}
+
+void OffscreenStudio::Step(double dt_s) {
+  InputFrame in;
+  in.display_w = static_cast<float>(width_);
+  in.display_h = static_cast<float>(height_);
+  in.dt_s = static_cast<float>(dt_s);
+  const auto t0 = std::chrono::steady_clock::now();
+  fbo_->Bind();
+  host_->BeginFrame(in);
+  app_->Frame(dt_s);
+  const auto t1 = std::chrono::steady_clock::now();
+  host_->EndFrame();
+  glFinish();
+  const auto t2 = std::chrono::steady_clock::now();
+  last_build_ms_ = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  last_render_ms_ = std::chrono::duration<double, std::milli>(t2 - t1).count();
 }
 
 void OffscreenStudio::Screenshot(const std::filesystem::path& png, int frames) {

@@ -25,6 +25,13 @@ class OffscreenStudio {
   // `input` may set the mouse and keys per frame.
   cv::Mat Render(int frames = 3, const std::function<void(int, InputFrame&)>& input = {},
                  const std::string& panel_alone = "");
+  // One full-UI frame advancing playback by `dt_s`, finished on the GPU
+  // (glFinish) but not read back: what a window would show (benchmark).
+  void Step(double dt_s);
+  // Where the last Step's time went: building the UI (CPU, incl. our GL
+  // canvas and texture uploads) and ImGui's draw + glFinish.
+  double last_build_ms() const { return last_build_ms_; }
+  double last_render_ms() const { return last_render_ms_; }
   void Screenshot(const std::filesystem::path& png, int frames = 3);
   StudioApp& app() { return *app_; }
 
@@ -34,6 +41,7 @@ class OffscreenStudio {
   std::unique_ptr<ImGuiHost> host_;
   std::unique_ptr<StudioApp> app_;
   int width_, height_;
+  double last_build_ms_ = 0, last_render_ms_ = 0;
 };
 
 }  // namespace egonav::ui

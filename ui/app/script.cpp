@@ -118,6 +118,17 @@ void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& ho
     RequireDoc(app, cmd);
     app.StartExport(format, dir);
     WaitForJob(app);
+  } else if (cmd == "select") {
+    int64_t b, e;
+    check(static_cast<bool>(in >> b >> e) && e > b);
+    RequireDoc(app, cmd);
+    app.view.selection = dataset::FrameRange{b, e};
+  } else if (cmd == "brush") {
+    std::string action;
+    check(static_cast<bool>(in >> action));
+    app.view.paint_action = motion::ActionFromString(action).Index();
+  } else if (cmd == "tab") {
+    app.view.side_tab = Rest(in);  // Trajectory | Parameters | Episodes | Review | History
   } else if (cmd == "tool") {
     std::string t;
     check(static_cast<bool>(in >> t));

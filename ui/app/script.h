@@ -7,6 +7,7 @@
 //   set turn_threshold 0.4       trim 30 900      split 450
 //   undo | redo                  save [PATH]      export aloha|folder DIR (waits)
 //   screenshot shot.png          tool paint|scrub|select    overlays on|off
+//   select 100 200 (selection)   brush stop_straight         tab Review (side tab to show)
 #pragma once
 
 #include <filesystem>

@@ -1,6 +1,7 @@
 #include "ui/app/studio_app.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -63,7 +64,7 @@ void StudioApp::Frame(double dt_s) {
   HandleShortcuts();
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   DrawMenuBar();
-  const float top = ImGui::GetFrameHeight(), status_h = ImGui::GetFrameHeight() + 4;
+  const float top = ImGui::GetFrameHeight(), status_h = ImGui::GetFontSize() + 12;
   const float split_x = std::floor(display.x * 0.62f), split_y = std::floor(top + (display.y - top - status_h) * 0.52f);
   // Video.
   for (auto& p : panels_) {
@@ -80,13 +81,15 @@ void StudioApp::Frame(double dt_s) {
     if (ImGui::BeginTabBar("side")) {
       for (auto& p : panels_) {
         if (p->Slot() != PanelSlot::kSide) continue;
-        if (ImGui::BeginTabItem(p->Title())) {
+        const bool bring = state_.view.side_tab == p->Title();
+        if (ImGui::BeginTabItem(p->Title(), nullptr, bring ? ImGuiTabItemFlags_SetSelected : 0)) {
           p->Draw(state_);
           ImGui::EndTabItem();
         }
       }
       ImGui::EndTabBar();
     }
+    state_.view.side_tab.clear();
   }
   ImGui::End();
   // Bottom.
@@ -181,19 +184,51 @@ void StudioApp::DrawMenuBar() {
 void StudioApp::DrawStatusBar(float y, float w) {
   ImGui::SetNextWindowPos(ImVec2(0, y));
   ImGui::SetNextWindowSize(ImVec2(w, ImGui::GetIO().DisplaySize.y - y));
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 3));
+  ImGui::PushStyleColor(ImGuiCol_WindowBg, ImVec4(0.09f, 0.10f, 0.11f, 1));
   ImGui::Begin("##status", nullptr, kPanelFlags | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
   const JobSnapshot job = state_.job.Snapshot();
   if (job.running) {
-    char overlay[128];
-    std::snprintf(overlay, sizeof(overlay), "%s: %s %lld/%lld", job.name.c_str(), job.stage.c_str(),
-                  static_cast<long long>(job.done), static_cast<long long>(job.total));
-    ImGui::ProgressBar(static_cast<float>(job.fraction()), ImVec2(w * 0.5f, 0), overlay);
+    char overlay[160];
+    std::snprintf(overlay, sizeof(overlay), "%s: %s %lld/%lld (%.0f %%)", job.name.c_str(), job.stage.c_str(),
+                  static_cast<long long>(job.done), static_cast<long long>(job.total), 100 * job.fraction());
+    ImGui::ProgressBar(static_cast<float>(job.fraction()), ImVec2(w * 0.35f, ImGui::GetFontSize() + 4), overlay);
     ImGui::SameLine();
-    if (ImGui::Button("Cancel")) state_.job.Cancel();
+    if (ImGui::SmallButton("Cancel")) state_.job.Cancel();
     ImGui::SameLine();
   }
-  if (!state_.log.empty()) ImGui::TextUnformatted(state_.log.back().c_str());
+  if (!state_.log.empty()) {
+    const bool is_error = state_.log.back().rfind("error", 0) == 0;
+    ImGui::TextColored(is_error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.75f, 0.78f, 0.82f, 1), "%s", state_.log.back().c_str());
+  } else if (!state_.doc) {
+    ImGui::TextDisabled("Ready. Open a session (Ctrl+O) or drop a video to process it. F1: shortcuts.");
+  } else {
+    const auto& src = state_.doc->session.source;
+    ImGui::TextDisabled("%s   %dx%d   %.2f fps   %lld frames   F1: shortcuts", src.path.c_str(), src.width, src.height,
+                        src.fps, static_cast<long long>(state_.frame_count()));
+  }
+  if (state_.doc) {
+    // Right side: position, label source, caches, document state.
+    const auto& s = state_.doc->session;
+    const int64_t pos = state_.Position(state_.view.frame);
+    char right[320];
+    const char* status = pos < static_cast<int64_t>(s.frames.size()) ? vo::ToString(s.frames[pos].vo.status) : "-";
+    std::string cache = "no video";
+    if (state_.frames) {
+      const FrameCacheStats st = state_.frames->Stats();
+      cache = "decoded " + std::to_string(st.decoded) + ", seeks " + std::to_string(st.seeks);
+    }
+    std::snprintf(right, sizeof(right), "frame %lld / %lld   %.2f s   VO %s   |   %s   |   overlays %s   |   %s",
+                  static_cast<long long>(state_.view.frame), static_cast<long long>(state_.first_frame() + state_.frame_count() - 1),
+                  pos / state_.fps(), status, cache.c_str(), state_.geometry.video_on_gpu ? "GLSL" : "ImDrawList",
+                  state_.doc->dirty() ? "unsaved changes" : "saved");
+    const float tw = ImGui::CalcTextSize(right).x;
+    ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 20, w - tw - 12));
+    ImGui::TextDisabled("%s", right);
+  }
   ImGui::End();
+  ImGui::PopStyleColor();
+  ImGui::PopStyleVar();
 }
 
 void StudioApp::HandleShortcuts() {

@@ -6,6 +6,7 @@
 
 #include "core/util/error.h"
 #include "ui/gfx/gl.h"
+#include "ui/gfx/theme.h"
 
 namespace egonav::ui {
 
@@ -45,7 +46,8 @@ ImGuiHost::ImGuiHost(bool manual_input) {
     io.BackendPlatformName = "egonav_manual";
     InstallGlfwKeyMap();
   }
-  ImGui::StyleColorsDark();
+  ApplyStudioTheme();
+  LoadStudioFont();
   if (!ImGui_ImplOpenGL3_Init("#version 330 core"))
     throw Error("imgui", "ImGui_ImplOpenGL3_Init", "could not initialise the OpenGL3 backend");
 }

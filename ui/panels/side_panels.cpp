@@ -1,5 +1,7 @@
 // The side tabs: trajectory, parameters, episodes (prompts, tags, trim,
 // split), review (statistics + queue) and history (undo list).
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -12,10 +14,30 @@
 #include "ui/app/app_state.h"
 #include "ui/commands/session_commands.h"
 #include "ui/gfx/palette.h"
+#include "ui/gfx/theme.h"
 #include "ui/panels/panel.h"
 
 namespace egonav::ui {
 namespace {
+
+// Fits `pts` into the rectangle (90% of its shorter side), forward up.
+PlanMap FitPlan(const std::vector<std::array<double, 2>>& pts, ImVec2 p0, ImVec2 size) {
+  PlanMap m;
+  double lo_x = pts[0][0], hi_x = pts[0][0], lo_y = pts[0][1], hi_y = pts[0][1];
+  for (const auto& p : pts) {
+    lo_x = std::min(lo_x, p[0]);
+    hi_x = std::max(hi_x, p[0]);
+    lo_y = std::min(lo_y, p[1]);
+    hi_y = std::max(hi_y, p[1]);
+  }
+  const double span = std::max({hi_x - lo_x, hi_y - lo_y, 1e-6});
+  m.scale_px = 0.88 * std::min(size.x, size.y) / span;
+  m.mid_x = (lo_x + hi_x) / 2;
+  m.mid_y = (lo_y + hi_y) / 2;
+  m.center_x = p0.x + size.x / 2;
+  m.center_y = p0.y + size.y / 2;
+  return m;
+}
 
 class TrajectoryPanel : public Panel {
  public:
@@ -23,55 +45,77 @@ class TrajectoryPanel : public Panel {
   PanelSlot Slot() const override { return PanelSlot::kSide; }
   void Draw(AppState& app) override {
     if (!app.doc || app.doc->session.frames.empty()) return;
-    const auto& s = app.doc->session;
-    // Bird's-eye view in the robot frame of the first camera: x forward, y left.
-    const Eigen::Matrix3d robot_from_cam = geometry::RobotFromCamera(s.mounting.pitch_down_rad, s.mounting.roll_rad);
-    std::vector<Eigen::Vector2d> vo(s.frames.size()), uni(s.frames.size());
-    double x = 0, y = 0, th = 0;
-    for (size_t k = 0; k < s.frames.size(); ++k) {
-      const Eigen::Vector3d p = robot_from_cam * s.frames[k].world_from_cam.translation();
-      vo[k] = {p.x(), p.y()};
-      // Integrated unicycle of the final discrete actions (robot commands).
-      if (k > 0) {
-        const double dt = s.frames[k].t_s - s.frames[k - 1].t_s;
-        const auto cmd = motion::ToBaseCommand(app.derived.labels[k - 1], s.motion.forward_speed_m_s, s.motion.turn_rate_rad_s);
-        x += cmd.linear_m_s * std::cos(th) * dt;
-        y += cmd.linear_m_s * std::sin(th) * dt;
-        th += cmd.angular_rad_s * dt;
-      }
-      uni[k] = {x, y};
-    }
-    ImGui::TextColored(ImVec4(0.3f, 0.8f, 1, 1), "VO (no scale)");
-    ImGui::SameLine();
-    ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "unicycle of final actions (m)");
+    const auto& vo = app.derived.path_vo;
+    const auto& uni = app.derived.path_unicycle;
+    if (vo.empty() || uni.size() != vo.size()) return;
+    auto legend = [](const char* text, uint32_t colour) {
+      const ImVec2 p = ImGui::GetCursorScreenPos();
+      const float fs = ImGui::GetFontSize();
+      ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + fs * 0.45f), ImVec2(p.x + 16, p.y + fs * 0.45f + 3), colour);
+      ImGui::Dummy(ImVec2(18, fs));
+      ImGui::SameLine(0, 4);
+      ImGui::TextUnformatted(text);
+    };
+    legend("VO camera path (no metric scale)", theme::kVoPath);
+    ImGui::SameLine(0, 18);
+    legend("unicycle of the final actions", theme::kUnicyclePath);
     const ImVec2 p0 = ImGui::GetCursorScreenPos();
     const ImVec2 size = ImGui::GetContentRegionAvail();
     if (size.x < 20 || size.y < 20) return;
     ImGui::Dummy(size);
     ImDrawList* dl = ImGui::GetWindowDrawList();
-    dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), IM_COL32(20, 22, 26, 255));
-    auto draw = [&](const std::vector<Eigen::Vector2d>& pts, uint32_t colour) {
-      Eigen::Vector2d lo = pts[0], hi = pts[0];
-      for (const auto& p : pts) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-      }
-      const double span = std::max({hi.x() - lo.x(), hi.y() - lo.y(), 1e-6});
-      const double scale = 0.9 * std::min(size.x, size.y) / span;
-      const Eigen::Vector2d mid = (lo + hi) / 2;
-      // Screen: forward (x) up, left (y) to the left.
-      auto to_screen = [&](const Eigen::Vector2d& p) {
-        return ImVec2(p0.x + size.x / 2 - float((p.y() - mid.y()) * scale), p0.y + size.y / 2 - float((p.x() - mid.x()) * scale));
-      };
-      std::vector<ImVec2> line;
+    dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), theme::kCanvasBg);
+    dl->PushClipRect(p0, ImVec2(p0.x + size.x, p0.y + size.y), true);
+    const PlanMap vo_map = FitPlan(vo, p0, size), uni_map = FitPlan(uni, p0, size);
+    app.geometry.trajectory_vo = vo_map;
+    app.geometry.trajectory_unicycle = uni_map;
+    DrawGrid(dl, uni_map, p0, size);
+    const size_t cur = static_cast<size_t>(app.Position(app.view.frame));
+    auto draw = [&](const std::vector<std::array<double, 2>>& pts, const PlanMap& map, uint32_t colour) {
+      line_.clear();
+      // A polyline of at most ~4000 vertices: enough for any panel width.
       const size_t stride = std::max<size_t>(1, pts.size() / 4000);
-      for (size_t k = 0; k < pts.size(); k += stride) line.push_back(to_screen(pts[k]));
-      dl->AddPolyline(line.data(), static_cast<int>(line.size()), colour, 0, 1.5f);
-      dl->AddCircleFilled(to_screen(pts[app.Position(app.view.frame)]), 5, colour);
+      float x, y;
+      for (size_t k = 0; k < pts.size(); k += stride) {
+        map.ToScreen(pts[k][0], pts[k][1], x, y);
+        line_.emplace_back(x, y);
+      }
+      map.ToScreen(pts.back()[0], pts.back()[1], x, y);
+      line_.emplace_back(x, y);
+      dl->AddPolyline(line_.data(), static_cast<int>(line_.size()), colour, 0, 2.0f);
+      map.ToScreen(pts.front()[0], pts.front()[1], x, y);
+      dl->AddCircle(ImVec2(x, y), 5, colour, 12, 1.5f);  // start
+      map.ToScreen(pts[std::min(cur, pts.size() - 1)][0], pts[std::min(cur, pts.size() - 1)][1], x, y);
+      dl->AddCircleFilled(ImVec2(x, y), 6, colour, 16);  // current frame
+      dl->AddCircle(ImVec2(x, y), 7, IM_COL32(255, 255, 255, 230), 16, 1.5f);
     };
-    draw(vo, IM_COL32(80, 200, 255, 255));
-    draw(uni, IM_COL32(255, 150, 50, 255));
+    draw(vo, vo_map, theme::kVoPath);
+    draw(uni, uni_map, theme::kUnicyclePath);
+    dl->AddText(ImVec2(p0.x + 8, p0.y + size.y - ImGui::GetFontSize() - 6), theme::kTextDim,
+                "hollow dot: start    filled dot: current frame    forward is up");
+    dl->PopClipRect();
   }
+
+ private:
+  // Metric grid of the unicycle map, with its spacing written in the corner.
+  static void DrawGrid(ImDrawList* dl, const PlanMap& m, ImVec2 p0, ImVec2 size) {
+    double step_m = 0.1;
+    for (double cand : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0})
+      if (cand * m.scale_px >= 48) {
+        step_m = cand;
+        break;
+      }
+    const float step_px = static_cast<float>(step_m * m.scale_px);
+    for (float x = m.center_x - std::floor((m.center_x - p0.x) / step_px) * step_px; x < p0.x + size.x; x += step_px)
+      dl->AddLine(ImVec2(x, p0.y), ImVec2(x, p0.y + size.y), IM_COL32(40, 43, 50, 255));
+    for (float y = m.center_y - std::floor((m.center_y - p0.y) / step_px) * step_px; y < p0.y + size.y; y += step_px)
+      dl->AddLine(ImVec2(p0.x, y), ImVec2(p0.x + size.x, y), IM_COL32(40, 43, 50, 255));
+    char buf[48];
+    std::snprintf(buf, sizeof(buf), "grid %g m (unicycle)", step_m);
+    dl->AddText(ImVec2(p0.x + 8, p0.y + 6), theme::kTextDim, buf);
+  }
+
+  std::vector<ImVec2> line_;
 };
 
 class ParametersPanel : public Panel {
@@ -221,17 +265,36 @@ class ReviewPanel : public Panel {
     ImGui::Text("final labels (%lld frames, %lld corrected)", static_cast<long long>(total),
                 static_cast<long long>(st.corrected_frames));
     ImDrawList* dl = ImGui::GetWindowDrawList();
-    const float bar_w = ImGui::GetContentRegionAvail().x - 150;
+    UiGeometry& geo = app.geometry;
+    // Histogram: name, percentage, then a bar scaled to the most frequent action.
+    const float name_w = ImGui::CalcTextSize("backward_straight").x + 12, pct_w = ImGui::CalcTextSize("100.0 %").x + 12;
+    const float bar_x0 = ImGui::GetCursorScreenPos().x + name_w + pct_w;
+    const float bar_w = std::max(20.0f, ImGui::GetContentRegionAvail().x - name_w - pct_w - 8);
+    const float fs = ImGui::GetFontSize();
+    geo.histogram_bar_x0 = bar_x0;
     for (int i = 0; i < motion::kNumActions; ++i) {
       const ImVec2 p = ImGui::GetCursorScreenPos();
       const float w = bar_w * static_cast<float>(st.action_frames[i]) / static_cast<float>(top);
-      dl->AddRectFilled(ImVec2(p.x + 140, p.y + 2), ImVec2(p.x + 140 + w, p.y + 13), ActionColor(i));
-      ImGui::Text("%-16s %5.1f%%", motion::ToString(motion::Action::FromIndex(i)).c_str(),
-                  total ? 100.0 * st.action_frames[i] / total : 0.0);
+      dl->AddRectFilled(ImVec2(bar_x0, p.y + 2), ImVec2(bar_x0 + bar_w, p.y + fs - 1), IM_COL32(40, 43, 50, 255));
+      if (st.action_frames[i] > 0)
+        dl->AddRectFilled(ImVec2(bar_x0, p.y + 2), ImVec2(bar_x0 + std::max(1.0f, w), p.y + fs - 1), ActionColor(i));
+      geo.histogram_bar_x1[i] = bar_x0 + (st.action_frames[i] > 0 ? std::max(1.0f, w) : 0.0f);
+      geo.histogram_bar_y[i] = p.y + (fs + 1) / 2;
+      ImGui::TextUnformatted(motion::ToString(motion::Action::FromIndex(i)).c_str());
+      ImGui::SameLine(name_w);
+      ImGui::Text("%5.1f %%", total ? 100.0 * st.action_frames[i] / total : 0.0);
     }
     ImGui::Separator();
-    for (int s = 0; s < 5; ++s)
-      ImGui::Text("%-14s %7.1f s", vo::ToString(static_cast<vo::FrameStatus>(s)), st.status_seconds[s]);
+    ImGui::TextDisabled("VO status");
+    for (int s = 0; s < 5; ++s) {
+      const ImVec2 p = ImGui::GetCursorScreenPos();
+      dl->AddRectFilled(ImVec2(p.x, p.y + 3), ImVec2(p.x + 9, p.y + fs - 2), VoStatusColor(s), 2.0f);
+      ImGui::Dummy(ImVec2(10, fs));
+      ImGui::SameLine(0, 6);
+      ImGui::TextUnformatted(vo::ToString(static_cast<vo::FrameStatus>(s)));
+      ImGui::SameLine(name_w);
+      ImGui::Text("%6.1f s", st.status_seconds[s]);
+    }
     ImGui::Separator();
     const auto& q = app.derived.review;
     ImGui::Text("review queue: %zu items", q.size());
@@ -239,8 +302,11 @@ class ReviewPanel : public Panel {
     if (ImGui::Button("prev (P)")) Jump(app, -1);
     ImGui::SameLine();
     if (ImGui::Button("next (N)")) Jump(app, +1);
-    ImGui::BeginChild("queue");
+    ImGui::BeginChild("queue", ImVec2(0, 0), true);
+    geo.review_rows.clear();
+    if (q.empty()) ImGui::TextDisabled("Nothing to review: no VO failures, label flicker or turns without rotation.");
     for (size_t i = 0; i < q.size(); ++i) {
+      geo.review_rows.push_back(ImGui::GetCursorScreenPos().y + ImGui::GetTextLineHeight() / 2);
       char label[200];
       std::snprintf(label, sizeof(label), "%6lld  %-22s %s", static_cast<long long>(q[i].range.begin), ToString(q[i].kind),
                     q[i].note.c_str());
@@ -272,9 +338,14 @@ class HistoryPanel : public Panel {
   void Draw(AppState& app) override {
     if (!app.doc) return;
     auto& undo = app.doc->undo;
+    auto& rows = app.geometry.history_rows;
+    rows.clear();
+    ImGui::TextDisabled("%zu edits, %zu applied; click an entry to go back to it", undo.size(), undo.applied());
+    rows.push_back(ImGui::GetCursorScreenPos().y + ImGui::GetTextLineHeight() / 2);
     if (ImGui::Selectable("(opened)", undo.applied() == 0)) undo.JumpTo(0, app.doc->session);
     const auto history = undo.History();
     for (size_t i = 0; i < history.size(); ++i) {
+      rows.push_back(ImGui::GetCursorScreenPos().y + ImGui::GetTextLineHeight() / 2);
       const bool applied = i < undo.applied();
       ImGui::PushStyleColor(ImGuiCol_Text, applied ? ImVec4(0.9f, 0.9f, 0.9f, 1) : ImVec4(0.5f, 0.5f, 0.5f, 1));
       if (ImGui::Selectable((std::to_string(i + 1) + ". " + history[i]).c_str(), i + 1 == undo.applied()))

@@ -1,10 +1,14 @@
-// Bottom panel: transport controls, the v / w signal plots with their
-// thresholds, and the action strip; all on the shared time axis.
+// Bottom panel: transport controls, the thumbnail strip, the v / w signal
+// plots with their thresholds, and the action strip; all on the shared time axis.
+#include <cmath>
 #include <cstdio>
+#include <deque>
+#include <unordered_map>
 
 #include <imgui.h>
 
 #include "ui/app/app_state.h"
+#include "ui/gfx/texture.h"
 #include "ui/panels/panel.h"
 #include "ui/plot/time_plot.h"
 #include "ui/timeline/timeline.h"
@@ -23,8 +27,94 @@ class TimelinePanel : public Panel {
       return;
     }
     DrawTransport(app);
+    if (app.view.show_thumbnails) DrawThumbnails(app);
+    else app.geometry.thumbs_y0 = app.geometry.thumbs_y1 = 0;
     DrawSignals(app);
     timeline_.Draw(app);
+  }
+
+  // The smallest "nice" frame step (1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 x 10^k)
+  // of at least `min_frames`: slots stay within 25 % of a thumbnail's width and
+  // the grid only changes at these values, so zooming reuses cached thumbnails.
+  static int64_t ThumbnailStep(double min_frames) {
+    static const double kMantissa[] = {1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8};
+    for (double decade = 1;; decade *= 10)
+      for (double m : kMantissa)
+        if (std::llround(m * decade) >= min_frames) return std::max<int64_t>(1, std::llround(m * decade));
+  }
+
+  // Thumbnails along the shared time axis, one per slot of ThumbnailStep
+  // frames, decoded by the ThumbnailCache worker. Click or drag to seek.
+  void DrawThumbnails(AppState& app) {
+    const float label_w = 70.0f, strip_h = 50.0f;
+    const ImVec2 origin = ImGui::GetCursorScreenPos();
+    const float width = std::max(ImGui::GetContentRegionAvail().x, label_w + 20);
+    ImGui::InvisibleButton("##thumbs", ImVec2(width, strip_h));
+    const float x0 = origin.x + label_w, w = width - label_w;
+    app.geometry.thumbs_x0 = x0;
+    app.geometry.thumbs_y0 = origin.y;
+    app.geometry.thumbs_y1 = origin.y + strip_h;
+    TimeAxis& axis = app.view.axis;
+    ImGuiIO& io = ImGui::GetIO();
+    if (ImGui::IsItemHovered() && io.MouseWheel != 0)
+      axis.Zoom(axis.FromPixel(io.MousePos.x, x0, w), std::pow(0.8, io.MouseWheel));
+    if (ImGui::IsItemActive() && ImGui::IsMouseDown(ImGuiMouseButton_Left) && io.MousePos.x >= x0)
+      app.SetFrame(app.first_frame() + static_cast<int64_t>(std::floor(axis.FromPixel(io.MousePos.x, x0, w))));
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    dl->AddText(ImVec2(origin.x + 2, origin.y + (strip_h - ImGui::GetFontSize()) / 2), IM_COL32(190, 190, 200, 255), "video");
+    dl->AddRectFilled(ImVec2(x0, origin.y), ImVec2(x0 + w, origin.y + strip_h), IM_COL32(16, 17, 20, 255));
+    if (!app.thumbnails || app.frame_count() == 0) return;
+    const auto& src = app.doc->session.source;
+    const float thumb_h = strip_h - 4;
+    const float aspect = src.width > 0 && src.height > 0 ? static_cast<float>(src.width) / src.height : 16.0f / 9;
+    const float thumb_w = thumb_h * aspect;
+    const double px_per_frame = w / axis.span();
+    const int64_t step = ThumbnailStep(thumb_w / px_per_frame);
+    const int64_t first = app.first_frame(), n = app.frame_count();
+    std::vector<int64_t> wanted;
+    for (int64_t pos = static_cast<int64_t>(std::floor(axis.begin / step)) * step; pos < axis.end && pos < n; pos += step)
+      if (pos >= 0) wanted.push_back(first + pos);
+    app.thumbnails->Request(wanted);
+    if (app.wait_for_frames) app.thumbnails->WaitForRequested(60.0);
+    dl->PushClipRect(ImVec2(x0, origin.y), ImVec2(x0 + w, origin.y + strip_h), true);
+    for (int64_t frame : wanted) {
+      const float xa = std::floor(axis.ToPixel(static_cast<double>(frame - first), x0, w));
+      const float xb = std::floor(axis.ToPixel(static_cast<double>(frame - first + step), x0, w));
+      const float slot_w = std::min(thumb_w, xb - xa - 1);
+      const ImVec2 a(xa, origin.y + 2), b(xa + slot_w, origin.y + 2 + thumb_h);
+      Texture* tex = ThumbTexture(app, frame);
+      if (tex) {
+        dl->AddImage(tex->imgui_id(), a, b, ImVec2(0, 0), ImVec2(slot_w / thumb_w, 1));
+      } else {
+        dl->AddRectFilled(a, b, IM_COL32(34, 36, 42, 255));
+      }
+    }
+    const float xc = std::floor(axis.ToPixel(app.Position(app.view.frame) + 0.5, x0, w));
+    dl->AddLine(ImVec2(xc, origin.y), ImVec2(xc, origin.y + strip_h), IM_COL32(255, 255, 255, 230), 1.0f);
+    dl->PopClipRect();
+  }
+
+  // The GL texture of a decoded thumbnail, uploaded once (kept for the ~512 most recent).
+  Texture* ThumbTexture(AppState& app, int64_t frame) {
+    if (app.thumbnails.get() != thumbs_owner_) {
+      thumb_textures_.clear();
+      thumb_lru_.clear();
+      thumbs_owner_ = app.thumbnails.get();
+    }
+    auto it = thumb_textures_.find(frame);
+    if (it != thumb_textures_.end()) return it->second.get();
+    auto image = app.thumbnails->Get(frame);
+    if (!image) return nullptr;
+    auto tex = std::make_unique<Texture>();
+    tex->Upload(*image);
+    Texture* out = tex.get();
+    thumb_textures_[frame] = std::move(tex);
+    thumb_lru_.push_back(frame);
+    if (thumb_lru_.size() > 512) {
+      thumb_textures_.erase(thumb_lru_.front());
+      thumb_lru_.pop_front();
+    }
+    return out;
   }
 
   static void DrawTransport(AppState& app) {
@@ -70,6 +160,8 @@ class TimelinePanel : public Panel {
     ImGui::SameLine();
     ImGui::RadioButton("select", &tool, 2);
     v.tool = static_cast<Tool>(tool);
+    ImGui::SameLine(0, 18);
+    ImGui::Checkbox("thumbnails", &v.show_thumbnails);
     if (v.selection) {
       ImGui::SameLine();
       ImGui::Text("sel %lld-%lld", static_cast<long long>(v.selection->begin), static_cast<long long>(v.selection->end));
@@ -78,6 +170,8 @@ class TimelinePanel : public Panel {
 
   void DrawSignals(AppState& app) {
     ViewState& v = app.view;
+    ImGui::TextDisabled("signals");
+    ImGui::SameLine();
     ImGui::Checkbox("raw", &v.show_raw);
     ImGui::SameLine();
     ImGui::Checkbox("clipped", &v.show_clipped);
@@ -89,7 +183,8 @@ class TimelinePanel : public Panel {
     const auto& mo = app.doc->session.motion;
     int64_t cursor = app.Position(v.frame);
     // The strip (ruler, five lanes, legend) needs ~175 px; the plots share the rest.
-    const float plot_h = std::max(36.0f, (ImGui::GetContentRegionAvail().y - 175) / 2);
+    const float strip_h = timeline_.Height() + 4;
+    const float plot_h = std::max(36.0f, (ImGui::GetContentRegionAvail().y - strip_h) / 2 - ImGui::GetStyle().ItemSpacing.y);
     auto series_for = [&](const std::vector<float>& raw, const std::vector<float>& clipped,
                           const std::vector<float>& median, const std::vector<float>& filtered,
                           std::vector<PlotSeries>& out) {
@@ -115,6 +210,9 @@ class TimelinePanel : public Panel {
 
  private:
   Timeline timeline_;
+  const void* thumbs_owner_ = nullptr;
+  std::unordered_map<int64_t, std::unique_ptr<Texture>> thumb_textures_;
+  std::deque<int64_t> thumb_lru_;
 };
 
 }  // namespace

@@ -1,6 +1,9 @@
 // Video view: the current frame as a GL texture with toggleable overlays
 // (keypoints, matches to the keyframe with inliers/outliers, VO numbers and
-// status, the robot frame's forward direction and horizon).
+// status, the robot frame's forward direction and horizon). Frame, keypoints
+// and matches are drawn by VideoCanvas (shaders/); the few text and horizon
+// items by ImDrawList.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -10,10 +13,24 @@
 #include "ui/app/app_state.h"
 #include "ui/gfx/palette.h"
 #include "ui/gfx/texture.h"
+#include "ui/gfx/theme.h"
+#include "ui/gfx/video_canvas.h"
 #include "ui/panels/panel.h"
 
 namespace egonav::ui {
 namespace {
+
+// A checkbox followed by a colour swatch: the toolbar doubles as the legend.
+void LayerToggle(const char* label, bool* on, uint32_t colour) {
+  ImGui::Checkbox(label, on);
+  ImGui::SameLine(0, 4);
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  const float fs = ImGui::GetFontSize();
+  ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + fs * 0.3f + 2), ImVec2(p.x + 10, p.y + fs * 0.3f + 12),
+                                            colour | 0xFF000000u, 2.0f);
+  ImGui::Dummy(ImVec2(10, fs));
+  ImGui::SameLine(0, 14);
+}
 
 class VideoPanel : public Panel {
  public:
@@ -22,15 +39,12 @@ class VideoPanel : public Panel {
 
   void Draw(AppState& app) override {
     ViewState& v = app.view;
-    ImGui::Checkbox("keypoints", &v.show_keypoints);
-    ImGui::SameLine();
-    ImGui::Checkbox("matches", &v.show_matches);
-    ImGui::SameLine();
-    ImGui::Checkbox("outliers", &v.show_outliers);
-    ImGui::SameLine();
-    ImGui::Checkbox("VO status", &v.show_vo_status);
-    ImGui::SameLine();
-    ImGui::Checkbox("horizon", &v.show_horizon);
+    UiGeometry& geo = app.geometry;
+    LayerToggle("keypoints", &v.show_keypoints, theme::kKeypoint);
+    LayerToggle("inlier matches", &v.show_matches, theme::kInlier);
+    LayerToggle("outliers", &v.show_outliers, theme::kOutlier);
+    LayerToggle("horizon", &v.show_horizon, theme::kHorizon);
+    ImGui::Checkbox("VO info", &v.show_vo_status);
     if (!app.doc) {
       ImGui::TextDisabled("No session open. File > Open, or drop a session JSON or a video here.");
       return;
@@ -41,9 +55,14 @@ class VideoPanel : public Panel {
       if (image && shown_frame_ != v.frame) {
         texture_.Upload(*image);
         shown_frame_ = v.frame;
+        ++frame_version_;
       }
     }
+    // Letterboxed, centred picture in the remaining area.
+    const ImVec2 area0 = ImGui::GetCursorScreenPos();
     const ImVec2 avail = ImGui::GetContentRegionAvail();
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    dl->AddRectFilled(area0, ImVec2(area0.x + avail.x, area0.y + avail.y), IM_COL32(12, 13, 15, 255));
     const double aspect = texture_.empty() ? (s.source.height > 0 ? double(s.source.width) / s.source.height : 16.0 / 9)
                                            : double(texture_.width()) / texture_.height();
     float w = avail.x, h = static_cast<float>(avail.x / aspect);
@@ -51,75 +70,126 @@ class VideoPanel : public Panel {
       h = avail.y;
       w = static_cast<float>(avail.y * aspect);
     }
+    w = std::floor(w);
+    h = std::floor(h);
     if (w < 8 || h < 8) return;
-    const ImVec2 p0 = ImGui::GetCursorScreenPos();
-    ImDrawList* dl = ImGui::GetWindowDrawList();
-    if (!texture_.empty()) {
-      ImGui::Image(texture_.imgui_id(), ImVec2(w, h));
-    } else {
-      ImGui::Dummy(ImVec2(w, h));
-      dl->AddRectFilled(p0, ImVec2(p0.x + w, p0.y + h), IM_COL32(10, 10, 12, 255));
-      dl->AddText(ImVec2(p0.x + 10, p0.y + 10), IM_COL32(200, 200, 200, 255),
-                  app.video_missing ? "video not found (see the prompt)" : "decoding...");
-    }
-    // Overlays are drawn in VO-resolution pixel coordinates scaled to the view.
-    const double sx = w / std::max(1, s.camera.width), sy = h / std::max(1, s.camera.height);
-    auto to_screen = [&](double x, double y) { return ImVec2(p0.x + float(x * sx), p0.y + float(y * sy)); };
-    dl->PushClipRect(p0, ImVec2(p0.x + w, p0.y + h), true);
+    const ImVec2 p0(std::floor(area0.x + (avail.x - w) / 2), std::floor(area0.y + (avail.y - h) / 2));
+    geo.video_x0 = p0.x;
+    geo.video_y0 = p0.y;
+    geo.video_x1 = p0.x + w;
+    geo.video_y1 = p0.y + h;
+    ImGui::SetCursorScreenPos(p0);
+
     const bool want_inspection = v.show_keypoints || v.show_matches;
     std::shared_ptr<const Inspection> ins;
     if (want_inspection && app.inspections)
       ins = app.wait_for_frames ? app.inspections->Wait(v.frame, 60.0) : app.inspections->Get(v.frame);
-    if (ins) {
-      const auto& pair = ins->pair;
-      if (v.show_matches) {
-        for (size_t i = 0; i < pair.matches.size(); ++i) {
-          const bool inlier = i < pair.inlier.size() && pair.inlier[i];
-          if (!inlier && !v.show_outliers) continue;
-          const auto& m = pair.matches[i];
-          const cv::Point2f a = pair.features1.keypoints_px[m.index1], b = pair.features0.keypoints_px[m.index0];
-          dl->AddLine(to_screen(a.x, a.y), to_screen(b.x, b.y),
-                      inlier ? IM_COL32(60, 230, 90, 220) : IM_COL32(240, 60, 60, 200), 1.0f);
-        }
-      }
-      if (v.show_keypoints)
-        for (const auto& k : pair.features1.keypoints_px)
-          dl->AddCircle(to_screen(k.x, k.y), 2.5f, IM_COL32(255, 220, 40, 220), 8);
+    // No inspection yet for this frame: draw none rather than another frame's keypoints.
+    BuildGeometry(s, v, ins);
+    geo.overlay_points = geometry_.points.size();
+    geo.overlay_lines = geometry_.lines.size() / 2;
+
+    if (!canvas_) canvas_ = std::make_unique<VideoCanvas>();
+    geo.video_on_gpu = canvas_->available();
+    if (canvas_->available()) {
+      const float dim = v.show_matches && !geometry_.lines.empty() ? 0.8f : 1.0f;
+      canvas_->Render({static_cast<int>(w), static_cast<int>(h), frame_version_, dim}, &texture_, geometry_);
+      ImGui::Image(canvas_->imgui_id(), ImVec2(w, h), ImVec2(VideoCanvas::kUv0[0], VideoCanvas::kUv0[1]),
+                   ImVec2(VideoCanvas::kUv1[0], VideoCanvas::kUv1[1]));
+    } else if (!texture_.empty()) {
+      ImGui::Image(texture_.imgui_id(), ImVec2(w, h));
+    } else {
+      ImGui::Dummy(ImVec2(w, h));
     }
+    if (texture_.empty()) {
+      dl->AddText(ImVec2(p0.x + 12, p0.y + h / 2), IM_COL32(200, 200, 200, 255),
+                  app.video_missing ? "video not found (see the prompt)" : "decoding...");
+    }
+    // Overlays are in VO-resolution pixel coordinates scaled to the view.
+    const double sx = w / std::max(1, s.camera.width), sy = h / std::max(1, s.camera.height);
+    auto to_screen = [&](double x, double y) { return ImVec2(p0.x + float(x * sx), p0.y + float(y * sy)); };
+    dl->PushClipRect(p0, ImVec2(p0.x + w, p0.y + h), true);
+    if (!canvas_->available()) DrawGeometryFallback(dl, to_screen);
     if (v.show_horizon) DrawHorizon(dl, s, to_screen);
-    if (v.show_vo_status) {
-      const auto pos = app.Position(v.frame);
-      if (pos < static_cast<int64_t>(s.frames.size())) {
-        const auto& d = s.frames[pos].vo;
-        char buf[200];
-        int inliers = d.inliers;
-        if (ins) {
-          inliers = 0;
-          for (uint8_t in : ins->pair.inlier) inliers += in;
-        }
-        std::snprintf(buf, sizeof(buf), "frame %lld  t %.2f s\n%s  kf %lld\nmatches %d  inliers %d (%.0f%%)\nparallax %.1f px",
-                      static_cast<long long>(v.frame), s.frames[pos].t_s, vo::ToString(d.status),
-                      static_cast<long long>(d.keyframe), d.matches, inliers, 100 * d.inlier_ratio, d.parallax_px);
-        const ImVec2 ts = ImGui::CalcTextSize(buf);
-        dl->AddRectFilled(ImVec2(p0.x + 6, p0.y + 6), ImVec2(p0.x + 14 + ts.x, p0.y + 12 + ts.y), IM_COL32(0, 0, 0, 160));
-        dl->AddRectFilled(ImVec2(p0.x + 6, p0.y + 6), ImVec2(p0.x + 10, p0.y + 12 + ts.y),
-                          VoStatusColor(static_cast<int>(d.status)));
-        dl->AddText(ImVec2(p0.x + 12, p0.y + 9), IM_COL32(240, 240, 240, 255), buf);
-        // Final label of this frame, bottom-left, in its colour.
-        if (pos < static_cast<int64_t>(app.derived.labels.size())) {
-          const auto a = app.derived.labels[pos];
-          const std::string label = motion::ToString(a) +
-                                    (app.derived.sources[pos] == dataset::LabelSource::kManual ? " (manual)" : "");
-          dl->AddRectFilled(ImVec2(p0.x + 6, p0.y + h - 28), ImVec2(p0.x + 16 + ImGui::CalcTextSize(label.c_str()).x, p0.y + h - 6),
-                            ActionColor(a.Index()));
-          dl->AddText(ImVec2(p0.x + 11, p0.y + h - 25), IM_COL32(0, 0, 0, 255), label.c_str());
-        }
-      }
-    }
+    if (v.show_vo_status) DrawInfo(app, dl, p0, h, ins);
     dl->PopClipRect();
   }
 
  private:
+  void BuildGeometry(const dataset::Session& s, const ViewState& v, const std::shared_ptr<const Inspection>& ins) {
+    const bool kp = v.show_keypoints, m = v.show_matches, out = v.show_outliers;
+    if (geometry_built_ && ins == geometry_ins_ && kp == kp_ && m == m_ && out == out_) return;
+    geometry_built_ = true;
+    geometry_ins_ = ins;
+    kp_ = kp;
+    m_ = m;
+    out_ = out;
+    geometry_.points.clear();
+    geometry_.lines.clear();
+    geometry_.image_width_px = static_cast<float>(std::max(1, s.camera.width));
+    geometry_.image_height_px = static_cast<float>(std::max(1, s.camera.height));
+    ++geometry_.version;
+    if (!ins) return;
+    const auto& pair = ins->pair;
+    if (m) {
+      geometry_.lines.reserve(2 * pair.matches.size());
+      for (size_t i = 0; i < pair.matches.size(); ++i) {
+        const bool inlier = i < pair.inlier.size() && pair.inlier[i];
+        if (!inlier && !out) continue;
+        const auto& match = pair.matches[i];
+        const cv::Point2f a = pair.features1.keypoints_px[match.index1], b = pair.features0.keypoints_px[match.index0];
+        const uint32_t c = inlier ? theme::kInlier : theme::kOutlier;
+        geometry_.lines.push_back({a.x, a.y, c});
+        geometry_.lines.push_back({b.x, b.y, c});
+      }
+    }
+    if (kp) {
+      geometry_.points.reserve(pair.features1.keypoints_px.size());
+      for (const auto& k : pair.features1.keypoints_px) geometry_.points.push_back({k.x, k.y, theme::kKeypoint});
+    }
+  }
+
+  // Without GL 3.3: the same geometry through ImDrawList (slower for thousands of items).
+  template <typename ToScreen>
+  void DrawGeometryFallback(ImDrawList* dl, ToScreen to_screen) const {
+    for (size_t i = 0; i + 1 < geometry_.lines.size(); i += 2) {
+      const auto& a = geometry_.lines[i];
+      const auto& b = geometry_.lines[i + 1];
+      dl->AddLine(to_screen(a.x_px, a.y_px), to_screen(b.x_px, b.y_px), a.rgba, 1.0f);
+    }
+    for (const auto& p : geometry_.points) dl->AddCircleFilled(to_screen(p.x_px, p.y_px), 2.5f, p.rgba, 8);
+  }
+
+  static void DrawInfo(const AppState& app, ImDrawList* dl, ImVec2 p0, float h, const std::shared_ptr<const Inspection>& ins) {
+    const dataset::Session& s = app.doc->session;
+    const auto pos = app.Position(app.view.frame);
+    if (pos >= static_cast<int64_t>(s.frames.size())) return;
+    const auto& d = s.frames[pos].vo;
+    char buf[240];
+    int inliers = d.inliers;
+    if (ins) {
+      inliers = 0;
+      for (uint8_t in : ins->pair.inlier) inliers += in;
+    }
+    std::snprintf(buf, sizeof(buf), "frame %lld   t %.2f s\n%s   keyframe %lld\nmatches %d   inliers %d (%.0f%%)\nparallax %.1f px",
+                  static_cast<long long>(app.view.frame), s.frames[pos].t_s, vo::ToString(d.status),
+                  static_cast<long long>(d.keyframe), d.matches, inliers, 100 * d.inlier_ratio, d.parallax_px);
+    const ImVec2 ts = ImGui::CalcTextSize(buf);
+    dl->AddRectFilled(ImVec2(p0.x + 8, p0.y + 8), ImVec2(p0.x + 22 + ts.x, p0.y + 16 + ts.y), IM_COL32(0, 0, 0, 170), 3.0f);
+    dl->AddRectFilled(ImVec2(p0.x + 8, p0.y + 8), ImVec2(p0.x + 12, p0.y + 16 + ts.y), VoStatusColor(static_cast<int>(d.status)));
+    dl->AddText(ImVec2(p0.x + 16, p0.y + 12), IM_COL32(240, 240, 240, 255), buf);
+    // Final label of this frame, bottom-left, in its colour.
+    if (pos < static_cast<int64_t>(app.derived.labels.size())) {
+      const auto a = app.derived.labels[pos];
+      const std::string label =
+          motion::ToString(a) + (app.derived.sources[pos] == dataset::LabelSource::kManual ? "  (manual)" : "");
+      const ImVec2 ls = ImGui::CalcTextSize(label.c_str());
+      dl->AddRectFilled(ImVec2(p0.x + 8, p0.y + h - ls.y - 18), ImVec2(p0.x + 20 + ls.x, p0.y + h - 8),
+                        ActionColor(a.Index()), 3.0f);
+      dl->AddText(ImVec2(p0.x + 14, p0.y + h - ls.y - 13), IM_COL32(0, 0, 0, 255), label.c_str());
+    }
+  }
+
   template <typename ToScreen>
   static void DrawHorizon(ImDrawList* dl, const dataset::Session& s, ToScreen to_screen) {
     // Robot frame: x forward, y left, z up (RobotFromCamera). Directions in the
@@ -136,17 +206,23 @@ class VideoPanel : public Panel {
     const double half = 0.6;  // rad either side of forward
     if (project({std::cos(half), std::sin(half), 0}, a) && project({std::cos(half), -std::sin(half), 0}, b)) {
       const ImVec2 d(b.x - a.x, b.y - a.y);
-      dl->AddLine(ImVec2(a.x - 4 * d.x, a.y - 4 * d.y), ImVec2(b.x + 4 * d.x, b.y + 4 * d.y), IM_COL32(80, 200, 255, 200), 1.5f);
+      dl->AddLine(ImVec2(a.x - 4 * d.x, a.y - 4 * d.y), ImVec2(b.x + 4 * d.x, b.y + 4 * d.y), theme::kHorizon, 1.5f);
     }
     if (project({1, 0, 0}, f)) {
-      dl->AddCircle(f, 9, IM_COL32(80, 200, 255, 230), 16, 2.0f);
-      dl->AddLine(ImVec2(f.x - 14, f.y), ImVec2(f.x + 14, f.y), IM_COL32(80, 200, 255, 230), 1.5f);
-      dl->AddLine(ImVec2(f.x, f.y - 14), ImVec2(f.x, f.y + 14), IM_COL32(80, 200, 255, 230), 1.5f);
+      dl->AddCircle(f, 9, theme::kHorizon, 16, 2.0f);
+      dl->AddLine(ImVec2(f.x - 14, f.y), ImVec2(f.x + 14, f.y), theme::kHorizon, 1.5f);
+      dl->AddLine(ImVec2(f.x, f.y - 14), ImVec2(f.x, f.y + 14), theme::kHorizon, 1.5f);
     }
   }
 
   Texture texture_;
   int64_t shown_frame_ = -1;
+  uint64_t frame_version_ = 0;
+  std::unique_ptr<VideoCanvas> canvas_;
+  OverlayGeometry geometry_;
+  std::shared_ptr<const Inspection> geometry_ins_;  // what geometry_ was built from
+  bool geometry_built_ = false;
+  bool kp_ = false, m_ = false, out_ = false;
 };
 
 }  // namespace

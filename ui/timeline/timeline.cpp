@@ -13,6 +13,12 @@ namespace egonav::ui {
 
 Timeline::Timeline() : lanes_(MakeDefaultLanes()) {}
 
+float Timeline::Height() const {
+  float h = 16.0f + 2;  // ruler
+  for (const auto& lane : lanes_) h += lane->Height() + 2;
+  return h + ImGui::GetFrameHeightWithSpacing() + 2;  // legend row
+}
+
 TimelineLayout Timeline::Draw(AppState& app) {
   TimelineLayout layout;
   if (!app.doc) return layout;

@@ -24,6 +24,8 @@ class Timeline {
   Timeline();
   // Draws at the ImGui cursor, full width; returns where things were drawn.
   TimelineLayout Draw(AppState& app);
+  // Pixels Draw takes: ruler, lanes and the legend row.
+  float Height() const;
   const std::vector<std::unique_ptr<TimelineLane>>& lanes() const { return lanes_; }
 
  private:

@@ -1,0 +1,323 @@
+// egonav_bench_gui: what a person feels in egonav studio, measured headless
+// (EGL surfaceless + FBO, Mesa llvmpipe on this machine: the GPU is the CPU).
+//
+//   egonav_bench_gui --video walk1080p60.mp4 [--long-video walk_10min.mp4] [--session s.json]
+//
+// Figures (targets from the studio issue):
+//   play      UI frame time while playing the video at 1x with every overlay on (60 fps = 16.7 ms)
+//   seek      time from asking for a random frame to having it decoded (< 150 ms)
+//   strip     parameter change -> derived labels rebuilt -> strip drawn, 36000-frame session (< 100 ms)
+//   memory    VmRSS / VmHWM with the long video open, after playing and seeking (< 1.5 GB)
+// Sessions are built in memory: frames of --session (or a synthetic walk)
+// replicated to the video's length.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numeric>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/geometry/camera.h"
+#include "core/video/frame_source.h"
+#include "ui/app/app_state.h"
+#include "ui/app/offscreen_app.h"
+#include "ui/commands/session_commands.h"
+
+namespace {
+
+using namespace egonav;
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+struct Summary {
+  double mean = 0, p50 = 0, p95 = 0, max = 0;
+};
+Summary Summarise(std::vector<double> v) {
+  Summary s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+  s.p50 = v[v.size() / 2];
+  s.p95 = v[std::min(v.size() - 1, static_cast<size_t>(std::ceil(0.95 * v.size())) - 1)];
+  s.max = v.back();
+  return s;
+}
+
+// A synthetic walk: straight, then alternating turns and stops, VO "ok".
+dataset::Session SyntheticWalk(int64_t frames, double fps) {
+  dataset::Session s;
+  s.egonav_version = "bench";
+  s.camera = geometry::CameraFromHorizontalFov(640, 360, geometry::kPhoneMainCameraHfovDeg);
+  s.motion.estimate_mounting = false;
+  Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
+  for (int64_t k = 0; k < frames; ++k) {
+    dataset::FrameRecord f;
+    f.index = k;
+    f.t_s = k / fps;
+    auto& m = f.motion;
+    m.t_s = f.t_s;
+    m.dt_s = k == 0 ? 0 : 1 / fps;
+    const int64_t phase = (k / static_cast<int64_t>(4 * fps)) % 4;  // 4 s phases
+    if (phase == 1) m.prev_R_curr = Eigen::AngleAxisd(0.8 / fps, -Eigen::Vector3d::UnitY()).toRotationMatrix();
+    if (phase == 3) m.prev_R_curr = Eigen::AngleAxisd(-0.8 / fps, -Eigen::Vector3d::UnitY()).toRotationMatrix();
+    m.rotation_valid = k > 0;
+    m.translation_valid = k > 0 && phase != 2;
+    m.stationary = phase == 2;
+    if (m.translation_valid) m.direction_in_prev = Eigen::Vector3d::UnitZ();
+    f.vo.status = phase == 2 ? vo::FrameStatus::kStationary : vo::FrameStatus::kOk;
+    f.vo.keyframe = std::max<int64_t>(0, k - 5);
+    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+    step.linear() = m.prev_R_curr;
+    if (m.translation_valid) step.translation() = m.direction_in_prev / fps;
+    world_from_cam = world_from_cam * step;
+    f.world_from_cam = world_from_cam;
+    s.frames.push_back(f);
+  }
+  dataset::Episode ep;
+  ep.id = "ep000";
+  ep.range = {0, frames};
+  s.episodes.push_back(ep);
+  return s;
+}
+
+// `base`'s frames repeated to `frames` frames at `fps`, positions continued.
+dataset::Session Replicate(const dataset::Session& base, int64_t frames, double fps) {
+  dataset::Session s = base;
+  s.frames.clear();
+  s.corrections.clear();
+  s.episodes.clear();
+  const size_t n = base.frames.size();
+  Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
+  for (int64_t k = 0; k < frames; ++k) {
+    const size_t j = static_cast<size_t>(k) % n;
+    if (k > 0 && j == 0) offset = offset * base.frames.back().world_from_cam;
+    dataset::FrameRecord f = base.frames[j];
+    f.index = k;
+    f.t_s = k / fps;
+    f.motion.t_s = f.t_s;
+    f.vo.keyframe = std::max<int64_t>(0, k - (base.frames[j].index - base.frames[j].vo.keyframe));
+    f.world_from_cam = offset * base.frames[j].world_from_cam;
+    s.frames.push_back(f);
+  }
+  dataset::Episode ep;
+  ep.id = "ep000";
+  ep.range = {0, frames};
+  s.episodes.push_back(ep);
+  return s;
+}
+
+dataset::Session SessionFor(const std::string& video, const std::string& base_path, int64_t frames, double fps) {
+  dataset::Session s = base_path.empty() ? SyntheticWalk(frames, fps) : Replicate(dataset::LoadSession(base_path), frames, fps);
+  if (!video.empty()) {
+    auto src = video::OpenFrameSource(video);
+    s.source.path = video;
+    s.source.width = src->Info().width;
+    s.source.height = src->Info().height;
+  } else {
+    s.source.path = "/nonexistent/video.mp4";
+    s.source.width = 1920;
+    s.source.height = 1080;
+  }
+  s.source.fps = fps;
+  s.source.frame_count = frames;
+  dataset::RecomputeAutomaticLabels(s);
+  return s;
+}
+
+std::pair<double, double> RssHwmMb() {
+  std::ifstream in("/proc/self/status");
+  double rss = 0, hwm = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("VmRSS:", 0) == 0) rss = std::stod(line.substr(6)) / 1024;
+    if (line.rfind("VmHWM:", 0) == 0) hwm = std::stod(line.substr(6)) / 1024;
+  }
+  return {rss, hwm};
+}
+
+int64_t CountFrames(const std::string& video, double& fps) {
+  auto src = video::OpenFrameSource(video);
+  fps = src->Info().nominal_fps > 0 ? src->Info().nominal_fps : 30;
+  return src->Info().frame_count_hint;
+}
+
+void BenchPlay(const std::string& video, const std::string& base, int width, int height, int frames) {
+  double fps = 60;
+  const int64_t n = CountFrames(video, fps);
+  ui::AppState state;
+  ui::Document doc;
+  doc.session = SessionFor(video, base, n, fps);
+  state.SetDocument(std::move(doc));
+  ui::OffscreenStudio studio(state, width, height);
+  auto& v = state.view;
+  v.show_keypoints = v.show_matches = v.show_outliers = v.show_horizon = v.show_vo_status = true;
+  v.show_raw = v.show_clipped = v.show_median = v.show_filtered = true;
+  for (int i = 0; i < 10; ++i) studio.Step(0);  // warm up: textures, first decode
+  state.frames->Wait(state.view.frame, 10);
+  v.playing = true;
+  std::vector<double> times, build, render;
+  int64_t shown_behind = 0, overlays_missing = 0;
+  const double dt = 1.0 / 60;
+  for (int i = 0; i < frames && v.playing; ++i) {
+    const auto t0 = Clock::now();
+    studio.Step(dt);
+    const double ms = Ms(t0, Clock::now());
+    times.push_back(ms);
+    build.push_back(studio.last_build_ms());
+    render.push_back(studio.last_render_ms());
+    if (!state.frames->Get(v.frame)) ++shown_behind;
+    if (state.geometry.overlay_points == 0) ++overlays_missing;
+    // Pace like a 60 Hz display: the decoder gets the rest of each 16.7 ms.
+    const double left_ms = 1000 * dt - ms;
+    if (left_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(left_ms));
+  }
+  const Summary s = Summarise(times), sb = Summarise(build), sr = Summarise(render);
+  const auto st = state.frames->Stats();
+  std::printf("play    %s (%dx%d @ %.0f fps), UI %dx%d, all overlays on, %zu frames at 1x:\n", video.c_str(),
+              state.doc->session.source.width, state.doc->session.source.height, fps, width, height, times.size());
+  std::printf("        UI frame time mean %.2f ms  p50 %.2f  p95 %.2f  max %.2f  (%.0f fps possible; target 16.7 ms)\n",
+              s.mean, s.p50, s.p95, s.max, 1000 / s.mean);
+  std::printf("        of which building the UI (CPU, texture upload, shader canvas) mean %.2f ms, ImGui draw + glFinish mean %.2f ms\n",
+              sb.mean, sr.mean);
+  std::printf("        video frame not yet decoded on %lld of %zu UI frames (decoded %lld, seeks %lld); "
+              "overlays not ready on %lld\n",
+              static_cast<long long>(shown_behind), times.size(), static_cast<long long>(st.decoded),
+              static_cast<long long>(st.seeks), static_cast<long long>(overlays_missing));
+  // Static frame with all overlays (no decoding, only drawing).
+  v.playing = false;
+  state.frames->Wait(v.frame, 10);
+  state.inspections->Wait(v.frame, 30);
+  std::vector<double> still;
+  for (int i = 0; i < 60; ++i) {
+    const auto t0 = Clock::now();
+    studio.Step(0);
+    still.push_back(Ms(t0, Clock::now()));
+  }
+  const Summary ss = Summarise(still);
+  std::printf("        paused on a frame with %zu keypoints + %zu match lines drawn by the shaders: mean %.2f ms  p95 %.2f\n",
+              state.geometry.overlay_points, state.geometry.overlay_lines, ss.mean, ss.p95);
+}
+
+void BenchSeek(const std::string& video, int seeks, const char* label) {
+  double fps = 60;
+  const int64_t n = CountFrames(video, fps);
+  ui::FrameCache cache(video, {});
+  cache.Wait(0, 30);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int64_t> pick(0, n - 1);
+  std::vector<double> times, backward, forward;
+  int64_t last = 0;
+  for (int i = 0; i < seeks; ++i) {
+    const int64_t f = pick(rng);
+    const auto t0 = Clock::now();
+    auto img = cache.Wait(f, 60);
+    const double ms = Ms(t0, Clock::now());
+    if (!img) std::printf("        seek to %lld timed out\n", static_cast<long long>(f));
+    times.push_back(ms);
+    (f < last ? backward : forward).push_back(ms);
+    last = f;
+  }
+  const Summary s = Summarise(times), b = Summarise(backward), fw = Summarise(forward);
+  std::printf("seek    %s: %s, %lld frames, %d random seeks through FrameCache (target < 150 ms):\n", label, video.c_str(),
+              static_cast<long long>(n), seeks);
+  std::printf("        all mean %.0f ms  p95 %.0f  max %.0f | forward (%zu) mean %.0f p95 %.0f | backward (%zu) mean %.0f p95 %.0f\n",
+              s.mean, s.p95, s.max, forward.size(), fw.mean, fw.p95, backward.size(), b.mean, b.p95);
+}
+
+void BenchStrip(const std::string& base, int width, int height) {
+  const int64_t n = 36000;
+  ui::AppState state;
+  ui::Document doc;
+  doc.session = SessionFor("", base, n, 60);
+  state.SetDocument(std::move(doc));
+  state.video_missing = false;
+  ui::OffscreenStudio studio(state, width, height);
+  for (int i = 0; i < 5; ++i) studio.Step(0);
+  std::vector<double> total, refresh, draw;
+  for (int i = 0; i < 12; ++i) {
+    motion::MotionOptions o = state.doc->session.motion;
+    o.turn_threshold = 0.3 + 0.02 * i;
+    o.forward_threshold = 0.2 + 0.01 * (i % 3);
+    const auto t0 = Clock::now();
+    state.Do(std::make_unique<ui::SetMotionOptionsCommand>(o, "turn threshold"));  // recomputes labels + Refresh
+    const auto t1 = Clock::now();
+    studio.Step(0);  // the strip, plots, trajectory and review drawn with the new labels
+    const auto t2 = Clock::now();
+    total.push_back(Ms(t0, t2));
+    refresh.push_back(Ms(t0, t1));
+    draw.push_back(Ms(t1, t2));
+  }
+  const Summary t = Summarise(total), r = Summarise(refresh), d = Summarise(draw);
+  std::printf("strip   parameter change -> updated strip, %lld-frame (10 min at 60 fps) session, UI %dx%d (target < 100 ms):\n",
+              static_cast<long long>(n), width, height);
+  std::printf("        total mean %.1f ms  p95 %.1f  max %.1f | relabel + derived data mean %.1f (refresh %.1f) | draw mean %.1f\n",
+              t.mean, t.p95, t.max, r.mean, state.derived.refresh_ms, d.mean);
+}
+
+void BenchMemory(const std::string& long_video, const std::string& base, int width, int height) {
+  double fps = 60;
+  const int64_t n = CountFrames(long_video, fps);
+  const auto before = RssHwmMb();
+  ui::AppState state;
+  ui::Document doc;
+  doc.session = SessionFor(long_video, base, n, fps);
+  state.SetDocument(std::move(doc));
+  ui::OffscreenStudio studio(state, width, height);
+  auto& v = state.view;
+  v.show_keypoints = v.show_matches = v.show_horizon = true;
+  for (int i = 0; i < 5; ++i) studio.Step(0);
+  // Play 10 s, then jump around (forward only: backward seeks reopen and
+  // decode from the start in this build of core/video), thumbnails filling in.
+  v.playing = true;
+  for (int i = 0; i < 600; ++i) studio.Step(1.0 / 60);
+  v.playing = false;
+  for (int64_t f : {n / 4, n / 2, 3 * n / 4}) {
+    state.SetFrame(f);
+    state.frames->Wait(f, 120);
+    for (int i = 0; i < 60; ++i) studio.Step(1.0 / 60);
+  }
+  state.thumbnails->WaitForRequested(120);
+  studio.Step(0);
+  const auto after = RssHwmMb();
+  std::printf("memory  %s (%lld frames, %dx%d) open with a %lld-frame session, after playing 10 s, 3 seeks, thumbnails:\n",
+              long_video.c_str(), static_cast<long long>(n), state.doc->session.source.width,
+              state.doc->session.source.height, static_cast<long long>(n));
+  std::printf("        VmRSS %.0f MB  VmHWM %.0f MB  (process before opening: %.0f MB; target < 1536 MB)\n", after.first,
+              after.second, before.first);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // figures appear as they are measured
+  CLI::App cli{"egonav studio benchmark (headless EGL)"};
+  std::string video, long_video, base;
+  int width = 1600, height = 1000, frames = 600, seeks = 30;
+  bool skip_play = false;
+  cli.add_option("--video", video, "1080p60 video to play and seek in (egonav sim walk --size 1920x1080 --fps 60)")->required();
+  cli.add_option("--long-video", long_video, "10-minute 1080p video for the seek and memory figures");
+  cli.add_option("--session", base, "processed session whose frames are replicated (default: a synthetic walk)");
+  cli.add_option("--width", width, "UI width, pixels");
+  cli.add_option("--height", height, "UI height, pixels");
+  cli.add_option("--frames", frames, "UI frames to play");
+  cli.add_option("--seeks", seeks, "random seeks per video");
+  cli.add_flag("--skip-play", skip_play, "skip the playback figure");
+  CLI11_PARSE(cli, argc, argv);
+  try {
+    if (!skip_play) BenchPlay(video, base, width, height, frames);
+    BenchSeek(video, seeks, "20 s");
+    if (!long_video.empty()) BenchSeek(long_video, 4, "10 min");
+    BenchStrip(base, width, height);
+    if (!long_video.empty()) BenchMemory(long_video, base, width, height);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "egonav_bench_gui: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,5 @@
+#version 330 core
+// Match lines: flat colour per vertex.
+in vec4 v_color;
+out vec4 o_color;
+void main() { o_color = v_color; }

@@ -1,0 +1,119 @@
+// Trajectory, review and history panels rendered alone offscreen, checked
+// against the session pixel by pixel and driven with the mouse.
+#include "tests/ui/panel_harness.h"
+#include "tests/ui/session_fixture.h"
+#include "ui/commands/session_commands.h"
+#include "ui/gfx/theme.h"
+
+namespace egonav::ui {
+namespace {
+
+struct PanelFixture {
+  AppState state;
+  std::unique_ptr<OffscreenStudio> studio;
+  explicit PanelFixture(dataset::Session s) {
+    Document doc;
+    doc.session = std::move(s);
+    state.SetDocument(std::move(doc));
+    state.video_missing = false;
+    studio = std::make_unique<OffscreenStudio>(state, 800, 600);
+  }
+  cv::Mat Render(const std::string& panel, int frames = 2, const std::function<void(int, InputFrame&)>& input = {}) {
+    return studio->Render(frames, input, panel);
+  }
+};
+
+TEST(TrajectoryPanel, PathsAndCurrentFrameMarkerAtTheirPixels) {
+  PanelFixture f(testing::MakeSession());
+  f.state.SetFrame(250);
+  cv::Mat img = f.Render("Trajectory");
+  const auto& uni = f.state.derived.path_unicycle;
+  const PlanMap& map = f.state.geometry.trajectory_unicycle;
+  float x, y;
+  // The unicycle path is drawn through its samples (on top of the VO path).
+  for (int k : {40, 150, 300, 420}) {
+    map.ToScreen(uni[k][0], uni[k][1], x, y);
+    EXPECT_TRUE(testing::ColourNear(img, x, y, theme::kUnicyclePath, 1)) << "frame " << k << " at " << x << "," << y;
+  }
+  // Walking forward goes up the screen; the left turn bends the path left.
+  float x0, y0, x1, y1, x2, y2;
+  map.ToScreen(uni[0][0], uni[0][1], x0, y0);
+  map.ToScreen(uni[199][0], uni[199][1], x1, y1);
+  map.ToScreen(uni[479][0], uni[479][1], x2, y2);
+  EXPECT_LT(y1, y0 - 50);
+  EXPECT_NEAR(x1, x0, 2);
+  EXPECT_LT(x2, x1 - 20);
+  // Current-frame marker: filled dot ringed in white, and it follows the cursor.
+  map.ToScreen(uni[250][0], uni[250][1], x, y);
+  EXPECT_TRUE(testing::HasColour(img, static_cast<int>(x), static_cast<int>(y), theme::kUnicyclePath));
+  EXPECT_TRUE(testing::ColourNear(img, x + 7, y, IM_COL32(255, 255, 255, 255), 1, 40));
+  f.state.SetFrame(60);
+  img = f.Render("Trajectory");
+  EXPECT_FALSE(testing::ColourNear(img, x + 7, y, IM_COL32(255, 255, 255, 255), 1, 40)) << "marker left frame 250";
+  map.ToScreen(uni[60][0], uni[60][1], x, y);
+  EXPECT_TRUE(testing::ColourNear(img, x + 7, y, IM_COL32(255, 255, 255, 255), 1, 40));
+}
+
+TEST(ReviewPanel, HistogramBarsAndQueueRowsMatchTheSession) {
+  dataset::Session s = testing::MakeSession();
+  for (int k = 100; k < 112; ++k) s.frames[k].vo.status = vo::FrameStatus::kFailed;
+  s.corrections.push_back({{20, 60}, testing::kForwardLeft});
+  PanelFixture f(std::move(s));
+  cv::Mat img = f.Render("Review");
+  const auto& st = f.state.derived.stats;
+  const auto& g = f.state.geometry;
+  int64_t top = 0;
+  for (auto n : st.action_frames) top = std::max(top, n);
+  int bars = 0;
+  for (int i = 0; i < motion::kNumActions; ++i) {
+    const float len = g.histogram_bar_x1[i] - g.histogram_bar_x0;
+    if (st.action_frames[i] == 0) {
+      EXPECT_EQ(len, 0) << i;
+      continue;
+    }
+    ++bars;
+    const float full = g.histogram_bar_x1[std::max_element(st.action_frames.begin(), st.action_frames.end()) -
+                                          st.action_frames.begin()] - g.histogram_bar_x0;
+    EXPECT_NEAR(len / full, static_cast<double>(st.action_frames[i]) / top, 0.02) << i;
+    EXPECT_TRUE(testing::HasColour(img, static_cast<int>(g.histogram_bar_x1[i] - 1), static_cast<int>(g.histogram_bar_y[i]),
+                                   ActionColor(i)))
+        << motion::ToString(motion::Action::FromIndex(i));
+  }
+  EXPECT_GE(bars, 3);
+  // One queue row per review item; clicking a row jumps there and selects its span.
+  const auto& q = f.state.derived.review;
+  ASSERT_GE(q.size(), 2u);
+  ASSERT_EQ(g.review_rows.size(), q.size());
+  bool has_failure = false;
+  for (const auto& item : q) has_failure |= item.kind == ReviewKind::kVoFailure && item.range.Contains(105);
+  EXPECT_TRUE(has_failure);
+  const size_t pick = 1;
+  f.Render("Review", 4, testing::ClickAt(200, g.review_rows[pick]));
+  EXPECT_EQ(f.state.view.frame, q[pick].range.begin);
+  ASSERT_TRUE(f.state.view.selection.has_value());
+  EXPECT_EQ(f.state.view.selection->begin, q[pick].range.begin);
+  EXPECT_EQ(f.state.view.review_index, pick);
+}
+
+TEST(HistoryPanel, ListsEditsAndClickingAnEntryGoesBackToIt) {
+  PanelFixture f(testing::MakeSession());
+  f.state.PaintFrames({10, 20}, testing::kStop.Index());
+  f.state.PaintFrames({30, 40}, testing::kBackRight.Index());
+  f.state.Do(SetInstruction(f.state.doc->session, 0, "Go to the kitchen."));
+  f.Render("History");
+  const auto rows = f.state.geometry.history_rows;
+  ASSERT_EQ(rows.size(), 4u);  // (opened) + 3 edits
+  f.Render("History", 4, testing::ClickAt(100, rows[1]));
+  EXPECT_EQ(f.state.doc->undo.applied(), 1u);
+  EXPECT_EQ(f.state.doc->session.corrections.size(), 1u);
+  EXPECT_EQ(f.state.derived.labels[15], testing::kStop);  // derived data follows the jump
+  f.Render("History", 4, testing::ClickAt(100, rows[0]));
+  EXPECT_EQ(f.state.doc->undo.applied(), 0u);
+  EXPECT_TRUE(f.state.doc->session.corrections.empty());
+  f.Render("History", 4, testing::ClickAt(100, rows[3]));
+  EXPECT_EQ(f.state.doc->undo.applied(), 3u);
+  EXPECT_EQ(f.state.doc->session.episodes[0].instruction, "Go to the kitchen.");
+}
+
+}  // namespace
+}  // namespace egonav::ui

@@ -1,0 +1,147 @@
+// The video panel's overlays on a real decoded video (keypoints computed by
+// the real InspectionCache) and the thumbnail strip's decoded frames.
+#include "tests/test_support.h"
+#include "tests/ui/panel_harness.h"
+#include "tests/ui/session_fixture.h"
+#include "tests/ui/video_fixture.h"
+#include "ui/app/thumbnail_cache.h"
+#include "ui/gfx/theme.h"
+
+namespace egonav::ui {
+namespace {
+
+struct VideoFixture {
+  egonav::testing::TempDir dir;
+  AppState state;
+  std::unique_ptr<OffscreenStudio> studio;
+  explicit VideoFixture(int frames = 120) {
+    const auto video = dir / "walk.avi";
+    testing::WriteTestVideo(video, frames);
+    testing::SyntheticSpec spec;
+    spec.frames = frames;
+    spec.turn_begin = 40, spec.turn_end = 60, spec.stop_begin = 100;
+    spec.video_path = video.string();
+    state.wait_for_frames = true;
+    Document doc;
+    doc.session = testing::MakeSession(spec);
+    state.SetDocument(std::move(doc));
+    studio = std::make_unique<OffscreenStudio>(state, 1000, 700);
+  }
+};
+
+TEST(VideoPanel, KeypointsAreDrawnByTheShaderAtTheirImagePositions) {
+  VideoFixture f;
+  auto& v = f.state.view;
+  v.show_matches = v.show_horizon = v.show_vo_status = false;
+  v.show_keypoints = true;
+  f.state.SetFrame(30);
+  cv::Mat img = f.studio->Render(2, {}, "Video");
+  const UiGeometry& g = f.state.geometry;
+  EXPECT_TRUE(g.video_on_gpu);
+  auto ins = f.state.inspections->Wait(30, 30.0);
+  ASSERT_TRUE(ins);
+  const auto& kps = ins->pair.features1.keypoints_px;
+  ASSERT_GT(kps.size(), 40u);
+  EXPECT_EQ(g.overlay_points, kps.size());
+  const auto& cam = f.state.doc->session.camera;
+  const float sx = (g.video_x1 - g.video_x0) / cam.width, sy = (g.video_y1 - g.video_y0) / cam.height;
+  auto at = [&](const cv::Point2f& k) { return cv::Point(int(g.video_x0 + k.x * sx), int(g.video_y0 + k.y * sy)); };
+  size_t hits = 0;
+  for (const auto& k : kps) hits += testing::ColourNear(img, at(k).x, at(k).y, theme::kKeypoint, 1, 10);
+  EXPECT_GE(hits, kps.size() * 9 / 10) << hits << " of " << kps.size();
+  // Turned off, the same pixels show the video again.
+  v.show_keypoints = false;
+  img = f.studio->Render(2, {}, "Video");
+  hits = 0;
+  for (const auto& k : kps) hits += testing::ColourNear(img, at(k).x, at(k).y, theme::kKeypoint, 0, 10);
+  EXPECT_LT(hits, kps.size() / 20);
+  EXPECT_EQ(f.state.geometry.overlay_points, 0u);
+}
+
+TEST(VideoPanel, MatchLinesJoinKeypointsToTheirKeyframeMatches) {
+  VideoFixture f;
+  auto& v = f.state.view;
+  v.show_keypoints = v.show_horizon = v.show_vo_status = false;
+  v.show_matches = true;
+  v.show_outliers = false;
+  f.state.SetFrame(30);
+  cv::Mat img = f.studio->Render(2, {}, "Video");
+  auto ins = f.state.inspections->Wait(30, 30.0);
+  ASSERT_TRUE(ins);
+  size_t inliers = 0;
+  for (auto in : ins->pair.inlier) inliers += in;
+  ASSERT_GT(inliers, 10u);
+  const UiGeometry& g = f.state.geometry;
+  EXPECT_EQ(g.overlay_lines, inliers);
+  // The midpoint of every inlier line is drawn in the inlier colour (blended over the dimmed frame).
+  const auto& cam = f.state.doc->session.camera;
+  const float sx = (g.video_x1 - g.video_x0) / cam.width, sy = (g.video_y1 - g.video_y0) / cam.height;
+  size_t hits = 0, checked = 0;
+  for (size_t i = 0; i < ins->pair.matches.size(); ++i) {
+    if (!ins->pair.inlier[i]) continue;
+    const auto& m = ins->pair.matches[i];
+    const cv::Point2f a = ins->pair.features1.keypoints_px[m.index1], b = ins->pair.features0.keypoints_px[m.index0];
+    const float x = g.video_x0 + (a.x + b.x) / 2 * sx, y = g.video_y0 + (a.y + b.y) / 2 * sy;
+    ++checked;
+    const cv::Vec3b px = testing::Px(img, int(x), int(y));
+    bool green = false;
+    for (int dy = -1; dy <= 1 && !green; ++dy)
+      for (int dx = -1; dx <= 1 && !green; ++dx) {
+        const cv::Vec3b p = testing::Px(img, int(x) + dx, int(y) + dy);
+        green = p[1] > 150 && p[1] > p[2] + 60 && p[1] > p[0] + 40;
+      }
+    hits += green;
+    (void)px;
+  }
+  EXPECT_GE(hits, checked * 8 / 10) << hits << " of " << checked;
+}
+
+// The frame index from the thumbnail's untextured corner (video_fixture.h colours).
+int CornerIndex(const cv::Mat& thumb) { return static_cast<int>(std::lround(cv::mean(thumb(cv::Rect(0, 0, 3, 3)))[0] / 4)); }
+
+TEST(Thumbnails, CacheDecodesTheRequestedFramesAtThumbnailSize) {
+  egonav::testing::TempDir dir;
+  const auto video = dir / "t.avi";
+  testing::WriteTestVideo(video, 90);
+  ThumbnailCache cache(video, {.width_px = 64});
+  cache.Request({50, 5, 20, 80, 5});
+  ASSERT_TRUE(cache.WaitForRequested(20.0)) << cache.LastError();
+  for (int f : {5, 20, 50, 80}) {
+    auto img = cache.Get(f);
+    ASSERT_TRUE(img) << f;
+    ASSERT_EQ(img->cols, 64);
+    ASSERT_EQ(img->rows, 36);
+    EXPECT_EQ(CornerIndex(*img), f % 60) << f;
+  }
+  EXPECT_FALSE(cache.Get(6));
+  cache.Request({3});  // backward: reopens and still delivers
+  ASSERT_TRUE(cache.WaitForRequested(20.0));
+  ASSERT_TRUE(cache.Get(3));
+  EXPECT_EQ(CornerIndex(*cache.Get(3)), 3);
+}
+
+TEST(Thumbnails, StripShowsEachSlotsFrameAlongTheTimeAxis) {
+  VideoFixture f;
+  cv::Mat img = f.studio->Render(3, {}, "Timeline");
+  const UiGeometry& g = f.state.geometry;
+  ASSERT_GT(g.thumbs_y1, g.thumbs_y0);
+  const auto& axis = f.state.view.axis;
+  const float w = 1000 - g.thumbs_x0 - ImGui::GetStyle().WindowPadding.x;
+  // The first slot starts at frame 0; others at multiples of the step. Look for
+  // each decoded frame's colour at its slot's left edge.
+  int found = 0;
+  for (int frame = 0; frame < 120; ++frame) {
+    const float x = axis.ToPixel(frame, g.thumbs_x0, w);
+    if (x > 1000 - 10) break;
+    auto thumb = f.state.thumbnails->Get(frame);
+    if (!thumb) continue;
+    const cv::Scalar c = testing::FrameColour(frame);
+    EXPECT_TRUE(testing::Near(testing::Px(img, int(x) + 2, int(g.thumbs_y0) + 4), int(c[2]), int(c[1]), int(c[0]), 24))
+        << "frame " << frame << " pixel " << testing::Px(img, int(x) + 2, int(g.thumbs_y0) + 4);
+    ++found;
+  }
+  EXPECT_GE(found, 5);
+}
+
+}  // namespace
+}  // namespace egonav::ui

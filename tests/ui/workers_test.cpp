@@ -1,0 +1,161 @@
+// Background jobs end to end: processing a real video on the worker thread
+// (progress to 100 %, cancel, the session opening), and the GUI's export
+// against the headless pipeline::ExportSession on the saved session.
+#include <chrono>
+#include <map>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <hdf5.h>
+
+#include "core/pipeline/export.h"
+#include "tests/test_support.h"
+#include "tests/ui/session_fixture.h"
+#include "tests/ui/video_fixture.h"
+#include "ui/app/app_state.h"
+#include "ui/commands/session_commands.h"
+
+namespace egonav::ui {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Every dataset of an HDF5 file: path -> raw bytes in the file's own type.
+std::map<std::string, std::string> DatasetBytes(const fs::path& path) {
+  std::map<std::string, std::string> out;
+  hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_GE(file, 0) << path;
+  if (file < 0) return out;
+  std::vector<std::string> names;
+  H5Ovisit(file, H5_INDEX_NAME, H5_ITER_NATIVE,
+           [](hid_t, const char* name, const H5O_info_t* info, void* data) -> herr_t {
+             if (info->type == H5O_TYPE_DATASET) static_cast<std::vector<std::string>*>(data)->push_back(name);
+             return 0;
+           },
+           &names);
+  for (const auto& n : names) {
+    hid_t d = H5Dopen2(file, n.c_str(), H5P_DEFAULT);
+    hid_t type = H5Dget_type(d), space = H5Dget_space(d);
+    std::string bytes(static_cast<size_t>(H5Sget_simple_extent_npoints(space)) * H5Tget_size(type), '\0');
+    if (H5Tis_variable_str(type) <= 0) H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
+    out[n] = bytes;
+    H5Sclose(space);
+    H5Tclose(type);
+    H5Dclose(d);
+  }
+  H5Fclose(file);
+  return out;
+}
+
+std::string ReadAll(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(ProcessingJob, ReportsProgressTo100PercentAndOpensTheSession) {
+  egonav::testing::TempDir dir;
+  testing::WriteTestVideo(dir / "v.avi", 45);
+  AppState state;
+  state.process_options.vo.process_width_px = 320;  // the video's own size: quick
+  state.StartProcessing(dir / "v.avi", dir / "v.session.json");
+  double max_fraction = 0;
+  int64_t total = 0;
+  while (state.job.running()) {
+    const JobSnapshot s = state.job.Snapshot();
+    max_fraction = std::max(max_fraction, s.fraction());
+    total = std::max(total, s.total);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  const JobSnapshot last = state.job.Snapshot();
+  max_fraction = std::max(max_fraction, last.fraction());
+  EXPECT_EQ(last.total, 45);
+  EXPECT_EQ(last.done, 45);
+  EXPECT_DOUBLE_EQ(max_fraction, 1.0);
+  state.PollJobs();
+  ASSERT_TRUE(state.error_message.empty()) << state.error_message;
+  ASSERT_TRUE(state.doc.has_value());
+  EXPECT_TRUE(fs::exists(dir / "v.session.json"));
+  EXPECT_EQ(state.frame_count(), 45);
+  EXPECT_EQ(state.doc->path, dir / "v.session.json");
+}
+
+TEST(ProcessingJob, CancelStopsItAndWritesNothing) {
+  egonav::testing::TempDir dir;
+  testing::WriteTestVideo(dir / "v.avi", 400);
+  AppState state;
+  state.StartProcessing(dir / "v.avi", dir / "v.session.json");
+  while (state.job.Snapshot().done < 3 && state.job.running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  state.job.Cancel();
+  const auto t0 = std::chrono::steady_clock::now();
+  state.job.Join();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_LT(state.job.Snapshot().done, 400);
+  state.PollJobs();
+  EXPECT_FALSE(state.doc.has_value());
+  EXPECT_FALSE(fs::exists(dir / "v.session.json"));
+  ASSERT_FALSE(state.log.empty());
+  EXPECT_EQ(state.log.back(), "process cancelled");
+  EXPECT_TRUE(state.error_message.empty());
+}
+
+TEST(ExportParity, GuiExportEqualsHeadlessExportOfTheSavedSession) {
+  egonav::testing::TempDir dir;
+  testing::SyntheticSpec spec;
+  spec.frames = 120;
+  spec.turn_begin = 30, spec.turn_end = 60, spec.stop_begin = 100;
+  spec.video_path = (dir / "walk.avi").string();
+  testing::WriteTestVideo(spec.video_path, 120);
+  AppState state;
+  Document doc;
+  doc.session = testing::MakeSession(spec);
+  doc.path = dir / "session.json";
+  state.SetDocument(std::move(doc));
+  // Edits a person makes: a correction, a parameter, an instruction, a split.
+  state.PaintFrames({70, 90}, testing::kStop.Index());
+  motion::MotionOptions o = state.doc->session.motion;
+  o.turn_threshold *= 0.8;
+  state.Do(std::make_unique<SetMotionOptionsCommand>(o, "turn threshold"));
+  state.Do(SetInstruction(state.doc->session, 0, "Walk to the door, then stop."));
+  state.Do(SplitEpisode(state.doc->session, 0, 64));
+  state.Save();
+  state.StartExport("hdf5,folder,tum", dir / "gui");
+  state.job.Join();
+  state.PollJobs();
+  ASSERT_TRUE(state.error_message.empty()) << state.error_message;
+
+  const dataset::Session reloaded = pipeline::LoadSessionFrom(dir / "session.json");
+  pipeline::ExportSession(reloaded, dir / "cli", GuiExportOptions("hdf5,folder,tum"));
+  size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "gui")) {
+    if (!e.is_regular_file()) continue;
+    const fs::path rel = fs::relative(e.path(), dir / "gui");
+    ASSERT_TRUE(fs::exists(dir / "cli" / rel)) << rel;
+    const std::string a = ReadAll(e.path()), b = ReadAll(dir / "cli" / rel);
+    if (rel.extension() == ".hdf5") {
+      // HDF5 stamps each object header with its creation second (object time
+      // tracking is on in core/dataset/hdf5_io.cpp), so two exports a second
+      // apart differ in those 4-byte fields only: same size, same datasets,
+      // and at most 4 differing bytes per stamped object.
+      ASSERT_EQ(a.size(), b.size()) << rel;
+      size_t ndiff = 0;
+      for (size_t i = 0; i < a.size(); ++i) ndiff += a[i] != b[i];
+      const auto da = DatasetBytes(e.path()), db = DatasetBytes(dir / "cli" / rel);
+      EXPECT_GE(da.size(), 3u) << rel;
+      EXPECT_TRUE(da == db) << rel << ": dataset contents differ";
+      EXPECT_LE(ndiff, 4 * (da.size() + 8)) << rel << ": " << ndiff << " bytes differ";
+    } else {
+      EXPECT_TRUE(a == b) << rel << " differs";
+    }
+    ++files;
+  }
+  size_t cli_files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "cli")) cli_files += e.is_regular_file();
+  EXPECT_EQ(files, cli_files);
+  EXPECT_GE(files, 6u);  // 2 episodes x (hdf5 + tum + folder files)
+}
+
+}  // namespace
+}  // namespace egonav::ui

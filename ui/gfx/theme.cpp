@@ -1,0 +1,76 @@
+#include "ui/gfx/theme.h"
+
+#include <cstdlib>
+#include <filesystem>
+
+#include <imgui.h>
+
+namespace egonav::ui {
+
+void ApplyStudioTheme() {
+  ImGui::StyleColorsDark();
+  ImGuiStyle& s = ImGui::GetStyle();
+  s.WindowRounding = 0;
+  s.ChildRounding = 2;
+  s.FrameRounding = 3;
+  s.GrabRounding = 3;
+  s.TabRounding = 3;
+  s.PopupRounding = 4;
+  s.ScrollbarRounding = 3;
+  s.WindowBorderSize = 1;
+  s.FrameBorderSize = 0;
+  s.WindowPadding = ImVec2(8, 6);
+  s.FramePadding = ImVec2(6, 3);
+  s.ItemSpacing = ImVec2(7, 5);
+  s.ItemInnerSpacing = ImVec2(5, 4);
+  s.ScrollbarSize = 12;
+  s.WindowTitleAlign = ImVec2(0, 0.5f);
+  ImVec4* c = s.Colors;
+  auto rgb = [](int r, int g, int b, float a = 1.0f) { return ImVec4(r / 255.f, g / 255.f, b / 255.f, a); };
+  c[ImGuiCol_Text] = rgb(222, 225, 230);
+  c[ImGuiCol_TextDisabled] = rgb(130, 136, 148);
+  c[ImGuiCol_WindowBg] = rgb(30, 32, 36);
+  c[ImGuiCol_ChildBg] = rgb(26, 28, 32);
+  c[ImGuiCol_PopupBg] = rgb(34, 36, 41, 0.98f);
+  c[ImGuiCol_Border] = rgb(52, 55, 62);
+  c[ImGuiCol_FrameBg] = rgb(44, 47, 54);
+  c[ImGuiCol_FrameBgHovered] = rgb(56, 60, 70);
+  c[ImGuiCol_FrameBgActive] = rgb(64, 70, 82);
+  c[ImGuiCol_TitleBg] = rgb(38, 40, 46);
+  c[ImGuiCol_TitleBgActive] = rgb(38, 40, 46);
+  c[ImGuiCol_TitleBgCollapsed] = rgb(38, 40, 46);
+  c[ImGuiCol_MenuBarBg] = rgb(24, 25, 29);
+  c[ImGuiCol_ScrollbarBg] = rgb(26, 28, 32);
+  c[ImGuiCol_ScrollbarGrab] = rgb(66, 70, 80);
+  c[ImGuiCol_CheckMark] = rgb(64, 160, 224);
+  c[ImGuiCol_SliderGrab] = rgb(64, 160, 224);
+  c[ImGuiCol_SliderGrabActive] = rgb(96, 180, 240);
+  c[ImGuiCol_Button] = rgb(50, 54, 62);
+  c[ImGuiCol_ButtonHovered] = rgb(64, 110, 160);
+  c[ImGuiCol_ButtonActive] = rgb(64, 160, 224);
+  c[ImGuiCol_Header] = rgb(48, 82, 120);
+  c[ImGuiCol_HeaderHovered] = rgb(58, 100, 146);
+  c[ImGuiCol_HeaderActive] = rgb(64, 120, 176);
+  c[ImGuiCol_Separator] = rgb(52, 55, 62);
+  c[ImGuiCol_Tab] = rgb(40, 43, 50);
+  c[ImGuiCol_TabHovered] = rgb(58, 100, 146);
+  c[ImGuiCol_TabActive] = rgb(48, 82, 120);
+  c[ImGuiCol_TabUnfocused] = rgb(40, 43, 50);
+  c[ImGuiCol_TabUnfocusedActive] = rgb(48, 82, 120);
+  c[ImGuiCol_PlotHistogram] = rgb(64, 160, 224);
+  c[ImGuiCol_ModalWindowDimBg] = rgb(0, 0, 0, 0.5f);
+}
+
+bool LoadStudioFont(float size_px) {
+  const char* env = std::getenv("EGONAV_UI_FONT");
+  const std::filesystem::path path = env && *env ? env : "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  ImGuiIO& io = ImGui::GetIO();
+  ImFontConfig config;
+  config.OversampleH = 2;
+  config.PixelSnapH = true;
+  return io.Fonts->AddFontFromFileTTF(path.c_str(), size_px, &config) != nullptr;
+}
+
+}  // namespace egonav::ui

@@ -1,0 +1,187 @@
+#include "ui/gfx/video_canvas.h"
+
+#include <cstddef>
+
+#include <opencv2/imgproc.hpp>
+
+namespace egonav::ui {
+namespace {
+
+// GL state the canvas touches, restored after drawing so ImGui's frame is unaffected.
+struct SavedState {
+  GLint draw_fbo = 0, read_fbo = 0, program = 0, vao = 0, array_buffer = 0, texture = 0, active_texture = 0;
+  GLint viewport[4] = {};
+  GLboolean blend = GL_FALSE, scissor = GL_FALSE, depth = GL_FALSE;
+  GLint blend_src_rgb = 0, blend_dst_rgb = 0, blend_src_a = 0, blend_dst_a = 0;
+  SavedState() {
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &draw_fbo);
+    glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fbo);
+    glGetIntegerv(GL_CURRENT_PROGRAM, &program);
+    glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &vao);
+    glGetIntegerv(GL_ARRAY_BUFFER_BINDING, &array_buffer);
+    glGetIntegerv(GL_ACTIVE_TEXTURE, &active_texture);
+    glActiveTexture(GL_TEXTURE0);
+    glGetIntegerv(GL_TEXTURE_BINDING_2D, &texture);
+    glGetIntegerv(GL_VIEWPORT, viewport);
+    blend = glIsEnabled(GL_BLEND);
+    scissor = glIsEnabled(GL_SCISSOR_TEST);
+    depth = glIsEnabled(GL_DEPTH_TEST);
+    glGetIntegerv(GL_BLEND_SRC_RGB, &blend_src_rgb);
+    glGetIntegerv(GL_BLEND_DST_RGB, &blend_dst_rgb);
+    glGetIntegerv(GL_BLEND_SRC_ALPHA, &blend_src_a);
+    glGetIntegerv(GL_BLEND_DST_ALPHA, &blend_dst_a);
+  }
+  ~SavedState() {
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, draw_fbo);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, read_fbo);
+    glUseProgram(program);
+    glBindVertexArray(vao);
+    glBindBuffer(GL_ARRAY_BUFFER, array_buffer);
+    glBindTexture(GL_TEXTURE_2D, texture);
+    glActiveTexture(active_texture);
+    glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+    blend ? glEnable(GL_BLEND) : glDisable(GL_BLEND);
+    scissor ? glEnable(GL_SCISSOR_TEST) : glDisable(GL_SCISSOR_TEST);
+    depth ? glEnable(GL_DEPTH_TEST) : glDisable(GL_DEPTH_TEST);
+    glBlendFuncSeparate(blend_src_rgb, blend_dst_rgb, blend_src_a, blend_dst_a);
+  }
+};
+
+}  // namespace
+
+VideoCanvas::VideoCanvas() {
+  if (!HasGl33()) {
+    error_ = "OpenGL 3.3 is not available";
+    return;
+  }
+  try {
+    frame_program_ = ShaderProgram::FromFiles("frame.vert", "frame.frag");
+    point_program_ = ShaderProgram::FromFiles("overlay.vert", "overlay_point.frag");
+    line_program_ = ShaderProgram::FromFiles("overlay.vert", "overlay_line.frag");
+  } catch (const std::exception& e) {
+    error_ = e.what();
+    return;
+  }
+  GLint saved_vao = 0, saved_buffer = 0;
+  glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &saved_vao);
+  glGetIntegerv(GL_ARRAY_BUFFER_BINDING, &saved_buffer);
+  glGenVertexArrays(1, &empty_vao_);
+  glGenVertexArrays(2, vao_);
+  glGenBuffers(2, vbo_);
+  for (int i = 0; i < 2; ++i) {
+    glBindVertexArray(vao_[i]);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo_[i]);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex),
+                          reinterpret_cast<void*>(offsetof(OverlayVertex, x_px)));
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(OverlayVertex),
+                          reinterpret_cast<void*>(offsetof(OverlayVertex, rgba)));
+  }
+  glBindVertexArray(saved_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, saved_buffer);
+  available_ = true;
+}
+
+VideoCanvas::~VideoCanvas() {
+  if (fbo_) glDeleteFramebuffers(1, &fbo_);
+  if (color_) glDeleteTextures(1, &color_);
+  if (empty_vao_) glDeleteVertexArrays(1, &empty_vao_);
+  if (vao_[0]) glDeleteVertexArrays(2, vao_);
+  if (vbo_[0]) glDeleteBuffers(2, vbo_);
+}
+
+void VideoCanvas::Resize(int w, int h) {
+  if (w == width_ && h == height_ && color_) return;
+  if (!color_) {
+    glGenTextures(1, &color_);
+    glGenFramebuffers(1, &fbo_);
+  }
+  glBindTexture(GL_TEXTURE_2D, color_);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  // Shown at 1:1, so nearest keeps dots and lines crisp.
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_, 0);
+  width_ = w;
+  height_ = h;
+}
+
+void VideoCanvas::Upload(const OverlayGeometry& g) {
+  if (uploaded_version_ == g.version) return;
+  const std::vector<OverlayVertex>* data[2] = {&g.points, &g.lines};
+  for (int i = 0; i < 2; ++i) {
+    glBindBuffer(GL_ARRAY_BUFFER, vbo_[i]);
+    // Orphan and refill: the driver need not wait for the previous draw.
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data[i]->size() * sizeof(OverlayVertex)),
+                 data[i]->empty() ? nullptr : data[i]->data(), GL_STREAM_DRAW);
+    counts_[i] = static_cast<GLsizei>(data[i]->size());
+  }
+  uploaded_version_ = g.version;
+}
+
+void VideoCanvas::Render(const CanvasRequest& req, const Texture* frame, const OverlayGeometry& g) {
+  if (!available_ || req.width_px <= 0 || req.height_px <= 0) return;
+  const bool has_frame = frame && !frame->empty();
+  if (req.width_px == width_ && req.height_px == height_ && req.frame_version == last_.frame_version &&
+      req.dim == last_.dim && g.version == last_geometry_ && has_frame == last_had_frame_)
+    return;
+  SavedState saved;
+  Resize(req.width_px, req.height_px);
+  Upload(g);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  glViewport(0, 0, width_, height_);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_DEPTH_TEST);
+  glClearColor(0.04f, 0.04f, 0.05f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  if (has_frame) {
+    glDisable(GL_BLEND);
+    glUseProgram(frame_program_.id());
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, frame->id());
+    glUniform1i(frame_program_.Uniform("u_frame"), 0);
+    glUniform1f(frame_program_.Uniform("u_dim"), req.dim);
+    glBindVertexArray(empty_vao_);
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  }
+  // Alpha blends colour; destination alpha stays 1 so ImGui shows the canvas opaque.
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+  auto draw = [&](const ShaderProgram& program, int i, GLenum mode) {
+    if (counts_[i] == 0) return;
+    glUseProgram(program.id());
+    glUniform2f(program.Uniform("u_image_size_px"), g.image_width_px, g.image_height_px);
+    glUniform1f(program.Uniform("u_point_size_px"), g.point_size_px);
+    glBindVertexArray(vao_[i]);
+    glDrawArrays(mode, 0, counts_[i]);
+  };
+  draw(line_program_, 1, GL_LINES);
+  glEnable(GL_PROGRAM_POINT_SIZE);
+  draw(point_program_, 0, GL_POINTS);
+  glDisable(GL_PROGRAM_POINT_SIZE);
+  last_ = req;
+  last_geometry_ = g.version;
+  last_had_frame_ = has_frame;
+  ++draws_;
+}
+
+cv::Mat VideoCanvas::ReadBgr() const {
+  if (!fbo_) return {};
+  GLint saved = 0;
+  glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &saved);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+  cv::Mat rgba(height_, width_, CV_8UC4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, saved);
+  cv::Mat bgr;
+  cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+  cv::flip(bgr, bgr, 0);
+  return bgr;
+}
+
+}  // namespace egonav::ui
