@@ -53,7 +53,10 @@ void File::Fail(const std::string& problem) const { throw Error("hdf5", name_, p
 Handle File::CreateGroup(const std::string& path) const {
   Handle lcpl = Plist(H5Pcreate(H5P_LINK_CREATE));
   H5Pset_create_intermediate_group(lcpl, 1);
-  return Handle(Check(H5Gcreate2(id(), path.c_str(), lcpl, H5P_DEFAULT, H5P_DEFAULT),
+  // No modification times: the same export gives byte-identical files.
+  Handle gcpl = Plist(H5Pcreate(H5P_GROUP_CREATE));
+  H5Pset_obj_track_times(gcpl, 0);
+  return Handle(Check(H5Gcreate2(id(), path.c_str(), lcpl, gcpl, H5P_DEFAULT),
                       "cannot create group '" + path + "'"),
                 H5Gclose);
 }
@@ -74,6 +77,7 @@ Handle File::CreateDataset(const std::string& path, hid_t type, const std::vecto
                            const std::vector<hsize_t>& chunk) const {
   Handle space = Space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr));
   Handle dcpl = Plist(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_obj_track_times(dcpl, 0);  // byte-identical files for identical exports
   if (!chunk.empty()) Check(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()), "bad chunk", 0);
   Handle lcpl = Plist(H5Pcreate(H5P_LINK_CREATE));
   H5Pset_create_intermediate_group(lcpl, 1);

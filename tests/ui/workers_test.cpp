@@ -7,7 +7,6 @@
 #include <sstream>
 #include <thread>
 
-#include <hdf5.h>
 
 #include "core/pipeline/export.h"
 #include "tests/test_support.h"
@@ -21,32 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Every dataset of an HDF5 file: path -> raw bytes in the file's own type.
-std::map<std::string, std::string> DatasetBytes(const fs::path& path) {
-  std::map<std::string, std::string> out;
-  hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  EXPECT_GE(file, 0) << path;
-  if (file < 0) return out;
-  std::vector<std::string> names;
-  H5Ovisit(file, H5_INDEX_NAME, H5_ITER_NATIVE,
-           [](hid_t, const char* name, const H5O_info_t* info, void* data) -> herr_t {
-             if (info->type == H5O_TYPE_DATASET) static_cast<std::vector<std::string>*>(data)->push_back(name);
-             return 0;
-           },
-           &names);
-  for (const auto& n : names) {
-    hid_t d = H5Dopen2(file, n.c_str(), H5P_DEFAULT);
-    hid_t type = H5Dget_type(d), space = H5Dget_space(d);
-    std::string bytes(static_cast<size_t>(H5Sget_simple_extent_npoints(space)) * H5Tget_size(type), '\0');
-    if (H5Tis_variable_str(type) <= 0) H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
-    out[n] = bytes;
-    H5Sclose(space);
-    H5Tclose(type);
-    H5Dclose(d);
-  }
-  H5Fclose(file);
-  return out;
-}
 
 std::string ReadAll(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -134,21 +107,8 @@ TEST(ExportParity, GuiExportEqualsHeadlessExportOfTheSavedSession) {
     const fs::path rel = fs::relative(e.path(), dir / "gui");
     ASSERT_TRUE(fs::exists(dir / "cli" / rel)) << rel;
     const std::string a = ReadAll(e.path()), b = ReadAll(dir / "cli" / rel);
-    if (rel.extension() == ".hdf5") {
-      // HDF5 stamps each object header with its creation second (object time
-      // tracking is on in core/dataset/hdf5_io.cpp), so two exports a second
-      // apart differ in those 4-byte fields only: same size, same datasets,
-      // and at most 4 differing bytes per stamped object.
-      ASSERT_EQ(a.size(), b.size()) << rel;
-      size_t ndiff = 0;
-      for (size_t i = 0; i < a.size(); ++i) ndiff += a[i] != b[i];
-      const auto da = DatasetBytes(e.path()), db = DatasetBytes(dir / "cli" / rel);
-      EXPECT_GE(da.size(), 3u) << rel;
-      EXPECT_TRUE(da == db) << rel << ": dataset contents differ";
-      EXPECT_LE(ndiff, 4 * (da.size() + 8)) << rel << ": " << ndiff << " bytes differ";
-    } else {
-      EXPECT_TRUE(a == b) << rel << " differs";
-    }
+    // Byte for byte, HDF5 included (object time stamps are off in core/dataset/hdf5_io.cpp).
+    EXPECT_TRUE(a == b) << rel << " differs";
     ++files;
   }
   size_t cli_files = 0;
