@@ -10,12 +10,14 @@ Action Discretize(double v, double w_rad_s, const MotionOptions& options, double
     a.linear = Linear::kForward;
   else if (v < options.backward_threshold)
     a.linear = Linear::kBackward;
-  const double turn = options.TurnThresholdRadPerSecond(fps);
-  if (w_rad_s > turn)
-    a.angular = Angular::kLeft;
-  else if (w_rad_s < -turn)
-    a.angular = Angular::kRight;
+  a.angular = DiscretizeTurn(w_rad_s, options.TurnThresholdRadPerSecond(fps));
   return a;
+}
+
+Angular DiscretizeTurn(double w_rad_s, double threshold_rad_s) {
+  if (w_rad_s > threshold_rad_s) return Angular::kLeft;
+  if (w_rad_s < -threshold_rad_s) return Angular::kRight;
+  return Angular::kStraight;
 }
 
 std::vector<Action> ModeFilter(const std::vector<Action>& actions, int min_run) {

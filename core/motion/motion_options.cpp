@@ -41,6 +41,8 @@ constexpr std::pair<ForwardSignal, const char*> kForwardSignals[] = {
     {ForwardSignal::kUnitTranslationPerSecond, "unit_translation_per_second"}};
 constexpr std::pair<TurnThresholdUnit, const char*> kTurnUnits[] = {
     {TurnThresholdUnit::kRadPerSecond, "rad_per_s"}, {TurnThresholdUnit::kRadPerFrame, "rad_per_frame"}};
+constexpr std::pair<YawSource, const char*> kYawSources[] = {{YawSource::kCamera, "camera"},
+                                                              {YawSource::kPath, "path"}};
 constexpr std::pair<Smoother, const char*> kSmoothers[] = {
     {Smoother::kKalman, "kalman"}, {Smoother::kRts, "rts"}, {Smoother::kNone, "none"}};
 }  // namespace
@@ -59,6 +61,7 @@ const char* ToString(Smoother s) {
   }
   return "none";
 }
+const char* ToString(YawSource s) { return s == YawSource::kCamera ? "camera" : "path"; }
 const char* VUnit(ForwardSignal s) {
   return s == ForwardSignal::kCosine ? "cosine" : "unit_translations_per_s";
 }
@@ -69,6 +72,9 @@ void MotionOptions::Check() const {
        {std::pair<const char*, double>{"cosine_min_horizontal_norm", cosine_min_horizontal_norm},
         {"mounting_pitch_down_deg", mounting_pitch_down_deg},
         {"mounting_roll_deg", mounting_roll_deg},
+        {"path_window_s", path_window_s},
+        {"in_place_window_s", in_place_window_s},
+        {"in_place_turn_threshold_rad_s", in_place_turn_threshold_rad_s},
         {"v_clip_min", v_clip_min},
         {"v_clip_max", v_clip_max},
         {"w_clip_min_rad_s", w_clip_min_rad_s},
@@ -85,6 +91,11 @@ void MotionOptions::Check() const {
     Fail("cosine_min_horizontal_norm", "must be in (0, 1]");
   if (std::abs(mounting_pitch_down_deg) > 90) Fail("mounting_pitch_down_deg", "must be in [-90, 90]");
   if (std::abs(mounting_roll_deg) > 180) Fail("mounting_roll_deg", "must be in [-180, 180]");
+  if (!(path_window_s > 0 && path_window_s <= 10)) Fail("path_window_s", "must be in (0, 10] seconds");
+  if (path_end_samples < 1) Fail("path_end_samples", "must be >= 1");
+  if (!(in_place_window_s >= 0 && in_place_window_s <= 10))
+    Fail("in_place_window_s", "must be in [0, 10] seconds (0 = per-step camera yaw rate)");
+  if (!(in_place_turn_threshold_rad_s >= 0)) Fail("in_place_turn_threshold_rad_s", "must be >= 0 (0 = turn_threshold)");
   if (!(v_clip_min < v_clip_max)) Fail("v_clip_min", "must be smaller than v_clip_max");
   if (!(w_clip_min_rad_s < w_clip_max_rad_s))
     Fail("w_clip_min_rad_s", "must be smaller than w_clip_max_rad_s");
@@ -161,6 +172,11 @@ nlohmann::json ToJson(const MotionOptions& o) {
                       {"estimate_mounting", o.estimate_mounting},
                       {"mounting_pitch_down_deg", o.mounting_pitch_down_deg},
                       {"mounting_roll_deg", o.mounting_roll_deg},
+                      {"yaw_source", ToString(o.yaw_source)},
+                      {"path_window_s", o.path_window_s},
+                      {"path_end_samples", o.path_end_samples},
+                      {"in_place_window_s", o.in_place_window_s},
+                      {"in_place_turn_threshold_rad_s", o.in_place_turn_threshold_rad_s},
                       {"v_clip_min", o.v_clip_min},
                       {"v_clip_max", o.v_clip_max},
                       {"w_clip_min_rad_s", o.w_clip_min_rad_s},
@@ -197,6 +213,11 @@ MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& 
   f.Optional("estimate_mounting", o.estimate_mounting);
   f.Optional("mounting_pitch_down_deg", o.mounting_pitch_down_deg);
   f.Optional("mounting_roll_deg", o.mounting_roll_deg);
+  o.yaw_source = EnumFromString(f, "yaw_source", o.yaw_source, kYawSources);
+  f.Optional("path_window_s", o.path_window_s);
+  f.Optional("path_end_samples", o.path_end_samples);
+  f.Optional("in_place_window_s", o.in_place_window_s);
+  f.Optional("in_place_turn_threshold_rad_s", o.in_place_turn_threshold_rad_s);
   f.Optional("v_clip_min", o.v_clip_min);
   f.Optional("v_clip_max", o.v_clip_max);
   f.Optional("w_clip_min_rad_s", o.w_clip_min_rad_s);

@@ -40,6 +40,18 @@ enum class ForwardSignal {
 // Units the turn threshold may be given in.
 enum class TurnThresholdUnit { kRadPerSecond, kRadPerFrame };
 
+// Where the yaw rate w comes from (core/motion/yaw_source.h).
+enum class YawSource {
+  // w = the camera's yaw rate (published, SPEC §3): a wandering gaze is a turn.
+  kCamera,
+  // While the camera translates (the smoothed forward signal says forward or
+  // backward): the rate of change of the heading of the travel direction on
+  // the floor (a differential-drive robot's heading is its direction of
+  // travel), over a centred window of path_window_s. Otherwise (stopped,
+  // turning on the spot): the camera's net rotation over in_place_window_s.
+  kPath,
+};
+
 enum class Smoother {
   kKalman,  // causal random-walk Kalman filter (published; lags ~sqrt(R/Q) frames)
   kRts,     // Rauch-Tung-Striebel smoother: same model, forward-backward, zero lag
@@ -49,6 +61,7 @@ enum class Smoother {
 const char* ToString(ForwardSignal s);      // "cosine" | "unit_translation_per_second"
 const char* ToString(TurnThresholdUnit u);  // "rad_per_s" | "rad_per_frame"
 const char* ToString(Smoother s);           // "kalman" | "rts" | "none"
+const char* ToString(YawSource s);          // "camera" | "path"
 // Unit of v for a forward signal: "cosine" | "unit_translations_per_s".
 const char* VUnit(ForwardSignal s);
 
@@ -66,6 +79,24 @@ struct MotionOptions {
   // optical axis up for + -- reported to the geometry owner).
   double mounting_pitch_down_deg = 0;
   double mounting_roll_deg = 0;        // used when estimate_mounting is false; + = right side down
+
+  // Yaw rate source (see YawSource and core/motion/yaw_source.h).
+  YawSource yaw_source = YawSource::kPath;
+  // kPath: centred window of the travel-heading rate, seconds; about one
+  // stride (two steps, ~1.05 s at 1.9 steps/s) cancels the sway of the walk.
+  double path_window_s = 1.0;
+  // kPath: valid samples averaged at each end of the window (VO noise), >= 1.
+  int path_end_samples = 3;
+  // kPath, while not translating: centred window of the camera's net
+  // rotation, seconds (0 = the per-step camera yaw rate). A glance that
+  // returns nets little rotation; a turn on the spot accumulates it.
+  double in_place_window_s = 1.0;
+  // kPath: turn threshold for frames labelled stop (turning on the spot),
+  // rad/s, applied to the windowed net rotation; 0 = use turn_threshold.
+  // Gaze re-aiming while standing nets up to ~0.35 rad (hand-held) over the
+  // window, a turn on the spot turns at ~0.8 rad/s; half of that on a centred
+  // window places the onset where the turn starts.
+  double in_place_turn_threshold_rad_s = 0.4;
 
   // 1. Clipping; v in the forward-signal unit, w in rad/s.
   double v_clip_min = -1.0;

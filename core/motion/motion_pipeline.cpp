@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "core/geometry/rotation.h"
+#include "core/motion/yaw_source.h"
 #include "core/util/error.h"
 
 namespace egonav::motion {
@@ -31,28 +32,53 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
 
   ProjectedSignals p =
       Project(motions, robot_from_cam, options.forward_signal, options.cosine_min_horizontal_norm);
+  auto smooth = [&](const std::vector<double>& x) {
+    if (options.smoother == Smoother::kKalman) return KalmanFilter(x, options.kalman_q, options.kalman_r);
+    if (options.smoother == Smoother::kRts) return RtsSmoother(x, options.kalman_q, options.kalman_r);
+    return x;
+  };
   std::vector<double> v_raw = HoldInvalid(p.v, p.v_valid);
-  std::vector<double> w_raw = HoldInvalid(p.w, p.w_valid);
+  const std::vector<double> w_camera = HoldInvalid(p.w, p.w_valid);
   std::vector<double> v_clip = Clip(v_raw, options.v_clip_min, options.v_clip_max);
-  std::vector<double> w_clip = Clip(w_raw, options.w_clip_min_rad_s, options.w_clip_max_rad_s);
   std::vector<double> v_med = MedianFilter(v_clip, options.median_window_frames, options.median_centered);
-  std::vector<double> w_med = MedianFilter(w_clip, options.median_window_frames, options.median_centered);
-  std::vector<double> v_f = v_med, w_f = w_med;
-  if (options.smoother == Smoother::kKalman) {
-    v_f = KalmanFilter(v_med, options.kalman_q, options.kalman_r);
-    w_f = KalmanFilter(w_med, options.kalman_q, options.kalman_r);
-  } else if (options.smoother == Smoother::kRts) {
-    v_f = RtsSmoother(v_med, options.kalman_q, options.kalman_r);
-    w_f = RtsSmoother(w_med, options.kalman_q, options.kalman_r);
-  }
+  std::vector<double> v_f = smooth(v_med);
 
   const size_t n = motions.size();
+  std::vector<double> w_raw = w_camera;
+  std::vector<bool> translating(n, false);
+  if (options.yaw_source == YawSource::kPath && n > 0) {
+    std::vector<double> t_s(n);
+    for (size_t k = 0; k < n; ++k) t_s[k] = motions[k].t_s;
+    for (size_t k = 0; k < n; ++k)
+      translating[k] = v_f[k] > options.forward_threshold || v_f[k] < options.backward_threshold;
+    TravelHeadings path =
+        TravelHeadingsOf(motions, ChainRotations(motions), robot_from_cam, options.cosine_min_horizontal_norm);
+    std::vector<bool> path_valid;
+    std::vector<double> path_rate = WindowedRate(t_s, path.heading_rad, path.valid, options.path_window_s,
+                                                 options.path_end_samples, &path_valid);
+    std::vector<double> in_place = w_camera;
+    if (options.in_place_window_s > 0) {
+      std::vector<bool> net_valid;
+      std::vector<double> net = WindowedRate(t_s, CameraHeadings(motions, robot_from_cam), p.w_valid,
+                                             options.in_place_window_s, 1, &net_valid);
+      for (size_t k = 0; k < n; ++k)
+        if (net_valid[k]) in_place[k] = net[k];
+    }
+    w_raw = ComposeYawRate(translating, path_rate, path_valid, in_place);
+    for (size_t k = 0; k < n; ++k) translating[k] = translating[k] && path_valid[k];
+  }
+  std::vector<double> w_clip = Clip(w_raw, options.w_clip_min_rad_s, options.w_clip_max_rad_s);
+  std::vector<double> w_med = MedianFilter(w_clip, options.median_window_frames, options.median_centered);
+  std::vector<double> w_f = smooth(w_med);
+
   result.frames.resize(n);
   std::vector<Action> discrete(n);
   for (size_t k = 0; k < n; ++k) {
     FrameSignals& f = result.frames[k];
     f.v_raw = v_raw[k];
     f.w_raw = w_raw[k];
+    f.w_camera = w_camera[k];
+    f.translating = translating[k];
     f.v_clipped = v_clip[k];
     f.w_clipped = w_clip[k];
     f.v_median = v_med[k];
@@ -62,7 +88,11 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
     f.v_valid = p.v_valid[k];
     f.w_valid = p.w_valid[k];
     f.valid = f.v_valid && f.w_valid;
-    f.discrete = discrete[k] = Discretize(v_f[k], w_f[k], options, fps);
+    f.discrete = Discretize(v_f[k], w_f[k], options, fps);
+    if (options.yaw_source == YawSource::kPath && options.in_place_turn_threshold_rad_s > 0 &&
+        f.discrete.linear == Linear::kStop)
+      f.discrete.angular = DiscretizeTurn(w_f[k], options.in_place_turn_threshold_rad_s);
+    discrete[k] = f.discrete;
   }
   std::vector<Action> labels = ModeFilter(discrete, options.min_run_frames);
   for (size_t k = 0; k < n; ++k) result.frames[k].action = labels[k];

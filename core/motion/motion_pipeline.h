@@ -6,6 +6,10 @@
 //   r.frames[k].action   // discrete label of frame k (the step from frame k-1 to k)
 //   r.warnings           // options.Warnings(fps) plus notes about the mounting
 //
+// With options.yaw_source == kPath, w_k is replaced before clipping by the
+// yaw rate of core/motion/yaw_source.h (travel heading while the smoothed v
+// says forward/backward, the camera's net rotation otherwise), and frames
+// labelled stop use in_place_turn_threshold_rad_s when it is set.
 // Frames: motions are camera-optical (x right, y down, z forward); the signals
 // are in the robot frame (x forward, y left, z up) given by
 // robot_from_cam = geometry::RobotFromCamera(pitch, roll). Per step k:
@@ -32,7 +36,11 @@
 namespace egonav::motion {
 
 struct FrameSignals {
-  double v_raw = 0, w_raw = 0;            // after projection and hold (v per ForwardSignal, w in rad/s)
+  // After projection and hold (v per ForwardSignal, w in rad/s). With
+  // YawSource::kPath, w_raw is the composed yaw rate (path or in place).
+  double v_raw = 0, w_raw = 0;
+  double w_camera = 0;                    // the camera's per-step yaw rate (held), rad/s
+  bool translating = false;               // kPath: w_raw came from the travel heading
   double v_clipped = 0, w_clipped = 0;    // after step 1
   double v_median = 0, w_median = 0;      // after step 2
   double v_filtered = 0, w_filtered = 0;  // after step 3
@@ -95,6 +103,8 @@ std::vector<double> RtsSmoother(const std::vector<double>& z, double q, double r
 // Thresholds per options (v in the forward-signal unit, w in rad/s; a turn
 // threshold in rad/frame is converted with fps).
 Action Discretize(double v, double w_rad_s, const MotionOptions& options, double fps);
+// Angular part alone: left if w > threshold, right if w < -threshold (rad/s).
+Angular DiscretizeTurn(double w_rad_s, double threshold_rad_s);
 // Runs shorter than min_run take the action of the preceding run; leading
 // short runs take the action of the first run that is at least min_run long
 // (if none is, the longest run's).

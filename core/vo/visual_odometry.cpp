@@ -207,26 +207,34 @@ struct VisualOdometry::Impl {
     p.kf_from_cur = rot.R1_from_0.transpose();
     p.diagnostics = diag;
 
-    interval_high_parallax = diag.parallax_px >= options.min_parallax_px;
-    if (interval_high_parallax) {
+    // Closes the interval with E's direction when E determines one.
+    auto try_essential = [&]() {
       EssentialFit e = FitEssential(c, MeanFocal(camera), EssentialOptionsOf(options, index));
-      if (auto direction = AcceptDirection(e, t_s)) {
-        p.kf_from_cur = e.R1_from_0.transpose();
-        p.diagnostics.inliers = e.inliers;
-        p.diagnostics.inlier_ratio = static_cast<double>(e.inliers) / diag.matches;
-        pending.push_back(p);
-        prior_direction_world = world_R_kf * *direction;
-        prior_t_s = t_s;
-        CloseInterval(FrameStatus::kOk, direction);
-        SetKeyframe(index, t_s, std::move(f));
-        timings.geometry_s += Since(start);
-        return;
-      }
-    }
+      auto direction = AcceptDirection(e, t_s);
+      if (!direction) return false;
+      p.kf_from_cur = e.R1_from_0.transpose();
+      p.diagnostics.inliers = e.inliers;
+      p.diagnostics.inlier_ratio = static_cast<double>(e.inliers) / diag.matches;
+      pending.push_back(p);
+      prior_direction_world = world_R_kf * *direction;
+      prior_t_s = t_s;
+      CloseInterval(FrameStatus::kOk, direction);
+      SetKeyframe(index, t_s, std::move(f));
+      timings.geometry_s += Since(start);
+      return true;
+    };
+    interval_high_parallax = diag.parallax_px >= options.min_parallax_px;
+    if (interval_high_parallax && try_essential()) return;
+    const bool gap_end = t_s - kf_t_s >= options.max_keyframe_gap_s;
+    // A slow walk may not reach min_parallax_px within the gap, but parallax
+    // above what a camera that does not translate shows (noise) is still a
+    // translation: try E on it rather than call the interval pure rotation.
+    const bool some_parallax = diag.parallax_px >= options.static_parallax_px;
+    if (gap_end && !interval_high_parallax && some_parallax && try_essential()) return;
     pending.push_back(p);
-    if (t_s - kf_t_s >= options.max_keyframe_gap_s) {
+    if (gap_end) {
       double turned_deg = geometry::RotationAngle(p.kf_from_cur) * 180 / kPi;
-      FrameStatus status = interval_high_parallax                        ? FrameStatus::kLowParallax
+      FrameStatus status = interval_high_parallax || some_parallax      ? FrameStatus::kLowParallax
                            : turned_deg > options.pure_rotation_min_deg ? FrameStatus::kPureRotation
                                                                          : FrameStatus::kStationary;
       CloseInterval(status, std::nullopt);

@@ -6,8 +6,10 @@
 // direction only once the derotated parallax to the keyframe is large enough
 // (essential matrix + recoverPose); then the frame becomes the next keyframe.
 // A keyframe interval that never reaches the parallax threshold within
-// `max_keyframe_gap_s` is labelled pure rotation or stationary instead of
-// inventing a translation. Poses are chained from the per-frame motions; the
+// `max_keyframe_gap_s` is tried with E at its last frame when its parallax is
+// above `static_parallax_px` (a slow walk), and is labelled pure rotation or
+// stationary only when its parallax stays below that (instead of inventing a
+// translation). Poses are chained from the per-frame motions; the
 // trajectory has no metric scale: world_from_cam translation advances one
 // unit per second along every valid translation direction (as if walking at a
 // constant speed of 1) and stands still where no direction is known.
@@ -41,6 +43,12 @@ struct VoOptions {
   double recover_pose_distance = 1e4;    // recoverPose distanceThresh, in baselines (large on purpose)
   double min_parallax_px = 6.0;          // derotated median parallax that makes a keyframe, pixels
   double max_keyframe_gap_s = 0.5;       // longest keyframe interval before declaring no translation
+  // Derotated parallax (pixels at VO resolution) that a camera which does not
+  // translate stays below (feature noise). An interval that ends its gap with
+  // parallax between this and min_parallax_px is a slow translation: E is
+  // tried on it, and if E gives no direction the interval is low_parallax
+  // (translation unknown), never pure rotation / stationary.
+  double static_parallax_px = 2.0;
   double pure_rotation_min_deg = 1.5;    // rotation over such an interval that means "turned on the spot"
   int min_matches = 25;                  // fewer matches to the keyframe: frame failed
   int min_inliers = 15;                  // fewer inliers: model rejected

@@ -33,6 +33,8 @@ void VoOptions::Check() const {
   if (!(recover_pose_distance > 0)) fail("recover_pose_distance", "must be > 0");
   if (!(min_parallax_px > 0)) fail("min_parallax_px", "must be > 0 pixels");
   if (!(max_keyframe_gap_s > 0)) fail("max_keyframe_gap_s", "must be > 0 seconds");
+  if (!(static_parallax_px >= 0 && static_parallax_px <= min_parallax_px))
+    fail("static_parallax_px", "must be in [0, min_parallax_px] pixels");
   if (!(pure_rotation_min_deg >= 0)) fail("pure_rotation_min_deg", "must be >= 0 degrees");
   if (min_matches < 5) fail("min_matches", "must be >= 5 (the essential matrix needs 5)");
   if (min_inliers < 5) fail("min_inliers", "must be >= 5");
@@ -50,6 +52,7 @@ nlohmann::json ToJson(const VoOptions& o) {
           {"recover_pose_distance", o.recover_pose_distance},
           {"min_parallax_px", o.min_parallax_px},
           {"max_keyframe_gap_s", o.max_keyframe_gap_s},
+          {"static_parallax_px", o.static_parallax_px},
           {"pure_rotation_min_deg", o.pure_rotation_min_deg},
           {"min_matches", o.min_matches},
           {"min_inliers", o.min_inliers},
@@ -68,6 +71,7 @@ VoOptions VoOptionsFromJson(const nlohmann::json& j, const std::string& where) {
   f.Optional("recover_pose_distance", o.recover_pose_distance);
   f.Optional("min_parallax_px", o.min_parallax_px);
   f.Optional("max_keyframe_gap_s", o.max_keyframe_gap_s);
+  f.Optional("static_parallax_px", o.static_parallax_px);
   f.Optional("pure_rotation_min_deg", o.pure_rotation_min_deg);
   f.Optional("min_matches", o.min_matches);
   f.Optional("min_inliers", o.min_inliers);

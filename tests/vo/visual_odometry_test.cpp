@@ -60,7 +60,7 @@ TEST(VisualOdometry, PureRotationIsMeasuredWithoutInventingTranslation) {
     EXPECT_EQ(f.diagnostics.status, i <= 30 ? FrameStatus::kPureRotation : FrameStatus::kLowParallax);
     EXPECT_TRUE(f.motion.rotation_valid);
     EXPECT_FALSE(f.motion.translation_valid);
-    EXPECT_FALSE(f.motion.stationary);
+    EXPECT_EQ(f.motion.stationary, i <= 30);  // pure rotation: translation known to be zero
     EXPECT_EQ(f.motion.direction_in_prev, Eigen::Vector3d::Zero());
     EXPECT_LT(f.diagnostics.parallax_px, 1.0);
     if (i == 0) continue;

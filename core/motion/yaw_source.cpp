@@ -1,0 +1,105 @@
+#include "core/motion/yaw_source.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/geometry/rotation.h"
+#include "core/util/error.h"
+
+namespace egonav::motion {
+
+std::vector<Eigen::Matrix3d> ChainRotations(const std::vector<geometry::RelativeMotion>& motions) {
+  std::vector<Eigen::Matrix3d> out(motions.size(), Eigen::Matrix3d::Identity());
+  for (size_t k = 1; k < motions.size(); ++k) {
+    out[k] = out[k - 1];
+    if (motions[k].rotation_valid && motions[k].dt_s > 0) out[k] = out[k - 1] * motions[k].prev_R_curr;
+  }
+  return out;
+}
+
+TravelHeadings TravelHeadingsOf(const std::vector<geometry::RelativeMotion>& motions,
+                                const std::vector<Eigen::Matrix3d>& world_R_cam,
+                                const Eigen::Matrix3d& robot_from_cam, double min_horizontal_norm) {
+  if (world_R_cam.size() != motions.size())
+    throw Error("yaw source", "", "world_R_cam has " + std::to_string(world_R_cam.size()) +
+                                      " rotations for " + std::to_string(motions.size()) + " motions");
+  const size_t n = motions.size();
+  TravelHeadings out{std::vector<double>(n, 0.0), std::vector<bool>(n, false)};
+  bool any = false;
+  double last = 0;
+  for (size_t k = 1; k < n; ++k) {
+    const geometry::RelativeMotion& m = motions[k];
+    if (!(m.dt_s > 0) || m.stationary || !m.translation_valid || m.direction_in_prev.norm() == 0) continue;
+    Eigen::Vector3d d = robot_from_cam * world_R_cam[k - 1] * m.direction_in_prev.normalized();
+    if (std::hypot(d.x(), d.y()) < min_horizontal_norm) continue;
+    double h = std::atan2(d.y(), d.x());
+    if (any) h = last + std::remainder(h - last, 2 * std::numbers::pi);
+    out.heading_rad[k] = last = h;
+    out.valid[k] = any = true;
+  }
+  return out;
+}
+
+std::vector<double> CameraHeadings(const std::vector<geometry::RelativeMotion>& motions,
+                                   const Eigen::Matrix3d& robot_from_cam) {
+  std::vector<double> out(motions.size(), 0.0);
+  double sum = 0;
+  for (size_t k = 0; k < motions.size(); ++k) {
+    const geometry::RelativeMotion& m = motions[k];
+    if (k > 0 && m.rotation_valid && m.dt_s > 0)
+      sum += geometry::YawOf(robot_from_cam * m.prev_R_curr * robot_from_cam.transpose());
+    out[k] = sum;
+  }
+  return out;
+}
+
+std::vector<double> WindowedRate(const std::vector<double>& t_s, const std::vector<double>& angle,
+                                 const std::vector<bool>& valid, double window_s, int end_samples,
+                                 std::vector<bool>* rate_valid) {
+  if (t_s.size() != angle.size() || t_s.size() != valid.size())
+    throw Error("windowed rate", "", "times, angles and flags must have the same length");
+  if (!(window_s > 0) || !std::isfinite(window_s))
+    throw Error("windowed rate", "", "window must be > 0 s, got " + std::to_string(window_s));
+  if (end_samples < 1) throw Error("windowed rate", "", "end_samples must be >= 1");
+  const size_t n = t_s.size();
+  std::vector<double> tv, av;  // valid samples
+  for (size_t k = 0; k < n; ++k)
+    if (valid[k]) {
+      tv.push_back(t_s[k]);
+      av.push_back(angle[k]);
+    }
+  std::vector<double> rate(n, 0.0);
+  std::vector<bool> ok(n, false);
+  const double half = 0.5 * window_s, eps = 1e-9;
+  for (size_t k = 0; k < n; ++k) {
+    size_t lo = static_cast<size_t>(std::lower_bound(tv.begin(), tv.end(), t_s[k] - half - eps) - tv.begin());
+    size_t hi = static_cast<size_t>(std::upper_bound(tv.begin(), tv.end(), t_s[k] + half + eps) - tv.begin());
+    if (hi < lo + 2) continue;
+    const size_t m = std::min<size_t>(static_cast<size_t>(end_samples), (hi - lo) / 2);
+    double ta = 0, aa = 0, tb = 0, ab = 0;
+    for (size_t i = 0; i < m; ++i) {
+      ta += tv[lo + i];
+      aa += av[lo + i];
+      tb += tv[hi - 1 - i];
+      ab += av[hi - 1 - i];
+    }
+    if (tv[hi - 1] - tv[lo] < half) continue;
+    rate[k] = (ab - aa) / (tb - ta);
+    ok[k] = true;
+  }
+  if (rate_valid) *rate_valid = ok;
+  return rate;
+}
+
+std::vector<double> ComposeYawRate(const std::vector<bool>& translating, const std::vector<double>& path_rate,
+                                   const std::vector<bool>& path_valid, const std::vector<double>& in_place_rate) {
+  const size_t n = translating.size();
+  if (path_rate.size() != n || path_valid.size() != n || in_place_rate.size() != n)
+    throw Error("yaw source", "", "signals to compose must have the same length");
+  std::vector<double> out(n);
+  for (size_t k = 0; k < n; ++k) out[k] = translating[k] && path_valid[k] ? path_rate[k] : in_place_rate[k];
+  return out;
+}
+
+}  // namespace egonav::motion

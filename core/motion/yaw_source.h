@@ -1,0 +1,78 @@
+// Where the robot's yaw rate comes from when the camera's gaze is not the
+// body's heading (SPEC §7: a head-worn camera looks 25 deg off the path in the
+// median, a phone is re-aimed now and then).
+//
+// A differential-drive robot's heading IS its direction of travel, so while
+// the camera translates, the yaw rate is the rate of change of the heading of
+// the travel direction in a gravity-aligned world frame:
+//   world_R_cam[k] = world_R_cam[k-1] * prev_R_curr[k]      (exact chaining; world = first camera)
+//   d_level[k]     = robot_from_cam * world_R_cam[k-1] * direction_in_prev[k]
+//   heading[k]     = atan2(d_level.y, d_level.x), unwrapped   [rad, + = left]
+// robot_from_cam (the mounting) levels the first camera, so d_level is the
+// travel direction in a z-up frame fixed to the floor. Looking around changes
+// world_R_cam but not d_level, so gaze wander drops out. The swaying of the
+// walk (the camera moves left-right once per stride) makes the heading
+// oscillate at the stride frequency; the rate is therefore the heading change
+// over a centred window of about one stride (`path_window_s`), which cancels a
+// periodic sway of that period and has no lag.
+// While the camera does not translate (stopped, turning on the spot) there is
+// no travel direction: the yaw rate is the camera's net rotation over a
+// centred window (`in_place_window_s`) divided by its length. A glance to the
+// side and back nets little rotation over the window; a turn on the spot
+// accumulates it.
+//
+//   std::vector<Eigen::Matrix3d> world_R_cam = ChainRotations(motions);
+//   TravelHeadings path = TravelHeadingsOf(motions, world_R_cam, robot_from_cam, 0.5);
+//   std::vector<double> rate = WindowedRate(times, path.heading_rad, path.valid, 1.0, &rate_valid);
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/geometry/relative_motion.h"
+
+namespace egonav::motion {
+
+// world_R_cam per frame, world = the first frame's camera (optical axes):
+// products of prev_R_curr; a step whose rotation was not measured holds the
+// previous orientation.
+std::vector<Eigen::Matrix3d> ChainRotations(const std::vector<geometry::RelativeMotion>& motions);
+
+struct TravelHeadings {
+  std::vector<double> heading_rad;  // unwrapped along the valid samples; 0 where invalid
+  std::vector<bool> valid;          // the step translates with a usable horizontal direction
+};
+// Heading of the direction of travel on the floor (rad, robot frame of the
+// first frame, + = left). Valid for steps with a measured, non-stationary
+// translation whose levelled unit direction has a horizontal norm of at least
+// `min_horizontal_norm` (a mostly vertical step has no heading). Each valid
+// heading is unwrapped to within pi of the previous valid one.
+TravelHeadings TravelHeadingsOf(const std::vector<geometry::RelativeMotion>& motions,
+                                const std::vector<Eigen::Matrix3d>& world_R_cam,
+                                const Eigen::Matrix3d& robot_from_cam, double min_horizontal_norm);
+
+// Camera heading (rad, unwrapped): the running sum of the per-step camera yaw
+// YawOf(robot_from_cam * prev_R_curr * robot_from_cam^T); steps without a
+// measured rotation add nothing.
+std::vector<double> CameraHeadings(const std::vector<geometry::RelativeMotion>& motions,
+                                   const Eigen::Matrix3d& robot_from_cam);
+
+// Rate of change (unit of `angle` per second) at each sample k by a centred
+// difference over the window [t_k - window_s/2, t_k + window_s/2]: the valid
+// samples nearest to each end of the window are used (the mean of up to
+// `end_samples` valid samples at each end, to average measurement noise), and
+// the rate is their difference over their time difference. Invalid
+// (*rate_valid = false, rate 0) where the window holds fewer than two valid
+// samples or they span less than half the window. window_s = 0 uses the
+// neighbouring valid samples.
+std::vector<double> WindowedRate(const std::vector<double>& t_s, const std::vector<double>& angle,
+                                 const std::vector<bool>& valid, double window_s, int end_samples,
+                                 std::vector<bool>* rate_valid);
+
+// The composed yaw rate (rad/s): path_rate where `translating` and the path
+// rate is valid, else in_place_rate.
+std::vector<double> ComposeYawRate(const std::vector<bool>& translating, const std::vector<double>& path_rate,
+                                   const std::vector<bool>& path_valid, const std::vector<double>& in_place_rate);
+
+}  // namespace egonav::motion

@@ -1,0 +1,202 @@
+#include "core/motion/yaw_source.h"
+#include "core/util/error.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "core/geometry/relative_motion.h"
+#include "core/geometry/rotation.h"
+#include "core/motion/label_eval.h"
+#include "core/motion/motion_pipeline.h"
+#include "tests/test_support.h"
+
+namespace egonav::motion {
+namespace {
+using geometry::RelativeMotion;
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180;
+
+Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+TEST(YawSource, ChainRotationsMultipliesAndHoldsUnmeasuredSteps) {
+  std::vector<RelativeMotion> m(4);
+  const Eigen::Matrix3d a = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d b = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  for (auto& x : m) x.dt_s = 0.1;
+  m[1].prev_R_curr = a;
+  m[1].rotation_valid = true;
+  m[2].prev_R_curr = b;  // not measured: held
+  m[3].prev_R_curr = b;
+  m[3].rotation_valid = true;
+  std::vector<Eigen::Matrix3d> r = ChainRotations(m);
+  EXPECT_TRUE(r[0].isApprox(Eigen::Matrix3d::Identity()));
+  EXPECT_TRUE(r[1].isApprox(a));
+  EXPECT_TRUE(r[2].isApprox(a));
+  EXPECT_TRUE(r[3].isApprox(a * b));
+}
+
+// A level camera (robot_from_cam = RobotFromOpticalLevel) walking along world
+// +x while looking 30 deg to the left: the camera heading is 30 deg, the
+// travel heading 0; the direction in the camera frame points 30 deg right.
+TEST(YawSource, TravelHeadingIgnoresWhereTheCameraLooks) {
+  const Eigen::Matrix3d B = geometry::RobotFromOpticalLevel();
+  std::vector<RelativeMotion> m(3);
+  std::vector<Eigen::Matrix3d> world_R_cam(3, B.transpose() * Rz(30 * kDeg) * B);
+  world_R_cam[0] = Eigen::Matrix3d::Identity();  // the first camera defines the world
+  for (size_t k = 1; k < 3; ++k) {
+    m[k].dt_s = 0.1;
+    m[k].translation_valid = true;
+    // +x of the robot-level world, in the previous camera frame.
+    m[k].direction_in_prev = (B * world_R_cam[k - 1]).transpose() * Eigen::Vector3d(1, 0, 0);
+  }
+  TravelHeadings h = TravelHeadingsOf(m, world_R_cam, B, 0.5);
+  EXPECT_FALSE(h.valid[0]);
+  EXPECT_TRUE(h.valid[1] && h.valid[2]);
+  EXPECT_NEAR(h.heading_rad[1], 0, 1e-12);
+  EXPECT_NEAR(h.heading_rad[2], 0, 1e-12);
+  // Stationary steps and mostly vertical directions have no heading.
+  m[2].stationary = true;
+  EXPECT_FALSE(TravelHeadingsOf(m, world_R_cam, B, 0.5).valid[2]);
+  m[2].stationary = false;
+  m[2].direction_in_prev = (B * world_R_cam[1]).transpose() * Eigen::Vector3d(0.3, 0, 0.95).normalized();
+  EXPECT_FALSE(TravelHeadingsOf(m, world_R_cam, B, 0.5).valid[2]);
+}
+
+TEST(YawSource, TravelHeadingUnwrapsAcrossPi) {
+  const Eigen::Matrix3d B = geometry::RobotFromOpticalLevel();
+  std::vector<RelativeMotion> m(4);
+  std::vector<Eigen::Matrix3d> world_R_cam(4, Eigen::Matrix3d::Identity());
+  const double headings[] = {0, 170 * kDeg, 179 * kDeg, -172 * kDeg};  // the last is +188 deg
+  for (size_t k = 1; k < 4; ++k) {
+    m[k].dt_s = 0.1;
+    m[k].translation_valid = true;
+    m[k].direction_in_prev = B.transpose() * Eigen::Vector3d(std::cos(headings[k]), std::sin(headings[k]), 0);
+  }
+  TravelHeadings h = TravelHeadingsOf(m, world_R_cam, B, 0.5);
+  EXPECT_NEAR(h.heading_rad[2], 179 * kDeg, 1e-9);
+  EXPECT_NEAR(h.heading_rad[3], 188 * kDeg, 1e-9);
+}
+
+TEST(YawSource, CameraHeadingsSumTheYaw) {
+  const Eigen::Matrix3d B = geometry::RobotFromOpticalLevel();
+  std::vector<RelativeMotion> m(3);
+  for (size_t k = 1; k < 3; ++k) {
+    m[k].dt_s = 0.1;
+    m[k].rotation_valid = true;
+    m[k].prev_R_curr = B.transpose() * Rz(0.05 * static_cast<double>(k)) * B;
+  }
+  std::vector<double> h = CameraHeadings(m, B);
+  EXPECT_NEAR(h[1], 0.05, 1e-12);
+  EXPECT_NEAR(h[2], 0.15, 1e-12);
+}
+
+TEST(YawSource, WindowedRateOfARampAndOfASwayOfTheWindowsPeriod) {
+  std::vector<double> t, ramp, sway;
+  for (int k = 0; k <= 100; ++k) {
+    t.push_back(k * 0.01);
+    ramp.push_back(0.4 * k * 0.01);
+    sway.push_back(0.2 * std::sin(2 * kPi * k * 0.01 / 0.5));  // period 0.5 s
+  }
+  std::vector<bool> valid(t.size(), true), ok;
+  std::vector<double> r = WindowedRate(t, ramp, valid, 0.5, 3, &ok);
+  EXPECT_TRUE(ok[50]);
+  EXPECT_NEAR(r[50], 0.4, 1e-9);
+  // Near the ends the window is cut: still the ramp's slope while it spans half the window.
+  EXPECT_TRUE(ok[0]);
+  EXPECT_NEAR(r[0], 0.4, 1e-9);
+  // One full period inside the window: the oscillation cancels.
+  r = WindowedRate(t, sway, valid, 0.5, 1, &ok);
+  for (int k = 25; k <= 75; ++k) EXPECT_NEAR(r[static_cast<size_t>(k)], 0, 1e-9) << k;
+  // Too few valid samples in the window.
+  std::vector<bool> sparse(t.size(), false);
+  sparse[10] = true;
+  r = WindowedRate(t, ramp, sparse, 0.5, 1, &ok);
+  EXPECT_FALSE(ok[10]);
+  EXPECT_EQ(r[10], 0);
+  EXPECT_THROW(WindowedRate(t, ramp, valid, 0, 1, &ok), Error);
+}
+
+TEST(YawSource, ComposeTakesThePathWhileTranslating) {
+  std::vector<double> w = ComposeYawRate({true, true, false}, {1, 2, 3}, {true, false, true}, {7, 8, 9});
+  EXPECT_EQ(w, (std::vector<double>{1, 8, 9}));
+}
+
+// Body on the floor with a hand-held camera 0.3 m ahead of it, looking
+// around: the gaze offset oscillates by `gaze_deg` with period 2.4 s at all
+// times, walking or standing. Returns exact relative motions.
+struct BodyPhase {
+  double duration_s, speed_m_s, yaw_rate_rad_s;
+  Action label;
+};
+std::vector<RelativeMotion> GazeWalk(const std::vector<BodyPhase>& phases, double gaze_deg, double fps,
+                                     std::vector<Action>* labels) {
+  const Eigen::Matrix3d cam_from_robot = geometry::RobotFromCamera(0.2, 0).transpose();
+  std::vector<geometry::TimedPose> poses;
+  double x = 0, y = 0, yaw = 0, t = 0;
+  for (const BodyPhase& p : phases)
+    for (int i = 0; i < static_cast<int>(std::lround(p.duration_s * fps)); ++i, t += 1 / fps) {
+      yaw += p.yaw_rate_rad_s / fps;
+      x += p.speed_m_s * std::cos(yaw) / fps;
+      y += p.speed_m_s * std::sin(yaw) / fps;
+      const double gaze = gaze_deg * kDeg * std::sin(2 * kPi * t / 2.4);
+      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+      pose.linear() = Rz(yaw + gaze) * cam_from_robot.transpose();
+      pose.translation() = Eigen::Vector3d(x, y, 1.3) + Rz(yaw) * Eigen::Vector3d(0.3, 0, 0);
+      poses.push_back({t, pose});
+      labels->push_back(p.label);
+    }
+  return geometry::RelativeMotionsFromPoses(poses);
+}
+
+MotionOptions DefaultPreset() {
+  return LoadMotionPreset((egonav::testing::SourceDir() / "assets" / "presets" / "default.json").string());
+}
+
+TEST(YawSource, GazeWanderWhileWalkingStraightAndStandingIsNoTurn) {
+  const Action stop{}, fwd{Linear::kForward, Angular::kStraight};
+  std::vector<Action> truth;
+  auto motions = GazeWalk({{2, 0, 0, stop}, {6, 0.65, 0, fwd}, {3, 0, 0, stop}, {4, 0.65, 0, fwd}, {2, 0, 0, stop}},
+                          10, 60, &truth);
+  MotionOptions camera = DefaultPreset();
+  camera.yaw_source = YawSource::kCamera;
+  MotionResult by_camera = RunMotionPipeline(motions, camera, 60);
+  MotionResult by_path = RunMotionPipeline(motions, DefaultPreset(), 60);
+  int camera_turns = 0;
+  for (size_t k = 0; k < motions.size(); ++k) {
+    camera_turns += by_camera.frames[k].action.angular != Angular::kStraight;
+    EXPECT_EQ(by_path.frames[k].action.angular, Angular::kStraight) << "frame " << k;
+  }
+  // +-10 deg over 2.4 s peaks at 0.46 rad/s: the camera's yaw calls it turning.
+  EXPECT_GT(camera_turns, 200);
+}
+
+TEST(YawSource, RealTurnsStillTurn) {
+  const Action stop{}, fwd{Linear::kForward, Angular::kStraight};
+  const Action veer_left{Linear::kForward, Angular::kLeft}, spin_right{Linear::kStop, Angular::kRight};
+  std::vector<Action> truth;
+  auto motions = GazeWalk({{1.5, 0, 0, stop},
+                           {3, 0.65, 0, fwd},
+                           {2, 0.65, 0.4, veer_left},
+                           {2, 0.65, 0, fwd},
+                           {1.5, 0, 0, stop},
+                           {2, 0, -0.8, spin_right},
+                           {1.5, 0, 0, stop}},
+                          8, 60, &truth);
+  MotionResult r = RunMotionPipeline(motions, DefaultPreset(), 60);
+  std::vector<Action> predicted;
+  for (const FrameSignals& f : r.frames) predicted.push_back(f.action);
+  LabelEvaluation e = EvaluateLabels(predicted, truth);
+  EXPECT_GE(e.accuracy, 0.9);
+  EXPECT_EQ(e.missed_turn_onsets, 0);
+  ASSERT_TRUE(e.onset_latency_max_frames.has_value());
+  EXPECT_LE(std::abs(*e.onset_latency_max_frames), 12);
+  // The middle of the veer and of the spin.
+  EXPECT_EQ(predicted[static_cast<size_t>(5.5 * 60)], veer_left);
+  EXPECT_EQ(predicted[static_cast<size_t>(11 * 60)], spin_right);
+}
+
+}  // namespace
+}  // namespace egonav::motion
