@@ -82,6 +82,7 @@ const std::vector<Column>& Columns() {
     EGONAV_BOOL("motion_rotation_valid", motion.rotation_valid);
     EGONAV_BOOL("motion_translation_valid", motion.translation_valid);
     EGONAV_BOOL("motion_stationary", motion.stationary);
+    EGONAV_DOUBLE("motion_parallax_rate_px_s", motion.parallax_rate_px_s);
     // pose in the VO world
     EGONAV_DOUBLE("world_tx", world_from_cam.translation().x());
     EGONAV_DOUBLE("world_ty", world_from_cam.translation().y());

@@ -25,6 +25,12 @@ struct RelativeMotion {
   // The camera is known not to translate (standing still or turning on the
   // spot): translation zero to within what was measured; rotation may be valid.
   bool stationary = false;
+  // How fast the scene moved in the image because of the translation: the
+  // derotated parallax built up over the keyframe interval divided by its
+  // duration, pixels per second at VO resolution; 0 = not measured. Monocular
+  // VO has no metric speed, but at the depths of one room this tracks walking
+  // speed (a speed proxy for the motion stage).
+  double parallax_rate_px_s = 0;
 };
 
 // Exact relative motions from ground-truth poses (sim, or a supplied TUM

@@ -169,6 +169,7 @@ nlohmann::json ToJson(const MotionOptions& o) {
                       {"forward_signal", ToString(o.forward_signal)},
                       {"v_unit", VUnit(o.forward_signal)},
                       {"cosine_min_horizontal_norm", o.cosine_min_horizontal_norm},
+                      {"speed_gate", o.speed_gate},
                       {"estimate_mounting", o.estimate_mounting},
                       {"mounting_pitch_down_deg", o.mounting_pitch_down_deg},
                       {"mounting_roll_deg", o.mounting_roll_deg},
@@ -210,6 +211,7 @@ MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& 
                            "' gives v in '" + VUnit(o.forward_signal) + "'");
   }
   f.Optional("cosine_min_horizontal_norm", o.cosine_min_horizontal_norm);
+  f.Optional("speed_gate", o.speed_gate);
   f.Optional("estimate_mounting", o.estimate_mounting);
   f.Optional("mounting_pitch_down_deg", o.mounting_pitch_down_deg);
   f.Optional("mounting_roll_deg", o.mounting_roll_deg);

@@ -73,6 +73,13 @@ struct MotionOptions {
   ForwardSignal forward_signal = ForwardSignal::kCosine;
   // kCosine only: floor on the horizontal norm of the unit direction (0, 1].
   double cosine_min_horizontal_norm = 0.5;
+  // kCosine only: scale v by the step's image-motion rate relative to the
+  // session's median while translating (RelativeMotion::parallax_rate_px_s,
+  // capped at 1). The cosine alone has no speed, so the slow start and end of
+  // a walk, and a phone swinging round a person turning on the spot, would
+  // count as walking; with the gate, v > 0.5 means "moving at more than half
+  // the usual walking pace, roughly along the camera's forward axis".
+  bool speed_gate = true;
   bool estimate_mounting = true;       // estimate camera pitch/roll from the trajectory
   // Used when estimate_mounting is false, passed to geometry::RobotFromCamera as is
   // (its doc: + = looking down; note the implementation currently tilts the

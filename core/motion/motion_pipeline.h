@@ -88,6 +88,12 @@ ProjectedSignals Project(const std::vector<geometry::RelativeMotion>& motions,
                          const Eigen::Matrix3d& robot_from_cam, ForwardSignal forward_signal,
                          double cosine_min_horizontal_norm = 0.5);
 
+// The speed gate of MotionOptions::speed_gate: v_k *= min(1, rate_k / median
+// rate of the translating steps). Steps without a measured rate keep v; a
+// session with no rates at all is returned unchanged.
+std::vector<double> ApplySpeedGate(const std::vector<double>& v,
+                                   const std::vector<geometry::RelativeMotion>& motions);
+
 // Invalid entries take the last valid value before them, leading ones the
 // first valid value; all invalid -> zeros.
 std::vector<double> HoldInvalid(const std::vector<double>& x, const std::vector<bool>& valid);

@@ -50,3 +50,21 @@ std::vector<double> HoldInvalid(const std::vector<double>& x, const std::vector<
 }
 
 }  // namespace egonav::motion
+
+namespace egonav::motion {
+
+std::vector<double> ApplySpeedGate(const std::vector<double>& v,
+                                   const std::vector<geometry::RelativeMotion>& motions) {
+  std::vector<double> rates;
+  for (const auto& m : motions)
+    if (m.translation_valid && !m.stationary && m.parallax_rate_px_s > 0) rates.push_back(m.parallax_rate_px_s);
+  if (rates.empty()) return v;
+  std::nth_element(rates.begin(), rates.begin() + rates.size() / 2, rates.end());
+  const double median = rates[rates.size() / 2];
+  std::vector<double> out = v;
+  for (size_t k = 0; k < out.size() && k < motions.size(); ++k)
+    if (motions[k].parallax_rate_px_s > 0) out[k] *= std::min(1.0, motions[k].parallax_rate_px_s / median);
+  return out;
+}
+
+}  // namespace egonav::motion

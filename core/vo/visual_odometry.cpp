@@ -83,6 +83,10 @@ struct VisualOdometry::Impl {
   // rotation from the previous frame and, with `direction_kf`, the interval's
   // translation direction in its previous camera's frame.
   void CloseInterval(FrameStatus status, const std::optional<Eigen::Vector3d>& direction_kf) {
+    // Speed proxy of the interval: the parallax of its closing frame over its length.
+    double parallax_rate_px_s = 0;
+    if (direction_kf && !pending.empty() && pending.back().t_s > kf_t_s)
+      parallax_rate_px_s = pending.back().diagnostics.parallax_px / (pending.back().t_s - kf_t_s);
     Eigen::Matrix3d kf_from_prev = Eigen::Matrix3d::Identity();
     for (const PendingFrame& p : pending) {
       VoFrame f;
@@ -104,6 +108,7 @@ struct VisualOdometry::Impl {
         if (direction_kf) {
           m.direction_in_prev = kf_from_prev.transpose() * *direction_kf;
           m.translation_valid = true;
+          m.parallax_rate_px_s = parallax_rate_px_s;
           f.world_from_cam.translation() += world_R_kf * *direction_kf * m.dt_s;
         }
       }

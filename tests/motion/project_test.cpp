@@ -114,3 +114,31 @@ TEST(Pipeline, InvalidStepsHoldTheLastValueAndKeepTheFlag) {
 
 }  // namespace
 }  // namespace egonav::motion
+
+namespace egonav::motion {
+namespace {
+
+TEST(SpeedGate, ScalesByRateOverTheMedianCappedAtOne) {
+  std::vector<geometry::RelativeMotion> m(5);
+  const double rates[] = {0, 40, 20, 10, 80};  // median of the measured ones (10, 20, 40, 80) -> 40
+  for (int k = 0; k < 5; ++k) {
+    m[k].translation_valid = k > 0;
+    m[k].parallax_rate_px_s = rates[k];
+  }
+  std::vector<double> v = {0.9, 1.0, 1.0, -1.0, 0.8};
+  std::vector<double> gated = ApplySpeedGate(v, m);
+  EXPECT_DOUBLE_EQ(gated[0], 0.9);   // no rate measured: unchanged
+  EXPECT_DOUBLE_EQ(gated[1], 1.0);   // at the median
+  EXPECT_DOUBLE_EQ(gated[2], 0.5);   // half the usual pace
+  EXPECT_DOUBLE_EQ(gated[3], -0.25); // slow backward step keeps its sign
+  EXPECT_DOUBLE_EQ(gated[4], 0.8);   // faster than usual: capped at 1
+}
+
+TEST(SpeedGate, NoRatesLeaveTheSignalUnchanged) {
+  std::vector<geometry::RelativeMotion> m(3);
+  std::vector<double> v = {0.1, 0.7, -0.4};
+  EXPECT_EQ(ApplySpeedGate(v, m), v);
+}
+
+}  // namespace
+}  // namespace egonav::motion
