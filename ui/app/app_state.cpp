@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 
 #include "core/geometry/rotation.h"
 #include "core/pipeline/export.h"
@@ -19,9 +20,14 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path RecentFilesPath() {
-  const char* xdg = std::getenv("XDG_CONFIG_HOME");
-  const char* home = std::getenv("HOME");
-  fs::path dir = xdg ? fs::path(xdg) : home ? fs::path(home) / ".config" : fs::temp_directory_path();
+  // XDG: an unset, empty or relative XDG_CONFIG_HOME is ignored.
+  auto absolute_env = [](const char* name) -> std::optional<fs::path> {
+    const char* value = std::getenv(name);
+    if (!value || !*value || !fs::path(value).is_absolute()) return std::nullopt;
+    return fs::path(value);
+  };
+  fs::path dir = absolute_env("XDG_CONFIG_HOME").value_or(
+      absolute_env("HOME") ? *absolute_env("HOME") / ".config" : fs::temp_directory_path());
   return dir / "egonav" / "recent.txt";
 }
 
