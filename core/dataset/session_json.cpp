@@ -35,6 +35,9 @@ struct Column {
   Cell cell;
   std::function<void(const FrameRecord&, const RowScratch&, json&)> write;  // appends to a row
   std::function<void(FrameRecord&, RowScratch&, const json&)> read;         // value type-checked
+  // Columns added to schema 1 after its first files were written: files
+  // without them load, and the field keeps its default.
+  bool optional = false;
 };
 
 const std::vector<Column>& Columns() {
@@ -83,6 +86,7 @@ const std::vector<Column>& Columns() {
     EGONAV_BOOL("motion_translation_valid", motion.translation_valid);
     EGONAV_BOOL("motion_stationary", motion.stationary);
     EGONAV_DOUBLE("motion_parallax_rate_px_s", motion.parallax_rate_px_s);
+    c.back().optional = true;
     // pose in the VO world
     EGONAV_DOUBLE("world_tx", world_from_cam.translation().x());
     EGONAV_DOUBLE("world_ty", world_from_cam.translation().y());
@@ -175,7 +179,7 @@ std::vector<FrameRecord> FramesFromJson(const json& j, const std::string& where)
     order.push_back(&columns[it->second]);
   }
   for (const Column& c : columns)
-    if (!seen.count(c.name))
+    if (!seen.count(c.name) && !c.optional)
       throw Error(kWhat, where, "field 'frames.columns' lacks the column '" + std::string(c.name) + "'");
 
   std::vector<FrameRecord> frames(rows.size());

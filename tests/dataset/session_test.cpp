@@ -170,6 +170,19 @@ TEST(SessionJson, ColumnsAreFoundByNameAndChecked) {
   ExpectError(j, {"frames.columns", "lacks the column 'action'"});
 }
 
+TEST(SessionJson, FilesWithoutTheParallaxRateColumnLoad) {
+  // Written before the column existed: loads, the rate stays "not measured".
+  nlohmann::json j = ValidJson();
+  auto& columns = j["frames"]["columns"];
+  size_t col = std::find(columns.begin(), columns.end(), "motion_parallax_rate_px_s") - columns.begin();
+  ASSERT_LT(col, columns.size());
+  columns.erase(col);
+  for (auto& row : j["frames"]["rows"]) row.erase(col);
+  Session s = SessionFromJson(j, "mem");
+  ASSERT_FALSE(s.frames.empty());
+  for (const auto& f : s.frames) EXPECT_EQ(f.motion.parallax_rate_px_s, 0.0);
+}
+
 TEST(SessionJson, MissingAndWrongFieldsAreNamed) {
   nlohmann::json j = ValidJson();
   j["source"].erase("fps");
