@@ -141,24 +141,22 @@ void FolderExportOptions::Check() const {
   if (jpeg_quality < 1 || jpeg_quality > 100) fail("jpeg_quality", "must be in 1..100");
 }
 
+// The fields of FolderExportOptions, listed once for both JSON directions.
+constexpr auto kFolderFields = [](auto& o, auto&& field) {
+  field("rate_hz", o.rate_hz);
+  field("image_width_px", o.image_width_px);
+  field("image_height_px", o.image_height_px);
+  field("jpeg_quality", o.jpeg_quality);
+  field("episode_ids", o.episode_ids);
+  field("overwrite", o.overwrite);
+};
+
 nlohmann::json ToJson(const FolderExportOptions& o) {
-  return {{"rate_hz", o.rate_hz},           {"image_width_px", o.image_width_px},
-          {"image_height_px", o.image_height_px}, {"jpeg_quality", o.jpeg_quality},
-          {"episode_ids", o.episode_ids},   {"overwrite", o.overwrite}};
+  return FieldsToJson(o, kFolderFields);
 }
 
 FolderExportOptions FolderExportOptionsFromJson(const nlohmann::json& j, const std::string& where) {
-  JsonFields f(j, "folder export options", where);
-  FolderExportOptions o;
-  f.Optional("rate_hz", o.rate_hz);
-  f.Optional("image_width_px", o.image_width_px);
-  f.Optional("image_height_px", o.image_height_px);
-  f.Optional("jpeg_quality", o.jpeg_quality);
-  f.Optional("episode_ids", o.episode_ids);
-  f.Optional("overwrite", o.overwrite);
-  f.RejectUnknown();
-  o.Check();
-  return o;
+  return FieldsFromJson<FolderExportOptions>(j, "folder export options", where, kFolderFields);
 }
 
 std::vector<fs::path> ExportFolder(const Session& session, video::FrameSource& source, const fs::path& out_dir,

@@ -135,31 +135,24 @@ void AlohaExportOptions::Check() const {
     if (!std::isfinite(q)) fail("arm_rest_qpos", "must be finite");
 }
 
+// The fields of AlohaExportOptions, listed once for both JSON directions.
+constexpr auto kAlohaFields = [](auto& o, auto&& field) {
+  field("rate_hz", o.rate_hz);
+  field("image_width_px", o.image_width_px);
+  field("image_height_px", o.image_height_px);
+  field("camera_name", o.camera_name);
+  field("arm_rest_qpos", o.arm_rest_qpos);
+  field("require_instruction", o.require_instruction);
+  field("episode_ids", o.episode_ids);
+  field("overwrite", o.overwrite);
+};
+
 nlohmann::json ToJson(const AlohaExportOptions& o) {
-  return {{"rate_hz", o.rate_hz},
-          {"image_width_px", o.image_width_px},
-          {"image_height_px", o.image_height_px},
-          {"camera_name", o.camera_name},
-          {"arm_rest_qpos", o.arm_rest_qpos},
-          {"require_instruction", o.require_instruction},
-          {"episode_ids", o.episode_ids},
-          {"overwrite", o.overwrite}};
+  return FieldsToJson(o, kAlohaFields);
 }
 
 AlohaExportOptions AlohaExportOptionsFromJson(const nlohmann::json& j, const std::string& where) {
-  JsonFields f(j, "aloha export options", where);
-  AlohaExportOptions o;
-  f.Optional("rate_hz", o.rate_hz);
-  f.Optional("image_width_px", o.image_width_px);
-  f.Optional("image_height_px", o.image_height_px);
-  f.Optional("camera_name", o.camera_name);
-  f.Optional("arm_rest_qpos", o.arm_rest_qpos);
-  f.Optional("require_instruction", o.require_instruction);
-  f.Optional("episode_ids", o.episode_ids);
-  f.Optional("overwrite", o.overwrite);
-  f.RejectUnknown();
-  o.Check();
-  return o;
+  return FieldsFromJson<AlohaExportOptions>(j, "aloha export options", where, kAlohaFields);
 }
 
 std::vector<fs::path> ExportAloha(const Session& session, video::FrameSource& source, const fs::path& out_dir,

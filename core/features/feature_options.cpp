@@ -24,46 +24,39 @@ void MatcherOptions::Check() const {
   if (!(ratio > 0.f && ratio <= 1.f)) Fail("matcher options", "ratio", "must be in (0, 1]");
 }
 
+// The fields of ExtractorOptions, listed once for both JSON directions.
+constexpr auto kExtractorFields = [](auto& o, auto&& field) {
+  field("type", o.type);
+  field("max_keypoints", o.max_keypoints);
+  field("orb_scale_factor", o.orb_scale_factor);
+  field("orb_levels", o.orb_levels);
+  field("orb_fast_threshold", o.orb_fast_threshold);
+  field("orb_spread", o.orb_spread);
+  field("sift_contrast_threshold", o.sift_contrast_threshold);
+  field("sift_edge_threshold", o.sift_edge_threshold);
+};
+
 nlohmann::json ToJson(const ExtractorOptions& o) {
-  return {{"type", o.type},
-          {"max_keypoints", o.max_keypoints},
-          {"orb_scale_factor", o.orb_scale_factor},
-          {"orb_levels", o.orb_levels},
-          {"orb_fast_threshold", o.orb_fast_threshold},
-          {"orb_spread", o.orb_spread},
-          {"sift_contrast_threshold", o.sift_contrast_threshold},
-          {"sift_edge_threshold", o.sift_edge_threshold}};
+  return FieldsToJson(o, kExtractorFields);
 }
 
+// The fields of MatcherOptions, listed once for both JSON directions.
+constexpr auto kMatcherFields = [](auto& o, auto&& field) {
+  field("type", o.type);
+  field("ratio", o.ratio);
+  field("mutual", o.mutual);
+};
+
 nlohmann::json ToJson(const MatcherOptions& o) {
-  return {{"type", o.type}, {"ratio", o.ratio}, {"mutual", o.mutual}};
+  return FieldsToJson(o, kMatcherFields);
 }
 
 ExtractorOptions ExtractorOptionsFromJson(const nlohmann::json& j, const std::string& where) {
-  JsonFields f(j, "extractor options", where);
-  ExtractorOptions o;
-  f.Optional("type", o.type);
-  f.Optional("max_keypoints", o.max_keypoints);
-  f.Optional("orb_scale_factor", o.orb_scale_factor);
-  f.Optional("orb_levels", o.orb_levels);
-  f.Optional("orb_fast_threshold", o.orb_fast_threshold);
-  f.Optional("orb_spread", o.orb_spread);
-  f.Optional("sift_contrast_threshold", o.sift_contrast_threshold);
-  f.Optional("sift_edge_threshold", o.sift_edge_threshold);
-  f.RejectUnknown();
-  o.Check();
-  return o;
+  return FieldsFromJson<ExtractorOptions>(j, "extractor options", where, kExtractorFields);
 }
 
 MatcherOptions MatcherOptionsFromJson(const nlohmann::json& j, const std::string& where) {
-  JsonFields f(j, "matcher options", where);
-  MatcherOptions o;
-  f.Optional("type", o.type);
-  f.Optional("ratio", o.ratio);
-  f.Optional("mutual", o.mutual);
-  f.RejectUnknown();
-  o.Check();
-  return o;
+  return FieldsFromJson<MatcherOptions>(j, "matcher options", where, kMatcherFields);
 }
 
 }  // namespace egonav::features

@@ -73,4 +73,32 @@ class JsonFields {
   std::set<std::string> used_;
 };
 
+// Options structs whose fields are plain JSON values list them once, in a
+// generic lambda that works for const and non-const structs, and get both
+// directions from it (the reader rejects unknown fields and calls Check()):
+//
+//   constexpr auto kVoFields = [](auto& o, auto&& field) {
+//     field("min_parallax_px", o.min_parallax_px);
+//     field("ransac_method", o.ransac_method);
+//   };
+//   json j = FieldsToJson(options, kVoFields);
+//   VoOptions o = FieldsFromJson<VoOptions>(j, "vo options", path, kVoFields);
+template <typename Options, typename FieldList>
+nlohmann::json FieldsToJson(const Options& options, FieldList list) {
+  nlohmann::json j = nlohmann::json::object();
+  list(options, [&](const char* name, const auto& value) { j[name] = value; });
+  return j;
+}
+
+template <typename Options, typename FieldList>
+Options FieldsFromJson(const nlohmann::json& j, const std::string& what, const std::string& where,
+                       FieldList list) {
+  JsonFields f(j, what, where);
+  Options options;
+  list(options, [&](const char* name, auto& value) { f.Optional(name, value); });
+  f.RejectUnknown();
+  options.Check();
+  return options;
+}
+
 }  // namespace egonav

@@ -44,43 +44,30 @@ void VoOptions::Check() const {
     fail("sign_prior_support", "must be in [min_sign_support, 1]");
 }
 
+// The fields of VoOptions, listed once for both JSON directions.
+constexpr auto kVoFields = [](auto& o, auto&& field) {
+  field("process_width_px", o.process_width_px);
+  field("ransac_method", o.ransac_method);
+  field("ransac_threshold_px", o.ransac_threshold_px);
+  field("ransac_confidence", o.ransac_confidence);
+  field("recover_pose_distance", o.recover_pose_distance);
+  field("min_parallax_px", o.min_parallax_px);
+  field("max_keyframe_gap_s", o.max_keyframe_gap_s);
+  field("static_parallax_px", o.static_parallax_px);
+  field("pure_rotation_min_deg", o.pure_rotation_min_deg);
+  field("min_matches", o.min_matches);
+  field("min_inliers", o.min_inliers);
+  field("rotation_threshold_px", o.rotation_threshold_px);
+  field("min_sign_support", o.min_sign_support);
+  field("sign_prior_support", o.sign_prior_support);
+};
+
 nlohmann::json ToJson(const VoOptions& o) {
-  return {{"process_width_px", o.process_width_px},
-          {"ransac_method", o.ransac_method},
-          {"ransac_threshold_px", o.ransac_threshold_px},
-          {"ransac_confidence", o.ransac_confidence},
-          {"recover_pose_distance", o.recover_pose_distance},
-          {"min_parallax_px", o.min_parallax_px},
-          {"max_keyframe_gap_s", o.max_keyframe_gap_s},
-          {"static_parallax_px", o.static_parallax_px},
-          {"pure_rotation_min_deg", o.pure_rotation_min_deg},
-          {"min_matches", o.min_matches},
-          {"min_inliers", o.min_inliers},
-          {"rotation_threshold_px", o.rotation_threshold_px},
-          {"min_sign_support", o.min_sign_support},
-          {"sign_prior_support", o.sign_prior_support}};
+  return FieldsToJson(o, kVoFields);
 }
 
 VoOptions VoOptionsFromJson(const nlohmann::json& j, const std::string& where) {
-  JsonFields f(j, "vo options", where);
-  VoOptions o;
-  f.Optional("process_width_px", o.process_width_px);
-  f.Optional("ransac_method", o.ransac_method);
-  f.Optional("ransac_threshold_px", o.ransac_threshold_px);
-  f.Optional("ransac_confidence", o.ransac_confidence);
-  f.Optional("recover_pose_distance", o.recover_pose_distance);
-  f.Optional("min_parallax_px", o.min_parallax_px);
-  f.Optional("max_keyframe_gap_s", o.max_keyframe_gap_s);
-  f.Optional("static_parallax_px", o.static_parallax_px);
-  f.Optional("pure_rotation_min_deg", o.pure_rotation_min_deg);
-  f.Optional("min_matches", o.min_matches);
-  f.Optional("min_inliers", o.min_inliers);
-  f.Optional("rotation_threshold_px", o.rotation_threshold_px);
-  f.Optional("min_sign_support", o.min_sign_support);
-  f.Optional("sign_prior_support", o.sign_prior_support);
-  f.RejectUnknown();
-  o.Check();
-  return o;
+  return FieldsFromJson<VoOptions>(j, "vo options", where, kVoFields);
 }
 
 }  // namespace egonav::vo

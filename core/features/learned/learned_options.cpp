@@ -50,56 +50,43 @@ std::filesystem::path LightGlueOptions::ResolvedWeightsPath() const {
                               : std::filesystem::path(weights_path);
 }
 
+// The fields of SuperPointOptions, listed once for both JSON directions.
+constexpr auto kSuperPointFields = [](auto& o, auto&& field) {
+  field("weights_path", o.weights_path);
+  field("nms_radius_px", o.nms_radius_px);
+  field("keypoint_threshold", o.keypoint_threshold);
+  field("max_keypoints", o.max_keypoints);
+  field("remove_borders_px", o.remove_borders_px);
+  field("resize_width_px", o.resize_width_px);
+  field("resize_height_px", o.resize_height_px);
+  field("torch_threads", o.torch_threads);
+  field("channels_last", o.channels_last);
+};
+
 nlohmann::json ToJson(const SuperPointOptions& o) {
-  return {{"weights_path", o.weights_path},
-          {"nms_radius_px", o.nms_radius_px},
-          {"keypoint_threshold", o.keypoint_threshold},
-          {"max_keypoints", o.max_keypoints},
-          {"remove_borders_px", o.remove_borders_px},
-          {"resize_width_px", o.resize_width_px},
-          {"resize_height_px", o.resize_height_px},
-          {"torch_threads", o.torch_threads},
-          {"channels_last", o.channels_last}};
+  return FieldsToJson(o, kSuperPointFields);
 }
 
+// The fields of LightGlueOptions, listed once for both JSON directions.
+constexpr auto kLightGlueFields = [](auto& o, auto&& field) {
+  field("weights_path", o.weights_path);
+  field("filter_threshold", o.filter_threshold);
+  field("depth_confidence", o.depth_confidence);
+  field("width_confidence", o.width_confidence);
+  field("adaptive", o.adaptive);
+  field("torch_threads", o.torch_threads);
+};
+
 nlohmann::json ToJson(const LightGlueOptions& o) {
-  return {{"weights_path", o.weights_path},
-          {"filter_threshold", o.filter_threshold},
-          {"depth_confidence", o.depth_confidence},
-          {"width_confidence", o.width_confidence},
-          {"adaptive", o.adaptive},
-          {"torch_threads", o.torch_threads}};
+  return FieldsToJson(o, kLightGlueFields);
 }
 
 SuperPointOptions SuperPointOptionsFromJson(const nlohmann::json& j, const std::string& where) {
-  JsonFields f(j, "SuperPoint options", where);
-  SuperPointOptions o;
-  f.Optional("weights_path", o.weights_path);
-  f.Optional("nms_radius_px", o.nms_radius_px);
-  f.Optional("keypoint_threshold", o.keypoint_threshold);
-  f.Optional("max_keypoints", o.max_keypoints);
-  f.Optional("remove_borders_px", o.remove_borders_px);
-  f.Optional("resize_width_px", o.resize_width_px);
-  f.Optional("resize_height_px", o.resize_height_px);
-  f.Optional("torch_threads", o.torch_threads);
-  f.Optional("channels_last", o.channels_last);
-  f.RejectUnknown();
-  o.Check();
-  return o;
+  return FieldsFromJson<SuperPointOptions>(j, "SuperPoint options", where, kSuperPointFields);
 }
 
 LightGlueOptions LightGlueOptionsFromJson(const nlohmann::json& j, const std::string& where) {
-  JsonFields f(j, "LightGlue options", where);
-  LightGlueOptions o;
-  f.Optional("weights_path", o.weights_path);
-  f.Optional("filter_threshold", o.filter_threshold);
-  f.Optional("depth_confidence", o.depth_confidence);
-  f.Optional("width_confidence", o.width_confidence);
-  f.Optional("adaptive", o.adaptive);
-  f.Optional("torch_threads", o.torch_threads);
-  f.RejectUnknown();
-  o.Check();
-  return o;
+  return FieldsFromJson<LightGlueOptions>(j, "LightGlue options", where, kLightGlueFields);
 }
 
 std::unique_ptr<FeatureExtractor> CreateSuperPoint(const SuperPointOptions& options) {
