@@ -49,9 +49,15 @@ void ExpectMatchesGolden(const Features& f, const std::filesystem::path& prefix,
   }
 }
 
-TEST(SuperPointGolden, Top1024OnAllImagesMatchReference) {
+// Every tensor layout (oneDNN blocked, channels-last, plain NCHW) gives the reference numbers.
+class SuperPointLayouts : public ::testing::TestWithParam<int> {};
+
+TEST_P(SuperPointLayouts, Top1024OnAllImagesMatchReference) {
   EGONAV_REQUIRE_SHARED_DATA(dir, "golden_superpoint");
-  SuperPoint sp(GoldenOptions(dir, 1024));
+  SuperPointOptions o = GoldenOptions(dir, 1024);
+  o.onednn_layout = GetParam() == 0;
+  o.channels_last = GetParam() == 1;
+  SuperPoint sp(o);
   double score_err = 0, desc_err = 0;
   int images = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
@@ -65,10 +71,13 @@ TEST(SuperPointGolden, Top1024OnAllImagesMatchReference) {
     ++images;
   }
   EXPECT_EQ(images, 6);
-  std::cout << "SuperPoint max1024: max |score err| " << score_err << ", max |descriptor err| " << desc_err << "\n";
+  std::cout << "SuperPoint max1024 (layout " << GetParam() << "): max |score err| " << score_err
+            << ", max |descriptor err| " << desc_err << "\n";
   EXPECT_LE(score_err, 1e-5);
   EXPECT_LE(desc_err, 1e-5);
 }
+
+INSTANTIATE_TEST_SUITE_P(OneDnnChannelsLastPlain, SuperPointLayouts, ::testing::Values(0, 1, 2));
 
 TEST(SuperPointGolden, AllKeypointsInRasterOrder) {
   EGONAV_REQUIRE_SHARED_DATA(dir, "golden_superpoint");
@@ -215,6 +224,7 @@ TEST(SuperPointOptionsJson, RoundTripsAndRejectsNonsense) {
   o.resize_width_px = 640;
   o.resize_height_px = 480;
   o.channels_last = false;
+  o.onednn_layout = false;
   SuperPointOptions back = SuperPointOptionsFromJson(ToJson(o), "test");
   EXPECT_EQ(ToJson(back), ToJson(o));
   nlohmann::json j = ToJson(o);

@@ -56,6 +56,10 @@ struct SuperPointOptions {
   int resize_height_px = -1;
   int torch_threads = 2;             // at::set_num_threads; 0 leaves the process setting alone
   bool channels_last = true;         // channels-last convolutions (faster on CPU; same numbers to 1e-6)
+  // oneDNN blocked tensors and pre-packed weights through the whole network
+  // (about 2x faster than channels-last on CPU; same numbers to 1e-6). Used
+  // where ATen has oneDNN (Debian's libtorch does); channels_last otherwise.
+  bool onednn_layout = true;
 
   void Check() const;                // throws Error naming the field
   std::filesystem::path ResolvedWeightsPath() const;

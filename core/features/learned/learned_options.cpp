@@ -61,6 +61,7 @@ constexpr auto kSuperPointFields = [](auto& o, auto&& field) {
   field("resize_height_px", o.resize_height_px);
   field("torch_threads", o.torch_threads);
   field("channels_last", o.channels_last);
+  field("onednn_layout", o.onednn_layout);
 };
 
 nlohmann::json ToJson(const SuperPointOptions& o) {

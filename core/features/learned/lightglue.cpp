@@ -1,6 +1,9 @@
 // LightGlue, following cvg/LightGlue lightglue/lightglue.py (file version of
 // 2024-04) operation for operation. On CPU with torch 1.13 the reference takes
-// the explicit einsum/softmax attention path, so this port does too.
+// the explicit einsum/softmax attention path, so this port does too, with each
+// einsum written as the batched matmul it is: the same GEMMs and the same
+// numbers, without the permute-and-copy that at::einsum adds around them
+// (4.6 ms of 8.4 ms per 1024-point similarity on 2 cores).
 #include <c10/core/InferenceMode.h>
 #include <torch/csrc/jit/serialization/pickle.h>
 
@@ -59,9 +62,9 @@ struct SelfBlock {
     // Scaling q by 1/sqrt(64) = 2^-3 before the product is exact, and spares a
     // pass over the N x N matrix.
     const double s = std::pow(static_cast<double>(kHeadDim), -0.5);
-    at::Tensor sim = at::einsum("...id,...jd->...ij", {q * s, k});
+    at::Tensor sim = at::matmul(q * s, k.transpose(-1, -2));
     at::Tensor attn = at::softmax(sim, -1);
-    at::Tensor context = at::einsum("...ij,...jd->...id", {attn, v});
+    at::Tensor context = at::matmul(attn, v);
     at::Tensor message = out_proj(context.transpose(1, 2).flatten(-2));
     return x + ffn(at::cat({x, message}, -1));
   }
@@ -77,15 +80,15 @@ struct CrossBlock {
     const double scale_sqrt = std::pow(std::pow(static_cast<double>(kHeadDim), -0.5), 0.5);
     qk0 = qk0 * scale_sqrt;
     qk1 = qk1 * scale_sqrt;
-    at::Tensor sim = at::einsum("b h i d, b h j d -> b h i j", {qk0, qk1});
+    at::Tensor sim = at::matmul(qk0, qk1.transpose(-1, -2));
     at::Tensor attn01 = at::softmax(sim, -1);
     // The reference softmaxes a transposed copy of `sim`; a second product
     // gives the same matrix (same terms, summed in GEMM order) at a fifth of
     // the cost of the cache-hostile transpose at 2048 points.
-    at::Tensor sim10 = at::einsum("b h j d, b h i d -> b h j i", {qk1, qk0});
+    at::Tensor sim10 = at::matmul(qk1, qk0.transpose(-1, -2));
     at::Tensor attn10 = at::softmax(sim10, -1);
-    at::Tensor m0 = at::einsum("bhij, bhjd -> bhid", {attn01, v1});
-    at::Tensor m1 = at::einsum("bhij, bhjd -> bhid", {attn10, v0});
+    at::Tensor m0 = at::matmul(attn01, v1);
+    at::Tensor m1 = at::matmul(attn10, v0);
     m0 = to_out(m0.transpose(1, 2).flatten(-2));
     m1 = to_out(m1.transpose(1, 2).flatten(-2));
     return {x0 + ffn(at::cat({x0, m0}, -1)), x1 + ffn(at::cat({x1, m1}, -1))};
@@ -99,7 +102,7 @@ struct MatchAssignment {
   at::Tensor operator()(const at::Tensor& desc0, const at::Tensor& desc1) const {
     const double norm = std::pow(static_cast<double>(kDim), 0.25);
     at::Tensor mdesc0 = final_proj(desc0) / norm, mdesc1 = final_proj(desc1) / norm;
-    at::Tensor sim = at::einsum("bmd,bnd->bmn", {mdesc0, mdesc1});
+    at::Tensor sim = at::matmul(mdesc0, mdesc1.transpose(-1, -2));
     at::Tensor z0 = matchability(desc0), z1 = matchability(desc1);
     const int64_t m = sim.size(1), n = sim.size(2);
     at::Tensor certainties = at::log_sigmoid(z0) + at::log_sigmoid(z1).transpose(1, 2);

@@ -92,11 +92,23 @@ at::Tensor Normalize(const at::Tensor& x) {
 struct SuperPoint::Impl {
   std::map<std::string, at::Tensor> w;  // "conv1a.weight" ...
   bool channels_last = true;
+  // oneDNN path: activations stay in oneDNN's blocked layout from the first
+  // convolution to the heads and the weights are reordered once here, instead
+  // of a layout conversion in and out of every convolution (about 2x faster
+  // on 2 cores than channels-last, where the max pools alone cost 50 ms).
+  bool onednn = false;
+  std::map<std::string, at::Tensor> packed;  // "conv1a" -> reordered weight
 
   at::Tensor Conv(const at::Tensor& x, const char* name, int64_t pad) const {
     const std::string n(name);
+    if (onednn) return at::mkldnn_convolution(x, packed.at(n), w.at(n + ".bias"), {pad, pad}, {1, 1}, {1, 1}, 1);
     return at::conv2d(x, w.at(n + ".weight"), w.at(n + ".bias"), {1, 1}, {pad, pad});
   }
+  at::Tensor ToInput(at::Tensor x) const {
+    if (onednn) return x.to_mkldnn();
+    return channels_last ? x.contiguous(at::MemoryFormat::ChannelsLast) : x;
+  }
+  at::Tensor ToDense(const at::Tensor& x) const { return onednn ? x.to_dense() : x; }
 };
 
 SuperPoint::SuperPoint(const SuperPointOptions& options) : options_(options), impl_(std::make_unique<Impl>()) {
@@ -122,6 +134,15 @@ SuperPoint::SuperPoint(const SuperPointOptions& options) : options_(options), im
     at::Tensor t = detail::ToTensor(sd.at(k.name));
     if (options_.channels_last && t.dim() == 4) t = t.contiguous(at::MemoryFormat::ChannelsLast);
     impl_->w[k.name] = t;
+  }
+  impl_->onednn = options_.onednn_layout && at::hasMKLDNN();
+  if (impl_->onednn) {
+    c10::InferenceMode guard;
+    for (const ConvSpec& c : kConvs) {
+      const int64_t pad = c.k / 2;
+      impl_->packed[c.name] = at::mkldnn_reorder_conv2d_weight(
+          impl_->w.at(std::string(c.name) + ".weight").contiguous().to_mkldnn(), {pad, pad}, {1, 1}, {1, 1}, 1);
+    }
   }
 }
 
@@ -169,8 +190,7 @@ Features SuperPoint::ExtractFromFloat(const cv::Mat& image, SuperPointDense* den
   c10::InferenceMode guard;
   const Impl& m = *impl_;
   cv::Mat contiguous = image.isContinuous() ? image : image.clone();
-  at::Tensor x = at::from_blob(contiguous.data, {1, 1, image.rows, image.cols}, at::kFloat);
-  if (m.channels_last) x = x.contiguous(at::MemoryFormat::ChannelsLast);
+  at::Tensor x = m.ToInput(at::from_blob(contiguous.data, {1, 1, image.rows, image.cols}, at::kFloat));
 
   // Shared encoder.
   x = Relu(m.Conv(x, "conv1a", 1));
@@ -187,7 +207,7 @@ Features SuperPoint::ExtractFromFloat(const cv::Mat& image, SuperPointDense* den
 
   // Detector head: softmax over 65 channels, drop the dustbin, depth to space.
   at::Tensor c_pa = Relu(m.Conv(x, "convPa", 1));
-  at::Tensor scores = at::softmax(m.Conv(c_pa, "convPb", 0).contiguous(), 1).slice(1, 0, 64);
+  at::Tensor scores = at::softmax(m.ToDense(m.Conv(c_pa, "convPb", 0)).contiguous(), 1).slice(1, 0, 64);
   const int64_t hc = scores.size(2), wc = scores.size(3);
   scores = scores.permute({0, 2, 3, 1}).reshape({1, hc, wc, kCell, kCell});
   scores = scores.permute({0, 1, 3, 2, 4}).reshape({1, hc * kCell, wc * kCell});
@@ -212,9 +232,9 @@ Features SuperPoint::ExtractFromFloat(const cv::Mat& image, SuperPointDense* den
 
   // Descriptor head, L2-normalised, sampled bilinearly at the keypoints.
   at::Tensor c_da = Relu(m.Conv(x, "convDa", 1));
-  at::Tensor desc = Normalize(m.Conv(c_da, "convDb", 0).contiguous());
+  at::Tensor desc = Normalize(m.ToDense(m.Conv(c_da, "convDb", 0)).contiguous());
   if (dense) {
-    dense->encoder_out = detail::ToArray(x[0]);
+    dense->encoder_out = detail::ToArray(m.ToDense(x)[0]);
     dense->descriptors = detail::ToArray(desc[0]);
   }
   const int64_t n = kp_xy.size(0);
