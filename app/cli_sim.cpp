@@ -22,6 +22,8 @@ void AddSimCommand(CLI::App& app) {
   cmd->add_option("--seed", args->options.seed, "Walk seed (intents and camera motion)")->capture_default_str();
   cmd->add_option("--style", args->style, "Camera style: handheld (phone) or head (glasses)");
   cmd->add_option("--hfov", args->options.hfov_deg, "Horizontal field of view, degrees")->capture_default_str();
+  cmd->add_option("--keyframe-interval", args->options.video.keyframe_interval_s,
+                  "Seconds between keyframes in the MP4 (phones: about 1)")->capture_default_str();
   cmd->add_option("--trajectory", args->trajectory,
                   "Render along this TUM trajectory (T_world_cam, optical frame, z-up world) instead");
   cmd->add_option("--camera-height", args->options.walker.camera_height_m,

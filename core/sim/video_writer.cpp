@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -65,10 +67,12 @@ void VideoEncodeOptions::Check() const {
   for (const char* p : kPresets) known = known || preset == p;
   if (!known) throw Error("video options", "preset", "unknown x264 preset '" + preset + "'");
   if (ffmpeg.empty()) throw Error("video options", "ffmpeg", "must name the ffmpeg executable");
+  if (!(keyframe_interval_s > 0) || keyframe_interval_s > 60)
+    throw Error("video options", "keyframe_interval_s", "must be a number of seconds in (0, 60]");
 }
 
 nlohmann::json ToJson(const VideoEncodeOptions& o) {
-  return {{"crf", o.crf}, {"preset", o.preset}, {"ffmpeg", o.ffmpeg}};
+  return {{"crf", o.crf}, {"preset", o.preset}, {"ffmpeg", o.ffmpeg}, {"keyframe_interval_s", o.keyframe_interval_s}};
 }
 
 VideoEncodeOptions VideoEncodeOptionsFromJson(const nlohmann::json& j, const std::string& where) {
@@ -77,6 +81,7 @@ VideoEncodeOptions VideoEncodeOptionsFromJson(const nlohmann::json& j, const std
   f.Optional("crf", o.crf);
   f.Optional("preset", o.preset);
   f.Optional("ffmpeg", o.ffmpeg);
+  f.Optional("keyframe_interval_s", o.keyframe_interval_s);
   f.RejectUnknown();
   return o;
 }
@@ -90,10 +95,11 @@ Mp4Writer::Mp4Writer(std::filesystem::path path, int width, int height, double f
   log_path_ = path_;
   log_path_ += ".ffmpeg.log";
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
+  const long keyint = std::max(1L, std::lround(o.keyframe_interval_s * fps));
   std::vector<std::string> args = {o.ffmpeg, "-hide_banner", "-loglevel", "error", "-nostdin", "-y",
                                    "-f", "rawvideo", "-pix_fmt", "bgr24", "-s", size, "-r", FpsString(fps),
                                    "-i", "pipe:0", "-an", "-c:v", "libx264", "-preset", o.preset,
-                                   "-crf", std::to_string(o.crf), "-pix_fmt", "yuv420p",
+                                   "-crf", std::to_string(o.crf), "-g", std::to_string(keyint), "-pix_fmt", "yuv420p",
                                    "-movflags", "+faststart", "-f", "mp4", path_.string()};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());

@@ -20,6 +20,10 @@ namespace egonav::sim {
 struct VideoEncodeOptions {
   int crf = 20;                       // x264 constant rate factor (0 = lossless .. 51); 18-23 look clean
   std::string preset = "veryfast";    // x264 preset (ultrafast .. veryslow): speed vs size
+  // Longest distance between keyframes, seconds (x264 -g = round(this x fps)).
+  // Phones write one about every second; x264's own default (250 frames, 4 s
+  // at 60 fps) makes a random seek decode up to 4 s of video.
+  double keyframe_interval_s = 1.0;
   std::string ffmpeg = "ffmpeg";      // ffmpeg executable (looked up on PATH)
   void Check() const;
 };

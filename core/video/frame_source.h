@@ -8,13 +8,16 @@
 //
 // Random access (a GUI timeline): Seek(i) then Next() gives exactly the frame
 // and timestamp a sequential read gives as frame i. On a video file a seek
-// jumps to the keyframe before the target and decodes forward, which needs the
-// target's timestamp: frames already decoded once are known; for the rest, call
-// IndexFrames() once on a background thread (it may run while another thread
-// reads and seeks), otherwise a seek past the known part decodes up to it.
+// jumps to the keyframe before the target and decodes forward (grabbing only:
+// frames before the target are not converted), which needs every frame's
+// timestamp and the keyframes: a thread started at open learns them by
+// demuxing the file's packets, without decoding (about 0.3 s for 10 minutes of
+// 1080p60 from the page cache). A seek far past what is known waits for it;
+// IndexFrames() waits for it too (or, for a file whose packets carry no usable
+// timestamps, decodes everything once).
 //
-//   std::thread indexer([&] { source->IndexFrames(progress); });  // ~1.5-2x decode speed
-//   source->Seek(12345); auto frame = source->Next();
+//   auto source = OpenFrameSource("walk.mp4");
+//   source->Seek(12345); auto frame = source->Next();   // decodes at most ~1 GOP + 16 frames
 #pragma once
 
 #include <cstdint>
@@ -31,9 +34,10 @@ namespace egonav::video {
 
 struct VideoFrame {
   int64_t index = 0;  // 0-based frame index in the source
-  // Presentation timestamp in seconds (from the container; VFR-safe). OpenCV
-  // 4.6 reports none for the last few frames drained from the decoder at the
-  // end of a video: those continue at the last frame interval.
+  // Presentation timestamp in seconds (from the container; VFR-safe), for
+  // every frame including the last few that OpenCV 4.6 drains from the decoder
+  // without one (they get theirs from the packets; only where the packets have
+  // no usable timestamps do they continue at the last frame interval).
   double t_s = 0;
   cv::Mat image;      // BGR 8-bit (or gray if requested), rotation applied, resized if requested
 };
@@ -65,10 +69,12 @@ class FrameSource {
   // source is then at the end of the stream and Next() returns nullopt.
   virtual bool Seek(int64_t index) = 0;
   // Learns every frame's timestamp so that later seeks anywhere are fast; the
-  // exact frame count. Video files decode without colour conversion (roughly
-  // 1.5-2x real decode speed); other sources return at once. Thread-safe
-  // against one other thread using the source; honours progress cancellation
-  // (throws Cancelled, keeping what was indexed). -1: this source cannot index.
+  // frame count. Video files: from the demuxed packets (waits for the thread
+  // started at open); files whose packets carry no usable timestamps decode
+  // without colour conversion (roughly 1.5-2x real decode speed). Other
+  // sources return at once. Thread-safe against one other thread using the
+  // source; honours progress cancellation (throws Cancelled, keeping what was
+  // indexed). -1: this source cannot index.
   virtual int64_t IndexFrames(const Progress& progress) {
     (void)progress;
     return -1;

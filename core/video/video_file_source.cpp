@@ -1,14 +1,20 @@
 #include "core/video/video_file_source.h"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
 #include <optional>
+#include <thread>
 
 #include <opencv2/videoio.hpp>
 
 #include "core/util/error.h"
 #include "core/video/frame_convert.h"
 #include "core/video/frame_index.h"
+#include "core/video/packet_index.h"
 
 namespace egonav::video::detail {
 namespace {
@@ -31,11 +37,18 @@ constexpr double kTruncatedFraction = 0.95;
 // decoding from the start.
 constexpr int kSeekAttempts = 6;
 
+// OpenCV 4.6's set(POS_FRAMES, n) seeks to the keyframe before frame
+// n - kOpenCvSeekMargin (cap_ffmpeg_impl.hpp, seek()).
+constexpr int64_t kOpenCvSeekMargin = 16;
+
 // Random access on top of OpenCV 4.6's FFmpeg backend. `set(POS_FRAMES, n)`
 // jumps to the keyframe before frame n-16 (counting frames as time x fps) and
-// decodes forward to its estimate of n-1; the frame grabbed next is then
-// recognised by its raw timestamp in the FrameIndex, which makes the result
-// exact also for variable frame rate, where OpenCV's count is only an estimate.
+// decodes forward to its estimate of n-1 (without colour conversion); the frame
+// grabbed next is then recognised by its raw timestamp in the FrameIndex, which
+// makes the result exact also for variable frame rate, where OpenCV's count is
+// only an estimate. A thread started at open fills the FrameIndex from the
+// demuxed packets (every frame's timestamp and the keyframes, no decoding), so
+// that a seek anywhere needs no decoding of what lies before its keyframe.
 class VideoFileSource : public FrameSource {
  public:
   VideoFileSource(std::filesystem::path path, const VideoReadOptions& options)
@@ -59,6 +72,13 @@ class VideoFileSource : public FrameSource {
     info_.source_height = (rotation_deg_ % 180 == 0) ? raw_size_.height : raw_size_.width;
     info_.width = delivered_.width;
     info_.height = delivered_.height;
+    // Started last: nothing after it may throw (a joinable thread must be joined).
+    packet_thread_ = std::thread([this] { BuildPacketIndex(); });
+  }
+
+  ~VideoFileSource() override {
+    stop_packets_ = true;
+    packet_thread_.join();
   }
 
   const VideoInfo& Info() const override { return info_; }
@@ -87,6 +107,8 @@ class VideoFileSource : public FrameSource {
       return false;
     }
     at_end_ = false;
+    // Demuxing is far faster than decoding up to an unindexed target.
+    if (index >= index_->Size() && index - next_index_ > WalkLimit()) WaitForPackets({});
     PositionBefore(index);
     VideoFrame frame;
     bool on_track = DecodeUpTo(index, &frame, true);
@@ -104,6 +126,12 @@ class VideoFileSource : public FrameSource {
 
   int64_t IndexFrames(const Progress& progress) override {
     if (auto count = index_->CompleteCount()) return *count;
+    if (WaitForPackets(progress)) {
+      const int64_t frames = index_->Size();
+      progress.Update("index frames", frames, frames);
+      return frames;
+    }
+    // No usable packet timestamps: learn them by decoding.
     // Its own decoder, so that the caller's thread can go on reading.
     cv::VideoCapture capture(path_.string(), cv::CAP_FFMPEG);
     if (!capture.isOpened()) throw Error("video", path_.string(), "cannot be reopened to index its frames");
@@ -154,7 +182,11 @@ class VideoFileSource : public FrameSource {
       }
       frame->image = ConvertFrame(raw_, rotation_deg_, delivered_, options_);
     }
-    frame->t_s = index_->Record(next_index_, capture_.get(cv::CAP_PROP_POS_MSEC), mismatch);
+    const double raw_ms = capture_.get(cv::CAP_PROP_POS_MSEC);
+    // A frame drained from the decoder at the end reports no time of its own:
+    // the packets give its true one (and make it the same in every read).
+    if (next_index_ >= index_->Size() && index_->WouldExtrapolate(raw_ms)) WaitForPackets({});
+    frame->t_s = index_->Record(next_index_, raw_ms, mismatch);
     frame->index = next_index_++;
     max_decoded_ = std::max(max_decoded_, next_index_);
     return true;
@@ -190,14 +222,53 @@ class VideoFileSource : public FrameSource {
     return capture_.grab();
   }
 
+  // Without known keyframes: how far ahead decoding forward beats a seek.
+  int64_t WalkLimit() const { return std::max<int64_t>(16, std::llround(0.75 * info_.nominal_fps)); }
+
   // Leaves the capture at a frame <= target (next_index_), as close as cheaply
-  // possible: decoding forward when the target is near ahead, otherwise a
-  // keyframe seek to the last indexed frame <= target.
+  // possible: decoding forward (grab only) when that decodes no more frames
+  // than a seek would, otherwise a keyframe seek to the last indexed frame <= target.
   void PositionBefore(int64_t target) {
-    int64_t walk_limit = std::max<int64_t>(16, std::llround(0.75 * info_.nominal_fps));
     int64_t anchor = std::min(target, index_->Size() - 1);
-    if (anchor >= next_index_ && anchor - next_index_ <= walk_limit) return;
+    if (anchor >= next_index_ && DecodingForwardIsCheaper(anchor)) return;
     if (!SeekAtOrBefore(anchor)) Reopen();
+  }
+
+  bool DecodingForwardIsCheaper(int64_t target) const {
+    const int64_t forward = target - next_index_;
+    std::optional<int64_t> key = index_->KeyframeAtOrBefore(target);
+    if (!key) return forward <= WalkLimit();
+    if (*key <= next_index_) return true;  // same GOP, ahead: a seek would decode from its keyframe or earlier
+    // OpenCV's seek lands on the keyframe before target - kOpenCvSeekMargin.
+    const int64_t landing = index_->KeyframeAtOrBefore(std::max<int64_t>(0, target - kOpenCvSeekMargin)).value_or(0);
+    return forward <= target - landing;
+  }
+
+  // Runs on packet_thread_: fills the index from the demuxed packets.
+  void BuildPacketIndex() {
+    bool filled = false;
+    try {
+      Progress progress{{}, &stop_packets_};
+      if (std::optional<PacketIndex> packets = ReadPacketIndex(path_, progress)) filled = index_->Fill(*packets);
+    } catch (const std::exception&) {
+      // Cancelled (the source is closing) or unreadable: decoding stays the authority.
+    }
+    std::lock_guard lock(packet_mutex_);
+    packets_done_ = true;
+    packets_filled_ = filled;
+    packet_done_cv_.notify_all();
+  }
+
+  // Waits for packet_thread_; true when it filled the index. Honours
+  // `progress` cancellation (throws Cancelled).
+  bool WaitForPackets(const Progress& progress) {
+    std::unique_lock lock(packet_mutex_);
+    while (!packet_done_cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return packets_done_; }))
+      if (progress.Cancelled()) {
+        lock.unlock();
+        progress.Update("index frames", index_->Size(), info_.frame_count_hint);
+      }
+    return packets_filled_;
   }
 
   // Keyframe seek landing on an indexed frame in (target - one GOP, target].
@@ -269,6 +340,13 @@ class VideoFileSource : public FrameSource {
   bool at_end_ = false;
   int64_t max_decoded_ = 0;
   std::string warning_;
+
+  std::atomic<bool> stop_packets_{false};  // asks packet_thread_ to give up (destruction)
+  std::mutex packet_mutex_;
+  std::condition_variable packet_done_cv_;
+  bool packets_done_ = false;    // packet_thread_ has finished
+  bool packets_filled_ = false;  // ... and filled index_ from the packets
+  std::thread packet_thread_;    // last: started once everything it uses exists
 };
 
 }  // namespace

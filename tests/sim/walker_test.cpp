@@ -248,6 +248,7 @@ TEST(SimOptions, BadOptionsAreRejected) {
   rejects([](SimOptions& o) { o.render.threads = 0; });
   rejects([](SimOptions& o) { o.video.crf = 60; });
   rejects([](SimOptions& o) { o.video.preset = "fastest"; });
+  rejects([](SimOptions& o) { o.video.keyframe_interval_s = 0; });
   rejects([](SimOptions& o) { o.script = {{Intent::kWalk, 0.0}}; });
   SimOptions ok;
   EXPECT_NO_THROW(ok.Check());
@@ -262,9 +263,12 @@ TEST(SimOptions, JsonRoundTripAndUnknownFields) {
   o.scene.orange = false;
   o.script = {{Intent::kWalk, 2.0}};
   o.video.crf = 23;
+  o.video.keyframe_interval_s = 0.5;
   nlohmann::json j = ToJson(o);
   SimOptions back = SimOptionsFromJson(j, "test.json");
   EXPECT_EQ(ToJson(back), j);
+  EXPECT_DOUBLE_EQ(back.video.keyframe_interval_s, 0.5);
+  EXPECT_DOUBLE_EQ(SimOptions{}.video.keyframe_interval_s, 1.0);  // phone-like default
   EXPECT_EQ(back.walker.style, CameraStyle::kHandheld);
   EXPECT_FALSE(back.scene.orange);
   j["walker"]["walk_sped_m_s"] = 1.0;

@@ -111,7 +111,11 @@ void FrameCache::Run() {
     std::string error;
     bool sought = false;
     try {
-      if (want < next_index_ || want > next_index_ + options_.max_forward_decode) {
+      // Frames between the decoder and `want` are never wanted (those at or
+      // after `target` are cached): FrameSource::Seek gets past them grabbing
+      // only (no conversion or resize), decoding through or jumping to a
+      // keyframe, whichever decodes less.
+      if (want != next_index_) {
         sought = true;
         if (!source_->Seek(want)) next_index_ = -1;
         else next_index_ = want;

@@ -4,7 +4,8 @@
 //
 // The worker owns its FrameSource (core/video). Requests name the frame the
 // user looks at; the worker decodes it first, then the next `ahead_frames`.
-// Short forward jumps decode through; anything else uses FrameSource::Seek.
+// Any jump uses FrameSource::Seek, which decodes through (grab only) when the
+// target is ahead in the same GOP and otherwise seeks to the keyframe.
 //
 //   FrameCache cache(session.source.path, {});
 //   if (auto img = cache.Get(frame)) texture.Upload(*img);   // non-blocking
@@ -32,9 +33,6 @@ struct FrameCacheOptions {
   int display_width_px = 1280;  // frames are resized to this width (0 = native)
   int capacity_frames = 120;    // LRU size, frames (~330 MB at 1280x720 BGR)
   int ahead_frames = 45;        // decoded past the requested frame, frames
-  // A forward jump up to this decodes through; longer ones Seek (which skips
-  // the colour conversion and resize of the frames in between).
-  int max_forward_decode = 12;
 };
 
 struct FrameCacheStats {
