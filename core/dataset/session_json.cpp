@@ -72,6 +72,8 @@ const std::vector<Column>& Columns() {
     add("vo_status", Cell::kString,
         [](const F& f, const S&, json& row) { row.push_back(vo::ToString(f.vo.status)); },
         [](F& f, S&, const json& v) { f.vo.status = vo::FrameStatusFromString(v.get_ref<const std::string&>()); });
+    EGONAV_BOOL("vo_measured", vo.measured);
+    c.back().optional = true;
     // relative motion prev_from_curr
     EGONAV_DOUBLE("motion_t_s", motion.t_s);
     EGONAV_DOUBLE("motion_dt_s", motion.dt_s);

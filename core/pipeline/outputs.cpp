@@ -15,7 +15,7 @@ void WriteDiagnosticsCsv(const dataset::Session& session, const fs::path& path) 
   std::string text =
       "frame,t_s,status,keypoints,matches,inliers,inlier_ratio,parallax_px,keyframe,"
       "v_raw,w_raw_rad_s,v_clipped,w_clipped_rad_s,v_median,w_median_rad_s,v_filtered,"
-      "w_filtered_rad_s,signal_valid,discrete,automatic,final,label_source\n";
+      "w_filtered_rad_s,signal_valid,discrete,automatic,final,label_source,measured\n";
   std::vector<motion::Action> final_actions = session.FinalActions();
   char buf[512];
   for (size_t k = 0; k < session.frames.size(); ++k) {
@@ -30,7 +30,8 @@ void WriteDiagnosticsCsv(const dataset::Session& session, const fs::path& path) 
     text += buf;
     text += motion::ToString(s.discrete) + "," + motion::ToString(s.action) + "," +
             motion::ToString(final_actions[k]) + "," +
-            (session.SourceOf(f.index) == dataset::LabelSource::kManual ? "manual" : "automatic") + "\n";
+            (session.SourceOf(f.index) == dataset::LabelSource::kManual ? "manual" : "automatic") + "," +
+            (f.vo.measured ? "1" : "0") + "\n";
   }
   WriteFileAtomic(path, text);
 }

@@ -36,6 +36,12 @@ struct PendingFrame {
   bool is_start = false;  // the first frame of the video: no previous frame
 };
 
+// A frame that frame_stride skipped, waiting for the next measured frame.
+struct SkippedFrame {
+  int64_t index = 0;
+  double t_s = 0;
+};
+
 }  // namespace
 
 struct VisualOdometry::Impl {
@@ -53,6 +59,12 @@ struct VisualOdometry::Impl {
   Eigen::Matrix3d world_R_kf = Eigen::Matrix3d::Identity();
   bool interval_high_parallax = false;  // the last frame had parallax but no usable E
   std::vector<PendingFrame> pending;
+  std::vector<SkippedFrame> skipped;
+  cv::Mat last_skipped_gray;   // the newest skipped frame's image: measured by Finish if the video ends on it
+  int64_t frames_since_measured = 0;
+  // Rotation and time of the last measured frame of the open interval (the keyframe at its start).
+  Eigen::Matrix3d last_measured_kf_from_cur = Eigen::Matrix3d::Identity();
+  double last_measured_t_s = 0;
 
   bool any_frame = false;
   Eigen::Isometry3d last_world_from_cam = Eigen::Isometry3d::Identity();
@@ -77,6 +89,44 @@ struct VisualOdometry::Impl {
     world_R_kf = last_world_from_cam.rotation();
     has_keyframe = true;
     interval_high_parallax = false;
+    last_measured_kf_from_cur.setIdentity();
+    last_measured_t_s = t_s;
+  }
+
+  // Adds the skipped frames before a measured frame whose rotation in the
+  // keyframe's frame is `kf_from_cur` to the open interval, their rotations
+  // slerped between the last measured frame's and this one by time.
+  void AddSkippedToInterval(const Eigen::Matrix3d& kf_from_cur, double t_s) {
+    const Eigen::Quaterniond qa(last_measured_kf_from_cur), qb(kf_from_cur);
+    for (const SkippedFrame& s : skipped) {
+      const double span = t_s - last_measured_t_s;
+      const double alpha = span > 0 ? (s.t_s - last_measured_t_s) / span : 1.0;
+      PendingFrame p;
+      p.index = s.index;
+      p.t_s = s.t_s;
+      p.kf_from_cur = qa.slerp(alpha, qb).toRotationMatrix();
+      p.diagnostics.keyframe = kf_index;
+      p.diagnostics.measured = false;
+      pending.push_back(p);
+    }
+    skipped.clear();
+    last_measured_kf_from_cur = kf_from_cur;
+    last_measured_t_s = t_s;
+  }
+
+  // Skipped frames that no measurement brackets (before a failure): failed, never invented.
+  void FailSkipped() {
+    for (const SkippedFrame& s : skipped) {
+      FrameDiagnostics d;
+      d.measured = false;
+      EmitFailed(s.index, s.t_s, d);
+    }
+    skipped.clear();
+  }
+
+  void AddPending(PendingFrame p) {
+    AddSkippedToInterval(p.kf_from_cur, p.t_s);
+    pending.push_back(std::move(p));
   }
 
   // Finalises the open interval: every pending frame gets `status`, its
@@ -134,6 +184,7 @@ struct VisualOdometry::Impl {
   // its rotations, and this frame restarts the keyframe if it can.
   void Fail(int64_t index, double t_s, features::Features features, FrameDiagnostics diagnostics) {
     CloseInterval(FrameStatus::kLowParallax, std::nullopt);
+    FailSkipped();
     EmitFailed(index, t_s, diagnostics);
     if (static_cast<int>(features.size()) >= options.min_matches)
       SetKeyframe(index, t_s, std::move(features));
@@ -163,6 +214,27 @@ struct VisualOdometry::Impl {
                       std::to_string(camera.height) + ", got " + std::to_string(gray.cols) + "x" +
                       std::to_string(gray.rows) + " with " + std::to_string(gray.channels()) + " channel(s)");
     ++timings.frames;
+    if (has_keyframe && ++frames_since_measured < options.frame_stride) {
+      skipped.push_back({index, t_s});
+      gray.copyTo(last_skipped_gray);
+      return;
+    }
+    frames_since_measured = 0;
+    last_skipped_gray.release();
+    Measure(index, t_s, gray);
+  }
+
+  // The video ended on skipped frames: measure the newest so that they are bracketed.
+  void MeasureTrailingSkipped() {
+    if (skipped.empty()) return;
+    const SkippedFrame last = skipped.back();
+    skipped.pop_back();
+    cv::Mat gray = std::move(last_skipped_gray);
+    Measure(last.index, last.t_s, gray);
+    if (!skipped.empty()) FailSkipped();  // only when that frame had no keyframe to relate to
+  }
+
+  void Measure(int64_t index, double t_s, const cv::Mat& gray) {
     auto start = Clock::now();
     features::Features f = gray.empty() ? features::Features{} : extractor.Extract(gray);
     timings.extract_s += Since(start);
@@ -220,7 +292,7 @@ struct VisualOdometry::Impl {
       p.kf_from_cur = e.R1_from_0.transpose();
       p.diagnostics.inliers = e.inliers;
       p.diagnostics.inlier_ratio = static_cast<double>(e.inliers) / diag.matches;
-      pending.push_back(p);
+      AddPending(p);
       prior_direction_world = world_R_kf * *direction;
       prior_t_s = t_s;
       CloseInterval(FrameStatus::kOk, direction);
@@ -236,7 +308,7 @@ struct VisualOdometry::Impl {
     // translation: try E on it rather than call the interval pure rotation.
     const bool some_parallax = diag.parallax_px >= options.static_parallax_px;
     if (gap_end && !interval_high_parallax && some_parallax && try_essential()) return;
-    pending.push_back(p);
+    AddPending(p);
     if (gap_end) {
       double turned_deg = geometry::RotationAngle(p.kf_from_cur) * 180 / kPi;
       FrameStatus status = interval_high_parallax || some_parallax      ? FrameStatus::kLowParallax
@@ -265,6 +337,7 @@ size_t VisualOdometry::FinalizedCount() const { return impl_->done.size(); }
 const VisualOdometry::Timings& VisualOdometry::GetTimings() const { return impl_->timings; }
 
 std::vector<VoFrame> VisualOdometry::Finish() {
+  impl_->MeasureTrailingSkipped();
   impl_->CloseInterval(FrameStatus::kLowParallax, std::nullopt);
   impl_->has_keyframe = false;
   return std::move(impl_->done);

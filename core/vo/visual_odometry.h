@@ -60,6 +60,13 @@ struct VoOptions {
   // (more than 90 degrees apart, intervals less than 2 * max_keyframe_gap_s
   // apart) is flipped to agree with it: people rarely reverse in a blink.
   double sign_prior_support = 0.9;
+  // Measure every Nth frame only (1 = all). Extraction and matching are what
+  // cost; at 60 fps consecutive frames differ by far less than the VO
+  // resolves, so SuperPoint+LightGlue run at e.g. 15 Hz (stride 4). Skipped
+  // frames are marked `measured = false`; their rotation is interpolated
+  // (slerp) between the measured frames around them, the last frame of the
+  // video is always measured, and a skipped frame next to a failure fails too.
+  int frame_stride = 1;
 
   void Check() const;  // throws Error naming the field
 };

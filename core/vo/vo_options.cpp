@@ -42,6 +42,7 @@ void VoOptions::Check() const {
   if (!(min_sign_support >= 0.5 && min_sign_support <= 1)) fail("min_sign_support", "must be in [0.5, 1]");
   if (!(sign_prior_support >= min_sign_support && sign_prior_support <= 1))
     fail("sign_prior_support", "must be in [min_sign_support, 1]");
+  if (frame_stride < 1) fail("frame_stride", "must be >= 1 (1 measures every frame)");
 }
 
 // The fields of VoOptions, listed once for both JSON directions.
@@ -60,6 +61,7 @@ constexpr auto kVoFields = [](auto& o, auto&& field) {
   field("rotation_threshold_px", o.rotation_threshold_px);
   field("min_sign_support", o.min_sign_support);
   field("sign_prior_support", o.sign_prior_support);
+  field("frame_stride", o.frame_stride);
 };
 
 nlohmann::json ToJson(const VoOptions& o) {

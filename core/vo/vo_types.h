@@ -29,6 +29,10 @@ struct FrameDiagnostics {
   double parallax_px = 0;   // median derotated parallax to the keyframe, pixels at VO resolution
   int64_t keyframe = -1;    // frame index of the keyframe this frame was matched to
   FrameStatus status = FrameStatus::kFailed;
+  // False for a frame that VoOptions::frame_stride skipped: no features, no
+  // matches; its rotation is interpolated between the measured frames around
+  // it and it shares their interval's status and translation direction.
+  bool measured = true;
 };
 
 struct VoFrame {

@@ -44,6 +44,7 @@ Session MakeSession(int n, double fps) {
     f.vo.parallax_px = 0.37 * k;
     f.vo.keyframe = k - k % 5;
     f.vo.status = statuses[k % 5];
+    f.vo.measured = k % 4 != 1;
     f.motion.t_s = f.t_s;
     f.motion.dt_s = k == 0 ? 0.0 : 1.0 / fps;
     f.motion.prev_R_curr = Eigen::AngleAxisd(0.001 * k, Eigen::Vector3d(0.1, -1, 0.05).normalized()).toRotationMatrix();

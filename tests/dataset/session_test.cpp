@@ -51,6 +51,7 @@ void ExpectSameSession(const Session& a, const Session& b) {
     EXPECT_EQ(x.vo.parallax_px, y.vo.parallax_px);
     EXPECT_EQ(x.vo.keyframe, y.vo.keyframe);
     EXPECT_EQ(x.vo.status, y.vo.status);
+    EXPECT_EQ(x.vo.measured, y.vo.measured);
     EXPECT_EQ(x.motion.t_s, y.motion.t_s);
     EXPECT_EQ(x.motion.dt_s, y.motion.dt_s);
     ExpectMatrixNear(x.motion.prev_R_curr, y.motion.prev_R_curr, 1e-15);

@@ -162,6 +162,77 @@ TEST(VisualOdometry, BlankFramesFailWithoutInventingMotion) {
   EXPECT_EQ(frames[9].diagnostics.status, FrameStatus::kFailed);  // blank frame 8 could not be a keyframe
 }
 
+// frame_stride 4: only every 4th frame (and the last) is extracted and
+// matched; the frames between get slerped rotations that still follow the
+// turning head, and say that they were not measured.
+TEST(VisualOdometry, FrameStrideInterpolatesRotationBetweenMeasuredFrames) {
+  EGONAV_REQUIRE_SHARED_DATA(dir, "tum_fr3_office");
+  cv::Mat base = LoadTum(dir, testing::kTumImage);
+  Pipeline p;
+  VoOptions options;
+  options.frame_stride = 4;
+  VisualOdometry vo(options, TumCamera(), *p.extractor, *p.matcher);
+  const int n = 31;  // ends two frames after the measured frame 28: Finish measures frame 30
+  std::vector<Eigen::Matrix3d> R_i_from_0;
+  for (int i = 0; i < n; ++i) {
+    double yaw = 0.6 * i * 3.14159265 / 180, pitch = 0.1 * i * 3.14159265 / 180;
+    Eigen::Matrix3d R = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) *
+                         Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX())).toRotationMatrix();
+    R_i_from_0.push_back(R);
+    vo.AddFrame(i, i / 30.0, Rotated(base, TumCamera(), R));
+  }
+  EXPECT_EQ(vo.GetTimings().frames, n);
+  auto frames = vo.Finish();
+  ASSERT_EQ(frames.size(), static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const VoFrame& f = frames[i];
+    SCOPED_TRACE("frame " + std::to_string(i));
+    const bool measured = i % 4 == 0 || i == n - 1;
+    EXPECT_EQ(f.diagnostics.measured, measured);
+    EXPECT_EQ(f.diagnostics.keypoints > 0, measured);
+    EXPECT_NE(f.diagnostics.status, FrameStatus::kFailed);
+    EXPECT_NE(f.diagnostics.status, FrameStatus::kOk);
+    EXPECT_TRUE(f.motion.rotation_valid);
+    EXPECT_FALSE(f.motion.translation_valid);
+    if (i == 0) continue;
+    EXPECT_LT(AngleDeg(f.world_from_cam.rotation(), R_i_from_0[i].transpose()), 0.15);
+    Eigen::Matrix3d truth = R_i_from_0[i - 1] * R_i_from_0[i].transpose();
+    EXPECT_LT(AngleDeg(f.motion.prev_R_curr, truth), 0.08);
+  }
+  EXPECT_EQ(frames[16].diagnostics.status, FrameStatus::kPureRotation);  // the gap closed at measured frame 16
+}
+
+// Skipped frames before a failed measurement are failed too: nothing brackets them.
+TEST(VisualOdometry, FrameStrideNeverInterpolatesAcrossAFailure) {
+  EGONAV_REQUIRE_SHARED_DATA(dir, "tum_fr3_office");
+  cv::Mat base = LoadTum(dir, testing::kTumImage);
+  cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(90));
+  Pipeline p;
+  VoOptions options;
+  options.frame_stride = 4;
+  VisualOdometry vo(options, TumCamera(), *p.extractor, *p.matcher);
+  for (int i = 0; i < 4; ++i) vo.AddFrame(i, i / 30.0, base);
+  vo.AddFrame(4, 4 / 30.0, blank);                             // measured: fails
+  for (int i = 5; i < 10; ++i) vo.AddFrame(i, i / 30.0, base);  // 5 restarts the keyframe, 9 measured
+  auto frames = vo.Finish();
+  ASSERT_EQ(frames.size(), 10u);
+  for (int i = 1; i <= 4; ++i) {
+    SCOPED_TRACE("frame " + std::to_string(i));
+    EXPECT_EQ(frames[i].diagnostics.status, FrameStatus::kFailed);
+    EXPECT_FALSE(frames[i].motion.rotation_valid);
+    EXPECT_EQ(frames[i].diagnostics.measured, i == 4);
+  }
+  EXPECT_EQ(frames[4].index, 4);
+  EXPECT_EQ(frames[5].diagnostics.status, FrameStatus::kFailed);  // no keyframe to relate it to
+  for (int i = 6; i < 10; ++i) {
+    SCOPED_TRACE("frame " + std::to_string(i));
+    EXPECT_EQ(frames[i].index, i);
+    EXPECT_EQ(frames[i].diagnostics.measured, i == 9);
+    EXPECT_TRUE(frames[i].motion.rotation_valid);
+    EXPECT_LT(geometry::RotationAngle(frames[i].motion.prev_R_curr) * 180 / 3.14159265, 0.05);
+  }
+}
+
 TEST(VisualOdometry, WrongFrameSizeIsAnError) {
   Pipeline p;
   VisualOdometry vo({}, TumCamera(), *p.extractor, *p.matcher);

@@ -171,9 +171,10 @@ class VideoPanel : public Panel {
       inliers = 0;
       for (uint8_t in : ins->pair.inlier) inliers += in;
     }
-    std::snprintf(buf, sizeof(buf), "frame %lld   t %.2f s\n%s   keyframe %lld\nmatches %d   inliers %d (%.0f%%)\nparallax %.1f px",
+    std::snprintf(buf, sizeof(buf), "frame %lld   t %.2f s\n%s%s   keyframe %lld\nmatches %d   inliers %d (%.0f%%)\nparallax %.1f px",
                   static_cast<long long>(app.view.frame), s.frames[pos].t_s, vo::ToString(d.status),
-                  static_cast<long long>(d.keyframe), d.matches, inliers, 100 * d.inlier_ratio, d.parallax_px);
+                  d.measured ? "" : " (interpolated: frame stride)", static_cast<long long>(d.keyframe), d.matches,
+                  inliers, 100 * d.inlier_ratio, d.parallax_px);
     const ImVec2 ts = ImGui::CalcTextSize(buf);
     dl->AddRectFilled(ImVec2(p0.x + 8, p0.y + 8), ImVec2(p0.x + 22 + ts.x, p0.y + 16 + ts.y), IM_COL32(0, 0, 0, 170), 3.0f);
     dl->AddRectFilled(ImVec2(p0.x + 8, p0.y + 8), ImVec2(p0.x + 12, p0.y + 16 + ts.y), VoStatusColor(static_cast<int>(d.status)));
