@@ -93,6 +93,7 @@ void MotionOptions::Check() const {
   if (std::abs(mounting_roll_deg) > 180) Fail("mounting_roll_deg", "must be in [-180, 180]");
   if (!(path_window_s > 0 && path_window_s <= 10)) Fail("path_window_s", "must be in (0, 10] seconds");
   if (path_end_samples < 1) Fail("path_end_samples", "must be >= 1");
+  if (!(path_camera_weight >= 0 && path_camera_weight <= 1)) Fail("path_camera_weight", "must be in [0, 1]");
   if (!(in_place_window_s >= 0 && in_place_window_s <= 10))
     Fail("in_place_window_s", "must be in [0, 10] seconds (0 = per-step camera yaw rate)");
   if (!(in_place_turn_threshold_rad_s >= 0)) Fail("in_place_turn_threshold_rad_s", "must be >= 0 (0 = turn_threshold)");
@@ -176,6 +177,7 @@ nlohmann::json ToJson(const MotionOptions& o) {
                       {"yaw_source", ToString(o.yaw_source)},
                       {"path_window_s", o.path_window_s},
                       {"path_end_samples", o.path_end_samples},
+                      {"path_camera_weight", o.path_camera_weight},
                       {"in_place_window_s", o.in_place_window_s},
                       {"in_place_turn_threshold_rad_s", o.in_place_turn_threshold_rad_s},
                       {"v_clip_min", o.v_clip_min},
@@ -218,6 +220,7 @@ MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& 
   o.yaw_source = EnumFromString(f, "yaw_source", o.yaw_source, kYawSources);
   f.Optional("path_window_s", o.path_window_s);
   f.Optional("path_end_samples", o.path_end_samples);
+  f.Optional("path_camera_weight", o.path_camera_weight);
   f.Optional("in_place_window_s", o.in_place_window_s);
   f.Optional("in_place_turn_threshold_rad_s", o.in_place_turn_threshold_rad_s);
   f.Optional("v_clip_min", o.v_clip_min);

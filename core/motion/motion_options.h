@@ -94,6 +94,9 @@ struct MotionOptions {
   double path_window_s = 1.0;
   // kPath: valid samples averaged at each end of the window (VO noise), >= 1.
   int path_end_samples = 3;
+  // kPath, while translating: weight in [0, 1] of the camera's net rotation
+  // rate (over in_place_window_s) mixed into the travel-heading rate.
+  double path_camera_weight = 0;
   // kPath, while not translating: centred window of the camera's net
   // rotation, seconds (0 = the per-step camera yaw rate). A glance that
   // returns nets little rotation; a turn on the spot accumulates it.

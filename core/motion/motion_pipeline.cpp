@@ -65,6 +65,9 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
       for (size_t k = 0; k < n; ++k)
         if (net_valid[k]) in_place[k] = net[k];
     }
+    if (options.path_camera_weight > 0)
+      for (size_t k = 0; k < n; ++k)
+        path_rate[k] = (1 - options.path_camera_weight) * path_rate[k] + options.path_camera_weight * in_place[k];
     w_raw = ComposeYawRate(translating, path_rate, path_valid, in_place);
     for (size_t k = 0; k < n; ++k) translating[k] = translating[k] && path_valid[k];
   }

@@ -53,14 +53,55 @@ std::vector<double> HoldInvalid(const std::vector<double>& x, const std::vector<
 
 namespace egonav::motion {
 
-std::vector<double> ApplySpeedGate(const std::vector<double>& v,
-                                   const std::vector<geometry::RelativeMotion>& motions) {
+namespace {
+
+double MedianOfSorted(const std::vector<double>& x, size_t begin, size_t end) {
+  return x[begin + (end - begin) / 2];
+}
+
+// Otsu's split of sorted values: the first index of the upper class that
+// maximises the between-class variance.
+size_t TwoClassSplit(const std::vector<double>& x) {
+  const size_t n = x.size();
+  double total = 0;
+  for (double v : x) total += v;
+  double below = 0, best = -1;
+  size_t split = 0;
+  for (size_t i = 1; i < n; ++i) {
+    below += x[i - 1];
+    const double w0 = static_cast<double>(i) / n, w1 = 1 - w0;
+    const double m0 = below / i, m1 = (total - below) / (n - i);
+    const double between = w0 * w1 * (m0 - m1) * (m0 - m1);
+    if (between > best) {
+      best = between;
+      split = i;
+    }
+  }
+  return split;
+}
+
+}  // namespace
+
+double WalkingPaceRate(const std::vector<geometry::RelativeMotion>& motions, double min_separation) {
   std::vector<double> rates;
   for (const auto& m : motions)
     if (m.translation_valid && !m.stationary && m.parallax_rate_px_s > 0) rates.push_back(m.parallax_rate_px_s);
-  if (rates.empty()) return v;
-  std::nth_element(rates.begin(), rates.begin() + rates.size() / 2, rates.end());
-  const double median = rates[rates.size() / 2];
+  if (rates.empty()) return 0;
+  std::sort(rates.begin(), rates.end());
+  const double median = MedianOfSorted(rates, 0, rates.size());
+  if (rates.size() < 4) return median;
+  std::vector<double> logs(rates.size());
+  for (size_t i = 0; i < rates.size(); ++i) logs[i] = std::log(rates[i]);
+  const size_t split = TwoClassSplit(logs);
+  if (split == 0) return median;
+  const double slow = MedianOfSorted(rates, 0, split), fast = MedianOfSorted(rates, split, rates.size());
+  return fast >= min_separation * slow ? fast : median;
+}
+
+std::vector<double> ApplySpeedGate(const std::vector<double>& v,
+                                   const std::vector<geometry::RelativeMotion>& motions) {
+  const double median = WalkingPaceRate(motions);
+  if (!(median > 0)) return v;
   std::vector<double> out = v;
   for (size_t k = 0; k < out.size() && k < motions.size(); ++k)
     if (motions[k].parallax_rate_px_s > 0) out[k] *= std::min(1.0, motions[k].parallax_rate_px_s / median);

@@ -134,6 +134,24 @@ TEST(SpeedGate, ScalesByRateOverTheMedianCappedAtOne) {
   EXPECT_DOUBLE_EQ(gated[4], 0.8);   // faster than usual: capped at 1
 }
 
+// Half the video standing with a swaying hand (5 px/s), half walking (40 px/s):
+// the median would fall between the two, so the pace is the walking group's.
+TEST(SpeedGate, ABimodalSessionComparesWithItsWalkingGroup) {
+  std::vector<geometry::RelativeMotion> m(100);
+  for (int k = 0; k < 100; ++k) {
+    m[k].translation_valid = true;
+    m[k].parallax_rate_px_s = k < 55 ? 4.0 + 0.05 * k : 36.0 + 0.2 * (k - 55);
+  }
+  EXPECT_NEAR(WalkingPaceRate(m), 36.0 + 0.2 * 22, 1e-9);  // median of the 45 walking steps
+  std::vector<double> v(100, 1.0);
+  std::vector<double> gated = ApplySpeedGate(v, m);
+  EXPECT_LT(gated[10], 0.15);  // standing: far below half the walking pace
+  EXPECT_GT(gated[60], 0.85);
+  // One group spread over a factor of 2.5 (a walk with slow and fast parts): plain median.
+  for (int k = 0; k < 100; ++k) m[k].parallax_rate_px_s = 16.0 + 0.24 * k;
+  EXPECT_NEAR(WalkingPaceRate(m), 16.0 + 0.24 * 50, 1e-9);
+}
+
 TEST(SpeedGate, NoRatesLeaveTheSignalUnchanged) {
   std::vector<geometry::RelativeMotion> m(3);
   std::vector<double> v = {0.1, 0.7, -0.4};

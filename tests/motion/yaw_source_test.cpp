@@ -200,3 +200,41 @@ TEST(YawSource, RealTurnsStillTurn) {
 
 }  // namespace
 }  // namespace egonav::motion
+
+namespace egonav::motion {
+namespace {
+
+// path_camera_weight mixes the camera's windowed rotation rate into the path
+// rate while translating, linearly; standing frames keep the camera's rate.
+TEST(YawSource, PathCameraWeightMixesLinearlyWhileTranslating) {
+  const Action stop{}, fwd{Linear::kForward, Angular::kStraight}, veer{Linear::kForward, Angular::kLeft};
+  std::vector<Action> truth;
+  auto motions = GazeWalk({{1, 0, 0, stop}, {2, 0.65, 0, fwd}, {2, 0.65, 0.4, veer}, {1, 0, 0, stop}}, 8, 60, &truth);
+  auto w_raw = [&](double weight) {
+    MotionOptions o = DefaultPreset();
+    o.path_camera_weight = weight;
+    MotionResult r = RunMotionPipeline(motions, o, 60);
+    std::vector<double> w;
+    for (const FrameSignals& f : r.frames) w.push_back(f.w_raw);
+    return std::make_pair(w, r);
+  };
+  auto [path, by_path] = w_raw(0);
+  auto [camera, by_camera] = w_raw(1);
+  auto [mixed, by_mixed] = w_raw(0.25);
+  int translating = 0;
+  for (size_t k = 0; k < motions.size(); ++k) {
+    if (!by_path.frames[k].translating) {
+      EXPECT_DOUBLE_EQ(mixed[k], path[k]) << "frame " << k;  // standing: the camera's rate either way
+      continue;
+    }
+    ++translating;
+    EXPECT_NEAR(mixed[k], 0.75 * path[k] + 0.25 * camera[k], 1e-12) << "frame " << k;
+  }
+  EXPECT_GT(translating, 180);
+  MotionOptions bad = DefaultPreset();
+  bad.path_camera_weight = 1.5;
+  EXPECT_THROW(bad.Check(), Error);
+}
+
+}  // namespace
+}  // namespace egonav::motion
