@@ -29,7 +29,8 @@ void AddVoFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
   cmd.add_option("--process-width", o.vo.process_width_px, "Frames are resized to this width for VO (px)")
       ->capture_default_str();
   cmd.add_option("--frame-stride", o.vo.frame_stride,
-                 "Measure every Nth frame; rotations in between are interpolated (4 suits SuperPoint+LightGlue at 60 fps)")
+                 "Measure every Nth frame, rotations in between interpolated (0 = auto: about 30 Hz, 2 at 60 fps; "
+                 "4 suits SuperPoint+LightGlue at 60 fps)")
       ->capture_default_str();
   cmd.add_option("--calibration", o.calibration_path, "Camera intrinsics JSON (default: from --hfov)");
   cmd.add_option("--hfov", o.hfov_deg, "Horizontal field of view without calibration, degrees")

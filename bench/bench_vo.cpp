@@ -66,7 +66,7 @@ std::string LoadAverage() {
 
 struct Args {
   std::string video, relpose_dir, features = "orb", method = "ransac";
-  int width = 640, max_keypoints = 0, max_frames = 0, queue = 4, cv_threads = -1;
+  int width = 640, max_keypoints = 0, max_frames = 0, queue = 4, cv_threads = -1, frame_stride = 1;
   float ratio = 0.8f;
   double threshold_px = 1.0, confidence = 0.99999;
   bool mutual = true, orb_spread = true;
@@ -98,6 +98,7 @@ int RunVideo(const Args& a) {
   vo::VoOptions vo_options;
   vo_options.process_width_px = a.width;
   vo_options.ransac_method = a.method;
+  vo_options.frame_stride = a.frame_stride;
   vo::VisualOdometry odometry(vo_options, camera, *extractor, *matcher);
 
   auto start = Clock::now();
@@ -181,6 +182,7 @@ int main(int argc, char** argv) {
   app.add_option("--width", a.width, "VO process width in pixels (0 = native)");
   app.add_option("--max-keypoints", a.max_keypoints, "keypoints per frame (0 = default: video orb 1000, sift 800; "
                                                      "relpose orb 4000, sift all)");
+  app.add_option("--frame-stride", a.frame_stride, "VO measures every Nth frame (VoOptions::frame_stride)");
   app.add_option("--frames", a.max_frames, "stop after this many frames (0 = all)");
   app.add_option("--queue", a.queue, "frames decoded ahead on the decode thread");
   app.add_option("--cv-threads", a.cv_threads, "cv::setNumThreads (-1 = OpenCV default)");

@@ -134,7 +134,9 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
   const video::VideoInfo& info = source->Info();
   geometry::CameraIntrinsics camera = CameraFor(info, options);
 
-  vo::VisualOdometry odometry(options.vo, camera, *extractor, *matcher);
+  // frame_stride 0 (auto): measure at about 30 Hz; the session records the stride used.
+  const vo::VoOptions vo_options = vo::WithResolvedFrameStride(options.vo, info.nominal_fps);
+  vo::VisualOdometry odometry(vo_options, camera, *extractor, *matcher);
   int64_t total = info.frame_count_hint;
   if (options.max_frames > 0) total = total > 0 ? std::min(total, options.max_frames) : options.max_frames;
   int64_t decoded = 0;
@@ -157,7 +159,7 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
   session.camera = camera;
   session.extractor = options.extractor;
   session.matcher = options.matcher;
-  session.vo = options.vo;
+  session.vo = vo_options;
   session.motion = options.motion;
   if (!source->EndWarning().empty()) session.warnings.push_back(source->EndWarning());
 

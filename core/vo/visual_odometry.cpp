@@ -214,7 +214,7 @@ struct VisualOdometry::Impl {
                       std::to_string(camera.height) + ", got " + std::to_string(gray.cols) + "x" +
                       std::to_string(gray.rows) + " with " + std::to_string(gray.channels()) + " channel(s)");
     ++timings.frames;
-    if (has_keyframe && ++frames_since_measured < options.frame_stride) {
+    if (has_keyframe && ++frames_since_measured < std::max(1, options.frame_stride)) {
       skipped.push_back({index, t_s});
       gray.copyTo(last_skipped_gray);
       return;

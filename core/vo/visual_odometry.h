@@ -62,14 +62,23 @@ struct VoOptions {
   double sign_prior_support = 0.9;
   // Measure every Nth frame only (1 = all). Extraction and matching are what
   // cost; at 60 fps consecutive frames differ by far less than the VO
-  // resolves, so SuperPoint+LightGlue run at e.g. 15 Hz (stride 4). Skipped
-  // frames are marked `measured = false`; their rotation is interpolated
-  // (slerp) between the measured frames around them, the last frame of the
-  // video is always measured, and a skipped frame next to a failure fails too.
-  int frame_stride = 1;
+  // resolves, so ORB/SIFT run at 30 Hz (stride 2: labels as good as stride 1
+  // on the simulated walks, twice the speed) and SuperPoint+LightGlue at e.g.
+  // 15 Hz (stride 4). Skipped frames are marked `measured = false`; their
+  // rotation is interpolated (slerp) between the measured frames around them,
+  // the last frame of the video is always measured, and a skipped frame next
+  // to a failure fails too. 0 = auto: callers that know the frame rate use
+  // AutoFrameStride (pipeline::ProcessVideo does); VisualOdometry itself
+  // treats 0 as 1.
+  int frame_stride = 0;
 
   void Check() const;  // throws Error naming the field
 };
+
+// The stride that measures at about 30 Hz: 2 at 60 fps, 1 at 30 fps or less.
+int AutoFrameStride(double fps);
+// `options` with frame_stride 0 replaced by AutoFrameStride(fps).
+VoOptions WithResolvedFrameStride(VoOptions options, double fps);
 
 nlohmann::json ToJson(const VoOptions& options);
 VoOptions VoOptionsFromJson(const nlohmann::json& j, const std::string& where);

@@ -1,3 +1,6 @@
+#include <algorithm>
+#include <cmath>
+
 #include "core/util/json_io.h"
 #include "core/vo/visual_odometry.h"
 
@@ -42,7 +45,7 @@ void VoOptions::Check() const {
   if (!(min_sign_support >= 0.5 && min_sign_support <= 1)) fail("min_sign_support", "must be in [0.5, 1]");
   if (!(sign_prior_support >= min_sign_support && sign_prior_support <= 1))
     fail("sign_prior_support", "must be in [min_sign_support, 1]");
-  if (frame_stride < 1) fail("frame_stride", "must be >= 1 (1 measures every frame)");
+  if (frame_stride < 0) fail("frame_stride", "must be >= 0 (1 measures every frame, 0 = auto from the frame rate)");
 }
 
 // The fields of VoOptions, listed once for both JSON directions.
@@ -63,6 +66,17 @@ constexpr auto kVoFields = [](auto& o, auto&& field) {
   field("sign_prior_support", o.sign_prior_support);
   field("frame_stride", o.frame_stride);
 };
+
+int AutoFrameStride(double fps) {
+  constexpr double kMeasuredRateHz = 30;
+  if (!(fps > 0) || !std::isfinite(fps)) return 1;
+  return std::max(1, static_cast<int>(std::floor(fps / kMeasuredRateHz + 0.25)));
+}
+
+VoOptions WithResolvedFrameStride(VoOptions options, double fps) {
+  if (options.frame_stride == 0) options.frame_stride = AutoFrameStride(fps);
+  return options;
+}
 
 nlohmann::json ToJson(const VoOptions& o) {
   return FieldsToJson(o, kVoFields);

@@ -257,3 +257,26 @@ TEST(InspectPair, ReportsMatchesInliersAndPose) {
 
 }  // namespace
 }  // namespace egonav::vo
+
+namespace egonav::vo {
+namespace {
+
+TEST(VoOptions, AutoFrameStrideMeasuresAtAbout30Hz) {
+  EXPECT_EQ(AutoFrameStride(60), 2);
+  EXPECT_EQ(AutoFrameStride(59.94), 2);
+  EXPECT_EQ(AutoFrameStride(120), 4);
+  EXPECT_EQ(AutoFrameStride(30), 1);
+  EXPECT_EQ(AutoFrameStride(29.97), 1);
+  EXPECT_EQ(AutoFrameStride(24), 1);
+  EXPECT_EQ(AutoFrameStride(0), 1);  // unknown rate: every frame
+  VoOptions o;
+  EXPECT_EQ(o.frame_stride, 0);
+  EXPECT_EQ(WithResolvedFrameStride(o, 60).frame_stride, 2);
+  o.frame_stride = 3;
+  EXPECT_EQ(WithResolvedFrameStride(o, 60).frame_stride, 3);  // an explicit stride is kept
+  o.frame_stride = -1;
+  EXPECT_THROW(o.Check(), Error);
+}
+
+}  // namespace
+}  // namespace egonav::vo
