@@ -347,9 +347,16 @@ PairInspection InspectPair(const VoOptions& options, const geometry::CameraIntri
                            features::FeatureExtractor& extractor, features::FeatureMatcher& matcher,
                            const cv::Mat& gray0, const cv::Mat& gray1) {
   options.Check();
+  return InspectFeatures(options, camera, matcher, gray0.empty() ? features::Features{} : extractor.Extract(gray0),
+                         gray1.empty() ? features::Features{} : extractor.Extract(gray1));
+}
+
+PairInspection InspectFeatures(const VoOptions& options, const geometry::CameraIntrinsics& camera,
+                               features::FeatureMatcher& matcher, features::Features features0,
+                               features::Features features1) {
   PairInspection out;
-  out.features0 = gray0.empty() ? features::Features{} : extractor.Extract(gray0);
-  out.features1 = gray1.empty() ? features::Features{} : extractor.Extract(gray1);
+  out.features0 = std::move(features0);
+  out.features1 = std::move(features1);
   out.matches = matcher.MatchFeatures(out.features0, out.features1);
   out.inlier.assign(out.matches.size(), 0);
   if (static_cast<int>(out.matches.size()) < options.min_matches) return out;

@@ -123,5 +123,10 @@ struct PairInspection {
 PairInspection InspectPair(const VoOptions& options, const geometry::CameraIntrinsics& camera,
                            features::FeatureExtractor& extractor, features::FeatureMatcher& matcher,
                            const cv::Mat& gray0, const cv::Mat& gray1);
+// The same from features already extracted (a viewer stepping through one
+// keyframe interval extracts the keyframe once).
+PairInspection InspectFeatures(const VoOptions& options, const geometry::CameraIntrinsics& camera,
+                               features::FeatureMatcher& matcher, features::Features features0,
+                               features::Features features1);
 
 }  // namespace egonav::vo

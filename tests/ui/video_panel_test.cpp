@@ -145,3 +145,38 @@ TEST(Thumbnails, StripShowsEachSlotsFrameAlongTheTimeAxis) {
 
 }  // namespace
 }  // namespace egonav::ui
+
+namespace egonav::ui {
+namespace {
+
+// Stepping forward inside a keyframe interval decodes on from the previous
+// request and reuses the keyframe's features; the result must equal what a
+// fresh cache (seek to the keyframe, extract both) computes.
+TEST(InspectionCache, SteppingForwardGivesWhatASeekGives) {
+  VideoFixture f;
+  dataset::Session s = f.state.doc->session;
+  for (auto& frame : s.frames)
+    if (frame.index >= 20 && frame.index <= 30) frame.vo.keyframe = 20;  // one keyframe interval
+  InspectionCache stepping(s), fresh(s);
+  std::shared_ptr<const Inspection> last;
+  for (int64_t frame = 21; frame <= 27; ++frame) {
+    last = stepping.Wait(frame, 30.0);
+    ASSERT_TRUE(last) << stepping.LastError();
+  }
+  EXPECT_EQ(stepping.Seeks(), 1);  // one seek to the keyframe, then decoding forward
+  auto reference = fresh.Wait(27, 30.0);
+  ASSERT_TRUE(reference) << fresh.LastError();
+  EXPECT_EQ(last->keyframe, reference->keyframe);
+  EXPECT_EQ(last->pair.features0.keypoints_px, reference->pair.features0.keypoints_px);
+  EXPECT_EQ(last->pair.features1.keypoints_px, reference->pair.features1.keypoints_px);
+  ASSERT_EQ(last->pair.matches.size(), reference->pair.matches.size());
+  for (size_t i = 0; i < last->pair.matches.size(); ++i) {
+    EXPECT_EQ(last->pair.matches[i].index0, reference->pair.matches[i].index0);
+    EXPECT_EQ(last->pair.matches[i].index1, reference->pair.matches[i].index1);
+  }
+  EXPECT_EQ(last->pair.inlier, reference->pair.inlier);
+  EXPECT_GT(last->pair.matches.size(), 20u);
+}
+
+}  // namespace
+}  // namespace egonav::ui

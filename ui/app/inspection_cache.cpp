@@ -58,6 +58,11 @@ std::shared_ptr<const Inspection> InspectionCache::Wait(int64_t frame, double ti
   return out;
 }
 
+int64_t InspectionCache::Seeks() const {
+  std::lock_guard lock(mu_);
+  return seeks_;
+}
+
 std::string InspectionCache::LastError() const {
   std::lock_guard lock(mu_);
   return error_;
@@ -67,6 +72,13 @@ void InspectionCache::Run() {
   std::unique_ptr<video::FrameSource> source;
   std::unique_ptr<features::FeatureExtractor> extractor;
   std::unique_ptr<features::FeatureMatcher> matcher;
+  // Playing or stepping forward stays inside one keyframe interval for many
+  // frames: keep the keyframe's features and decode forward from where the
+  // source is instead of seeking back to the keyframe for every frame.
+  int64_t next_index = -1;  // what source->Next() returns next
+  int64_t cached_keyframe = -1;
+  features::Features keyframe_features;
+  constexpr int64_t kMaxForwardDecode = 120;
   std::unique_lock lock(mu_);
   while (!stop_) {
     wake_.wait(lock, [&] { return stop_ || (wanted_ >= 0 && !ready_.count(wanted_)); });
@@ -91,28 +103,44 @@ void InspectionCache::Run() {
         extractor = pipeline::CreateExtractor(po);
         matcher = pipeline::CreateMatcher(po);
       }
-      cv::Mat gray0, gray1;
-      if (source->Seek(keyframe)) {
-        while (auto f = source->Next()) {
-          if (f->index == keyframe) gray0 = f->image;
-          if (f->index == frame) {
-            gray1 = f->image;
-            break;
-          }
+      auto to_camera_size = [&](cv::Mat gray) {
+        if (gray.cols != meta_.camera.width || gray.rows != meta_.camera.height)
+          cv::resize(gray, gray, cv::Size(meta_.camera.width, meta_.camera.height));
+        return gray;
+      };
+      const bool forward = keyframe == cached_keyframe && next_index >= 0 && frame >= next_index &&
+                           frame - next_index <= kMaxForwardDecode;
+      if (!forward) {
+        cached_keyframe = -1;
+        next_index = -1;
+        if (source->Seek(keyframe)) next_index = keyframe;
+        std::lock_guard counting(mu_);
+        ++seeks_;
+      }
+      cv::Mat gray1;
+      while (next_index >= 0 && next_index <= frame) {
+        auto f = source->Next();
+        if (!f) {
+          next_index = -1;
+          break;
         }
+        next_index = f->index + 1;
+        if (f->index == keyframe && cached_keyframe != keyframe) {
+          keyframe_features = extractor->Extract(to_camera_size(f->image));
+          cached_keyframe = keyframe;
+        }
+        if (f->index == frame) gray1 = to_camera_size(f->image);
       }
-      if (gray0.empty() || gray1.empty()) throw Error("inspect", "frame " + std::to_string(frame), "could not decode the frame pair");
-      if (gray0.cols != meta_.camera.width || gray0.rows != meta_.camera.height) {
-        cv::resize(gray0, gray0, cv::Size(meta_.camera.width, meta_.camera.height));
-        cv::resize(gray1, gray1, cv::Size(meta_.camera.width, meta_.camera.height));
-      }
+      if (cached_keyframe != keyframe || gray1.empty())
+        throw Error("inspect", "frame " + std::to_string(frame), "could not decode the frame pair");
       result->frame = frame;
       result->keyframe = keyframe;
-      result->pair = vo::InspectPair(meta_.vo, meta_.camera, *extractor, *matcher, gray0, gray1);
+      result->pair = vo::InspectFeatures(meta_.vo, meta_.camera, *matcher, keyframe_features, extractor->Extract(gray1));
       result->compute_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     } catch (const std::exception& e) {
       error = e.what();
+      next_index = cached_keyframe = -1;  // start over with a seek
     }
     lock.lock();
     if (!error.empty()) {

@@ -39,6 +39,9 @@ class InspectionCache {
   std::shared_ptr<const Inspection> Get(int64_t frame);
   std::shared_ptr<const Inspection> Wait(int64_t frame, double timeout_s);
   std::string LastError() const;
+  // Seeks of the worker's video source so far (stepping forward through one
+  // keyframe interval needs one).
+  int64_t Seeks() const;
 
  private:
   void Run();
@@ -51,6 +54,7 @@ class InspectionCache {
   std::map<int64_t, std::shared_ptr<const Inspection>> ready_;
   std::deque<int64_t> order_;
   std::string error_;
+  int64_t seeks_ = 0;
   bool stop_ = false;
   std::thread worker_;
 };
