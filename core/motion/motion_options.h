@@ -74,8 +74,8 @@ struct MotionOptions {
   // kCosine only: floor on the horizontal norm of the unit direction (0, 1].
   double cosine_min_horizontal_norm = 0.5;
   // kCosine only: scale v by the step's image-motion rate relative to the
-  // session's median while translating (RelativeMotion::parallax_rate_px_s,
-  // capped at 1). The cosine alone has no speed, so the slow start and end of
+  // session's walking pace (RelativeMotion::parallax_rate_px_s over
+  // WalkingPaceRate in motion_pipeline.h, capped at 1). The cosine alone has no speed, so the slow start and end of
   // a walk, and a phone swinging round a person turning on the spot, would
   // count as walking; with the gate, v > 0.5 means "moving at more than half
   // the usual walking pace, roughly along the camera's forward axis".
