@@ -50,6 +50,14 @@ Summary Summarise(std::vector<double> v) {
   return s;
 }
 
+// One episode over all `frames` frames.
+dataset::Episode WholeVideoEpisode(int64_t frames) {
+  dataset::Episode ep;
+  ep.id = "ep000";
+  ep.range = {0, frames};
+  return ep;
+}
+
 // A synthetic walk: straight, then alternating turns and stops, VO "ok".
 dataset::Session SyntheticWalk(int64_t frames, double fps) {
   dataset::Session s;
@@ -80,10 +88,7 @@ dataset::Session SyntheticWalk(int64_t frames, double fps) {
     f.world_from_cam = world_from_cam;
     s.frames.push_back(f);
   }
-  dataset::Episode ep;
-  ep.id = "ep000";
-  ep.range = {0, frames};
-  s.episodes.push_back(ep);
+  s.episodes.push_back(WholeVideoEpisode(frames));
   return s;
 }
 
@@ -106,10 +111,7 @@ dataset::Session Replicate(const dataset::Session& base, int64_t frames, double 
     f.world_from_cam = offset * base.frames[j].world_from_cam;
     s.frames.push_back(f);
   }
-  dataset::Episode ep;
-  ep.id = "ep000";
-  ep.range = {0, frames};
-  s.episodes.push_back(ep);
+  s.episodes.push_back(WholeVideoEpisode(frames));
   return s;
 }
 

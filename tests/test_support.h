@@ -8,7 +8,20 @@
 
 #include <gtest/gtest.h>
 
+#include "core/util/error.h"
+
 namespace egonav::testing {
+
+// The message of the egonav::Error that `fn` throws ("" when it throws none).
+template <typename Fn>
+std::string ErrorOf(Fn&& fn) {
+  try {
+    fn();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
 
 // The project root (set by CMake).
 inline std::filesystem::path SourceDir() { return EGONAV_SOURCE_DIR; }

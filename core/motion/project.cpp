@@ -100,11 +100,11 @@ double WalkingPaceRate(const std::vector<geometry::RelativeMotion>& motions, dou
 
 std::vector<double> ApplySpeedGate(const std::vector<double>& v,
                                    const std::vector<geometry::RelativeMotion>& motions) {
-  const double median = WalkingPaceRate(motions);
-  if (!(median > 0)) return v;
+  const double pace = WalkingPaceRate(motions);
+  if (!(pace > 0)) return v;
   std::vector<double> out = v;
   for (size_t k = 0; k < out.size() && k < motions.size(); ++k)
-    if (motions[k].parallax_rate_px_s > 0) out[k] *= std::min(1.0, motions[k].parallax_rate_px_s / median);
+    if (motions[k].parallax_rate_px_s > 0) out[k] *= std::min(1.0, motions[k].parallax_rate_px_s / pace);
   return out;
 }
 

@@ -62,9 +62,6 @@ struct VisualOdometry::Impl {
   std::vector<SkippedFrame> skipped;
   cv::Mat last_skipped_gray;   // the newest skipped frame's image: measured by Finish if the video ends on it
   int64_t frames_since_measured = 0;
-  // Rotation and time of the last measured frame of the open interval (the keyframe at its start).
-  Eigen::Matrix3d last_measured_kf_from_cur = Eigen::Matrix3d::Identity();
-  double last_measured_t_s = 0;
 
   bool any_frame = false;
   Eigen::Isometry3d last_world_from_cam = Eigen::Isometry3d::Identity();
@@ -89,18 +86,21 @@ struct VisualOdometry::Impl {
     world_R_kf = last_world_from_cam.rotation();
     has_keyframe = true;
     interval_high_parallax = false;
-    last_measured_kf_from_cur.setIdentity();
-    last_measured_t_s = t_s;
   }
 
   // Adds the skipped frames before a measured frame whose rotation in the
   // keyframe's frame is `kf_from_cur` to the open interval, their rotations
-  // slerped between the last measured frame's and this one by time.
+  // slerped by time between the last measured frame's and this one. Skipped
+  // frames only ever enter right before a measured one, so the last pending
+  // frame is measured; with none pending it is the keyframe itself.
   void AddSkippedToInterval(const Eigen::Matrix3d& kf_from_cur, double t_s) {
-    const Eigen::Quaterniond qa(last_measured_kf_from_cur), qb(kf_from_cur);
+    const bool after_keyframe = pending.empty();
+    const Eigen::Quaterniond qa(after_keyframe ? Eigen::Matrix3d::Identity() : pending.back().kf_from_cur);
+    const Eigen::Quaterniond qb(kf_from_cur);
+    const double t_a = after_keyframe ? kf_t_s : pending.back().t_s;
     for (const SkippedFrame& s : skipped) {
-      const double span = t_s - last_measured_t_s;
-      const double alpha = span > 0 ? (s.t_s - last_measured_t_s) / span : 1.0;
+      const double span = t_s - t_a;
+      const double alpha = span > 0 ? (s.t_s - t_a) / span : 1.0;
       PendingFrame p;
       p.index = s.index;
       p.t_s = s.t_s;
@@ -110,8 +110,6 @@ struct VisualOdometry::Impl {
       pending.push_back(p);
     }
     skipped.clear();
-    last_measured_kf_from_cur = kf_from_cur;
-    last_measured_t_s = t_s;
   }
 
   // Skipped frames that no measurement brackets (before a failure): failed, never invented.
@@ -224,14 +222,13 @@ struct VisualOdometry::Impl {
     Measure(index, t_s, gray);
   }
 
-  // The video ended on skipped frames: measure the newest so that they are bracketed.
+  // The video ended on skipped frames: measure the newest so that they are
+  // bracketed (Measure adds them to the interval or fails them).
   void MeasureTrailingSkipped() {
     if (skipped.empty()) return;
     const SkippedFrame last = skipped.back();
     skipped.pop_back();
-    cv::Mat gray = std::move(last_skipped_gray);
-    Measure(last.index, last.t_s, gray);
-    if (!skipped.empty()) FailSkipped();  // only when that frame had no keyframe to relate to
+    Measure(last.index, last.t_s, std::move(last_skipped_gray));
   }
 
   void Measure(int64_t index, double t_s, const cv::Mat& gray) {

@@ -12,12 +12,7 @@ namespace {
 using motion::Action;
 
 std::string ErrorOf(const std::filesystem::path& p) {
-  try {
-    ReadActionsCsv(p);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorOf([&] { ReadActionsCsv(p); });
 }
 
 TEST(ActionsCsv, RoundTrip) {

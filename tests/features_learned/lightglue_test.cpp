@@ -182,12 +182,7 @@ TEST(LightGlue, EmptySidesGiveNoMatches) {
 }
 
 std::string ErrorOf(const LightGlueOptions& o) {
-  try {
-    LightGlue lg(o);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorOf([&] { LightGlue lg(o); });
 }
 
 TEST(LightGlueWeights, ReleasedKeyNamesAreRenamed) {

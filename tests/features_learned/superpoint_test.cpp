@@ -172,12 +172,7 @@ TEST(SuperPoint, TinyAndBlankImagesGiveNoKeypoints) {
 }
 
 std::string ErrorOf(const SuperPointOptions& o) {
-  try {
-    SuperPoint sp(o);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorOf([&] { SuperPoint sp(o); });
 }
 
 TEST(SuperPointWeights, BadFilesGiveClearErrors) {

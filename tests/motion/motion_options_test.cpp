@@ -10,12 +10,7 @@ namespace egonav::motion {
 namespace {
 
 std::string ErrorOf(const nlohmann::json& j, const std::string& where = "preset.json") {
-  try {
-    MotionOptionsFromJson(j, where);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorOf([&] { MotionOptionsFromJson(j, where); });
 }
 
 TEST(MotionOptions, DefaultsPassCheckAndHaveNoWarnings) {

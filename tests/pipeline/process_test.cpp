@@ -13,16 +13,8 @@
 namespace egonav::pipeline {
 namespace {
 namespace fs = std::filesystem;
+using testing::ErrorOf;
 using testing::TempDir;
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 ProcessOptions DefaultOptions() {
   ProcessOptions options;

@@ -5,16 +5,8 @@
 
 namespace egonav {
 namespace {
+using testing::ErrorOf;
 using testing::TempDir;
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(JsonIo, SyntaxErrorNamesFileAndOffset) {
   TempDir dir;

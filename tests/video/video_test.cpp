@@ -27,16 +27,7 @@ std::vector<VideoFrame> ReadAll(FrameSource& source) {
   return frames;
 }
 
-// The message of the Error that `fn` throws ("" if none).
-template <typename Fn>
-std::string ErrorOf(Fn fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using egonav::testing::ErrorOf;
 
 TEST(VideoFile, DeliversFramesInOrderWithTimestamps) {
   TempDir tmp;
