@@ -20,6 +20,26 @@ Angular DiscretizeTurn(double w_rad_s, double threshold_rad_s) {
   return Angular::kStraight;
 }
 
+std::vector<Angular> DiscretizeTurns(const std::vector<double>& w_rad_s,
+                                     const std::vector<double>& start_threshold_rad_s, double release_fraction) {
+  std::vector<Angular> out(w_rad_s.size(), Angular::kStraight);
+  Angular turning = Angular::kStraight;
+  double release = 0;
+  for (size_t k = 0; k < w_rad_s.size(); ++k) {
+    const double w = w_rad_s[k];
+    const bool holds = (turning == Angular::kLeft && w > release) || (turning == Angular::kRight && w < -release);
+    const Angular started = DiscretizeTurn(w, start_threshold_rad_s[k]);
+    if (started != Angular::kStraight && started != turning) {
+      turning = started;
+      release = release_fraction * start_threshold_rad_s[k];
+    } else if (!holds && started == Angular::kStraight) {
+      turning = Angular::kStraight;
+    }
+    out[k] = turning;
+  }
+  return out;
+}
+
 std::vector<Action> ModeFilter(const std::vector<Action>& actions, int min_run) {
   struct Run {
     Action action;

@@ -134,6 +134,12 @@ struct MotionOptions {
   double backward_threshold = -0.5;  // v < this -> backward
   double turn_threshold = 0.3;       // |w| > this -> turn, in turn_threshold_unit
   TurnThresholdUnit turn_threshold_unit = TurnThresholdUnit::kRadPerSecond;
+  // Hysteresis, in (0, 1]: a turn that has started lasts until |w| falls
+  // below this fraction of the threshold that started it (turn_threshold or
+  // in_place_turn_threshold_rad_s); 1 = none. The start threshold must clear
+  // gaze wander, but a turn ends where the body's rate has fallen to half of
+  // its turning rate, which is below that threshold for veers.
+  double turn_release_fraction = 1.0;
 
   // Mode filter.
   int min_run_frames = 12;  // action runs shorter than this take the preceding action

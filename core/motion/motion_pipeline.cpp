@@ -77,6 +77,7 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
 
   result.frames.resize(n);
   std::vector<Action> discrete(n);
+  std::vector<double> turn_threshold(n);
   for (size_t k = 0; k < n; ++k) {
     FrameSignals& f = result.frames[k];
     f.v_raw = v_raw[k];
@@ -93,10 +94,15 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
     f.w_valid = p.w_valid[k];
     f.valid = f.v_valid && f.w_valid;
     f.discrete = Discretize(v_f[k], w_f[k], options, fps);
-    if (options.yaw_source == YawSource::kPath && options.in_place_turn_threshold_rad_s > 0 &&
-        f.discrete.linear == Linear::kStop)
-      f.discrete.angular = DiscretizeTurn(w_f[k], options.in_place_turn_threshold_rad_s);
-    discrete[k] = f.discrete;
+    turn_threshold[k] = options.yaw_source == YawSource::kPath && options.in_place_turn_threshold_rad_s > 0 &&
+                                f.discrete.linear == Linear::kStop
+                            ? options.in_place_turn_threshold_rad_s
+                            : options.TurnThresholdRadPerSecond(fps);
+  }
+  const std::vector<Angular> turns = DiscretizeTurns(w_f, turn_threshold, options.turn_release_fraction);
+  for (size_t k = 0; k < n; ++k) {
+    result.frames[k].discrete.angular = turns[k];
+    discrete[k] = result.frames[k].discrete;
   }
   std::vector<Action> labels = ModeFilter(discrete, options.min_run_frames);
   for (size_t k = 0; k < n; ++k) result.frames[k].action = labels[k];

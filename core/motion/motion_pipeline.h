@@ -119,6 +119,12 @@ std::vector<double> RtsSmoother(const std::vector<double>& z, double q, double r
 Action Discretize(double v, double w_rad_s, const MotionOptions& options, double fps);
 // Angular part alone: left if w > threshold, right if w < -threshold (rad/s).
 Angular DiscretizeTurn(double w_rad_s, double threshold_rad_s);
+// Turns with hysteresis over a sequence: frame k starts a turn when
+// |w_k| > start_threshold_rad_s[k]; a turn continues while |w| stays above
+// release_fraction times the threshold that started it and w keeps its sign
+// (release_fraction 1 = DiscretizeTurn per frame).
+std::vector<Angular> DiscretizeTurns(const std::vector<double>& w_rad_s,
+                                     const std::vector<double>& start_threshold_rad_s, double release_fraction);
 // Runs shorter than min_run take the action of the preceding run; leading
 // short runs take the action of the first run that is at least min_run long
 // (if none is, the longest run's).

@@ -31,6 +31,28 @@ TEST(Discretize, PerFrameTurnThresholdScalesWithFps) {
   EXPECT_EQ(Discretize(0, 0.15, o, 30).angular, Angular::kLeft);
 }
 
+TEST(DiscretizeTurns, HysteresisHoldsATurnUntilTheReleaseLevel) {
+  const Angular kS = Angular::kStraight, kL = Angular::kLeft, kR = Angular::kRight;
+  const std::vector<double> w = {0.1, 0.35, 0.25, 0.23, 0.2, 0.25, -0.31, -0.2, 0.0};
+  const std::vector<double> start(w.size(), 0.3);
+  // Release at 0.75 x 0.3 = 0.225: 0.25 and 0.23 hold the left turn, 0.2 ends it,
+  // 0.25 does not restart it; -0.31 starts a right turn that -0.2 ends.
+  EXPECT_EQ(DiscretizeTurns(w, start, 0.75), (std::vector<Angular>{kS, kL, kL, kL, kS, kS, kR, kS, kS}));
+  // Fraction 1 is the per-frame rule.
+  std::vector<Angular> per_frame;
+  for (double x : w) per_frame.push_back(DiscretizeTurn(x, 0.3));
+  EXPECT_EQ(DiscretizeTurns(w, start, 1.0), per_frame);
+}
+
+TEST(DiscretizeTurns, ReleaseFollowsTheThresholdThatStartedTheTurn) {
+  // A turn started on the spot (threshold 0.4, release 0.2) continues into
+  // frames whose own start threshold is 0.3 while |w| stays above 0.2.
+  const std::vector<double> w = {0.45, 0.28, 0.21, 0.19};
+  const std::vector<double> start = {0.4, 0.3, 0.3, 0.3};
+  EXPECT_EQ(DiscretizeTurns(w, start, 0.5),
+            (std::vector<Angular>{Angular::kLeft, Angular::kLeft, Angular::kLeft, Angular::kStraight}));
+}
+
 std::vector<Action> Runs(std::initializer_list<std::pair<Action, int>> runs) {
   std::vector<Action> out;
   for (auto [a, n] : runs) out.insert(out.end(), static_cast<size_t>(n), a);

@@ -140,6 +140,17 @@ class ParametersPanel : public Panel {
     track(ImGui::SliderScalar("forward thr", ImGuiDataType_Double, &o.forward_threshold, &kZero, &kOne, "%.3f"), "forward threshold");
     track(ImGui::SliderScalar("backward thr", ImGuiDataType_Double, &o.backward_threshold, &kMinusOne, &kZero, "%.3f"), "backward threshold");
     track(ImGui::SliderScalar("turn thr", ImGuiDataType_Double, &o.turn_threshold, &kZero, &kTwo, "%.3f"), "turn threshold");
+    track(ImGui::SliderScalar("in-place turn thr", ImGuiDataType_Double, &o.in_place_turn_threshold_rad_s, &kZero, &kTwo,
+                              "%.3f rad/s"), "in-place turn threshold");
+    track(ImGui::SliderScalar("turn release", ImGuiDataType_Double, &o.turn_release_fraction, &kReleaseMin, &kOne,
+                              "%.2f x thr"), "turn release");
+    double v_clip[2] = {o.v_clip_min, o.v_clip_max}, w_clip[2] = {o.w_clip_min_rad_s, o.w_clip_max_rad_s};
+    track(ImGui::DragScalarN("v clip", ImGuiDataType_Double, v_clip, 2, 0.01f, nullptr, nullptr, "%.2f"), "v clip");
+    track(ImGui::DragScalarN("w clip", ImGuiDataType_Double, w_clip, 2, 0.01f, nullptr, nullptr, "%.2f rad/s"), "w clip");
+    o.v_clip_min = v_clip[0];
+    o.v_clip_max = v_clip[1];
+    o.w_clip_min_rad_s = w_clip[0];
+    o.w_clip_max_rad_s = w_clip[1];
     track(ImGui::SliderInt("median window", &o.median_window_frames, 1, 31), "median window");
     if (o.median_window_frames % 2 == 0) o.median_window_frames += 1;
     track(ImGui::SliderInt("min run", &o.min_run_frames, 1, 120), "min run");
@@ -178,7 +189,7 @@ class ParametersPanel : public Panel {
   }
 
  private:
-  static constexpr double kZero = 0, kOne = 1, kTwo = 2, kTen = 10, kMinusOne = -1, kQMin = 1e-4;
+  static constexpr double kZero = 0, kOne = 1, kTwo = 2, kTen = 10, kMinusOne = -1, kQMin = 1e-4, kReleaseMin = 0.05;
   std::string preset_path_ = "preset.json";
 };
 
