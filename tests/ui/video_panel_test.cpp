@@ -1,5 +1,8 @@
 // The video panel's overlays on a real decoded video (keypoints computed by
 // the real InspectionCache) and the thumbnail strip's decoded frames.
+#include <chrono>
+#include <thread>
+
 #include "tests/test_support.h"
 #include "tests/ui/panel_harness.h"
 #include "tests/ui/session_fixture.h"
@@ -176,6 +179,26 @@ TEST(InspectionCache, SteppingForwardGivesWhatASeekGives) {
   }
   EXPECT_EQ(last->pair.inlier, reference->pair.inlier);
   EXPECT_GT(last->pair.matches.size(), 20u);
+}
+
+// While playing, a missing frame queues the frame playback will have reached
+// when the work is done, so overlays appear on later frames instead of the
+// worker always finishing a frame the display has already left.
+TEST(InspectionCache, PlaybackQueuesAFrameAhead) {
+  VideoFixture f;
+  InspectionCache cache(f.state.doc->session);
+  ASSERT_TRUE(cache.Wait(10, 30.0)) << cache.LastError();  // learns the compute time
+  EXPECT_FALSE(cache.Get(20, 60.0));
+  std::vector<int64_t> ready;
+  for (int i = 0; i < 600 && ready.size() < 2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ready = cache.ReadyFrames();
+  }
+  ASSERT_EQ(ready.size(), 2u) << cache.LastError();
+  EXPECT_GT(ready[1], 21);       // at least one frame of lead past the next one
+  EXPECT_LE(ready[1], 20 + 61);  // at most the lead cap
+  // Once it is there, playback reaching it gets it without queuing more work.
+  EXPECT_TRUE(cache.Get(ready[1], 60.0));
 }
 
 }  // namespace

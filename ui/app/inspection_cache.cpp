@@ -1,6 +1,7 @@
 #include "ui/app/inspection_cache.h"
 
 #include <chrono>
+#include <cmath>
 
 #include <opencv2/imgproc.hpp>
 
@@ -35,12 +36,21 @@ InspectionCache::~InspectionCache() {
   worker_.join();
 }
 
-std::shared_ptr<const Inspection> InspectionCache::Get(int64_t frame) {
+std::shared_ptr<const Inspection> InspectionCache::Get(int64_t frame, double playback_frames_per_s) {
   std::lock_guard lock(mu_);
   auto it = ready_.find(frame);
   if (it != ready_.end()) return it->second;
-  if (wanted_ != frame) {
-    wanted_ = frame;
+  int64_t target = frame;
+  if (playback_frames_per_s > 0) {
+    if (working_ > frame) return nullptr;  // playback will reach it
+    constexpr int64_t kMaxLead = 60;
+    const double lead = std::ceil(recent_compute_ms_ * 1e-3 * playback_frames_per_s) + 1;
+    target = frame + std::min<int64_t>(kMaxLead, static_cast<int64_t>(lead));
+    for (int64_t k = frame + 1; k <= target; ++k)
+      if (ready_.count(k)) return nullptr;  // already computed ahead
+  }
+  if (wanted_ != target) {
+    wanted_ = target;
     wake_.notify_one();
   }
   return nullptr;
@@ -61,6 +71,11 @@ std::shared_ptr<const Inspection> InspectionCache::Wait(int64_t frame, double ti
 int64_t InspectionCache::Seeks() const {
   std::lock_guard lock(mu_);
   return seeks_;
+}
+
+std::vector<int64_t> InspectionCache::ReadyFrames() const {
+  std::lock_guard lock(mu_);
+  return {order_.begin(), order_.end()};
 }
 
 std::string InspectionCache::LastError() const {
@@ -84,6 +99,7 @@ void InspectionCache::Run() {
     wake_.wait(lock, [&] { return stop_ || (wanted_ >= 0 && !ready_.count(wanted_)); });
     if (stop_) break;
     const int64_t frame = wanted_;
+    working_ = frame;
     lock.unlock();
     std::string error;
     auto result = std::make_shared<Inspection>();
@@ -143,11 +159,13 @@ void InspectionCache::Run() {
       next_index = cached_keyframe = -1;  // start over with a seek
     }
     lock.lock();
+    working_ = -1;
     if (!error.empty()) {
       error_ = error;
       wanted_ = -1;  // do not retry the same failure in a loop
     } else {
       error_.clear();
+      recent_compute_ms_ = recent_compute_ms_ > 0 ? 0.7 * recent_compute_ms_ + 0.3 * result->compute_ms : result->compute_ms;
       ready_[frame] = result;
       order_.push_back(frame);
       while (order_.size() > capacity_) {

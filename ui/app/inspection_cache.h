@@ -15,6 +15,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "core/dataset/session.h"
 #include "core/vo/visual_odometry.h"
@@ -36,9 +37,15 @@ class InspectionCache {
   InspectionCache& operator=(const InspectionCache&) = delete;
 
   // The inspection of `frame` if ready; otherwise null and it is queued (latest request first).
-  std::shared_ptr<const Inspection> Get(int64_t frame);
+  // While playing at `playback_frames_per_s` (> 0), a missing frame queues
+  // the frame playback will have reached when the inspection is done (from
+  // the recent compute times), unless the worker is on such a frame already:
+  // chasing the displayed frame would never catch up.
+  std::shared_ptr<const Inspection> Get(int64_t frame, double playback_frames_per_s = 0);
   std::shared_ptr<const Inspection> Wait(int64_t frame, double timeout_s);
   std::string LastError() const;
+  // Frames whose inspections are kept, oldest first.
+  std::vector<int64_t> ReadyFrames() const;
   // Seeks of the worker's video source so far (stepping forward through one
   // keyframe interval needs one).
   int64_t Seeks() const;
@@ -51,6 +58,8 @@ class InspectionCache {
   mutable std::mutex mu_;
   std::condition_variable wake_, done_;
   int64_t wanted_ = -1;
+  int64_t working_ = -1;           // frame being computed, -1 when idle
+  double recent_compute_ms_ = 0;   // moving average of Inspection::compute_ms
   std::map<int64_t, std::shared_ptr<const Inspection>> ready_;
   std::deque<int64_t> order_;
   std::string error_;
