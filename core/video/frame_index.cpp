@@ -16,8 +16,8 @@ double FrameIndex::Record(int64_t index, double raw_ms, bool* mismatch) {
   auto size = static_cast<int64_t>(entries_.size());
   if (index < size) {
     const Entry& e = entries_[static_cast<size_t>(index)];
-    // A drained frame reports 0 (or a repeated time): it identifies nothing,
-    // so it cannot disagree.
+    // A frame without timestamp reports 0 (or a repeated time): it
+    // identifies nothing, so it cannot disagree.
     const bool identifies = index == 0 || raw_ms > entries_[static_cast<size_t>(index - 1)].raw_ms;
     if (mismatch) *mismatch = identifies && std::abs(e.raw_ms - raw_ms) > kSameMs;
     return e.t_s;
@@ -40,11 +40,6 @@ double FrameIndex::Record(int64_t index, double raw_ms, bool* mismatch) {
   e.t_s = t;
   entries_.push_back(e);
   return t;
-}
-
-bool FrameIndex::WouldExtrapolate(double raw_ms) const {
-  std::lock_guard lock(mutex_);
-  return !entries_.empty() && !(raw_ms / 1000.0 > entries_.back().t_s);
 }
 
 bool FrameIndex::Fill(const PacketIndex& packets) {

@@ -2,18 +2,16 @@
 // shared between a VideoFileSource, its packet-index thread and a background
 // IndexFrames() call. Not part of the public API.
 //
-// Each entry keeps the raw CAP_PROP_POS_MSEC that OpenCV reported for the
-// frame (what a frame decoded after a seek is recognised by) and the delivered
-// timestamp t_s. The index is filled in one go from the demuxed packets
-// (Fill: every frame's exact presentation time and the keyframes, no decoding)
-// and, where that is not possible or not done yet, grown as frames are decoded
-// (Record). Grown by decoding, a frame whose raw time does not increase
-// (OpenCV 4.6 reports 0 for frames drained from the decoder at the end)
-// continues at the last frame interval; the caller waits for the packets
-// before recording such a frame, so that it gets its true time whenever the
-// packets give one. Entries are appended strictly in frame order, so whoever
-// appends frame k computes the same t_s; that is what makes timestamps after
-// a seek equal to those of a sequential read.
+// Each entry keeps the raw time the decoder reported for the frame
+// (AvDecoder::FrameMs, what a frame decoded after a seek is recognised by) and
+// the delivered timestamp t_s. The index is filled in one go from the demuxed
+// packets (Fill: every frame's exact presentation time and the keyframes, no
+// decoding) and, where that is not possible or not done yet, grown as frames
+// are decoded (Record). Grown by decoding, a frame whose raw time does not
+// increase (a frame without timestamp reports 0) continues at the last frame
+// interval. Entries are appended strictly in frame order, so whoever appends
+// frame k computes the same t_s; that is what makes timestamps after a seek
+// equal to those of a sequential read.
 #pragma once
 
 #include <cstdint>
@@ -27,12 +25,12 @@ struct PacketIndex;
 
 class FrameIndex {
  public:
-  // `nominal_fps`: container rate, for the interval of drained frames when no
-  // interval has been seen yet.
+  // `nominal_fps`: container rate, for the interval of frames without
+  // timestamp when no interval has been seen yet.
   explicit FrameIndex(double nominal_fps) : nominal_fps_(nominal_fps > 0 ? nominal_fps : 30.0) {}
 
   struct Entry {
-    double raw_ms = 0;  // CAP_PROP_POS_MSEC as reported (from packets: as it will be reported)
+    double raw_ms = 0;  // decoder's time as reported (from packets: as it will be reported)
     double t_s = 0;     // delivered timestamp
     bool matchable = false;  // raw_ms increases over all earlier frames: identifies the frame
   };
@@ -43,9 +41,6 @@ class FrameIndex {
   // entry) and differs from the stored raw time (the caller is not where it
   // thinks it is). `index` must be <= Size().
   double Record(int64_t index, double raw_ms, bool* mismatch = nullptr);
-  // Whether appending a frame reported at `raw_ms` now would have to
-  // extrapolate its time (the raw time does not increase).
-  bool WouldExtrapolate(double raw_ms) const;
 
   // Replaces the index by the demuxed packets' one. False (index unchanged)
   // when the frames decoded so far disagree with the packets: the packets'

@@ -8,8 +8,9 @@
 //
 // Random access (a GUI timeline): Seek(i) then Next() gives exactly the frame
 // and timestamp a sequential read gives as frame i. On a video file a seek
-// jumps to the keyframe before the target and decodes forward (grabbing only:
-// frames before the target are not converted), which needs every frame's
+// jumps to the keyframe at or before the target and decodes forward (frames
+// before the target are not converted, their non-reference frames not even
+// decoded), which needs every frame's
 // timestamp and the keyframes: a thread started at open learns them by
 // demuxing the file's packets, without decoding (about 0.3 s for 10 minutes of
 // 1080p60 from the page cache). A seek far past what is known waits for it;
@@ -17,7 +18,7 @@
 // timestamps, decodes everything once).
 //
 //   auto source = OpenFrameSource("walk.mp4");
-//   source->Seek(12345); auto frame = source->Next();   // decodes at most ~1 GOP + 16 frames
+//   source->Seek(12345); auto frame = source->Next();   // decodes at most one GOP
 #pragma once
 
 #include <cstdint>
@@ -35,9 +36,9 @@ namespace egonav::video {
 struct VideoFrame {
   int64_t index = 0;  // 0-based frame index in the source
   // Presentation timestamp in seconds (from the container; VFR-safe), for
-  // every frame including the last few that OpenCV 4.6 drains from the decoder
-  // without one (they get theirs from the packets; only where the packets have
-  // no usable timestamps do they continue at the last frame interval).
+  // every frame including the last few drained from the decoder at the end
+  // (only frames without a timestamp of their own continue at the last frame
+  // interval).
   double t_s = 0;
   cv::Mat image;      // BGR 8-bit (or gray if requested), rotation applied, resized if requested
 };

@@ -18,9 +18,10 @@
 namespace egonav::video::detail {
 
 struct PacketIndex {
-  // Per frame in presentation order, in milliseconds, computed exactly as
-  // OpenCV 4.6 computes CAP_PROP_POS_MSEC, (pts - stream start) x time base x
-  // 1000, so that a decoded frame is recognised by comparing the two.
+  // Per frame in presentation order, in milliseconds from the stream start
+  // (StreamTimeMs of the pts), computed exactly as AvDecoder computes a
+  // decoded frame's time, so that a decoded frame is recognised by comparing
+  // the two.
   std::vector<double> pts_ms;
   // Frame numbers (presentation order, ascending) of keyframe packets:
   // decoding can start there.

@@ -5,13 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <thread>
 
-#include <opencv2/videoio.hpp>
-
 #include "core/util/error.h"
+#include "core/video/av_decoder.h"
 #include "core/video/frame_convert.h"
 #include "core/video/frame_index.h"
 #include "core/video/packet_index.h"
@@ -19,36 +19,22 @@
 namespace egonav::video::detail {
 namespace {
 
-std::string FourCcString(double fourcc) {
-  auto v = static_cast<uint32_t>(fourcc);
-  std::string s;
-  for (int i = 0; i < 4; ++i) {
-    char c = static_cast<char>((v >> (8 * i)) & 0xff);
-    if (c >= 32 && c < 127) s += c;
-  }
-  return s.empty() ? "unknown" : s;
-}
-
 // Fewer decoded frames than this fraction of the container's count means the
 // file was cut short (containers round their count; a few frames of slack).
 constexpr double kTruncatedFraction = 0.95;
 
-// Seek attempts (each one decodes from a keyframe) before falling back to
-// decoding from the start.
+// Seek attempts (each one decodes a frame) before falling back to decoding
+// from the start.
 constexpr int kSeekAttempts = 6;
 
-// OpenCV 4.6's set(POS_FRAMES, n) seeks to the keyframe before frame
-// n - kOpenCvSeekMargin (cap_ffmpeg_impl.hpp, seek()).
-constexpr int64_t kOpenCvSeekMargin = 16;
-
-// Random access on top of OpenCV 4.6's FFmpeg backend. `set(POS_FRAMES, n)`
-// jumps to the keyframe before frame n-16 (counting frames as time x fps) and
-// decodes forward to its estimate of n-1 (without colour conversion); the frame
-// grabbed next is then recognised by its raw timestamp in the FrameIndex, which
-// makes the result exact also for variable frame rate, where OpenCV's count is
-// only an estimate. A thread started at open fills the FrameIndex from the
-// demuxed packets (every frame's timestamp and the keyframes, no decoding), so
-// that a seek anywhere needs no decoding of what lies before its keyframe.
+// Random access on an AvDecoder. Seek(i) seeks the demuxer to the keyframe at
+// or before frame i and decodes forward, colour-converting frame i only; the
+// frames met on the way are recognised by their timestamps in the
+// FrameIndex, which makes the result exact also for variable frame rate. A
+// thread started at open fills the FrameIndex from the demuxed packets (every
+// frame's timestamp and the keyframes, no decoding), so that a seek anywhere
+// needs no decoding of what lies before its keyframe, and the non-reference
+// frames before the target need no decoding at all.
 class VideoFileSource : public FrameSource {
  public:
   VideoFileSource(std::filesystem::path path, const VideoReadOptions& options)
@@ -56,11 +42,11 @@ class VideoFileSource : public FrameSource {
     Open();
     info_.path = path_.string();
     info_.is_image_folder = false;
-    info_.nominal_fps = capture_.get(cv::CAP_PROP_FPS);
-    double count = capture_.get(cv::CAP_PROP_FRAME_COUNT);
-    info_.frame_count_hint = count > 0 ? static_cast<int64_t>(std::llround(count)) : -1;
+    info_.nominal_fps = decoder_->NominalFps();
+    info_.frame_count_hint = decoder_->FrameCountHint();
+    rotation_deg_ = ClockwiseRotationForMeta(decoder_->DisplayRotationDeg());
     info_.rotation_deg = rotation_deg_;
-    info_.codec = FourCcString(capture_.get(cv::CAP_PROP_FOURCC));
+    info_.codec = decoder_->Codec();
     index_ = std::make_unique<FrameIndex>(info_.nominal_fps);
     delivered_ = DeliveredSize(raw_size_.width, raw_size_.height, rotation_deg_, options_.resize_width_px);
     // Decode the first frame now so that "opens but holds no frame" is an
@@ -109,12 +95,15 @@ class VideoFileSource : public FrameSource {
     at_end_ = false;
     // Demuxing is far faster than decoding up to an unindexed target.
     if (index >= index_->Size() && index - next_index_ > WalkLimit()) WaitForPackets({});
+    // Packets sent from here on skip what no frame from the target on needs.
+    const std::optional<double> target_ms = KnownTime(index);
+    decoder_->SkipNonReferenceBefore(target_ms.value_or(-std::numeric_limits<double>::infinity()));
     PositionBefore(index);
     VideoFrame frame;
-    bool on_track = DecodeUpTo(index, &frame, true);
+    bool on_track = (!target_ms || SkipTo(index, *target_ms)) && DecodeUpTo(index, &frame, true);
     if (!on_track) {
-      // The frames met on the way disagree with the index: decode from frame 0
-      // (slow, but exact).
+      // The frames met on the way disagree with the index, or the stream
+      // ended before the target: decode from frame 0 (slow, but exact).
       Reopen();
       on_track = DecodeUpTo(index, &frame, false);
     }
@@ -131,15 +120,14 @@ class VideoFileSource : public FrameSource {
       progress.Update("index frames", frames, frames);
       return frames;
     }
-    // No usable packet timestamps: learn them by decoding.
-    // Its own decoder, so that the caller's thread can go on reading.
-    cv::VideoCapture capture(path_.string(), cv::CAP_FFMPEG);
-    if (!capture.isOpened()) throw Error("video", path_.string(), "cannot be reopened to index its frames");
+    // No usable packet timestamps: learn them by decoding (no colour
+    // conversion), with a decoder of its own so that the caller's thread can
+    // go on reading.
+    AvDecoder decoder(path_);
     int64_t total = info_.frame_count_hint;
     int64_t frames = 0;
-    // grab() decodes but skips the conversion to BGR.
-    while (capture.grab()) {
-      index_->Record(frames, capture.get(cv::CAP_PROP_POS_MSEC));
+    while (decoder.Decode()) {
+      index_->Record(frames, decoder.FrameMs());
       if (++frames % 64 == 0) progress.Update("index frames", frames, total);
     }
     index_->MarkComplete(frames);
@@ -150,18 +138,12 @@ class VideoFileSource : public FrameSource {
   std::string EndWarning() const override { return warning_; }
 
  private:
-  // Opens (or reopens) the capture at frame 0.
+  // Opens (or reopens) the decoder at frame 0.
   void Open() {
-    capture_.release();
-    capture_.open(path_.string(), cv::CAP_FFMPEG);
-    if (!capture_.isOpened())
-      throw Error("video", path_.string(), "is not a video FFmpeg can decode (corrupt or unsupported format)");
-    capture_.set(cv::CAP_PROP_ORIENTATION_AUTO, 0);
-    rotation_deg_ = ClockwiseRotationForMeta(capture_.get(cv::CAP_PROP_ORIENTATION_META));
-    raw_size_ = {static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_WIDTH)),
-                 static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_HEIGHT))};
+    decoder_ = std::make_unique<AvDecoder>(path_);
+    raw_size_ = {decoder_->Width(), decoder_->Height()};
     next_index_ = 0;
-    held_grab_ = false;
+    held_ = false;
   }
 
   void Reopen() {
@@ -172,28 +154,32 @@ class VideoFileSource : public FrameSource {
   // Decodes frame next_index_ (converted to the delivered image if
   // `retrieve`), records it in the index and advances.
   bool Step(bool retrieve, VideoFrame* frame, bool* mismatch) {
-    if (!held_grab_ && !GrabNext()) return false;
-    held_grab_ = false;
-    if (retrieve) {
-      if (!capture_.retrieve(raw_) || raw_.empty()) return false;
-      if (raw_.cols != raw_size_.width || raw_.rows != raw_size_.height) {
-        raw_size_ = raw_.size();
-        delivered_ = DeliveredSize(raw_size_.width, raw_size_.height, rotation_deg_, options_.resize_width_px);
-      }
-      frame->image = ConvertFrame(raw_, rotation_deg_, delivered_, options_);
-    }
-    const double raw_ms = capture_.get(cv::CAP_PROP_POS_MSEC);
-    // A frame drained from the decoder at the end reports no time of its own:
-    // the packets give its true one (and make it the same in every read).
-    if (next_index_ >= index_->Size() && index_->WouldExtrapolate(raw_ms)) WaitForPackets({});
-    frame->t_s = index_->Record(next_index_, raw_ms, mismatch);
+    if (!held_ && !decoder_->Decode()) return false;
+    held_ = false;
+    if (retrieve) frame->image = DeliveredImage();
+    frame->t_s = index_->Record(next_index_, decoder_->FrameMs(), mismatch);
     frame->index = next_index_++;
     max_decoded_ = std::max(max_decoded_, next_index_);
     return true;
   }
 
+  // The decoder's current frame, colour-converted, resized and rotated.
+  cv::Mat DeliveredImage() {
+    decoder_->ConvertToBgr(raw_);
+    if (raw_.size() != raw_size_) {
+      raw_size_ = raw_.size();
+      delivered_ = DeliveredSize(raw_size_.width, raw_size_.height, rotation_deg_, options_.resize_width_px);
+    }
+    if (rotation_deg_ != 0 || delivered_ != raw_size_ || options_.grayscale)
+      return ConvertFrame(raw_, rotation_deg_, delivered_, options_);
+    // Delivered as converted: hand the buffer out (the next frame gets a new one) rather than copy it.
+    cv::Mat image = raw_;
+    raw_.release();
+    return image;
+  }
+
   // Decodes forward from next_index_ to frame `target` (converted, into
-  // *frame). False only when `check` is set and a frame's raw timestamp
+  // *frame). False only when `check` is set and a frame's timestamp
   // disagrees with the index; the end of the stream sets at_end_.
   bool DecodeUpTo(int64_t target, VideoFrame* frame, bool check) {
     bool mismatch = false;
@@ -208,26 +194,37 @@ class VideoFileSource : public FrameSource {
     return true;
   }
 
-  // OpenCV 4.6 refuses to grab once its own frame counter passes the
-  // container's frame count. After a seek in a variable-frame-rate file that
-  // counter (time x fps) can run ahead of the true frame number and end the
-  // stream early; decoding again from the start gives an exact counter.
-  bool GrabNext() {
-    if (capture_.grab()) return true;
-    if (capture_.get(cv::CAP_PROP_POS_FRAMES) <= static_cast<double>(next_index_)) return false;
-    int64_t target = next_index_;
-    Reopen();
-    for (; next_index_ < target; ++next_index_)
-      if (!capture_.grab()) return false;
-    return capture_.grab();
+  // The timestamp of frame `index` where the packets gave every frame's.
+  std::optional<double> KnownTime(int64_t index) const {
+    if (!index_->HasPackets()) return std::nullopt;
+    std::optional<FrameIndex::Entry> entry = index_->At(index);
+    return entry ? std::optional<double>(entry->raw_ms) : std::nullopt;
+  }
+
+  // Decodes, without conversion or recording (the packets indexed these
+  // frames), until the decoder holds frame `target` (held_), recognised by
+  // its time `target_ms`. False when the stream ends first or a later frame
+  // comes out instead. Both sides compute times with one formula from the
+  // same integers, so they compare exactly.
+  bool SkipTo(int64_t target, double target_ms) {
+    for (;;) {
+      if (!held_ && !decoder_->Decode()) return false;
+      held_ = false;
+      const double ms = decoder_->FrameMs();
+      if (ms < target_ms) continue;
+      if (ms != target_ms) return false;
+      next_index_ = target;
+      held_ = true;
+      return true;
+    }
   }
 
   // Without known keyframes: how far ahead decoding forward beats a seek.
   int64_t WalkLimit() const { return std::max<int64_t>(16, std::llround(0.75 * info_.nominal_fps)); }
 
-  // Leaves the capture at a frame <= target (next_index_), as close as cheaply
-  // possible: decoding forward (grab only) when that decodes no more frames
-  // than a seek would, otherwise a keyframe seek to the last indexed frame <= target.
+  // Leaves the decoder at a frame <= target (next_index_), as close as
+  // cheaply possible: decoding forward when that decodes no more frames than
+  // a seek would, otherwise a keyframe seek for the last indexed frame <= target.
   void PositionBefore(int64_t target) {
     int64_t anchor = std::min(target, index_->Size() - 1);
     if (anchor >= next_index_ && DecodingForwardIsCheaper(anchor)) return;
@@ -235,13 +232,10 @@ class VideoFileSource : public FrameSource {
   }
 
   bool DecodingForwardIsCheaper(int64_t target) const {
-    const int64_t forward = target - next_index_;
     std::optional<int64_t> key = index_->KeyframeAtOrBefore(target);
-    if (!key) return forward <= WalkLimit();
-    if (*key <= next_index_) return true;  // same GOP, ahead: a seek would decode from its keyframe or earlier
-    // OpenCV's seek lands on the keyframe before target - kOpenCvSeekMargin.
-    const int64_t landing = index_->KeyframeAtOrBefore(std::max<int64_t>(0, target - kOpenCvSeekMargin)).value_or(0);
-    return forward <= target - landing;
+    if (!key) return target - next_index_ <= WalkLimit();
+    // A seek decodes from the target's keyframe: ahead within its GOP, decoding on decodes less.
+    return *key <= next_index_;
   }
 
   // Runs on packet_thread_: fills the index from the demuxed packets.
@@ -271,47 +265,28 @@ class VideoFileSource : public FrameSource {
     return packets_filled_;
   }
 
-  // Keyframe seek landing on an indexed frame in (target - one GOP, target].
-  // False when the landing cannot be identified (non-seekable stream, odd timestamps).
+  // Seeks so that the decoder holds an identified frame <= target (held_):
+  // the target's keyframe where the keyframes are known, otherwise the
+  // keyframe the demuxer finds before the target's time (its index may be
+  // by decode time, so with B-frames that can be after the target: then aim
+  // earlier). False when no landing can be identified (a demuxer that cannot
+  // seek, frames without timestamps).
   bool SeekAtOrBefore(int64_t target) {
-    double fps = info_.nominal_fps;
-    if (!(fps > 0)) return false;
-    // Frames drained at the end have no timestamp of their own: aim at the
-    // last frame before them that can be recognised.
-    int64_t aim = target;
+    int64_t aim = index_->KeyframeAtOrBefore(target).value_or(target);
+    // Frames without a timestamp of their own cannot be aimed at.
     while (aim > 0 && !index_->At(aim).value_or(FrameIndex::Entry{}).matchable) --aim;
-    std::optional<FrameIndex::Entry> entry = index_->At(aim), first = index_->At(0);
-    int64_t n = aim;
-    if (aim > 0 && entry && first)  // OpenCV's own frame number of `aim`
-      n = std::min<int64_t>(aim, std::llround(fps * entry->raw_ms / 1000.0) - std::llround(fps * first->raw_ms / 1000.0));
     int64_t step = 16;
-    for (int attempt = 0; attempt < kSeekAttempts; ++attempt, step *= 2) {
-      if (n <= 0) {
-        capture_.set(cv::CAP_PROP_POS_FRAMES, 0);
-        next_index_ = 0;
-        held_grab_ = false;
-        return true;
-      }
-      held_grab_ = false;
-      capture_.set(cv::CAP_PROP_POS_FRAMES, static_cast<double>(n));
-      if (!capture_.grab()) {
-        n -= step;
-        continue;
-      }
-      // OpenCV grabbed frames up to its frame n-1 inside set(); this one is
-      // the first whose timestamp it reports.
-      std::optional<int64_t> landed = index_->FindByRawMs(capture_.get(cv::CAP_PROP_POS_MSEC), 1);
+    for (int attempt = 0; attempt < kSeekAttempts; ++attempt, aim = std::max<int64_t>(0, aim - step), step *= 2) {
+      held_ = false;
+      std::optional<FrameIndex::Entry> entry = index_->At(aim);
+      if (!entry || !decoder_->SeekBackward(entry->raw_ms) || !decoder_->Decode()) return false;
+      std::optional<int64_t> landed = index_->FindByRawMs(decoder_->FrameMs(), 0);
       if (landed && *landed <= target) {
         next_index_ = *landed;
-        held_grab_ = true;
+        held_ = true;
         return true;
       }
-      int64_t next_n = n - step;
-      if (landed) {  // overshot: OpenCV's count runs `ahead` frames before the truth here
-        int64_t ahead = static_cast<int64_t>(std::llround(capture_.get(cv::CAP_PROP_POS_FRAMES))) - 1 - *landed;
-        next_n = std::min(next_n, target + ahead);
-      }
-      n = next_n;
+      if (aim == 0) return false;
     }
     return false;
   }
@@ -327,16 +302,16 @@ class VideoFileSource : public FrameSource {
 
   const std::filesystem::path path_;
   const VideoReadOptions options_;
-  cv::VideoCapture capture_;
+  std::unique_ptr<AvDecoder> decoder_;
   VideoInfo info_;  // fixed after construction (IndexFrames reads it from another thread)
   std::unique_ptr<FrameIndex> index_;
   int rotation_deg_ = 0;
   cv::Size raw_size_, delivered_;
-  cv::Mat raw_;
+  cv::Mat raw_;  // colour-converted frame before resizing and rotation
   VideoFrame pending_;
   bool has_pending_ = false;
-  int64_t next_index_ = 0;  // true frame number of the next frame the capture gives
-  bool held_grab_ = false;  // the capture has grabbed frame next_index_ already (after a seek)
+  int64_t next_index_ = 0;  // true frame number of the next frame the decoder gives
+  bool held_ = false;       // the decoder holds frame next_index_ already (decoded, not yet used)
   bool at_end_ = false;
   int64_t max_decoded_ = 0;
   std::string warning_;

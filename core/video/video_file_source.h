@@ -1,4 +1,5 @@
-// Internal: FrameSource over a video file decoded by FFmpeg through OpenCV.
+// Internal: FrameSource over a video file decoded by FFmpeg (libavformat +
+// libavcodec + libswscale, see av_decoder.h).
 #pragma once
 
 #include <filesystem>
@@ -12,10 +13,10 @@ namespace egonav::video::detail {
 std::unique_ptr<FrameSource> OpenVideoFile(const std::filesystem::path& path,
                                            const VideoReadOptions& options);
 
-// Clockwise rotation (0/90/180/270) that FFmpeg's autorotate applies for the
-// angle OpenCV 4.6 reports as CAP_PROP_ORIENTATION_META. OpenCV reports the
-// display matrix angle, which is counter-clockwise, and then rotates clockwise
-// (opencv issue 22088); FFmpeg rotates counter-clockwise by that angle.
+// Clockwise rotation (0/90/180/270) that FFmpeg's autorotate applies for a
+// display matrix angle (av_display_rotation_get, counter-clockwise; what
+// OpenCV 4.6 reports as CAP_PROP_ORIENTATION_META and then wrongly rotates
+// clockwise by, opencv issue 22088): FFmpeg rotates counter-clockwise by it.
 int ClockwiseRotationForMeta(double orientation_meta_deg);
 
 }  // namespace egonav::video::detail

@@ -4,8 +4,8 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
-#include <opencv2/videoio.hpp>
 
+#include "core/video/av_decoder.h"
 #include "core/video/frame_source.h"
 #include "core/video/packet_index.h"
 #include "tests/test_support.h"
@@ -18,31 +18,23 @@ using egonav::testing::TempDir;
 using namespace egonav::video::testing;
 using Clock = std::chrono::steady_clock;
 
-// What OpenCV reports for each decoded frame, in order.
+// What the decoder reports for each decoded frame, in order.
 std::vector<double> DecodedRawMs(const std::filesystem::path& path) {
-  cv::VideoCapture capture(path.string(), cv::CAP_FFMPEG);
+  detail::AvDecoder decoder(path);
   std::vector<double> raw;
-  while (capture.grab()) raw.push_back(capture.get(cv::CAP_PROP_POS_MSEC));
+  while (decoder.Decode()) raw.push_back(decoder.FrameMs());
   return raw;
 }
 
-// Every frame the decoder timestamps has the packets' time; the frames it
-// drains at the end without one (raw 0) are the only difference.
+// Every frame, the ones drained from the decoder at the end included, has
+// exactly the packets' time (a seek recognises frames by it).
 void ExpectPacketsMatchDecoder(const std::filesystem::path& path, int frames) {
   auto packets = detail::ReadPacketIndex(path, {});
   ASSERT_TRUE(packets);
   std::vector<double> raw = DecodedRawMs(path);
   ASSERT_EQ(raw.size(), static_cast<size_t>(frames));
   ASSERT_EQ(packets->pts_ms.size(), raw.size());
-  int drained = 0;
-  for (size_t k = 0; k < raw.size(); ++k) {
-    if (k > 0 && !(raw[k] > raw[k - 1])) {
-      ++drained;
-      continue;
-    }
-    EXPECT_EQ(packets->pts_ms[k], raw[k]) << "frame " << k;
-  }
-  EXPECT_LT(drained, 20);
+  for (size_t k = 0; k < raw.size(); ++k) EXPECT_EQ(packets->pts_ms[k], raw[k]) << "frame " << k;
 }
 
 // pts (in 1/60 s) of the VFR fixture: 30 fps, then 10 fps, then 60 fps.

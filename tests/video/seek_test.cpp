@@ -82,6 +82,51 @@ TEST(Seek, LongGopExactWithAndWithoutIndex) {
   EXPECT_EQ(indexed->EndWarning(), "");
 }
 
+// Every one of the 21 frames from a keyframe on, reached both by a keyframe
+// seek (coming from elsewhere) and by decoding on within the GOP, with
+// B-frames (x264's default pyramid has non-reference frames, which a seek
+// does not decode) and in HEVC (open GOPs: leading frames dropped after a
+// seek), from fixed keyframes in the middle of the file and at its start.
+class SeekNearKeyframe : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SeekNearKeyframe, EachOfTheFirst20FramesAfterAKeyframeIsExact) {
+  TempDir tmp;
+  const int gop = 40, frames = 170;
+  MakeTestsrcVideo(tmp / "v.mp4", frames, 30, 320, 240, GetParam());
+  auto ref = ReadAll(*OpenFrameSource(tmp / "v.mp4"));
+  ASSERT_EQ(ref.size(), static_cast<size_t>(frames));
+  auto source = OpenFrameSource(tmp / "v.mp4");
+  EXPECT_EQ(source->IndexFrames({}), frames);
+  for (int key : {0, gop, 3 * gop}) {
+    std::vector<int64_t> from_elsewhere, forward;
+    for (int d = 0; d <= 20; ++d) {
+      from_elsewhere.insert(from_elsewhere.end(), {frames - 1, key + d});
+      forward.push_back(key + d);
+    }
+    ExpectSeeksMatch(*source, ref, from_elsewhere);
+    ExpectSeeksMatch(*source, ref, forward);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Codecs, SeekNearKeyframe,
+    ::testing::Values("-c:v libx264 -bf 3 -g 40 -keyint_min 40 -sc_threshold 0",
+                      "-c:v libx265 -x265-params log-level=error:keyint=40:min-keyint=40:scenecut=0:bframes=4"));
+
+// A raw H.264 stream: its packets carry no timestamps (no packet index), so
+// decoding is the authority, for seeks and for IndexFrames.
+TEST(Seek, ElementaryStreamWithoutPacketTimestampsExact) {
+  TempDir tmp;
+  MakeTestsrcVideo(tmp / "v.h264", 120, 30, 160, 120, "-g 30");
+  auto ref = ReadAll(*OpenFrameSource(tmp / "v.h264"));
+  ASSERT_EQ(ref.size(), 120u);
+  auto lazy = OpenFrameSource(tmp / "v.h264");
+  ExpectSeeksMatch(*lazy, ref, Targets(120, 30, 10));
+  auto indexed = OpenFrameSource(tmp / "v.h264");
+  EXPECT_EQ(indexed->IndexFrames({}), 120);
+  ExpectSeeksMatch(*indexed, ref, Targets(120, 30, 10));
+}
+
 TEST(Seek, PastTheEndWithoutIndexReturnsFalse) {
   TempDir tmp;
   MakeTestsrcVideo(tmp / "v.mp4", 50, 25, 160, 120, "-g 12");
@@ -96,7 +141,7 @@ TEST(Seek, PastTheEndWithoutIndexReturnsFalse) {
 
 TEST(Seek, VariableFrameRateExact) {
   TempDir tmp;
-  // 30 fps, then 10 fps, then 60 fps: OpenCV's time x fps frame count runs
+  // 30 fps, then 10 fps, then 60 fps: a frame count from time x fps runs
   // behind and ahead of the true frame number in different parts.
   // Integer pts in the 1/60 s time base of testsrc2 at 60 fps.
   MakeTestsrcVideo(tmp / "vfr.mp4", 150, 60, 320, 240,

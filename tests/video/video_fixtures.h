@@ -22,7 +22,8 @@ int RunShell(const std::string& command);
 void MakeVideo(const std::filesystem::path& out, int frames, double fps, const std::string& extra = "");
 // Encodes `frames` of FFmpeg's moving testsrc2 pattern (`width` x `height`)
 // with libx264 (B-frames on) at `fps`; `extra` goes before the output name
-// (e.g. "-g 250", a setpts filter for variable frame rate).
+// (e.g. "-g 250", a setpts filter for variable frame rate, "-c:v libx265",
+// which overrides the codec).
 void MakeTestsrcVideo(const std::filesystem::path& out, int frames, double fps, int width, int height,
                       const std::string& extra = "");
 

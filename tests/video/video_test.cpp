@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "core/util/error.h"
 #include "core/video/frame_source.h"
@@ -16,10 +18,6 @@ namespace {
 using egonav::testing::TempDir;
 using namespace egonav::video::testing;
 namespace fs = std::filesystem;
-
-// Frames at the end of a stream whose timestamps OpenCV 4.6 does not report
-// (decoder delay with frame threads on 2 cores).
-constexpr int kDrainedFramesMax = 4;
 
 std::vector<VideoFrame> ReadAll(FrameSource& source) {
   std::vector<VideoFrame> frames;
@@ -73,12 +71,9 @@ TEST(VideoFile, VariableFrameRateTimestampsComeFromTheContainer) {
   auto source = OpenFrameSource(tmp / "vfr.mp4");
   auto frames = ReadAll(*source);
   ASSERT_EQ(frames.size(), 20u);
-  // OpenCV 4.6 loses the timestamps of the last frames drained from the
-  // decoder (documented in frame_source.h): those are extrapolated.
-  const int exact = 20 - kDrainedFramesMax;
+  // Every frame, the last ones drained from the decoder at the end included.
   for (int i = 0; i < 20; ++i) {
-    if (i < exact) EXPECT_NEAR(frames[i].t_s, expected[i], 1e-3) << "frame " << i;
-    if (i > 0) EXPECT_GT(frames[i].t_s, frames[i - 1].t_s);
+    EXPECT_NEAR(frames[i].t_s, expected[i], 1e-3) << "frame " << i;
     EXPECT_EQ(DecodeIndex(frames[i].image), i);
   }
   EXPECT_NEAR(frames[5].t_s - frames[4].t_s, 1 / 30.0, 2e-3);
@@ -115,6 +110,43 @@ TEST(VideoFile, SeeksForwardAndBackward) {
   EXPECT_EQ(DecodeIndex(f->image), 4);
   EXPECT_EQ(source->Next()->index, 5);
   EXPECT_FALSE(source->Seek(30));
+}
+
+// cv::VideoCapture (OpenCV 4.6's FFmpeg backend) decoded video files before:
+// the pixels are the same, also at sizes that are no multiple of the
+// macroblock (coded size larger than the picture; an odd height), 10-bit
+// HEVC and full-range YUV, in colour and grey; so are the timestamps (where
+// OpenCV reported one: it gives 0 for the frames drained from the decoder at
+// the end). (Not for 10-bit H.264 at 1080p: there OpenCV's last 3 rows differ
+// by up to 3 from what the ffmpeg CLI and egonav give.)
+TEST(VideoFile, SamePixelsAndTimesAsOpenCvsFfmpegBackend) {
+  TempDir tmp;
+  MakeTestsrcVideo(tmp / "odd.mp4", 24, 30, 170, 98, "-g 10");
+  MakeTestsrcVideo(tmp / "odd444.mp4", 24, 30, 170, 97, "-pix_fmt yuv444p");
+  MakeTestsrcVideo(tmp / "hevc10.mp4", 24, 30, 320, 240, "-c:v libx265 -pix_fmt yuv420p10le -x265-params log-level=error");
+  MakeTestsrcVideo(tmp / "full.mp4", 24, 30, 320, 240, "-pix_fmt yuvj420p");
+  for (const char* name : {"odd.mp4", "odd444.mp4", "hevc10.mp4", "full.mp4"}) {
+    for (bool grey : {false, true}) {
+      SCOPED_TRACE(std::string(name) + (grey ? " grey" : " colour"));
+      cv::VideoCapture capture((tmp / name).string(), cv::CAP_FFMPEG);
+      auto source = OpenFrameSource(tmp / name, {.grayscale = grey});
+      int n = 0;
+      double last_ms = -1;
+      for (cv::Mat bgr; capture.read(bgr); ++n) {
+        auto frame = source->Next();
+        ASSERT_TRUE(frame);
+        cv::Mat expected = bgr;
+        if (grey) cv::cvtColor(bgr, expected, cv::COLOR_BGR2GRAY);
+        ASSERT_EQ(frame->image.size(), expected.size());
+        EXPECT_EQ(cv::norm(frame->image, expected, cv::NORM_INF), 0) << "frame " << n;
+        const double ms = capture.get(cv::CAP_PROP_POS_MSEC);
+        if (ms > last_ms) EXPECT_DOUBLE_EQ(frame->t_s, ms / 1000) << "frame " << n;
+        last_ms = std::max(last_ms, ms);
+      }
+      EXPECT_EQ(n, 24);
+      EXPECT_FALSE(source->Next());
+    }
+  }
 }
 
 // Rotation tags must come out as FFmpeg's own decoder shows them (OpenCV 4.6
@@ -190,10 +222,10 @@ TEST(VideoFile, CorruptBytesInsideTheStreamDoNotCrash) {
   }
   auto source = OpenFrameSource(tmp / "v.mp4");
   auto frames = ReadAll(*source);
-  // OpenCV stops at the first decode error: the frames before it are kept and
-  // the early end is reported.
-  // The decoder conceals damage inside a frame, so only the frames before it
-  // are known to be intact; timestamps stay increasing.
+  // Decoding stops at the first packet the decoder rejects: the frames before
+  // it are kept and the early end is reported. The decoder conceals damage
+  // inside a frame, so only the frames before it are known to be intact;
+  // timestamps stay increasing.
   ASSERT_GT(frames.size(), 0u);
   EXPECT_EQ(DecodeIndex(frames.front().image), 0);
   for (size_t i = 1; i < frames.size(); ++i) EXPECT_GT(frames[i].t_s, frames[i - 1].t_s);

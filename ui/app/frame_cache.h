@@ -4,7 +4,7 @@
 //
 // The worker owns its FrameSource (core/video). Requests name the frame the
 // user looks at; the worker decodes it first, then the next `ahead_frames`.
-// Any jump uses FrameSource::Seek, which decodes through (grab only) when the
+// Any jump uses FrameSource::Seek, which decodes through (no colour conversion) when the
 // target is ahead in the same GOP and otherwise seeks to the keyframe.
 //
 //   FrameCache cache(session.source.path, {});
