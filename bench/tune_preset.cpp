@@ -3,7 +3,7 @@
 // (dataset::RecomputeAutomaticLabels + motion::EvaluateLabels), without
 // re-running VO. Prints one row per combination: mean / min per-frame
 // accuracy, sign flips, turn-onset latency (median of the per-walk medians,
-// worst per-walk median) and missed onsets, best mean first.
+// worst per-walk median, latest single onset) and missed onsets, best mean first.
 //
 //   egonav_tune_preset --preset assets/presets/default.json \
 //       --walk /tmp/lq/session1-orb=/tmp/lq/walk1 --walk /tmp/lq/session2-orb=/tmp/lq/walk2 \
@@ -72,6 +72,7 @@ struct Score {
   double mean_acc = 0, min_acc = 1;
   int64_t flips = 0, missed = 0, onsets = 0;
   double worst_onset_median = -1e9, median_of_medians = 0;
+  int64_t worst_onset = 0;  // latest single onset over all walks, frames
   std::vector<double> accs;
 };
 
@@ -156,6 +157,7 @@ int main(int argc, char** argv) {
         s.flips += e.sign_flips;
         s.missed += e.missed_turn_onsets;
         s.onsets += e.turn_onsets;
+        if (e.onset_latency_max_frames) s.worst_onset = std::max(s.worst_onset, *e.onset_latency_max_frames);
         if (e.onset_latency_median_frames) {
           medians.push_back(*e.onset_latency_median_frames);
           s.worst_onset_median = std::max(s.worst_onset_median, *e.onset_latency_median_frames);
@@ -168,11 +170,13 @@ int main(int argc, char** argv) {
       scores.push_back(s);
     }
     std::stable_sort(scores.begin(), scores.end(), [](const Score& a, const Score& b) { return a.mean_acc > b.mean_acc; });
-    std::printf("%7s %7s %5s %7s %7s %9s  %s\n", "mean%", "min%", "flips", "onset50", "onsetmx", "missed", "parameters");
+    std::printf("%7s %7s %5s %7s %7s %7s %9s  %s\n", "mean%", "min%", "flips", "onset50", "onsetmx", "latest", "missed",
+                "parameters");
     for (size_t i = 0; i < scores.size() && static_cast<int>(i) < top; ++i) {
       const Score& s = scores[i];
-      std::printf("%7.2f %7.2f %5lld %7.1f %7.1f %4lld/%-4lld  %s", 100 * s.mean_acc, 100 * s.min_acc,
+      std::printf("%7.2f %7.2f %5lld %7.1f %7.1f %7lld %4lld/%-4lld  %s", 100 * s.mean_acc, 100 * s.min_acc,
                   static_cast<long long>(s.flips), s.median_of_medians, s.worst_onset_median,
+                  static_cast<long long>(s.worst_onset),
                   static_cast<long long>(s.missed), static_cast<long long>(s.onsets), s.label.c_str());
       if (per_walk)
         for (double a : s.accs) std::printf(" %.1f", 100 * a);
