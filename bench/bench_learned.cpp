@@ -96,13 +96,20 @@ int main(int argc, char** argv) {
     cv::Mat gray = cv::imread(tum + "images/1341847981.726650.png", cv::IMREAD_GRAYSCALE);
     if (gray.empty()) throw egonav::Error("bench", tum, "TUM images not found");
     std::printf("threads %d, repeats %d (median)\n", threads, repeats);
+    // The default (Winograd 3x3 convolutions) and direct oneDNN convolution, alternately per size.
+    SuperPointOptions direct_options = spo;
+    direct_options.winograd = false;
+    SuperPoint sp_direct(direct_options);
     for (cv::Size size : {cv::Size(640, 480), cv::Size(320, 240)}) {
       cv::Mat img;
       cv::resize(gray, img, size);
-      size_t n = 0;
-      const double ms = MedianMs(repeats, [&] { n = sp.Extract(img).size(); });
-      std::printf("SuperPoint %dx%d: %.1f ms, cpu %.1f ms (%zu keypoints; target %s, reference PyTorch %s)\n", size.height,
-                  size.width, ms, g_cpu_ms, n, size.width == 640 ? "<= 170" : "<= 45", size.width == 640 ? "237" : "61");
+      for (auto [net, what] : {std::pair<SuperPoint*, const char*>{&sp, "Winograd"}, {&sp_direct, "direct"}}) {
+        size_t n = 0;
+        const double ms = MedianMs(repeats, [&] { n = net->Extract(img).size(); });
+        std::printf("SuperPoint %dx%d (%s): %.1f ms, cpu %.1f ms (%zu keypoints; target %s, reference PyTorch %s)\n",
+                    size.height, size.width, what, ms, g_cpu_ms, n, size.width == 640 ? "<= 170" : "<= 45",
+                    size.width == 640 ? "237" : "61");
+      }
     }
 
     LightGlueOptions fixed;

@@ -49,14 +49,16 @@ void ExpectMatchesGolden(const Features& f, const std::filesystem::path& prefix,
   }
 }
 
-// Every tensor layout (oneDNN blocked, channels-last, plain NCHW) gives the reference numbers.
+// Every convolution path gives the reference numbers: oneDNN Winograd (the
+// default), oneDNN direct through ATen, channels-last, plain NCHW.
 class SuperPointLayouts : public ::testing::TestWithParam<int> {};
 
 TEST_P(SuperPointLayouts, Top1024OnAllImagesMatchReference) {
   EGONAV_REQUIRE_SHARED_DATA(dir, "golden_superpoint");
   SuperPointOptions o = GoldenOptions(dir, 1024);
-  o.onednn_layout = GetParam() == 0;
-  o.channels_last = GetParam() == 1;
+  o.onednn_layout = GetParam() <= 1;
+  o.winograd = GetParam() == 0;
+  o.channels_last = GetParam() == 2;
   SuperPoint sp(o);
   double score_err = 0, desc_err = 0;
   int images = 0;
@@ -77,7 +79,7 @@ TEST_P(SuperPointLayouts, Top1024OnAllImagesMatchReference) {
   EXPECT_LE(desc_err, 1e-5);
 }
 
-INSTANTIATE_TEST_SUITE_P(OneDnnChannelsLastPlain, SuperPointLayouts, ::testing::Values(0, 1, 2));
+INSTANTIATE_TEST_SUITE_P(WinogradOneDnnChannelsLastPlain, SuperPointLayouts, ::testing::Values(0, 1, 2, 3));
 
 TEST(SuperPointGolden, AllKeypointsInRasterOrder) {
   EGONAV_REQUIRE_SHARED_DATA(dir, "golden_superpoint");

@@ -60,6 +60,11 @@ struct SuperPointOptions {
   // (about 2x faster than channels-last on CPU; same numbers to 1e-6). Used
   // where ATen has oneDNN (Debian's libtorch does); channels_last otherwise.
   bool onednn_layout = true;
+  // With onednn_layout: the 3x3 convolutions (all but conv1a) by Winograd,
+  // with oneDNN called directly (about 1.4x faster at 480x640 on 2 cores).
+  // Not bit-exact: scores move by ~3e-6 and descriptors by ~3e-7 against
+  // direct convolution (the reference tolerance is 1e-5).
+  bool winograd = true;
 
   void Check() const;                // throws Error naming the field
   std::filesystem::path ResolvedWeightsPath() const;

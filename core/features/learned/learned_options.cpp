@@ -62,6 +62,7 @@ constexpr auto kSuperPointFields = [](auto& o, auto&& field) {
   field("torch_threads", o.torch_threads);
   field("channels_last", o.channels_last);
   field("onednn_layout", o.onednn_layout);
+  field("winograd", o.winograd);
 };
 
 nlohmann::json ToJson(const SuperPointOptions& o) {

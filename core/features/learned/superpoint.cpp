@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/features/learned/learned_features.h"
+#include "core/features/learned/superpoint_dnnl.h"
 #include "core/features/learned/torch_common.h"
 
 namespace egonav::features {
@@ -109,6 +110,27 @@ struct SuperPoint::Impl {
     return channels_last ? x.contiguous(at::MemoryFormat::ChannelsLast) : x;
   }
   at::Tensor ToDense(const at::Tensor& x) const { return onednn ? x.to_dense() : x; }
+  // Winograd path (superpoint_dnnl.h): the whole conv stack on oneDNN; null
+  // when not asked for or where ATen has no oneDNN.
+  std::unique_ptr<detail::SuperPointDnnl> dnnl;
+
+  // The ATen path: shared encoder and both heads' raw outputs, as plain tensors.
+  void EncoderAndHeads(at::Tensor x, at::Tensor& semi, at::Tensor& desc, at::Tensor* encoder) const {
+    x = Relu(Conv(ToInput(x), "conv1a", 1));
+    x = Relu(Conv(x, "conv1b", 1));
+    x = at::max_pool2d(x, {2, 2}, {2, 2});
+    x = Relu(Conv(x, "conv2a", 1));
+    x = Relu(Conv(x, "conv2b", 1));
+    x = at::max_pool2d(x, {2, 2}, {2, 2});
+    x = Relu(Conv(x, "conv3a", 1));
+    x = Relu(Conv(x, "conv3b", 1));
+    x = at::max_pool2d(x, {2, 2}, {2, 2});
+    x = Relu(Conv(x, "conv4a", 1));
+    x = Relu(Conv(x, "conv4b", 1));
+    if (encoder) *encoder = ToDense(x);
+    semi = ToDense(Conv(Relu(Conv(x, "convPa", 1)), "convPb", 0)).contiguous();
+    desc = ToDense(Conv(Relu(Conv(x, "convDa", 1)), "convDb", 0)).contiguous();
+  }
 };
 
 SuperPoint::SuperPoint(const SuperPointOptions& options) : options_(options), impl_(std::make_unique<Impl>()) {
@@ -136,7 +158,11 @@ SuperPoint::SuperPoint(const SuperPointOptions& options) : options_(options), im
     impl_->w[k.name] = t;
   }
   impl_->onednn = options_.onednn_layout && at::hasMKLDNN();
-  if (impl_->onednn) {
+  if (impl_->onednn && options_.winograd) {
+    std::map<std::string, at::Tensor> plain;
+    for (const auto& [name, t] : impl_->w) plain[name] = t.contiguous();
+    impl_->dnnl = std::make_unique<detail::SuperPointDnnl>(plain, true);
+  } else if (impl_->onednn) {
     c10::InferenceMode guard;
     for (const ConvSpec& c : kConvs) {
       const int64_t pad = c.k / 2;
@@ -190,24 +216,20 @@ Features SuperPoint::ExtractFromFloat(const cv::Mat& image, SuperPointDense* den
   c10::InferenceMode guard;
   const Impl& m = *impl_;
   cv::Mat contiguous = image.isContinuous() ? image : image.clone();
-  at::Tensor x = m.ToInput(at::from_blob(contiguous.data, {1, 1, image.rows, image.cols}, at::kFloat));
 
-  // Shared encoder.
-  x = Relu(m.Conv(x, "conv1a", 1));
-  x = Relu(m.Conv(x, "conv1b", 1));
-  x = at::max_pool2d(x, {2, 2}, {2, 2});
-  x = Relu(m.Conv(x, "conv2a", 1));
-  x = Relu(m.Conv(x, "conv2b", 1));
-  x = at::max_pool2d(x, {2, 2}, {2, 2});
-  x = Relu(m.Conv(x, "conv3a", 1));
-  x = Relu(m.Conv(x, "conv3b", 1));
-  x = at::max_pool2d(x, {2, 2}, {2, 2});
-  x = Relu(m.Conv(x, "conv4a", 1));
-  x = Relu(m.Conv(x, "conv4b", 1));
+  at::Tensor semi, desc_raw, encoder;
+  if (m.dnnl) {
+    detail::SuperPointDnnl::Outputs o = m.dnnl->Run(contiguous.ptr<float>(), image.rows, image.cols, dense != nullptr);
+    semi = o.semi;
+    desc_raw = o.desc;
+    encoder = o.encoder;
+  } else {
+    m.EncoderAndHeads(at::from_blob(contiguous.data, {1, 1, image.rows, image.cols}, at::kFloat), semi, desc_raw,
+                      dense ? &encoder : nullptr);
+  }
 
   // Detector head: softmax over 65 channels, drop the dustbin, depth to space.
-  at::Tensor c_pa = Relu(m.Conv(x, "convPa", 1));
-  at::Tensor scores = at::softmax(m.ToDense(m.Conv(c_pa, "convPb", 0)).contiguous(), 1).slice(1, 0, 64);
+  at::Tensor scores = at::softmax(semi, 1).slice(1, 0, 64);
   const int64_t hc = scores.size(2), wc = scores.size(3);
   scores = scores.permute({0, 2, 3, 1}).reshape({1, hc, wc, kCell, kCell});
   scores = scores.permute({0, 1, 3, 2, 4}).reshape({1, hc * kCell, wc * kCell});
@@ -231,10 +253,9 @@ Features SuperPoint::ExtractFromFloat(const cv::Mat& image, SuperPointDense* den
   at::Tensor kp_xy = at::flip(kp, {1}).to(at::kFloat);
 
   // Descriptor head, L2-normalised, sampled bilinearly at the keypoints.
-  at::Tensor c_da = Relu(m.Conv(x, "convDa", 1));
-  at::Tensor desc = Normalize(m.ToDense(m.Conv(c_da, "convDb", 0)).contiguous());
+  at::Tensor desc = Normalize(desc_raw);
   if (dense) {
-    dense->encoder_out = detail::ToArray(m.ToDense(x)[0]);
+    dense->encoder_out = detail::ToArray(encoder[0]);
     dense->descriptors = detail::ToArray(desc[0]);
   }
   const int64_t n = kp_xy.size(0);
