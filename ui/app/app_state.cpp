@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <malloc.h>
 #include <optional>
 
 #include "core/geometry/rotation.h"
@@ -65,7 +66,11 @@ AppState::AppState() {
     if (!line.empty()) recent_files.push_back(line);
 }
 
-AppState::~AppState() = default;
+AppState::~AppState() {
+  job.Cancel();  // a job may still read the document
+  job.Join();
+  CloseDocument();
+}
 
 void AppState::OpenSession(const fs::path& path) {
   SetDocument(OpenDocument(path));
@@ -73,15 +78,19 @@ void AppState::OpenSession(const fs::path& path) {
   if (FindRecovery(path)) recovery_offer = path;
 }
 
+namespace {
+// A closed video leaves hundreds of MB of decoded frames and a session's
+// per-frame arrays on glibc's free lists, which it keeps; hand them back so
+// that opening another video does not add to the resident size.
+void ReturnFreedMemory() { malloc_trim(0); }
+}  // namespace
+
 void AppState::SetDocument(Document d) {
-  frames.reset();
-  inspections.reset();
-  thumbnails.reset();
+  CloseDocument();
   doc.emplace(std::move(d));
   view = ViewState{};
   view.axis.SetLimit(static_cast<double>(frame_count()));
   view.frame = first_frame();
-  derived = DerivedData{};
   Refresh();
   OpenVideo();
 }
@@ -92,6 +101,7 @@ void AppState::CloseDocument() {
   thumbnails.reset();
   doc.reset();
   derived = DerivedData{};
+  ReturnFreedMemory();
 }
 
 void AppState::OpenVideo() {
