@@ -2,6 +2,7 @@
 // (EGL surfaceless + FBO, Mesa llvmpipe on this machine: the GPU is the CPU).
 //
 //   egonav_bench_gui --video walk1080p60.mp4 [--long-video walk_10min.mp4] [--session s.json]
+//                    [--no-vo-overlays] [--breakdown]
 //
 // Figures (targets from the studio issue):
 //   play      UI frame time while playing the video at 1x with every overlay on (60 fps = 16.7 ms)
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <imgui.h>
 
 #include "core/geometry/camera.h"
 #include "core/video/frame_source.h"
@@ -149,7 +151,38 @@ int64_t CountFrames(const std::string& video, double& fps) {
   return src->Info().frame_count_hint;
 }
 
-void BenchPlay(const std::string& video, const std::string& base, int width, int height, int frames) {
+struct PlayOptions {
+  bool vo_overlays = true;  // keypoints and matches (the inspection worker runs while playing)
+  bool breakdown = false;   // paused-frame cost with parts of the UI switched off
+};
+
+// Paused-frame cost as parts of the UI are switched off one after another:
+// where the software renderer's time goes.
+void PrintBreakdown(ui::OffscreenStudio& studio, ui::ViewState& v) {
+  auto measure = [&](const char* what) {
+    std::vector<double> t;
+    for (int i = 0; i < 40; ++i) {
+      const auto t0 = Clock::now();
+      studio.Step(0);
+      t.push_back(Ms(t0, Clock::now()));
+    }
+    std::printf("        paused, %-36s mean %.2f ms  (%d vertices, %d indices)\n", what, Summarise(t).mean,
+                ImGui::GetIO().MetricsRenderVertices, ImGui::GetIO().MetricsRenderIndices);
+  };
+  measure("everything on:");
+  ImGui::GetStyle().AntiAliasedLines = false;
+  measure("without anti-aliased lines:");
+  ImGui::GetStyle().AntiAliasedLines = true;
+  v.show_keypoints = v.show_matches = v.show_outliers = v.show_horizon = v.show_vo_status = false;
+  measure("without VO overlays:");
+  v.show_raw = v.show_clipped = v.show_median = v.show_filtered = false;
+  measure("also without plot series:");
+  v.show_thumbnails = false;
+  measure("also without thumbnails:");
+}
+
+void BenchPlay(const std::string& video, const std::string& base, int width, int height, int frames,
+               const PlayOptions& options) {
   double fps = 60;
   const int64_t n = CountFrames(video, fps);
   ui::AppState state;
@@ -160,6 +193,7 @@ void BenchPlay(const std::string& video, const std::string& base, int width, int
   auto& v = state.view;
   v.show_keypoints = v.show_matches = v.show_outliers = v.show_horizon = v.show_vo_status = true;
   v.show_raw = v.show_clipped = v.show_median = v.show_filtered = true;
+  if (!options.vo_overlays) v.show_keypoints = v.show_matches = v.show_outliers = false;
   for (int i = 0; i < 10; ++i) studio.Step(0);  // warm up: textures, first decode
   state.frames->Wait(state.view.frame, 10);
   v.playing = true;
@@ -181,8 +215,9 @@ void BenchPlay(const std::string& video, const std::string& base, int width, int
   }
   const Summary s = Summarise(times), sb = Summarise(build), sr = Summarise(render);
   const auto st = state.frames->Stats();
-  std::printf("play    %s (%dx%d @ %.0f fps), UI %dx%d, all overlays on, %zu frames at 1x:\n", video.c_str(),
-              state.doc->session.source.width, state.doc->session.source.height, fps, width, height, times.size());
+  std::printf("play    %s (%dx%d @ %.0f fps), UI %dx%d, %s, %zu frames at 1x:\n", video.c_str(),
+              state.doc->session.source.width, state.doc->session.source.height, fps, width, height,
+              options.vo_overlays ? "all overlays on" : "VO overlays off", times.size());
   std::printf("        UI frame time mean %.2f ms  p50 %.2f  p95 %.2f  max %.2f  (%.0f fps possible; target 16.7 ms)\n",
               s.mean, s.p50, s.p95, s.max, 1000 / s.mean);
   std::printf("        of which building the UI (CPU, texture upload, shader canvas) mean %.2f ms, ImGui draw + glFinish mean %.2f ms\n",
@@ -202,8 +237,10 @@ void BenchPlay(const std::string& video, const std::string& base, int width, int
     still.push_back(Ms(t0, Clock::now()));
   }
   const Summary ss = Summarise(still);
+
   std::printf("        paused on a frame with %zu keypoints + %zu match lines drawn by the shaders: mean %.2f ms  p95 %.2f\n",
               state.geometry.overlay_points, state.geometry.overlay_lines, ss.mean, ss.p95);
+  if (options.breakdown) PrintBreakdown(studio, v);
 }
 
 void BenchSeek(const std::string& video, int seeks, const char* label) {
@@ -310,9 +347,12 @@ int main(int argc, char** argv) {
   cli.add_option("--frames", frames, "UI frames to play");
   cli.add_option("--seeks", seeks, "random seeks per video");
   cli.add_flag("--skip-play", skip_play, "skip the playback figure");
+  PlayOptions play;
+  cli.add_flag("!--no-vo-overlays", play.vo_overlays, "play without keypoint/match overlays");
+  cli.add_flag("--breakdown", play.breakdown, "paused-frame cost with parts of the UI switched off");
   CLI11_PARSE(cli, argc, argv);
   try {
-    if (!skip_play) BenchPlay(video, base, width, height, frames);
+    if (!skip_play) BenchPlay(video, base, width, height, frames, play);
     BenchSeek(video, seeks, "20 s");
     if (!long_video.empty()) BenchSeek(long_video, 4, "10 min");
     BenchStrip(base, width, height);
