@@ -174,6 +174,7 @@ nlohmann::json ToJson(const MotionOptions& o) {
                       {"v_unit", VUnit(o.forward_signal)},
                       {"cosine_min_horizontal_norm", o.cosine_min_horizontal_norm},
                       {"speed_gate", o.speed_gate},
+                      {"speed_gate_ramp_into_stops", o.speed_gate_ramp_into_stops},
                       {"estimate_mounting", o.estimate_mounting},
                       {"mounting_pitch_down_deg", o.mounting_pitch_down_deg},
                       {"mounting_roll_deg", o.mounting_roll_deg},
@@ -218,6 +219,7 @@ MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& 
   }
   f.Optional("cosine_min_horizontal_norm", o.cosine_min_horizontal_norm);
   f.Optional("speed_gate", o.speed_gate);
+  f.Optional("speed_gate_ramp_into_stops", o.speed_gate_ramp_into_stops);
   f.Optional("estimate_mounting", o.estimate_mounting);
   f.Optional("mounting_pitch_down_deg", o.mounting_pitch_down_deg);
   f.Optional("mounting_roll_deg", o.mounting_roll_deg);

@@ -80,6 +80,11 @@ struct MotionOptions {
   // count as walking; with the gate, v > 0.5 means "moving at more than half
   // the usual walking pace, roughly along the camera's forward axis".
   bool speed_gate = true;
+  // Speed gate: a keyframe interval that ends with the camera standing still
+  // carries its mean image-motion rate to its end, though the walker slows
+  // down through it; ramp it from twice the mean to 0 instead
+  // (SpeedProxyRates in motion_pipeline.h), so that stops are not late.
+  bool speed_gate_ramp_into_stops = false;
   bool estimate_mounting = true;       // estimate camera pitch/roll from the trajectory
   // Used when estimate_mounting is false, passed to geometry::RobotFromCamera as is
   // (its doc: + = looking down; note the implementation currently tilts the

@@ -100,7 +100,13 @@ double WalkingPaceRate(const std::vector<geometry::RelativeMotion>& motions, dou
 // WalkingPaceRate). Steps without a measured rate keep v; a session with no
 // rates at all is returned unchanged.
 std::vector<double> ApplySpeedGate(const std::vector<double>& v,
-                                   const std::vector<geometry::RelativeMotion>& motions);
+                                   const std::vector<geometry::RelativeMotion>& motions, bool ramp_into_stops = false);
+// Each step's speed proxy (RelativeMotion::parallax_rate_px_s, one mean per
+// keyframe interval). With ramp_into_stops, an interval that the camera ends
+// standing still (the next step is stationary) is a deceleration: its rate
+// falls linearly from twice its mean at the interval's start to 0 at its end,
+// which keeps the mean.
+std::vector<double> SpeedProxyRates(const std::vector<geometry::RelativeMotion>& motions, bool ramp_into_stops);
 
 // Invalid entries take the last valid value before them, leading ones the
 // first valid value; all invalid -> zeros.

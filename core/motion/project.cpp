@@ -98,13 +98,37 @@ double WalkingPaceRate(const std::vector<geometry::RelativeMotion>& motions, dou
   return fast >= min_separation * slow ? fast : median;
 }
 
+std::vector<double> SpeedProxyRates(const std::vector<geometry::RelativeMotion>& motions, bool ramp_into_stops) {
+  const size_t n = motions.size();
+  std::vector<double> out(n);
+  for (size_t k = 0; k < n; ++k) out[k] = motions[k].parallax_rate_px_s;
+  if (!ramp_into_stops) return out;
+  for (size_t b = 0; b < n;) {
+    const double rate = motions[b].parallax_rate_px_s;
+    size_t e = b + 1;
+    while (e < n && motions[e].parallax_rate_px_s == rate) ++e;
+    // An interval followed by standing still is the walker slowing down: its
+    // rate falls from twice the mean at its start to 0 at its end.
+    if (rate > 0 && e < n && motions[e].stationary) {
+      const double t0 = motions[b].t_s - motions[b].dt_s, t1 = motions[e - 1].t_s;
+      for (size_t k = b; k < e && t1 > t0; ++k) {
+        const double mid = motions[k].t_s - 0.5 * motions[k].dt_s;
+        out[k] = 2 * rate * (t1 - mid) / (t1 - t0);
+      }
+    }
+    b = e;
+  }
+  return out;
+}
+
 std::vector<double> ApplySpeedGate(const std::vector<double>& v,
-                                   const std::vector<geometry::RelativeMotion>& motions) {
+                                   const std::vector<geometry::RelativeMotion>& motions, bool ramp_into_stops) {
   const double pace = WalkingPaceRate(motions);
   if (!(pace > 0)) return v;
+  const std::vector<double> rates = SpeedProxyRates(motions, ramp_into_stops);
   std::vector<double> out = v;
   for (size_t k = 0; k < out.size() && k < motions.size(); ++k)
-    if (motions[k].parallax_rate_px_s > 0) out[k] *= std::min(1.0, motions[k].parallax_rate_px_s / pace);
+    if (motions[k].parallax_rate_px_s > 0) out[k] *= std::min(1.0, rates[k] / pace);
   return out;
 }
 

@@ -152,6 +152,33 @@ TEST(SpeedGate, ABimodalSessionComparesWithItsWalkingGroup) {
   EXPECT_NEAR(WalkingPaceRate(m), 16.0 + 0.24 * 50, 1e-9);
 }
 
+// Two intervals of 10 steps at 60 fps (rates 30 and 20 px/s), then standing
+// still: the second one, which ends in the stop, falls from 40 to 0 px/s
+// (mean kept); the first one, followed by more walking, is left alone.
+TEST(SpeedGate, AnIntervalEndingInAStopRampsDown) {
+  std::vector<geometry::RelativeMotion> m(25);
+  const double dt = 1.0 / 60;
+  for (int k = 0; k < 25; ++k) {
+    m[k].t_s = k * dt;
+    m[k].dt_s = k > 0 ? dt : 0;
+    m[k].translation_valid = k > 0;
+    m[k].parallax_rate_px_s = k == 0 ? 0 : k <= 10 ? 30 : k <= 20 ? 20 : 0;
+    m[k].stationary = k > 20;
+  }
+  std::vector<double> plain = SpeedProxyRates(m, false), ramped = SpeedProxyRates(m, true);
+  for (int k = 0; k < 25; ++k) EXPECT_EQ(plain[k], m[k].parallax_rate_px_s) << k;
+  for (int k = 1; k <= 10; ++k) EXPECT_EQ(ramped[k], 30.0) << k;
+  double sum = 0;
+  for (int k = 11; k <= 20; ++k) {
+    // The step k covers [(k-1) dt, k dt]; the interval [10 dt, 20 dt].
+    EXPECT_NEAR(ramped[k], 40.0 * (20 - (k - 0.5)) / 10, 1e-9) << k;
+    if (k > 11) EXPECT_LT(ramped[k], ramped[k - 1]);
+    sum += ramped[k];
+  }
+  EXPECT_NEAR(sum / 10, 20.0, 1e-9);
+  for (int k = 21; k < 25; ++k) EXPECT_EQ(ramped[k], 0.0);
+}
+
 TEST(SpeedGate, NoRatesLeaveTheSignalUnchanged) {
   std::vector<geometry::RelativeMotion> m(3);
   std::vector<double> v = {0.1, 0.7, -0.4};
