@@ -37,7 +37,8 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
     if (options.smoother == Smoother::kRts) return RtsSmoother(x, options.kalman_q, options.kalman_r);
     return x;
   };
-  if (options.speed_gate && options.forward_signal == ForwardSignal::kCosine) p.v = ApplySpeedGate(p.v, motions, options.speed_gate_ramp_into_stops);
+  if (options.speed_gate && options.forward_signal == ForwardSignal::kCosine)
+    p.v = ApplySpeedGate(p.v, motions, options.speed_gate_ramp_into_stops);
   std::vector<double> v_raw = HoldInvalid(p.v, p.v_valid);
   const std::vector<double> w_camera = HoldInvalid(p.w, p.w_valid);
   std::vector<double> v_clip = Clip(v_raw, options.v_clip_min, options.v_clip_max);

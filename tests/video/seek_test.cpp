@@ -63,18 +63,27 @@ std::vector<int64_t> Targets(int64_t n, int gop, int random_count) {
   return t;
 }
 
+// Seeks to Targets(ref.size(), gop, random_count) give the sequential frames
+// `ref`, both on a fresh source (the index still growing) and after
+// IndexFrames; returns the indexed source for further checks.
+std::unique_ptr<FrameSource> ExpectSeeksExactWithAndWithoutIndex(const std::filesystem::path& video,
+                                                                  const std::vector<VideoFrame>& ref, int gop,
+                                                                  int random_count) {
+  const auto frames = static_cast<int64_t>(ref.size());
+  auto lazy = OpenFrameSource(video);
+  ExpectSeeksMatch(*lazy, ref, Targets(frames, gop, random_count));
+  auto indexed = OpenFrameSource(video);
+  EXPECT_EQ(indexed->IndexFrames({}), frames);
+  ExpectSeeksMatch(*indexed, ref, Targets(frames, gop, random_count));
+  return indexed;
+}
+
 TEST(Seek, LongGopExactWithAndWithoutIndex) {
   TempDir tmp;
   MakeTestsrcVideo(tmp / "g250.mp4", 300, 30, 320, 240, "-g 250 -sc_threshold 0");
   auto ref = ReadAll(*OpenFrameSource(tmp / "g250.mp4"));
   ASSERT_EQ(ref.size(), 300u);
-  // Lazy index: forward seeks past the decoded part grow it.
-  auto lazy = OpenFrameSource(tmp / "g250.mp4");
-  ExpectSeeksMatch(*lazy, ref, Targets(300, 250, 15));
-  // Full index first.
-  auto indexed = OpenFrameSource(tmp / "g250.mp4");
-  EXPECT_EQ(indexed->IndexFrames({}), 300);
-  ExpectSeeksMatch(*indexed, ref, Targets(300, 250, 15));
+  auto indexed = ExpectSeeksExactWithAndWithoutIndex(tmp / "g250.mp4", ref, 250, 15);
   EXPECT_FALSE(indexed->Seek(300));
   EXPECT_FALSE(indexed->Next());
   EXPECT_FALSE(indexed->Seek(-1));
@@ -120,11 +129,7 @@ TEST(Seek, ElementaryStreamWithoutPacketTimestampsExact) {
   MakeTestsrcVideo(tmp / "v.h264", 120, 30, 160, 120, "-g 30");
   auto ref = ReadAll(*OpenFrameSource(tmp / "v.h264"));
   ASSERT_EQ(ref.size(), 120u);
-  auto lazy = OpenFrameSource(tmp / "v.h264");
-  ExpectSeeksMatch(*lazy, ref, Targets(120, 30, 10));
-  auto indexed = OpenFrameSource(tmp / "v.h264");
-  EXPECT_EQ(indexed->IndexFrames({}), 120);
-  ExpectSeeksMatch(*indexed, ref, Targets(120, 30, 10));
+  ExpectSeeksExactWithAndWithoutIndex(tmp / "v.h264", ref, 30, 10);
 }
 
 TEST(Seek, PastTheEndWithoutIndexReturnsFalse) {

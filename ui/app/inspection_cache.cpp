@@ -46,8 +46,8 @@ std::shared_ptr<const Inspection> InspectionCache::Get(int64_t frame, double pla
     constexpr int64_t kMaxLead = 60;
     const double lead = std::ceil(recent_compute_ms_ * 1e-3 * playback_frames_per_s) + 1;
     target = frame + std::min<int64_t>(kMaxLead, static_cast<int64_t>(lead));
-    for (int64_t k = frame + 1; k <= target; ++k)
-      if (ready_.count(k)) return nullptr;  // already computed ahead
+    auto ahead = ready_.upper_bound(frame);
+    if (ahead != ready_.end() && ahead->first <= target) return nullptr;  // already computed ahead
   }
   if (wanted_ != target) {
     wanted_ = target;

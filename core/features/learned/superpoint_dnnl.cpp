@@ -33,9 +33,17 @@ constexpr LayerSpec kLayers[] = {
 };
 constexpr int kNumLayers = sizeof(kLayers) / sizeof(kLayers[0]);
 enum : int { kConv1b = 1, kConv2b = 3, kConv3b = 5, kConv4b = 7, kConvPa = 8, kConvPb = 9, kConvDb = 11 };
-// The layer whose output each layer reads (-1: the image; a pool sits between
-// conv1b/conv2b/conv3b and the next layer).
+// The layer whose output each layer reads (-1: the image).
 constexpr int kInputOf[kNumLayers] = {-1, 0, kConv1b, 2, kConv2b, 4, kConv3b, 6, kConv4b, kConvPa, kConv4b, 10};
+// The layers a 2x2 max pool follows; the layers reading them read the pool.
+constexpr int kPooled[3] = {kConv1b, kConv2b, kConv3b};
+
+// Which pool follows `layer`, or -1.
+int PoolAfter(int layer) {
+  for (int p = 0; p < 3; ++p)
+    if (kPooled[p] == layer) return p;
+  return -1;
+}
 
 }  // namespace
 
@@ -64,7 +72,7 @@ struct SuperPointDnnl::Net {
       conv[i] = MakeConv(l, weights, src, dst, winograd && l.winograd);
     }
     input = dnnl::memory(conv[0].src, engine);
-    for (int p = 0; p < 3; ++p) MakePool(p, conv[p == 0 ? kConv1b : p == 1 ? kConv2b : kConv3b].dst);
+    for (int p = 0; p < 3; ++p) MakePool(p, conv[kPooled[p]].dst);
   }
 
   Conv MakeConv(const LayerSpec& l, const std::map<std::string, at::Tensor>& weights, const dnnl::memory::desc& src,
@@ -117,10 +125,8 @@ struct SuperPointDnnl::Net {
   const dnnl::memory& SourceOf(int i) const {
     const int from = kInputOf[i];
     if (from < 0) return input;
-    if (from == kConv1b) return pooled[0];
-    if (from == kConv2b) return pooled[1];
-    if (from == kConv3b) return pooled[2];
-    return conv[from].dst;
+    const int p = PoolAfter(from);
+    return p >= 0 ? pooled[p] : conv[from].dst;
   }
 
   void Run(const float* image) {
@@ -131,7 +137,7 @@ struct SuperPointDnnl::Net {
                                          {DNNL_ARG_WEIGHTS, conv[i].weights},
                                          {DNNL_ARG_BIAS, conv[i].bias},
                                          {DNNL_ARG_DST, conv[i].dst}});
-      const int p = i == kConv1b ? 0 : i == kConv2b ? 1 : i == kConv3b ? 2 : -1;
+      const int p = PoolAfter(i);
       if (p >= 0) pool[p].execute(stream, {{DNNL_ARG_SRC, conv[i].dst}, {DNNL_ARG_DST, pooled[p]}});
     }
     stream.wait();
