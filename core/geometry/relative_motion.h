@@ -26,10 +26,14 @@ struct RelativeMotion {
   // spot): translation zero to within what was measured; rotation may be valid.
   bool stationary = false;
   // How fast the scene moved in the image because of the translation: the
-  // derotated parallax built up over the keyframe interval divided by its
-  // duration, pixels per second at VO resolution; 0 = not measured. Monocular
-  // VO has no metric speed, but at the depths of one room this tracks walking
-  // speed (a speed proxy for the motion stage).
+  // transverse parallax built up over the keyframe interval (derotated, each
+  // point's divided by the sine of its angle to the travel direction: see
+  // vo::TransverseParallaxPx) over its duration, pixels per second at VO
+  // resolution; 0 = not measured. It is the focal length times speed over
+  // scene range. Monocular VO has no metric speed, but at the depths of one
+  // room this tracks walking speed (a speed proxy for the motion stage),
+  // whether the walker looks ahead, where the plain parallax is small, or
+  // to the side.
   double parallax_rate_px_s = 0;
 };
 

@@ -23,11 +23,13 @@ void ProcessOptions::Check() const {
   if (!(folder_fps > 0)) throw Error("options", "", "field 'folder_fps' must be > 0");
 }
 
+#ifndef EGONAV_HAVE_TORCH
 namespace {
 [[noreturn]] void NeedsTorch(const std::string& what) {
   throw Error("options", "", what + " needs egonav built with libtorch (cmake -DEGONAV_WITH_TORCH=ON)");
 }
 }  // namespace
+#endif
 
 std::unique_ptr<features::FeatureExtractor> CreateExtractor(const ProcessOptions& options) {
   const std::string& type = options.extractor.type;

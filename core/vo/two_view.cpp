@@ -135,6 +135,28 @@ double DerotatedParallaxPx(const Correspondences& c, const geometry::CameraIntri
   return *mid;
 }
 
+double TransverseParallaxPx(const Correspondences& c, double mean_focal_px, const Eigen::Matrix3d& R1_from_0,
+                            const Eigen::Vector3d& t1_from_0, const std::vector<uint8_t>& inlier,
+                            double min_angle_to_travel_rad) {
+  const Eigen::Vector3d t = t1_from_0.normalized();
+  const double min_sine = std::sin(min_angle_to_travel_rad);
+  std::vector<double> inverse_range;
+  for (size_t i = 0; i < c.size() && i < inlier.size(); ++i) {
+    if (!inlier[i]) continue;
+    // X1 = range0 * R b0 + |T| t and b1 is parallel to X1, so
+    // range0 (b1 x R b0) = -|T| (b1 x t): solve for |T| / range0.
+    const Eigen::Vector3d b1 = c.bearing1[i];
+    const Eigen::Vector3d across_t = b1.cross(t);
+    const double sine = across_t.norm();
+    if (sine < min_sine) continue;
+    inverse_range.push_back(-b1.cross(R1_from_0 * c.bearing0[i]).dot(across_t) / (sine * sine));
+  }
+  if (inverse_range.empty()) return 0;
+  auto mid = inverse_range.begin() + static_cast<std::ptrdiff_t>(inverse_range.size() / 2);
+  std::nth_element(inverse_range.begin(), mid, inverse_range.end());
+  return std::max(0.0, *mid) * mean_focal_px;
+}
+
 EssentialFit FitEssential(const Correspondences& c, double mean_focal_px, const EssentialOptions& options) {
   EssentialFit fit;
   fit.inlier.assign(c.size(), 0);

@@ -48,6 +48,19 @@ RotationFit FitRotation(const Correspondences& c, const geometry::CameraIntrinsi
 double DerotatedParallaxPx(const Correspondences& c, const geometry::CameraIntrinsics& camera1,
                            const Eigen::Matrix3d& R1_from_0);
 
+// The translation's image motion corrected for each point's angle to the
+// direction of travel: f * median over E inliers of |T| / range_i, in pixels
+// (the parallax a point at its range would show seen at 90 degrees to the
+// travel direction). A point's derotated parallax is about |T| / range times
+// the sine of its angle to t, so walking towards the middle of the view shows
+// little parallax for the same speed; dividing that sine out makes the value
+// track speed over scene depth whatever the gaze. Points within
+// `min_angle_to_travel_rad` of +-t are skipped (their sine is noise).
+// 0 when no point qualifies.
+double TransverseParallaxPx(const Correspondences& c, double mean_focal_px, const Eigen::Matrix3d& R1_from_0,
+                            const Eigen::Vector3d& t1_from_0, const std::vector<uint8_t>& inlier,
+                            double min_angle_to_travel_rad);
+
 struct EssentialOptions {
   std::string method = "ransac";    // "ransac" | "magsac"
   double threshold_px = 1.0;        // epipolar threshold, pixels (divided by the mean focal length)

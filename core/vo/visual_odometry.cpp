@@ -33,6 +33,7 @@ struct PendingFrame {
   double t_s = 0;
   Eigen::Matrix3d kf_from_cur = Eigen::Matrix3d::Identity();  // rotation of this camera in the keyframe's frame
   FrameDiagnostics diagnostics;
+  double transverse_parallax_px = 0;  // set on the frame that closes an interval with E
   bool is_start = false;  // the first frame of the video: no previous frame
 };
 
@@ -131,10 +132,10 @@ struct VisualOdometry::Impl {
   // rotation from the previous frame and, with `direction_kf`, the interval's
   // translation direction in its previous camera's frame.
   void CloseInterval(FrameStatus status, const std::optional<Eigen::Vector3d>& direction_kf) {
-    // Speed proxy of the interval: the parallax of its closing frame over its length.
+    // Speed proxy of the interval: the transverse parallax of its closing frame over its length.
     double parallax_rate_px_s = 0;
     if (direction_kf && !pending.empty() && pending.back().t_s > kf_t_s)
-      parallax_rate_px_s = pending.back().diagnostics.parallax_px / (pending.back().t_s - kf_t_s);
+      parallax_rate_px_s = pending.back().transverse_parallax_px / (pending.back().t_s - kf_t_s);
     Eigen::Matrix3d kf_from_prev = Eigen::Matrix3d::Identity();
     for (const PendingFrame& p : pending) {
       VoFrame f;
@@ -287,6 +288,8 @@ struct VisualOdometry::Impl {
       auto direction = AcceptDirection(e, t_s);
       if (!direction) return false;
       p.kf_from_cur = e.R1_from_0.transpose();
+      p.transverse_parallax_px = TransverseParallaxPx(c, MeanFocal(camera), e.R1_from_0, e.t1_from_0, e.inlier,
+                                                      options.speed_proxy_min_angle_deg * kPi / 180);
       p.diagnostics.inliers = e.inliers;
       p.diagnostics.inlier_ratio = static_cast<double>(e.inliers) / diag.matches;
       AddPending(p);

@@ -50,6 +50,11 @@ struct VoOptions {
   // (translation unknown), never pure rotation / stationary.
   double static_parallax_px = 2.0;
   double pure_rotation_min_deg = 1.5;    // rotation over such an interval that means "turned on the spot"
+  // The speed proxy (RelativeMotion::parallax_rate_px_s) divides each E
+  // inlier's parallax by the sine of its angle to the travel direction; points
+  // closer than this to +-t are left out (their sine is mostly noise), degrees.
+  // Measured on the simulated walks: 17 deg beats 3 and 29 (bench/tune_preset).
+  double speed_proxy_min_angle_deg = 17.0;
   int min_matches = 25;                  // fewer matches to the keyframe: frame failed
   int min_inliers = 15;                  // fewer inliers: model rejected
   double rotation_threshold_px = 2.0;    // inlier threshold of the rotation-only fit, pixels

@@ -39,6 +39,8 @@ void VoOptions::Check() const {
   if (!(static_parallax_px >= 0 && static_parallax_px <= min_parallax_px))
     fail("static_parallax_px", "must be in [0, min_parallax_px] pixels");
   if (!(pure_rotation_min_deg >= 0)) fail("pure_rotation_min_deg", "must be >= 0 degrees");
+  if (!(speed_proxy_min_angle_deg >= 0 && speed_proxy_min_angle_deg < 90))
+    fail("speed_proxy_min_angle_deg", "must be in [0, 90) degrees");
   if (min_matches < 5) fail("min_matches", "must be >= 5 (the essential matrix needs 5)");
   if (min_inliers < 5) fail("min_inliers", "must be >= 5");
   if (!(rotation_threshold_px > 0)) fail("rotation_threshold_px", "must be > 0 pixels");
@@ -59,6 +61,7 @@ constexpr auto kVoFields = [](auto& o, auto&& field) {
   field("max_keyframe_gap_s", o.max_keyframe_gap_s);
   field("static_parallax_px", o.static_parallax_px);
   field("pure_rotation_min_deg", o.pure_rotation_min_deg);
+  field("speed_proxy_min_angle_deg", o.speed_proxy_min_angle_deg);
   field("min_matches", o.min_matches);
   field("min_inliers", o.min_inliers);
   field("rotation_threshold_px", o.rotation_threshold_px);

@@ -62,6 +62,46 @@ TEST(TwoView, EssentialRecoversForwardMotionWithTheRightSign) {
   EXPECT_GT(e.inliers, 220);
 }
 
+// Points at one range from camera 0, spread over its view, seen after a
+// translation `position` (camera 1 in camera-0 coordinates, no rotation).
+Correspondences AtRange(double range_m, const Eigen::Vector3d& position, int n, uint32_t seed) {
+  auto cam = TumCamera();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  features::Features f0, f1;
+  std::vector<features::Match> matches;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d X = range_m * Eigen::Vector3d(u(rng) * 0.5, u(rng) * 0.4, 1).normalized();
+    Eigen::Vector3d Y = X - position;
+    f0.keypoints_px.emplace_back(cam.fx * X.x() / X.z() + cam.cx, cam.fy * X.y() / X.z() + cam.cy);
+    f1.keypoints_px.emplace_back(cam.fx * Y.x() / Y.z() + cam.cx, cam.fy * Y.y() / Y.z() + cam.cy);
+    matches.push_back({i, i, 1.f});
+  }
+  return MakeCorrespondences(cam, cam, f0, f1, matches);
+}
+
+TEST(TwoView, TransverseParallaxIsSpeedOverRangeWhereverTheCameraLooks) {
+  const double focal = TumCamera().fx, range = 4.0, step = 0.1;
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const double expected = focal * step / range;
+  for (const Eigen::Vector3d& direction :
+       {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1, 0, 1).normalized()}) {
+    Correspondences c = AtRange(range, step * direction, 400, 5);
+    std::vector<uint8_t> all(c.size(), 1);
+    EXPECT_NEAR(TransverseParallaxPx(c, focal, I, -direction, all, 0.3), expected, 0.02 * expected)
+        << direction.transpose();
+  }
+  // The plain derotated parallax of walking straight at the view is a fraction of walking sideways.
+  Correspondences ahead = AtRange(range, step * Eigen::Vector3d::UnitZ(), 400, 5);
+  Correspondences aside = AtRange(range, step * Eigen::Vector3d::UnitX(), 400, 5);
+  EXPECT_LT(DerotatedParallaxPx(ahead, TumCamera(), I), 0.5 * DerotatedParallaxPx(aside, TumCamera(), I));
+  // Outliers and points near the focus of expansion are left out; none left: 0.
+  std::vector<uint8_t> none(ahead.size(), 0);
+  EXPECT_EQ(TransverseParallaxPx(ahead, focal, I, -Eigen::Vector3d::UnitZ(), none, 0.3), 0.0);
+  EXPECT_EQ(TransverseParallaxPx(ahead, focal, I, -Eigen::Vector3d::UnitZ(), std::vector<uint8_t>(ahead.size(), 1), 1.5),
+            0.0);
+}
+
 TEST(TwoView, TooFewCorrespondencesAreNotAFit) {
   Correspondences c = Synthetic(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 3, 0, 0, 3);
   EXPECT_FALSE(FitEssential(c, 537.3, {}).valid);
