@@ -30,8 +30,10 @@ double CpuMs() {
 
 // Median wall time of `repeats` calls after one warm-up (allocator, thread
 // pool); `cpu_ms` gets the median process CPU time (all threads), which with
-// --threads 1 measures the work even on a machine shared with other jobs.
-double g_cpu_ms = 0;
+// --threads 1 measures the work even on a machine shared with other jobs;
+// `g_min_ms` the fastest call (on a shared or noisy VM, the run least
+// disturbed by others).
+double g_cpu_ms = 0, g_min_ms = 0;
 
 template <typename F>
 double MedianMs(int repeats, F&& f) {
@@ -47,6 +49,7 @@ double MedianMs(int repeats, F&& f) {
   std::sort(ms.begin(), ms.end());
   std::sort(cpu.begin(), cpu.end());
   g_cpu_ms = cpu[cpu.size() / 2];
+  g_min_ms = ms.front();
   return ms[ms.size() / 2];
 }
 
@@ -106,8 +109,8 @@ int main(int argc, char** argv) {
       for (auto [net, what] : {std::pair<SuperPoint*, const char*>{&sp, "Winograd"}, {&sp_direct, "direct"}}) {
         size_t n = 0;
         const double ms = MedianMs(repeats, [&] { n = net->Extract(img).size(); });
-        std::printf("SuperPoint %dx%d (%s): %.1f ms, cpu %.1f ms (%zu keypoints; target %s, reference PyTorch %s)\n",
-                    size.height, size.width, what, ms, g_cpu_ms, n, size.width == 640 ? "<= 170" : "<= 45",
+        std::printf("SuperPoint %dx%d (%s): %.1f ms (min %.1f), cpu %.1f ms (%zu keypoints; target %s, reference PyTorch %s)\n",
+                    size.height, size.width, what, ms, g_min_ms, g_cpu_ms, n, size.width == 640 ? "<= 170" : "<= 45",
                     size.width == 640 ? "237" : "61");
       }
     }
@@ -121,8 +124,9 @@ int main(int argc, char** argv) {
     const std::pair<int, double> reference[] = {{512, 259}, {1024, 753}, {2048, 2524}};
     for (auto [n, ref_ms] : reference) {
       Features a = RandomFeatures(n, {640, 480}, rng), b = RandomFeatures(n, {640, 480}, rng);
-      const double ms = MedianMs(std::max(1, repeats / (n / 512)), [&] { lg_fixed.Run(a, b); });
-      std::printf("LightGlue %d x %d keypoints, adaptivity off: %.1f ms, cpu %.1f ms (reference PyTorch %.0f)\n", n, n, ms, g_cpu_ms, ref_ms);
+      const double ms = MedianMs(std::max(3, repeats / (n / 512)), [&] { lg_fixed.Run(a, b); });
+      std::printf("LightGlue %d x %d keypoints, adaptivity off: %.1f ms (min %.1f), cpu %.1f ms (reference PyTorch %.0f)\n",
+                  n, n, ms, g_min_ms, g_cpu_ms, ref_ms);
     }
 
     // Adaptive depth and width on real pairs.

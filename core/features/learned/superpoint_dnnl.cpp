@@ -166,8 +166,12 @@ SuperPointDnnl::~SuperPointDnnl() = default;
 
 SuperPointDnnl::Outputs SuperPointDnnl::Run(const float* image, int h, int w, bool want_encoder) {
   if (h < 8 || w < 8) throw Error("SuperPoint", "oneDNN", "image smaller than 8x8");
-  // oneDNN (OpenMP build) uses this thread's OpenMP team size: make it torch's.
-  at::init_num_threads();
+  // oneDNN (OpenMP build) uses this thread's OpenMP team size: make it
+  // torch's, once per thread as ATen's own parallel_for does. Not
+  // at::init_num_threads() on every call: it also rebuilds torch's
+  // pthreadpool, whose fresh workers then spin beside oneDNN's two threads
+  // (on 2 cores that made the conv stack 1.5x slower).
+  at::internal::lazy_init_num_threads();
   if (!net_ || net_->h != h || net_->w != w) net_ = std::make_unique<Net>(weights_, winograd_, h, w);
   net_->Run(image);
   Outputs out;
