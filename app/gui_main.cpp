@@ -75,9 +75,25 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, const std::str
       } else if (!screenshot.empty()) {
         grab(screenshot);
       } else {
+        // An idle studio sleeps until input or a background result (the
+        // caches call wake_ui) instead of redrawing as fast as it can: with
+        // software rendering that kept a core busy and slowed the workers.
+        // A woken frame is followed by one more, for ImGui's state to settle.
+        constexpr double kSoonInterval_s = 0.1, kIdleInterval_s = 1.0;
+        state.wake_ui = glfwPostEmptyEvent;
         double last = glfwGetTime();
+        bool settle = false;
         while (!state.quit) {
-          glfwPollEvents();
+          const auto policy = state.RedrawPolicy();
+          if (policy == egonav::ui::AppState::Redraw::kContinuous || settle) {
+            glfwPollEvents();
+            settle = false;
+          } else {
+            const double interval = policy == egonav::ui::AppState::Redraw::kSoon ? kSoonInterval_s : kIdleInterval_s;
+            const double before = glfwGetTime();
+            glfwWaitEventsTimeout(interval);
+            settle = glfwGetTime() - before < interval;  // woken by an event, not by the timeout
+          }
           if (glfwWindowShouldClose(window)) {
             glfwSetWindowShouldClose(window, GLFW_FALSE);
             app.RequestClose();
@@ -93,6 +109,7 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, const std::str
       rc = 1;
     }
     g_state = nullptr;
+    state.wake_ui = nullptr;
     ImGui_ImplGlfw_Shutdown();
   }
   glfwDestroyWindow(window);

@@ -1,4 +1,5 @@
 // Frame cache over a real decoded video: right frames after seeks, decode-ahead.
+#include <atomic>
 #include <chrono>
 #include <thread>
 
@@ -35,6 +36,32 @@ TEST(FrameCache, DecodesAheadOfThePlayhead) {
   const auto before = cache.Stats();
   for (int k = 6; k <= 20; ++k) ASSERT_TRUE(cache.Get(k)) << k;  // all hits: no waiting
   EXPECT_EQ(cache.Stats().hits - before.hits, 15);
+}
+
+// Polls `done` for up to `timeout_s`; what the UI loop does when it is woken.
+template <typename F>
+bool Eventually(F&& done, double timeout_s = 10.0) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+TEST(FrameCache, WakesTheUiWhenTheAskedForFrameIsDecodedNotForFramesDecodedAhead) {
+  egonav::testing::TempDir dir;
+  const auto video = dir / "v.avi";
+  testing::WriteTestVideo(video, 60);
+  std::atomic<int> wakes{0};
+  FrameCache cache(video, {.display_width_px = 320, .capacity_frames = 40, .ahead_frames = 20,
+                           .on_ready = [&] { ++wakes; }});
+  EXPECT_FALSE(cache.Get(10));  // not decoded yet: the UI draws a placeholder and sleeps
+  ASSERT_TRUE(Eventually([&] { return wakes > 0; }));
+  ASSERT_TRUE(cache.Get(10));
+  // Frames 11..30 are decoded ahead for the same request without waking the UI again.
+  ASSERT_TRUE(Eventually([&] { return cache.Stats().decoded >= 21; }));
+  EXPECT_EQ(wakes, 1);
 }
 
 }  // namespace

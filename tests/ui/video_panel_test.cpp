@@ -1,5 +1,6 @@
 // The video panel's overlays on a real decoded video (keypoints computed by
 // the real InspectionCache) and the thumbnail strip's decoded frames.
+#include <atomic>
 #include <chrono>
 #include <thread>
 
@@ -123,6 +124,18 @@ TEST(Thumbnails, CacheDecodesTheRequestedFramesAtThumbnailSize) {
   EXPECT_EQ(CornerIndex(*cache.Get(3)), 3);
 }
 
+TEST(Thumbnails, EachNewThumbnailWakesTheUi) {
+  egonav::testing::TempDir dir;
+  const auto video = dir / "t.avi";
+  testing::WriteTestVideo(video, 40);
+  std::atomic<int> wakes{0};
+  ThumbnailCache cache(video, {.width_px = 64, .on_ready = [&] { ++wakes; }});
+  cache.Request({2, 12, 22});
+  ASSERT_TRUE(cache.WaitForRequested(20.0)) << cache.LastError();
+  for (int i = 0; i < 200 && wakes < 3; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(wakes, 3);
+}
+
 TEST(Thumbnails, StripShowsEachSlotsFrameAlongTheTimeAxis) {
   VideoFixture f;
   cv::Mat img = f.studio->Render(3, {}, "Timeline");
@@ -199,6 +212,18 @@ TEST(InspectionCache, PlaybackQueuesAFrameAhead) {
   EXPECT_LE(ready[1], 20 + 61);  // at most the lead cap
   // Once it is there, playback reaching it gets it without queuing more work.
   EXPECT_TRUE(cache.Get(ready[1], 60.0));
+}
+
+TEST(InspectionCache, EachFinishedInspectionWakesTheUi) {
+  VideoFixture f;
+  std::atomic<int> wakes{0};
+  InspectionCache cache(f.state.doc->session, 32, [&] { ++wakes; });
+  ASSERT_TRUE(cache.Wait(10, 30.0)) << cache.LastError();
+  for (int i = 0; i < 200 && wakes < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(wakes, 1);
+  ASSERT_TRUE(cache.Wait(11, 30.0)) << cache.LastError();
+  for (int i = 0; i < 200 && wakes < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(wakes, 2);
 }
 
 }  // namespace

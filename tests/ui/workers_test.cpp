@@ -1,18 +1,23 @@
 // Background jobs end to end: processing a real video on the worker thread
 // (progress to 100 %, cancel, the session opening), and the GUI's export
 // against the headless pipeline::ExportSession on the saved session.
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <chrono>
-#include <map>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
-
 
 #include "core/pipeline/export.h"
 #include "tests/test_support.h"
 #include "tests/ui/session_fixture.h"
 #include "tests/ui/video_fixture.h"
 #include "ui/app/app_state.h"
+#include "ui/app/workers.h"
 #include "ui/commands/session_commands.h"
 
 namespace egonav::ui {
@@ -115,6 +120,41 @@ TEST(ExportParity, GuiExportEqualsHeadlessExportOfTheSavedSession) {
   for (const auto& e : fs::recursive_directory_iterator(dir / "cli")) cli_files += e.is_regular_file();
   EXPECT_EQ(files, cli_files);
   EXPECT_GE(files, 6u);  // 2 episodes x (hdf5 + tum + folder files)
+}
+
+TEST(WorkerPriority, LowersOnlyTheCallingThreadAndStopsAtNice19) {
+  auto nice_of_this_thread = [] { return getpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid))); };
+  const int main_before = nice_of_this_thread();
+  int worker_before = 0, worker_after = 0, worker_capped = 0;
+  std::thread([&] {
+    worker_before = nice_of_this_thread();
+    LowerThisThreadPriority(5);
+    worker_after = nice_of_this_thread();
+    LowerThisThreadPriority(40);
+    worker_capped = nice_of_this_thread();
+  }).join();
+  EXPECT_EQ(worker_after, std::min(19, worker_before + 5));
+  EXPECT_EQ(worker_capped, 19);
+  EXPECT_EQ(nice_of_this_thread(), main_before);
+}
+
+TEST(RedrawPolicy, ContinuousOnlyWhilePlayingSoonWhileWaitingElseOnInput) {
+  AppState state;
+  EXPECT_EQ(state.RedrawPolicy(), AppState::Redraw::kOnInput);
+  state.awaiting_background = true;
+  EXPECT_EQ(state.RedrawPolicy(), AppState::Redraw::kSoon);
+  state.awaiting_background = false;
+  std::atomic<bool> release{false};
+  state.job.Start("test", [&](const Progress&) {
+    while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  });
+  EXPECT_EQ(state.RedrawPolicy(), AppState::Redraw::kSoon);
+  state.view.playing = true;
+  EXPECT_EQ(state.RedrawPolicy(), AppState::Redraw::kContinuous);
+  release = true;
+  state.job.Join();
+  state.view.playing = false;
+  EXPECT_EQ(state.RedrawPolicy(), AppState::Redraw::kOnInput);
 }
 
 }  // namespace

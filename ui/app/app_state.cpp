@@ -66,6 +66,12 @@ AppState::AppState() {
     if (!line.empty()) recent_files.push_back(line);
 }
 
+AppState::Redraw AppState::RedrawPolicy() const {
+  if (view.playing) return Redraw::kContinuous;
+  if (job.running() || awaiting_background) return Redraw::kSoon;
+  return Redraw::kOnInput;
+}
+
 AppState::~AppState() {
   job.Cancel();  // a job may still read the document
   job.Join();
@@ -115,9 +121,16 @@ void AppState::OpenVideo() {
     return;
   }
   try {
-    frames = std::make_unique<FrameCache>(doc->session.source.path, frame_cache_options);
-    inspections = std::make_unique<InspectionCache>(doc->session);
-    thumbnails = std::make_unique<ThumbnailCache>(doc->session.source.path, thumbnail_options);
+    auto wake = [this] {
+      if (void (*wake_fn)() = wake_ui.load()) wake_fn();
+    };
+    FrameCacheOptions frame_options = frame_cache_options;
+    frame_options.on_ready = wake;
+    ThumbnailOptions thumb_options = thumbnail_options;
+    thumb_options.on_ready = wake;
+    frames = std::make_unique<FrameCache>(doc->session.source.path, frame_options);
+    inspections = std::make_unique<InspectionCache>(doc->session, 32, wake);
+    thumbnails = std::make_unique<ThumbnailCache>(doc->session.source.path, thumb_options);
   } catch (const std::exception& e) {
     Notify(std::string("video: ") + e.what());
   }

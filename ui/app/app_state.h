@@ -6,8 +6,10 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -116,6 +118,19 @@ class AppState {
   ThumbnailOptions thumbnail_options;
   pipeline::ProcessOptions process_options;  // what StartProcessing runs with
   bool wait_for_frames = false;  // scripts/screenshots: block until frames and overlays are ready
+
+  // Redraw policy of the window loop (app/gui_main.cpp): an idle studio sleeps
+  // until input or a background result instead of redrawing continuously.
+  // `wake_ui` is called from worker threads when the displayed frame, its
+  // overlay or a thumbnail becomes ready (glfwPostEmptyEvent in the GUI, set
+  // while the window exists). Panels set `awaiting_background` while they
+  // draw a placeholder for something a cache is still computing.
+  std::atomic<void (*)()> wake_ui{nullptr};
+  bool awaiting_background = false;
+  enum class Redraw { kContinuous, kSoon, kOnInput };
+  // kContinuous while playing; kSoon (a few times a second, or when woken)
+  // while a job runs or a panel waits for a cache; else kOnInput.
+  Redraw RedrawPolicy() const;
 
   Job job;
   std::string job_kind;  // "process" | "export"

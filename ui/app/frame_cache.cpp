@@ -129,9 +129,14 @@ void FrameCache::Run() {
         }
         next_index_ = frame->index + 1;
         if (frame->index >= target) {
-          std::lock_guard inner(mu_);
-          Insert(frame->index, std::move(frame->image));
-          ++stats_.decoded;
+          bool asked_for;
+          {
+            std::lock_guard inner(mu_);
+            Insert(frame->index, std::move(frame->image));
+            ++stats_.decoded;
+            asked_for = frame->index == target_;
+          }
+          if (asked_for && options_.on_ready) options_.on_ready();
         }
         if (frame->index >= want) break;
         std::lock_guard inner(mu_);

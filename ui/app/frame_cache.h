@@ -16,6 +16,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <list>
 #include <memory>
 #include <mutex>
@@ -33,6 +34,9 @@ struct FrameCacheOptions {
   int display_width_px = 1280;  // frames are resized to this width (0 = native)
   int capacity_frames = 120;    // LRU size, frames (~330 MB at 1280x720 BGR)
   int ahead_frames = 45;        // decoded past the requested frame, frames
+  // Called on the worker thread when the frame last asked for by Get() has
+  // been decoded (the UI loop sleeps until then instead of redrawing).
+  std::function<void()> on_ready;
 };
 
 struct FrameCacheStats {

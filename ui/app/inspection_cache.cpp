@@ -8,11 +8,12 @@
 #include "core/pipeline/process.h"
 #include "core/util/error.h"
 #include "core/video/frame_source.h"
+#include "ui/app/workers.h"
 
 namespace egonav::ui {
 
-InspectionCache::InspectionCache(const dataset::Session& session, size_t capacity)
-    : video_(session.source.path), capacity_(capacity) {
+InspectionCache::InspectionCache(const dataset::Session& session, size_t capacity, std::function<void()> on_ready)
+    : video_(session.source.path), capacity_(capacity), on_ready_(std::move(on_ready)) {
   meta_.camera = session.camera;
   meta_.extractor = session.extractor;
   meta_.matcher = session.matcher;
@@ -84,6 +85,7 @@ std::string InspectionCache::LastError() const {
 }
 
 void InspectionCache::Run() {
+  LowerThisThreadPriority(10);
   std::unique_ptr<video::FrameSource> source;
   std::unique_ptr<features::FeatureExtractor> extractor;
   std::unique_ptr<features::FeatureMatcher> matcher;
@@ -174,6 +176,11 @@ void InspectionCache::Run() {
       }
     }
     done_.notify_all();
+    if (on_ready_ && error.empty()) {
+      lock.unlock();
+      on_ready_();
+      lock.lock();
+    }
   }
 }
 

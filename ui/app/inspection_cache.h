@@ -10,6 +10,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -31,7 +32,9 @@ struct Inspection {
 class InspectionCache {
  public:
   // Copies what it needs from the session (video path, options, camera, keyframes).
-  explicit InspectionCache(const dataset::Session& session, size_t capacity = 32);
+  // `on_ready` is called on the worker thread after each finished inspection.
+  explicit InspectionCache(const dataset::Session& session, size_t capacity = 32,
+                           std::function<void()> on_ready = {});
   ~InspectionCache();
   InspectionCache(const InspectionCache&) = delete;
   InspectionCache& operator=(const InspectionCache&) = delete;
@@ -55,6 +58,7 @@ class InspectionCache {
   std::string video_;
   dataset::Session meta_;  // options + camera + per-frame keyframes (no signals needed)
   size_t capacity_;
+  std::function<void()> on_ready_;
   mutable std::mutex mu_;
   std::condition_variable wake_, done_;
   int64_t wanted_ = -1;

@@ -58,6 +58,7 @@ void StudioApp::RequestClose() {
 }
 
 void StudioApp::Frame(double dt_s) {
+  state_.awaiting_background = false;  // the panels set it again while they wait for a cache
   state_.PollJobs();
   state_.Tick(dt_s);
   state_.Refresh();

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "core/video/frame_source.h"
+#include "ui/app/workers.h"
 
 namespace egonav::ui {
 
@@ -63,6 +64,7 @@ std::string ThumbnailCache::LastError() const {
 }
 
 void ThumbnailCache::Run() {
+  LowerThisThreadPriority(10);
   std::unique_ptr<video::FrameSource> source;
   int64_t next_index = 0;  // what source->Next() returns
   std::unique_lock lock(mu_);
@@ -117,6 +119,11 @@ void ThumbnailCache::Run() {
       while (thumbs_.size() > options_.capacity) {
         thumbs_.erase(lru_.back());
         lru_.pop_back();
+      }
+      if (options_.on_ready) {
+        lock.unlock();
+        options_.on_ready();
+        lock.lock();
       }
     }
     done_.notify_all();

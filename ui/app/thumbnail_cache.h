@@ -12,6 +12,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <list>
 #include <memory>
 #include <mutex>
@@ -27,6 +28,7 @@ namespace egonav::ui {
 struct ThumbnailOptions {
   int width_px = 112;             // thumbnail width; height follows the video's aspect ratio
   size_t capacity = 2048;         // thumbnails kept (~45 MB at 112x63 BGR)
+  std::function<void()> on_ready;  // called on the worker thread after each new thumbnail
 };
 
 class ThumbnailCache {

@@ -1,8 +1,22 @@
 #include "ui/app/workers.h"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+
 #include "core/util/error.h"
 
 namespace egonav::ui {
+
+void LowerThisThreadPriority(int nice_increment) {
+  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
+  errno = 0;
+  const int current = getpriority(PRIO_PROCESS, tid);
+  if (errno == 0) setpriority(PRIO_PROCESS, tid, std::min(19, current + nice_increment));
+}
 
 Job::~Job() {
   cancel_ = true;

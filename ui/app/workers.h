@@ -18,6 +18,12 @@
 
 namespace egonav::ui {
 
+// Lowers the calling thread's CPU priority by `nice_increment` (Linux nice
+// levels, per thread). Background caches call it first so that, on a machine
+// with few cores, their work yields to the UI thread and the decoder instead
+// of stretching the frame time. Best effort: failure changes nothing.
+void LowerThisThreadPriority(int nice_increment);
+
 struct JobSnapshot {
   std::string name, stage;
   int64_t done = 0, total = 0;

@@ -76,6 +76,7 @@ class TimelinePanel : public Panel {
       if (pos >= 0) wanted.push_back(first + pos);
     app.thumbnails->Request(wanted);
     if (app.wait_for_frames) app.thumbnails->WaitForRequested(60.0);
+    else if (!app.thumbnails->WaitForRequested(0) && app.thumbnails->LastError().empty()) app.awaiting_background = true;
     dl->PushClipRect(ImVec2(x0, origin.y), ImVec2(x0 + w, origin.y + strip_h), true);
     for (int64_t frame : wanted) {
       const float xa = std::floor(axis.ToPixel(static_cast<double>(frame - first), x0, w));

@@ -57,6 +57,7 @@ class VideoPanel : public Panel {
         shown_frame_ = v.frame;
         ++frame_version_;
       }
+      if (!image && app.frames->LastError().empty()) app.awaiting_background = true;
     }
     // Letterboxed, centred picture in the remaining area.
     const ImVec2 area0 = ImGui::GetCursorScreenPos();
@@ -85,6 +86,8 @@ class VideoPanel : public Panel {
     if (want_inspection && app.inspections)
       ins = app.wait_for_frames ? app.inspections->Wait(v.frame, 60.0)
                                 : app.inspections->Get(v.frame, v.playing ? v.speed * app.fps() : 0.0);
+    if (want_inspection && app.inspections && !ins && app.inspections->LastError().empty())
+      app.awaiting_background = true;
     // No inspection yet for this frame: draw none rather than another frame's keypoints.
     BuildGeometry(s, v, ins);
     geo.overlay_points = geometry_.points.size();
