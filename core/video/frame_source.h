@@ -83,6 +83,11 @@ class FrameSource {
   // Empty after a clean end; otherwise why the stream ended early ("truncated:
   // decoded 812 of 1200 frames").
   virtual std::string EndWarning() const = 0;
+  // Frames the decoder has produced since open, the ones a seek decodes on
+  // its way to the target included (non-reference frames skipped before a
+  // seek target are not decoded, so not counted): what reading and seeking
+  // cost, in frames. -1 where not counted (image folders).
+  virtual int64_t FramesDecoded() const { return -1; }
 };
 
 // Opens a video file or an image folder (TUM `rgb.txt`, or image files whose

@@ -136,6 +136,7 @@ class VideoFileSource : public FrameSource {
   }
 
   std::string EndWarning() const override { return warning_; }
+  int64_t FramesDecoded() const override { return frames_decoded_; }
 
  private:
   // Opens (or reopens) the decoder at frame 0.
@@ -146,6 +147,13 @@ class VideoFileSource : public FrameSource {
     held_ = false;
   }
 
+  // One frame from the decoder, counted (FramesDecoded).
+  bool DecodeNext() {
+    if (!decoder_->Decode()) return false;
+    ++frames_decoded_;
+    return true;
+  }
+
   void Reopen() {
     Open();
     delivered_ = DeliveredSize(raw_size_.width, raw_size_.height, rotation_deg_, options_.resize_width_px);
@@ -154,7 +162,7 @@ class VideoFileSource : public FrameSource {
   // Decodes frame next_index_ (converted to the delivered image if
   // `retrieve`), records it in the index and advances.
   bool Step(bool retrieve, VideoFrame* frame, bool* mismatch) {
-    if (!held_ && !decoder_->Decode()) return false;
+    if (!held_ && !DecodeNext()) return false;
     held_ = false;
     if (retrieve) frame->image = DeliveredImage();
     frame->t_s = index_->Record(next_index_, decoder_->FrameMs(), mismatch);
@@ -208,7 +216,7 @@ class VideoFileSource : public FrameSource {
   // same integers, so they compare exactly.
   bool SkipTo(int64_t target, double target_ms) {
     for (;;) {
-      if (!held_ && !decoder_->Decode()) return false;
+      if (!held_ && !DecodeNext()) return false;
       held_ = false;
       const double ms = decoder_->FrameMs();
       if (ms < target_ms) continue;
@@ -279,7 +287,7 @@ class VideoFileSource : public FrameSource {
     for (int attempt = 0; attempt < kSeekAttempts; ++attempt, aim = std::max<int64_t>(0, aim - step), step *= 2) {
       held_ = false;
       std::optional<FrameIndex::Entry> entry = index_->At(aim);
-      if (!entry || !decoder_->SeekBackward(entry->raw_ms) || !decoder_->Decode()) return false;
+      if (!entry || !decoder_->SeekBackward(entry->raw_ms) || !DecodeNext()) return false;
       std::optional<int64_t> landed = index_->FindByRawMs(decoder_->FrameMs(), 0);
       if (landed && *landed <= target) {
         next_index_ = *landed;
@@ -314,6 +322,7 @@ class VideoFileSource : public FrameSource {
   bool held_ = false;       // the decoder holds frame next_index_ already (decoded, not yet used)
   bool at_end_ = false;
   int64_t max_decoded_ = 0;
+  int64_t frames_decoded_ = 0;  // by every decoder this source opened
   std::string warning_;
 
   std::atomic<bool> stop_packets_{false};  // asks packet_thread_ to give up (destruction)

@@ -1,6 +1,5 @@
 // The frame index built by demuxing packets (no decoding) against what the
 // decoder reports, and seeks that rely on it.
-#include <chrono>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -16,7 +15,6 @@ namespace {
 
 using egonav::testing::TempDir;
 using namespace egonav::video::testing;
-using Clock = std::chrono::steady_clock;
 
 // What the decoder reports for each decoded frame, in order.
 std::vector<double> DecodedRawMs(const std::filesystem::path& path) {
@@ -81,26 +79,26 @@ TEST(PacketIndex, NotAVideoGivesNothing) {
 // target's keyframe, not from the start.
 TEST(PacketIndex, SeekFarAheadOnUnindexedFileIsExactAndShort) {
   TempDir tmp;
-  MakeTestsrcVideo(tmp / "long.mp4", 2400, 60, 160, 120, "-g 60");
+  constexpr int kFrames = 2400, kGop = 60;
+  MakeTestsrcVideo(tmp / "long.mp4", kFrames, 60, 160, 120, "-g 60");
   std::vector<VideoFrame> ref;
-  const auto r0 = Clock::now();
   auto reader = OpenFrameSource(tmp / "long.mp4");
   while (auto f = reader->Next()) ref.push_back(std::move(*f));
-  const double read_s = std::chrono::duration<double>(Clock::now() - r0).count();
-  ASSERT_EQ(ref.size(), 2400u);
+  ASSERT_EQ(ref.size(), static_cast<size_t>(kFrames));
+  EXPECT_EQ(reader->FramesDecoded(), kFrames);
   for (int64_t target : {2300, 2399, 1234}) {
     SCOPED_TRACE("seek to " + std::to_string(target));
     auto source = OpenFrameSource(tmp / "long.mp4");
-    const auto t0 = Clock::now();
     ASSERT_TRUE(source->Seek(target));
     auto f = source->Next();
-    const double seek_s = std::chrono::duration<double>(Clock::now() - t0).count();
     ASSERT_TRUE(f);
     EXPECT_EQ(f->index, target);
     EXPECT_DOUBLE_EQ(f->t_s, ref[target].t_s);
     EXPECT_EQ(cv::norm(f->image, ref[target].image, cv::NORM_INF), 0);
-    // At most two GOPs of 2400 frames decoded, against all of them before.
-    EXPECT_LT(seek_s, 0.3 * read_s) << "seek " << seek_s << " s, sequential read " << read_s << " s";
+    // The frame decoded at open, then at most the target's GOP up to the
+    // target: not the thousands of frames before it.
+    EXPECT_GE(source->FramesDecoded(), 2);
+    EXPECT_LE(source->FramesDecoded(), 1 + target % kGop + 1);
   }
 }
 
