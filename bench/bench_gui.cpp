@@ -354,7 +354,7 @@ int main(int argc, char** argv) {
   try {
     if (!skip_play) BenchPlay(video, base, width, height, frames, play);
     BenchSeek(video, seeks, "20 s");
-    if (!long_video.empty()) BenchSeek(long_video, 4, "10 min");
+    if (!long_video.empty()) BenchSeek(long_video, seeks, "10 min");
     BenchStrip(base, width, height);
     if (!long_video.empty()) BenchMemory(long_video, base, width, height);
   } catch (const std::exception& e) {
