@@ -10,6 +10,9 @@
 #include <cmath>
 #include <regex>
 
+#include <ATen/Parallel.h>
+#include <oneapi/dnnl/dnnl.h>
+
 #include "core/features/learned/learned_features.h"
 #include "core/features/learned/torch_common.h"
 #include "core/util/atomic_file.h"
@@ -27,9 +30,26 @@ const char* kWeightsHint =
     "trained on SuperPoint features whose licence is non-commercial) or a state dict with the same keys; "
     "set weights_path or put it in $EGONAV_WEIGHTS (default ~/.local/share/egonav/weights)";
 
+// y = x W^T + b with oneDNN's sgemm rather than the OpenBLAS GEMM behind
+// at::linear: 1.2-1.8x faster alone at LightGlue's sizes (512-2048 rows,
+// 256-768 wide) on 2 cores; the whole matcher, in three interleaved pairs of
+// benchmark runs, 220 vs 224 / 612 vs 865 / 2160 vs 2534 ms at 512 / 1024 /
+// 2048 points (medians). Falls back to at::linear where oneDNN declines.
+at::Tensor LinearGemm(const at::Tensor& x, const at::Tensor& w, const at::Tensor& b) {
+  const at::Tensor xc = x.contiguous();
+  const int64_t in = w.size(1), out = w.size(0), rows = in > 0 ? xc.numel() / in : 0;
+  at::Tensor y = b.expand({rows, out}).contiguous();
+  if (rows == 0 || dnnl_sgemm('N', 'T', rows, out, in, 1.f, xc.data_ptr<float>(), in, w.data_ptr<float>(), in, 1.f,
+                              y.data_ptr<float>(), out) != dnnl_success)
+    return at::linear(x, w, b);
+  std::vector<int64_t> shape = x.sizes().vec();
+  shape.back() = out;
+  return y.view(shape);
+}
+
 struct Linear {
   at::Tensor w, b;
-  at::Tensor operator()(const at::Tensor& x) const { return at::linear(x, w, b); }
+  at::Tensor operator()(const at::Tensor& x) const { return LinearGemm(x, w, b); }
 };
 
 struct Ffn {
@@ -271,6 +291,7 @@ LightGlueResult LightGlue::Run(const Features& f0, const Features& f1) {
   }
 
   c10::InferenceMode guard;
+  at::internal::lazy_init_num_threads();  // oneDNN's GEMMs use this thread's OpenMP team: torch's size
   auto keypoints = [](const Features& f) {
     at::Tensor k = at::empty({1, static_cast<int64_t>(f.size()), 2}, at::kFloat);
     float* p = k.data_ptr<float>();
