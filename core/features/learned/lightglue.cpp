@@ -47,6 +47,30 @@ at::Tensor LinearGemm(const at::Tensor& x, const at::Tensor& w, const at::Tensor
   return y.view(shape);
 }
 
+// a [..., M, K] times b [..., K, N], or times b^T for b [..., N, K] with
+// `transpose_b`: one oneDNN sgemm per batch entry (LightGlue's attention: 4
+// heads), 1.5-1.9x faster alone than at::matmul's OpenBLAS at these sizes.
+// Batch dimensions must be equal (no broadcasting); otherwise at::matmul.
+at::Tensor Matmul(const at::Tensor& a, const at::Tensor& b, bool transpose_b) {
+  auto fallback = [&] { return at::matmul(a, transpose_b ? b.transpose(-1, -2) : b); };
+  if (a.dim() != b.dim() || a.dim() < 2 || a.sizes().slice(0, a.dim() - 2) != b.sizes().slice(0, b.dim() - 2))
+    return fallback();
+  const at::Tensor ac = a.contiguous(), bc = b.contiguous();
+  const int64_t m = ac.size(-2), k = ac.size(-1), n = transpose_b ? bc.size(-2) : bc.size(-1);
+  if ((transpose_b ? bc.size(-1) : bc.size(-2)) != k || m == 0 || n == 0 || k == 0) return fallback();
+  std::vector<int64_t> shape = ac.sizes().vec();
+  shape.back() = n;
+  at::Tensor c = at::empty(shape, ac.options());
+  const int64_t batch = ac.numel() / (m * k);
+  const float *pa = ac.data_ptr<float>(), *pb = bc.data_ptr<float>();
+  float* pc = c.data_ptr<float>();
+  for (int64_t i = 0; i < batch; ++i)
+    if (dnnl_sgemm('N', transpose_b ? 'T' : 'N', m, n, k, 1.f, pa + i * m * k, k, pb + i * k * n, transpose_b ? k : n,
+                   0.f, pc + i * m * n, n) != dnnl_success)
+      return fallback();
+  return c;
+}
+
 struct Linear {
   at::Tensor w, b;
   at::Tensor operator()(const at::Tensor& x) const { return LinearGemm(x, w, b); }
@@ -82,9 +106,9 @@ struct SelfBlock {
     // Scaling q by 1/sqrt(64) = 2^-3 before the product is exact, and spares a
     // pass over the N x N matrix.
     const double s = std::pow(static_cast<double>(kHeadDim), -0.5);
-    at::Tensor sim = at::matmul(q * s, k.transpose(-1, -2));
+    at::Tensor sim = Matmul(q * s, k, true);
     at::Tensor attn = at::softmax(sim, -1);
-    at::Tensor context = at::matmul(attn, v);
+    at::Tensor context = Matmul(attn, v, false);
     at::Tensor message = out_proj(context.transpose(1, 2).flatten(-2));
     return x + ffn(at::cat({x, message}, -1));
   }
@@ -100,15 +124,15 @@ struct CrossBlock {
     const double scale_sqrt = std::pow(std::pow(static_cast<double>(kHeadDim), -0.5), 0.5);
     qk0 = qk0 * scale_sqrt;
     qk1 = qk1 * scale_sqrt;
-    at::Tensor sim = at::matmul(qk0, qk1.transpose(-1, -2));
+    at::Tensor sim = Matmul(qk0, qk1, true);
     at::Tensor attn01 = at::softmax(sim, -1);
     // The reference softmaxes a transposed copy of `sim`; a second product
     // gives the same matrix (same terms, summed in GEMM order) at a fifth of
     // the cost of the cache-hostile transpose at 2048 points.
-    at::Tensor sim10 = at::matmul(qk1, qk0.transpose(-1, -2));
+    at::Tensor sim10 = Matmul(qk1, qk0, true);
     at::Tensor attn10 = at::softmax(sim10, -1);
-    at::Tensor m0 = at::matmul(attn01, v1);
-    at::Tensor m1 = at::matmul(attn10, v0);
+    at::Tensor m0 = Matmul(attn01, v1, false);
+    at::Tensor m1 = Matmul(attn10, v0, false);
     m0 = to_out(m0.transpose(1, 2).flatten(-2));
     m1 = to_out(m1.transpose(1, 2).flatten(-2));
     return {x0 + ffn(at::cat({x0, m0}, -1)), x1 + ffn(at::cat({x1, m1}, -1))};
@@ -122,7 +146,7 @@ struct MatchAssignment {
   at::Tensor operator()(const at::Tensor& desc0, const at::Tensor& desc1) const {
     const double norm = std::pow(static_cast<double>(kDim), 0.25);
     at::Tensor mdesc0 = final_proj(desc0) / norm, mdesc1 = final_proj(desc1) / norm;
-    at::Tensor sim = at::matmul(mdesc0, mdesc1.transpose(-1, -2));
+    at::Tensor sim = Matmul(mdesc0, mdesc1, true);
     at::Tensor z0 = matchability(desc0), z1 = matchability(desc1);
     const int64_t m = sim.size(1), n = sim.size(2);
     at::Tensor certainties = at::log_sigmoid(z0) + at::log_sigmoid(z1).transpose(1, 2);
