@@ -237,7 +237,6 @@ void BenchPlay(const std::string& video, const std::string& base, int width, int
     still.push_back(Ms(t0, Clock::now()));
   }
   const Summary ss = Summarise(still);
-
   std::printf("        paused on a frame with %zu keypoints + %zu match lines drawn by the shaders: mean %.2f ms  p95 %.2f\n",
               state.geometry.overlay_points, state.geometry.overlay_lines, ss.mean, ss.p95);
   if (options.breakdown) PrintBreakdown(studio, v);

@@ -83,11 +83,11 @@ class VideoPanel : public Panel {
 
     const bool want_inspection = v.show_keypoints || v.show_matches;
     std::shared_ptr<const Inspection> ins;
-    if (want_inspection && app.inspections)
+    if (want_inspection && app.inspections) {
       ins = app.wait_for_frames ? app.inspections->Wait(v.frame, 60.0)
                                 : app.inspections->Get(v.frame, v.playing ? v.speed * app.fps() : 0.0);
-    if (want_inspection && app.inspections && !ins && app.inspections->LastError().empty())
-      app.awaiting_background = true;
+      if (!ins && app.inspections->LastError().empty()) app.awaiting_background = true;
+    }
     // No inspection yet for this frame: draw none rather than another frame's keypoints.
     BuildGeometry(s, v, ins);
     geo.overlay_points = geometry_.points.size();

@@ -3,7 +3,8 @@
 // the explicit einsum/softmax attention path, so this port does too, with each
 // einsum written as the batched matmul it is: the same GEMMs and the same
 // numbers, without the permute-and-copy that at::einsum adds around them
-// (4.6 ms of 8.4 ms per 1024-point similarity on 2 cores).
+// (4.6 ms of 8.4 ms per 1024-point similarity on 2 cores). The products run
+// on oneDNN's sgemm (Matmul, LinearGemm) rather than ATen's OpenBLAS.
 #include <c10/core/InferenceMode.h>
 #include <torch/csrc/jit/serialization/pickle.h>
 
