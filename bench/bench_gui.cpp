@@ -197,7 +197,7 @@ void BenchPlay(const std::string& video, const std::string& base, int width, int
   for (int i = 0; i < 10; ++i) studio.Step(0);  // warm up: textures, first decode
   state.frames->Wait(state.view.frame, 10);
   v.playing = true;
-  std::vector<double> times, build, render;
+  std::vector<double> times, build, render, redrawn;
   int64_t shown_behind = 0, overlays_missing = 0;
   const double dt = 1.0 / 60;
   for (int i = 0; i < frames && v.playing; ++i) {
@@ -207,6 +207,7 @@ void BenchPlay(const std::string& video, const std::string& base, int width, int
     times.push_back(ms);
     build.push_back(studio.last_build_ms());
     render.push_back(studio.last_render_ms());
+    redrawn.push_back(100.0 * studio.last_render_stats().pixels_redrawn / studio.last_render_stats().pixels_total);
     if (!state.frames->Get(v.frame)) ++shown_behind;
     if (state.geometry.overlay_points == 0) ++overlays_missing;
     // Pace like a 60 Hz display: the decoder gets the rest of each 16.7 ms.
@@ -222,6 +223,8 @@ void BenchPlay(const std::string& video, const std::string& base, int width, int
               s.mean, s.p50, s.p95, s.max, 1000 / s.mean);
   std::printf("        of which building the UI (CPU, texture upload, shader canvas) mean %.2f ms, ImGui draw + glFinish mean %.2f ms\n",
               sb.mean, sr.mean);
+  std::printf("        pixels redrawn per frame mean %.1f %%  p95 %.1f %% (the rest kept from the frame before)\n",
+              Summarise(redrawn).mean, Summarise(redrawn).p95);
   std::printf("        video frame not yet decoded on %lld of %zu UI frames (decoded %lld, seeks %lld); "
               "overlays not ready on %lld\n",
               static_cast<long long>(shown_behind), times.size(), static_cast<long long>(st.decoded),
@@ -337,7 +340,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"egonav studio benchmark (headless EGL)"};
   std::string video, long_video, base;
   int width = 1600, height = 1000, frames = 600, seeks = 30;
-  bool skip_play = false;
+  bool skip_play = false, play_only = false;
   cli.add_option("--video", video, "1080p60 video to play and seek in (egonav sim walk --size 1920x1080 --fps 60)")->required();
   cli.add_option("--long-video", long_video, "10-minute 1080p video for the seek and memory figures");
   cli.add_option("--session", base, "processed session whose frames are replicated (default: a synthetic walk)");
@@ -346,12 +349,14 @@ int main(int argc, char** argv) {
   cli.add_option("--frames", frames, "UI frames to play");
   cli.add_option("--seeks", seeks, "random seeks per video");
   cli.add_flag("--skip-play", skip_play, "skip the playback figure");
+  cli.add_flag("--play-only", play_only, "only the playback figure (for profiling)");
   PlayOptions play;
   cli.add_flag("!--no-vo-overlays", play.vo_overlays, "play without keypoint/match overlays");
   cli.add_flag("--breakdown", play.breakdown, "paused-frame cost with parts of the UI switched off");
   CLI11_PARSE(cli, argc, argv);
   try {
     if (!skip_play) BenchPlay(video, base, width, height, frames, play);
+    if (play_only) return 0;
     BenchSeek(video, seeks, "20 s");
     if (!long_video.empty()) BenchSeek(long_video, seeks, "10 min");
     BenchStrip(base, width, height);

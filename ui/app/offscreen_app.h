@@ -14,6 +14,7 @@
 
 #include "ui/app/studio_app.h"
 #include "ui/gfx/imgui_host.h"
+#include "ui/gfx/incremental_renderer.h"
 #include "ui/gfx/offscreen_gl.h"
 
 namespace egonav::ui {
@@ -32,6 +33,8 @@ class OffscreenStudio {
   // canvas and texture uploads) and ImGui's draw + glFinish.
   double last_build_ms() const { return last_build_ms_; }
   double last_render_ms() const { return last_render_ms_; }
+  // How much of the last frame was redrawn (the rest was kept from the frame before).
+  const RenderStats& last_render_stats() const { return host_->renderer().last(); }
   void Screenshot(const std::filesystem::path& png, int frames = 3);
   StudioApp& app() { return *app_; }
 

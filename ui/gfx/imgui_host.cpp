@@ -6,6 +6,7 @@
 
 #include "core/util/error.h"
 #include "ui/gfx/gl.h"
+#include "ui/gfx/incremental_renderer.h"
 #include "ui/gfx/theme.h"
 
 namespace egonav::ui {
@@ -50,10 +51,12 @@ ImGuiHost::ImGuiHost(bool manual_input) {
   LoadStudioFont();
   if (!ImGui_ImplOpenGL3_Init("#version 330 core"))
     throw Error("imgui", "ImGui_ImplOpenGL3_Init", "could not initialise the OpenGL3 backend");
+  renderer_ = std::make_unique<IncrementalRenderer>();
 }
 
 ImGuiHost::~ImGuiHost() {
   ImGui::SetCurrentContext(context_);
+  renderer_.reset();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui::DestroyContext(context_);
 }
@@ -86,11 +89,9 @@ void ImGuiHost::BeginFrameExternal() {
 
 void ImGuiHost::EndFrame() {
   ImGui::Render();
-  const ImVec2 size = ImGui::GetIO().DisplaySize;
-  glViewport(0, 0, static_cast<int>(size.x), static_cast<int>(size.y));
-  glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  GLint target = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+  renderer_->Render(*ImGui::GetDrawData(), static_cast<GLuint>(target), {0.08f, 0.08f, 0.09f, 1.0f});
 }
 
 }  // namespace egonav::ui

@@ -9,12 +9,15 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
 struct ImGuiContext;
 
 namespace egonav::ui {
+
+class IncrementalRenderer;
 
 // Hand-fed input for one frame. Key codes are GLFW key codes (GLFW_KEY_*), the
 // same numbering the GLFW backend uses, so shortcuts behave alike on both paths.
@@ -39,11 +42,15 @@ class ImGuiHost {
 
   void BeginFrame(const InputFrame& input);  // manual path
   void BeginFrameExternal();                 // platform backend already called its NewFrame
-  // Renders into the bound framebuffer, clearing it first.
+  // Renders into the bound framebuffer: the pixels that changed since the
+  // last frame are redrawn into a kept copy of the frame, which is then
+  // copied whole into the framebuffer (incremental_renderer.h).
   void EndFrame();
+  IncrementalRenderer& renderer() const { return *renderer_; }
 
  private:
   ImGuiContext* context_ = nullptr;
+  std::unique_ptr<IncrementalRenderer> renderer_;
 };
 
 // Sets the GLFW-numbered key map into io.KeyMap (ImGui 1.86 legacy key API).

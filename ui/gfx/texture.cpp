@@ -2,6 +2,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "ui/gfx/texture_registry.h"
+
 namespace egonav::ui {
 
 Texture::~Texture() {
@@ -10,9 +12,10 @@ Texture::~Texture() {
 
 void Texture::Upload(const cv::Mat& image) {
   if (image.empty()) return;
-  cv::Mat bgr = image;
-  if (image.channels() == 1) cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
-  if (!bgr.isContinuous()) bgr = bgr.clone();
+  // RGBA, the texture's own layout: Mesa then copies rows as they are. From
+  // BGR or BGRA it swizzles one byte at a time, which with llvmpipe was a
+  // tenth of all the CPU a playing studio used (cvtColor's SIMD is ~5x faster).
+  cv::cvtColor(image, rgba_, image.channels() == 1 ? cv::COLOR_GRAY2RGBA : cv::COLOR_BGR2RGBA);
   if (!id_) {
     glGenTextures(1, &id_);
     glBindTexture(GL_TEXTURE_2D, id_);
@@ -22,14 +25,15 @@ void Texture::Upload(const cv::Mat& image) {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   }
   glBindTexture(GL_TEXTURE_2D, id_);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  if (bgr.cols == width_ && bgr.rows == height_) {
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, bgr.cols, bgr.rows, GL_BGR, GL_UNSIGNED_BYTE, bgr.data);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  if (rgba_.cols == width_ && rgba_.rows == height_) {
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, rgba_.cols, rgba_.rows, GL_RGBA, GL_UNSIGNED_BYTE, rgba_.data);
   } else {
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, bgr.cols, bgr.rows, 0, GL_BGR, GL_UNSIGNED_BYTE, bgr.data);
-    width_ = bgr.cols;
-    height_ = bgr.rows;
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, rgba_.cols, rgba_.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba_.data);
+    width_ = rgba_.cols;
+    height_ = rgba_.rows;
   }
+  NoteTextureContentChanged(id_, /*opaque=*/true);  // alpha 255 from BGR or gray
 }
 
 }  // namespace egonav::ui

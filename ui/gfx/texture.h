@@ -1,4 +1,4 @@
-// A 2D RGB texture holding one video frame, re-uploaded in place when the size
+// A 2D RGBA texture holding one video frame, re-uploaded in place when the size
 // is unchanged. Its id is passed to ImGui::Image as an ImTextureID.
 #pragma once
 
@@ -26,6 +26,7 @@ class Texture {
  private:
   GLuint id_ = 0;
   int width_ = 0, height_ = 0;
+  cv::Mat rgba_;  // the upload's staging copy, kept to reuse its memory
 };
 
 }  // namespace egonav::ui

@@ -4,6 +4,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "ui/gfx/texture_registry.h"
+
 namespace egonav::ui {
 namespace {
 
@@ -167,6 +169,7 @@ void VideoCanvas::Render(const CanvasRequest& req, const Texture* frame, const O
   last_geometry_ = g.version;
   last_had_frame_ = has_frame;
   ++draws_;
+  NoteTextureContentChanged(color_, /*opaque=*/true);  // cleared opaque, blended keeping alpha 1
 }
 
 cv::Mat VideoCanvas::ReadBgr() const {
