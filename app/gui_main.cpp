@@ -23,13 +23,21 @@
 #include "ui/app/studio_app.h"
 #include "ui/gfx/imgui_host.h"
 #include "ui/gfx/offscreen_gl.h"
+#include "ui/gfx/window_presenter.h"
 
 namespace {
 
 egonav::ui::AppState* g_state = nullptr;
+egonav::ui::WindowPresenter* g_presenter = nullptr;
 
 void OnDrop(GLFWwindow*, int count, const char** paths) {
   for (int i = 0; i < count && g_state; ++i) g_state->HandleDroppedPath(paths[i]);
+}
+
+// The window was uncovered or resized: the screen needs all of it again.
+void OnRefresh(GLFWwindow*) {
+  if (g_presenter) g_presenter->Expose();
+  if (g_state && g_state->wake_ui) g_state->wake_ui();
 }
 
 int RunWindow(egonav::ui::AppState& state, int width, int height, const std::string& screenshot, const std::string& script) {
@@ -53,16 +61,21 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, const std::str
     egonav::ui::ImGuiHost host(false);
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     egonav::ui::StudioApp app(state);
+    egonav::ui::WindowPresenter presenter(window);
     g_state = &state;
+    g_presenter = &presenter;
     glfwSetDropCallback(window, OnDrop);
-    auto render_once = [&](double dt) {
+    glfwSetWindowRefreshCallback(window, OnRefresh);
+    // `show`: present the frame on screen; otherwise it is only rendered into the back buffer (screenshots).
+    auto render_once = [&](double dt, bool show) {
       ImGui_ImplGlfw_NewFrame();
       host.BeginFrameExternal();
       app.Frame(dt);
-      host.EndFrame();
+      if (show) presenter.Present(host);
+      else host.EndFrame();
     };
     auto grab = [&](const std::filesystem::path& png) {
-      for (int i = 0; i < 3; ++i) render_once(0);
+      for (int i = 0; i < 3; ++i) render_once(0, false);
       int w, h;
       glfwGetFramebufferSize(window, &w, &h);
       glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
@@ -79,7 +92,9 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, const std::str
         // caches call wake_ui) instead of redrawing as fast as it can: with
         // software rendering that kept a core busy and slowed the workers.
         // A woken frame is followed by one more, for ImGui's state to settle.
-        constexpr double kSoonInterval_s = 0.1, kIdleInterval_s = 1.0;
+        // While playing, frames are paced to 60 Hz: software GL has no vsync to
+        // wait on, and a frame drawn sooner would only take CPU from the decoder.
+        constexpr double kSoonInterval_s = 0.1, kIdleInterval_s = 1.0, kFrameInterval_s = 1.0 / 60;
         state.wake_ui = glfwPostEmptyEvent;
         double last = glfwGetTime();
         bool settle = false;
@@ -99,9 +114,12 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, const std::str
             app.RequestClose();
           }
           const double now = glfwGetTime();
-          render_once(now - last);
+          render_once(now - last, true);
           last = now;
-          glfwSwapBuffers(window);
+          if (policy == egonav::ui::AppState::Redraw::kContinuous) {
+            const double spare_s = kFrameInterval_s - (glfwGetTime() - now);
+            if (spare_s > 1e-3) glfwWaitEventsTimeout(spare_s);
+          }
         }
       }
     } catch (const std::exception& e) {
@@ -109,6 +127,7 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, const std::str
       rc = 1;
     }
     g_state = nullptr;
+    g_presenter = nullptr;
     state.wake_ui = nullptr;
     ImGui_ImplGlfw_Shutdown();
   }

@@ -1,8 +1,10 @@
 // egonav_bench_gui: what a person feels in egonav studio, measured headless
-// (EGL surfaceless + FBO, Mesa llvmpipe on this machine: the GPU is the CPU).
+// (EGL surfaceless + FBO, Mesa llvmpipe on this machine: the GPU is the CPU),
+// or with --window in a real GLFW window (xvfb-run: the issue's "under Xvfb").
 //
 //   egonav_bench_gui --video walk1080p60.mp4 [--long-video walk_10min.mp4] [--session s.json]
-//                    [--no-vo-overlays] [--breakdown]
+//                    [--no-vo-overlays] [--breakdown] [--window] [--play-only]
+//   EGONAV_FULL_REDRAW=1 egonav_bench_gui ...   # every frame drawn whole (A/B)
 //
 // Figures (targets from the studio issue):
 //   play      UI frame time while playing the video at 1x with every overlay on (60 fps = 16.7 ms)
@@ -23,12 +25,18 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <GLFW/glfw3.h>
 #include <imgui.h>
 
 #include "core/geometry/camera.h"
+#include "core/util/error.h"
 #include "core/video/frame_source.h"
 #include "ui/app/app_state.h"
 #include "ui/app/offscreen_app.h"
+#include "ui/app/studio_app.h"
+#include "ui/gfx/imgui_host.h"
+#include "ui/gfx/incremental_renderer.h"
+#include "ui/gfx/window_presenter.h"
 #include "ui/commands/session_commands.h"
 
 namespace {
@@ -154,11 +162,68 @@ int64_t CountFrames(const std::string& video, double& fps) {
 struct PlayOptions {
   bool vo_overlays = true;  // keypoints and matches (the inspection worker runs while playing)
   bool breakdown = false;   // paused-frame cost with parts of the UI switched off
+  bool window = false;      // a GLFW window on $DISPLAY (Xvfb) instead of EGL offscreen
+};
+
+// The studio in a real GLFW window, fed the same hand-made input as the
+// offscreen one: what a person sees under Xvfb, swap (the copy to the X
+// server) included. No pacing, so the figure is the cost of a frame.
+class WindowStudio {
+ public:
+  WindowStudio(ui::AppState& state, int width_px, int height_px) : width_(width_px), height_(height_px) {
+    if (!glfwInit()) throw Error("bench", "glfwInit", "no display (run under xvfb-run)");
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    window_ = glfwCreateWindow(width_px, height_px, "egonav bench", nullptr, nullptr);
+    if (!window_) throw Error("bench", "glfwCreateWindow", "failed");
+    glfwMakeContextCurrent(window_);
+    glfwSwapInterval(0);
+    host_ = std::make_unique<ui::ImGuiHost>(true);
+    app_ = std::make_unique<ui::StudioApp>(state);
+    presenter_ = std::make_unique<ui::WindowPresenter>(window_);
+    std::printf("        window frames shown by %s\n", presenter_->partial() ? "copying the redrawn rectangles (GLX_MESA_copy_sub_buffer)"
+                                                                        : "swapping buffers");
+  }
+  ~WindowStudio() {
+    presenter_.reset();
+    app_.reset();
+    host_.reset();
+    glfwDestroyWindow(window_);
+    glfwTerminate();
+  }
+  void Step(double dt_s) {
+    ui::InputFrame in;
+    in.display_w = static_cast<float>(width_);
+    in.display_h = static_cast<float>(height_);
+    in.dt_s = static_cast<float>(dt_s);
+    const auto t0 = Clock::now();
+    glfwPollEvents();
+    host_->BeginFrame(in);
+    app_->Frame(dt_s);
+    const auto t1 = Clock::now();
+    presenter_->Present(*host_);
+    glFinish();
+    build_ms_ = Ms(t0, t1);
+    render_ms_ = Ms(t1, Clock::now());
+  }
+  double last_build_ms() const { return build_ms_; }
+  double last_render_ms() const { return render_ms_; }
+  const ui::RenderStats& last_render_stats() const { return host_->renderer().last(); }
+
+ private:
+  int width_, height_;
+  GLFWwindow* window_ = nullptr;
+  std::unique_ptr<ui::ImGuiHost> host_;
+  std::unique_ptr<ui::StudioApp> app_;
+  std::unique_ptr<ui::WindowPresenter> presenter_;
+  double build_ms_ = 0, render_ms_ = 0;
 };
 
 // Paused-frame cost as parts of the UI are switched off one after another:
 // where the software renderer's time goes.
-void PrintBreakdown(ui::OffscreenStudio& studio, ui::ViewState& v) {
+template <typename Studio>
+void PrintBreakdown(Studio& studio, ui::ViewState& v) {
   auto measure = [&](const char* what) {
     std::vector<double> t;
     for (int i = 0; i < 40; ++i) {
@@ -181,15 +246,16 @@ void PrintBreakdown(ui::OffscreenStudio& studio, ui::ViewState& v) {
   measure("also without thumbnails:");
 }
 
-void BenchPlay(const std::string& video, const std::string& base, int width, int height, int frames,
-               const PlayOptions& options) {
+template <typename Studio>
+void BenchPlayIn(const std::string& video, const std::string& base, int width, int height, int frames,
+                 const PlayOptions& options) {
   double fps = 60;
   const int64_t n = CountFrames(video, fps);
   ui::AppState state;
   ui::Document doc;
   doc.session = SessionFor(video, base, n, fps);
   state.SetDocument(std::move(doc));
-  ui::OffscreenStudio studio(state, width, height);
+  Studio studio(state, width, height);
   auto& v = state.view;
   v.show_keypoints = v.show_matches = v.show_outliers = v.show_horizon = v.show_vo_status = true;
   v.show_raw = v.show_clipped = v.show_median = v.show_filtered = true;
@@ -216,8 +282,9 @@ void BenchPlay(const std::string& video, const std::string& base, int width, int
   }
   const Summary s = Summarise(times), sb = Summarise(build), sr = Summarise(render);
   const auto st = state.frames->Stats();
-  std::printf("play    %s (%dx%d @ %.0f fps), UI %dx%d, %s, %zu frames at 1x:\n", video.c_str(),
+  std::printf("play    %s (%dx%d @ %.0f fps), UI %dx%d %s, %s, %zu frames at 1x:\n", video.c_str(),
               state.doc->session.source.width, state.doc->session.source.height, fps, width, height,
+              options.window ? "in a GLFW window (swap included)" : "offscreen (EGL)",
               options.vo_overlays ? "all overlays on" : "VO overlays off", times.size());
   std::printf("        UI frame time mean %.2f ms  p50 %.2f  p95 %.2f  max %.2f  (%.0f fps possible; target 16.7 ms)\n",
               s.mean, s.p50, s.p95, s.max, 1000 / s.mean);
@@ -243,6 +310,12 @@ void BenchPlay(const std::string& video, const std::string& base, int width, int
   std::printf("        paused on a frame with %zu keypoints + %zu match lines drawn by the shaders: mean %.2f ms  p95 %.2f\n",
               state.geometry.overlay_points, state.geometry.overlay_lines, ss.mean, ss.p95);
   if (options.breakdown) PrintBreakdown(studio, v);
+}
+
+void BenchPlay(const std::string& video, const std::string& base, int width, int height, int frames,
+               const PlayOptions& options) {
+  if (options.window) BenchPlayIn<WindowStudio>(video, base, width, height, frames, options);
+  else BenchPlayIn<ui::OffscreenStudio>(video, base, width, height, frames, options);
 }
 
 void BenchSeek(const std::string& video, int seeks, const char* label) {
@@ -353,6 +426,7 @@ int main(int argc, char** argv) {
   PlayOptions play;
   cli.add_flag("!--no-vo-overlays", play.vo_overlays, "play without keypoint/match overlays");
   cli.add_flag("--breakdown", play.breakdown, "paused-frame cost with parts of the UI switched off");
+  cli.add_flag("--window", play.window, "play in a GLFW window on $DISPLAY (xvfb-run) instead of EGL offscreen");
   CLI11_PARSE(cli, argc, argv);
   try {
     if (!skip_play) BenchPlay(video, base, width, height, frames, play);

@@ -6,13 +6,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_package(glfw3 REQUIRED)
 set(OpenGL_GL_PREFERENCE GLVND)
-find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL GLX)
 
 egonav_add_library(ui_gfx
   SOURCES gfx/offscreen_gl.cpp gfx/imgui_host.cpp gfx/texture.cpp gfx/palette.cpp gfx/theme.cpp
           gfx/shader_program.cpp gfx/video_canvas.cpp gfx/draw_damage.cpp gfx/incremental_renderer.cpp
-          gfx/texture_registry.cpp plot/time_plot.cpp
-  DEPS egonav_util PkgConfig::IMGUI glfw OpenGL::OpenGL OpenGL::EGL ${OpenCV_LIBS})
+          gfx/texture_registry.cpp gfx/window_presenter.cpp plot/time_plot.cpp
+  DEPS egonav_util PkgConfig::IMGUI glfw OpenGL::OpenGL OpenGL::EGL OpenGL::GLX ${OpenCV_LIBS})
 # GLSL from shaders/ embedded into a generated header (regenerated when a shader changes).
 file(GLOB EGONAV_SHADER_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.vert ${PROJECT_SOURCE_DIR}/shaders/*.frag)
 set(EGONAV_SHADER_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/egonav_shaders.h)

@@ -17,3 +17,17 @@ if(TARGET egonav_ui)
   target_compile_definitions(ui_test PRIVATE EGONAV_GUI_EXE="$<TARGET_FILE:egonav-gui>")
   add_dependencies(ui_test egonav-gui)
 endif()
+
+# The window presenter needs an X display: ctest runs (and lists) this binary
+# through xvfb-run when it is installed; without it the test skips.
+# (The emulator variable sets the target's CROSSCOMPILING_EMULATOR, which
+# gtest_discover_tests puts in front of the binary.)
+if(TARGET egonav_ui)
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    set(CMAKE_CROSSCOMPILING_EMULATOR "${XVFB_RUN};-a;-s;-screen 0 1280x800x24")
+  endif()
+  find_package(X11 REQUIRED)
+  egonav_add_test(window_presenter_test SOURCES window_presenter_test.cpp DEPS egonav_ui X11::X11)
+  unset(CMAKE_CROSSCOMPILING_EMULATOR)
+endif()

@@ -87,11 +87,13 @@ void ImGuiHost::BeginFrameExternal() {
   ImGui::NewFrame();
 }
 
-void ImGuiHost::EndFrame() {
+void ImGuiHost::EndFrame() { EndFrame(KeptFrame::kOwnBuffer); }
+
+void ImGuiHost::EndFrame(KeptFrame kept) {
   ImGui::Render();
   GLint target = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
-  renderer_->Render(*ImGui::GetDrawData(), static_cast<GLuint>(target), {0.08f, 0.08f, 0.09f, 1.0f});
+  renderer_->Render(*ImGui::GetDrawData(), static_cast<GLuint>(target), {0.08f, 0.08f, 0.09f, 1.0f}, kept);
 }
 
 }  // namespace egonav::ui

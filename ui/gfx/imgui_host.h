@@ -18,6 +18,7 @@ struct ImGuiContext;
 namespace egonav::ui {
 
 class IncrementalRenderer;
+enum class KeptFrame;
 
 // Hand-fed input for one frame. Key codes are GLFW key codes (GLFW_KEY_*), the
 // same numbering the GLFW backend uses, so shortcuts behave alike on both paths.
@@ -46,6 +47,8 @@ class ImGuiHost {
   // last frame are redrawn into a kept copy of the frame, which is then
   // copied whole into the framebuffer (incremental_renderer.h).
   void EndFrame();
+  // The same with the kept frame where `kept` says (incremental_renderer.h).
+  void EndFrame(KeptFrame kept);
   IncrementalRenderer& renderer() const { return *renderer_; }
 
  private:

@@ -40,15 +40,15 @@ IncrementalRenderer::~IncrementalRenderer() {
 }
 
 void IncrementalRenderer::Resize(int w, int h) {
-  if (w == width_ && h == height_ && fbo_) return;
+  if (w == buffer_width_ && h == buffer_height_ && fbo_) return;
   if (!fbo_) glGenFramebuffers(1, &fbo_);
   if (!color_) glGenTextures(1, &color_);
   glBindTexture(GL_TEXTURE_2D, color_);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_, 0);
-  width_ = w;
-  height_ = h;
+  buffer_width_ = w;
+  buffer_height_ = h;
   damage_.Invalidate();
 }
 
@@ -170,11 +170,17 @@ void IncrementalRenderer::DrawWithin(ImDrawData& draw, const std::vector<PixelRe
   }
 }
 
-void IncrementalRenderer::Render(ImDrawData& draw, GLuint target_fbo, const std::array<float, 4>& clear_rgba) {
+void IncrementalRenderer::Render(ImDrawData& draw, GLuint target_fbo, const std::array<float, 4>& clear_rgba,
+                                 KeptFrame kept) {
   const int w = static_cast<int>(draw.DisplaySize.x * draw.FramebufferScale.x);
   const int h = static_cast<int>(draw.DisplaySize.y * draw.FramebufferScale.y);
   if (w <= 0 || h <= 0) return;
-  Resize(w, h);
+  if (kept != last_kept_) damage_.Invalidate();
+  last_kept_ = kept;
+  const bool own_buffer = kept == KeptFrame::kOwnBuffer;
+  if (own_buffer) Resize(w, h);
+  width_ = w;
+  height_ = h;
   // The clip arithmetic above assumes ImGui's pixels are the framebuffer's.
   const bool exact = draw.DisplayPos.x == 0 && draw.DisplayPos.y == 0 && draw.FramebufferScale.x == 1 &&
                      draw.FramebufferScale.y == 1;
@@ -182,7 +188,7 @@ void IncrementalRenderer::Render(ImDrawData& draw, GLuint target_fbo, const std:
   const bool whole = !incremental_ || !exact;
   if (whole) rects = {PixelRect{0, 0, w, h}};
 
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  glBindFramebuffer(GL_FRAMEBUFFER, own_buffer ? fbo_ : target_fbo);
   glViewport(0, 0, w, h);
   glClearColor(clear_rgba[0], clear_rgba[1], clear_rgba[2], clear_rgba[3]);
   glEnable(GL_SCISSOR_TEST);
@@ -194,15 +200,18 @@ void IncrementalRenderer::Render(ImDrawData& draw, GLuint target_fbo, const std:
   if (whole) ImGui_ImplOpenGL3_RenderDrawData(&draw);
   else if (!rects.empty()) DrawWithin(draw, rects);
 
-  glDisable(GL_SCISSOR_TEST);  // the scissor test applies to blits too
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_fbo);
-  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  if (own_buffer) {
+    glDisable(GL_SCISSOR_TEST);  // the scissor test applies to blits too
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_fbo);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
   glBindFramebuffer(GL_FRAMEBUFFER, target_fbo);
 
-  last_.rects = static_cast<int>(rects.size());
+  last_rects_ = std::move(rects);
+  last_.rects = static_cast<int>(last_rects_.size());
   last_.pixels_redrawn = 0;
-  for (const PixelRect& r : rects) last_.pixels_redrawn += r.area();
+  for (const PixelRect& r : last_rects_) last_.pixels_redrawn += r.area();
   last_.pixels_total = int64_t{w} * h;
 }
 

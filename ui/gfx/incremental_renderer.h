@@ -1,6 +1,9 @@
-// Draws ImGui frames into a colour buffer it keeps from one frame to the next,
-// redrawing only the rectangles whose pixels changed (draw_damage.h), and
-// copies the buffer to the target framebuffer. The result is pixel for pixel
+// Draws ImGui frames into a colour buffer kept from one frame to the next,
+// redrawing only the rectangles whose pixels changed (draw_damage.h). The
+// kept buffer is either the renderer's own, copied whole into the target
+// framebuffer every frame, or the target itself when the target keeps its
+// pixels (a window presented by copying rectangles to the screen, never
+// swapped: window_presenter.h). The result is pixel for pixel
 // what drawing the whole frame gives (tests/ui/incremental_renderer_test.cpp
 // checks it on the full studio), at a fraction of the cost when little moves:
 // with software GL a frame costs what its pixels cost.
@@ -27,6 +30,12 @@ struct RenderStats {
   int64_t pixels_total = 0;    // the display's
 };
 
+// Where the kept frame lives.
+enum class KeptFrame {
+  kOwnBuffer,  // the renderer's framebuffer, copied whole into the target each frame
+  kInTarget,   // the target's own pixels, which nothing else touches between frames
+};
+
 class IncrementalRenderer {
  public:
   IncrementalRenderer();  // incremental unless $EGONAV_FULL_REDRAW is set (A/B comparisons)
@@ -34,11 +43,16 @@ class IncrementalRenderer {
   IncrementalRenderer(const IncrementalRenderer&) = delete;
   IncrementalRenderer& operator=(const IncrementalRenderer&) = delete;
 
-  // Draws `draw` with ImGui's OpenGL3 backend and copies the frame into
-  // `target_fbo` (0: the window's back buffer), which has the display's size.
-  // Leaves `target_fbo` bound. `draw`'s clip rectangles are changed while it
-  // draws and restored before it returns.
-  void Render(ImDrawData& draw, GLuint target_fbo, const std::array<float, 4>& clear_rgba);
+  // Draws `draw` with ImGui's OpenGL3 backend so that `target_fbo` (0: the
+  // window's back buffer), of the display's size, holds the frame. Leaves
+  // `target_fbo` bound. `draw`'s commands are changed while it draws and
+  // restored before it returns.
+  void Render(ImDrawData& draw, GLuint target_fbo, const std::array<float, 4>& clear_rgba,
+              KeptFrame kept = KeptFrame::kOwnBuffer);
+  // The rectangles the last Render redrew (what a presenter must show anew).
+  const std::vector<PixelRect>& last_rects() const { return last_rects_; }
+  // The next frame is drawn whole (the kept pixels were lost).
+  void Invalidate() { damage_.Invalidate(); }
   // false: every frame is drawn whole.
   void set_incremental(bool on) { incremental_ = on; }
   bool incremental() const { return incremental_; }
@@ -59,8 +73,11 @@ class IncrementalRenderer {
   bool incremental_ = true;
   DrawDamage damage_;
   GLuint fbo_ = 0, color_ = 0;
-  int width_ = 0, height_ = 0;
+  int buffer_width_ = 0, buffer_height_ = 0;  // of fbo_
+  int width_ = 0, height_ = 0;                // of the frame being drawn
   RenderStats last_;
+  std::vector<PixelRect> last_rects_;
+  KeptFrame last_kept_ = KeptFrame::kOwnBuffer;
   // Per draw list: its commands cut to the rectangles, and the indices of the
   // triangles that reach into them.
   std::vector<ImVector<ImDrawCmd>> clipped_cmds_;
