@@ -95,7 +95,11 @@ class VideoPanel : public Panel {
 
     if (!canvas_) canvas_ = std::make_unique<VideoCanvas>();
     geo.video_on_gpu = canvas_->available();
-    if (canvas_->available()) {
+    // The canvas composes the frame with its overlays; a frame without any is
+    // shown as it is (one textured quad instead of two: playing, when the
+    // inspection worker has not caught up, that saves drawing the picture twice).
+    const bool has_overlays = !geometry_.points.empty() || !geometry_.lines.empty();
+    if (canvas_->available() && (has_overlays || texture_.empty())) {
       const float dim = v.show_matches && !geometry_.lines.empty() ? 0.8f : 1.0f;
       canvas_->Render({static_cast<int>(w), static_cast<int>(h), frame_version_, dim}, &texture_, geometry_);
       ImGui::Image(canvas_->imgui_id(), ImVec2(w, h), ImVec2(VideoCanvas::kUv0[0], VideoCanvas::kUv0[1]),
