@@ -34,7 +34,7 @@ void OnDrop(GLFWwindow*, int count, const char** paths) {
   for (int i = 0; i < count && g_state; ++i) g_state->HandleDroppedPath(paths[i]);
 }
 
-// The window was uncovered or resized: the screen needs all of it again.
+// The window was uncovered (an X Expose): the screen needs all of it again.
 void OnRefresh(GLFWwindow*) {
   if (g_presenter) g_presenter->Expose();
   if (g_state && g_state->wake_ui) g_state->wake_ui();
@@ -117,8 +117,8 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, const std::str
           render_once(now - last, true);
           last = now;
           if (policy == egonav::ui::AppState::Redraw::kContinuous) {
-            const double spare_s = kFrameInterval_s - (glfwGetTime() - now);
-            if (spare_s > 1e-3) glfwWaitEventsTimeout(spare_s);
+            // Events (mouse moves, a decoded frame waking the loop) end a wait early: wait again.
+            for (double spare_s; (spare_s = now + kFrameInterval_s - glfwGetTime()) > 1e-3;) glfwWaitEventsTimeout(spare_s);
           }
         }
       }

@@ -28,34 +28,34 @@ namespace {
 
 constexpr int kWidth = 1000, kHeight = 700;
 
-cv::Mat ReadBackBuffer() {
+cv::Mat ReadBackBuffer(int w, int h) {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
   glReadBuffer(GL_BACK);
-  return ReadPixelsBgr(kWidth, kHeight);
+  return ReadPixelsBgr(w, h);
 }
 
-// The X window of our size among the root's children (Xvfb has no window
+// The X window of this size among the root's children (Xvfb has no window
 // manager: GLFW's window is the one there).
-Window FindOurWindow(Display* display) {
+Window FindOurWindow(Display* display, int w, int h) {
   Window root = 0, parent = 0, found = 0, *children = nullptr;
   unsigned int n = 0;
   if (!XQueryTree(display, DefaultRootWindow(display), &root, &parent, &children, &n)) return 0;
   for (unsigned int i = 0; i < n && !found; ++i) {
     XWindowAttributes a;
-    if (XGetWindowAttributes(display, children[i], &a) && a.width == kWidth && a.height == kHeight) found = children[i];
+    if (XGetWindowAttributes(display, children[i], &a) && a.width == w && a.height == h) found = children[i];
   }
   if (children) XFree(children);
   return found;
 }
 
 // What the X server shows in the window (24-bit TrueColor: BGRX bytes).
-cv::Mat ReadScreen() {
+cv::Mat ReadScreen(int w, int h) {
   Display* display = glXGetCurrentDisplay();
-  const Window window = FindOurWindow(display);
+  const Window window = FindOurWindow(display, w, h);
   if (!window) return {};
-  XImage* image = XGetImage(display, window, 0, 0, kWidth, kHeight, AllPlanes, ZPixmap);
+  XImage* image = XGetImage(display, window, 0, 0, w, h, AllPlanes, ZPixmap);
   if (!image) return {};
-  cv::Mat bgrx(kHeight, kWidth, CV_8UC4, image->data, static_cast<size_t>(image->bytes_per_line)), bgr;
+  cv::Mat bgrx(h, w, CV_8UC4, image->data, static_cast<size_t>(image->bytes_per_line)), bgr;
   cv::cvtColor(bgrx, bgr, cv::COLOR_BGRA2BGR);
   XDestroyImage(image);
   return bgr;
@@ -94,13 +94,15 @@ TEST(WindowPresenter, TheScreenShowsTheWholeFrameAfterEveryPartialCopy) {
     WindowPresenter presenter(window);
     if (!presenter.partial()) GTEST_SKIP() << "this GLX has no GLX_MESA_copy_sub_buffer: frames are swapped whole";
 
+    int w = kWidth, h = kHeight;
     auto frame = [&](double dt_s, float mouse_x = -1e6f, float mouse_y = -1e6f) {
+      glfwPollEvents();
+      glfwGetFramebufferSize(window, &w, &h);
       InputFrame in;
-      in.display_w = kWidth;
-      in.display_h = kHeight;
+      in.display_w = static_cast<float>(w);
+      in.display_h = static_cast<float>(h);
       in.mouse_x = mouse_x;
       in.mouse_y = mouse_y;
-      glfwPollEvents();
       host.BeginFrame(in);
       app.Frame(dt_s);
       presenter.Present(host);
@@ -112,12 +114,23 @@ TEST(WindowPresenter, TheScreenShowsTheWholeFrameAfterEveryPartialCopy) {
     for (int i = 0; i < 20; ++i) {
       frame(1.0 / 60, 300.0f + 20 * i, 500);  // the mouse wanders over the timeline too
       redrawn += static_cast<double>(host.renderer().last().pixels_redrawn) / host.renderer().last().pixels_total;
-      const cv::Mat kept = ReadBackBuffer(), screen = ReadScreen();
+      const cv::Mat kept = ReadBackBuffer(w, h), screen = ReadScreen(w, h);
       ASSERT_EQ(screen.size(), kept.size());
       ASSERT_EQ(DifferingValues(kept, screen), 0) << "frame " << i << ": the screen is not the kept frame";
     }
     EXPECT_GT(state.view.frame, 10);
     EXPECT_LT(redrawn / 20, 0.5) << "the copies were not partial";
+
+    // Resized while playing: a new back buffer, drawn and shown whole.
+    glfwSetWindowSize(window, 880, 620);
+    for (int i = 0; i < 30 && (w != 880 || h != 620); ++i) frame(1.0 / 60);
+    ASSERT_EQ(w, 880);
+    for (int i = 0; i < 5; ++i) {
+      frame(1.0 / 60);
+      const cv::Mat kept = ReadBackBuffer(w, h), screen = ReadScreen(w, h);
+      ASSERT_EQ(screen.size(), kept.size());
+      ASSERT_EQ(DifferingValues(kept, screen), 0) << "after the resize, frame " << i;
+    }
   }
   glfwDestroyWindow(window);
   glfwTerminate();

@@ -109,20 +109,30 @@ uint64_t HashCommandState(const ImDrawCmd& cmd) {
   return Mix(h, reinterpret_cast<uintptr_t>(cmd.UserCallback));
 }
 
-// Framebuffer pixels that can hold the point set's pixels, clipped.
+// A pixel coordinate from a float one, rounded down or up. Far-off values
+// are clamped first (casting one beyond int's range is undefined); a value
+// that is not a number gives `fallback`.
+int ToPixel(float v, bool up, int fallback) {
+  if (!std::isfinite(v)) return fallback;
+  constexpr float kFar = 1e7f;
+  v = std::clamp(v, -kFar, kFar);
+  return static_cast<int>(up ? std::ceil(v) : std::floor(v));
+}
+
+// Framebuffer pixels that can hold the point set's pixels. A triangle with a
+// vertex that is not a number gets its whole clip rectangle.
 struct BoxBuilder {
   ImVec2 offset, scale;
-  PixelRect Clip(const ImVec4& clip) const {
-    return {static_cast<int>(std::floor((clip.x - offset.x) * scale.x)),
-            static_cast<int>(std::floor((clip.y - offset.y) * scale.y)),
-            static_cast<int>(std::ceil((clip.z - offset.x) * scale.x)),
-            static_cast<int>(std::ceil((clip.w - offset.y) * scale.y))};
+  PixelRect Box(float x0, float y0, float x1, float y1, const PixelRect& fallback) const {
+    return {ToPixel((x0 - offset.x) * scale.x, false, fallback.x0), ToPixel((y0 - offset.y) * scale.y, false, fallback.y0),
+            ToPixel((x1 - offset.x) * scale.x, true, fallback.x1), ToPixel((y1 - offset.y) * scale.y, true, fallback.y1)};
   }
-  PixelRect Triangle(const ImDrawVert& a, const ImDrawVert& b, const ImDrawVert& c) const {
-    const float x0 = std::min({a.pos.x, b.pos.x, c.pos.x}), x1 = std::max({a.pos.x, b.pos.x, c.pos.x});
-    const float y0 = std::min({a.pos.y, b.pos.y, c.pos.y}), y1 = std::max({a.pos.y, b.pos.y, c.pos.y});
-    return {static_cast<int>(std::floor((x0 - offset.x) * scale.x)), static_cast<int>(std::floor((y0 - offset.y) * scale.y)),
-            static_cast<int>(std::ceil((x1 - offset.x) * scale.x)), static_cast<int>(std::ceil((y1 - offset.y) * scale.y))};
+  PixelRect Clip(const ImVec4& clip, const PixelRect& display) const { return Box(clip.x, clip.y, clip.z, clip.w, display); }
+  PixelRect Triangle(const ImDrawVert& a, const ImDrawVert& b, const ImDrawVert& c, const PixelRect& clip) const {
+    for (const ImDrawVert* v : {&a, &b, &c})
+      if (!std::isfinite(v->pos.x) || !std::isfinite(v->pos.y)) return clip;
+    return Box(std::min({a.pos.x, b.pos.x, c.pos.x}), std::min({a.pos.y, b.pos.y, c.pos.y}),
+               std::max({a.pos.x, b.pos.x, c.pos.x}), std::max({a.pos.y, b.pos.y, c.pos.y}), clip);
   }
 };
 
@@ -136,7 +146,7 @@ DrawDamage::ListSnapshot DrawDamage::Snapshot(const ImDrawData& draw, const ImDr
   s.boxes.reserve(s.hashes.capacity());
   for (const ImDrawCmd& cmd : list.CmdBuffer) {
     const uint64_t state = HashCommandState(cmd);
-    const PixelRect clip = Intersect(box.Clip(cmd.ClipRect), display);
+    const PixelRect clip = Intersect(box.Clip(cmd.ClipRect, display), display);
     if (cmd.UserCallback) {  // opaque to us: stands for its whole clip rectangle
       s.hashes.push_back(Mix(state, reinterpret_cast<uintptr_t>(cmd.UserCallbackData)));
       s.boxes.push_back(clip);
@@ -147,7 +157,7 @@ DrawDamage::ListSnapshot DrawDamage::Snapshot(const ImDrawData& draw, const ImDr
     for (unsigned int t = 0; t + 2 < cmd.ElemCount; t += 3) {
       const ImDrawVert &a = vtx[idx[t]], &b = vtx[idx[t + 1]], &c = vtx[idx[t + 2]];
       s.hashes.push_back(HashVertex(HashVertex(HashVertex(state, a), b), c));
-      s.boxes.push_back(Intersect(box.Triangle(a, b, c), clip));
+      s.boxes.push_back(Intersect(box.Triangle(a, b, c, clip), clip));
     }
   }
   return s;
@@ -164,7 +174,7 @@ void DrawDamage::Compare(const ListSnapshot& before, const ListSnapshot& after, 
   size_t suffix = 0;
   while (suffix < n - prefix && before.hashes[n0 - 1 - suffix] == after.hashes[n1 - 1 - suffix]) ++suffix;
   const size_t end0 = n0 - suffix, end1 = n1 - suffix;
-  if (end0 - prefix == end1 - prefix) {  // same count: only the triangles that differ
+  if (n0 == n1) {  // same count: only the triangles that differ
     for (size_t i = prefix; i < end0; ++i) {
       if (before.hashes[i] == after.hashes[i]) continue;
       damage.Add(before.boxes[i]);

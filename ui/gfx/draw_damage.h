@@ -44,7 +44,7 @@ PixelRect Union(const PixelRect& a, const PixelRect& b);
 // rectangle costs the renderer a clear and a scissored draw per command).
 class DamageRegion {
  public:
-  DamageRegion(PixelRect bounds, int max_rects) : bounds_(bounds), max_rects_(max_rects) {}
+  DamageRegion(PixelRect bounds, int max_rects) : bounds_(bounds), max_rects_(max_rects < 1 ? 1 : max_rects) {}
   void Add(PixelRect r);
   void AddAll() { rects_ = {bounds_}; }
   const std::vector<PixelRect>& rects() const { return rects_; }

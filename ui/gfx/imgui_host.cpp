@@ -7,6 +7,7 @@
 #include "core/util/error.h"
 #include "ui/gfx/gl.h"
 #include "ui/gfx/incremental_renderer.h"
+#include "ui/gfx/texture_registry.h"
 #include "ui/gfx/theme.h"
 
 namespace egonav::ui {
@@ -57,6 +58,7 @@ ImGuiHost::ImGuiHost(bool manual_input) {
 ImGuiHost::~ImGuiHost() {
   ImGui::SetCurrentContext(context_);
   renderer_.reset();
+  if (noted_font_) ForgetTexture(noted_font_);
   ImGui_ImplOpenGL3_Shutdown();
   ImGui::DestroyContext(context_);
 }
@@ -77,13 +79,21 @@ void ImGuiHost::BeginFrame(const InputFrame& in) {
   io.KeyShift = in.shift;
   io.KeyAlt = in.alt;
   if (!in.text.empty()) io.AddInputCharactersUTF8(in.text.c_str());
-  ImGui_ImplOpenGL3_NewFrame();
-  ImGui::NewFrame();
+  NewFrame();
 }
 
 void ImGuiHost::BeginFrameExternal() {
   ImGui::SetCurrentContext(context_);
-  ImGui_ImplOpenGL3_NewFrame();
+  NewFrame();
+}
+
+void ImGuiHost::NewFrame() {
+  ImGui_ImplOpenGL3_NewFrame();  // creates the font atlas texture on the first frame
+  const auto font = reinterpret_cast<uintptr_t>(ImGui::GetIO().Fonts->TexID);
+  if (font != noted_font_) {  // its own notes, whatever a texture of that name had before
+    NoteTextureContentChanged(font, /*opaque=*/false);
+    noted_font_ = font;
+  }
   ImGui::NewFrame();
 }
 

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -52,8 +53,10 @@ class ImGuiHost {
   IncrementalRenderer& renderer() const { return *renderer_; }
 
  private:
+  void NewFrame();
   ImGuiContext* context_ = nullptr;
   std::unique_ptr<IncrementalRenderer> renderer_;
+  uintptr_t noted_font_ = 0;  // the font atlas texture as noted in texture_registry.h
 };
 
 // Sets the GLFW-numbered key map into io.KeyMap (ImGui 1.86 legacy key API).

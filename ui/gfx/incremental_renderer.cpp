@@ -47,6 +47,7 @@ void IncrementalRenderer::Resize(int w, int h) {
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_, 0);
+  glBindTexture(GL_TEXTURE_2D, 0);
   buffer_width_ = w;
   buffer_height_ = h;
   damage_.Invalidate();
@@ -80,6 +81,13 @@ PixelRect OpaqueQuadPixels(const ImDrawList& list, const ImDrawCmd& cmd, const I
 }
 
 bool Contains(const PixelRect& outer, const PixelRect& inner) { return Intersect(outer, inner) == inner; }
+
+bool HasDrawingCallback(const ImDrawData& draw) {
+  for (int l = 0; l < draw.CmdListsCount; ++l)
+    for (const ImDrawCmd& cmd : draw.CmdLists[l]->CmdBuffer)
+      if (cmd.UserCallback && cmd.UserCallback != ImDrawCallback_ResetRenderState) return true;
+  return false;
+}
 
 }  // namespace
 
@@ -133,7 +141,7 @@ void IncrementalRenderer::DrawWithin(ImDrawData& draw, const std::vector<PixelRe
     idx.resize(0);
     size_t triangle = 0;  // the command's first entry in `boxes`
     for (const ImDrawCmd& cmd : list.CmdBuffer) {
-      if (cmd.UserCallback) {  // state changes, not pixels: keep as they are
+      if (cmd.UserCallback) {  // only ResetRenderState gets here: state, not pixels
         cmds.push_back(cmd);
         ++triangle;
         continue;
@@ -179,12 +187,13 @@ void IncrementalRenderer::Render(ImDrawData& draw, GLuint target_fbo, const std:
   last_kept_ = kept;
   const bool own_buffer = kept == KeptFrame::kOwnBuffer;
   if (own_buffer) Resize(w, h);
-  width_ = w;
   height_ = h;
-  // The clip arithmetic above assumes ImGui's pixels are the framebuffer's.
-  const bool exact = draw.DisplayPos.x == 0 && draw.DisplayPos.y == 0 && draw.FramebufferScale.x == 1 &&
-                     draw.FramebufferScale.y == 1;
   std::vector<PixelRect> rects = damage_.Update(draw);
+  // The clip arithmetic above assumes ImGui's pixels are the framebuffer's,
+  // and only ImGui's own render-state callback is known to draw nothing.
+  const bool exact = draw.DisplayPos.x == 0 && draw.DisplayPos.y == 0 && draw.FramebufferScale.x == 1 &&
+                     draw.FramebufferScale.y == 1 && !HasDrawingCallback(draw);
+  if (!exact) damage_.Invalidate();  // nor is this frame a baseline for the next
   const bool whole = !incremental_ || !exact;
   if (whole) rects = {PixelRect{0, 0, w, h}};
 
@@ -200,8 +209,7 @@ void IncrementalRenderer::Render(ImDrawData& draw, GLuint target_fbo, const std:
   if (whole) ImGui_ImplOpenGL3_RenderDrawData(&draw);
   else if (!rects.empty()) DrawWithin(draw, rects);
 
-  if (own_buffer) {
-    glDisable(GL_SCISSOR_TEST);  // the scissor test applies to blits too
+  if (own_buffer) {  // (the backend restored the scissor test to off: it applies to blits too)
     glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_fbo);
     glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
@@ -209,6 +217,8 @@ void IncrementalRenderer::Render(ImDrawData& draw, GLuint target_fbo, const std:
   glBindFramebuffer(GL_FRAMEBUFFER, target_fbo);
 
   last_rects_ = std::move(rects);
+  last_.width_px = w;
+  last_.height_px = h;
   last_.rects = static_cast<int>(last_rects_.size());
   last_.pixels_redrawn = 0;
   for (const PixelRect& r : last_rects_) last_.pixels_redrawn += r.area();

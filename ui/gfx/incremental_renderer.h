@@ -25,6 +25,7 @@
 namespace egonav::ui {
 
 struct RenderStats {
+  int width_px = 0, height_px = 0;  // the frame's size
   int rects = 0;               // rectangles redrawn
   int64_t pixels_redrawn = 0;  // their area
   int64_t pixels_total = 0;    // the display's
@@ -45,8 +46,10 @@ class IncrementalRenderer {
 
   // Draws `draw` with ImGui's OpenGL3 backend so that `target_fbo` (0: the
   // window's back buffer), of the display's size, holds the frame. Leaves
-  // `target_fbo` bound. `draw`'s commands are changed while it draws and
-  // restored before it returns.
+  // `target_fbo` bound, the viewport set to the display and the clear colour
+  // set to `clear_rgba`. `draw`'s commands are changed while it draws and
+  // restored before it returns. Frames with a display offset or a scale
+  // other than 1 (HiDPI), or with draw callbacks, are drawn whole.
   void Render(ImDrawData& draw, GLuint target_fbo, const std::array<float, 4>& clear_rgba,
               KeptFrame kept = KeptFrame::kOwnBuffer);
   // The rectangles the last Render redrew (what a presenter must show anew).
@@ -74,7 +77,7 @@ class IncrementalRenderer {
   DrawDamage damage_;
   GLuint fbo_ = 0, color_ = 0;
   int buffer_width_ = 0, buffer_height_ = 0;  // of fbo_
-  int width_ = 0, height_ = 0;                // of the frame being drawn
+  int height_ = 0;                            // of the frame being drawn
   RenderStats last_;
   std::vector<PixelRect> last_rects_;
   KeptFrame last_kept_ = KeptFrame::kOwnBuffer;

@@ -2,12 +2,15 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/util/error.h"
 #include "ui/gfx/texture_registry.h"
 
 namespace egonav::ui {
 
 Texture::~Texture() {
-  if (id_) glDeleteTextures(1, &id_);
+  if (!id_) return;
+  ForgetTexture(id_);
+  glDeleteTextures(1, &id_);
 }
 
 void Texture::Upload(const cv::Mat& image) {
@@ -15,7 +18,10 @@ void Texture::Upload(const cv::Mat& image) {
   // RGBA, the texture's own layout: Mesa then copies rows as they are. From
   // BGR or BGRA it swizzles one byte at a time, which with llvmpipe was a
   // tenth of all the CPU a playing studio used (cvtColor's SIMD is ~5x faster).
-  cv::cvtColor(image, rgba_, image.channels() == 1 ? cv::COLOR_GRAY2RGBA : cv::COLOR_BGR2RGBA);
+  const int channels = image.channels();
+  if (image.depth() != CV_8U || (channels != 1 && channels != 3 && channels != 4))
+    throw Error("texture", "", "needs an 8-bit gray, BGR or BGRA image");
+  cv::cvtColor(image, rgba_, channels == 1 ? cv::COLOR_GRAY2RGBA : channels == 3 ? cv::COLOR_BGR2RGBA : cv::COLOR_BGRA2RGBA);
   if (!id_) {
     glGenTextures(1, &id_);
     glBindTexture(GL_TEXTURE_2D, id_);
@@ -33,7 +39,7 @@ void Texture::Upload(const cv::Mat& image) {
     width_ = rgba_.cols;
     height_ = rgba_.rows;
   }
-  NoteTextureContentChanged(id_, /*opaque=*/true);  // alpha 255 from BGR or gray
+  NoteTextureContentChanged(id_, /*opaque=*/channels != 4);  // alpha 255 from BGR or gray
 }
 
 }  // namespace egonav::ui

@@ -15,7 +15,7 @@ class Texture {
   Texture(const Texture&) = delete;
   Texture& operator=(const Texture&) = delete;
 
-  // `image`: 8-bit BGR or gray, any size.
+  // `image`: 8-bit BGR, BGRA or gray, any size; throws Error for anything else.
   void Upload(const cv::Mat& image);
   GLuint id() const { return id_; }
   void* imgui_id() const { return reinterpret_cast<void*>(static_cast<intptr_t>(id_)); }

@@ -30,6 +30,8 @@ void NoteTextureContentChanged(uintptr_t texture_id, bool opaque) {
   r.by_texture[texture_id] = {++r.last_version, opaque};
 }
 
+void ForgetTexture(uintptr_t texture_id) { TheRegistry().by_texture.erase(texture_id); }
+
 uint64_t TextureContentVersion(uintptr_t texture_id) { return Find(texture_id).version; }
 bool TextureIsOpaque(uintptr_t texture_id) { return Find(texture_id).opaque; }
 

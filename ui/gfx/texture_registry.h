@@ -16,7 +16,10 @@ namespace egonav::ui {
 // Gives the texture a version no texture has had before: also call it after
 // creating a texture, so a reused GL name never looks unchanged.
 void NoteTextureContentChanged(uintptr_t texture_id, bool opaque);
-// 0 for a texture never noted (the font atlas: written once, before the first frame).
+// Call before deleting the texture: GL reuses names (and a new context starts
+// them again), and a later texture must not inherit this one's notes.
+void ForgetTexture(uintptr_t texture_id);
+// 0 for a texture never noted.
 uint64_t TextureContentVersion(uintptr_t texture_id);
 // True only when the last note said so.
 bool TextureIsOpaque(uintptr_t texture_id);

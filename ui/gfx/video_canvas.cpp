@@ -87,7 +87,10 @@ VideoCanvas::VideoCanvas() {
 
 VideoCanvas::~VideoCanvas() {
   if (fbo_) glDeleteFramebuffers(1, &fbo_);
-  if (color_) glDeleteTextures(1, &color_);
+  if (color_) {
+    ForgetTexture(color_);
+    glDeleteTextures(1, &color_);
+  }
   if (empty_vao_) glDeleteVertexArrays(1, &empty_vao_);
   if (vao_[0]) glDeleteVertexArrays(2, vao_);
   if (vbo_[0]) glDeleteBuffers(2, vbo_);

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 
 #include "ui/gfx/gl.h"  // before GLX's GL/gl.h, so the 3.x prototypes are declared
 
@@ -13,10 +14,26 @@
 
 namespace egonav::ui {
 
+namespace {
+
+// Mesa's software rasterisers: the GLX whose back buffer stays as drawn and
+// where copying part of it is cheaper than swapping. (GPU drivers offer the
+// same extension, but there swapping is cheap and keeps vsync.)
+bool SoftwareRenderer() {
+  const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  if (!renderer) return false;
+  for (const char* name : {"llvmpipe", "softpipe", "swrast"})
+    if (std::strstr(renderer, name)) return true;
+  return false;
+}
+
+}  // namespace
+
 WindowPresenter::WindowPresenter(GLFWwindow* window) : window_(window) {
   const char* present = std::getenv("EGONAV_PRESENT");
   if (present && std::strcmp(present, "swap") == 0) return;
-  if (glfwGetCurrentContext() != window || !glfwExtensionSupported("GLX_MESA_copy_sub_buffer")) return;
+  if (glfwGetCurrentContext() != window || !SoftwareRenderer() || !glfwExtensionSupported("GLX_MESA_copy_sub_buffer"))
+    return;
   display_ = glXGetCurrentDisplay();
   drawable_ = glXGetCurrentDrawable();
   copy_sub_buffer_ = reinterpret_cast<CopySubBufferFn>(glfwGetProcAddress("glXCopySubBufferMESA"));
@@ -29,10 +46,34 @@ void WindowPresenter::Present(ImGuiHost& host) {
     glfwSwapBuffers(window_);
     return;
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  host.EndFrame(KeptFrame::kInTarget);
+  // Mesa's software GLX learns a new window size only when it swaps, and then
+  // gives the window a new, blank back buffer. So after a resize the frames
+  // are drawn whole and swapped, and the last of them, drawn whole into the
+  // buffer at its new size, is copied, not swapped: later frames build on it.
   int w = 0, h = 0;
   glfwGetFramebufferSize(window_, &w, &h);
+  if (w != width_ || h != height_) {
+    width_ = w;
+    height_ = h;
+    settle_frames_ = kSettleFrames;
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (settle_frames_ > 0) {
+    host.renderer().Invalidate();
+    host.EndFrame(KeptFrame::kInTarget);
+    if (--settle_frames_ > 0) {
+      glfwSwapBuffers(window_);
+      return;
+    }
+    show_all_ = true;
+  } else {
+    host.EndFrame(KeptFrame::kInTarget);
+  }
+  const RenderStats& drawn = host.renderer().last();
+  if (w != drawn.width_px || h != drawn.height_px) {  // ImGui was given another size: settle again
+    settle_frames_ = kSettleFrames;
+    return;
+  }
   if (show_all_) {
     copy_sub_buffer_(display_, drawable_, 0, 0, w, h);
     show_all_ = false;

@@ -1,8 +1,8 @@
 // Shows the studio's frames in a GLFW window.
 //
-// Where the window system can copy a rectangle of the back buffer to the
-// screen (GLX_MESA_copy_sub_buffer, which Mesa's software GLX has: Xvfb, and
-// machines without a GPU driver), the back buffer is never swapped, so it
+// With Mesa's software rasteriser (llvmpipe: Xvfb, machines without a GPU
+// driver), whose GLX can copy a rectangle of the back buffer to the screen
+// (GLX_MESA_copy_sub_buffer), the back buffer is never swapped, so it
 // keeps its pixels: it is the kept frame, drawn into directly, and only the
 // rectangles redrawn are copied to the screen. (Copying the renderer's own
 // RGBA buffer into the window's BGRA back buffer cost 7 ms a frame at
@@ -27,7 +27,7 @@ class WindowPresenter {
   explicit WindowPresenter(GLFWwindow* window);
   // Ends the ImGui frame (renders it) and shows it.
   void Present(ImGuiHost& host);
-  // The screen lost the window's pixels (it was exposed): show all of them next time.
+  // The screen lost the window's pixels (an Expose): show all of them next time.
   void Expose() { show_all_ = true; }
   // True when frames are shown by copying rectangles, without swapping.
   bool partial() const { return copy_sub_buffer_ != nullptr; }
@@ -39,6 +39,8 @@ class WindowPresenter {
   unsigned long drawable_ = 0;
   CopySubBufferFn copy_sub_buffer_ = nullptr;
   bool show_all_ = true;
+  static constexpr int kSettleFrames = 3;  // frames drawn whole after a resize (the first ones swapped)
+  int width_ = 0, height_ = 0, settle_frames_ = 0;
 };
 
 }  // namespace egonav::ui
