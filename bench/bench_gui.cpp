@@ -3,7 +3,7 @@
 // or with --window in a real GLFW window (xvfb-run: the issue's "under Xvfb").
 //
 //   egonav_bench_gui --video walk1080p60.mp4 [--long-video walk_10min.mp4] [--session s.json]
-//                    [--no-vo-overlays] [--breakdown] [--window] [--play-only]
+//                    [--no-vo-overlays] [--breakdown] [--window] [--play-only] [--overlays-ready]
 //   EGONAV_FULL_REDRAW=1 egonav_bench_gui ...   # every frame drawn whole (A/B)
 //
 // Figures (targets from the studio issue):
@@ -32,6 +32,7 @@
 #include "core/util/error.h"
 #include "core/video/frame_source.h"
 #include "ui/app/app_state.h"
+#include "ui/app/inspection_cache.h"
 #include "ui/app/offscreen_app.h"
 #include "ui/app/studio_app.h"
 #include "ui/gfx/imgui_host.h"
@@ -163,6 +164,9 @@ struct PlayOptions {
   bool vo_overlays = true;  // keypoints and matches (the inspection worker runs while playing)
   bool breakdown = false;   // paused-frame cost with parts of the UI switched off
   bool window = false;      // a GLFW window on $DISPLAY (Xvfb) instead of EGL offscreen
+  // Inspections of every frame played computed before playing, so overlays are
+  // drawn on every frame: the renderer's cost with them, not the worker's pace.
+  bool overlays_ready = false;
 };
 
 // The studio in a real GLFW window, fed the same hand-made input as the
@@ -262,6 +266,10 @@ void BenchPlayIn(const std::string& video, const std::string& base, int width, i
   if (!options.vo_overlays) v.show_keypoints = v.show_matches = v.show_outliers = false;
   for (int i = 0; i < 10; ++i) studio.Step(0);  // warm up: textures, first decode
   state.frames->Wait(state.view.frame, 10);
+  if (options.overlays_ready) {
+    state.inspections = std::make_unique<ui::InspectionCache>(state.doc->session, static_cast<size_t>(frames) + 60);
+    for (int64_t f = 0; f < frames + 10; ++f) state.inspections->Wait(state.view.frame + f, 60);
+  }
   v.playing = true;
   std::vector<double> times, build, render, redrawn;
   int64_t shown_behind = 0, overlays_missing = 0;
@@ -427,6 +435,8 @@ int main(int argc, char** argv) {
   cli.add_flag("!--no-vo-overlays", play.vo_overlays, "play without keypoint/match overlays");
   cli.add_flag("--breakdown", play.breakdown, "paused-frame cost with parts of the UI switched off");
   cli.add_flag("--window", play.window, "play in a GLFW window on $DISPLAY (xvfb-run) instead of EGL offscreen");
+  cli.add_flag("--overlays-ready", play.overlays_ready,
+               "compute the played frames' inspections first, so every frame has its overlays");
   CLI11_PARSE(cli, argc, argv);
   try {
     if (!skip_play) BenchPlay(video, base, width, height, frames, play);
