@@ -13,8 +13,11 @@
 
 namespace egonav::ui::testing {
 
+// Current on return: a test's OffscreenStudio makes (and on destruction
+// unmakes) a context of its own.
 inline OffscreenGl& SharedGl() {
   static OffscreenGl gl;
+  gl.MakeCurrent();
   return gl;
 }
 

@@ -4,6 +4,7 @@
 
 #include "core/util/error.h"
 #include "tests/ui/gl_fixture.h"
+#include "ui/gfx/offscreen_gl.h"
 #include "ui/gfx/shader_program.h"
 #include "ui/gfx/theme.h"
 #include "ui/gfx/video_canvas.h"
@@ -27,10 +28,13 @@ TEST(VideoCanvas, DrawsFramePointsAndLinesAtTheirPixels) {
   g.lines.push_back({20, 20, 0xFF00FF00u});   // green horizontal line at y = 20
   g.lines.push_back({300, 20, 0xFF00FF00u});
   g.version = 1;
-  canvas.Render({640, 360, 1, 1.0f}, &frame, g);
-  cv::Mat img = canvas.ReadBgr();
-  ASSERT_EQ(img.cols, 640);
-  ASSERT_EQ(img.rows, 360);
+  Framebuffer fbo(640, 360);
+  fbo.Bind();
+  CanvasPlacement whole;
+  whole.framebuffer_height_px = 360;
+  whole.scissor_gl[2] = 640, whole.scissor_gl[3] = 360;
+  canvas.Draw({640, 360, 1, 1.0f}, &frame, g, whole);
+  cv::Mat img = fbo.ReadBgr();
   EXPECT_TRUE(testing::Near(testing::Px(img, 600, 340), 20, 40, 200, 3)) << testing::Px(img, 600, 340);  // frame
   for (int i : {0, 49, 777, 1999}) {
     const int x = static_cast<int>((10.0f + (i % 50) * 6) * 2), y = static_cast<int>((60.0f + (i / 50) * 3) * 2);
@@ -38,16 +42,44 @@ TEST(VideoCanvas, DrawsFramePointsAndLinesAtTheirPixels) {
   }
   EXPECT_TRUE(testing::Near(testing::Px(img, 300, 40), 0, 255, 0, 3)) << testing::Px(img, 300, 40);
   EXPECT_TRUE(testing::Near(testing::Px(img, 300, 46), 20, 40, 200, 3));  // off the line
-  // Unchanged input is not redrawn; a new geometry version is.
-  const int64_t draws = canvas.draws();
-  canvas.Render({640, 360, 1, 1.0f}, &frame, g);
-  EXPECT_EQ(canvas.draws(), draws);
+  // A new geometry version is uploaded and drawn.
   g.points.clear();
   ++g.version;
-  canvas.Render({640, 360, 1, 1.0f}, &frame, g);
-  EXPECT_EQ(canvas.draws(), draws + 1);
-  img = canvas.ReadBgr();
+  canvas.Draw({640, 360, 1, 1.0f}, &frame, g, whole);
+  img = fbo.ReadBgr();
   EXPECT_TRUE(testing::Near(testing::Px(img, 20, 120), 20, 40, 200, 3)) << "points removed";
+  EXPECT_EQ(canvas.draws(), 2);
+}
+
+TEST(VideoCanvas, DrawsStraightIntoTheBoundFramebufferWithinItsScissorOnly) {
+  testing::SharedGl();
+  VideoCanvas canvas;
+  ASSERT_TRUE(canvas.available()) << canvas.error();
+  Texture frame;
+  frame.Upload(cv::Mat(90, 160, CV_8UC3, cv::Scalar(200, 40, 20)));
+  OverlayGeometry g;
+  g.image_width_px = 160;
+  g.image_height_px = 90;
+  g.point_size_px = 15;
+  g.points.push_back({0, 0, theme::kKeypoint});  // at the picture's corner: half of the dot lies outside
+  g.version = 1;
+  Framebuffer fbo(300, 200);
+  fbo.Bind();
+  glClearColor(0, 0, 0, 1);
+  glClear(GL_COLOR_BUFFER_BIT);
+  // A 160x90 picture with its top-left at (40, 30); only its left half may be drawn.
+  CanvasPlacement at;
+  at.x_px = 40;
+  at.y_px = 30;
+  at.framebuffer_height_px = 200;
+  at.scissor_gl[0] = 40, at.scissor_gl[1] = 200 - 120, at.scissor_gl[2] = 80, at.scissor_gl[3] = 90;
+  canvas.Draw({160, 90, 1, 1.0f}, &frame, g, at);
+  const cv::Mat img = fbo.ReadBgr();
+  EXPECT_TRUE(testing::Near(testing::Px(img, 100, 100), 20, 40, 200, 3)) << "the frame, inside";
+  EXPECT_TRUE(testing::Near(testing::Px(img, 160, 100), 0, 0, 0, 0)) << "right half: outside the scissor";
+  EXPECT_TRUE(testing::Near(testing::Px(img, 43, 33), 255, 220, 40, 3)) << "the dot, inside";
+  EXPECT_TRUE(testing::Near(testing::Px(img, 36, 26), 0, 0, 0, 0)) << "the dot, past the picture's corner";
+  EXPECT_TRUE(testing::Near(testing::Px(img, 100, 125), 0, 0, 0, 0)) << "below the picture";
 }
 
 TEST(VideoCanvas, ShaderSourcesComeFromTheShadersFolder) {

@@ -147,8 +147,9 @@ DrawDamage::ListSnapshot DrawDamage::Snapshot(const ImDrawData& draw, const ImDr
   for (const ImDrawCmd& cmd : list.CmdBuffer) {
     const uint64_t state = HashCommandState(cmd);
     const PixelRect clip = Intersect(box.Clip(cmd.ClipRect, display), display);
-    if (cmd.UserCallback) {  // opaque to us: stands for its whole clip rectangle
-      s.hashes.push_back(Mix(state, reinterpret_cast<uintptr_t>(cmd.UserCallbackData)));
+    if (cmd.UserCallback) {  // stands for its whole clip rectangle; its data's content version says when it changed
+      const auto data = reinterpret_cast<uintptr_t>(cmd.UserCallbackData);
+      s.hashes.push_back(Mix(Mix(state, data), TextureContentVersion(data)));
       s.boxes.push_back(clip);
       continue;
     }

@@ -82,13 +82,6 @@ PixelRect OpaqueQuadPixels(const ImDrawList& list, const ImDrawCmd& cmd, const I
 
 bool Contains(const PixelRect& outer, const PixelRect& inner) { return Intersect(outer, inner) == inner; }
 
-bool HasDrawingCallback(const ImDrawData& draw) {
-  for (int l = 0; l < draw.CmdListsCount; ++l)
-    for (const ImDrawCmd& cmd : draw.CmdLists[l]->CmdBuffer)
-      if (cmd.UserCallback && cmd.UserCallback != ImDrawCallback_ResetRenderState) return true;
-  return false;
-}
-
 }  // namespace
 
 // Per rectangle, the last opaque rectangle that covers it: nothing drawn
@@ -101,7 +94,12 @@ std::vector<IncrementalRenderer::DrawPosition> IncrementalRenderer::FirstVisible
     const std::vector<PixelRect>& boxes = damage_.TriangleBoxes(static_cast<size_t>(l));
     size_t triangle = 0;
     for (const ImDrawCmd& cmd : list.CmdBuffer) {
-      if (cmd.UserCallback) {
+      if (cmd.UserCallback) {  // a callback noted opaque paints its whole clip rectangle
+        const PixelRect painted = BackendScissor(cmd.ClipRect, height_);
+        if (cmd.UserCallback != ImDrawCallback_ResetRenderState &&
+            TextureIsOpaque(reinterpret_cast<uintptr_t>(cmd.UserCallbackData)))
+          for (size_t r = 0; r < rects.size(); ++r)
+            if (Contains(painted, rects[r])) first[r] = {l, triangle};
         ++triangle;
         continue;
       }
@@ -141,8 +139,19 @@ void IncrementalRenderer::DrawWithin(ImDrawData& draw, const std::vector<PixelRe
     idx.resize(0);
     size_t triangle = 0;  // the command's first entry in `boxes`
     for (const ImDrawCmd& cmd : list.CmdBuffer) {
-      if (cmd.UserCallback) {  // only ResetRenderState gets here: state, not pixels
+      if (cmd.UserCallback == ImDrawCallback_ResetRenderState) {  // state, not pixels
         cmds.push_back(cmd);
+        ++triangle;
+        continue;
+      }
+      if (cmd.UserCallback) {  // draws within its clip rectangle: narrowed to each rectangle's part
+        const PixelRect scissor = BackendScissor(cmd.ClipRect, height_);
+        for (size_t r = 0; r < rects.size(); ++r) {
+          const PixelRect part = Intersect(scissor, rects[r]);
+          if (part.empty() || DrawPosition{l, triangle} < first[r]) continue;
+          cmds.push_back(cmd);
+          cmds.back().ClipRect = ClipFor(part);
+        }
         ++triangle;
         continue;
       }
@@ -189,10 +198,9 @@ void IncrementalRenderer::Render(ImDrawData& draw, GLuint target_fbo, const std:
   if (own_buffer) Resize(w, h);
   height_ = h;
   std::vector<PixelRect> rects = damage_.Update(draw);
-  // The clip arithmetic above assumes ImGui's pixels are the framebuffer's,
-  // and only ImGui's own render-state callback is known to draw nothing.
+  // The clip arithmetic above assumes ImGui's pixels are the framebuffer's.
   const bool exact = draw.DisplayPos.x == 0 && draw.DisplayPos.y == 0 && draw.FramebufferScale.x == 1 &&
-                     draw.FramebufferScale.y == 1 && !HasDrawingCallback(draw);
+                     draw.FramebufferScale.y == 1;
   if (!exact) damage_.Invalidate();  // nor is this frame a baseline for the next
   const bool whole = !incremental_ || !exact;
   if (whole) rects = {PixelRect{0, 0, w, h}};

@@ -49,7 +49,10 @@ class IncrementalRenderer {
   // `target_fbo` bound, the viewport set to the display and the clear colour
   // set to `clear_rgba`. `draw`'s commands are changed while it draws and
   // restored before it returns. Frames with a display offset or a scale
-  // other than 1 (HiDPI), or with draw callbacks, are drawn whole.
+  // other than 1 (HiDPI) are drawn whole. A draw callback must draw only
+  // inside its command's clip rectangle (which is narrowed to the part being
+  // redrawn) and note its content in texture_registry.h under its
+  // UserCallbackData; noted opaque, it must paint all of that rectangle.
   void Render(ImDrawData& draw, GLuint target_fbo, const std::array<float, 4>& clear_rgba,
               KeptFrame kept = KeptFrame::kOwnBuffer);
   // The rectangles the last Render redrew (what a presenter must show anew).

@@ -16,6 +16,11 @@ namespace {
                                         " (needs Mesa's EGL with the surfaceless platform)");
 }
 
+// The surfaceless EGL display is one per process, shared by every
+// OffscreenGl: eglTerminate on it would end the others' contexts too, so the
+// last one to go terminates it.
+int g_live_contexts = 0;
+
 }  // namespace
 
 OffscreenGl::OffscreenGl() {
@@ -41,14 +46,18 @@ OffscreenGl::OffscreenGl() {
   if (!eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx)) EglFail("eglMakeCurrent");
   display_ = dpy;
   context_ = ctx;
+  ++g_live_contexts;
+}
+
+void OffscreenGl::MakeCurrent() {
+  if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) EglFail("eglMakeCurrent");
 }
 
 OffscreenGl::~OffscreenGl() {
-  if (display_) {
-    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    if (context_) eglDestroyContext(display_, context_);
-    eglTerminate(display_);
-  }
+  if (!display_) return;
+  if (eglGetCurrentContext() == context_) eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  eglDestroyContext(display_, context_);
+  if (--g_live_contexts == 0) eglTerminate(display_);
 }
 
 Framebuffer::Framebuffer(int width_px, int height_px) : width_(width_px), height_(height_px) {

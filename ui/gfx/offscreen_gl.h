@@ -19,6 +19,8 @@ class OffscreenGl {
   ~OffscreenGl();
   OffscreenGl(const OffscreenGl&) = delete;
   OffscreenGl& operator=(const OffscreenGl&) = delete;
+  // Makes this context current again (after another one was).
+  void MakeCurrent();
 
  private:
   void* display_ = nullptr;

@@ -2,22 +2,17 @@
 
 #include <cstddef>
 
-#include <opencv2/imgproc.hpp>
-
-#include "ui/gfx/texture_registry.h"
 
 namespace egonav::ui {
 namespace {
 
 // GL state the canvas touches, restored after drawing so ImGui's frame is unaffected.
 struct SavedState {
-  GLint draw_fbo = 0, read_fbo = 0, program = 0, vao = 0, array_buffer = 0, texture = 0, active_texture = 0;
-  GLint viewport[4] = {};
+  GLint program = 0, vao = 0, array_buffer = 0, texture = 0, active_texture = 0;
+  GLint viewport[4] = {}, scissor_box[4] = {};
   GLboolean blend = GL_FALSE, scissor = GL_FALSE, depth = GL_FALSE;
   GLint blend_src_rgb = 0, blend_dst_rgb = 0, blend_src_a = 0, blend_dst_a = 0;
   SavedState() {
-    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &draw_fbo);
-    glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fbo);
     glGetIntegerv(GL_CURRENT_PROGRAM, &program);
     glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &vao);
     glGetIntegerv(GL_ARRAY_BUFFER_BINDING, &array_buffer);
@@ -25,6 +20,7 @@ struct SavedState {
     glActiveTexture(GL_TEXTURE0);
     glGetIntegerv(GL_TEXTURE_BINDING_2D, &texture);
     glGetIntegerv(GL_VIEWPORT, viewport);
+    glGetIntegerv(GL_SCISSOR_BOX, scissor_box);
     blend = glIsEnabled(GL_BLEND);
     scissor = glIsEnabled(GL_SCISSOR_TEST);
     depth = glIsEnabled(GL_DEPTH_TEST);
@@ -34,14 +30,13 @@ struct SavedState {
     glGetIntegerv(GL_BLEND_DST_ALPHA, &blend_dst_a);
   }
   ~SavedState() {
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, draw_fbo);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, read_fbo);
     glUseProgram(program);
     glBindVertexArray(vao);
     glBindBuffer(GL_ARRAY_BUFFER, array_buffer);
     glBindTexture(GL_TEXTURE_2D, texture);
     glActiveTexture(active_texture);
     glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+    glScissor(scissor_box[0], scissor_box[1], scissor_box[2], scissor_box[3]);
     blend ? glEnable(GL_BLEND) : glDisable(GL_BLEND);
     scissor ? glEnable(GL_SCISSOR_TEST) : glDisable(GL_SCISSOR_TEST);
     depth ? glEnable(GL_DEPTH_TEST) : glDisable(GL_DEPTH_TEST);
@@ -86,33 +81,9 @@ VideoCanvas::VideoCanvas() {
 }
 
 VideoCanvas::~VideoCanvas() {
-  if (fbo_) glDeleteFramebuffers(1, &fbo_);
-  if (color_) {
-    ForgetTexture(color_);
-    glDeleteTextures(1, &color_);
-  }
   if (empty_vao_) glDeleteVertexArrays(1, &empty_vao_);
   if (vao_[0]) glDeleteVertexArrays(2, vao_);
   if (vbo_[0]) glDeleteBuffers(2, vbo_);
-}
-
-void VideoCanvas::Resize(int w, int h) {
-  if (w == width_ && h == height_ && color_) return;
-  if (!color_) {
-    glGenTextures(1, &color_);
-    glGenFramebuffers(1, &fbo_);
-  }
-  glBindTexture(GL_TEXTURE_2D, color_);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-  // Shown at 1:1, so nearest keeps dots and lines crisp.
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_, 0);
-  width_ = w;
-  height_ = h;
 }
 
 void VideoCanvas::Upload(const OverlayGeometry& g) {
@@ -128,22 +99,22 @@ void VideoCanvas::Upload(const OverlayGeometry& g) {
   uploaded_version_ = g.version;
 }
 
-void VideoCanvas::Render(const CanvasRequest& req, const Texture* frame, const OverlayGeometry& g) {
+void VideoCanvas::Draw(const CanvasRequest& req, const Texture* frame, const OverlayGeometry& g,
+                       const CanvasPlacement& at) {
   if (!available_ || req.width_px <= 0 || req.height_px <= 0) return;
-  const bool has_frame = frame && !frame->empty();
-  if (req.width_px == width_ && req.height_px == height_ && req.frame_version == last_.frame_version &&
-      req.dim == last_.dim && g.version == last_geometry_ && has_frame == last_had_frame_)
-    return;
   SavedState saved;
-  Resize(req.width_px, req.height_px);
   Upload(g);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
-  glViewport(0, 0, width_, height_);
-  glDisable(GL_SCISSOR_TEST);
+  glViewport(at.x_px, at.framebuffer_height_px - (at.y_px + req.height_px), req.width_px, req.height_px);
+  glEnable(GL_SCISSOR_TEST);  // wide points and lines reach past the viewport: keep them in the picture
+  glScissor(at.scissor_gl[0], at.scissor_gl[1], at.scissor_gl[2], at.scissor_gl[3]);
+  DrawContent(req, frame, g);
+  ++draws_;
+}
+
+// The frame (or the dark background) and the overlays over the viewport.
+void VideoCanvas::DrawContent(const CanvasRequest& req, const Texture* frame, const OverlayGeometry& g) {
   glDisable(GL_DEPTH_TEST);
-  glClearColor(0.04f, 0.04f, 0.05f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
-  if (has_frame) {
+  if (frame && !frame->empty()) {
     glDisable(GL_BLEND);
     glUseProgram(frame_program_.id());
     glActiveTexture(GL_TEXTURE0);
@@ -152,8 +123,11 @@ void VideoCanvas::Render(const CanvasRequest& req, const Texture* frame, const O
     glUniform1f(frame_program_.Uniform("u_dim"), req.dim);
     glBindVertexArray(empty_vao_);
     glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  } else {
+    glClearColor(0.04f, 0.04f, 0.05f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
   }
-  // Alpha blends colour; destination alpha stays 1 so ImGui shows the canvas opaque.
+  // Alpha blends colour; destination alpha stays 1, so the picture is opaque.
   glEnable(GL_BLEND);
   glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
   auto draw = [&](const ShaderProgram& program, int i, GLenum mode) {
@@ -168,26 +142,6 @@ void VideoCanvas::Render(const CanvasRequest& req, const Texture* frame, const O
   glEnable(GL_PROGRAM_POINT_SIZE);
   draw(point_program_, 0, GL_POINTS);
   glDisable(GL_PROGRAM_POINT_SIZE);
-  last_ = req;
-  last_geometry_ = g.version;
-  last_had_frame_ = has_frame;
-  ++draws_;
-  NoteTextureContentChanged(color_, /*opaque=*/true);  // cleared opaque, blended keeping alpha 1
-}
-
-cv::Mat VideoCanvas::ReadBgr() const {
-  if (!fbo_) return {};
-  GLint saved = 0;
-  glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &saved);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
-  cv::Mat rgba(height_, width_, CV_8UC4);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, saved);
-  cv::Mat bgr;
-  cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
-  cv::flip(bgr, bgr, 0);
-  return bgr;
 }
 
 }  // namespace egonav::ui

@@ -1,8 +1,8 @@
 // Video view: the current frame as a GL texture with toggleable overlays
 // (keypoints, matches to the keyframe with inliers/outliers, VO numbers and
 // status, the robot frame's forward direction and horizon). Frame, keypoints
-// and matches are drawn by VideoCanvas (shaders/); the few text and horizon
-// items by ImDrawList.
+// and matches are drawn by VideoCanvas (shaders/), from a draw callback; the
+// few text and horizon items by ImDrawList.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +13,7 @@
 #include "ui/app/app_state.h"
 #include "ui/gfx/palette.h"
 #include "ui/gfx/texture.h"
+#include "ui/gfx/texture_registry.h"
 #include "ui/gfx/theme.h"
 #include "ui/gfx/video_canvas.h"
 #include "ui/panels/panel.h"
@@ -34,6 +35,7 @@ void LayerToggle(const char* label, bool* on, uint32_t colour) {
 
 class VideoPanel : public Panel {
  public:
+  ~VideoPanel() override { ForgetTexture(reinterpret_cast<uintptr_t>(this)); }
   const char* Title() const override { return "Video"; }
   PanelSlot Slot() const override { return PanelSlot::kVideo; }
 
@@ -95,15 +97,13 @@ class VideoPanel : public Panel {
 
     if (!canvas_) canvas_ = std::make_unique<VideoCanvas>();
     geo.video_on_gpu = canvas_->available();
-    // The canvas composes the frame with its overlays; a frame without any is
-    // shown as it is (one textured quad instead of two: playing, when the
-    // inspection worker has not caught up, that saves drawing the picture twice).
-    const bool has_overlays = !geometry_.points.empty() || !geometry_.lines.empty();
-    if (canvas_->available() && (has_overlays || texture_.empty())) {
+    // The canvas draws the frame with its overlays straight into the UI's
+    // framebuffer, from a draw callback at this point of the window's drawing
+    // (under the text and horizon drawn next).
+    if (canvas_->available()) {
       const float dim = v.show_matches && !geometry_.lines.empty() ? 0.8f : 1.0f;
-      canvas_->Render({static_cast<int>(w), static_cast<int>(h), frame_version_, dim}, &texture_, geometry_);
-      ImGui::Image(canvas_->imgui_id(), ImVec2(w, h), ImVec2(VideoCanvas::kUv0[0], VideoCanvas::kUv0[1]),
-                   ImVec2(VideoCanvas::kUv1[0], VideoCanvas::kUv1[1]));
+      QueueCanvasDraw(dl, {static_cast<int>(w), static_cast<int>(h), frame_version_, dim}, p0);
+      ImGui::Dummy(ImVec2(w, h));
     } else if (!texture_.empty()) {
       ImGui::Image(texture_.imgui_id(), ImVec2(w, h));
     } else {
@@ -224,6 +224,54 @@ class VideoPanel : public Panel {
     }
   }
 
+  // What the draw callback needs when ImGui renders, after Draw returned.
+  struct CanvasDraw {
+    CanvasRequest request;
+    ImVec2 top_left;
+    uint64_t geometry_version = 0;
+  };
+  // Adds the canvas's draw callback for a picture at `p0`, clipped to it. Its
+  // content version (texture_registry.h) changes with the frame, the overlays
+  // and the dimming, so the incremental renderer redraws it when they change.
+  void QueueCanvasDraw(ImDrawList* dl, const CanvasRequest& request, ImVec2 p0) {
+    const CanvasDraw next{request, p0, geometry_.version};
+    if (next.request.frame_version != queued_.request.frame_version || next.request.dim != queued_.request.dim ||
+        next.geometry_version != queued_.geometry_version || !noted_)
+      NoteTextureContentChanged(reinterpret_cast<uintptr_t>(this), /*opaque=*/true);
+    noted_ = true;
+    queued_ = next;
+    dl->PushClipRect(p0, ImVec2(p0.x + request.width_px, p0.y + request.height_px), true);
+    dl->AddCallback(&VideoPanel::DrawCanvasCallback, this);
+    dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
+    dl->PopClipRect();
+  }
+  // Runs inside ImGui's renderer; `cmd->ClipRect` is the part to draw (the
+  // incremental renderer narrows it to what changed), converted to a scissor
+  // box exactly as ImGui's OpenGL3 backend converts its own.
+  static void DrawCanvasCallback(const ImDrawList*, const ImDrawCmd* cmd) {
+    auto* self = static_cast<VideoPanel*>(cmd->UserCallbackData);
+    const ImDrawData* draw = ImGui::GetDrawData();
+    const ImVec2 off = draw->DisplayPos, scale = draw->FramebufferScale;
+    const int fb_h = static_cast<int>(draw->DisplaySize.y * scale.y);
+    const ImVec2 clip_min((cmd->ClipRect.x - off.x) * scale.x, (cmd->ClipRect.y - off.y) * scale.y);
+    const ImVec2 clip_max((cmd->ClipRect.z - off.x) * scale.x, (cmd->ClipRect.w - off.y) * scale.y);
+    if (clip_max.x <= clip_min.x || clip_max.y <= clip_min.y) return;
+    CanvasPlacement at;
+    at.x_px = static_cast<int>((self->queued_.top_left.x - off.x) * scale.x);
+    at.y_px = static_cast<int>((self->queued_.top_left.y - off.y) * scale.y);
+    at.framebuffer_height_px = fb_h;
+    at.scissor_gl[0] = static_cast<int>(clip_min.x);
+    at.scissor_gl[1] = static_cast<int>(static_cast<float>(fb_h) - clip_max.y);
+    at.scissor_gl[2] = static_cast<int>(clip_max.x - clip_min.x);
+    at.scissor_gl[3] = static_cast<int>(clip_max.y - clip_min.y);
+    CanvasRequest request = self->queued_.request;
+    request.width_px = static_cast<int>(request.width_px * scale.x);
+    request.height_px = static_cast<int>(request.height_px * scale.y);
+    self->canvas_->Draw(request, &self->texture_, self->geometry_, at);
+  }
+
+  CanvasDraw queued_;
+  bool noted_ = false;
   Texture texture_;
   int64_t shown_frame_ = -1;
   uint64_t frame_version_ = 0;
