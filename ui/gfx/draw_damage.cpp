@@ -11,21 +11,11 @@
 
 namespace egonav::ui {
 
-PixelRect Intersect(const PixelRect& a, const PixelRect& b) {
-  return {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
-}
-
 PixelRect Union(const PixelRect& a, const PixelRect& b) {
   if (a.empty()) return b;
   if (b.empty()) return a;
   return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
 }
-
-namespace {
-
-bool Overlap(const PixelRect& a, const PixelRect& b) { return !Intersect(a, b).empty(); }
-
-}  // namespace
 
 // ---- DamageRegion -----------------------------------------------------------
 
@@ -39,7 +29,7 @@ void DamageRegion::Add(PixelRect r) {
   r = Intersect(r, bounds_);
   if (r.empty()) return;
   for (const PixelRect& e : rects_)
-    if (Intersect(e, r) == r) return;  // already covered: the common case for neighbouring glyphs
+    if (Contains(e, r)) return;  // already covered: the common case for neighbouring glyphs
   rects_.push_back(r);
   MergeOverlapping(rects_.size() - 1);
   while (static_cast<int>(rects_.size()) > max_rects_) MergeCheapestPair();

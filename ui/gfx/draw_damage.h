@@ -36,7 +36,17 @@ struct PixelRect {
   int64_t area() const { return empty() ? 0 : int64_t{x1 - x0} * (y1 - y0); }
   bool operator==(const PixelRect&) const = default;
 };
-PixelRect Intersect(const PixelRect& a, const PixelRect& b);
+// Inline: the renderer calls these per triangle and rectangle.
+inline PixelRect Intersect(const PixelRect& a, const PixelRect& b) {
+  return {a.x0 > b.x0 ? a.x0 : b.x0, a.y0 > b.y0 ? a.y0 : b.y0, a.x1 < b.x1 ? a.x1 : b.x1, a.y1 < b.y1 ? a.y1 : b.y1};
+}
+inline bool Overlap(const PixelRect& a, const PixelRect& b) {
+  return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+}
+// True when `inner` is empty or lies within `outer`.
+inline bool Contains(const PixelRect& outer, const PixelRect& inner) {
+  return inner.empty() || (outer.x0 <= inner.x0 && outer.y0 <= inner.y0 && outer.x1 >= inner.x1 && outer.y1 >= inner.y1);
+}
 PixelRect Union(const PixelRect& a, const PixelRect& b);
 
 // A set of disjoint rectangles covering everything added, at most `max_rects`

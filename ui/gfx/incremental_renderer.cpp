@@ -80,7 +80,6 @@ PixelRect OpaqueQuadPixels(const ImDrawList& list, const ImDrawCmd& cmd, const I
           static_cast<int>(std::floor(c.pos.x)), static_cast<int>(std::floor(c.pos.y))};
 }
 
-bool Contains(const PixelRect& outer, const PixelRect& inner) { return Intersect(outer, inner) == inner; }
 
 }  // namespace
 
@@ -162,7 +161,7 @@ void IncrementalRenderer::DrawWithin(ImDrawData& draw, const std::vector<PixelRe
         if (part.empty()) continue;
         const int start = idx.Size;
         for (size_t t = 0; t < triangles; ++t) {
-          if (DrawPosition{l, triangle + t} < first[r] || Intersect(boxes[triangle + t], part).empty()) continue;
+          if (DrawPosition{l, triangle + t} < first[r] || !Overlap(boxes[triangle + t], part)) continue;
           const ImDrawIdx* tri = list.IdxBuffer.Data + cmd.IdxOffset + 3 * t;
           idx.push_back(tri[0]);
           idx.push_back(tri[1]);
