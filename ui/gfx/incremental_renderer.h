@@ -2,8 +2,8 @@
 // redrawing only the rectangles whose pixels changed (draw_damage.h). The
 // kept buffer is either the renderer's own, copied whole into the target
 // framebuffer every frame, or the target itself when the target keeps its
-// pixels (a window presented by copying rectangles to the screen, never
-// swapped: window_presenter.h). The result is pixel for pixel
+// pixels (a window presented by copying rectangles to the screen instead of
+// swapping: window_presenter.h). The result is pixel for pixel
 // what drawing the whole frame gives (tests/ui/incremental_renderer_test.cpp
 // checks it on the full studio), at a fraction of the cost when little moves:
 // with software GL a frame costs what its pixels cost.

@@ -2,9 +2,10 @@
 //
 // With Mesa's software rasteriser (llvmpipe: Xvfb, machines without a GPU
 // driver), whose GLX can copy a rectangle of the back buffer to the screen
-// (GLX_MESA_copy_sub_buffer), the back buffer is never swapped, so it
-// keeps its pixels: it is the kept frame, drawn into directly, and only the
-// rectangles redrawn are copied to the screen. (Copying the renderer's own
+// (GLX_MESA_copy_sub_buffer), the back buffer is not swapped, so it keeps
+// its pixels: it is the kept frame, drawn into directly, and only the
+// rectangles redrawn are copied to the screen. (Only after a resize are a
+// couple of whole frames swapped: Mesa learns the new size on a swap.) (Copying the renderer's own
 // RGBA buffer into the window's BGRA back buffer cost 7 ms a frame at
 // 1600x1000 with llvmpipe: a format conversion, not a copy.) Elsewhere the
 // frame is kept off-screen, copied in whole and swapped, as usual.
