@@ -45,16 +45,12 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, const std::str
     std::fprintf(stderr, "egonav-gui: cannot open a window (no display?); use --screenshot/--script without --window\n");
     return 1;
   }
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  GLFWwindow* window = glfwCreateWindow(width, height, "egonav studio", nullptr, nullptr);
+  GLFWwindow* window = egonav::ui::CreateGl33Window(width, height, "egonav studio");
   if (!window) {
     std::fprintf(stderr, "egonav-gui: glfwCreateWindow failed\n");
     glfwTerminate();
     return 1;
   }
-  glfwMakeContextCurrent(window);
   glfwSwapInterval(1);
   int rc = 0;
   {

@@ -176,12 +176,8 @@ class WindowStudio {
  public:
   WindowStudio(ui::AppState& state, int width_px, int height_px) : width_(width_px), height_(height_px) {
     if (!glfwInit()) throw Error("bench", "glfwInit", "no display (run under xvfb-run)");
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-    window_ = glfwCreateWindow(width_px, height_px, "egonav bench", nullptr, nullptr);
+    window_ = ui::CreateGl33Window(width_px, height_px, "egonav bench");
     if (!window_) throw Error("bench", "glfwCreateWindow", "failed");
-    glfwMakeContextCurrent(window_);
     glfwSwapInterval(0);
     host_ = std::make_unique<ui::ImGuiHost>(true);
     app_ = std::make_unique<ui::StudioApp>(state);

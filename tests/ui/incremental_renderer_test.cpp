@@ -34,16 +34,10 @@ struct TwoWayStudio {
   std::unique_ptr<StudioApp> app;
 
   TwoWayStudio() {
-    const auto video = dir / "walk.avi";
-    testing::WriteTestVideo(video, 160);
     testing::SyntheticSpec spec;
     spec.frames = 160;
     spec.turn_begin = 40, spec.turn_end = 80, spec.stop_begin = 130;
-    spec.video_path = video.string();
-    state.wait_for_frames = true;  // the same pixels every run: no frame arrives late
-    Document doc;
-    doc.session = testing::MakeSession(spec);
-    state.SetDocument(std::move(doc));
+    testing::OpenVideoSession(state, dir.path(), spec);
     auto& v = state.view;
     v.show_keypoints = v.show_matches = v.show_outliers = v.show_horizon = v.show_vo_status = true;
     v.show_raw = v.show_clipped = v.show_median = v.show_filtered = true;

@@ -7,6 +7,9 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "tests/ui/session_fixture.h"
+#include "ui/app/app_state.h"
+
 namespace egonav::ui::testing {
 
 inline cv::Scalar FrameColour(int k) { return cv::Scalar(4 * (k % 60), 40, 200); }  // BGR
@@ -26,6 +29,19 @@ inline void WriteTestVideo(const std::filesystem::path& path, int frames, int w 
 inline int DecodeFrameIndex(const cv::Mat& img) {
   cv::Scalar m = cv::mean(img(cv::Rect(0, 0, 16, 16)));
   return static_cast<int>(std::lround(m[0] / 4));
+}
+
+// Writes a `spec.frames`-frame test video into `dir` and opens the synthetic
+// session of `spec` over it in `state`, frames and inspections waited for
+// (the same pixels every run).
+inline void OpenVideoSession(AppState& state, const std::filesystem::path& dir, SyntheticSpec spec) {
+  const auto video = dir / "walk.avi";
+  WriteTestVideo(video, static_cast<int>(spec.frames));
+  spec.video_path = video.string();
+  state.wait_for_frames = true;
+  Document doc;
+  doc.session = MakeSession(spec);
+  state.SetDocument(std::move(doc));
 }
 
 }  // namespace egonav::ui::testing

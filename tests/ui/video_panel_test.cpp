@@ -19,16 +19,10 @@ struct VideoFixture {
   AppState state;
   std::unique_ptr<OffscreenStudio> studio;
   explicit VideoFixture(int frames = 120) {
-    const auto video = dir / "walk.avi";
-    testing::WriteTestVideo(video, frames);
     testing::SyntheticSpec spec;
     spec.frames = frames;
     spec.turn_begin = 40, spec.turn_end = 60, spec.stop_begin = 100;
-    spec.video_path = video.string();
-    state.wait_for_frames = true;
-    Document doc;
-    doc.session = testing::MakeSession(spec);
-    state.SetDocument(std::move(doc));
+    testing::OpenVideoSession(state, dir.path(), spec);
     studio = std::make_unique<OffscreenStudio>(state, 1000, 700);
   }
 };

@@ -70,25 +70,15 @@ int DifferingValues(const cv::Mat& a, const cv::Mat& b) {
 TEST(WindowPresenter, TheScreenShowsTheWholeFrameAfterEveryPartialCopy) {
   if (!std::getenv("DISPLAY") || !glfwInit())
     GTEST_SKIP() << "no X display (ctest runs this test through xvfb-run, Debian package xvfb)";
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  GLFWwindow* window = glfwCreateWindow(kWidth, kHeight, "presenter test", nullptr, nullptr);
+  GLFWwindow* window = CreateGl33Window(kWidth, kHeight, "presenter test");
   ASSERT_TRUE(window);
-  glfwMakeContextCurrent(window);
   {
     egonav::testing::TempDir dir;
-    const auto video = dir / "walk.avi";
-    testing::WriteTestVideo(video, 120);
     testing::SyntheticSpec spec;
     spec.frames = 120;
     spec.turn_begin = 30, spec.turn_end = 60, spec.stop_begin = 100;
-    spec.video_path = video.string();
     AppState state;
-    state.wait_for_frames = true;
-    Document doc;
-    doc.session = testing::MakeSession(spec);
-    state.SetDocument(std::move(doc));
+    testing::OpenVideoSession(state, dir.path(), spec);
     ImGuiHost host(true);
     StudioApp app(state);
     WindowPresenter presenter(window);

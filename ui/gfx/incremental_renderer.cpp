@@ -10,16 +10,6 @@
 namespace egonav::ui {
 namespace {
 
-// The scissor box ImGui's OpenGL3 backend sets for a command (its own
-// float-to-int conversions, display offset 0, scale 1), top-left origin.
-PixelRect BackendScissor(const ImVec4& clip, int fb_height) {
-  if (clip.z <= clip.x || clip.w <= clip.y) return {};
-  const int x = static_cast<int>(clip.x);
-  const int y_gl = static_cast<int>(static_cast<float>(fb_height) - clip.w);
-  const int w = static_cast<int>(clip.z - clip.x), h = static_cast<int>(clip.w - clip.y);
-  return {x, fb_height - (y_gl + h), x + w, fb_height - y_gl};
-}
-
 // A clip rectangle from which the backend computes exactly `r` as its scissor.
 ImVec4 ClipFor(const PixelRect& r) {
   return {static_cast<float>(r.x0), static_cast<float>(r.y0), static_cast<float>(r.x1), static_cast<float>(r.y1)};
@@ -28,6 +18,18 @@ ImVec4 ClipFor(const PixelRect& r) {
 void ScissorTo(const PixelRect& r, int fb_height) { glScissor(r.x0, fb_height - r.y1, r.x1 - r.x0, r.y1 - r.y0); }
 
 }  // namespace
+
+PixelRect BackendScissor(const ImVec4& clip, const ImDrawData& draw) {
+  const ImVec2 off = draw.DisplayPos, scale = draw.FramebufferScale;
+  const int fb_height = static_cast<int>(draw.DisplaySize.y * scale.y);
+  const ImVec2 min((clip.x - off.x) * scale.x, (clip.y - off.y) * scale.y);
+  const ImVec2 max((clip.z - off.x) * scale.x, (clip.w - off.y) * scale.y);
+  if (max.x <= min.x || max.y <= min.y) return {};
+  const int x = static_cast<int>(min.x);
+  const int y_gl = static_cast<int>(static_cast<float>(fb_height) - max.y);
+  const int w = static_cast<int>(max.x - min.x), h = static_cast<int>(max.y - min.y);
+  return {x, fb_height - (y_gl + h), x + w, fb_height - y_gl};
+}
 
 IncrementalRenderer::IncrementalRenderer() {
   const char* full = std::getenv("EGONAV_FULL_REDRAW");
@@ -94,7 +96,7 @@ std::vector<IncrementalRenderer::DrawPosition> IncrementalRenderer::FirstVisible
     size_t triangle = 0;
     for (const ImDrawCmd& cmd : list.CmdBuffer) {
       if (cmd.UserCallback) {  // a callback noted opaque paints its whole clip rectangle
-        const PixelRect painted = BackendScissor(cmd.ClipRect, height_);
+        const PixelRect painted = BackendScissor(cmd.ClipRect, draw);
         if (cmd.UserCallback != ImDrawCallback_ResetRenderState &&
             TextureIsOpaque(reinterpret_cast<uintptr_t>(cmd.UserCallbackData)))
           for (size_t r = 0; r < rects.size(); ++r)
@@ -103,7 +105,7 @@ std::vector<IncrementalRenderer::DrawPosition> IncrementalRenderer::FirstVisible
         continue;
       }
       const size_t triangles = cmd.ElemCount / 3;
-      const PixelRect scissor = BackendScissor(cmd.ClipRect, height_);
+      const PixelRect scissor = BackendScissor(cmd.ClipRect, draw);
       for (size_t t = 0; t + 1 < triangles; ++t) {
         const PixelRect& box = boxes[triangle + t];
         for (size_t r = 0; r < rects.size(); ++r) {
@@ -144,7 +146,7 @@ void IncrementalRenderer::DrawWithin(ImDrawData& draw, const std::vector<PixelRe
         continue;
       }
       if (cmd.UserCallback) {  // draws within its clip rectangle: narrowed to each rectangle's part
-        const PixelRect scissor = BackendScissor(cmd.ClipRect, height_);
+        const PixelRect scissor = BackendScissor(cmd.ClipRect, draw);
         for (size_t r = 0; r < rects.size(); ++r) {
           const PixelRect part = Intersect(scissor, rects[r]);
           if (part.empty() || DrawPosition{l, triangle} < first[r]) continue;
@@ -155,7 +157,7 @@ void IncrementalRenderer::DrawWithin(ImDrawData& draw, const std::vector<PixelRe
         continue;
       }
       const size_t triangles = cmd.ElemCount / 3;
-      const PixelRect scissor = BackendScissor(cmd.ClipRect, height_);
+      const PixelRect scissor = BackendScissor(cmd.ClipRect, draw);
       for (size_t r = 0; r < rects.size(); ++r) {
         const PixelRect part = Intersect(scissor, rects[r]);
         if (part.empty()) continue;
@@ -195,7 +197,6 @@ void IncrementalRenderer::Render(ImDrawData& draw, GLuint target_fbo, const std:
   last_kept_ = kept;
   const bool own_buffer = kept == KeptFrame::kOwnBuffer;
   if (own_buffer) Resize(w, h);
-  height_ = h;
   std::vector<PixelRect> rects = damage_.Update(draw);
   // The clip arithmetic above assumes ImGui's pixels are the framebuffer's.
   const bool exact = draw.DisplayPos.x == 0 && draw.DisplayPos.y == 0 && draw.FramebufferScale.x == 1 &&

@@ -31,6 +31,11 @@ struct RenderStats {
   int64_t pixels_total = 0;    // the display's
 };
 
+// The scissor box ImGui's OpenGL3 backend sets for a command with clip
+// rectangle `clip` in `draw` (the backend's own float-to-int conversions),
+// framebuffer pixels from the top-left: what a command can touch.
+PixelRect BackendScissor(const ImVec4& clip, const ImDrawData& draw);
+
 // Where the kept frame lives.
 enum class KeptFrame {
   kOwnBuffer,  // the renderer's framebuffer, copied whole into the target each frame
@@ -80,7 +85,6 @@ class IncrementalRenderer {
   DrawDamage damage_;
   GLuint fbo_ = 0, color_ = 0;
   int buffer_width_ = 0, buffer_height_ = 0;  // of fbo_
-  int height_ = 0;                            // of the frame being drawn
   RenderStats last_;
   std::vector<PixelRect> last_rects_;
   KeptFrame last_kept_ = KeptFrame::kOwnBuffer;

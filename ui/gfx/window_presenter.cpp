@@ -29,6 +29,15 @@ bool SoftwareRenderer() {
 
 }  // namespace
 
+GLFWwindow* CreateGl33Window(int width_px, int height_px, const char* title) {
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  GLFWwindow* window = glfwCreateWindow(width_px, height_px, title, nullptr, nullptr);
+  if (window) glfwMakeContextCurrent(window);
+  return window;
+}
+
 WindowPresenter::WindowPresenter(GLFWwindow* window) : window_(window) {
   const char* present = std::getenv("EGONAV_PRESENT");
   if (present && std::strcmp(present, "swap") == 0) return;

@@ -23,6 +23,10 @@ namespace egonav::ui {
 
 class ImGuiHost;
 
+// A GLFW window (glfwInit done) with an OpenGL 3.3 core context, what the
+// studio's shaders need, current on return; null when GLFW cannot make one.
+GLFWwindow* CreateGl33Window(int width_px, int height_px, const char* title);
+
 class WindowPresenter {
  public:
   explicit WindowPresenter(GLFWwindow* window);

@@ -11,6 +11,7 @@
 
 #include "core/geometry/rotation.h"
 #include "ui/app/app_state.h"
+#include "ui/gfx/incremental_renderer.h"
 #include "ui/gfx/palette.h"
 #include "ui/gfx/texture.h"
 #include "ui/gfx/texture_registry.h"
@@ -228,7 +229,7 @@ class VideoPanel : public Panel {
   struct CanvasDraw {
     CanvasRequest request;
     ImVec2 top_left;
-    uint64_t geometry_version = 0;
+    uint64_t geometry_version = ~0ull;  // none yet: the first picture is always noted
   };
   // Adds the canvas's draw callback for a picture at `p0`, clipped to it. Its
   // content version (texture_registry.h) changes with the frame, the overlays
@@ -236,9 +237,8 @@ class VideoPanel : public Panel {
   void QueueCanvasDraw(ImDrawList* dl, const CanvasRequest& request, ImVec2 p0) {
     const CanvasDraw next{request, p0, geometry_.version};
     if (next.request.frame_version != queued_.request.frame_version || next.request.dim != queued_.request.dim ||
-        next.geometry_version != queued_.geometry_version || !noted_)
+        next.geometry_version != queued_.geometry_version)
       NoteTextureContentChanged(reinterpret_cast<uintptr_t>(this), /*opaque=*/true);
-    noted_ = true;
     queued_ = next;
     dl->PushClipRect(p0, ImVec2(p0.x + request.width_px, p0.y + request.height_px), true);
     dl->AddCallback(&VideoPanel::DrawCanvasCallback, this);
@@ -246,24 +246,23 @@ class VideoPanel : public Panel {
     dl->PopClipRect();
   }
   // Runs inside ImGui's renderer; `cmd->ClipRect` is the part to draw (the
-  // incremental renderer narrows it to what changed), converted to a scissor
-  // box exactly as ImGui's OpenGL3 backend converts its own.
+  // incremental renderer narrows it to what changed), scissored exactly as
+  // ImGui's OpenGL3 backend scissors its own commands.
   static void DrawCanvasCallback(const ImDrawList*, const ImDrawCmd* cmd) {
     auto* self = static_cast<VideoPanel*>(cmd->UserCallbackData);
     const ImDrawData* draw = ImGui::GetDrawData();
+    const PixelRect scissor = BackendScissor(cmd->ClipRect, *draw);
+    if (scissor.empty()) return;
     const ImVec2 off = draw->DisplayPos, scale = draw->FramebufferScale;
     const int fb_h = static_cast<int>(draw->DisplaySize.y * scale.y);
-    const ImVec2 clip_min((cmd->ClipRect.x - off.x) * scale.x, (cmd->ClipRect.y - off.y) * scale.y);
-    const ImVec2 clip_max((cmd->ClipRect.z - off.x) * scale.x, (cmd->ClipRect.w - off.y) * scale.y);
-    if (clip_max.x <= clip_min.x || clip_max.y <= clip_min.y) return;
     CanvasPlacement at;
     at.x_px = static_cast<int>((self->queued_.top_left.x - off.x) * scale.x);
     at.y_px = static_cast<int>((self->queued_.top_left.y - off.y) * scale.y);
     at.framebuffer_height_px = fb_h;
-    at.scissor_gl[0] = static_cast<int>(clip_min.x);
-    at.scissor_gl[1] = static_cast<int>(static_cast<float>(fb_h) - clip_max.y);
-    at.scissor_gl[2] = static_cast<int>(clip_max.x - clip_min.x);
-    at.scissor_gl[3] = static_cast<int>(clip_max.y - clip_min.y);
+    at.scissor_gl[0] = scissor.x0;
+    at.scissor_gl[1] = fb_h - scissor.y1;
+    at.scissor_gl[2] = scissor.x1 - scissor.x0;
+    at.scissor_gl[3] = scissor.y1 - scissor.y0;
     CanvasRequest request = self->queued_.request;
     request.width_px = static_cast<int>(request.width_px * scale.x);
     request.height_px = static_cast<int>(request.height_px * scale.y);
@@ -271,7 +270,6 @@ class VideoPanel : public Panel {
   }
 
   CanvasDraw queued_;
-  bool noted_ = false;
   Texture texture_;
   int64_t shown_frame_ = -1;
   uint64_t frame_version_ = 0;
