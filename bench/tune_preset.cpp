@@ -9,6 +9,7 @@
 //       --walk /tmp/lq/session1-orb=/tmp/lq/walk1 --walk /tmp/lq/session2-orb=/tmp/lq/walk2 \
 //       --grid turn_threshold=0.15,0.2,0.25 --grid path_window_s=0.8,1.0,1.2
 //   ... --dump /tmp/frames.csv   # per-frame signals and labels of the base preset, first walk
+//   ... --oracle rotation        # VO's rotations replaced by the ground truth's (see Oracle)
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -21,6 +22,7 @@
 
 #include "core/dataset/actions_csv.h"
 #include "core/dataset/session.h"
+#include "core/geometry/tum.h"
 #include "core/motion/label_eval.h"
 #include "core/pipeline/assets.h"
 #include "core/pipeline/export.h"
@@ -49,12 +51,43 @@ nlohmann::json ParseValue(const std::string& text) {
   }
 }
 
-Walk LoadWalk(const std::string& spec) {
+// Which measured parts of each step the ground truth replaces (--oracle): how
+// much of the label error is VO's, and whose (rotation or translation
+// direction). VO's validity flags, keyframe intervals and speed proxy are
+// kept, so only the measured values change.
+struct Oracle {
+  bool rotation = false, direction = false;
+};
+
+Oracle ParseOracle(const std::string& text) {
+  if (text.empty()) return {};
+  if (text == "rotation") return {true, false};
+  if (text == "direction") return {false, true};
+  if (text == "both") return {true, true};
+  throw Error("tune", "--oracle", "expected rotation, direction or both, not '" + text + "'");
+}
+
+// Ground-truth camera poses (T_world_cam, optical frame) indexed by video frame.
+void ApplyOracle(dataset::Session& session, const std::vector<geometry::TimedPose>& truth, Oracle oracle) {
+  for (dataset::FrameRecord& f : session.frames) {
+    const int64_t k = f.index;
+    if (k < 1 || k >= static_cast<int64_t>(truth.size())) continue;
+    const Eigen::Isometry3d& prev = truth[k - 1].world_from_cam;
+    const Eigen::Isometry3d& cur = truth[k].world_from_cam;
+    if (oracle.rotation && f.motion.rotation_valid) f.motion.prev_R_curr = prev.linear().transpose() * cur.linear();
+    const Eigen::Vector3d step = prev.linear().transpose() * (cur.translation() - prev.translation());
+    if (oracle.direction && f.motion.translation_valid && step.norm() > 1e-9) f.motion.direction_in_prev = step.normalized();
+  }
+}
+
+Walk LoadWalk(const std::string& spec, Oracle oracle) {
   auto eq = spec.find('=');
   if (eq == std::string::npos) throw Error("tune", spec, "expected SESSION=GROUND_TRUTH_FOLDER");
   Walk w;
   w.name = spec.substr(0, eq);
   w.session = pipeline::LoadSessionFrom(spec.substr(0, eq));
+  if (oracle.rotation || oracle.direction)
+    ApplyOracle(w.session, geometry::ReadTum(spec.substr(eq + 1) + "/groundtruth.tum"), oracle);
   std::map<int64_t, motion::Action> gt;
   for (const dataset::ActionRow& row : dataset::ReadActionsCsv(spec.substr(eq + 1) + "/actions.csv"))
     gt[row.frame] = row.action;
@@ -104,7 +137,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Relabel saved sessions with a grid of motion-preset parameters, score against ground truth"};
   std::string preset = "default";
   std::vector<std::string> walk_specs, grid_specs;
-  std::string dump;
+  std::string dump, oracle;
   int top = 20;
   bool per_walk = false;
   app.add_option("--preset", preset, "Base preset: a name in assets/presets or a JSON file")->capture_default_str();
@@ -113,11 +146,14 @@ int main(int argc, char** argv) {
   app.add_option("--top", top, "Rows to print")->capture_default_str();
   app.add_flag("--per-walk", per_walk, "Print each walk's accuracy too");
   app.add_option("--dump", dump, "Per-frame CSV of the base preset on the first walk");
+  app.add_option("--oracle", oracle,
+                 "Replace VO's rotations, directions or both by the walk's groundtruth.tum: the label error left is "
+                 "the motion stage's");
   CLI11_PARSE(app, argc, argv);
   try {
     const motion::MotionOptions base = pipeline::LoadPreset(preset);
     std::vector<Walk> walks;
-    for (const std::string& s : walk_specs) walks.push_back(LoadWalk(s));
+    for (const std::string& s : walk_specs) walks.push_back(LoadWalk(s, ParseOracle(oracle)));
     if (!dump.empty()) Dump(walks.front(), base, dump);
     std::vector<Axis> axes;
     for (const std::string& g : grid_specs) {
