@@ -20,5 +20,6 @@ void AddSimCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
 void AddEvalRelposeCommand(CLI::App& eval);
 void AddInspectCommands(CLI::App& app);
+void AddProxyCommand(CLI::App& app);
 
 }  // namespace egonav::cli

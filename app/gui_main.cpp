@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
   std::string session, screenshot, script;
   int64_t frame = -1;
   int width = 1600, height = 1000;
-  bool window = false;
+  bool window = false, no_scrub_proxy = false;
   cli.add_option("session", session, "session JSON to open");
   cli.add_option("--frame", frame, "frame to show (with --screenshot)");
   cli.add_option("--screenshot", screenshot, "render one frame of the UI to this PNG and exit");
@@ -147,11 +147,15 @@ int main(int argc, char** argv) {
   cli.add_option("--width", width, "window / image width, pixels");
   cli.add_option("--height", height, "window / image height, pixels");
   cli.add_flag("--window", window, "render --screenshot/--script through a GLFW window (Xvfb) instead of EGL");
+  cli.add_flag("--no-scrub-proxy", no_scrub_proxy,
+               "do not make or use scrub proxies (small copies of videos for instant seeks, kept in "
+               "$EGONAV_PROXY_DIR or ~/.cache/egonav/proxies)");
   CLI11_PARSE(cli, argc, argv);
 
   egonav::ui::AppState state;
   const bool headless = !screenshot.empty() || !script.empty();
   state.wait_for_frames = headless;
+  state.scrub_proxy_enabled = !headless && !no_scrub_proxy;
   try {
     if (!session.empty()) state.OpenSession(session);
     if (headless) {

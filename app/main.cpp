@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   egonav::cli::AddSimCommand(app);
   egonav::cli::AddEvalCommand(app);
   egonav::cli::AddInspectCommands(app);
+  egonav::cli::AddProxyCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,7 +8,8 @@
 //
 // Figures (targets from the studio issue):
 //   play      UI frame time while playing the video at 1x with every overlay on (60 fps = 16.7 ms)
-//   seek      time from asking for a random frame to having it decoded (< 150 ms)
+//   seek      time from asking for a random frame to having it shown (scrub proxy or exact) and to
+//             having it decoded exactly (< 150 ms); the proxy is made first, into $TMPDIR/egonav-bench-proxy
 //   strip     parameter change -> derived labels rebuilt -> strip drawn, 36000-frame session (< 100 ms)
 //   memory    VmRSS / VmHWM with the long video open, after playing and seeking (< 1.5 GB)
 // Sessions are built in memory: frames of --session (or a synthetic walk)
@@ -24,6 +25,8 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -31,6 +34,7 @@
 #include "core/geometry/camera.h"
 #include "core/util/error.h"
 #include "core/video/frame_source.h"
+#include "core/video/scrub_proxy.h"
 #include "ui/app/app_state.h"
 #include "ui/app/inspection_cache.h"
 #include "ui/app/offscreen_app.h"
@@ -167,7 +171,13 @@ struct PlayOptions {
   // Inspections of every frame played computed before playing, so overlays are
   // drawn on every frame: the renderer's cost with them, not the worker's pace.
   bool overlays_ready = false;
+  // Play while the studio makes the video's scrub proxy (a fresh folder), as
+  // on the first opening of a video.
+  bool proxy_building = false;
 };
+
+// Where the benchmark keeps scrub proxies (found there on later runs).
+std::filesystem::path BenchProxyFolder() { return std::filesystem::temp_directory_path() / "egonav-bench-proxy"; }
 
 // The studio in a real GLFW window, fed the same hand-made input as the
 // offscreen one: what a person sees under Xvfb, swap (the copy to the X
@@ -252,6 +262,12 @@ void BenchPlayIn(const std::string& video, const std::string& base, int width, i
   double fps = 60;
   const int64_t n = CountFrames(video, fps);
   ui::AppState state;
+  const std::filesystem::path fresh_proxies =
+      std::filesystem::temp_directory_path() / ("egonav-bench-fresh-proxy-" + std::to_string(::getpid()));
+  if (options.proxy_building) {
+    state.scrub_proxy_enabled = true;
+    state.scrub_proxy_folder = fresh_proxies;
+  }
   ui::Document doc;
   doc.session = SessionFor(video, base, n, fps);
   state.SetDocument(std::move(doc));
@@ -300,6 +316,12 @@ void BenchPlayIn(const std::string& video, const std::string& base, int width, i
               "overlays not ready on %lld\n",
               static_cast<long long>(shown_behind), times.size(), static_cast<long long>(st.decoded),
               static_cast<long long>(st.seeks), static_cast<long long>(overlays_missing));
+  if (options.proxy_building) {
+    const ui::JobSnapshot proxy = state.proxy_job.Snapshot();
+    std::printf("        meanwhile the scrub proxy (nice 10) got to frame %lld of %lld%s\n",
+                static_cast<long long>(proxy.done), static_cast<long long>(proxy.total),
+                proxy.running ? "" : " (done)");
+  }
   // Static frame with all overlays (no decoding, only drawing).
   v.playing = false;
   state.frames->Wait(v.frame, 10);
@@ -314,6 +336,9 @@ void BenchPlayIn(const std::string& video, const std::string& base, int width, i
   std::printf("        paused on a frame with %zu keypoints + %zu match lines drawn by the shaders: mean %.2f ms  p95 %.2f\n",
               state.geometry.overlay_points, state.geometry.overlay_lines, ss.mean, ss.p95);
   if (options.breakdown) PrintBreakdown(studio, v);
+  state.CloseDocument();  // stops a proxy still being made
+  std::error_code ec;
+  std::filesystem::remove_all(fresh_proxies, ec);
 }
 
 void BenchPlay(const std::string& video, const std::string& base, int width, int height, int frames,
@@ -322,18 +347,39 @@ void BenchPlay(const std::string& video, const std::string& base, int width, int
   else BenchPlayIn<ui::OffscreenStudio>(video, base, width, height, frames, options);
 }
 
-void BenchSeek(const std::string& video, int seeks, const char* label) {
+// Random seeks through the studio's caches. With a scrub proxy (built first,
+// timed, into a temporary folder), "shown" is when the proxy's or the exact
+// frame is there to draw; "exact" is when the decoded frame is.
+void BenchSeek(const std::string& video, int seeks, const char* label, bool with_proxy) {
   double fps = 60;
   const int64_t n = CountFrames(video, fps);
+  std::unique_ptr<ui::FrameCache> proxy;
+  const std::filesystem::path proxy_dir = BenchProxyFolder();
+  if (with_proxy) {
+    const video::ScrubProxyOptions options;
+    const auto path = video::ScrubProxyPath(video, proxy_dir, options);
+    const auto t0 = Clock::now();
+    if (!std::filesystem::exists(path)) video::BuildScrubProxy(video, path, options, {});
+    std::printf("proxy   %s: %s (%.1f MB), made in %.1f s (%.0f frames/s; 0 = found in the cache)\n", label,
+                path.c_str(), std::filesystem::file_size(path) / 1e6, Ms(t0, Clock::now()) / 1000,
+                n / std::max(1e-3, Ms(t0, Clock::now()) / 1000));
+    proxy = std::make_unique<ui::FrameCache>(path, ui::ScrubProxyFrameOptions());
+    proxy->Wait(0, 30);
+  }
   ui::FrameCache cache(video, {});
   cache.Wait(0, 30);
   std::mt19937 rng(7);
   std::uniform_int_distribution<int64_t> pick(0, n - 1);
-  std::vector<double> times, backward, forward;
+  std::vector<double> times, shown, backward, forward;
   int64_t last = 0;
   for (int i = 0; i < seeks; ++i) {
     const int64_t f = pick(rng);
     const auto t0 = Clock::now();
+    if (proxy) {  // as the video panel does each UI frame: the exact frame, else the proxy's
+      while (!cache.Get(f) && !proxy->Get(f) && Ms(t0, Clock::now()) < 60e3)
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+      shown.push_back(Ms(t0, Clock::now()));
+    }
     auto img = cache.Wait(f, 60);
     const double ms = Ms(t0, Clock::now());
     if (!img) std::printf("        seek to %lld timed out\n", static_cast<long long>(f));
@@ -344,7 +390,11 @@ void BenchSeek(const std::string& video, int seeks, const char* label) {
   const Summary s = Summarise(times), b = Summarise(backward), fw = Summarise(forward);
   std::printf("seek    %s: %s, %lld frames, %d random seeks through FrameCache (target < 150 ms):\n", label, video.c_str(),
               static_cast<long long>(n), seeks);
-  std::printf("        all mean %.0f ms  p95 %.0f  max %.0f | forward (%zu) mean %.0f p95 %.0f | backward (%zu) mean %.0f p95 %.0f\n",
+  if (proxy) {
+    const Summary sh = Summarise(shown);
+    std::printf("        shown (scrub proxy or exact) mean %.1f ms  p95 %.1f  max %.1f\n", sh.mean, sh.p95, sh.max);
+  }
+  std::printf("        exact: all mean %.0f ms  p95 %.0f  max %.0f | forward (%zu) mean %.0f p95 %.0f | backward (%zu) mean %.0f p95 %.0f\n",
               s.mean, s.p95, s.max, forward.size(), fw.mean, fw.p95, backward.size(), b.mean, b.p95);
 }
 
@@ -378,11 +428,14 @@ void BenchStrip(const std::string& base, int width, int height) {
               t.mean, t.p95, t.max, r.mean, state.derived.refresh_ms, d.mean);
 }
 
-void BenchMemory(const std::string& long_video, const std::string& base, int width, int height) {
+void BenchMemory(const std::string& long_video, const std::string& base, int width, int height,
+                 bool scrub_proxy) {
   double fps = 60;
   const int64_t n = CountFrames(long_video, fps);
   const auto before = RssHwmMb();
   ui::AppState state;
+  state.scrub_proxy_enabled = scrub_proxy;  // made by the seek figure, found in the folder
+  state.scrub_proxy_folder = BenchProxyFolder();
   ui::Document doc;
   doc.session = SessionFor(long_video, base, n, fps);
   state.SetDocument(std::move(doc));
@@ -417,7 +470,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"egonav studio benchmark (headless EGL)"};
   std::string video, long_video, base;
   int width = 1600, height = 1000, frames = 600, seeks = 30;
-  bool skip_play = false, play_only = false;
+  bool skip_play = false, play_only = false, scrub_proxy = true;
   cli.add_option("--video", video, "1080p60 video to play and seek in (egonav sim walk --size 1920x1080 --fps 60)")->required();
   cli.add_option("--long-video", long_video, "10-minute 1080p video for the seek and memory figures");
   cli.add_option("--session", base, "processed session whose frames are replicated (default: a synthetic walk)");
@@ -427,7 +480,9 @@ int main(int argc, char** argv) {
   cli.add_option("--seeks", seeks, "random seeks per video");
   cli.add_flag("--skip-play", skip_play, "skip the playback figure");
   cli.add_flag("--play-only", play_only, "only the playback figure (for profiling)");
+  cli.add_flag("!--no-scrub-proxy", scrub_proxy, "seek without scrub proxies (exact frames only)");
   PlayOptions play;
+  cli.add_flag("--proxy-building", play.proxy_building, "play while the video's scrub proxy is being made");
   cli.add_flag("!--no-vo-overlays", play.vo_overlays, "play without keypoint/match overlays");
   cli.add_flag("--breakdown", play.breakdown, "paused-frame cost with parts of the UI switched off");
   cli.add_flag("--window", play.window, "play in a GLFW window on $DISPLAY (xvfb-run) instead of EGL offscreen");
@@ -437,10 +492,10 @@ int main(int argc, char** argv) {
   try {
     if (!skip_play) BenchPlay(video, base, width, height, frames, play);
     if (play_only) return 0;
-    BenchSeek(video, seeks, "20 s");
-    if (!long_video.empty()) BenchSeek(long_video, seeks, "10 min");
+    BenchSeek(video, seeks, "20 s", scrub_proxy);
+    if (!long_video.empty()) BenchSeek(long_video, seeks, "10 min", scrub_proxy);
     BenchStrip(base, width, height);
-    if (!long_video.empty()) BenchMemory(long_video, base, width, height);
+    if (!long_video.empty()) BenchMemory(long_video, base, width, height, scrub_proxy);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "egonav_bench_gui: %s\n", e.what());
     return 1;

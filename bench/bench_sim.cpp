@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
       std::filesystem::path tmp = std::filesystem::temp_directory_path() / ("bench_sim_" + size + ".mp4");
       auto t1 = Clock::now();
       {
-        egonav::sim::Mp4Writer writer(tmp, w, h, o.fps, o.video);
+        egonav::video::Mp4Writer writer(tmp, w, h, o.fps, o.video);
         for (int i = 0; i < frames; ++i) writer.Write(rendered[i % rendered.size()]);
         writer.Close();
       }

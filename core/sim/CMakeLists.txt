@@ -1,7 +1,7 @@
 egonav_add_library(sim
-  SOURCES intent.cpp walker.cpp texture.cpp scene_paint.cpp scene.cpp renderer.cpp video_writer.cpp
+  SOURCES intent.cpp walker.cpp texture.cpp scene_paint.cpp scene.cpp renderer.cpp
           simulate.cpp
-  DEPS egonav_dataset egonav_motion egonav_geometry egonav_util Threads::Threads ${OpenCV_LIBS}
+  DEPS egonav_video egonav_dataset egonav_motion egonav_geometry egonav_util Threads::Threads ${OpenCV_LIBS}
        nlohmann_json::nlohmann_json Eigen3::Eigen)
 # The per-pixel loop calls sqrt/floor; without errno handling they stay inline.
 set_source_files_properties(renderer.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

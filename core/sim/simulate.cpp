@@ -88,7 +88,7 @@ void WriteActions(const fs::path& path, const std::vector<motion::Action>& actio
 double RenderVideo(const Scene& scene, const geometry::CameraIntrinsics& camera,
                    const std::vector<Eigen::Isometry3d>& scene_from_cam, const SimOptions& o,
                    const fs::path& video_path, const Progress& progress) {
-  Mp4Writer writer(video_path, camera.width, camera.height, o.fps, o.video);
+  video::Mp4Writer writer(video_path, camera.width, camera.height, o.fps, o.video);
   cv::Mat frame;
   double render_s = 0;
   const int64_t n = static_cast<int64_t>(scene_from_cam.size());
@@ -168,7 +168,7 @@ SimOptions SimOptionsFromJson(const nlohmann::json& j, const std::string& where)
     r.Optional("supersampling", o.render.supersampling);
     r.RejectUnknown();
   }
-  if (f.Has("video")) o.video = VideoEncodeOptionsFromJson(f.Object("video"), where);
+  if (f.Has("video")) o.video = video::VideoEncodeOptionsFromJson(f.Object("video"), where);
   f.Optional("robot_forward_speed_m_s", o.robot_forward_speed_m_s);
   f.Optional("robot_turn_rate_rad_s", o.robot_turn_rate_rad_s);
   f.Optional("motion_preset_path", o.motion_preset_path);

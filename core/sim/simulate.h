@@ -32,7 +32,7 @@
 #include "core/sim/intent.h"
 #include "core/sim/renderer.h"
 #include "core/sim/scene.h"
-#include "core/sim/video_writer.h"
+#include "core/video/video_writer.h"
 #include "core/sim/walker.h"
 #include "core/util/progress.h"
 
@@ -50,7 +50,7 @@ struct SimOptions {
   WalkerOptions walker;      // style, heights (camera_height_m: head, and trajectory floor), speeds
   SceneOptions scene;        // room, furniture, textures (texture_seed)
   RenderOptions render;      // threads, supersampling
-  VideoEncodeOptions video;  // crf, preset, keyframe interval
+  video::VideoEncodeOptions video;  // crf, preset, keyframe interval
   double robot_forward_speed_m_s = 0.2;  // command written for "forward" in actions.csv
   double robot_turn_rate_rad_s = 0.4;    // command written for "left" in actions.csv
   // Trajectory mode: motion preset that labels the exact poses.

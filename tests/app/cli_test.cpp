@@ -103,5 +103,24 @@ TEST(Cli, RelposeJsonOnRealPairs) {
   EXPECT_LT(j["median_rot_err_deg"].get<double>(), 2.0);
 }
 
+TEST(Cli, ProxyMakesMissingScrubProxiesOnce) {
+  TempDir dir;
+  const std::string walk = (dir / "walk").string(), folder = (dir / "proxies").string();
+  ASSERT_EQ(Egonav("sim walk -o " + walk + " --duration 1 --fps 30 --size 320x180 --seed 3 -q").status, 0);
+  const std::string args = "proxy " + walk + "/video.mp4 --folder " + folder + " --width 160 -q --json";
+  CliRun first = Egonav(args, false);
+  ASSERT_EQ(first.status, 0) << first.out;
+  const auto made = nlohmann::json::parse(first.out).at("proxies").at(0);
+  EXPECT_TRUE(made.at("made").get<bool>());
+  EXPECT_EQ(made.at("frames").get<int>(), 30);
+  EXPECT_TRUE(fs::exists(made.at("proxy").get<std::string>()));
+  const auto found = nlohmann::json::parse(Egonav(args, false).out).at("proxies").at(0);
+  EXPECT_FALSE(found.at("made").get<bool>());
+  EXPECT_EQ(found.at("proxy"), made.at("proxy"));
+  CliRun missing = Egonav("proxy " + (dir / "nope.mp4").string() + " --folder " + folder);
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.out.find("nope.mp4"), std::string::npos) << missing.out;
+}
+
 }  // namespace
 }  // namespace egonav

@@ -8,6 +8,7 @@
 #include "tests/ui/panel_harness.h"
 #include "tests/ui/session_fixture.h"
 #include "tests/ui/video_fixture.h"
+#include "tests/video/video_fixtures.h"
 #include "ui/app/thumbnail_cache.h"
 #include "ui/gfx/theme.h"
 
@@ -218,6 +219,59 @@ TEST(InspectionCache, EachFinishedInspectionWakesTheUi) {
   ASSERT_TRUE(cache.Wait(11, 30.0)) << cache.LastError();
   for (int i = 0; i < 200 && wakes < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   EXPECT_EQ(wakes, 2);
+}
+
+// A seek the exact cache has not decoded yet shows the scrub proxy's frame;
+// the proxy is made once per video and found in its folder afterwards.
+// Frames carry their index as a bar code (tests/video/video_fixtures.h).
+TEST(VideoPanel, ShowsTheScrubProxyFrameUntilTheExactFrameIsDecoded) {
+  namespace vt = video::testing;
+  egonav::testing::TempDir dir;
+  const std::filesystem::path video = dir / "indexed.mp4";
+  vt::MakeVideo(video, 90, 60.0, "-vf scale=" + std::to_string(2 * vt::kWidth) + ":" +
+                                     std::to_string(2 * vt::kHeight) + ":flags=neighbor");
+  AppState state;
+  state.scrub_proxy_enabled = true;
+  state.scrub_proxy_folder = dir / "proxies";
+  state.scrub_proxy_options.width_px = vt::kWidth;  // half the video's width
+  testing::SyntheticSpec spec;
+  spec.frames = 90;
+  spec.video_path = video.string();
+  Document doc;
+  doc.session = testing::MakeSession(spec);
+  state.SetDocument(std::move(doc));
+  state.proxy_job.Join();
+  state.PollJobs();
+  ASSERT_TRUE(state.proxy_frames) << (state.log.empty() ? "" : state.log.back());
+  for (int64_t k : {0, 17, 59, 61, 89}) {
+    auto frame = state.proxy_frames->Wait(k, 10.0);
+    ASSERT_TRUE(frame) << k;
+    EXPECT_EQ(frame->cols, vt::kWidth);
+    EXPECT_EQ(vt::DecodeIndex(*frame), k) << "proxy frame " << k;
+  }
+  // Exact frames that never come: a cache over a 10-frame video.
+  const std::filesystem::path short_video = dir / "short.mp4";
+  vt::MakeVideo(short_video, 10, 60.0);
+  state.frames = std::make_unique<FrameCache>(short_video);
+  auto& v = state.view;
+  v.show_keypoints = v.show_matches = v.show_horizon = v.show_vo_status = false;
+  OffscreenStudio studio(state, 1000, 700);
+  state.SetFrame(47);
+  ASSERT_TRUE(state.proxy_frames->Wait(47, 10.0));
+  cv::Mat img = studio.Render(3, {}, "Video");
+  const UiGeometry& g = state.geometry;
+  const cv::Rect picture(cv::Point(static_cast<int>(g.video_x0), static_cast<int>(g.video_y0)),
+                         cv::Point(static_cast<int>(g.video_x1), static_cast<int>(g.video_y1)));
+  ASSERT_GT(picture.width, 2 * vt::kWidth);
+  EXPECT_EQ(vt::DecodeIndex(img(picture)), 47);
+  EXPECT_TRUE(state.awaiting_background) << "the exact frame is still awaited";
+
+  state.OpenVideo();  // reopening finds the proxy: nothing to build
+  EXPECT_FALSE(state.proxy_job.running());
+  EXPECT_TRUE(state.proxy_frames);
+  size_t proxies = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir / "proxies")) ++proxies;
+  EXPECT_EQ(proxies, 1u);
 }
 
 }  // namespace

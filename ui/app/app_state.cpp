@@ -102,6 +102,7 @@ void AppState::SetDocument(Document d) {
 }
 
 void AppState::CloseDocument() {
+  StopScrubProxy();
   frames.reset();
   inspections.reset();
   thumbnails.reset();
@@ -111,6 +112,7 @@ void AppState::CloseDocument() {
 }
 
 void AppState::OpenVideo() {
+  StopScrubProxy();
   frames.reset();
   inspections.reset();
   thumbnails.reset();
@@ -121,9 +123,7 @@ void AppState::OpenVideo() {
     return;
   }
   try {
-    auto wake = [this] {
-      if (void (*wake_fn)() = wake_ui.load()) wake_fn();
-    };
+    auto wake = WakeUiCallback();
     FrameCacheOptions frame_options = frame_cache_options;
     frame_options.on_ready = wake;
     ThumbnailOptions thumb_options = thumbnail_options;
@@ -133,6 +133,53 @@ void AppState::OpenVideo() {
     thumbnails = std::make_unique<ThumbnailCache>(doc->session.source.path, thumb_options);
   } catch (const std::exception& e) {
     Notify(std::string("video: ") + e.what());
+  }
+  if (frames && scrub_proxy_enabled && frames->Info().width > scrub_proxy_options.width_px)
+    StartScrubProxy(doc->session.source.path);
+}
+
+std::function<void()> AppState::WakeUiCallback() {
+  return [this] {
+    if (void (*wake_fn)() = wake_ui.load()) wake_fn();
+  };
+}
+
+void AppState::StartScrubProxy(const fs::path& video) {
+  try {
+    proxy_path_ = video::ScrubProxyPath(video, scrub_proxy_folder, scrub_proxy_options);
+  } catch (const std::exception& e) {
+    Notify(std::string("scrub proxy: ") + e.what());
+    return;
+  }
+  if (fs::exists(proxy_path_)) {
+    OpenScrubProxy();
+    return;
+  }
+  proxy_job.Start("scrub proxy", [video, proxy = proxy_path_, options = scrub_proxy_options](const Progress& p) {
+    LowerThisThreadPriority(10);  // ffmpeg, started from this thread, inherits it
+    video::BuildScrubProxy(video, proxy, options, p);
+  });
+}
+
+void AppState::StopScrubProxy() {
+  proxy_job.Cancel();
+  proxy_job.Join();
+  proxy_job.TakeOutcome();
+  proxy_frames.reset();
+  proxy_path_.clear();
+}
+
+void AppState::OpenScrubProxy() {
+  try {
+    FrameCacheOptions o = ScrubProxyFrameOptions();
+    o.on_ready = WakeUiCallback();
+    proxy_frames = std::make_unique<FrameCache>(proxy_path_, o);
+    // Thumbnails from the proxy: the same frames, decoded at a fifth of the cost.
+    ThumbnailOptions thumb_options = thumbnail_options;
+    thumb_options.on_ready = WakeUiCallback();
+    thumbnails = std::make_unique<ThumbnailCache>(proxy_path_, thumb_options);
+  } catch (const std::exception& e) {
+    Notify(std::string("scrub proxy: ") + e.what());
   }
 }
 
@@ -190,6 +237,14 @@ void AppState::StartProcessing(const fs::path& video, const fs::path& session_ou
   pending_session_ = session_out;
 }
 
+FrameCacheOptions ScrubProxyFrameOptions() {
+  FrameCacheOptions o;
+  o.display_width_px = 0;  // as written
+  o.capacity_frames = 32;
+  o.ahead_frames = 8;      // the rest of a proxy GOP
+  return o;
+}
+
 pipeline::ExportOptions GuiExportOptions(const std::string& format) {
   pipeline::ExportOptions o;
   o.formats = pipeline::ParseFormats(format == "aloha" ? "hdf5" : format);
@@ -210,6 +265,10 @@ void AppState::StartExport(const std::string& format, const fs::path& out_dir) {
 }
 
 void AppState::PollJobs() {
+  if (auto built = proxy_job.TakeOutcome()) {
+    if (built->empty()) OpenScrubProxy();
+    else if (*built != "cancelled") Notify("scrub proxy: " + *built);
+  }
   auto outcome = job.TakeOutcome();
   if (!outcome) return;
   if (!outcome->empty()) {

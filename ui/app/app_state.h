@@ -18,6 +18,7 @@
 #include "core/dataset/session.h"
 #include "core/pipeline/export.h"
 #include "core/pipeline/process.h"
+#include "core/video/scrub_proxy.h"
 #include "ui/app/frame_cache.h"
 #include "ui/app/inspection_cache.h"
 #include "ui/app/thumbnail_cache.h"
@@ -98,6 +99,10 @@ struct DerivedData {
 // --formats <format> --overwrite`, so GUI and CLI exports are identical.
 pipeline::ExportOptions GuiExportOptions(const std::string& format);
 
+// How AppState::proxy_frames reads a scrub proxy: at its own size, a small
+// LRU, decoding ahead only the rest of a proxy GOP.
+FrameCacheOptions ScrubProxyFrameOptions();
+
 // The trajectory panel's paths (see DerivedData::path_vo / path_unicycle).
 void ComputePaths(const dataset::Session& session, const std::vector<motion::Action>& labels,
                   std::vector<std::array<double, 2>>& vo, std::vector<std::array<double, 2>>& unicycle);
@@ -117,6 +122,17 @@ class AppState {
   FrameCacheOptions frame_cache_options;
   ThumbnailOptions thumbnail_options;
   pipeline::ProcessOptions process_options;  // what StartProcessing runs with
+  // Scrub proxy (core/video/scrub_proxy.h): when a video opens, its proxy is
+  // found in the cache folder or built on `proxy_job` at low priority; once it
+  // exists, `proxy_frames` serves a frame the exact cache has not decoded yet
+  // (a seek shows the proxy's frame in milliseconds, the exact one after its
+  // GOP is decoded), and the thumbnails are remade from it. Off by default
+  // (tests, screenshots); the studio turns it on.
+  bool scrub_proxy_enabled = false;
+  video::ScrubProxyOptions scrub_proxy_options;
+  std::filesystem::path scrub_proxy_folder = video::DefaultScrubProxyFolder();
+  Job proxy_job;
+  std::unique_ptr<FrameCache> proxy_frames;
   bool wait_for_frames = false;  // scripts/screenshots: block until frames and overlays are ready
 
   // Redraw policy of the window loop (app/gui_main.cpp): an idle studio sleeps
@@ -164,7 +180,7 @@ class AppState {
   void StartProcessing(const std::filesystem::path& video, const std::filesystem::path& session_out);
   // pipeline::ExportSession into out_dir with GuiExportOptions(format), on the job thread.
   void StartExport(const std::string& format, const std::filesystem::path& out_dir);
-  void PollJobs();
+  void PollJobs();  // also opens proxy_frames once the proxy job is done
 
   // Frame helpers (positions index session.frames; frames are source indices).
   bool has_session() const { return doc.has_value(); }
@@ -184,7 +200,13 @@ class AppState {
   void HandleDroppedPath(const std::filesystem::path& path);
 
  private:
+  std::function<void()> WakeUiCallback();  // calls wake_ui when it is set
+  void StartScrubProxy(const std::filesystem::path& video);
+  void StopScrubProxy();
+  void OpenScrubProxy();
+
   std::filesystem::path pending_session_;  // where the running process job writes its session
+  std::filesystem::path proxy_path_;       // the proxy proxy_job builds, or the one found
 };
 
 }  // namespace egonav::ui

@@ -219,6 +219,10 @@ void StudioApp::DrawStatusBar(float y, float w) {
       const FrameCacheStats st = state_.frames->Stats();
       cache = "decoded " + std::to_string(st.decoded) + ", seeks " + std::to_string(st.seeks);
     }
+    if (const JobSnapshot proxy = state_.proxy_job.Snapshot(); proxy.running)
+      cache += ", scrub proxy " + std::to_string(static_cast<int>(100 * proxy.fraction())) + " %";
+    else if (state_.proxy_frames)
+      cache += ", scrub proxy";
     std::snprintf(right, sizeof(right), "frame %lld / %lld   %.2f s   VO %s   |   %s   |   overlays %s   |   %s",
                   static_cast<long long>(state_.view.frame), static_cast<long long>(state_.first_frame() + state_.frame_count() - 1),
                   pos / state_.fps(), status, cache.c_str(), state_.geometry.video_on_gpu ? "GLSL" : "ImDrawList",

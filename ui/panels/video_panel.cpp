@@ -55,12 +55,16 @@ class VideoPanel : public Panel {
     const dataset::Session& s = app.doc->session;
     if (app.frames) {
       auto image = app.wait_for_frames ? app.frames->Wait(v.frame, 30.0) : app.frames->Get(v.frame);
-      if (image && shown_frame_ != v.frame) {
+      const bool exact = image != nullptr;
+      // Not decoded yet (a seek): the scrub proxy's frame until it is.
+      if (!image && app.proxy_frames) image = app.proxy_frames->Get(v.frame);
+      if (image && (shown_frame_ != v.frame || (exact && !shown_exact_))) {
         texture_.Upload(*image);
         shown_frame_ = v.frame;
+        shown_exact_ = exact;
         ++frame_version_;
       }
-      if (!image && app.frames->LastError().empty()) app.awaiting_background = true;
+      if (!exact && app.frames->LastError().empty()) app.awaiting_background = true;
     }
     // Letterboxed, centred picture in the remaining area.
     const ImVec2 area0 = ImGui::GetCursorScreenPos();
@@ -272,6 +276,7 @@ class VideoPanel : public Panel {
   CanvasDraw queued_;
   Texture texture_;
   int64_t shown_frame_ = -1;
+  bool shown_exact_ = false;  // the texture holds the exact frame, not the scrub proxy's
   uint64_t frame_version_ = 0;
   std::unique_ptr<VideoCanvas> canvas_;
   OverlayGeometry geometry_;

@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
-namespace egonav::sim {
+namespace egonav::video {
 
 struct VideoEncodeOptions {
   int crf = 20;                       // x264 constant rate factor (0 = lossless .. 51); 18-23 look clean
@@ -53,4 +53,4 @@ class Mp4Writer {
   int frames_ = 0;
 };
 
-}  // namespace egonav::sim
+}  // namespace egonav::video

@@ -1,4 +1,4 @@
-#include "core/sim/video_writer.h"
+#include "core/video/video_writer.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -20,7 +20,7 @@
 
 extern char** environ;
 
-namespace egonav::sim {
+namespace egonav::video {
 
 namespace {
 
@@ -198,4 +198,4 @@ void Mp4Writer::Close() {
   std::filesystem::remove(log_path_, ec);
 }
 
-}  // namespace egonav::sim
+}  // namespace egonav::video

@@ -1,0 +1,40 @@
+// egonav proxy VIDEO... [--folder DIR]: makes the studio's scrub proxies ahead
+// of a curation session (core/video/scrub_proxy.h), so that the first opening
+// of a video already seeks instantly. Proxies that exist are left alone.
+#include <filesystem>
+
+#include "app/cli_commands.h"
+#include "core/video/scrub_proxy.h"
+
+namespace egonav::cli {
+
+void AddProxyCommand(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> videos;
+    std::string folder = video::DefaultScrubProxyFolder().string();
+    video::ScrubProxyOptions options;  // the studio's defaults
+    OutputFlags output;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("proxy", "Make the studio's scrub proxies (small copies for instant seeks)");
+  cmd->add_option("VIDEO", args->videos, "Video files")->required();
+  cmd->add_option("--folder", args->folder, "Proxy folder (the studio's: $EGONAV_PROXY_DIR or ~/.cache/egonav/proxies)")
+      ->capture_default_str();
+  cmd->add_option("--width", args->options.width_px, "Proxy width, pixels (the studio reads 640)")->capture_default_str();
+  AddOutputFlags(*cmd, args->output);
+  cmd->callback([args] {
+    const Progress progress = MakeProgress(args->output);
+    nlohmann::json proxies = nlohmann::json::array();
+    std::string text;
+    for (const std::string& video : args->videos) {
+      const std::filesystem::path path = video::ScrubProxyPath(video, args->folder, args->options);
+      const bool made = !std::filesystem::exists(path);
+      const int64_t frames = made ? video::BuildScrubProxy(video, path, args->options, progress) : -1;
+      proxies.push_back({{"video", video}, {"proxy", path.string()}, {"made", made}, {"frames", frames}});
+      text += (made ? "made " : "found ") + path.string() + (made ? " (" + std::to_string(frames) + " frames)" : "") + "\n";
+    }
+    PrintResult(args->output, {{"proxies", proxies}}, text);
+  });
+}
+
+}  // namespace egonav::cli
