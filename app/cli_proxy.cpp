@@ -1,9 +1,11 @@
 // egonav proxy VIDEO... [--folder DIR]: makes the studio's scrub proxies ahead
 // of a curation session (core/video/scrub_proxy.h), so that the first opening
-// of a video already seeks instantly. Proxies that exist are left alone.
+// of a video already seeks instantly. Proxies that exist are left alone, and
+// videos no wider than a proxy are skipped (the studio makes none for them).
 #include <filesystem>
 
 #include "app/cli_commands.h"
+#include "core/video/frame_source.h"
 #include "core/video/scrub_proxy.h"
 
 namespace egonav::cli {
@@ -27,6 +29,11 @@ void AddProxyCommand(CLI::App& app) {
     nlohmann::json proxies = nlohmann::json::array();
     std::string text;
     for (const std::string& video : args->videos) {
+      if (video::OpenFrameSource(video)->Info().width <= args->options.width_px) {
+        proxies.push_back({{"video", video}, {"proxy", nullptr}, {"made", false}, {"frames", -1}});
+        text += "skipped " + video + " (not wider than a proxy: the studio seeks in it directly)\n";
+        continue;
+      }
       const std::filesystem::path path = video::ScrubProxyPath(video, args->folder, args->options);
       const bool made = !std::filesystem::exists(path);
       const int64_t frames = made ? video::BuildScrubProxy(video, path, args->options, progress) : -1;

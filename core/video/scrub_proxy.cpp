@@ -1,7 +1,13 @@
 #include "core/video/scrub_proxy.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 #include <system_error>
 
@@ -26,9 +32,34 @@ uint64_t Fnv1a(const std::string& text) {
   return h;
 }
 
+// An absolute path from the environment, else empty (XDG: relative ones are ignored).
 fs::path FromEnv(const char* name) {
   const char* value = std::getenv(name);
-  return value && *value ? fs::path(value) : fs::path();
+  const fs::path path = value ? fs::path(value) : fs::path();
+  return path.is_absolute() ? path : fs::path();
+}
+
+// Bumped when proxies are made differently, so that old ones are not used.
+constexpr const char* kProxyFormat = "egonav-scrub-proxy-1";
+
+// A temporary name of this build's own: two builders of one proxy (two
+// studios, or the studio and `egonav proxy`) never write the same file.
+fs::path PartialName(const fs::path& proxy) {
+  static std::atomic<uint64_t> counter{0};
+  std::ostringstream suffix;
+  suffix << '.' << ::getpid() << '-' << counter++ << ".partial";
+  fs::path partial = proxy;
+  partial += suffix.str();
+  return partial;
+}
+
+// Flushes the finished file to disk before it gets its final name, so that a
+// crash of the machine cannot leave a complete-looking name on a short file.
+void SyncFile(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
 }
 
 }  // namespace
@@ -51,17 +82,19 @@ fs::path DefaultScrubProxyFolder() {
 fs::path ScrubProxyPath(const fs::path& video, const fs::path& folder, const ScrubProxyOptions& options) {
   options.Check();
   std::error_code ec;
-  const fs::path absolute = fs::absolute(video, ec);
+  // weakly_canonical: ./walk.mp4, ../x/walk.mp4 and a symlink name the same proxy.
+  fs::path absolute = fs::weakly_canonical(fs::absolute(video, ec), ec);
+  if (ec) absolute = fs::absolute(video, ec);
   const auto size = fs::file_size(video, ec);
   if (ec) throw Error("video", video.string(), "cannot read its size for a scrub proxy: " + ec.message());
   const auto modified = fs::last_write_time(video, ec);
   if (ec) throw Error("video", video.string(), "cannot read its modification time: " + ec.message());
-  const std::string key = absolute.string() + '|' + std::to_string(size) + '|' +
-                          std::to_string(modified.time_since_epoch().count()) + '|' + std::to_string(options.width_px) +
-                          '|' + std::to_string(options.keyframe_interval_frames) + '|' + std::to_string(options.crf);
+  std::ostringstream key;
+  key << kProxyFormat << '|' << absolute.string() << '|' << size << '|' << modified.time_since_epoch().count() << '|'
+      << options.width_px << '|' << options.keyframe_interval_frames << '|' << options.crf;
   char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(Fnv1a(key)));
-  return folder / (video.stem().string() + "-" + hex + ".proxy.mp4");
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(Fnv1a(key.str())));
+  return folder / (absolute.stem().string() + "-" + hex + ".proxy.mp4");
 }
 
 int64_t BuildScrubProxy(const fs::path& video, const fs::path& proxy, const ScrubProxyOptions& options,
@@ -74,34 +107,33 @@ int64_t BuildScrubProxy(const fs::path& video, const fs::path& proxy, const Scru
   std::error_code ec;
   fs::create_directories(proxy.parent_path(), ec);
   if (ec) throw Error("scrub proxy", proxy.parent_path().string(), "cannot create the folder: " + ec.message());
-  fs::path partial = proxy;
-  partial += ".partial";
+  const fs::path partial = PartialName(proxy);
   VideoEncodeOptions encode;
   encode.crf = options.crf;
   encode.preset = "superfast";
-  encode.keyframe_interval_s = options.keyframe_interval_frames / fps;
+  encode.keyframe_interval_s = std::min(60.0, options.keyframe_interval_frames / fps);
   int64_t frames = 0;
   {
     Mp4Writer writer(partial, width, height, fps, encode);  // removes `partial` unless closed
-    cv::Mat even;
+    cv::Mat resized;
     while (auto frame = source->Next()) {
       if (frame->image.cols == width && frame->image.rows == height) {
         writer.Write(frame->image);
-      } else {  // odd size or gray: pad to an even size, in colour
-        cv::Mat colour = frame->image;
-        if (colour.channels() == 1) cv::cvtColor(colour, colour, cv::COLOR_GRAY2BGR);
-        cv::copyMakeBorder(colour, even, 0, height - colour.rows, 0, width - colour.cols, cv::BORDER_REPLICATE);
-        writer.Write(even);
+      } else {  // an odd size (or a stream that changes size midway)
+        cv::resize(frame->image, resized, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+        writer.Write(resized);
       }
       progress.Update("proxy", ++frames, info.frame_count_hint);
     }
     if (frames == 0) throw Error("video", video.string(), "has no decodable frame to make a scrub proxy of");
     writer.Close();
   }
+  SyncFile(partial);
   fs::rename(partial, proxy, ec);
   if (ec) {
+    const std::string why = ec.message();
     fs::remove(partial, ec);
-    throw Error("scrub proxy", proxy.string(), "cannot rename the finished proxy into place");
+    throw Error("scrub proxy", proxy.string(), "cannot rename the finished proxy into place: " + why);
   }
   return frames;
 }

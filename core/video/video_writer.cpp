@@ -130,7 +130,10 @@ Mp4Writer::Mp4Writer(std::filesystem::path path, int width, int height, double f
 Mp4Writer::~Mp4Writer() {
   if (pid_ > 0) {
     if (fd_ >= 0) ::close(fd_);
-    ::kill(pid_, SIGTERM);
+    // SIGKILL: the file is removed anyway, and after SIGTERM ffmpeg would
+    // first finish it (the +faststart pass rewrites it whole) while the
+    // caller, perhaps a UI thread, waits.
+    ::kill(pid_, SIGKILL);
     int status;
     ::waitpid(pid_, &status, 0);
     std::error_code ec;

@@ -1,6 +1,7 @@
 // The video panel's overlays on a real decoded video (keypoints computed by
 // the real InspectionCache) and the thumbnail strip's decoded frames.
 #include <atomic>
+#include <fstream>
 #include <chrono>
 #include <thread>
 
@@ -265,6 +266,15 @@ TEST(VideoPanel, ShowsTheScrubProxyFrameUntilTheExactFrameIsDecoded) {
   ASSERT_GT(picture.width, 2 * vt::kWidth);
   EXPECT_EQ(vt::DecodeIndex(img(picture)), 47);
   EXPECT_TRUE(state.awaiting_background) << "the exact frame is still awaited";
+  const cv::Mat proxy_picture = img(picture).clone();
+
+  // The exact frame replaces the proxy's once it is decoded.
+  state.frames = std::make_unique<FrameCache>(video);
+  ASSERT_TRUE(state.frames->Wait(47, 10.0));
+  img = studio.Render(3, {}, "Video");
+  EXPECT_EQ(vt::DecodeIndex(img(picture)), 47);
+  EXPECT_GT(cv::norm(img(picture), proxy_picture, cv::NORM_L1) / picture.area(), 0.5)
+      << "the picture must change from the half-size proxy frame to the exact one";
 
   state.OpenVideo();  // reopening finds the proxy: nothing to build
   EXPECT_FALSE(state.proxy_job.running());
@@ -272,6 +282,42 @@ TEST(VideoPanel, ShowsTheScrubProxyFrameUntilTheExactFrameIsDecoded) {
   size_t proxies = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir / "proxies")) ++proxies;
   EXPECT_EQ(proxies, 1u);
+
+  // A damaged proxy is removed when it fails to open, and made again next time.
+  const std::filesystem::path proxy = std::filesystem::directory_iterator(dir / "proxies")->path();
+  std::ofstream(proxy, std::ios::trunc) << "damaged";
+  state.OpenVideo();
+  EXPECT_FALSE(state.proxy_frames);
+  EXPECT_FALSE(std::filesystem::exists(proxy));
+  state.OpenVideo();
+  state.proxy_job.Join();
+  state.PollJobs();
+  EXPECT_TRUE(state.proxy_frames);
+}
+
+// Closing while a proxy is being made cancels it and leaves no partial file.
+TEST(VideoPanel, ClosingWhileTheScrubProxyIsMadeLeavesNoPartialFile) {
+  namespace vt = video::testing;
+  egonav::testing::TempDir dir;
+  const std::filesystem::path video = dir / "indexed.mp4";
+  vt::MakeVideo(video, 300, 60.0, "-vf scale=" + std::to_string(2 * vt::kWidth) + ":" +
+                                      std::to_string(2 * vt::kHeight) + ":flags=neighbor");
+  AppState state;
+  state.scrub_proxy_enabled = true;
+  state.scrub_proxy_folder = dir / "proxies";
+  state.scrub_proxy_options.width_px = vt::kWidth;
+  testing::SyntheticSpec spec;
+  spec.frames = 300;
+  spec.video_path = video.string();
+  Document doc;
+  doc.session = testing::MakeSession(spec);
+  state.SetDocument(std::move(doc));
+  EXPECT_TRUE(state.proxy_job.running());
+  state.CloseDocument();
+  EXPECT_FALSE(state.proxy_job.running());
+  if (std::filesystem::exists(dir / "proxies"))
+    for (const auto& e : std::filesystem::directory_iterator(dir / "proxies"))
+      EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <fstream>
 #include <random>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -92,6 +93,11 @@ TEST(ScrubProxy, NameFollowsTheFileAndTheOptions) {
   EXPECT_EQ(first.parent_path(), tmp / "p");
   EXPECT_EQ(first.filename().string().rfind("walk-", 0), 0u);
   EXPECT_EQ(ScrubProxyPath(video, tmp / "p", options), first) << "stable for an unchanged file";
+  // Other names of the same file name the same proxy (egonav proxy ./x.mp4, the studio /abs/x.mp4).
+  fs::create_directories(tmp / "sub");
+  EXPECT_EQ(ScrubProxyPath(tmp / "sub" / ".." / "walk.mp4", tmp / "p", options), first);
+  fs::create_symlink(video, tmp / "link.mp4");
+  EXPECT_EQ(ScrubProxyPath(tmp / "link.mp4", tmp / "p", options), first);
   ScrubProxyOptions wider = options;
   wider.width_px = 960;
   EXPECT_NE(ScrubProxyPath(video, tmp / "p", wider), first);
@@ -120,8 +126,25 @@ TEST(ScrubProxy, CancelledBuildLeavesNoFile) {
   EXPECT_TRUE(FilesIn(tmp / "p").empty());
 }
 
+TEST(ScrubProxy, TwoBuildersOfOneProxyLeaveOneGoodProxy) {
+  TempDir tmp;
+  const fs::path video = tmp / "indexed.mp4";
+  MakeVideo(video, 40, 60.0);
+  ScrubProxyOptions options;
+  options.width_px = kWidth;
+  const fs::path proxy = ScrubProxyPath(video, tmp / "p", options);
+  std::thread other([&] { BuildScrubProxy(video, proxy, options, {}); });
+  BuildScrubProxy(video, proxy, options, {});
+  other.join();
+  EXPECT_EQ(FilesIn(tmp / "p").size(), 1u) << "no partial file of either build left";
+  const std::vector<cv::Mat> frames = ReadAll(proxy);
+  ASSERT_EQ(frames.size(), 40u);
+  for (int k = 0; k < 40; ++k) EXPECT_EQ(DecodeIndex(frames[k]), k) << "frame " << k;
+}
+
 TEST(ScrubProxy, CorruptVideoIsAnErrorNamingItAndLeavesNoFile) {
   TempDir tmp;
+  fs::create_directories(tmp / "p");
   const fs::path video = tmp / "broken.mp4";
   std::ofstream(video) << "not a video at all";
   try {

@@ -68,7 +68,8 @@ AppState::AppState() {
 
 AppState::Redraw AppState::RedrawPolicy() const {
   if (view.playing) return Redraw::kContinuous;
-  if (job.running() || awaiting_background) return Redraw::kSoon;
+  // A running proxy job: its progress is in the status bar, and its end opens the proxy.
+  if (job.running() || proxy_job.running() || awaiting_background) return Redraw::kSoon;
   return Redraw::kOnInput;
 }
 
@@ -104,6 +105,7 @@ void AppState::SetDocument(Document d) {
 void AppState::CloseDocument() {
   StopScrubProxy();
   frames.reset();
+  ++video_serial;
   inspections.reset();
   thumbnails.reset();
   doc.reset();
@@ -114,6 +116,7 @@ void AppState::CloseDocument() {
 void AppState::OpenVideo() {
   StopScrubProxy();
   frames.reset();
+  ++video_serial;
   inspections.reset();
   thumbnails.reset();
   video_missing = false;
@@ -134,7 +137,8 @@ void AppState::OpenVideo() {
   } catch (const std::exception& e) {
     Notify(std::string("video: ") + e.what());
   }
-  if (frames && scrub_proxy_enabled && frames->Info().width > scrub_proxy_options.width_px)
+  if (frames && scrub_proxy_enabled && !frames->Info().is_image_folder &&
+      frames->Info().width > scrub_proxy_options.width_px)
     StartScrubProxy(doc->session.source.path);
 }
 
@@ -145,20 +149,21 @@ std::function<void()> AppState::WakeUiCallback() {
 }
 
 void AppState::StartScrubProxy(const fs::path& video) {
+  // The proxy is an optional speed-up: no failure of it may stop a session from opening.
   try {
     proxy_path_ = video::ScrubProxyPath(video, scrub_proxy_folder, scrub_proxy_options);
+    std::error_code ec;
+    if (fs::exists(proxy_path_, ec)) {
+      OpenScrubProxy();
+      return;
+    }
+    proxy_job.Start("scrub proxy", [video, proxy = proxy_path_, options = scrub_proxy_options](const Progress& p) {
+      LowerThisThreadPriority(10);  // ffmpeg, started from this thread, inherits it
+      video::BuildScrubProxy(video, proxy, options, p);
+    });
   } catch (const std::exception& e) {
     Notify(std::string("scrub proxy: ") + e.what());
-    return;
   }
-  if (fs::exists(proxy_path_)) {
-    OpenScrubProxy();
-    return;
-  }
-  proxy_job.Start("scrub proxy", [video, proxy = proxy_path_, options = scrub_proxy_options](const Progress& p) {
-    LowerThisThreadPriority(10);  // ffmpeg, started from this thread, inherits it
-    video::BuildScrubProxy(video, proxy, options, p);
-  });
 }
 
 void AppState::StopScrubProxy() {
@@ -179,7 +184,12 @@ void AppState::OpenScrubProxy() {
     thumb_options.on_ready = WakeUiCallback();
     thumbnails = std::make_unique<ThumbnailCache>(proxy_path_, thumb_options);
   } catch (const std::exception& e) {
-    Notify(std::string("scrub proxy: ") + e.what());
+    // A damaged proxy (a crash of the machine while it was written, say) is
+    // removed, so the next opening makes it again.
+    Notify(std::string("scrub proxy: ") + e.what() + " (removed; it is made again next time)");
+    proxy_frames.reset();
+    std::error_code ec;
+    fs::remove(proxy_path_, ec);
   }
 }
 

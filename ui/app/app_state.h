@@ -117,6 +117,7 @@ class AppState {
   DerivedData derived;
   UiGeometry geometry;
   std::unique_ptr<FrameCache> frames;
+  uint64_t video_serial = 0;  // changes whenever `frames` is opened anew or closed
   std::unique_ptr<InspectionCache> inspections;
   std::unique_ptr<ThumbnailCache> thumbnails;
   FrameCacheOptions frame_cache_options;

@@ -53,6 +53,11 @@ class VideoPanel : public Panel {
       return;
     }
     const dataset::Session& s = app.doc->session;
+    if (app.video_serial != shown_video_) {  // another video: nothing shown is of it
+      shown_video_ = app.video_serial;
+      shown_frame_ = -1;
+      shown_exact_ = false;
+    }
     if (app.frames) {
       auto image = app.wait_for_frames ? app.frames->Wait(v.frame, 30.0) : app.frames->Get(v.frame);
       const bool exact = image != nullptr;
@@ -71,8 +76,11 @@ class VideoPanel : public Panel {
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->AddRectFilled(area0, ImVec2(area0.x + avail.x, area0.y + avail.y), IM_COL32(12, 13, 15, 255));
-    const double aspect = texture_.empty() ? (s.source.height > 0 ? double(s.source.width) / s.source.height : 16.0 / 9)
-                                           : double(texture_.width()) / texture_.height();
+    // The exact frames' shape, also while a scrub-proxy frame (height rounded to even) is shown.
+    const double aspect = app.frames && app.frames->Info().height > 0
+                              ? double(app.frames->Info().width) / app.frames->Info().height
+                          : texture_.empty() ? (s.source.height > 0 ? double(s.source.width) / s.source.height : 16.0 / 9)
+                                             : double(texture_.width()) / texture_.height();
     float w = avail.x, h = static_cast<float>(avail.x / aspect);
     if (h > avail.y) {
       h = avail.y;
@@ -277,6 +285,7 @@ class VideoPanel : public Panel {
   Texture texture_;
   int64_t shown_frame_ = -1;
   bool shown_exact_ = false;  // the texture holds the exact frame, not the scrub proxy's
+  uint64_t shown_video_ = 0;  // AppState::video_serial of the video the texture shows
   uint64_t frame_version_ = 0;
   std::unique_ptr<VideoCanvas> canvas_;
   OverlayGeometry geometry_;
