@@ -15,6 +15,7 @@ void AddProxyCommand(CLI::App& app) {
     std::vector<std::string> videos;
     std::string folder = video::DefaultScrubProxyFolder().string();
     video::ScrubProxyOptions options;  // the studio's defaults
+    double cache_limit_gib = 20;       // the studio's
     OutputFlags output;
   };
   auto args = std::make_shared<Args>();
@@ -23,6 +24,10 @@ void AddProxyCommand(CLI::App& app) {
   cmd->add_option("--folder", args->folder, "Proxy folder (the studio's: $EGONAV_PROXY_DIR or ~/.cache/egonav/proxies)")
       ->capture_default_str();
   cmd->add_option("--width", args->options.width_px, "Proxy width, pixels (the studio reads 640)")->capture_default_str();
+  cmd->add_option("--cache-limit-gib", args->cache_limit_gib,
+                  "Before making a proxy, remove those used longest ago until the folder holds at most this")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   AddOutputFlags(*cmd, args->output);
   cmd->callback([args] {
     const Progress progress = MakeProgress(args->output);
@@ -36,6 +41,10 @@ void AddProxyCommand(CLI::App& app) {
       }
       const std::filesystem::path path = video::ScrubProxyPath(video, args->folder, args->options);
       const bool made = !std::filesystem::exists(path);
+      if (made)
+        video::PruneScrubProxyFolder(args->folder, static_cast<uintmax_t>(args->cache_limit_gib * (1ull << 30)), path);
+      else
+        video::TouchScrubProxy(path);
       const int64_t frames = made ? video::BuildScrubProxy(video, path, args->options, progress) : -1;
       proxies.push_back({{"video", video}, {"proxy", path.string()}, {"made", made}, {"frames", frames}});
       text += (made ? "made " : "found ") + path.string() + (made ? " (" + std::to_string(frames) + " frames)" : "") + "\n";

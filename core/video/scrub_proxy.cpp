@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -95,6 +96,46 @@ fs::path ScrubProxyPath(const fs::path& video, const fs::path& folder, const Scr
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(Fnv1a(key.str())));
   return folder / (absolute.stem().string() + "-" + hex + ".proxy.mp4");
+}
+
+uintmax_t PruneScrubProxyFolder(const fs::path& folder, uintmax_t max_total_bytes, const fs::path& keep,
+                                std::chrono::seconds stale_partial_age) {
+  struct Proxy {
+    fs::path path;
+    fs::file_time_type used;
+    uintmax_t bytes;
+  };
+  std::vector<Proxy> proxies;
+  uintmax_t total = 0, removed = 0;
+  const auto now = fs::file_time_type::clock::now();
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    const auto time = entry.last_write_time(ec);
+    const uintmax_t bytes = entry.is_regular_file(ec) ? entry.file_size(ec) : 0;
+    if (ec) continue;
+    const bool partial = name.find(".proxy.mp4.") != std::string::npos &&
+                         (name.ends_with(".partial") || name.ends_with(".partial.ffmpeg.log"));
+    if (partial) {
+      if (now - time > stale_partial_age && fs::remove(entry.path(), ec)) removed += bytes;
+    } else if (name.ends_with(".proxy.mp4")) {
+      proxies.push_back({entry.path(), time, bytes});
+      total += bytes;
+    }
+  }
+  std::sort(proxies.begin(), proxies.end(), [](const Proxy& a, const Proxy& b) { return a.used < b.used; });
+  for (const Proxy& p : proxies) {
+    if (total <= max_total_bytes) break;
+    if (fs::equivalent(p.path, keep, ec) || !fs::remove(p.path, ec)) continue;
+    total -= p.bytes;
+    removed += p.bytes;
+  }
+  return removed;
+}
+
+void TouchScrubProxy(const fs::path& proxy) {
+  std::error_code ec;
+  fs::last_write_time(proxy, fs::file_time_type::clock::now(), ec);
 }
 
 int64_t BuildScrubProxy(const fs::path& video, const fs::path& proxy, const ScrubProxyOptions& options,

@@ -21,6 +21,7 @@
 //   auto source = OpenFrameSource(proxy);                 // frame k = source frame k
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 
@@ -43,6 +44,17 @@ std::filesystem::path DefaultScrubProxyFolder();
 // Throws Error naming the video when it cannot be read (no size / time).
 std::filesystem::path ScrubProxyPath(const std::filesystem::path& video, const std::filesystem::path& folder,
                                      const ScrubProxyOptions& options);
+
+// Keeps a proxy folder within `max_total_bytes`: removes the proxies used
+// longest ago (their modification time; TouchScrubProxy marks a use) until the
+// rest fit, never `keep`, and the temporary files of builds that died (older
+// than `stale_partial_age`). Other files are not touched. Returns the bytes
+// removed.
+uintmax_t PruneScrubProxyFolder(const std::filesystem::path& folder, uintmax_t max_total_bytes,
+                                const std::filesystem::path& keep = {},
+                                std::chrono::seconds stale_partial_age = std::chrono::hours(6));
+// Marks a proxy as just used (for PruneScrubProxyFolder); best effort.
+void TouchScrubProxy(const std::filesystem::path& proxy);
 
 // Decodes `video` and writes its proxy to `proxy` (the folder is created).
 // Reports progress as "proxy" frames; throws Cancelled when cancelled and

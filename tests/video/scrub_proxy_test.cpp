@@ -156,5 +156,41 @@ TEST(ScrubProxy, CorruptVideoIsAnErrorNamingItAndLeavesNoFile) {
   EXPECT_TRUE(FilesIn(tmp / "p").empty());
 }
 
+TEST(ScrubProxy, PruningRemovesTheLeastRecentlyUsedProxiesAndDeadBuilds) {
+  TempDir tmp;
+  const auto now = fs::file_time_type::clock::now();
+  auto make = [&](const std::string& name, size_t bytes, std::chrono::hours age) {
+    std::ofstream(tmp / name) << std::string(bytes, 'x');
+    fs::last_write_time(tmp / name, now - age);
+  };
+  make("a-1.proxy.mp4", 1000, std::chrono::hours(50));  // used longest ago
+  make("b-2.proxy.mp4", 1000, std::chrono::hours(40));
+  make("c-3.proxy.mp4", 1000, std::chrono::hours(30));
+  make("d-4.proxy.mp4", 1000, std::chrono::hours(1));
+  make("e-5.proxy.mp4.77-0.partial", 500, std::chrono::hours(30));          // a build that died
+  make("e-5.proxy.mp4.77-0.partial.ffmpeg.log", 10, std::chrono::hours(30));
+  make("f-6.proxy.mp4.78-0.partial", 500, std::chrono::hours(0));           // a build running now
+  make("notes.txt", 5000, std::chrono::hours(100));                         // not ours
+  // Keep 2500 bytes of proxies; the oldest ("a") is the one the caller is about to use.
+  const uintmax_t removed = PruneScrubProxyFolder(tmp.path(), 2500, tmp / "a-1.proxy.mp4");
+  EXPECT_EQ(removed, 2000u + 510u);
+  EXPECT_TRUE(fs::exists(tmp / "a-1.proxy.mp4")) << "kept: in use";
+  EXPECT_FALSE(fs::exists(tmp / "b-2.proxy.mp4"));
+  EXPECT_FALSE(fs::exists(tmp / "c-3.proxy.mp4"));
+  EXPECT_TRUE(fs::exists(tmp / "d-4.proxy.mp4"));
+  EXPECT_FALSE(fs::exists(tmp / "e-5.proxy.mp4.77-0.partial"));
+  EXPECT_FALSE(fs::exists(tmp / "e-5.proxy.mp4.77-0.partial.ffmpeg.log"));
+  EXPECT_TRUE(fs::exists(tmp / "f-6.proxy.mp4.78-0.partial"));
+  EXPECT_TRUE(fs::exists(tmp / "notes.txt"));
+  // A touched proxy counts as just used.
+  make("g-7.proxy.mp4", 1000, std::chrono::hours(60));
+  TouchScrubProxy(tmp / "g-7.proxy.mp4");
+  PruneScrubProxyFolder(tmp.path(), 2000);
+  EXPECT_TRUE(fs::exists(tmp / "g-7.proxy.mp4"));
+  EXPECT_TRUE(fs::exists(tmp / "d-4.proxy.mp4"));
+  EXPECT_FALSE(fs::exists(tmp / "a-1.proxy.mp4"));
+  EXPECT_EQ(PruneScrubProxyFolder(tmp / "missing", 0), 0u);
+}
+
 }  // namespace
 }  // namespace egonav::video

@@ -154,9 +154,11 @@ void AppState::StartScrubProxy(const fs::path& video) {
     proxy_path_ = video::ScrubProxyPath(video, scrub_proxy_folder, scrub_proxy_options);
     std::error_code ec;
     if (fs::exists(proxy_path_, ec)) {
+      video::TouchScrubProxy(proxy_path_);
       OpenScrubProxy();
       return;
     }
+    video::PruneScrubProxyFolder(scrub_proxy_folder, scrub_proxy_cache_limit_bytes, proxy_path_);
     proxy_job.Start("scrub proxy", [video, proxy = proxy_path_, options = scrub_proxy_options](const Progress& p) {
       LowerThisThreadPriority(10);  // ffmpeg, started from this thread, inherits it
       video::BuildScrubProxy(video, proxy, options, p);

@@ -132,6 +132,9 @@ class AppState {
   bool scrub_proxy_enabled = false;
   video::ScrubProxyOptions scrub_proxy_options;
   std::filesystem::path scrub_proxy_folder = video::DefaultScrubProxyFolder();
+  // Before a new proxy is made, those used longest ago are removed until the
+  // folder holds at most this many bytes (20 GiB: some 120 ten-minute videos).
+  uintmax_t scrub_proxy_cache_limit_bytes = uintmax_t{20} << 30;
   Job proxy_job;
   std::unique_ptr<FrameCache> proxy_frames;
   bool wait_for_frames = false;  // scripts/screenshots: block until frames and overlays are ready
