@@ -174,6 +174,10 @@ struct PlayOptions {
   // Play while the studio makes the video's scrub proxy (a fresh folder), as
   // on the first opening of a video.
   bool proxy_building = false;
+  // Playback speed; above AppState::proxy_playback_above_speed the studio
+  // shows the scrub proxy (made first into BenchProxyFolder if missing).
+  double speed = 1.0;
+  bool scrub_proxy = true;
 };
 
 // Where the benchmark keeps scrub proxies (found there on later runs).
@@ -267,10 +271,19 @@ void BenchPlayIn(const std::string& video, const std::string& base, int width, i
   if (options.proxy_building) {
     state.scrub_proxy_enabled = true;
     state.scrub_proxy_folder = fresh_proxies;
+  } else if (options.speed > 1 && options.scrub_proxy) {
+    state.scrub_proxy_enabled = true;
+    state.scrub_proxy_folder = BenchProxyFolder();
   }
   ui::Document doc;
   doc.session = SessionFor(video, base, n, fps);
   state.SetDocument(std::move(doc));
+  if (!options.proxy_building && state.scrub_proxy_enabled) {
+    state.proxy_job.Join();  // made now if it is not in the folder yet
+    state.PollJobs();
+  }
+  state.view.speed = options.speed;
+  const bool skim = state.proxy_frames && options.speed > state.proxy_playback_above_speed;
   Studio studio(state, width, height);
   auto& v = state.view;
   v.show_keypoints = v.show_matches = v.show_outliers = v.show_horizon = v.show_vo_status = true;
@@ -294,7 +307,7 @@ void BenchPlayIn(const std::string& video, const std::string& base, int width, i
     build.push_back(studio.last_build_ms());
     render.push_back(studio.last_render_ms());
     redrawn.push_back(100.0 * studio.last_render_stats().pixels_redrawn / studio.last_render_stats().pixels_total);
-    if (!state.frames->Get(v.frame)) ++shown_behind;
+    if (!(skim ? state.proxy_frames->Get(v.frame) : state.frames->Get(v.frame))) ++shown_behind;
     if (state.geometry.overlay_points == 0) ++overlays_missing;
     // Pace like a 60 Hz display: the decoder gets the rest of each 16.7 ms.
     const double left_ms = 1000 * dt - ms;
@@ -302,10 +315,11 @@ void BenchPlayIn(const std::string& video, const std::string& base, int width, i
   }
   const Summary s = Summarise(times), sb = Summarise(build), sr = Summarise(render);
   const auto st = state.frames->Stats();
-  std::printf("play    %s (%dx%d @ %.0f fps), UI %dx%d %s, %s, %zu frames at 1x:\n", video.c_str(),
+  std::printf("play    %s (%dx%d @ %.0f fps), UI %dx%d %s, %s, %zu frames at %gx%s:\n", video.c_str(),
               state.doc->session.source.width, state.doc->session.source.height, fps, width, height,
               options.window ? "in a GLFW window (swap included)" : "offscreen (EGL)",
-              options.vo_overlays ? "all overlays on" : "VO overlays off", times.size());
+              options.vo_overlays ? "all overlays on" : "VO overlays off", times.size(), options.speed,
+              skim ? " from the scrub proxy" : "");
   std::printf("        UI frame time mean %.2f ms  p50 %.2f  p95 %.2f  max %.2f  (%.0f fps possible; target 16.7 ms)\n",
               s.mean, s.p50, s.p95, s.max, 1000 / s.mean);
   std::printf("        of which building the UI (CPU, texture upload, shader canvas) mean %.2f ms, ImGui draw + glFinish mean %.2f ms\n",
@@ -483,12 +497,14 @@ int main(int argc, char** argv) {
   cli.add_flag("!--no-scrub-proxy", scrub_proxy, "seek without scrub proxies (exact frames only)");
   PlayOptions play;
   cli.add_flag("--proxy-building", play.proxy_building, "play while the video's scrub proxy is being made");
+  cli.add_option("--speed", play.speed, "playback speed (above 1.5 the studio plays the scrub proxy)");
   cli.add_flag("!--no-vo-overlays", play.vo_overlays, "play without keypoint/match overlays");
   cli.add_flag("--breakdown", play.breakdown, "paused-frame cost with parts of the UI switched off");
   cli.add_flag("--window", play.window, "play in a GLFW window on $DISPLAY (xvfb-run) instead of EGL offscreen");
   cli.add_flag("--overlays-ready", play.overlays_ready,
                "compute the played frames' inspections first, so every frame has its overlays");
   CLI11_PARSE(cli, argc, argv);
+  play.scrub_proxy = scrub_proxy;
   try {
     if (!skip_play) BenchPlay(video, base, width, height, frames, play);
     if (play_only) return 0;

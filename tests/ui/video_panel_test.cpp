@@ -276,6 +276,22 @@ TEST(VideoPanel, ShowsTheScrubProxyFrameUntilTheExactFrameIsDecoded) {
   EXPECT_GT(cv::norm(img(picture), proxy_picture, cv::NORM_L1) / picture.area(), 0.5)
       << "the picture must change from the half-size proxy frame to the exact one";
 
+  // Playing faster than proxy_playback_above_speed reads the proxy alone;
+  // pausing asks for the exact frame again.
+  auto asked = [&] { return state.frames->Stats().hits + state.frames->Stats().misses; };
+  const int64_t asked_before = asked();
+  v.speed = 4.0;
+  v.playing = true;
+  for (int i = 0; i < 5; ++i) studio.Step(1.0 / 60);
+  v.playing = false;
+  const int64_t shown = v.frame;
+  EXPECT_GT(shown, 47);
+  EXPECT_EQ(asked(), asked_before) << "the exact cache was asked while playing at 4x";
+  ASSERT_TRUE(state.proxy_frames->Wait(shown, 10.0));
+  img = studio.Render(1, {}, "Video");
+  EXPECT_EQ(vt::DecodeIndex(img(picture)), shown);
+  EXPECT_GT(asked(), asked_before) << "paused: the exact frame is asked for";
+
   state.OpenVideo();  // reopening finds the proxy: nothing to build
   EXPECT_FALSE(state.proxy_job.running());
   EXPECT_TRUE(state.proxy_frames);

@@ -137,6 +137,7 @@ class AppState {
   uintmax_t scrub_proxy_cache_limit_bytes = uintmax_t{20} << 30;
   Job proxy_job;
   std::unique_ptr<FrameCache> proxy_frames;
+  double proxy_playback_above_speed = 1.5;  // faster playback shows the proxy's frames alone
   bool wait_for_frames = false;  // scripts/screenshots: block until frames and overlays are ready
 
   // Redraw policy of the window loop (app/gui_main.cpp): an idle studio sleeps

@@ -59,7 +59,12 @@ class VideoPanel : public Panel {
       shown_exact_ = false;
     }
     if (app.frames) {
-      auto image = app.wait_for_frames ? app.frames->Wait(v.frame, 30.0) : app.frames->Get(v.frame);
+      // Fast playback reads the scrub proxy alone: two cores do not decode
+      // 1080p at 2-4x, and the exact cache chasing the playhead would starve the UI.
+      const bool skim = v.playing && v.speed > app.proxy_playback_above_speed && app.proxy_frames &&
+                        !app.wait_for_frames;
+      std::shared_ptr<const cv::Mat> image;
+      if (!skim) image = app.wait_for_frames ? app.frames->Wait(v.frame, 30.0) : app.frames->Get(v.frame);
       const bool exact = image != nullptr;
       // Not decoded yet (a seek): the scrub proxy's frame until it is.
       if (!image && app.proxy_frames) image = app.proxy_frames->Get(v.frame);
