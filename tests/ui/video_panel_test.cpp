@@ -266,6 +266,22 @@ TEST(VideoPanel, ShowsTheScrubProxyFrameUntilTheExactFrameIsDecoded) {
   ASSERT_GT(picture.width, 2 * vt::kWidth);
   EXPECT_EQ(vt::DecodeIndex(img(picture)), 47);
   EXPECT_TRUE(state.awaiting_background) << "the exact frame is still awaited";
+  EXPECT_TRUE(g.video_from_proxy);
+
+  // Playing at 1x while the exact frames never come: after half a second of
+  // late frames the panel stops asking the exact cache and plays the proxy.
+  {
+    auto asked = [&] { return state.frames->Stats().hits + state.frames->Stats().misses; };
+    state.SetFrame(20);  // 45 frames of playing stay inside the 90-frame session
+    v.playing = true;
+    for (int i = 0; i < 40; ++i) studio.Step(1.0 / 60);
+    const int64_t asked_after_40 = asked();
+    for (int i = 0; i < 5; ++i) studio.Step(1.0 / 60);
+    EXPECT_EQ(asked(), asked_after_40) << "still asking the exact cache after 45 late frames";
+    EXPECT_TRUE(state.geometry.video_from_proxy);
+    v.playing = false;
+    state.SetFrame(47);
+  }
   const cv::Mat proxy_picture = img(picture).clone();
 
   // The exact frame replaces the proxy's once it is decoded.
@@ -273,6 +289,7 @@ TEST(VideoPanel, ShowsTheScrubProxyFrameUntilTheExactFrameIsDecoded) {
   ASSERT_TRUE(state.frames->Wait(47, 10.0));
   img = studio.Render(3, {}, "Video");
   EXPECT_EQ(vt::DecodeIndex(img(picture)), 47);
+  EXPECT_FALSE(g.video_from_proxy);
   EXPECT_GT(cv::norm(img(picture), proxy_picture, cv::NORM_L1) / picture.area(), 0.5)
       << "the picture must change from the half-size proxy frame to the exact one";
 

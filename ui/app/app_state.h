@@ -69,6 +69,7 @@ struct PlanMap {
 struct UiGeometry {
   float video_x0 = 0, video_y0 = 0, video_x1 = 0, video_y1 = 0;  // the picture
   bool video_on_gpu = false;               // drawn by VideoCanvas (shaders/); else ImDrawList
+  bool video_from_proxy = false;           // the picture is the scrub proxy's frame, not the exact one
   size_t overlay_points = 0, overlay_lines = 0;
   PlanMap trajectory_vo, trajectory_unicycle;
   std::vector<float> history_rows;         // "(opened)" first, then each entry
@@ -137,7 +138,9 @@ class AppState {
   uintmax_t scrub_proxy_cache_limit_bytes = uintmax_t{20} << 30;
   Job proxy_job;
   std::unique_ptr<FrameCache> proxy_frames;
-  double proxy_playback_above_speed = 1.5;  // faster playback shows the proxy's frames alone
+  // Faster playback shows the proxy's frames alone (so does playback whose
+  // exact frames came late for half a second, until it is paused).
+  double proxy_playback_above_speed = 1.5;
   bool wait_for_frames = false;  // scripts/screenshots: block until frames and overlays are ready
 
   // Redraw policy of the window loop (app/gui_main.cpp): an idle studio sleeps

@@ -58,14 +58,19 @@ class VideoPanel : public Panel {
       shown_frame_ = -1;
       shown_exact_ = false;
     }
+    if (!v.playing) late_frames_ = 0;
     if (app.frames) {
-      // Fast playback reads the scrub proxy alone: two cores do not decode
-      // 1080p at 2-4x, and the exact cache chasing the playhead would starve the UI.
-      const bool skim = v.playing && v.speed > app.proxy_playback_above_speed && app.proxy_frames &&
-                        !app.wait_for_frames;
+      // Playback reads the scrub proxy alone when it is fast (two cores do not
+      // decode 1080p at 2-4x) or when the exact frames have come late for half
+      // a second (a loaded machine): the exact cache chasing the playhead would
+      // freeze the picture and starve the UI. Pausing asks for exact frames again.
+      const bool fast = v.playing && v.speed > app.proxy_playback_above_speed;
+      const bool behind = v.playing && late_frames_ >= kLateFramesBeforeProxy;
+      const bool skim = (fast || behind) && app.proxy_frames && !app.wait_for_frames;
       std::shared_ptr<const cv::Mat> image;
       if (!skim) image = app.wait_for_frames ? app.frames->Wait(v.frame, 30.0) : app.frames->Get(v.frame);
       const bool exact = image != nullptr;
+      if (v.playing && !skim) late_frames_ = exact ? 0 : late_frames_ + 1;
       // Not decoded yet (a seek): the scrub proxy's frame until it is.
       if (!image && app.proxy_frames) image = app.proxy_frames->Get(v.frame);
       if (image && (shown_frame_ != v.frame || (exact && !shown_exact_))) {
@@ -138,6 +143,12 @@ class VideoPanel : public Panel {
     if (!canvas_->available()) DrawGeometryFallback(dl, to_screen);
     if (v.show_horizon) DrawHorizon(dl, s, to_screen);
     if (v.show_vo_status) DrawInfo(app, dl, p0, h, ins);
+    geo.video_from_proxy = !texture_.empty() && !shown_exact_;
+    if (geo.video_from_proxy) {  // say why the picture is soft
+      const char* note = "scrub proxy";
+      const ImVec2 size = ImGui::CalcTextSize(note);
+      dl->AddText(ImVec2(p0.x + w - size.x - 8, p0.y + h - size.y - 6), IM_COL32(230, 230, 230, 200), note);
+    }
     dl->PopClipRect();
   }
 
@@ -290,6 +301,9 @@ class VideoPanel : public Panel {
   Texture texture_;
   int64_t shown_frame_ = -1;
   bool shown_exact_ = false;  // the texture holds the exact frame, not the scrub proxy's
+  // Consecutive playing UI frames whose exact frame was not decoded in time.
+  static constexpr int kLateFramesBeforeProxy = 30;
+  int late_frames_ = 0;
   uint64_t shown_video_ = 0;  // AppState::video_serial of the video the texture shows
   uint64_t frame_version_ = 0;
   std::unique_ptr<VideoCanvas> canvas_;
