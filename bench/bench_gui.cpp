@@ -178,6 +178,7 @@ struct PlayOptions {
   // shows the scrub proxy (made first into BenchProxyFolder if missing).
   double speed = 1.0;
   bool scrub_proxy = true;
+  bool play_from_proxy = false;  // ViewState::play_from_proxy (View menu)
 };
 
 // Where the benchmark keeps scrub proxies (found there on later runs).
@@ -271,7 +272,7 @@ void BenchPlayIn(const std::string& video, const std::string& base, int width, i
   if (options.proxy_building) {
     state.scrub_proxy_enabled = true;
     state.scrub_proxy_folder = fresh_proxies;
-  } else if (options.speed > 1 && options.scrub_proxy) {
+  } else if ((options.speed > 1 || options.play_from_proxy) && options.scrub_proxy) {
     state.scrub_proxy_enabled = true;
     state.scrub_proxy_folder = BenchProxyFolder();
   }
@@ -283,7 +284,9 @@ void BenchPlayIn(const std::string& video, const std::string& base, int width, i
     state.PollJobs();
   }
   state.view.speed = options.speed;
-  const bool skim = state.proxy_frames && options.speed > state.proxy_playback_above_speed;
+  state.view.play_from_proxy = options.play_from_proxy;
+  const bool skim =
+      state.proxy_frames && (options.speed > state.proxy_playback_above_speed || options.play_from_proxy);
   Studio studio(state, width, height);
   auto& v = state.view;
   v.show_keypoints = v.show_matches = v.show_outliers = v.show_horizon = v.show_vo_status = true;
@@ -498,6 +501,7 @@ int main(int argc, char** argv) {
   PlayOptions play;
   cli.add_flag("--proxy-building", play.proxy_building, "play while the video's scrub proxy is being made");
   cli.add_option("--speed", play.speed, "playback speed (above 1.5 the studio plays the scrub proxy)");
+  cli.add_flag("--play-from-proxy", play.play_from_proxy, "play the scrub proxy at any speed (View menu)");
   cli.add_flag("!--no-vo-overlays", play.vo_overlays, "play without keypoint/match overlays");
   cli.add_flag("--breakdown", play.breakdown, "paused-frame cost with parts of the UI switched off");
   cli.add_flag("--window", play.window, "play in a GLFW window on $DISPLAY (xvfb-run) instead of EGL offscreen");

@@ -308,6 +308,14 @@ TEST(VideoPanel, ShowsTheScrubProxyFrameUntilTheExactFrameIsDecoded) {
   img = studio.Render(1, {}, "Video");
   EXPECT_EQ(vt::DecodeIndex(img(picture)), shown);
   EXPECT_GT(asked(), asked_before) << "paused: the exact frame is asked for";
+  // The same at 1x with "Play from the scrub proxy" (View menu).
+  const int64_t asked_at_1x = asked();
+  v.speed = 1.0;
+  v.play_from_proxy = true;
+  v.playing = true;
+  for (int i = 0; i < 5; ++i) studio.Step(1.0 / 60);
+  v.playing = false;
+  EXPECT_EQ(asked(), asked_at_1x) << "the exact cache was asked while playing from the proxy";
 
   state.OpenVideo();  // reopening finds the proxy: nothing to build
   EXPECT_FALSE(state.proxy_job.running());

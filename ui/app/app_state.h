@@ -36,6 +36,9 @@ struct ViewState {
   int64_t frame = 0;  // current source frame index
   bool playing = false;
   double speed = 1.0;        // playback speed factor
+  // Play from the scrub proxy at any speed (View menu): a softer picture while
+  // playing, for a third of the CPU; the exact frame comes back when paused.
+  bool play_from_proxy = false;
   double play_clock_s = 0;   // accumulated play time not yet turned into frames
   TimeAxis axis;             // shared by the plots and the timeline; in positions (frames - first_frame)
   Tool tool = Tool::kScrub;

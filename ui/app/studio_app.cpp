@@ -171,6 +171,12 @@ void StudioApp::DrawMenuBar() {
     if (ImGui::MenuItem("Image folder + actions CSV")) run("folder");
     ImGui::EndMenu();
   }
+  if (ImGui::BeginMenu("View")) {
+    // Disabled until the video's scrub proxy exists (the status bar shows its progress).
+    ImGui::MenuItem("Play from the scrub proxy (lighter)", nullptr, &state_.view.play_from_proxy,
+                    state_.proxy_frames != nullptr);
+    ImGui::EndMenu();
+  }
   if (ImGui::BeginMenu("Help")) {
     if (ImGui::MenuItem("Keyboard shortcuts", "F1")) state_.view.show_help = true;
     ImGui::EndMenu();

@@ -64,7 +64,7 @@ class VideoPanel : public Panel {
       // decode 1080p at 2-4x) or when the exact frames have come late for half
       // a second (a loaded machine): the exact cache chasing the playhead would
       // freeze the picture and starve the UI. Pausing asks for exact frames again.
-      const bool fast = v.playing && v.speed > app.proxy_playback_above_speed;
+      const bool fast = v.playing && (v.speed > app.proxy_playback_above_speed || v.play_from_proxy);
       const bool behind = v.playing && late_frames_ >= kLateFramesBeforeProxy;
       const bool skim = (fast || behind) && app.proxy_frames && !app.wait_for_frames;
       std::shared_ptr<const cv::Mat> image;
