@@ -53,34 +53,7 @@ class VideoPanel : public Panel {
       return;
     }
     const dataset::Session& s = app.doc->session;
-    if (app.video_serial != shown_video_) {  // another video: nothing shown is of it
-      shown_video_ = app.video_serial;
-      shown_frame_ = -1;
-      shown_exact_ = false;
-    }
-    if (!v.playing) late_frames_ = 0;
-    if (app.frames) {
-      // Playback reads the scrub proxy alone when it is fast (two cores do not
-      // decode 1080p at 2-4x) or when the exact frames have come late for half
-      // a second (a loaded machine): the exact cache chasing the playhead would
-      // freeze the picture and starve the UI. Pausing asks for exact frames again.
-      const bool fast = v.playing && (v.speed > app.proxy_playback_above_speed || v.play_from_proxy);
-      const bool behind = v.playing && late_frames_ >= kLateFramesBeforeProxy;
-      const bool skim = (fast || behind) && app.proxy_frames && !app.wait_for_frames;
-      std::shared_ptr<const cv::Mat> image;
-      if (!skim) image = app.wait_for_frames ? app.frames->Wait(v.frame, 30.0) : app.frames->Get(v.frame);
-      const bool exact = image != nullptr;
-      if (v.playing && !skim) late_frames_ = exact ? 0 : late_frames_ + 1;
-      // Not decoded yet (a seek): the scrub proxy's frame until it is.
-      if (!image && app.proxy_frames) image = app.proxy_frames->Get(v.frame);
-      if (image && (shown_frame_ != v.frame || (exact && !shown_exact_))) {
-        texture_.Upload(*image);
-        shown_frame_ = v.frame;
-        shown_exact_ = exact;
-        ++frame_version_;
-      }
-      if (!exact && app.frames->LastError().empty()) app.awaiting_background = true;
-    }
+    ShowCurrentFrame(app);
     // Letterboxed, centred picture in the remaining area.
     const ImVec2 area0 = ImGui::GetCursorScreenPos();
     const ImVec2 avail = ImGui::GetContentRegionAvail();
@@ -153,6 +126,40 @@ class VideoPanel : public Panel {
   }
 
  private:
+  // Puts the current frame into the texture: the exact frame, or the scrub
+  // proxy's until the exact one is decoded.
+  void ShowCurrentFrame(AppState& app) {
+    const ViewState& v = app.view;
+    if (app.video_serial != shown_video_) {  // another video: nothing shown is of it
+      shown_video_ = app.video_serial;
+      shown_frame_ = -1;
+      shown_exact_ = false;
+    }
+    if (!v.playing) late_frames_ = 0;
+    if (!app.frames) return;
+    // Playback reads the scrub proxy alone when it is fast (two cores do not
+    // decode 1080p at 2-4x), when asked to (View menu), or when the exact
+    // frames have come late for half a second (a loaded machine): the exact
+    // cache chasing the playhead would freeze the picture and starve the UI.
+    // Pausing asks for exact frames again.
+    const bool fast = v.playing && (v.speed > app.proxy_playback_above_speed || v.play_from_proxy);
+    const bool behind = v.playing && late_frames_ >= kLateFramesBeforeProxy;
+    const bool skim = (fast || behind) && app.proxy_frames && !app.wait_for_frames;
+    std::shared_ptr<const cv::Mat> image;
+    if (!skim) image = app.wait_for_frames ? app.frames->Wait(v.frame, 30.0) : app.frames->Get(v.frame);
+    const bool exact = image != nullptr;
+    if (v.playing && !skim) late_frames_ = exact ? 0 : late_frames_ + 1;
+    // Not decoded yet (a seek): the scrub proxy's frame until it is.
+    if (!image && app.proxy_frames) image = app.proxy_frames->Get(v.frame);
+    if (image && (shown_frame_ != v.frame || (exact && !shown_exact_))) {
+      texture_.Upload(*image);
+      shown_frame_ = v.frame;
+      shown_exact_ = exact;
+      ++frame_version_;
+    }
+    if (!exact && app.frames->LastError().empty()) app.awaiting_background = true;
+  }
+
   void BuildGeometry(const dataset::Session& s, const ViewState& v, const std::shared_ptr<const Inspection>& ins) {
     const bool kp = v.show_keypoints, m = v.show_matches, out = v.show_outliers;
     if (geometry_built_ && ins == geometry_ins_ && kp == kp_ && m == m_ && out == out_) return;
