@@ -34,20 +34,22 @@ void AddProxyCommand(CLI::App& app) {
     nlohmann::json proxies = nlohmann::json::array();
     std::string text;
     for (const std::string& video : args->videos) {
-      if (video::OpenFrameSource(video)->Info().width <= args->options.width_px) {
-        proxies.push_back({{"video", video}, {"proxy", nullptr}, {"made", false}, {"frames", -1}});
-        text += "skipped " + video + " (not wider than a proxy: the studio seeks in it directly)\n";
-        continue;
-      }
       const std::filesystem::path path = video::ScrubProxyPath(video, args->folder, args->options);
-      const bool made = !std::filesystem::exists(path);
-      if (made)
-        video::PruneScrubProxyFolder(args->folder, static_cast<uintmax_t>(args->cache_limit_gib * (1ull << 30)), path);
-      else
+      nlohmann::json entry = {{"video", video}, {"proxy", path.string()}, {"made", false}, {"frames", -1}};
+      if (std::filesystem::exists(path)) {
         video::TouchScrubProxy(path);
-      const int64_t frames = made ? video::BuildScrubProxy(video, path, args->options, progress) : -1;
-      proxies.push_back({{"video", video}, {"proxy", path.string()}, {"made", made}, {"frames", frames}});
-      text += (made ? "made " : "found ") + path.string() + (made ? " (" + std::to_string(frames) + " frames)" : "") + "\n";
+        text += "found " + path.string() + "\n";
+      } else if (video::OpenFrameSource(video)->Info().width <= args->options.width_px) {
+        entry["proxy"] = nullptr;
+        text += "skipped " + video + " (not wider than a proxy: the studio seeks in it directly)\n";
+      } else {
+        video::PruneScrubProxyFolder(args->folder, static_cast<uintmax_t>(args->cache_limit_gib * (1ull << 30)), path);
+        const int64_t frames = video::BuildScrubProxy(video, path, args->options, progress);
+        entry["made"] = true;
+        entry["frames"] = frames;
+        text += "made " + path.string() + " (" + std::to_string(frames) + " frames)\n";
+      }
+      proxies.push_back(std::move(entry));
     }
     PrintResult(args->output, {{"proxies", proxies}}, text);
   });

@@ -375,11 +375,16 @@ void BenchSeek(const std::string& video, int seeks, const char* label, bool with
   if (with_proxy) {
     const video::ScrubProxyOptions options;
     const auto path = video::ScrubProxyPath(video, proxy_dir, options);
-    const auto t0 = Clock::now();
-    if (!std::filesystem::exists(path)) video::BuildScrubProxy(video, path, options, {});
-    std::printf("proxy   %s: %s (%.1f MB), made in %.1f s (%.0f frames/s; 0 = found in the cache)\n", label,
-                path.c_str(), std::filesystem::file_size(path) / 1e6, Ms(t0, Clock::now()) / 1000,
-                n / std::max(1e-3, Ms(t0, Clock::now()) / 1000));
+    if (std::filesystem::exists(path)) {
+      std::printf("proxy   %s: %s (%.1f MB), found in the folder\n", label, path.c_str(),
+                  std::filesystem::file_size(path) / 1e6);
+    } else {
+      const auto t0 = Clock::now();
+      video::BuildScrubProxy(video, path, options, {});
+      const double s = Ms(t0, Clock::now()) / 1000;
+      std::printf("proxy   %s: %s (%.1f MB), made in %.1f s (%.0f frames/s)\n", label, path.c_str(),
+                  std::filesystem::file_size(path) / 1e6, s, n / std::max(1e-3, s));
+    }
     proxy = std::make_unique<ui::FrameCache>(path, ui::ScrubProxyFrameOptions());
     proxy->Wait(0, 30);
   }

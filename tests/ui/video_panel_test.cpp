@@ -222,25 +222,34 @@ TEST(InspectionCache, EachFinishedInspectionWakesTheUi) {
   EXPECT_EQ(wakes, 2);
 }
 
+// Opens a session over a bar-coded video (tests/video/video_fixtures.h: each
+// frame carries its index) twice the fixture's size, with scrub proxies on at
+// half that width in `dir`/proxies. Returns the video's path.
+std::filesystem::path OpenIndexedVideoWithProxies(AppState& state, const std::filesystem::path& dir, int frames) {
+  namespace vt = video::testing;
+  const std::filesystem::path video = dir / "indexed.mp4";
+  vt::MakeVideo(video, frames, 60.0, "-vf scale=" + std::to_string(2 * vt::kWidth) + ":" +
+                                         std::to_string(2 * vt::kHeight) + ":flags=neighbor");
+  state.scrub_proxy_enabled = true;
+  state.scrub_proxy_folder = dir / "proxies";
+  state.scrub_proxy_options.width_px = vt::kWidth;
+  testing::SyntheticSpec spec;
+  spec.frames = frames;
+  spec.video_path = video.string();
+  Document doc;
+  doc.session = testing::MakeSession(spec);
+  state.SetDocument(std::move(doc));
+  return video;
+}
+
 // A seek the exact cache has not decoded yet shows the scrub proxy's frame;
 // the proxy is made once per video and found in its folder afterwards.
 // Frames carry their index as a bar code (tests/video/video_fixtures.h).
 TEST(VideoPanel, ShowsTheScrubProxyFrameUntilTheExactFrameIsDecoded) {
   namespace vt = video::testing;
   egonav::testing::TempDir dir;
-  const std::filesystem::path video = dir / "indexed.mp4";
-  vt::MakeVideo(video, 90, 60.0, "-vf scale=" + std::to_string(2 * vt::kWidth) + ":" +
-                                     std::to_string(2 * vt::kHeight) + ":flags=neighbor");
   AppState state;
-  state.scrub_proxy_enabled = true;
-  state.scrub_proxy_folder = dir / "proxies";
-  state.scrub_proxy_options.width_px = vt::kWidth;  // half the video's width
-  testing::SyntheticSpec spec;
-  spec.frames = 90;
-  spec.video_path = video.string();
-  Document doc;
-  doc.session = testing::MakeSession(spec);
-  state.SetDocument(std::move(doc));
+  const std::filesystem::path video = OpenIndexedVideoWithProxies(state, dir.path(), 90);
   state.proxy_job.Join();
   state.PollJobs();
   ASSERT_TRUE(state.proxy_frames) << (state.log.empty() ? "" : state.log.back());
@@ -338,21 +347,9 @@ TEST(VideoPanel, ShowsTheScrubProxyFrameUntilTheExactFrameIsDecoded) {
 
 // Closing while a proxy is being made cancels it and leaves no partial file.
 TEST(VideoPanel, ClosingWhileTheScrubProxyIsMadeLeavesNoPartialFile) {
-  namespace vt = video::testing;
   egonav::testing::TempDir dir;
-  const std::filesystem::path video = dir / "indexed.mp4";
-  vt::MakeVideo(video, 300, 60.0, "-vf scale=" + std::to_string(2 * vt::kWidth) + ":" +
-                                      std::to_string(2 * vt::kHeight) + ":flags=neighbor");
   AppState state;
-  state.scrub_proxy_enabled = true;
-  state.scrub_proxy_folder = dir / "proxies";
-  state.scrub_proxy_options.width_px = vt::kWidth;
-  testing::SyntheticSpec spec;
-  spec.frames = 300;
-  spec.video_path = video.string();
-  Document doc;
-  doc.session = testing::MakeSession(spec);
-  state.SetDocument(std::move(doc));
+  OpenIndexedVideoWithProxies(state, dir.path(), 300);
   EXPECT_TRUE(state.proxy_job.running());
   state.CloseDocument();
   EXPECT_FALSE(state.proxy_job.running());
