@@ -26,6 +26,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio feature
 find_package(nlohmann_json 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)
 if(EGONAV_WITH_TORCH)
   find_package(Torch REQUIRED)
 endif()

@@ -23,6 +23,8 @@ void AddBatchCommand(CLI::App& app) {
   cmd->add_option("--preset", args->preset, "Motion preset name or JSON file")->capture_default_str();
   cmd->add_option("--instruction", args->options.instruction, "Language prompt of every episode");
   cmd->add_flag("--overwrite", args->batch.overwrite, "Redo finished outputs too");
+  cmd->add_flag("--no-feature-log", [args](int64_t) { args->batch.feature_logs = false; },
+                "Do not write each session's session.vo_features.bin (the keypoints and matches the studio overlays draw)");
   cmd->add_flag("--allow-no-motion", args->options.allow_no_motion, "Keep videos in which nothing moves");
   AddFeatureFlags(*cmd, args->options);
   AddVoFlags(*cmd, args->options);

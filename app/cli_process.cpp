@@ -6,6 +6,7 @@
 #include "core/pipeline/outputs.h"
 #include "core/pipeline/process.h"
 #include "core/pipeline/summary.h"
+#include "core/util/atomic_file.h"
 
 namespace egonav::cli {
 
@@ -41,7 +42,7 @@ void AddVoFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
 void AddProcessCommand(CLI::App& app) {
   struct Args {
     std::string input, out_dir, preset = "default";
-    bool overwrite = false;
+    bool overwrite = false, no_feature_log = false;
     pipeline::ProcessOptions options;
     OutputFlags output;
   };
@@ -56,6 +57,8 @@ void AddProcessCommand(CLI::App& app) {
   cmd->add_option("--max-frames", args->options.max_frames, "Stop after N frames");
   cmd->add_flag("--allow-no-motion", args->options.allow_no_motion, "Keep a video in which nothing moves");
   cmd->add_flag("--overwrite", args->overwrite, "Replace a finished output folder");
+  cmd->add_flag("--no-feature-log", args->no_feature_log,
+                "Do not write session.vo_features.bin (the keypoints and matches the studio overlays draw)");
   AddFeatureFlags(*cmd, args->options);
   AddVoFlags(*cmd, args->options);
   AddOutputFlags(*cmd, args->output);
@@ -64,6 +67,8 @@ void AddProcessCommand(CLI::App& app) {
     std::filesystem::path out(args->out_dir);
     if (pipeline::IsCompleteOutput(out) && !args->overwrite)
       throw Error("output", out.string(), "already holds a processed session (use --overwrite to replace it)");
+    EnsureWritableDirectory(out, "output");  // before minutes of VO, not after
+    if (!args->no_feature_log) args->options.feature_log_path = pipeline::FeatureLogPathFor(out / pipeline::kSessionFileName);
     dataset::Session session = pipeline::ProcessVideo(args->input, args->options, MakeProgress(args->output));
     pipeline::WriteProcessOutputs(session, out, args->overwrite);
     nlohmann::json summary = pipeline::SessionSummary(session);

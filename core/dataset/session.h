@@ -109,6 +109,11 @@ struct Session {
   std::vector<FrameRecord> frames;
   std::vector<LabelCorrection> corrections;  // later entries win
   std::vector<Episode> episodes;
+  // The VO feature log written while processing (core/vo/feature_log.h), or
+  // empty. Absolute in memory; SaveSession writes it relative to the session
+  // file when it lies in the same folder, LoadSession resolves it back, so a
+  // session folder can be moved or copied whole.
+  std::string vo_feature_log;
   // Human-readable notes from processing. Those of the motion stage start with
   // kMotionWarningPrefix, so RecomputeAutomaticLabels can replace them.
   std::vector<std::string> warnings;

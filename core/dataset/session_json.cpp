@@ -12,6 +12,7 @@
 #include "core/util/json_io.h"
 
 namespace egonav::dataset {
+namespace fs = std::filesystem;
 namespace {
 
 using nlohmann::json;
@@ -305,7 +306,7 @@ nlohmann::json SessionToJson(const Session& s) {
     corrections.push_back({{"range", RangeToJson(c.range)}, {"action", motion::ToString(c.action)}});
   json episodes = json::array();
   for (const Episode& e : s.episodes) episodes.push_back(EpisodeToJson(e));
-  return {
+  json doc = {
       {"schema_version", s.schema_version},
       {"egonav_version", s.egonav_version},
       {"source",
@@ -329,6 +330,8 @@ nlohmann::json SessionToJson(const Session& s) {
       {"corrections", std::move(corrections)},
       {"frames", FramesToJson(s.frames)},
   };
+  if (!s.vo_feature_log.empty()) doc["vo_feature_log"] = s.vo_feature_log;
+  return doc;
 }
 
 Session SessionFromJson(const nlohmann::json& j, const std::string& where) {
@@ -378,6 +381,7 @@ Session SessionFromJson(const nlohmann::json& j, const std::string& where) {
     m.RejectUnknown();
   }
   if (f.Has("warnings")) s.warnings = f.Required<std::vector<std::string>>("warnings");
+  f.Optional("vo_feature_log", s.vo_feature_log);
 
   s.frames = FramesFromJson(f.Object("frames"), where);
   const FrameRange span = s.FrameSpan();
@@ -425,7 +429,7 @@ void AppendIndented(std::string& out, const std::string& text, const std::string
 // neither readable nor quick.
 std::string FormatSession(const json& doc) {
   // Version first, the bulky frame table last; nlohmann objects sort keys.
-  std::vector<std::string> keys = {"schema_version", "egonav_version", "source", "warnings", "episodes",
+  std::vector<std::string> keys = {"schema_version", "egonav_version", "source", "vo_feature_log", "warnings", "episodes",
                                    "corrections", "camera", "extractor", "matcher", "vo", "motion", "mounting"};
   for (auto it = doc.begin(); it != doc.end(); ++it)
     if (std::find(keys.begin(), keys.end(), it.key()) == keys.end() && it.key() != "frames") keys.push_back(it.key());
@@ -460,7 +464,13 @@ std::string FormatSession(const json& doc) {
 void SaveSession(const Session& session, const std::filesystem::path& path) {
   std::string text;
   try {
-    text = FormatSession(SessionToJson(session));
+    json doc = SessionToJson(session);
+    if (!session.vo_feature_log.empty()) {
+      const fs::path log = fs::absolute(session.vo_feature_log).lexically_normal();
+      if (log.parent_path() == fs::absolute(path).lexically_normal().parent_path())
+        doc["vo_feature_log"] = log.filename().string();  // moves with the folder
+    }
+    text = FormatSession(doc);
   } catch (const nlohmann::json::exception& e) {
     // e.g. a string that is not UTF-8; nothing has been written yet.
     throw Error(kWhat, path.string(), std::string("cannot be saved: ") + e.what());
@@ -469,7 +479,10 @@ void SaveSession(const Session& session, const std::filesystem::path& path) {
 }
 
 Session LoadSession(const std::filesystem::path& path) {
-  return SessionFromJson(ReadJsonFile(path, kWhat), path.string());
+  Session s = SessionFromJson(ReadJsonFile(path, kWhat), path.string());
+  if (!s.vo_feature_log.empty() && fs::path(s.vo_feature_log).is_relative())
+    s.vo_feature_log = (fs::absolute(path).parent_path() / s.vo_feature_log).lexically_normal().string();
+  return s;
 }
 
 }  // namespace egonav::dataset

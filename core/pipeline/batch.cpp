@@ -122,7 +122,12 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
         try {
           // Per-video progress is not shown; the batch line counts videos.
           Progress inner{nullptr, progress.cancel};
-          dataset::Session session = ProcessVideo(item.input, options, inner);
+          ProcessOptions item_options = options;
+          if (batch.feature_logs) {
+            EnsureWritableDirectory(item.output_dir, "output");
+            item_options.feature_log_path = FeatureLogPathFor(item.output_dir / kSessionFileName);
+          }
+          dataset::Session session = ProcessVideo(item.input, item_options, inner);
           WriteProcessOutputs(session, item.output_dir, /*overwrite=*/true);
         } catch (const egonav::Cancelled&) {
           return;

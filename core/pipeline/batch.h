@@ -26,6 +26,7 @@ struct BatchItem {
 struct BatchOptions {
   int jobs = 1;            // videos processed at once
   bool overwrite = false;  // redo finished outputs too
+  bool feature_logs = true;  // write each session's VO feature log (pipeline::FeatureLogPathFor)
   void Check() const;
 };
 

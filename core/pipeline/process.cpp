@@ -9,6 +9,7 @@
 #include "core/features/learned/learned_features.h"
 #endif
 #include "core/video/prefetch_source.h"
+#include "core/vo/feature_log.h"
 
 namespace egonav::pipeline {
 namespace fs = std::filesystem;
@@ -122,6 +123,10 @@ bool AnyMotion(const dataset::Session& session) {
 
 }  // namespace
 
+fs::path FeatureLogPathFor(const fs::path& session_file) {
+  return session_file.parent_path() / (session_file.stem().string() + ".vo_features.bin");
+}
+
 dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& options,
                               const Progress& progress) {
   options.Check();
@@ -139,6 +144,11 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
   // frame_stride 0 (auto): measure at about 30 Hz; the session records the stride used.
   const vo::VoOptions vo_options = vo::WithResolvedFrameStride(options.vo, info.nominal_fps);
   vo::VisualOdometry odometry(vo_options, camera, *extractor, *matcher);
+  std::unique_ptr<vo::FeatureLogWriter> feature_log;
+  if (!options.feature_log_path.empty()) {
+    feature_log = std::make_unique<vo::FeatureLogWriter>(options.feature_log_path);
+    odometry.SetMeasurementObserver([&](const vo::MeasuredPair& m) { feature_log->Append(m); });
+  }
   int64_t total = info.frame_count_hint;
   if (options.max_frames > 0) total = total > 0 ? std::min(total, options.max_frames) : options.max_frames;
   int64_t decoded = 0;
@@ -181,6 +191,16 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
                 "no camera motion found in " + std::to_string(decoded) +
                     " frames (VO saw the camera stand still or lost it throughout); "
                     "nothing to label (use --allow-no-motion to keep it)");
+
+  if (feature_log) {
+    feature_log->Commit({{"video", session.source.path},
+                         {"frame_count", decoded},
+                         {"camera_width", camera.width},
+                         {"camera_height", camera.height},
+                         {"extractor", features::ToJson(options.extractor)},
+                         {"frame_stride", vo_options.frame_stride}});
+    session.vo_feature_log = fs::absolute(options.feature_log_path).lexically_normal().string();
+  }
 
   dataset::Episode episode;
   episode.id = "ep000";

@@ -37,9 +37,17 @@ struct ProcessOptions {
   // A video in which VO never sees the camera move is rejected (it would give
   // an all-"stop" episode); set this to keep it anyway.
   bool allow_no_motion = false;
+  // Where to write the VO feature log (core/vo/feature_log.h), so that viewers
+  // draw what VO measured without extracting features again; empty = none.
+  // Written atomically once VO has finished; the session records it.
+  std::filesystem::path feature_log_path;
 
   void Check() const;
 };
+
+// The feature log that belongs to a session file: `DIR/session.json` ->
+// `DIR/session.vo_features.bin`.
+std::filesystem::path FeatureLogPathFor(const std::filesystem::path& session_file);
 
 // Creates the extractor / matcher named in the options (orb, sift, superpoint;
 // mnn, lightglue). Throws Error for unknown names or missing weights.

@@ -6,6 +6,7 @@
 
 #include "core/geometry/rotation.h"
 #include "core/util/error.h"
+#include "core/vo/feature_log.h"
 #include "core/vo/two_view.h"
 
 namespace egonav::vo {
@@ -52,6 +53,7 @@ struct VisualOdometry::Impl {
   features::FeatureMatcher& matcher;
   Timings timings;
   std::vector<VoFrame> done;
+  MeasurementObserver observer;
 
   bool has_keyframe = false;
   features::Features kf_features;
@@ -73,6 +75,20 @@ struct VisualOdometry::Impl {
   Impl(const VoOptions& o, const geometry::CameraIntrinsics& cam, features::FeatureExtractor& e,
        features::FeatureMatcher& m)
       : options(o), camera(cam), extractor(e), matcher(m) {}
+
+  // Reports what was measured at `index` (before its features move into the keyframe).
+  void Observe(int64_t index, const features::Features& f, const std::vector<features::Match>& matches,
+               const std::vector<uint8_t>& inlier, bool essential) const {
+    if (!observer) return;
+    MeasuredPair m;
+    m.frame = index;
+    m.keyframe = has_keyframe ? kf_index : -1;
+    m.keypoints_px = f.keypoints_px;
+    m.matches = matches;
+    m.inlier = inlier;
+    m.essential = essential;
+    observer(m);
+  }
 
   void Emit(VoFrame frame) {
     last_world_from_cam = frame.world_from_cam;
@@ -240,6 +256,7 @@ struct VisualOdometry::Impl {
     diag.keypoints = static_cast<int>(f.size());
 
     if (!has_keyframe) {
+      Observe(index, f, {}, {}, false);
       bool usable = diag.keypoints >= options.min_matches;
       if (usable && !any_frame) {
         PendingFrame p;
@@ -263,7 +280,10 @@ struct VisualOdometry::Impl {
     timings.match_s += Since(start);
     diag.matches = static_cast<int>(matches.size());
     diag.keyframe = kf_index;
-    if (diag.matches < options.min_matches) return Fail(index, t_s, std::move(f), diag);
+    if (diag.matches < options.min_matches) {
+      Observe(index, f, matches, {}, false);
+      return Fail(index, t_s, std::move(f), diag);
+    }
 
     start = Clock::now();
     Correspondences c = MakeCorrespondences(camera, camera, kf_features, f, matches);
@@ -273,6 +293,7 @@ struct VisualOdometry::Impl {
     diag.inlier_ratio = static_cast<double>(rot.inliers) / diag.matches;
     if (!rot.valid) {
       timings.geometry_s += Since(start);
+      Observe(index, f, matches, rot.inlier, false);
       return Fail(index, t_s, std::move(f), diag);
     }
     diag.parallax_px = DerotatedParallaxPx(c, camera, rot.R1_from_0);
@@ -292,6 +313,7 @@ struct VisualOdometry::Impl {
                                                       options.speed_proxy_min_angle_deg * kPi / 180);
       p.diagnostics.inliers = e.inliers;
       p.diagnostics.inlier_ratio = static_cast<double>(e.inliers) / diag.matches;
+      Observe(index, f, matches, e.inlier, true);
       AddPending(p);
       prior_direction_world = world_R_kf * *direction;
       prior_t_s = t_s;
@@ -308,6 +330,7 @@ struct VisualOdometry::Impl {
     // translation: try E on it rather than call the interval pure rotation.
     const bool some_parallax = diag.parallax_px >= options.static_parallax_px;
     if (gap_end && !interval_high_parallax && some_parallax && try_essential()) return;
+    Observe(index, f, matches, rot.inlier, false);
     AddPending(p);
     if (gap_end) {
       double turned_deg = geometry::RotationAngle(p.kf_from_cur) * 180 / kPi;
@@ -329,6 +352,8 @@ VisualOdometry::VisualOdometry(const VoOptions& options, const geometry::CameraI
 }
 
 VisualOdometry::~VisualOdometry() = default;
+
+void VisualOdometry::SetMeasurementObserver(MeasurementObserver observer) { impl_->observer = std::move(observer); }
 
 void VisualOdometry::AddFrame(int64_t index, double t_s, const cv::Mat& gray) { impl_->AddFrame(index, t_s, gray); }
 

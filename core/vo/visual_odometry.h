@@ -22,6 +22,7 @@
 //   std::vector<VoFrame> frames = vo.Finish();
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -88,6 +89,9 @@ VoOptions WithResolvedFrameStride(VoOptions options, double fps);
 nlohmann::json ToJson(const VoOptions& options);
 VoOptions VoOptionsFromJson(const nlohmann::json& j, const std::string& where);
 
+struct MeasuredPair;  // core/vo/feature_log.h
+using MeasurementObserver = std::function<void(const MeasuredPair&)>;
+
 class VisualOdometry {
  public:
   // `camera` is at the resolution of the frames passed to AddFrame.
@@ -95,6 +99,9 @@ class VisualOdometry {
                  features::FeatureExtractor& extractor, features::FeatureMatcher& matcher);
   ~VisualOdometry();
 
+  // Called for every measured frame with its keypoints, its matches to the
+  // keyframe and the inliers of the model VO fitted last (the feature log).
+  void SetMeasurementObserver(MeasurementObserver observer);
   // `gray` is 8-bit single channel at the camera's resolution.
   void AddFrame(int64_t index, double t_s, const cv::Mat& gray);
   // Frames whose results are final so far (the open keyframe interval is pending).

@@ -67,6 +67,10 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
   ASSERT_EQ(Egonav("process " + walk + "/video.mp4 -o " + session + " -q --process-width 320").status, 0);
   CliRun again = Egonav("process " + walk + "/video.mp4 -o " + session + " -q --process-width 320");
   EXPECT_EQ(again.status, 1) << "a finished output must not be overwritten silently";
+  EXPECT_TRUE(fs::exists(dir / "session" / "session.vo_features.bin")) << "the studio's overlays read it";
+  ASSERT_EQ(Egonav("process " + walk + "/video.mp4 -o " + (dir / "bare").string() +
+                   " -q --process-width 320 --no-feature-log").status, 0);
+  EXPECT_FALSE(fs::exists(dir / "bare" / "session.vo_features.bin"));
 
   CliRun eval = Egonav("eval labels " + session + " --ground-truth " + walk + " --json", false);
   ASSERT_EQ(eval.status, 0) << eval.out;

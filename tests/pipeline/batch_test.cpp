@@ -67,6 +67,8 @@ TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
   EXPECT_EQ(first.processed, 2);
   ASSERT_EQ(first.failures.size(), 1u);
   EXPECT_NE(first.failures[0].second.find("broken.avi"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "out" / "one" / "session.vo_features.bin"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "broken" / "session.vo_features.bin")) << "a failed video leaves no log";
 
   // A partial output (no session.json: the process died before the end) is redone.
   fs::remove(dir / "out" / "two" / kSessionFileName);

@@ -8,6 +8,7 @@
 #include "core/pipeline/export.h"
 #include "core/pipeline/outputs.h"
 #include "core/util/atomic_file.h"
+#include "core/vo/feature_log.h"
 #include "tests/pipeline/pipeline_fixtures.h"
 
 namespace egonav::pipeline {
@@ -66,6 +67,41 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   EXPECT_TRUE(fs::exists(dir / "episodes" / "tum" / "ep000.tum"));
   // A second export into the same folder is refused without overwrite.
   EXPECT_THROW(ExportSession(LoadSessionFrom(dir / "out"), dir / "episodes", export_options), Error);
+}
+
+// The feature log holds every measured frame; the session finds it again
+// after its folder moves; a cancelled run leaves none.
+TEST(Pipeline, FeatureLogTravelsWithTheSessionFolder) {
+  TempDir dir;
+  fs::path walk = testing::SmallWalk(dir.path());
+  ProcessOptions options = DefaultOptions();
+  options.max_frames = 60;
+  fs::create_directories(dir / "out");
+  options.feature_log_path = FeatureLogPathFor(dir / "out" / kSessionFileName);
+  EXPECT_EQ(options.feature_log_path, dir / "out" / "session.vo_features.bin");
+  dataset::Session session = ProcessVideo(walk / "video.mp4", options);
+  EXPECT_EQ(session.vo_feature_log, fs::absolute(options.feature_log_path).lexically_normal().string());
+  WriteProcessOutputs(session, dir / "out", false);
+  EXPECT_NE(ReadFileBytes(dir / "out" / kSessionFileName, "session").find("\"vo_feature_log\": \"session.vo_features.bin\""),
+            std::string::npos)
+      << "a log beside the session is written relative to it";
+
+  fs::copy(dir / "out", dir / "moved", fs::copy_options::recursive);
+  fs::remove_all(dir / "out");
+  dataset::Session moved = dataset::LoadSession(dir / "moved" / kSessionFileName);
+  EXPECT_EQ(moved.vo_feature_log, (dir / "moved" / "session.vo_features.bin").lexically_normal().string());
+  vo::FeatureLogReader log(moved.vo_feature_log);
+  size_t measured = 0;
+  for (const auto& f : moved.frames) measured += f.vo.measured;
+  EXPECT_EQ(log.RecordCount(), measured);
+  EXPECT_EQ(log.Footer().at("frame_count"), 60);
+  EXPECT_EQ(log.Footer().at("camera_width"), moved.camera.width);
+
+  std::atomic<bool> cancel{true};
+  options.feature_log_path = dir / "cancelled" / "session.vo_features.bin";
+  fs::create_directories(dir / "cancelled");
+  EXPECT_THROW(ProcessVideo(walk / "video.mp4", options, Progress{nullptr, &cancel}), Cancelled);
+  EXPECT_TRUE(fs::is_empty(dir / "cancelled"));
 }
 
 TEST(Pipeline, VideoWithNoMotionIsAClearError) {

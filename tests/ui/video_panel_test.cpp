@@ -5,6 +5,7 @@
 #include <chrono>
 #include <thread>
 
+#include "core/pipeline/process.h"
 #include "tests/test_support.h"
 #include "tests/ui/panel_harness.h"
 #include "tests/ui/session_fixture.h"
@@ -220,6 +221,101 @@ TEST(InspectionCache, EachFinishedInspectionWakesTheUi) {
   ASSERT_TRUE(cache.Wait(11, 30.0)) << cache.LastError();
   for (int i = 0; i < 200 && wakes < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   EXPECT_EQ(wakes, 2);
+}
+
+// A session processed for real (VO on the test video), with its feature log;
+// made once per test binary.
+const dataset::Session& ProcessedSessionWithFeatureLog() {
+  static egonav::testing::TempDir dir;
+  static const dataset::Session session = [] {
+    const auto video = dir.path() / "walk.avi";
+    testing::WriteTestVideo(video, 120);
+    pipeline::ProcessOptions options;
+    options.allow_no_motion = true;  // rectangles sliding over a flat colour: VO need not find a translation
+    options.vo.process_width_px = 0;       // the video's own 320 px
+    options.vo.ransac_confidence = 0.999;  // fewer RANSAC rounds on the ambiguous matches of repeated squares
+    options.feature_log_path = dir.path() / "session.vo_features.bin";
+    return pipeline::ProcessVideo(video, options);
+  }();
+  return session;
+}
+
+// With a feature log every frame has its overlay at once, at any playback
+// speed, with no decoding, and it is what recomputing the pair gives.
+TEST(InspectionCache, FeatureLogGivesEveryPlayedFrameWhatRecomputingGives) {
+  const dataset::Session& session = ProcessedSessionWithFeatureLog();
+  InspectionCache logged(session);
+  ASSERT_TRUE(logged.FromFeatureLog()) << logged.FeatureLogNote();
+  size_t with_matches = 0;
+  for (const auto& f : session.frames) {
+    SCOPED_TRACE("frame " + std::to_string(f.index));
+    auto ins = logged.Get(f.index, 4 * 60.0);  // 4x playback: no time to wait
+    ASSERT_TRUE(ins) << logged.LastError();
+    EXPECT_TRUE(ins->from_log);
+    EXPECT_EQ(ins->frame, f.vo.measured ? f.index : f.index - 1) << "a skipped frame shows the measured one before it";
+    EXPECT_EQ(static_cast<int>(ins->pair.features1.keypoints_px.size()), session.frames[*session.FramePosition(ins->frame)].vo.keypoints);
+    with_matches += !ins->pair.matches.empty();
+  }
+  EXPECT_EQ(logged.Seeks(), 0) << "nothing was decoded";
+  ASSERT_GT(with_matches, session.frames.size() / 2);
+
+  dataset::Session without_log = session;
+  without_log.vo_feature_log.clear();
+  InspectionCache recomputing(without_log);
+  EXPECT_FALSE(recomputing.FromFeatureLog());
+  for (int64_t frame : {30, 31, 64, 90}) {
+    SCOPED_TRACE("frame " + std::to_string(frame));
+    auto a = logged.Get(frame);
+    ASSERT_TRUE(a);
+    auto b = recomputing.Wait(a->frame, 30.0);
+    ASSERT_TRUE(b) << recomputing.LastError();
+    ASSERT_EQ(a->keyframe, b->keyframe);
+    ASSERT_EQ(a->pair.features1.keypoints_px.size(), b->pair.features1.keypoints_px.size());
+    for (size_t i = 0; i < a->pair.features1.keypoints_px.size(); ++i)
+      ASSERT_LT(cv::norm(a->pair.features1.keypoints_px[i] - b->pair.features1.keypoints_px[i]), 0.1);
+    ASSERT_EQ(a->pair.matches.size(), b->pair.matches.size());
+    for (size_t i = 0; i < a->pair.matches.size(); ++i) {
+      EXPECT_EQ(a->pair.matches[i].index0, b->pair.matches[i].index0);
+      EXPECT_EQ(a->pair.matches[i].index1, b->pair.matches[i].index1);
+    }
+  }
+}
+
+TEST(InspectionCache, AFeatureLogOfAnotherRunIsNotDrawn) {
+  dataset::Session session = ProcessedSessionWithFeatureLog();
+  session.source.frame_count += 1;  // as if the video had been processed again differently
+  InspectionCache other(session);
+  EXPECT_FALSE(other.FromFeatureLog());
+  EXPECT_NE(other.FeatureLogNote().find("another processing run"), std::string::npos) << other.FeatureLogNote();
+  EXPECT_TRUE(other.Wait(30, 30.0)) << "it recomputes instead: " << other.LastError();
+  session.source.frame_count -= 1;
+  session.vo_feature_log += ".moved-away";
+  InspectionCache missing(session);
+  EXPECT_FALSE(missing.FromFeatureLog());
+  EXPECT_NE(missing.FeatureLogNote().find("missing"), std::string::npos) << missing.FeatureLogNote();
+}
+
+// Playing at 4x with keypoints and matches on: every UI frame draws the
+// current frame's overlay (from the log), none waits for one.
+TEST(VideoPanel, OverlaysFollowPlaybackOnEveryFrameWithAFeatureLog) {
+  AppState state;
+  state.wait_for_frames = true;
+  Document doc;
+  doc.session = ProcessedSessionWithFeatureLog();
+  state.SetDocument(std::move(doc));
+  OffscreenStudio studio(state, 1000, 700);
+  auto& v = state.view;
+  v.show_keypoints = v.show_matches = true;
+  ASSERT_TRUE(state.inspections->FromFeatureLog());
+  for (int64_t frame = 10; frame < 40; ++frame) {
+    SCOPED_TRACE("frame " + std::to_string(frame));
+    state.SetFrame(frame);
+    studio.Render(1, {}, "Video");
+    auto ins = state.inspections->Get(frame);
+    ASSERT_TRUE(ins);
+    EXPECT_EQ(state.geometry.overlay_points, ins->pair.features1.keypoints_px.size());
+    EXPECT_GT(state.geometry.overlay_points, 20u);
+  }
 }
 
 // Opens a session over a bar-coded video (tests/video/video_fixtures.h: each

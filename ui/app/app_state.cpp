@@ -242,7 +242,9 @@ void AppState::ClearFrames(dataset::FrameRange range) {
 
 void AppState::StartProcessing(const fs::path& video, const fs::path& session_out) {
   job_kind = "process";
-  job.Start("process " + video.filename().string(), [options = process_options, video, session_out](const Progress& progress) {
+  pipeline::ProcessOptions options = process_options;
+  options.feature_log_path = pipeline::FeatureLogPathFor(session_out);  // the overlays while playing
+  job.Start("process " + video.filename().string(), [options, video, session_out](const Progress& progress) {
     dataset::Session session = pipeline::ProcessVideo(video, options, progress);
     dataset::SaveSession(session, session_out);
   });

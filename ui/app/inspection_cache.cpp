@@ -1,7 +1,9 @@
 #include "ui/app/inspection_cache.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 
 #include <opencv2/imgproc.hpp>
 
@@ -25,7 +27,70 @@ InspectionCache::InspectionCache(const dataset::Session& session, size_t capacit
     r.vo.keyframe = f.vo.keyframe;
     meta_.frames.push_back(r);
   }
+  OpenFeatureLog(session);
   worker_ = std::thread([this] { Run(); });
+}
+
+void InspectionCache::OpenFeatureLog(const dataset::Session& session) {
+  if (session.vo_feature_log.empty()) return;
+  const std::string& path = session.vo_feature_log;
+  try {
+    if (!std::filesystem::exists(path)) throw Error("feature log", path, "is missing");
+    auto reader = std::make_unique<vo::FeatureLogReader>(path);
+    const nlohmann::json& f = reader->Footer();
+    // A log of another run (the video re-processed with other settings) would draw the wrong points.
+    if (f.value("camera_width", -1) != session.camera.width || f.value("camera_height", -1) != session.camera.height ||
+        f.value("frame_count", int64_t{-1}) != session.source.frame_count)
+      throw Error("feature log", path, "was written for another processing run of the video (size or frame count differ)");
+    log_ = std::move(reader);
+  } catch (const std::exception& e) {
+    log_note_ = std::string(e.what()) + "; recomputing the overlays";
+  }
+}
+
+void InspectionCache::Keep(int64_t frame, std::shared_ptr<const Inspection> inspection) {
+  if (ready_.emplace(frame, std::move(inspection)).second) order_.push_back(frame);
+  while (order_.size() > capacity_) {
+    ready_.erase(order_.front());
+    order_.pop_front();
+  }
+}
+
+// The measured frame at or before `frame` (a frame skipped by the VO's frame
+// stride shows the one before it) with its keyframe's keypoints.
+std::shared_ptr<const Inspection> InspectionCache::FromLog(int64_t frame) {
+  const int64_t measured = log_->MeasuredAtOrBefore(frame);
+  if (measured < 0 || frame - measured >= std::max(1, meta_.vo.frame_stride)) return nullptr;
+  std::lock_guard lock(mu_);
+  if (auto it = ready_.find(measured); it != ready_.end()) return it->second;
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::optional<vo::MeasuredPair> m = log_->Read(measured);
+    if (!m) return nullptr;
+    if (m->keyframe >= 0 && (!log_keyframe_ || log_keyframe_->frame != m->keyframe)) {
+      std::optional<vo::MeasuredPair> kf = log_->Read(m->keyframe);
+      if (!kf) throw Error("feature log", log_->Path().string(), "has no record of keyframe " + std::to_string(m->keyframe));
+      log_keyframe_ = std::make_shared<const vo::MeasuredPair>(std::move(*kf));
+    }
+    auto out = std::make_shared<Inspection>();
+    out->frame = measured;
+    out->keyframe = m->keyframe;
+    out->from_log = true;
+    if (m->keyframe >= 0) out->pair.features0.keypoints_px = log_keyframe_->keypoints_px;
+    out->pair.features1.keypoints_px = std::move(m->keypoints_px);
+    out->pair.matches = std::move(m->matches);
+    out->pair.inlier = std::move(m->inlier);
+    for (const features::Match& match : out->pair.matches)
+      if (match.index0 >= static_cast<int>(out->pair.features0.keypoints_px.size()))
+        throw Error("feature log", log_->Path().string(), "frame " + std::to_string(measured) + " matches a keypoint its keyframe lacks");
+    out->compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    Keep(measured, out);
+    error_.clear();
+    return out;
+  } catch (const std::exception& e) {
+    error_ = e.what();
+    return nullptr;
+  }
 }
 
 InspectionCache::~InspectionCache() {
@@ -38,6 +103,7 @@ InspectionCache::~InspectionCache() {
 }
 
 std::shared_ptr<const Inspection> InspectionCache::Get(int64_t frame, double playback_frames_per_s) {
+  if (log_) return FromLog(frame);
   std::lock_guard lock(mu_);
   auto it = ready_.find(frame);
   if (it != ready_.end()) return it->second;
@@ -58,6 +124,7 @@ std::shared_ptr<const Inspection> InspectionCache::Get(int64_t frame, double pla
 }
 
 std::shared_ptr<const Inspection> InspectionCache::Wait(int64_t frame, double timeout_s) {
+  if (log_) return FromLog(frame);
   Get(frame);
   std::unique_lock lock(mu_);
   std::shared_ptr<const Inspection> out;
@@ -168,12 +235,7 @@ void InspectionCache::Run() {
     } else {
       error_.clear();
       recent_compute_ms_ = recent_compute_ms_ > 0 ? 0.7 * recent_compute_ms_ + 0.3 * result->compute_ms : result->compute_ms;
-      ready_[frame] = result;
-      order_.push_back(frame);
-      while (order_.size() > capacity_) {
-        ready_.erase(order_.front());
-        order_.pop_front();
-      }
+      Keep(frame, result);
     }
     done_.notify_all();
     if (on_ready_ && error.empty()) {

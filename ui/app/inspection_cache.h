@@ -1,7 +1,12 @@
-// VO inspections (vo::InspectPair: keypoints, matches to the keyframe, inlier
-// mask) for the video overlays, computed on demand on a background thread and
-// kept for the most recent frames. The thread has its own grayscale
-// FrameSource at VO resolution, so overlays never stall the viewer.
+// VO inspections (keypoints, matches to the keyframe, inlier mask) for the
+// video overlays. A session with a VO feature log (core/vo/feature_log.h) is
+// read from it: exactly what VO measured, for every frame, in well under a
+// millisecond, so the overlays follow playback at any speed (a frame VO
+// skipped by its frame stride shows the measured frame before it). Without
+// one (an older session, a log that is missing or does not match), they are
+// recomputed with vo::InspectFeatures on demand on a background thread with
+// its own grayscale FrameSource at VO resolution, so overlays never stall the
+// viewer, and kept for the most recent frames.
 //
 //   InspectionCache inspections(session);
 //   if (auto pair = inspections.Get(frame)) draw(pair->features1.keypoints_px ...);
@@ -19,14 +24,16 @@
 #include <vector>
 
 #include "core/dataset/session.h"
+#include "core/vo/feature_log.h"
 #include "core/vo/visual_odometry.h"
 
 namespace egonav::ui {
 
 struct Inspection {
-  int64_t frame = -1, keyframe = -1;  // source frame indices
+  int64_t frame = -1, keyframe = -1;  // source frame indices (frame: the measured one)
   vo::PairInspection pair;            // features0 = keyframe, features1 = frame; VO resolution pixels
   double compute_ms = 0;
+  bool from_log = false;  // read from the session's feature log (else recomputed)
 };
 
 class InspectionCache {
@@ -47,6 +54,10 @@ class InspectionCache {
   std::shared_ptr<const Inspection> Get(int64_t frame, double playback_frames_per_s = 0);
   std::shared_ptr<const Inspection> Wait(int64_t frame, double timeout_s);
   std::string LastError() const;
+  // True when inspections come from the session's feature log; otherwise
+  // FeatureLogNote() says why not ("" when the session names none).
+  bool FromFeatureLog() const { return log_ != nullptr; }
+  const std::string& FeatureLogNote() const { return log_note_; }
   // Frames whose inspections are kept, oldest first.
   std::vector<int64_t> ReadyFrames() const;
   // Seeks of the worker's video source so far (stepping forward through one
@@ -55,7 +66,13 @@ class InspectionCache {
 
  private:
   void Run();
+  void OpenFeatureLog(const dataset::Session& session);
+  std::shared_ptr<const Inspection> FromLog(int64_t frame);
+  void Keep(int64_t frame, std::shared_ptr<const Inspection> inspection);  // under mu_
   std::string video_;
+  std::unique_ptr<vo::FeatureLogReader> log_;
+  std::string log_note_;
+  std::shared_ptr<const vo::MeasuredPair> log_keyframe_;  // the last keyframe read, reused over its interval
   dataset::Session meta_;  // options + camera + per-frame keyframes (no signals needed)
   size_t capacity_;
   std::function<void()> on_ready_;

@@ -84,7 +84,9 @@ class VideoPanel : public Panel {
     if (want_inspection && app.inspections) {
       ins = app.wait_for_frames ? app.inspections->Wait(v.frame, 60.0)
                                 : app.inspections->Get(v.frame, v.playing ? v.speed * app.fps() : 0.0);
-      if (!ins && app.inspections->LastError().empty()) app.awaiting_background = true;
+      // From the feature log an inspection is there at once or not at all.
+      if (!ins && app.inspections->LastError().empty() && !app.inspections->FromFeatureLog())
+        app.awaiting_background = true;
     }
     // No inspection yet for this frame: draw none rather than another frame's keypoints.
     BuildGeometry(s, v, ins);
@@ -215,10 +217,12 @@ class VideoPanel : public Panel {
       inliers = 0;
       for (uint8_t in : ins->pair.inlier) inliers += in;
     }
-    std::snprintf(buf, sizeof(buf), "frame %lld   t %.2f s\n%s%s   keyframe %lld\nmatches %d   inliers %d (%.0f%%)\nparallax %.1f px",
+    // Whether the points drawn are VO's own (the feature log) or recomputed for the viewer.
+    const char* overlay = !ins ? "" : ins->from_log ? "\noverlay: as VO measured it" : "\noverlay: recomputed (no feature log)";
+    std::snprintf(buf, sizeof(buf), "frame %lld   t %.2f s\n%s%s   keyframe %lld\nmatches %d   inliers %d (%.0f%%)\nparallax %.1f px%s",
                   static_cast<long long>(app.view.frame), s.frames[pos].t_s, vo::ToString(d.status),
                   d.measured ? "" : " (interpolated: frame stride)", static_cast<long long>(d.keyframe), d.matches,
-                  inliers, 100 * d.inlier_ratio, d.parallax_px);
+                  inliers, 100 * d.inlier_ratio, d.parallax_px, overlay);
     const ImVec2 ts = ImGui::CalcTextSize(buf);
     dl->AddRectFilled(ImVec2(p0.x + 8, p0.y + 8), ImVec2(p0.x + 22 + ts.x, p0.y + 16 + ts.y), IM_COL32(0, 0, 0, 170), 3.0f);
     dl->AddRectFilled(ImVec2(p0.x + 8, p0.y + 8), ImVec2(p0.x + 12, p0.y + 16 + ts.y), VoStatusColor(static_cast<int>(d.status)));
