@@ -41,7 +41,10 @@
 
 namespace egonav::dataset {
 
-inline constexpr int kSessionSchemaVersion = 1;
+// 2: the optional top-level "vo_feature_log" (older builds reject it as an
+// unknown field, so they get the clear "newer schema" message instead).
+// Version 1 files are read as they are.
+inline constexpr int kSessionSchemaVersion = 2;
 
 enum class LabelSource { kAutomatic, kManual };
 const char* ToString(LabelSource source);  // "automatic" | "manual"
@@ -140,7 +143,10 @@ nlohmann::json SessionToJson(const Session& session);
 // Throws Error naming `where` and the bad field; rejects newer schema versions.
 Session SessionFromJson(const nlohmann::json& j, const std::string& where);
 void SaveSession(const Session& session, const std::filesystem::path& path);  // atomic
-Session LoadSession(const std::filesystem::path& path);
+Session LoadSession(const std::filesystem::path& path);  // SessionFromJson + ResolveSessionPaths
+// Makes the paths a session file holds relative to itself absolute (the VO
+// feature log); every reader of session files calls it.
+void ResolveSessionPaths(Session& session, const std::filesystem::path& session_file);
 
 // Re-runs the motion pipeline on the stored relative motions with
 // `session.motion`, replacing the automatic layer (frames[k].signals), the

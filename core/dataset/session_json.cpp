@@ -344,7 +344,7 @@ Session SessionFromJson(const nlohmann::json& j, const std::string& where) {
                     " is newer than this build of egonav reads (" + std::to_string(kSessionSchemaVersion) +
                     "); update egonav");
   if (s.schema_version < 1) f.Fail("schema_version", "must be >= 1");
-  // Files are read into the current layout; version 1 is the only one so far.
+  // Files are read into the current layout; version 2 only added an optional field.
   s.schema_version = kSessionSchemaVersion;
   f.Optional("egonav_version", s.egonav_version);
 
@@ -467,8 +467,8 @@ void SaveSession(const Session& session, const std::filesystem::path& path) {
     json doc = SessionToJson(session);
     if (!session.vo_feature_log.empty()) {
       const fs::path log = fs::absolute(session.vo_feature_log).lexically_normal();
-      if (log.parent_path() == fs::absolute(path).lexically_normal().parent_path())
-        doc["vo_feature_log"] = log.filename().string();  // moves with the folder
+      const bool beside = log.parent_path() == fs::absolute(path).lexically_normal().parent_path();
+      doc["vo_feature_log"] = beside ? log.filename().string() : log.string();  // beside: moves with the folder
     }
     text = FormatSession(doc);
   } catch (const nlohmann::json::exception& e) {
@@ -478,10 +478,14 @@ void SaveSession(const Session& session, const std::filesystem::path& path) {
   WriteFileAtomic(path, text);
 }
 
+void ResolveSessionPaths(Session& s, const std::filesystem::path& session_file) {
+  if (!s.vo_feature_log.empty() && fs::path(s.vo_feature_log).is_relative())
+    s.vo_feature_log = (fs::absolute(session_file).parent_path() / s.vo_feature_log).lexically_normal().string();
+}
+
 Session LoadSession(const std::filesystem::path& path) {
   Session s = SessionFromJson(ReadJsonFile(path, kWhat), path.string());
-  if (!s.vo_feature_log.empty() && fs::path(s.vo_feature_log).is_relative())
-    s.vo_feature_log = (fs::absolute(path).parent_path() / s.vo_feature_log).lexically_normal().string();
+  ResolveSessionPaths(s, path);
   return s;
 }
 

@@ -115,6 +115,48 @@ void AddSummaryWarnings(dataset::Session& session) {
                                " frames: labels there are held, not measured");
 }
 
+// The feature log only helps viewers: failing to write it (a full disk) drops
+// it with a warning in the session instead of the minutes of VO it goes with.
+class OptionalFeatureLog {
+ public:
+  explicit OptionalFeatureLog(const fs::path& path) {
+    if (path.empty()) return;
+    try {
+      writer_ = std::make_unique<vo::FeatureLogWriter>(path);
+    } catch (const std::exception& e) {
+      Drop(e);
+    }
+  }
+  bool Active() const { return writer_ != nullptr; }
+  void Append(const vo::MeasuredPair& m) {
+    if (!writer_) return;
+    try {
+      writer_->Append(m);
+    } catch (const std::exception& e) {
+      Drop(e);
+    }
+  }
+  bool Commit(const nlohmann::json& footer) {
+    if (!writer_) return false;
+    try {
+      writer_->Commit(footer);
+      return true;
+    } catch (const std::exception& e) {
+      Drop(e);
+      return false;
+    }
+  }
+  const std::string& Warning() const { return warning_; }
+
+ private:
+  void Drop(const std::exception& e) {
+    writer_.reset();  // removes the temporary file
+    warning_ = std::string("no VO feature log (the studio recomputes its overlays): ") + e.what();
+  }
+  std::unique_ptr<vo::FeatureLogWriter> writer_;
+  std::string warning_;
+};
+
 bool AnyMotion(const dataset::Session& session) {
   for (const auto& f : session.frames)
     if (f.vo.status == vo::FrameStatus::kOk || f.vo.status == vo::FrameStatus::kPureRotation) return true;
@@ -122,6 +164,15 @@ bool AnyMotion(const dataset::Session& session) {
 }
 
 }  // namespace
+
+FeatureCounts CountFeatures(const dataset::Session& session) {
+  FeatureCounts c;
+  for (const auto& f : session.frames) {
+    c.keypoints += f.vo.keypoints;
+    c.matches += f.vo.matches;
+  }
+  return c;
+}
 
 fs::path FeatureLogPathFor(const fs::path& session_file) {
   return session_file.parent_path() / (session_file.stem().string() + ".vo_features.bin");
@@ -144,11 +195,8 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
   // frame_stride 0 (auto): measure at about 30 Hz; the session records the stride used.
   const vo::VoOptions vo_options = vo::WithResolvedFrameStride(options.vo, info.nominal_fps);
   vo::VisualOdometry odometry(vo_options, camera, *extractor, *matcher);
-  std::unique_ptr<vo::FeatureLogWriter> feature_log;
-  if (!options.feature_log_path.empty()) {
-    feature_log = std::make_unique<vo::FeatureLogWriter>(options.feature_log_path);
-    odometry.SetMeasurementObserver([&](const vo::MeasuredPair& m) { feature_log->Append(m); });
-  }
+  OptionalFeatureLog feature_log(options.feature_log_path);
+  if (feature_log.Active()) odometry.SetMeasurementObserver([&](const vo::MeasuredPair& m) { feature_log.Append(m); });
   int64_t total = info.frame_count_hint;
   if (options.max_frames > 0) total = total > 0 ? std::min(total, options.max_frames) : options.max_frames;
   int64_t decoded = 0;
@@ -192,15 +240,18 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
                     " frames (VO saw the camera stand still or lost it throughout); "
                     "nothing to label (use --allow-no-motion to keep it)");
 
-  if (feature_log) {
-    feature_log->Commit({{"video", session.source.path},
-                         {"frame_count", decoded},
-                         {"camera_width", camera.width},
-                         {"camera_height", camera.height},
-                         {"extractor", features::ToJson(options.extractor)},
-                         {"frame_stride", vo_options.frame_stride}});
+  const FeatureCounts counts = CountFeatures(session);
+  const nlohmann::json footer = {{"video", session.source.path},
+                                 {"frame_count", decoded},
+                                 {"keypoints_total", counts.keypoints},
+                                 {"matches_total", counts.matches},
+                                 {"camera_width", camera.width},
+                                 {"camera_height", camera.height},
+                                 {"extractor", features::ToJson(options.extractor)},
+                                 {"frame_stride", vo_options.frame_stride}};
+  if (feature_log.Commit(footer))
     session.vo_feature_log = fs::absolute(options.feature_log_path).lexically_normal().string();
-  }
+  if (!feature_log.Warning().empty()) session.warnings.push_back(feature_log.Warning());
 
   dataset::Episode episode;
   episode.id = "ep000";

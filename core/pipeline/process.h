@@ -48,6 +48,12 @@ struct ProcessOptions {
 // The feature log that belongs to a session file: `DIR/session.json` ->
 // `DIR/session.vo_features.bin`.
 std::filesystem::path FeatureLogPathFor(const std::filesystem::path& session_file);
+// Keypoints and matches over all frames: the feature log's footer records them
+// so that a viewer can tell a log from another run of the same video.
+struct FeatureCounts {
+  int64_t keypoints = 0, matches = 0;
+};
+FeatureCounts CountFeatures(const dataset::Session& session);
 
 // Creates the extractor / matcher named in the options (orb, sift, superpoint;
 // mnn, lightglue). Throws Error for unknown names or missing weights.

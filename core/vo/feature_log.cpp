@@ -54,7 +54,7 @@ void EncodeRecord(const MeasuredPair& m, std::vector<uint8_t>& raw) {
   for (size_t i = 0; i < m.matches.size(); ++i) {
     const features::Match& match = m.matches[i];
     if (match.index0 >= 0 && match.index0 < static_cast<int>(kMaxKeypoints) && match.index1 >= 0 &&
-        match.index1 < static_cast<int>(n_kp))
+        match.index1 < static_cast<int>(n_kp) && kept.size() < kMaxKeypoints)
       kept.push_back(i);
   }
   Put<int64_t>(raw, m.frame);
@@ -157,52 +157,85 @@ void FeatureLogWriter::Commit(nlohmann::json footer) {
   file_->Commit();
 }
 
-FeatureLogReader::FeatureLogReader(const fs::path& path) : path_(path) {
-  auto fail = [&](const std::string& problem) -> void { throw Error("feature log", path.string(), problem); };
-  in_.open(path, std::ios::binary);
-  if (!in_) fail("cannot be opened");
-  in_.seekg(0, std::ios::end);
-  const uint64_t size = static_cast<uint64_t>(in_.tellg());
-  if (size < kHeaderBytes + kTrailerBytes) fail("is too short to be a feature log");
+namespace {
+
+[[noreturn]] void FailLog(const fs::path& path, const std::string& problem) {
+  throw Error("feature log", path.string(), problem);
+}
+
+// Where the index and footer lie, from the trailer; every bound is checked
+// without arithmetic that could wrap (the file is untrusted).
+struct Layout {
+  uint64_t index_offset = 0, count = 0, footer_bytes = 0;
+};
+
+Layout ReadLayout(std::ifstream& in, const fs::path& path, uint64_t size) {
+  if (size < kHeaderBytes + kTrailerBytes) FailLog(path, "is too short to be a feature log");
   std::vector<uint8_t> header(kHeaderBytes), trailer(kTrailerBytes);
-  in_.seekg(0);
-  in_.read(reinterpret_cast<char*>(header.data()), kHeaderBytes);
-  in_.seekg(static_cast<std::streamoff>(size - kTrailerBytes));
-  in_.read(reinterpret_cast<char*>(trailer.data()), kTrailerBytes);
-  if (!in_ || std::memcmp(header.data(), kMagic, 8) != 0) fail("is not an egonav feature log");
+  in.seekg(0);
+  in.read(reinterpret_cast<char*>(header.data()), kHeaderBytes);
+  in.seekg(static_cast<std::streamoff>(size - kTrailerBytes));
+  in.read(reinterpret_cast<char*>(trailer.data()), kTrailerBytes);
+  if (!in || std::memcmp(header.data(), kMagic, 8) != 0) FailLog(path, "is not an egonav feature log");
   size_t at = 8;
   const uint32_t version = Get<uint32_t>(header.data(), at);
   if (version != kVersion)
-    fail("has format version " + std::to_string(version) + "; this egonav reads version " + std::to_string(kVersion));
-  if (std::memcmp(trailer.data() + 24, kTrailerMagic, 8) != 0) fail("is truncated (no index at its end)");
+    FailLog(path, "has format version " + std::to_string(version) + "; this egonav reads version " +
+                      std::to_string(kVersion));
+  if (std::memcmp(trailer.data() + 24, kTrailerMagic, 8) != 0) FailLog(path, "is truncated (no index at its end)");
   at = 0;
-  const uint64_t index_offset = Get<uint64_t>(trailer.data(), at);
-  const uint64_t count = Get<uint64_t>(trailer.data(), at);
-  const uint64_t footer_bytes = Get<uint64_t>(trailer.data(), at);
-  if (index_offset < kHeaderBytes || count > size / kIndexEntryBytes ||
-      index_offset + count * kIndexEntryBytes + footer_bytes + kTrailerBytes != size)
-    fail("has an index that does not match its size (damaged)");
-  std::vector<uint8_t> tail(count * kIndexEntryBytes + footer_bytes);
-  in_.seekg(static_cast<std::streamoff>(index_offset));
+  Layout l;
+  l.index_offset = Get<uint64_t>(trailer.data(), at);
+  l.count = Get<uint64_t>(trailer.data(), at);
+  l.footer_bytes = Get<uint64_t>(trailer.data(), at);
+  if (l.index_offset < kHeaderBytes || l.index_offset > size - kTrailerBytes)
+    FailLog(path, "has an index that does not match its size (damaged)");
+  const uint64_t rest = size - kTrailerBytes - l.index_offset;  // index + footer
+  if (l.count > rest / kIndexEntryBytes || l.footer_bytes != rest - l.count * kIndexEntryBytes)
+    FailLog(path, "has an index that does not match its size (damaged)");
+  return l;
+}
+
+}  // namespace
+
+FeatureLogReader::FeatureLogReader(const fs::path& path) : path_(path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) FailLog(path, fs::exists(path, ec) ? "is not a file" : "does not exist");
+  in_.open(path, std::ios::binary);
+  if (!in_) FailLog(path, "cannot be opened");
+  in_.seekg(0, std::ios::end);
+  const Layout layout = ReadLayout(in_, path, static_cast<uint64_t>(in_.tellg()));
+  std::vector<uint8_t> tail(layout.count * kIndexEntryBytes + layout.footer_bytes);
+  in_.seekg(static_cast<std::streamoff>(layout.index_offset));
   in_.read(reinterpret_cast<char*>(tail.data()), static_cast<std::streamsize>(tail.size()));
-  if (!in_) fail("could not read its index");
-  at = 0;
+  if (!in_) FailLog(path, "could not read its index");
+  ReadIndex(tail, layout.count, layout.index_offset);
+  try {
+    footer_ = nlohmann::json::parse(tail.begin() + static_cast<std::ptrdiff_t>(layout.count * kIndexEntryBytes), tail.end());
+  } catch (const nlohmann::json::exception& e) {
+    FailLog(path, std::string("has a damaged footer: ") + e.what());
+  }
+}
+
+void FeatureLogReader::ReadIndex(const std::vector<uint8_t>& tail, uint64_t count, uint64_t index_offset) {
+  // The largest record EncodeRecord writes (65535 keypoints, as many matches), so a
+  // damaged size cannot make Read allocate gigabytes.
+  constexpr uint64_t kMaxRawBytes = kRecordHeadBytes + 4 * kMaxKeypoints + 4 * kMaxKeypoints + kMaxKeypoints / 8 + 1;
   frames_.resize(count);
   offsets_.resize(count);
   stored_bytes_.resize(count);
   raw_bytes_.resize(count);
+  size_t at = 0;
   for (uint64_t i = 0; i < count; ++i) {
     frames_[i] = Get<int64_t>(tail.data(), at);
     offsets_[i] = Get<uint64_t>(tail.data(), at);
     stored_bytes_[i] = Get<uint32_t>(tail.data(), at);
     raw_bytes_[i] = Get<uint32_t>(tail.data(), at);
-    if ((i > 0 && frames_[i] <= frames_[i - 1]) || offsets_[i] + stored_bytes_[i] > index_offset)
-      fail("has an index that does not match its size (damaged)");
-  }
-  try {
-    footer_ = nlohmann::json::parse(tail.begin() + static_cast<std::ptrdiff_t>(at), tail.end());
-  } catch (const nlohmann::json::exception& e) {
-    fail(std::string("has a damaged footer: ") + e.what());
+    const bool in_order = i == 0 || frames_[i] > frames_[i - 1];
+    const bool inside = offsets_[i] >= kHeaderBytes && offsets_[i] <= index_offset &&
+                        stored_bytes_[i] <= index_offset - offsets_[i];
+    if (!in_order || !inside || raw_bytes_[i] > kMaxRawBytes)
+      FailLog(path_, "has an index that does not match its size (damaged)");
   }
 }
 

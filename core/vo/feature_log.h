@@ -93,6 +93,7 @@ class FeatureLogReader {
   size_t RecordCount() const { return frames_.size(); }
 
  private:
+  void ReadIndex(const std::vector<uint8_t>& tail, uint64_t count, uint64_t index_offset);
   std::filesystem::path path_;
   nlohmann::json footer_;
   std::vector<int64_t> frames_;  // sorted

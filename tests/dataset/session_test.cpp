@@ -94,7 +94,7 @@ TEST(SessionJson, SaveLoadRoundTripAndOneRowPerLine) {
   std::string second;
   for (std::string line; std::getline(in, line);)
     if (++lines == 2) second = line;
-  EXPECT_EQ(second, " \"schema_version\": 1,");  // the version comes first
+  EXPECT_EQ(second, " \"schema_version\": " + std::to_string(kSessionSchemaVersion) + ",");  // the version comes first
   EXPECT_GT(lines, 45);
   EXPECT_LT(lines, 45 + 200);
   // The saved document is the JSON that SessionToJson produces.

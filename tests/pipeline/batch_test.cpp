@@ -69,6 +69,8 @@ TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
   EXPECT_NE(first.failures[0].second.find("broken.avi"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "out" / "one" / "session.vo_features.bin"));
   EXPECT_FALSE(fs::exists(dir / "out" / "broken" / "session.vo_features.bin")) << "a failed video leaves no log";
+  for (const auto& entry : fs::recursive_directory_iterator(dir / "out"))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
 
   // A partial output (no session.json: the process died before the end) is redone.
   fs::remove(dir / "out" / "two" / kSessionFileName);

@@ -97,6 +97,14 @@ TEST(Pipeline, FeatureLogTravelsWithTheSessionFolder) {
   EXPECT_EQ(log.Footer().at("frame_count"), 60);
   EXPECT_EQ(log.Footer().at("camera_width"), moved.camera.width);
 
+  // A log that cannot be written costs the log, not the VO run: a warning says so.
+  options.feature_log_path = dir / "no_such_folder" / "session.vo_features.bin";
+  dataset::Session without = ProcessVideo(walk / "video.mp4", options);
+  EXPECT_TRUE(without.vo_feature_log.empty());
+  ASSERT_FALSE(without.warnings.empty());
+  EXPECT_NE(without.warnings.back().find("no VO feature log"), std::string::npos) << without.warnings.back();
+  EXPECT_NE(without.warnings.back().find("no_such_folder"), std::string::npos) << without.warnings.back();
+
   std::atomic<bool> cancel{true};
   options.feature_log_path = dir / "cancelled" / "session.vo_features.bin";
   fs::create_directories(dir / "cancelled");

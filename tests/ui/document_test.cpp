@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/util/atomic_file.h"
 #include "core/util/json_io.h"
 #include "tests/test_support.h"
 #include "tests/ui/session_fixture.h"
@@ -33,6 +34,26 @@ TEST(Document, SaveLoadRoundTripKeepsEditsAndClearsDirty) {
   EXPECT_EQ(back.session.FinalActions(), doc.session.FinalActions());
   EXPECT_EQ(back.session.FinalAction(120), kBackRight);
   EXPECT_FALSE(back.dirty());
+}
+
+// The studio opens sessions through ReadSessionFile: a feature log beside the
+// session resolves against the session's folder, not the working directory,
+// also from the autosave; saved elsewhere, it is written as an absolute path.
+TEST(Document, FeatureLogBesideTheSessionResolvesAgainstItsFolder) {
+  egonav::testing::TempDir dir;
+  Document doc;
+  doc.session = testing::MakeSession();
+  doc.session.vo_feature_log = (dir / "session.vo_features.bin").string();
+  doc.path = dir / "session.json";
+  doc.Save();
+  EXPECT_NE(ReadFileBytes(doc.path, "session").find("\"vo_feature_log\": \"session.vo_features.bin\""), std::string::npos);
+  EXPECT_EQ(OpenDocument(doc.path).session.vo_feature_log, doc.session.vo_feature_log);
+  WriteAutosave(doc);
+  EXPECT_EQ(RecoverDocument(doc.path).session.vo_feature_log, doc.session.vo_feature_log);
+  std::filesystem::create_directories(dir / "elsewhere");
+  doc.path = dir / "elsewhere" / "copy.json";  // Save As
+  doc.Save();
+  EXPECT_EQ(OpenDocument(doc.path).session.vo_feature_log, doc.session.vo_feature_log);
 }
 
 TEST(Document, AutosaveIsOfferedAfterACrashAndRemovedBySave) {

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <fstream>
 #include <chrono>
+#include <set>
 #include <thread>
 
 #include "core/pipeline/process.h"
@@ -247,16 +248,19 @@ TEST(InspectionCache, FeatureLogGivesEveryPlayedFrameWhatRecomputingGives) {
   InspectionCache logged(session);
   ASSERT_TRUE(logged.FromFeatureLog()) << logged.FeatureLogNote();
   size_t with_matches = 0;
+  int64_t last_measured = -1;
   for (const auto& f : session.frames) {
     SCOPED_TRACE("frame " + std::to_string(f.index));
     auto ins = logged.Get(f.index, 4 * 60.0);  // 4x playback: no time to wait
     ASSERT_TRUE(ins) << logged.LastError();
     EXPECT_TRUE(ins->from_log);
-    EXPECT_EQ(ins->frame, f.vo.measured ? f.index : f.index - 1) << "a skipped frame shows the measured one before it";
+    EXPECT_EQ(ins->frame, f.vo.measured ? f.index : last_measured) << "a skipped frame shows the measured one before it";
+    if (f.vo.measured) last_measured = f.index;
     EXPECT_EQ(static_cast<int>(ins->pair.features1.keypoints_px.size()), session.frames[*session.FramePosition(ins->frame)].vo.keypoints);
     with_matches += !ins->pair.matches.empty();
   }
   EXPECT_EQ(logged.Seeks(), 0) << "nothing was decoded";
+  EXPECT_FALSE(logged.Get(session.frames.back().index + 5)) << "past the last measured frame by more than a stride";
   ASSERT_GT(with_matches, session.frames.size() / 2);
 
   dataset::Session without_log = session;
@@ -289,6 +293,10 @@ TEST(InspectionCache, AFeatureLogOfAnotherRunIsNotDrawn) {
   EXPECT_NE(other.FeatureLogNote().find("another processing run"), std::string::npos) << other.FeatureLogNote();
   EXPECT_TRUE(other.Wait(30, 30.0)) << "it recomputes instead: " << other.LastError();
   session.source.frame_count -= 1;
+  session.frames[40].vo.matches += 1;  // another run with the same size: its counts differ
+  InspectionCache rerun(session);
+  EXPECT_FALSE(rerun.FromFeatureLog()) << rerun.FeatureLogNote();
+  session.frames[40].vo.matches -= 1;
   session.vo_feature_log += ".moved-away";
   InspectionCache missing(session);
   EXPECT_FALSE(missing.FromFeatureLog());
@@ -296,10 +304,9 @@ TEST(InspectionCache, AFeatureLogOfAnotherRunIsNotDrawn) {
 }
 
 // Playing at 4x with keypoints and matches on: every UI frame draws the
-// current frame's overlay (from the log), none waits for one.
+// overlay of the frame it shows (from the log) and none waits for one.
 TEST(VideoPanel, OverlaysFollowPlaybackOnEveryFrameWithAFeatureLog) {
   AppState state;
-  state.wait_for_frames = true;
   Document doc;
   doc.session = ProcessedSessionWithFeatureLog();
   state.SetDocument(std::move(doc));
@@ -307,15 +314,20 @@ TEST(VideoPanel, OverlaysFollowPlaybackOnEveryFrameWithAFeatureLog) {
   auto& v = state.view;
   v.show_keypoints = v.show_matches = true;
   ASSERT_TRUE(state.inspections->FromFeatureLog());
-  for (int64_t frame = 10; frame < 40; ++frame) {
-    SCOPED_TRACE("frame " + std::to_string(frame));
-    state.SetFrame(frame);
-    studio.Render(1, {}, "Video");
-    auto ins = state.inspections->Get(frame);
+  v.speed = 4.0;
+  v.playing = true;
+  std::set<int64_t> shown;
+  for (int i = 0; i < 20; ++i) {
+    studio.Step(1.0 / 60);
+    SCOPED_TRACE("UI frame " + std::to_string(i) + ", video frame " + std::to_string(v.frame));
+    auto ins = state.inspections->Get(v.frame);
     ASSERT_TRUE(ins);
     EXPECT_EQ(state.geometry.overlay_points, ins->pair.features1.keypoints_px.size());
     EXPECT_GT(state.geometry.overlay_points, 20u);
+    shown.insert(v.frame);
   }
+  EXPECT_GE(shown.size(), 15u) << "playback moved on every UI frame";
+  EXPECT_GT(*shown.rbegin(), 60) << "4x: about 4 video frames a UI frame";
 }
 
 // Opens a session over a bar-coded video (tests/video/video_fixtures.h: each

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -128,6 +129,15 @@ TEST(FeatureLog, DamagedFilesGiveErrorsNamingTheFile) {
   flipped[16 + 5] ^= 0x5A;  // inside the first record's compressed bytes
   flipped[good.size() / 3] ^= 0x5A;
   expect_error(flipped, "damaged", true);
+  // A trailer whose sizes only add up modulo 2^64 (the index would be read past its buffer).
+  std::string wrapped = good;
+  const uint64_t huge_footer = ~uint64_t{0} - 100;
+  std::memcpy(wrapped.data() + wrapped.size() - 32 + 16, &huge_footer, 8);
+  expect_error(wrapped, "damaged", false);
+  const uint64_t past_end = good.size();
+  std::string outside = good;
+  std::memcpy(outside.data() + outside.size() - 32, &past_end, 8);
+  expect_error(outside, "damaged", false);
   EXPECT_THROW(FeatureLogReader(dir / "missing.bin"), Error);
 }
 

@@ -133,6 +133,7 @@ void AppState::OpenVideo() {
     thumb_options.on_ready = wake;
     frames = std::make_unique<FrameCache>(doc->session.source.path, frame_options);
     inspections = std::make_unique<InspectionCache>(doc->session, 32, wake);
+    if (!inspections->FeatureLogNote().empty()) Notify("overlays: " + inspections->FeatureLogNote());
     thumbnails = std::make_unique<ThumbnailCache>(doc->session.source.path, thumb_options);
   } catch (const std::exception& e) {
     Notify(std::string("video: ") + e.what());

@@ -28,7 +28,7 @@ InspectionCache::InspectionCache(const dataset::Session& session, size_t capacit
     meta_.frames.push_back(r);
   }
   OpenFeatureLog(session);
-  worker_ = std::thread([this] { Run(); });
+  if (!log_) worker_ = std::thread([this] { Run(); });  // with a log there is nothing to compute
 }
 
 void InspectionCache::OpenFeatureLog(const dataset::Session& session) {
@@ -39,9 +39,14 @@ void InspectionCache::OpenFeatureLog(const dataset::Session& session) {
     auto reader = std::make_unique<vo::FeatureLogReader>(path);
     const nlohmann::json& f = reader->Footer();
     // A log of another run (the video re-processed with other settings) would draw the wrong points.
+    const pipeline::FeatureCounts counts = pipeline::CountFeatures(session);
     if (f.value("camera_width", -1) != session.camera.width || f.value("camera_height", -1) != session.camera.height ||
-        f.value("frame_count", int64_t{-1}) != session.source.frame_count)
-      throw Error("feature log", path, "was written for another processing run of the video (size or frame count differ)");
+        f.value("frame_count", int64_t{-1}) != session.source.frame_count ||
+        f.value("keypoints_total", int64_t{-1}) != counts.keypoints ||
+        f.value("matches_total", int64_t{-1}) != counts.matches ||
+        f.value("frame_stride", -1) != std::max(1, session.vo.frame_stride))
+      throw Error("feature log", path,
+                  "was written by another processing run of the video (its size, frame stride or feature counts differ)");
     log_ = std::move(reader);
   } catch (const std::exception& e) {
     log_note_ = std::string(e.what()) + "; recomputing the overlays";
@@ -61,22 +66,27 @@ void InspectionCache::Keep(int64_t frame, std::shared_ptr<const Inspection> insp
 std::shared_ptr<const Inspection> InspectionCache::FromLog(int64_t frame) {
   const int64_t measured = log_->MeasuredAtOrBefore(frame);
   if (measured < 0 || frame - measured >= std::max(1, meta_.vo.frame_stride)) return nullptr;
-  std::lock_guard lock(mu_);
-  if (auto it = ready_.find(measured); it != ready_.end()) return it->second;
+  std::shared_ptr<const vo::MeasuredPair> keyframe;
+  {
+    std::lock_guard lock(mu_);
+    if (auto it = ready_.find(measured); it != ready_.end()) return it->second;
+    keyframe = log_keyframe_;
+  }
+  // Reading and inflating happen outside the lock (the log reader has its own).
   try {
     const auto t0 = std::chrono::steady_clock::now();
     std::optional<vo::MeasuredPair> m = log_->Read(measured);
     if (!m) return nullptr;
-    if (m->keyframe >= 0 && (!log_keyframe_ || log_keyframe_->frame != m->keyframe)) {
+    if (m->keyframe >= 0 && (!keyframe || keyframe->frame != m->keyframe)) {
       std::optional<vo::MeasuredPair> kf = log_->Read(m->keyframe);
       if (!kf) throw Error("feature log", log_->Path().string(), "has no record of keyframe " + std::to_string(m->keyframe));
-      log_keyframe_ = std::make_shared<const vo::MeasuredPair>(std::move(*kf));
+      keyframe = std::make_shared<const vo::MeasuredPair>(std::move(*kf));
     }
     auto out = std::make_shared<Inspection>();
     out->frame = measured;
     out->keyframe = m->keyframe;
     out->from_log = true;
-    if (m->keyframe >= 0) out->pair.features0.keypoints_px = log_keyframe_->keypoints_px;
+    if (m->keyframe >= 0) out->pair.features0.keypoints_px = keyframe->keypoints_px;
     out->pair.features1.keypoints_px = std::move(m->keypoints_px);
     out->pair.matches = std::move(m->matches);
     out->pair.inlier = std::move(m->inlier);
@@ -84,10 +94,13 @@ std::shared_ptr<const Inspection> InspectionCache::FromLog(int64_t frame) {
       if (match.index0 >= static_cast<int>(out->pair.features0.keypoints_px.size()))
         throw Error("feature log", log_->Path().string(), "frame " + std::to_string(measured) + " matches a keypoint its keyframe lacks");
     out->compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::lock_guard lock(mu_);
+    if (m->keyframe >= 0) log_keyframe_ = keyframe;
     Keep(measured, out);
     error_.clear();
     return out;
   } catch (const std::exception& e) {
+    std::lock_guard lock(mu_);
     error_ = e.what();
     return nullptr;
   }
@@ -99,7 +112,7 @@ InspectionCache::~InspectionCache() {
     stop_ = true;
   }
   wake_.notify_all();
-  worker_.join();
+  if (worker_.joinable()) worker_.join();
 }
 
 std::shared_ptr<const Inspection> InspectionCache::Get(int64_t frame, double playback_frames_per_s) {

@@ -28,7 +28,9 @@ dataset::Session ReadSessionFile(const fs::path& path) {
                   "was written by a newer egonav (schema " + std::to_string(version) + "); this build reads up to schema " +
                       std::to_string(dataset::kSessionSchemaVersion) + ". Update egonav to open it.");
   }
-  return dataset::SessionFromJson(j, path.string());
+  dataset::Session session = dataset::SessionFromJson(j, path.string());
+  dataset::ResolveSessionPaths(session, path);
+  return session;
 }
 
 Document OpenDocument(const fs::path& path) {

@@ -88,7 +88,9 @@ class VideoPanel : public Panel {
       if (!ins && app.inspections->LastError().empty() && !app.inspections->FromFeatureLog())
         app.awaiting_background = true;
     }
-    // No inspection yet for this frame: draw none rather than another frame's keypoints.
+    // No inspection yet for this frame: draw none rather than another frame's
+    // keypoints (a frame VO skipped by its stride gets the measured one before
+    // it from the feature log, and the info box says so).
     BuildGeometry(s, v, ins);
     geo.overlay_points = geometry_.points.size();
     geo.overlay_lines = geometry_.lines.size() / 2;
@@ -217,8 +219,14 @@ class VideoPanel : public Panel {
       inliers = 0;
       for (uint8_t in : ins->pair.inlier) inliers += in;
     }
-    // Whether the points drawn are VO's own (the feature log) or recomputed for the viewer.
-    const char* overlay = !ins ? "" : ins->from_log ? "\noverlay: as VO measured it" : "\noverlay: recomputed (no feature log)";
+    // Whether the points drawn are VO's own (the feature log) or recomputed for
+    // the viewer, and which frame pair they belong to when it is not this frame's.
+    char overlay[96] = "";
+    if (ins && ins->frame != app.view.frame)
+      std::snprintf(overlay, sizeof(overlay), "\noverlay: frame %lld vs keyframe %lld, as VO measured it",
+                    static_cast<long long>(ins->frame), static_cast<long long>(ins->keyframe));
+    else if (ins)
+      std::snprintf(overlay, sizeof(overlay), "\noverlay: %s", ins->from_log ? "as VO measured it" : "recomputed (no feature log)");
     std::snprintf(buf, sizeof(buf), "frame %lld   t %.2f s\n%s%s   keyframe %lld\nmatches %d   inliers %d (%.0f%%)\nparallax %.1f px%s",
                   static_cast<long long>(app.view.frame), s.frames[pos].t_s, vo::ToString(d.status),
                   d.measured ? "" : " (interpolated: frame stride)", static_cast<long long>(d.keyframe), d.matches,
