@@ -22,4 +22,4 @@ echo "== 4/4 compare the labels with the simulator's ground truth"
 cat "$out/report.txt"
 echo
 echo "demo outputs in $out/: walk/ (video + ground truth), session/ (session.json, diagnostics.csv,"
-echo "trajectory.tum), episodes/ (episode_0.hdf5, folder export, trajectory), report.txt"
+echo "trajectory.tum, session.vo_features.bin), episodes/ (episode_0.hdf5, folder export, trajectory), report.txt"
