@@ -67,9 +67,19 @@ void AddProcessCommand(CLI::App& app) {
     std::filesystem::path out(args->out_dir);
     if (pipeline::IsCompleteOutput(out) && !args->overwrite)
       throw Error("output", out.string(), "already holds a processed session (use --overwrite to replace it)");
-    EnsureWritableDirectory(out, "output");  // before minutes of VO, not after
+    // Made before minutes of VO (an unwritable folder fails now, and the
+    // feature log is written into it); removed again if the run fails.
+    const bool made_folder = !std::filesystem::exists(out);
+    EnsureWritableDirectory(out, "output");
     if (!args->no_feature_log) args->options.feature_log_path = pipeline::FeatureLogPathFor(out / pipeline::kSessionFileName);
-    dataset::Session session = pipeline::ProcessVideo(args->input, args->options, MakeProgress(args->output));
+    dataset::Session session;
+    try {
+      session = pipeline::ProcessVideo(args->input, args->options, MakeProgress(args->output));
+    } catch (...) {
+      std::error_code ec;
+      if (made_folder && std::filesystem::is_empty(out, ec)) std::filesystem::remove(out, ec);
+      throw;
+    }
     pipeline::WriteProcessOutputs(session, out, args->overwrite);
     nlohmann::json summary = pipeline::SessionSummary(session);
     summary["output"] = out.string();

@@ -37,6 +37,7 @@ TEST(Cli, BadInputsExitNonZeroWithOneLineNamingTheFile) {
   EXPECT_EQ(missing.status, 1);
   EXPECT_NE(missing.out.find("egonav: error: video: " + (dir / "nope.mp4").string()), std::string::npos)
       << missing.out;
+  EXPECT_FALSE(fs::exists(dir / "out")) << "a failed run leaves no empty output folder behind";
 
   WriteFileAtomic(dir / "s.json", "{\"schema_version\": 99}");
   CliRun newer = Egonav("export " + (dir / "s.json").string() + " -o " + (dir / "e").string());
