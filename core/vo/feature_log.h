@@ -13,6 +13,19 @@
 // The file is written to a temporary name and renamed by Commit(): a cancelled
 // or failed run leaves no log, never a truncated one.
 //
+// Byte layout (little-endian), for tools outside egonav:
+//   header   "EGONAVFL", u32 version (1), u32 0
+//   records  zlib streams, one per measured frame; inflated:
+//              i64 frame, i64 keyframe (-1 none), u32 n_keypoints, u32 n_matches,
+//              u8 flags (bit 0: inliers are the essential matrix's),
+//              n_keypoints x (u16 x, u16 y) in 1/8 px,
+//              n_matches x (u16 keyframe keypoint, u16 keypoint),
+//              ceil(n_matches / 8) bytes of inlier bits, match j in bit j % 8 of byte j / 8
+//   index    per record: i64 frame, u64 file offset, u32 stored bytes, u32 inflated bytes
+//   footer   JSON object (video, frame_count, camera_width/height, extractor,
+//            frame_stride, keypoints_total, matches_total, records)
+//   trailer  u64 index offset, u64 record count, u64 footer bytes, "EGONAVIX"
+//
 //   FeatureLogWriter log("out/session.vo_features.bin");
 //   odometry.SetMeasurementObserver([&](const MeasuredPair& m) { log.Append(m); });
 //   ... odometry.Finish();
