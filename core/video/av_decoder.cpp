@@ -170,6 +170,26 @@ void AvDecoder::ConvertToBgr(cv::Mat& out) {
   if (!direct) target(cv::Rect(0, 0, width, height)).copyTo(out);
 }
 
+int AvDecoder::FrameWidth() const { return frame_->width; }
+int AvDecoder::FrameHeight() const { return frame_->height; }
+
+void AvDecoder::ConvertScaledToBgr(cv::Mat& out, cv::Size size) {
+  scaled_sws_.reset(sws_getCachedContext(scaled_sws_.release(), frame_->width, frame_->height,
+                                         static_cast<AVPixelFormat>(frame_->format), size.width, size.height,
+                                         AV_PIX_FMT_BGR24, SWS_AREA, nullptr, nullptr, nullptr));
+  if (!scaled_sws_) throw Error("video", path_.string(), "has a pixel format libswscale cannot convert");
+  // libswscale's SIMD code writes whole 32-pixel blocks: convert into a padded
+  // buffer unless the width is a multiple of 32 (640 is).
+  const int padded_width = (size.width + 31) / 32 * 32;
+  const bool direct = padded_width == size.width;
+  cv::Mat& target = direct ? out : padded_;
+  target.create(size.height, padded_width, CV_8UC3);
+  uint8_t* planes[4] = {target.data, nullptr, nullptr, nullptr};
+  int strides[4] = {static_cast<int>(target.step[0]), 0, 0, 0};
+  sws_scale(scaled_sws_.get(), frame_->data, frame_->linesize, 0, frame_->height, planes, strides);
+  if (!direct) target(cv::Rect(0, 0, size.width, size.height)).copyTo(out);
+}
+
 bool AvDecoder::SeekBackward(double ms) {
   const int64_t ts = StreamTimestamp(*input_.stream, ms);
   if (av_seek_frame(input_.format.get(), input_.stream_index, ts, AVSEEK_FLAG_BACKWARD) < 0) return false;

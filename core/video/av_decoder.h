@@ -2,7 +2,8 @@
 // libavcodec (frame threads, one per core), and colour-converts only the
 // frames it is asked for with libswscale, the way OpenCV 4.6's FFmpeg backend
 // does (SWS_BICUBIC, BGR24), so that the pixels are the ones cv::VideoCapture
-// gave. Seeks land exactly on the keyframe asked for. Not part of the public API.
+// gave; previews (ConvertScaledToBgr) are scaled in the same pass instead.
+// Seeks land exactly on the keyframe asked for. Not part of the public API.
 //
 //   AvDecoder decoder("walk.mp4");                  // throws Error naming the file
 //   decoder.SeekBackward(keyframe_ms);              // next frame: that keyframe
@@ -52,6 +53,13 @@ class AvDecoder {
   // then grey (no clipping to RGB) and, in libswscale's generic path, be
   // slower at 1080p (3.6 ms against 2.2 + 0.8 ms).
   void ConvertToBgr(cv::Mat& out);
+  // The last decoded frame scaled to `size` (SWS_AREA) as BGR24, in one
+  // libswscale pass: for previews (scrub proxies, thumbnails), where a
+  // full-size conversion followed by a resize would cost most of the decode.
+  // Not the pixels ConvertToBgr + cv::resize give.
+  void ConvertScaledToBgr(cv::Mat& out, cv::Size size);
+  int FrameWidth() const;   // of the last decoded frame
+  int FrameHeight() const;
 
   // Seeks the demuxer to the last keyframe at or before `ms` (by the
   // demuxer's index) and flushes the decoder. False where the demuxer cannot
@@ -72,6 +80,7 @@ class AvDecoder {
   AvPtr<AVPacket> packet_;
   AvPtr<AVFrame> frame_;
   AvPtr<SwsContext> sws_;
+  AvPtr<SwsContext> scaled_sws_;  // ConvertScaledToBgr's converter
   cv::Mat padded_;  // conversion buffer for sizes that need padding
   bool draining_ = false;   // the end-of-stream flush has been sent
   int decode_errors_ = 0;

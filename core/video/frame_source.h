@@ -57,6 +57,11 @@ struct VideoInfo {
 struct VideoReadOptions {
   int resize_width_px = 0;  // 0 = native; otherwise height follows the aspect ratio
   bool grayscale = false;   // deliver 8-bit single-channel frames
+  // Video files, colour, shrinking: scale in the colour conversion itself
+  // (one libswscale pass, area filter) instead of converting at full size and
+  // resizing with OpenCV. Much cheaper for previews (scrub proxies,
+  // thumbnails); the pixels differ slightly, so VO keeps the default.
+  bool scale_while_converting = false;
 };
 
 class FrameSource {

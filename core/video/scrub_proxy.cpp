@@ -141,7 +141,8 @@ void TouchScrubProxy(const fs::path& proxy) {
 int64_t BuildScrubProxy(const fs::path& video, const fs::path& proxy, const ScrubProxyOptions& options,
                         const Progress& progress) {
   options.Check();
-  std::unique_ptr<FrameSource> source = OpenFrameSource(video, {.resize_width_px = options.width_px});
+  std::unique_ptr<FrameSource> source =
+      OpenFrameSource(video, {.resize_width_px = options.width_px, .scale_while_converting = true});
   const VideoInfo& info = source->Info();
   const double fps = info.nominal_fps > 0 ? info.nominal_fps : 30.0;
   const int width = info.width + (info.width & 1), height = info.height + (info.height & 1);

@@ -173,6 +173,17 @@ class VideoFileSource : public FrameSource {
 
   // The decoder's current frame, colour-converted, resized and rotated.
   cv::Mat DeliveredImage() {
+    if (options_.scale_while_converting && !options_.grayscale && options_.resize_width_px > 0) {
+      const cv::Size delivered =
+          DeliveredSize(decoder_->FrameWidth(), decoder_->FrameHeight(), rotation_deg_, options_.resize_width_px);
+      const bool swap = rotation_deg_ == 90 || rotation_deg_ == 270;
+      const cv::Size before_rotation = swap ? cv::Size(delivered.height, delivered.width) : delivered;
+      if (before_rotation.width < decoder_->FrameWidth()) {
+        cv::Mat scaled;
+        decoder_->ConvertScaledToBgr(scaled, before_rotation);
+        return rotation_deg_ == 0 ? scaled : ConvertFrame(scaled, rotation_deg_, delivered, options_);
+      }
+    }
     decoder_->ConvertToBgr(raw_);
     if (raw_.size() != raw_size_) {
       raw_size_ = raw_.size();

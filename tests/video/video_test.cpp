@@ -94,6 +94,33 @@ TEST(VideoFile, ResizesAndConvertsToGrey) {
   EXPECT_EQ(DecodeIndex(frames[3].image), 3);
 }
 
+// A preview scaled in the colour conversion (one libswscale pass) is the same
+// frame as one converted at full size and resized, to within the filters'
+// difference, also for a rotated video.
+TEST(VideoFile, ScalingWhileConvertingGivesTheResizedFrame) {
+  TempDir tmp;
+  MakeVideo(tmp / "v.mp4", 5, 10);
+  ASSERT_EQ(RunShell("ffmpeg -y -i '" + (tmp / "v.mp4").string() + "' -c copy -metadata:s:v:0 rotate=270 '" +
+                     (tmp / "rotated.mp4").string() + "'"), 0);
+  for (const char* name : {"v.mp4", "rotated.mp4"}) {
+    SCOPED_TRACE(name);
+    auto resized = OpenFrameSource(tmp / name, {.resize_width_px = 64});
+    auto scaled = OpenFrameSource(tmp / name, {.resize_width_px = 64, .scale_while_converting = true});
+    auto a = ReadAll(*resized), b = ReadAll(*scaled);
+    ASSERT_EQ(a.size(), 5u);
+    ASSERT_EQ(b.size(), a.size());
+    for (size_t k = 0; k < a.size(); ++k) {
+      ASSERT_EQ(b[k].image.size(), a[k].image.size());
+      EXPECT_EQ(b[k].image.size(), cv::Size(scaled->Info().width, scaled->Info().height));
+      EXPECT_EQ(b[k].t_s, a[k].t_s);
+      EXPECT_LT(cv::norm(a[k].image, b[k].image, cv::NORM_L1) / a[k].image.total() / 3, 4.0) << "frame " << k;
+      const cv::Point2d pa = MarkerCentre(a[k].image), pb = MarkerCentre(b[k].image);
+      EXPECT_NEAR(pa.x, pb.x, 1.0);
+      EXPECT_NEAR(pa.y, pb.y, 1.0);
+    }
+  }
+}
+
 TEST(VideoFile, SeeksForwardAndBackward) {
   TempDir tmp;
   MakeVideo(tmp / "v.mp4", 30, 10);

@@ -11,6 +11,7 @@ namespace egonav::ui {
 FrameCache::FrameCache(const std::filesystem::path& video, const FrameCacheOptions& options) : options_(options) {
   video::VideoReadOptions read;
   read.resize_width_px = options.display_width_px;
+  read.scale_while_converting = true;  // a frame for the screen: one libswscale pass
   source_ = video::OpenFrameSource(video, read);
   info_ = source_->Info();
   if (info_.width > 0 && info_.width <= options.display_width_px) {

@@ -94,6 +94,7 @@ void ThumbnailCache::Run() {
       if (!source) {
         video::VideoReadOptions read;
         read.resize_width_px = options_.width_px;
+        read.scale_while_converting = true;
         source = video::OpenFrameSource(video_, read);
       }
       if (want != next_index && !source->Seek(want)) ended = true;
