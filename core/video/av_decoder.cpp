@@ -159,15 +159,21 @@ void AvDecoder::ConvertToBgr(cv::Mat& out) {
   sws_.reset(sws_getCachedContext(sws_.release(), width, even_height, static_cast<AVPixelFormat>(frame_->format),
                                   width, even_height, AV_PIX_FMT_BGR24, SWS_BICUBIC, nullptr, nullptr, nullptr));
   if (!sws_) throw Error("video", path_.string(), "has a pixel format libswscale cannot convert");
-  const int padded_width = (width + 31) / 32 * 32;
-  // Common sizes (1920x1080, 1280x720, 640x360) convert straight into `out`.
-  const bool direct = padded_width == width && even_height == height;
+  RunConverter(sws_.get(), out, cv::Size(width, height), even_height);
+}
+
+// Whole 32-pixel blocks per row (libswscale's SIMD code writes them) and
+// `converted_rows` rows; common sizes (1920x1080, 1280x720, 640x360) convert
+// straight into `out`, others into padded_ and are cut to `visible`.
+void AvDecoder::RunConverter(SwsContext* sws, cv::Mat& out, cv::Size visible, int converted_rows) {
+  const int padded_width = (visible.width + 31) / 32 * 32;
+  const bool direct = padded_width == visible.width && converted_rows == visible.height;
   cv::Mat& target = direct ? out : padded_;
-  target.create(even_height, padded_width, CV_8UC3);
+  target.create(converted_rows, padded_width, CV_8UC3);
   uint8_t* planes[4] = {target.data, nullptr, nullptr, nullptr};
   int strides[4] = {static_cast<int>(target.step[0]), 0, 0, 0};
-  sws_scale(sws_.get(), frame_->data, frame_->linesize, 0, height, planes, strides);
-  if (!direct) target(cv::Rect(0, 0, width, height)).copyTo(out);
+  sws_scale(sws, frame_->data, frame_->linesize, 0, frame_->height, planes, strides);
+  if (!direct) target(cv::Rect(0, 0, visible.width, visible.height)).copyTo(out);
 }
 
 int AvDecoder::FrameWidth() const { return frame_->width; }
@@ -178,16 +184,7 @@ void AvDecoder::ConvertScaledToBgr(cv::Mat& out, cv::Size size) {
                                          static_cast<AVPixelFormat>(frame_->format), size.width, size.height,
                                          AV_PIX_FMT_BGR24, SWS_AREA, nullptr, nullptr, nullptr));
   if (!scaled_sws_) throw Error("video", path_.string(), "has a pixel format libswscale cannot convert");
-  // libswscale's SIMD code writes whole 32-pixel blocks: convert into a padded
-  // buffer unless the width is a multiple of 32 (640 is).
-  const int padded_width = (size.width + 31) / 32 * 32;
-  const bool direct = padded_width == size.width;
-  cv::Mat& target = direct ? out : padded_;
-  target.create(size.height, padded_width, CV_8UC3);
-  uint8_t* planes[4] = {target.data, nullptr, nullptr, nullptr};
-  int strides[4] = {static_cast<int>(target.step[0]), 0, 0, 0};
-  sws_scale(scaled_sws_.get(), frame_->data, frame_->linesize, 0, frame_->height, planes, strides);
-  if (!direct) target(cv::Rect(0, 0, size.width, size.height)).copyTo(out);
+  RunConverter(scaled_sws_.get(), out, size, size.height);
 }
 
 bool AvDecoder::SeekBackward(double ms) {

@@ -73,6 +73,7 @@ class AvDecoder {
 
  private:
   bool SendNextPacket();
+  void RunConverter(SwsContext* sws, cv::Mat& out, cv::Size visible, int converted_rows);
 
   std::filesystem::path path_;
   AvInput input_;

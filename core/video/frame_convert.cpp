@@ -14,6 +14,11 @@ cv::Size DeliveredSize(int width, int height, int rotation_deg, int resize_width
   return {resize_width_px, new_h};
 }
 
+cv::Size SizeBeforeRotation(cv::Size delivered, int rotation_deg) {
+  const bool swap = rotation_deg == 90 || rotation_deg == 270;
+  return swap ? cv::Size(delivered.height, delivered.width) : delivered;
+}
+
 cv::Mat ConvertFrame(const cv::Mat& decoded, int rotation_deg, cv::Size delivered,
                      const VideoReadOptions& options) {
   cv::Mat image = decoded;
@@ -30,8 +35,7 @@ cv::Mat ConvertFrame(const cv::Mat& decoded, int rotation_deg, cv::Size delivere
     cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR);
     image = bgr;
   }
-  bool swap = rotation_deg == 90 || rotation_deg == 270;
-  cv::Size before_rotation = swap ? cv::Size(delivered.height, delivered.width) : delivered;
+  const cv::Size before_rotation = SizeBeforeRotation(delivered, rotation_deg);
   if (image.size() != before_rotation) {
     cv::Mat resized;
     bool shrink = before_rotation.width < image.cols;

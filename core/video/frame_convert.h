@@ -11,6 +11,9 @@ namespace egonav::video::detail {
 // Size of delivered frames for a source of `width` x `height` pixels after a
 // clockwise rotation of `rotation_deg`, resized to `resize_width_px` (0 = native).
 cv::Size DeliveredSize(int width, int height, int rotation_deg, int resize_width_px);
+// The size a frame is scaled to before a clockwise rotation of `rotation_deg`
+// makes it `delivered`.
+cv::Size SizeBeforeRotation(cv::Size delivered, int rotation_deg);
 
 // decoded (BGR, as stored in the file) -> grey if requested, resized, rotated
 // clockwise by `rotation_deg`. Grey conversion and resizing run before the

@@ -176,8 +176,7 @@ class VideoFileSource : public FrameSource {
     if (options_.scale_while_converting && !options_.grayscale && options_.resize_width_px > 0) {
       const cv::Size delivered =
           DeliveredSize(decoder_->FrameWidth(), decoder_->FrameHeight(), rotation_deg_, options_.resize_width_px);
-      const bool swap = rotation_deg_ == 90 || rotation_deg_ == 270;
-      const cv::Size before_rotation = swap ? cv::Size(delivered.height, delivered.width) : delivered;
+      const cv::Size before_rotation = SizeBeforeRotation(delivered, rotation_deg_);
       if (before_rotation.width < decoder_->FrameWidth()) {
         cv::Mat scaled;
         decoder_->ConvertScaledToBgr(scaled, before_rotation);

@@ -200,7 +200,7 @@ Layout ReadLayout(std::ifstream& in, const fs::path& path, uint64_t size) {
 
 FeatureLogReader::FeatureLogReader(const fs::path& path) : path_(path) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) FailLog(path, fs::exists(path, ec) ? "is not a file" : "does not exist");
+  if (!fs::is_regular_file(path, ec)) FailLog(path, fs::exists(path, ec) ? "is not a file" : "is missing");
   in_.open(path, std::ios::binary);
   if (!in_) FailLog(path, "cannot be opened");
   in_.seekg(0, std::ios::end);
@@ -249,13 +249,13 @@ std::optional<MeasuredPair> FeatureLogReader::Read(int64_t frame) const {
     in_.clear();
     in_.seekg(static_cast<std::streamoff>(offsets_[i]));
     in_.read(reinterpret_cast<char*>(packed.data()), static_cast<std::streamsize>(packed.size()));
-    if (!in_) throw Error("feature log", path_.string(), "could not read the record of frame " + std::to_string(frame));
+    if (!in_) FailLog(path_, "could not read the record of frame " + std::to_string(frame));
   }
   uLongf raw_size = static_cast<uLongf>(raw.size());
   MeasuredPair m;
   if (uncompress(raw.data(), &raw_size, packed.data(), static_cast<uLong>(packed.size())) != Z_OK ||
       raw_size != raw.size() || !DecodeRecord(raw, m) || m.frame != frame)
-    throw Error("feature log", path_.string(), "the record of frame " + std::to_string(frame) + " is damaged");
+    FailLog(path_, "the record of frame " + std::to_string(frame) + " is damaged");
   return m;
 }
 

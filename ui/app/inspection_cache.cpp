@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 
 #include <opencv2/imgproc.hpp>
 
@@ -35,7 +34,6 @@ void InspectionCache::OpenFeatureLog(const dataset::Session& session) {
   if (session.vo_feature_log.empty()) return;
   const std::string& path = session.vo_feature_log;
   try {
-    if (!std::filesystem::exists(path)) throw Error("feature log", path, "is missing");
     auto reader = std::make_unique<vo::FeatureLogReader>(path);
     const nlohmann::json& f = reader->Footer();
     // A log of another run (the video re-processed with other settings) would draw the wrong points.
