@@ -195,6 +195,11 @@ bool AvDecoder::SeekBackward(double ms) {
   return true;
 }
 
+void AvDecoder::SkipDeblocking(bool skip) {
+  // Read per packet, by the frame threads too (as skip_frame).
+  codec_->skip_loop_filter = skip ? AVDISCARD_ALL : AVDISCARD_DEFAULT;
+}
+
 void AvDecoder::SkipNonReferenceBefore(double ms) {
   skip_before_pts_ = std::isfinite(ms) ? StreamTimestamp(*input_.stream, ms) : std::numeric_limits<int64_t>::min();
 }

@@ -40,6 +40,10 @@ class AvDecoder {
   // Counter-clockwise angle of the stream's display matrix (0 without one).
   double DisplayRotationDeg() const;
 
+  // Skips the in-loop deblocking filter of the frames decoded from now on
+  // (VideoReadOptions::skip_deblocking): faster, not exact.
+  void SkipDeblocking(bool skip);
+
   // Decodes the next frame in presentation order (no colour conversion).
   // False at the end of the stream: after the end of file and the frames the
   // decoder still held, or at the first damage (a read error, a packet cut

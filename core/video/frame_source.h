@@ -62,6 +62,13 @@ struct VideoReadOptions {
   // resizing with OpenCV. Much cheaper for previews (scrub proxies,
   // thumbnails); the pixels differ slightly, so VO keeps the default.
   bool scale_while_converting = false;
+  // Video files: skip the codec's in-loop deblocking filter (FFmpeg's
+  // skip_loop_filter): about 30 % less decoding work for H.264. The frames
+  // drift from the exact ones within each keyframe interval, since the later
+  // frames predict from unfiltered ones (measured on a 1080p60 walk, shrunk
+  // to 640 px: 41 dB PSNR at worst, 47.5 dB median, against the exact
+  // frames), so only for previews; VO and the studio's exact frames keep it.
+  bool skip_deblocking = false;
 };
 
 class FrameSource {

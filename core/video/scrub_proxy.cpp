@@ -92,7 +92,7 @@ fs::path ScrubProxyPath(const fs::path& video, const fs::path& folder, const Scr
   if (ec) throw Error("video", video.string(), "cannot read its modification time: " + ec.message());
   std::ostringstream key;
   key << kProxyFormat << '|' << absolute.string() << '|' << size << '|' << modified.time_since_epoch().count() << '|'
-      << options.width_px << '|' << options.keyframe_interval_frames << '|' << options.crf;
+      << options.width_px << '|' << options.keyframe_interval_frames << '|' << options.crf << '|' << options.skip_deblocking;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(Fnv1a(key.str())));
   return folder / (absolute.stem().string() + "-" + hex + ".proxy.mp4");
@@ -142,7 +142,9 @@ int64_t BuildScrubProxy(const fs::path& video, const fs::path& proxy, const Scru
                         const Progress& progress) {
   options.Check();
   std::unique_ptr<FrameSource> source =
-      OpenFrameSource(video, {.resize_width_px = options.width_px, .scale_while_converting = true});
+      OpenFrameSource(video, {.resize_width_px = options.width_px,
+                              .scale_while_converting = true,
+                              .skip_deblocking = options.skip_deblocking});
   const VideoInfo& info = source->Info();
   const double fps = info.nominal_fps > 0 ? info.nominal_fps : 30.0;
   const int width = info.width + (info.width & 1), height = info.height + (info.height & 1);

@@ -33,6 +33,11 @@ struct ScrubProxyOptions {
   int width_px = 640;               // proxy frame width; height keeps the aspect ratio (rounded to even)
   int keyframe_interval_frames = 8;  // longest run of frames a proxy seek decodes
   int crf = 20;                      // x264 constant rate factor of the proxy
+  // Decode the source without its deblocking filter (VideoReadOptions::
+  // skip_deblocking): about 10 % less CPU for the whole build, for a loss the
+  // proxy's own encoding dwarfs (20 s 1080p60 walk: the proxy is 36.2 dB
+  // from the exact 640 px frames, against 36.3 dB decoded exactly).
+  bool skip_deblocking = true;
   void Check() const;               // throws Error naming the field
 };
 

@@ -142,6 +142,7 @@ class VideoFileSource : public FrameSource {
   // Opens (or reopens) the decoder at frame 0.
   void Open() {
     decoder_ = std::make_unique<AvDecoder>(path_);
+    decoder_->SkipDeblocking(options_.skip_deblocking);
     raw_size_ = {decoder_->Width(), decoder_->Height()};
     next_index_ = 0;
     held_ = false;

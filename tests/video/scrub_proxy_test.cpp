@@ -101,6 +101,9 @@ TEST(ScrubProxy, NameFollowsTheFileAndTheOptions) {
   ScrubProxyOptions wider = options;
   wider.width_px = 960;
   EXPECT_NE(ScrubProxyPath(video, tmp / "p", wider), first);
+  ScrubProxyOptions exact = options;
+  exact.skip_deblocking = false;
+  EXPECT_NE(ScrubProxyPath(video, tmp / "p", exact), first) << "a proxy decoded another way is another proxy";
   // A replaced video (another size and time) gets another proxy.
   fs::last_write_time(video, fs::last_write_time(video) + std::chrono::seconds(5));
   EXPECT_NE(ScrubProxyPath(video, tmp / "p", options), first);

@@ -121,6 +121,31 @@ TEST(VideoFile, ScalingWhileConvertingGivesTheResizedFrame) {
   }
 }
 
+// A preview read may drop the deblocking filter: every frame and timestamp
+// is still there and close to the exact picture, but the filter really is off
+// (a coarsely coded moving pattern, which the filter smooths, comes out
+// different), and the default read is untouched by the option existing.
+TEST(VideoFile, SkippingDeblockingGivesCloseButNotExactFrames) {
+  TempDir tmp;
+  MakeTestsrcVideo(tmp / "coarse.mp4", 40, 30, 320, 240, "-crf 38 -g 40");
+  auto exact_source = OpenFrameSource(tmp / "coarse.mp4");
+  auto fast_source = OpenFrameSource(tmp / "coarse.mp4", {.skip_deblocking = true});
+  auto exact = ReadAll(*exact_source), fast = ReadAll(*fast_source);
+  ASSERT_EQ(exact.size(), 40u);
+  ASSERT_EQ(fast.size(), exact.size());
+  int differing = 0;
+  for (size_t k = 0; k < exact.size(); ++k) {
+    EXPECT_EQ(fast[k].t_s, exact[k].t_s);
+    const double psnr = cv::PSNR(fast[k].image, exact[k].image);
+    EXPECT_GT(psnr, 25.0) << "frame " << k;
+    differing += psnr < 100;
+  }
+  EXPECT_GT(differing, 30) << "the deblocking filter was not skipped";
+  auto again = ReadAll(*OpenFrameSource(tmp / "coarse.mp4"));
+  for (size_t k = 0; k < exact.size(); ++k)
+    EXPECT_EQ(cv::norm(again[k].image, exact[k].image, cv::NORM_INF), 0) << "frame " << k;
+}
+
 TEST(VideoFile, SeeksForwardAndBackward) {
   TempDir tmp;
   MakeVideo(tmp / "v.mp4", 30, 10);
