@@ -11,10 +11,12 @@
 //   seek      time from asking for a random frame to having it shown (scrub proxy or exact) and to
 //             having it decoded exactly (< 150 ms); the proxy is made first, into $TMPDIR/egonav-bench-proxy
 //   strip     parameter change -> derived labels rebuilt -> strip drawn, 36000-frame session (< 100 ms)
+//   first     --first-open: seeks on a video's first opening, before its proxy exists (keyframe previews)
 //   memory    VmRSS / VmHWM with the long video open, after playing and seeking (< 1.5 GB)
 // Sessions are built in memory: frames of --session (or a synthetic walk)
 // replicated to the video's length.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -34,11 +36,13 @@
 #include "core/geometry/camera.h"
 #include "core/util/error.h"
 #include "core/video/frame_source.h"
+#include "core/video/keyframe_previews.h"
 #include "core/video/scrub_proxy.h"
 #include "ui/app/app_state.h"
 #include "ui/app/inspection_cache.h"
 #include "ui/app/offscreen_app.h"
 #include "ui/app/studio_app.h"
+#include "ui/app/workers.h"
 #include "ui/gfx/imgui_host.h"
 #include "ui/gfx/incremental_renderer.h"
 #include "ui/gfx/window_presenter.h"
@@ -420,6 +424,65 @@ void BenchSeek(const std::string& video, int seeks, const char* label, bool with
               s.mean, s.p95, s.max, forward.size(), fw.mean, fw.p95, backward.size(), b.mean, b.p95);
 }
 
+// The first opening of a video, before its scrub proxy exists: as the
+// studio's proxy job, a low-priority thread decodes the keyframe previews and
+// then starts on the proxy (into a folder removed afterwards); seeks made
+// once the previews are there are "shown" when the exact frame or the preview
+// of the keyframe at or before the target is, "exact" when the decoded frame is.
+void BenchFirstOpenSeek(const std::string& video, int seeks, const char* label) {
+  double fps = 60;
+  const int64_t n = CountFrames(video, fps);
+  const video::ScrubProxyOptions proxy_options;
+  auto previews = std::make_shared<video::KeyframePreviews>();
+  std::atomic<bool> stop{false}, previews_done{false};
+  std::atomic<double> previews_s{-1};
+  const std::filesystem::path folder = BenchProxyFolder() / "first-open";
+  std::thread job([&] {
+    ui::LowerThisThreadPriority(10);
+    const auto t0 = Clock::now();
+    try {
+      video::DecodeKeyframePreviews(video, proxy_options.width_px, *previews, {{}, &stop});
+      previews_s = Ms(t0, Clock::now()) / 1000;
+      previews_done = true;
+      video::BuildScrubProxy(video, folder / "proxy.mp4", proxy_options, {{}, &stop});
+    } catch (const std::exception& e) {
+      if (!stop) std::printf("        first opening: %s\n", e.what());
+    }
+    previews_done = true;
+  });
+  ui::FrameCache cache(video, {});
+  cache.Wait(0, 30);
+  while (!previews_done) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int64_t> pick(0, n - 1);
+  std::vector<double> shown, exact, behind;
+  for (int i = 0; i < seeks; ++i) {
+    const int64_t f = pick(rng);
+    const auto t0 = Clock::now();
+    std::optional<video::KeyframePreview> key;
+    while (!cache.Get(f) && !(key = previews->AtOrBefore(f)) && Ms(t0, Clock::now()) < 60e3)
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    shown.push_back(Ms(t0, Clock::now()));
+    if (key) behind.push_back(static_cast<double>(f - key->frame_index));
+    cache.Wait(f, 60);
+    exact.push_back(Ms(t0, Clock::now()));
+  }
+  stop = true;
+  job.join();
+  std::error_code ec;
+  std::filesystem::remove_all(folder, ec);
+  const Summary sh = Summarise(shown), ex = Summarise(exact), bh = Summarise(behind);
+  std::printf("first   %s: %s, first opening (no scrub proxy yet; it is being made beside at nice +10)\n", label,
+              video.c_str());
+  std::printf("        keyframe previews: %zu in %.1f s, %.1f MB\n", previews->DecodedCount(), previews_s.load(),
+              previews->Bytes() / 1e6);
+  std::printf("        %d random seeks: shown (keyframe preview or exact) mean %.1f ms  p95 %.1f  max %.1f\n", seeks,
+              sh.mean, sh.p95, sh.max);
+  std::printf("        the preview's keyframe is mean %.1f, p95 %.0f, max %.0f frames before the target\n", bh.mean,
+              bh.p95, bh.max);
+  std::printf("        exact: mean %.0f ms  p95 %.0f  max %.0f (target < 150 ms)\n", ex.mean, ex.p95, ex.max);
+}
+
 void BenchStrip(const std::string& base, int width, int height) {
   const int64_t n = 36000;
   ui::AppState state;
@@ -492,7 +555,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"egonav studio benchmark (headless EGL)"};
   std::string video, long_video, base;
   int width = 1600, height = 1000, frames = 600, seeks = 30;
-  bool skip_play = false, play_only = false, scrub_proxy = true;
+  bool skip_play = false, play_only = false, scrub_proxy = true, first_open = false;
   cli.add_option("--video", video, "1080p60 video to play and seek in (egonav sim walk --size 1920x1080 --fps 60)")->required();
   cli.add_option("--long-video", long_video, "10-minute 1080p video for the seek and memory figures");
   cli.add_option("--session", base, "processed session whose frames are replicated (default: a synthetic walk)");
@@ -503,6 +566,8 @@ int main(int argc, char** argv) {
   cli.add_flag("--skip-play", skip_play, "skip the playback figure");
   cli.add_flag("--play-only", play_only, "only the playback figure (for profiling)");
   cli.add_flag("!--no-scrub-proxy", scrub_proxy, "seek without scrub proxies (exact frames only)");
+  cli.add_flag("--first-open", first_open,
+               "also seek as on a video's first opening: keyframe previews, the scrub proxy being made");
   PlayOptions play;
   cli.add_flag("--proxy-building", play.proxy_building, "play while the video's scrub proxy is being made");
   cli.add_option("--speed", play.speed, "playback speed (above 1.5 the studio plays the scrub proxy)");
@@ -519,6 +584,10 @@ int main(int argc, char** argv) {
     if (play_only) return 0;
     BenchSeek(video, seeks, "20 s", scrub_proxy);
     if (!long_video.empty()) BenchSeek(long_video, seeks, "10 min", scrub_proxy);
+    if (first_open) {
+      BenchFirstOpenSeek(video, seeks, "20 s");
+      if (!long_video.empty()) BenchFirstOpenSeek(long_video, seeks, "10 min");
+    }
     BenchStrip(base, width, height);
     if (!long_video.empty()) BenchMemory(long_video, base, width, height, scrub_proxy);
   } catch (const std::exception& e) {

@@ -132,7 +132,7 @@ bool AvDecoder::SendNextPacket() {
     if (packet_->flags & AV_PKT_FLAG_CORRUPT) return false;
     const bool skippable = packet_->pts != AV_NOPTS_VALUE && packet_->pts < skip_before_pts_;
     // Read per packet, also by the frame threads (FFmpeg copies it when it submits the packet).
-    codec_->skip_frame = skippable ? AVDISCARD_NONREF : AVDISCARD_DEFAULT;
+    codec_->skip_frame = keyframes_only_ ? AVDISCARD_NONKEY : skippable ? AVDISCARD_NONREF : AVDISCARD_DEFAULT;
     return avcodec_send_packet(codec_.get(), packet_.get()) >= 0;
   }
   draining_ = true;

@@ -40,6 +40,9 @@ class AvDecoder {
   // Counter-clockwise angle of the stream's display matrix (0 without one).
   double DisplayRotationDeg() const;
 
+  // Decodes only keyframes from now on (skip_frame = AVDISCARD_NONKEY), for
+  // keyframe previews: Decode() then returns the next keyframe.
+  void DecodeKeyframesOnly(bool only) { keyframes_only_ = only; }
   // Skips the in-loop deblocking filter of the frames decoded from now on
   // (VideoReadOptions::skip_deblocking): faster, not exact.
   void SkipDeblocking(bool skip);
@@ -90,6 +93,7 @@ class AvDecoder {
   bool draining_ = false;   // the end-of-stream flush has been sent
   int decode_errors_ = 0;
   int64_t skip_before_pts_;  // stream timestamp; INT64_MIN: skip nothing
+  bool keyframes_only_ = false;  // DecodeKeyframesOnly
 };
 
 }  // namespace egonav::video::detail

@@ -350,6 +350,16 @@ std::filesystem::path OpenIndexedVideoWithProxies(AppState& state, const std::fi
   return video;
 }
 
+// The exact frames of frame 10 on never come (a cache over a 10-frame video in
+// `dir`), and only the picture is drawn (no VO layers).
+void WithExactFramesThatNeverCome(AppState& state, const std::filesystem::path& dir) {
+  const std::filesystem::path short_video = dir / "short.mp4";
+  video::testing::MakeVideo(short_video, 10, 60.0);
+  state.frames = std::make_unique<FrameCache>(short_video);
+  auto& v = state.view;
+  v.show_keypoints = v.show_matches = v.show_horizon = v.show_vo_status = false;
+}
+
 // A seek the exact cache has not decoded yet shows the scrub proxy's frame;
 // the proxy is made once per video and found in its folder afterwards.
 // Frames carry their index as a bar code (tests/video/video_fixtures.h).
@@ -367,12 +377,8 @@ TEST(VideoPanel, ShowsTheScrubProxyFrameUntilTheExactFrameIsDecoded) {
     EXPECT_EQ(frame->cols, vt::kWidth);
     EXPECT_EQ(vt::DecodeIndex(*frame), k) << "proxy frame " << k;
   }
-  // Exact frames that never come: a cache over a 10-frame video.
-  const std::filesystem::path short_video = dir / "short.mp4";
-  vt::MakeVideo(short_video, 10, 60.0);
-  state.frames = std::make_unique<FrameCache>(short_video);
+  WithExactFramesThatNeverCome(state, dir.path());
   auto& v = state.view;
-  v.show_keypoints = v.show_matches = v.show_horizon = v.show_vo_status = false;
   OffscreenStudio studio(state, 1000, 700);
   state.SetFrame(47);
   ASSERT_TRUE(state.proxy_frames->Wait(47, 10.0));
@@ -451,6 +457,60 @@ TEST(VideoPanel, ShowsTheScrubProxyFrameUntilTheExactFrameIsDecoded) {
   state.proxy_job.Join();
   state.PollJobs();
   EXPECT_TRUE(state.proxy_frames);
+}
+
+// While the proxy is being made, a paused seek the exact cache has not
+// decoded shows the keyframe at or before it (the info says which), and the
+// proxy's frame replaces it once there is one; the studio's proxy job makes
+// the previews first and drops them when the proxy opens.
+TEST(VideoPanel, ShowsTheKeyframeBeforeASeekUntilTheProxyOrTheFrameIsThere) {
+  namespace vt = video::testing;
+  egonav::testing::TempDir dir;
+  AppState state;
+  const std::filesystem::path video = OpenIndexedVideoWithProxies(state, dir.path(), 90);
+  ASSERT_TRUE(state.keyframe_previews) << "the proxy job fills previews first";
+  const std::shared_ptr<video::KeyframePreviews> made = state.keyframe_previews;
+  state.proxy_job.Join();
+  EXPECT_EQ(made->DecodedCount(), made->KeyframeCount());
+  EXPECT_GE(made->KeyframeCount(), 9u) << "a keyframe every 10 frames or sooner";
+  state.PollJobs();
+  ASSERT_TRUE(state.proxy_frames);
+  EXPECT_FALSE(state.keyframe_previews) << "dropped once the proxy is open";
+
+  // The moment before the proxy existed: previews only, exact frames that never come.
+  std::unique_ptr<FrameCache> proxy = std::move(state.proxy_frames);
+  state.keyframe_previews = made;
+  WithExactFramesThatNeverCome(state, dir.path());
+  auto& v = state.view;
+  OffscreenStudio studio(state, 1000, 700);
+  state.SetFrame(47);
+  const int64_t key = made->AtOrBefore(47)->frame_index;
+  ASSERT_LE(key, 47);
+  ASSERT_GT(key, 47 - 10);
+  cv::Mat img = studio.Render(3, {}, "Video");
+  const UiGeometry& g = state.geometry;
+  const cv::Rect picture(cv::Point(static_cast<int>(g.video_x0), static_cast<int>(g.video_y0)),
+                         cv::Point(static_cast<int>(g.video_x1), static_cast<int>(g.video_y1)));
+  EXPECT_EQ(vt::DecodeIndex(img(picture)), key) << "the keyframe's picture";
+  EXPECT_EQ(g.video_keyframe_preview, key);
+  EXPECT_TRUE(g.video_from_proxy);
+  EXPECT_TRUE(state.awaiting_background);
+
+  // Playing never steps back to a keyframe: the picture holds until a frame comes.
+  state.SetFrame(63);
+  v.playing = true;
+  studio.Step(1.0 / 60);
+  v.playing = false;
+  EXPECT_EQ(g.video_keyframe_preview, key) << "still the picture shown before playing";
+
+  // The proxy's frame, once there is one, is better than the keyframe's.
+  state.proxy_frames = std::move(proxy);
+  state.SetFrame(47);
+  ASSERT_TRUE(state.proxy_frames->Wait(47, 10.0));
+  img = studio.Render(3, {}, "Video");
+  EXPECT_EQ(vt::DecodeIndex(img(picture)), 47);
+  EXPECT_EQ(g.video_keyframe_preview, -1);
+  EXPECT_TRUE(g.video_from_proxy);
 }
 
 // Closing while a proxy is being made cancels it and leaves no partial file.

@@ -160,8 +160,15 @@ void AppState::StartScrubProxy(const fs::path& video) {
       return;
     }
     video::PruneScrubProxyFolder(scrub_proxy_folder, scrub_proxy_cache_limit_bytes, proxy_path_);
-    proxy_job.Start("scrub proxy", [video, proxy = proxy_path_, options = scrub_proxy_options](const Progress& p) {
+    keyframe_previews = std::make_shared<video::KeyframePreviews>();
+    proxy_job.Start("scrub proxy", [video, proxy = proxy_path_, options = scrub_proxy_options,
+                                    previews = keyframe_previews](const Progress& p) {
       LowerThisThreadPriority(10);  // ffmpeg, started from this thread, inherits it
+      try {
+        video::DecodeKeyframePreviews(video, options.width_px, *previews, p);
+      } catch (const Error&) {
+        // Previews are a stopgap: without them seeks wait for exact frames until the proxy is made.
+      }
       video::BuildScrubProxy(video, proxy, options, p);
     });
   } catch (const std::exception& e) {
@@ -174,6 +181,7 @@ void AppState::StopScrubProxy() {
   proxy_job.Join();
   proxy_job.TakeOutcome();
   proxy_frames.reset();
+  keyframe_previews.reset();
   proxy_path_.clear();
 }
 
@@ -182,6 +190,7 @@ void AppState::OpenScrubProxy() {
     FrameCacheOptions o = ScrubProxyFrameOptions();
     o.on_ready = WakeUiCallback();
     proxy_frames = std::make_unique<FrameCache>(proxy_path_, o);
+    keyframe_previews.reset();  // the proxy has every frame; the job that filled them is done
     // Thumbnails from the proxy: the same frames, decoded at a fifth of the cost.
     ThumbnailOptions thumb_options = thumbnail_options;
     thumb_options.on_ready = WakeUiCallback();

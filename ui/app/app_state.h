@@ -18,6 +18,7 @@
 #include "core/dataset/session.h"
 #include "core/pipeline/export.h"
 #include "core/pipeline/process.h"
+#include "core/video/keyframe_previews.h"
 #include "core/video/scrub_proxy.h"
 #include "ui/app/frame_cache.h"
 #include "ui/app/inspection_cache.h"
@@ -72,7 +73,8 @@ struct PlanMap {
 struct UiGeometry {
   float video_x0 = 0, video_y0 = 0, video_x1 = 0, video_y1 = 0;  // the picture
   bool video_on_gpu = false;               // drawn by VideoCanvas (shaders/); else ImDrawList
-  bool video_from_proxy = false;           // the picture is the scrub proxy's frame, not the exact one
+  bool video_from_proxy = false;           // the picture is not the exact frame: the scrub proxy's or a keyframe preview
+  int64_t video_keyframe_preview = -1;     // the picture is this keyframe's preview (the frame is being decoded); -1 not
   size_t overlay_points = 0, overlay_lines = 0;
   PlanMap trajectory_vo, trajectory_unicycle;
   std::vector<float> history_rows;         // "(opened)" first, then each entry
@@ -141,6 +143,12 @@ class AppState {
   uintmax_t scrub_proxy_cache_limit_bytes = uintmax_t{20} << 30;
   Job proxy_job;
   std::unique_ptr<FrameCache> proxy_frames;
+  // While a proxy is being made (minutes for a long video), `proxy_job` first
+  // decodes the video's keyframes alone into these (core/video/
+  // keyframe_previews.h: seconds): a seek shows the picture of the keyframe
+  // at or before its target until its proxy or exact frame is there. Dropped
+  // once the proxy is open.
+  std::shared_ptr<video::KeyframePreviews> keyframe_previews;
   // Faster playback shows the proxy's frames alone (so does playback whose
   // exact frames came late for half a second, until it is paused).
   double proxy_playback_above_speed = 1.5;

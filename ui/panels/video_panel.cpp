@@ -120,9 +120,12 @@ class VideoPanel : public Panel {
     if (!canvas_->available()) DrawGeometryFallback(dl, to_screen);
     if (v.show_horizon) DrawHorizon(dl, s, to_screen);
     if (v.show_vo_status) DrawInfo(app, dl, p0, h, ins);
-    geo.video_from_proxy = !texture_.empty() && !shown_exact_;
-    if (geo.video_from_proxy) {  // say why the picture is soft
-      const char* note = "scrub proxy";
+    geo.video_from_proxy = !texture_.empty() && shown_ != Shown::kExact;
+    geo.video_keyframe_preview = !texture_.empty() && shown_ == Shown::kKeyframe ? shown_keyframe_ : -1;
+    if (geo.video_from_proxy) {  // say why the picture is soft, or not this frame yet
+      char note[64] = "scrub proxy";
+      if (shown_ == Shown::kKeyframe)
+        std::snprintf(note, sizeof note, "keyframe %lld (decoding this frame)", static_cast<long long>(shown_keyframe_));
       const ImVec2 size = ImGui::CalcTextSize(note);
       dl->AddText(ImVec2(p0.x + w - size.x - 8, p0.y + h - size.y - 6), IM_COL32(230, 230, 230, 200), note);
     }
@@ -131,13 +134,14 @@ class VideoPanel : public Panel {
 
  private:
   // Puts the current frame into the texture: the exact frame, or the scrub
-  // proxy's until the exact one is decoded.
+  // proxy's until the exact one is decoded, or while the proxy is still being
+  // made, the picture of the keyframe at or before it.
   void ShowCurrentFrame(AppState& app) {
     const ViewState& v = app.view;
     if (app.video_serial != shown_video_) {  // another video: nothing shown is of it
       shown_video_ = app.video_serial;
       shown_frame_ = -1;
-      shown_exact_ = false;
+      shown_ = Shown::kNothing;
     }
     if (!v.playing) late_frames_ = 0;
     if (!app.frames) return;
@@ -154,11 +158,20 @@ class VideoPanel : public Panel {
     const bool exact = image != nullptr;
     if (v.playing && !skim) late_frames_ = exact ? 0 : late_frames_ + 1;
     // Not decoded yet (a seek): the scrub proxy's frame until it is.
+    Shown source = exact ? Shown::kExact : Shown::kProxy;
     if (!image && app.proxy_frames) image = app.proxy_frames->Get(v.frame);
-    if (image && (shown_frame_ != v.frame || (exact && !shown_exact_))) {
+    // Paused only: while playing, a picture up to a keyframe interval back would jump backwards.
+    if (!image && !v.playing && app.keyframe_previews && !(shown_frame_ == v.frame && shown_ != Shown::kNothing)) {
+      if (std::optional<video::KeyframePreview> key = app.keyframe_previews->AtOrBefore(v.frame)) {
+        image = std::make_shared<const cv::Mat>(std::move(key->image));
+        source = Shown::kKeyframe;
+        shown_keyframe_ = key->frame_index;
+      }
+    }
+    if (image && (shown_frame_ != v.frame || source > shown_)) {
       texture_.Upload(*image);
       shown_frame_ = v.frame;
-      shown_exact_ = exact;
+      shown_ = source;
       ++frame_version_;
     }
     if (!exact && app.frames->LastError().empty()) app.awaiting_background = true;
@@ -319,7 +332,10 @@ class VideoPanel : public Panel {
   CanvasDraw queued_;
   Texture texture_;
   int64_t shown_frame_ = -1;
-  bool shown_exact_ = false;  // the texture holds the exact frame, not the scrub proxy's
+  // What the texture holds for shown_frame_, worst to best.
+  enum class Shown { kNothing, kKeyframe, kProxy, kExact };
+  Shown shown_ = Shown::kNothing;
+  int64_t shown_keyframe_ = -1;  // Shown::kKeyframe: the keyframe whose picture it is
   // Consecutive playing UI frames whose exact frame was not decoded in time.
   static constexpr int kLateFramesBeforeProxy = 30;
   int late_frames_ = 0;
