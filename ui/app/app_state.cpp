@@ -166,6 +166,8 @@ void AppState::StartScrubProxy(const fs::path& video) {
       LowerThisThreadPriority(10);  // ffmpeg, started from this thread, inherits it
       try {
         video::DecodeKeyframePreviews(video, options.width_px, *previews, p);
+      } catch (const Cancelled&) {
+        throw;
       } catch (const Error&) {
         // Previews are a stopgap: without them seeks wait for exact frames until the proxy is made.
       }

@@ -226,7 +226,8 @@ void StudioApp::DrawStatusBar(float y, float w) {
       cache = "decoded " + std::to_string(st.decoded) + ", seeks " + std::to_string(st.seeks);
     }
     if (const JobSnapshot proxy = state_.proxy_job.Snapshot(); proxy.running)
-      cache += ", scrub proxy " + std::to_string(static_cast<int>(100 * proxy.fraction())) + " %";
+      cache += (proxy.stage == "proxy" ? ", scrub proxy " : ", keyframe previews ") +
+               std::to_string(static_cast<int>(100 * proxy.fraction())) + " %";
     else if (state_.proxy_frames)
       cache += ", scrub proxy";
     std::snprintf(right, sizeof(right), "frame %lld / %lld   %.2f s   VO %s   |   %s   |   overlays %s   |   %s",
