@@ -33,19 +33,29 @@ void KeyframePreviews::Add(int64_t frame_index, const cv::Mat& bgr) {
   it->second = std::move(jpeg);
 }
 
+std::map<int64_t, std::vector<uint8_t>>::const_iterator KeyframePreviews::Find(int64_t frame) const {
+  auto after = std::upper_bound(keyframes_.begin(), keyframes_.end(), frame);
+  if (after == keyframes_.begin()) return jpeg_.end();
+  return jpeg_.find(*std::prev(after));
+}
+
 std::optional<KeyframePreview> KeyframePreviews::AtOrBefore(int64_t frame) const {
   std::vector<uint8_t> jpeg;
   int64_t key = 0;
   {
     std::lock_guard lock(mutex_);
-    auto after = std::upper_bound(keyframes_.begin(), keyframes_.end(), frame);
-    if (after == keyframes_.begin()) return std::nullopt;
-    key = *std::prev(after);
-    auto found = jpeg_.find(key);
+    auto found = Find(frame);
     if (found == jpeg_.end()) return std::nullopt;
+    key = found->first;
     jpeg = found->second;  // decode outside the lock
   }
   return KeyframePreview{key, cv::imdecode(jpeg, cv::IMREAD_COLOR)};
+}
+
+std::optional<int64_t> KeyframePreviews::KeyframeAtOrBefore(int64_t frame) const {
+  std::lock_guard lock(mutex_);
+  auto found = Find(frame);
+  return found == jpeg_.end() ? std::nullopt : std::optional<int64_t>(found->first);
 }
 
 size_t KeyframePreviews::KeyframeCount() const {

@@ -44,11 +44,16 @@ class KeyframePreviews {
 
   // The preview of the last keyframe at or before `frame`, once decoded.
   std::optional<KeyframePreview> AtOrBefore(int64_t frame) const;
+  // That keyframe's number alone (no JPEG decoding), once its preview is there.
+  std::optional<int64_t> KeyframeAtOrBefore(int64_t frame) const;
   size_t KeyframeCount() const;  // keyframes in the video (0 until SetKeyframes)
   size_t DecodedCount() const;   // previews stored
   size_t Bytes() const;          // JPEG bytes held
 
  private:
+  // The last keyframe at or before `frame`, if its preview is stored; requires mutex_.
+  std::map<int64_t, std::vector<uint8_t>>::const_iterator Find(int64_t frame) const;
+
   mutable std::mutex mutex_;
   std::vector<int64_t> keyframes_;
   std::map<int64_t, std::vector<uint8_t>> jpeg_;

@@ -511,6 +511,26 @@ TEST(VideoPanel, ShowsTheKeyframeBeforeASeekUntilTheProxyOrTheFrameIsThere) {
   EXPECT_EQ(vt::DecodeIndex(img(picture)), 47);
   EXPECT_EQ(g.video_keyframe_preview, -1);
   EXPECT_TRUE(g.video_from_proxy);
+
+  // Without the proxy again: a step back (to a frame that is no keyframe)
+  // holds the picture rather than flash its keyframe; a seek far away shows
+  // the keyframe there.
+  int64_t f = 48;
+  while (*made->KeyframeAtOrBefore(f - 1) == f - 1) ++f;
+  state.SetFrame(f);
+  ASSERT_TRUE(state.proxy_frames->Wait(f, 10.0));
+  studio.Render(3, {}, "Video");
+  proxy = std::move(state.proxy_frames);
+  state.SetFrame(f - 1);
+  img = studio.Render(3, {}, "Video");
+  EXPECT_EQ(vt::DecodeIndex(img(picture)), f) << "the nearer picture stays";
+  EXPECT_EQ(g.video_keyframe_preview, -1);
+  state.SetFrame(85);
+  const int64_t far_key = *made->KeyframeAtOrBefore(85);
+  EXPECT_EQ(far_key, made->AtOrBefore(85)->frame_index);
+  img = studio.Render(3, {}, "Video");
+  EXPECT_EQ(vt::DecodeIndex(img(picture)), far_key);
+  EXPECT_EQ(g.video_keyframe_preview, far_key);
 }
 
 // Closing while a proxy is being made cancels it and leaves no partial file.

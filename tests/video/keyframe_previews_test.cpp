@@ -46,6 +46,8 @@ TEST(KeyframePreviews, AnUndecodedKeyframeIsNotStoodInForByAnEarlierOne) {
   ASSERT_TRUE(previews.AtOrBefore(9));
   EXPECT_EQ(previews.AtOrBefore(9)->frame_index, 0);
   EXPECT_FALSE(previews.AtOrBefore(15)) << "keyframe 10 is the one to show, and it is not decoded";
+  EXPECT_FALSE(previews.KeyframeAtOrBefore(15));
+  EXPECT_EQ(previews.KeyframeAtOrBefore(9), 0);
   previews.Add(20, cv::Mat(8, 8, CV_8UC3, cv::Scalar(255, 0, 0)));
   ASSERT_TRUE(previews.AtOrBefore(99));
   EXPECT_EQ(previews.AtOrBefore(99)->frame_index, 20);

@@ -161,13 +161,7 @@ class VideoPanel : public Panel {
     Shown source = exact ? Shown::kExact : Shown::kProxy;
     if (!image && app.proxy_frames) image = app.proxy_frames->Get(v.frame);
     // Paused only: while playing, a picture up to a keyframe interval back would jump backwards.
-    if (!image && !v.playing && app.keyframe_previews && !(shown_frame_ == v.frame && shown_ != Shown::kNothing)) {
-      if (std::optional<video::KeyframePreview> key = app.keyframe_previews->AtOrBefore(v.frame)) {
-        image = std::make_shared<const cv::Mat>(std::move(key->image));
-        source = Shown::kKeyframe;
-        shown_keyframe_ = key->frame_index;
-      }
-    }
+    if (!image && !v.playing && (image = NearerKeyframePicture(app, v.frame))) source = Shown::kKeyframe;
     if (image && (shown_frame_ != v.frame || source > shown_)) {
       texture_.Upload(*image);
       shown_frame_ = v.frame;
@@ -175,6 +169,24 @@ class VideoPanel : public Panel {
       ++frame_version_;
     }
     if (!exact && app.frames->LastError().empty()) app.awaiting_background = true;
+  }
+
+  // While the scrub proxy is being made: the picture of the keyframe at or
+  // before `frame`, when that keyframe is nearer to `frame` than the picture
+  // on screen (a seek far away), else null: stepping back a frame holds the
+  // picture rather than flash the keyframe up to a second back.
+  std::shared_ptr<const cv::Mat> NearerKeyframePicture(const AppState& app, int64_t frame) {
+    if (!app.keyframe_previews) return nullptr;
+    const std::optional<int64_t> key = app.keyframe_previews->KeyframeAtOrBefore(frame);
+    if (!key) return nullptr;
+    if (shown_ != Shown::kNothing) {
+      const int64_t on_screen = shown_ == Shown::kKeyframe ? shown_keyframe_ : shown_frame_;
+      if (std::llabs(frame - *key) >= std::llabs(frame - on_screen)) return nullptr;
+    }
+    std::optional<video::KeyframePreview> preview = app.keyframe_previews->AtOrBefore(frame);
+    if (!preview) return nullptr;
+    shown_keyframe_ = preview->frame_index;
+    return std::make_shared<const cv::Mat>(std::move(preview->image));
   }
 
   void BuildGeometry(const dataset::Session& s, const ViewState& v, const std::shared_ptr<const Inspection>& ins) {
