@@ -1,6 +1,7 @@
 // Frame cache over a real decoded video: right frames after seeks, decode-ahead.
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -62,6 +63,44 @@ TEST(FrameCache, WakesTheUiWhenTheAskedForFrameIsDecodedNotForFramesDecodedAhead
   // Frames 11..30 are decoded ahead for the same request without waking the UI again.
   ASSERT_TRUE(Eventually([&] { return cache.Stats().decoded >= 21; }));
   EXPECT_EQ(wakes, 1);
+}
+
+// Someone scrubbing asks for a new frame every UI frame: after a seek the
+// worker waits for that next request instead of starting on the frames ahead
+// (whose first decode the next seek would have to wait for), and playing ends
+// the wait.
+// A cache over a 60-frame test video written into `dir`, whose decoding
+// ahead waits `settle_ms` after each seek.
+std::unique_ptr<FrameCache> SettlingCache(const egonav::testing::TempDir& dir, int settle_ms) {
+  const auto video = dir / "v.avi";
+  testing::WriteTestVideo(video, 60);
+  return std::make_unique<FrameCache>(video, FrameCacheOptions{.display_width_px = 320, .capacity_frames = 40,
+                                                               .ahead_frames = 20, .settle_after_seek_ms = settle_ms});
+}
+
+TEST(FrameCache, AfterASeekDecodesAheadOnlyOnceNoNewRequestCameOrWhenPlaying) {
+  egonav::testing::TempDir dir;
+  auto owned = SettlingCache(dir, 60000);
+  FrameCache& cache = *owned;
+  ASSERT_TRUE(cache.Wait(30, 10.0));
+  const int64_t at_seek = cache.Stats().decoded;  // 1, or more if frame 0 was decoded before the request
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(cache.Stats().decoded, at_seek) << "decoded ahead while the next seek may be coming";
+  // The next request ends the wait at once, not after the settle's minute.
+  auto img = cache.Wait(45, 10.0);
+  ASSERT_TRUE(img);
+  EXPECT_EQ(testing::DecodeFrameIndex(*img), 45);
+  EXPECT_EQ(cache.Stats().decoded, at_seek + 1);
+  cache.SetPlaying(true);  // playing on from frame 45 wants 46, 47, ... now
+  ASSERT_TRUE(Eventually([&] { return cache.Stats().decoded >= at_seek + 15; }));  // 46..59, the last frames
+  for (int k = 46; k < 60; ++k) EXPECT_TRUE(cache.Get(k)) << k;
+}
+
+TEST(FrameCache, DecodesAheadAfterTheSettleWhenNoRequestComes) {
+  egonav::testing::TempDir dir;
+  auto cache = SettlingCache(dir, 50);
+  ASSERT_TRUE(cache->Wait(30, 10.0));
+  ASSERT_TRUE(Eventually([&] { return cache->Stats().decoded >= 21; }));  // 31..50 without being asked
 }
 
 }  // namespace

@@ -78,6 +78,13 @@ std::shared_ptr<const cv::Mat> FrameCache::Wait(int64_t index, double timeout_s)
   return image;
 }
 
+void FrameCache::SetPlaying(bool playing) {
+  std::lock_guard lock(mu_);
+  if (playing_ == playing) return;
+  playing_ = playing;
+  wake_.notify_one();
+}
+
 FrameCacheStats FrameCache::Stats() const {
   std::lock_guard lock(mu_);
   return stats_;
@@ -155,6 +162,9 @@ void FrameCache::Run() {
       next_index_ = std::numeric_limits<int64_t>::max() / 4;
     }
     decoded_.notify_all();
+    if (sought && error_.empty() && !playing_ && options_.settle_after_seek_ms > 0)
+      wake_.wait_for(lock, std::chrono::milliseconds(options_.settle_after_seek_ms),
+                     [&] { return stop_ || playing_ || target_serial_ != serial; });
   }
 }
 

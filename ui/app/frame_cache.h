@@ -34,6 +34,14 @@ struct FrameCacheOptions {
   int display_width_px = 1280;  // frames are resized to this width (0 = native)
   int capacity_frames = 120;    // LRU size, frames (~330 MB at 1280x720 BGR)
   int ahead_frames = 45;        // decoded past the requested frame, frames
+  // After a seek lands, decoding ahead waits this long for the next request,
+  // milliseconds (0 = at once). Someone scrubbing asks for a new frame every
+  // UI frame, and the first frame decoded after a seek refills the decoder's
+  // frame threads and reorder delay (~20 ms at 1080p, not interruptible),
+  // which the next seek would wait for. A new request ends the wait at once,
+  // so stepping on from the frame is not delayed; while playing
+  // (FrameCache::SetPlaying) there is no wait.
+  int settle_after_seek_ms = 40;
   // Called on the worker thread when the frame last asked for by Get() has
   // been decoded (the UI loop sleeps until then instead of redrawing).
   std::function<void()> on_ready;
@@ -55,6 +63,9 @@ class FrameCache {
   std::shared_ptr<const cv::Mat> Get(int64_t index);
   // Blocks until the frame is decoded, the stream ends, or `timeout_s` passes.
   std::shared_ptr<const cv::Mat> Wait(int64_t index, double timeout_s);
+  // While playing, the frames after a seek are wanted at once: decoding ahead
+  // does not wait for the next request (settle_after_seek_ms).
+  void SetPlaying(bool playing);
   const video::VideoInfo& Info() const { return info_; }
   FrameCacheStats Stats() const;
   std::string LastError() const;
@@ -73,6 +84,7 @@ class FrameCache {
   std::condition_variable wake_, decoded_;
   int64_t target_ = 0;
   uint64_t target_serial_ = 0;
+  bool playing_ = false;
   int64_t end_index_ = -1;  // first index past the end, once known
   std::list<int64_t> lru_;  // front = most recent
   struct Entry {

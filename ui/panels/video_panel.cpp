@@ -153,6 +153,8 @@ class VideoPanel : public Panel {
     const bool fast = v.playing && (v.speed > app.proxy_playback_above_speed || v.play_from_proxy);
     const bool behind = v.playing && late_frames_ >= kLateFramesBeforeProxy;
     const bool skim = (fast || behind) && app.proxy_frames && !app.wait_for_frames;
+    app.frames->SetPlaying(v.playing);
+    if (app.proxy_frames) app.proxy_frames->SetPlaying(v.playing);
     std::shared_ptr<const cv::Mat> image;
     if (!skim) image = app.wait_for_frames ? app.frames->Wait(v.frame, 30.0) : app.frames->Get(v.frame);
     const bool exact = image != nullptr;
