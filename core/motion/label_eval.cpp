@@ -42,6 +42,7 @@ void LabelEvalOptions::Check() const {
     throw Error(kWhat, "", "field 'segment_iou' must be in (0, 1]");
   if (onset_before_frames < 0 || onset_after_frames < 0)
     throw Error(kWhat, "", "fields 'onset_before_frames' and 'onset_after_frames' must be >= 0");
+  if (transition_window_frames < 0) throw Error(kWhat, "", "field 'transition_window_frames' must be >= 0");
 }
 
 LabelEvaluation EvaluateLabels(const std::vector<Action>& predicted,
@@ -113,6 +114,7 @@ LabelEvaluation EvaluateLabels(const std::vector<Action>& predicted,
               : 0.5 * static_cast<double>(sorted[m / 2 - 1] + sorted[m / 2]);
     e.onset_latency_max_frames = sorted.back();
   }
+  e.transitions = TimeTransitions(predicted, ground_truth, options.transition_window_frames);
   return e;
 }
 
@@ -144,7 +146,8 @@ nlohmann::json ToJson(const LabelEvaluation& e) {
           {"mean_frames", OrNull(e.onset_latency_mean_frames)},
           {"median_frames", OrNull(e.onset_latency_median_frames)},
           {"max_frames", OrNull(e.onset_latency_max_frames)}}},
-        {"sign_flips", e.sign_flips}}}};
+        {"sign_flips", e.sign_flips},
+        {"transitions", ToJson(e.transitions)}}}};
 }
 
 }  // namespace egonav::motion

@@ -21,6 +21,8 @@
 //   the same way (negative = early); none there = a missed onset.
 // - Sign flips: frames where the ground truth is forward and the prediction
 //   backward, or the reverse.
+// - Transitions: per kind, where the prediction puts each ground-truth change
+//   (core/motion/transition_timing.h), within transition_window_frames.
 #pragma once
 
 #include <array>
@@ -31,6 +33,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/motion/action.h"
+#include "core/motion/transition_timing.h"
 
 namespace egonav::motion {
 
@@ -38,6 +41,7 @@ struct LabelEvalOptions {
   double segment_iou = 0.5;       // minimum IoU for a segment match, in (0, 1]
   int onset_before_frames = 30;   // onset search window start, frames before the GT onset
   int onset_after_frames = 60;    // onset search window end, frames after the GT onset
+  int transition_window_frames = 30;  // transition timing: search +- this many frames
   void Check() const;
 };
 
@@ -56,6 +60,7 @@ struct LabelEvaluation {
   std::optional<int64_t> onset_latency_max_frames;
 
   int64_t sign_flips = 0;  // forward <-> backward frames
+  std::vector<TransitionTiming> transitions;  // kinds that occur in the ground truth
 };
 
 // Throws Error when the sizes differ or the input is empty.
@@ -66,7 +71,7 @@ LabelEvaluation EvaluateLabels(const std::vector<Action>& predicted,
 // Keys: accuracy, confusion (9 rows of 9, rows = ground truth, order of
 // Action::Index()), segment_f1, turn_onset_latency_frames (median, null when no
 // onset was detected), detail {frames, action_names, segments {...},
-// turn_onsets {...}, sign_flips}.
+// turn_onsets {...}, sign_flips, transitions {kind: {...}}}.
 nlohmann::json ToJson(const LabelEvaluation& e);
 
 }  // namespace egonav::motion

@@ -43,6 +43,30 @@ std::string ShortName(motion::Action a) {
   return name;
 }
 
+std::string FormatFrames(double frames) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.1f", frames);
+  return buf;
+}
+
+// One line per transition kind: found of count, median and mean offset.
+std::string TransitionsText(const std::vector<motion::TransitionTiming>& transitions) {
+  if (transitions.empty()) return {};
+  std::string text = "  transitions (offset of the predicted change, frames; - = early, + = late):\n";
+  char buf[160];
+  for (const motion::TransitionTiming& t : transitions) {
+    std::snprintf(buf, sizeof(buf), "    %-20s %3lld of %3lld found", t.kind.c_str(),
+                  static_cast<long long>(t.offsets_frames.size()), static_cast<long long>(t.count));
+    text += buf;
+    if (t.median_frames) {
+      std::snprintf(buf, sizeof(buf), ", median %+.1f, mean %+.1f", *t.median_frames, *t.mean_frames);
+      text += buf;
+    }
+    text += "\n";
+  }
+  return text;
+}
+
 }  // namespace
 
 LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request) {
@@ -87,10 +111,11 @@ std::string LabelEvalResult::ToText() const {
                 static_cast<long long>(e.predicted_segments), static_cast<long long>(e.gt_segments),
                 static_cast<long long>(e.matched_segments), static_cast<long long>(e.turn_onsets),
                 static_cast<long long>(e.missed_turn_onsets),
-                e.onset_latency_median_frames ? std::to_string(*e.onset_latency_median_frames).c_str() : "-",
+                e.onset_latency_median_frames ? FormatFrames(*e.onset_latency_median_frames).c_str() : "-",
                 e.onset_latency_max_frames ? std::to_string(*e.onset_latency_max_frames).c_str() : "-",
                 static_cast<long long>(e.sign_flips));
   std::string text = buf;
+  text += TransitionsText(e.transitions);
   text += "  confusion (rows = ground truth, columns = predicted; F/S/B = forward/stop/backward,\n"
           "  L/-/R = left/straight/right):\n                 ";
   for (int p = 0; p < motion::kNumActions; ++p) text += "    " + ShortName(motion::Action::FromIndex(p));

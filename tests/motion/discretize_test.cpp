@@ -1,13 +1,11 @@
 #include <gtest/gtest.h>
 
 #include "core/motion/motion_pipeline.h"
+#include "tests/motion/action_runs.h"
 
 namespace egonav::motion {
 namespace {
-const Action F{Linear::kForward, Angular::kStraight};
-const Action S{Linear::kStop, Angular::kStraight};
-const Action L{Linear::kStop, Angular::kLeft};
-const Action B{Linear::kBackward, Angular::kStraight};
+using namespace test_actions;
 
 TEST(Discretize, ThresholdsAreStrictAndSigned) {
   MotionOptions o;
@@ -53,11 +51,6 @@ TEST(DiscretizeTurns, ReleaseFollowsTheThresholdThatStartedTheTurn) {
             (std::vector<Angular>{Angular::kLeft, Angular::kLeft, Angular::kLeft, Angular::kStraight}));
 }
 
-std::vector<Action> Runs(std::initializer_list<std::pair<Action, int>> runs) {
-  std::vector<Action> out;
-  for (auto [a, n] : runs) out.insert(out.end(), static_cast<size_t>(n), a);
-  return out;
-}
 
 TEST(ModeFilter, ShortRunsTakeThePrecedingAction) {
   EXPECT_EQ(ModeFilter(Runs({{F, 20}, {L, 5}, {F, 20}}), 12), Runs({{F, 45}}));

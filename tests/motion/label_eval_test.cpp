@@ -2,21 +2,11 @@
 
 #include "core/motion/label_eval.h"
 #include "core/util/error.h"
+#include "tests/motion/action_runs.h"
 
 namespace egonav::motion {
 namespace {
-const Action F{Linear::kForward, Angular::kStraight};
-const Action S{Linear::kStop, Angular::kStraight};
-const Action L{Linear::kStop, Angular::kLeft};
-const Action R{Linear::kStop, Angular::kRight};
-const Action B{Linear::kBackward, Angular::kStraight};
-const Action FL{Linear::kForward, Angular::kLeft};
-
-std::vector<Action> Runs(std::initializer_list<std::pair<Action, int>> runs) {
-  std::vector<Action> out;
-  for (auto [a, n] : runs) out.insert(out.end(), static_cast<size_t>(n), a);
-  return out;
-}
+using namespace test_actions;
 
 TEST(LabelEval, PerfectPredictionScoresOne) {
   auto gt = Runs({{S, 10}, {F, 20}, {L, 10}});
