@@ -1,6 +1,7 @@
 #include <algorithm>
 
 #include "core/motion/motion_pipeline.h"
+#include "core/util/error.h"
 
 namespace egonav::motion {
 
@@ -36,6 +37,23 @@ std::vector<Angular> DiscretizeTurns(const std::vector<double>& w_rad_s,
       turning = Angular::kStraight;
     }
     out[k] = turning;
+  }
+  return out;
+}
+
+std::vector<Angular> HoldWalkingTurns(const std::vector<Angular>& turns, const std::vector<Linear>& linear,
+                                      int hold_frames) {
+  if (turns.size() != linear.size())
+    throw Error("motion pipeline", "", "turns and linear labels must have the same length");
+  std::vector<Angular> out = turns;
+  auto walks = [&](size_t k) { return linear[k] != Linear::kStop; };
+  for (size_t k = 1; k < turns.size(); ++k) {
+    const Angular turn = turns[k - 1];
+    if (turn == Angular::kStraight || turns[k] != Angular::kStraight || !walks(k - 1)) continue;
+    for (size_t j = k; j < turns.size() && j < k + static_cast<size_t>(std::max(hold_frames, 0)); ++j) {
+      if (turns[j] != Angular::kStraight || !walks(j)) break;
+      out[j] = turn;
+    }
   }
   return out;
 }

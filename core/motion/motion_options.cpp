@@ -85,6 +85,7 @@ void MotionOptions::Check() const {
         {"backward_threshold", backward_threshold},
         {"turn_threshold", turn_threshold},
         {"turn_release_fraction", turn_release_fraction},
+        {"walking_turn_hold_s", walking_turn_hold_s},
         {"forward_speed_m_s", forward_speed_m_s},
         {"turn_rate_rad_s", turn_rate_rad_s}})
     RequireFinite(field, value);
@@ -110,6 +111,8 @@ void MotionOptions::Check() const {
   if (!(turn_threshold >= 0)) Fail("turn_threshold", "must be >= 0");
   if (!(turn_release_fraction > 0 && turn_release_fraction <= 1))
     Fail("turn_release_fraction", "must be in (0, 1] (1 = no hysteresis)");
+  if (!(walking_turn_hold_s >= 0 && walking_turn_hold_s <= 5))
+    Fail("walking_turn_hold_s", "must be in [0, 5] seconds (0 = off)");
   if (min_run_frames < 1) Fail("min_run_frames", "must be >= 1 (1 = off)");
   if (!(forward_speed_m_s >= 0)) Fail("forward_speed_m_s", "must be >= 0");
   if (!(turn_rate_rad_s >= 0)) Fail("turn_rate_rad_s", "must be >= 0");
@@ -198,6 +201,7 @@ nlohmann::json ToJson(const MotionOptions& o) {
                       {"turn_threshold", o.turn_threshold},
                       {"turn_threshold_unit", ToString(o.turn_threshold_unit)},
                       {"turn_release_fraction", o.turn_release_fraction},
+                      {"walking_turn_hold_s", o.walking_turn_hold_s},
                       {"min_run_frames", o.min_run_frames},
                       {"forward_speed_m_s", o.forward_speed_m_s},
                       {"turn_rate_rad_s", o.turn_rate_rad_s}};
@@ -243,6 +247,7 @@ MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& 
   f.Optional("turn_threshold", o.turn_threshold);
   o.turn_threshold_unit = EnumFromString(f, "turn_threshold_unit", o.turn_threshold_unit, kTurnUnits);
   f.Optional("turn_release_fraction", o.turn_release_fraction);
+  f.Optional("walking_turn_hold_s", o.walking_turn_hold_s);
   f.Optional("min_run_frames", o.min_run_frames);
   f.Optional("forward_speed_m_s", o.forward_speed_m_s);
   f.Optional("turn_rate_rad_s", o.turn_rate_rad_s);

@@ -145,6 +145,14 @@ struct MotionOptions {
   // gaze wander, but a turn ends where the body's rate has fallen to half of
   // its turning rate, which is below that threshold for veers.
   double turn_release_fraction = 1.0;
+  // A turn made while walking is held this long past where the signal ends
+  // it, seconds (0 = off), over frames that walk straight. The body is the
+  // last out of a turn: the gaze leads it (people look where they are going)
+  // and a phone held ahead of the body's turning axis moves sideways while
+  // turning, so its travel heading leads the body's by atan(w * d / v); both
+  // yaw cues end a veer early (19 veers of 10 simulated hand-held walks:
+  // 12.4 frames early on average; 5.3 with the default preset's 0.15 s).
+  double walking_turn_hold_s = 0;
 
   // Mode filter.
   int min_run_frames = 12;  // action runs shorter than this take the preceding action

@@ -100,7 +100,11 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
                             ? options.in_place_turn_threshold_rad_s
                             : options.TurnThresholdRadPerSecond(fps);
   }
-  const std::vector<Angular> turns = DiscretizeTurns(w_f, turn_threshold, options.turn_release_fraction);
+  std::vector<Linear> linear(n);
+  for (size_t k = 0; k < n; ++k) linear[k] = result.frames[k].discrete.linear;
+  const std::vector<Angular> turns =
+      HoldWalkingTurns(DiscretizeTurns(w_f, turn_threshold, options.turn_release_fraction), linear,
+                       static_cast<int>(std::lround(options.walking_turn_hold_s * fps)));
   for (size_t k = 0; k < n; ++k) {
     result.frames[k].discrete.angular = turns[k];
     discrete[k] = result.frames[k].discrete;

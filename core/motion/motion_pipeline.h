@@ -131,6 +131,12 @@ Angular DiscretizeTurn(double w_rad_s, double threshold_rad_s);
 // (release_fraction 1 = DiscretizeTurn per frame).
 std::vector<Angular> DiscretizeTurns(const std::vector<double>& w_rad_s,
                                      const std::vector<double>& start_threshold_rad_s, double release_fraction);
+// MotionOptions::walking_turn_hold_s in frames: each run of turns whose last
+// frame walks (linear forward or backward) goes on for up to `hold_frames`
+// more frames, over frames that walk straight (never into a stop or another
+// turn).
+std::vector<Angular> HoldWalkingTurns(const std::vector<Angular>& turns, const std::vector<Linear>& linear,
+                                      int hold_frames);
 // Runs shorter than min_run take the action of the preceding run; leading
 // short runs take the action of the first run that is at least min_run long
 // (if none is, the longest run's).

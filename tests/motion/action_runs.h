@@ -16,9 +16,12 @@ inline const Action R{Linear::kStop, Angular::kRight};  // turning right on the 
 inline const Action B{Linear::kBackward, Angular::kStraight};
 inline const Action FL{Linear::kForward, Angular::kLeft};
 
-inline std::vector<Action> Runs(std::initializer_list<std::pair<Action, int>> runs) {
-  std::vector<Action> out;
+// Runs of any label part: RunsOf<Angular>({{Angular::kLeft, 5}, {Angular::kStraight, 3}}).
+template <typename T>
+std::vector<T> RunsOf(std::initializer_list<std::pair<T, int>> runs) {
+  std::vector<T> out;
   for (auto [a, n] : runs) out.insert(out.end(), static_cast<size_t>(n), a);
   return out;
 }
+inline std::vector<Action> Runs(std::initializer_list<std::pair<Action, int>> runs) { return RunsOf<Action>(runs); }
 }  // namespace egonav::motion::test_actions

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "core/motion/motion_pipeline.h"
+#include "core/util/error.h"
 #include "tests/motion/action_runs.h"
 
 namespace egonav::motion {
@@ -51,6 +52,24 @@ TEST(DiscretizeTurns, ReleaseFollowsTheThresholdThatStartedTheTurn) {
             (std::vector<Angular>{Angular::kLeft, Angular::kLeft, Angular::kLeft, Angular::kStraight}));
 }
 
+
+TEST(HoldWalkingTurns, AWalkingTurnGoesOnOverWalkingStraightFramesOnly) {
+  constexpr Angular kL = Angular::kLeft, kR = Angular::kRight, kN = Angular::kStraight;
+  auto seq = [](std::initializer_list<std::pair<Angular, int>> runs) { return RunsOf<Angular>(runs); };
+  auto lin = [](std::initializer_list<std::pair<Linear, int>> runs) { return RunsOf<Linear>(runs); };
+  constexpr Linear kF = Linear::kForward, kS = Linear::kStop, kB = Linear::kBackward;
+  // A veer while walking: held 4 more frames.
+  EXPECT_EQ(HoldWalkingTurns(seq({{kN, 5}, {kL, 5}, {kN, 10}}), lin({{kF, 20}}), 4), seq({{kN, 5}, {kL, 9}, {kN, 6}}));
+  // Never into a stop, nor into the next turn, and a stop's turn is not held.
+  EXPECT_EQ(HoldWalkingTurns(seq({{kN, 5}, {kL, 5}, {kN, 10}}), lin({{kF, 12}, {kS, 8}}), 4),
+            seq({{kN, 5}, {kL, 7}, {kN, 8}}));
+  EXPECT_EQ(HoldWalkingTurns(seq({{kL, 5}, {kN, 2}, {kR, 5}}), lin({{kF, 12}}), 4), seq({{kL, 7}, {kR, 5}}));
+  EXPECT_EQ(HoldWalkingTurns(seq({{kL, 5}, {kN, 5}}), lin({{kS, 10}}), 4), seq({{kL, 5}, {kN, 5}}));
+  // Backward steps walk too; 0 frames and the end of the sequence are fine.
+  EXPECT_EQ(HoldWalkingTurns(seq({{kR, 3}, {kN, 2}}), lin({{kB, 5}}), 4), seq({{kR, 5}}));
+  EXPECT_EQ(HoldWalkingTurns(seq({{kR, 3}, {kN, 2}}), lin({{kB, 5}}), 0), seq({{kR, 3}, {kN, 2}}));
+  EXPECT_THROW(HoldWalkingTurns(seq({{kR, 3}}), lin({{kB, 2}}), 1), Error);
+}
 
 TEST(ModeFilter, ShortRunsTakeThePrecedingAction) {
   EXPECT_EQ(ModeFilter(Runs({{F, 20}, {L, 5}, {F, 20}}), 12), Runs({{F, 45}}));

@@ -43,6 +43,7 @@ TEST(MotionOptions, JsonRoundTripKeepsEveryField) {
   o.turn_threshold = 0.004;
   o.turn_threshold_unit = TurnThresholdUnit::kRadPerFrame;
   o.turn_release_fraction = 0.6;
+  o.walking_turn_hold_s = 0.3;
   o.min_run_frames = 6;
   o.forward_speed_m_s = 0.3;
   o.turn_rate_rad_s = 0.5;
@@ -79,6 +80,7 @@ TEST(MotionOptions, CheckRejectsNonsenseNamingFieldAndFile) {
   EXPECT_NE(ErrorOf({{"min_run_frames", 0}}).find("'min_run_frames'"), std::string::npos);
   EXPECT_NE(ErrorOf({{"turn_release_fraction", 0}}).find("'turn_release_fraction'"), std::string::npos);
   EXPECT_NE(ErrorOf({{"turn_release_fraction", 1.2}}).find("'turn_release_fraction'"), std::string::npos);
+  EXPECT_NE(ErrorOf({{"walking_turn_hold_s", -0.1}}).find("'walking_turn_hold_s'"), std::string::npos);
   EXPECT_NE(ErrorOf({{"turn_threshold", -1}}).find("preset.json"), std::string::npos);
 }
 

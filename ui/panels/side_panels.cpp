@@ -144,6 +144,8 @@ class ParametersPanel : public Panel {
                               "%.3f rad/s"), "in-place turn threshold");
     track(ImGui::SliderScalar("turn release", ImGuiDataType_Double, &o.turn_release_fraction, &kReleaseMin, &kOne,
                               "%.2f x thr"), "turn release");
+    track(ImGui::SliderScalar("walking turn hold", ImGuiDataType_Double, &o.walking_turn_hold_s, &kZero, &kOne,
+                              "%.2f s"), "walking turn hold");
     double v_clip[2] = {o.v_clip_min, o.v_clip_max}, w_clip[2] = {o.w_clip_min_rad_s, o.w_clip_max_rad_s};
     track(ImGui::DragScalarN("v clip", ImGuiDataType_Double, v_clip, 2, 0.01f, nullptr, nullptr, "%.2f"), "v clip");
     track(ImGui::DragScalarN("w clip", ImGuiDataType_Double, w_clip, 2, 0.01f, nullptr, nullptr, "%.2f rad/s"), "w clip");
