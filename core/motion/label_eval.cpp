@@ -1,7 +1,6 @@
 #include "core/motion/label_eval.h"
 
 #include <algorithm>
-#include <numeric>
 
 #include "core/util/error.h"
 
@@ -102,18 +101,11 @@ LabelEvaluation EvaluateLabels(const std::vector<Action>& predicted,
       }
     if (!found) ++e.missed_turn_onsets;
   }
-  if (!e.onset_latencies_frames.empty()) {
-    std::vector<int64_t> sorted = e.onset_latencies_frames;
-    std::sort(sorted.begin(), sorted.end());
-    const size_t m = sorted.size();
-    e.onset_latency_mean_frames =
-        static_cast<double>(std::accumulate(sorted.begin(), sorted.end(), int64_t{0})) /
-        static_cast<double>(m);
-    e.onset_latency_median_frames =
-        m % 2 ? static_cast<double>(sorted[m / 2])
-              : 0.5 * static_cast<double>(sorted[m / 2 - 1] + sorted[m / 2]);
-    e.onset_latency_max_frames = sorted.back();
-  }
+  const OffsetSummary onsets = SummariseOffsets(e.onset_latencies_frames);
+  e.onset_latency_mean_frames = onsets.mean_frames;
+  e.onset_latency_median_frames = onsets.median_frames;
+  if (!e.onset_latencies_frames.empty())
+    e.onset_latency_max_frames = *std::max_element(e.onset_latencies_frames.begin(), e.onset_latencies_frames.end());
   e.transitions = TimeTransitions(predicted, ground_truth, options.transition_window_frames);
   return e;
 }

@@ -26,12 +26,11 @@ std::string LinearName(int linear) {
   }
 }
 
-// The kind of a ground-truth change at frame k; empty for none.
-std::string KindOf(const std::vector<Action>& gt, size_t k, bool angular) {
-  const Change c{Part(gt[k - 1], angular), Part(gt[k], angular)};
+// The kind of the ground-truth change `c` of one part, made at `at`; empty for none.
+std::string KindOf(const Change& c, bool angular, const Action& at) {
   if (c.before == c.after) return {};
   if (!angular) return LinearName(c.before) + "_to_" + LinearName(c.after);
-  const bool walking = gt[k].linear != Linear::kStop;
+  const bool walking = at.linear != Linear::kStop;
   const bool starts = static_cast<Angular>(c.after) != Angular::kStraight;
   return std::string(starts ? "turn_start_" : "turn_end_") + (walking ? "walking" : "in_place");
 }
@@ -58,16 +57,16 @@ std::optional<int64_t> NearestSameChange(const std::vector<Action>& pred, const 
   return std::nullopt;
 }
 
-void Summarise(TransitionTiming& t) {
-  if (t.offsets_frames.empty()) return;
-  std::vector<int64_t> sorted = t.offsets_frames;
+}  // namespace
+
+OffsetSummary SummariseOffsets(const std::vector<int64_t>& offsets_frames) {
+  if (offsets_frames.empty()) return {};
+  std::vector<int64_t> sorted = offsets_frames;
   std::sort(sorted.begin(), sorted.end());
   const size_t m = sorted.size();
-  t.median_frames = m % 2 ? static_cast<double>(sorted[m / 2]) : 0.5 * static_cast<double>(sorted[m / 2 - 1] + sorted[m / 2]);
-  t.mean_frames = static_cast<double>(std::accumulate(sorted.begin(), sorted.end(), int64_t{0})) / static_cast<double>(m);
+  return {m % 2 ? static_cast<double>(sorted[m / 2]) : 0.5 * static_cast<double>(sorted[m / 2 - 1] + sorted[m / 2]),
+          static_cast<double>(std::accumulate(sorted.begin(), sorted.end(), int64_t{0})) / static_cast<double>(m)};
 }
-
-}  // namespace
 
 std::vector<TransitionTiming> TimeTransitions(const std::vector<Action>& predicted,
                                               const std::vector<Action>& ground_truth, int window_frames) {
@@ -85,16 +84,20 @@ std::vector<TransitionTiming> TimeTransitions(const std::vector<Action>& predict
   };
   for (size_t k = 1; k < ground_truth.size(); ++k)
     for (bool angular : {false, true}) {
-      const std::string kind = KindOf(ground_truth, k, angular);
+      const Change c{Part(ground_truth[k - 1], angular), Part(ground_truth[k], angular)};
+      const std::string kind = KindOf(c, angular, ground_truth[k]);
       if (kind.empty()) continue;
       TransitionTiming& t = entry(kind);
       ++t.count;
-      const Change c{Part(ground_truth[k - 1], angular), Part(ground_truth[k], angular)};
       if (auto offset = NearestSameChange(predicted, c, angular, static_cast<int64_t>(k), window_frames))
         t.offsets_frames.push_back(*offset);
     }
   std::erase_if(out, [](const TransitionTiming& t) { return t.count == 0; });
-  for (TransitionTiming& t : out) Summarise(t);
+  for (TransitionTiming& t : out) {
+    const OffsetSummary s = SummariseOffsets(t.offsets_frames);
+    t.median_frames = s.median_frames;
+    t.mean_frames = s.mean_frames;
+  }
   return out;
 }
 

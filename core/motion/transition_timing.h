@@ -36,6 +36,12 @@ struct TransitionTiming {
   int64_t Missed() const { return count - static_cast<int64_t>(offsets_frames.size()); }
 };
 
+// Median and mean of frame offsets (latencies), both empty for no offsets.
+struct OffsetSummary {
+  std::optional<double> median_frames, mean_frames;
+};
+OffsetSummary SummariseOffsets(const std::vector<int64_t>& offsets_frames);
+
 // One entry per kind that occurs in the ground truth, in the order of the
 // header comment. Throws Error when the sizes differ or window_frames < 0.
 std::vector<TransitionTiming> TimeTransitions(const std::vector<Action>& predicted,
