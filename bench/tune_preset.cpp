@@ -10,11 +10,13 @@
 //       --grid turn_threshold=0.15,0.2,0.25 --grid path_window_s=0.8,1.0,1.2
 //   ... --dump /tmp/frames.csv   # per-frame signals and labels of the base preset, first walk
 //   ... --oracle rotation        # VO's rotations replaced by the ground truth's (see Oracle)
+//   ... --oracle speed           # VO's speed proxy replaced by the camera's true speed
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -52,19 +54,29 @@ nlohmann::json ParseValue(const std::string& text) {
 }
 
 // Which measured parts of each step the ground truth replaces (--oracle): how
-// much of the label error is VO's, and whose (rotation or translation
-// direction). VO's validity flags, keyframe intervals and speed proxy are
-// kept, so only the measured values change.
+// much of the label error is VO's, and whose (rotation, translation
+// direction, or the speed proxy that the speed gate compares with the walking
+// pace). VO's validity flags and keyframe intervals are kept, so only the
+// measured values change.
 struct Oracle {
-  bool rotation = false, direction = false;
+  bool rotation = false, direction = false, speed = false;
+  bool any() const { return rotation || direction || speed; }
 };
 
+// "rotation", "direction", "both" (rotation and direction), "speed", or a
+// comma-separated list of these.
 Oracle ParseOracle(const std::string& text) {
-  if (text.empty()) return {};
-  if (text == "rotation") return {true, false};
-  if (text == "direction") return {false, true};
-  if (text == "both") return {true, true};
-  throw Error("tune", "--oracle", "expected rotation, direction or both, not '" + text + "'");
+  Oracle o;
+  std::stringstream parts(text);
+  for (std::string part; std::getline(parts, part, ',');) {
+    if (part == "rotation") o.rotation = true;
+    else if (part == "direction") o.direction = true;
+    else if (part == "both") o.rotation = o.direction = true;
+    else if (part == "speed") o.speed = true;
+    else
+      throw Error("tune", "--oracle", "expected rotation, direction, both or speed (or a list), not '" + part + "'");
+  }
+  return o;
 }
 
 // Ground-truth camera poses (T_world_cam, optical frame) indexed by video frame.
@@ -77,6 +89,9 @@ void ApplyOracle(dataset::Session& session, const std::vector<geometry::TimedPos
     if (oracle.rotation && f.motion.rotation_valid) f.motion.prev_R_curr = prev.linear().transpose() * cur.linear();
     const Eigen::Vector3d step = prev.linear().transpose() * (cur.translation() - prev.translation());
     if (oracle.direction && f.motion.translation_valid && step.norm() > 1e-9) f.motion.direction_in_prev = step.normalized();
+    // The gate divides by the session's median, so any unit will do: m/s x 100.
+    if (oracle.speed && f.motion.parallax_rate_px_s > 0 && f.motion.dt_s > 0)
+      f.motion.parallax_rate_px_s = std::max(1e-6, 100 * step.norm() / f.motion.dt_s);
   }
 }
 
@@ -86,7 +101,7 @@ Walk LoadWalk(const std::string& spec, Oracle oracle) {
   Walk w;
   w.name = spec.substr(0, eq);
   w.session = pipeline::LoadSessionFrom(spec.substr(0, eq));
-  if (oracle.rotation || oracle.direction)
+  if (oracle.any())
     ApplyOracle(w.session, geometry::ReadTum(spec.substr(eq + 1) + "/groundtruth.tum"), oracle);
   std::map<int64_t, motion::Action> gt;
   for (const dataset::ActionRow& row : dataset::ReadActionsCsv(spec.substr(eq + 1) + "/actions.csv"))
@@ -147,8 +162,8 @@ int main(int argc, char** argv) {
   app.add_flag("--per-walk", per_walk, "Print each walk's accuracy too");
   app.add_option("--dump", dump, "Per-frame CSV of the base preset on the first walk");
   app.add_option("--oracle", oracle,
-                 "Replace VO's rotations, directions or both by the walk's groundtruth.tum: the label error left is "
-                 "the motion stage's");
+                 "Replace VO's rotations, directions, both, or its speed proxy (speed; a list: both,speed) by the "
+                 "walk's groundtruth.tum: the label error left is the motion stage's");
   CLI11_PARSE(app, argc, argv);
   try {
     const motion::MotionOptions base = pipeline::LoadPreset(preset);
