@@ -20,8 +20,10 @@ Action Action::FromIndex(int index) {
 }
 
 std::string ToString(Action action) {
-  return std::string(kLinearNames[Row(action.linear)]) + "_" + kAngularNames[Col(action.angular)];
+  return std::string(ToString(action.linear)) + "_" + kAngularNames[Col(action.angular)];
 }
+
+const char* ToString(Linear linear) { return kLinearNames[Row(linear)]; }
 
 Action ActionFromString(const std::string& name) {
   for (int i = 0; i < kNumActions; ++i)

@@ -22,6 +22,7 @@ struct Action {
 
 inline constexpr int kNumActions = 9;
 std::string ToString(Action action);             // "forward_left", "stop_straight", ...
+const char* ToString(Linear linear);             // "forward", "stop", "backward"
 Action ActionFromString(const std::string& name);  // throws Error on unknown names
 
 // Robot command for an action: linear in m/s, angular in rad/s.

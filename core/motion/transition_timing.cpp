@@ -18,18 +18,11 @@ int Part(const Action& a, bool angular) {
   return angular ? static_cast<int>(a.angular) : static_cast<int>(a.linear);
 }
 
-std::string LinearName(int linear) {
-  switch (static_cast<Linear>(linear)) {
-    case Linear::kForward: return "forward";
-    case Linear::kBackward: return "backward";
-    default: return "stop";
-  }
-}
-
 // The kind of the ground-truth change `c` of one part, made at `at`; empty for none.
 std::string KindOf(const Change& c, bool angular, const Action& at) {
   if (c.before == c.after) return {};
-  if (!angular) return LinearName(c.before) + "_to_" + LinearName(c.after);
+  if (!angular)
+    return std::string(ToString(static_cast<Linear>(c.before))) + "_to_" + ToString(static_cast<Linear>(c.after));
   const bool walking = at.linear != Linear::kStop;
   const bool starts = static_cast<Angular>(c.after) != Angular::kStraight;
   return std::string(starts ? "turn_start_" : "turn_end_") + (walking ? "walking" : "in_place");

@@ -65,10 +65,6 @@ TEST(FrameCache, WakesTheUiWhenTheAskedForFrameIsDecodedNotForFramesDecodedAhead
   EXPECT_EQ(wakes, 1);
 }
 
-// Someone scrubbing asks for a new frame every UI frame: after a seek the
-// worker waits for that next request instead of starting on the frames ahead
-// (whose first decode the next seek would have to wait for), and playing ends
-// the wait.
 // A cache over a 60-frame test video written into `dir`, whose decoding
 // ahead waits `settle_ms` after each seek.
 std::unique_ptr<FrameCache> SettlingCache(const egonav::testing::TempDir& dir, int settle_ms) {
@@ -78,6 +74,10 @@ std::unique_ptr<FrameCache> SettlingCache(const egonav::testing::TempDir& dir, i
                                                                .ahead_frames = 20, .settle_after_seek_ms = settle_ms});
 }
 
+// Someone scrubbing asks for a new frame every UI frame: after a seek the
+// worker waits for that next request instead of starting on the frames ahead
+// (whose first decode the next seek would have to wait for), and playing ends
+// the wait.
 TEST(FrameCache, AfterASeekDecodesAheadOnlyOnceNoNewRequestCameOrWhenPlaying) {
   egonav::testing::TempDir dir;
   auto owned = SettlingCache(dir, 60000);
