@@ -33,7 +33,10 @@ struct RelativeMotion {
   // scene range. Monocular VO has no metric speed, but at the depths of one
   // room this tracks walking speed (a speed proxy for the motion stage),
   // whether the walker looks ahead, where the plain parallax is small, or
-  // to the side.
+  // to the side. VO's scale chain (vo::VoOptions::speed_chain) then fuses
+  // each interval's rate with the baseline ratios to its neighbours measured
+  // on shared points, so the value is consistent along a walk even where the
+  // view's depth changes or parallax is low.
   double parallax_rate_px_s = 0;
 };
 

@@ -91,6 +91,8 @@ void MotionOptions::Check() const {
     RequireFinite(field, value);
   if (!(cosine_min_horizontal_norm > 0 && cosine_min_horizontal_norm <= 1))
     Fail("cosine_min_horizontal_norm", "must be in (0, 1]");
+  if (!(speed_gate_pace_quantile > 0 && speed_gate_pace_quantile < 1))
+    Fail("speed_gate_pace_quantile", "must be in (0, 1) (0.5 = the median)");
   if (std::abs(mounting_pitch_down_deg) > 90) Fail("mounting_pitch_down_deg", "must be in [-90, 90]");
   if (std::abs(mounting_roll_deg) > 180) Fail("mounting_roll_deg", "must be in [-180, 180]");
   if (!(path_window_s > 0 && path_window_s <= 10)) Fail("path_window_s", "must be in (0, 10] seconds");
@@ -178,6 +180,7 @@ nlohmann::json ToJson(const MotionOptions& o) {
                       {"cosine_min_horizontal_norm", o.cosine_min_horizontal_norm},
                       {"speed_gate", o.speed_gate},
                       {"speed_gate_ramp_into_stops", o.speed_gate_ramp_into_stops},
+                      {"speed_gate_pace_quantile", o.speed_gate_pace_quantile},
                       {"estimate_mounting", o.estimate_mounting},
                       {"mounting_pitch_down_deg", o.mounting_pitch_down_deg},
                       {"mounting_roll_deg", o.mounting_roll_deg},
@@ -224,6 +227,7 @@ MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& 
   f.Optional("cosine_min_horizontal_norm", o.cosine_min_horizontal_norm);
   f.Optional("speed_gate", o.speed_gate);
   f.Optional("speed_gate_ramp_into_stops", o.speed_gate_ramp_into_stops);
+  f.Optional("speed_gate_pace_quantile", o.speed_gate_pace_quantile);
   f.Optional("estimate_mounting", o.estimate_mounting);
   f.Optional("mounting_pitch_down_deg", o.mounting_pitch_down_deg);
   f.Optional("mounting_roll_deg", o.mounting_roll_deg);

@@ -85,6 +85,16 @@ struct MotionOptions {
   // down through it; ramp it from twice the mean to 0 instead
   // (SpeedProxyRates in motion_pipeline.h), so that stops are not late.
   bool speed_gate_ramp_into_stops = false;
+  // Speed gate: the walking pace is this quantile of the translating steps'
+  // rates (WalkingPaceRate). Above the median, so that a video with long
+  // stops and turns on the spot (a phone swinging round the turning person
+  // translates too) still compares with its walking: with the median, the
+  // pipeline test's 6 s walk (2 s walking, 1 s stop, 1.5 s turn) took the
+  // turn's rate as the pace. Measured with VO's scale chain (bench/tune_preset,
+  // 2026-12-18): 0.5 / 0.6 / 0.65 / 0.7 give 89.9 / 90.2 / 90.3 / 90.3 % over
+  // 14 hand-held walks, 63 / 82 / 86 / 86 % on that test walk, 71.2 / 70.3 /
+  // 69.7 / 69.2 % head-worn.
+  double speed_gate_pace_quantile = 0.65;
   bool estimate_mounting = true;       // estimate camera pitch/roll from the trajectory
   // Used when estimate_mounting is false, passed to geometry::RobotFromCamera as is
   // (its doc: + = looking down; note the implementation currently tilts the

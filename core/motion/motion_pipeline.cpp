@@ -38,7 +38,7 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
     return x;
   };
   if (options.speed_gate && options.forward_signal == ForwardSignal::kCosine)
-    p.v = ApplySpeedGate(p.v, motions, options.speed_gate_ramp_into_stops);
+    p.v = ApplySpeedGate(p.v, motions, options.speed_gate_ramp_into_stops, options.speed_gate_pace_quantile);
   std::vector<double> v_raw = HoldInvalid(p.v, p.v_valid);
   const std::vector<double> w_camera = HoldInvalid(p.w, p.w_valid);
   std::vector<double> v_clip = Clip(v_raw, options.v_clip_min, options.v_clip_max);

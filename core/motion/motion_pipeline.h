@@ -88,19 +88,22 @@ ProjectedSignals Project(const std::vector<geometry::RelativeMotion>& motions,
                          const Eigen::Matrix3d& robot_from_cam, ForwardSignal forward_signal,
                          double cosine_min_horizontal_norm = 0.5);
 
-// The walking pace of a session, in image-motion rate (px/s): the median
-// rate of the translating steps; when the rates fall into two clearly
-// separate groups (standing with a swaying hand or turning on the spot vs
-// walking: a two-class split of log rates whose group medians differ by at
-// least `min_separation` times), the median of the faster group, so that a
-// video that is half stops still compares with walking. 0 without rates.
-double WalkingPaceRate(const std::vector<geometry::RelativeMotion>& motions, double min_separation = 5.0);
+// The walking pace of a session, in image-motion rate (px/s): the
+// `quantile` of the translating steps' rates (0.5 = the median); when the
+// rates fall into two clearly separate groups (standing with a swaying hand
+// or turning on the spot vs walking: a two-class split of log rates whose
+// group medians differ by at least `min_separation` times), the median of
+// the faster group, so that a video that is half stops still compares with
+// walking. 0 without rates.
+double WalkingPaceRate(const std::vector<geometry::RelativeMotion>& motions, double quantile = 0.5,
+                       double min_separation = 5.0);
 
 // The speed gate of MotionOptions::speed_gate: v_k *= min(1, rate_k /
-// WalkingPaceRate). Steps without a measured rate keep v; a session with no
+// WalkingPaceRate(motions, pace_quantile)). Steps without a measured rate keep v; a session with no
 // rates at all is returned unchanged.
 std::vector<double> ApplySpeedGate(const std::vector<double>& v,
-                                   const std::vector<geometry::RelativeMotion>& motions, bool ramp_into_stops = false);
+                                   const std::vector<geometry::RelativeMotion>& motions, bool ramp_into_stops = false,
+                                   double pace_quantile = 0.5);
 // Each step's speed proxy (RelativeMotion::parallax_rate_px_s, one mean per
 // keyframe interval). With ramp_into_stops, an interval that the camera ends
 // standing still (the next step is stationary) is a deceleration: its rate

@@ -82,13 +82,14 @@ size_t TwoClassSplit(const std::vector<double>& x) {
 
 }  // namespace
 
-double WalkingPaceRate(const std::vector<geometry::RelativeMotion>& motions, double min_separation) {
+double WalkingPaceRate(const std::vector<geometry::RelativeMotion>& motions, double quantile, double min_separation) {
   std::vector<double> rates;
   for (const auto& m : motions)
     if (m.translation_valid && !m.stationary && m.parallax_rate_px_s > 0) rates.push_back(m.parallax_rate_px_s);
   if (rates.empty()) return 0;
   std::sort(rates.begin(), rates.end());
-  const double median = MedianOfSorted(rates, 0, rates.size());
+  const auto at = std::min(rates.size() - 1, static_cast<size_t>(std::clamp(quantile, 0.0, 1.0) * rates.size()));
+  const double median = rates[at];  // the quantile (quantile 0.5: MedianOfSorted's element)
   if (rates.size() < 4) return median;
   std::vector<double> logs(rates.size());
   for (size_t i = 0; i < rates.size(); ++i) logs[i] = std::log(rates[i]);
@@ -122,8 +123,9 @@ std::vector<double> SpeedProxyRates(const std::vector<geometry::RelativeMotion>&
 }
 
 std::vector<double> ApplySpeedGate(const std::vector<double>& v,
-                                   const std::vector<geometry::RelativeMotion>& motions, bool ramp_into_stops) {
-  const double pace = WalkingPaceRate(motions);
+                                   const std::vector<geometry::RelativeMotion>& motions, bool ramp_into_stops,
+                                   double pace_quantile) {
+  const double pace = WalkingPaceRate(motions, pace_quantile);
   if (!(pace > 0)) return v;
   const std::vector<double> rates = SpeedProxyRates(motions, ramp_into_stops);
   std::vector<double> out = v;

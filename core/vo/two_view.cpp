@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -135,26 +136,105 @@ double DerotatedParallaxPx(const Correspondences& c, const geometry::CameraIntri
   return *mid;
 }
 
+std::vector<double> InverseRanges(const Correspondences& c, const Eigen::Matrix3d& R1_from_0,
+                                  const Eigen::Vector3d& t1_from_0, const std::vector<uint8_t>& inlier,
+                                  double min_angle_to_travel_rad, int camera) {
+  const Eigen::Vector3d t = t1_from_0.normalized();
+  const double min_sine = std::sin(min_angle_to_travel_rad);
+  std::vector<double> out(c.size(), std::numeric_limits<double>::quiet_NaN());
+  for (size_t i = 0; i < c.size() && i < inlier.size(); ++i) {
+    if (!inlier[i]) continue;
+    // X1 = range0 R b0 + t with b1 parallel to X1, so range0 (b1 x R b0) = -(b1 x t);
+    // seen from camera 1, range1 (b0 x R^T b1) = b0 x R^T t. Dotting with the
+    // right-hand side keeps the result linear in the parallax (stable when small).
+    const Eigen::Vector3d b = camera == 0 ? c.bearing1[i] : c.bearing0[i];
+    const Eigen::Vector3d other = camera == 0 ? Eigen::Vector3d(R1_from_0 * c.bearing0[i])
+                                              : Eigen::Vector3d(R1_from_0.transpose() * c.bearing1[i]);
+    const Eigen::Vector3d travel = camera == 0 ? t : Eigen::Vector3d(R1_from_0.transpose() * t);
+    const Eigen::Vector3d across_t = b.cross(travel);
+    const double sine = across_t.norm();
+    if (sine < min_sine) continue;
+    const double sign = camera == 0 ? -1.0 : 1.0;
+    out[i] = sign * b.cross(other).dot(across_t) / (sine * sine);
+  }
+  return out;
+}
+
 double TransverseParallaxPx(const Correspondences& c, double mean_focal_px, const Eigen::Matrix3d& R1_from_0,
                             const Eigen::Vector3d& t1_from_0, const std::vector<uint8_t>& inlier,
                             double min_angle_to_travel_rad) {
-  const Eigen::Vector3d t = t1_from_0.normalized();
-  const double min_sine = std::sin(min_angle_to_travel_rad);
   std::vector<double> inverse_range;
-  for (size_t i = 0; i < c.size() && i < inlier.size(); ++i) {
-    if (!inlier[i]) continue;
-    // X1 = range0 * R b0 + |T| t and b1 is parallel to X1, so
-    // range0 (b1 x R b0) = -|T| (b1 x t): solve for |T| / range0.
-    const Eigen::Vector3d b1 = c.bearing1[i];
-    const Eigen::Vector3d across_t = b1.cross(t);
-    const double sine = across_t.norm();
-    if (sine < min_sine) continue;
-    inverse_range.push_back(-b1.cross(R1_from_0 * c.bearing0[i]).dot(across_t) / (sine * sine));
-  }
+  for (double u : InverseRanges(c, R1_from_0, t1_from_0, inlier, min_angle_to_travel_rad, 0))
+    if (!std::isnan(u)) inverse_range.push_back(u);
   if (inverse_range.empty()) return 0;
   auto mid = inverse_range.begin() + static_cast<std::ptrdiff_t>(inverse_range.size() / 2);
   std::nth_element(inverse_range.begin(), mid, inverse_range.end());
   return std::max(0.0, *mid) * mean_focal_px;
+}
+
+ScaledMotionFit FitScaledMotion(const Correspondences& c, const std::vector<double>& inverse_range0,
+                                const Eigen::Matrix3d& R_init, double mean_focal_px, double threshold_px,
+                                int min_points) {
+  ScaledMotionFit fit;
+  std::vector<size_t> ids;
+  for (size_t i = 0; i < c.size() && i < inverse_range0.size(); ++i)
+    if (std::isfinite(inverse_range0[i])) ids.push_back(i);
+  fit.points = static_cast<int>(ids.size());
+  if (fit.points < std::max(6, min_points)) return fit;
+  const double scale = threshold_px / mean_focal_px;  // Cauchy scale, normalized image units
+  Eigen::Matrix3d R = R_init;
+  Eigen::Vector3d T = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 6, 6> H;
+  double weighted_sq = 0, weight_sum = 0;
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    H.setZero();
+    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+    weighted_sq = weight_sum = 0;
+    for (size_t i : ids) {
+      const double u = std::max(0.0, inverse_range0[i]);
+      const Eigen::Vector3d rb = R * c.bearing0[i];
+      const Eigen::Vector3d p = rb + u * T;
+      if (p.z() <= 1e-6) continue;
+      const Eigen::Vector2d r(p.x() / p.z() - c.normalized1[i].x, p.y() / p.z() - c.normalized1[i].y);
+      Eigen::Matrix<double, 2, 3> Jp;
+      Jp << 1 / p.z(), 0, -p.x() / (p.z() * p.z()), 0, 1 / p.z(), -p.y() / (p.z() * p.z());
+      Eigen::Matrix<double, 2, 6> J;
+      Eigen::Matrix3d skew;
+      skew << 0, -rb.z(), rb.y(), rb.z(), 0, -rb.x(), -rb.y(), rb.x(), 0;
+      J.leftCols<3>() = -Jp * skew;  // d(R b0) / d(theta) for R <- exp(theta) R
+      J.rightCols<3>() = u * Jp;
+      const double e2 = r.squaredNorm() / (scale * scale);
+      const double w = 1.0 / (1.0 + e2);
+      H += w * J.transpose() * J;
+      g += w * J.transpose() * r;
+      weighted_sq += w * r.squaredNorm();
+      weight_sum += w;
+    }
+    const Eigen::Matrix<double, 6, 1> step = H.ldlt().solve(-g);
+    if (!step.allFinite()) return fit;
+    const Eigen::Vector3d dtheta = step.head<3>();
+    if (dtheta.norm() > 1e-12) R = Eigen::AngleAxisd(dtheta.norm(), dtheta.normalized()).toRotationMatrix() * R;
+    T += step.tail<3>();
+    if (step.norm() < 1e-9) break;
+  }
+  const double norm = T.norm();
+  if (!(norm > 0) || weight_sum <= 0) return fit;
+  // Residual variance per coordinate of the weighted fit, then the variance of |T| along T.
+  const double sigma2 = weighted_sq / std::max(1.0, 2 * weight_sum - 6);
+  const Eigen::Matrix<double, 6, 6> cov = H.inverse() * sigma2;
+  const Eigen::Vector3d along = T / norm;
+  fit.log_norm_sigma = std::sqrt(std::max(0.0, along.dot(cov.bottomRightCorner<3, 3>() * along))) / norm;
+  fit.R1_from_0 = R;
+  fit.T1_from_0 = T;
+  fit.valid = std::isfinite(fit.log_norm_sigma);
+  fit.inlier.assign(c.size(), 0);
+  for (size_t i : ids) {
+    const Eigen::Vector3d p = R * c.bearing0[i] + std::max(0.0, inverse_range0[i]) * T;
+    if (p.z() <= 1e-6) continue;
+    const Eigen::Vector2d r(p.x() / p.z() - c.normalized1[i].x, p.y() / p.z() - c.normalized1[i].y);
+    fit.inlier[i] = r.norm() < 2 * scale;
+  }
+  return fit;
 }
 
 EssentialFit FitEssential(const Correspondences& c, double mean_focal_px, const EssentialOptions& options) {

@@ -48,6 +48,13 @@ RotationFit FitRotation(const Correspondences& c, const geometry::CameraIntrinsi
 double DerotatedParallaxPx(const Correspondences& c, const geometry::CameraIntrinsics& camera1,
                            const Eigen::Matrix3d& R1_from_0);
 
+// Each E inlier's inverse range in camera `camera` (0 or 1), in units of the
+// baseline |T| (t1_from_0 is a direction): |T| / range. NaN for outliers and
+// for points within `min_angle_to_travel_rad` of +-t (no depth from them).
+std::vector<double> InverseRanges(const Correspondences& c, const Eigen::Matrix3d& R1_from_0,
+                                  const Eigen::Vector3d& t1_from_0, const std::vector<uint8_t>& inlier,
+                                  double min_angle_to_travel_rad, int camera);
+
 // The translation's image motion corrected for each point's angle to the
 // direction of travel: f * median over E inliers of |T| / range_i, in pixels
 // (the parallax a point at its range would show seen at 90 degrees to the
@@ -60,6 +67,25 @@ double DerotatedParallaxPx(const Correspondences& c, const geometry::CameraIntri
 double TransverseParallaxPx(const Correspondences& c, double mean_focal_px, const Eigen::Matrix3d& R1_from_0,
                             const Eigen::Vector3d& t1_from_0, const std::vector<uint8_t>& inlier,
                             double min_angle_to_travel_rad);
+
+// The motion from camera 0 to camera 1 when camera 0's points have known
+// inverse ranges (from the interval before, in its baselines): minimises the
+// reprojection error in image 1 of X = b0 / u over R and T by Gauss-Newton
+// with Cauchy weights (`threshold_px`), starting from `R_init` and T = 0. In
+// inverse-range form, R b0 + u T, so points at infinity (u = 0) constrain
+// the rotation only. T comes out in the inverse ranges' baselines: its
+// norm is this interval's baseline over the one before.
+struct ScaledMotionFit {
+  bool valid = false;  // enough points, converged
+  Eigen::Matrix3d R1_from_0 = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d T1_from_0 = Eigen::Vector3d::Zero();
+  double log_norm_sigma = 0;  // 1-sigma of log |T| from the fit's covariance
+  int points = 0;             // points with an inverse range
+  std::vector<uint8_t> inlier;  // per correspondence: reprojects within 2 * threshold_px
+};
+ScaledMotionFit FitScaledMotion(const Correspondences& c, const std::vector<double>& inverse_range0,
+                                const Eigen::Matrix3d& R_init, double mean_focal_px, double threshold_px,
+                                int min_points);
 
 struct EssentialOptions {
   std::string method = "ransac";    // "ransac" | "magsac"

@@ -2,11 +2,13 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "core/geometry/rotation.h"
 #include "core/util/error.h"
 #include "core/vo/feature_log.h"
+#include "core/vo/speed_chain.h"
 #include "core/vo/two_view.h"
 
 namespace egonav::vo {
@@ -37,6 +39,14 @@ struct PendingFrame {
   double transverse_parallax_px = 0;  // set on the frame that closes an interval with E
   bool is_start = false;  // the first frame of the video: no previous frame
 };
+
+// A keyframe interval with a parallax rate, for the scale chain (speed_chain.h).
+struct RatedInterval {
+  size_t first = 0, count = 0;  // its frames in VisualOdometry::Impl::done
+  IntervalSpeedEvidence evidence;
+};
+
+constexpr double kNoRange = std::numeric_limits<double>::quiet_NaN();
 
 // A frame that frame_stride skipped, waiting for the next measured frame.
 struct SkippedFrame {
@@ -72,6 +82,14 @@ struct VisualOdometry::Impl {
   std::optional<Eigen::Vector3d> prior_direction_world;  // of the last interval with a translation
   double prior_t_s = 0;
 
+  // Scale chain. Per keypoint of the keyframe: its inverse range in the
+  // keyframe's camera, in baselines of the last rated interval (the one
+  // whose length is `kf_range_interval_s`); NaN where unknown, empty when
+  // the keyframe has no ranges (start of a chain).
+  std::vector<double> kf_inverse_range;
+  double kf_range_interval_s = 0;
+  std::vector<RatedInterval> rated;
+
   Impl(const VoOptions& o, const geometry::CameraIntrinsics& cam, features::FeatureExtractor& e,
        features::FeatureMatcher& m)
       : options(o), camera(cam), extractor(e), matcher(m) {}
@@ -103,6 +121,43 @@ struct VisualOdometry::Impl {
     world_R_kf = last_world_from_cam.rotation();
     has_keyframe = true;
     interval_high_parallax = false;
+    kf_inverse_range.clear();
+  }
+
+  // The keyframe's inverse ranges per correspondence of `matches` (NaN where unknown).
+  std::vector<double> KeyframeRangesOf(const std::vector<features::Match>& matches) const {
+    std::vector<double> u(matches.size(), kNoRange);
+    if (!kf_inverse_range.empty())
+      for (size_t i = 0; i < matches.size(); ++i) u[i] = kf_inverse_range[matches[i].index0];
+    return u;
+  }
+
+  // The current frame's motion from the keyframe, fitted to the keyframe's
+  // ranges (T in the baselines of the last rated interval); nullopt without
+  // enough of them.
+  std::optional<ScaledMotionFit> FitToKeyframeRanges(const Correspondences& c, const std::vector<double>& ranges,
+                                                     const Eigen::Matrix3d& R_init) const {
+    if (!options.speed_chain || kf_inverse_range.empty()) return std::nullopt;
+    ScaledMotionFit fit = FitScaledMotion(c, ranges, R_init, MeanFocal(camera), options.speed_chain_threshold_px,
+                                          options.speed_chain_min_points);
+    if (!fit.valid) return std::nullopt;
+    return fit;
+  }
+
+  // The keyframe's ranges moved into the current camera (`fit`'s motion),
+  // per keypoint of the current frame (`keypoints` of them), scaled by
+  // `unit_scale` (to re-express them in another baseline).
+  static std::vector<double> MovedRanges(const ScaledMotionFit& fit, const Correspondences& c,
+                                         const std::vector<features::Match>& matches,
+                                         const std::vector<double>& ranges, size_t keypoints) {
+    std::vector<double> moved(keypoints, kNoRange);
+    for (size_t i = 0; i < matches.size(); ++i) {
+      if (!fit.inlier[i]) continue;
+      // X = b0 / u in the keyframe; in the current camera R X + T = (R b0 + u T) / u.
+      const double u = std::max(0.0, ranges[i]);
+      moved[matches[i].index1] = u / (fit.R1_from_0 * c.bearing0[i] + u * fit.T1_from_0).norm();
+    }
+    return moved;
   }
 
   // Adds the skipped frames before a measured frame whose rotation in the
@@ -222,6 +277,34 @@ struct VisualOdometry::Impl {
     return d;
   }
 
+  // The speed evidence of an interval closing now with parallax rate `rate_px_s`:
+  // linked to the last rated interval when its motion fits the keyframe's ranges.
+  RatedInterval RateInterval(const Correspondences& c, const std::vector<features::Match>& matches,
+                             const Eigen::Matrix3d& R_init, double rate_px_s, double interval_s, bool slow) const {
+    RatedInterval r;
+    r.evidence.log_rate = std::log(rate_px_s);
+    r.evidence.log_rate_sigma = slow ? options.speed_chain_slow_rate_sigma : options.speed_chain_rate_sigma;
+    if (auto fit = FitToKeyframeRanges(c, KeyframeRangesOf(matches), R_init); fit && kf_range_interval_s > 0) {
+      // |T| is this baseline over the last rated one; speeds divide by the intervals' lengths.
+      r.evidence.linked = true;
+      r.evidence.log_step = std::log(fit->T1_from_0.norm()) - std::log(interval_s) + std::log(kf_range_interval_s);
+      r.evidence.log_step_sigma = std::max(options.speed_chain_min_link_sigma,
+                                           options.speed_chain_link_sigma_gain * fit->log_norm_sigma);
+    }
+    return r;
+  }
+
+  // Replaces each rated interval's parallax rate by its fused speed (speed_chain.h).
+  void FuseRates() {
+    if (!options.speed_chain || rated.empty()) return;
+    std::vector<IntervalSpeedEvidence> evidence;
+    for (const RatedInterval& r : rated) evidence.push_back(r.evidence);
+    const std::vector<double> log_speed = FuseIntervalSpeeds(evidence);
+    for (size_t k = 0; k < rated.size(); ++k)
+      for (size_t i = rated[k].first; i < rated[k].first + rated[k].count; ++i)
+        if (done[i].motion.translation_valid) done[i].motion.parallax_rate_px_s = std::exp(log_speed[k]);
+  }
+
   void AddFrame(int64_t index, double t_s, const cv::Mat& gray) {
     if (!gray.empty() && (gray.cols != camera.width || gray.rows != camera.height || gray.type() != CV_8UC1))
       throw Error("vo", "frame " + std::to_string(index),
@@ -304,7 +387,7 @@ struct VisualOdometry::Impl {
     p.diagnostics = diag;
 
     // Closes the interval with E's direction when E determines one.
-    auto try_essential = [&]() {
+    auto try_essential = [&](bool slow) {
       EssentialFit e = FitEssential(c, MeanFocal(camera), EssentialOptionsOf(options, index));
       auto direction = AcceptDirection(e, t_s);
       if (!direction) return false;
@@ -317,19 +400,36 @@ struct VisualOdometry::Impl {
       AddPending(p);
       prior_direction_world = world_R_kf * *direction;
       prior_t_s = t_s;
+      const double interval_s = t_s - kf_t_s;
+      std::optional<RatedInterval> rated_interval;
+      if (p.transverse_parallax_px > 0 && interval_s > 0)
+        rated_interval = RateInterval(c, matches, rot.R1_from_0, p.transverse_parallax_px / interval_s, interval_s, slow);
+      const size_t first = done.size();
       CloseInterval(FrameStatus::kOk, direction);
+      // This interval's own triangulation gives the new keyframe its ranges, in this interval's baseline.
+      std::vector<double> ranges(f.size(), kNoRange);
+      const std::vector<double> u1 = InverseRanges(c, e.R1_from_0, e.t1_from_0, e.inlier,
+                                                   options.speed_chain_structure_min_angle_deg * kPi / 180, 1);
+      for (size_t i = 0; i < matches.size(); ++i) ranges[matches[i].index1] = u1[i];
       SetKeyframe(index, t_s, std::move(f));
+      if (rated_interval) {
+        rated_interval->first = first;
+        rated_interval->count = done.size() - first;
+        rated.push_back(*rated_interval);
+        kf_inverse_range = std::move(ranges);
+        kf_range_interval_s = interval_s;
+      }
       timings.geometry_s += Since(start);
       return true;
     };
     interval_high_parallax = diag.parallax_px >= options.min_parallax_px;
-    if (interval_high_parallax && try_essential()) return;
+    if (interval_high_parallax && try_essential(false)) return;
     const bool gap_end = t_s - kf_t_s >= options.max_keyframe_gap_s;
     // A slow walk may not reach min_parallax_px within the gap, but parallax
     // above what a camera that does not translate shows (noise) is still a
     // translation: try E on it rather than call the interval pure rotation.
     const bool some_parallax = diag.parallax_px >= options.static_parallax_px;
-    if (gap_end && !interval_high_parallax && some_parallax && try_essential()) return;
+    if (gap_end && !interval_high_parallax && some_parallax && try_essential(true)) return;
     Observe(index, f, matches, rot.inlier, false);
     AddPending(p);
     if (gap_end) {
@@ -338,7 +438,14 @@ struct VisualOdometry::Impl {
                            : turned_deg > options.pure_rotation_min_deg ? FrameStatus::kPureRotation
                                                                          : FrameStatus::kStationary;
       CloseInterval(status, std::nullopt);
+      // Without a direction the interval is not rated, but its points keep
+      // their ranges through whatever the camera did: carried to the new
+      // keyframe, in the same baseline, the chain bridges stops and turns.
+      std::vector<double> carried;
+      const std::vector<double> ranges = KeyframeRangesOf(matches);
+      if (auto fit = FitToKeyframeRanges(c, ranges, rot.R1_from_0)) carried = MovedRanges(*fit, c, matches, ranges, f.size());
       SetKeyframe(index, t_s, std::move(f));
+      kf_inverse_range = std::move(carried);
     }
     timings.geometry_s += Since(start);
   }
@@ -365,6 +472,7 @@ std::vector<VoFrame> VisualOdometry::Finish() {
   impl_->MeasureTrailingSkipped();
   impl_->CloseInterval(FrameStatus::kLowParallax, std::nullopt);
   impl_->has_keyframe = false;
+  impl_->FuseRates();
   return std::move(impl_->done);
 }
 

@@ -16,6 +16,11 @@
 // Rotations are chained from the per-frame rotations; a failed frame holds
 // the previous pose. Only the keyframe's and the current frame's features are
 // kept, so memory does not grow with the video (results are small structs).
+// Each interval's speed proxy (RelativeMotion::parallax_rate_px_s) is
+// final only after Finish(): the scale chain (speed_chain.h) fuses every
+// interval's rate with the baseline ratios between neighbours at the end.
+// The keyframe keeps its points' ranges (in the last rated interval's
+// baseline) for this, a few KB, not a map.
 //
 //   VisualOdometry vo(options, camera, *extractor, *matcher);
 //   while (auto frame = source->Next()) vo.AddFrame(frame->index, frame->t_s, gray);
@@ -56,6 +61,27 @@ struct VoOptions {
   // closer than this to +-t are left out (their sine is mostly noise), degrees.
   // Measured on the simulated walks: 17 deg beats 3 and 29 (bench/tune_preset).
   double speed_proxy_min_angle_deg = 17.0;
+  // Scale chain (core/vo/speed_chain.h): each interval's parallax rate is
+  // fused with the ratio of its baseline to the one before, measured on the
+  // keyframe's points whose ranges the interval before triangulated (a fit
+  // of the scaled motion to them, FitScaledMotion). Those ranges carry over
+  // intervals without a direction (stops, turns on the spot), so the chain
+  // bridges them. Measured on the simulated walks (bench/tune_preset): labels
+  // 89.1 -> 90.6 % over the 10 tuning walks.
+  bool speed_chain = true;
+  // Points closer than this to +-t get no range for the chain (their
+  // triangulation is noise), degrees. Walking towards the view, 17 deg
+  // (speed_proxy_min_angle_deg) leaves too few points shared between intervals.
+  double speed_chain_structure_min_angle_deg = 5.0;
+  int speed_chain_min_points = 15;         // points with a range that the scaled-motion fit needs
+  double speed_chain_threshold_px = 1.5;   // Cauchy scale of the scaled-motion fit, pixels at VO resolution
+  double speed_chain_rate_sigma = 0.3;     // 1-sigma of a parallax rate, natural log units
+  double speed_chain_slow_rate_sigma = 0.5;  // ... of an interval that reached max_keyframe_gap_s (low parallax)
+  // A link's 1-sigma (log units): the fit's own sigma of log |T| times
+  // `speed_chain_link_sigma_gain` (the fit ignores the ranges' own error),
+  // and at least `speed_chain_min_link_sigma`.
+  double speed_chain_link_sigma_gain = 3.0;
+  double speed_chain_min_link_sigma = 0.05;
   int min_matches = 25;                  // fewer matches to the keyframe: frame failed
   int min_inliers = 15;                  // fewer inliers: model rejected
   double rotation_threshold_px = 2.0;    // inlier threshold of the rotation-only fit, pixels

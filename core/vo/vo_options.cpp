@@ -41,6 +41,14 @@ void VoOptions::Check() const {
   if (!(pure_rotation_min_deg >= 0)) fail("pure_rotation_min_deg", "must be >= 0 degrees");
   if (!(speed_proxy_min_angle_deg >= 0 && speed_proxy_min_angle_deg < 90))
     fail("speed_proxy_min_angle_deg", "must be in [0, 90) degrees");
+  if (!(speed_chain_structure_min_angle_deg >= 0 && speed_chain_structure_min_angle_deg < 90))
+    fail("speed_chain_structure_min_angle_deg", "must be in [0, 90) degrees");
+  if (speed_chain_min_points < 6) fail("speed_chain_min_points", "must be >= 6 (the fit has 6 unknowns)");
+  if (!(speed_chain_threshold_px > 0)) fail("speed_chain_threshold_px", "must be > 0 pixels");
+  if (!(speed_chain_rate_sigma > 0)) fail("speed_chain_rate_sigma", "must be > 0 (log units)");
+  if (!(speed_chain_slow_rate_sigma > 0)) fail("speed_chain_slow_rate_sigma", "must be > 0 (log units)");
+  if (!(speed_chain_link_sigma_gain > 0)) fail("speed_chain_link_sigma_gain", "must be > 0");
+  if (!(speed_chain_min_link_sigma > 0)) fail("speed_chain_min_link_sigma", "must be > 0 (log units)");
   if (min_matches < 5) fail("min_matches", "must be >= 5 (the essential matrix needs 5)");
   if (min_inliers < 5) fail("min_inliers", "must be >= 5");
   if (!(rotation_threshold_px > 0)) fail("rotation_threshold_px", "must be > 0 pixels");
@@ -62,6 +70,14 @@ constexpr auto kVoFields = [](auto& o, auto&& field) {
   field("static_parallax_px", o.static_parallax_px);
   field("pure_rotation_min_deg", o.pure_rotation_min_deg);
   field("speed_proxy_min_angle_deg", o.speed_proxy_min_angle_deg);
+  field("speed_chain", o.speed_chain);
+  field("speed_chain_structure_min_angle_deg", o.speed_chain_structure_min_angle_deg);
+  field("speed_chain_min_points", o.speed_chain_min_points);
+  field("speed_chain_threshold_px", o.speed_chain_threshold_px);
+  field("speed_chain_rate_sigma", o.speed_chain_rate_sigma);
+  field("speed_chain_slow_rate_sigma", o.speed_chain_slow_rate_sigma);
+  field("speed_chain_link_sigma_gain", o.speed_chain_link_sigma_gain);
+  field("speed_chain_min_link_sigma", o.speed_chain_min_link_sigma);
   field("min_matches", o.min_matches);
   field("min_inliers", o.min_inliers);
   field("rotation_threshold_px", o.rotation_threshold_px);

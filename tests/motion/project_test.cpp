@@ -6,6 +6,7 @@
 
 #include "core/geometry/rotation.h"
 #include "core/motion/motion_pipeline.h"
+#include "core/util/error.h"
 
 namespace egonav::motion {
 namespace {
@@ -150,6 +151,28 @@ TEST(SpeedGate, ABimodalSessionComparesWithItsWalkingGroup) {
   // One group spread over a factor of 2.5 (a walk with slow and fast parts): plain median.
   for (int k = 0; k < 100; ++k) m[k].parallax_rate_px_s = 16.0 + 0.24 * k;
   EXPECT_NEAR(WalkingPaceRate(m), 16.0 + 0.24 * 50, 1e-9);
+}
+
+// A short walk with a long stop and a turn on the spot in which the phone,
+// held ahead of the turning body, translates: 40 % of the translating steps
+// walk (100-130 px/s), 60 % are the turn (20-50 px/s), not 5x apart. The
+// median is the turn's; the pace quantile above the median is the walk's.
+TEST(SpeedGate, PaceQuantileAboveTheMedianKeepsAStopHeavyWalkComparedWithWalking) {
+  std::vector<geometry::RelativeMotion> m(100);
+  for (int k = 0; k < 100; ++k) {
+    m[k].translation_valid = true;
+    m[k].parallax_rate_px_s = k < 60 ? 20.0 + 0.5 * k : 100.0 + 0.75 * (k - 60);
+  }
+  EXPECT_NEAR(WalkingPaceRate(m), 20.0 + 0.5 * 50, 1e-9);       // 0.5: inside the turn
+  EXPECT_NEAR(WalkingPaceRate(m, 0.65), 100.0 + 0.75 * 5, 1e-9);  // the walking group
+  std::vector<double> v(100, 1.0);
+  EXPECT_GT(ApplySpeedGate(v, m)[20], 0.6);         // the turn's translation counts as walking...
+  EXPECT_LT(ApplySpeedGate(v, m, false, 0.65)[20], 0.35);  // ...not against the walking pace
+  // The default preset's quantile.
+  EXPECT_DOUBLE_EQ(MotionOptions{}.speed_gate_pace_quantile, 0.65);
+  MotionOptions bad;
+  bad.speed_gate_pace_quantile = 1.0;
+  EXPECT_THROW(bad.Check(), Error);
 }
 
 // Two intervals of 10 steps at 60 fps (rates 30 and 20 px/s), then standing

@@ -1,8 +1,11 @@
 #include "core/pipeline/process.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "core/dataset/actions_csv.h"
+#include "core/geometry/tum.h"
 #include "core/pipeline/assets.h"
 #include "core/pipeline/evaluate.h"
 #include "core/pipeline/export.h"
@@ -67,6 +70,49 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   EXPECT_TRUE(fs::exists(dir / "episodes" / "tum" / "ep000.tum"));
   // A second export into the same folder is refused without overwrite.
   EXPECT_THROW(ExportSession(LoadSessionFrom(dir / "out"), dir / "episodes", export_options), Error);
+}
+
+// Spread (standard deviation of the log, after removing its median) of each
+// keyframe interval's speed proxy against the camera's true mean speed over
+// the interval, for intervals walking faster than 0.3 m/s.
+double SpeedProxyLogSpread(const dataset::Session& session, const std::vector<geometry::TimedPose>& truth) {
+  std::vector<double> errors;
+  const auto& frames = session.frames;
+  for (size_t b = 1; b < frames.size();) {
+    const double rate = frames[b].motion.parallax_rate_px_s;
+    size_t e = b + 1;
+    while (e < frames.size() && frames[e].motion.parallax_rate_px_s == rate) ++e;
+    if (rate > 0 && frames[b].motion.translation_valid) {
+      const auto& p0 = truth[b - 1].world_from_cam.translation();
+      const auto& p1 = truth[e - 1].world_from_cam.translation();
+      const double speed = (p1 - p0).norm() / (truth[e - 1].t_s - truth[b - 1].t_s);
+      if (speed > 0.3) errors.push_back(std::log(rate / speed));
+    }
+    b = e;
+  }
+  EXPECT_GE(errors.size(), 8u);
+  std::vector<double> sorted = errors;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  double sq = 0;
+  for (double x : errors) sq += (x - median) * (x - median);
+  return std::sqrt(sq / errors.size());
+}
+
+// The scale chain makes the speed proxy follow the true walking speed more
+// closely than each interval's own parallax rate does.
+TEST(Pipeline, ScaleChainMakesTheSpeedProxyTrackTheWalkingSpeed) {
+  TempDir dir;
+  fs::path walk = testing::SmallWalk(dir.path());
+  const auto truth = geometry::ReadTum(walk / "groundtruth.tum");
+  ProcessOptions options = DefaultOptions();
+  ASSERT_TRUE(options.vo.speed_chain);
+  const double chained = SpeedProxyLogSpread(ProcessVideo(walk / "video.mp4", options), truth);
+  options.vo.speed_chain = false;
+  const double per_interval = SpeedProxyLogSpread(ProcessVideo(walk / "video.mp4", options), truth);
+  // Measured: 0.060 chained, 0.124 per interval.
+  EXPECT_LT(chained, 0.7 * per_interval) << "chained " << chained << ", per interval " << per_interval;
+  EXPECT_LT(chained, 0.09);
 }
 
 // The feature log holds every measured frame; the session finds it again

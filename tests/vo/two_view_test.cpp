@@ -1,3 +1,5 @@
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -100,6 +102,101 @@ TEST(TwoView, TransverseParallaxIsSpeedOverRangeWhereverTheCameraLooks) {
   EXPECT_EQ(TransverseParallaxPx(ahead, focal, I, -Eigen::Vector3d::UnitZ(), none, 0.3), 0.0);
   EXPECT_EQ(TransverseParallaxPx(ahead, focal, I, -Eigen::Vector3d::UnitZ(), std::vector<uint8_t>(ahead.size(), 1), 1.5),
             0.0);
+}
+
+TEST(TwoView, InverseRangesAreBaselineOverRangeInEitherCamera) {
+  const Eigen::Vector3d position(0.08, 0.0, 0.15);  // camera 1 in camera 0, no rotation
+  const double range = 3.0;
+  Correspondences c = AtRange(range, position, 200, 9);
+  std::vector<uint8_t> all(c.size(), 1);
+  all[0] = 0;  // an outlier gets no range
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const std::vector<double> u0 = InverseRanges(c, I, -position, all, 0.1, 0);
+  const std::vector<double> u1 = InverseRanges(c, I, -position, all, 0.1, 1);
+  EXPECT_TRUE(std::isnan(u0[0]) && std::isnan(u1[0]));
+  int checked = 0;
+  int checked0 = 0, checked1 = 0;
+  for (size_t i = 1; i < c.size(); ++i) {
+    const Eigen::Vector3d X = range * c.bearing0[i];
+    if (!std::isnan(u0[i])) {  // NaN: too near the focus of expansion seen from camera 0
+      ++checked0;
+      EXPECT_NEAR(u0[i], position.norm() / range, 2e-3) << i;
+    }
+    if (!std::isnan(u1[i])) {
+      ++checked1;
+      EXPECT_NEAR(u1[i], position.norm() / (X - position).norm(), 2e-3) << i;
+    }
+  }
+  EXPECT_GT(checked0, 150);
+  EXPECT_GT(checked1, 150);
+}
+
+// Camera 0 sees points at ranges 2-8 m with known inverse ranges in units of
+// `unit_m` (the baseline of an interval before); camera 1 is at `position`
+// (camera-0 coordinates), rotated by R1_from_0.
+struct ScaledScene {
+  Correspondences c;
+  std::vector<double> inverse_range0;
+};
+ScaledScene MakeScaledScene(const Eigen::Matrix3d& R1_from_0, const Eigen::Vector3d& position, double unit_m,
+                            double noise_px, double outlier_fraction, uint32_t seed) {
+  const auto cam = TumCamera();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1), depth(2, 8), px(0, 640);
+  std::normal_distribution<double> noise(0, 1);
+  features::Features f0, f1;
+  std::vector<features::Match> matches;
+  ScaledScene s;
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Vector3d X(u(rng) * 3, u(rng) * 2, depth(rng));
+    const Eigen::Vector3d Y = R1_from_0 * (X - position);
+    f0.keypoints_px.emplace_back(cam.fx * X.x() / X.z() + cam.cx, cam.fy * X.y() / X.z() + cam.cy);
+    cv::Point2f p1(static_cast<float>(cam.fx * Y.x() / Y.z() + cam.cx + noise_px * noise(rng)),
+                   static_cast<float>(cam.fy * Y.y() / Y.z() + cam.cy + noise_px * noise(rng)));
+    if (i < outlier_fraction * 300) p1 = cv::Point2f(static_cast<float>(px(rng)), static_cast<float>(px(rng) * 0.75));
+    f1.keypoints_px.push_back(p1);
+    matches.push_back({i, i, 1.f});
+    s.inverse_range0.push_back(unit_m / X.norm());
+  }
+  s.c = MakeCorrespondences(cam, cam, f0, f1, matches);
+  return s;
+}
+
+TEST(TwoView, ScaledMotionGivesTheBaselineInTheRangesUnit) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.04, Eigen::Vector3d(0.1, 1, 0).normalized()).toRotationMatrix();
+  const Eigen::Vector3d position(0.03, -0.01, 0.12);
+  const double unit_m = 0.2;  // the interval before moved 0.2 m
+  ScaledScene exact = MakeScaledScene(R, position, unit_m, 0.0, 0.0, 4);
+  ScaledMotionFit fit = FitScaledMotion(exact.c, exact.inverse_range0, Eigen::Matrix3d::Identity(), 537.3, 1.5, 15);
+  ASSERT_TRUE(fit.valid);
+  EXPECT_EQ(fit.points, 300);
+  EXPECT_LT(AngleDeg(fit.R1_from_0, R), 1e-3);
+  EXPECT_NEAR(fit.T1_from_0.norm(), position.norm() / unit_m, 1e-3);
+  EXPECT_LT(std::acos((-fit.R1_from_0.transpose() * fit.T1_from_0).normalized().dot(position.normalized())), 1e-3);
+  // With noise and outliers: the ratio within 3 %, its sigma honest, outliers flagged.
+  ScaledScene noisy = MakeScaledScene(R, position, unit_m, 0.5, 0.2, 4);
+  fit = FitScaledMotion(noisy.c, noisy.inverse_range0, Eigen::Matrix3d::Identity(), 537.3, 1.5, 15);
+  ASSERT_TRUE(fit.valid);
+  EXPECT_NEAR(fit.T1_from_0.norm() / (position.norm() / unit_m), 1.0, 0.03);
+  EXPECT_GT(fit.log_norm_sigma, 0.0);
+  EXPECT_LT(fit.log_norm_sigma, 0.03);
+  int flagged_outliers = 0, kept = 0;
+  for (int i = 0; i < 300; ++i) (i < 60 ? flagged_outliers : kept) += i < 60 ? !fit.inlier[i] : fit.inlier[i];
+  EXPECT_GE(flagged_outliers, 55);
+  EXPECT_GE(kept, 230);
+}
+
+TEST(TwoView, ScaledMotionOfAPureRotationHasNoBaseline) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.06, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  ScaledScene s = MakeScaledScene(R, Eigen::Vector3d::Zero(), 0.2, 0.3, 0.0, 5);
+  ScaledMotionFit fit = FitScaledMotion(s.c, s.inverse_range0, Eigen::Matrix3d::Identity(), 537.3, 1.5, 15);
+  ASSERT_TRUE(fit.valid);
+  EXPECT_LT(fit.T1_from_0.norm(), 0.02);  // < 4 mm against the 0.2 m unit
+  EXPECT_LT(AngleDeg(fit.R1_from_0, R), 0.05);
+  // Too few points with a range: no fit.
+  std::vector<double> few(s.c.size(), std::numeric_limits<double>::quiet_NaN());
+  for (int i = 0; i < 10; ++i) few[i] = s.inverse_range0[i];
+  EXPECT_FALSE(FitScaledMotion(s.c, few, Eigen::Matrix3d::Identity(), 537.3, 1.5, 15).valid);
 }
 
 TEST(TwoView, TooFewCorrespondencesAreNotAFit) {
