@@ -99,8 +99,10 @@ double WalkingPaceRate(const std::vector<geometry::RelativeMotion>& motions, dou
                        double min_separation = 5.0);
 
 // The speed gate of MotionOptions::speed_gate: v_k *= min(1, rate_k /
-// WalkingPaceRate(motions, pace_quantile)). Steps without a measured rate keep v; a session with no
-// rates at all is returned unchanged.
+// WalkingPaceRate(motions, pace_quantile)). Steps without a measured rate
+// keep v; a session with no rates at all is returned unchanged. The default
+// quantile is the median; the motion pipeline passes
+// MotionOptions::speed_gate_pace_quantile (0.65 by default).
 std::vector<double> ApplySpeedGate(const std::vector<double>& v,
                                    const std::vector<geometry::RelativeMotion>& motions, bool ramp_into_stops = false,
                                    double pace_quantile = 0.5);

@@ -89,14 +89,14 @@ double WalkingPaceRate(const std::vector<geometry::RelativeMotion>& motions, dou
   if (rates.empty()) return 0;
   std::sort(rates.begin(), rates.end());
   const auto at = std::min(rates.size() - 1, static_cast<size_t>(std::clamp(quantile, 0.0, 1.0) * rates.size()));
-  const double median = rates[at];  // the quantile (quantile 0.5: MedianOfSorted's element)
-  if (rates.size() < 4) return median;
+  const double pace = rates[at];  // quantile 0.5: MedianOfSorted's element
+  if (rates.size() < 4) return pace;
   std::vector<double> logs(rates.size());
   for (size_t i = 0; i < rates.size(); ++i) logs[i] = std::log(rates[i]);
   const size_t split = TwoClassSplit(logs);
-  if (split == 0) return median;
+  if (split == 0) return pace;
   const double slow = MedianOfSorted(rates, 0, split), fast = MedianOfSorted(rates, split, rates.size());
-  return fast >= min_separation * slow ? fast : median;
+  return fast >= min_separation * slow ? fast : pace;
 }
 
 std::vector<double> SpeedProxyRates(const std::vector<geometry::RelativeMotion>& motions, bool ramp_into_stops) {

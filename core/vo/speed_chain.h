@@ -32,7 +32,7 @@ struct IntervalSpeedEvidence {
 // chain (a run of linked intervals; the first interval is never linked), x
 // minimises sum ((x_k - log_rate_k) / sigma_k)^2 +
 // sum over links ((x_k - x_{k-1} - log_step_k) / step_sigma_k)^2.
-// Unlinked intervals keep their rates.
+// An interval linked to neither neighbour keeps its rate.
 std::vector<double> FuseIntervalSpeeds(const std::vector<IntervalSpeedEvidence>& intervals);
 
 }  // namespace egonav::vo

@@ -172,39 +172,61 @@ double TransverseParallaxPx(const Correspondences& c, double mean_focal_px, cons
   return std::max(0.0, *mid) * mean_focal_px;
 }
 
+namespace {
+
+// Reprojection residual of X = b0 / u under (R, T) in normalized image
+// coordinates, in the inverse-range form R b0 + u T; false behind camera 1.
+bool ScaledResidual(const Correspondences& c, size_t i, double u, const Eigen::Matrix3d& R, const Eigen::Vector3d& T,
+                    Eigen::Vector3d* p, Eigen::Vector2d* r) {
+  *p = R * c.bearing0[i] + u * T;
+  if (p->z() <= 1e-6) return false;
+  *r = Eigen::Vector2d(p->x() / p->z() - c.normalized1[i].x, p->y() / p->z() - c.normalized1[i].y);
+  return true;
+}
+
+}  // namespace
+
 ScaledMotionFit FitScaledMotion(const Correspondences& c, const std::vector<double>& inverse_range0,
                                 const Eigen::Matrix3d& R_init, double mean_focal_px, double threshold_px,
                                 int min_points) {
   ScaledMotionFit fit;
+  const int needed = std::max(6, min_points);
   std::vector<size_t> ids;
-  for (size_t i = 0; i < c.size() && i < inverse_range0.size(); ++i)
-    if (std::isfinite(inverse_range0[i])) ids.push_back(i);
-  fit.points = static_cast<int>(ids.size());
-  if (fit.points < std::max(6, min_points)) return fit;
+  for (size_t i = 0; i < c.size() && i < inverse_range0.size(); ++i) {
+    if (!std::isfinite(inverse_range0[i])) continue;
+    ids.push_back(i);  // u <= 0 (noise past infinity) still constrains the rotation
+    fit.points += inverse_range0[i] > 0;
+  }
+  if (fit.points < needed) return fit;
   const double scale = threshold_px / mean_focal_px;  // Cauchy scale, normalized image units
+  // Cauchy reweighting converges linearly: 1e-7 within 10 iterations
+  // rejected most fits on the walks (labels -2 points); a diverged fit
+  // (started tens of degrees off) still takes steps far above 1e-4.
+  constexpr int kMaxIterations = 20;
+  constexpr double kConvergedStep = 1e-4;  // radians / baselines of the ranges
   Eigen::Matrix3d R = R_init;
   Eigen::Vector3d T = Eigen::Vector3d::Zero();
   Eigen::Matrix<double, 6, 6> H;
   double weighted_sq = 0, weight_sum = 0;
-  for (int iteration = 0; iteration < 10; ++iteration) {
+  bool converged = false;
+  for (int iteration = 0; iteration < kMaxIterations && !converged; ++iteration) {
     H.setZero();
     Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
     weighted_sq = weight_sum = 0;
     for (size_t i : ids) {
       const double u = std::max(0.0, inverse_range0[i]);
-      const Eigen::Vector3d rb = R * c.bearing0[i];
-      const Eigen::Vector3d p = rb + u * T;
-      if (p.z() <= 1e-6) continue;
-      const Eigen::Vector2d r(p.x() / p.z() - c.normalized1[i].x, p.y() / p.z() - c.normalized1[i].y);
+      Eigen::Vector3d p;
+      Eigen::Vector2d r;
+      if (!ScaledResidual(c, i, u, R, T, &p, &r)) continue;
       Eigen::Matrix<double, 2, 3> Jp;
       Jp << 1 / p.z(), 0, -p.x() / (p.z() * p.z()), 0, 1 / p.z(), -p.y() / (p.z() * p.z());
-      Eigen::Matrix<double, 2, 6> J;
+      const Eigen::Vector3d rb = R * c.bearing0[i];
       Eigen::Matrix3d skew;
       skew << 0, -rb.z(), rb.y(), rb.z(), 0, -rb.x(), -rb.y(), rb.x(), 0;
+      Eigen::Matrix<double, 2, 6> J;
       J.leftCols<3>() = -Jp * skew;  // d(R b0) / d(theta) for R <- exp(theta) R
       J.rightCols<3>() = u * Jp;
-      const double e2 = r.squaredNorm() / (scale * scale);
-      const double w = 1.0 / (1.0 + e2);
+      const double w = 1.0 / (1.0 + r.squaredNorm() / (scale * scale));
       H += w * J.transpose() * J;
       g += w * J.transpose() * r;
       weighted_sq += w * r.squaredNorm();
@@ -212,28 +234,35 @@ ScaledMotionFit FitScaledMotion(const Correspondences& c, const std::vector<doub
     }
     const Eigen::Matrix<double, 6, 1> step = H.ldlt().solve(-g);
     if (!step.allFinite()) return fit;
+    // A step this small leaves H and the residuals as they are at the
+    // solution, which the covariance below needs: stop before applying it.
+    converged = step.norm() < kConvergedStep;
+    if (converged) break;
     const Eigen::Vector3d dtheta = step.head<3>();
     if (dtheta.norm() > 1e-12) R = Eigen::AngleAxisd(dtheta.norm(), dtheta.normalized()).toRotationMatrix() * R;
     T += step.tail<3>();
-    if (step.norm() < 1e-9) break;
   }
   const double norm = T.norm();
-  if (!(norm > 0) || weight_sum <= 0) return fit;
+  if (!converged || !(norm > 0) || weight_sum <= 0) return fit;
+  fit.R1_from_0 = R;
+  fit.T1_from_0 = T;
+  fit.inlier.assign(c.size(), 0);
+  int inliers_with_range = 0;
+  for (size_t i : ids) {
+    Eigen::Vector3d p;
+    Eigen::Vector2d r;
+    if (!ScaledResidual(c, i, std::max(0.0, inverse_range0[i]), R, T, &p, &r)) continue;
+    fit.inlier[i] = r.norm() < 2 * scale;
+    inliers_with_range += fit.inlier[i] && inverse_range0[i] > 0;
+  }
   // Residual variance per coordinate of the weighted fit, then the variance of |T| along T.
   const double sigma2 = weighted_sq / std::max(1.0, 2 * weight_sum - 6);
   const Eigen::Matrix<double, 6, 6> cov = H.inverse() * sigma2;
   const Eigen::Vector3d along = T / norm;
-  fit.log_norm_sigma = std::sqrt(std::max(0.0, along.dot(cov.bottomRightCorner<3, 3>() * along))) / norm;
-  fit.R1_from_0 = R;
-  fit.T1_from_0 = T;
-  fit.valid = std::isfinite(fit.log_norm_sigma);
-  fit.inlier.assign(c.size(), 0);
-  for (size_t i : ids) {
-    const Eigen::Vector3d p = R * c.bearing0[i] + std::max(0.0, inverse_range0[i]) * T;
-    if (p.z() <= 1e-6) continue;
-    const Eigen::Vector2d r(p.x() / p.z() - c.normalized1[i].x, p.y() / p.z() - c.normalized1[i].y);
-    fit.inlier[i] = r.norm() < 2 * scale;
-  }
+  const double variance = along.dot(cov.bottomRightCorner<3, 3>() * along);
+  if (!(std::isfinite(variance) && variance > 0)) return fit;  // singular: T is not determined
+  fit.log_norm_sigma = std::sqrt(variance) / norm;
+  fit.valid = inliers_with_range >= needed;
   return fit;
 }
 

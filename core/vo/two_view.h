@@ -50,7 +50,10 @@ double DerotatedParallaxPx(const Correspondences& c, const geometry::CameraIntri
 
 // Each E inlier's inverse range in camera `camera` (0 or 1), in units of the
 // baseline |T| (t1_from_0 is a direction): |T| / range. NaN for outliers and
-// for points within `min_angle_to_travel_rad` of +-t (no depth from them).
+// for points within `min_angle_to_travel_rad` of +-t (no depth from them;
+// the angle is measured in camera 1 for camera 0's ranges and in camera 0
+// for camera 1's, the view in which the other camera's ray is triangulated).
+// Noise can make a far point's value negative (past infinity).
 std::vector<double> InverseRanges(const Correspondences& c, const Eigen::Matrix3d& R1_from_0,
                                   const Eigen::Vector3d& t1_from_0, const std::vector<uint8_t>& inlier,
                                   double min_angle_to_travel_rad, int camera);
@@ -76,12 +79,14 @@ double TransverseParallaxPx(const Correspondences& c, double mean_focal_px, cons
 // the rotation only. T comes out in the inverse ranges' baselines: its
 // norm is this interval's baseline over the one before.
 struct ScaledMotionFit {
-  bool valid = false;  // enough points, converged
+  // Converged within 20 iterations, |T| determined (finite, positive
+  // variance), and at least `min_points` inliers with a positive inverse range.
+  bool valid = false;
   Eigen::Matrix3d R1_from_0 = Eigen::Matrix3d::Identity();
   Eigen::Vector3d T1_from_0 = Eigen::Vector3d::Zero();
   double log_norm_sigma = 0;  // 1-sigma of log |T| from the fit's covariance
-  int points = 0;             // points with an inverse range
-  std::vector<uint8_t> inlier;  // per correspondence: reprojects within 2 * threshold_px
+  int points = 0;             // correspondences with a positive inverse range (only those see T)
+  std::vector<uint8_t> inlier;  // per correspondence: reprojects within 2 * threshold_px (empty unless converged)
 };
 ScaledMotionFit FitScaledMotion(const Correspondences& c, const std::vector<double>& inverse_range0,
                                 const Eigen::Matrix3d& R_init, double mean_focal_px, double threshold_px,

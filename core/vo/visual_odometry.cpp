@@ -48,6 +48,14 @@ struct RatedInterval {
 
 constexpr double kNoRange = std::numeric_limits<double>::quiet_NaN();
 
+// Per keypoint of a keyframe: its inverse range in the keyframe's camera, in
+// baselines of the last rated interval (whose length is `interval_s`); NaN
+// where unknown. Empty: the keyframe starts a chain.
+struct KeyframeRanges {
+  std::vector<double> inverse_range;
+  double interval_s = 0;
+};
+
 // A frame that frame_stride skipped, waiting for the next measured frame.
 struct SkippedFrame {
   int64_t index = 0;
@@ -82,12 +90,9 @@ struct VisualOdometry::Impl {
   std::optional<Eigen::Vector3d> prior_direction_world;  // of the last interval with a translation
   double prior_t_s = 0;
 
-  // Scale chain. Per keypoint of the keyframe: its inverse range in the
-  // keyframe's camera, in baselines of the last rated interval (the one
-  // whose length is `kf_range_interval_s`); NaN where unknown, empty when
-  // the keyframe has no ranges (start of a chain).
-  std::vector<double> kf_inverse_range;
-  double kf_range_interval_s = 0;
+  // Scale chain: the keyframe's ranges (none at the start of a chain) and
+  // the intervals rated so far, fused at Finish().
+  KeyframeRanges kf_ranges;
   std::vector<RatedInterval> rated;
 
   Impl(const VoOptions& o, const geometry::CameraIntrinsics& cam, features::FeatureExtractor& e,
@@ -121,14 +126,14 @@ struct VisualOdometry::Impl {
     world_R_kf = last_world_from_cam.rotation();
     has_keyframe = true;
     interval_high_parallax = false;
-    kf_inverse_range.clear();
+    kf_ranges = {};
   }
 
   // The keyframe's inverse ranges per correspondence of `matches` (NaN where unknown).
   std::vector<double> KeyframeRangesOf(const std::vector<features::Match>& matches) const {
     std::vector<double> u(matches.size(), kNoRange);
-    if (!kf_inverse_range.empty())
-      for (size_t i = 0; i < matches.size(); ++i) u[i] = kf_inverse_range[matches[i].index0];
+    if (!kf_ranges.inverse_range.empty())
+      for (size_t i = 0; i < matches.size(); ++i) u[i] = kf_ranges.inverse_range[matches[i].index0];
     return u;
   }
 
@@ -137,16 +142,15 @@ struct VisualOdometry::Impl {
   // enough of them.
   std::optional<ScaledMotionFit> FitToKeyframeRanges(const Correspondences& c, const std::vector<double>& ranges,
                                                      const Eigen::Matrix3d& R_init) const {
-    if (!options.speed_chain || kf_inverse_range.empty()) return std::nullopt;
+    if (!options.speed_chain || kf_ranges.inverse_range.empty()) return std::nullopt;
     ScaledMotionFit fit = FitScaledMotion(c, ranges, R_init, MeanFocal(camera), options.speed_chain_threshold_px,
                                           options.speed_chain_min_points);
     if (!fit.valid) return std::nullopt;
     return fit;
   }
 
-  // The keyframe's ranges moved into the current camera (`fit`'s motion),
-  // per keypoint of the current frame (`keypoints` of them), scaled by
-  // `unit_scale` (to re-express them in another baseline).
+  // The keyframe's ranges moved into the current camera (`fit`'s motion), in
+  // the same baseline, per keypoint of the current frame (`keypoints` of them).
   static std::vector<double> MovedRanges(const ScaledMotionFit& fit, const Correspondences& c,
                                          const std::vector<features::Match>& matches,
                                          const std::vector<double>& ranges, size_t keypoints) {
@@ -284,10 +288,10 @@ struct VisualOdometry::Impl {
     RatedInterval r;
     r.evidence.log_rate = std::log(rate_px_s);
     r.evidence.log_rate_sigma = slow ? options.speed_chain_slow_rate_sigma : options.speed_chain_rate_sigma;
-    if (auto fit = FitToKeyframeRanges(c, KeyframeRangesOf(matches), R_init); fit && kf_range_interval_s > 0) {
+    if (auto fit = FitToKeyframeRanges(c, KeyframeRangesOf(matches), R_init)) {
       // |T| is this baseline over the last rated one; speeds divide by the intervals' lengths.
       r.evidence.linked = true;
-      r.evidence.log_step = std::log(fit->T1_from_0.norm()) - std::log(interval_s) + std::log(kf_range_interval_s);
+      r.evidence.log_step = std::log(fit->T1_from_0.norm()) - std::log(interval_s) + std::log(kf_ranges.interval_s);
       r.evidence.log_step_sigma = std::max(options.speed_chain_min_link_sigma,
                                            options.speed_chain_link_sigma_gain * fit->log_norm_sigma);
     }
@@ -303,6 +307,7 @@ struct VisualOdometry::Impl {
     for (size_t k = 0; k < rated.size(); ++k)
       for (size_t i = rated[k].first; i < rated[k].first + rated[k].count; ++i)
         if (done[i].motion.translation_valid) done[i].motion.parallax_rate_px_s = std::exp(log_speed[k]);
+    rated.clear();  // indices into `done`, which Finish() hands over
   }
 
   void AddFrame(int64_t index, double t_s, const cv::Mat& gray) {
@@ -403,21 +408,24 @@ struct VisualOdometry::Impl {
       const double interval_s = t_s - kf_t_s;
       std::optional<RatedInterval> rated_interval;
       if (p.transverse_parallax_px > 0 && interval_s > 0)
-        rated_interval = RateInterval(c, matches, rot.R1_from_0, p.transverse_parallax_px / interval_s, interval_s, slow);
+        rated_interval = RateInterval(c, matches, e.R1_from_0, p.transverse_parallax_px / interval_s, interval_s, slow);
       const size_t first = done.size();
       CloseInterval(FrameStatus::kOk, direction);
       // This interval's own triangulation gives the new keyframe its ranges, in this interval's baseline.
-      std::vector<double> ranges(f.size(), kNoRange);
-      const std::vector<double> u1 = InverseRanges(c, e.R1_from_0, e.t1_from_0, e.inlier,
-                                                   options.speed_chain_structure_min_angle_deg * kPi / 180, 1);
-      for (size_t i = 0; i < matches.size(); ++i) ranges[matches[i].index1] = u1[i];
+      KeyframeRanges ranges;
+      if (rated_interval && options.speed_chain) {
+        ranges.inverse_range.assign(f.size(), kNoRange);
+        ranges.interval_s = interval_s;
+        const std::vector<double> u1 = InverseRanges(c, e.R1_from_0, e.t1_from_0, e.inlier,
+                                                     options.speed_chain_structure_min_angle_deg * kPi / 180, 1);
+        for (size_t i = 0; i < matches.size(); ++i) ranges.inverse_range[matches[i].index1] = u1[i];
+      }
       SetKeyframe(index, t_s, std::move(f));
+      kf_ranges = std::move(ranges);
       if (rated_interval) {
         rated_interval->first = first;
         rated_interval->count = done.size() - first;
         rated.push_back(*rated_interval);
-        kf_inverse_range = std::move(ranges);
-        kf_range_interval_s = interval_s;
       }
       timings.geometry_s += Since(start);
       return true;
@@ -441,11 +449,12 @@ struct VisualOdometry::Impl {
       // Without a direction the interval is not rated, but its points keep
       // their ranges through whatever the camera did: carried to the new
       // keyframe, in the same baseline, the chain bridges stops and turns.
-      std::vector<double> carried;
+      KeyframeRanges carried;
       const std::vector<double> ranges = KeyframeRangesOf(matches);
-      if (auto fit = FitToKeyframeRanges(c, ranges, rot.R1_from_0)) carried = MovedRanges(*fit, c, matches, ranges, f.size());
+      if (auto fit = FitToKeyframeRanges(c, ranges, rot.R1_from_0))
+        carried = {MovedRanges(*fit, c, matches, ranges, f.size()), kf_ranges.interval_s};
       SetKeyframe(index, t_s, std::move(f));
-      kf_inverse_range = std::move(carried);
+      kf_ranges = std::move(carried);
     }
     timings.geometry_s += Since(start);
   }

@@ -130,7 +130,8 @@ class VisualOdometry {
   void SetMeasurementObserver(MeasurementObserver observer);
   // `gray` is 8-bit single channel at the camera's resolution.
   void AddFrame(int64_t index, double t_s, const cv::Mat& gray);
-  // Frames whose results are final so far (the open keyframe interval is pending).
+  // Frames whose results are final so far (the open keyframe interval is
+  // pending), but for their speed proxy, which Finish() fuses.
   size_t FinalizedCount() const;
 
   // Seconds spent so far in each stage, for benchmarks.

@@ -197,6 +197,26 @@ TEST(TwoView, ScaledMotionOfAPureRotationHasNoBaseline) {
   std::vector<double> few(s.c.size(), std::numeric_limits<double>::quiet_NaN());
   for (int i = 0; i < 10; ++i) few[i] = s.inverse_range0[i];
   EXPECT_FALSE(FitScaledMotion(s.c, few, Eigen::Matrix3d::Identity(), 537.3, 1.5, 15).valid);
+  // Points at infinity (u = 0) say nothing about T: they do not count.
+  std::vector<double> at_infinity(s.c.size(), 0.0);
+  for (int i = 0; i < 10; ++i) at_infinity[i] = s.inverse_range0[i];
+  const ScaledMotionFit infinite = FitScaledMotion(s.c, at_infinity, Eigen::Matrix3d::Identity(), 537.3, 1.5, 15);
+  EXPECT_EQ(infinite.points, 10);
+  EXPECT_FALSE(infinite.valid);
+}
+
+TEST(TwoView, ScaledMotionFromAFarOffStartIsRightOrInvalid) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.04, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d position(0.02, 0.0, 0.15);
+  ScaledScene s = MakeScaledScene(R, position, 0.2, 0.3, 0.0, 6);
+  for (double off_deg : {5.0, 30.0, 60.0, 90.0}) {
+    const Eigen::Matrix3d start = Eigen::AngleAxisd(off_deg * 3.14159265 / 180, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix() * R;
+    const ScaledMotionFit fit = FitScaledMotion(s.c, s.inverse_range0, start, 537.3, 1.5, 15);
+    if (!fit.valid) continue;  // not converged: no link, which is safe
+    EXPECT_NEAR(fit.T1_from_0.norm() / (position.norm() / 0.2), 1.0, 0.03) << off_deg << " deg off";
+    EXPECT_LT(AngleDeg(fit.R1_from_0, R), 0.1) << off_deg << " deg off";
+  }
+  EXPECT_TRUE(FitScaledMotion(s.c, s.inverse_range0, R, 537.3, 1.5, 15).valid);
 }
 
 TEST(TwoView, TooFewCorrespondencesAreNotAFit) {

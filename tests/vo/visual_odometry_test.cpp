@@ -135,6 +135,8 @@ TEST(VisualOdometry, ForwardMotionGetsTheGroundTruthDirection) {
     // One unit of trajectory per second of valid translation.
     EXPECT_NEAR((f.world_from_cam.translation() - frames[i - 1].world_from_cam.translation()).norm(), 1.0, 1e-9);
   }
+  // Finish hands the frames over; a second call has nothing left to fuse or return.
+  EXPECT_TRUE(vo.Finish().empty());
 }
 
 TEST(VisualOdometry, BlankFramesFailWithoutInventingMotion) {
