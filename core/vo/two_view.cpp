@@ -209,7 +209,7 @@ ScaledMotionFit FitScaledMotion(const Correspondences& c, const std::vector<doub
   Eigen::Matrix<double, 6, 6> H;
   double weighted_sq = 0, weight_sum = 0;
   bool converged = false;
-  for (int iteration = 0; iteration < kMaxIterations && !converged; ++iteration) {
+  for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
     H.setZero();
     Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
     weighted_sq = weight_sum = 0;

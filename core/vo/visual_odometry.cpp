@@ -281,7 +281,7 @@ struct VisualOdometry::Impl {
     return d;
   }
 
-  // The speed evidence of an interval closing now with parallax rate `rate_px_s`:
+  // The speed evidence (speed_chain on) of an interval closing now with parallax rate `rate_px_s`:
   // linked to the last rated interval when its motion fits the keyframe's ranges.
   RatedInterval RateInterval(const Correspondences& c, const std::vector<features::Match>& matches,
                              const Eigen::Matrix3d& R_init, double rate_px_s, double interval_s, bool slow) const {
@@ -300,7 +300,7 @@ struct VisualOdometry::Impl {
 
   // Replaces each rated interval's parallax rate by its fused speed (speed_chain.h).
   void FuseRates() {
-    if (!options.speed_chain || rated.empty()) return;
+    if (rated.empty()) return;  // also when the chain is off: nothing is rated
     std::vector<IntervalSpeedEvidence> evidence;
     for (const RatedInterval& r : rated) evidence.push_back(r.evidence);
     const std::vector<double> log_speed = FuseIntervalSpeeds(evidence);
@@ -407,13 +407,13 @@ struct VisualOdometry::Impl {
       prior_t_s = t_s;
       const double interval_s = t_s - kf_t_s;
       std::optional<RatedInterval> rated_interval;
-      if (p.transverse_parallax_px > 0 && interval_s > 0)
+      if (options.speed_chain && p.transverse_parallax_px > 0 && interval_s > 0)
         rated_interval = RateInterval(c, matches, e.R1_from_0, p.transverse_parallax_px / interval_s, interval_s, slow);
       const size_t first = done.size();
       CloseInterval(FrameStatus::kOk, direction);
       // This interval's own triangulation gives the new keyframe its ranges, in this interval's baseline.
       KeyframeRanges ranges;
-      if (rated_interval && options.speed_chain) {
+      if (rated_interval) {
         ranges.inverse_range.assign(f.size(), kNoRange);
         ranges.interval_s = interval_s;
         const std::vector<double> u1 = InverseRanges(c, e.R1_from_0, e.t1_from_0, e.inlier,
