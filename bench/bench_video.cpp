@@ -21,6 +21,7 @@
 
 #include "core/util/error.h"
 #include "core/video/frame_source.h"
+#include "core/video/packet_index.h"  // internal: the keyframes, to group seeks by how far they decode
 
 namespace {
 
@@ -55,6 +56,12 @@ struct Stats {
   double cpu_mean_ms = 0, cpu_p95_ms = 0;  // CPU time of all threads
 };
 
+// One timed seek: its target's distance from the keyframe before it, frames.
+struct TimedSeek {
+  int64_t frames_past_keyframe = 0;
+  double ms = 0;
+};
+
 Stats Summarise(std::vector<double> ms) {
   Stats s;
   if (ms.empty()) return s;
@@ -67,7 +74,8 @@ Stats Summarise(std::vector<double> ms) {
 }
 
 // Seek(i) + Next() to `seeks` random frames; fails loudly on a wrong frame number.
-Stats TimeSeeks(video::FrameSource& source, int64_t frames, int seeks, unsigned seed) {
+Stats TimeSeeks(video::FrameSource& source, int64_t frames, int seeks, unsigned seed,
+                const std::vector<int64_t>& keyframes, std::vector<TimedSeek>& timed) {
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int64_t> pick(0, frames - 1);
   std::vector<double> ms, cpu_ms;
@@ -79,12 +87,35 @@ Stats TimeSeeks(video::FrameSource& source, int64_t frames, int seeks, unsigned 
     auto frame = source.Next();
     ms.push_back(1000 * Seconds(start));
     cpu_ms.push_back(1000 * (CpuSeconds() - cpu_start));
+    auto key = std::upper_bound(keyframes.begin(), keyframes.end(), i);
+    if (key != keyframes.begin()) timed.push_back({i - *std::prev(key), ms.back()});
     if (!ok || !frame || frame->index != i) throw Error("bench", source.Info().path, "seek to " + std::to_string(i) + " failed");
   }
   Stats s = Summarise(ms), cpu = Summarise(cpu_ms);
   s.cpu_mean_ms = cpu.mean_ms;
   s.cpu_p95_ms = cpu.p95_ms;
   return s;
+}
+
+// A seek decodes from the keyframe before its target: its cost grows with
+// the target's distance from that keyframe. Mean per quarter of the longest
+// distance seen.
+void PrintByKeyframeDistance(const std::vector<TimedSeek>& timed) {
+  if (timed.empty()) return;
+  int64_t longest = 0;
+  for (const TimedSeek& t : timed) longest = std::max(longest, t.frames_past_keyframe);
+  const int64_t width = longest / 4 + 1;
+  std::printf("  by frames past the keyframe:");
+  for (int64_t lo = 0; lo <= longest; lo += width) {
+    double sum = 0;
+    int n = 0;
+    for (const TimedSeek& t : timed)
+      if (t.frames_past_keyframe >= lo && t.frames_past_keyframe < lo + width) sum += t.ms, ++n;
+    if (n > 0)
+      std::printf("  %lld-%lld: %.0f ms (%d)", static_cast<long long>(lo), static_cast<long long>(lo + width - 1),
+                  sum / n, n);
+  }
+  std::printf("\n");
 }
 
 void Bench(const fs::path& path, const video::VideoReadOptions& options, int seeks) {
@@ -106,11 +137,15 @@ void Bench(const fs::path& path, const video::VideoReadOptions& options, int see
   std::printf("  IndexFrames()          %7.2f s  (%lld frames, %.1f fps; %.1f ms CPU per frame)\n", index_s,
               static_cast<long long>(frames), static_cast<double>(frames) / index_s,
               1000 * (CpuSeconds() - cpu_start) / static_cast<double>(frames));
-  Stats s = TimeSeeks(*source, frames, seeks, 1);
+  std::vector<int64_t> keyframes;
+  if (auto packets = video::detail::ReadPacketIndex(path, {})) keyframes = packets->keyframes;
+  std::vector<TimedSeek> timed;
+  Stats s = TimeSeeks(*source, frames, seeks, 1, keyframes, timed);
   std::printf("  seek+Next, indexed     mean %6.1f ms  p50 %6.1f  p95 %6.1f  max %6.1f  (%d seeks)\n", s.mean_ms,
               s.p50_ms, s.p95_ms, s.max_ms, seeks);
   std::printf("  seek+Next CPU time     mean %6.1f ms  p95 %6.1f  (/2 = wall time on 2 idle cores)\n", s.cpu_mean_ms,
               s.cpu_p95_ms);
+  PrintByKeyframeDistance(timed);
   // A fresh source knows only frame 0: the first forward seek decodes up to its target.
   auto fresh = video::OpenFrameSource(path, options);
   start = Clock::now();

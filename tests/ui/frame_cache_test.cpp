@@ -103,5 +103,25 @@ TEST(FrameCache, DecodesAheadAfterTheSettleWhenNoRequestComes) {
   ASSERT_TRUE(Eventually([&] { return cache->Stats().decoded >= 21; }));  // 31..50 without being asked
 }
 
+// The scrub proxy's cache: while paused it decodes the frame asked for and
+// nothing past it (the exact frame's decode needs the cores), and decodes
+// ahead again as soon as playing starts.
+TEST(FrameCache, WithoutDecodingAheadWhilePausedDecodesOnlyWhatIsAskedForUntilPlaying) {
+  egonav::testing::TempDir dir;
+  const auto video = dir / "v.avi";
+  testing::WriteTestVideo(video, 60);
+  FrameCache cache(video, {.display_width_px = 320, .capacity_frames = 40, .ahead_frames = 20,
+                           .settle_after_seek_ms = 0, .decode_ahead_while_paused = false});
+  ASSERT_TRUE(cache.Wait(30, 10.0));
+  const int64_t at_seek = cache.Stats().decoded;  // 1, or 2 if frame 0 was decoded before the request
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(cache.Stats().decoded, at_seek) << "decoded ahead while paused";
+  EXPECT_FALSE(cache.Get(31));
+  ASSERT_TRUE(Eventually([&] { return cache.Get(31) != nullptr; }));  // asked for: decoded
+  cache.SetPlaying(true);
+  ASSERT_TRUE(Eventually([&] { return cache.Stats().decoded >= at_seek + 21; }));  // 32..51 without being asked
+  for (int k = 32; k <= 51; ++k) EXPECT_TRUE(cache.Get(k)) << k;
+}
+
 }  // namespace
 }  // namespace egonav::ui

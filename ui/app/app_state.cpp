@@ -267,7 +267,8 @@ FrameCacheOptions ScrubProxyFrameOptions() {
   FrameCacheOptions o;
   o.display_width_px = 0;  // as written
   o.capacity_frames = 32;
-  o.ahead_frames = 8;      // the rest of a proxy GOP
+  o.ahead_frames = 8;      // the rest of a proxy GOP, while playing
+  o.decode_ahead_while_paused = false;  // the exact frame's decode needs the cores
   return o;
 }
 

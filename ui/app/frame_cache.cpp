@@ -101,7 +101,8 @@ void FrameCache::Run() {
     // The first frame in [target, target + ahead] not yet decoded.
     int64_t want = -1;
     const int64_t target = target_;
-    for (int64_t i = target; i <= target + options_.ahead_frames; ++i) {
+    const int64_t ahead = playing_ || options_.decode_ahead_while_paused ? options_.ahead_frames : 0;
+    for (int64_t i = target; i <= target + ahead; ++i) {
       if (end_index_ >= 0 && i >= end_index_) break;
       if (!frames_.count(i)) {
         want = i;
@@ -109,7 +110,9 @@ void FrameCache::Run() {
       }
     }
     if (want < 0 || !error_.empty()) {
-      wake_.wait(lock, [&] { return stop_ || target_ != target || (want >= 0 && error_.empty()); });
+      wake_.wait(lock, [&] {
+        return stop_ || target_ != target || (want >= 0 && error_.empty()) || (playing_ && ahead < options_.ahead_frames);
+      });
       if (want >= 0 && !error_.empty() && target_ == target) wake_.wait(lock, [&] { return stop_ || target_ != target; });
       continue;
     }

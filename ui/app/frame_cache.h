@@ -42,6 +42,13 @@ struct FrameCacheOptions {
   // so stepping on from the frame is not delayed; while playing
   // (FrameCache::SetPlaying) there is no wait.
   int settle_after_seek_ms = 40;
+  // While paused, decode ahead at all. The scrub proxy's cache turns this
+  // off: while paused its frames stand in only until the exact frame is
+  // decoded, so decoding past them would take CPU from that decode (20 s
+  // 1080p60 walk, 200 random seeks: exact frame p95 146-159 ms with it,
+  // 139-144 without) and serve nobody; someone dragging the playhead asks
+  // again before the settle time is over anyway.
+  bool decode_ahead_while_paused = true;
   // Called on the worker thread when the frame last asked for by Get() has
   // been decoded (the UI loop sleeps until then instead of redrawing).
   std::function<void()> on_ready;
