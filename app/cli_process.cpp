@@ -27,6 +27,8 @@ void AddVoFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
       ->capture_default_str();
   cmd.add_option("--ransac-threshold", o.vo.ransac_threshold_px, "Inlier threshold, pixels at VO resolution")
       ->capture_default_str();
+  cmd.add_flag("!--no-refine", o.vo.refine_essential,
+               "Keep RANSAC's best-sample pose per keyframe interval (no polishing on the inliers)");
   cmd.add_option("--process-width", o.vo.process_width_px, "Frames are resized to this width for VO (px)")
       ->capture_default_str();
   cmd.add_option("--frame-stride", o.vo.frame_stride,

@@ -48,7 +48,8 @@ void RelPoseOptions::Check() const {
 }
 
 nlohmann::json ToJson(const RelPoseOptions& o) {
-  return {{"method", o.method}, {"threshold_px", o.threshold_px}, {"confidence", o.confidence}, {"seed", o.seed}};
+  return {{"method", o.method}, {"threshold_px", o.threshold_px}, {"confidence", o.confidence}, {"seed", o.seed},
+          {"refine", o.refine}};
 }
 
 std::vector<RelPosePair> ReadRelPosePairs(const std::filesystem::path& path) {
@@ -135,6 +136,7 @@ RelPoseReport EvaluateRelativePose(const std::vector<RelPosePair>& pairs, const 
       eo.confidence = options.confidence;
       eo.distance_thresh = 1e9;
       eo.seed = options.seed;
+      eo.refine = options.refine;
       EssentialFit e = FitEssential(c, mean_focal, eo);
       if (e.valid) {
         row.failed = false;

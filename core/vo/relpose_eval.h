@@ -36,13 +36,16 @@ struct RelPosePair {
 std::vector<RelPosePair> ReadRelPosePairs(const std::filesystem::path& path);
 
 struct RelPoseOptions {
-  // Defaults: the best configuration measured on tum_fr3_office (SIFT + mutual
-  // NN + ratio 0.8 + MAGSAC 0.5 px: AUC@5/10/20 73.9 / 86.7 / 93.3 against
-  // OpenCV's reference 68.0 / 82.6 / 91.3 with RANSAC 1 px, no mutual check).
-  std::string method = "magsac";  // "ransac" | "magsac"
-  double threshold_px = 0.5;      // epipolar threshold, pixels (divided by the mean focal length)
+  // Defaults: VO's estimator, RANSAC 1 px with the pose polished on its
+  // inliers. On tum_fr3_office with SIFT + mutual NN + ratio 0.8: AUC@5/10/20
+  // 75.7 / 88.0 / 94.0 (without the polish 62.7 / 78.7 / 89.3; MAGSAC 0.5 px
+  // 73.9 / 86.7 / 93.3, polished 73.7 / 86.8 / 93.4), against OpenCV's
+  // reference 68.0 / 82.6 / 91.3 (RANSAC 1 px, no mutual check, no polish).
+  std::string method = "ransac";  // "ransac" | "magsac"
+  double threshold_px = 1.0;      // epipolar threshold, pixels (divided by the mean focal length)
   double confidence = 0.99999;    // RANSAC success probability
   int seed = 0;                   // cv::setRNGSeed before each pair, for reproducible figures
+  bool refine = true;             // polish (R, t) on the inliers (EssentialOptions::refine)
   void Check() const;
 };
 nlohmann::json ToJson(const RelPoseOptions& o);

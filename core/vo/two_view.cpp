@@ -1,6 +1,7 @@
 #include "core/vo/two_view.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -266,6 +267,147 @@ ScaledMotionFit FitScaledMotion(const Correspondences& c, const std::vector<doub
   return fit;
 }
 
+namespace {
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// Signed Sampson error of correspondence i under E, normalized image units:
+// the epipolar residual over its gradient's norm (what OpenCV's RANSAC
+// thresholds, squared).
+double SignedSampson(const Correspondences& c, size_t i, const Eigen::Matrix3d& E) {
+  const Eigen::Vector3d x0(c.normalized0[i].x, c.normalized0[i].y, 1), x1(c.normalized1[i].x, c.normalized1[i].y, 1);
+  const Eigen::Vector3d Ex0 = E * x0, Etx1 = E.transpose() * x1;
+  const double gradient_sq = Ex0.head<2>().squaredNorm() + Etx1.head<2>().squaredNorm();
+  return gradient_sq > 0 ? x1.dot(Ex0) / std::sqrt(gradient_sq) : 0;
+}
+
+// The pose moved by `d`: rotation exp(d[0..2]) R, direction t + d[3] b1 + d[4] b2 normalised
+// (b1, b2 span the plane orthogonal to t).
+struct SphericalPose {
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t, b1, b2;
+
+  explicit SphericalPose(const Eigen::Matrix3d& R_, const Eigen::Vector3d& t_) : R(R_), t(t_.normalized()) {
+    b1 = t.unitOrthogonal();
+    b2 = t.cross(b1);
+  }
+  SphericalPose Moved(const Eigen::Matrix<double, 5, 1>& d) const {
+    const Eigen::Vector3d w = d.head<3>();
+    const Eigen::Matrix3d turn = w.norm() > 1e-15 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix()
+                                                  : Eigen::Matrix3d::Identity();
+    return SphericalPose(turn * R, t + d[3] * b1 + d[4] * b2);
+  }
+  Eigen::Matrix3d Essential() const { return Skew(t) * R; }
+};
+
+// Levenberg-Marquardt on the Sampson errors of `inlier`'s correspondences,
+// Cauchy-weighted at `scale` (normalized units). OpenCV returns the E of the
+// best 5-point sample; polishing it on every inlier is what mature pipelines
+// do (COLMAP refines E on its inliers). False when it fails to improve or
+// does not converge; (R, t) are then unchanged.
+bool RefineEssentialPose(const Correspondences& c, const std::vector<uint8_t>& inlier, double scale,
+                         Eigen::Matrix3d& R, Eigen::Vector3d& t) {
+  std::vector<size_t> ids;
+  for (size_t i = 0; i < c.size() && i < inlier.size(); ++i)
+    if (inlier[i]) ids.push_back(i);
+  if (ids.size() < 8) return false;
+  const auto cost = [&](const SphericalPose& pose) {
+    const Eigen::Matrix3d E = pose.Essential();
+    double sum = 0;
+    for (size_t i : ids) sum += std::log1p(std::pow(SignedSampson(c, i, E) / scale, 2));
+    return sum;
+  };
+  constexpr int kMaxIterations = 15;
+  constexpr double kDelta = 1e-7;          // numeric-derivative step, radians
+  constexpr double kConvergedStep = 1e-7;  // radians
+  SphericalPose pose(R, t);
+  double current = cost(pose), lambda = 1e-3;
+  const double initial = current;
+  bool converged = false;
+  for (int iteration = 0; iteration < kMaxIterations && !converged; ++iteration) {
+    // Gauss-Newton on the Cauchy-weighted residuals (IRLS), central differences.
+    const Eigen::Matrix3d E = pose.Essential();
+    Eigen::Matrix<double, 5, 5> H = Eigen::Matrix<double, 5, 5>::Zero();
+    Eigen::Matrix<double, 5, 1> g = Eigen::Matrix<double, 5, 1>::Zero();
+    std::array<Eigen::Matrix3d, 10> shifted;
+    for (int k = 0; k < 5; ++k) {
+      Eigen::Matrix<double, 5, 1> d = Eigen::Matrix<double, 5, 1>::Zero();
+      d[k] = kDelta;
+      shifted[2 * k] = pose.Moved(d).Essential();
+      shifted[2 * k + 1] = pose.Moved(-d).Essential();
+    }
+    for (size_t i : ids) {
+      const double r = SignedSampson(c, i, E);
+      Eigen::Matrix<double, 5, 1> J;
+      for (int k = 0; k < 5; ++k)
+        J[k] = (SignedSampson(c, i, shifted[2 * k]) - SignedSampson(c, i, shifted[2 * k + 1])) / (2 * kDelta);
+      const double w = 1.0 / (1.0 + r * r / (scale * scale));
+      H += w * J * J.transpose();
+      g += w * J * r;
+    }
+    for (;;) {  // damped until the cost goes down
+      Eigen::Matrix<double, 5, 5> damped = H;
+      damped.diagonal() *= 1 + lambda;
+      const Eigen::Matrix<double, 5, 1> step = damped.ldlt().solve(-g);
+      if (!step.allFinite()) return false;
+      const SphericalPose trial = pose.Moved(step);
+      const double trial_cost = cost(trial);
+      if (trial_cost <= current) {
+        converged = step.norm() < kConvergedStep || current - trial_cost < 1e-10 * current;
+        pose = trial;
+        current = trial_cost;
+        lambda = std::max(1e-7, lambda / 10);
+        break;
+      }
+      lambda *= 10;
+      if (lambda > 1e6) {
+        converged = true;  // no descent left: at a minimum within numeric precision
+        break;
+      }
+    }
+  }
+  if (!(current <= initial)) return false;
+  R = pose.R;
+  t = pose.t;
+  return true;
+}
+
+// recoverPose on one E: the pose (t unit) and the cheirality counts of `mask`'s inliers.
+EssentialFit PoseOfEssential(const cv::Mat& E, const Correspondences& c, const cv::Mat& mask, double distance_thresh) {
+  EssentialFit fit;
+  const cv::Mat I = cv::Mat::eye(3, 3, CV_64F);
+  cv::Mat R, t, m = mask.clone(), points;
+  fit.cheiral = cv::recoverPose(E, c.normalized0, c.normalized1, I, R, t, distance_thresh, m, points);
+  if (fit.cheiral <= 0) return fit;
+  fit.valid = true;
+  cv::cv2eigen(R, fit.R1_from_0);
+  Eigen::Vector3d tv;
+  cv::cv2eigen(t, tv);
+  fit.t1_from_0 = tv.normalized();
+  // Points behind both cameras would lie in front of both for -t.
+  for (int i = 0; i < points.cols; ++i) {
+    if (!mask.at<uint8_t>(i)) continue;
+    double w = points.at<double>(3, i);
+    if (std::abs(w) < 1e-12) continue;
+    Eigen::Vector3d X(points.at<double>(0, i) / w, points.at<double>(1, i) / w, points.at<double>(2, i) / w);
+    double z1 = (fit.R1_from_0 * X + tv).z();
+    if (X.z() < 0 && z1 < 0) ++fit.cheiral_flipped;
+  }
+  return fit;
+}
+
+void SetInliers(const cv::Mat& mask, EssentialFit& fit) {
+  fit.inlier.resize(static_cast<size_t>(mask.rows * mask.cols));
+  for (size_t i = 0; i < fit.inlier.size(); ++i) fit.inlier[i] = mask.at<uint8_t>(static_cast<int>(i)) != 0;
+  fit.inliers = cv::countNonZero(mask);
+}
+
+}  // namespace
+
 EssentialFit FitEssential(const Correspondences& c, double mean_focal_px, const EssentialOptions& options) {
   EssentialFit fit;
   fit.inlier.assign(c.size(), 0);
@@ -274,34 +416,29 @@ EssentialFit FitEssential(const Correspondences& c, double mean_focal_px, const 
   int method = options.method == "magsac" ? cv::USAC_MAGSAC : cv::RANSAC;
   cv::setRNGSeed(options.seed);
   cv::Mat mask;
-  cv::Mat E = cv::findEssentialMat(c.normalized0, c.normalized1, I, method, options.confidence,
-                                   options.threshold_px / mean_focal_px, mask);
+  const double threshold = options.threshold_px / mean_focal_px;  // normalized image units
+  cv::Mat E = cv::findEssentialMat(c.normalized0, c.normalized1, I, method, options.confidence, threshold, mask);
   if (E.empty() || E.cols != 3 || mask.empty()) return fit;
   for (int k = 0; k + 3 <= E.rows; k += 3) {
-    cv::Mat R, t, m = mask.clone(), points;
-    int good = cv::recoverPose(E.rowRange(k, k + 3), c.normalized0, c.normalized1, I, R, t,
-                               options.distance_thresh, m, points);
-    if (good <= fit.cheiral) continue;
-    fit.valid = true;
-    fit.cheiral = good;
-    cv::cv2eigen(R, fit.R1_from_0);
-    Eigen::Vector3d tv;
-    cv::cv2eigen(t, tv);
-    fit.t1_from_0 = tv.normalized();
-    // Points behind both cameras would lie in front of both for -t.
-    fit.cheiral_flipped = 0;
-    for (int i = 0; i < points.cols; ++i) {
-      if (!mask.at<uint8_t>(i)) continue;
-      double w = points.at<double>(3, i);
-      if (std::abs(w) < 1e-12) continue;
-      Eigen::Vector3d X(points.at<double>(0, i) / w, points.at<double>(1, i) / w, points.at<double>(2, i) / w);
-      double z1 = (fit.R1_from_0 * X + tv).z();
-      if (X.z() < 0 && z1 < 0) ++fit.cheiral_flipped;
-    }
+    EssentialFit candidate = PoseOfEssential(E.rowRange(k, k + 3), c, mask, options.distance_thresh);
+    if (candidate.valid && candidate.cheiral > fit.cheiral) fit = std::move(candidate);
   }
-  for (size_t i = 0; i < c.size(); ++i) fit.inlier[i] = mask.at<uint8_t>(static_cast<int>(i)) != 0;
-  fit.inliers = cv::countNonZero(mask);
-  return fit;
+  SetInliers(mask, fit);
+  if (!fit.valid || !options.refine) return fit;
+  Eigen::Matrix3d R = fit.R1_from_0;
+  Eigen::Vector3d t = fit.t1_from_0;
+  if (!RefineEssentialPose(c, fit.inlier, threshold, R, t)) return fit;
+  // The refined E's inliers, by the same Sampson threshold as RANSAC's.
+  const Eigen::Matrix3d refined = Skew(t) * R;
+  cv::Mat refined_mask(static_cast<int>(c.size()), 1, CV_8U);
+  for (size_t i = 0; i < c.size(); ++i)
+    refined_mask.at<uint8_t>(static_cast<int>(i)) = std::abs(SignedSampson(c, i, refined)) <= threshold;
+  cv::Mat refined_cv;
+  cv::eigen2cv(refined, refined_cv);
+  EssentialFit polished = PoseOfEssential(refined_cv, c, refined_mask, options.distance_thresh);
+  if (!polished.valid) return fit;
+  SetInliers(refined_mask, polished);
+  return polished;
 }
 
 }  // namespace egonav::vo

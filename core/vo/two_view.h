@@ -98,6 +98,10 @@ struct EssentialOptions {
   double confidence = 0.99999;      // RANSAC success probability
   double distance_thresh = 1e4;     // recoverPose distanceThresh (camera-0 depth, in baselines)
   int seed = 0;                     // cv::setRNGSeed before the RANSAC call, for determinism
+  // Polish (R, t) on the RANSAC inliers (Levenberg-Marquardt on their Sampson
+  // errors, Cauchy-weighted at the threshold), then re-select the inliers
+  // with the polished E. OpenCV's RANSAC returns the best 5-point sample's E.
+  bool refine = true;
 };
 
 struct EssentialFit {

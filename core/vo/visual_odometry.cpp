@@ -23,6 +23,7 @@ EssentialOptions EssentialOptionsOf(const VoOptions& o, int64_t seed) {
   e.method = o.ransac_method;
   e.threshold_px = o.ransac_threshold_px;
   e.confidence = o.ransac_confidence;
+  e.refine = o.refine_essential;
   e.distance_thresh = o.recover_pose_distance;
   e.seed = static_cast<int>(seed & 0x7fffffff);
   return e;

@@ -46,6 +46,10 @@ struct VoOptions {
   std::string ransac_method = "ransac";  // "ransac" | "magsac" (cv::USAC_MAGSAC)
   double ransac_threshold_px = 1.0;      // epipolar inlier threshold, pixels at VO resolution
   double ransac_confidence = 0.99999;    // RANSAC success probability
+  // Polish E's (R, t) on its RANSAC inliers (EssentialOptions::refine):
+  // per-interval direction error on 10 simulated hand-held walks, median
+  // 10.5 -> 7.1 deg, p90 23.7 -> 21.3 deg.
+  bool refine_essential = true;
   double recover_pose_distance = 1e4;    // recoverPose distanceThresh, in baselines (large on purpose)
   double min_parallax_px = 6.0;          // derotated median parallax that makes a keyframe, pixels
   double max_keyframe_gap_s = 0.5;       // longest keyframe interval before declaring no translation

@@ -64,6 +64,7 @@ constexpr auto kVoFields = [](auto& o, auto&& field) {
   field("ransac_method", o.ransac_method);
   field("ransac_threshold_px", o.ransac_threshold_px);
   field("ransac_confidence", o.ransac_confidence);
+  field("refine_essential", o.refine_essential);
   field("recover_pose_distance", o.recover_pose_distance);
   field("min_parallax_px", o.min_parallax_px);
   field("max_keyframe_gap_s", o.max_keyframe_gap_s);

@@ -110,7 +110,8 @@ TEST(Pipeline, ScaleChainMakesTheSpeedProxyTrackTheWalkingSpeed) {
   const double chained = SpeedProxyLogSpread(ProcessVideo(walk / "video.mp4", options), truth);
   options.vo.speed_chain = false;
   const double per_interval = SpeedProxyLogSpread(ProcessVideo(walk / "video.mp4", options), truth);
-  // Measured: 0.060 chained, 0.124 per interval.
+  // Measured: 0.074 chained, 0.126 per interval (0.060 / 0.124 before E was
+  // polished on its inliers).
   EXPECT_LT(chained, 0.7 * per_interval) << "chained " << chained << ", per interval " << per_interval;
   EXPECT_LT(chained, 0.09);
 }

@@ -31,6 +31,7 @@ TEST(RelPose, SiftReachesTheReferenceAuc) {
   RelPoseOptions reference;
   reference.method = "ransac";
   reference.threshold_px = 1.0;
+  reference.refine = false;  // OpenCV's pipeline: the best sample's E
   RelPoseReport r = Evaluate(dir, "sift", -1, reference, false);
   EXPECT_GE(r.auc5, 66.0);
   EXPECT_GE(r.auc10, 80.6);
@@ -44,8 +45,9 @@ TEST(RelPose, SiftReachesTheReferenceAuc) {
   EXPECT_EQ(r.sign_flips, 0);
 }
 
-// egonav's default configuration (mutual NN + ratio 0.8, MAGSAC 0.5 px) must at
-// least match the reference; measured 73.9 / 86.7 / 93.3.
+// egonav's default configuration (mutual NN + ratio 0.8, RANSAC 1 px, the pose
+// polished on its inliers) must at least match the reference; measured
+// 75.7 / 88.0 / 94.0 (62.7 / 78.7 / 89.3 without the polish).
 TEST(RelPose, DefaultConfigurationMatchesOrBeatsTheReference) {
   EGONAV_REQUIRE_SHARED_DATA(dir, "tum_fr3_office");
   RelPoseReport r = Evaluate(dir, "sift", -1, RelPoseOptions{}, true);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -62,6 +63,43 @@ TEST(TwoView, EssentialRecoversForwardMotionWithTheRightSign) {
   EXPECT_LT(std::acos(est.normalized().dot(position.normalized())) * 180 / 3.14159, 2.0);
   EXPECT_GT(e.SignSupport(), 0.95);
   EXPECT_GT(e.inliers, 220);
+}
+
+// A small baseline (a keyframe interval of a slow walk: ~4 px of parallax)
+// with 0.5 px of noise: the direction of OpenCV's best 5-point sample is
+// polished on all inliers, which must bring it closer to the truth, and the
+// polished E's inliers are re-selected by the same threshold.
+TEST(TwoView, RefiningTheEssentialOnItsInliersImprovesALowParallaxDirection) {
+  double raw_sum = 0, refined_sum = 0;
+  int trials = 0;
+  for (uint32_t seed = 1; seed <= 12; ++seed) {
+    Eigen::Matrix3d R = Eigen::AngleAxisd(0.02, Eigen::Vector3d(0.1, 1, 0).normalized()).toRotationMatrix();
+    Eigen::Vector3d position(0.03, -0.005, 0.02);  // camera 1 in camera-0 coordinates
+    Eigen::Vector3d t = -R * position;
+    Correspondences c = Synthetic(R, t, 300, 0.15, 0.5, 100 + seed);
+    EssentialOptions raw_options;
+    raw_options.refine = false;
+    EssentialFit raw = FitEssential(c, 537.3, raw_options);
+    EssentialFit refined = FitEssential(c, 537.3, {});
+    ASSERT_TRUE(raw.valid && refined.valid) << seed;
+    const auto error_deg = [&](const EssentialFit& e) {
+      Eigen::Vector3d est = -(e.R1_from_0.transpose() * e.t1_from_0);
+      return std::acos(std::clamp(est.normalized().dot(position.normalized()), -1.0, 1.0)) * 180 / 3.14159265;
+    };
+    raw_sum += error_deg(raw);
+    refined_sum += error_deg(refined);
+    ++trials;
+    EXPECT_GT(refined.SignSupport(), 0.9) << seed;
+    // The outliers (the first 15 %) stay out, the inliers are re-selected.
+    int outliers_in = 0;
+    for (int i = 0; i < 45; ++i) outliers_in += refined.inlier[static_cast<size_t>(i)];
+    EXPECT_LE(outliers_in, 2) << seed;
+    EXPECT_GE(refined.inliers, 230) << seed;
+    EXPECT_EQ(refined.inliers, std::count(refined.inlier.begin(), refined.inlier.end(), 1)) << seed;
+  }
+  const double raw_mean = raw_sum / trials, refined_mean = refined_sum / trials;
+  EXPECT_LT(refined_mean, 0.5 * raw_mean) << "5-point " << raw_mean << " deg, refined " << refined_mean << " deg";
+  EXPECT_LT(refined_mean, 6.0);  // 5.0 against 13.5 for the 5-point samples
 }
 
 // Points at one range from camera 0, spread over its view, seen after a
