@@ -79,6 +79,7 @@ Stats TimeSeeks(video::FrameSource& source, int64_t frames, int seeks, unsigned 
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int64_t> pick(0, frames - 1);
   std::vector<double> ms, cpu_ms;
+  int64_t position = 0;  // the frame the source would decode next
   for (int k = 0; k < seeks; ++k) {
     int64_t i = pick(rng);
     auto start = Clock::now();
@@ -87,8 +88,12 @@ Stats TimeSeeks(video::FrameSource& source, int64_t frames, int seeks, unsigned 
     auto frame = source.Next();
     ms.push_back(1000 * Seconds(start));
     cpu_ms.push_back(1000 * (CpuSeconds() - cpu_start));
+    // Binned by distance from its keyframe only where it decoded from there:
+    // a target ahead in the GOP the source stands in decodes on from there.
     auto key = std::upper_bound(keyframes.begin(), keyframes.end(), i);
-    if (key != keyframes.begin()) timed.push_back({i - *std::prev(key), ms.back()});
+    if (key != keyframes.begin() && !(*std::prev(key) <= position && position <= i))
+      timed.push_back({i - *std::prev(key), ms.back()});
+    position = i + 1;
     if (!ok || !frame || frame->index != i) throw Error("bench", source.Info().path, "seek to " + std::to_string(i) + " failed");
   }
   Stats s = Summarise(ms), cpu = Summarise(cpu_ms);

@@ -69,7 +69,7 @@ struct Args {
   int width = 640, max_keypoints = 0, max_frames = 0, queue = 4, cv_threads = -1, frame_stride = 1;
   float ratio = 0.8f;
   double threshold_px = 1.0, confidence = 0.99999;
-  bool mutual = true, orb_spread = true;
+  bool mutual = true, orb_spread = true, refine = true;
 };
 
 features::ExtractorOptions Extractor(const Args& a, int default_keypoints) {
@@ -162,11 +162,12 @@ int RunRelPose(const Args& a) {
   o.method = a.method;
   o.threshold_px = a.threshold_px;
   o.confidence = a.confidence;
+  o.refine = a.refine;
   vo::RelPoseReport r = vo::EvaluateRelativePose(pairs, a.relpose_dir, *extractor, *matcher, o);
-  std::printf("%s max_kp %d ratio %.2f mutual %d %s thr %.2f px conf %g: AUC@5/10/20 %.1f / %.1f / %.1f  "
+  std::printf("%s max_kp %d ratio %.2f mutual %d %s thr %.2f px conf %g refine %d: AUC@5/10/20 %.1f / %.1f / %.1f  "
               "median R %.2f deg t %.2f deg  sign flips %d  failures %d\n",
               a.features.c_str(), Extractor(a, a.features == "orb" ? 4000 : -1).max_keypoints, a.ratio, a.mutual,
-              a.method.c_str(), a.threshold_px, a.confidence, r.auc5, r.auc10, r.auc20, r.median_rot_err_deg,
+              a.method.c_str(), a.threshold_px, a.confidence, a.refine, r.auc5, r.auc10, r.auc20, r.median_rot_err_deg,
               r.median_t_err_deg, r.sign_flips, r.failures);
   return 0;
 }
@@ -192,6 +193,7 @@ int main(int argc, char** argv) {
   app.add_option("--method", a.method, "ransac | magsac")->check(CLI::IsMember({"ransac", "magsac"}));
   app.add_option("--threshold", a.threshold_px, "epipolar threshold, pixels (relpose)");
   app.add_option("--confidence", a.confidence, "RANSAC confidence (relpose)");
+  app.add_flag("!--no-refine", a.refine, "keep RANSAC's best-sample pose (relpose; EssentialOptions::refine)");
   CLI11_PARSE(app, argc, argv);
   if (a.cv_threads >= 0) cv::setNumThreads(a.cv_threads);
   try {

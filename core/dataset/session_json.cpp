@@ -371,6 +371,9 @@ Session SessionFromJson(const nlohmann::json& j, const std::string& where) {
   s.matcher = Nested("matcher", where, [&] { return features::MatcherOptionsFromJson(matcher, where); });
   const json& vo_json = f.Object("vo");
   s.vo = Nested("vo", where, [&] { return vo::VoOptionsFromJson(vo_json, where); });
+  // Sessions written before E was polished did not polish: the studio's
+  // inlier overlays, recomputed with these options, must match that run.
+  if (!vo_json.contains("refine_essential")) s.vo.refine_essential = false;
   const json& motion_json = f.Object("motion");
   s.motion = Nested("motion", where, [&] { return motion::MotionOptionsFromJson(motion_json, where); });
   {

@@ -307,8 +307,9 @@ struct SphericalPose {
 // Levenberg-Marquardt on the Sampson errors of `inlier`'s correspondences,
 // Cauchy-weighted at `scale` (normalized units). OpenCV returns the E of the
 // best 5-point sample; polishing it on every inlier is what mature pipelines
-// do (COLMAP refines E on its inliers). False when it fails to improve or
-// does not converge; (R, t) are then unchanged.
+// do (COLMAP refines E on its inliers). Stops on a step below 1e-7 rad, a
+// relative cost change below 1e-10 or after 15 iterations. False when no
+// step lowered the cost (or it cannot be evaluated); (R, t) are then unchanged.
 bool RefineEssentialPose(const Correspondences& c, const std::vector<uint8_t>& inlier, double scale,
                          Eigen::Matrix3d& R, Eigen::Vector3d& t) {
   std::vector<size_t> ids;
@@ -370,7 +371,7 @@ bool RefineEssentialPose(const Correspondences& c, const std::vector<uint8_t>& i
       }
     }
   }
-  if (!(current <= initial)) return false;
+  if (!(current < initial)) return false;
   R = pose.R;
   t = pose.t;
   return true;
@@ -408,6 +409,10 @@ void SetInliers(const cv::Mat& mask, EssentialFit& fit) {
 
 }  // namespace
 
+// How much less sign support than the 5-point sample's a polished pose may
+// have (inliers move in and out of the triangulation with the pose).
+constexpr double kSignSupportSlack = 0.02;
+
 EssentialFit FitEssential(const Correspondences& c, double mean_focal_px, const EssentialOptions& options) {
   EssentialFit fit;
   fit.inlier.assign(c.size(), 0);
@@ -428,15 +433,22 @@ EssentialFit FitEssential(const Correspondences& c, double mean_focal_px, const 
   Eigen::Matrix3d R = fit.R1_from_0;
   Eigen::Vector3d t = fit.t1_from_0;
   if (!RefineEssentialPose(c, fit.inlier, threshold, R, t)) return fit;
-  // The refined E's inliers, by the same Sampson threshold as RANSAC's.
   const Eigen::Matrix3d refined = Skew(t) * R;
-  cv::Mat refined_mask(static_cast<int>(c.size()), 1, CV_8U);
-  for (size_t i = 0; i < c.size(); ++i)
-    refined_mask.at<uint8_t>(static_cast<int>(i)) = std::abs(SignedSampson(c, i, refined)) <= threshold;
+  // RANSAC's inliers are the points within the threshold of its E: those of
+  // the polished E, by the same rule. MAGSAC's own mask is stricter than that
+  // rule (139 against 212 points at 0.5 px), so it is kept.
+  cv::Mat refined_mask = mask;
+  if (method == cv::RANSAC) {
+    refined_mask.create(static_cast<int>(c.size()), 1, CV_8U);
+    for (size_t i = 0; i < c.size(); ++i)
+      refined_mask.at<uint8_t>(static_cast<int>(i)) = std::abs(SignedSampson(c, i, refined)) <= threshold;
+  }
   cv::Mat refined_cv;
   cv::eigen2cv(refined, refined_cv);
   EssentialFit polished = PoseOfEssential(refined_cv, c, refined_mask, options.distance_thresh);
-  if (!polished.valid) return fit;
+  // recoverPose picks the polished E's branch again by cheirality: keep the
+  // sample's pose if that makes the sign less certain than it was.
+  if (!polished.valid || polished.SignSupport() < fit.SignSupport() - kSignSupportSlack) return fit;
   SetInliers(refined_mask, polished);
   return polished;
 }

@@ -100,7 +100,9 @@ struct EssentialOptions {
   int seed = 0;                     // cv::setRNGSeed before the RANSAC call, for determinism
   // Polish (R, t) on the RANSAC inliers (Levenberg-Marquardt on their Sampson
   // errors, Cauchy-weighted at the threshold), then re-select the inliers
-  // with the polished E. OpenCV's RANSAC returns the best 5-point sample's E.
+  // with the polished E (RANSAC only). OpenCV's RANSAC returns the best
+  // 5-point sample's E. The sample's pose is kept where the polished one's
+  // sign support is lower by more than 0.02.
   bool refine = true;
 };
 
@@ -108,8 +110,10 @@ struct EssentialFit {
   bool valid = false;  // an E was found and at least one point passed the cheirality check
   Eigen::Matrix3d R1_from_0 = Eigen::Matrix3d::Identity();
   Eigen::Vector3d t1_from_0 = Eigen::Vector3d::Zero();  // unit
-  std::vector<uint8_t> inlier;  // RANSAC inliers of E, per correspondence
-  int inliers = 0;              // RANSAC inliers
+  // Inliers of E, per correspondence: RANSAC's, or with `refine` the points
+  // within the threshold of the polished E (MAGSAC: its own mask either way).
+  std::vector<uint8_t> inlier;
+  int inliers = 0;              // count of `inlier`
   int cheiral = 0;              // inliers triangulated in front of both cameras (recoverPose count)
   int cheiral_flipped = 0;      // inliers behind both cameras: they would support -t
   // Fraction of triangulated inliers that prefer t over -t (1 = unambiguous).

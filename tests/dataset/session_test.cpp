@@ -171,6 +171,18 @@ TEST(SessionJson, ColumnsAreFoundByNameAndChecked) {
   ExpectError(j, {"frames.columns", "lacks the column 'action'"});
 }
 
+// Written before E's pose was polished: that run did not polish, and the
+// options say so (the studio recomputes its inlier overlays with them).
+TEST(SessionJson, FilesFromBeforeThePolishedEssentialSayItWasNotPolished) {
+  nlohmann::json j = ValidJson();
+  ASSERT_TRUE(j["vo"].contains("refine_essential"));
+  EXPECT_TRUE(SessionFromJson(j, "mem").vo.refine_essential);
+  j["vo"]["refine_essential"] = false;
+  EXPECT_FALSE(SessionFromJson(j, "mem").vo.refine_essential);
+  j["vo"].erase("refine_essential");
+  EXPECT_FALSE(SessionFromJson(j, "mem").vo.refine_essential);
+}
+
 TEST(SessionJson, FilesWithoutTheParallaxRateColumnLoad) {
   // Written before the column existed: loads, the rate stays "not measured".
   nlohmann::json j = ValidJson();

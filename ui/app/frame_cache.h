@@ -46,7 +46,7 @@ struct FrameCacheOptions {
   // off: while paused its frames stand in only until the exact frame is
   // decoded, so decoding past them would take CPU from that decode (20 s
   // 1080p60 walk, 200 random seeks: exact frame p95 146-159 ms with it,
-  // 139-144 without) and serve nobody; someone dragging the playhead asks
+  // 134-149 without) and serve nobody; someone dragging the playhead asks
   // again before the settle time is over anyway.
   bool decode_ahead_while_paused = true;
   // Called on the worker thread when the frame last asked for by Get() has
