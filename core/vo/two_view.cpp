@@ -175,6 +175,13 @@ double TransverseParallaxPx(const Correspondences& c, double mean_focal_px, cons
 
 namespace {
 
+// [v]x: the matrix of v x (.).
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
 // Reprojection residual of X = b0 / u under (R, T) in normalized image
 // coordinates, in the inverse-range form R b0 + u T; false behind camera 1.
 bool ScaledResidual(const Correspondences& c, size_t i, double u, const Eigen::Matrix3d& R, const Eigen::Vector3d& T,
@@ -221,11 +228,8 @@ ScaledMotionFit FitScaledMotion(const Correspondences& c, const std::vector<doub
       if (!ScaledResidual(c, i, u, R, T, &p, &r)) continue;
       Eigen::Matrix<double, 2, 3> Jp;
       Jp << 1 / p.z(), 0, -p.x() / (p.z() * p.z()), 0, 1 / p.z(), -p.y() / (p.z() * p.z());
-      const Eigen::Vector3d rb = R * c.bearing0[i];
-      Eigen::Matrix3d skew;
-      skew << 0, -rb.z(), rb.y(), rb.z(), 0, -rb.x(), -rb.y(), rb.x(), 0;
       Eigen::Matrix<double, 2, 6> J;
-      J.leftCols<3>() = -Jp * skew;  // d(R b0) / d(theta) for R <- exp(theta) R
+      J.leftCols<3>() = -Jp * Skew(R * c.bearing0[i]);  // d(R b0) / d(theta) for R <- exp(theta) R
       J.rightCols<3>() = u * Jp;
       const double w = 1.0 / (1.0 + r.squaredNorm() / (scale * scale));
       H += w * J.transpose() * J;
@@ -268,12 +272,6 @@ ScaledMotionFit FitScaledMotion(const Correspondences& c, const std::vector<doub
 }
 
 namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
 
 // Signed Sampson error of correspondence i under E, normalized image units:
 // the epipolar residual over its gradient's norm (what OpenCV's RANSAC
