@@ -70,6 +70,7 @@ void MotionOptions::Check() const {
   if (name.empty()) Fail("name", "must not be empty");
   for (auto [field, value] :
        {std::pair<const char*, double>{"cosine_min_horizontal_norm", cosine_min_horizontal_norm},
+        {"cosine_gaze_tolerance_deg", cosine_gaze_tolerance_deg},
         {"mounting_pitch_down_deg", mounting_pitch_down_deg},
         {"mounting_roll_deg", mounting_roll_deg},
         {"path_window_s", path_window_s},
@@ -91,6 +92,8 @@ void MotionOptions::Check() const {
     RequireFinite(field, value);
   if (!(cosine_min_horizontal_norm > 0 && cosine_min_horizontal_norm <= 1))
     Fail("cosine_min_horizontal_norm", "must be in (0, 1]");
+  if (!(cosine_gaze_tolerance_deg >= 0 && cosine_gaze_tolerance_deg <= 85))
+    Fail("cosine_gaze_tolerance_deg", "must be in [0, 85] degrees (0 = the plain cosine)");
   if (!(speed_gate_pace_quantile > 0 && speed_gate_pace_quantile < 1))
     Fail("speed_gate_pace_quantile", "must be in (0, 1) (0.5 = the median)");
   if (std::abs(mounting_pitch_down_deg) > 90) Fail("mounting_pitch_down_deg", "must be in [-90, 90]");
@@ -178,6 +181,7 @@ nlohmann::json ToJson(const MotionOptions& o) {
                       {"forward_signal", ToString(o.forward_signal)},
                       {"v_unit", VUnit(o.forward_signal)},
                       {"cosine_min_horizontal_norm", o.cosine_min_horizontal_norm},
+                      {"cosine_gaze_tolerance_deg", o.cosine_gaze_tolerance_deg},
                       {"speed_gate", o.speed_gate},
                       {"speed_gate_ramp_into_stops", o.speed_gate_ramp_into_stops},
                       {"speed_gate_pace_quantile", o.speed_gate_pace_quantile},
@@ -225,6 +229,7 @@ MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& 
                            "' gives v in '" + VUnit(o.forward_signal) + "'");
   }
   f.Optional("cosine_min_horizontal_norm", o.cosine_min_horizontal_norm);
+  f.Optional("cosine_gaze_tolerance_deg", o.cosine_gaze_tolerance_deg);
   f.Optional("speed_gate", o.speed_gate);
   f.Optional("speed_gate_ramp_into_stops", o.speed_gate_ramp_into_stops);
   f.Optional("speed_gate_pace_quantile", o.speed_gate_pace_quantile);

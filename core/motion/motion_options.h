@@ -73,6 +73,14 @@ struct MotionOptions {
   ForwardSignal forward_signal = ForwardSignal::kCosine;
   // kCosine only: floor on the horizontal norm of the unit direction (0, 1].
   double cosine_min_horizontal_norm = 0.5;
+  // kCosine only: how far the body's forward may be from the camera's, in
+  // degrees, [0, 85]. A head-worn camera (glasses) looks up to ~70 deg off the
+  // path while its wearer walks straight on (SPEC §7), so the cosine of the
+  // motion against the camera's forward calls such a walk a stop. Within the
+  // tolerance a step counts as straight ahead (v = 1); beyond it the angle is
+  // stretched onto [0, 180] deg (straight back is still -1). 0 = the plain
+  // cosine, right for a phone held ahead of the body or a chest mount.
+  double cosine_gaze_tolerance_deg = 0;
   // kCosine only: scale v by the step's image-motion rate relative to the
   // session's walking pace (RelativeMotion::parallax_rate_px_s over
   // WalkingPaceRate in motion_pipeline.h, capped at 1). The cosine alone has no speed, so the slow start and end of

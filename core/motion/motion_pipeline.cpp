@@ -31,7 +31,8 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
       geometry::RobotFromCamera(result.mounting.pitch_down_rad, result.mounting.roll_rad);
 
   ProjectedSignals p =
-      Project(motions, robot_from_cam, options.forward_signal, options.cosine_min_horizontal_norm);
+      Project(motions, robot_from_cam, options.forward_signal, options.cosine_min_horizontal_norm,
+              options.cosine_gaze_tolerance_deg);
   auto smooth = [&](const std::vector<double>& x) {
     if (options.smoother == Smoother::kKalman) return KalmanFilter(x, options.kalman_q, options.kalman_r);
     if (options.smoother == Smoother::kRts) return RtsSmoother(x, options.kalman_q, options.kalman_r);

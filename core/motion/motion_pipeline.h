@@ -86,7 +86,13 @@ struct ProjectedSignals {
 };
 ProjectedSignals Project(const std::vector<geometry::RelativeMotion>& motions,
                          const Eigen::Matrix3d& robot_from_cam, ForwardSignal forward_signal,
-                         double cosine_min_horizontal_norm = 0.5);
+                         double cosine_min_horizontal_norm = 0.5, double cosine_gaze_tolerance_deg = 0);
+// The forward cosine of a step whose horizontal direction is `angle_rad` off
+// robot forward, when the body's forward may be up to `gaze_tolerance_rad`
+// off the camera's (MotionOptions::cosine_gaze_tolerance_deg): 1 within the
+// tolerance, then cos of the angle beyond it stretched onto [0, pi], so that
+// straight back stays -1. cos(angle_rad) for a tolerance of 0.
+double GazeTolerantCosine(double angle_rad, double gaze_tolerance_rad);
 
 // The walking pace of a session, in image-motion rate (px/s): the
 // `quantile` of the translating steps' rates (0.5 = the median); when the

@@ -1,14 +1,23 @@
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "core/geometry/rotation.h"
 #include "core/motion/motion_pipeline.h"
 
 namespace egonav::motion {
 
+double GazeTolerantCosine(double angle_rad, double gaze_tolerance_rad) {
+  const double a = std::abs(angle_rad);
+  if (a <= gaze_tolerance_rad) return 1.0;
+  const double pi = std::numbers::pi;
+  return std::cos(std::min(a - gaze_tolerance_rad, pi - gaze_tolerance_rad) * pi / (pi - gaze_tolerance_rad));
+}
+
 ProjectedSignals Project(const std::vector<geometry::RelativeMotion>& motions,
                          const Eigen::Matrix3d& robot_from_cam, ForwardSignal forward_signal,
-                         double cosine_min_horizontal_norm) {
+                         double cosine_min_horizontal_norm, double cosine_gaze_tolerance_deg) {
+  const double tolerance_rad = cosine_gaze_tolerance_deg * std::numbers::pi / 180.0;
   const size_t n = motions.size();
   ProjectedSignals out{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
                        std::vector<bool>(n, false), std::vector<bool>(n, false)};
@@ -26,8 +35,11 @@ ProjectedSignals Project(const std::vector<geometry::RelativeMotion>& motions,
     } else if (m.translation_valid && m.direction_in_prev.norm() > 0) {
       Eigen::Vector3d t = robot_from_cam * m.direction_in_prev.normalized();
       if (forward_signal == ForwardSignal::kCosine) {
-        double horizontal = std::hypot(t.x(), t.y());
-        out.v[k] = t.x() / std::max(horizontal, cosine_min_horizontal_norm);
+        // cos(angle) * min(1, horizontal / floor) = t_x / max(horizontal, floor)
+        // without a tolerance.
+        const double horizontal = std::hypot(t.x(), t.y());
+        out.v[k] = GazeTolerantCosine(std::atan2(t.y(), t.x()), tolerance_rad) *
+                   std::min(1.0, horizontal / cosine_min_horizontal_norm);
       } else {
         out.v[k] = t.x() / m.dt_s;
       }

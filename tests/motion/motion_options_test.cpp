@@ -26,6 +26,7 @@ TEST(MotionOptions, JsonRoundTripKeepsEveryField) {
   o.notes = "n";
   o.forward_signal = ForwardSignal::kUnitTranslationPerSecond;
   o.cosine_min_horizontal_norm = 0.7;
+  o.cosine_gaze_tolerance_deg = 45;
   o.estimate_mounting = false;
   o.mounting_pitch_down_deg = 12;
   o.mounting_roll_deg = -3;
@@ -75,6 +76,8 @@ TEST(MotionOptions, BadEnumAndWrongTypeNameTheField) {
 TEST(MotionOptions, CheckRejectsNonsenseNamingFieldAndFile) {
   EXPECT_NE(ErrorOf({{"median_window_frames", 4}}).find("'median_window_frames'"), std::string::npos);
   EXPECT_NE(ErrorOf({{"kalman_r", 0}}).find("'kalman_r' must be > 0"), std::string::npos);
+  EXPECT_NE(ErrorOf({{"cosine_gaze_tolerance_deg", 90}}).find("'cosine_gaze_tolerance_deg' must be in [0, 85]"),
+            std::string::npos);
   EXPECT_NE(ErrorOf({{"v_clip_min", 2}}).find("'v_clip_min'"), std::string::npos);
   EXPECT_NE(ErrorOf({{"backward_threshold", 0.6}}).find("'backward_threshold'"), std::string::npos);
   EXPECT_NE(ErrorOf({{"min_run_frames", 0}}).find("'min_run_frames'"), std::string::npos);

@@ -50,8 +50,18 @@ TEST(Presets, DefaultLoadsConsistentAndWithoutWarnings) {
   EXPECT_TRUE(o.Warnings(30).empty());
 }
 
+TEST(Presets, HeadWornDiffersFromTheDefaultOnlyInHowItReadsTheGaze) {
+  nlohmann::json head = ToJson(LoadMotionPreset(Preset("head-worn")));
+  nlohmann::json fallback = ToJson(LoadMotionPreset(Preset("default")));
+  EXPECT_TRUE(LoadMotionPreset(Preset("head-worn")).Warnings(60).empty());
+  std::vector<std::string> differ;
+  for (const auto& [key, value] : fallback.items())
+    if (key != "name" && key != "notes" && head.at(key) != value) differ.push_back(key);
+  EXPECT_EQ(differ, (std::vector<std::string>{"cosine_gaze_tolerance_deg", "path_camera_weight", "turn_threshold"}));
+}
+
 TEST(Presets, EveryFieldIsStatedInTheFile) {
-  for (const std::string name : {"paper", "default"}) {
+  for (const std::string name : {"paper", "default", "head-worn"}) {
     nlohmann::json file = ReadJsonFile(Preset(name), "preset");
     const nlohmann::json all = ToJson(MotionOptions{});
     for (const auto& [key, value] : all.items())

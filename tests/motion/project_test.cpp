@@ -81,6 +81,31 @@ TEST(Project, BackwardGivesMinusOneAndStationaryZero) {
   EXPECT_TRUE(p.v_valid[1]);
 }
 
+TEST(Project, GazeToleranceCountsAWalkLookingToTheSideAsForward) {
+  const Eigen::Matrix3d B = geometry::RobotFromOpticalLevel();
+  const double deg = std::numbers::pi / 180;
+  auto v_at = [&](double heading_deg, double tolerance_deg) {
+    Eigen::Vector3d t(std::cos(heading_deg * deg), std::sin(heading_deg * deg), 0.3);
+    return Project({BodyStep(B, Eigen::Matrix3d::Identity(), t, 0.1)}, B, ForwardSignal::kCosine, 0.5,
+                   tolerance_deg).v[0];
+  };
+  // A head 50 deg off the path: the plain cosine says 0.64, under the default
+  // forward threshold's reach once the speed gate scales it; within a 60 deg
+  // tolerance it is straight ahead.
+  EXPECT_NEAR(v_at(50, 0), std::cos(50 * deg), 1e-9);
+  EXPECT_NEAR(v_at(-50, 60), 1.0, 1e-12);
+  // Beyond the tolerance the angle is stretched onto [0, 180]: 120 deg is
+  // half-way (v = 0), straight back stays -1.
+  EXPECT_NEAR(v_at(120, 60), 0.0, 1e-9);
+  EXPECT_NEAR(v_at(180, 60), -1.0, 1e-9);
+  EXPECT_NEAR(v_at(150, 60), std::cos(135 * deg), 1e-9);
+  // No tolerance: exactly the plain cosine, norm floor included.
+  RelativeMotion steep = BodyStep(B, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.2, 0.1, 1), 0.1);
+  EXPECT_DOUBLE_EQ(Project({steep}, B, ForwardSignal::kCosine, 0.5, 0).v[0],
+                   Project({steep}, B, ForwardSignal::kCosine, 0.5).v[0]);
+  EXPECT_NEAR(GazeTolerantCosine(0.7, 0), std::cos(0.7), 1e-12);
+}
+
 TEST(Project, InvalidStepsAreFlaggedPerChannel) {
   const Eigen::Matrix3d B = geometry::RobotFromOpticalLevel();
   RelativeMotion first;  // dt = 0

@@ -1,3 +1,3 @@
 egonav_add_test(sim_test
-  SOURCES walker_test.cpp renderer_test.cpp simulate_test.cpp
+  SOURCES walker_test.cpp renderer_test.cpp simulate_test.cpp head_worn_labels_test.cpp
   DEPS egonav_sim egonav_dataset egonav_motion ${OpenCV_LIBS})
