@@ -52,6 +52,34 @@ TEST(Script, EditsUndoSaveAndScreenshot) {
   EXPECT_GT(stop_pixels, 100);
 }
 
+TEST(Script, PresetsByNameAndAnyNumericFieldUndoable) {
+  egonav::testing::TempDir dir;
+  dataset::SaveSession(testing::MakeSession(), dir / "s.json");
+  std::ofstream(dir / "tune.txt") << "open " << (dir / "s.json").string() << "\n"
+                                  << "preset head-worn\n"
+                                  << "set cosine_gaze_tolerance_deg 45\n"
+                                  << "set median_window_frames 7\n"
+                                  << "undo\n"
+                                  << "save\n";
+  AppState state;
+  RunScript(state, dir / "tune.txt", {});
+  dataset::Session saved = dataset::LoadSession(dir / "s.json");
+  EXPECT_EQ(saved.motion.name, "head-worn");
+  EXPECT_DOUBLE_EQ(saved.motion.cosine_gaze_tolerance_deg, 45);
+  EXPECT_EQ(saved.motion.median_window_frames, 5);  // undone
+  // A field that is not numeric, or a value the preset rejects, names the line.
+  for (const std::string bad : {"set smoother 1", "set cosine_gaze_tolerance_deg 95", "preset no-such-preset"}) {
+    std::ofstream(dir / "bad.txt") << "open " << (dir / "s.json").string() << "\n" << bad << "\n";
+    AppState fresh;
+    try {
+      RunScript(fresh, dir / "bad.txt", {});
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.txt:2"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Script, ErrorsNameFileAndLine) {
   egonav::testing::TempDir dir;
   std::ofstream(dir / "bad.txt") << "frame 10\n";

@@ -1,8 +1,10 @@
 #include "ui/app/script.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
+#include "core/pipeline/assets.h"
 #include "core/util/error.h"
 #include "ui/app/app_state.h"
 #include "ui/commands/session_commands.h"
@@ -22,15 +24,16 @@ std::string Rest(std::istringstream& in) {
   return b == std::string::npos ? "" : rest.substr(b);
 }
 
+// Any numeric field of the motion preset, validated like a preset file.
 void SetMotionParameter(motion::MotionOptions& o, const std::string& key, double value) {
-  if (key == "forward_threshold") o.forward_threshold = value;
-  else if (key == "backward_threshold") o.backward_threshold = value;
-  else if (key == "turn_threshold") o.turn_threshold = value;
-  else if (key == "median_window_frames") o.median_window_frames = static_cast<int>(value);
-  else if (key == "min_run_frames") o.min_run_frames = static_cast<int>(value);
-  else if (key == "kalman_q") o.kalman_q = value;
-  else if (key == "kalman_r") o.kalman_r = value;
-  else throw Error("script", "set " + key, "unknown motion parameter");
+  nlohmann::json j = motion::ToJson(o);
+  if (!j.contains(key) || !j.at(key).is_number() || j.at(key).is_boolean())
+    throw Error("script", "set " + key, "unknown motion parameter (expected a numeric field of the preset)");
+  if (j.at(key).is_number_integer())
+    j[key] = static_cast<int64_t>(std::llround(value));
+  else
+    j[key] = value;
+  o = motion::MotionOptionsFromJson(j, "script: set " + key);
 }
 
 void WaitForJob(AppState& app) {
@@ -92,6 +95,11 @@ void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& ho
     motion::MotionOptions o = app.doc->session.motion;
     SetMotionParameter(o, key, value);
     app.doc->Do(std::make_unique<SetMotionOptionsCommand>(o, key));
+  } else if (cmd == "preset") {
+    const std::string name = Rest(in);
+    check(!name.empty());
+    RequireDoc(app, cmd);
+    app.doc->Do(std::make_unique<SetMotionOptionsCommand>(pipeline::LoadPreset(name), "preset " + name));
   } else if (cmd == "trim") {
     int64_t b, e;
     check(static_cast<bool>(in >> b >> e));

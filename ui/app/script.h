@@ -4,7 +4,8 @@
 //   open out/session.json        process walk.mp4 out/session.json (waits)
 //   frame 1200                   paint 100 200 stop_straight
 //   clear 150 160                instruction Find the red apple.
-//   set turn_threshold 0.4       trim 30 900      split 450
+//   set turn_threshold 0.4 (any numeric preset field)          preset head-worn (name or file)
+//   trim 30 900                  split 450
 //   undo | redo                  save [PATH]      export aloha|folder DIR (waits)
 //   screenshot shot.png          tool paint|scrub|select    overlays on|off
 //   select 100 200 (selection)   brush stop_straight         tab Review (side tab to show)

@@ -4,12 +4,14 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
 #include "core/geometry/rotation.h"
 #include "core/motion/motion_options.h"
+#include "core/pipeline/assets.h"
 #include "core/util/json_io.h"
 #include "ui/app/app_state.h"
 #include "ui/commands/session_commands.h"
@@ -146,6 +148,12 @@ class ParametersPanel : public Panel {
                               "%.2f x thr"), "turn release");
     track(ImGui::SliderScalar("walking turn hold", ImGuiDataType_Double, &o.walking_turn_hold_s, &kZero, &kOne,
                               "%.2f s"), "walking turn hold");
+    // How the gaze is read: head-worn presets tolerate the camera looking off
+    // the path and take less of its rotation into a walking turn.
+    track(ImGui::SliderScalar("gaze tolerance", ImGuiDataType_Double, &o.cosine_gaze_tolerance_deg, &kZero,
+                              &kMaxGazeToleranceDeg, "%.0f deg"), "gaze tolerance");
+    track(ImGui::SliderScalar("camera in walking turn", ImGuiDataType_Double, &o.path_camera_weight, &kZero, &kOne,
+                              "%.2f"), "camera weight in walking turns");
     double v_clip[2] = {o.v_clip_min, o.v_clip_max}, w_clip[2] = {o.w_clip_min_rad_s, o.w_clip_max_rad_s};
     track(ImGui::DragScalarN("v clip", ImGuiDataType_Double, v_clip, 2, 0.01f, nullptr, nullptr, "%.2f"), "v clip");
     track(ImGui::DragScalarN("w clip", ImGuiDataType_Double, w_clip, 2, 0.01f, nullptr, nullptr, "%.2f rad/s"), "w clip");
@@ -171,6 +179,7 @@ class ParametersPanel : public Panel {
     ImGui::Text("labels rebuilt in %.1f ms", app.derived.refresh_ms);
     for (const auto& w : o.Warnings(app.fps())) ImGui::TextColored(ImVec4(1, 0.7f, 0.2f, 1), "%s", w.c_str());
     ImGui::Separator();
+    DrawBundledPresets(app);
     ImGui::InputText("preset file", &preset_path_);
     if (ImGui::Button("Load preset")) {
       try {
@@ -191,7 +200,33 @@ class ParametersPanel : public Panel {
   }
 
  private:
-  static constexpr double kZero = 0, kOne = 1, kTwo = 2, kTen = 10, kMinusOne = -1, kQMin = 1e-4, kReleaseMin = 0.05;
+  // The presets shipped in assets/presets (default, head-worn, paper), one click each.
+  void DrawBundledPresets(AppState& app) {
+    if (!bundled_listed_) {
+      bundled_listed_ = true;
+      std::error_code ec;
+      for (const auto& entry : std::filesystem::directory_iterator(pipeline::AssetsDir() / "presets", ec))
+        if (entry.path().extension() == ".json") bundled_.push_back(entry.path().stem().string());
+      std::sort(bundled_.begin(), bundled_.end());
+    }
+    if (bundled_.empty()) return;
+    ImGui::TextUnformatted("bundled:");
+    for (const std::string& name : bundled_) {
+      ImGui::SameLine();
+      if (ImGui::SmallButton(name.c_str())) {
+        try {
+          app.Do(std::make_unique<SetMotionOptionsCommand>(pipeline::LoadPreset(name), "preset " + name));
+        } catch (const std::exception& e) {
+          app.ShowError(e.what());
+        }
+      }
+    }
+  }
+
+  static constexpr double kZero = 0, kOne = 1, kTwo = 2, kTen = 10, kMinusOne = -1, kQMin = 1e-4, kReleaseMin = 0.05,
+                          kMaxGazeToleranceDeg = 85;
+  std::vector<std::string> bundled_;
+  bool bundled_listed_ = false;
   std::string preset_path_ = "preset.json";
 };
 
