@@ -16,7 +16,7 @@ size="${SIZE:-1280x720}"; fps="${FPS:-60}"; duration="${DURATION:-30}"; features
 style="${STYLE:-handheld}"
 read -r -a presets <<< "${PRESETS:-default paper}"
 mkdir -p "$out"
-printf "%-6s %-8s %9s %8s %9s %8s %6s\n" seed preset accuracy seg_f1 onset_med missed flips
+printf "%-6s %-10s %9s %8s %9s %8s %6s\n" seed preset accuracy seg_f1 onset_med missed flips
 for seed in "${seeds[@]}"; do
   walk="$out/walk$seed"; session="$out/session$seed-$features"
   [ -f "$walk/actions.csv" ] || "$egonav" sim walk -o "$walk" --size "$size" --fps "$fps" \
@@ -29,7 +29,7 @@ for seed in "${seeds[@]}"; do
 import json, sys
 e = json.load(open(sys.argv[1]))
 t = e["detail"]["turn_onsets"]
-print("%-6s %-8s %8.1f%% %8.3f %9s %8s %6d" % (sys.argv[2], sys.argv[3], 100 * e["accuracy"], e["segment_f1"],
+print("%-6s %-10s %8.1f%% %8.3f %9s %8s %6d" % (sys.argv[2], sys.argv[3], 100 * e["accuracy"], e["segment_f1"],
       e["turn_onset_latency_frames"], t.get("missed", "-"), e["detail"]["sign_flips"]))
 PY
   done
@@ -40,5 +40,5 @@ for preset in sys.argv[3:]:
     files = glob.glob("%s/eval*-%s-%s.json" % (sys.argv[1], sys.argv[2], preset))
     acc = [json.load(open(f))["accuracy"] for f in files]
     if acc:
-        print("mean %-8s accuracy %.1f%% over %d walks" % (preset, 100 * sum(acc) / len(acc), len(acc)))
+        print("mean %-10s accuracy %.1f%% over %d walks" % (preset, 100 * sum(acc) / len(acc), len(acc)))
 PY

@@ -35,11 +35,12 @@ ProjectedSignals Project(const std::vector<geometry::RelativeMotion>& motions,
     } else if (m.translation_valid && m.direction_in_prev.norm() > 0) {
       Eigen::Vector3d t = robot_from_cam * m.direction_in_prev.normalized();
       if (forward_signal == ForwardSignal::kCosine) {
-        // cos(angle) * min(1, horizontal / floor) = t_x / max(horizontal, floor)
-        // without a tolerance.
+        // cos(angle) * min(1, horizontal / floor), written as the plain
+        // t_x / max(horizontal, floor) without a tolerance.
         const double horizontal = std::hypot(t.x(), t.y());
-        out.v[k] = GazeTolerantCosine(std::atan2(t.y(), t.x()), tolerance_rad) *
-                   std::min(1.0, horizontal / cosine_min_horizontal_norm);
+        out.v[k] = tolerance_rad > 0 ? GazeTolerantCosine(std::atan2(t.y(), t.x()), tolerance_rad) *
+                                           std::min(1.0, horizontal / cosine_min_horizontal_norm)
+                                     : t.x() / std::max(horizontal, cosine_min_horizontal_norm);
       } else {
         out.v[k] = t.x() / m.dt_s;
       }

@@ -99,10 +99,14 @@ TEST(Project, GazeToleranceCountsAWalkLookingToTheSideAsForward) {
   EXPECT_NEAR(v_at(120, 60), 0.0, 1e-9);
   EXPECT_NEAR(v_at(180, 60), -1.0, 1e-9);
   EXPECT_NEAR(v_at(150, 60), std::cos(135 * deg), 1e-9);
-  // No tolerance: exactly the plain cosine, norm floor included.
-  RelativeMotion steep = BodyStep(B, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.2, 0.1, 1), 0.1);
-  EXPECT_DOUBLE_EQ(Project({steep}, B, ForwardSignal::kCosine, 0.5, 0).v[0],
-                   Project({steep}, B, ForwardSignal::kCosine, 0.5).v[0]);
+  // No tolerance: exactly the plain cosine t_x / max(|t_xy|, floor); a tiny
+  // tolerance agrees with it to rounding.
+  const Eigen::Vector3d steep(0.2, 0.1, 1);
+  const Eigen::Vector3d u = steep.normalized();
+  const double plain = u.x() / std::max(std::hypot(u.x(), u.y()), 0.5);
+  RelativeMotion step = BodyStep(B, Eigen::Matrix3d::Identity(), steep, 0.1);
+  EXPECT_DOUBLE_EQ(Project({step}, B, ForwardSignal::kCosine, 0.5, 0).v[0], plain);
+  EXPECT_NEAR(Project({step}, B, ForwardSignal::kCosine, 0.5, 1e-9).v[0], plain, 1e-10);
   EXPECT_NEAR(GazeTolerantCosine(0.7, 0), std::cos(0.7), 1e-12);
 }
 

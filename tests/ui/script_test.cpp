@@ -58,6 +58,7 @@ TEST(Script, PresetsByNameAndAnyNumericFieldUndoable) {
   std::ofstream(dir / "tune.txt") << "open " << (dir / "s.json").string() << "\n"
                                   << "preset head-worn\n"
                                   << "set cosine_gaze_tolerance_deg 45\n"
+                                  << "set min_run_frames 20\n"
                                   << "set median_window_frames 7\n"
                                   << "undo\n"
                                   << "save\n";
@@ -66,9 +67,11 @@ TEST(Script, PresetsByNameAndAnyNumericFieldUndoable) {
   dataset::Session saved = dataset::LoadSession(dir / "s.json");
   EXPECT_EQ(saved.motion.name, "head-worn");
   EXPECT_DOUBLE_EQ(saved.motion.cosine_gaze_tolerance_deg, 45);
+  EXPECT_EQ(saved.motion.min_run_frames, 20);
   EXPECT_EQ(saved.motion.median_window_frames, 5);  // undone
   // A field that is not numeric, or a value the preset rejects, names the line.
-  for (const std::string bad : {"set smoother 1", "set cosine_gaze_tolerance_deg 95", "preset no-such-preset"}) {
+  for (const std::string bad : {"set smoother 1", "set speed_gate 1", "set cosine_gaze_tolerance_deg 95",
+                                "set min_run_frames 7.5", "set min_run_frames 5e9", "preset no-such-preset"}) {
     std::ofstream(dir / "bad.txt") << "open " << (dir / "s.json").string() << "\n" << bad << "\n";
     AppState fresh;
     try {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "core/pipeline/assets.h"
@@ -27,12 +28,15 @@ std::string Rest(std::istringstream& in) {
 // Any numeric field of the motion preset, validated like a preset file.
 void SetMotionParameter(motion::MotionOptions& o, const std::string& key, double value) {
   nlohmann::json j = motion::ToJson(o);
-  if (!j.contains(key) || !j.at(key).is_number() || j.at(key).is_boolean())
+  if (!j.contains(key) || !j.at(key).is_number())  // booleans and strings are not numbers
     throw Error("script", "set " + key, "unknown motion parameter (expected a numeric field of the preset)");
-  if (j.at(key).is_number_integer())
-    j[key] = static_cast<int64_t>(std::llround(value));
-  else
+  if (j.at(key).is_number_integer()) {
+    if (value != std::round(value) || std::abs(value) > std::numeric_limits<int>::max())
+      throw Error("script", "set " + key, "takes a whole number, not " + std::to_string(value));
+    j[key] = static_cast<int>(value);
+  } else {
     j[key] = value;
+  }
   o = motion::MotionOptionsFromJson(j, "script: set " + key);
 }
 
