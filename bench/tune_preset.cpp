@@ -144,6 +144,7 @@ void Dump(Walk& w, const motion::MotionOptions& o, const std::string& path) {
         << ',' << f.signals.w_filtered << ',' << f.signals.translating << '\n';
   }
   std::fprintf(stderr, "dumped %s: accuracy %.1f %%\n", path.c_str(), 100 * e.accuracy);
+  for (const std::string& warning : w.session.warnings) std::fprintf(stderr, "  warning: %s\n", warning.c_str());
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include "core/motion/motion_pipeline.h"
 
 #include <cmath>
+#include <cstdio>
+#include <optional>
 #include <numbers>
 
 #include "core/geometry/rotation.h"
@@ -8,6 +10,28 @@
 #include "core/util/error.h"
 
 namespace egonav::motion {
+
+namespace {
+
+// Above this median gaze-off-path angle while walking, a video looks head-worn.
+// VO on simulated walks (2026-12-18): 14 hand-held 6.0-12.3 deg, 10 head-worn
+// 11.9-26.6 deg (9 of them above 14).
+constexpr double kHeadWornGazeOffPathDeg = 14;
+
+// A preset that reads the camera's forward as the body's on a video whose
+// camera looks far off its path.
+std::optional<std::string> HeadWornWarning(double gaze_off_path_median_deg, const MotionOptions& options) {
+  if (!(gaze_off_path_median_deg > kHeadWornGazeOffPathDeg) || options.forward_signal != ForwardSignal::kCosine ||
+      options.cosine_gaze_tolerance_deg > 0)
+    return std::nullopt;
+  char deg[16];
+  std::snprintf(deg, sizeof deg, "%.0f", gaze_off_path_median_deg);
+  return "the camera looks a median " + std::string(deg) +
+         " deg off its direction of travel while walking, as a head-worn camera does; preset '" + options.name +
+         "' reads the camera's forward as the body's: the head-worn preset is made for such video";
+}
+
+}  // namespace
 
 MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& motions,
                                const MotionOptions& options, double fps) {
@@ -47,6 +71,13 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
   std::vector<double> v_f = smooth(v_med);
 
   const size_t n = motions.size();
+  const TravelHeadings path =
+      TravelHeadingsOf(motions, ChainRotations(motions), robot_from_cam, options.cosine_min_horizontal_norm);
+  const std::vector<double> camera_heading = CameraHeadings(motions, robot_from_cam);
+  result.gaze_off_path_median_deg = MedianGazeOffPathDeg(
+      motions, camera_heading, path, WalkingPaceRate(motions, options.speed_gate_pace_quantile));
+  if (std::optional<std::string> w = HeadWornWarning(result.gaze_off_path_median_deg, options))
+    result.warnings.push_back(*w);
   std::vector<double> w_raw = w_camera;
   std::vector<bool> translating(n, false);
   if (options.yaw_source == YawSource::kPath && n > 0) {
@@ -54,16 +85,14 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
     for (size_t k = 0; k < n; ++k) t_s[k] = motions[k].t_s;
     for (size_t k = 0; k < n; ++k)
       translating[k] = v_f[k] > options.forward_threshold || v_f[k] < options.backward_threshold;
-    TravelHeadings path =
-        TravelHeadingsOf(motions, ChainRotations(motions), robot_from_cam, options.cosine_min_horizontal_norm);
     std::vector<bool> path_valid;
     std::vector<double> path_rate = WindowedRate(t_s, path.heading_rad, path.valid, options.path_window_s,
                                                  options.path_end_samples, &path_valid);
     std::vector<double> in_place = w_camera;
     if (options.in_place_window_s > 0) {
       std::vector<bool> net_valid;
-      std::vector<double> net = WindowedRate(t_s, CameraHeadings(motions, robot_from_cam), p.w_valid,
-                                             options.in_place_window_s, 1, &net_valid);
+      std::vector<double> net =
+          WindowedRate(t_s, camera_heading, p.w_valid, options.in_place_window_s, 1, &net_valid);
       for (size_t k = 0; k < n; ++k)
         if (net_valid[k]) in_place[k] = net[k];
     }

@@ -60,6 +60,11 @@ struct Mounting {
 struct MotionResult {
   Mounting mounting;
   std::vector<FrameSignals> frames;  // one per motion
+  // How far the camera looked off its direction of travel while walking, the
+  // median in degrees (MedianGazeOffPathDeg in yaw_source.h): a few degrees
+  // for a phone held ahead of the body, ~25 for a head-worn camera. NaN when
+  // the video walks too little to tell.
+  double gaze_off_path_median_deg = 0;
   std::vector<std::string> warnings;
 };
 

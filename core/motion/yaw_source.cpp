@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/geometry/rotation.h"
@@ -90,6 +91,25 @@ std::vector<double> WindowedRate(const std::vector<double>& t_s, const std::vect
   }
   if (rate_valid) *rate_valid = ok;
   return rate;
+}
+
+double MedianGazeOffPathDeg(const std::vector<geometry::RelativeMotion>& motions,
+                            const std::vector<double>& camera_heading, const TravelHeadings& path,
+                            double walking_pace_rate, size_t min_steps) {
+  const size_t n = motions.size();
+  if (camera_heading.size() != n || path.heading_rad.size() != n || path.valid.size() != n)
+    throw Error("yaw source", "", "motions, camera headings and travel headings must have the same length");
+  std::vector<double> off_deg;
+  for (size_t k = 1; k < n; ++k) {
+    if (!path.valid[k] || !(motions[k].parallax_rate_px_s >= 0.5 * walking_pace_rate)) continue;
+    double off = std::abs(std::remainder(camera_heading[k - 1] - path.heading_rad[k], 2 * std::numbers::pi));
+    off = std::min(off, std::numbers::pi - off);
+    off_deg.push_back(off * 180 / std::numbers::pi);
+  }
+  if (off_deg.size() < std::max<size_t>(min_steps, 1)) return std::numeric_limits<double>::quiet_NaN();
+  auto mid = off_deg.begin() + static_cast<long>(off_deg.size() / 2);
+  std::nth_element(off_deg.begin(), mid, off_deg.end());
+  return *mid;
 }
 
 std::vector<double> ComposeYawRate(const std::vector<bool>& translating, const std::vector<double>& path_rate,

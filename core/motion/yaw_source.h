@@ -70,6 +70,19 @@ std::vector<double> WindowedRate(const std::vector<double>& t_s, const std::vect
                                  const std::vector<bool>& valid, double window_s, int end_samples,
                                  std::vector<bool>* rate_valid);
 
+// How far the camera looks off its direction of travel while walking (SPEC §7:
+// a median of 25 deg for a head-worn camera; a phone held ahead of the body
+// a few degrees): the median, in degrees, of |camera heading - travel
+// heading|, folded onto [0, 90] (stepping back counts as its mirror), over the
+// steps with a travel heading whose image-motion rate is at least half of
+// `walking_pace_rate` (WalkingPaceRate in motion_pipeline.h; slow steps such
+// as a phone swinging round a turn on the spot are left out). The camera
+// heading of step k is taken at its start (camera_heading[k - 1]), where its
+// travel direction is expressed. NaN with fewer than `min_steps` such steps.
+double MedianGazeOffPathDeg(const std::vector<geometry::RelativeMotion>& motions,
+                            const std::vector<double>& camera_heading, const TravelHeadings& path,
+                            double walking_pace_rate, size_t min_steps = 60);
+
 // The composed yaw rate (rad/s): path_rate where `translating` and the path
 // rate is valid, else in_place_rate.
 std::vector<double> ComposeYawRate(const std::vector<bool>& translating, const std::vector<double>& path_rate,

@@ -1,6 +1,7 @@
 #include "core/motion/yaw_source.h"
 #include "core/util/error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -126,13 +127,14 @@ TEST(YawSource, ComposeTakesThePathWhileTranslating) {
 
 // Body on the floor with a hand-held camera 0.3 m ahead of it, looking
 // around: the gaze offset oscillates by `gaze_deg` with period 2.4 s at all
-// times, walking or standing. Returns exact relative motions.
+// times, walking or standing, about `gaze_offset_deg`. Returns exact relative
+// motions.
 struct BodyPhase {
   double duration_s, speed_m_s, yaw_rate_rad_s;
   Action label;
 };
 std::vector<RelativeMotion> GazeWalk(const std::vector<BodyPhase>& phases, double gaze_deg, double fps,
-                                     std::vector<Action>* labels) {
+                                     std::vector<Action>* labels, double gaze_offset_deg = 0) {
   const Eigen::Matrix3d cam_from_robot = geometry::RobotFromCamera(0.2, 0).transpose();
   std::vector<geometry::TimedPose> poses;
   double x = 0, y = 0, yaw = 0, t = 0;
@@ -141,7 +143,7 @@ std::vector<RelativeMotion> GazeWalk(const std::vector<BodyPhase>& phases, doubl
       yaw += p.yaw_rate_rad_s / fps;
       x += p.speed_m_s * std::cos(yaw) / fps;
       y += p.speed_m_s * std::sin(yaw) / fps;
-      const double gaze = gaze_deg * kDeg * std::sin(2 * kPi * t / 2.4);
+      const double gaze = gaze_offset_deg * kDeg + gaze_deg * kDeg * std::sin(2 * kPi * t / 2.4);
       Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
       pose.linear() = Rz(yaw + gaze) * cam_from_robot.transpose();
       pose.translation() = Eigen::Vector3d(x, y, 1.3) + Rz(yaw) * Eigen::Vector3d(0.3, 0, 0);
@@ -234,6 +236,63 @@ TEST(YawSource, PathCameraWeightMixesLinearlyWhileTranslating) {
   MotionOptions bad = DefaultPreset();
   bad.path_camera_weight = 1.5;
   EXPECT_THROW(bad.Check(), Error);
+}
+
+}  // namespace
+}  // namespace egonav::motion
+
+namespace egonav::motion {
+namespace {
+
+MotionOptions HeadWornPreset() {
+  return LoadMotionPreset((egonav::testing::SourceDir() / "assets" / "presets" / "head-worn.json").string());
+}
+
+// The median angle between where the camera looks and where it goes, while
+// walking (a backward step counts as its mirror), and the warning that the
+// default preset is the wrong one for a camera looking far off its path.
+TEST(YawSource, GazeOffThePathIsMeasuredAndAHeadWornLookIsFlagged) {
+  const Action stop{}, fwd{Linear::kForward, Angular::kStraight}, back{Linear::kBackward, Angular::kStraight};
+  std::vector<Action> truth;
+  auto walk = [&](double offset_deg) {
+    return GazeWalk({{1, 0, 0, stop}, {5, 0.65, 0, fwd}, {1, 0, 0, stop}, {2, -0.3, 0, back}, {1, 0, 0, stop}}, 4, 60,
+                    &truth, offset_deg);
+  };
+  auto mentions_head_worn = [](const MotionResult& r) {
+    return std::any_of(r.warnings.begin(), r.warnings.end(),
+                       [](const std::string& w) { return w.find("head-worn preset") != std::string::npos; });
+  };
+  const MotionResult phone = RunMotionPipeline(walk(5), DefaultPreset(), 60);
+  const MotionResult head = RunMotionPipeline(walk(30), DefaultPreset(), 60);
+  EXPECT_NEAR(phone.gaze_off_path_median_deg, 5, 1.5);
+  EXPECT_NEAR(head.gaze_off_path_median_deg, 30, 1.5);
+  EXPECT_FALSE(mentions_head_worn(phone));
+  EXPECT_TRUE(mentions_head_worn(head)) << ::testing::PrintToString(head.warnings);
+  EXPECT_FALSE(mentions_head_worn(RunMotionPipeline(walk(30), HeadWornPreset(), 60)));
+  // Standing only: nothing to measure.
+  truth.clear();
+  EXPECT_TRUE(std::isnan(RunMotionPipeline(GazeWalk({{4, 0, 0, stop}}, 20, 60, &truth), DefaultPreset(), 60)
+                             .gaze_off_path_median_deg));
+}
+
+// Walking straight on while looking 70 deg to the side: the plain cosine
+// (0.34) says stop; the head-worn preset's 60 deg tolerance says forward.
+TEST(YawSource, GazeToleranceKeepsAWalkLookingFarAsideForward) {
+  const Action stop{}, fwd{Linear::kForward, Angular::kStraight};
+  std::vector<Action> truth;
+  auto motions = GazeWalk({{1, 0, 0, stop}, {6, 0.65, 0, fwd}, {1, 0, 0, stop}}, 4, 60, &truth, 70);
+  auto forward_share = [&](const MotionOptions& o) {
+    MotionResult r = RunMotionPipeline(motions, o, 60);
+    int walking = 0, forward = 0;
+    for (size_t k = 0; k < motions.size(); ++k)
+      if (truth[k] == fwd) {
+        ++walking;
+        forward += r.frames[k].action.linear == Linear::kForward;
+      }
+    return static_cast<double>(forward) / walking;
+  };
+  EXPECT_LT(forward_share(DefaultPreset()), 0.1);
+  EXPECT_GT(forward_share(HeadWornPreset()), 0.9);
 }
 
 }  // namespace

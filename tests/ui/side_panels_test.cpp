@@ -95,6 +95,25 @@ TEST(ReviewPanel, HistogramBarsAndQueueRowsMatchTheSession) {
   EXPECT_EQ(f.state.view.review_index, pick);
 }
 
+// The session's warnings (VO failures, a head-worn look labelled with a
+// phone's preset) head the Review tab, in the warning colour.
+TEST(ReviewPanel, ShowsTheSessionsWarnings) {
+  auto warning_pixels = [](const cv::Mat& img) {
+    int n = 0;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) n += testing::HasColour(img, x, y, IM_COL32(255, 179, 51, 255), 12);
+    return n;
+  };
+  dataset::Session quiet = testing::MakeSession();
+  quiet.warnings.clear();
+  dataset::Session warned = quiet;
+  warned.warnings = {"motion: the camera looks a median 22 deg off its direction of travel while walking",
+                     "VO failed on 12 of 600 frames"};
+  PanelFixture without(quiet), with(warned);
+  EXPECT_EQ(warning_pixels(without.Render("Review")), 0);
+  EXPECT_GT(warning_pixels(with.Render("Review")), 200);
+}
+
 TEST(HistoryPanel, ListsEditsAndClickingAnEntryGoesBackToIt) {
   PanelFixture f(testing::MakeSession());
   f.state.PaintFrames({10, 20}, testing::kStop.Index());

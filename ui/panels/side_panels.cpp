@@ -22,6 +22,12 @@
 namespace egonav::ui {
 namespace {
 
+void WarningText(const std::string& text) {
+  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.7f, 0.2f, 1));
+  ImGui::TextWrapped("%s", text.c_str());
+  ImGui::PopStyleColor();
+}
+
 // Fits `pts` into the rectangle (90% of its shorter side), forward up.
 PlanMap FitPlan(const std::vector<std::array<double, 2>>& pts, ImVec2 p0, ImVec2 size) {
   PlanMap m;
@@ -139,6 +145,7 @@ class ParametersPanel : public Panel {
       if (ImGui::IsItemDeactivated() && app.doc->undo.InGroup()) app.doc->undo.EndGroup();
     };
     ImGui::Text("preset: %s", o.name.c_str());
+    DrawBundledPresets(app);
     track(ImGui::SliderScalar("forward thr", ImGuiDataType_Double, &o.forward_threshold, &kZero, &kOne, "%.3f"), "forward threshold");
     track(ImGui::SliderScalar("backward thr", ImGuiDataType_Double, &o.backward_threshold, &kMinusOne, &kZero, "%.3f"), "backward threshold");
     track(ImGui::SliderScalar("turn thr", ImGuiDataType_Double, &o.turn_threshold, &kZero, &kTwo, "%.3f"), "turn threshold");
@@ -177,9 +184,12 @@ class ParametersPanel : public Panel {
       }
     }
     ImGui::Text("labels rebuilt in %.1f ms", app.derived.refresh_ms);
-    for (const auto& w : o.Warnings(app.fps())) ImGui::TextColored(ImVec4(1, 0.7f, 0.2f, 1), "%s", w.c_str());
+    // What the last relabelling said about these options on this video (the
+    // preset's own warnings, the mounting, a head-worn look with a phone's preset).
+    const std::string prefix = dataset::kMotionWarningPrefix;
+    for (const std::string& w : app.doc->session.warnings)
+      if (w.rfind(prefix, 0) == 0) WarningText(w.substr(prefix.size()));
     ImGui::Separator();
-    DrawBundledPresets(app);
     ImGui::InputText("preset file", &preset_path_);
     if (ImGui::Button("Load preset")) {
       try {
@@ -209,8 +219,6 @@ class ParametersPanel : public Panel {
         if (entry.path().extension() == ".json") bundled_.push_back(entry.path().stem().string());
       std::sort(bundled_.begin(), bundled_.end());
     }
-    if (bundled_.empty()) return;
-    ImGui::TextUnformatted("bundled:");
     for (const std::string& name : bundled_) {
       ImGui::SameLine();
       if (ImGui::SmallButton(name.c_str())) {
@@ -310,6 +318,11 @@ class ReviewPanel : public Panel {
       total += n;
       top = std::max(top, n);
     }
+    const std::vector<std::string>& warnings = app.doc->session.warnings;
+    if (!warnings.empty() &&
+        ImGui::CollapsingHeader(("Warnings (" + std::to_string(warnings.size()) + ")###warnings").c_str(),
+                                ImGuiTreeNodeFlags_DefaultOpen))
+      for (const std::string& w : warnings) WarningText(w);
     ImGui::Text("final labels (%lld frames, %lld corrected)", static_cast<long long>(total),
                 static_cast<long long>(st.corrected_frames));
     ImDrawList* dl = ImGui::GetWindowDrawList();
