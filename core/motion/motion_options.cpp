@@ -76,6 +76,7 @@ void MotionOptions::Check() const {
         {"path_window_s", path_window_s},
         {"in_place_window_s", in_place_window_s},
         {"in_place_turn_threshold_rad_s", in_place_turn_threshold_rad_s},
+        {"stop_turn_min_deg", stop_turn_min_deg},
         {"v_clip_min", v_clip_min},
         {"v_clip_max", v_clip_max},
         {"w_clip_min_rad_s", w_clip_min_rad_s},
@@ -104,6 +105,8 @@ void MotionOptions::Check() const {
   if (!(in_place_window_s >= 0 && in_place_window_s <= 10))
     Fail("in_place_window_s", "must be in [0, 10] seconds (0 = per-step camera yaw rate)");
   if (!(in_place_turn_threshold_rad_s >= 0)) Fail("in_place_turn_threshold_rad_s", "must be >= 0 (0 = turn_threshold)");
+  if (!(stop_turn_min_deg >= 0 && stop_turn_min_deg <= 180))
+    Fail("stop_turn_min_deg", "must be in [0, 180] degrees (0 = off)");
   if (!(v_clip_min < v_clip_max)) Fail("v_clip_min", "must be smaller than v_clip_max");
   if (!(w_clip_min_rad_s < w_clip_max_rad_s))
     Fail("w_clip_min_rad_s", "must be smaller than w_clip_max_rad_s");
@@ -194,6 +197,7 @@ nlohmann::json ToJson(const MotionOptions& o) {
                       {"path_camera_weight", o.path_camera_weight},
                       {"in_place_window_s", o.in_place_window_s},
                       {"in_place_turn_threshold_rad_s", o.in_place_turn_threshold_rad_s},
+                      {"stop_turn_min_deg", o.stop_turn_min_deg},
                       {"v_clip_min", o.v_clip_min},
                       {"v_clip_max", o.v_clip_max},
                       {"w_clip_min_rad_s", o.w_clip_min_rad_s},
@@ -242,6 +246,7 @@ MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& 
   f.Optional("path_camera_weight", o.path_camera_weight);
   f.Optional("in_place_window_s", o.in_place_window_s);
   f.Optional("in_place_turn_threshold_rad_s", o.in_place_turn_threshold_rad_s);
+  f.Optional("stop_turn_min_deg", o.stop_turn_min_deg);
   f.Optional("v_clip_min", o.v_clip_min);
   f.Optional("v_clip_max", o.v_clip_max);
   f.Optional("w_clip_min_rad_s", o.w_clip_min_rad_s);

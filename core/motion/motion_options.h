@@ -130,6 +130,12 @@ struct MotionOptions {
   // window, a turn on the spot turns at ~0.8 rad/s; half of that on a centred
   // window places the onset where the turn starts.
   double in_place_turn_threshold_rad_s = 0.4;
+  // kPath: a stop between two stretches of travel across which the body
+  // turned less than this, degrees (StopTurns in yaw_source.h: the travel
+  // heading before and after it, corrected for where the camera looked), had
+  // no turn on the spot: its in-place rate is 0, so glances while standing
+  // are not turns. 0 = off. Offline only: it needs the travel after the stop.
+  double stop_turn_min_deg = 0;
 
   // 1. Clipping; v in the forward-signal unit, w in rad/s.
   double v_clip_min = -1.0;

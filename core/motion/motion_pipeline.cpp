@@ -83,8 +83,11 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
   if (options.yaw_source == YawSource::kPath && n > 0) {
     std::vector<double> t_s(n);
     for (size_t k = 0; k < n; ++k) t_s[k] = motions[k].t_s;
-    for (size_t k = 0; k < n; ++k)
-      translating[k] = v_f[k] > options.forward_threshold || v_f[k] < options.backward_threshold;
+    std::vector<int> travel_sign(n, 0);
+    for (size_t k = 0; k < n; ++k) {
+      travel_sign[k] = v_f[k] > options.forward_threshold ? 1 : v_f[k] < options.backward_threshold ? -1 : 0;
+      translating[k] = travel_sign[k] != 0;
+    }
     std::vector<bool> path_valid;
     std::vector<double> path_rate = WindowedRate(t_s, path.heading_rad, path.valid, options.path_window_s,
                                                  options.path_end_samples, &path_valid);
@@ -99,6 +102,11 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
     if (options.path_camera_weight > 0)
       for (size_t k = 0; k < n; ++k)
         path_rate[k] = (1 - options.path_camera_weight) * path_rate[k] + options.path_camera_weight * in_place[k];
+    if (options.stop_turn_min_deg > 0)
+      for (const StopTurn& stop : StopTurns(t_s, camera_heading, path, travel_sign, 0.5 * options.path_window_s))
+        if (stop.measured && std::abs(stop.body_turn_rad) < options.stop_turn_min_deg * kDegToRad)
+          std::fill(in_place.begin() + static_cast<long>(stop.begin), in_place.begin() + static_cast<long>(stop.end),
+                    0.0);
     w_raw = ComposeYawRate(translating, path_rate, path_valid, in_place);
     for (size_t k = 0; k < n; ++k) translating[k] = translating[k] && path_valid[k];
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <numbers>
 
 #include "core/geometry/rotation.h"
@@ -91,6 +92,61 @@ std::vector<double> WindowedRate(const std::vector<double>& t_s, const std::vect
   }
   if (rate_valid) *rate_valid = ok;
   return rate;
+}
+
+namespace {
+
+// Mean gaze offset (camera heading - body heading, in (-pi, pi]) over the
+// valid path samples of the travel run that ends (step -1) or starts (step +1)
+// at frame `from`, within end_window_s of it; nullopt without a sample.
+std::optional<double> GazeOffsetNextTo(const std::vector<double>& t_s, const std::vector<double>& camera_heading,
+                                       const TravelHeadings& path, const std::vector<int>& travel_sign, size_t from,
+                                       int step, double end_window_s) {
+  const int sign = travel_sign[from];
+  double sum = 0;
+  int count = 0;
+  for (long k = static_cast<long>(from); k >= 0 && k < static_cast<long>(t_s.size()); k += step) {
+    const size_t i = static_cast<size_t>(k);
+    if (travel_sign[i] != sign || std::abs(t_s[i] - t_s[from]) > end_window_s) break;
+    if (!path.valid[i]) continue;
+    const double body = path.heading_rad[i] + (sign < 0 ? std::numbers::pi : 0.0);
+    sum += std::remainder(camera_heading[i] - body, 2 * std::numbers::pi);
+    ++count;
+  }
+  if (count == 0) return std::nullopt;
+  return sum / count;
+}
+
+}  // namespace
+
+std::vector<StopTurn> StopTurns(const std::vector<double>& t_s, const std::vector<double>& camera_heading,
+                                const TravelHeadings& path, const std::vector<int>& travel_sign,
+                                double end_window_s) {
+  const size_t n = t_s.size();
+  if (camera_heading.size() != n || path.heading_rad.size() != n || path.valid.size() != n ||
+      travel_sign.size() != n)
+    throw Error("yaw source", "", "signals to find stops in must have the same length");
+  std::vector<StopTurn> stops;
+  for (size_t a = 0; a < n;) {
+    if (travel_sign[a] != 0) {
+      ++a;
+      continue;
+    }
+    size_t e = a;
+    while (e < n && travel_sign[e] == 0) ++e;
+    if (a > 0 && e < n) {
+      StopTurn stop{a, e, 0, false};
+      const auto before = GazeOffsetNextTo(t_s, camera_heading, path, travel_sign, a - 1, -1, end_window_s);
+      const auto after = GazeOffsetNextTo(t_s, camera_heading, path, travel_sign, e, +1, end_window_s);
+      if (before && after) {
+        stop.body_turn_rad = camera_heading[e] - camera_heading[a - 1] - (*after - *before);
+        stop.measured = true;
+      }
+      stops.push_back(stop);
+    }
+    a = e;
+  }
+  return stops;
 }
 
 double MedianGazeOffPathDeg(const std::vector<geometry::RelativeMotion>& motions,

@@ -70,6 +70,25 @@ std::vector<double> WindowedRate(const std::vector<double>& t_s, const std::vect
                                  const std::vector<bool>& valid, double window_s, int end_samples,
                                  std::vector<bool>* rate_valid);
 
+// A stop between two stretches of travel: frames [begin, end) where
+// travel_sign is 0 (stopped, turning on the spot), with travel on both sides.
+struct StopTurn {
+  size_t begin = 0, end = 0;
+  // The body's turn across the stop, rad (+ = left): the camera's turn across
+  // it less the change of its gaze offset (camera heading - body heading; the
+  // body heading is the travel heading, + pi when backward), each offset
+  // averaged over the valid path samples within `end_window_s` of the stop.
+  // A head's glances while standing change where the camera looks, not where
+  // the walker goes next.
+  double body_turn_rad = 0;
+  bool measured = false;  // both offsets had a path sample
+};
+// Every such stop (travel_sign: +1 forward, -1 backward, 0 neither); stops at
+// the start or end of the video have travel on one side only and are left out.
+std::vector<StopTurn> StopTurns(const std::vector<double>& t_s, const std::vector<double>& camera_heading,
+                                const TravelHeadings& path, const std::vector<int>& travel_sign,
+                                double end_window_s);
+
 // How far the camera looks off its direction of travel while walking (SPEC §7:
 // a median of 25 deg for a head-worn camera; a phone held ahead of the body
 // a few degrees): the median, in degrees, of |camera heading - travel

@@ -27,6 +27,7 @@ TEST(MotionOptions, JsonRoundTripKeepsEveryField) {
   o.forward_signal = ForwardSignal::kUnitTranslationPerSecond;
   o.cosine_min_horizontal_norm = 0.7;
   o.cosine_gaze_tolerance_deg = 45;
+  o.stop_turn_min_deg = 35;
   o.estimate_mounting = false;
   o.mounting_pitch_down_deg = 12;
   o.mounting_roll_deg = -3;

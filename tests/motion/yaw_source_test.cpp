@@ -297,3 +297,76 @@ TEST(YawSource, GazeToleranceKeepsAWalkLookingFarAsideForward) {
 
 }  // namespace
 }  // namespace egonav::motion
+
+namespace egonav::motion {
+namespace {
+
+// The body's turn across a stop is the camera's turn less the change of
+// where it looked relative to the travel (+ pi while stepping back); stops
+// without travel on both sides are not reported.
+TEST(YawSource, StopTurnsTakeTheGazeOffsetsOut) {
+  // Frames: 0-2 stop (start: left out), 3-5 forward, 6-8 stop, 9-11 backward, 12-13 stop (end: left out).
+  const std::vector<int> sign = {0, 0, 0, 1, 1, 1, 0, 0, 0, -1, -1, -1, 0, 0};
+  const size_t n = sign.size();
+  std::vector<double> t(n), camera(n, 0.0);
+  for (size_t k = 0; k < n; ++k) t[k] = 0.1 * static_cast<double>(k);
+  TravelHeadings path{std::vector<double>(n, 0.0), std::vector<bool>(n, false)};
+  // Forward: travel heading 0, the camera looks 0.3 rad to the left.
+  for (size_t k = 3; k <= 5; ++k) {
+    path.valid[k] = true;
+    camera[k] = 0.3;
+  }
+  // In the stop it glances about; backward: the body faces 1.0 (travel 1.0 - pi),
+  // the camera looks 0.2 rad right of it.
+  camera[6] = 1.2, camera[7] = -0.4, camera[8] = 0.5;
+  for (size_t k = 9; k <= 11; ++k) {
+    path.valid[k] = true;
+    path.heading_rad[k] = 1.0 - kPi;
+    camera[k] = 0.8;
+  }
+  const std::vector<StopTurn> stops = StopTurns(t, camera, path, sign, 0.25);
+  ASSERT_EQ(stops.size(), 1u);
+  EXPECT_EQ(stops[0].begin, 6u);
+  EXPECT_EQ(stops[0].end, 9u);
+  ASSERT_TRUE(stops[0].measured);
+  // Camera 0.3 -> 0.8 (+0.5); gaze offset +0.3 -> -0.2 (-0.5): the body turned 1.0.
+  EXPECT_NEAR(stops[0].body_turn_rad, 1.0, 1e-12);
+  // Without a path sample next to the stop the turn is not measured.
+  path.valid[9] = path.valid[10] = path.valid[11] = false;
+  EXPECT_FALSE(StopTurns(t, camera, path, sign, 0.25)[0].measured);
+}
+
+// Looking around +-40 deg while standing between two walks is no turn on
+// the spot; a real one (90 deg) still is.
+TEST(YawSource, GlancesInAStopWithoutATurnAreNotTurns) {
+  const Action stop{}, fwd{Linear::kForward, Angular::kStraight}, spin_left{Linear::kStop, Angular::kLeft};
+  std::vector<Action> truth;
+  auto motions = GazeWalk({{1, 0, 0, stop},
+                           {3, 0.65, 0, fwd},
+                           {3, 0, 0, stop},
+                           {3, 0.65, 0, fwd},
+                           {0.5, 0, 0, stop},
+                           {kPi / 2 / 0.8, 0, 0.8, spin_left},
+                           {0.5, 0, 0, stop},
+                           {3, 0.65, 0, fwd},
+                           {1, 0, 0, stop}},
+                          40, 60, &truth);
+  auto turned_frames = [&](double stop_turn_min_deg, size_t begin, size_t end) {
+    MotionOptions o = DefaultPreset();
+    o.stop_turn_min_deg = stop_turn_min_deg;
+    MotionResult r = RunMotionPipeline(motions, o, 60);
+    int turned = 0;
+    for (size_t k = begin; k < end; ++k) turned += r.frames[k].action.angular != Angular::kStraight;
+    return turned;
+  };
+  // The glancing stop, from half a second in (the walk's deceleration) to its end:
+  // turns without the rule, none with it.
+  EXPECT_GT(turned_frames(0, 270, 420), 30);
+  EXPECT_EQ(turned_frames(20, 270, 420), 0);
+  // The spin (10.5-12.5 s) is still a turn, untouched by the rule.
+  EXPECT_GT(turned_frames(20, 630, 750), 60);
+  EXPECT_EQ(turned_frames(20, 630, 750), turned_frames(0, 630, 750));
+}
+
+}  // namespace
+}  // namespace egonav::motion

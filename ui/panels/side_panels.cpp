@@ -151,6 +151,8 @@ class ParametersPanel : public Panel {
     track(ImGui::SliderScalar("turn thr", ImGuiDataType_Double, &o.turn_threshold, &kZero, &kTwo, "%.3f"), "turn threshold");
     track(ImGui::SliderScalar("in-place turn thr", ImGuiDataType_Double, &o.in_place_turn_threshold_rad_s, &kZero, &kTwo,
                               "%.3f rad/s"), "in-place turn threshold");
+    track(ImGui::SliderScalar("stop turn min", ImGuiDataType_Double, &o.stop_turn_min_deg, &kZero, &kMaxStopTurnDeg,
+                              "%.0f deg"), "stop turn minimum");
     track(ImGui::SliderScalar("turn release", ImGuiDataType_Double, &o.turn_release_fraction, &kReleaseMin, &kOne,
                               "%.2f x thr"), "turn release");
     track(ImGui::SliderScalar("walking turn hold", ImGuiDataType_Double, &o.walking_turn_hold_s, &kZero, &kOne,
@@ -232,7 +234,7 @@ class ParametersPanel : public Panel {
   }
 
   static constexpr double kZero = 0, kOne = 1, kTwo = 2, kTen = 10, kMinusOne = -1, kQMin = 1e-4, kReleaseMin = 0.05,
-                          kMaxGazeToleranceDeg = 85;
+                          kMaxGazeToleranceDeg = 85, kMaxStopTurnDeg = 90;
   std::vector<std::string> bundled_;
   bool bundled_listed_ = false;
   std::string preset_path_ = "preset.json";
