@@ -77,6 +77,7 @@ void MotionOptions::Check() const {
         {"in_place_window_s", in_place_window_s},
         {"in_place_turn_threshold_rad_s", in_place_turn_threshold_rad_s},
         {"stop_turn_min_deg", stop_turn_min_deg},
+        {"stop_turn_max_sweep_deg", stop_turn_max_sweep_deg},
         {"v_clip_min", v_clip_min},
         {"v_clip_max", v_clip_max},
         {"w_clip_min_rad_s", w_clip_min_rad_s},
@@ -107,6 +108,8 @@ void MotionOptions::Check() const {
   if (!(in_place_turn_threshold_rad_s >= 0)) Fail("in_place_turn_threshold_rad_s", "must be >= 0 (0 = turn_threshold)");
   if (!(stop_turn_min_deg >= 0 && stop_turn_min_deg <= 180))
     Fail("stop_turn_min_deg", "must be in [0, 180] degrees (0 = off)");
+  if (!(stop_turn_max_sweep_deg > 0 && stop_turn_max_sweep_deg <= 360))
+    Fail("stop_turn_max_sweep_deg", "must be in (0, 360] degrees");
   if (!(v_clip_min < v_clip_max)) Fail("v_clip_min", "must be smaller than v_clip_max");
   if (!(w_clip_min_rad_s < w_clip_max_rad_s))
     Fail("w_clip_min_rad_s", "must be smaller than w_clip_max_rad_s");
@@ -198,6 +201,7 @@ nlohmann::json ToJson(const MotionOptions& o) {
                       {"in_place_window_s", o.in_place_window_s},
                       {"in_place_turn_threshold_rad_s", o.in_place_turn_threshold_rad_s},
                       {"stop_turn_min_deg", o.stop_turn_min_deg},
+                      {"stop_turn_max_sweep_deg", o.stop_turn_max_sweep_deg},
                       {"v_clip_min", o.v_clip_min},
                       {"v_clip_max", o.v_clip_max},
                       {"w_clip_min_rad_s", o.w_clip_min_rad_s},
@@ -247,6 +251,7 @@ MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& 
   f.Optional("in_place_window_s", o.in_place_window_s);
   f.Optional("in_place_turn_threshold_rad_s", o.in_place_turn_threshold_rad_s);
   f.Optional("stop_turn_min_deg", o.stop_turn_min_deg);
+  f.Optional("stop_turn_max_sweep_deg", o.stop_turn_max_sweep_deg);
   f.Optional("v_clip_min", o.v_clip_min);
   f.Optional("v_clip_max", o.v_clip_max);
   f.Optional("w_clip_min_rad_s", o.w_clip_min_rad_s);

@@ -131,11 +131,18 @@ struct MotionOptions {
   // window places the onset where the turn starts.
   double in_place_turn_threshold_rad_s = 0.4;
   // kPath: a stop between two stretches of travel across which the body
-  // turned less than this, degrees (StopTurns in yaw_source.h: the travel
-  // heading before and after it, corrected for where the camera looked), had
-  // no turn on the spot: its in-place rate is 0, so glances while standing
-  // are not turns. 0 = off. Offline only: it needs the travel after the stop.
+  // turned less than this, degrees (StopTurns in yaw_source.h: the camera's
+  // turn across it less the change of where it looked relative to the
+  // travel), had no turn on the spot: its in-place rate is 0, so glances
+  // while standing are not turns. The zeros also reach the walking frames
+  // next to the stop through the smoother. 0 = off. Offline only: it needs
+  // the travel after the stop.
   double stop_turn_min_deg = 0;
+  // kPath, with stop_turn_min_deg: unless the camera's heading swept more than
+  // this over the stop, degrees: turns on the spot that cancel out (left,
+  // then back) sweep far; glances while standing swept at most 17 deg
+  // hand-held, 50 head-worn, real turns at least 63 (24 simulated walks).
+  double stop_turn_max_sweep_deg = 60;
 
   // 1. Clipping; v in the forward-signal unit, w in rad/s.
   double v_clip_min = -1.0;

@@ -103,8 +103,9 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
       for (size_t k = 0; k < n; ++k)
         path_rate[k] = (1 - options.path_camera_weight) * path_rate[k] + options.path_camera_weight * in_place[k];
     if (options.stop_turn_min_deg > 0)
-      for (const StopTurn& stop : StopTurns(t_s, camera_heading, path, travel_sign, 0.5 * options.path_window_s))
-        if (stop.measured && std::abs(stop.body_turn_rad) < options.stop_turn_min_deg * kDegToRad)
+      for (const StopTurn& stop : StopTurns(t_s, camera_heading, path, travel_sign, options.path_window_s))
+        if (stop.measured && std::abs(stop.body_turn_rad) < options.stop_turn_min_deg * kDegToRad &&
+            stop.camera_sweep_rad < options.stop_turn_max_sweep_deg * kDegToRad)
           std::fill(in_place.begin() + static_cast<long>(stop.begin), in_place.begin() + static_cast<long>(stop.end),
                     0.0);
     w_raw = ComposeYawRate(translating, path_rate, path_valid, in_place);

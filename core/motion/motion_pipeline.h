@@ -8,8 +8,10 @@
 //
 // With options.yaw_source == kPath, w_k is replaced before clipping by the
 // yaw rate of core/motion/yaw_source.h (travel heading while the smoothed v
-// says forward/backward, the camera's net rotation otherwise), and frames
-// labelled stop use in_place_turn_threshold_rad_s when it is set.
+// says forward/backward, the camera's net rotation otherwise), frames
+// labelled stop use in_place_turn_threshold_rad_s when it is set, and a stop
+// between two stretches of travel across which the body did not turn
+// (stop_turn_min_deg, StopTurns) has no turn on the spot.
 // Frames: motions are camera-optical (x right, y down, z forward); the signals
 // are in the robot frame (x forward, y left, z up) given by
 // robot_from_cam = geometry::RobotFromCamera(pitch, roll). Per step k:

@@ -96,25 +96,26 @@ std::vector<double> WindowedRate(const std::vector<double>& t_s, const std::vect
 
 namespace {
 
-// Mean gaze offset (camera heading - body heading, in (-pi, pi]) over the
-// valid path samples of the travel run that ends (step -1) or starts (step +1)
-// at frame `from`, within end_window_s of it; nullopt without a sample.
+// Circular mean gaze offset (camera heading - body heading, in (-pi, pi])
+// over the valid path samples of the travel run that ends (step -1) or starts
+// (step +1) at frame `from`, within end_window_s of it; nullopt without one.
 std::optional<double> GazeOffsetNextTo(const std::vector<double>& t_s, const std::vector<double>& camera_heading,
                                        const TravelHeadings& path, const std::vector<int>& travel_sign, size_t from,
                                        int step, double end_window_s) {
   const int sign = travel_sign[from];
-  double sum = 0;
+  double sum_cos = 0, sum_sin = 0;
   int count = 0;
-  for (long k = static_cast<long>(from); k >= 0 && k < static_cast<long>(t_s.size()); k += step) {
+  for (long k = static_cast<long>(from); k >= 1 && k < static_cast<long>(t_s.size()); k += step) {
     const size_t i = static_cast<size_t>(k);
     if (travel_sign[i] != sign || std::abs(t_s[i] - t_s[from]) > end_window_s) break;
     if (!path.valid[i]) continue;
     const double body = path.heading_rad[i] + (sign < 0 ? std::numbers::pi : 0.0);
-    sum += std::remainder(camera_heading[i] - body, 2 * std::numbers::pi);
+    sum_cos += std::cos(camera_heading[i - 1] - body);
+    sum_sin += std::sin(camera_heading[i - 1] - body);
     ++count;
   }
   if (count == 0) return std::nullopt;
-  return sum / count;
+  return std::atan2(sum_sin, sum_cos);
 }
 
 }  // namespace
@@ -135,7 +136,10 @@ std::vector<StopTurn> StopTurns(const std::vector<double>& t_s, const std::vecto
     size_t e = a;
     while (e < n && travel_sign[e] == 0) ++e;
     if (a > 0 && e < n) {
-      StopTurn stop{a, e, 0, false};
+      StopTurn stop{a, e, 0, 0, false};
+      const auto [lo, hi] = std::minmax_element(camera_heading.begin() + static_cast<long>(a - 1),
+                                                camera_heading.begin() + static_cast<long>(e + 1));
+      stop.camera_sweep_rad = *hi - *lo;
       const auto before = GazeOffsetNextTo(t_s, camera_heading, path, travel_sign, a - 1, -1, end_window_s);
       const auto after = GazeOffsetNextTo(t_s, camera_heading, path, travel_sign, e, +1, end_window_s);
       if (before && after) {

@@ -76,15 +76,21 @@ struct StopTurn {
   size_t begin = 0, end = 0;
   // The body's turn across the stop, rad (+ = left): the camera's turn across
   // it less the change of its gaze offset (camera heading - body heading; the
-  // body heading is the travel heading, + pi when backward), each offset
-  // averaged over the valid path samples within `end_window_s` of the stop.
-  // A head's glances while standing change where the camera looks, not where
-  // the walker goes next.
+  // body heading is the travel heading, + pi when backward), each offset the
+  // circular mean over the valid path samples within `end_window_s` of the
+  // stop. A head's glances while standing change where the camera looks, not
+  // where the walker goes next.
   double body_turn_rad = 0;
+  // How far the camera's heading ranged over the stop and its two neighbours
+  // (max - min), rad: turns on the spot that cancel out (90 deg left, then
+  // back) sweep far, glances of a phone little.
+  double camera_sweep_rad = 0;
   bool measured = false;  // both offsets had a path sample
 };
 // Every such stop (travel_sign: +1 forward, -1 backward, 0 neither); stops at
 // the start or end of the video have travel on one side only and are left out.
+// Step k's travel direction is expressed in camera k-1's frame, so its gaze
+// offset is taken against camera_heading[k - 1].
 std::vector<StopTurn> StopTurns(const std::vector<double>& t_s, const std::vector<double>& camera_heading,
                                 const TravelHeadings& path, const std::vector<int>& travel_sign,
                                 double end_window_s);

@@ -302,42 +302,78 @@ namespace egonav::motion {
 namespace {
 
 // The body's turn across a stop is the camera's turn less the change of
-// where it looked relative to the travel (+ pi while stepping back); stops
+// where it looked relative to the travel (+ pi while stepping back), each
+// offset a mean over the neighbouring run only, within the window; stops
 // without travel on both sides are not reported.
 TEST(YawSource, StopTurnsTakeTheGazeOffsetsOut) {
-  // Frames: 0-2 stop (start: left out), 3-5 forward, 6-8 stop, 9-11 backward, 12-13 stop (end: left out).
-  const std::vector<int> sign = {0, 0, 0, 1, 1, 1, 0, 0, 0, -1, -1, -1, 0, 0};
+  //                          0  1  2  3  4  5  6  7  8  9  10  11 12 13 14 15
+  const std::vector<int> sign = {0, 0, 1, 1, 1, 1, 1, 0, 0, 0, -1, -1, 1, 1, 1, 0};
   const size_t n = sign.size();
-  std::vector<double> t(n), camera(n, 0.0);
+  std::vector<double> t(n);
   for (size_t k = 0; k < n; ++k) t[k] = 0.1 * static_cast<double>(k);
+  // Step k's gaze offset is camera[k - 1] against its travel heading.
+  std::vector<double> camera = {-1.0, -1.0, -1.0, 0.3, 0.3, 0.3, 0.3, 1.2, -0.4, 0.8, 0.8, 0.8, 0.8, 0.8, 0.8, 0.8};
   TravelHeadings path{std::vector<double>(n, 0.0), std::vector<bool>(n, false)};
-  // Forward: travel heading 0, the camera looks 0.3 rad to the left.
-  for (size_t k = 3; k <= 5; ++k) {
+  // Forward, travel heading 0: looking 0.3 left next to the stop (steps 4-6),
+  // 1.0 right further back (steps 2-3, beyond the 0.25 s window).
+  for (size_t k = 2; k <= 6; ++k) path.valid[k] = true;
+  // Backward (steps 10-11): the body faces 1.0, its travel heading carried
+  // on by a turn (1.0 + pi); the camera looks 0.2 right of the body.
+  for (size_t k = 10; k <= 11; ++k) {
     path.valid[k] = true;
-    camera[k] = 0.3;
+    path.heading_rad[k] = 1.0 + kPi;
   }
-  // In the stop it glances about; backward: the body faces 1.0 (travel 1.0 - pi),
-  // the camera looks 0.2 rad right of it.
-  camera[6] = 1.2, camera[7] = -0.4, camera[8] = 0.5;
-  for (size_t k = 9; k <= 11; ++k) {
+  // Then forward again, inside the window but another run: not used.
+  for (size_t k = 12; k <= 14; ++k) {
     path.valid[k] = true;
-    path.heading_rad[k] = 1.0 - kPi;
-    camera[k] = 0.8;
+    path.heading_rad[k] = 5.0;
   }
   const std::vector<StopTurn> stops = StopTurns(t, camera, path, sign, 0.25);
-  ASSERT_EQ(stops.size(), 1u);
-  EXPECT_EQ(stops[0].begin, 6u);
-  EXPECT_EQ(stops[0].end, 9u);
+  ASSERT_EQ(stops.size(), 1u);  // the first and last stops have travel on one side
+  EXPECT_EQ(stops[0].begin, 7u);
+  EXPECT_EQ(stops[0].end, 10u);
   ASSERT_TRUE(stops[0].measured);
   // Camera 0.3 -> 0.8 (+0.5); gaze offset +0.3 -> -0.2 (-0.5): the body turned 1.0.
   EXPECT_NEAR(stops[0].body_turn_rad, 1.0, 1e-12);
+  EXPECT_NEAR(stops[0].camera_sweep_rad, 1.6, 1e-12);  // -0.4 .. 1.2 over frames 6-10
   // Without a path sample next to the stop the turn is not measured.
-  path.valid[9] = path.valid[10] = path.valid[11] = false;
+  path.valid[10] = path.valid[11] = false;
   EXPECT_FALSE(StopTurns(t, camera, path, sign, 0.25)[0].measured);
 }
 
-// Looking around +-40 deg while standing between two walks is no turn on
-// the spot; a real one (90 deg) still is.
+// Turning 90 deg left on the spot and back again nets no turn across the
+// stop, but sweeps the camera far: those turns stay.
+TEST(YawSource, TurnsOnTheSpotThatCancelOutStay) {
+  const Action stop{}, fwd{Linear::kForward, Angular::kStraight};
+  const Action spin_left{Linear::kStop, Angular::kLeft}, spin_right{Linear::kStop, Angular::kRight};
+  std::vector<Action> truth;
+  auto motions = GazeWalk({{1, 0, 0, stop},
+                           {3, 0.65, 0, fwd},
+                           {0.5, 0, 0, stop},
+                           {kPi / 2 / 0.8, 0, 0.8, spin_left},
+                           {0.5, 0, 0, stop},
+                           {kPi / 2 / 0.8, 0, -0.8, spin_right},
+                           {0.5, 0, 0, stop},
+                           {3, 0.65, 0, fwd},
+                           {1, 0, 0, stop}},
+                          8, 60, &truth);
+  auto labels = [&](double stop_turn_min_deg) {
+    MotionOptions o = DefaultPreset();
+    o.stop_turn_min_deg = stop_turn_min_deg;
+    std::vector<Action> out;
+    for (const FrameSignals& f : RunMotionPipeline(motions, o, 60).frames) out.push_back(f.action);
+    return out;
+  };
+  const std::vector<Action> with_rule = labels(20);
+  EXPECT_EQ(with_rule, labels(0));
+  LabelEvaluation e = EvaluateLabels(with_rule, truth);
+  EXPECT_EQ(e.missed_turn_onsets, 0);
+  EXPECT_GE(e.accuracy, 0.85);
+}
+
+// Looking around +-25 deg while standing between two walks is no turn on
+// the spot (a sweep of 50 deg: within stop_turn_max_sweep_deg); a real one
+// (90 deg) still is.
 TEST(YawSource, GlancesInAStopWithoutATurnAreNotTurns) {
   const Action stop{}, fwd{Linear::kForward, Angular::kStraight}, spin_left{Linear::kStop, Angular::kLeft};
   std::vector<Action> truth;
@@ -350,7 +386,7 @@ TEST(YawSource, GlancesInAStopWithoutATurnAreNotTurns) {
                            {0.5, 0, 0, stop},
                            {3, 0.65, 0, fwd},
                            {1, 0, 0, stop}},
-                          40, 60, &truth);
+                          25, 60, &truth);
   auto turned_frames = [&](double stop_turn_min_deg, size_t begin, size_t end) {
     MotionOptions o = DefaultPreset();
     o.stop_turn_min_deg = stop_turn_min_deg;

@@ -153,6 +153,8 @@ class ParametersPanel : public Panel {
                               "%.3f rad/s"), "in-place turn threshold");
     track(ImGui::SliderScalar("stop turn min", ImGuiDataType_Double, &o.stop_turn_min_deg, &kZero, &kMaxStopTurnDeg,
                               "%.0f deg"), "stop turn minimum");
+    track(ImGui::SliderScalar("stop max sweep", ImGuiDataType_Double, &o.stop_turn_max_sweep_deg, &kOne,
+                              &kMaxSweepDeg, "%.0f deg"), "stop turn maximum sweep");
     track(ImGui::SliderScalar("turn release", ImGuiDataType_Double, &o.turn_release_fraction, &kReleaseMin, &kOne,
                               "%.2f x thr"), "turn release");
     track(ImGui::SliderScalar("walking turn hold", ImGuiDataType_Double, &o.walking_turn_hold_s, &kZero, &kOne,
@@ -234,7 +236,8 @@ class ParametersPanel : public Panel {
   }
 
   static constexpr double kZero = 0, kOne = 1, kTwo = 2, kTen = 10, kMinusOne = -1, kQMin = 1e-4, kReleaseMin = 0.05,
-                          kMaxGazeToleranceDeg = 85, kMaxStopTurnDeg = 90;
+                          kMaxGazeToleranceDeg = 85, kMaxStopTurnDeg = 90,
+                          kMaxSweepDeg = 360;
   std::vector<std::string> bundled_;
   bool bundled_listed_ = false;
   std::string preset_path_ = "preset.json";
