@@ -28,6 +28,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -109,6 +110,11 @@ struct Session {
   vo::VoOptions vo;
   motion::MotionOptions motion;
   motion::Mounting mounting;
+  // How far the camera looked off its direction of travel while walking
+  // (motion::MotionResult::gaze_off_path_median_deg): a phone held ahead a few
+  // degrees, a head-worn camera 12-27. NaN when unknown (too little walking,
+  // or a session written before it was measured); JSON null.
+  double gaze_off_path_median_deg = std::numeric_limits<double>::quiet_NaN();
   std::vector<FrameRecord> frames;
   std::vector<LabelCorrection> corrections;  // later entries win
   std::vector<Episode> episodes;

@@ -2,6 +2,7 @@
 // (36000 rows for 10 minutes at 60 fps), so it is written column-named and
 // row-wise, one compact row per line, and read with direct type checks.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <set>
@@ -325,6 +326,8 @@ nlohmann::json SessionToJson(const Session& s) {
        {{"pitch_down_rad", s.mounting.pitch_down_rad},
         {"roll_rad", s.mounting.roll_rad},
         {"estimated", s.mounting.estimated}}},
+      {"gaze_off_path_median_deg", std::isfinite(s.gaze_off_path_median_deg) ? json(s.gaze_off_path_median_deg)
+                                                                             : json(nullptr)},
       {"warnings", s.warnings},
       {"episodes", std::move(episodes)},
       {"corrections", std::move(corrections)},
@@ -383,6 +386,7 @@ Session SessionFromJson(const nlohmann::json& j, const std::string& where) {
     s.mounting.estimated = m.Required<bool>("estimated");
     m.RejectUnknown();
   }
+  f.Optional("gaze_off_path_median_deg", s.gaze_off_path_median_deg);  // null or absent: unknown (NaN)
   if (f.Has("warnings")) s.warnings = f.Required<std::vector<std::string>>("warnings");
   f.Optional("vo_feature_log", s.vo_feature_log);
 
@@ -433,7 +437,8 @@ void AppendIndented(std::string& out, const std::string& text, const std::string
 std::string FormatSession(const json& doc) {
   // Version first, the bulky frame table last; nlohmann objects sort keys.
   std::vector<std::string> keys = {"schema_version", "egonav_version", "source", "vo_feature_log", "warnings", "episodes",
-                                   "corrections", "camera", "extractor", "matcher", "vo", "motion", "mounting"};
+                                   "corrections", "camera", "extractor", "matcher", "vo", "motion", "mounting",
+                                   "gaze_off_path_median_deg"};
   for (auto it = doc.begin(); it != doc.end(); ++it)
     if (std::find(keys.begin(), keys.end(), it.key()) == keys.end() && it.key() != "frames") keys.push_back(it.key());
   keys.push_back("frames");

@@ -145,6 +145,7 @@ void RecomputeAutomaticLabels(Session& session) {
                                    " frames for " + std::to_string(session.frames.size()));
   for (size_t k = 0; k < session.frames.size(); ++k) session.frames[k].signals = result.frames[k];
   session.mounting = result.mounting;
+  session.gaze_off_path_median_deg = result.gaze_off_path_median_deg;
   const std::string prefix = kMotionWarningPrefix;
   std::erase_if(session.warnings, [&](const std::string& w) { return w.rfind(prefix, 0) == 0; });
   for (const std::string& w : result.warnings)

@@ -1,6 +1,7 @@
 #include "core/pipeline/summary.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace egonav::pipeline {
@@ -29,6 +30,9 @@ nlohmann::json SessionSummary(const dataset::Session& session) {
           {"action_frames", actions},
           {"episodes", session.episodes.size()},
           {"corrections", session.corrections.size()},
+          {"gaze_off_path_median_deg", std::isfinite(session.gaze_off_path_median_deg)
+                                           ? nlohmann::json(session.gaze_off_path_median_deg)
+                                           : nlohmann::json(nullptr)},
           {"warnings", session.warnings}};
 }
 
@@ -53,6 +57,11 @@ std::string FormatSummary(const nlohmann::json& s) {
     out += buf;
   }
   out += "\n";
+  if (s.contains("gaze_off_path_median_deg") && s["gaze_off_path_median_deg"].is_number()) {
+    std::snprintf(buf, sizeof(buf), "  camera off its path while walking: median %.0f deg\n",
+                  s["gaze_off_path_median_deg"].get<double>());
+    out += buf;
+  }
   for (const auto& w : s["warnings"]) out += "  warning: " + w.get<std::string>() + "\n";
   return out;
 }

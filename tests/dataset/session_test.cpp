@@ -1,3 +1,4 @@
+#include <cmath>
 #include <fstream>
 #include <regex>
 
@@ -181,6 +182,24 @@ TEST(SessionJson, FilesFromBeforeThePolishedEssentialSayItWasNotPolished) {
   EXPECT_FALSE(SessionFromJson(j, "mem").vo.refine_essential);
   j["vo"].erase("refine_essential");
   EXPECT_FALSE(SessionFromJson(j, "mem").vo.refine_essential);
+}
+
+// The camera's look off its path: a number, null when unknown (NaN), and
+// absent in files written before it was measured.
+TEST(SessionJson, GazeOffPathRoundTripsAndIsUnknownWhenMissing) {
+  nlohmann::json j = ValidJson();
+  j["gaze_off_path_median_deg"] = 21.5;
+  Session s = SessionFromJson(j, "mem");
+  EXPECT_DOUBLE_EQ(s.gaze_off_path_median_deg, 21.5);
+  EXPECT_DOUBLE_EQ(SessionToJson(s).at("gaze_off_path_median_deg").get<double>(), 21.5);
+  j.erase("gaze_off_path_median_deg");
+  s = SessionFromJson(j, "mem");
+  EXPECT_TRUE(std::isnan(s.gaze_off_path_median_deg));
+  EXPECT_TRUE(SessionToJson(s).at("gaze_off_path_median_deg").is_null());
+  j["gaze_off_path_median_deg"] = nullptr;
+  EXPECT_TRUE(std::isnan(SessionFromJson(j, "mem").gaze_off_path_median_deg));
+  j["gaze_off_path_median_deg"] = "far";
+  EXPECT_THROW(SessionFromJson(j, "mem"), Error);
 }
 
 TEST(SessionJson, FilesWithoutTheParallaxRateColumnLoad) {

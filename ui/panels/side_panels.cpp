@@ -328,6 +328,8 @@ class ReviewPanel : public Panel {
         ImGui::CollapsingHeader(("Warnings (" + std::to_string(warnings.size()) + ")###warnings").c_str(),
                                 ImGuiTreeNodeFlags_DefaultOpen))
       for (const std::string& w : warnings) WarningText(w);
+    if (std::isfinite(app.doc->session.gaze_off_path_median_deg))
+      ImGui::Text("camera off its path while walking: median %.0f deg", app.doc->session.gaze_off_path_median_deg);
     ImGui::Text("final labels (%lld frames, %lld corrected)", static_cast<long long>(total),
                 static_cast<long long>(st.corrected_frames));
     ImDrawList* dl = ImGui::GetWindowDrawList();
