@@ -27,8 +27,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
-#include <optional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -156,9 +156,22 @@ void ResolveSessionPaths(Session& session, const std::filesystem::path& session_
 
 // Re-runs the motion pipeline on the stored relative motions with
 // `session.motion`, replacing the automatic layer (frames[k].signals), the
-// mounting and the motion warnings; corrections and episodes are untouched.
-// The frame rate is source.fps, else the median frame interval.
+// mounting, the gaze-off-path figure and the motion warnings; corrections and
+// episodes are untouched. The frame rate is source.fps, else the median frame
+// interval.
 void RecomputeAutomaticLabels(Session& session);
+
+// Everything RecomputeAutomaticLabels writes, so that an edit that relabels
+// can put the session back as it was.
+struct AutomaticLabels {
+  motion::Mounting mounting;
+  double gaze_off_path_median_deg = std::numeric_limits<double>::quiet_NaN();
+  std::vector<motion::FrameSignals> signals;  // per frame
+  std::vector<std::string> warnings;
+};
+AutomaticLabels SaveAutomaticLabels(const Session& session);
+// Restores what SaveAutomaticLabels took (signals for as many frames as both have).
+void RestoreAutomaticLabels(Session& session, const AutomaticLabels& saved);
 
 // The relative motions stored in the frames, in order (input of the motion stage).
 std::vector<geometry::RelativeMotion> RelativeMotions(const Session& session);

@@ -152,4 +152,19 @@ void RecomputeAutomaticLabels(Session& session) {
     session.warnings.push_back(w.rfind(prefix, 0) == 0 ? w : prefix + w);
 }
 
+AutomaticLabels SaveAutomaticLabels(const Session& session) {
+  AutomaticLabels saved{session.mounting, session.gaze_off_path_median_deg, {}, session.warnings};
+  saved.signals.reserve(session.frames.size());
+  for (const FrameRecord& f : session.frames) saved.signals.push_back(f.signals);
+  return saved;
+}
+
+void RestoreAutomaticLabels(Session& session, const AutomaticLabels& saved) {
+  session.mounting = saved.mounting;
+  session.gaze_off_path_median_deg = saved.gaze_off_path_median_deg;
+  session.warnings = saved.warnings;
+  for (size_t k = 0; k < session.frames.size() && k < saved.signals.size(); ++k)
+    session.frames[k].signals = saved.signals[k];
+}
+
 }  // namespace egonav::dataset

@@ -26,6 +26,7 @@
 // The first step (dt = 0) has neither.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -66,7 +67,7 @@ struct MotionResult {
   // median in degrees (MedianGazeOffPathDeg in yaw_source.h): a few degrees
   // for a phone held ahead of the body, ~25 for a head-worn camera. NaN when
   // the video walks too little to tell.
-  double gaze_off_path_median_deg = 0;
+  double gaze_off_path_median_deg = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> warnings;
 };
 

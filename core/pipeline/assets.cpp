@@ -1,5 +1,6 @@
 #include "core/pipeline/assets.h"
 
+#include <algorithm>
 #include <cstdlib>
 
 #include "core/util/error.h"
@@ -27,6 +28,15 @@ fs::path ResolvePresetPath(const std::string& name_or_path) {
 
 motion::MotionOptions LoadPreset(const std::string& name_or_path) {
   return motion::LoadMotionPreset(ResolvePresetPath(name_or_path).string());
+}
+
+std::vector<std::string> BundledPresetNames() {
+  std::vector<std::string> names;
+  std::error_code ec;  // no presets folder: none
+  for (const auto& entry : fs::directory_iterator(AssetsDir() / "presets", ec))
+    if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 }  // namespace egonav::pipeline

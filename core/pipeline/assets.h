@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/motion/motion_options.h"
 
@@ -15,5 +16,7 @@ std::filesystem::path AssetsDir();
 // assets/presets/. Throws Error naming what was looked for.
 std::filesystem::path ResolvePresetPath(const std::string& name_or_path);
 motion::MotionOptions LoadPreset(const std::string& name_or_path);
+// The names LoadPreset takes for the presets in assets/presets/, sorted.
+std::vector<std::string> BundledPresetNames();
 
 }  // namespace egonav::pipeline

@@ -162,11 +162,7 @@ SetMotionOptionsCommand::SetMotionOptionsCommand(motion::MotionOptions options, 
 
 void SetMotionOptionsCommand::Apply(dataset::Session& s) {
   before_ = s.motion;
-  mounting_before_ = s.mounting;
-  gaze_off_path_before_ = s.gaze_off_path_median_deg;
-  warnings_before_ = s.warnings;
-  signals_before_.resize(s.frames.size());
-  for (size_t k = 0; k < s.frames.size(); ++k) signals_before_[k] = s.frames[k].signals;
+  labels_before_ = dataset::SaveAutomaticLabels(s);
   have_before_ = true;
   s.motion = after_;
   dataset::RecomputeAutomaticLabels(s);
@@ -175,10 +171,7 @@ void SetMotionOptionsCommand::Apply(dataset::Session& s) {
 void SetMotionOptionsCommand::Revert(dataset::Session& s) {
   if (!have_before_) return;
   s.motion = before_;
-  s.mounting = mounting_before_;
-  s.gaze_off_path_median_deg = gaze_off_path_before_;
-  s.warnings = warnings_before_;
-  for (size_t k = 0; k < s.frames.size() && k < signals_before_.size(); ++k) s.frames[k].signals = signals_before_[k];
+  dataset::RestoreAutomaticLabels(s, labels_before_);
 }
 
 std::string SetMotionOptionsCommand::Describe() const { return "change " + what_; }

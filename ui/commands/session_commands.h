@@ -71,10 +71,7 @@ class SetMotionOptionsCommand : public Command {
   std::string what_;
   bool have_before_ = false;
   motion::MotionOptions before_;
-  motion::Mounting mounting_before_;
-  double gaze_off_path_before_ = 0;
-  std::vector<motion::FrameSignals> signals_before_;
-  std::vector<std::string> warnings_before_;
+  dataset::AutomaticLabels labels_before_;
 };
 
 // Points the session at a video that moved; labels are kept.

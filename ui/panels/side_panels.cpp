@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -218,10 +217,7 @@ class ParametersPanel : public Panel {
   void DrawBundledPresets(AppState& app) {
     if (!bundled_listed_) {
       bundled_listed_ = true;
-      std::error_code ec;
-      for (const auto& entry : std::filesystem::directory_iterator(pipeline::AssetsDir() / "presets", ec))
-        if (entry.path().extension() == ".json") bundled_.push_back(entry.path().stem().string());
-      std::sort(bundled_.begin(), bundled_.end());
+      bundled_ = pipeline::BundledPresetNames();
     }
     for (const std::string& name : bundled_) {
       ImGui::SameLine();
