@@ -124,7 +124,7 @@ RotationFit FitRotation(const Correspondences& c, const geometry::CameraIntrinsi
 }
 
 double DerotatedParallaxPx(const Correspondences& c, const geometry::CameraIntrinsics& camera1,
-                           const Eigen::Matrix3d& R1_from_0) {
+                           const Eigen::Matrix3d& R1_from_0, double quantile) {
   std::vector<double> e;
   e.reserve(c.size());
   for (size_t i = 0; i < c.size(); ++i) {
@@ -132,7 +132,8 @@ double DerotatedParallaxPx(const Correspondences& c, const geometry::CameraIntri
     if (std::isfinite(d)) e.push_back(d);
   }
   if (e.empty()) return 0;
-  auto mid = e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2);
+  const auto rank = std::min(e.size() - 1, static_cast<size_t>(std::clamp(quantile, 0.0, 1.0) * e.size()));
+  auto mid = e.begin() + static_cast<std::ptrdiff_t>(rank);
   std::nth_element(e.begin(), mid, e.end());
   return *mid;
 }

@@ -43,10 +43,11 @@ struct RotationFit {
 RotationFit FitRotation(const Correspondences& c, const geometry::CameraIntrinsics& camera1, double threshold_px,
                         double confidence, int min_inliers, uint64_t seed);
 
-// Median over correspondences of |x1 - project(R1_from_0 * b0)| in pixels:
-// the image motion that rotation does not explain (0 for pure rotation).
+// The `quantile` (0..1; 0.5 = median) over correspondences of
+// |x1 - project(R1_from_0 * b0)| in pixels: the image motion that rotation
+// does not explain (0 for pure rotation).
 double DerotatedParallaxPx(const Correspondences& c, const geometry::CameraIntrinsics& camera1,
-                           const Eigen::Matrix3d& R1_from_0);
+                           const Eigen::Matrix3d& R1_from_0, double quantile = 0.5);
 
 // Each E inlier's inverse range in camera `camera` (0 or 1), in units of the
 // baseline |T| (t1_from_0 is a direction): |T| / range. NaN for outliers and

@@ -267,6 +267,16 @@ struct VisualOdometry::Impl {
       has_keyframe = false;
   }
 
+  // Whether an interval whose median parallax looks static moved the edges of
+  // the view as a step along the line of sight does, without turning much
+  // (VoOptions::static_parallax_tail_px).
+  bool EdgesMoved(const Correspondences& c, const Eigen::Matrix3d& R1_from_0) const {
+    constexpr double kEdgeQuantile = 0.9;
+    return options.static_parallax_tail_px > 0 &&
+           geometry::RotationAngle(R1_from_0) * 180 / kPi < options.static_parallax_tail_max_rotation_deg &&
+           DerotatedParallaxPx(c, camera, R1_from_0, kEdgeQuantile) >= options.static_parallax_tail_px;
+  }
+
   // The interval's translation direction in the keyframe's frame, or nullopt
   // when E does not determine it (few inliers, ambiguous forward/backward sign).
   std::optional<Eigen::Vector3d> AcceptDirection(const EssentialFit& e, double t_s) const {
@@ -439,6 +449,10 @@ struct VisualOdometry::Impl {
     // translation: try E on it rather than call the interval pure rotation.
     const bool some_parallax = diag.parallax_px >= options.static_parallax_px;
     if (gap_end && !interval_high_parallax && some_parallax && try_essential(true)) return;
+    // A step along the line of sight moves the edges of the view, not its
+    // middle; when E finds no direction in it either, the median's status stands.
+    if (gap_end && !interval_high_parallax && !some_parallax && EdgesMoved(c, rot.R1_from_0) && try_essential(true))
+      return;
     Observe(index, f, matches, rot.inlier, false);
     AddPending(p);
     if (gap_end) {

@@ -7,9 +7,10 @@
 // (essential matrix + recoverPose); then the frame becomes the next keyframe.
 // A keyframe interval that never reaches the parallax threshold within
 // `max_keyframe_gap_s` is tried with E at its last frame when its parallax is
-// above `static_parallax_px` (a slow walk), and is labelled pure rotation or
-// stationary only when its parallax stays below that (instead of inventing a
-// translation). Poses are chained from the per-frame motions; the
+// above `static_parallax_px` (a slow walk) or, at its edges,
+// `static_parallax_tail_px` (a step along the line of sight), and is labelled
+// pure rotation or stationary only when E then finds no direction (instead of
+// inventing a translation). Poses are chained from the per-frame motions; the
 // trajectory has no metric scale: world_from_cam translation advances one
 // unit per second along every valid translation direction (as if walking at a
 // constant speed of 1) and stands still where no direction is known.
@@ -59,6 +60,21 @@ struct VoOptions {
   // tried on it, and if E gives no direction the interval is low_parallax
   // (translation unknown), never pure rotation / stationary.
   double static_parallax_px = 2.0;
+  // A step straight back (or ahead) along the line of sight barely moves the
+  // points in the middle of the view, often a far wall: over a whole gap, a
+  // simulated 14 cm backward step showed a median of 1.6 px while the view's
+  // edges moved 6 px. So an interval whose parallax at the 90th percentile
+  // reaches this is tried with E as well, when it turned less than
+  // `static_parallax_tail_max_rotation_deg`: a phone swinging round a person
+  // turning on the spot moves along an arc, which is not a step (without the
+  // bound, such a turn became a backward step). If E gives no direction the
+  // median decides as before (pure rotation or stationary). Pixels at VO
+  // resolution; 0 = off. Chosen on 4 simulated walks: standing still with
+  // less than 12 deg of turn reached at most 4.3 px at the 90th percentile,
+  // the backward steps the median missed 5.0-6.3 px. Labels over 14 hand-held
+  // walks 90.6 -> 90.9 % (seed 14's missed backward step: 84.8 -> 89.2 %).
+  double static_parallax_tail_px = 5.0;
+  double static_parallax_tail_max_rotation_deg = 12.0;  // degrees over the interval
   double pure_rotation_min_deg = 1.5;    // rotation over such an interval that means "turned on the spot"
   // The speed proxy (RelativeMotion::parallax_rate_px_s) divides each E
   // inlier's parallax by the sine of its angle to the travel direction; points

@@ -38,6 +38,9 @@ void VoOptions::Check() const {
   if (!(max_keyframe_gap_s > 0)) fail("max_keyframe_gap_s", "must be > 0 seconds");
   if (!(static_parallax_px >= 0 && static_parallax_px <= min_parallax_px))
     fail("static_parallax_px", "must be in [0, min_parallax_px] pixels");
+  if (!(static_parallax_tail_px >= 0)) fail("static_parallax_tail_px", "must be >= 0 pixels (0 = off)");
+  if (!(static_parallax_tail_max_rotation_deg >= 0 && static_parallax_tail_max_rotation_deg <= 180))
+    fail("static_parallax_tail_max_rotation_deg", "must be in [0, 180] degrees");
   if (!(pure_rotation_min_deg >= 0)) fail("pure_rotation_min_deg", "must be >= 0 degrees");
   if (!(speed_proxy_min_angle_deg >= 0 && speed_proxy_min_angle_deg < 90))
     fail("speed_proxy_min_angle_deg", "must be in [0, 90) degrees");
@@ -69,6 +72,8 @@ constexpr auto kVoFields = [](auto& o, auto&& field) {
   field("min_parallax_px", o.min_parallax_px);
   field("max_keyframe_gap_s", o.max_keyframe_gap_s);
   field("static_parallax_px", o.static_parallax_px);
+  field("static_parallax_tail_px", o.static_parallax_tail_px);
+  field("static_parallax_tail_max_rotation_deg", o.static_parallax_tail_max_rotation_deg);
   field("pure_rotation_min_deg", o.pure_rotation_min_deg);
   field("speed_proxy_min_angle_deg", o.speed_proxy_min_angle_deg);
   field("speed_chain", o.speed_chain);

@@ -135,6 +135,12 @@ TEST(TwoView, TransverseParallaxIsSpeedOverRangeWhereverTheCameraLooks) {
   Correspondences ahead = AtRange(range, step * Eigen::Vector3d::UnitZ(), 400, 5);
   Correspondences aside = AtRange(range, step * Eigen::Vector3d::UnitX(), 400, 5);
   EXPECT_LT(DerotatedParallaxPx(ahead, TumCamera(), I), 0.5 * DerotatedParallaxPx(aside, TumCamera(), I));
+  // Walking at the view moves the edges most: quantiles grow with the distance from the focus of expansion.
+  const double median = DerotatedParallaxPx(ahead, TumCamera(), I);
+  const double edges = DerotatedParallaxPx(ahead, TumCamera(), I, 0.9);
+  EXPECT_GT(edges, 1.3 * median);
+  EXPECT_LE(DerotatedParallaxPx(ahead, TumCamera(), I, 0.0), median);
+  EXPECT_GE(DerotatedParallaxPx(ahead, TumCamera(), I, 1.0), edges);
   // Outliers and points near the focus of expansion are left out; none left: 0.
   std::vector<uint8_t> none(ahead.size(), 0);
   EXPECT_EQ(TransverseParallaxPx(ahead, focal, I, -Eigen::Vector3d::UnitZ(), none, 0.3), 0.0);
