@@ -69,10 +69,13 @@ struct VoOptions {
   // turning on the spot moves along an arc, which is not a step (without the
   // bound, such a turn became a backward step). If E gives no direction the
   // median decides as before (pure rotation or stationary). Pixels at VO
-  // resolution; 0 = off. Chosen on 4 simulated walks: standing still with
-  // less than 12 deg of turn reached at most 4.3 px at the 90th percentile,
-  // the backward steps the median missed 5.0-6.3 px. Labels over 14 hand-held
-  // walks 90.6 -> 90.9 % (seed 14's missed backward step: 84.8 -> 89.2 %).
+  // resolution; 0 = off. Chosen on 4 simulated walks, over the gaps whose
+  // median stayed below static_parallax_px and which turned less than 12 deg:
+  // 14 of 16 standing still stayed below 5 px at the 90th percentile (the
+  // other two, 5.0 and 6.8 px, go to E, and the speed gate keeps what E
+  // finds in them slow); the 4 backward steps reached 5.0-9.2 px. Labels over
+  // 14 hand-held walks 90.6 -> 90.9 % (seed 14's backward step, which VO had
+  // called standing still: 84.8 -> 89.2 %).
   double static_parallax_tail_px = 5.0;
   double static_parallax_tail_max_rotation_deg = 12.0;  // degrees over the interval
   double pure_rotation_min_deg = 1.5;    // rotation over such an interval that means "turned on the spot"
