@@ -1,5 +1,6 @@
 #include "core/motion/motion_options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -125,8 +126,21 @@ void MotionOptions::Check() const {
   if (!(walking_turn_hold_s >= 0 && walking_turn_hold_s <= 5))
     Fail("walking_turn_hold_s", "must be in [0, 5] seconds (0 = off)");
   if (min_run_frames < 1) Fail("min_run_frames", "must be >= 1 (1 = off)");
+  if (!(frame_counts_fps >= 0 && frame_counts_fps <= 1000))
+    Fail("frame_counts_fps", "must be in [0, 1000] frames per second (0 = frame counts as given at every rate)");
   if (!(forward_speed_m_s >= 0)) Fail("forward_speed_m_s", "must be >= 0");
   if (!(turn_rate_rad_s >= 0)) Fail("turn_rate_rad_s", "must be >= 0");
+}
+
+MotionOptions ScaledToFrameRate(MotionOptions o, double fps) {
+  if (!(o.frame_counts_fps > 0) || !(fps > 0) || fps == o.frame_counts_fps) return o;
+  const double ratio = fps / o.frame_counts_fps;
+  const int half_width = (o.median_window_frames - 1) / 2;
+  o.median_window_frames = 2 * static_cast<int>(std::lround(half_width * ratio)) + 1;
+  o.min_run_frames = std::max(1, static_cast<int>(std::lround(o.min_run_frames * ratio)));
+  o.kalman_q /= ratio * ratio;
+  o.frame_counts_fps = fps;
+  return o;
 }
 
 double MotionOptions::TurnThresholdRadPerSecond(double fps) const {
@@ -218,6 +232,7 @@ nlohmann::json ToJson(const MotionOptions& o) {
                       {"turn_release_fraction", o.turn_release_fraction},
                       {"walking_turn_hold_s", o.walking_turn_hold_s},
                       {"min_run_frames", o.min_run_frames},
+                      {"frame_counts_fps", o.frame_counts_fps},
                       {"forward_speed_m_s", o.forward_speed_m_s},
                       {"turn_rate_rad_s", o.turn_rate_rad_s}};
   return j;
@@ -268,6 +283,7 @@ MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& 
   f.Optional("turn_release_fraction", o.turn_release_fraction);
   f.Optional("walking_turn_hold_s", o.walking_turn_hold_s);
   f.Optional("min_run_frames", o.min_run_frames);
+  f.Optional("frame_counts_fps", o.frame_counts_fps);
   f.Optional("forward_speed_m_s", o.forward_speed_m_s);
   f.Optional("turn_rate_rad_s", o.turn_rate_rad_s);
   f.RejectUnknown();

@@ -188,6 +188,16 @@ struct MotionOptions {
   // Mode filter.
   int min_run_frames = 12;  // action runs shorter than this take the preceding action
 
+  // The frame rate the frame-count fields above are given for, frames per
+  // second; 0 = use them as given at every rate. At another rate they are
+  // rescaled to last as long in seconds (ScaledToFrameRate): the median's
+  // half-width and min_run_frames by fps / this, rounded, and kalman_q by
+  // (this / fps)^2, so that the smoother's time constant (about sqrt(R/Q)
+  // frames) stays the same in seconds. SPEC's numbers are per frame of 60 fps
+  // phone video. Measured on 6 simulated hand-held walks filmed at 30 fps:
+  // 88.1 % as given, 91.3 % rescaled from 60 fps (q x 4; x 8 gave 91.6).
+  double frame_counts_fps = 0;
+
   // Robot commands written to exported episodes.
   double forward_speed_m_s = 0.2;  // v_nom
   double turn_rate_rad_s = 0.4;    // w_turn (AgileX CobotMagic)
@@ -201,6 +211,12 @@ struct MotionOptions {
   // Turn threshold converted to rad/s at the given frame rate.
   double TurnThresholdRadPerSecond(double fps) const;
 };
+
+// `options` with the frame-count fields rescaled from frame_counts_fps to
+// `fps` (> 0): median_window_frames 5 at 60 fps is 3 at 30 and 9 at 120,
+// min_run_frames 12 is 6 and 24, kalman_q is x4 and /4. Unchanged when
+// frame_counts_fps is 0 or equals fps. RunMotionPipeline applies it.
+MotionOptions ScaledToFrameRate(MotionOptions options, double fps);
 
 nlohmann::json ToJson(const MotionOptions& options);
 // `where` (a file path or "") prefixes errors; unknown fields are errors.

@@ -34,10 +34,11 @@ std::optional<std::string> HeadWornWarning(double gaze_off_path_median_deg, cons
 }  // namespace
 
 MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& motions,
-                               const MotionOptions& options, double fps) {
-  options.Check();
+                               const MotionOptions& given_options, double fps) {
+  given_options.Check();
   if (!(fps > 0) || !std::isfinite(fps))
     throw Error("motion pipeline", "", "frame rate must be > 0 fps, got " + std::to_string(fps));
+  const MotionOptions options = ScaledToFrameRate(given_options, fps);
   MotionResult result;
   result.warnings = options.Warnings(fps);
   constexpr double kDegToRad = std::numbers::pi / 180.0;

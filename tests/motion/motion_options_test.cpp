@@ -47,6 +47,7 @@ TEST(MotionOptions, JsonRoundTripKeepsEveryField) {
   o.turn_release_fraction = 0.6;
   o.walking_turn_hold_s = 0.3;
   o.min_run_frames = 6;
+  o.frame_counts_fps = 50;
   o.forward_speed_m_s = 0.3;
   o.turn_rate_rad_s = 0.5;
   nlohmann::json j = ToJson(o);
@@ -86,6 +87,7 @@ TEST(MotionOptions, CheckRejectsNonsenseNamingFieldAndFile) {
   EXPECT_NE(ErrorOf({{"turn_release_fraction", 1.2}}).find("'turn_release_fraction'"), std::string::npos);
   EXPECT_NE(ErrorOf({{"walking_turn_hold_s", -0.1}}).find("'walking_turn_hold_s'"), std::string::npos);
   EXPECT_NE(ErrorOf({{"turn_threshold", -1}}).find("preset.json"), std::string::npos);
+  EXPECT_NE(ErrorOf({{"frame_counts_fps", -60}}).find("'frame_counts_fps'"), std::string::npos);
 }
 
 TEST(MotionOptions, VUnitMustAgreeWithForwardSignal) {
@@ -102,6 +104,27 @@ TEST(MotionOptions, TurnThresholdPerFrameIsConvertedWithFps) {
   EXPECT_DOUBLE_EQ(o.TurnThresholdRadPerSecond(30), 0.09);
   o.turn_threshold_unit = TurnThresholdUnit::kRadPerSecond;
   EXPECT_DOUBLE_EQ(o.TurnThresholdRadPerSecond(60), 0.003);
+}
+
+TEST(MotionOptions, FrameCountsLastAsLongInSecondsAtOtherRates) {
+  MotionOptions o;
+  o.median_window_frames = 5;
+  o.min_run_frames = 12;
+  o.kalman_q = 0.002;
+  o.frame_counts_fps = 60;
+  const MotionOptions at30 = ScaledToFrameRate(o, 30), at120 = ScaledToFrameRate(o, 120);
+  EXPECT_EQ(at30.median_window_frames, 3);
+  EXPECT_EQ(at30.min_run_frames, 6);
+  EXPECT_DOUBLE_EQ(at30.kalman_q, 0.008);  // sqrt(R/Q) frames halves: the same time constant in seconds
+  EXPECT_DOUBLE_EQ(at30.frame_counts_fps, 30);
+  EXPECT_EQ(at120.median_window_frames, 9);
+  EXPECT_EQ(at120.min_run_frames, 24);
+  EXPECT_DOUBLE_EQ(at120.kalman_q, 0.0005);
+  EXPECT_DOUBLE_EQ(at30.kalman_r, o.kalman_r);
+  EXPECT_EQ(ScaledToFrameRate(o, 10).median_window_frames, 1);  // under a frame each side: off
+  EXPECT_EQ(ToJson(ScaledToFrameRate(o, 60)), ToJson(o));
+  o.frame_counts_fps = 0;  // as given at every rate
+  EXPECT_EQ(ToJson(ScaledToFrameRate(o, 30)), ToJson(o));
 }
 
 bool AnyContains(const std::vector<std::string>& v, const std::string& s) {

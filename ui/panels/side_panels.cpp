@@ -27,6 +27,15 @@ void WarningText(const std::string& text) {
   ImGui::PopStyleColor();
 }
 
+// The frame counts above are given for the preset's frame_counts_fps; says
+// what they become at this video's rate, where that differs.
+void FrameCountsAtThisRate(const motion::MotionOptions& o, double fps) {
+  const motion::MotionOptions at_rate = motion::ScaledToFrameRate(o, fps);
+  if (at_rate.frame_counts_fps == o.frame_counts_fps) return;
+  ImGui::TextDisabled("frame counts for %.0f fps; at this video's %.2f fps: median %d, min run %d, q %.4f",
+                      o.frame_counts_fps, fps, at_rate.median_window_frames, at_rate.min_run_frames, at_rate.kalman_q);
+}
+
 // Fits `pts` into the rectangle (90% of its shorter side), forward up.
 PlanMap FitPlan(const std::vector<std::array<double, 2>>& pts, ImVec2 p0, ImVec2 size) {
   PlanMap m;
@@ -179,6 +188,7 @@ class ParametersPanel : public Panel {
     int smoother = static_cast<int>(o.smoother);
     track(ImGui::Combo("smoother", &smoother, "kalman\0rts\0none\0"), "smoother");
     o.smoother = static_cast<motion::Smoother>(smoother);
+    FrameCountsAtThisRate(o, app.fps());
     if (changed) {
       try {
         app.Do(std::make_unique<SetMotionOptionsCommand>(o, what));
