@@ -20,7 +20,8 @@ void AddSimCommand(CLI::App& app) {
   cmd->add_option("--fps", args->options.fps, "Frame rate")->capture_default_str();
   cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--seed", args->options.seed, "Walk seed (intents and camera motion)")->capture_default_str();
-  cmd->add_option("--style", args->style, "Camera style: handheld (phone) or head (glasses)");
+  cmd->add_option("--style", args->style,
+                  "Camera style: handheld (phone) or head (glasses; the default, like SPEC section 7's walk)");
   cmd->add_option("--hfov", args->options.hfov_deg, "Horizontal field of view, degrees")->capture_default_str();
   cmd->add_option("--keyframe-interval", args->options.video.keyframe_interval_s,
                   "Seconds between keyframes in the MP4 (phones: about 1)")->capture_default_str();

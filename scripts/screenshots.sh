@@ -1,8 +1,8 @@
 #!/bin/sh
 # Regenerates the README screenshots with egonav-gui itself (headless EGL, no
 # display needed): docs/screenshots/studio.png (the full UI on a processed sim
-# walk) and docs/screenshots/painting_review.png (corrections painted on the
-# action strip, a selection, the review tab).
+# walk, hand-held like make demo's) and docs/screenshots/painting_review.png
+# (corrections painted on the action strip, a selection, the review tab).
 #
 #   scripts/screenshots.sh            # uses ./build-gui; BUILD=... to change
 set -eu
@@ -12,7 +12,8 @@ WORK=${WORK:-/tmp/egonav-screenshots}
 OUT=docs/screenshots
 mkdir -p "$WORK" "$OUT"
 if [ ! -f "$WORK/session/session.json" ]; then
-  "$BUILD/app/egonav" sim walk -o "$WORK/walk" --duration 10 --fps 30 --size 960x540 --seed 2
+  "$BUILD/app/egonav" sim walk -o "$WORK/walk" --duration 10 --fps 30 --size 960x540 --seed 2 \
+    --style handheld
   "$BUILD/app/egonav" process "$WORK/walk/video.mp4" -o "$WORK/session"
 fi
 # HOME: keep the user's recent-files list out of it.
