@@ -32,8 +32,10 @@ void WarningText(const std::string& text) {
 void FrameCountsAtThisRate(const motion::MotionOptions& o, double fps) {
   const motion::MotionOptions at_rate = motion::ScaledToFrameRate(o, fps);
   if (at_rate.frame_counts_fps == o.frame_counts_fps) return;
-  ImGui::TextDisabled("frame counts for %.0f fps; at this video's %.2f fps: median %d, min run %d, q %.4f",
-                      o.frame_counts_fps, fps, at_rate.median_window_frames, at_rate.min_run_frames, at_rate.kalman_q);
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::TextWrapped("frame counts for %.4g fps; at this video's %.4g fps: median %d, min run %d, kalman q %.4f",
+                     o.frame_counts_fps, fps, at_rate.median_window_frames, at_rate.min_run_frames, at_rate.kalman_q);
+  ImGui::PopStyleColor();
 }
 
 // Fits `pts` into the rectangle (90% of its shorter side), forward up.
