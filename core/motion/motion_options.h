@@ -214,8 +214,9 @@ struct MotionOptions {
 
 // `options` with the frame-count fields rescaled from frame_counts_fps to
 // `fps` (> 0): median_window_frames 5 at 60 fps is 3 at 30 and 9 at 120,
-// min_run_frames 12 is 6 and 24, kalman_q is x4 and /4. Unchanged when
-// frame_counts_fps is 0 or equals fps. RunMotionPipeline applies it.
+// min_run_frames 12 is 6 and 24, kalman_q is x4 and /4; the result's
+// frame_counts_fps is `fps`, so rescaling it again changes nothing. Unchanged
+// when frame_counts_fps is 0 or equals fps. RunMotionPipeline applies it.
 MotionOptions ScaledToFrameRate(MotionOptions options, double fps);
 
 nlohmann::json ToJson(const MotionOptions& options);

@@ -447,11 +447,11 @@ struct VisualOdometry::Impl {
     // A slow walk may not reach min_parallax_px within the gap, but parallax
     // above what a camera that does not translate shows (noise) is still a
     // translation: try E on it rather than call the interval pure rotation.
+    // So is a step along the line of sight, which moves the edges of the view
+    // but not its middle; when E finds no direction in it, the median's
+    // status below stands.
     const bool some_parallax = diag.parallax_px >= options.static_parallax_px;
-    if (gap_end && !interval_high_parallax && some_parallax && try_essential(true)) return;
-    // A step along the line of sight moves the edges of the view, not its
-    // middle; when E finds no direction in it either, the median's status stands.
-    if (gap_end && !interval_high_parallax && !some_parallax && EdgesMoved(c, rot.R1_from_0) && try_essential(true))
+    if (gap_end && !interval_high_parallax && (some_parallax || EdgesMoved(c, rot.R1_from_0)) && try_essential(true))
       return;
     Observe(index, f, matches, rot.inlier, false);
     AddPending(p);

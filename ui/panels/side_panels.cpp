@@ -30,8 +30,8 @@ void WarningText(const std::string& text) {
 // The frame counts above are given for the preset's frame_counts_fps; says
 // what they become at this video's rate, where that differs.
 void FrameCountsAtThisRate(const motion::MotionOptions& o, double fps) {
+  if (!(o.frame_counts_fps > 0 && fps > 0) || fps == o.frame_counts_fps) return;
   const motion::MotionOptions at_rate = motion::ScaledToFrameRate(o, fps);
-  if (at_rate.frame_counts_fps == o.frame_counts_fps) return;
   ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
   ImGui::TextWrapped("frame counts for %.4g fps; at this video's %.4g fps: median %d, min run %d, kalman q %.4f",
                      o.frame_counts_fps, fps, at_rate.median_window_frames, at_rate.min_run_frames, at_rate.kalman_q);
