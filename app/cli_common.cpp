@@ -2,7 +2,10 @@
 
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
+
+#include "core/pipeline/assets.h"
 
 namespace egonav::cli {
 namespace {
@@ -28,6 +31,31 @@ void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std
     std::cout << json.dump(2) << std::endl;
   else
     std::cout << text << std::flush;
+}
+
+CLI::Validator Above(double min, const std::string& unit, bool inclusive) {
+  char bound[64];
+  std::snprintf(bound, sizeof bound, "%s %g%s%s", inclusive ? ">=" : ">", min, unit.empty() ? "" : " ", unit.c_str());
+  const std::string description = std::string("NUMBER ") + bound;
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        const bool parsed = end != text.c_str() && *end == 0;
+        if (parsed && (inclusive ? value >= min : value > min)) return {};
+        return std::string("must be ") + bound + ", got '" + text + "'";
+      },
+      description);
+}
+
+void AddOffFlag(CLI::App& command, const std::string& name, bool& on, const std::string& help) {
+  command.add_flag_callback(name, [&on] { on = false; }, help);
+}
+
+std::string PresetHelp(const std::string& what) {
+  std::string names;
+  for (const std::string& n : pipeline::BundledPresetNames()) names += (names.empty() ? "" : ", ") + n;
+  return what + ": " + (names.empty() ? std::string("a bundled name") : names + " (bundled)") + " or a JSON file";
 }
 
 std::pair<int, int> ParseSize(const std::string& text) {

@@ -25,6 +25,19 @@ Progress MakeProgress(const OutputFlags& flags);
 // Prints `json` when --json, otherwise `text`.
 void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std::string& text);
 
+// A check that a number is > `min` (or >= when `inclusive`), with a message
+// in the option's unit ("must be > 0 GiB"); CLI11's own ranges print their
+// bounds as 300-digit numbers.
+CLI::Validator Above(double min, const std::string& unit, bool inclusive = false);
+
+// A flag that turns a setting off: `--no-refine` sets `*on` to false. (CLI11's
+// "!--no-refine" prints "{false}" into the help.)
+void AddOffFlag(CLI::App& command, const std::string& name, bool& on, const std::string& help);
+
+// "Motion preset: default, head-worn, paper (bundled) or a JSON file", from the
+// presets there are; `what` replaces "Motion preset".
+std::string PresetHelp(const std::string& what = "Motion preset");
+
 // Parses "WxH" (e.g. "1920x1080"); throws CLI::ValidationError.
 std::pair<int, int> ParseSize(const std::string& text);
 

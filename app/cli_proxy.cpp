@@ -25,9 +25,10 @@ void AddProxyCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--width", args->options.width_px, "Proxy width, pixels (the studio reads 640)")->capture_default_str();
   cmd->add_option("--cache-limit-gib", args->cache_limit_gib,
-                  "Before making a proxy, remove those used longest ago until the folder holds at most this")
+                  "Before making a proxy, remove those used longest ago until the folder holds at most this "
+                  "many GiB")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(Above(0, "GiB"));
   AddOutputFlags(*cmd, args->output);
   cmd->callback([args] {
     const Progress progress = MakeProgress(args->output);

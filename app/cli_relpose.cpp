@@ -24,7 +24,7 @@ void AddEvalRelposeCommand(CLI::App& eval) {
   cmd->add_option("--ransac-threshold", args->relpose.threshold_px, "Epipolar threshold, pixels")
       ->capture_default_str();
   cmd->add_option("--confidence", args->relpose.confidence, "RANSAC confidence")->capture_default_str();
-  cmd->add_flag("!--no-refine", args->relpose.refine, "Keep RANSAC's best-sample pose (no polishing on the inliers)");
+  AddOffFlag(*cmd, "--no-refine", args->relpose.refine, "Keep RANSAC's best-sample pose (no polishing on the inliers)");
   AddFeatureFlags(*cmd, args->options);
   AddOutputFlags(*cmd, args->output);
   cmd->callback([args] {

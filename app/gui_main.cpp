@@ -1,11 +1,12 @@
 // egonav-gui ("egonav studio"): argument parsing and the window loop only; the
 // UI lives in ui/.
 //
-//   egonav-gui [SESSION.json]                       interactive (GLFW window)
+//   egonav-gui [SESSION.json | VIDEO]               interactive (GLFW window); a video is processed
 //   egonav-gui SESSION.json --frame N --screenshot out.png   one frame, no display (EGL)
 //   egonav-gui --script edits.txt                    scripted edits, no display
 //   add --window to render scripts/screenshots through GLFW (e.g. under Xvfb)
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -17,6 +18,8 @@
 #include <imgui.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/util/error.h"
+#include "core/video/library_log.h"
 #include "ui/app/app_state.h"
 #include "ui/app/offscreen_app.h"
 #include "ui/app/script.h"
@@ -135,18 +138,19 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, const std::str
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App cli{"egonav studio: curate walking videos into robot episodes"};
+  egonav::video::QuietLibraryLogs();
+  CLI::App cli{"egonav studio: curate walking videos into robot episodes", "egonav-gui"};
   std::string session, screenshot, script;
   int64_t frame = -1;
   int width = 1600, height = 1000;
   bool window = false, no_scrub_proxy = false;
-  cli.add_option("session", session, "session JSON to open");
-  cli.add_option("--frame", frame, "frame to show (with --screenshot)");
-  cli.add_option("--screenshot", screenshot, "render one frame of the UI to this PNG and exit");
-  cli.add_option("--script", script, "run the commands in this file and exit");
-  cli.add_option("--width", width, "window / image width, pixels");
-  cli.add_option("--height", height, "window / image height, pixels");
-  cli.add_flag("--window", window, "render --screenshot/--script through a GLFW window (Xvfb) instead of EGL");
+  cli.add_option("SESSION", session, "Session JSON (or a video) to open");
+  cli.add_option("--frame", frame, "Frame to show (with --screenshot)");
+  cli.add_option("--screenshot", screenshot, "Render one frame of the UI to this PNG and exit");
+  cli.add_option("--script", script, "Run the commands in this file and exit");
+  cli.add_option("--width", width, "Window / image width, pixels")->capture_default_str();
+  cli.add_option("--height", height, "Window / image height, pixels")->capture_default_str();
+  cli.add_flag("--window", window, "Render --screenshot/--script through a GLFW window (Xvfb) instead of EGL");
   cli.add_flag("--no-scrub-proxy", no_scrub_proxy,
                "do not make or use scrub proxies (small copies of videos for instant seeks, kept in "
                "$EGONAV_PROXY_DIR or ~/.cache/egonav/proxies)");
@@ -157,7 +161,15 @@ int main(int argc, char** argv) {
   state.wait_for_frames = headless;
   state.scrub_proxy_enabled = !headless && !no_scrub_proxy;
   try {
-    if (!session.empty()) state.OpenSession(session);
+    // A video on the command line is processed as if dropped on the window
+    // (worker thread, progress bar, Cancel); scripts process with `process`.
+    const bool is_session = std::filesystem::path(session).extension() == ".json";
+    if (!session.empty() && !is_session && headless)
+      throw egonav::Error("session", session,
+                          "--screenshot and --script open a session JSON; process a video first (egonav process, or "
+                          "the script's process command)");
+    if (!session.empty() && is_session) state.OpenSession(session);
+    if (!session.empty() && !is_session && !headless) state.HandleDroppedPath(session);
     if (headless) {
       state.recovery_offer.clear();
       state.video_missing = false;  // nobody to ask; render without frames

@@ -1,15 +1,53 @@
 // egonav: the headless command line. Thin: parses arguments, calls core/pipeline,
 // prints one clear line on error.
+#include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "app/cli_commands.h"
 #include "core/util/error.h"
+#include "core/util/progress.h"
+#include "core/video/library_log.h"
+
+namespace {
+
+// CLI11 reads a misspelt command ("egonav proces", "egonav eval lables") as a
+// stray argument and answers "A subcommand is required". Returns the message
+// naming it and the commands there are, or "" when the command words are known.
+std::string UnknownCommand(CLI::App& app, int argc, char** argv) {
+  CLI::App* at = &app;
+  std::string path = "egonav";
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    std::vector<CLI::App*> commands = at->get_subcommands([](CLI::App*) { return true; });
+    if (commands.empty() || word.empty() || word[0] == '-') return "";
+    auto found = std::find_if(commands.begin(), commands.end(), [&](CLI::App* c) { return c->check_name(word); });
+    if (found == commands.end()) {
+      std::string names;
+      for (CLI::App* c : commands) names += (names.empty() ? "" : ", ") + c->get_name();
+      return "unknown command '" + word + "' (" + path + " has: " + names + "); see " + path + " --help";
+    }
+    at = *found;
+    path += " " + word;
+  }
+  return "";
+}
+
+int Fail(const char* kind, const std::string& message, int status) {
+  egonav::EndStderrProgressLine();
+  std::fprintf(stderr, "egonav: %s: %s\n", kind, message.c_str());
+  return status;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"egonav: egocentric walking videos -> robot navigation episodes"};
+  egonav::video::QuietLibraryLogs();
+  CLI::App app{"egonav: egocentric walking videos -> robot navigation episodes", "egonav"};
+  app.set_version_flag("--version", "egonav " EGONAV_VERSION);
   app.require_subcommand(1);
   egonav::cli::AddProcessCommand(app);
   egonav::cli::AddBatchCommand(app);
@@ -18,19 +56,22 @@ int main(int argc, char** argv) {
   egonav::cli::AddEvalCommand(app);
   egonav::cli::AddInspectCommands(app);
   egonav::cli::AddProxyCommand(app);
+  if (std::string unknown = UnknownCommand(app, argc, argv); !unknown.empty())
+    return Fail("error", unknown, 2);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return Fail("error", std::string(e.what()) + " (see --help)", 2);
   } catch (const egonav::Cancelled&) {
-    std::fprintf(stderr, "\negonav: cancelled\n");
+    egonav::EndStderrProgressLine();
+    std::fprintf(stderr, "egonav: cancelled\n");
     return 130;
   } catch (const egonav::Error& e) {
-    std::fprintf(stderr, "\negonav: error: %s\n", e.what());
-    return 1;
+    return Fail("error", e.what(), 1);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "\negonav: internal error: %s\n", e.what());
-    return 2;
+    return Fail("internal error", e.what(), 2);
   }
   return 0;
 }

@@ -31,4 +31,8 @@ struct Progress {
 // "vo  1234/36000  3.4%  212 fps  eta 2m49s".
 ProgressCallback StderrProgressLine();
 
+// Ends a progress line left open on a terminal, so that what prints next on
+// stderr (an error, a warning) starts on a line of its own; nothing otherwise.
+void EndStderrProgressLine();
+
 }  // namespace egonav

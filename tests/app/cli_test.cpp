@@ -1,5 +1,6 @@
 // The egonav executable as a user runs it: exit status, one-line errors that
 // name the file, machine-readable --json output with the documented keys.
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <sys/wait.h>
@@ -58,6 +59,33 @@ TEST(Cli, BadInputsExitNonZeroWithOneLineNamingTheFile) {
   EXPECT_NE(bad_size.status, 0);
   CliRun no_command = Egonav("");
   EXPECT_NE(no_command.status, 0);
+
+  // FFmpeg's own lines ("moov atom not found") stay out of it: one line.
+  WriteFileAtomic(dir / "text.mp4", "just some text, not a video");
+  CliRun text = Egonav("process " + (dir / "text.mp4").string() + " -o " + (dir / "o2").string() + " -q");
+  EXPECT_EQ(text.status, 1);
+  EXPECT_EQ(text.out.rfind("egonav: error: video: " + (dir / "text.mp4").string(), 0), 0u) << text.out;
+  EXPECT_EQ(std::count(text.out.begin(), text.out.end(), '\n'), 1) << text.out;
+}
+
+// Usage mistakes: exit status 2 and one line saying what to type instead.
+TEST(Cli, UsageMistakesSayWhatIsWrong) {
+  CliRun typo = Egonav("proces x.mp4 -o y");
+  EXPECT_EQ(typo.status, 2);
+  EXPECT_EQ(typo.out, "egonav: error: unknown command 'proces' (egonav has: process, batch, export, sim, eval, "
+                      "features, match, proxy); see egonav --help\n");
+  CliRun nested = Egonav("eval lables x");
+  EXPECT_EQ(nested.status, 2);
+  EXPECT_NE(nested.out.find("(egonav eval has: labels, relpose); see egonav eval --help"), std::string::npos)
+      << nested.out;
+  CliRun zero_frames = Egonav("process x.mp4 -o y --max-frames 0");
+  EXPECT_EQ(zero_frames.status, 2);
+  EXPECT_NE(zero_frames.out.find("--max-frames: must be >= 1 frames, got '0'"), std::string::npos) << zero_frames.out;
+  CliRun zero_cache = Egonav("proxy x.mp4 --cache-limit-gib 0");
+  EXPECT_NE(zero_cache.out.find("--cache-limit-gib: must be > 0 GiB"), std::string::npos) << zero_cache.out;
+  CliRun version = Egonav("--version");
+  EXPECT_EQ(version.status, 0);
+  EXPECT_EQ(version.out.rfind("egonav 0.", 0), 0u) << version.out;
 }
 
 TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
