@@ -27,9 +27,10 @@ void AddVoFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
       ->capture_default_str();
   cmd.add_option("--ransac-threshold", o.vo.ransac_threshold_px, "Inlier threshold, pixels at VO resolution")
       ->capture_default_str();
-  cmd.add_flag("!--no-refine", o.vo.refine_essential,
-               "Keep RANSAC's best-sample pose per keyframe interval (no polishing on the inliers)");
-  cmd.add_option("--process-width", o.vo.process_width_px, "Frames are resized to this width for VO (px)")
+  AddOffFlag(cmd, "--no-refine", o.vo.refine_essential,
+             "Keep RANSAC's best-sample pose per keyframe interval (no polishing on the inliers)");
+  cmd.add_option("--process-width", o.vo.process_width_px,
+                 "Frames are shrunk to this width for VO, pixels (0 = the video's own; never enlarged)")
       ->capture_default_str();
   cmd.add_option("--frame-stride", o.vo.frame_stride,
                  "Measure every Nth frame, rotations in between interpolated (0 = auto: about 30 Hz, 2 at 60 fps; "
@@ -51,12 +52,14 @@ void AddProcessCommand(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("process", "Video or image folder -> VO -> actions -> session");
   cmd->add_option("INPUT", args->input, "Video file (mp4/mov, H.264/HEVC) or image folder")->required();
-  cmd->add_option("-o,--output", args->out_dir, "Output folder (session.json, diagnostics.csv, trajectory.tum)")
+  cmd->add_option("-o,--output", args->out_dir,
+                  "Output folder (session.json, diagnostics.csv, trajectory.tum, session.vo_features.bin)")
       ->required();
-  cmd->add_option("--preset", args->preset, "Motion preset: a name in assets/presets or a JSON file")
+  cmd->add_option("--preset", args->preset, PresetHelp())
       ->capture_default_str();
   cmd->add_option("--instruction", args->options.instruction, "Language prompt of the episode");
-  cmd->add_option("--max-frames", args->options.max_frames, "Stop after N frames");
+  cmd->add_option("--max-frames", args->options.max_frames, "Stop after N frames (default: all)")
+      ->check(Above(1, "frames", true));
   cmd->add_flag("--allow-no-motion", args->options.allow_no_motion, "Keep a video in which nothing moves");
   cmd->add_flag("--overwrite", args->overwrite, "Replace a finished output folder");
   cmd->add_flag("--no-feature-log", args->no_feature_log,

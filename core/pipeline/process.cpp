@@ -22,6 +22,8 @@ void ProcessOptions::Check() const {
   if (calibration_path.empty() && !(hfov_deg > 1 && hfov_deg < 179))
     throw Error("options", "", "field 'hfov_deg' must be in (1, 179) degrees");
   if (!(folder_fps > 0)) throw Error("options", "", "field 'folder_fps' must be > 0");
+  if (max_frames == 0 || max_frames < -1)
+    throw Error("options", "", "field 'max_frames' must be >= 1 (or -1 for all), got " + std::to_string(max_frames));
 }
 
 #ifndef EGONAV_HAVE_TORCH
@@ -187,13 +189,22 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
   video::VideoReadOptions read;
   read.resize_width_px = options.vo.process_width_px;
   read.grayscale = true;
+  vo::VoOptions vo_requested = options.vo;
+  std::unique_ptr<video::FrameSource> opened = video::OpenFrameSource(input, read, options.folder_fps);
+  if (opened->Info().width > opened->Info().source_width) {
+    // Enlarged frames add no detail to match, only work (and memory, without
+    // bound as the width grows): VO runs at the video's own width, and the
+    // session records that it did.
+    read.resize_width_px = vo_requested.process_width_px = 0;
+    opened = video::OpenFrameSource(input, read, options.folder_fps);
+  }
   // Decoding runs on its own thread, VO on this one: the two cores both work.
-  auto source = video::PrefetchingSource::Wrap(video::OpenFrameSource(input, read, options.folder_fps));
+  auto source = video::PrefetchingSource::Wrap(std::move(opened));
   const video::VideoInfo& info = source->Info();
   geometry::CameraIntrinsics camera = CameraFor(info, options);
 
   // frame_stride 0 (auto): measure at about 30 Hz; the session records the stride used.
-  const vo::VoOptions vo_options = vo::WithResolvedFrameStride(options.vo, info.nominal_fps);
+  const vo::VoOptions vo_options = vo::WithResolvedFrameStride(vo_requested, info.nominal_fps);
   vo::VisualOdometry odometry(vo_options, camera, *extractor, *matcher);
   OptionalFeatureLog feature_log(options.feature_log_path);
   if (feature_log.Active()) odometry.SetMeasurementObserver([&](const vo::MeasuredPair& m) { feature_log.Append(m); });
@@ -234,11 +245,18 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
   }
   dataset::RecomputeAutomaticLabels(session);
   AddSummaryWarnings(session);
-  if (!options.allow_no_motion && !AnyMotion(session))
+  if (!options.allow_no_motion && !AnyMotion(session)) {
+    // A video cut short is the likelier cause of a few motionless frames, and
+    // the one the user can act on: say it first.
+    if (!source->EndWarning().empty())
+      throw Error("video", input.string(),
+                  source->EndWarning() + "; the " + std::to_string(decoded) +
+                      " frames decoded show no camera motion, nothing to label");
     throw Error("video", input.string(),
                 "no camera motion found in " + std::to_string(decoded) +
                     " frames (VO saw the camera stand still or lost it throughout); "
                     "nothing to label (use --allow-no-motion to keep it)");
+  }
 
   const FeatureCounts counts = CountFeatures(session);
   const nlohmann::json footer = {{"video", session.source.path},

@@ -43,7 +43,7 @@
 namespace egonav::vo {
 
 struct VoOptions {
-  int process_width_px = 640;  // frames are resized to this width for VO (0 = native)
+  int process_width_px = 640;  // frames are shrunk to this width for VO (0 = native; never enlarged), <= 7680
   std::string ransac_method = "ransac";  // "ransac" | "magsac" (cv::USAC_MAGSAC)
   double ransac_threshold_px = 1.0;      // epipolar inlier threshold, pixels at VO resolution
   double ransac_confidence = 0.99999;    // RANSAC success probability

@@ -28,7 +28,9 @@ void VoOptions::Check() const {
   auto fail = [](const std::string& field, const std::string& problem) {
     throw Error("vo options", "", "field '" + field + "' " + problem);
   };
-  if (process_width_px < 0) fail("process_width_px", "must be >= 0");
+  if (process_width_px < 0 || process_width_px > 7680)
+    fail("process_width_px", "must be in [0, 7680] pixels (0 = the video's own width), got " +
+                                 std::to_string(process_width_px));
   if (ransac_method != "ransac" && ransac_method != "magsac")
     fail("ransac_method", "must be \"ransac\" or \"magsac\", got \"" + ransac_method + "\"");
   if (!(ransac_threshold_px > 0)) fail("ransac_threshold_px", "must be > 0 pixels");

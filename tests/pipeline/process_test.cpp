@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 
 #include "core/dataset/actions_csv.h"
 #include "core/geometry/tum.h"
@@ -57,6 +58,25 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   EXPECT_EQ(eval.frames_compared, 180);
   EXPECT_GT(eval.evaluation.accuracy, 0.75) << eval.ToText();
   EXPECT_EQ(eval.evaluation.sign_flips, 0) << eval.ToText();
+  EXPECT_TRUE(eval.warnings.empty()) << eval.ToText();
+
+  // A ground truth that covers half the walk, beside another video: the score
+  // is over the frames in common, and says what it left out and of what.
+  fs::create_directories(dir / "other_walk");
+  {
+    std::ifstream in(walk / "actions.csv");
+    std::ofstream out(dir / "other_walk" / "actions.csv");
+    std::string line;
+    for (int row = 0; row <= 90 && std::getline(in, line); ++row) out << line << "\n";  // header + 90 frames
+    std::ofstream(dir / "other_walk" / "video.mp4") << "not the session's video";
+  }
+  request.ground_truth = dir / "other_walk";
+  LabelEvalResult partial = EvaluateLabelsAgainstGroundTruth(request);
+  EXPECT_EQ(partial.frames_compared, 90);
+  const std::string text = partial.ToText();
+  EXPECT_NE(text.find("warning: 90 of the session's 180 frames have no ground truth"), std::string::npos) << text;
+  EXPECT_NE(text.find("another video?"), std::string::npos) << text;
+  EXPECT_EQ(partial.ToJson()["warnings"].size(), 2u);
 
   ExportOptions export_options;
   auto written = ExportSession(LoadSessionFrom(dir / "out"), dir / "episodes", export_options);
@@ -70,6 +90,30 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   EXPECT_TRUE(fs::exists(dir / "episodes" / "tum" / "ep000.tum"));
   // A second export into the same folder is refused without overwrite.
   EXPECT_THROW(ExportSession(LoadSessionFrom(dir / "out"), dir / "episodes", export_options), Error);
+  // Exports that fail leave no folder behind: an unknown episode, a video
+  // that is not there, and a failure after the output folder was made (the
+  // HDF5 export's folder is a file).
+  ExportOptions unknown_episode;
+  unknown_episode.formats = {"tum"};
+  unknown_episode.episode_ids = {"ep999"};
+  EXPECT_NE(ErrorOf([&] { ExportSession(session, dir / "failed1", unknown_episode); }).find("ep999"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "failed1"));
+  ExportOptions moved_video;
+  moved_video.video_override = (dir / "nowhere.mp4").string();
+  EXPECT_THROW(ExportSession(session, dir / "failed2", moved_video), Error);
+  EXPECT_FALSE(fs::exists(dir / "failed2"));
+  ExportOptions blocked;
+  blocked.formats = {"hdf5"};
+  fs::create_directories(dir / "failed3" / "keep");
+  std::ofstream(dir / "failed3" / "hdf5") << "a file where the folder goes";
+  EXPECT_THROW(ExportSession(session, dir / "failed3", blocked), Error);
+  EXPECT_TRUE(fs::exists(dir / "failed3" / "keep")) << "the user's folder and its contents stay";
+  ExportOptions junk_video;
+  WriteFileAtomic(dir / "junk.mp4", std::string(4096, 'x'));
+  junk_video.video_override = (dir / "junk.mp4").string();
+  EXPECT_THROW(ExportSession(session, dir / "failed4", junk_video), Error);
+  EXPECT_FALSE(fs::exists(dir / "failed4")) << "made, then the video failed to open: removed again";
 }
 
 // Spread (standard deviation of the log, after removing its median) of each
@@ -170,6 +214,45 @@ TEST(Pipeline, VideoWithNoMotionIsAClearError) {
   keep.allow_no_motion = true;
   dataset::Session session = ProcessVideo(video, keep);
   for (motion::Action a : session.FinalActions()) EXPECT_EQ(a.linear, motion::Linear::kStop);
+}
+
+// A video cut short with little left to see: the error says it was cut short
+// (what the user can act on), not only that nothing moved.
+TEST(Pipeline, TruncatedVideoWithNoMotionLeftSaysItIsTruncated) {
+  TempDir dir;
+  fs::path full = testing::StaticVideo(dir / "full.avi", 90);
+  std::string bytes;
+  {
+    std::ifstream in(full, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  {
+    std::ofstream out(dir / "cut.avi", std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 3));
+  }
+  std::string message = ErrorOf([&] { ProcessVideo(dir / "cut.avi", DefaultOptions()); });
+  EXPECT_NE(message.find("cut.avi"), std::string::npos) << message;
+  EXPECT_NE(message.find("truncated or corrupt"), std::string::npos) << message;
+  EXPECT_NE(message.find("of the 90 frames"), std::string::npos) << message;
+  // The whole video, motionless, keeps the plain message.
+  EXPECT_EQ(ErrorOf([&] { ProcessVideo(full, DefaultOptions()); }).find("truncated"), std::string::npos);
+}
+
+// Enlarging frames for VO adds only work: a width past the video's own runs
+// VO at the video's width, and the session says so; an absurd width is an
+// error before anything is decoded.
+TEST(Pipeline, ProcessWidthNeverEnlargesFrames) {
+  TempDir dir;
+  ProcessOptions wide = DefaultOptions();
+  wide.vo.process_width_px = 1280;
+  wide.max_frames = 20;
+  wide.allow_no_motion = true;
+  dataset::Session session = ProcessVideo(testing::SmallWalk(dir.path()) / "video.mp4", wide);
+  EXPECT_EQ(session.camera.width, 640);
+  EXPECT_EQ(session.vo.process_width_px, 0);
+  wide.vo.process_width_px = 100000;
+  EXPECT_NE(ErrorOf([&] { ProcessVideo(dir / "walk" / "video.mp4", wide); }).find("process_width_px"),
+            std::string::npos);
 }
 
 TEST(Pipeline, BadInputsNameTheFile) {
