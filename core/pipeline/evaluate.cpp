@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <map>
+#include <optional>
 
 #include "core/dataset/actions_csv.h"
 #include "core/pipeline/assets.h"
@@ -16,6 +17,7 @@ namespace {
 struct Labels {
   std::map<int64_t, motion::Action> by_frame;
   std::string preset;
+  fs::path source_video;  // the session's
 };
 
 Labels ReadPredicted(const fs::path& path, const std::string& preset) {
@@ -31,6 +33,7 @@ Labels ReadPredicted(const fs::path& path, const std::string& preset) {
     dataset::RecomputeAutomaticLabels(session);
   }
   labels.preset = session.motion.name;
+  labels.source_video = session.source.path;
   std::vector<motion::Action> actions = session.FinalActions();
   for (size_t k = 0; k < session.frames.size(); ++k) labels.by_frame[session.frames[k].index] = actions[k];
   return labels;
@@ -67,6 +70,21 @@ std::string TransitionsText(const std::vector<motion::TransitionTiming>& transit
   return text;
 }
 
+// A `sim walk` folder holds the video its ground truth is of. When both
+// files are there and plainly differ (not the same file, not a copy of the
+// same size), the score compares two different walks.
+std::optional<std::string> OtherVideo(const fs::path& session_video, const fs::path& ground_truth) {
+  const fs::path truth_video = ground_truth / "video.mp4";
+  std::error_code ec;
+  if (session_video.empty() || !fs::is_regular_file(session_video, ec) || !fs::is_regular_file(truth_video, ec))
+    return std::nullopt;
+  if (fs::equivalent(session_video, truth_video, ec) ||
+      fs::file_size(session_video, ec) == fs::file_size(truth_video, ec))
+    return std::nullopt;
+  return "the session was made from " + session_video.string() + ", the ground truth is of " +
+         truth_video.string() + ": another video?";
+}
+
 }  // namespace
 
 LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request) {
@@ -85,6 +103,18 @@ LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request
   if (gt.empty())
     throw Error("eval", request.labels.string(), "no frame in common with " + gt_path.string());
   LabelEvalResult result;
+  const int64_t common = static_cast<int64_t>(gt.size());
+  const int64_t session_only = static_cast<int64_t>(predicted.by_frame.size()) - common;
+  const int64_t truth_only = static_cast<int64_t>(gt_rows.size()) - common;
+  if (session_only > 0)
+    result.warnings.push_back(std::to_string(session_only) + " of the session's " +
+                              std::to_string(predicted.by_frame.size()) + " frames have no ground truth in " +
+                              gt_path.string() + " (not scored)");
+  if (truth_only > 0)
+    result.warnings.push_back(std::to_string(truth_only) + " of the " + std::to_string(gt_rows.size()) +
+                              " ground-truth frames are not in the session (not scored)");
+  if (std::optional<std::string> other = OtherVideo(predicted.source_video, request.ground_truth))
+    result.warnings.push_back(*other);
   result.evaluation = motion::EvaluateLabels(pred, gt, request.options);
   result.preset = predicted.preset;
   result.frames_compared = static_cast<int64_t>(gt.size());
@@ -95,6 +125,7 @@ nlohmann::json LabelEvalResult::ToJson() const {
   nlohmann::json j = motion::ToJson(evaluation);
   j["preset"] = preset;
   j["frames_compared"] = frames_compared;
+  j["warnings"] = warnings;
   return j;
 }
 
@@ -114,7 +145,9 @@ std::string LabelEvalResult::ToText() const {
                 e.onset_latency_median_frames ? FormatFrames(*e.onset_latency_median_frames).c_str() : "-",
                 e.onset_latency_max_frames ? std::to_string(*e.onset_latency_max_frames).c_str() : "-",
                 static_cast<long long>(e.sign_flips));
-  std::string text = buf;
+  std::string text;
+  for (const std::string& w : warnings) text += "warning: " + w + "\n";
+  text += buf;
   text += TransitionsText(e.transitions);
   text += "  confusion (rows = ground truth, columns = predicted; F/S/B = forward/stop/backward,\n"
           "  L/-/R = left/straight/right):\n                 ";

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -25,12 +26,15 @@ struct LabelEvalResult {
   motion::LabelEvaluation evaluation;
   std::string preset;      // preset whose labels were scored
   int64_t frames_compared = 0;
+  // What makes the score doubtful: frames on one side only, a ground truth of
+  // another video than the session's.
+  std::vector<std::string> warnings;
   nlohmann::json ToJson() const;
   std::string ToText() const;
 };
 
 // Frames are aligned by source frame index; frames present on one side only are
-// not scored (and counted in the JSON). Throws Error for unreadable inputs or no overlap.
+// not scored (counted in the JSON, and a warning). Throws Error for unreadable inputs or no overlap.
 LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request);
 
 }  // namespace egonav::pipeline
