@@ -18,9 +18,10 @@ void AddBatchCommand(CLI::App& app) {
   cmd->add_option("SOURCE", args->source, "Folder of videos, or manifest (one path per line)")->required();
   cmd->add_option("-o,--output", args->out_root, "Root folder; one subfolder per video")->required();
   cmd->add_option("-j,--jobs", args->batch.jobs, "Videos processed at once")->capture_default_str();
-  cmd->add_option("--shard", args->shard, "Take every N-th video starting at i (cluster job arrays)")
+  cmd->add_option("--shard", args->shard,
+                  "i/N: take every N-th video starting at the i-th, 0 <= i < N (cluster job arrays)")
       ->capture_default_str();
-  cmd->add_option("--preset", args->preset, "Motion preset name or JSON file")->capture_default_str();
+  cmd->add_option("--preset", args->preset, PresetHelp())->capture_default_str();
   cmd->add_option("--instruction", args->options.instruction, "Language prompt of every episode");
   cmd->add_flag("--overwrite", args->batch.overwrite, "Redo finished outputs too");
   cmd->add_flag("--no-feature-log", [args](int64_t) { args->batch.feature_logs = false; },
@@ -42,7 +43,9 @@ void AddBatchCommand(CLI::App& app) {
     for (const auto& [input, error] : report.failures) text += "  failed: " + error + "\n";
     PrintResult(args->output, report.ToJson(), text);
     if (!report.failures.empty())
-      throw Error("batch", args->source, std::to_string(report.failures.size()) + " inputs failed");
+      throw Error("batch", args->source,
+                  std::to_string(report.failures.size()) + " of " + std::to_string(items.size()) +
+                      (items.size() == 1 ? " input" : " inputs") + " failed");
   });
 }
 

@@ -95,9 +95,10 @@ std::vector<BatchItem> SelectShard(const std::vector<BatchItem>& items, int shar
 }
 
 std::pair<int, int> ParseShard(const std::string& text) {
-  int i = -1, n = 0;
+  int i = -1, n = 0, used = 0;
   char slash = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d", &i, &slash, &n) != 3 || slash != '/' || n < 1 || i < 0 || i >= n)
+  if (std::sscanf(text.c_str(), "%d%c%d%n", &i, &slash, &n, &used) != 3 || used != static_cast<int>(text.size()) ||
+      slash != '/' || n < 1 || i < 0 || i >= n)
     throw Error("batch", "--shard", "expected i/N with 0 <= i < N, got '" + text + "'");
   return {i, n};
 }
@@ -118,6 +119,13 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
       const BatchItem& item = items[k];
       bool skipped = !batch.overwrite && IsCompleteOutput(item.output_dir);
       std::string error;
+      // A video that fails leaves no empty folder of its own behind.
+      const bool made_folder = !fs::exists(item.output_dir);
+      auto remove_if_empty = [&] {
+        std::error_code ec;
+        if (made_folder && fs::is_directory(item.output_dir, ec) && fs::is_empty(item.output_dir, ec))
+          fs::remove(item.output_dir, ec);
+      };
       if (!skipped) {
         try {
           // Per-video progress is not shown; the batch line counts videos.
@@ -130,9 +138,11 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
           dataset::Session session = ProcessVideo(item.input, item_options, inner);
           WriteProcessOutputs(session, item.output_dir, /*overwrite=*/true);
         } catch (const egonav::Cancelled&) {
+          remove_if_empty();
           return;
         } catch (const std::exception& e) {
           error = e.what();
+          remove_if_empty();
         }
       }
       std::lock_guard<std::mutex> lock(mutex);

@@ -52,13 +52,13 @@ dataset::Session LoadSessionFrom(const fs::path& path) {
   return dataset::LoadSession(path);
 }
 
-std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::path& out_dir,
-                                    const ExportOptions& options, const Progress& progress) {
-  options.Check();
+namespace {
+
+// Writes the formats into `out_dir`, whose writability is checked first.
+std::vector<fs::path> ExportInto(const dataset::Session& session, const fs::path& out_dir, const fs::path& video,
+                                 const ExportOptions& options, const Progress& progress) {
   EnsureWritableDirectory(out_dir, "export");
   std::vector<fs::path> written;
-  bool needs_video = options.formats.count("hdf5") || options.formats.count("folder");
-  fs::path video = needs_video ? LocateSourceVideo(session, options.video_override) : fs::path();
 
   if (options.formats.count("hdf5")) {
     dataset::AlohaExportOptions aloha = options.aloha;
@@ -86,6 +86,30 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
     }
   }
   return written;
+}
+
+}  // namespace
+
+std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::path& out_dir,
+                                    const ExportOptions& options, const Progress& progress) {
+  options.Check();
+  // What can fail without writing anything is checked before any folder is made.
+  const bool needs_video = options.formats.count("hdf5") || options.formats.count("folder");
+  const fs::path video = needs_video ? LocateSourceVideo(session, options.video_override) : fs::path();
+  dataset::SelectEpisodes(session, options.episode_ids, "export");
+  // A failed export leaves the episodes it finished (each file is complete)
+  // but no empty folder it made itself.
+  std::vector<fs::path> made;
+  for (const fs::path& folder : {out_dir / "hdf5", out_dir / "folder", out_dir / "tum", out_dir})
+    if (!fs::exists(folder)) made.push_back(folder);
+  try {
+    return ExportInto(session, out_dir, video, options, progress);
+  } catch (...) {
+    std::error_code ec;
+    for (const fs::path& folder : made)
+      if (fs::is_directory(folder, ec) && fs::is_empty(folder, ec)) fs::remove(folder, ec);
+    throw;
+  }
 }
 
 }  // namespace egonav::pipeline

@@ -49,6 +49,8 @@ void WriteProcessOutputs(const dataset::Session& session, const fs::path& dir, b
                      "egonav VO trajectory of " + session.source.path +
                          "\nT_world_cam, camera optical frame; monocular: no metric scale");
   dataset::SaveSession(session, dir / kSessionFileName);  // last: marks the folder complete
+  // An earlier run into this folder that was killed left its temporary files.
+  RemoveTempFilesOfDeadWriters(dir);
 }
 
 }  // namespace egonav::pipeline

@@ -1,10 +1,12 @@
 #include "core/util/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -66,6 +68,23 @@ void WriteFileAtomic(const fs::path& path, std::string_view bytes) {
     if (!out) throw Error("output", path.string(), "write failed (disk full?)");
   }
   file.Commit();
+}
+
+int RemoveTempFilesOfDeadWriters(const fs::path& dir) {
+  int removed = 0;
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec)) {
+    // TempPathFor's names: ".<target name>.tmp.<pid>.<counter>".
+    const std::string name = entry.path().filename().string();
+    const size_t tag = name.rfind(".tmp.");
+    if (name.empty() || name[0] != '.' || tag == std::string::npos || tag == 0) continue;
+    char* end = nullptr;
+    const long pid = std::strtol(name.c_str() + tag + 5, &end, 10);
+    if (pid <= 0 || *end != '.' || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // running (or not ours to ask)
+    if (fs::remove(entry.path(), ec)) ++removed;
+  }
+  return removed;
 }
 
 std::string ReadFileBytes(const fs::path& path, const std::string& what) {

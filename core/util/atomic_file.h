@@ -37,6 +37,11 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// Removes the temporary files in `dir` (not below it) that a process which no
+// longer runs on this machine left when it was killed mid-write. Returns how
+// many it removed. Temporary files of running processes are kept.
+int RemoveTempFilesOfDeadWriters(const std::filesystem::path& dir);
+
 // Makes `dir` (and parents); throws Error naming the directory if that fails
 // or if it is not writable.
 void EnsureWritableDirectory(const std::filesystem::path& dir, const std::string& what);

@@ -49,6 +49,8 @@ TEST(Batch, ShardsPartitionTheList) {
   EXPECT_EQ(ParseShard("2/8"), (std::pair<int, int>{2, 8}));
   EXPECT_THROW(ParseShard("8/8"), Error);
   EXPECT_THROW(ParseShard("x"), Error);
+  EXPECT_THROW(ParseShard("1/2/3"), Error) << "nothing may follow N";
+  EXPECT_THROW(ParseShard("1/2 "), Error);
 }
 
 TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
@@ -68,7 +70,7 @@ TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
   ASSERT_EQ(first.failures.size(), 1u);
   EXPECT_NE(first.failures[0].second.find("broken.avi"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "out" / "one" / "session.vo_features.bin"));
-  EXPECT_FALSE(fs::exists(dir / "out" / "broken" / "session.vo_features.bin")) << "a failed video leaves no log";
+  EXPECT_FALSE(fs::exists(dir / "out" / "broken")) << "a failed video leaves no log and no empty folder";
   for (const auto& entry : fs::recursive_directory_iterator(dir / "out"))
     EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
 

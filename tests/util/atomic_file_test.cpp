@@ -1,9 +1,12 @@
 #include "core/util/atomic_file.h"
 
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "core/util/error.h"
 #include "tests/test_support.h"
@@ -76,6 +79,27 @@ TEST(AtomicFile, EnsureWritableDirectoryRejectsAFile) {
   EXPECT_THROW(EnsureWritableDirectory(dir / "file", "output"), Error);
   EnsureWritableDirectory(dir / "new" / "nested", "output");
   EXPECT_TRUE(fs::is_directory(dir / "new" / "nested"));
+}
+
+// A run killed mid-write leaves ".<name>.tmp.<pid>.<n>"; the next run into the
+// folder removes it, and nothing of a process still running or of the user's.
+TEST(AtomicFile, TempFilesOfDeadWritersAreRemoved) {
+  TempDir dir;
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ::waitpid(child, nullptr, 0);  // now a pid that runs nothing
+  const std::string dead = std::to_string(child), alive = std::to_string(::getppid());
+  const std::vector<std::string> names = {".session.vo_features.bin.tmp." + dead + ".0",
+                                          ".session.json.tmp." + dead + ".3", ".session.json.tmp." + alive + ".0",
+                                          "notes.tmp." + dead + ".0", "session.json"};
+  for (const std::string& name : names)
+    WriteFileAtomic(dir / name, "x");
+  EXPECT_EQ(RemoveTempFilesOfDeadWriters(dir.path()), 2);
+  EXPECT_FALSE(fs::exists(dir / (".session.vo_features.bin.tmp." + dead + ".0")));
+  EXPECT_TRUE(fs::exists(dir / (".session.json.tmp." + alive + ".0"))) << "its writer still runs";
+  EXPECT_TRUE(fs::exists(dir / ("notes.tmp." + dead + ".0"))) << "not one of ours";
+  EXPECT_TRUE(fs::exists(dir / "session.json"));
 }
 
 TEST(ReadFileBytes, NamesTheMissingFile) {
