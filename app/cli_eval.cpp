@@ -16,7 +16,7 @@ void AddEvalLabelsCommand(CLI::App& eval) {
   cmd->add_option("EPISODE_DIR", args->labels, "Process output folder or session JSON")->required();
   cmd->add_option("--ground-truth", args->ground_truth, "sim walk folder (actions.csv) or an actions CSV")
       ->required();
-  cmd->add_option("--preset", args->request.preset, "Relabel with this preset before scoring");
+  cmd->add_option("--preset", args->request.preset, PresetHelp("Relabel with this preset before scoring"));
   cmd->add_option("--segment-iou", args->request.options.segment_iou, "IoU for a segment match")
       ->capture_default_str();
   AddOutputFlags(*cmd, args->output);

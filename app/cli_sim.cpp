@@ -7,7 +7,7 @@ namespace egonav::cli {
 
 void AddSimCommand(CLI::App& app) {
   struct Args {
-    std::string out_dir, size = "1920x1080", trajectory, style, preset = "default";
+    std::string out_dir, size = "1920x1080", trajectory, style = "head", preset = "default";
     sim::SimOptions options;
     OutputFlags output;
   };
@@ -21,7 +21,9 @@ void AddSimCommand(CLI::App& app) {
   cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--seed", args->options.seed, "Walk seed (intents and camera motion)")->capture_default_str();
   cmd->add_option("--style", args->style,
-                  "Camera style: handheld (phone) or head (glasses; the default, like SPEC section 7's walk)");
+                  "Camera style: head (glasses, looking around like the measured walk of the method's SPEC "
+                  "section 7) or handheld (a phone held in front of the chest, as the default preset expects)")
+      ->capture_default_str();
   cmd->add_option("--hfov", args->options.hfov_deg, "Horizontal field of view, degrees")->capture_default_str();
   cmd->add_option("--keyframe-interval", args->options.video.keyframe_interval_s,
                   "Seconds between keyframes in the MP4 (phones: about 1)")->capture_default_str();
@@ -30,13 +32,13 @@ void AddSimCommand(CLI::App& app) {
   cmd->add_option("--camera-height", args->options.walker.camera_height_m,
                   "Camera height above the floor, m (trajectory mode: below the first pose)")
       ->capture_default_str();
-  cmd->add_option("--preset", args->preset, "Motion preset that labels a supplied trajectory")
+  cmd->add_option("--preset", args->preset, PresetHelp("Motion preset that labels a supplied trajectory"))
       ->capture_default_str();
   cmd->add_flag("--overwrite", args->options.overwrite, "Replace an existing output folder");
   AddOutputFlags(*cmd, args->output);
   cmd->callback([args] {
     std::tie(args->options.width, args->options.height) = ParseSize(args->size);
-    if (!args->style.empty()) args->options.walker.style = sim::CameraStyleFromString(args->style, "--style");
+    args->options.walker.style = sim::CameraStyleFromString(args->style, "--style");
     args->options.motion_preset_path = pipeline::ResolvePresetPath(args->preset).string();
     Progress progress = MakeProgress(args->output);
     sim::SimResult result =

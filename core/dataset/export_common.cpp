@@ -39,7 +39,8 @@ StagedOutput::StagedOutput(fs::path out_dir, bool overwrite, std::string what)
     if (!fs::is_empty(out_dir_, ec)) {
       if (!overwrite)
         throw Error(what_, out_dir_.string(),
-                    "output directory exists and is not empty; choose a new directory or enable overwrite");
+                    "output directory exists and is not empty; choose a new directory or overwrite it "
+                    "(egonav export --overwrite)");
       merge_ = true;
     }
     if (::access(out_dir_.c_str(), W_OK) != 0) throw Error(what_, out_dir_.string(), "directory is not writable");

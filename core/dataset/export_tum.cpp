@@ -13,7 +13,8 @@ void ExportTum(const Session& session, const std::string& episode_id, const std:
   const Episode& episode = session.episodes[FindEpisode(session, episode_id)];
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !overwrite)
-    throw Error("tum export", path.string(), "file exists; choose another path or enable overwrite");
+    throw Error("tum export", path.string(),
+                "file exists; choose another path or overwrite it (egonav export --overwrite)");
   std::vector<geometry::TimedPose> poses;
   for (const FrameRecord& f : session.frames)
     if (episode.range.Contains(f.index)) poses.push_back({f.t_s, f.world_from_cam});

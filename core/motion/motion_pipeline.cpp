@@ -24,10 +24,12 @@ std::optional<std::string> HeadWornWarning(double gaze_off_path_median_deg, cons
   if (!(gaze_off_path_median_deg > kHeadWornGazeOffPathDeg) || options.forward_signal != ForwardSignal::kCosine ||
       options.cosine_gaze_tolerance_deg > 0)
     return std::nullopt;
-  char deg[16];
-  std::snprintf(deg, sizeof deg, "%.0f", gaze_off_path_median_deg);
+  // One decimal: rounded to whole degrees, 14.3 would read "14", next to a
+  // threshold of "above 14".
+  char deg[64];
+  std::snprintf(deg, sizeof deg, "%.1f deg (above %.0f)", gaze_off_path_median_deg, kHeadWornGazeOffPathDeg);
   return "the camera looks a median " + std::string(deg) +
-         " deg off its direction of travel while walking, as a head-worn camera does; preset '" + options.name +
+         " off its direction of travel while walking, as a head-worn camera does; preset '" + options.name +
          "' reads the camera's forward as the body's: the head-worn preset is made for such video";
 }
 

@@ -20,9 +20,13 @@ fs::path ResolvePresetPath(const std::string& name_or_path) {
     return as_path;
   }
   fs::path named = AssetsDir() / "presets" / (name_or_path + ".json");
-  if (!fs::exists(named))
+  if (!fs::exists(named)) {
+    std::string names;
+    for (const std::string& n : BundledPresetNames()) names += (names.empty() ? "" : ", ") + n;
     throw Error("preset", name_or_path,
-                "no such preset (looked for " + named.string() + "; set EGONAV_ASSETS or give a path)");
+                "no such preset (" + (names.empty() ? std::string("none") : names) + " are in " +
+                    (AssetsDir() / "presets").string() + "; set EGONAV_ASSETS or give a path)");
+  }
   return named;
 }
 

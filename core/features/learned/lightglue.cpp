@@ -29,7 +29,8 @@ const char* kWeightsHint =
     "LightGlue needs the official superpoint_lightglue.pth "
     "(https://github.com/cvg/LightGlue/releases/download/v0.1_arxiv/superpoint_lightglue.pth; code Apache-2.0, "
     "trained on SuperPoint features whose licence is non-commercial) or a state dict with the same keys; "
-    "set weights_path or put it in $EGONAV_WEIGHTS (default ~/.local/share/egonav/weights)";
+    "set weights_path (egonav --lightglue-weights) or put it in $EGONAV_WEIGHTS "
+    "(default ~/.local/share/egonav/weights)";
 
 // y = x W^T + b with oneDNN's sgemm rather than the OpenBLAS GEMM behind
 // at::linear: 1.2-1.8x faster alone at LightGlue's sizes (512-2048 rows,

@@ -28,8 +28,8 @@ constexpr ConvSpec kConvs[] = {
 const char* kWeightsHint =
     "SuperPoint needs the official superpoint_v1.pth (magicleap/SuperGluePretrainedNetwork, "
     "models/weights/superpoint_v1.pth; Magic Leap licence: academic/non-commercial research use only) "
-    "or a state dict with the same keys (conv1a.weight ... convDb.bias); set weights_path or put it in "
-    "$EGONAV_WEIGHTS (default ~/.local/share/egonav/weights)";
+    "or a state dict with the same keys (conv1a.weight ... convDb.bias); set weights_path "
+    "(egonav --superpoint-weights) or put it in $EGONAV_WEIGHTS (default ~/.local/share/egonav/weights)";
 
 // max_pool2d(x, 2r+1, stride 1, padding r) on a [1, H, W] map, as a row pass
 // and a column pass over the window clipped to the map (max is exact, and the
