@@ -3,14 +3,29 @@
 #include "core/util/atomic_file.h"
 
 namespace egonav {
+namespace {
+
+// nlohmann's "[json.exception.parse_error.101] parse error at line 2, column 1:
+// syntax error ..." as "not valid JSON at line 2, column 1 (byte 45): syntax
+// error ...": the library's tag is no help to a user.
+std::string ParseErrorText(const nlohmann::json::parse_error& e) {
+  const std::string message = e.what(), marker = "parse error at ";
+  const std::string byte = "(byte " + std::to_string(e.byte) + ")";
+  const size_t at = message.find(marker);
+  const size_t colon = at == std::string::npos ? at : message.find(": ", at);
+  if (colon == std::string::npos) return "not valid JSON " + byte + ": " + message;
+  const size_t place = at + marker.size();
+  return "not valid JSON at " + message.substr(place, colon - place) + " " + byte + message.substr(colon);
+}
+
+}  // namespace
 
 nlohmann::json ReadJsonFile(const std::filesystem::path& path, const std::string& what) {
   std::string text = ReadFileBytes(path, what);
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw Error(what, path.string(),
-                "not valid JSON (byte " + std::to_string(e.byte) + "): " + e.what());
+    throw Error(what, path.string(), ParseErrorText(e));
   }
 }
 

@@ -14,7 +14,9 @@ TEST(JsonIo, SyntaxErrorNamesFileAndOffset) {
   std::string message = ErrorOf([&] { ReadJsonFile(dir / "bad.json", "preset"); });
   EXPECT_NE(message.find("preset: "), std::string::npos) << message;
   EXPECT_NE(message.find("bad.json"), std::string::npos) << message;
-  EXPECT_NE(message.find("byte 9"), std::string::npos) << message;
+  EXPECT_NE(message.find("not valid JSON at line 1, column 9 (byte 9): syntax error"), std::string::npos)
+      << message;
+  EXPECT_EQ(message.find("json.exception"), std::string::npos) << "the library's tag is no help: " << message;
 }
 
 TEST(JsonFields, TypedAccessAndDefaults) {
