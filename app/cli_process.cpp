@@ -88,6 +88,7 @@ void AddProcessCommand(CLI::App& app) {
     pipeline::WriteProcessOutputs(session, out, args->overwrite);
     nlohmann::json summary = pipeline::SessionSummary(session);
     summary["output"] = out.string();
+    if (pipeline::NamesPresetFile(args->preset)) summary["preset_file"] = args->preset;
     PrintResult(args->output, summary,
                 pipeline::FormatSummary(summary) + "  wrote " + (out / pipeline::kSessionFileName).string() + "\n");
   });

@@ -13,9 +13,14 @@ fs::path AssetsDir() {
   return EGONAV_ASSETS_DIR;
 }
 
+bool NamesPresetFile(const std::string& name_or_path) {
+  const fs::path as_path(name_or_path);
+  return as_path.has_extension() || as_path.has_parent_path();
+}
+
 fs::path ResolvePresetPath(const std::string& name_or_path) {
   fs::path as_path(name_or_path);
-  if (as_path.has_extension() || as_path.has_parent_path()) {
+  if (NamesPresetFile(name_or_path)) {
     if (!fs::exists(as_path)) throw Error("preset", name_or_path, "file does not exist");
     return as_path;
   }

@@ -15,6 +15,9 @@ std::filesystem::path AssetsDir();
 // A preset given as a file path, or by name ("default", "paper") from
 // assets/presets/. Throws Error naming what was looked for.
 std::filesystem::path ResolvePresetPath(const std::string& name_or_path);
+// Whether ResolvePresetPath reads `name_or_path` as a file path (it has an
+// extension or a folder) rather than a bundled name.
+bool NamesPresetFile(const std::string& name_or_path);
 motion::MotionOptions LoadPreset(const std::string& name_or_path);
 // The names LoadPreset takes for the presets in assets/presets/, sorted.
 std::vector<std::string> BundledPresetNames();

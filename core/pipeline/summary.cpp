@@ -44,6 +44,10 @@ std::string FormatSummary(const nlohmann::json& s) {
                 s["duration_s"].get<double>(), s["fps"].get<double>(),
                 s["features"].get<std::string>().c_str(), s["preset"].get<std::string>().c_str());
   out += buf;
+  // A preset read from a file keeps the name inside it, which for an edited
+  // copy of a bundled preset is the original's: say which file it was.
+  if (s.contains("preset_file") && s["preset_file"].is_string())
+    out += "  preset read from " + s["preset_file"].get<std::string>() + "\n";
   double n = std::max<double>(1.0, s["frames"].get<double>());
   out += "  VO status:";
   for (auto& [name, count] : s["vo_status_frames"].items()) {

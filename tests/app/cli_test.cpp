@@ -97,8 +97,15 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
   CliRun again = Egonav("process " + walk + "/video.mp4 -o " + session + " -q --process-width 320");
   EXPECT_EQ(again.status, 1) << "a finished output must not be overwritten silently";
   EXPECT_TRUE(fs::exists(dir / "session" / "session.vo_features.bin")) << "the studio's overlays read it";
-  ASSERT_EQ(Egonav("process " + walk + "/video.mp4 -o " + (dir / "bare").string() +
-                   " -q --process-width 320 --no-feature-log").status, 0);
+  // An edited copy of a bundled preset keeps the name inside it; the summary
+  // says which file was read.
+  const std::string preset_copy = (dir / "my_default.json").string();
+  fs::copy_file(testing::SourceDir() / "assets" / "presets" / "default.json", preset_copy);
+  CliRun bare = Egonav("process " + walk + "/video.mp4 -o " + (dir / "bare").string() +
+                       " -q --process-width 320 --no-feature-log --preset " + preset_copy, false);
+  ASSERT_EQ(bare.status, 0) << bare.out;
+  EXPECT_NE(bare.out.find("preset 'default'\n  preset read from " + preset_copy + "\n"), std::string::npos)
+      << bare.out;
   EXPECT_FALSE(fs::exists(dir / "bare" / "session.vo_features.bin"));
 
   CliRun eval = Egonav("eval labels " + session + " --ground-truth " + walk + " --json", false);
