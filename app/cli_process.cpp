@@ -36,9 +36,12 @@ void AddVoFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
                  "Measure every Nth frame, rotations in between interpolated (0 = auto: about 30 Hz, 2 at 60 fps; "
                  "4 suits SuperPoint+LightGlue at 60 fps)")
       ->capture_default_str();
-  cmd.add_option("--calibration", o.calibration_path, "Camera intrinsics JSON (default: from --hfov)");
+  CLI::Option* calibration =
+      cmd.add_option("--calibration", o.calibration_path, "Camera intrinsics JSON (default: from --hfov)");
+  // Both at once: the calibration wins, so an --hfov given with it was a mistake.
   cmd.add_option("--hfov", o.hfov_deg, "Horizontal field of view without calibration, degrees")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->excludes(calibration);
   cmd.add_option("--folder-fps", o.folder_fps, "Frame rate of numbered image folders")->capture_default_str();
 }
 

@@ -71,6 +71,8 @@ std::vector<BatchItem> ListBatchInputs(const fs::path& source, const fs::path& o
   } else if (fs::is_regular_file(source)) {
     entries = ReadManifest(source);
     if (entries.empty()) throw Error("manifest", source.string(), "lists no inputs");
+  } else if (!fs::exists(source)) {
+    throw Error("batch", source.string(), "does not exist");
   } else {
     throw Error("batch", source.string(), "is neither a folder nor a manifest file");
   }

@@ -83,6 +83,11 @@ TEST(Cli, UsageMistakesSayWhatIsWrong) {
   EXPECT_NE(zero_frames.out.find("--max-frames: must be >= 1 frames, got '0'"), std::string::npos) << zero_frames.out;
   CliRun zero_cache = Egonav("proxy x.mp4 --cache-limit-gib 0");
   EXPECT_NE(zero_cache.out.find("--cache-limit-gib: must be > 0 GiB"), std::string::npos) << zero_cache.out;
+  CliRun both_cameras = Egonav("process x.mp4 -o y --calibration cam.json --hfov 90");
+  EXPECT_EQ(both_cameras.status, 2) << "the calibration would win over --hfov in silence";
+  EXPECT_NE(both_cameras.out.find("--calibration excludes --hfov"), std::string::npos) << both_cameras.out;
+  CliRun no_source = Egonav("batch /nonexistent/videos -o y -q");
+  EXPECT_EQ(no_source.out, "egonav: error: batch: /nonexistent/videos: does not exist\n");
   CliRun version = Egonav("--version");
   EXPECT_EQ(version.status, 0);
   EXPECT_EQ(version.out.rfind("egonav 0.", 0), 0u) << version.out;
