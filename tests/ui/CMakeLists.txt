@@ -3,7 +3,8 @@
 set(UI_TEST_SOURCES gl_harness_test.cpp time_plot_test.cpp video_canvas_test.cpp draw_damage_test.cpp)
 set(UI_TEST_DEPS egonav_ui_gfx)
 if(TARGET egonav_ui_model)
-  list(APPEND UI_TEST_SOURCES undo_stack_test.cpp session_commands_test.cpp document_test.cpp review_test.cpp)
+  list(APPEND UI_TEST_SOURCES undo_stack_test.cpp session_commands_test.cpp document_test.cpp review_test.cpp
+       vo_info_test.cpp)
   list(APPEND UI_TEST_DEPS egonav_ui_model)
 endif()
 if(TARGET egonav_ui)

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include <imgui.h>
 
@@ -17,6 +18,7 @@
 #include "ui/gfx/texture_registry.h"
 #include "ui/gfx/theme.h"
 #include "ui/gfx/video_canvas.h"
+#include "ui/model/vo_info.h"
 #include "ui/panels/panel.h"
 
 namespace egonav::ui {
@@ -240,24 +242,14 @@ class VideoPanel : public Panel {
     const auto pos = app.Position(app.view.frame);
     if (pos >= static_cast<int64_t>(s.frames.size())) return;
     const auto& d = s.frames[pos].vo;
-    char buf[240];
-    int inliers = d.inliers;
+    std::optional<VoInfoOverlay> drawn;
     if (ins) {
-      inliers = 0;
-      for (uint8_t in : ins->pair.inlier) inliers += in;
+      drawn = VoInfoOverlay{.frame = ins->frame, .keyframe = ins->keyframe,
+                            .matches = static_cast<int>(ins->pair.inlier.size()), .from_log = ins->from_log};
+      for (uint8_t in : ins->pair.inlier) drawn->inliers += in;
     }
-    // Whether the points drawn are VO's own (the feature log) or recomputed for
-    // the viewer, and which frame pair they belong to when it is not this frame's.
-    char overlay[96] = "";
-    if (ins && ins->frame != app.view.frame)
-      std::snprintf(overlay, sizeof(overlay), "\noverlay: frame %lld vs keyframe %lld, as VO measured it",
-                    static_cast<long long>(ins->frame), static_cast<long long>(ins->keyframe));
-    else if (ins)
-      std::snprintf(overlay, sizeof(overlay), "\noverlay: %s", ins->from_log ? "as VO measured it" : "recomputed (no feature log)");
-    std::snprintf(buf, sizeof(buf), "frame %lld   t %.2f s\n%s%s   keyframe %lld\nmatches %d   inliers %d (%.0f%%)\nparallax %.1f px%s",
-                  static_cast<long long>(app.view.frame), s.frames[pos].t_s, vo::ToString(d.status),
-                  d.measured ? "" : " (interpolated: frame stride)", static_cast<long long>(d.keyframe), d.matches,
-                  inliers, 100 * d.inlier_ratio, d.parallax_px, overlay);
+    const std::string text = VoInfoText(s, static_cast<size_t>(pos), drawn ? &*drawn : nullptr);
+    const char* buf = text.c_str();
     const ImVec2 ts = ImGui::CalcTextSize(buf);
     dl->AddRectFilled(ImVec2(p0.x + 8, p0.y + 8), ImVec2(p0.x + 22 + ts.x, p0.y + 16 + ts.y), IM_COL32(0, 0, 0, 170), 3.0f);
     dl->AddRectFilled(ImVec2(p0.x + 8, p0.y + 8), ImVec2(p0.x + 12, p0.y + 16 + ts.y), VoStatusColor(static_cast<int>(d.status)));
