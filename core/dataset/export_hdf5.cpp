@@ -163,7 +163,9 @@ std::vector<fs::path> ExportAloha(const Session& session, video::FrameSource& so
   int64_t total = 0;
   for (const Episode* e : episodes) {
     if (options.require_instruction && e->instruction.empty())
-      throw Error(kWhat, e->id, "episode has no instruction (set one, or disable require_instruction)");
+      throw Error(kWhat, e->id,
+                  "episode has no instruction, which a language-conditioned policy trains on; set one (the "
+                  "studio's Episodes tab, or egonav export --instruction), or export with require_instruction off");
     plans.push_back(PlanSamples(session, *e, options.rate_hz));
     total += static_cast<int64_t>(plans.back().size());
   }

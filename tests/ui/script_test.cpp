@@ -83,6 +83,32 @@ TEST(Script, PresetsByNameAndAnyNumericFieldUndoable) {
   }
 }
 
+// Words a script gets wrong are errors, not silent no-ops; a paint past the
+// session's end keeps only the session's frames.
+TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {
+  egonav::testing::TempDir dir;
+  dataset::SaveSession(testing::MakeSession(), dir / "s.json");
+  AppState state;
+  RunScriptLine(state, "open " + (dir / "s.json").string(), {});
+  const int64_t end = state.first_frame() + state.frame_count();
+  RunScriptLine(state, "paint " + std::to_string(end - 10) + " " + std::to_string(end + 100) + " stop_straight", {});
+  ASSERT_EQ(state.doc->session.corrections.size(), 1u);
+  EXPECT_EQ(state.doc->session.corrections[0].range, (dataset::FrameRange{end - 10, end}));
+  auto message = [&](const std::string& line) {
+    return egonav::testing::ErrorOf([&] { RunScriptLine(state, line, {}); });
+  };
+  EXPECT_NE(message("paint " + std::to_string(end + 5) + " " + std::to_string(end + 9) + " stop_straight")
+                .find("no frame of the session"),
+            std::string::npos);
+  EXPECT_NE(message("tab Nonexistent").find("no side tab 'Nonexistent' (Trajectory, Parameters, Episodes, Review, "
+                                            "History)"),
+            std::string::npos);
+  EXPECT_NE(message("tool brush").find("bad arguments"), std::string::npos);
+  EXPECT_NE(message("overlays yes").find("bad arguments"), std::string::npos);
+  RunScriptLine(state, "tab Review", {});
+  EXPECT_EQ(state.view.side_tab, "Review");
+}
+
 TEST(Script, ErrorsNameFileAndLine) {
   egonav::testing::TempDir dir;
   std::ofstream(dir / "bad.txt") << "frame 10\n";

@@ -1,5 +1,6 @@
 #include "ui/app/script.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -9,6 +10,7 @@
 #include "core/util/error.h"
 #include "ui/app/app_state.h"
 #include "ui/commands/session_commands.h"
+#include "ui/panels/panel.h"
 
 namespace egonav::ui {
 
@@ -38,6 +40,29 @@ void SetMotionParameter(motion::MotionOptions& o, const std::string& key, double
     j[key] = value;
   }
   o = motion::MotionOptionsFromJson(j, "script: set " + key);
+}
+
+// A side tab by its title, as the panels give it; an unknown one is an error
+// (it had selected nothing, in silence).
+std::string SideTabNamed(const std::string& name, const std::string& line) {
+  std::string known;
+  for (const auto& panel : MakeDefaultPanels()) {
+    if (panel->Slot() != PanelSlot::kSide) continue;
+    if (name == panel->Title()) return name;
+    known += (known.empty() ? "" : ", ") + std::string(panel->Title());
+  }
+  throw Error("script", line, "no side tab '" + name + "' (" + known + ")");
+}
+
+// A frame range cut to the session's frames: a paint past the end had stored
+// a correction of frames that do not exist. Nothing left is an error.
+dataset::FrameRange WithinSession(const AppState& app, dataset::FrameRange range, const std::string& line) {
+  const int64_t first = app.first_frame(), end = first + app.frame_count();
+  const dataset::FrameRange cut{std::max(range.begin, first), std::min(range.end, end)};
+  if (cut.end <= cut.begin)
+    throw Error("script", line,
+                "no frame of the session (" + std::to_string(first) + " to " + std::to_string(end - 1) + ") in it");
+  return cut;
 }
 
 void WaitForJob(AppState& app) {
@@ -80,9 +105,9 @@ void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& ho
   } else if (cmd == "paint") {
     int64_t b, e;
     std::string action;
-    check(static_cast<bool>(in >> b >> e >> action));
+    check(static_cast<bool>(in >> b >> e >> action) && e > b);
     RequireDoc(app, cmd);
-    app.doc->Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{b, e}, motion::ActionFromString(action)));
+    app.doc->Do(std::make_unique<PaintActionCommand>(WithinSession(app, {b, e}, line), motion::ActionFromString(action)));
   } else if (cmd == "clear") {
     int64_t b, e;
     check(static_cast<bool>(in >> b >> e));
@@ -140,14 +165,14 @@ void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& ho
     check(static_cast<bool>(in >> action));
     app.view.paint_action = motion::ActionFromString(action).Index();
   } else if (cmd == "tab") {
-    app.view.side_tab = Rest(in);  // Trajectory | Parameters | Episodes | Review | History
+    app.view.side_tab = SideTabNamed(Rest(in), line);
   } else if (cmd == "tool") {
     std::string t;
-    check(static_cast<bool>(in >> t));
+    check(static_cast<bool>(in >> t) && (t == "paint" || t == "select" || t == "scrub"));
     app.view.tool = t == "paint" ? Tool::kPaint : t == "select" ? Tool::kSelect : Tool::kScrub;
   } else if (cmd == "overlays") {
     std::string on;
-    check(static_cast<bool>(in >> on));
+    check(static_cast<bool>(in >> on) && (on == "on" || on == "off"));
     const bool v = on == "on";
     app.view.show_keypoints = app.view.show_matches = app.view.show_outliers = app.view.show_horizon = v;
   } else if (cmd == "screenshot") {

@@ -188,6 +188,23 @@ void StudioApp::DrawMenuBar() {
   ImGui::EndMainMenuBar();
 }
 
+namespace {
+// `text` in one line of at most `max_width` pixels: cut with "..." when longer,
+// the whole text in a tooltip then.
+void TextCutToWidth(const std::string& text, float max_width, const ImVec4& colour) {
+  std::string shown = text;
+  if (ImGui::CalcTextSize(shown.c_str()).x > max_width) {
+    size_t keep = text.size();
+    do {
+      keep = keep * 9 / 10;
+      shown = text.substr(0, keep) + "...";
+    } while (keep > 0 && ImGui::CalcTextSize(shown.c_str()).x > max_width);
+  }
+  ImGui::TextColored(colour, "%s", shown.c_str());
+  if (shown.size() != text.size() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text.c_str());
+}
+}  // namespace
+
 void StudioApp::DrawStatusBar(float y, float w) {
   ImGui::SetNextWindowPos(ImVec2(0, y));
   ImGui::SetNextWindowSize(ImVec2(w, ImGui::GetIO().DisplaySize.y - y));
@@ -204,21 +221,12 @@ void StudioApp::DrawStatusBar(float y, float w) {
     if (ImGui::SmallButton("Cancel")) state_.job.Cancel();
     ImGui::SameLine();
   }
-  if (!state_.log.empty()) {
-    const bool is_error = state_.log.back().rfind("error", 0) == 0;
-    ImGui::TextColored(is_error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.75f, 0.78f, 0.82f, 1), "%s", state_.log.back().c_str());
-  } else if (!state_.doc) {
-    ImGui::TextDisabled("Ready. Open a session (Ctrl+O) or drop a video to process it. F1: shortcuts.");
-  } else {
-    const auto& src = state_.doc->session.source;
-    ImGui::TextDisabled("%s   %dx%d   %.2f fps   %lld frames   F1: shortcuts", src.path.c_str(), src.width, src.height,
-                        src.fps, static_cast<long long>(state_.frame_count()));
-  }
+  // Right side: position, label source, caches, document state. Measured
+  // first: the message on the left is cut to the room left of it.
+  char right[320] = "";
   if (state_.doc) {
-    // Right side: position, label source, caches, document state.
     const auto& s = state_.doc->session;
     const int64_t pos = state_.Position(state_.view.frame);
-    char right[320];
     const char* status = pos < static_cast<int64_t>(s.frames.size()) ? vo::ToString(s.frames[pos].vo.status) : "-";
     std::string cache = "no video";
     if (state_.frames) {
@@ -234,8 +242,23 @@ void StudioApp::DrawStatusBar(float y, float w) {
                   static_cast<long long>(state_.view.frame), static_cast<long long>(state_.first_frame() + state_.frame_count() - 1),
                   pos / state_.fps(), status, cache.c_str(), state_.geometry.video_on_gpu ? "GLSL" : "ImDrawList",
                   state_.doc->dirty() ? "unsaved changes" : "saved");
-    const float tw = ImGui::CalcTextSize(right).x;
-    ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 20, w - tw - 12));
+  }
+  const float right_w = right[0] ? ImGui::CalcTextSize(right).x : 0.0f;
+  const float left_room = std::max(40.0f, w - right_w - 32 - ImGui::GetCursorPosX());
+  if (!state_.log.empty()) {
+    const bool is_error = state_.log.back().rfind("error", 0) == 0;
+    TextCutToWidth(state_.log.back(), left_room, is_error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.75f, 0.78f, 0.82f, 1));
+  } else if (!state_.doc) {
+    ImGui::TextDisabled("Ready. Open a session (Ctrl+O) or drop a video to process it. F1: shortcuts.");
+  } else {
+    const auto& src = state_.doc->session.source;
+    char line[640];
+    std::snprintf(line, sizeof(line), "%s   %dx%d   %.2f fps   %lld frames   F1: shortcuts", src.path.c_str(), src.width,
+                  src.height, src.fps, static_cast<long long>(state_.frame_count()));
+    TextCutToWidth(line, left_room, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  }
+  if (right[0]) {
+    ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 20, w - right_w - 12));
     ImGui::TextDisabled("%s", right);
   }
   ImGui::End();
