@@ -1,5 +1,5 @@
 egonav_add_library(pipeline
-  SOURCES process.cpp outputs.cpp assets.cpp summary.cpp batch.cpp export.cpp evaluate.cpp inspect.cpp
+  SOURCES process.cpp outputs.cpp assets.cpp summary.cpp batch.cpp export.cpp export_manifest.cpp evaluate.cpp inspect.cpp
   DEPS egonav_dataset egonav_vo egonav_features egonav_video egonav_motion egonav_util)
 target_compile_definitions(egonav_pipeline PRIVATE EGONAV_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 if(EGONAV_WITH_TORCH)

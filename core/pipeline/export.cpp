@@ -1,9 +1,13 @@
 #include "core/pipeline/export.h"
 
+#include <algorithm>
+#include <map>
+#include <optional>
 #include <sstream>
 
 #include "core/dataset/export_common.h"
 #include "core/dataset/export_tum.h"
+#include "core/pipeline/export_manifest.h"
 #include "core/pipeline/outputs.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
@@ -54,19 +58,20 @@ dataset::Session LoadSessionFrom(const fs::path& path) {
 
 namespace {
 
-// Writes the formats into `out_dir`, whose writability is checked first.
-std::vector<fs::path> ExportInto(const dataset::Session& session, const fs::path& out_dir, const fs::path& video,
-                                 const ExportOptions& options, const Progress& progress) {
-  EnsureWritableDirectory(out_dir, "export");
-  std::vector<fs::path> written;
+using WrittenByFormat = std::map<std::string, std::vector<fs::path>>;
 
+// Writes the formats into `out_dir`, whose writability is checked first.
+WrittenByFormat ExportInto(const dataset::Session& session, const fs::path& out_dir, const fs::path& video,
+                           const ExportOptions& options, const Progress& progress) {
+  EnsureWritableDirectory(out_dir, "export");
+  WrittenByFormat written;
   if (options.formats.count("hdf5")) {
     dataset::AlohaExportOptions aloha = options.aloha;
     aloha.rate_hz = options.rate_hz;
     aloha.episode_ids = options.episode_ids;
     aloha.overwrite = options.overwrite;
     auto source = video::OpenFrameSource(video);
-    for (auto& f : dataset::ExportAloha(session, *source, out_dir / "hdf5", aloha, progress)) written.push_back(f);
+    written["hdf5"] = dataset::ExportAloha(session, *source, out_dir / "hdf5", aloha, progress);
   }
   if (options.formats.count("folder")) {
     dataset::FolderExportOptions folder = options.folder;
@@ -74,18 +79,47 @@ std::vector<fs::path> ExportInto(const dataset::Session& session, const fs::path
     folder.episode_ids = options.episode_ids;
     folder.overwrite = options.overwrite;
     auto source = video::OpenFrameSource(video);
-    for (auto& f : dataset::ExportFolder(session, *source, out_dir / "folder", folder, progress))
-      written.push_back(f);
+    written["folder"] = dataset::ExportFolder(session, *source, out_dir / "folder", folder, progress);
   }
   if (options.formats.count("tum")) {
     EnsureWritableDirectory(out_dir / "tum", "export");
     for (const dataset::Episode* episode : dataset::SelectEpisodes(session, options.episode_ids, "tum export")) {
       fs::path file = out_dir / "tum" / (episode->id + ".tum");
       dataset::ExportTum(session, episode->id, file, options.overwrite);
-      written.push_back(file);
+      written["tum"].push_back(file);
     }
   }
   return written;
+}
+
+std::string RelativeTo(const fs::path& dir, const fs::path& path) {
+  return fs::absolute(path).lexically_relative(fs::absolute(dir)).generic_string();
+}
+
+// The manifest after this export, removing what the earlier export of the
+// same session wrote in a format this one rewrote whole and no longer has.
+ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const dataset::Session& session,
+                         const fs::path& out_dir, const WrittenByFormat& written, bool all_episodes) {
+  ExportManifest next;
+  next.session_video = session.source.path;
+  if (previous) next.files = previous->files;
+  for (const auto& [format, paths] : written) {
+    std::vector<std::string> now;
+    for (const fs::path& p : paths) now.push_back(RelativeTo(out_dir, p));
+    std::vector<std::string>& listed = next.files[format];
+    for (const std::string& old : listed) {
+      if (std::find(now.begin(), now.end(), old) != now.end()) continue;
+      if (all_episodes) {
+        std::error_code ec;
+        fs::remove_all(out_dir / old, ec);
+      } else {
+        now.push_back(old);  // another episode's: kept
+      }
+    }
+    std::sort(now.begin(), now.end());
+    listed = now;
+  }
+  return next;
 }
 
 }  // namespace
@@ -97,19 +131,31 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
   const bool needs_video = options.formats.count("hdf5") || options.formats.count("folder");
   const fs::path video = needs_video ? LocateSourceVideo(session, options.video_override) : fs::path();
   dataset::SelectEpisodes(session, options.episode_ids, "export");
+  const std::optional<ExportManifest> previous = ReadExportManifest(out_dir);
+  if (previous && previous->session_video != session.source.path)
+    throw Error("export", out_dir.string(),
+                "holds the episodes of another session (of " + previous->session_video +
+                    "), which this export would overwrite or mix with its own (episode_0.hdf5, ep000 in "
+                    "both); export each session into a folder of its own");
   // A failed export leaves the episodes it finished (each file is complete)
   // but no empty folder it made itself.
   std::vector<fs::path> made;
   for (const fs::path& folder : {out_dir / "hdf5", out_dir / "folder", out_dir / "tum", out_dir})
     if (!fs::exists(folder)) made.push_back(folder);
+  WrittenByFormat written;
   try {
-    return ExportInto(session, out_dir, video, options, progress);
+    written = ExportInto(session, out_dir, video, options, progress);
   } catch (...) {
     std::error_code ec;
     for (const fs::path& folder : made)
       if (fs::is_directory(folder, ec) && fs::is_empty(folder, ec)) fs::remove(folder, ec);
     throw;
   }
+  WriteExportManifest(out_dir, Reconcile(previous, session, out_dir, written, options.episode_ids.empty()));
+  std::vector<fs::path> all;
+  for (const char* format : {"hdf5", "folder", "tum"})
+    if (auto it = written.find(format); it != written.end()) all.insert(all.end(), it->second.begin(), it->second.end());
+  return all;
 }
 
 }  // namespace egonav::pipeline

@@ -6,10 +6,12 @@
 #include <iterator>
 
 #include "core/dataset/actions_csv.h"
+#include "core/dataset/episodes.h"
 #include "core/geometry/tum.h"
 #include "core/pipeline/assets.h"
 #include "core/pipeline/evaluate.h"
 #include "core/pipeline/export.h"
+#include "core/pipeline/export_manifest.h"
 #include "core/pipeline/outputs.h"
 #include "core/util/atomic_file.h"
 #include "core/vo/feature_log.h"
@@ -90,6 +92,37 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   EXPECT_TRUE(fs::exists(dir / "episodes" / "tum" / "ep000.tum"));
   // A second export into the same folder is refused without overwrite.
   EXPECT_THROW(ExportSession(LoadSessionFrom(dir / "out"), dir / "episodes", export_options), Error);
+
+  // The folder names its session and what it holds. Another session's export
+  // is refused even with overwrite (its ep000 and episode_0.hdf5 would replace
+  // these and leave a mix); the same session split in two and merged back
+  // leaves no file of the second episode.
+  std::optional<ExportManifest> manifest = ReadExportManifest(dir / "episodes");
+  ASSERT_TRUE(manifest.has_value());
+  EXPECT_EQ(manifest->session_video, session.source.path);
+  EXPECT_EQ(manifest->files.at("hdf5"), std::vector<std::string>{"hdf5/episode_0.hdf5"});
+  EXPECT_EQ(manifest->files.at("folder"), std::vector<std::string>{"folder/ep000"});
+  EXPECT_EQ(manifest->files.at("tum"), std::vector<std::string>{"tum/ep000.tum"});
+  ExportOptions replace;
+  replace.formats = {"folder", "tum"};
+  replace.overwrite = true;
+  dataset::Session other = session;
+  other.source.path = (dir / "other_walk.mp4").string();
+  ExportOptions other_tum = replace;
+  other_tum.formats = {"tum"};  // needs no video
+  EXPECT_NE(ErrorOf([&] { ExportSession(other, dir / "episodes", other_tum); }).find("another session"),
+            std::string::npos);
+  dataset::Session split = session;
+  split.episodes = dataset::SplitEpisode(split, "ep000", 90);
+  ExportSession(split, dir / "episodes", replace);
+  EXPECT_TRUE(fs::exists(dir / "episodes" / "folder" / "ep001" / "actions.csv"));
+  EXPECT_TRUE(fs::exists(dir / "episodes" / "tum" / "ep001.tum"));
+  ExportSession(session, dir / "episodes", replace);
+  EXPECT_FALSE(fs::exists(dir / "episodes" / "folder" / "ep001"));
+  EXPECT_FALSE(fs::exists(dir / "episodes" / "tum" / "ep001.tum"));
+  EXPECT_TRUE(fs::exists(dir / "episodes" / "folder" / "ep000" / "actions.csv"));
+  EXPECT_TRUE(fs::exists(dir / "episodes" / "hdf5" / "episode_0.hdf5")) << "a format not exported again stays";
+  EXPECT_EQ(ReadExportManifest(dir / "episodes")->files.at("folder"), std::vector<std::string>{"folder/ep000"});
   // Exports that fail leave no folder behind: an unknown episode, a video
   // that is not there, and a failure after the output folder was made (the
   // HDF5 export's folder is a file).

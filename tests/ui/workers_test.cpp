@@ -103,6 +103,12 @@ TEST(ExportParity, GuiExportEqualsHeadlessExportOfTheSavedSession) {
   state.job.Join();
   state.PollJobs();
   ASSERT_TRUE(state.error_message.empty()) << state.error_message;
+  // The log says where the episodes went, how many, and in how many files
+  // and folders (2 episodes x 3 formats).
+  ASSERT_FALSE(state.log.empty());
+  EXPECT_EQ(state.log.back(), "exported 2 episodes (6 files and folders) to " + (dir / "gui").string());
+  // Unless told otherwise, a session's exports go to a folder of its own beside it.
+  EXPECT_EQ(state.DefaultExportDir(), dir / "session_export");
 
   const dataset::Session reloaded = pipeline::LoadSessionFrom(dir / "session.json");
   pipeline::ExportSession(reloaded, dir / "cli", GuiExportOptions("hdf5,folder,tum"));

@@ -7,6 +7,7 @@
 #include <malloc.h>
 #include <optional>
 
+#include "core/dataset/export_common.h"
 #include "core/geometry/rotation.h"
 #include "core/pipeline/export.h"
 #include "core/pipeline/process.h"
@@ -286,9 +287,19 @@ void AppState::StartExport(const std::string& format, const fs::path& out_dir) {
   // The export reads a snapshot: edits made meanwhile do not race with it. It
   // runs the same pipeline::ExportSession as `egonav export`.
   auto snapshot = std::make_shared<dataset::Session>(doc->session);
-  job.Start("export " + format, [snapshot, options, out_dir](const Progress& progress) {
-    pipeline::ExportSession(*snapshot, out_dir, options, progress);
+  auto summary = export_summary_ = std::make_shared<std::string>();
+  job.Start("export " + format, [snapshot, options, out_dir, summary](const Progress& progress) {
+    const auto written = pipeline::ExportSession(*snapshot, out_dir, options, progress);
+    const size_t episodes = dataset::SelectEpisodes(*snapshot, options.episode_ids, "export").size();
+    *summary = "exported " + std::to_string(episodes) + (episodes == 1 ? " episode (" : " episodes (") +
+               std::to_string(written.size()) + (written.size() == 1 ? " file or folder" : " files and folders") +
+               ") to " + fs::absolute(out_dir).lexically_normal().string();
   });
+}
+
+fs::path AppState::DefaultExportDir() const {
+  if (!doc || doc->path.empty()) return "export";
+  return doc->path.parent_path() / (doc->path.stem().string() + "_export");
 }
 
 void AppState::PollJobs() {
@@ -311,6 +322,8 @@ void AppState::PollJobs() {
       ShowError(e.what());
     }
     pending_session_.clear();
+  } else if (job_kind == "export" && export_summary_ && !export_summary_->empty()) {
+    Notify(*export_summary_);
   } else {
     Notify(job_kind + " finished");
   }

@@ -197,8 +197,14 @@ class AppState {
 
   // Background jobs.
   void StartProcessing(const std::filesystem::path& video, const std::filesystem::path& session_out);
-  // pipeline::ExportSession into out_dir with GuiExportOptions(format), on the job thread.
+  // pipeline::ExportSession into out_dir with GuiExportOptions(format), on the
+  // job thread; when it ends, the log says where and how many episodes.
   void StartExport(const std::string& format, const std::filesystem::path& out_dir);
+  // Where an export goes unless the user says otherwise: beside the session
+  // file, a folder of its own ("walk_export" for walk.json), so that exports
+  // of different sessions never share a folder; "export" in the working
+  // folder for a session not saved yet.
+  std::filesystem::path DefaultExportDir() const;
   void PollJobs();  // also opens proxy_frames once the proxy job is done
 
   // Frame helpers (positions index session.frames; frames are source indices).
@@ -225,6 +231,7 @@ class AppState {
   void OpenScrubProxy();
 
   std::filesystem::path pending_session_;  // where the running process job writes its session
+  std::shared_ptr<std::string> export_summary_;  // the export job's "exported N episodes to DIR"
   std::filesystem::path proxy_path_;       // the proxy proxy_job builds, or the one found
 };
 

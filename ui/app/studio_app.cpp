@@ -159,10 +159,11 @@ void StudioApp::DrawMenuBar() {
   }
   if (ImGui::BeginMenu("Export", state_.doc.has_value() && !state_.job.running())) {
     ImGui::SetNextItemWidth(200);
-    ImGui::InputText("directory", &export_dir_);
+    const std::string default_dir = state_.DefaultExportDir().string();
+    ImGui::InputTextWithHint("directory", default_dir.c_str(), &export_dir_);
     auto run = [&](const char* format) {
       try {
-        state_.StartExport(format, export_dir_);
+        state_.StartExport(format, export_dir_.empty() ? default_dir : export_dir_);
       } catch (const std::exception& e) {
         state_.ShowError(e.what());
       }

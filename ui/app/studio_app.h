@@ -45,7 +45,7 @@ class StudioApp {
   std::string browser_purpose_;  // "open" | "process" | "relocate" | "save_as"
   std::filesystem::path browser_dir_;
   std::string browser_name_;
-  std::string export_dir_ = "export";
+  std::string export_dir_;  // empty: AppState::DefaultExportDir
   std::string relocate_path_;
 };
 

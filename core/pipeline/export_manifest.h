@@ -1,0 +1,36 @@
+// What an export folder holds: `egonav_export.json`, written by ExportSession
+// after each export, names the session's video and, per format, the files and
+// folders of its episodes (relative to the export folder).
+//
+// It lets an export into a folder that already holds one
+//  - refuse when that one is another session's: episode files are named by
+//    position and id (episode_0.hdf5, ep000/), which every session shares, so
+//    two sessions in one folder would overwrite each other's episodes and
+//    leave a mix;
+//  - remove what an earlier export of the same session wrote and this one did
+//    not (an episode since merged back or removed), when it exports every
+//    episode of a format.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace egonav::pipeline {
+
+inline constexpr const char* kExportManifestName = "egonav_export.json";
+
+struct ExportManifest {
+  std::string session_video;  // the session's source video, as the session names it
+  std::map<std::string, std::vector<std::string>> files;  // format -> paths relative to the folder
+};
+
+// The manifest of `export_dir`, or nullopt when it has none. Throws Error
+// naming the file when it is not a manifest this version reads.
+std::optional<ExportManifest> ReadExportManifest(const std::filesystem::path& export_dir);
+// Writes it atomically.
+void WriteExportManifest(const std::filesystem::path& export_dir, const ExportManifest& manifest);
+
+}  // namespace egonav::pipeline
