@@ -66,7 +66,12 @@ void StudioApp::Frame(double dt_s) {
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   DrawMenuBar();
   const float top = ImGui::GetFrameHeight(), status_h = ImGui::GetFontSize() + 12;
-  const float split_x = std::floor(display.x * 0.62f), split_y = std::floor(top + (display.y - top - status_h) * 0.52f);
+  const float split_x = std::floor(display.x * 0.62f);
+  // The timeline needs its strip, legend and two readable plots (about 26 text
+  // lines); in a small window (1280x720) the video gives way to it, down to 40 %.
+  const float body_h = display.y - top - status_h, timeline_min_h = 26 * ImGui::GetFontSize();
+  const float split_y =
+      std::floor(std::max(top + body_h * 0.40f, std::min(top + body_h * 0.52f, display.y - status_h - timeline_min_h)));
   // Video.
   for (auto& p : panels_) {
     if (p->Slot() != PanelSlot::kVideo) continue;

@@ -27,8 +27,14 @@ class TimelinePanel : public Panel {
       return;
     }
     DrawTransport(app);
-    if (app.view.show_thumbnails) DrawThumbnails(app);
-    else app.geometry.thumbs_y0 = app.geometry.thumbs_y1 = 0;
+    // Short of room, the thumbnails give way first: the strip with its legend
+    // and two readable plots always show.
+    const float spacing = ImGui::GetStyle().ItemSpacing.y;
+    const float without_thumbs = ImGui::GetFrameHeightWithSpacing() + 2 * (kMinPlotHeight + spacing) + StripHeight();
+    if (app.view.show_thumbnails && ImGui::GetContentRegionAvail().y >= without_thumbs + kThumbStripHeight + spacing)
+      DrawThumbnails(app);
+    else
+      app.geometry.thumbs_y0 = app.geometry.thumbs_y1 = 0;
     DrawSignals(app);
     timeline_.Draw(app);
   }
@@ -46,7 +52,7 @@ class TimelinePanel : public Panel {
   // Thumbnails along the shared time axis, one per slot of ThumbnailStep
   // frames, decoded by the ThumbnailCache worker. Click or drag to seek.
   void DrawThumbnails(AppState& app) {
-    const float label_w = 70.0f, strip_h = 50.0f;
+    const float label_w = 70.0f, strip_h = kThumbStripHeight;
     const ImVec2 origin = ImGui::GetCursorScreenPos();
     const float width = std::max(ImGui::GetContentRegionAvail().x, label_w + 20);
     ImGui::InvisibleButton("##thumbs", ImVec2(width, strip_h));
@@ -184,8 +190,8 @@ class TimelinePanel : public Panel {
     const auto& mo = app.doc->session.motion;
     int64_t cursor = app.Position(v.frame);
     // The strip (ruler, five lanes, legend) needs ~175 px; the plots share the rest.
-    const float strip_h = timeline_.Height() + 4;
-    const float plot_h = std::max(36.0f, (ImGui::GetContentRegionAvail().y - strip_h) / 2 - ImGui::GetStyle().ItemSpacing.y);
+    const float plot_h =
+        std::max(kMinPlotHeight, (ImGui::GetContentRegionAvail().y - StripHeight()) / 2 - ImGui::GetStyle().ItemSpacing.y);
     auto series_for = [&](const std::vector<float>& raw, const std::vector<float>& clipped,
                           const std::vector<float>& median, const std::vector<float>& filtered,
                           std::vector<PlotSeries>& out) {
@@ -204,12 +210,18 @@ class TimelinePanel : public Panel {
     const PlotLine w_lines[] = {{"turn", w_thr, IM_COL32(240, 180, 40, 255)}, {"", -w_thr, IM_COL32(240, 180, 40, 255)}};
     const double v_span = std::max(std::abs(mo.v_clip_min), std::abs(mo.v_clip_max)) * 1.2;
     const double w_span = std::max(std::abs(mo.w_clip_min_rad_s), std::abs(mo.w_clip_max_rad_s)) * 1.2;
-    PlotResult r1 = TimePlot("v", v.axis, cursor, vs, v_lines, {.y_min = -v_span, .y_max = v_span, .height_px = plot_h, .y_unit = " v"});
+    // v's unit is the preset's: a cosine has none ("1.2 v" had read as volts).
+    const std::string v_unit = mo.forward_signal == motion::ForwardSignal::kCosine ? " cos" : " units/s";
+    PlotResult r1 = TimePlot("v", v.axis, cursor, vs, v_lines,
+                             {.y_min = -v_span, .y_max = v_span, .height_px = plot_h, .y_unit = v_unit});
     PlotResult r2 = TimePlot("w", v.axis, cursor, ws, w_lines, {.y_min = -w_span, .y_max = w_span, .height_px = plot_h, .y_unit = " rad/s"});
     if (r1.cursor_moved || r2.cursor_moved) app.SetFrame(app.first_frame() + cursor);
   }
 
  private:
+  static constexpr float kThumbStripHeight = 50.0f, kMinPlotHeight = 44.0f;
+  float StripHeight() const { return timeline_.Height() + 4; }
+
   Timeline timeline_;
   const void* thumbs_owner_ = nullptr;
   std::unordered_map<int64_t, std::unique_ptr<Texture>> thumb_textures_;

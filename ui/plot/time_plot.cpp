@@ -135,6 +135,22 @@ PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<c
   dl->AddText(ImVec2(origin.x, r.y1 - ImGui::GetFontSize()), IM_COL32(160, 160, 170, 255), buf);
   float lx = r.x0 + 6;
   const float ly = r.y0 + 3, fs = ImGui::GetFontSize();
+  // The legend sits on a dark backing, so that a trace under it does not
+  // strike its words through.
+  float legend_w = 0;
+  for (const PlotSeries& s : series)
+    if (!s.label.empty()) legend_w += 21 + ImGui::CalcTextSize(s.label.c_str()).x;
+  for (const PlotLine& l : lines)
+    if (!l.label.empty()) legend_w += 21 + ImGui::CalcTextSize(l.label.c_str()).x;
+  if (legend_w > 0)
+    dl->AddRectFilled(ImVec2(lx - 3, ly - 1), ImVec2(lx - 3 + legend_w, ly + fs + 1), IM_COL32(22, 24, 28, 210), 3.0f);
+  // Each threshold's value at the right end of its line, in its colour.
+  for (const PlotLine& line : lines) {
+    std::snprintf(buf, sizeof(buf), "%.2f", line.y);
+    const ImVec2 size = ImGui::CalcTextSize(buf);
+    const float y = std::clamp(r.YToPixel(line.y, o) - (line.y >= 0 ? size.y + 1 : -1), r.y0, r.y1 - size.y);
+    dl->AddText(ImVec2(r.x1 - size.x - 4, y), line.color, buf);
+  }
   auto legend = [&](const std::string& label, uint32_t color) {
     if (label.empty()) return;
     dl->AddRectFilled(ImVec2(lx, ly + fs * 0.3f), ImVec2(lx + 8, ly + fs * 0.3f + 8), color);
