@@ -1,5 +1,7 @@
 // Trajectory, review and history panels rendered alone offscreen, checked
 // against the session pixel by pixel and driven with the mouse.
+#include <cmath>
+
 #include "tests/ui/panel_harness.h"
 #include "tests/ui/session_fixture.h"
 #include "ui/commands/session_commands.h"
@@ -35,6 +37,25 @@ TEST(TrajectoryPanel, PathsAndCurrentFrameMarkerAtTheirPixels) {
     map.ToScreen(uni[k][0], uni[k][1], x, y);
     EXPECT_TRUE(testing::ColourNear(img, x, y, theme::kUnicyclePath, 1)) << "frame " << k << " at " << x << "," << y;
   }
+  // Both paths start at one point, and VO is drawn at the unicycle's length.
+  const auto& vo = f.state.derived.path_vo;
+  const PlanMap& vo_map = f.state.geometry.trajectory_vo;
+  float ux, uy, vx, vy;
+  map.ToScreen(uni[0][0], uni[0][1], ux, uy);
+  vo_map.ToScreen(vo[0][0], vo[0][1], vx, vy);
+  EXPECT_NEAR(ux, vx, 0.5);
+  EXPECT_NEAR(uy, vy, 0.5);
+  auto screen_length = [](const std::vector<std::array<double, 2>>& pts, const PlanMap& m) {
+    double length = 0;
+    float x0, y0, x1, y1;
+    for (size_t k = 1; k < pts.size(); ++k) {
+      m.ToScreen(pts[k - 1][0], pts[k - 1][1], x0, y0);
+      m.ToScreen(pts[k][0], pts[k][1], x1, y1);
+      length += std::hypot(x1 - x0, y1 - y0);
+    }
+    return length;
+  };
+  EXPECT_NEAR(screen_length(vo, vo_map), screen_length(uni, map), 1e-3 * screen_length(uni, map));
   // Walking forward goes up the screen; the left turn bends the path left.
   float x0, y0, x1, y1, x2, y2;
   map.ToScreen(uni[0][0], uni[0][1], x0, y0);

@@ -38,6 +38,12 @@ void FrameCountsAtThisRate(const motion::MotionOptions& o, double fps) {
   ImGui::PopStyleColor();
 }
 
+double PathLength(const std::vector<std::array<double, 2>>& pts) {
+  double length = 0;
+  for (size_t k = 1; k < pts.size(); ++k) length += std::hypot(pts[k][0] - pts[k - 1][0], pts[k][1] - pts[k - 1][1]);
+  return length;
+}
+
 // Fits `pts` into the rectangle (90% of its shorter side), forward up.
 PlanMap FitPlan(const std::vector<std::array<double, 2>>& pts, ImVec2 p0, ImVec2 size) {
   PlanMap m;
@@ -74,22 +80,37 @@ class TrajectoryPanel : public Panel {
       ImGui::SameLine(0, 4);
       ImGui::TextUnformatted(text);
     };
-    legend("VO camera path (no metric scale)", theme::kVoPath);
+    // Both paths start at the first frame's robot pose, forward up. VO has no
+    // metric scale: it is drawn at the unicycle's length, so that the two
+    // shapes compare in one frame (fitting each to the panel on its own had
+    // given them different scales and starts).
+    const double vo_scale = PathLength(vo) > 1e-9 && PathLength(uni) > 1e-9 ? PathLength(uni) / PathLength(vo) : 1.0;
+    vo_scaled_.resize(vo.size());
+    for (size_t k = 0; k < vo.size(); ++k) vo_scaled_[k] = {vo[k][0] * vo_scale, vo[k][1] * vo_scale};
+    legend("VO camera path (at the unicycle's length)", theme::kVoPath);
     ImGui::SameLine(0, 18);
     legend("unicycle of the final actions", theme::kUnicyclePath);
     const ImVec2 p0 = ImGui::GetCursorScreenPos();
-    const ImVec2 size = ImGui::GetContentRegionAvail();
+    const float footer_h = ImGui::GetTextLineHeightWithSpacing();
+    const ImVec2 size(ImGui::GetContentRegionAvail().x, ImGui::GetContentRegionAvail().y - footer_h);
     if (size.x < 20 || size.y < 20) return;
     ImGui::Dummy(size);
+    ImGui::TextDisabled("hollow dot: start   square: end   filled dot: current frame   forward is up");
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), theme::kCanvasBg);
     dl->PushClipRect(p0, ImVec2(p0.x + size.x, p0.y + size.y), true);
-    const PlanMap vo_map = FitPlan(vo, p0, size), uni_map = FitPlan(uni, p0, size);
+    both_.assign(uni.begin(), uni.end());
+    both_.insert(both_.end(), vo_scaled_.begin(), vo_scaled_.end());
+    const PlanMap map = FitPlan(both_, p0, size);
+    PlanMap vo_map = map;  // the VO path's own units on screen
+    vo_map.scale_px = map.scale_px * vo_scale;
+    vo_map.mid_x = map.mid_x / vo_scale;
+    vo_map.mid_y = map.mid_y / vo_scale;
     app.geometry.trajectory_vo = vo_map;
-    app.geometry.trajectory_unicycle = uni_map;
-    DrawGrid(dl, uni_map, p0, size);
+    app.geometry.trajectory_unicycle = map;
+    DrawGrid(dl, map, p0, size);
     const size_t cur = static_cast<size_t>(app.Position(app.view.frame));
-    auto draw = [&](const std::vector<std::array<double, 2>>& pts, const PlanMap& map, uint32_t colour) {
+    auto draw = [&](const std::vector<std::array<double, 2>>& pts, uint32_t colour) {
       line_.clear();
       // A polyline of at most ~4000 vertices: enough for any panel width.
       const size_t stride = std::max<size_t>(1, pts.size() / 4000);
@@ -101,16 +122,16 @@ class TrajectoryPanel : public Panel {
       map.ToScreen(pts.back()[0], pts.back()[1], x, y);
       line_.emplace_back(x, y);
       dl->AddPolyline(line_.data(), static_cast<int>(line_.size()), colour, 0, 2.0f);
+      dl->AddRect(ImVec2(x - 4, y - 4), ImVec2(x + 4, y + 4), colour, 0, 0, 1.5f);  // end
       map.ToScreen(pts.front()[0], pts.front()[1], x, y);
       dl->AddCircle(ImVec2(x, y), 5, colour, 12, 1.5f);  // start
       map.ToScreen(pts[std::min(cur, pts.size() - 1)][0], pts[std::min(cur, pts.size() - 1)][1], x, y);
+      x = std::floor(x) + 0.5f, y = std::floor(y) + 0.5f;  // on a pixel centre: a crisp, symmetric ring
       dl->AddCircleFilled(ImVec2(x, y), 6, colour, 16);  // current frame
       dl->AddCircle(ImVec2(x, y), 7, IM_COL32(255, 255, 255, 230), 16, 1.5f);
     };
-    draw(vo, vo_map, theme::kVoPath);
-    draw(uni, uni_map, theme::kUnicyclePath);
-    dl->AddText(ImVec2(p0.x + 8, p0.y + size.y - ImGui::GetFontSize() - 6), theme::kTextDim,
-                "hollow dot: start    filled dot: current frame    forward is up");
+    draw(vo_scaled_, theme::kVoPath);
+    draw(uni, theme::kUnicyclePath);
     dl->PopClipRect();
   }
 
@@ -134,6 +155,7 @@ class TrajectoryPanel : public Panel {
   }
 
   std::vector<ImVec2> line_;
+  std::vector<std::array<double, 2>> vo_scaled_, both_;  // reused each frame
 };
 
 class ParametersPanel : public Panel {
