@@ -136,19 +136,39 @@ cv::Mat CropResize(const cv::Mat& image, int width_px, int height_px) {
     cv::cvtColor(image, color, cv::COLOR_BGRA2BGR);
   else
     color = image;
-  // Largest centred window with the target aspect: compare w/h against W/H in integers.
-  int crop_w = color.cols, crop_h = color.rows;
-  if (static_cast<int64_t>(color.cols) * height_px > static_cast<int64_t>(color.rows) * width_px)
-    crop_w = static_cast<int>(std::lround(static_cast<double>(color.rows) * width_px / height_px));
-  else
-    crop_h = static_cast<int>(std::lround(static_cast<double>(color.cols) * height_px / width_px));
-  cv::Rect roi((color.cols - crop_w) / 2, (color.rows - crop_h) / 2, crop_w, crop_h);
-  cv::Mat cropped = color(roi);
+  cv::Mat cropped = color(CropResizeWindow(color.size(), width_px, height_px));
   if (cropped.cols == width_px && cropped.rows == height_px) return cropped.clone();
   cv::Mat out;
   const bool shrink = cropped.cols > width_px;
   cv::resize(cropped, out, cv::Size(width_px, height_px), 0, 0, shrink ? cv::INTER_AREA : cv::INTER_LINEAR);
   return out;
+}
+
+cv::Rect CropResizeWindow(cv::Size input, int width_px, int height_px) {
+  // Largest centred window with the target aspect: compare w/h against W/H in integers.
+  int crop_w = input.width, crop_h = input.height;
+  if (static_cast<int64_t>(input.width) * height_px > static_cast<int64_t>(input.height) * width_px)
+    crop_w = static_cast<int>(std::lround(static_cast<double>(input.height) * width_px / height_px));
+  else
+    crop_h = static_cast<int>(std::lround(static_cast<double>(input.width) * height_px / width_px));
+  return cv::Rect((input.width - crop_w) / 2, (input.height - crop_h) / 2, crop_w, crop_h);
+}
+
+geometry::CameraIntrinsics CameraAfterCropResize(const geometry::CameraIntrinsics& input, int width_px,
+                                                 int height_px) {
+  const cv::Rect window = CropResizeWindow(cv::Size(input.width, input.height), width_px, height_px);
+  geometry::CameraIntrinsics cropped = input;  // the principal point moves with the window's corner
+  cropped.width = window.width;
+  cropped.height = window.height;
+  cropped.cx -= window.x;
+  cropped.cy -= window.y;
+  return cropped.Scaled(width_px, height_px);
+}
+
+geometry::CameraIntrinsics SourceCamera(const Session& session) {
+  const geometry::CameraIntrinsics& vo = session.camera;
+  if (session.source.width <= 0 || session.source.height <= 0 || vo.width <= 0 || vo.height <= 0) return vo;
+  return vo.Scaled(session.source.width, session.source.height);
 }
 
 FrameCursor::FrameCursor(video::FrameSource& source, std::string where)
@@ -197,7 +217,8 @@ std::vector<const Episode*> SelectEpisodes(const Session& session, const std::ve
   return out;
 }
 
-nlohmann::json ProvenanceJson(const Session& session, const Episode& episode, const nlohmann::json& export_options) {
+nlohmann::json ProvenanceJson(const Session& session, const Episode& episode, const nlohmann::json& export_options,
+                              const geometry::CameraIntrinsics& image_camera) {
   // Everything but the bulky per-frame table.
   Session head;
   head.egonav_version = session.egonav_version;
@@ -208,6 +229,7 @@ nlohmann::json ProvenanceJson(const Session& session, const Episode& episode, co
   head.vo = session.vo;
   head.motion = session.motion;
   head.mounting = session.mounting;
+  head.gaze_off_path_median_deg = session.gaze_off_path_median_deg;
   nlohmann::json j = SessionToJson(head);
   j.erase("frames");
   j.erase("corrections");
@@ -223,6 +245,7 @@ nlohmann::json ProvenanceJson(const Session& session, const Episode& episode, co
     prompts.push_back({{"range", {p.range.begin, p.range.end}}, {"text", p.text}});
   j["episode"]["prompts"] = std::move(prompts);
   j["export"] = export_options;
+  j["image_camera"] = geometry::CameraToJson(image_camera);
   return j;
 }
 

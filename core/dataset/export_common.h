@@ -74,6 +74,14 @@ std::vector<EpisodeSample> PlanSamples(const Session& session, const Episode& ep
 // 1920x1080 frame loses 240 px on each side (1440x1080, 4:3) before becoming
 // 640x480. Gray input becomes 3-channel; channel order is kept (BGR in, BGR out).
 cv::Mat CropResize(const cv::Mat& image, int width_px, int height_px);
+// The window of an `input`-sized image that CropResize keeps.
+cv::Rect CropResizeWindow(cv::Size input, int width_px, int height_px);
+// The intrinsics of CropResize's output, from `input`'s (the camera of the
+// image it is given; distortion, in normalised coordinates, is unchanged).
+geometry::CameraIntrinsics CameraAfterCropResize(const geometry::CameraIntrinsics& input, int width_px, int height_px);
+// The session's camera at the source video's size (its frames as decoded and
+// rotated, before VO shrinks them): what exporters start from.
+geometry::CameraIntrinsics SourceCamera(const Session& session);
 
 // Delivers the frames of a FrameSource by source index, decoding sequentially:
 // frames between requests are decoded and dropped, a request behind the last
@@ -97,7 +105,9 @@ std::vector<const Episode*> SelectEpisodes(const Session& session, const std::ve
 
 // What made an export: egonav version, source video, episode (id, range,
 // tags, prompts), the session's extractor/matcher/VO/motion options and
-// mounting, and the exporter's own options.
-nlohmann::json ProvenanceJson(const Session& session, const Episode& episode, const nlohmann::json& export_options);
+// mounting, and the exporter's own options. "camera" is VO's (at VO
+// resolution); "image_camera" is that of the exported images.
+nlohmann::json ProvenanceJson(const Session& session, const Episode& episode, const nlohmann::json& export_options,
+                              const geometry::CameraIntrinsics& image_camera);
 
 }  // namespace egonav::dataset

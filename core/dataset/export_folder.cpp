@@ -95,6 +95,11 @@ fs::path WriteEpisode(const fs::path& dir, const Session& session, const Episode
     progress.Update("export", ++done, total);
   }
   WriteActionsCsv(dir / "actions.csv", rows);
+  // The camera of the frames as written (Prepare's crop or resize of the source's).
+  const bool cropped = options.image_width_px > 0 && options.image_height_px > 0;
+  const geometry::CameraIntrinsics image_camera =
+      cropped ? CameraAfterCropResize(SourceCamera(session), image_size.width, image_size.height)
+              : SourceCamera(session).Scaled(image_size.width, image_size.height);
 
   nlohmann::json prompts = nlohmann::json::array();
   for (const PromptSpan& p : episode.prompts)
@@ -117,11 +122,15 @@ fs::path WriteEpisode(const fs::path& dir, const Session& session, const Episode
         {"prompts", std::move(prompts)}}},
       {"rate_hz", options.rate_hz},
       {"num_samples", samples.size()},
-      {"image", {{"width", image_size.width}, {"height", image_size.height}, {"format", "jpg"}}},
+      {"image",
+       {{"width", image_size.width},
+        {"height", image_size.height},
+        {"format", "jpg"},
+        {"camera", geometry::CameraToJson(image_camera)}}},
       {"samples", {{"source_frame", std::move(source_frame)}, {"source_t_s", std::move(source_t)}}},
       {"robot",
        {{"forward_speed_m_s", session.motion.forward_speed_m_s}, {"turn_rate_rad_s", session.motion.turn_rate_rad_s}}},
-      {"provenance", ProvenanceJson(session, episode, ToJson(options))},
+      {"provenance", ProvenanceJson(session, episode, ToJson(options), image_camera)},
   };
   WriteJsonFile(dir / "episode.json", meta);
   Verify(dir, rows, image_size);

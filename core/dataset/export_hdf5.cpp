@@ -68,7 +68,9 @@ Written WriteEpisode(const fs::path& path, const Session& session, const Episode
   file.SetInt64Attribute("egonav_frame_begin", episode.range.begin);
   file.SetInt64Attribute("egonav_frame_end", episode.range.end);
   file.SetDoubleAttribute("egonav_rate_hz", options.rate_hz);
-  file.SetStringAttribute("egonav_provenance", ProvenanceJson(session, episode, ToJson(options)).dump());
+  const geometry::CameraIntrinsics image_camera =
+      CameraAfterCropResize(SourceCamera(session), options.image_width_px, options.image_height_px);
+  file.SetStringAttribute("egonav_provenance", ProvenanceJson(session, episode, ToJson(options), image_camera).dump());
 
   // Images, one chunk per frame, written as they are decoded.
   {

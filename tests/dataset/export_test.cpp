@@ -2,6 +2,7 @@
 // video::OpenFrameSource) and real HDF5 files, re-read with the HDF5 C API.
 #include <hdf5.h>
 
+#include <array>
 #include <atomic>
 #include <fstream>
 
@@ -172,6 +173,21 @@ TEST_F(ExportTest, AlohaEpisodesHaveTheRobotLayoutAndTheFinalLabels) {
       H5free_memory(text);
     }
     EXPECT_GT(H5Aexists(file, "egonav_provenance"), 0);
+    {
+      // The images' camera: the 16:9 source's centre 4:3 at 640x480.
+      H5 attr{H5Aopen(file, "egonav_provenance", H5P_DEFAULT), H5Aclose};
+      char* text = nullptr;
+      H5 mem{H5Tcopy(H5T_C_S1), H5Tclose};
+      H5Tset_size(mem, H5T_VARIABLE);
+      ASSERT_GE(H5Aread(attr, mem, &text), 0);
+      const nlohmann::json provenance = nlohmann::json::parse(text);
+      H5free_memory(text);
+      EXPECT_EQ(provenance["image_camera"]["width"], 640);
+      EXPECT_EQ(provenance["image_camera"]["height"], 480);
+      EXPECT_NEAR(provenance["image_camera"]["cx"].get<double>(), 319.5, 1e-9);
+      EXPECT_NEAR(provenance["image_camera"]["cy"].get<double>(), 239.5, 1e-9);
+      EXPECT_NEAR(provenance["image_camera"]["fy"].get<double>(), session_.camera.fy * 480.0 / 360.0, 1e-9);
+    }
   }
 
   // The reader sees the same, and the images are the right source frames, centre-cropped.
@@ -328,6 +344,10 @@ TEST_F(ExportTest, FolderFormat) {
   EXPECT_EQ(meta["samples"]["source_frame"][29], 58);
   EXPECT_EQ(meta["provenance"]["motion"]["name"], "test-preset");
   EXPECT_EQ(meta["image"]["height"], 360);
+  // The frames' own camera: the source at 640 px wide is VO's here.
+  EXPECT_NEAR(meta["image"]["camera"]["fx"].get<double>(), session_.camera.fx, 1e-9);
+  EXPECT_NEAR(meta["image"]["camera"]["cx"].get<double>(), session_.camera.cx, 1e-9);
+  EXPECT_EQ(meta["provenance"]["image_camera"], meta["image"]["camera"]);
   size_t jpgs = Entries(ep / "frames");
   EXPECT_EQ(jpgs, 30u);
   cv::Mat last = cv::imread((ep / "frames" / "000029.jpg").string());
@@ -378,6 +398,28 @@ TEST(CropResize, CentreCropsToTargetAspect) {
   out = CropResize(tall, 640, 480);
   ASSERT_EQ(out.channels(), 3);
   EXPECT_EQ(cv::norm(out, cv::Mat(480, 640, CV_8UC3, cv::Scalar(200, 200, 200)), cv::NORM_INF), 0);
+}
+
+// The intrinsics of a centre crop and resize describe the pixels it makes: a
+// point projected by the source camera and carried through the crop and the
+// scaling lands where the new camera projects it.
+TEST(CropResize, CameraOfTheOutputProjectsWhereTheCropPutsThePixels) {
+  const geometry::CameraIntrinsics source = geometry::CameraFromHorizontalFov(1280, 720, 67.0);
+  const geometry::CameraIntrinsics out = CameraAfterCropResize(source, 640, 480);
+  EXPECT_EQ(out.width, 640);
+  EXPECT_EQ(out.height, 480);
+  EXPECT_NEAR(out.cx, 319.5, 1e-9);  // (639.5 - 160 + 0.5) * 2/3 - 0.5
+  EXPECT_NEAR(out.cy, 239.5, 1e-9);
+  EXPECT_NEAR(out.fx, source.fx * 480.0 / 720.0, 1e-9);
+  const cv::Rect window = CropResizeWindow({1280, 720}, 640, 480);
+  EXPECT_EQ(window, cv::Rect(160, 0, 960, 720));
+  for (const auto& [x, y, z] : {std::array<double, 3>{0.3, -0.2, 2.0}, {-0.4, 0.25, 1.5}}) {
+    const double u = source.fx * x / z + source.cx, v = source.fy * y / z + source.cy;
+    const double s = 640.0 / window.width;  // pixel centres: i covers [i, i+1)
+    const double u_out = (u - window.x + 0.5) * s - 0.5, v_out = (v - window.y + 0.5) * s - 0.5;
+    EXPECT_NEAR(out.fx * x / z + out.cx, u_out, 1e-9);
+    EXPECT_NEAR(out.fy * y / z + out.cy, v_out, 1e-9);
+  }
 }
 
 }  // namespace
