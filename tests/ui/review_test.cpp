@@ -17,6 +17,23 @@ TEST(Review, HistogramAndStatusTimesMatchTheSyntheticWalk) {
   EXPECT_GT(st.action_frames[testing::kForwardLeft.Index()], 60);
   EXPECT_NEAR(st.status_seconds[static_cast<int>(vo::FrameStatus::kStationary)], 120 / 60.0, 0.05);
   EXPECT_EQ(st.corrected_frames, 0);
+  EXPECT_EQ(st.session_frames, 600);
+}
+
+// Trimmed-off frames are not exported, so the label counts leave them out;
+// VO's time per status still covers the whole video.
+TEST(Review, LabelStatsCountOnlyTheFramesOfEpisodes) {
+  dataset::Session s = testing::MakeSession();
+  const double stationary_s = ComputeReviewStats(s, s.FinalActions()).status_seconds[3];
+  s.episodes[0].range = {100, 400};
+  s.corrections.push_back({{50, 150}, testing::kStop});
+  const ReviewStats st = ComputeReviewStats(s, s.FinalActions());
+  int64_t total = 0;
+  for (auto n : st.action_frames) total += n;
+  EXPECT_EQ(total, 300);
+  EXPECT_EQ(st.session_frames, 600);
+  EXPECT_EQ(st.corrected_frames, 50) << "only the corrected frames inside the episode";
+  EXPECT_DOUBLE_EQ(st.status_seconds[3], stationary_s);
 }
 
 TEST(Review, QueueFindsVoFailureFlickerAndTurnWithoutRotation) {

@@ -6,6 +6,7 @@
 #include "tests/ui/session_fixture.h"
 #include "ui/commands/session_commands.h"
 #include "ui/gfx/theme.h"
+#include "ui/timeline/lanes.h"
 
 namespace egonav::ui {
 namespace {
@@ -153,6 +154,30 @@ TEST(HistoryPanel, ListsEditsAndClickingAnEntryGoesBackToIt) {
   f.Render("History", 4, testing::ClickAt(100, rows[3]));
   EXPECT_EQ(f.state.doc->undo.applied(), 3u);
   EXPECT_EQ(f.state.doc->session.episodes[0].instruction, "Go to the kitchen.");
+}
+
+// The strip's tooltips say in words what each lane shows under the mouse,
+// the VO lane's colour key included; frames trimmed off are said to be.
+TEST(TimelineLanes, DescribeWhatIsUnderTheMouse) {
+  dataset::Session s = testing::MakeSession();
+  s.episodes[0].range = {100, 400};
+  s.episodes[0].prompts.push_back({{120, 200}, "walk to the bookshelf"});
+  PanelFixture f(std::move(s));
+  f.state.Refresh();
+  const auto lanes = MakeDefaultLanes();
+  ASSERT_EQ(lanes.size(), 6u);
+  std::vector<std::string> names;
+  for (const auto& lane : lanes) names.push_back(lane->Name());
+  EXPECT_EQ(names, (std::vector<std::string>{"final", "manual", "automatic", "VO", "episodes", "prompts"}));
+  const int64_t first = f.state.first_frame();
+  EXPECT_NE(lanes[3]->Describe(f.state, 10).find("(green ok, yellow low parallax"), std::string::npos);
+  EXPECT_EQ(lanes[4]->Describe(f.state, 50 - first), "not in any episode (not exported)");
+  EXPECT_NE(lanes[4]->Describe(f.state, 150 - first).find("episode ep000 (frames 100-399)"), std::string::npos);
+  EXPECT_EQ(lanes[5]->Describe(f.state, 150 - first), "prompt (ep000): \"walk to the bookshelf\"");
+  EXPECT_TRUE(lanes[5]->Describe(f.state, 250 - first).empty());
+  EXPECT_EQ(lanes[0]->Describe(f.state, 150 - first).rfind("final: ", 0), 0u);
+  EXPECT_FALSE(lanes[4]->dims_outside_episodes());
+  EXPECT_TRUE(lanes[0]->dims_outside_episodes());
 }
 
 }  // namespace

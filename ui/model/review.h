@@ -13,10 +13,13 @@
 
 namespace egonav::ui {
 
+// The labels counted are those that export: frames inside an episode (a
+// trimmed-off frame is not). VO's time per status is over the whole video.
 struct ReviewStats {
-  std::array<int64_t, motion::kNumActions> action_frames{};  // final labels, by Action::Index
-  std::array<double, 5> status_seconds{};                     // by vo::FrameStatus, seconds
-  int64_t corrected_frames = 0;                               // frames whose final label is manual
+  std::array<int64_t, motion::kNumActions> action_frames{};  // final labels in episodes, by Action::Index
+  std::array<double, 5> status_seconds{};                     // by vo::FrameStatus, seconds, whole video
+  int64_t corrected_frames = 0;                               // frames in episodes whose final label is manual
+  int64_t session_frames = 0;                                 // all frames, in episodes or not
 };
 
 enum class ReviewKind {

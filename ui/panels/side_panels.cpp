@@ -360,8 +360,12 @@ class ReviewPanel : public Panel {
       for (const std::string& w : warnings) WarningText(w);
     if (std::isfinite(app.doc->session.gaze_off_path_median_deg))
       ImGui::Text("camera off its path while walking: median %.0f deg", app.doc->session.gaze_off_path_median_deg);
-    ImGui::Text("final labels (%lld frames, %lld corrected)", static_cast<long long>(total),
-                static_cast<long long>(st.corrected_frames));
+    if (total == st.session_frames)
+      ImGui::Text("final labels (%lld frames, %lld corrected)", static_cast<long long>(total),
+                  static_cast<long long>(st.corrected_frames));
+    else  // trimmed: the frames that export
+      ImGui::Text("final labels in episodes (%lld of %lld frames, %lld corrected)", static_cast<long long>(total),
+                  static_cast<long long>(st.session_frames), static_cast<long long>(st.corrected_frames));
     ImDrawList* dl = ImGui::GetWindowDrawList();
     UiGeometry& geo = app.geometry;
     // Histogram: name, percentage, then a bar scaled to the most frequent action.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <imgui.h>
 
@@ -41,6 +42,11 @@ class FinalLabelLane : public TimelineLane {
     DrawRuns(dl, r, axis, static_cast<int64_t>(labels.size()),
              [&](int64_t p) { return ActionColor(labels[p].Index()); });
   }
+  std::string Describe(const AppState& app, int64_t pos) const override {
+    if (pos >= static_cast<int64_t>(app.derived.labels.size())) return {};
+    const bool manual = app.derived.sources[pos] == dataset::LabelSource::kManual;
+    return "final: " + motion::ToString(app.derived.labels[pos]) + (manual ? " (corrected by hand)" : " (automatic)");
+  }
 };
 
 class CorrectionLane : public TimelineLane {
@@ -54,6 +60,11 @@ class CorrectionLane : public TimelineLane {
       return sources[p] == dataset::LabelSource::kManual ? ActionColor(labels[p].Index()) : 0u;
     });
   }
+  std::string Describe(const AppState& app, int64_t pos) const override {
+    if (pos >= static_cast<int64_t>(app.derived.sources.size())) return {};
+    if (app.derived.sources[pos] != dataset::LabelSource::kManual) return "no correction here (automatic label)";
+    return "corrected to " + motion::ToString(app.derived.labels[pos]);
+  }
 };
 
 class AutomaticLabelLane : public TimelineLane {
@@ -63,6 +74,11 @@ class AutomaticLabelLane : public TimelineLane {
     const auto& frames = app.doc->session.frames;
     DrawRuns(dl, r, axis, static_cast<int64_t>(frames.size()),
              [&](int64_t p) { return ActionColor(frames[p].signals.action.Index()); });
+  }
+  std::string Describe(const AppState& app, int64_t pos) const override {
+    const auto& frames = app.doc->session.frames;
+    if (pos >= static_cast<int64_t>(frames.size())) return {};
+    return "automatic: " + motion::ToString(frames[pos].signals.action);
   }
 };
 
@@ -75,33 +91,75 @@ class VoStatusLane : public TimelineLane {
     DrawRuns(dl, r, axis, static_cast<int64_t>(frames.size()),
              [&](int64_t p) { return VoStatusColor(static_cast<int>(frames[p].vo.status)); });
   }
+  // The lane's colours are explained here (the legend row holds the actions).
+  std::string Describe(const AppState& app, int64_t pos) const override {
+    const auto& frames = app.doc->session.frames;
+    if (pos >= static_cast<int64_t>(frames.size())) return {};
+    return std::string("VO: ") + vo::ToString(frames[pos].vo.status) +
+           "\n(green ok, yellow low parallax, blue pure rotation, grey stationary, red failed)";
+  }
+};
+
+// A span drawn as a box with its text cut to the box (a short span's text had
+// run over the frames after it).
+void DrawSpan(ImDrawList* dl, const LaneRect& r, float xa, float xb, uint32_t fill, uint32_t text_colour,
+              const std::string& text) {
+  xa = std::max(xa, r.x0), xb = std::min(xb, r.x1);
+  if (xb <= xa) return;
+  dl->AddRectFilled(ImVec2(xa, r.y0), ImVec2(xb, r.y1), fill);
+  dl->AddRect(ImVec2(xa, r.y0), ImVec2(xb, r.y1), IM_COL32(20, 20, 24, 255));  // where one span ends and the next begins
+  dl->PushClipRect(ImVec2(xa + 1, r.y0), ImVec2(xb - 1, r.y1), true);
+  dl->AddText(ImVec2(xa + 3, r.y0 + (r.y1 - r.y0 - ImGui::GetFontSize()) / 2), text_colour, text.c_str());
+  dl->PopClipRect();
+}
+
+float SpanPixel(const TimeAxis& axis, const LaneRect& r, int64_t frame, int64_t first) {
+  return axis.ToPixel(static_cast<double>(frame - first), r.x0, r.x1 - r.x0);
+}
+
+class EpisodeLane : public TimelineLane {
+ public:
+  const char* Name() const override { return "episodes"; }
+  float Height() const override { return 18.0f; }
+  bool dims_outside_episodes() const override { return false; }
+  void Draw(ImDrawList* dl, const LaneRect& r, const TimeAxis& axis, const AppState& app) const override {
+    const int64_t first = app.first_frame();
+    size_t i = 0;
+    for (const auto& ep : app.doc->session.episodes) {
+      const uint32_t fill = i++ == app.view.episode ? IM_COL32(90, 90, 160, 255) : IM_COL32(60, 60, 90, 255);
+      DrawSpan(dl, r, SpanPixel(axis, r, ep.range.begin, first), SpanPixel(axis, r, ep.range.end, first), fill,
+               IM_COL32(230, 230, 240, 255), ep.id);
+    }
+  }
+  std::string Describe(const AppState& app, int64_t pos) const override {
+    const int64_t frame = app.first_frame() + pos;
+    for (const auto& ep : app.doc->session.episodes)
+      if (frame >= ep.range.begin && frame < ep.range.end)
+        return "episode " + ep.id + " (frames " + std::to_string(ep.range.begin) + "-" +
+               std::to_string(ep.range.end - 1) + ")\n" +
+               (ep.instruction.empty() ? "no instruction" : "\"" + ep.instruction + "\"");
+    return "not in any episode (not exported)";
+  }
 };
 
 class PromptLane : public TimelineLane {
  public:
-  const char* Name() const override { return "episodes"; }
-  float Height() const override { return 20.0f; }
+  const char* Name() const override { return "prompts"; }
+  float Height() const override { return 18.0f; }
+  bool dims_outside_episodes() const override { return false; }
   void Draw(ImDrawList* dl, const LaneRect& r, const TimeAxis& axis, const AppState& app) const override {
-    const float w = r.x1 - r.x0;
     const int64_t first = app.first_frame();
-    const float mid = (r.y0 + r.y1) / 2;
-    dl->PushClipRect(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1), true);
-    size_t i = 0;
-    for (const auto& ep : app.doc->session.episodes) {
-      const float xa = axis.ToPixel(static_cast<double>(ep.range.begin - first), r.x0, w);
-      const float xb = axis.ToPixel(static_cast<double>(ep.range.end - first), r.x0, w);
-      const uint32_t c = i == app.view.episode ? IM_COL32(90, 90, 160, 255) : IM_COL32(60, 60, 90, 255);
-      dl->AddRectFilled(ImVec2(xa, r.y0), ImVec2(xb, mid), c);
-      dl->AddText(ImVec2(xa + 3, r.y0 - 2), IM_COL32(230, 230, 240, 255), ep.id.c_str());
-      for (const auto& p : ep.prompts) {
-        const float pa = axis.ToPixel(static_cast<double>(p.range.begin - first), r.x0, w);
-        const float pb = axis.ToPixel(static_cast<double>(p.range.end - first), r.x0, w);
-        dl->AddRectFilled(ImVec2(pa, mid + 1), ImVec2(pb, r.y1), IM_COL32(150, 110, 40, 255));
-        dl->AddText(ImVec2(pa + 3, mid - 2), IM_COL32(255, 240, 200, 255), p.text.c_str());
-      }
-      ++i;
-    }
-    dl->PopClipRect();
+    for (const auto& ep : app.doc->session.episodes)
+      for (const auto& p : ep.prompts)
+        DrawSpan(dl, r, SpanPixel(axis, r, p.range.begin, first), SpanPixel(axis, r, p.range.end, first),
+                 IM_COL32(150, 110, 40, 255), IM_COL32(255, 240, 200, 255), p.text);
+  }
+  std::string Describe(const AppState& app, int64_t pos) const override {
+    const int64_t frame = app.first_frame() + pos;
+    for (const auto& ep : app.doc->session.episodes)
+      for (const auto& p : ep.prompts)
+        if (frame >= p.range.begin && frame < p.range.end) return "prompt (" + ep.id + "): \"" + p.text + "\"";
+    return {};
   }
 };
 
@@ -113,6 +171,7 @@ std::vector<std::unique_ptr<TimelineLane>> MakeDefaultLanes() {
   lanes.push_back(std::make_unique<CorrectionLane>());
   lanes.push_back(std::make_unique<AutomaticLabelLane>());
   lanes.push_back(std::make_unique<VoStatusLane>());
+  lanes.push_back(std::make_unique<EpisodeLane>());
   lanes.push_back(std::make_unique<PromptLane>());
   return lanes;
 }

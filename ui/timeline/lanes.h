@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "ui/plot/time_axis.h"
@@ -25,11 +26,16 @@ class TimelineLane {
   virtual const char* Name() const = 0;
   virtual float Height() const { return 18.0f; }
   virtual bool paintable() const { return false; }
+  // Frames outside every episode (trimmed off: not exported) are dimmed.
+  virtual bool dims_outside_episodes() const { return true; }
   virtual void Draw(ImDrawList* dl, const LaneRect& r, const TimeAxis& axis, const AppState& app) const = 0;
+  // What the lane shows at position `pos` (an index of session.frames), for
+  // the tooltip under the mouse; empty: nothing there.
+  virtual std::string Describe(const AppState& app, int64_t pos) const = 0;
 };
 
 // The default lanes, top to bottom: final labels, corrections, automatic
-// labels, VO status, episodes and prompts.
+// labels, VO status, episodes, prompts.
 std::vector<std::unique_ptr<TimelineLane>> MakeDefaultLanes();
 
 }  // namespace egonav::ui

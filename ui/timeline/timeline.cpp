@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include <imgui.h>
 
@@ -18,6 +20,33 @@ float Timeline::Height() const {
   for (const auto& lane : lanes_) h += lane->Height() + 2;
   return h + ImGui::GetFrameHeightWithSpacing() + 2;  // legend row
 }
+
+namespace {
+
+// Darkens the frames of `r` that no episode holds: trimmed off, they are not
+// exported, and the strip had shown them like the rest.
+void DimOutsideEpisodes(ImDrawList* dl, const LaneRect& r, const TimeAxis& axis, const AppState& app) {
+  const auto& episodes = app.doc->session.episodes;
+  const int64_t first = app.first_frame(), end = first + app.frame_count();
+  std::vector<dataset::FrameRange> kept;
+  for (const auto& e : episodes) kept.push_back(e.range);
+  std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.begin < b.begin; });
+  const float w = r.x1 - r.x0;
+  auto dim = [&](int64_t a, int64_t b) {
+    if (b <= a) return;
+    const float xa = std::max(r.x0, axis.ToPixel(static_cast<double>(a - first), r.x0, w));
+    const float xb = std::min(r.x1, axis.ToPixel(static_cast<double>(b - first), r.x0, w));
+    if (xb > xa) dl->AddRectFilled(ImVec2(xa, r.y0), ImVec2(xb, r.y1), IM_COL32(10, 10, 12, 170));
+  };
+  int64_t covered_to = first;
+  for (const auto& k : kept) {
+    dim(covered_to, k.begin);
+    covered_to = std::max(covered_to, k.end);
+  }
+  dim(covered_to, end);
+}
+
+}  // namespace
 
 TimelineLayout Timeline::Draw(AppState& app) {
   TimelineLayout layout;
@@ -67,6 +96,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
     dl->AddText(ImVec2(origin.x + 2, r.y0 + (r.y1 - r.y0 - ImGui::GetFontSize()) / 2), IM_COL32(190, 190, 200, 255),
                 lanes_[i]->Name());
     lanes_[i]->Draw(dl, r, axis, app);
+    if (lanes_[i]->dims_outside_episodes()) DimOutsideEpisodes(dl, r, axis, app);
     if (mouse.y >= r.y0 && mouse.y < r.y1) hovered_lane = static_cast<int>(i);
     y = r.y1 + 2;
   }
@@ -93,6 +123,11 @@ TimelineLayout Timeline::Draw(AppState& app) {
   if (active && (ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle)))
     axis.Pan(-io.MouseDelta.x / w * axis.span());
 
+  // What is under the mouse, in words (the VO lane's colours are explained there).
+  if (hovered && hovered_lane >= 0 && mouse.x >= layout.x0 && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+    const std::string text = lanes_[hovered_lane]->Describe(app, pos_at_mouse());
+    if (!text.empty()) ImGui::SetTooltip("frame %lld\n%s", static_cast<long long>(first + pos_at_mouse()), text.c_str());
+  }
   const bool on_paintable = hovered_lane >= 0 && lanes_[hovered_lane]->paintable();
   if (ImGui::IsItemActivated() && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && mouse.x >= layout.x0) {
     const int64_t p = pos_at_mouse();
