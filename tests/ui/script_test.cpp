@@ -130,6 +130,26 @@ TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {
   EXPECT_NE(message("overlays yes").find("bad arguments"), std::string::npos);
   RunScriptLine(state, "tab Review", {});
   EXPECT_EQ(state.view.side_tab, "Review");
+  RunScriptLine(state, "help on", {});
+  EXPECT_TRUE(state.view.show_help);
+  EXPECT_NE(message("review sideways").find("bad arguments"), std::string::npos);
+}
+
+// The review queue walked from a script, as N / P do: to each item's first
+// frame, with the item selected.
+TEST(Script, ReviewNextGoesToTheQueuesItems) {
+  egonav::testing::TempDir dir;
+  dataset::Session s = testing::MakeSession();
+  for (int k = 100; k < 112; ++k) s.frames[k].vo.status = vo::FrameStatus::kFailed;
+  dataset::SaveSession(s, dir / "s.json");
+  AppState state;
+  RunScriptLine(state, "open " + (dir / "s.json").string(), {});
+  ASSERT_FALSE(state.derived.review.empty());
+  const ReviewItem first = state.derived.review[(state.view.review_index + 1) % state.derived.review.size()];
+  RunScriptLine(state, "review next", {});
+  EXPECT_EQ(state.view.frame, first.range.begin);
+  ASSERT_TRUE(state.view.selection.has_value());
+  EXPECT_EQ(*state.view.selection, first.range);
 }
 
 TEST(Script, ErrorsNameFileAndLine) {

@@ -175,6 +175,15 @@ void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& ho
     check(static_cast<bool>(in >> on) && (on == "on" || on == "off"));
     const bool v = on == "on";
     app.view.show_keypoints = app.view.show_matches = app.view.show_outliers = app.view.show_horizon = v;
+  } else if (cmd == "help") {
+    std::string on;
+    check(static_cast<bool>(in >> on) && (on == "on" || on == "off"));
+    app.view.show_help = on == "on";
+  } else if (cmd == "review") {
+    std::string where;
+    check(static_cast<bool>(in >> where) && (where == "next" || where == "prev"));
+    RequireDoc(app, cmd);
+    ReviewJump(app, where == "next" ? +1 : -1);
   } else if (cmd == "screenshot") {
     const std::string path = Rest(in);
     check(!path.empty() && static_cast<bool>(hooks.screenshot));

@@ -9,6 +9,7 @@
 //   undo | redo                  save [PATH]      export aloha|folder DIR (waits)
 //   screenshot shot.png          tool paint|scrub|select    overlays on|off
 //   select 100 200 (selection)   brush stop_straight         tab Review (side tab to show)
+//   help on|off (shortcut overlay)   review next|prev (the review queue, as N / P)
 #pragma once
 
 #include <filesystem>

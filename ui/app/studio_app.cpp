@@ -25,23 +25,34 @@ int ActionForDigit(int digit) {
   return digit >= 1 && digit <= 9 ? kMap[digit] : -1;
 }
 
-const char* kHelp =
-    "Space            play / pause\n"
-    "Left / Right     previous / next frame (Shift: 10 frames)\n"
-    "Home / End       first / last frame\n"
-    "7 8 9            label forward left / straight / right\n"
-    "4 5 6            label stop left / straight / right\n"
-    "1 2 3            label backward left / straight / right\n"
-    "                 (on the selection, else the current frame; also sets the brush)\n"
-    "Delete           clear corrections (selection or frame) back to automatic\n"
-    "B / V / S        paint tool / scrub tool / select tool\n"
-    "Shift+drag       select a range on the strip\n"
-    "Wheel, right-drag  zoom, pan the time axis (plots and strip together)\n"
-    "N / P            next / previous item of the review queue\n"
-    "Escape           clear the selection\n"
-    "Ctrl+Z, Ctrl+Y   undo, redo (Ctrl+Shift+Z redo)\n"
-    "Ctrl+S           save      Ctrl+O  open\n"
-    "F1 or ?          this help\n";
+// The help overlay: key, what it does. A table: spaces had aligned a
+// proportional font raggedly.
+struct HelpRow {
+  const char* keys;
+  const char* action;
+};
+const HelpRow kHelp[] = {
+    {"Space", "play / pause"},
+    {"Left / Right", "previous / next frame (Shift: 10 frames)"},
+    {"Home / End", "first / last frame"},
+    {"7 8 9 (keypad or top row)", "label forward left / straight / right"},
+    {"4 5 6", "label stop left / straight / right"},
+    {"1 2 3", "label backward left / straight / right"},
+    {"", "(on the selection, else the current frame; also sets the brush)"},
+    {"Delete", "clear corrections (selection or frame) back to automatic"},
+    {"B / V / S", "paint tool / scrub tool / select tool"},
+    {"Paint tool: drag on final or manual", "paint the brush's action over the frames dragged"},
+    {"Click a legend entry", "choose the brush's action"},
+    {"Shift+drag", "select a range on the strip"},
+    {"Wheel, right-drag", "zoom, pan the time axis (plots and strip together)"},
+    {"Hover a lane", "what it shows there (the VO lane's colours)"},
+    {"N / P", "next / previous item of the review queue"},
+    {"Escape", "clear the selection"},
+    {"Ctrl+Z, Ctrl+Y", "undo, redo (Ctrl+Shift+Z redo)"},
+    {"Ctrl+S, Ctrl+O", "save, open"},
+    {"Export menu", "ALOHA HDF5 or image folder, into the folder given (default: beside the session)"},
+    {"F1 or ?", "this help"},
+};
 
 }  // namespace
 
@@ -417,7 +428,16 @@ void StudioApp::DrawHelp() {
   ImGui::SetNextWindowBgAlpha(0.92f);
   if (ImGui::Begin("Keyboard shortcuts", &state_.view.show_help,
                    ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse)) {
-    ImGui::TextUnformatted(kHelp);
+    if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
+      for (const HelpRow& row : kHelp) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(row.keys);
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(row.action);
+      }
+      ImGui::EndTable();
+    }
   }
   ImGui::End();
 }

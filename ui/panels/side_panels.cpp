@@ -180,7 +180,10 @@ class ParametersPanel : public Panel {
     DrawBundledPresets(app);
     track(ImGui::SliderScalar("forward thr", ImGuiDataType_Double, &o.forward_threshold, &kZero, &kOne, "%.3f"), "forward threshold");
     track(ImGui::SliderScalar("backward thr", ImGuiDataType_Double, &o.backward_threshold, &kMinusOne, &kZero, "%.3f"), "backward threshold");
-    track(ImGui::SliderScalar("turn thr", ImGuiDataType_Double, &o.turn_threshold, &kZero, &kTwo, "%.3f"), "turn threshold");
+    const char* turn_format =
+        o.turn_threshold_unit == motion::TurnThresholdUnit::kRadPerSecond ? "%.3f rad/s" : "%.3f rad/frame";
+    track(ImGui::SliderScalar("turn thr", ImGuiDataType_Double, &o.turn_threshold, &kZero, &kTwo, turn_format),
+          "turn threshold");
     track(ImGui::SliderScalar("in-place turn thr", ImGuiDataType_Double, &o.in_place_turn_threshold_rad_s, &kZero, &kTwo,
                               "%.3f rad/s"), "in-place turn threshold");
     track(ImGui::SliderScalar("stop turn min", ImGuiDataType_Double, &o.stop_turn_min_deg, &kZero, &kMaxStopTurnDeg,

@@ -48,7 +48,7 @@ class VideoPanel : public Panel {
     LayerToggle("keypoints", &v.show_keypoints, theme::kKeypoint);
     LayerToggle("inlier matches", &v.show_matches, theme::kInlier);
     LayerToggle("outliers", &v.show_outliers, theme::kOutlier);
-    LayerToggle("horizon", &v.show_horizon, theme::kHorizon);
+    LayerToggle("horizon + forward", &v.show_horizon, theme::kHorizon);
     ImGui::Checkbox("VO info", &v.show_vo_status);
     if (!app.doc) {
       ImGui::TextDisabled("No session open. File > Open, or drop a session JSON or a video here.");
