@@ -1,4 +1,6 @@
 // Review statistics and queue on a synthetic session with known trouble spots.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "tests/ui/session_fixture.h"
@@ -53,7 +55,21 @@ TEST(Review, QueueFindsVoFailureFlickerAndTurnWithoutRotation) {
   EXPECT_TRUE(has(ReviewKind::kLabelFlicker, 420));
   EXPECT_TRUE(has(ReviewKind::kTurnWithoutRotation, 40));
   EXPECT_FALSE(has(ReviewKind::kTurnWithoutRotation, 260));  // the real turn rotates
+  EXPECT_FALSE(has(ReviewKind::kNoInstruction, 0)) << "the episode has its instruction";
   for (size_t i = 1; i < items.size(); ++i) EXPECT_LE(items[i - 1].range.begin, items[i].range.begin);
+}
+
+// An episode without an instruction is queued before the ALOHA export
+// refuses it, over the episode's frames.
+TEST(Review, QueueFindsEpisodesWithoutInstruction) {
+  dataset::Session s = testing::MakeSession();
+  s.episodes[0].instruction.clear();
+  const auto items = FindReviewItems(s, s.FinalActions(), {});
+  auto it = std::find_if(items.begin(), items.end(),
+                         [](const ReviewItem& i) { return i.kind == ReviewKind::kNoInstruction; });
+  ASSERT_NE(it, items.end());
+  EXPECT_EQ(it->range, s.episodes[0].range);
+  EXPECT_NE(it->note.find(s.episodes[0].id), std::string::npos) << it->note;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@ const char* ToString(ReviewKind kind) {
     case ReviewKind::kVoFailure: return "vo_failure";
     case ReviewKind::kLabelFlicker: return "label_flicker";
     case ReviewKind::kTurnWithoutRotation: return "turn_without_rotation";
+    case ReviewKind::kNoInstruction: return "no_instruction";
   }
   return "?";
 }
@@ -91,6 +92,11 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
     }
     k = e;
   }
+  // Episodes a language-conditioned policy cannot train on yet (the ALOHA
+  // export refuses them): found before the export fails.
+  for (const dataset::Episode& e : s.episodes)
+    if (e.instruction.empty())
+      items.push_back({ReviewKind::kNoInstruction, e.range, "episode " + e.id + ": set its instruction (Episodes tab)"});
   std::sort(items.begin(), items.end(),
             [](const ReviewItem& a, const ReviewItem& b) { return a.range.begin < b.range.begin; });
   return items;

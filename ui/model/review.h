@@ -26,6 +26,7 @@ enum class ReviewKind {
   kVoFailure,            // a run of frames where VO failed
   kLabelFlicker,         // final label changes too often in a short window
   kTurnWithoutRotation,  // a turn label where the camera barely rotated
+  kNoInstruction,        // an episode without its language instruction (the ALOHA export needs one)
 };
 const char* ToString(ReviewKind kind);
 

@@ -409,7 +409,7 @@ class ReviewPanel : public Panel {
     if (ImGui::Button("next (N)")) Jump(app, +1);
     ImGui::BeginChild("queue", ImVec2(0, 0), true);
     geo.review_rows.clear();
-    if (q.empty()) ImGui::TextDisabled("Nothing to review: no VO failures, label flicker or turns without rotation.");
+    if (q.empty()) ImGui::TextDisabled("Nothing to review: no VO failures, label flicker, turns without rotation or episodes without an instruction.");
     for (size_t i = 0; i < q.size(); ++i) {
       geo.review_rows.push_back(ImGui::GetCursorScreenPos().y + ImGui::GetTextLineHeight() / 2);
       char label[200];
