@@ -62,7 +62,7 @@ std::string FormatSummary(const nlohmann::json& s) {
   }
   out += "\n";
   if (s.contains("gaze_off_path_median_deg") && s["gaze_off_path_median_deg"].is_number()) {
-    std::snprintf(buf, sizeof(buf), "  camera off its path while walking: median %.0f deg\n",
+    std::snprintf(buf, sizeof(buf), "  camera off its path while walking: median %.1f deg\n",
                   s["gaze_off_path_median_deg"].get<double>());
     out += buf;
   }

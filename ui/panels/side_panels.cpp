@@ -362,7 +362,7 @@ class ReviewPanel : public Panel {
                                 ImGuiTreeNodeFlags_DefaultOpen))
       for (const std::string& w : warnings) WarningText(w);
     if (std::isfinite(app.doc->session.gaze_off_path_median_deg))
-      ImGui::Text("camera off its path while walking: median %.0f deg", app.doc->session.gaze_off_path_median_deg);
+      ImGui::Text("camera off its path while walking: median %.1f deg", app.doc->session.gaze_off_path_median_deg);
     if (total == st.session_frames)
       ImGui::Text("final labels (%lld frames, %lld corrected)", static_cast<long long>(total),
                   static_cast<long long>(st.corrected_frames));
