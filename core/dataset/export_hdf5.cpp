@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/dataset/episodes.h"
 #include "core/dataset/export_common.h"
 #include "core/dataset/hdf5_io.h"
 #include "core/util/json_io.h"
@@ -178,7 +179,10 @@ std::vector<fs::path> ExportAloha(const Session& session, video::FrameSource& so
   int64_t done = 0;
   progress.Update("export", 0, total);
   for (size_t i = 0; i < episodes.size(); ++i) {
-    const std::string name = "episode_" + std::to_string(i) + ".hdf5";
+    // Numbered by the episode's place in the session, not in this selection:
+    // exporting one episode again replaces its own file, not episode_0's.
+    const size_t index = FindEpisode(session, episodes[i]->id);
+    const std::string name = "episode_" + std::to_string(index) + ".hdf5";
     const fs::path staged = out.staging() / name;
     Written written =
         WriteEpisode(staged, session, *episodes[i], plans[i], final_actions, cursor, options, progress, done, total);

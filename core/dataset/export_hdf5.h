@@ -1,7 +1,8 @@
 // Episodes as Mobile ALOHA / AgileX CobotMagic HDF5 files, the format the
 // robot's own episodes are recorded in, so human-derived and robot-collected
 // episodes can be mixed for co-training (SPEC §5). One file per episode,
-// `episode_<i>.hdf5` with i = 0, 1, ... over the exported episodes in order:
+// `episode_<i>.hdf5` with i the episode's place in the session (0, 1, ...; an
+// export of some episodes keeps their numbers):
 //
 //   /observations/images/cam_high  (T, 480, 640, 3) uint8, RGB, chunked one frame per chunk
 //   /observations/qpos             (T, 14) float64   arm joint positions, rad (grippers: normalised)

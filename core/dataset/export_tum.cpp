@@ -11,6 +11,8 @@ namespace egonav::dataset {
 void ExportTum(const Session& session, const std::string& episode_id, const std::filesystem::path& path,
                bool overwrite) {
   const Episode& episode = session.episodes[FindEpisode(session, episode_id)];
+  if (episode_id.find('/') != std::string::npos || episode_id == "." || episode_id == "..")
+    throw Error("tum export", episode_id, "episode id cannot be used as a file name");
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !overwrite)
     throw Error("tum export", path.string(),

@@ -60,11 +60,11 @@ namespace {
 
 using WrittenByFormat = std::map<std::string, std::vector<fs::path>>;
 
-// Writes the formats into `out_dir`, whose writability is checked first.
-WrittenByFormat ExportInto(const dataset::Session& session, const fs::path& out_dir, const fs::path& video,
-                           const ExportOptions& options, const Progress& progress) {
+// Writes the formats into `out_dir`, whose writability is checked first;
+// `written` holds each format's files as it finishes (also when a later one fails).
+void ExportInto(const dataset::Session& session, const fs::path& out_dir, const fs::path& video,
+                const ExportOptions& options, const Progress& progress, WrittenByFormat& written) {
   EnsureWritableDirectory(out_dir, "export");
-  WrittenByFormat written;
   if (options.formats.count("hdf5")) {
     dataset::AlohaExportOptions aloha = options.aloha;
     aloha.rate_hz = options.rate_hz;
@@ -89,35 +89,37 @@ WrittenByFormat ExportInto(const dataset::Session& session, const fs::path& out_
       written["tum"].push_back(file);
     }
   }
-  return written;
 }
 
 std::string RelativeTo(const fs::path& dir, const fs::path& path) {
   return fs::absolute(path).lexically_relative(fs::absolute(dir)).generic_string();
 }
 
-// The manifest after this export, removing what the earlier export of the
-// same session wrote in a format this one rewrote whole and no longer has.
+// The manifest after this export. With `remove_stale`, what the earlier
+// export of the same session wrote in a format this one rewrote whole, and
+// no longer has, is removed (entries are "<format>/<name>", checked on read);
+// an entry whose removal fails stays listed.
 ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const dataset::Session& session,
-                         const fs::path& out_dir, const WrittenByFormat& written, bool all_episodes) {
+                         const fs::path& out_dir, const WrittenByFormat& written, bool remove_stale) {
   ExportManifest next;
   next.session_video = session.source.path;
+  next.frame_count = static_cast<int64_t>(session.frames.size());
   if (previous) next.files = previous->files;
   for (const auto& [format, paths] : written) {
     std::vector<std::string> now;
     for (const fs::path& p : paths) now.push_back(RelativeTo(out_dir, p));
-    std::vector<std::string>& listed = next.files[format];
-    for (const std::string& old : listed) {
+    for (const std::string& old : next.files[format]) {
       if (std::find(now.begin(), now.end(), old) != now.end()) continue;
-      if (all_episodes) {
+      bool removed = false;
+      if (remove_stale) {
         std::error_code ec;
         fs::remove_all(out_dir / old, ec);
-      } else {
-        now.push_back(old);  // another episode's: kept
+        removed = !ec;
       }
+      if (!removed) now.push_back(old);  // kept, so still listed
     }
     std::sort(now.begin(), now.end());
-    listed = now;
+    next.files[format] = now;
   }
   return next;
 }
@@ -132,7 +134,7 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
   const fs::path video = needs_video ? LocateSourceVideo(session, options.video_override) : fs::path();
   dataset::SelectEpisodes(session, options.episode_ids, "export");
   const std::optional<ExportManifest> previous = ReadExportManifest(out_dir);
-  if (previous && previous->session_video != session.source.path)
+  if (previous && !SameSession(*previous, session.source.path, static_cast<int64_t>(session.frames.size())))
     throw Error("export", out_dir.string(),
                 "holds the episodes of another session (of " + previous->session_video +
                     "), which this export would overwrite or mix with its own (episode_0.hdf5, ep000 in "
@@ -144,8 +146,14 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
     if (!fs::exists(folder)) made.push_back(folder);
   WrittenByFormat written;
   try {
-    written = ExportInto(session, out_dir, video, options, progress);
+    ExportInto(session, out_dir, video, options, progress, written);
   } catch (...) {
+    // The formats that finished are listed (the folder keeps its session's
+    // name); nothing is removed after a failure.
+    try {
+      if (!written.empty()) WriteExportManifest(out_dir, Reconcile(previous, session, out_dir, written, false));
+    } catch (const std::exception&) {  // the export's own error is the one to report
+    }
     std::error_code ec;
     for (const fs::path& folder : made)
       if (fs::is_directory(folder, ec) && fs::is_empty(folder, ec)) fs::remove(folder, ec);

@@ -10,6 +10,14 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr int kManifestVersion = 1;
+
+bool IsEpisodeEntry(const std::string& format, const std::string& entry) {
+  const fs::path p(entry);
+  if (p.is_absolute()) return false;
+  std::vector<std::string> parts;
+  for (const fs::path& part : p) parts.push_back(part.string());
+  return parts.size() == 2 && parts[0] == format && !parts[1].empty() && parts[1] != "." && parts[1] != "..";
+}
 }  // namespace
 
 std::optional<ExportManifest> ReadExportManifest(const fs::path& export_dir) {
@@ -25,13 +33,30 @@ std::optional<ExportManifest> ReadExportManifest(const fs::path& export_dir) {
                     std::to_string(kManifestVersion) + ")");
   ExportManifest manifest;
   manifest.session_video = fields.Required<std::string>("session_video");
+  manifest.frame_count = fields.Required<int64_t>("frame_count");
   manifest.files = fields.Required<std::map<std::string, std::vector<std::string>>>("files");
+  for (const auto& [format, entries] : manifest.files)
+    for (const std::string& entry : entries)
+      if (!IsEpisodeEntry(format, entry))
+        throw Error("export manifest", path.string(),
+                    "entry '" + entry + "' of '" + format + "' is not " + format +
+                        "/<episode file>; not a manifest egonav wrote, so nothing in the folder is touched");
   return manifest;
+}
+
+bool SameSession(const ExportManifest& manifest, const std::string& session_video, int64_t frame_count) {
+  std::error_code ec;
+  const fs::path a = fs::weakly_canonical(manifest.session_video, ec);
+  const fs::path b = fs::weakly_canonical(session_video, ec);
+  if (!ec && a == b) return true;
+  return fs::path(manifest.session_video).filename() == fs::path(session_video).filename() &&
+         manifest.frame_count == frame_count;
 }
 
 void WriteExportManifest(const fs::path& export_dir, const ExportManifest& manifest) {
   WriteJsonFile(export_dir / kExportManifestName, {{"egonav_export", kManifestVersion},
                                                    {"session_video", manifest.session_video},
+                                                   {"frame_count", manifest.frame_count},
                                                    {"files", manifest.files}});
 }
 

@@ -12,6 +12,7 @@
 //    episode of a format.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -24,12 +25,21 @@ inline constexpr const char* kExportManifestName = "egonav_export.json";
 
 struct ExportManifest {
   std::string session_video;  // the session's source video, as the session names it
-  std::map<std::string, std::vector<std::string>> files;  // format -> paths relative to the folder
+  int64_t frame_count = 0;    // the session's frames (with the video's name, identifies a moved video)
+  // format -> "<format>/<name>" entries, relative to the folder: an episode's
+  // file or folder directly inside the format's folder, nothing else.
+  std::map<std::string, std::vector<std::string>> files;
 };
 
 // The manifest of `export_dir`, or nullopt when it has none. Throws Error
-// naming the file when it is not a manifest this version reads.
+// naming the file when it is not a manifest this version reads, or when an
+// entry is not "<format>/<name>" (one that pointed elsewhere would have
+// Reconcile remove files outside the folder).
 std::optional<ExportManifest> ReadExportManifest(const std::filesystem::path& export_dir);
+// Whether `manifest` is of the session with this video and frame count: the
+// same file, or (the video moved since, relocated in the studio) a video of
+// the same name and frame count.
+bool SameSession(const ExportManifest& manifest, const std::string& session_video, int64_t frame_count);
 // Writes it atomically.
 void WriteExportManifest(const std::filesystem::path& export_dir, const ExportManifest& manifest);
 

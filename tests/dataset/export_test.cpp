@@ -260,8 +260,11 @@ TEST_F(ExportTest, ExistingOutputIsRefusedUnlessOverwrite) {
   options.episode_ids = {"ep001"};
   source = Open();
   ExportAloha(session_, *source, dir_ / "out", options);
-  EXPECT_EQ(ReadAlohaEpisode(dir_ / "out" / "episode_0.hdf5").num_samples, 15);  // replaced by ep001
-  EXPECT_EQ(ReadFileBytes(dir_ / "out" / "notes.txt", "t"), "mine");              // left alone
+  // ep001 is the session's second episode: its own file, episode_1 (it had
+  // replaced episode_0, ep000's, being first in the selection).
+  EXPECT_EQ(ReadAlohaEpisode(dir_ / "out" / "episode_1.hdf5").num_samples, 15);
+  EXPECT_EQ(ReadFileBytes(dir_ / "out" / "episode_0.hdf5", "t"), "old");
+  EXPECT_EQ(ReadFileBytes(dir_ / "out" / "notes.txt", "t"), "mine");  // left alone
   EXPECT_EQ(Entries(dir_.path()), 2u);
 }
 

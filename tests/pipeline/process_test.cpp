@@ -5,6 +5,8 @@
 #include <fstream>
 #include <iterator>
 
+#include <nlohmann/json.hpp>
+
 #include "core/dataset/actions_csv.h"
 #include "core/dataset/episodes.h"
 #include "core/geometry/tum.h"
@@ -123,6 +125,35 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   EXPECT_TRUE(fs::exists(dir / "episodes" / "folder" / "ep000" / "actions.csv"));
   EXPECT_TRUE(fs::exists(dir / "episodes" / "hdf5" / "episode_0.hdf5")) << "a format not exported again stays";
   EXPECT_EQ(ReadExportManifest(dir / "episodes")->files.at("folder"), std::vector<std::string>{"folder/ep000"});
+  // The same session whose video moved (relocated in the studio) is still itself.
+  dataset::Session moved = session;
+  moved.source.path = (dir / "elsewhere" / fs::path(session.source.path).filename()).string();
+  EXPECT_NO_THROW(ExportSession(moved, dir / "episodes", other_tum));
+
+  // Exporting one episode of two keeps the other's files and numbers the
+  // HDF5 file by the episode's place in the session.
+  ExportOptions second_only;
+  second_only.formats = {"hdf5"};
+  second_only.episode_ids = {"ep001"};
+  second_only.overwrite = true;
+  ExportSession(split, dir / "episodes", second_only);
+  EXPECT_EQ(ReadExportManifest(dir / "episodes")->files.at("hdf5"),
+            (std::vector<std::string>{"hdf5/episode_0.hdf5", "hdf5/episode_1.hdf5"}));
+  EXPECT_EQ(dataset::ReadAlohaEpisode(dir / "episodes" / "hdf5" / "episode_0.hdf5").num_samples, 180)
+      << "ep000's file, untouched";
+
+  // A manifest whose entries point outside its format's folder is refused
+  // and nothing is removed.
+  WriteFileAtomic(dir / "outside.txt", "the user's");
+  WriteFileAtomic(dir / "episodes" / kExportManifestName,
+                  nlohmann::json{{"egonav_export", 1},
+                                 {"session_video", session.source.path},
+                                 {"frame_count", session.frames.size()},
+                                 {"files", {{"tum", {"tum/../../outside.txt"}}}}}
+                      .dump());
+  EXPECT_NE(ErrorOf([&] { ExportSession(session, dir / "episodes", other_tum); }).find("not a manifest egonav wrote"),
+            std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "outside.txt"));
   // Exports that fail leave no folder behind: an unknown episode, a video
   // that is not there, and a failure after the output folder was made (the
   // HDF5 export's folder is a file).
