@@ -122,7 +122,8 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
       bool skipped = !batch.overwrite && IsCompleteOutput(item.output_dir);
       std::string error;
       // A video that fails leaves no empty folder of its own behind.
-      const bool made_folder = !fs::exists(item.output_dir);
+      std::error_code exists_ec;
+      const bool made_folder = !fs::exists(item.output_dir, exists_ec) && !exists_ec;
       auto remove_if_empty = [&] {
         std::error_code ec;
         if (made_folder && fs::is_directory(item.output_dir, ec) && fs::is_empty(item.output_dir, ec))

@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdlib>
@@ -70,19 +71,32 @@ void WriteFileAtomic(const fs::path& path, std::string_view bytes) {
   file.Commit();
 }
 
+namespace {
+// The writer's pid in one of TempPathFor's names, ".<target name>.tmp.<pid>.<counter>"
+// (both numbers plain digits to the end); 0 for any other name.
+pid_t TempFileWriter(const std::string& name) {
+  const size_t tag = name.rfind(".tmp.");
+  if (name.size() < 2 || name[0] != '.' || tag == std::string::npos || tag == 0) return 0;
+  const std::string rest = name.substr(tag + 5);
+  const size_t dot = rest.find('.');
+  auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() <= 9 && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (dot == std::string::npos || !digits(rest.substr(0, dot)) || !digits(rest.substr(dot + 1))) return 0;
+  return static_cast<pid_t>(std::stol(rest.substr(0, dot)));
+}
+}  // namespace
+
 int RemoveTempFilesOfDeadWriters(const fs::path& dir) {
   int removed = 0;
   std::error_code ec;
-  for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec)) {
-    // TempPathFor's names: ".<target name>.tmp.<pid>.<counter>".
-    const std::string name = entry.path().filename().string();
-    const size_t tag = name.rfind(".tmp.");
-    if (name.empty() || name[0] != '.' || tag == std::string::npos || tag == 0) continue;
-    char* end = nullptr;
-    const long pid = std::strtol(name.c_str() + tag + 5, &end, 10);
-    if (pid <= 0 || *end != '.' || pid == ::getpid()) continue;
-    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // running (or not ours to ask)
-    if (fs::remove(entry.path(), ec)) ++removed;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (!it->is_regular_file(ec)) continue;
+    const pid_t pid = TempFileWriter(it->path().filename().string());
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // running (or not ours to ask)
+    std::error_code remove_ec;
+    if (fs::remove(it->path(), remove_ec)) ++removed;
   }
   return removed;
 }

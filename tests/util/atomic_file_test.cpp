@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -85,20 +86,30 @@ TEST(AtomicFile, EnsureWritableDirectoryRejectsAFile) {
 // folder removes it, and nothing of a process still running or of the user's.
 TEST(AtomicFile, TempFilesOfDeadWritersAreRemoved) {
   TempDir dir;
-  const pid_t child = ::fork();
-  if (child == 0) ::_exit(0);
-  ASSERT_GT(child, 0);
-  ::waitpid(child, nullptr, 0);  // now a pid that runs nothing
-  const std::string dead = std::to_string(child), alive = std::to_string(::getppid());
+  const pid_t gone = ::fork();
+  if (gone == 0) ::_exit(0);
+  ASSERT_GT(gone, 0);
+  ::waitpid(gone, nullptr, 0);  // now a pid that runs nothing
+  const pid_t running = ::fork();
+  if (running == 0) {
+    ::pause();
+    ::_exit(0);
+  }
+  ASSERT_GT(running, 0);
+  const std::string dead = std::to_string(gone), alive = std::to_string(running);
   const std::vector<std::string> names = {".session.vo_features.bin.tmp." + dead + ".0",
                                           ".session.json.tmp." + dead + ".3", ".session.json.tmp." + alive + ".0",
-                                          "notes.tmp." + dead + ".0", "session.json"};
-  for (const std::string& name : names)
-    WriteFileAtomic(dir / name, "x");
+                                          "notes.tmp." + dead + ".0", ".notes.tmp." + dead + ".bak",
+                                          ".x.tmp.+" + dead + ".1", "session.json"};
+  for (const std::string& name : names) WriteFileAtomic(dir / name, "x");
   EXPECT_EQ(RemoveTempFilesOfDeadWriters(dir.path()), 2);
+  ::kill(running, SIGKILL);
+  ::waitpid(running, nullptr, 0);
   EXPECT_FALSE(fs::exists(dir / (".session.vo_features.bin.tmp." + dead + ".0")));
   EXPECT_TRUE(fs::exists(dir / (".session.json.tmp." + alive + ".0"))) << "its writer still runs";
   EXPECT_TRUE(fs::exists(dir / ("notes.tmp." + dead + ".0"))) << "not one of ours";
+  EXPECT_TRUE(fs::exists(dir / (".notes.tmp." + dead + ".bak"))) << "not one of ours: no counter";
+  EXPECT_TRUE(fs::exists(dir / (".x.tmp.+" + dead + ".1"))) << "not one of ours: a sign";
   EXPECT_TRUE(fs::exists(dir / "session.json"));
 }
 
