@@ -1,5 +1,6 @@
 #include "app/cli_common.h"
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -33,7 +34,8 @@ void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std
     std::cout << text << std::flush;
 }
 
-CLI::Validator Above(double min, const std::string& unit, bool inclusive) {
+namespace {
+CLI::Validator Bounded(double min, const std::string& unit, bool inclusive) {
   char bound[64];
   std::snprintf(bound, sizeof bound, "%s %g%s%s", inclusive ? ">=" : ">", min, unit.empty() ? "" : " ", unit.c_str());
   const std::string description = std::string("NUMBER ") + bound;
@@ -41,12 +43,16 @@ CLI::Validator Above(double min, const std::string& unit, bool inclusive) {
       [=](std::string& text) -> std::string {
         char* end = nullptr;
         const double value = std::strtod(text.c_str(), &end);
-        const bool parsed = end != text.c_str() && *end == 0;
+        const bool parsed = end != text.c_str() && *end == 0 && std::isfinite(value);
         if (parsed && (inclusive ? value >= min : value > min)) return {};
         return std::string("must be ") + bound + ", got '" + text + "'";
       },
       description);
 }
+}  // namespace
+
+CLI::Validator GreaterThan(double min, const std::string& unit) { return Bounded(min, unit, false); }
+CLI::Validator AtLeast(double min, const std::string& unit) { return Bounded(min, unit, true); }
 
 void AddOffFlag(CLI::App& command, const std::string& name, bool& on, const std::string& help) {
   command.add_flag_callback(name, [&on] { on = false; }, help);

@@ -25,10 +25,11 @@ Progress MakeProgress(const OutputFlags& flags);
 // Prints `json` when --json, otherwise `text`.
 void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std::string& text);
 
-// A check that a number is > `min` (or >= when `inclusive`), with a message
-// in the option's unit ("must be > 0 GiB"); CLI11's own ranges print their
-// bounds as 300-digit numbers.
-CLI::Validator Above(double min, const std::string& unit, bool inclusive = false);
+// Checks that a number is finite and > `min` (GreaterThan) or >= `min`
+// (AtLeast), with a message in the option's unit ("must be > 0 GiB"); CLI11's
+// own ranges print their bounds as 300-digit numbers.
+CLI::Validator GreaterThan(double min, const std::string& unit);
+CLI::Validator AtLeast(double min, const std::string& unit);
 
 // A flag that turns a setting off: `--no-refine` sets `*on` to false. (CLI11's
 // "!--no-refine" prints "{false}" into the help.)

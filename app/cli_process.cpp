@@ -62,7 +62,7 @@ void AddProcessCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--instruction", args->options.instruction, "Language prompt of the episode");
   cmd->add_option("--max-frames", args->options.max_frames, "Stop after N frames (default: all)")
-      ->check(Above(1, "frames", true));
+      ->check(AtLeast(1, "frames"));
   cmd->add_flag("--allow-no-motion", args->options.allow_no_motion, "Keep a video in which nothing moves");
   cmd->add_flag("--overwrite", args->overwrite, "Replace a finished output folder");
   cmd->add_flag("--no-feature-log", args->no_feature_log,

@@ -28,7 +28,7 @@ void AddProxyCommand(CLI::App& app) {
                   "Before making a proxy, remove those used longest ago until the folder holds at most this "
                   "many GiB")
       ->capture_default_str()
-      ->check(Above(0, "GiB"));
+      ->check(GreaterThan(0, "GiB"));
   AddOutputFlags(*cmd, args->output);
   cmd->callback([args] {
     const Progress progress = MakeProgress(args->output);

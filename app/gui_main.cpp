@@ -5,6 +5,7 @@
 //   egonav-gui SESSION.json --frame N --screenshot out.png   one frame, no display (EGL)
 //   egonav-gui --script edits.txt                    scripted edits, no display
 //   add --window to render scripts/screenshots through GLFW (e.g. under Xvfb)
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -161,9 +162,15 @@ int main(int argc, char** argv) {
   state.wait_for_frames = headless;
   state.scrub_proxy_enabled = !headless && !no_scrub_proxy;
   try {
-    // A video on the command line is processed as if dropped on the window
-    // (worker thread, progress bar, Cancel); scripts process with `process`.
-    const bool is_session = std::filesystem::path(session).extension() == ".json";
+    // A process output folder opens its session; a video is processed as if
+    // dropped on the window (worker thread, progress bar, Cancel); scripts
+    // process with `process`.
+    if (!session.empty() && std::filesystem::is_directory(session) &&
+        std::filesystem::exists(std::filesystem::path(session) / "session.json"))
+      session = (std::filesystem::path(session) / "session.json").string();
+    std::string extension = std::filesystem::path(session).extension().string();
+    for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool is_session = extension == ".json";
     if (!session.empty() && !is_session && headless)
       throw egonav::Error("session", session,
                           "--screenshot and --script open a session JSON; process a video first (egonav process, or "

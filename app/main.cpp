@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
   } catch (const egonav::Error& e) {
     return Fail("error", e.what(), 1);
   } catch (const std::exception& e) {
-    return Fail("internal error", e.what(), 2);
+    return Fail("internal error", e.what(), 70);  // EX_SOFTWARE: a bug, not the user's input
   }
   return 0;
 }

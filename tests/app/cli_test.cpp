@@ -82,6 +82,8 @@ TEST(Cli, UsageMistakesSayWhatIsWrong) {
   EXPECT_EQ(zero_frames.status, 2);
   EXPECT_NE(zero_frames.out.find("--max-frames: must be >= 1 frames, got '0'"), std::string::npos) << zero_frames.out;
   CliRun zero_cache = Egonav("proxy x.mp4 --cache-limit-gib 0");
+  EXPECT_EQ(zero_cache.status, 2);
+  EXPECT_NE(Egonav("proxy x.mp4 --cache-limit-gib inf").out.find("must be > 0 GiB, got 'inf'"), std::string::npos);
   EXPECT_NE(zero_cache.out.find("--cache-limit-gib: must be > 0 GiB"), std::string::npos) << zero_cache.out;
   CliRun both_cameras = Egonav("process x.mp4 -o y --calibration cam.json --hfov 90");
   EXPECT_EQ(both_cameras.status, 2) << "the calibration would win over --hfov in silence";
