@@ -27,7 +27,10 @@ struct PanelFixture {
 };
 
 TEST(TrajectoryPanel, PathsAndCurrentFrameMarkerAtTheirPixels) {
-  PanelFixture f(testing::MakeSession());
+  dataset::Session s = testing::MakeSession();
+  // A world whose origin is not the first camera: the paths must still start together.
+  for (auto& frame : s.frames) frame.world_from_cam.pretranslate(Eigen::Vector3d(1.5, 0.0, 2.0));
+  PanelFixture f(std::move(s));
   f.state.SetFrame(250);
   cv::Mat img = f.Render("Trajectory");
   const auto& uni = f.state.derived.path_unicycle;

@@ -254,13 +254,13 @@ void AppState::ClearFrames(dataset::FrameRange range) {
 }
 
 void AppState::StartProcessing(const fs::path& video, const fs::path& session_out) {
-  job_kind = "process";
   pipeline::ProcessOptions options = process_options;
   options.feature_log_path = pipeline::FeatureLogPathFor(session_out);  // the overlays while playing
   job.Start("process " + video.filename().string(), [options, video, session_out](const Progress& progress) {
     dataset::Session session = pipeline::ProcessVideo(video, options, progress);
     dataset::SaveSession(session, session_out);
   });
+  job_kind = "process";  // once started, as in StartExport
   pending_session_ = session_out;
 }
 
@@ -283,11 +283,12 @@ pipeline::ExportOptions GuiExportOptions(const std::string& format) {
 void AppState::StartExport(const std::string& format, const fs::path& out_dir) {
   if (!doc) return;
   const pipeline::ExportOptions options = GuiExportOptions(format);  // throws on an unknown format
-  job_kind = "export";
   // The export reads a snapshot: edits made meanwhile do not race with it. It
-  // runs the same pipeline::ExportSession as `egonav export`.
+  // runs the same pipeline::ExportSession as `egonav export`. The job's kind
+  // is set once it has started (Start throws while another job runs, whose
+  // end must still read as its own).
   auto snapshot = std::make_shared<dataset::Session>(doc->session);
-  auto summary = export_summary_ = std::make_shared<std::string>();
+  auto summary = std::make_shared<std::string>();
   job.Start("export " + format, [snapshot, options, out_dir, summary](const Progress& progress) {
     const auto written = pipeline::ExportSession(*snapshot, out_dir, options, progress);
     const size_t episodes = dataset::SelectEpisodes(*snapshot, options.episode_ids, "export").size();
@@ -295,6 +296,8 @@ void AppState::StartExport(const std::string& format, const fs::path& out_dir) {
                std::to_string(written.size()) + (written.size() == 1 ? " file or folder" : " files and folders") +
                ") to " + fs::absolute(out_dir).lexically_normal().string();
   });
+  job_kind = "export";
+  export_summary_ = summary;
 }
 
 fs::path AppState::DefaultExportDir() const {

@@ -22,7 +22,7 @@ ReviewStats ComputeReviewStats(const dataset::Session& s, const std::vector<moti
   const auto sources = s.FinalSources();
   auto in_episode = [&](int64_t frame) {
     return std::any_of(s.episodes.begin(), s.episodes.end(),
-                       [&](const dataset::Episode& e) { return frame >= e.range.begin && frame < e.range.end; });
+                       [&](const dataset::Episode& e) { return e.range.Contains(frame); });
   };
   for (size_t k = 0; k < s.frames.size(); ++k) {
     if (in_episode(s.frames[k].index)) {

@@ -84,9 +84,12 @@ class TrajectoryPanel : public Panel {
     // metric scale: it is drawn at the unicycle's length, so that the two
     // shapes compare in one frame (fitting each to the panel on its own had
     // given them different scales and starts).
-    const double vo_scale = PathLength(vo) > 1e-9 && PathLength(uni) > 1e-9 ? PathLength(uni) / PathLength(vo) : 1.0;
+    const double vo_length = PathLength(vo), uni_length = PathLength(uni);
+    const double vo_scale = vo_length > 1e-9 && uni_length > 1e-9 ? uni_length / vo_length : 1.0;
+    // Scaled about its first pose, placed on the unicycle's start.
     vo_scaled_.resize(vo.size());
-    for (size_t k = 0; k < vo.size(); ++k) vo_scaled_[k] = {vo[k][0] * vo_scale, vo[k][1] * vo_scale};
+    for (size_t k = 0; k < vo.size(); ++k)
+      vo_scaled_[k] = {uni[0][0] + (vo[k][0] - vo[0][0]) * vo_scale, uni[0][1] + (vo[k][1] - vo[0][1]) * vo_scale};
     legend("VO camera path (at the unicycle's length)", theme::kVoPath);
     ImGui::SameLine(0, 18);
     legend("unicycle of the final actions", theme::kUnicyclePath);
@@ -102,10 +105,10 @@ class TrajectoryPanel : public Panel {
     both_.assign(uni.begin(), uni.end());
     both_.insert(both_.end(), vo_scaled_.begin(), vo_scaled_.end());
     const PlanMap map = FitPlan(both_, p0, size);
-    PlanMap vo_map = map;  // the VO path's own units on screen
+    PlanMap vo_map = map;  // the VO path's own units on screen: the inverse of the placement above
     vo_map.scale_px = map.scale_px * vo_scale;
-    vo_map.mid_x = map.mid_x / vo_scale;
-    vo_map.mid_y = map.mid_y / vo_scale;
+    vo_map.mid_x = vo[0][0] + (map.mid_x - uni[0][0]) / vo_scale;
+    vo_map.mid_y = vo[0][1] + (map.mid_y - uni[0][1]) / vo_scale;
     app.geometry.trajectory_vo = vo_map;
     app.geometry.trajectory_unicycle = map;
     DrawGrid(dl, map, p0, size);

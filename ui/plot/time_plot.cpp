@@ -137,11 +137,13 @@ PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<c
   const float ly = r.y0 + 3, fs = ImGui::GetFontSize();
   // The legend sits on a dark backing, so that a trace under it does not
   // strike its words through.
+  // An entry: an 8 px swatch, 3 px, the label, 10 px to the next.
+  auto entry_width = [](const std::string& label) { return 11 + ImGui::CalcTextSize(label.c_str()).x + 10; };
   float legend_w = 0;
   for (const PlotSeries& s : series)
-    if (!s.label.empty()) legend_w += 21 + ImGui::CalcTextSize(s.label.c_str()).x;
+    if (!s.label.empty()) legend_w += entry_width(s.label);
   for (const PlotLine& l : lines)
-    if (!l.label.empty()) legend_w += 21 + ImGui::CalcTextSize(l.label.c_str()).x;
+    if (!l.label.empty()) legend_w += entry_width(l.label);
   if (legend_w > 0)
     dl->AddRectFilled(ImVec2(lx - 3, ly - 1), ImVec2(lx - 3 + legend_w, ly + fs + 1), IM_COL32(22, 24, 28, 210), 3.0f);
   // Each threshold's value at the right end of its line, in its colour.
@@ -155,7 +157,7 @@ PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<c
     if (label.empty()) return;
     dl->AddRectFilled(ImVec2(lx, ly + fs * 0.3f), ImVec2(lx + 8, ly + fs * 0.3f + 8), color);
     dl->AddText(ImVec2(lx + 11, ly), IM_COL32(200, 200, 210, 255), label.c_str());
-    lx += 11 + ImGui::CalcTextSize(label.c_str()).x + 10;
+    lx += entry_width(label);
   };
   for (const PlotSeries& s : series) legend(s.label, s.color);
   for (const PlotLine& l : lines) legend(l.label, l.color);

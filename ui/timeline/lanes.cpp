@@ -134,7 +134,7 @@ class EpisodeLane : public TimelineLane {
   std::string Describe(const AppState& app, int64_t pos) const override {
     const int64_t frame = app.first_frame() + pos;
     for (const auto& ep : app.doc->session.episodes)
-      if (frame >= ep.range.begin && frame < ep.range.end)
+      if (ep.range.Contains(frame))
         return "episode " + ep.id + " (frames " + std::to_string(ep.range.begin) + "-" +
                std::to_string(ep.range.end - 1) + ")\n" +
                (ep.instruction.empty() ? "no instruction" : "\"" + ep.instruction + "\"");
@@ -158,7 +158,7 @@ class PromptLane : public TimelineLane {
     const int64_t frame = app.first_frame() + pos;
     for (const auto& ep : app.doc->session.episodes)
       for (const auto& p : ep.prompts)
-        if (frame >= p.range.begin && frame < p.range.end) return "prompt (" + ep.id + "): \"" + p.text + "\"";
+        if (p.range.Contains(frame)) return "prompt (" + ep.id + "): \"" + p.text + "\"";
     return {};
   }
 };

@@ -23,27 +23,30 @@ float Timeline::Height() const {
 
 namespace {
 
-// Darkens the frames of `r` that no episode holds: trimmed off, they are not
-// exported, and the strip had shown them like the rest.
-void DimOutsideEpisodes(ImDrawList* dl, const LaneRect& r, const TimeAxis& axis, const AppState& app) {
-  const auto& episodes = app.doc->session.episodes;
-  const int64_t first = app.first_frame(), end = first + app.frame_count();
-  std::vector<dataset::FrameRange> kept;
-  for (const auto& e : episodes) kept.push_back(e.range);
+// The frame ranges that no episode holds: trimmed off, they are not exported.
+std::vector<dataset::FrameRange> OutsideEpisodes(const AppState& app) {
+  std::vector<dataset::FrameRange> kept, outside;
+  for (const auto& e : app.doc->session.episodes) kept.push_back(e.range);
   std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.begin < b.begin; });
-  const float w = r.x1 - r.x0;
-  auto dim = [&](int64_t a, int64_t b) {
-    if (b <= a) return;
-    const float xa = std::max(r.x0, axis.ToPixel(static_cast<double>(a - first), r.x0, w));
-    const float xb = std::min(r.x1, axis.ToPixel(static_cast<double>(b - first), r.x0, w));
-    if (xb > xa) dl->AddRectFilled(ImVec2(xa, r.y0), ImVec2(xb, r.y1), IM_COL32(10, 10, 12, 170));
-  };
-  int64_t covered_to = first;
+  int64_t covered_to = app.first_frame();
   for (const auto& k : kept) {
-    dim(covered_to, k.begin);
+    if (k.begin > covered_to) outside.push_back({covered_to, k.begin});
     covered_to = std::max(covered_to, k.end);
   }
-  dim(covered_to, end);
+  const int64_t end = app.first_frame() + app.frame_count();
+  if (end > covered_to) outside.push_back({covered_to, end});
+  return outside;
+}
+
+// Darkens those frames in `r` (the strip had shown them like the rest).
+void Dim(ImDrawList* dl, const LaneRect& r, const TimeAxis& axis, int64_t first,
+         const std::vector<dataset::FrameRange>& ranges) {
+  const float w = r.x1 - r.x0;
+  for (const auto& range : ranges) {
+    const float xa = std::max(r.x0, axis.ToPixel(static_cast<double>(range.begin - first), r.x0, w));
+    const float xb = std::min(r.x1, axis.ToPixel(static_cast<double>(range.end - first), r.x0, w));
+    if (xb > xa) dl->AddRectFilled(ImVec2(xa, r.y0), ImVec2(xb, r.y1), IM_COL32(10, 10, 12, 170));
+  }
 }
 
 }  // namespace
@@ -85,6 +88,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
     dl->AddText(ImVec2(x + 2, origin.y), IM_COL32(150, 150, 160, 255), buf);
   }
 
+  const std::vector<dataset::FrameRange> outside = OutsideEpisodes(app);
   float y = origin.y + ruler_h + 1;
   const auto n = static_cast<int64_t>(app.derived.labels.size());
   int hovered_lane = -1;
@@ -96,7 +100,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
     dl->AddText(ImVec2(origin.x + 2, r.y0 + (r.y1 - r.y0 - ImGui::GetFontSize()) / 2), IM_COL32(190, 190, 200, 255),
                 lanes_[i]->Name());
     lanes_[i]->Draw(dl, r, axis, app);
-    if (lanes_[i]->dims_outside_episodes()) DimOutsideEpisodes(dl, r, axis, app);
+    if (lanes_[i]->dims_outside_episodes()) Dim(dl, r, axis, app.first_frame(), outside);
     if (mouse.y >= r.y0 && mouse.y < r.y1) hovered_lane = static_cast<int>(i);
     y = r.y1 + 2;
   }
