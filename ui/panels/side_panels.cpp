@@ -40,7 +40,10 @@ void FrameCountsAtThisRate(const motion::MotionOptions& o, double fps) {
 
 double PathLength(const std::vector<std::array<double, 2>>& pts) {
   double length = 0;
-  for (size_t k = 1; k < pts.size(); ++k) length += std::hypot(pts[k][0] - pts[k - 1][0], pts[k][1] - pts[k - 1][1]);
+  for (size_t k = 1; k < pts.size(); ++k) {  // sqrt, not std::hypot: this runs over every frame, every UI frame
+    const double dx = pts[k][0] - pts[k - 1][0], dy = pts[k][1] - pts[k - 1][1];
+    length += std::sqrt(dx * dx + dy * dy);
+  }
   return length;
 }
 
