@@ -311,11 +311,12 @@ TEST(Pipeline, ProcessWidthNeverEnlargesFrames) {
   wide.vo.process_width_px = 1280;
   wide.max_frames = 20;
   wide.allow_no_motion = true;
-  dataset::Session session = ProcessVideo(testing::SmallWalk(dir.path()) / "video.mp4", wide);
+  const fs::path video = testing::SmallWalk(dir.path()) / "video.mp4";
+  dataset::Session session = ProcessVideo(video, wide);
   EXPECT_EQ(session.camera.width, 640);
   EXPECT_EQ(session.vo.process_width_px, 0);
   wide.vo.process_width_px = 100000;
-  EXPECT_NE(ErrorOf([&] { ProcessVideo(dir / "walk" / "video.mp4", wide); }).find("process_width_px"),
+  EXPECT_NE(ErrorOf([&] { ProcessVideo(video, wide); }).find("process_width_px"),
             std::string::npos);
 }
 

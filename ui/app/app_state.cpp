@@ -61,6 +61,26 @@ void ComputePaths(const dataset::Session& s, const std::vector<motion::Action>& 
   }
 }
 
+namespace {
+double PathLength(const std::vector<std::array<double, 2>>& pts) {
+  double length = 0;
+  for (size_t k = 1; k < pts.size(); ++k) {  // sqrt, not std::hypot: it runs over every frame
+    const double dx = pts[k][0] - pts[k - 1][0], dy = pts[k][1] - pts[k - 1][1];
+    length += std::sqrt(dx * dx + dy * dy);
+  }
+  return length;
+}
+}  // namespace
+
+void PlaceVoOnUnicycle(const std::vector<std::array<double, 2>>& vo, const std::vector<std::array<double, 2>>& unicycle,
+                       std::vector<std::array<double, 2>>& placed, double& scale) {
+  const double vo_length = PathLength(vo), uni_length = PathLength(unicycle);
+  scale = vo_length > 1e-9 && uni_length > 1e-9 ? uni_length / vo_length : 1.0;
+  placed.resize(vo.size());
+  for (size_t k = 0; k < vo.size(); ++k)
+    placed[k] = {unicycle[0][0] + (vo[k][0] - vo[0][0]) * scale, unicycle[0][1] + (vo[k][1] - vo[0][1]) * scale};
+}
+
 AppState::AppState() {
   std::ifstream in(RecentFilesPath());
   for (std::string line; std::getline(in, line);)
@@ -394,6 +414,8 @@ void AppState::Refresh() {
   derived.stats = ComputeReviewStats(s, derived.labels);
   derived.review = FindReviewItems(s, derived.labels, {});
   ComputePaths(s, derived.labels, derived.path_vo, derived.path_unicycle);
+  if (!derived.path_vo.empty() && derived.path_vo.size() == derived.path_unicycle.size())
+    PlaceVoOnUnicycle(derived.path_vo, derived.path_unicycle, derived.path_vo_placed, derived.path_vo_scale);
   derived.revision = doc->undo.revision();
   derived.session = &doc->session;
   derived.refresh_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -97,6 +97,11 @@ struct DerivedData {
   // the VO camera centres (VO units) and the unicycle integrated from the final
   // actions at the preset's speeds (metres).
   std::vector<std::array<double, 2>> path_vo, path_unicycle;
+  // path_vo scaled to the unicycle's length about its first pose and placed
+  // on the unicycle's start (VO has no metric scale): the two shapes compare
+  // in one frame. path_vo_scale: metres per VO unit of that placement.
+  std::vector<std::array<double, 2>> path_vo_placed;
+  double path_vo_scale = 1.0;
   double refresh_ms = 0;  // time the last rebuild took
 };
 
@@ -112,6 +117,9 @@ FrameCacheOptions ScrubProxyFrameOptions();
 // The trajectory panel's paths (see DerivedData::path_vo / path_unicycle).
 void ComputePaths(const dataset::Session& session, const std::vector<motion::Action>& labels,
                   std::vector<std::array<double, 2>>& vo, std::vector<std::array<double, 2>>& unicycle);
+// DerivedData::path_vo_placed and path_vo_scale from the two paths (same size, not empty).
+void PlaceVoOnUnicycle(const std::vector<std::array<double, 2>>& vo, const std::vector<std::array<double, 2>>& unicycle,
+                       std::vector<std::array<double, 2>>& placed, double& scale);
 
 class AppState {
  public:

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -38,25 +39,18 @@ void FrameCountsAtThisRate(const motion::MotionOptions& o, double fps) {
   ImGui::PopStyleColor();
 }
 
-double PathLength(const std::vector<std::array<double, 2>>& pts) {
-  double length = 0;
-  for (size_t k = 1; k < pts.size(); ++k) {  // sqrt, not std::hypot: this runs over every frame, every UI frame
-    const double dx = pts[k][0] - pts[k - 1][0], dy = pts[k][1] - pts[k - 1][1];
-    length += std::sqrt(dx * dx + dy * dy);
-  }
-  return length;
-}
-
-// Fits `pts` into the rectangle (90% of its shorter side), forward up.
-PlanMap FitPlan(const std::vector<std::array<double, 2>>& pts, ImVec2 p0, ImVec2 size) {
+// Fits the point sets together into the rectangle (90% of its shorter side), forward up.
+PlanMap FitPlan(std::initializer_list<const std::vector<std::array<double, 2>>*> sets, ImVec2 p0, ImVec2 size) {
   PlanMap m;
-  double lo_x = pts[0][0], hi_x = pts[0][0], lo_y = pts[0][1], hi_y = pts[0][1];
-  for (const auto& p : pts) {
-    lo_x = std::min(lo_x, p[0]);
-    hi_x = std::max(hi_x, p[0]);
-    lo_y = std::min(lo_y, p[1]);
-    hi_y = std::max(hi_y, p[1]);
-  }
+  const auto& first = (*sets.begin())->front();
+  double lo_x = first[0], hi_x = first[0], lo_y = first[1], hi_y = first[1];
+  for (const auto* pts : sets)
+    for (const auto& p : *pts) {
+      lo_x = std::min(lo_x, p[0]);
+      hi_x = std::max(hi_x, p[0]);
+      lo_y = std::min(lo_y, p[1]);
+      hi_y = std::max(hi_y, p[1]);
+    }
   const double span = std::max({hi_x - lo_x, hi_y - lo_y, 1e-6});
   m.scale_px = 0.88 * std::min(size.x, size.y) / span;
   m.mid_x = (lo_x + hi_x) / 2;
@@ -74,7 +68,8 @@ class TrajectoryPanel : public Panel {
     if (!app.doc || app.doc->session.frames.empty()) return;
     const auto& vo = app.derived.path_vo;
     const auto& uni = app.derived.path_unicycle;
-    if (vo.empty() || uni.size() != vo.size()) return;
+    const auto& vo_placed = app.derived.path_vo_placed;  // the VO path in the unicycle's frame
+    if (vo.empty() || uni.size() != vo.size() || vo_placed.size() != vo.size()) return;
     auto legend = [](const char* text, uint32_t colour) {
       const ImVec2 p = ImGui::GetCursorScreenPos();
       const float fs = ImGui::GetFontSize();
@@ -83,16 +78,10 @@ class TrajectoryPanel : public Panel {
       ImGui::SameLine(0, 4);
       ImGui::TextUnformatted(text);
     };
-    // Both paths start at the first frame's robot pose, forward up. VO has no
-    // metric scale: it is drawn at the unicycle's length, so that the two
-    // shapes compare in one frame (fitting each to the panel on its own had
+    // Both paths start at the first frame's robot pose, forward up, VO at the
+    // unicycle's length, in one fit (fitting each to the panel on its own had
     // given them different scales and starts).
-    const double vo_length = PathLength(vo), uni_length = PathLength(uni);
-    const double vo_scale = vo_length > 1e-9 && uni_length > 1e-9 ? uni_length / vo_length : 1.0;
-    // Scaled about its first pose, placed on the unicycle's start.
-    vo_scaled_.resize(vo.size());
-    for (size_t k = 0; k < vo.size(); ++k)
-      vo_scaled_[k] = {uni[0][0] + (vo[k][0] - vo[0][0]) * vo_scale, uni[0][1] + (vo[k][1] - vo[0][1]) * vo_scale};
+    const double vo_scale = app.derived.path_vo_scale;
     legend("VO camera path (at the unicycle's length)", theme::kVoPath);
     ImGui::SameLine(0, 18);
     legend("unicycle of the final actions", theme::kUnicyclePath);
@@ -105,9 +94,7 @@ class TrajectoryPanel : public Panel {
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), theme::kCanvasBg);
     dl->PushClipRect(p0, ImVec2(p0.x + size.x, p0.y + size.y), true);
-    both_.assign(uni.begin(), uni.end());
-    both_.insert(both_.end(), vo_scaled_.begin(), vo_scaled_.end());
-    const PlanMap map = FitPlan(both_, p0, size);
+    const PlanMap map = FitPlan({&uni, &vo_placed}, p0, size);
     PlanMap vo_map = map;  // the VO path's own units on screen: the inverse of the placement above
     vo_map.scale_px = map.scale_px * vo_scale;
     vo_map.mid_x = vo[0][0] + (map.mid_x - uni[0][0]) / vo_scale;
@@ -136,7 +123,7 @@ class TrajectoryPanel : public Panel {
       dl->AddCircleFilled(ImVec2(x, y), 6, colour, 16);  // current frame
       dl->AddCircle(ImVec2(x, y), 7, IM_COL32(255, 255, 255, 230), 16, 1.5f);
     };
-    draw(vo_scaled_, theme::kVoPath);
+    draw(vo_placed, theme::kVoPath);
     draw(uni, theme::kUnicyclePath);
     dl->PopClipRect();
   }
@@ -161,7 +148,6 @@ class TrajectoryPanel : public Panel {
   }
 
   std::vector<ImVec2> line_;
-  std::vector<std::array<double, 2>> vo_scaled_, both_;  // reused each frame
 };
 
 class ParametersPanel : public Panel {

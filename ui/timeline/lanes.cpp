@@ -100,21 +100,19 @@ class VoStatusLane : public TimelineLane {
   }
 };
 
-// A span drawn as a box with its text cut to the box (a short span's text had
-// run over the frames after it).
-void DrawSpan(ImDrawList* dl, const LaneRect& r, float xa, float xb, uint32_t fill, uint32_t text_colour,
-              const std::string& text) {
-  xa = std::max(xa, r.x0), xb = std::min(xb, r.x1);
+// Frames `span` drawn as a box with its text cut to the box (a short span's
+// text had run over the frames after it).
+void DrawSpan(ImDrawList* dl, const LaneRect& r, const TimeAxis& axis, int64_t first_frame,
+              const dataset::FrameRange& span, uint32_t fill, uint32_t text_colour, const std::string& text) {
+  const float w = r.x1 - r.x0;
+  const float xa = std::max(r.x0, axis.ToPixel(static_cast<double>(span.begin - first_frame), r.x0, w));
+  const float xb = std::min(r.x1, axis.ToPixel(static_cast<double>(span.end - first_frame), r.x0, w));
   if (xb <= xa) return;
   dl->AddRectFilled(ImVec2(xa, r.y0), ImVec2(xb, r.y1), fill);
   dl->AddRect(ImVec2(xa, r.y0), ImVec2(xb, r.y1), IM_COL32(20, 20, 24, 255));  // where one span ends and the next begins
   dl->PushClipRect(ImVec2(xa + 1, r.y0), ImVec2(xb - 1, r.y1), true);
   dl->AddText(ImVec2(xa + 3, r.y0 + (r.y1 - r.y0 - ImGui::GetFontSize()) / 2), text_colour, text.c_str());
   dl->PopClipRect();
-}
-
-float SpanPixel(const TimeAxis& axis, const LaneRect& r, int64_t frame, int64_t first) {
-  return axis.ToPixel(static_cast<double>(frame - first), r.x0, r.x1 - r.x0);
 }
 
 class EpisodeLane : public TimelineLane {
@@ -127,8 +125,7 @@ class EpisodeLane : public TimelineLane {
     size_t i = 0;
     for (const auto& ep : app.doc->session.episodes) {
       const uint32_t fill = i++ == app.view.episode ? IM_COL32(90, 90, 160, 255) : IM_COL32(60, 60, 90, 255);
-      DrawSpan(dl, r, SpanPixel(axis, r, ep.range.begin, first), SpanPixel(axis, r, ep.range.end, first), fill,
-               IM_COL32(230, 230, 240, 255), ep.id);
+      DrawSpan(dl, r, axis, first, ep.range, fill, IM_COL32(230, 230, 240, 255), ep.id);
     }
   }
   std::string Describe(const AppState& app, int64_t pos) const override {
@@ -151,8 +148,7 @@ class PromptLane : public TimelineLane {
     const int64_t first = app.first_frame();
     for (const auto& ep : app.doc->session.episodes)
       for (const auto& p : ep.prompts)
-        DrawSpan(dl, r, SpanPixel(axis, r, p.range.begin, first), SpanPixel(axis, r, p.range.end, first),
-                 IM_COL32(150, 110, 40, 255), IM_COL32(255, 240, 200, 255), p.text);
+        DrawSpan(dl, r, axis, first, p.range, IM_COL32(150, 110, 40, 255), IM_COL32(255, 240, 200, 255), p.text);
   }
   std::string Describe(const AppState& app, int64_t pos) const override {
     const int64_t frame = app.first_frame() + pos;
