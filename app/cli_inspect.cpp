@@ -7,6 +7,7 @@ namespace egonav::cli {
 void AddInspectCommands(CLI::App& app) {
   struct Args {
     std::string image0, image1, out_dir;
+    bool overwrite = false;
     pipeline::ProcessOptions options;
     OutputFlags output;
   };
@@ -14,10 +15,12 @@ void AddInspectCommands(CLI::App& app) {
   CLI::App* features = app.add_subcommand("features", "Keypoints, scores, descriptors of one image as .npy");
   features->add_option("IMAGE", features_args->image0, "Image file")->required();
   features->add_option("-o,--output", features_args->out_dir, "Output folder")->required();
-  AddFeatureFlags(*features, features_args->options);
+  features->add_flag("--overwrite", features_args->overwrite, "Replace the arrays of an earlier run");
+  AddExtractorFlags(*features, features_args->options);
   AddOutputFlags(*features, features_args->output);
   features->callback([features_args] {
-    nlohmann::json j = pipeline::WriteFeatures(features_args->options, features_args->image0, features_args->out_dir);
+    nlohmann::json j = pipeline::WriteFeatures(features_args->options, features_args->image0, features_args->out_dir,
+                                               features_args->overwrite);
     PrintResult(features_args->output, j,
                 std::to_string(j["keypoints"].get<size_t>()) + " keypoints -> " + features_args->out_dir + "\n");
   });
@@ -27,11 +30,13 @@ void AddInspectCommands(CLI::App& app) {
   match->add_option("IMAGE0", match_args->image0, "First image")->required();
   match->add_option("IMAGE1", match_args->image1, "Second image")->required();
   match->add_option("-o,--output", match_args->out_dir, "Output folder")->required();
+  match->add_flag("--overwrite", match_args->overwrite, "Replace the arrays of an earlier run");
   AddFeatureFlags(*match, match_args->options);
   AddOutputFlags(*match, match_args->output);
   match->callback([match_args] {
     nlohmann::json j =
-        pipeline::WriteMatches(match_args->options, match_args->image0, match_args->image1, match_args->out_dir);
+        pipeline::WriteMatches(match_args->options, match_args->image0, match_args->image1, match_args->out_dir,
+                               match_args->overwrite);
     PrintResult(match_args->output, j,
                 std::to_string(j["matches"].get<size_t>()) + " matches -> " + match_args->out_dir + "\n");
   });

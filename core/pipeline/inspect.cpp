@@ -57,9 +57,25 @@ void WriteMatchArrays(const std::vector<features::Match>& matches, size_t n0, co
   WriteNpy(dir / "matches0.npy", MakeNpy(matches0, {static_cast<int64_t>(n0)}));
 }
 
+void RefuseEarlierArrays(const fs::path& dir, bool overwrite) {
+  if (overwrite) return;
+  static const char* const kNames[] = {"keypoints", "keypoints0", "keypoints1", "scores", "scores0", "scores1",
+                                       "descriptors", "descriptors0", "descriptors1", "matches", "match_scores",
+                                       "matches0", "log_assignment", "rows0", "cols1"};
+  for (const char* name : kNames) {
+    const fs::path file = dir / (std::string(name) + ".npy");
+    std::error_code ec;
+    if (fs::exists(file, ec))
+      throw Error("output", dir.string(), "already holds " + file.filename().string() +
+                                              " from an earlier run (use --overwrite to replace it)");
+  }
+}
+
 }  // namespace
 
-nlohmann::json WriteFeatures(const ProcessOptions& options, const fs::path& image, const fs::path& out_dir) {
+nlohmann::json WriteFeatures(const ProcessOptions& options, const fs::path& image, const fs::path& out_dir,
+                             bool overwrite) {
+  RefuseEarlierArrays(out_dir, overwrite);
   cv::Mat gray = ReadGrayImage(image);
   auto extractor = CreateExtractor(options);
   features::Features f = extractor->Extract(gray);
@@ -70,7 +86,8 @@ nlohmann::json WriteFeatures(const ProcessOptions& options, const fs::path& imag
 }
 
 nlohmann::json WriteMatches(const ProcessOptions& options, const fs::path& image0, const fs::path& image1,
-                            const fs::path& out_dir) {
+                            const fs::path& out_dir, bool overwrite) {
+  RefuseEarlierArrays(out_dir, overwrite);
   cv::Mat gray0 = ReadGrayImage(image0), gray1 = ReadGrayImage(image1);
   auto extractor = CreateExtractor(options);
   auto matcher = CreateMatcher(options);

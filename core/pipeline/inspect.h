@@ -23,9 +23,12 @@ namespace egonav::pipeline {
 // Reads an image as 8-bit grey; throws Error naming the file.
 cv::Mat ReadGrayImage(const std::filesystem::path& path);
 
+// Both throw Error, before extracting anything, when out_dir already holds
+// arrays of this kind (any of the names above) and `overwrite` is false.
 nlohmann::json WriteFeatures(const ProcessOptions& options, const std::filesystem::path& image,
-                             const std::filesystem::path& out_dir);
+                             const std::filesystem::path& out_dir, bool overwrite = false);
 nlohmann::json WriteMatches(const ProcessOptions& options, const std::filesystem::path& image0,
-                            const std::filesystem::path& image1, const std::filesystem::path& out_dir);
+                            const std::filesystem::path& image1, const std::filesystem::path& out_dir,
+                            bool overwrite = false);
 
 }  // namespace egonav::pipeline

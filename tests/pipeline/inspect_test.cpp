@@ -1,0 +1,76 @@
+// `egonav features` / `egonav match`: the arrays they write describe what the
+// extractor and matcher did, and an earlier run's arrays are not replaced
+// unless asked.
+#include <cmath>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/pipeline/inspect.h"
+#include "core/util/npy.h"
+#include "tests/test_support.h"
+
+namespace egonav::pipeline {
+namespace {
+namespace fs = std::filesystem;
+using testing::ErrorOf;
+using testing::TempDir;
+
+// A textured image and the same image shifted by (dx, dy) pixels.
+void WriteShiftedPair(const fs::path& a, const fs::path& b, int dx, int dy) {
+  cv::Mat texture(400, 520, CV_8UC1);
+  cv::RNG rng(7);
+  rng.fill(texture, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(texture, texture, cv::Size(0, 0), 2.0);
+  cv::equalizeHist(texture, texture);
+  const cv::Rect window(40, 40, 440, 320);
+  cv::imwrite(a.string(), texture(window));
+  cv::imwrite(b.string(), texture(window - cv::Point(dx, dy)));
+}
+
+TEST(Inspect, MatchesOfAShiftedImageShowTheShift) {
+  TempDir dir;
+  WriteShiftedPair(dir / "a.png", dir / "b.png", 6, -4);
+  ProcessOptions options;  // ORB + mutual nearest neighbour
+  const nlohmann::json summary = WriteMatches(options, dir / "a.png", dir / "b.png", dir / "m");
+
+  const std::vector<float> kp0 = ReadNpy(dir / "m" / "keypoints0.npy").Values<float>();
+  const std::vector<float> kp1 = ReadNpy(dir / "m" / "keypoints1.npy").Values<float>();
+  const NpyArray matches = ReadNpy(dir / "m" / "matches.npy");
+  ASSERT_EQ(matches.shape.size(), 2u);
+  EXPECT_EQ(matches.shape[0], summary["matches"].get<int64_t>());
+  EXPECT_EQ(ReadNpy(dir / "m" / "matches0.npy").shape[0], static_cast<int64_t>(kp0.size() / 2));
+  const std::vector<int64_t> pairs = matches.Values<int64_t>();
+  ASSERT_GT(pairs.size(), 200u);
+  size_t consistent = 0;
+  for (size_t m = 0; m < pairs.size(); m += 2) {
+    const size_t i = static_cast<size_t>(pairs[m]), j = static_cast<size_t>(pairs[m + 1]);
+    // Content at (x, y) in a is at (x + 6, y - 4) in b.
+    if (std::hypot(kp1[2 * j] - kp0[2 * i] - 6, kp1[2 * j + 1] - kp0[2 * i + 1] + 4) < 3.0) ++consistent;
+  }
+  EXPECT_GT(consistent, pairs.size() / 2 * 93 / 100) << consistent << " of " << pairs.size() / 2;
+}
+
+TEST(Inspect, AnEarlierRunIsReplacedOnlyWhenAsked) {
+  TempDir dir;
+  WriteShiftedPair(dir / "a.png", dir / "b.png", 3, 3);
+  ProcessOptions options;
+  const int64_t n = WriteFeatures(options, dir / "a.png", dir / "f")["keypoints"].get<int64_t>();
+  EXPECT_EQ(ReadNpy(dir / "f" / "keypoints.npy").shape, (std::vector<int64_t>{n, 2}));
+  EXPECT_EQ(ReadNpy(dir / "f" / "descriptors.npy").shape[0], n);
+
+  const fs::file_time_type written = fs::last_write_time(dir / "f" / "keypoints.npy");
+  const std::string error = ErrorOf([&] { WriteFeatures(options, dir / "b.png", dir / "f"); });
+  EXPECT_NE(error.find((dir / "f").string()), std::string::npos) << error;
+  EXPECT_NE(error.find("already holds keypoints.npy"), std::string::npos) << error;
+  EXPECT_EQ(fs::last_write_time(dir / "f" / "keypoints.npy"), written);
+  EXPECT_NE(ErrorOf([&] { WriteMatches(options, dir / "a.png", dir / "b.png", dir / "f"); }), "")
+      << "a match into a features folder replaces none of its files, but it would mix two runs' arrays";
+
+  options.extractor.max_keypoints = 50;
+  EXPECT_EQ(WriteFeatures(options, dir / "b.png", dir / "f", /*overwrite=*/true)["keypoints"], 50);
+  EXPECT_EQ(ReadNpy(dir / "f" / "keypoints.npy").shape[0], 50);
+}
+
+}  // namespace
+}  // namespace egonav::pipeline
