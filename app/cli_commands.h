@@ -10,6 +10,9 @@
 
 namespace egonav::cli {
 
+// The keypoint extractor's flags (--features, --max-keypoints,
+// --superpoint-weights); AddFeatureFlags adds the matcher's to them.
+void AddExtractorFlags(CLI::App& command, pipeline::ProcessOptions& options);
 void AddFeatureFlags(CLI::App& command, pipeline::ProcessOptions& options);
 void AddVoFlags(CLI::App& command, pipeline::ProcessOptions& options);
 

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <regex>
+#include <vector>
 
 #include "core/pipeline/assets.h"
 
@@ -27,11 +29,14 @@ Progress MakeProgress(const OutputFlags& flags) {
   return progress;
 }
 
-void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std::string& text) {
+void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std::string& text,
+                 const std::vector<std::string>& warnings) {
+  EndStderrProgressLine();
   if (flags.json)
     std::cout << json.dump(2) << std::endl;
   else
     std::cout << text << std::flush;
+  for (const std::string& warning : warnings) std::fprintf(stderr, "egonav: warning: %s\n", warning.c_str());
 }
 
 namespace {
@@ -70,6 +75,41 @@ std::pair<int, int> ParseSize(const std::string& text) {
   if (std::sscanf(text.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w <= 0 || h <= 0)
     throw CLI::ValidationError("--size", "expected WIDTHxHEIGHT, e.g. 1920x1080, got '" + text + "'");
   return {w, h};
+}
+
+namespace {
+struct FieldFlag {
+  CLI::Option* option;
+  std::string what, field;
+};
+std::vector<FieldFlag>& FieldFlags() {
+  static std::vector<FieldFlag> flags;  // the options live as long as the program's CLI::App
+  return flags;
+}
+}  // namespace
+
+CLI::Option* SetsField(CLI::Option* option, const std::string& what, const std::string& field) {
+  FieldFlags().push_back({option, what, field});
+  return option;
+}
+
+std::string InTermsOfFlags(const Error& e) {
+  // Two shapes: Error(what, "", "field 'x' problem") and Error(what, "x", problem).
+  static const std::regex kFieldFirst("^field '([^']+)' (.*)$");
+  const std::string message = e.what();
+  std::string field = e.where(), problem = e.problem();
+  if (std::smatch m; std::regex_match(problem, m, kFieldFirst)) {
+    field = m[1];
+    problem = m[2];
+  }
+  for (const FieldFlag& flag : FieldFlags()) {
+    if (flag.field != field || flag.option->count() == 0) continue;
+    if (message.rfind(flag.what + ": ", 0) != 0) continue;
+    std::string typed;
+    for (const std::string& value : flag.option->results()) typed += " " + value;
+    return flag.option->get_name() + typed + ": " + problem;
+  }
+  return message;
 }
 
 }  // namespace egonav::cli

@@ -4,10 +4,12 @@
 
 #include <atomic>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "core/util/error.h"
 #include "core/util/progress.h"
 
 namespace egonav::cli {
@@ -22,8 +24,11 @@ void AddOutputFlags(CLI::App& command, OutputFlags& flags);
 // Progress on stderr (unless quiet); Ctrl+C requests cancellation.
 Progress MakeProgress(const OutputFlags& flags);
 
-// Prints `json` when --json, otherwise `text`.
-void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std::string& text);
+// Prints `json` when --json, otherwise `text`, on stdout; each warning as
+// "egonav: warning: ..." on stderr, beside the progress and errors (the JSON
+// carries them too), so that a summary piped to a file does not hide them.
+void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std::string& text,
+                 const std::vector<std::string>& warnings = {});
 
 // Checks that a number is finite and > `min` (GreaterThan) or >= `min`
 // (AtLeast), with a message in the option's unit ("must be > 0 GiB"); CLI11's
@@ -38,6 +43,16 @@ void AddOffFlag(CLI::App& command, const std::string& name, bool& on, const std:
 // "Motion preset: default, head-worn, paper (bundled) or a JSON file", from the
 // presets there are; `what` replaces "Motion preset".
 std::string PresetHelp(const std::string& what = "Motion preset");
+
+// Core names a bad setting by its options struct and field ("vo options:
+// field 'frame_stride' must be >= 0"); the user typed a flag. SetsField records
+// that `option` sets `field` of the options core calls `what` (the text before
+// the colon), so that InTermsOfFlags can name the flag and what was typed.
+CLI::Option* SetsField(CLI::Option* option, const std::string& what, const std::string& field);
+// "--frame-stride -1: must be >= 0 (...)" when a flag the user gave set the
+// field `e` names; e.what() otherwise (the bad value came from elsewhere, a
+// preset or a default).
+std::string InTermsOfFlags(const Error& e);
 
 // Parses "WxH" (e.g. "1920x1080"); throws CLI::ValidationError.
 std::pair<int, int> ParseSize(const std::string& text);

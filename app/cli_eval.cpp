@@ -17,14 +17,15 @@ void AddEvalLabelsCommand(CLI::App& eval) {
   cmd->add_option("--ground-truth", args->ground_truth, "sim walk folder (actions.csv) or an actions CSV")
       ->required();
   cmd->add_option("--preset", args->request.preset, PresetHelp("Relabel with this preset before scoring"));
-  cmd->add_option("--segment-iou", args->request.options.segment_iou, "IoU for a segment match")
-      ->capture_default_str();
+  SetsField(cmd->add_option("--segment-iou", args->request.options.segment_iou, "IoU for a segment match")
+                ->capture_default_str(),
+            "label evaluation", "segment_iou");
   AddOutputFlags(*cmd, args->output);
   cmd->callback([args] {
     args->request.labels = args->labels;
     args->request.ground_truth = args->ground_truth;
     pipeline::LabelEvalResult result = pipeline::EvaluateLabelsAgainstGroundTruth(args->request);
-    PrintResult(args->output, result.ToJson(), result.ToText());
+    PrintResult(args->output, result.ToJson(), result.ToText(), result.warnings);
   });
 }
 

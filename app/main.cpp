@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli_commands.h"
+#include "app/cli_common.h"
 #include "core/util/error.h"
 #include "core/util/progress.h"
 #include "core/video/library_log.h"
@@ -69,7 +70,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "egonav: cancelled\n");
     return 130;
   } catch (const egonav::Error& e) {
-    return Fail("error", e.what(), 1);
+    return Fail("error", egonav::cli::InTermsOfFlags(e), 1);
   } catch (const std::exception& e) {
     return Fail("internal error", e.what(), 70);  // EX_SOFTWARE: a bug, not the user's input
   }

@@ -108,6 +108,7 @@ std::pair<int, int> ParseShard(const std::string& text) {
 BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& options,
                      const BatchOptions& batch, const Progress& progress) {
   batch.Check();
+  options.Check();  // bad options would fail every video alike: once, before any starts
   BatchReport report;
   std::mutex mutex;
   std::atomic<size_t> next{0};

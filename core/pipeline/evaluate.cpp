@@ -145,9 +145,7 @@ std::string LabelEvalResult::ToText() const {
                 e.onset_latency_median_frames ? FormatFrames(*e.onset_latency_median_frames).c_str() : "-",
                 e.onset_latency_max_frames ? std::to_string(*e.onset_latency_max_frames).c_str() : "-",
                 static_cast<long long>(e.sign_flips));
-  std::string text;
-  for (const std::string& w : warnings) text += "warning: " + w + "\n";
-  text += buf;
+  std::string text = buf;
   text += TransitionsText(e.transitions);
   text += "  confusion (rows = ground truth, columns = predicted; F/S/B = forward/stop/backward,\n"
           "  L/-/R = left/straight/right):\n                 ";

@@ -66,7 +66,6 @@ std::string FormatSummary(const nlohmann::json& s) {
                   s["gaze_off_path_median_deg"].get<double>());
     out += buf;
   }
-  for (const auto& w : s["warnings"]) out += "  warning: " + w.get<std::string>() + "\n";
   return out;
 }
 

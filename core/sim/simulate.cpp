@@ -117,7 +117,8 @@ void SimOptions::Check() const {
   if (!(fps >= 1 && fps <= 480)) fail("fps", "must be between 1 and 480 frames per second");
   if (width < 16 || width > 8192 || width % 2) fail("width", "must be an even number of pixels in [16, 8192]");
   if (height < 16 || height > 8192 || height % 2) fail("height", "must be an even number of pixels in [16, 8192]");
-  if (!(hfov_deg >= 10 && hfov_deg <= 150)) fail("hfov_deg", "must be between 10 and 150 degrees");
+  if (!(hfov_deg >= 10 && hfov_deg <= 150))
+    fail("hfov_deg", "must be between 10 and 150 degrees (a pinhole render wider than that is mostly stretched edges)");
   for (size_t i = 0; i < script.size(); ++i)
     if (!(script[i].duration_s > 0) || !std::isfinite(script[i].duration_s))
       fail("script[" + std::to_string(i) + "].duration_s", "must be a positive number of seconds");

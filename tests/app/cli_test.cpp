@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <fstream>
 #include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
@@ -20,8 +21,9 @@ struct CliRun {
   std::string out;  // stdout and stderr
 };
 
-CliRun Egonav(const std::string& args, bool merge_stderr = true) {
-  std::string command = std::string(EGONAV_CLI) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+// merge_stderr false: `out` is stdout alone, and stderr goes to `stderr_file`.
+CliRun Egonav(const std::string& args, bool merge_stderr = true, const std::string& stderr_file = "/dev/null") {
+  std::string command = std::string(EGONAV_CLI) + " " + args + (merge_stderr ? " 2>&1" : " 2>" + stderr_file);
   CliRun run;
   FILE* pipe = ::popen(command.c_str(), "r");
   std::array<char, 4096> buf;
@@ -95,6 +97,29 @@ TEST(Cli, UsageMistakesSayWhatIsWrong) {
   EXPECT_EQ(version.out.rfind("egonav 0.", 0), 0u) << version.out;
 }
 
+// Core checks option values and names the field it holds them in; what the
+// user typed was a flag, so that is what the error names, with the value.
+TEST(Cli, BadFlagValuesNameTheFlagTyped) {
+  TempDir dir;
+  const std::string out = " -o " + (dir / "o").string() + " -q";
+  EXPECT_EQ(Egonav("process x.mp4" + out + " --frame-stride -1").out,
+            "egonav: error: --frame-stride -1: must be >= 0 (1 measures every frame, 0 = auto from the frame rate)\n");
+  EXPECT_EQ(Egonav("process x.mp4" + out + " --ratio 2").out, "egonav: error: --ratio 2: must be in (0, 1]\n");
+  EXPECT_EQ(Egonav("sim walk" + out + " --size 15x15").out,
+            "egonav: error: --size 15x15: must be an even number of pixels in [16, 8192]\n");
+  // A bad value in a preset file is that file's field, not a flag's.
+  WriteFileAtomic(dir / "preset.json", "{\"kalman_q\": -1}");
+  EXPECT_EQ(Egonav("process x.mp4" + out + " --preset " + (dir / "preset.json").string()).out,
+            "egonav: error: motion options: " + (dir / "preset.json").string() + ": field 'kalman_q' must be > 0\n");
+  // A batch with a bad flag fails once, before any video, and makes nothing.
+  fs::create_directories(dir / "videos");
+  WriteFileAtomic(dir / "videos" / "a.mp4", "not a video");
+  CliRun batch = Egonav("batch " + (dir / "videos").string() + " -o " + (dir / "b").string() + " -q --ratio 3");
+  EXPECT_EQ(batch.status, 1);
+  EXPECT_EQ(batch.out, "egonav: error: --ratio 3: must be in (0, 1]\n");
+  EXPECT_FALSE(fs::exists(dir / "b"));
+}
+
 TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
   TempDir dir;
   std::string walk = (dir / "walk").string(), session = (dir / "session").string();
@@ -126,6 +151,20 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
   int64_t total = 0;
   for (const auto& row : j["confusion"]) for (const auto& c : row) total += c.get<int64_t>();
   EXPECT_EQ(total, 120);
+
+  // Warnings go to stderr, so that a summary piped to a file does not hide them.
+  {
+    std::ifstream in(dir / "walk" / "actions.csv");
+    std::ofstream half(dir / "half.csv");
+    std::string line;
+    for (int row = 0; row <= 60 && std::getline(in, line); ++row) half << line << "\n";
+  }
+  const fs::path err = dir / "stderr.txt";
+  CliRun warned = Egonav("eval labels " + session + " --ground-truth " + (dir / "half.csv").string(), false, err);
+  ASSERT_EQ(warned.status, 0) << warned.out;
+  EXPECT_EQ(warned.out.find("warning"), std::string::npos) << warned.out;
+  EXPECT_EQ(ReadFileBytes(err, "stderr").rfind("egonav: warning: 60 of the session's 120 frames have no ground truth", 0), 0u)
+      << ReadFileBytes(err, "stderr");
 }
 
 TEST(Cli, RelposeJsonOnRealPairs) {

@@ -77,10 +77,11 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   request.ground_truth = dir / "other_walk";
   LabelEvalResult partial = EvaluateLabelsAgainstGroundTruth(request);
   EXPECT_EQ(partial.frames_compared, 90);
-  const std::string text = partial.ToText();
-  EXPECT_NE(text.find("warning: 90 of the session's 180 frames have no ground truth"), std::string::npos) << text;
-  EXPECT_NE(text.find("another video?"), std::string::npos) << text;
-  EXPECT_EQ(partial.ToJson()["warnings"].size(), 2u);
+  ASSERT_EQ(partial.warnings.size(), 2u);
+  EXPECT_EQ(partial.warnings[0].rfind("90 of the session's 180 frames have no ground truth", 0), 0u)
+      << partial.warnings[0];
+  EXPECT_NE(partial.warnings[1].find("another video?"), std::string::npos) << partial.warnings[1];
+  EXPECT_EQ(partial.ToJson()["warnings"], partial.warnings);
 
   ExportOptions export_options;
   auto written = ExportSession(LoadSessionFrom(dir / "out"), dir / "episodes", export_options);
