@@ -145,6 +145,28 @@ TEST(Studio, FullUiShowsTheVideoFrameAndKeysLabelTheSelection) {
   EXPECT_EQ(state.doc->session.SourceOf(250), dataset::LabelSource::kManual);
 }
 
+// With the 'path' yaw source a turn on the spot needs its own rate; the w
+// plot draws that threshold beside the walking one, and neither without it.
+TEST(Studio, WPlotDrawsTheTurnInPlaceThreshold) {
+  auto in_place_pixels = [](motion::YawSource source) {
+    AppState state;
+    Document doc;
+    doc.session = testing::MakeSession();
+    doc.session.motion.yaw_source = source;
+    doc.session.motion.turn_threshold = 0.3;
+    doc.session.motion.in_place_turn_threshold_rad_s = 0.8;
+    state.SetDocument(std::move(doc));
+    OffscreenStudio studio(state, 1280, 800);
+    cv::Mat img = studio.Render(3);
+    int n = 0;  // the modal asking for the missing video dims the colour by a tenth
+    for (int y = img.rows / 2; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) n += testing::Near(testing::Px(img, x, y), 190, 105, 38, 14);
+    return n;
+  };
+  EXPECT_GT(in_place_pixels(motion::YawSource::kPath), 1000) << "two lines across the w plot";
+  EXPECT_LT(in_place_pixels(motion::YawSource::kCamera), 50);
+}
+
 TEST(Studio, MissingVideoAndCloseWithUnsavedChangesAsk) {
   AppState state;
   Document doc;

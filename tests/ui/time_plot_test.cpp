@@ -112,5 +112,52 @@ TEST(TimePlot, WheelZoomsTheSharedAxisAndLeftDragMovesTheCursor) {
   EXPECT_NEAR(static_cast<double>(cursor), axis.begin + 0.75 * axis.span(), 2.0);
 }
 
+TEST(TimePlot, HoverReadsEachSeriesAtTheFrameUnderTheMouse) {
+  std::vector<float> raw(600), filtered(600);
+  for (size_t k = 0; k < raw.size(); ++k) {
+    raw[k] = 0.001f * k;
+    filtered[k] = -0.002f * k;
+  }
+  const PlotSeries series[] = {{"raw", raw.data(), raw.size(), IM_COL32(120, 120, 130, 255)},
+                               {"filtered", filtered.data(), filtered.size(), IM_COL32(80, 180, 255, 255)}};
+  // The plot shows an episode that starts at video frame 1000 of a 60 fps video.
+  const PlotOptions o{.height_px = 100, .y_unit = " rad/s", .frame_offset = 1000, .fps = 60};
+  const std::vector<ReadoutLine> lines = HoverReadout(series, 450, o);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0].text, "frame 1450  24.17 s");
+  EXPECT_EQ(lines[1].text, "raw       +0.450 rad/s");
+  EXPECT_EQ(lines[2].text, "filtered  -0.900 rad/s");
+  EXPECT_EQ(lines[2].color, series[1].color);
+  EXPECT_EQ(HoverReadout(series, 600, o).size(), 1u) << "past the data: the heading alone";
+
+  TimeAxis axis;
+  axis.SetLimit(600);
+  int64_t cursor = 0;
+  PlotResult result{};
+  cv::Mat img = testing::RenderFrames(
+      600, 300,
+      [&] {
+        ImGui::SetNextWindowPos(ImVec2(0, 0));
+        ImGui::SetNextWindowSize(ImVec2(600, 300));
+        ImGui::Begin("plot", nullptr, ImGuiWindowFlags_NoDecoration);
+        result = TimePlot("p", axis, cursor, series, {}, o);
+        ImGui::End();
+      },
+      4, [&](int i, InputFrame& in) {
+        if (i >= 1) {
+          in.mouse_x = result.x0 + (result.x1 - result.x0) * 0.25f;
+          in.mouse_y = (result.y0 + result.y1) / 2;
+        }
+      });
+  EXPECT_NEAR(static_cast<double>(result.hover_frame), 150, 1.0);
+  EXPECT_EQ(cursor, 0) << "hovering does not move the cursor";
+  // The tooltip is drawn below the plot, beside the mouse, with the filtered
+  // series' line in its colour.
+  int tooltip_px = 0;
+  for (int y = static_cast<int>(result.y1) + 2; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) tooltip_px += testing::Near(testing::Px(img, x, y), 80, 180, 255, 40);
+  EXPECT_GT(tooltip_px, 20);
+}
+
 }  // namespace
 }  // namespace egonav::ui

@@ -207,14 +207,25 @@ class TimelinePanel : public Panel {
     const PlotLine v_lines[] = {{"forward", mo.forward_threshold, IM_COL32(90, 220, 90, 255)},
                                 {"backward", mo.backward_threshold, IM_COL32(230, 80, 80, 255)}};
     const double w_thr = mo.TurnThresholdRadPerSecond(app.fps());
-    const PlotLine w_lines[] = {{"turn", w_thr, IM_COL32(240, 180, 40, 255)}, {"", -w_thr, IM_COL32(240, 180, 40, 255)}};
+    std::vector<PlotLine> w_lines = {{"turn", w_thr, IM_COL32(240, 180, 40, 255)}, {"", -w_thr, IM_COL32(240, 180, 40, 255)}};
+    // Where the camera stands still (yaw source 'path'), a turn on the spot has its own threshold.
+    const double w_in_place = mo.in_place_turn_threshold_rad_s;
+    if (mo.yaw_source == motion::YawSource::kPath && w_in_place > 0 && std::abs(w_in_place - w_thr) > 1e-9) {
+      w_lines.push_back({"turn in place", w_in_place, IM_COL32(200, 110, 40, 255)});
+      w_lines.push_back({"", -w_in_place, IM_COL32(200, 110, 40, 255)});
+    }
     const double v_span = std::max(std::abs(mo.v_clip_min), std::abs(mo.v_clip_max)) * 1.2;
     const double w_span = std::max(std::abs(mo.w_clip_min_rad_s), std::abs(mo.w_clip_max_rad_s)) * 1.2;
     // v's unit is the preset's: a cosine has none ("1.2 v" had read as volts).
     const std::string v_unit = mo.forward_signal == motion::ForwardSignal::kCosine ? " cos" : " units/s";
-    PlotResult r1 = TimePlot("v", v.axis, cursor, vs, v_lines,
-                             {.y_min = -v_span, .y_max = v_span, .height_px = plot_h, .y_unit = v_unit});
-    PlotResult r2 = TimePlot("w", v.axis, cursor, ws, w_lines, {.y_min = -w_span, .y_max = w_span, .height_px = plot_h, .y_unit = " rad/s"});
+    const PlotOptions v_options{.y_min = -v_span, .y_max = v_span, .height_px = plot_h, .y_unit = v_unit,
+                                .frame_offset = app.first_frame(), .fps = app.fps()};
+    PlotOptions w_options = v_options;
+    w_options.y_min = -w_span;
+    w_options.y_max = w_span;
+    w_options.y_unit = " rad/s";
+    PlotResult r1 = TimePlot("v", v.axis, cursor, vs, v_lines, v_options);
+    PlotResult r2 = TimePlot("w", v.axis, cursor, ws, w_lines, w_options);
     if (r1.cursor_moved || r2.cursor_moved) app.SetFrame(app.first_frame() + cursor);
   }
 

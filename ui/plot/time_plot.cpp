@@ -72,7 +72,32 @@ void DrawSeries(ImDrawList* dl, const PlotSeries& s, const TimeAxis& axis, const
   if (points.size() >= 2) dl->AddPolyline(points.data(), static_cast<int>(points.size()), s.color, 0, s.thickness_px);
 }
 
+// The hover read-out in a tooltip, each series' line in its colour.
+void DrawReadout(std::span<const PlotSeries> series, int64_t frame, const PlotOptions& o) {
+  ImGui::BeginTooltip();
+  for (const ReadoutLine& line : HoverReadout(series, frame, o))
+    ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(line.color), "%s", line.text.c_str());
+  ImGui::EndTooltip();
+}
+
 }  // namespace
+
+std::vector<ReadoutLine> HoverReadout(std::span<const PlotSeries> series, int64_t frame, const PlotOptions& o) {
+  char buf[128];
+  const int64_t video_frame = frame + o.frame_offset;
+  if (o.fps > 0)
+    std::snprintf(buf, sizeof buf, "frame %lld  %.2f s", static_cast<long long>(video_frame), video_frame / o.fps);
+  else
+    std::snprintf(buf, sizeof buf, "frame %lld", static_cast<long long>(video_frame));
+  std::vector<ReadoutLine> lines = {{buf, IM_COL32(220, 220, 230, 255)}};
+  for (const PlotSeries& s : series) {
+    if (!s.y || frame < 0 || static_cast<size_t>(frame) >= s.size) continue;
+    std::snprintf(buf, sizeof buf, "%-9s %+.3f%s", s.label.empty() ? "value" : s.label.c_str(), s.y[frame],
+                  o.y_unit.c_str());
+    lines.push_back({buf, s.color});
+  }
+  return lines;
+}
 
 PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<const PlotSeries> series,
                     std::span<const PlotLine> lines, const PlotOptions& o) {
@@ -125,6 +150,14 @@ PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<c
     if (s.y && s.size) DrawSeries(dl, s, axis, r, o);
   const float xc = std::floor(axis.ToPixel(cursor + 0.5, r.x0, plot_w));
   dl->AddLine(ImVec2(xc, r.y0), ImVec2(xc, r.y1), IM_COL32(255, 255, 255, 200), 1.0f);
+  // While the mouse is over the data (not dragging): a faint line at its frame.
+  const bool dragging = ImGui::IsItemActive() && ImGui::IsAnyMouseDown();
+  if (r.hovered && !dragging && io.MousePos.x >= r.x0) {
+    r.hover_frame = std::clamp<int64_t>(static_cast<int64_t>(std::floor(axis.FromPixel(io.MousePos.x, r.x0, plot_w))),
+                                        0, static_cast<int64_t>(axis.limit_end) - 1);
+    const float xh = std::floor(axis.ToPixel(r.hover_frame + 0.5, r.x0, plot_w));
+    dl->AddLine(ImVec2(xh, r.y0), ImVec2(xh, r.y1), IM_COL32(255, 255, 255, 70), 1.0f);
+  }
   dl->PopClipRect();
 
   // Range labels and legend (legend top-left inside the plot).
@@ -146,11 +179,17 @@ PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<c
     if (!l.label.empty()) legend_w += entry_width(l.label);
   if (legend_w > 0)
     dl->AddRectFilled(ImVec2(lx - 3, ly - 1), ImVec2(lx - 3 + legend_w, ly + fs + 1), IM_COL32(22, 24, 28, 210), 3.0f);
-  // Each threshold's value at the right end of its line, in its colour.
+  // Each threshold's value at the right end of its line, in its colour; one
+  // that would overlap a value already written (thresholds close together in
+  // a short plot) is left out, its line and legend entry still say it.
+  std::vector<float> value_rows;
   for (const PlotLine& line : lines) {
     std::snprintf(buf, sizeof(buf), "%.2f", line.y);
     const ImVec2 size = ImGui::CalcTextSize(buf);
     const float y = std::clamp(r.YToPixel(line.y, o) - (line.y >= 0 ? size.y + 1 : -1), r.y0, r.y1 - size.y);
+    if (std::any_of(value_rows.begin(), value_rows.end(), [&](float row) { return std::abs(row - y) < size.y; }))
+      continue;
+    value_rows.push_back(y);
     dl->AddText(ImVec2(r.x1 - size.x - 4, y), line.color, buf);
   }
   auto legend = [&](const std::string& label, uint32_t color) {
@@ -161,6 +200,7 @@ PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<c
   };
   for (const PlotSeries& s : series) legend(s.label, s.color);
   for (const PlotLine& l : lines) legend(l.label, l.color);
+  if (r.hover_frame >= 0) DrawReadout(series, r.hover_frame, o);
   ImGui::PopID();
   return r;
 }

@@ -37,6 +37,10 @@ struct PlotOptions {
   double y_min = -1, y_max = 1;  // vertical range, in series units
   float height_px = 120;
   std::string y_unit;            // shown beside the range labels
+  // For the hover read-out: the video frame of the plot's frame 0, and the
+  // frame rate, frames per second, that turns it into a time (0 = no time).
+  int64_t frame_offset = 0;
+  double fps = 0;
 };
 
 // Pixel geometry of a drawn plot (for hit tests and tests).
@@ -44,6 +48,7 @@ struct PlotResult {
   float x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // plotting area, screen pixels
   bool cursor_moved = false;
   bool hovered = false;
+  int64_t hover_frame = -1;  // the plot's frame under the mouse, -1 when not hovered
   float YToPixel(double y, const PlotOptions& o) const {
     return y1 - static_cast<float>((y - o.y_min) / (o.y_max - o.y_min)) * (y1 - y0);
   }
@@ -59,9 +64,18 @@ struct ColumnEnvelope {
 std::vector<ColumnEnvelope> DecimateMinMax(const float* y, size_t n, double x_begin, double x_end,
                                            int columns);
 
+// What the hover read-out says at `frame` (a plot frame): a heading with the
+// video frame and its time, then one line per series that has a value there.
+struct ReadoutLine {
+  std::string text;
+  uint32_t color;
+};
+std::vector<ReadoutLine> HoverReadout(std::span<const PlotSeries> series, int64_t frame, const PlotOptions& options);
+
 // Draws into the current ImGui window at the cursor position, full width.
 // Mouse: left drag moves the cursor, wheel zooms around the mouse, right or
-// middle drag pans. `cursor` is a frame index.
+// middle drag pans; hovering shows each series' value at the frame under the
+// mouse (HoverReadout). `cursor` is a frame index.
 PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<const PlotSeries> series,
                     std::span<const PlotLine> lines, const PlotOptions& options);
 
