@@ -1,4 +1,5 @@
 // Document: save/load round trip, autosave + recovery, newer schema, moved video.
+#include <ctime>
 #include <fstream>
 #include <thread>
 
@@ -21,13 +22,16 @@ TEST(Document, SaveLoadRoundTripKeepsEditsAndClearsDirty) {
   egonav::testing::TempDir dir;
   Document doc;
   doc.session = testing::MakeSession();
+  EXPECT_STREQ(doc.SaveState(), "not saved yet") << "a session without a file is not 'saved'";
   doc.path = dir / "session.json";
   doc.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{100, 150}, kBackRight));
   doc.Do(SetInstruction(doc.session, 0, "Find the red apple."));
   doc.Do(TrimEpisode(doc.session, 0, {10, 500}));
   EXPECT_TRUE(doc.dirty());
+  EXPECT_STREQ(doc.SaveState(), "unsaved changes");
   doc.Save();
   EXPECT_FALSE(doc.dirty());
+  EXPECT_STREQ(doc.SaveState(), "saved");
   Document back = OpenDocument(doc.path);
   EXPECT_EQ(back.session.corrections, doc.session.corrections);
   EXPECT_EQ(back.session.episodes, doc.session.episodes);
@@ -69,6 +73,17 @@ TEST(Document, AutosaveIsOfferedAfterACrashAndRemovedBySave) {
   // "Crash": the document is gone; the session file on disk lacks the paint.
   auto recovery = FindRecovery(doc.path);
   ASSERT_TRUE(recovery);
+  // The dialog says when each was written: here the file at 10:05 and the autosave at 10:47 local time.
+  auto local = [](int hour, int minute) {
+    std::tm t{};
+    t.tm_year = 2026 - 1900, t.tm_mon = 11, t.tm_mday = 18, t.tm_hour = hour, t.tm_min = minute, t.tm_isdst = -1;
+    return std::chrono::file_clock::from_sys(std::chrono::system_clock::from_time_t(std::mktime(&t)));
+  };
+  std::filesystem::last_write_time(doc.path, local(10, 5));
+  std::filesystem::last_write_time(*recovery, local(10, 47));
+  EXPECT_EQ(DescribeRecovery(doc.path),
+            "An autosave of session.json from 2026-12-18 10:47 exists\n(egonav-gui did not close cleanly).\n"
+            "The file was last saved 2026-12-18 10:05, 42 min earlier.");
   Document restored = RecoverDocument(doc.path);
   EXPECT_TRUE(restored.dirty());
   EXPECT_EQ(restored.path, doc.path);

@@ -112,6 +112,39 @@ TEST(TimePlot, WheelZoomsTheSharedAxisAndLeftDragMovesTheCursor) {
   EXPECT_NEAR(static_cast<double>(cursor), axis.begin + 0.75 * axis.span(), 2.0);
 }
 
+// Zoomed in away from the current frame: no line, an arrow at the edge it is beyond.
+TEST(TimePlot, ACursorOutsideTheViewIsAnArrowAtThatEdge) {
+  std::vector<float> y(1000, -0.9f);
+  TimeAxis axis;
+  axis.SetLimit(1000);
+  axis.Zoom(0, 0.1);  // frames 0-100
+  ASSERT_LT(axis.end, 200);
+  for (const int64_t frame : {int64_t{500}, int64_t{50}}) {
+    int64_t cursor = frame;
+    PlotResult r{};
+    cv::Mat img = testing::RenderFrames(600, 140, [&] {
+      ImGui::SetNextWindowPos(ImVec2(0, 0));
+      ImGui::SetNextWindowSize(ImVec2(600, 140));
+      ImGui::Begin("plot", nullptr, ImGuiWindowFlags_NoDecoration);
+      PlotSeries s{"", y.data(), y.size()};
+      r = TimePlot("p", axis, cursor, {&s, 1}, {}, PlotOptions{.height_px = 100});
+      ImGui::End();
+    });
+    const int yc = static_cast<int>((r.y0 + r.y1) / 2);
+    const bool arrow = testing::Px(img, static_cast<int>(r.x1) - 3, yc)[0] > 200;
+    int line_px = 0;  // white pixels in the plot's row above the middle, edges left out
+    for (int x = static_cast<int>(r.x0) + 10; x < static_cast<int>(r.x1) - 10; ++x)
+      line_px += testing::Px(img, x, yc - 20)[0] > 200;
+    if (frame == 500) {
+      EXPECT_TRUE(arrow) << "frame 500 lies right of the view";
+      EXPECT_EQ(line_px, 0);
+    } else {
+      EXPECT_FALSE(arrow);
+      EXPECT_GE(line_px, 1) << "frame 50 is in view: its line";
+    }
+  }
+}
+
 TEST(TimePlot, HoverReadsEachSeriesAtTheFrameUnderTheMouse) {
   std::vector<float> raw(600), filtered(600);
   for (size_t k = 0; k < raw.size(); ++k) {

@@ -242,25 +242,28 @@ void StudioApp::DrawStatusBar(float y, float w) {
   }
   // Right side: position, label source, caches, document state. Measured
   // first: the message on the left is cut to the room left of it.
-  char right[320] = "";
+  char right[320] = "", details[160] = "";
   if (state_.doc) {
     const auto& s = state_.doc->session;
     const int64_t pos = state_.Position(state_.view.frame);
     const char* status = pos < static_cast<int64_t>(s.frames.size()) ? vo::ToString(s.frames[pos].vo.status) : "-";
-    std::string cache = "no video";
-    if (state_.frames) {
-      const FrameCacheStats st = state_.frames->Stats();
-      cache = "decoded " + std::to_string(st.decoded) + ", seeks " + std::to_string(st.seeks);
-    }
+    // The video's state in a curator's words; the decoder's counters are in
+    // the tooltip, for whoever is chasing a slow seek.
+    std::string video = state_.frames ? "video" : "no video";
     if (const JobSnapshot proxy = state_.proxy_job.Snapshot(); proxy.running)
-      cache += (proxy.stage == "proxy" ? ", scrub proxy " : ", keyframe previews ") +
+      video += (proxy.stage == "proxy" ? ", making scrub proxy " : ", making keyframe previews ") +
                std::to_string(static_cast<int>(100 * proxy.fraction())) + " %";
     else if (state_.proxy_frames)
-      cache += ", scrub proxy";
-    std::snprintf(right, sizeof(right), "frame %lld / %lld   %.2f s   VO %s   |   %s   |   overlays %s   |   %s",
+      video += ", scrub proxy";
+    std::snprintf(right, sizeof(right), "frame %lld / %lld   %.2f s   VO %s   |   %s   |   %s",
                   static_cast<long long>(state_.view.frame), static_cast<long long>(state_.first_frame() + state_.frame_count() - 1),
-                  pos / state_.fps(), status, cache.c_str(), state_.geometry.video_on_gpu ? "GLSL" : "ImDrawList",
-                  state_.doc->dirty() ? "unsaved changes" : "saved");
+                  pos / state_.fps(), status, video.c_str(), state_.doc->SaveState());
+    if (state_.frames) {
+      const FrameCacheStats st = state_.frames->Stats();
+      std::snprintf(details, sizeof(details), "frames decoded %lld, seeks %lld\noverlays drawn with %s",
+                    static_cast<long long>(st.decoded), static_cast<long long>(st.seeks),
+                    state_.geometry.video_on_gpu ? "GLSL shaders" : "ImDrawList");
+    }
   }
   const float right_w = right[0] ? ImGui::CalcTextSize(right).x : 0.0f;
   const float left_room = std::max(40.0f, w - right_w - 32 - ImGui::GetCursorPosX());
@@ -279,6 +282,7 @@ void StudioApp::DrawStatusBar(float y, float w) {
   if (right[0]) {
     ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 20, w - right_w - 12));
     ImGui::TextDisabled("%s", right);
+    if (details[0] && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", details);
   }
   ImGui::End();
   ImGui::PopStyleColor();
@@ -378,7 +382,7 @@ void StudioApp::DrawModals() {
   }
   if (!state_.recovery_offer.empty()) ImGui::OpenPopup("Recover");
   if (ImGui::BeginPopupModal("Recover", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::Text("An autosave newer than %s exists\n(egonav-gui did not close cleanly).", state_.recovery_offer.c_str());
+    ImGui::TextUnformatted(DescribeRecovery(state_.recovery_offer).c_str());
     if (ImGui::Button("Restore autosave")) {
       try {
         state_.SetDocument(RecoverDocument(state_.recovery_offer));

@@ -1,9 +1,17 @@
 #include "ui/model/document.h"
 
+#include <chrono>
+#include <ctime>
+
 #include "core/util/error.h"
 #include "core/util/json_io.h"
 
 namespace egonav::ui {
+
+const char* Document::SaveState() const {
+  if (path.empty()) return "not saved yet";
+  return dirty() ? "unsaved changes" : "saved";
+}
 
 namespace fs = std::filesystem;
 
@@ -58,6 +66,31 @@ std::optional<fs::path> FindRecovery(const fs::path& session_path) {
   if (fs::exists(session_path, ec) && fs::last_write_time(a, ec) < fs::last_write_time(session_path, ec))
     return std::nullopt;
   return a;
+}
+
+namespace {
+std::string LocalTime(fs::file_time_type t) {
+  const std::time_t tt = std::chrono::system_clock::to_time_t(std::chrono::file_clock::to_sys(t));
+  std::tm local{};
+  localtime_r(&tt, &local);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M", &local);
+  return buf;
+}
+}  // namespace
+
+std::string DescribeRecovery(const fs::path& session_path) {
+  std::error_code ec;
+  const fs::file_time_type autosaved = fs::last_write_time(AutosavePath(session_path), ec);
+  std::string text = "An autosave of " + session_path.filename().string();
+  if (ec) return text + " exists (egonav-gui did not close cleanly).";
+  text += " from " + LocalTime(autosaved) + " exists\n(egonav-gui did not close cleanly).";
+  const fs::file_time_type saved = fs::last_write_time(session_path, ec);
+  if (ec) return text + " The session file itself was never saved.";
+  const auto minutes = std::chrono::duration_cast<std::chrono::minutes>(autosaved - saved).count();
+  text += "\nThe file was last saved " + LocalTime(saved) + ", ";
+  text += minutes < 1 ? "less than a minute earlier." : std::to_string(minutes) + " min earlier.";
+  return text;
 }
 
 Document RecoverDocument(const fs::path& session_path) {

@@ -28,6 +28,8 @@ struct Document {
   bool Undo() { return undo.Undo(session); }
   bool Redo() { return undo.Redo(session); }
   bool dirty() const { return recovered || !undo.IsClean(); }
+  // For the status bar: "not saved yet" (no file), "unsaved changes" or "saved".
+  const char* SaveState() const;
   // Saves to `to` (default: path) atomically, removes the autosave, and marks clean.
   void Save(const std::filesystem::path& to = {});
 };
@@ -43,6 +45,10 @@ void WriteAutosave(const Document& doc);
 // The autosave of `session_path` if one exists and is newer than the session
 // file (what a crash left behind), else nullopt.
 std::optional<std::filesystem::path> FindRecovery(const std::filesystem::path& session_path);
+// What the recovery dialog says: which file, when the autosave and the file
+// were written (local time) and how far apart, so that a curator can tell an
+// hour of edits from a stale leftover.
+std::string DescribeRecovery(const std::filesystem::path& session_path);
 // Opens the autosave in place of the session; `path` stays the session's path.
 Document RecoverDocument(const std::filesystem::path& session_path);
 

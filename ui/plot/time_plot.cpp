@@ -82,6 +82,22 @@ void DrawReadout(std::span<const PlotSeries> series, int64_t frame, const PlotOp
 
 }  // namespace
 
+bool DrawCursor(ImDrawList* dl, const TimeAxis& axis, int64_t cursor, float x0, float x1, float y0, float y1) {
+  const uint32_t colour = IM_COL32(255, 255, 255, 220);
+  const bool before = cursor + 1 <= axis.begin, after = cursor >= axis.end;
+  if (!before && !after) {
+    const float xc = std::floor(axis.ToPixel(cursor + 0.5, x0, x1 - x0));
+    dl->AddLine(ImVec2(xc, y0), ImVec2(xc, y1), colour, 1.0f);
+    return true;
+  }
+  const float half = std::min(6.0f, (y1 - y0) / 2), yc = (y0 + y1) / 2;
+  if (before)
+    dl->AddTriangleFilled(ImVec2(x0 + 1, yc), ImVec2(x0 + 1 + half, yc - half), ImVec2(x0 + 1 + half, yc + half), colour);
+  else
+    dl->AddTriangleFilled(ImVec2(x1 - 1, yc), ImVec2(x1 - 1 - half, yc - half), ImVec2(x1 - 1 - half, yc + half), colour);
+  return false;
+}
+
 std::vector<ReadoutLine> HoverReadout(std::span<const PlotSeries> series, int64_t frame, const PlotOptions& o) {
   char buf[128];
   const int64_t video_frame = frame + o.frame_offset;
@@ -148,8 +164,7 @@ PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<c
   }
   for (const PlotSeries& s : series)
     if (s.y && s.size) DrawSeries(dl, s, axis, r, o);
-  const float xc = std::floor(axis.ToPixel(cursor + 0.5, r.x0, plot_w));
-  dl->AddLine(ImVec2(xc, r.y0), ImVec2(xc, r.y1), IM_COL32(255, 255, 255, 200), 1.0f);
+  DrawCursor(dl, axis, cursor, r.x0, r.x1, r.y0, r.y1);
   // While the mouse is over the data (not dragging): a faint line at its frame.
   const bool dragging = ImGui::IsItemActive() && ImGui::IsAnyMouseDown();
   if (r.hovered && !dragging && io.MousePos.x >= r.x0) {

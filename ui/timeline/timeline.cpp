@@ -10,6 +10,7 @@
 
 #include "ui/app/app_state.h"
 #include "ui/gfx/palette.h"
+#include "ui/plot/time_plot.h"
 
 namespace egonav::ui {
 
@@ -113,9 +114,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
     dl->AddRectFilled(ImVec2(xa, origin.y), ImVec2(xb, origin.y + height), IM_COL32(255, 255, 255, 40));
     dl->AddRect(ImVec2(xa, origin.y), ImVec2(xb, origin.y + height), IM_COL32(255, 255, 255, 160));
   }
-  const int64_t cur = app.Position(app.view.frame);
-  const float xc = std::floor(axis.ToPixel(cur + 0.5, layout.x0, w));
-  dl->AddLine(ImVec2(xc, origin.y), ImVec2(xc, origin.y + height), IM_COL32(255, 255, 255, 230), 1.0f);
+  DrawCursor(dl, axis, app.Position(app.view.frame), layout.x0, layout.x0 + w, origin.y, origin.y + height);
 
   // Mouse.
   ImGuiIO& io = ImGui::GetIO();
