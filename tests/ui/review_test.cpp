@@ -56,7 +56,29 @@ TEST(Review, QueueFindsVoFailureFlickerAndTurnWithoutRotation) {
   EXPECT_TRUE(has(ReviewKind::kTurnWithoutRotation, 40));
   EXPECT_FALSE(has(ReviewKind::kTurnWithoutRotation, 260));  // the real turn rotates
   EXPECT_FALSE(has(ReviewKind::kNoInstruction, 0)) << "the episode has its instruction";
+  EXPECT_FALSE(has(ReviewKind::kWeakVo, 0)) << "the fixture's VO keeps 83 % of its matches";
   for (size_t i = 1; i < items.size(); ++i) EXPECT_LE(items[i - 1].range.begin, items[i].range.begin);
+}
+
+// VO that tracks on a fifth of its matches for 0.5 s or more is queued, over
+// the frames it lasts; interpolated frames in between do not end it.
+TEST(Review, QueueFindsSustainedWeakVo) {
+  dataset::Session s = testing::MakeSession();  // 60 fps
+  auto weaken = [&](int64_t begin, int64_t end) {
+    for (int64_t k = begin; k < end; ++k) {
+      s.frames[k].vo.inlier_ratio = 0.2;
+      s.frames[k].vo.measured = k % 2 == 0;  // stride 2, as at 60 fps
+    }
+  };
+  weaken(300, 342);  // 0.68 s
+  weaken(500, 520);  // 0.32 s: a brief dip, not listed
+  const auto items = FindReviewItems(s, s.FinalActions(), {});
+  std::vector<ReviewItem> weak;
+  for (const ReviewItem& item : items)
+    if (item.kind == ReviewKind::kWeakVo) weak.push_back(item);
+  ASSERT_EQ(weak.size(), 1u);
+  EXPECT_EQ(weak[0].range, (dataset::FrameRange{300, 341}));
+  EXPECT_EQ(weak[0].note, "VO on 20 % inliers for 0.67 s");
 }
 
 // An episode without an instruction is queued before the ALOHA export

@@ -12,6 +12,7 @@ const char* ToString(ReviewKind kind) {
     case ReviewKind::kLabelFlicker: return "label_flicker";
     case ReviewKind::kTurnWithoutRotation: return "turn_without_rotation";
     case ReviewKind::kNoInstruction: return "no_instruction";
+    case ReviewKind::kWeakVo: return "weak_vo";
   }
   return "?";
 }
@@ -55,6 +56,34 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
       items.push_back({ReviewKind::kVoFailure, {s.frames[k].index, s.frames[e - 1].index + 1}, note});
     }
     k = e;
+  }
+  // Weak VO: runs of tracking measured frames on few inliers. Frames between
+  // measurements (interpolated) continue a run; any other measured frame ends it.
+  auto tracks = [](const vo::FrameDiagnostics& d) {
+    return d.measured && (d.status == vo::FrameStatus::kOk || d.status == vo::FrameStatus::kLowParallax);
+  };
+  for (size_t k = 0; k < n;) {
+    const vo::FrameDiagnostics& d = s.frames[k].vo;
+    if (!tracks(d) || d.inlier_ratio >= o.weak_vo_inlier_ratio) {
+      ++k;
+      continue;
+    }
+    size_t last = k, measured = 0;
+    double ratio_sum = 0;
+    for (size_t e = k; e < n; ++e) {
+      const vo::FrameDiagnostics& de = s.frames[e].vo;
+      if (!de.measured) continue;
+      if (!tracks(de) || de.inlier_ratio >= o.weak_vo_inlier_ratio) break;
+      last = e;
+      ++measured;
+      ratio_sum += de.inlier_ratio;
+    }
+    const double seconds = s.frames[last].t_s - s.frames[k].t_s;
+    if (seconds >= o.min_weak_vo_s) {
+      std::snprintf(note, sizeof(note), "VO on %.0f %% inliers for %.2f s", 100 * ratio_sum / measured, seconds);
+      items.push_back({ReviewKind::kWeakVo, {s.frames[k].index, s.frames[last].index + 1}, note});
+    }
+    k = last + 1;
   }
   // Flicker: windows with too many label changes, merged into spans.
   std::vector<size_t> changes;

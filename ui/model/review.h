@@ -27,6 +27,7 @@ enum class ReviewKind {
   kLabelFlicker,         // final label changes too often in a short window
   kTurnWithoutRotation,  // a turn label where the camera barely rotated
   kNoInstruction,        // an episode without its language instruction (the ALOHA export needs one)
+  kWeakVo,               // VO kept tracking, but on few of its matches: its motion there is doubtful
 };
 const char* ToString(ReviewKind kind);
 
@@ -44,6 +45,12 @@ struct ReviewOptions {
   // threshold is "turn without rotation".
   double turn_rotation_fraction = 0.5;
   int64_t min_turn_frames = 6;      // shorter turn runs are ignored
+  // Weak VO: measured frames that track (ok, low parallax) with an inlier
+  // ratio below this, one after another for at least min_weak_vo_s seconds.
+  // On 5 simulated walks (hand-held and head-worn) the ratio has a median of
+  // 0.45 and 5 % of frames below 0.17, but no run below 0.25 lasts 0.2 s.
+  double weak_vo_inlier_ratio = 0.25;
+  double min_weak_vo_s = 0.5;
 };
 
 // `labels` are the final labels aligned with session.frames (Session::FinalActions).
