@@ -294,17 +294,23 @@ class EpisodesPanel : public Panel {
       edit_for_ = &s.episodes[e];
       edit_rev_ = app.doc->undo.revision();
     }
-    ImGui::InputTextMultiline("instruction", &instruction_, ImVec2(-1, 50));
+    ImGui::TextDisabled("instruction (the language prompt the HDF5 export stores)");
+    ImGui::InputTextMultiline("##instruction", &instruction_, ImVec2(-1, 50));
     if (ImGui::IsItemDeactivatedAfterEdit()) app.Do(SetInstruction(s, e, instruction_));
     ImGui::TextDisabled("tags");
     for (const auto& [k, val] : s.episodes[e].tags) ImGui::BulletText("%s = %s", k.c_str(), val.c_str());
     ImGui::SetNextItemWidth(80);
-    ImGui::InputText("##tk", &tag_key_);
+    ImGui::InputTextWithHint("##tk", "key", &tag_key_);
     ImGui::SameLine();
-    ImGui::SetNextItemWidth(100);
-    ImGui::InputText("##tv", &tag_value_);
+    ImGui::SetNextItemWidth(120);
+    ImGui::InputTextWithHint("##tv", "value", &tag_value_);
     ImGui::SameLine();
-    if (ImGui::Button("set tag") && !tag_key_.empty()) {
+    // An empty value removes the key's tag, when there is one.
+    const bool removes = tag_value_.empty() && s.episodes[e].tags.count(tag_key_) > 0;
+    ImGui::BeginDisabled(tag_key_.empty() || (tag_value_.empty() && !removes));
+    const bool tag_clicked = ImGui::Button(removes ? "remove tag" : "set tag");
+    ImGui::EndDisabled();
+    if (tag_clicked) {
       auto tags = s.episodes[e].tags;
       if (tag_value_.empty()) tags.erase(tag_key_);
       else tags[tag_key_] = tag_value_;
@@ -313,21 +319,30 @@ class EpisodesPanel : public Panel {
     ImGui::TextDisabled("prompts");
     for (const auto& p : s.episodes[e].prompts)
       ImGui::BulletText("[%lld, %lld) %s", static_cast<long long>(p.range.begin), static_cast<long long>(p.range.end), p.text.c_str());
-    ImGui::InputText("##prompt", &prompt_);
+    ImGui::InputTextWithHint("##prompt", "prompt for the selected frames", &prompt_);
     ImGui::SameLine();
-    if (ImGui::Button("add prompt on selection") && v.selection) {
+    // The selection-based edits are greyed out, with the reason, until frames are selected.
+    const bool selected = v.selection.has_value();
+    ImGui::BeginDisabled(!selected || prompt_.empty());
+    if (ImGui::Button("add prompt on selection")) {
       auto prompts = s.episodes[e].prompts;
       prompts.push_back({*v.selection, prompt_});
       app.Do(SetPrompts(s, e, prompts));
     }
+    ImGui::EndDisabled();
     ImGui::Separator();
-    if (ImGui::Button("trim to selection") && v.selection) app.Do(TrimEpisode(s, e, *v.selection));
+    ImGui::BeginDisabled(!selected);
+    if (ImGui::Button("trim to selection")) app.Do(TrimEpisode(s, e, *v.selection));
+    ImGui::EndDisabled();
     ImGui::SameLine();
     if (ImGui::Button("split at cursor")) app.Do(SplitEpisode(s, e, v.frame));
     ImGui::SameLine();
-    if (ImGui::Button("new from selection") && v.selection) app.Do(AddEpisode(s, *v.selection));
+    ImGui::BeginDisabled(!selected);
+    if (ImGui::Button("new from selection")) app.Do(AddEpisode(s, *v.selection));
+    ImGui::EndDisabled();
     ImGui::SameLine();
     if (ImGui::Button("remove")) app.Do(RemoveEpisode(s, e));
+    if (!selected) ImGui::TextDisabled("Select frames in the strip (select tool, or Shift+drag) to prompt, trim or make an episode.");
   }
 
  private:
