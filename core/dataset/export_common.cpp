@@ -222,6 +222,7 @@ nlohmann::json ProvenanceJson(const Session& session, const Episode& episode, co
   // Everything but the bulky per-frame table.
   Session head;
   head.egonav_version = session.egonav_version;
+  head.id = session.id;  // provenance names the session its labels came from
   head.source = session.source;
   head.camera = session.camera;
   head.extractor = session.extractor;

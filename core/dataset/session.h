@@ -44,11 +44,15 @@ namespace egonav::dataset {
 
 // 2: the optional top-level "vo_feature_log" (older builds reject it as an
 // unknown field, so they get the clear "newer schema" message instead).
-// Version 1 files are read as they are.
-inline constexpr int kSessionSchemaVersion = 2;
+// 3: the optional top-level "session_id".
+// Version 1 and 2 files are read as they are.
+inline constexpr int kSessionSchemaVersion = 3;
 
 enum class LabelSource { kAutomatic, kManual };
 const char* ToString(LabelSource source);  // "automatic" | "manual"
+
+// 16 random hex digits for Session::id.
+std::string NewSessionId();
 
 // Frame ranges are half-open [begin, end) in source-video frame indices.
 struct FrameRange {
@@ -102,7 +106,12 @@ struct FrameRecord {
 
 struct Session {
   int schema_version = kSessionSchemaVersion;
-  std::string egonav_version;
+  std::string egonav_version;  // of the build that processed the video
+  // Made once, when the video is processed (NewSessionId), and kept by every
+  // save: two sessions of one video (processed with two presets, say) are
+  // told apart by it, e.g. by an export folder. Empty in files from before
+  // schema 3.
+  std::string id;
   SourceVideo source;
   geometry::CameraIntrinsics camera;  // at VO resolution
   features::ExtractorOptions extractor;

@@ -2,9 +2,11 @@
 // (36000 rows for 10 minutes at 60 fps), so it is written column-named and
 // row-wise, one compact row per line, and read with direct type checks.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <random>
 #include <set>
 #include <unordered_map>
 
@@ -301,6 +303,15 @@ Episode EpisodeFromJson(const json& j, const std::string& prefix, const std::str
 
 }  // namespace
 
+std::string NewSessionId() {
+  std::random_device device;
+  const uint64_t value = (static_cast<uint64_t>(device()) << 32) ^ device() ^
+                         static_cast<uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(value));
+  return buf;
+}
+
 nlohmann::json SessionToJson(const Session& s) {
   json corrections = json::array();
   for (const LabelCorrection& c : s.corrections)
@@ -334,6 +345,7 @@ nlohmann::json SessionToJson(const Session& s) {
       {"frames", FramesToJson(s.frames)},
   };
   if (!s.vo_feature_log.empty()) doc["vo_feature_log"] = s.vo_feature_log;
+  if (!s.id.empty()) doc["session_id"] = s.id;
   return doc;
 }
 
@@ -347,9 +359,10 @@ Session SessionFromJson(const nlohmann::json& j, const std::string& where) {
                     " is newer than this build of egonav reads (" + std::to_string(kSessionSchemaVersion) +
                     "); update egonav");
   if (s.schema_version < 1) f.Fail("schema_version", "must be >= 1");
-  // Files are read into the current layout; version 2 only added an optional field.
+  // Files are read into the current layout; versions 2 and 3 only added optional fields.
   s.schema_version = kSessionSchemaVersion;
   f.Optional("egonav_version", s.egonav_version);
+  f.Optional("session_id", s.id);
 
   {
     JsonFields src(f.Object("source"), kWhat, where, "source.");
@@ -436,9 +449,10 @@ void AppendIndented(std::string& out, const std::string& text, const std::string
 // neither readable nor quick.
 std::string FormatSession(const json& doc) {
   // Version first, the bulky frame table last; nlohmann objects sort keys.
-  std::vector<std::string> keys = {"schema_version", "egonav_version", "source", "vo_feature_log", "warnings", "episodes",
-                                   "corrections", "camera", "extractor", "matcher", "vo", "motion", "mounting",
-                                   "gaze_off_path_median_deg"};
+  std::vector<std::string> keys = {"schema_version", "egonav_version", "session_id", "source",
+                                   "vo_feature_log", "warnings", "episodes", "corrections",
+                                   "camera", "extractor", "matcher", "vo",
+                                   "motion", "mounting", "gaze_off_path_median_deg"};
   for (auto it = doc.begin(); it != doc.end(); ++it)
     if (std::find(keys.begin(), keys.end(), it.key()) == keys.end() && it.key() != "frames") keys.push_back(it.key());
   keys.push_back("frames");

@@ -102,6 +102,7 @@ std::string RelativeTo(const fs::path& dir, const fs::path& path) {
 ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const dataset::Session& session,
                          const fs::path& out_dir, const WrittenByFormat& written, bool remove_stale) {
   ExportManifest next;
+  next.session_id = session.id;
   next.session_video = session.source.path;
   next.frame_count = static_cast<int64_t>(session.frames.size());
   if (previous) next.files = previous->files;
@@ -134,11 +135,15 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
   const fs::path video = needs_video ? LocateSourceVideo(session, options.video_override) : fs::path();
   dataset::SelectEpisodes(session, options.episode_ids, "export");
   const std::optional<ExportManifest> previous = ReadExportManifest(out_dir);
-  if (previous && !SameSession(*previous, session.source.path, static_cast<int64_t>(session.frames.size())))
+  if (previous &&
+      !SameSession(*previous, session.id, session.source.path, static_cast<int64_t>(session.frames.size()))) {
+    const bool same_video = previous->session_video == session.source.path;
     throw Error("export", out_dir.string(),
-                "holds the episodes of another session (of " + previous->session_video +
+                "holds the episodes of another session (" +
+                    (same_video ? "of the same video, processed separately" : "of " + previous->session_video) +
                     "), which this export would overwrite or mix with its own (episode_0.hdf5, ep000 in "
                     "both); export each session into a folder of its own");
+  }
   // A failed export leaves the episodes it finished (each file is complete)
   // but no empty folder it made itself.
   std::vector<fs::path> made;

@@ -32,6 +32,7 @@ std::optional<ExportManifest> ReadExportManifest(const fs::path& export_dir) {
                 "version " + std::to_string(version) + " is not the one this egonav reads (" +
                     std::to_string(kManifestVersion) + ")");
   ExportManifest manifest;
+  fields.Optional("session_id", manifest.session_id);  // written since sessions have ids
   manifest.session_video = fields.Required<std::string>("session_video");
   manifest.frame_count = fields.Required<int64_t>("frame_count");
   manifest.files = fields.Required<std::map<std::string, std::vector<std::string>>>("files");
@@ -44,7 +45,9 @@ std::optional<ExportManifest> ReadExportManifest(const fs::path& export_dir) {
   return manifest;
 }
 
-bool SameSession(const ExportManifest& manifest, const std::string& session_video, int64_t frame_count) {
+bool SameSession(const ExportManifest& manifest, const std::string& session_id, const std::string& session_video,
+                 int64_t frame_count) {
+  if (!manifest.session_id.empty() && !session_id.empty()) return manifest.session_id == session_id;
   std::error_code ec;
   const fs::path a = fs::weakly_canonical(manifest.session_video, ec);
   const fs::path b = fs::weakly_canonical(session_video, ec);
@@ -54,10 +57,12 @@ bool SameSession(const ExportManifest& manifest, const std::string& session_vide
 }
 
 void WriteExportManifest(const fs::path& export_dir, const ExportManifest& manifest) {
-  WriteJsonFile(export_dir / kExportManifestName, {{"egonav_export", kManifestVersion},
-                                                   {"session_video", manifest.session_video},
-                                                   {"frame_count", manifest.frame_count},
-                                                   {"files", manifest.files}});
+  nlohmann::json j = {{"egonav_export", kManifestVersion},
+                      {"session_video", manifest.session_video},
+                      {"frame_count", manifest.frame_count},
+                      {"files", manifest.files}};
+  if (!manifest.session_id.empty()) j["session_id"] = manifest.session_id;
+  WriteJsonFile(export_dir / kExportManifestName, j);
 }
 
 }  // namespace egonav::pipeline

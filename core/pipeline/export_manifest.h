@@ -24,6 +24,7 @@ namespace egonav::pipeline {
 inline constexpr const char* kExportManifestName = "egonav_export.json";
 
 struct ExportManifest {
+  std::string session_id;     // dataset::Session::id; empty for sessions without one
   std::string session_video;  // the session's source video, as the session names it
   int64_t frame_count = 0;    // the session's frames (with the video's name, identifies a moved video)
   // format -> "<format>/<name>" entries, relative to the folder: an episode's
@@ -36,10 +37,13 @@ struct ExportManifest {
 // entry is not "<format>/<name>" (one that pointed elsewhere would have
 // Reconcile remove files outside the folder).
 std::optional<ExportManifest> ReadExportManifest(const std::filesystem::path& export_dir);
-// Whether `manifest` is of the session with this video and frame count: the
-// same file, or (the video moved since, relocated in the studio) a video of
+// Whether `manifest` is of the session with this id, video and frame count.
+// When both have an id, the ids decide: two sessions of one video are two
+// sessions. Otherwise (a session or an export from before ids), the same
+// video file, or (the video moved since, relocated in the studio) a video of
 // the same name and frame count.
-bool SameSession(const ExportManifest& manifest, const std::string& session_video, int64_t frame_count);
+bool SameSession(const ExportManifest& manifest, const std::string& session_id, const std::string& session_video,
+                 int64_t frame_count);
 // Writes it atomically.
 void WriteExportManifest(const std::filesystem::path& export_dir, const ExportManifest& manifest);
 

@@ -221,6 +221,8 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
   std::vector<vo::VoFrame> vo_frames = odometry.Finish();
 
   dataset::Session session;
+  session.egonav_version = EGONAV_VERSION;
+  session.id = dataset::NewSessionId();
   session.source.path = fs::absolute(input).lexically_normal().string();
   session.source.width = info.source_width;
   session.source.height = info.source_height;

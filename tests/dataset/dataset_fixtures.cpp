@@ -27,6 +27,7 @@ Session MakeSession(int n, double fps) {
   s.motion.turn_rate_rad_s = 0.5;
   s.mounting = {0.12, -0.03, true};
   s.warnings = {"motion: forward threshold is high", "vo: 3 frames failed"};
+  s.id = "0123456789abcdef";
   using motion::Action;
   using motion::Angular;
   using motion::Linear;

@@ -22,6 +22,7 @@ void ExpectMatrixNear(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b, double
 void ExpectSameSession(const Session& a, const Session& b) {
   EXPECT_EQ(a.schema_version, b.schema_version);
   EXPECT_EQ(a.egonav_version, b.egonav_version);
+  EXPECT_EQ(a.id, b.id);
   EXPECT_EQ(a.source.path, b.source.path);
   EXPECT_EQ(a.source.width, b.source.width);
   EXPECT_EQ(a.source.height, b.source.height);

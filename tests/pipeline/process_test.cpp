@@ -39,6 +39,9 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   dataset::Session session = ProcessVideo(walk / "video.mp4", DefaultOptions());
 
   ASSERT_EQ(session.frames.size(), 180u);
+  EXPECT_EQ(session.egonav_version, EGONAV_VERSION);
+  EXPECT_EQ(session.id.size(), 16u);
+  EXPECT_NE(session.id, dataset::NewSessionId());
   EXPECT_EQ(session.source.width, 640);
   EXPECT_NEAR(session.source.fps, 30.0, 0.01);
   EXPECT_EQ(session.episodes.size(), 1u);
@@ -111,10 +114,22 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   replace.overwrite = true;
   dataset::Session other = session;
   other.source.path = (dir / "other_walk.mp4").string();
+  other.id = dataset::NewSessionId();
   ExportOptions other_tum = replace;
   other_tum.formats = {"tum"};  // needs no video
   EXPECT_NE(ErrorOf([&] { ExportSession(other, dir / "episodes", other_tum); }).find("another session"),
             std::string::npos);
+  // The same video processed again (with another preset, say) is another session.
+  dataset::Session reprocessed = session;
+  reprocessed.id = dataset::NewSessionId();
+  EXPECT_NE(ErrorOf([&] { ExportSession(reprocessed, dir / "episodes", other_tum); })
+                .find("another session (of the same video, processed separately)"),
+            std::string::npos);
+  EXPECT_EQ(ReadExportManifest(dir / "episodes")->session_id, session.id);
+  // A session from before ids is told by its video, as before.
+  dataset::Session without_id = session;
+  without_id.id.clear();
+  EXPECT_NO_THROW(ExportSession(without_id, dir / "episodes", other_tum));
   dataset::Session split = session;
   split.episodes = dataset::SplitEpisode(split, "ep000", 90);
   ExportSession(split, dir / "episodes", replace);
