@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "app/cli_commands.h"
+#include "core/util/atomic_file.h"
 #include "core/video/frame_source.h"
 #include "core/video/scrub_proxy.h"
 
@@ -31,6 +32,8 @@ void AddProxyCommand(CLI::App& app) {
       ->check(GreaterThan(0, "GiB"));
   AddOutputFlags(*cmd, args->output);
   cmd->callback([args] {
+    // An unwritable folder fails now, not after the first video is probed.
+    EnsureWritableDirectory(args->folder, "proxy folder");
     const Progress progress = MakeProgress(args->output);
     nlohmann::json proxies = nlohmann::json::array();
     std::string text;
