@@ -238,9 +238,9 @@ nlohmann::json ToJson(const MotionOptions& o) {
   return j;
 }
 
-MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& where) {
+MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& where, const MotionOptions& start) {
   JsonFields f(j, kWhat, where);
-  MotionOptions o;
+  MotionOptions o = start;
   f.Optional("name", o.name);
   f.Optional("notes", o.notes);
   o.forward_signal = EnumFromString(f, "forward_signal", o.forward_signal, kForwardSignals);

@@ -221,7 +221,10 @@ MotionOptions ScaledToFrameRate(MotionOptions options, double fps);
 
 nlohmann::json ToJson(const MotionOptions& options);
 // `where` (a file path or "") prefixes errors; unknown fields are errors.
-MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& where);
+// Fields `j` lacks keep their values in `start` (MotionOptions' own defaults
+// are the behaviour before each field existed, which older sessions need).
+MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& where,
+                                    const MotionOptions& start = {});
 MotionOptions LoadMotionPreset(const std::string& path);
 
 }  // namespace egonav::motion

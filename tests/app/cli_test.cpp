@@ -108,7 +108,7 @@ TEST(Cli, BadFlagValuesNameTheFlagTyped) {
   EXPECT_EQ(Egonav("sim walk" + out + " --size 15x15").out,
             "egonav: error: --size 15x15: must be an even number of pixels in [16, 8192]\n");
   // A bad value in a preset file is that file's field, not a flag's.
-  WriteFileAtomic(dir / "preset.json", "{\"kalman_q\": -1}");
+  WriteFileAtomic(dir / "preset.json", "{\"base\": \"default\", \"kalman_q\": -1}");
   EXPECT_EQ(Egonav("process x.mp4" + out + " --preset " + (dir / "preset.json").string()).out,
             "egonav: error: motion options: " + (dir / "preset.json").string() + ": field 'kalman_q' must be > 0\n");
   // A batch with a bad flag fails once, before any video, and makes nothing.

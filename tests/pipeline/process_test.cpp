@@ -361,6 +361,38 @@ TEST(Pipeline, BadInputsNameTheFile) {
   EXPECT_NE(ErrorOf([&] { CreateExtractor(unknown); }).find("brisk"), std::string::npos);
 }
 
+// A preset file names every field, or a base preset and what it changes: a
+// partial file would otherwise take the struct's defaults (the behaviour
+// before each field existed) in silence.
+TEST(Pipeline, PresetFilesNameEveryFieldOrABase) {
+  TempDir dir;
+  for (const std::string& name : BundledPresetNames()) EXPECT_NO_THROW(LoadPreset(name)) << name;
+  WriteFileAtomic(dir / "partial.json", R"({"kalman_q": 0.001, "turn_threshold": 0.35})");
+  const std::string partial = ErrorOf([&] { LoadPreset((dir / "partial.json").string()); });
+  EXPECT_NE(partial.find((dir / "partial.json").string()), std::string::npos) << partial;
+  // Every field but the two given and the descriptive name, notes and v_unit, the first five by name.
+  const size_t lacking = motion::ToJson(motion::MotionOptions{}).size() - 2 - 3;
+  EXPECT_NE(partial.find("lacks " + std::to_string(lacking) + " fields (backward_threshold, "), std::string::npos)
+      << partial;
+  EXPECT_NE(partial.find(" and " + std::to_string(lacking - 5) + " more)"), std::string::npos) << partial;
+  EXPECT_NE(partial.find("\"base\": \"default\""), std::string::npos) << partial;
+
+  WriteFileAtomic(dir / "quick.json", R"({"base": "head-worn", "kalman_q": 0.001})");
+  motion::MotionOptions expected = LoadPreset("head-worn");
+  expected.kalman_q = 0.001;
+  expected.name = "quick";
+  EXPECT_EQ(motion::ToJson(LoadPreset((dir / "quick.json").string())), motion::ToJson(expected));
+  // A base file is found beside the preset; a cycle is an error, not a hang.
+  WriteFileAtomic(dir / "quicker.json", R"({"base": "quick.json", "turn_threshold": 0.45})");
+  expected.turn_threshold = 0.45;
+  expected.name = "quicker";
+  EXPECT_EQ(motion::ToJson(LoadPreset((dir / "quicker.json").string())), motion::ToJson(expected));
+  WriteFileAtomic(dir / "loop.json", R"({"base": "loop.json"})");
+  EXPECT_NE(ErrorOf([&] { LoadPreset((dir / "loop.json").string()); }).find("a cycle?"), std::string::npos);
+  WriteFileAtomic(dir / "bad_base.json", R"({"base": 3})");
+  EXPECT_NE(ErrorOf([&] { LoadPreset((dir / "bad_base.json").string()); }).find("'base'"), std::string::npos);
+}
+
 TEST(Pipeline, CalibrationForTheRotatedSensorIsRotated) {
   TempDir dir;
   fs::path video = testing::StaticVideo(dir / "v.avi");

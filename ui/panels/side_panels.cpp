@@ -225,7 +225,7 @@ class ParametersPanel : public Panel {
     ImGui::InputText("preset file", &preset_path_);
     if (ImGui::Button("Load preset")) {
       try {
-        app.Do(std::make_unique<SetMotionOptionsCommand>(motion::LoadMotionPreset(preset_path_), "preset " + preset_path_));
+        app.Do(std::make_unique<SetMotionOptionsCommand>(pipeline::LoadPreset(preset_path_), "preset " + preset_path_));
       } catch (const std::exception& e) {
         app.ShowError(e.what());
       }
