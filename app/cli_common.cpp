@@ -36,6 +36,7 @@ void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std
     std::cout << json.dump(2) << std::endl;
   else
     std::cout << text << std::flush;
+  if (flags.json) return;  // the JSON carries them
   for (const std::string& warning : warnings) std::fprintf(stderr, "egonav: warning: %s\n", warning.c_str());
 }
 

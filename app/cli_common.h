@@ -24,9 +24,10 @@ void AddOutputFlags(CLI::App& command, OutputFlags& flags);
 // Progress on stderr (unless quiet); Ctrl+C requests cancellation.
 Progress MakeProgress(const OutputFlags& flags);
 
-// Prints `json` when --json, otherwise `text`, on stdout; each warning as
-// "egonav: warning: ..." on stderr, beside the progress and errors (the JSON
-// carries them too), so that a summary piped to a file does not hide them.
+// Prints `json` when --json, otherwise `text`, on stdout, and then (without
+// --json: the JSON carries them) each warning as "egonav: warning: ..." on
+// stderr, beside the progress and errors, so that a summary piped to a file
+// does not hide them.
 void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std::string& text,
                  const std::vector<std::string>& warnings = {});
 

@@ -34,9 +34,10 @@ void AddSimCommand(CLI::App& app) {
             "video options", "keyframe_interval_s");
   cmd->add_option("--trajectory", args->trajectory,
                   "Render along this TUM trajectory (T_world_cam, optical frame, z-up world) instead");
-  cmd->add_option("--camera-height", args->options.walker.camera_height_m,
-                  "Camera height above the floor, m (trajectory mode: below the first pose)")
-      ->capture_default_str();
+  SetsField(cmd->add_option("--camera-height", args->options.walker.camera_height_m,
+                            "Camera height above the floor, m (trajectory mode: below the first pose)")
+                ->capture_default_str(),
+            "walk options", "camera_height_m");
   cmd->add_option("--preset", args->preset, PresetHelp("Motion preset that labels a supplied trajectory"))
       ->capture_default_str();
   cmd->add_flag("--overwrite", args->options.overwrite, "Replace an existing output folder");

@@ -18,7 +18,7 @@ echo "== 3/4 export the episode (Mobile-ALOHA HDF5, open folder format, TUM traj
 "$egonav" export "$out/session" -o "$out/episodes" --format hdf5,folder,tum --overwrite
 
 echo "== 4/4 compare the labels with the simulator's ground truth"
-"$egonav" eval labels "$out/session" --ground-truth "$out/walk" > "$out/report.txt"
+"$egonav" eval labels "$out/session" --ground-truth "$out/walk" > "$out/report.txt" 2>&1  # warnings too
 cat "$out/report.txt"
 echo
 echo "demo outputs in $out/: walk/ (video + ground truth), session/ (session.json, diagnostics.csv,"

@@ -51,8 +51,6 @@ inline constexpr int kSessionSchemaVersion = 3;
 enum class LabelSource { kAutomatic, kManual };
 const char* ToString(LabelSource source);  // "automatic" | "manual"
 
-// 16 random hex digits for Session::id.
-std::string NewSessionId();
 
 // Frame ranges are half-open [begin, end) in source-video frame indices.
 struct FrameRange {
@@ -159,6 +157,16 @@ nlohmann::json SessionToJson(const Session& session);
 Session SessionFromJson(const nlohmann::json& j, const std::string& where);
 void SaveSession(const Session& session, const std::filesystem::path& path);  // atomic
 Session LoadSession(const std::filesystem::path& path);  // SessionFromJson + ResolveSessionPaths
+
+// 16 random hex digits for Session::id.
+std::string NewSessionId();
+// A session written over the one saved at `session_file` (process
+// --overwrite, a batch redo, the studio processing or saving onto it)
+// replaces it: it takes that session's id, so that the exports made of it
+// stay its own. Nothing changes when the file is absent, unreadable, or from
+// before ids. Reads the file's head, not its frame table.
+void AdoptIdOfReplacedSession(Session& session, const std::filesystem::path& session_file);
+
 // Makes the paths a session file holds relative to itself absolute (the VO
 // feature log); every reader of session files calls it.
 void ResolveSessionPaths(Session& session, const std::filesystem::path& session_file);

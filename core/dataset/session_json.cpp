@@ -312,6 +312,23 @@ std::string NewSessionId() {
   return buf;
 }
 
+void AdoptIdOfReplacedSession(Session& session, const std::filesystem::path& session_file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(session_file, ec)) return;
+  try {
+    // The frame table is most of the file and holds no id: skipped while parsing.
+    const json head = json::parse(ReadFileBytes(session_file, "session"),
+                                  [](int depth, json::parse_event_t event, json& parsed) {
+                                    return !(depth == 1 && event == json::parse_event_t::key && parsed == "frames");
+                                  });
+    if (head.is_object() && head.contains("session_id") && head["session_id"].is_string() &&
+        !head["session_id"].get<std::string>().empty())
+      session.id = head["session_id"].get<std::string>();
+  } catch (const std::exception&) {
+    // Not a session egonav can read: there is no id to keep.
+  }
+}
+
 nlohmann::json SessionToJson(const Session& s) {
   json corrections = json::array();
   for (const LabelCorrection& c : s.corrections)

@@ -102,7 +102,9 @@ std::string RelativeTo(const fs::path& dir, const fs::path& path) {
 ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const dataset::Session& session,
                          const fs::path& out_dir, const WrittenByFormat& written, bool remove_stale) {
   ExportManifest next;
-  next.session_id = session.id;
+  // A session from before ids, accepted as the folder's by its video, keeps
+  // the folder's id: the folder stays closed to other sessions of that video.
+  next.session_id = session.id.empty() && previous ? previous->session_id : session.id;
   next.session_video = session.source.path;
   next.frame_count = static_cast<int64_t>(session.frames.size());
   if (previous) next.files = previous->files;
@@ -142,7 +144,8 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
                 "holds the episodes of another session (" +
                     (same_video ? "of the same video, processed separately" : "of " + previous->session_video) +
                     "), which this export would overwrite or mix with its own (episode_0.hdf5, ep000 in "
-                    "both); export each session into a folder of its own");
+                    "both); export each session into a folder of its own, or delete this folder if that "
+                    "session's episodes are no longer wanted");
   }
   // A failed export leaves the episodes it finished (each file is complete)
   // but no empty folder it made itself.

@@ -57,17 +57,34 @@ void WriteMatchArrays(const std::vector<features::Match>& matches, size_t n0, co
   WriteNpy(dir / "matches0.npy", MakeNpy(matches0, {static_cast<int64_t>(n0)}));
 }
 
-void RefuseEarlierArrays(const fs::path& dir, bool overwrite) {
-  if (overwrite) return;
+// The arrays either command writes (the header's list).
+std::vector<fs::path> EarlierArrays(const fs::path& dir) {
   static const char* const kNames[] = {"keypoints", "keypoints0", "keypoints1", "scores", "scores0", "scores1",
                                        "descriptors", "descriptors0", "descriptors1", "matches", "match_scores",
                                        "matches0", "log_assignment", "rows0", "cols1"};
+  std::vector<fs::path> found;
   for (const char* name : kNames) {
     const fs::path file = dir / (std::string(name) + ".npy");
     std::error_code ec;
-    if (fs::exists(file, ec))
-      throw Error("output", dir.string(), "already holds " + file.filename().string() +
-                                              " from an earlier run (use --overwrite to replace it)");
+    if (fs::exists(file, ec)) found.push_back(file);
+  }
+  return found;
+}
+
+void RefuseEarlierArrays(const fs::path& dir, bool overwrite) {
+  const std::vector<fs::path> earlier = EarlierArrays(dir);
+  if (!overwrite && !earlier.empty())
+    throw Error("output", dir.string(), "already holds " + earlier.front().filename().string() +
+                                            " from an earlier run (use --overwrite to replace that run)");
+}
+
+// Called once the new arrays are computed: an earlier run's arrays all go,
+// so the folder never mixes two runs (a match's arrays beside new features).
+void RemoveEarlierArrays(const fs::path& dir) {
+  for (const fs::path& file : EarlierArrays(dir)) {
+    std::error_code ec;
+    fs::remove(file, ec);
+    if (ec) throw Error("output", file.string(), "cannot remove the earlier run's array: " + ec.message());
   }
 }
 
@@ -80,6 +97,7 @@ nlohmann::json WriteFeatures(const ProcessOptions& options, const fs::path& imag
   auto extractor = CreateExtractor(options);
   features::Features f = extractor->Extract(gray);
   EnsureWritableDirectory(out_dir, "output");
+  RemoveEarlierArrays(out_dir);
   WriteFeatureArrays(f, out_dir, "");
   return {{"image", image.string()}, {"extractor", extractor->Name()}, {"keypoints", f.size()},
           {"output", out_dir.string()}};
@@ -93,6 +111,7 @@ nlohmann::json WriteMatches(const ProcessOptions& options, const fs::path& image
   auto matcher = CreateMatcher(options);
   features::Features f0 = extractor->Extract(gray0), f1 = extractor->Extract(gray1);
   EnsureWritableDirectory(out_dir, "output");
+  RemoveEarlierArrays(out_dir);
   WriteFeatureArrays(f0, out_dir, "0");
   WriteFeatureArrays(f1, out_dir, "1");
   std::vector<features::Match> matches;

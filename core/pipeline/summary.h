@@ -1,6 +1,7 @@
 // A compact account of a session: frame counts per VO status, action
 // histogram, warnings. Printed by the CLI (human text or --json) and used by
-// the demo report.
+// the demo report. The JSON has the warnings; the text leaves them to the
+// caller (the CLI prints them on stderr).
 #pragma once
 
 #include <string>

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/geometry/rotation.h"
 #include "core/sim/rng.h"
@@ -155,7 +156,9 @@ void WalkerOptions::Check() const {
     throw Error("walk options", field, problem);
   };
   auto positive = [&](double x, const char* field, double max) {
-    if (!(x > 0) || !(x <= max)) fail(field, "must be a number in (0, " + std::to_string(max) + "]");
+    char range[64];
+    std::snprintf(range, sizeof range, "must be a number in (0, %g]", max);  // "(0, 3]", not "(0, 3.000000]"
+    if (!(x > 0) || !(x <= max)) fail(field, range);
   };
   positive(camera_height_m, "camera_height_m", 3.0);
   if (!(handheld_below_eyes_m >= 0 && handheld_below_eyes_m < camera_height_m - 0.2))

@@ -70,6 +70,12 @@ TEST(Inspect, AnEarlierRunIsReplacedOnlyWhenAsked) {
   options.extractor.max_keypoints = 50;
   EXPECT_EQ(WriteFeatures(options, dir / "b.png", dir / "f", /*overwrite=*/true)["keypoints"], 50);
   EXPECT_EQ(ReadNpy(dir / "f" / "keypoints.npy").shape[0], 50);
+  // Replacing a match run by a features run leaves none of the match's arrays.
+  WriteMatches(options, dir / "a.png", dir / "b.png", dir / "f", /*overwrite=*/true);
+  WriteFeatures(options, dir / "a.png", dir / "f", /*overwrite=*/true);
+  size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(dir / "f")) files += entry.path().extension() == ".npy";
+  EXPECT_EQ(files, 3u) << "keypoints, scores and descriptors only";
 }
 
 }  // namespace

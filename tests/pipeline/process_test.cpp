@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -41,7 +42,9 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   ASSERT_EQ(session.frames.size(), 180u);
   EXPECT_EQ(session.egonav_version, EGONAV_VERSION);
   EXPECT_EQ(session.id.size(), 16u);
-  EXPECT_NE(session.id, dataset::NewSessionId());
+  std::set<std::string> ids = {session.id};
+  for (int i = 0; i < 1000; ++i) ids.insert(dataset::NewSessionId());
+  EXPECT_EQ(ids.size(), 1001u) << "ids do not repeat";
   EXPECT_EQ(session.source.width, 640);
   EXPECT_NEAR(session.source.fps, 30.0, 0.01);
   EXPECT_EQ(session.episodes.size(), 1u);
@@ -126,10 +129,19 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
                 .find("another session (of the same video, processed separately)"),
             std::string::npos);
   EXPECT_EQ(ReadExportManifest(dir / "episodes")->session_id, session.id);
+  // The video processed again into the same folder (process --overwrite)
+  // replaces that session: it keeps its id, and so its export folder.
+  dataset::AdoptIdOfReplacedSession(reprocessed, dir / "out" / kSessionFileName);
+  EXPECT_EQ(reprocessed.id, session.id);
+  EXPECT_NO_THROW(ExportSession(reprocessed, dir / "episodes", other_tum));
+  dataset::Session unrelated = reprocessed;
+  dataset::AdoptIdOfReplacedSession(unrelated, dir / "no_such_folder" / kSessionFileName);
+  EXPECT_EQ(unrelated.id, session.id) << "nothing replaced: the id stays";
   // A session from before ids is told by its video, as before.
   dataset::Session without_id = session;
   without_id.id.clear();
   EXPECT_NO_THROW(ExportSession(without_id, dir / "episodes", other_tum));
+  EXPECT_EQ(ReadExportManifest(dir / "episodes")->session_id, session.id) << "the folder keeps its session's id";
   dataset::Session split = session;
   split.episodes = dataset::SplitEpisode(split, "ep000", 90);
   ExportSession(split, dir / "episodes", replace);

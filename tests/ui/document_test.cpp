@@ -29,9 +29,21 @@ TEST(Document, SaveLoadRoundTripKeepsEditsAndClearsDirty) {
   doc.Do(TrimEpisode(doc.session, 0, {10, 500}));
   EXPECT_TRUE(doc.dirty());
   EXPECT_STREQ(doc.SaveState(), "unsaved changes");
+  EXPECT_TRUE(doc.session.id.empty()) << "the fixture is a session from before ids";
   doc.Save();
   EXPECT_FALSE(doc.dirty());
   EXPECT_STREQ(doc.SaveState(), "saved");
+  EXPECT_EQ(doc.session.id.size(), 16u) << "saving gives it one";
+  EXPECT_EQ(OpenDocument(doc.path).session.id, doc.session.id);
+  // Saved over another session's file, it replaces that session and takes its id.
+  Document other;
+  other.session = testing::MakeSession();
+  other.session.id = "00000000feedbeef";
+  other.path = dir / "other.json";
+  other.Save();
+  Document copy = OpenDocument(doc.path);
+  copy.Save(dir / "other.json");
+  EXPECT_EQ(copy.session.id, "00000000feedbeef");
   Document back = OpenDocument(doc.path);
   EXPECT_EQ(back.session.corrections, doc.session.corrections);
   EXPECT_EQ(back.session.episodes, doc.session.episodes);
@@ -84,6 +96,9 @@ TEST(Document, AutosaveIsOfferedAfterACrashAndRemovedBySave) {
   EXPECT_EQ(DescribeRecovery(doc.path),
             "An autosave of session.json from 2026-12-18 10:47 exists\n(egonav-gui did not close cleanly).\n"
             "The file was last saved 2026-12-18 10:05, 42 min earlier.");
+  std::filesystem::last_write_time(doc.path, local(7, 50));
+  EXPECT_NE(DescribeRecovery(doc.path).find("07:50, 2 h 57 min earlier."), std::string::npos)
+      << DescribeRecovery(doc.path);
   Document restored = RecoverDocument(doc.path);
   EXPECT_TRUE(restored.dirty());
   EXPECT_EQ(restored.path, doc.path);

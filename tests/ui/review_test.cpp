@@ -1,5 +1,6 @@
 // Review statistics and queue on a synthetic session with known trouble spots.
 #include <algorithm>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -70,15 +71,16 @@ TEST(Review, QueueFindsSustainedWeakVo) {
       s.frames[k].vo.measured = k % 2 == 0;  // stride 2, as at 60 fps
     }
   };
-  weaken(300, 342);  // 0.68 s
-  weaken(500, 520);  // 0.32 s: a brief dip, not listed
+  weaken(300, 342);  // 0.70 s, measured on 300, 302, ..., 340; 342 is the next good measurement
+  weaken(500, 520);  // 0.33 s: a brief dip, not listed
+  s.frames[700].vo.inlier_ratio = std::numeric_limits<double>::quiet_NaN();  // no ratio: not weak
   const auto items = FindReviewItems(s, s.FinalActions(), {});
   std::vector<ReviewItem> weak;
   for (const ReviewItem& item : items)
     if (item.kind == ReviewKind::kWeakVo) weak.push_back(item);
   ASSERT_EQ(weak.size(), 1u);
-  EXPECT_EQ(weak[0].range, (dataset::FrameRange{300, 341}));
-  EXPECT_EQ(weak[0].note, "VO on 20 % inliers for 0.67 s");
+  EXPECT_EQ(weak[0].range, (dataset::FrameRange{300, 342}));
+  EXPECT_EQ(weak[0].note, "VO on 20 % inliers for 0.70 s");
 }
 
 // An episode without an instruction is queued before the ALOHA export

@@ -119,7 +119,11 @@ TEST(TimePlot, ACursorOutsideTheViewIsAnArrowAtThatEdge) {
   axis.SetLimit(1000);
   axis.Zoom(0, 0.1);  // frames 0-100
   ASSERT_LT(axis.end, 200);
-  for (const int64_t frame : {int64_t{500}, int64_t{50}}) {
+  // Frame 0's centre lies left of a view that starts at 0.7: an arrow there, not an invisible line.
+  TimeAxis shifted = axis;
+  shifted.Pan(0.7);
+  ASSERT_NEAR(shifted.begin, 0.7, 1e-9);
+  for (const auto& [frame, view] : {std::pair<int64_t, TimeAxis>{500, axis}, {50, axis}, {0, shifted}}) {
     int64_t cursor = frame;
     PlotResult r{};
     cv::Mat img = testing::RenderFrames(600, 140, [&] {
@@ -127,17 +131,21 @@ TEST(TimePlot, ACursorOutsideTheViewIsAnArrowAtThatEdge) {
       ImGui::SetNextWindowSize(ImVec2(600, 140));
       ImGui::Begin("plot", nullptr, ImGuiWindowFlags_NoDecoration);
       PlotSeries s{"", y.data(), y.size()};
-      r = TimePlot("p", axis, cursor, {&s, 1}, {}, PlotOptions{.height_px = 100});
+      TimeAxis shown = view;
+      r = TimePlot("p", shown, cursor, {&s, 1}, {}, PlotOptions{.height_px = 100});
       ImGui::End();
     });
     const int yc = static_cast<int>((r.y0 + r.y1) / 2);
     const bool arrow = testing::Px(img, static_cast<int>(r.x1) - 3, yc)[0] > 200;
+    const bool left_arrow = testing::Px(img, static_cast<int>(r.x0) + 3, yc)[0] > 200;
     int line_px = 0;  // white pixels in the plot's row above the middle, edges left out
     for (int x = static_cast<int>(r.x0) + 10; x < static_cast<int>(r.x1) - 10; ++x)
       line_px += testing::Px(img, x, yc - 20)[0] > 200;
     if (frame == 500) {
       EXPECT_TRUE(arrow) << "frame 500 lies right of the view";
       EXPECT_EQ(line_px, 0);
+    } else if (frame == 0) {
+      EXPECT_TRUE(left_arrow) << "frame 0's centre lies left of the view";
     } else {
       EXPECT_FALSE(arrow);
       EXPECT_GE(line_px, 1) << "frame 50 is in view: its line";
@@ -154,7 +162,8 @@ TEST(TimePlot, HoverReadsEachSeriesAtTheFrameUnderTheMouse) {
   const PlotSeries series[] = {{"raw", raw.data(), raw.size(), IM_COL32(120, 120, 130, 255)},
                                {"filtered", filtered.data(), filtered.size(), IM_COL32(80, 180, 255, 255)}};
   // The plot shows an episode that starts at video frame 1000 of a 60 fps video.
-  const PlotOptions o{.height_px = 100, .y_unit = " rad/s", .frame_offset = 1000, .fps = 60};
+  const PlotOptions o{.height_px = 100, .y_unit = " rad/s", .frame_offset = 1000,
+                      .time_of_frame_s = [](int64_t k) { return (1000 + k) / 60.0; }};
   const std::vector<ReadoutLine> lines = HoverReadout(series, 450, o);
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0].text, "frame 1450  24.17 s");

@@ -278,6 +278,7 @@ void AppState::StartProcessing(const fs::path& video, const fs::path& session_ou
   options.feature_log_path = pipeline::FeatureLogPathFor(session_out);  // the overlays while playing
   job.Start("process " + video.filename().string(), [options, video, session_out](const Progress& progress) {
     dataset::Session session = pipeline::ProcessVideo(video, options, progress);
+    dataset::AdoptIdOfReplacedSession(session, session_out);
     dataset::SaveSession(session, session_out);
   });
   job_kind = "process";  // once started, as in StartExport

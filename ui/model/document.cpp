@@ -1,6 +1,7 @@
 #include "ui/model/document.h"
 
 #include <chrono>
+#include <cmath>
 #include <ctime>
 
 #include "core/util/error.h"
@@ -18,6 +19,8 @@ namespace fs = std::filesystem;
 void Document::Save(const fs::path& to) {
   const fs::path target = to.empty() ? path : to;
   if (target.empty()) throw Error("save", "", "the session has no file name yet; use Save As");
+  if (target != path) dataset::AdoptIdOfReplacedSession(session, target);  // Save As over another session
+  if (session.id.empty()) session.id = dataset::NewSessionId();  // a session from before ids gets one
   dataset::SaveSession(session, target);
   std::error_code ec;
   fs::remove(AutosavePath(target), ec);
@@ -87,10 +90,17 @@ std::string DescribeRecovery(const fs::path& session_path) {
   text += " from " + LocalTime(autosaved) + " exists\n(egonav-gui did not close cleanly).";
   const fs::file_time_type saved = fs::last_write_time(session_path, ec);
   if (ec) return text + " The session file itself was never saved.";
-  const auto minutes = std::chrono::duration_cast<std::chrono::minutes>(autosaved - saved).count();
-  text += "\nThe file was last saved " + LocalTime(saved) + ", ";
-  text += minutes < 1 ? "less than a minute earlier." : std::to_string(minutes) + " min earlier.";
-  return text;
+  const auto minutes = std::lround(std::chrono::duration<double>(autosaved - saved).count() / 60);
+  std::string gap;
+  if (minutes < 1)
+    gap = "less than a minute";
+  else if (minutes < 120)
+    gap = std::to_string(minutes) + " min";
+  else if (minutes < 48 * 60)
+    gap = std::to_string(minutes / 60) + " h " + std::to_string(minutes % 60) + " min";
+  else
+    gap = std::to_string(minutes / (24 * 60)) + " days";
+  return text + "\nThe file was last saved " + LocalTime(saved) + ", " + gap + " earlier.";
 }
 
 Document RecoverDocument(const fs::path& session_path) {

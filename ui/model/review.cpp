@@ -42,6 +42,7 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
                                         const ReviewOptions& o) {
   std::vector<ReviewItem> items;
   const size_t n = std::min(s.frames.size(), labels.size());
+  const double fps = s.source.fps > 0 ? s.source.fps : 30.0;
   char note[128];
   // VO failure runs.
   for (size_t k = 0; k < n;) {
@@ -57,33 +58,34 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
     }
     k = e;
   }
-  // Weak VO: runs of tracking measured frames on few inliers. Frames between
-  // measurements (interpolated) continue a run; any other measured frame ends it.
-  auto tracks = [](const vo::FrameDiagnostics& d) {
-    return d.measured && (d.status == vo::FrameStatus::kOk || d.status == vo::FrameStatus::kLowParallax);
+  // Weak VO: runs of tracking measured frames on few inliers (a ratio VO did
+  // not give, NaN, is not weak). A run lasts until the next measured frame
+  // that is not weak: the interpolated frames before it belong to the run.
+  auto weak = [&](const vo::FrameDiagnostics& d) {
+    return d.measured && (d.status == vo::FrameStatus::kOk || d.status == vo::FrameStatus::kLowParallax) &&
+           d.inlier_ratio < o.weak_vo_inlier_ratio;
   };
   for (size_t k = 0; k < n;) {
-    const vo::FrameDiagnostics& d = s.frames[k].vo;
-    if (!tracks(d) || d.inlier_ratio >= o.weak_vo_inlier_ratio) {
+    if (!weak(s.frames[k].vo)) {
       ++k;
       continue;
     }
-    size_t last = k, measured = 0;
-    double ratio_sum = 0;
-    for (size_t e = k; e < n; ++e) {
-      const vo::FrameDiagnostics& de = s.frames[e].vo;
-      if (!de.measured) continue;
-      if (!tracks(de) || de.inlier_ratio >= o.weak_vo_inlier_ratio) break;
-      last = e;
+    size_t end = k + 1, measured = 1;
+    double ratio_sum = s.frames[k].vo.inlier_ratio;
+    for (; end < n; ++end) {
+      const vo::FrameDiagnostics& d = s.frames[end].vo;
+      if (!d.measured) continue;
+      if (!weak(d)) break;
       ++measured;
-      ratio_sum += de.inlier_ratio;
+      ratio_sum += d.inlier_ratio;
     }
-    const double seconds = s.frames[last].t_s - s.frames[k].t_s;
+    const double t_end = end < n ? s.frames[end].t_s : s.frames[n - 1].t_s + 1.0 / fps;
+    const double seconds = t_end - s.frames[k].t_s;
     if (seconds >= o.min_weak_vo_s) {
       std::snprintf(note, sizeof(note), "VO on %.0f %% inliers for %.2f s", 100 * ratio_sum / measured, seconds);
-      items.push_back({ReviewKind::kWeakVo, {s.frames[k].index, s.frames[last].index + 1}, note});
+      items.push_back({ReviewKind::kWeakVo, {s.frames[k].index, s.frames[end - 1].index + 1}, note});
     }
-    k = last + 1;
+    k = end;
   }
   // Flicker: windows with too many label changes, merged into spans.
   std::vector<size_t> changes;
@@ -104,7 +106,6 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
     }
   }
   // Turn runs with little measured rotation.
-  const double fps = s.source.fps > 0 ? s.source.fps : 30.0;
   const double turn_thr = s.motion.TurnThresholdRadPerSecond(fps);
   for (size_t k = 0; k < n;) {
     const motion::Angular a = labels[k].angular;

@@ -294,7 +294,7 @@ class EpisodesPanel : public Panel {
       edit_for_ = &s.episodes[e];
       edit_rev_ = app.doc->undo.revision();
     }
-    ImGui::TextDisabled("instruction (the language prompt the HDF5 export stores)");
+    ImGui::TextDisabled("instruction (the language prompt every export stores)");
     ImGui::InputTextMultiline("##instruction", &instruction_, ImVec2(-1, 50));
     if (ImGui::IsItemDeactivatedAfterEdit()) app.Do(SetInstruction(s, e, instruction_));
     ImGui::TextDisabled("tags");
@@ -306,8 +306,10 @@ class EpisodesPanel : public Panel {
     ImGui::InputTextWithHint("##tv", "value", &tag_value_);
     ImGui::SameLine();
     // An empty value removes the key's tag, when there is one.
-    const bool removes = tag_value_.empty() && s.episodes[e].tags.count(tag_key_) > 0;
-    ImGui::BeginDisabled(tag_key_.empty() || (tag_value_.empty() && !removes));
+    const auto tag = s.episodes[e].tags.find(tag_key_);
+    const bool has_tag = tag != s.episodes[e].tags.end(), removes = tag_value_.empty() && has_tag;
+    const bool unchanged = has_tag && tag->second == tag_value_;
+    ImGui::BeginDisabled(tag_key_.empty() || (tag_value_.empty() && !removes) || unchanged);
     const bool tag_clicked = ImGui::Button(removes ? "remove tag" : "set tag");
     ImGui::EndDisabled();
     if (tag_clicked) {
@@ -342,7 +344,9 @@ class EpisodesPanel : public Panel {
     ImGui::EndDisabled();
     ImGui::SameLine();
     if (ImGui::Button("remove")) app.Do(RemoveEpisode(s, e));
-    if (!selected) ImGui::TextDisabled("Select frames in the strip (select tool, or Shift+drag) to prompt, trim or make an episode.");
+    if (!selected)
+      ImGui::TextDisabled("Select frames in the strip (select tool, or Shift+drag) to trim, make an episode, or "
+                          "add the prompt typed above.");
   }
 
  private:

@@ -219,7 +219,12 @@ class TimelinePanel : public Panel {
     // v's unit is the preset's: a cosine has none ("1.2 v" had read as volts).
     const std::string v_unit = mo.forward_signal == motion::ForwardSignal::kCosine ? " cos" : " units/s";
     const PlotOptions v_options{.y_min = -v_span, .y_max = v_span, .height_px = plot_h, .y_unit = v_unit,
-                                .frame_offset = app.first_frame(), .fps = app.fps()};
+                                .frame_offset = app.first_frame(),
+                                .time_of_frame_s = [&frames = app.doc->session.frames](int64_t k) {
+                                  if (frames.empty()) return 0.0;
+                                  return frames[std::min(static_cast<size_t>(std::max<int64_t>(k, 0)),
+                                                         frames.size() - 1)].t_s;
+                                }};
     PlotOptions w_options = v_options;
     w_options.y_min = -w_span;
     w_options.y_max = w_span;

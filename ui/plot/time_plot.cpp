@@ -84,7 +84,9 @@ void DrawReadout(std::span<const PlotSeries> series, int64_t frame, const PlotOp
 
 bool DrawCursor(ImDrawList* dl, const TimeAxis& axis, int64_t cursor, float x0, float x1, float y0, float y1) {
   const uint32_t colour = IM_COL32(255, 255, 255, 220);
-  const bool before = cursor + 1 <= axis.begin, after = cursor >= axis.end;
+  // The line is drawn at the frame's centre, so that is what must be in view.
+  const double centre = cursor + 0.5;
+  const bool before = centre < axis.begin, after = centre > axis.end;
   if (!before && !after) {
     const float xc = std::floor(axis.ToPixel(cursor + 0.5, x0, x1 - x0));
     dl->AddLine(ImVec2(xc, y0), ImVec2(xc, y1), colour, 1.0f);
@@ -101,8 +103,8 @@ bool DrawCursor(ImDrawList* dl, const TimeAxis& axis, int64_t cursor, float x0, 
 std::vector<ReadoutLine> HoverReadout(std::span<const PlotSeries> series, int64_t frame, const PlotOptions& o) {
   char buf[128];
   const int64_t video_frame = frame + o.frame_offset;
-  if (o.fps > 0)
-    std::snprintf(buf, sizeof buf, "frame %lld  %.2f s", static_cast<long long>(video_frame), video_frame / o.fps);
+  if (o.time_of_frame_s)
+    std::snprintf(buf, sizeof buf, "frame %lld  %.2f s", static_cast<long long>(video_frame), o.time_of_frame_s(frame));
   else
     std::snprintf(buf, sizeof buf, "frame %lld", static_cast<long long>(video_frame));
   std::vector<ReadoutLine> lines = {{buf, IM_COL32(220, 220, 230, 255)}};

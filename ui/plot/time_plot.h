@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -40,9 +41,10 @@ struct PlotOptions {
   float height_px = 120;
   std::string y_unit;            // shown beside the range labels
   // For the hover read-out: the video frame of the plot's frame 0, and the
-  // frame rate, frames per second, that turns it into a time (0 = no time).
+  // time of a plot frame, seconds (the video's own timestamps, which a phone's
+  // variable frame rate makes uneven); empty = no time shown.
   int64_t frame_offset = 0;
-  double fps = 0;
+  std::function<double(int64_t)> time_of_frame_s;
 };
 
 // Pixel geometry of a drawn plot (for hit tests and tests).
