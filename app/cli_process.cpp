@@ -102,7 +102,7 @@ void AddProcessCommand(CLI::App& app) {
       if (made_folder && std::filesystem::is_empty(out, ec)) std::filesystem::remove(out, ec);
       throw;
     }
-    dataset::AdoptIdOfReplacedSession(session, out / pipeline::kSessionFileName);
+    if (args->overwrite) pipeline::PrepareToReplace(session, out);
     pipeline::WriteProcessOutputs(session, out, args->overwrite);
     nlohmann::json summary = pipeline::SessionSummary(session);
     summary["output"] = out.string();

@@ -46,6 +46,7 @@ void AddSimCommand(CLI::App& app) {
     std::tie(args->options.width, args->options.height) = ParseSize(args->size);
     args->options.walker.style = sim::CameraStyleFromString(args->style, "--style");
     args->options.motion_preset_path = pipeline::ResolvePresetPath(args->preset).string();
+    args->options.motion_preset = pipeline::LoadPreset(args->preset);
     Progress progress = MakeProgress(args->output);
     sim::SimResult result =
         args->trajectory.empty()

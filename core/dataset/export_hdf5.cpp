@@ -168,7 +168,7 @@ std::vector<fs::path> ExportAloha(const Session& session, video::FrameSource& so
     if (options.require_instruction && e->instruction.empty())
       throw Error(kWhat, e->id,
                   "episode has no instruction, which a language-conditioned policy trains on; set one (the "
-                  "studio's Episodes tab, or egonav export --instruction), or export with require_instruction off");
+                  "studio's Episodes tab, or egonav export --instruction TEXT)");
     plans.push_back(PlanSamples(session, *e, options.rate_hz));
     total += static_cast<int64_t>(plans.back().size());
   }

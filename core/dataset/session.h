@@ -160,11 +160,15 @@ Session LoadSession(const std::filesystem::path& path);  // SessionFromJson + Re
 
 // 16 random hex digits for Session::id.
 std::string NewSessionId();
-// A session written over the one saved at `session_file` (process
-// --overwrite, a batch redo, the studio processing or saving onto it)
-// replaces it: it takes that session's id, so that the exports made of it
-// stay its own. Nothing changes when the file is absent, unreadable, or from
-// before ids. Reads the file's head, not its frame table.
+// The session file's JSON without its frame table (read past it), or nullopt
+// when the file is absent or not JSON.
+std::optional<nlohmann::json> ReadSessionHead(const std::filesystem::path& session_file);
+// A session of the same video written over the one saved at `session_file`
+// (process --overwrite, a batch redo, the studio processing or saving onto
+// it) replaces it: it takes that session's id, so that the exports made of it
+// stay its own. Nothing changes when the file is absent, unreadable, from
+// before ids, or of another video (the same file, or one of the same name and
+// frame count after a move).
 void AdoptIdOfReplacedSession(Session& session, const std::filesystem::path& session_file);
 
 // Makes the paths a session file holds relative to itself absolute (the VO

@@ -312,21 +312,36 @@ std::string NewSessionId() {
   return buf;
 }
 
-void AdoptIdOfReplacedSession(Session& session, const std::filesystem::path& session_file) {
+std::optional<json> ReadSessionHead(const std::filesystem::path& session_file) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(session_file, ec)) return;
+  if (!std::filesystem::is_regular_file(session_file, ec)) return std::nullopt;
   try {
-    // The frame table is most of the file and holds no id: skipped while parsing.
-    const json head = json::parse(ReadFileBytes(session_file, "session"),
-                                  [](int depth, json::parse_event_t event, json& parsed) {
-                                    return !(depth == 1 && event == json::parse_event_t::key && parsed == "frames");
-                                  });
-    if (head.is_object() && head.contains("session_id") && head["session_id"].is_string() &&
-        !head["session_id"].get<std::string>().empty())
-      session.id = head["session_id"].get<std::string>();
+    // The frame table is most of the file and holds nothing the head has: skipped while parsing.
+    json head = json::parse(ReadFileBytes(session_file, "session"), [](int depth, json::parse_event_t event, json& parsed) {
+      return !(depth == 1 && event == json::parse_event_t::key && parsed == "frames");
+    });
+    if (head.is_object()) return head;
   } catch (const std::exception&) {
-    // Not a session egonav can read: there is no id to keep.
+    // Not a session egonav can read.
   }
+  return std::nullopt;
+}
+
+void AdoptIdOfReplacedSession(Session& session, const std::filesystem::path& session_file) {
+  const std::optional<json> head = ReadSessionHead(session_file);
+  if (!head || !head->contains("session_id") || !(*head)["session_id"].is_string() || !head->contains("source"))
+    return;
+  // Only a session of the same video is replaced by this one; another video
+  // processed into the folder is another session.
+  const json& source = (*head)["source"];
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::string old_path = source.value("path", std::string());
+  const bool same_file = fs::weakly_canonical(old_path, ec) == fs::weakly_canonical(session.source.path, ec) && !ec;
+  const bool same_name = fs::path(old_path).filename() == fs::path(session.source.path).filename() &&
+                         source.value("frame_count", int64_t{-1}) == session.source.frame_count;
+  const std::string id = (*head)["session_id"].get<std::string>();
+  if (!id.empty() && (same_file || same_name)) session.id = id;
 }
 
 nlohmann::json SessionToJson(const Session& s) {

@@ -295,8 +295,26 @@ MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& 
   return o;
 }
 
+void RequireEveryPresetField(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) return;  // MotionOptionsFromJson says what it is
+  const nlohmann::json fields = ToJson(MotionOptions{});
+  std::string missing;
+  int count = 0;
+  for (const auto& [key, value] : fields.items()) {
+    if (key == "name" || key == "notes" || key == "v_unit" || j.contains(key)) continue;
+    if (count++ < 5) missing += (count > 1 ? ", " : "") + key;
+  }
+  if (count > 5) missing += " and " + std::to_string(count - 5) + " more";
+  if (count > 0)
+    throw Error("motion preset", where,
+                "lacks " + std::to_string(count) + (count > 1 ? " fields (" : " field (") + missing +
+                    "); name every field, or take the rest from a preset with \"base\": \"default\"");
+}
+
 MotionOptions LoadMotionPreset(const std::string& path) {
-  return MotionOptionsFromJson(ReadJsonFile(path, "motion preset"), path);
+  const nlohmann::json j = ReadJsonFile(path, "motion preset");
+  RequireEveryPresetField(j, path);
+  return MotionOptionsFromJson(j, path);
 }
 
 }  // namespace egonav::motion

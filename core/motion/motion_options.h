@@ -225,6 +225,11 @@ nlohmann::json ToJson(const MotionOptions& options);
 // are the behaviour before each field existed, which older sessions need).
 MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& where,
                                     const MotionOptions& start = {});
+// Throws Error naming `where` when `j` lacks fields a complete preset names
+// (all of ToJson's but name, notes and v_unit), listing the first five.
+void RequireEveryPresetField(const nlohmann::json& j, const std::string& where);
+// A complete preset file (RequireEveryPresetField). Files that name a "base"
+// preset are read by pipeline::LoadPreset, which knows the bundled ones.
 MotionOptions LoadMotionPreset(const std::string& path);
 
 }  // namespace egonav::motion

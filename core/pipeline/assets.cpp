@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <vector>
 
 #include "core/util/error.h"
 #include "core/util/json_io.h"
@@ -26,6 +27,9 @@ fs::path ResolvePresetPath(const std::string& name_or_path) {
     return as_path;
   }
   fs::path named = AssetsDir() / "presets" / (name_or_path + ".json");
+  // $EGONAV_ASSETS adds presets of one's own; the bundled ones stay reachable.
+  if (!fs::exists(named) && fs::exists(fs::path(EGONAV_ASSETS_DIR) / "presets" / (name_or_path + ".json")))
+    named = fs::path(EGONAV_ASSETS_DIR) / "presets" / (name_or_path + ".json");
   if (!fs::exists(named)) {
     std::string names;
     for (const std::string& n : BundledPresetNames()) names += (names.empty() ? "" : ", ") + n;
@@ -37,54 +41,61 @@ fs::path ResolvePresetPath(const std::string& name_or_path) {
 }
 
 namespace {
-constexpr int kMaxBaseDepth = 4;
+constexpr size_t kMaxBaseDepth = 8;
 
-// Fields every preset without a base names: all of ToJson's but the
-// descriptive ones and v_unit (which follows from forward_signal).
-void RequireEveryField(const nlohmann::json& j, const fs::path& path) {
-  std::string missing;
-  int count = 0;
-  const nlohmann::json fields = motion::ToJson(motion::MotionOptions{});
-  for (const auto& [key, value] : fields.items()) {
-    if (key == "name" || key == "notes" || key == "v_unit" || j.contains(key)) continue;
-    if (count++ < 5) missing += (count > 1 ? ", " : "") + key;
-  }
-  if (count > 5) missing += " and " + std::to_string(count - 5) + " more";
-  if (count > 0)
-    throw Error("motion preset", path.string(),
-                "lacks " + std::to_string(count) + " field" + (count > 1 ? "s" : "") + " (" + missing +
-                    "); name them, or take them from a preset with \"base\": \"default\"");
-}
-
-motion::MotionOptions LoadPresetAt(const std::string& name_or_path, int depth) {
+// `chain`: the files read so far, the one given first.
+motion::MotionOptions LoadPresetAt(const std::string& name_or_path, std::vector<fs::path>& chain) {
   const fs::path path = ResolvePresetPath(name_or_path);
   nlohmann::json j = ReadJsonFile(path, "motion preset");
   if (!j.is_object() || !j.contains("base")) {
-    if (j.is_object()) RequireEveryField(j, path);
+    motion::RequireEveryPresetField(j, path.string());
     return motion::MotionOptionsFromJson(j, path.string());
   }
-  if (!j["base"].is_string())
-    throw Error("motion preset", path.string(), "field 'base' must name a preset (bundled, or a JSON file)");
-  if (depth >= kMaxBaseDepth)
-    throw Error("motion preset", path.string(),
-                "presets name each other as 'base' more than " + std::to_string(kMaxBaseDepth) + " deep (a cycle?)");
+  auto fail = [&](const std::string& problem) { throw Error("motion preset", path.string(), problem); };
+  if (!j["base"].is_string() || j["base"].get<std::string>().empty())
+    fail("field 'base' must name a preset (bundled, or a JSON file)");
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(path, ec);
+  std::string names;
+  for (const fs::path& p : chain) names += p.filename().string() + " -> ";
+  if (std::find(chain.begin(), chain.end(), canonical) != chain.end())
+    fail("presets name each other as 'base' in a cycle: " + names + path.filename().string());
+  if (chain.size() >= kMaxBaseDepth)
+    fail("more than " + std::to_string(kMaxBaseDepth) + " presets deep through 'base': " + names + "...");
+  chain.push_back(canonical);
   std::string base = j["base"].get<std::string>();
   j.erase("base");
-  if (NamesPresetFile(base) && fs::path(base).is_relative()) base = (path.parent_path() / base).string();
-  motion::MotionOptions start = LoadPresetAt(base, depth + 1);
-  if (!j.contains("name")) start.name = path.stem().string();  // the summary names this file, not its base
+  std::string changed;
+  for (const auto& [key, value] : j.items()) changed += (changed.empty() ? "" : ", ") + key;
+  const std::string base_path =
+      NamesPresetFile(base) && fs::path(base).is_relative() ? (path.parent_path() / base).string() : base;
+  motion::MotionOptions start;
+  try {
+    start = LoadPresetAt(base_path, chain);
+  } catch (const Error& e) {
+    fail("base '" + base + "': " + e.what());
+  }
+  // The summary names this file, not its base; the base's notes measured the base.
+  start.name = path.stem().string();
+  start.notes = "preset '" + base + "' with " + (changed.empty() ? "nothing" : changed) + " changed";
   return motion::MotionOptionsFromJson(j, path.string(), start);
 }
 }  // namespace
 
-motion::MotionOptions LoadPreset(const std::string& name_or_path) { return LoadPresetAt(name_or_path, 0); }
+motion::MotionOptions LoadPreset(const std::string& name_or_path) {
+  std::vector<fs::path> chain;
+  return LoadPresetAt(name_or_path, chain);
+}
 
 std::vector<std::string> BundledPresetNames() {
   std::vector<std::string> names;
-  std::error_code ec;  // no presets folder: none
-  for (const auto& entry : fs::directory_iterator(AssetsDir() / "presets", ec))
-    if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
+  for (const fs::path& dir : {AssetsDir() / "presets", fs::path(EGONAV_ASSETS_DIR) / "presets"}) {
+    std::error_code ec;  // no presets folder: none
+    for (const auto& entry : fs::directory_iterator(dir, ec))
+      if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
+  }
   std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
   return names;
 }
 

@@ -140,7 +140,7 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
             item_options.feature_log_path = FeatureLogPathFor(item.output_dir / kSessionFileName);
           }
           dataset::Session session = ProcessVideo(item.input, item_options, inner);
-          dataset::AdoptIdOfReplacedSession(session, item.output_dir / kSessionFileName);
+          PrepareToReplace(session, item.output_dir);
           WriteProcessOutputs(session, item.output_dir, /*overwrite=*/true);
         } catch (const egonav::Cancelled&) {
           remove_if_empty();

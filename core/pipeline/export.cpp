@@ -143,9 +143,9 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
     throw Error("export", out_dir.string(),
                 "holds the episodes of another session (" +
                     (same_video ? "of the same video, processed separately" : "of " + previous->session_video) +
-                    "), which this export would overwrite or mix with its own (episode_0.hdf5, ep000 in "
-                    "both); export each session into a folder of its own, or delete this folder if that "
-                    "session's episodes are no longer wanted");
+                    "), which this export would overwrite or mix with its own (every session names its "
+                    "episode files alike: episode_0.hdf5, ep000/); export each session into a folder of its "
+                    "own, or delete this folder if that session's episodes are no longer wanted");
   }
   // A failed export leaves the episodes it finished (each file is complete)
   // but no empty folder it made itself.

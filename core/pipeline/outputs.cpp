@@ -1,6 +1,7 @@
 #include "core/pipeline/outputs.h"
 
 #include <cstdio>
+#include <optional>
 
 #include "core/geometry/tum.h"
 #include "core/util/atomic_file.h"
@@ -34,6 +35,26 @@ void WriteDiagnosticsCsv(const dataset::Session& session, const fs::path& path) 
             (f.vo.measured ? "1" : "0") + "\n";
   }
   WriteFileAtomic(path, text);
+}
+
+void PrepareToReplace(dataset::Session& session, const fs::path& dir) {
+  const fs::path earlier = dir / kSessionFileName;
+  const std::optional<nlohmann::json> head = dataset::ReadSessionHead(earlier);
+  if (!head) return;
+  dataset::AdoptIdOfReplacedSession(session, earlier);
+  WriteFileAtomic(dir / kPreviousSessionFileName, ReadFileBytes(earlier, "session"));
+  // Edits are what the processing did not make: corrections, or episodes
+  // other than the ones it made now (the same video and options give the same).
+  const nlohmann::json made = dataset::SessionToJson(session)["episodes"];
+  const size_t corrections = head->contains("corrections") ? (*head)["corrections"].size() : 0;
+  const bool episodes_edited = head->contains("episodes") && (*head)["episodes"] != made;
+  if (corrections == 0 && !episodes_edited) return;
+  std::string edits = corrections > 0 ? std::to_string(corrections) + " label correction" +
+                                            (corrections > 1 ? "s" : "")
+                                      : "";
+  if (episodes_edited) edits += std::string(edits.empty() ? "" : " and ") + "edited episodes";
+  session.warnings.push_back("output: the session this replaced had " + edits + "; it is kept as " +
+                             (dir / kPreviousSessionFileName).string());
 }
 
 void WriteProcessOutputs(const dataset::Session& session, const fs::path& dir, bool overwrite) {

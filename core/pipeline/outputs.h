@@ -13,6 +13,16 @@ namespace egonav::pipeline {
 
 inline constexpr const char* kSessionFileName = "session.json";
 
+inline constexpr const char* kPreviousSessionFileName = "session.previous.json";
+
+// Before `session` is written into `dir` over an earlier session (process
+// --overwrite, a batch redo): it takes that session's id when it is of the
+// same video (dataset::AdoptIdOfReplacedSession); the earlier session is kept
+// as session.previous.json; and when a person had edited it (corrected
+// labels, episodes split, trimmed, prompted or retagged), `session` gets a
+// warning saying so and where they are, since they are not in the new one.
+void PrepareToReplace(dataset::Session& session, const std::filesystem::path& dir);
+
 // Throws Error when `dir` holds a finished session and `overwrite` is false, or
 // cannot be written. Each file is replaced atomically.
 void WriteProcessOutputs(const dataset::Session& session, const std::filesystem::path& dir,

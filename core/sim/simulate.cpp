@@ -36,7 +36,7 @@ class OutputDir {
     if (fs::exists(target_, ec)) {
       if (!fs::is_directory(target_, ec)) throw Error("sim output", target_.string(), "exists and is not a folder");
       if (!fs::is_empty(target_, ec) && !overwrite)
-        throw Error("sim output", target_.string(), "folder exists and is not empty (pass overwrite to replace it)");
+        throw Error("sim output", target_.string(), "folder exists and is not empty (use --overwrite to replace it)");
     }
     fs::path parent = fs::absolute(target_).parent_path();
     EnsureWritableDirectory(parent, "sim output");
@@ -239,7 +239,8 @@ SimResult SimulateAlongTrajectory(const fs::path& tum_path, const SimOptions& o,
   if (input.size() < 2) throw Error("trajectory", tum_path.string(), "needs at least two poses");
   const double t0 = input.front().t_s, span = input.back().t_s - t0;
   if (!(span > 0)) throw Error("trajectory", tum_path.string(), "all poses have the same timestamp");
-  const motion::MotionOptions preset = motion::LoadMotionPreset(o.motion_preset_path);
+  const motion::MotionOptions preset =
+      o.motion_preset ? *o.motion_preset : motion::LoadMotionPreset(o.motion_preset_path);
   OutputDir out(out_dir, o.overwrite);
 
   SimResult r;

@@ -29,6 +29,7 @@
 #include "core/geometry/camera.h"
 #include "core/geometry/tum.h"
 #include "core/motion/action.h"
+#include "core/motion/motion_options.h"
 #include "core/sim/intent.h"
 #include "core/sim/renderer.h"
 #include "core/sim/scene.h"
@@ -53,8 +54,11 @@ struct SimOptions {
   video::VideoEncodeOptions video;  // crf, preset, keyframe interval
   double robot_forward_speed_m_s = 0.2;  // command written for "forward" in actions.csv
   double robot_turn_rate_rad_s = 0.4;    // command written for "left" in actions.csv
-  // Trajectory mode: motion preset that labels the exact poses.
+  // Trajectory mode: motion preset that labels the exact poses: `motion_preset`
+  // when set (the CLI reads it with pipeline::LoadPreset, which takes bundled
+  // names and "base"), else the complete preset file at motion_preset_path.
   std::string motion_preset_path = "assets/presets/default.json";
+  std::optional<motion::MotionOptions> motion_preset;
   bool overwrite = false;    // replace an existing non-empty output folder
 
   void Check() const;  // throws Error naming the field

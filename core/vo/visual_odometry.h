@@ -132,7 +132,9 @@ struct VoOptions {
 
 // The stride that measures at about 30 Hz: 2 at 60 fps, 1 at 30 fps or less.
 int AutoFrameStride(double fps);
-// `options` with frame_stride 0 replaced by AutoFrameStride(fps).
+// `options` with frame_stride 0 replaced by AutoFrameStride(fps). Throws
+// Error when the stride leaves more than 0.25 s between measurements (a turn
+// or a stop between two would be invented, not measured).
 VoOptions WithResolvedFrameStride(VoOptions options, double fps);
 
 nlohmann::json ToJson(const VoOptions& options);

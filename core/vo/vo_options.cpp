@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/util/json_io.h"
 #include "core/vo/visual_odometry.h"
@@ -28,8 +29,12 @@ void VoOptions::Check() const {
   auto fail = [](const std::string& field, const std::string& problem) {
     throw Error("vo options", "", "field '" + field + "' " + problem);
   };
-  if (process_width_px < 0 || process_width_px > 7680)
-    fail("process_width_px", "must be in [0, 7680] pixels (0 = the video's own width), got " +
+  // The parallax thresholds are in pixels, so narrow frames measure few
+  // directions: on the demo walk (5 s) 'ok' frames are 79 % at 640 px, 40 % at
+  // 320, 20 % at 240 and none at 200 or 160. Below 160 a whole video would
+  // fail, minutes later, as "no camera motion".
+  if (process_width_px != 0 && (process_width_px < 160 || process_width_px > 7680))
+    fail("process_width_px", "must be 0 (the video's own width) or in [160, 7680] pixels, got " +
                                  std::to_string(process_width_px));
   if (ransac_method != "ransac" && ransac_method != "magsac")
     fail("ransac_method", "must be \"ransac\" or \"magsac\", got \"" + ransac_method + "\"");
@@ -102,6 +107,18 @@ int AutoFrameStride(double fps) {
 
 VoOptions WithResolvedFrameStride(VoOptions options, double fps) {
   if (options.frame_stride == 0) options.frame_stride = AutoFrameStride(fps);
+  // Between measurements rotation is interpolated: beyond a quarter second a
+  // turn or a stop falls between two measurements and is invented, not measured.
+  constexpr double kMaxMeasurementGapS = 0.25;
+  if (fps > 0 && options.frame_stride / fps > kMaxMeasurementGapS + 1e-9) {
+    char problem[200];
+    std::snprintf(problem, sizeof problem,
+                  "field 'frame_stride' must measure at least every %.2f s (at most %d frames at %.4g fps); "
+                  "%d frames is %.2f s",
+                  kMaxMeasurementGapS, std::max(1, static_cast<int>(kMaxMeasurementGapS * fps + 1e-9)), fps,
+                  options.frame_stride, options.frame_stride / fps);
+    throw Error("vo options", "", problem);
+  }
   return options;
 }
 

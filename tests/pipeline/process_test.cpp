@@ -137,6 +137,28 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   dataset::Session unrelated = reprocessed;
   dataset::AdoptIdOfReplacedSession(unrelated, dir / "no_such_folder" / kSessionFileName);
   EXPECT_EQ(unrelated.id, session.id) << "nothing replaced: the id stays";
+  dataset::Session other_video = other;  // other_walk.mp4, its own id
+  dataset::AdoptIdOfReplacedSession(other_video, dir / "out" / kSessionFileName);
+  EXPECT_EQ(other_video.id, other.id) << "another video processed into the folder is another session";
+
+  // Processing again over a session a person edited keeps the edited one
+  // beside it and says so in the new session's warnings.
+  {
+    dataset::Session edited = session;
+    edited.corrections.push_back({{10, 40}, motion::Action{motion::Linear::kStop, motion::Angular::kStraight}});
+    WriteProcessOutputs(edited, dir / "edited", false);
+    dataset::Session again = session;
+    again.id = dataset::NewSessionId();
+    PrepareToReplace(again, dir / "edited");
+    EXPECT_EQ(again.id, session.id);
+    EXPECT_EQ(dataset::LoadSession(dir / "edited" / kPreviousSessionFileName).corrections, edited.corrections);
+    ASSERT_FALSE(again.warnings.empty());
+    EXPECT_EQ(again.warnings.back(), "output: the session this replaced had 1 label correction; it is kept as " +
+                                         (dir / "edited" / kPreviousSessionFileName).string());
+    dataset::Session unedited = session;
+    PrepareToReplace(unedited, dir / "out");
+    EXPECT_EQ(unedited.warnings, session.warnings) << "nothing a person made is lost: no warning";
+  }
   // A session from before ids is told by its video, as before.
   dataset::Session without_id = session;
   without_id.id.clear();
@@ -393,14 +415,33 @@ TEST(Pipeline, PresetFilesNameEveryFieldOrABase) {
   motion::MotionOptions expected = LoadPreset("head-worn");
   expected.kalman_q = 0.001;
   expected.name = "quick";
+  expected.notes = "preset 'head-worn' with kalman_q changed";  // the base's notes measured the base
   EXPECT_EQ(motion::ToJson(LoadPreset((dir / "quick.json").string())), motion::ToJson(expected));
   // A base file is found beside the preset; a cycle is an error, not a hang.
   WriteFileAtomic(dir / "quicker.json", R"({"base": "quick.json", "turn_threshold": 0.45})");
   expected.turn_threshold = 0.45;
   expected.name = "quicker";
+  expected.notes = "preset 'quick.json' with turn_threshold changed";
   EXPECT_EQ(motion::ToJson(LoadPreset((dir / "quicker.json").string())), motion::ToJson(expected));
   WriteFileAtomic(dir / "loop.json", R"({"base": "loop.json"})");
-  EXPECT_NE(ErrorOf([&] { LoadPreset((dir / "loop.json").string()); }).find("a cycle?"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { LoadPreset((dir / "loop.json").string()); }).find("in a cycle: loop.json -> loop.json"),
+            std::string::npos);
+  // A base that is not there: the error names the file that named it.
+  WriteFileAtomic(dir / "typo.json", R"({"base": "defualt"})");
+  const std::string typo = ErrorOf([&] { LoadPreset((dir / "typo.json").string()); });
+  EXPECT_EQ(typo.rfind("motion preset: " + (dir / "typo.json").string() + ": base 'defualt': preset: defualt: no such", 0),
+            0u)
+      << typo;
+  // $EGONAV_ASSETS adds presets; the bundled ones are still found by name.
+  fs::create_directories(dir / "assets" / "presets");
+  WriteFileAtomic(dir / "assets" / "presets" / "mine.json", R"({"base": "default", "kalman_q": 0.003})");
+  ::setenv("EGONAV_ASSETS", (dir / "assets").c_str(), 1);
+  EXPECT_EQ(LoadPreset("mine").kalman_q, 0.003);
+  EXPECT_EQ(LoadPreset("default").name, "default");
+  const std::vector<std::string> names = BundledPresetNames();
+  EXPECT_EQ(std::count(names.begin(), names.end(), "mine"), 1);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "default"), 1);
+  ::unsetenv("EGONAV_ASSETS");
   WriteFileAtomic(dir / "bad_base.json", R"({"base": 3})");
   EXPECT_NE(ErrorOf([&] { LoadPreset((dir / "bad_base.json").string()); }).find("'base'"), std::string::npos);
 }

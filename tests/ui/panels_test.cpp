@@ -160,7 +160,7 @@ TEST(Studio, WPlotDrawsTheTurnInPlaceThreshold) {
     cv::Mat img = studio.Render(3);
     int n = 0;  // the modal asking for the missing video dims the colour by a tenth
     for (int y = img.rows / 2; y < img.rows; ++y)
-      for (int x = 0; x < img.cols; ++x) n += testing::Near(testing::Px(img, x, y), 190, 105, 38, 14);
+      for (int x = 0; x < img.cols; ++x) n += testing::Near(testing::Px(img, x, y), 54, 180, 162, 14);
     return n;
   };
   EXPECT_GT(in_place_pixels(motion::YawSource::kPath), 1000) << "two lines across the w plot";

@@ -276,6 +276,13 @@ TEST(VoOptions, AutoFrameStrideMeasuresAtAbout30Hz) {
   EXPECT_EQ(WithResolvedFrameStride(o, 60).frame_stride, 2);
   o.frame_stride = 3;
   EXPECT_EQ(WithResolvedFrameStride(o, 60).frame_stride, 3);  // an explicit stride is kept
+  // At most 0.25 s between measurements: turns and stops in between would be invented.
+  o.frame_stride = 15;
+  EXPECT_EQ(WithResolvedFrameStride(o, 60).frame_stride, 15);
+  o.frame_stride = 16;
+  EXPECT_EQ(egonav::testing::ErrorOf([&] { WithResolvedFrameStride(o, 60); }),
+            "vo options: field 'frame_stride' must measure at least every 0.25 s (at most 15 frames at 60 fps); "
+            "16 frames is 0.27 s");
   o.frame_stride = -1;
   EXPECT_THROW(o.Check(), Error);
 }

@@ -413,14 +413,20 @@ class ReviewPanel : public Panel {
     }
     ImGui::Separator();
     const auto& q = app.derived.review;
-    ImGui::Text("review queue: %zu items", q.size());
+    ImGui::Text("review queue: %zu item%s", q.size(), q.size() == 1 ? "" : "s");
     ImGui::SameLine();
     if (ImGui::Button("prev (P)")) Jump(app, -1);
     ImGui::SameLine();
     if (ImGui::Button("next (N)")) Jump(app, +1);
-    ImGui::BeginChild("queue", ImVec2(0, 0), true);
+    // The rest of the tab, but never less than six rows: with warnings and
+    // the histograms above, "the rest" had been too little to show one item
+    // (the tab scrolls instead).
+    const float rows_h = ImGui::GetTextLineHeightWithSpacing() * 6 + ImGui::GetStyle().WindowPadding.y * 2;
+    ImGui::BeginChild("queue", ImVec2(0, std::max(ImGui::GetContentRegionAvail().y, rows_h)), true);
     geo.review_rows.clear();
-    if (q.empty()) ImGui::TextDisabled("Nothing to review: no VO failures, label flicker, turns without rotation or episodes without an instruction.");
+    if (q.empty())
+      ImGui::TextWrapped("Nothing to review: no VO failures, weak VO, label flicker, turns without rotation or "
+                         "episodes without an instruction.");
     for (size_t i = 0; i < q.size(); ++i) {
       geo.review_rows.push_back(ImGui::GetCursorScreenPos().y + ImGui::GetTextLineHeight() / 2);
       char label[200];

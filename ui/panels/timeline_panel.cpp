@@ -211,8 +211,9 @@ class TimelinePanel : public Panel {
     // Where the camera stands still (yaw source 'path'), a turn on the spot has its own threshold.
     const double w_in_place = mo.in_place_turn_threshold_rad_s;
     if (mo.yaw_source == motion::YawSource::kPath && w_in_place > 0 && std::abs(w_in_place - w_thr) > 1e-9) {
-      w_lines.push_back({"turn in place", w_in_place, IM_COL32(200, 110, 40, 255)});
-      w_lines.push_back({"", -w_in_place, IM_COL32(200, 110, 40, 255)});
+      // Teal, apart from the walking threshold's amber and from every series' colour.
+      w_lines.push_back({"turn in place", w_in_place, IM_COL32(60, 200, 180, 255)});
+      w_lines.push_back({"", -w_in_place, IM_COL32(60, 200, 180, 255)});
     }
     const double v_span = std::max(std::abs(mo.v_clip_min), std::abs(mo.v_clip_max)) * 1.2;
     const double w_span = std::max(std::abs(mo.w_clip_min_rad_s), std::abs(mo.w_clip_max_rad_s)) * 1.2;
