@@ -32,11 +32,11 @@ Progress MakeProgress(const OutputFlags& flags) {
 void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std::string& text,
                  const std::vector<std::string>& warnings) {
   EndStderrProgressLine();
-  if (flags.json)
-    std::cout << json.dump(2) << std::endl;
-  else
-    std::cout << text << std::flush;
-  if (flags.json) return;  // the JSON carries them
+  if (flags.json) {
+    std::cout << json.dump(2) << std::endl;  // the JSON carries the warnings
+    return;
+  }
+  std::cout << text << std::flush;
   for (const std::string& warning : warnings) std::fprintf(stderr, "egonav: warning: %s\n", warning.c_str());
 }
 

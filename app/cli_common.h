@@ -50,6 +50,13 @@ std::string PresetHelp(const std::string& what = "Motion preset");
 // that `option` sets `field` of the options core calls `what` (the text before
 // the colon), so that InTermsOfFlags can name the flag and what was typed.
 CLI::Option* SetsField(CLI::Option* option, const std::string& what, const std::string& field);
+// add_option with its default shown in the help, setting `field` of core's
+// `what` options (SetsField).
+template <typename T>
+CLI::Option* AddFieldOption(CLI::App& command, const std::string& name, T& value, const std::string& help,
+                            const std::string& what, const std::string& field) {
+  return SetsField(command.add_option(name, value, help)->capture_default_str(), what, field);
+}
 // "--frame-stride -1: must be >= 0 (...)" when a flag the user gave set the
 // field `e` names; e.what() otherwise (the bad value came from elsewhere, a
 // preset or a default).

@@ -17,9 +17,9 @@ void AddEvalLabelsCommand(CLI::App& eval) {
   cmd->add_option("--ground-truth", args->ground_truth, "sim walk folder (actions.csv) or an actions CSV")
       ->required();
   cmd->add_option("--preset", args->request.preset, PresetHelp("Relabel with this preset before scoring"));
-  SetsField(cmd->add_option("--segment-iou", args->request.options.segment_iou, "IoU for a segment match")
-                ->capture_default_str(),
-            "label evaluation", "segment_iou");
+  AddFieldOption(*cmd, "--segment-iou", args->request.options.segment_iou,
+                 "IoU for a segment match",
+                 "label evaluation", "segment_iou");
   AddOutputFlags(*cmd, args->output);
   cmd->callback([args] {
     args->request.labels = args->labels;

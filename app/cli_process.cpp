@@ -11,52 +11,49 @@
 namespace egonav::cli {
 
 void AddExtractorFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
-  SetsField(cmd.add_option("--features", o.extractor.type, "Keypoint extractor: orb, sift, superpoint")
-                ->capture_default_str(),
-            "extractor options", "type");
-  SetsField(cmd.add_option("--max-keypoints", o.extractor.max_keypoints, "Keypoints per frame (-1 = all)")
-                ->capture_default_str(),
-            "extractor options", "max_keypoints");
+  AddFieldOption(cmd, "--features", o.extractor.type,
+                 "Keypoint extractor: orb, sift, superpoint",
+                 "extractor options", "type");
+  AddFieldOption(cmd, "--max-keypoints", o.extractor.max_keypoints,
+                 "Keypoints per frame (-1 = all)",
+                 "extractor options", "max_keypoints");
   cmd.add_option("--superpoint-weights", o.superpoint_weights, "SuperPoint weights (.pth)");
 }
 
 void AddFeatureFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
   AddExtractorFlags(cmd, o);
-  SetsField(cmd.add_option("--matcher", o.matcher.type, "Matcher: mnn (mutual NN + ratio test), lightglue")
-                ->capture_default_str(),
-            "matcher options", "type");
-  SetsField(cmd.add_option("--ratio", o.matcher.ratio, "Lowe ratio of the mnn matcher (1 = off)")->capture_default_str(),
-            "matcher options", "ratio");
+  AddFieldOption(cmd, "--matcher", o.matcher.type,
+                 "Matcher: mnn (mutual NN + ratio test), lightglue",
+                 "matcher options", "type");
+  AddFieldOption(cmd, "--ratio", o.matcher.ratio,
+                 "Lowe ratio of the mnn matcher (1 = off)",
+                 "matcher options", "ratio");
   cmd.add_option("--lightglue-weights", o.lightglue_weights, "LightGlue weights (.pth)");
 }
 
 void AddVoFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
-  SetsField(cmd.add_option("--ransac", o.vo.ransac_method, "Essential-matrix estimator: ransac, magsac")
-                ->capture_default_str(),
-            "vo options", "ransac_method");
-  SetsField(cmd.add_option("--ransac-threshold", o.vo.ransac_threshold_px, "Inlier threshold, pixels at VO resolution")
-                ->capture_default_str(),
-            "vo options", "ransac_threshold_px");
+  AddFieldOption(cmd, "--ransac", o.vo.ransac_method,
+                 "Essential-matrix estimator: ransac, magsac",
+                 "vo options", "ransac_method");
+  AddFieldOption(cmd, "--ransac-threshold", o.vo.ransac_threshold_px,
+                 "Inlier threshold, pixels at VO resolution",
+                 "vo options", "ransac_threshold_px");
   AddOffFlag(cmd, "--no-refine", o.vo.refine_essential,
              "Keep RANSAC's best-sample pose per keyframe interval (no polishing on the inliers)");
-  SetsField(cmd.add_option("--process-width", o.vo.process_width_px,
-                           "Frames are shrunk to this width for VO, pixels (0 = the video's own; never enlarged)")
-                ->capture_default_str(),
-            "vo options", "process_width_px");
-  SetsField(cmd.add_option("--frame-stride", o.vo.frame_stride,
-                           "Measure every Nth frame, rotations in between interpolated (0 = auto: about 30 Hz, 2 at "
-                           "60 fps; 4 suits SuperPoint+LightGlue at 60 fps)")
-                ->capture_default_str(),
-            "vo options", "frame_stride");
+  AddFieldOption(cmd, "--process-width", o.vo.process_width_px,
+                 "Frames are shrunk to this width for VO, pixels (0 = the video's own; never enlarged)",
+                 "vo options", "process_width_px");
+  AddFieldOption(cmd, "--frame-stride", o.vo.frame_stride,
+                 "Measure every Nth frame, rotations in between interpolated (0 = auto: about 30 Hz, 2 at 60 fps; 4 "
+                 "suits SuperPoint+LightGlue at 60 fps)",
+                 "vo options", "frame_stride");
   CLI::Option* calibration =
       cmd.add_option("--calibration", o.calibration_path, "Camera intrinsics JSON (default: from --hfov)");
   // Both at once: the calibration wins, so an --hfov given with it was a mistake.
-  SetsField(cmd.add_option("--hfov", o.hfov_deg, "Horizontal field of view without calibration, degrees")
-                ->capture_default_str()
-                ->excludes(calibration),
-            "options", "hfov_deg");
-  SetsField(cmd.add_option("--folder-fps", o.folder_fps, "Frame rate of numbered image folders")->capture_default_str(),
-            "options", "folder_fps");
+  AddFieldOption(cmd, "--hfov", o.hfov_deg,
+                 "Horizontal field of view without calibration, degrees",
+                 "options", "hfov_deg")->excludes(calibration);
+  AddFieldOption(cmd, "--folder-fps", o.folder_fps, "Frame rate of numbered image folders", "options", "folder_fps");
 }
 
 void AddProcessCommand(CLI::App& app) {

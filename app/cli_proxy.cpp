@@ -24,9 +24,9 @@ void AddProxyCommand(CLI::App& app) {
   cmd->add_option("VIDEO", args->videos, "Video files")->required();
   cmd->add_option("--folder", args->folder, "Proxy folder (the studio's: $EGONAV_PROXY_DIR or ~/.cache/egonav/proxies)")
       ->capture_default_str();
-  SetsField(cmd->add_option("--width", args->options.width_px, "Proxy width, pixels (the studio reads 640)")
-                ->capture_default_str(),
-            "scrub proxy options", "width_px");
+  AddFieldOption(*cmd, "--width", args->options.width_px,
+                 "Proxy width, pixels (the studio reads 640)",
+                 "scrub proxy options", "width_px");
   cmd->add_option("--cache-limit-gib", args->cache_limit_gib,
                   "Before making a proxy, remove those used longest ago until the folder holds at most this "
                   "many GiB")

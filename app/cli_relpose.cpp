@@ -20,13 +20,11 @@ void AddEvalRelposeCommand(CLI::App& eval) {
   cmd->add_option("PAIRS_FILE", args->pairs, "Pairs with ground truth (name0 name1 rot0 rot1 K0 K1 T_0to1)")
       ->required();
   cmd->add_option("--images-root", args->images_root, "Folder the image names are relative to")->required();
-  SetsField(cmd->add_option("--ransac", args->relpose.method, "ransac or magsac")->capture_default_str(),
-            "relpose options", "method");
-  SetsField(cmd->add_option("--ransac-threshold", args->relpose.threshold_px, "Epipolar threshold, pixels")
-                ->capture_default_str(),
-            "relpose options", "threshold_px");
-  SetsField(cmd->add_option("--confidence", args->relpose.confidence, "RANSAC confidence")->capture_default_str(),
-            "relpose options", "confidence");
+  AddFieldOption(*cmd, "--ransac", args->relpose.method, "ransac or magsac", "relpose options", "method");
+  AddFieldOption(*cmd, "--ransac-threshold", args->relpose.threshold_px,
+                 "Epipolar threshold, pixels",
+                 "relpose options", "threshold_px");
+  AddFieldOption(*cmd, "--confidence", args->relpose.confidence, "RANSAC confidence", "relpose options", "confidence");
   AddOffFlag(*cmd, "--no-refine", args->relpose.refine, "Keep RANSAC's best-sample pose (no polishing on the inliers)");
   AddFeatureFlags(*cmd, args->options);
   AddOutputFlags(*cmd, args->output);

@@ -16,9 +16,8 @@ void AddSimCommand(CLI::App& app) {
   sim->require_subcommand(1);
   CLI::App* cmd = sim->add_subcommand("walk", "Render a walk through a room: video.mp4, groundtruth.tum, actions.csv");
   cmd->add_option("-o,--output", args->out_dir, "Output folder")->required();
-  SetsField(cmd->add_option("--duration", args->options.duration_s, "Length, seconds")->capture_default_str(),
-            "sim options", "duration_s");
-  SetsField(cmd->add_option("--fps", args->options.fps, "Frame rate")->capture_default_str(), "sim options", "fps");
+  AddFieldOption(*cmd, "--duration", args->options.duration_s, "Length, seconds", "sim options", "duration_s");
+  AddFieldOption(*cmd, "--fps", args->options.fps, "Frame rate", "sim options", "fps");
   CLI::Option* size = cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
   SetsField(SetsField(size, "sim options", "width"), "sim options", "height");
   cmd->add_option("--seed", args->options.seed, "Walk seed (intents and camera motion)")->capture_default_str();
@@ -26,18 +25,17 @@ void AddSimCommand(CLI::App& app) {
                   "Camera style: head (glasses, looking around like the measured walk of the method's SPEC "
                   "section 7) or handheld (a phone held in front of the chest, as the default preset expects)")
       ->capture_default_str();
-  SetsField(cmd->add_option("--hfov", args->options.hfov_deg, "Horizontal field of view, degrees")->capture_default_str(),
-            "sim options", "hfov_deg");
-  SetsField(cmd->add_option("--keyframe-interval", args->options.video.keyframe_interval_s,
-                            "Seconds between keyframes in the MP4 (phones: about 1)")
-                ->capture_default_str(),
-            "video options", "keyframe_interval_s");
+  AddFieldOption(*cmd, "--hfov", args->options.hfov_deg,
+                 "Horizontal field of view, degrees",
+                 "sim options", "hfov_deg");
+  AddFieldOption(*cmd, "--keyframe-interval", args->options.video.keyframe_interval_s,
+                 "Seconds between keyframes in the MP4 (phones: about 1)",
+                 "video options", "keyframe_interval_s");
   cmd->add_option("--trajectory", args->trajectory,
                   "Render along this TUM trajectory (T_world_cam, optical frame, z-up world) instead");
-  SetsField(cmd->add_option("--camera-height", args->options.walker.camera_height_m,
-                            "Camera height above the floor, m (trajectory mode: below the first pose)")
-                ->capture_default_str(),
-            "walk options", "camera_height_m");
+  AddFieldOption(*cmd, "--camera-height", args->options.walker.camera_height_m,
+                 "Camera height above the floor, m (trajectory mode: below the first pose)",
+                 "walk options", "camera_height_m");
   cmd->add_option("--preset", args->preset, PresetHelp("Motion preset that labels a supplied trajectory"))
       ->capture_default_str();
   cmd->add_flag("--overwrite", args->options.overwrite, "Replace an existing output folder");

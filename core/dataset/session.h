@@ -170,6 +170,10 @@ std::optional<nlohmann::json> ReadSessionHead(const std::filesystem::path& sessi
 // before ids, or of another video (the same file, or one of the same name and
 // frame count after a move).
 void AdoptIdOfReplacedSession(Session& session, const std::filesystem::path& session_file);
+// The same, from the replaced session's head (ReadSessionHead).
+void AdoptIdOfReplacedSession(Session& session, const nlohmann::json& replaced_head);
+// The "episodes" array of SessionToJson.
+nlohmann::json EpisodesToJson(const std::vector<Episode>& episodes);
 
 // Makes the paths a session file holds relative to itself absolute (the VO
 // feature log); every reader of session files calls it.

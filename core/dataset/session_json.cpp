@@ -303,6 +303,12 @@ Episode EpisodeFromJson(const json& j, const std::string& prefix, const std::str
 
 }  // namespace
 
+nlohmann::json EpisodesToJson(const std::vector<Episode>& episodes) {
+  json out = json::array();
+  for (const Episode& e : episodes) out.push_back(EpisodeToJson(e));
+  return out;
+}
+
 std::string NewSessionId() {
   std::random_device device;
   const uint64_t value = (static_cast<uint64_t>(device()) << 32) ^ device() ^
@@ -328,19 +334,23 @@ std::optional<json> ReadSessionHead(const std::filesystem::path& session_file) {
 }
 
 void AdoptIdOfReplacedSession(Session& session, const std::filesystem::path& session_file) {
-  const std::optional<json> head = ReadSessionHead(session_file);
-  if (!head || !head->contains("session_id") || !(*head)["session_id"].is_string() || !head->contains("source"))
+  if (const std::optional<json> head = ReadSessionHead(session_file)) AdoptIdOfReplacedSession(session, *head);
+}
+
+void AdoptIdOfReplacedSession(Session& session, const json& head) {
+  if (!head.contains("session_id") || !head["session_id"].is_string() || !head.contains("source") ||
+      !head["source"].is_object())
     return;
   // Only a session of the same video is replaced by this one; another video
   // processed into the folder is another session.
-  const json& source = (*head)["source"];
+  const json& source = head["source"];
   namespace fs = std::filesystem;
   std::error_code ec;
   const std::string old_path = source.value("path", std::string());
   const bool same_file = fs::weakly_canonical(old_path, ec) == fs::weakly_canonical(session.source.path, ec) && !ec;
   const bool same_name = fs::path(old_path).filename() == fs::path(session.source.path).filename() &&
                          source.value("frame_count", int64_t{-1}) == session.source.frame_count;
-  const std::string id = (*head)["session_id"].get<std::string>();
+  const std::string id = head["session_id"].get<std::string>();
   if (!id.empty() && (same_file || same_name)) session.id = id;
 }
 
@@ -348,8 +358,6 @@ nlohmann::json SessionToJson(const Session& s) {
   json corrections = json::array();
   for (const LabelCorrection& c : s.corrections)
     corrections.push_back({{"range", RangeToJson(c.range)}, {"action", motion::ToString(c.action)}});
-  json episodes = json::array();
-  for (const Episode& e : s.episodes) episodes.push_back(EpisodeToJson(e));
   json doc = {
       {"schema_version", s.schema_version},
       {"egonav_version", s.egonav_version},
@@ -372,7 +380,7 @@ nlohmann::json SessionToJson(const Session& s) {
       {"gaze_off_path_median_deg", std::isfinite(s.gaze_off_path_median_deg) ? json(s.gaze_off_path_median_deg)
                                                                              : json(nullptr)},
       {"warnings", s.warnings},
-      {"episodes", std::move(episodes)},
+      {"episodes", EpisodesToJson(s.episodes)},
       {"corrections", std::move(corrections)},
       {"frames", FramesToJson(s.frames)},
   };

@@ -28,8 +28,8 @@ fs::path ResolvePresetPath(const std::string& name_or_path) {
   }
   fs::path named = AssetsDir() / "presets" / (name_or_path + ".json");
   // $EGONAV_ASSETS adds presets of one's own; the bundled ones stay reachable.
-  if (!fs::exists(named) && fs::exists(fs::path(EGONAV_ASSETS_DIR) / "presets" / (name_or_path + ".json")))
-    named = fs::path(EGONAV_ASSETS_DIR) / "presets" / (name_or_path + ".json");
+  const fs::path bundled = fs::path(EGONAV_ASSETS_DIR) / "presets" / (name_or_path + ".json");
+  if (!fs::exists(named) && fs::exists(bundled)) named = bundled;
   if (!fs::exists(named)) {
     std::string names;
     for (const std::string& n : BundledPresetNames()) names += (names.empty() ? "" : ", ") + n;

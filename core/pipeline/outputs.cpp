@@ -41,13 +41,18 @@ void PrepareToReplace(dataset::Session& session, const fs::path& dir) {
   const fs::path earlier = dir / kSessionFileName;
   const std::optional<nlohmann::json> head = dataset::ReadSessionHead(earlier);
   if (!head) return;
-  dataset::AdoptIdOfReplacedSession(session, earlier);
-  WriteFileAtomic(dir / kPreviousSessionFileName, ReadFileBytes(earlier, "session"));
+  dataset::AdoptIdOfReplacedSession(session, *head);
+  // A copy, not a move: until the new session is written the folder stays complete.
+  std::error_code ec;
+  fs::copy_file(earlier, dir / kPreviousSessionFileName, fs::copy_options::overwrite_existing, ec);
+  if (ec)
+    throw Error("output", (dir / kPreviousSessionFileName).string(),
+                "cannot keep the replaced session: " + ec.message());
   // Edits are what the processing did not make: corrections, or episodes
   // other than the ones it made now (the same video and options give the same).
-  const nlohmann::json made = dataset::SessionToJson(session)["episodes"];
   const size_t corrections = head->contains("corrections") ? (*head)["corrections"].size() : 0;
-  const bool episodes_edited = head->contains("episodes") && (*head)["episodes"] != made;
+  const bool episodes_edited =
+      head->contains("episodes") && (*head)["episodes"] != dataset::EpisodesToJson(session.episodes);
   if (corrections == 0 && !episodes_edited) return;
   std::string edits = corrections > 0 ? std::to_string(corrections) + " label correction" +
                                             (corrections > 1 ? "s" : "")

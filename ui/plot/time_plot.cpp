@@ -82,22 +82,21 @@ void DrawReadout(std::span<const PlotSeries> series, int64_t frame, const PlotOp
 
 }  // namespace
 
-bool DrawCursor(ImDrawList* dl, const TimeAxis& axis, int64_t cursor, float x0, float x1, float y0, float y1) {
+void DrawCursor(ImDrawList* dl, const TimeAxis& axis, int64_t cursor, float x0, float x1, float y0, float y1) {
   const uint32_t colour = IM_COL32(255, 255, 255, 220);
   // The line is drawn at the frame's centre, so that is what must be in view.
   const double centre = cursor + 0.5;
   const bool before = centre < axis.begin, after = centre > axis.end;
   if (!before && !after) {
-    const float xc = std::floor(axis.ToPixel(cursor + 0.5, x0, x1 - x0));
+    const float xc = std::floor(axis.ToPixel(centre, x0, x1 - x0));
     dl->AddLine(ImVec2(xc, y0), ImVec2(xc, y1), colour, 1.0f);
-    return true;
+    return;
   }
   const float half = std::min(6.0f, (y1 - y0) / 2), yc = (y0 + y1) / 2;
   if (before)
     dl->AddTriangleFilled(ImVec2(x0 + 1, yc), ImVec2(x0 + 1 + half, yc - half), ImVec2(x0 + 1 + half, yc + half), colour);
   else
     dl->AddTriangleFilled(ImVec2(x1 - 1, yc), ImVec2(x1 - 1 - half, yc - half), ImVec2(x1 - 1 - half, yc + half), colour);
-  return false;
 }
 
 std::vector<ReadoutLine> HoverReadout(std::span<const PlotSeries> series, int64_t frame, const PlotOptions& o) {

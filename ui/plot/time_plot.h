@@ -78,9 +78,9 @@ std::vector<ReadoutLine> HoverReadout(std::span<const PlotSeries> series, int64_
 
 // The cursor's line at frame `cursor` over [y0, y1), or, when zooming or
 // panning has put it outside the view, an arrow at the edge it lies beyond,
-// so that a curator knows which way the current frame is. Returns true when
-// the line was drawn. (Shared by the plots and the action strip.)
-bool DrawCursor(ImDrawList* dl, const TimeAxis& axis, int64_t cursor, float x0, float x1, float y0, float y1);
+// so that a curator knows which way the current frame is. (Shared by the
+// plots and the action strip.)
+void DrawCursor(ImDrawList* dl, const TimeAxis& axis, int64_t cursor, float x0, float x1, float y0, float y1);
 
 // Draws into the current ImGui window at the cursor position, full width.
 // Mouse: left drag moves the cursor, wheel zooms around the mouse, right or
