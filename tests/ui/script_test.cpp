@@ -126,13 +126,19 @@ TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {
   EXPECT_NE(message("tab Nonexistent").find("no side tab 'Nonexistent' (Trajectory, Parameters, Episodes, Review, "
                                             "History)"),
             std::string::npos);
-  EXPECT_NE(message("tool brush").find("bad arguments"), std::string::npos);
-  EXPECT_NE(message("overlays yes").find("bad arguments"), std::string::npos);
+  // A wrong argument says how the command is written; one too many is named.
+  EXPECT_NE(message("tool brush").find("expected 'tool paint|select|scrub'"), std::string::npos);
+  EXPECT_NE(message("overlays yes").find("expected 'overlays on|off'"), std::string::npos);
+  EXPECT_NE(message("paint 20 10 stop_straight").find("expected 'paint FIRST END ACTION, END past FIRST"),
+            std::string::npos);
+  EXPECT_NE(message("frame 12 13").find("unexpected '13' (expected 'frame N')"), std::string::npos);
+  EXPECT_EQ(state.view.frame, state.first_frame()) << "a line with an error changes nothing";
+  EXPECT_NE(message("set kalman_q fast").find("expected 'set FIELD NUMBER'"), std::string::npos);
   RunScriptLine(state, "tab Review", {});
   EXPECT_EQ(state.view.side_tab, "Review");
   RunScriptLine(state, "help on", {});
   EXPECT_TRUE(state.view.show_help);
-  EXPECT_NE(message("review sideways").find("bad arguments"), std::string::npos);
+  EXPECT_NE(message("review sideways").find("expected 'review next|prev'"), std::string::npos);
 }
 
 // The review queue walked from a script, as N / P do: to each item's first
@@ -162,6 +168,15 @@ TEST(Script, ErrorsNameFileAndLine) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("bad.txt:1"), std::string::npos) << e.what();
   }
+  // Said once, in the script's terms: the line as written, then the problem.
+  dataset::SaveSession(testing::MakeSession(), dir / "s.json");
+  std::ofstream(dir / "set.txt") << "open " << (dir / "s.json").string() << "\nset kalman_q -1\n";
+  EXPECT_EQ(egonav::testing::ErrorOf([&] { RunScript(state, dir / "set.txt", {}); }),
+            "script: " + (dir / "set.txt").string() + ":2: set kalman_q -1: must be > 0");
+  std::ofstream(dir / "unknown.txt") << "set kalman_qq 1\n";
+  EXPECT_EQ(egonav::testing::ErrorOf([&] { RunScript(state, dir / "unknown.txt", {}); }),
+            "script: " + (dir / "unknown.txt").string() +
+                ":1: set kalman_qq 1: unknown motion parameter 'kalman_qq' (expected a numeric field of the preset)");
 }
 
 }  // namespace

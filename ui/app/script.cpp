@@ -27,19 +27,26 @@ std::string Rest(std::istringstream& in) {
   return b == std::string::npos ? "" : rest.substr(b);
 }
 
-// Any numeric field of the motion preset, validated like a preset file.
-void SetMotionParameter(motion::MotionOptions& o, const std::string& key, double value) {
+// Any numeric field of the motion preset, validated like a preset file; errors
+// name the line ("set kalman_q -1: must be > 0"), not the preset's field.
+void SetMotionParameter(motion::MotionOptions& o, const std::string& key, double value, const std::string& line) {
   nlohmann::json j = motion::ToJson(o);
   if (!j.contains(key) || !j.at(key).is_number())  // booleans and strings are not numbers
-    throw Error("script", "set " + key, "unknown motion parameter (expected a numeric field of the preset)");
+    throw Error("script", line, "unknown motion parameter '" + key + "' (expected a numeric field of the preset)");
   if (j.at(key).is_number_integer()) {
     if (value != std::round(value) || std::abs(value) > std::numeric_limits<int>::max())
-      throw Error("script", "set " + key, "takes a whole number, not " + std::to_string(value));
+      throw Error("script", line, "takes a whole number");
     j[key] = static_cast<int>(value);
   } else {
     j[key] = value;
   }
-  o = motion::MotionOptionsFromJson(j, "script: set " + key);
+  try {
+    o = motion::MotionOptionsFromJson(j, "");
+  } catch (const Error& e) {
+    const std::string field_prefix = "field '" + key + "' ";
+    const std::string& problem = e.problem();
+    throw Error("script", line, problem.rfind(field_prefix, 0) == 0 ? problem.substr(field_prefix.size()) : problem);
+  }
 }
 
 // A side tab by its title, as the panels give it; an unknown one is an error
@@ -81,8 +88,11 @@ void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& ho
   std::istringstream in(line);
   std::string cmd;
   if (!(in >> cmd) || cmd[0] == '#') return;
-  auto check = [&](bool ok) {
-    if (!ok) throw Error("script", line, "bad arguments");
+  // `usage` is the command as it must be written; arguments it does not name are an error too.
+  auto check = [&](bool ok, const char* usage) {
+    std::string extra;
+    if (ok && in >> extra) throw Error("script", line, "unexpected '" + extra + "' (expected '" + usage + "')");
+    if (!ok) throw Error("script", line, std::string("expected '") + usage + "'");
   };
   if (cmd == "open") {
     app.OpenSession(Rest(in));
@@ -94,23 +104,23 @@ void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& ho
     }
   } else if (cmd == "process") {
     std::string video, out;
-    check(static_cast<bool>(in >> video >> out));
+    check(static_cast<bool>(in >> video >> out), "process VIDEO SESSION.json");
     app.StartProcessing(video, out);
     WaitForJob(app);
   } else if (cmd == "frame") {
     int64_t f;
-    check(static_cast<bool>(in >> f));
+    check(static_cast<bool>(in >> f), "frame N");
     RequireDoc(app, cmd);
     app.SetFrame(f);
   } else if (cmd == "paint") {
     int64_t b, e;
     std::string action;
-    check(static_cast<bool>(in >> b >> e >> action) && e > b);
+    check(static_cast<bool>(in >> b >> e >> action) && e > b, "paint FIRST END ACTION, END past FIRST, ACTION e.g. forward_left");
     RequireDoc(app, cmd);
     app.doc->Do(std::make_unique<PaintActionCommand>(WithinSession(app, {b, e}, line), motion::ActionFromString(action)));
   } else if (cmd == "clear") {
     int64_t b, e;
-    check(static_cast<bool>(in >> b >> e));
+    check(static_cast<bool>(in >> b >> e), "clear FIRST END");
     RequireDoc(app, cmd);
     app.doc->Do(ClearCorrections({b, e}));
   } else if (cmd == "instruction" || cmd == "prompt") {
@@ -119,24 +129,24 @@ void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& ho
   } else if (cmd == "set") {
     std::string key;
     double value;
-    check(static_cast<bool>(in >> key >> value));
+    check(static_cast<bool>(in >> key >> value), "set FIELD NUMBER");
     RequireDoc(app, cmd);
     motion::MotionOptions o = app.doc->session.motion;
-    SetMotionParameter(o, key, value);
+    SetMotionParameter(o, key, value, line);
     app.doc->Do(std::make_unique<SetMotionOptionsCommand>(o, key));
   } else if (cmd == "preset") {
     const std::string name = Rest(in);
-    check(!name.empty());
+    check(!name.empty(), "preset NAME|FILE");
     RequireDoc(app, cmd);
     app.doc->Do(std::make_unique<SetMotionOptionsCommand>(pipeline::LoadPreset(name), "preset " + name));
   } else if (cmd == "trim") {
     int64_t b, e;
-    check(static_cast<bool>(in >> b >> e));
+    check(static_cast<bool>(in >> b >> e), "trim FIRST END");
     RequireDoc(app, cmd);
     app.doc->Do(TrimEpisode(app.doc->session, app.view.episode, {b, e}));
   } else if (cmd == "split") {
     int64_t f;
-    check(static_cast<bool>(in >> f));
+    check(static_cast<bool>(in >> f), "split FRAME");
     RequireDoc(app, cmd);
     app.doc->Do(SplitEpisode(app.doc->session, app.view.episode, f));
   } else if (cmd == "undo") {
@@ -151,42 +161,43 @@ void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& ho
     path.empty() ? app.Save() : app.SaveAs(path);
   } else if (cmd == "export") {
     std::string format, dir;
-    check(static_cast<bool>(in >> format >> dir));
+    check(static_cast<bool>(in >> format >> dir), "export aloha|hdf5|folder|tum|all DIR");
     RequireDoc(app, cmd);
     app.StartExport(format, dir);
     WaitForJob(app);
   } else if (cmd == "select") {
     int64_t b, e;
-    check(static_cast<bool>(in >> b >> e) && e > b);
+    check(static_cast<bool>(in >> b >> e) && e > b, "select FIRST END, END past FIRST");
     RequireDoc(app, cmd);
     app.view.selection = dataset::FrameRange{b, e};
   } else if (cmd == "brush") {
     std::string action;
-    check(static_cast<bool>(in >> action));
+    check(static_cast<bool>(in >> action), "brush ACTION");
     app.view.paint_action = motion::ActionFromString(action).Index();
   } else if (cmd == "tab") {
     app.view.side_tab = SideTabNamed(Rest(in), line);
   } else if (cmd == "tool") {
     std::string t;
-    check(static_cast<bool>(in >> t) && (t == "paint" || t == "select" || t == "scrub"));
+    check(static_cast<bool>(in >> t) && (t == "paint" || t == "select" || t == "scrub"), "tool paint|select|scrub");
     app.view.tool = t == "paint" ? Tool::kPaint : t == "select" ? Tool::kSelect : Tool::kScrub;
   } else if (cmd == "overlays") {
     std::string on;
-    check(static_cast<bool>(in >> on) && (on == "on" || on == "off"));
+    check(static_cast<bool>(in >> on) && (on == "on" || on == "off"), "overlays on|off");
     const bool v = on == "on";
     app.view.show_keypoints = app.view.show_matches = app.view.show_outliers = app.view.show_horizon = v;
   } else if (cmd == "help") {
     std::string on;
-    check(static_cast<bool>(in >> on) && (on == "on" || on == "off"));
+    check(static_cast<bool>(in >> on) && (on == "on" || on == "off"), "help on|off");
     app.view.show_help = on == "on";
   } else if (cmd == "review") {
     std::string where;
-    check(static_cast<bool>(in >> where) && (where == "next" || where == "prev"));
+    check(static_cast<bool>(in >> where) && (where == "next" || where == "prev"), "review next|prev");
     RequireDoc(app, cmd);
     ReviewJump(app, where == "next" ? +1 : -1);
   } else if (cmd == "screenshot") {
     const std::string path = Rest(in);
-    check(!path.empty() && static_cast<bool>(hooks.screenshot));
+    check(!path.empty(), "screenshot PNG");
+    if (!hooks.screenshot) throw Error("script", line, "screenshots need the studio's renderer (egonav-gui --script)");
     hooks.screenshot(path);
   } else {
     throw Error("script", cmd, "unknown command");
@@ -202,7 +213,10 @@ void RunScript(AppState& app, const std::filesystem::path& script, const ScriptH
     try {
       RunScriptLine(app, line, hooks);
     } catch (const Error& e) {
-      throw Error("script", script.string() + ":" + std::to_string(n), e.what());
+      // The line's own errors already say "script: "; said once.
+      std::string message = e.what();
+      if (message.rfind("script: ", 0) == 0) message.erase(0, 8);
+      throw Error("script", script.string() + ":" + std::to_string(n), message);
     }
   }
 }
