@@ -181,7 +181,16 @@ int main(int argc, char** argv) {
       state.recovery_offer.clear();
       state.video_missing = false;  // nobody to ask; render without frames
     }
-    if (frame >= 0) state.SetFrame(frame);
+    if (frame >= 0) {
+      // A frame the session does not have is an error: a screenshot of the
+      // nearest one would pass for the frame asked for.
+      const int64_t first = state.first_frame(), end = first + state.frame_count();
+      if (state.doc && (frame < first || frame >= end))
+        throw egonav::Error("--frame " + std::to_string(frame), "",
+                            "not a frame of " + session + " (its frames are " + std::to_string(first) + " to " +
+                                std::to_string(end - 1) + ")");
+      state.SetFrame(frame);
+    }
     if (headless && !window) {
       egonav::ui::OffscreenStudio studio(state, width, height);
       if (!script.empty()) {

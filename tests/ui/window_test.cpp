@@ -1,6 +1,9 @@
 // The GLFW window path of egonav-gui, under Xvfb: the screenshot it renders
 // through a real X window matches the EGL offscreen one of the same session.
+#include <cstdio>
 #include <cstdlib>
+
+#include <sys/wait.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -43,6 +46,30 @@ TEST(Window, XvfbScreenshotMatchesTheOffscreenOne) {
   double lo, hi;
   cv::minMaxLoc(gray, &lo, &hi);
   EXPECT_GT(hi - lo, 100);
+}
+
+// A frame the session does not have is refused, naming the session's frames,
+// and no screenshot is written: a picture of the last frame would pass for it.
+TEST(GuiCommandLine, FrameOutsideTheSessionIsAnErrorNamingItsFrames) {
+  egonav::testing::TempDir dir;
+  const dataset::Session session = testing::MakeSession();
+  dataset::SaveSession(session, dir / "s.json");
+  const int64_t first = session.frames.front().index, last = session.frames.back().index;
+  const std::string command = "HOME=" + dir.path().string() + " XDG_CONFIG_HOME= " + EGONAV_GUI_EXE + " " +
+                              (dir / "s.json").string() + " --frame " + std::to_string(last + 1) +
+                              " --screenshot " + (dir / "shot.png").string() + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
+  const int status = ::pclose(pipe);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << out;
+  EXPECT_NE(out.find("--frame " + std::to_string(last + 1) + ": not a frame of " + (dir / "s.json").string() +
+                     " (its frames are " + std::to_string(first) + " to " + std::to_string(last) + ")"),
+            std::string::npos)
+      << out;
+  EXPECT_FALSE(fs::exists(dir / "shot.png"));
 }
 
 }  // namespace
