@@ -17,7 +17,7 @@ void AddBatchCommand(CLI::App& app) {
       "batch", "Process a folder or manifest of videos (resumable: finished outputs are skipped)");
   cmd->add_option("SOURCE", args->source, "Folder of videos, or manifest (one path per line)")->required();
   cmd->add_option("-o,--output", args->out_root, "Root folder; one subfolder per video")->required();
-  cmd->add_option("-j,--jobs", args->batch.jobs, "Videos processed at once")->capture_default_str();
+  AddFieldOption(*cmd, "-j,--jobs", args->batch.jobs, "Videos processed at once", "batch options", "jobs");
   cmd->add_option("--shard", args->shard,
                   "i/N: take every N-th video starting at the i-th, 0 <= i < N (cluster job arrays)")
       ->capture_default_str();
@@ -32,6 +32,7 @@ void AddBatchCommand(CLI::App& app) {
   AddOutputFlags(*cmd, args->output);
   cmd->callback([args] {
     args->options.motion = pipeline::LoadPreset(args->preset);
+    args->batch.Check();  // what was typed first, before the source is listed
     auto [shard_index, shard_count] = pipeline::ParseShard(args->shard);
     auto items = pipeline::SelectShard(pipeline::ListBatchInputs(args->source, args->out_root),
                                        shard_index, shard_count);

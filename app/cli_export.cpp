@@ -18,7 +18,7 @@ void AddExportCommand(CLI::App& app) {
   cmd->add_option("-o,--output", args->out_dir, "Output folder (hdf5/, folder/, tum/ inside)")->required();
   cmd->add_option("--format", args->formats, "Comma-separated: hdf5, folder, tum, all")->capture_default_str();
   cmd->add_option("--episodes", args->episodes, "Comma-separated episode ids (default: all)");
-  cmd->add_option("--rate", args->options.rate_hz, "Resampling rate of image exports, Hz")->capture_default_str();
+  AddFieldOption(*cmd, "--rate", args->options.rate_hz, "Resampling rate of image exports, Hz", "export options", "rate_hz");
   cmd->add_option("--video", args->options.video_override, "Source video, if it moved since processing");
   cmd->add_option("--instruction", args->instruction, "Language prompt for episodes that have none");
   cmd->add_flag("--overwrite", args->options.overwrite, "Replace earlier exports");
@@ -28,6 +28,7 @@ void AddExportCommand(CLI::App& app) {
     std::stringstream ids(args->episodes);
     for (std::string id; std::getline(ids, id, ',');)
       if (!id.empty()) args->options.episode_ids.push_back(id);
+    args->options.Check();  // what was typed first, before any file is read
     dataset::Session session = pipeline::LoadSessionFrom(args->session);
     for (dataset::Episode& episode : session.episodes)
       if (episode.instruction.empty()) episode.instruction = args->instruction;

@@ -17,7 +17,7 @@ namespace egonav::pipeline {
 namespace fs = std::filesystem;
 
 void BatchOptions::Check() const {
-  if (jobs < 1 || jobs > 64) throw Error("batch", "", "--jobs must be in [1, 64]");
+  if (jobs < 1 || jobs > 64) throw Error("batch options", "jobs", "must be in [1, 64]");
 }
 
 nlohmann::json BatchReport::ToJson() const {

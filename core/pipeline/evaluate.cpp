@@ -18,6 +18,7 @@ struct Labels {
   std::map<int64_t, motion::Action> by_frame;
   std::string preset;
   fs::path source_video;  // the session's
+  std::vector<std::string> motion_warnings;  // of the relabelling preset ("forward can never fire")
 };
 
 Labels ReadPredicted(const fs::path& path, const std::string& preset) {
@@ -31,6 +32,8 @@ Labels ReadPredicted(const fs::path& path, const std::string& preset) {
   if (!preset.empty()) {
     session.motion = LoadPreset(preset);
     dataset::RecomputeAutomaticLabels(session);
+    for (const std::string& w : session.warnings)
+      if (w.rfind(dataset::kMotionWarningPrefix, 0) == 0) labels.motion_warnings.push_back(w);
   }
   labels.preset = session.motion.name;
   labels.source_video = session.source.path;
@@ -103,6 +106,8 @@ LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request
   if (gt.empty())
     throw Error("eval", request.labels.string(), "no frame in common with " + gt_path.string());
   LabelEvalResult result;
+  result.warnings = predicted.motion_warnings;
+  if (NamesPresetFile(request.preset)) result.preset_file = request.preset;
   const int64_t common = static_cast<int64_t>(gt.size());
   const int64_t session_only = static_cast<int64_t>(predicted.by_frame.size()) - common;
   const int64_t truth_only = static_cast<int64_t>(gt_rows.size()) - common;
@@ -124,6 +129,7 @@ LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request
 nlohmann::json LabelEvalResult::ToJson() const {
   nlohmann::json j = motion::ToJson(evaluation);
   j["preset"] = preset;
+  if (!preset_file.empty()) j["preset_file"] = preset_file;
   j["frames_compared"] = frames_compared;
   j["warnings"] = warnings;
   return j;
@@ -131,21 +137,23 @@ nlohmann::json LabelEvalResult::ToJson() const {
 
 std::string LabelEvalResult::ToText() const {
   const motion::LabelEvaluation& e = evaluation;
+  // The file's path may be long: kept out of the fixed-size buffer.
+  std::string text = "labels (preset '" + preset + "'" + (preset_file.empty() ? "" : " from " + preset_file) +
+                     ") vs ground truth over " + std::to_string(frames_compared) + " frames:\n";
   char buf[512];
   std::snprintf(buf, sizeof(buf),
-                "labels (preset '%s') vs ground truth over %lld frames:\n"
                 "  per-frame accuracy   %.1f %%\n"
                 "  segment F1           %.3f (%lld predicted, %lld ground-truth segments, %lld matched)\n"
                 "  turn onsets          %lld, missed %lld, latency median %s frames, max %s\n"
                 "  forward/backward sign flips  %lld frames\n",
-                preset.c_str(), static_cast<long long>(frames_compared), 100.0 * e.accuracy, e.segment_f1,
+                100.0 * e.accuracy, e.segment_f1,
                 static_cast<long long>(e.predicted_segments), static_cast<long long>(e.gt_segments),
                 static_cast<long long>(e.matched_segments), static_cast<long long>(e.turn_onsets),
                 static_cast<long long>(e.missed_turn_onsets),
                 e.onset_latency_median_frames ? FormatFrames(*e.onset_latency_median_frames).c_str() : "-",
                 e.onset_latency_max_frames ? std::to_string(*e.onset_latency_max_frames).c_str() : "-",
                 static_cast<long long>(e.sign_flips));
-  std::string text = buf;
+  text += buf;
   text += TransitionsText(e.transitions);
   text += "  confusion (rows = ground truth, columns = predicted; F/S/B = forward/stop/backward,\n"
           "  L/-/R = left/straight/right):\n                 ";

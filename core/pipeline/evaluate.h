@@ -24,7 +24,8 @@ struct LabelEvalRequest {
 
 struct LabelEvalResult {
   motion::LabelEvaluation evaluation;
-  std::string preset;      // preset whose labels were scored
+  std::string preset;      // preset whose labels were scored (its name)
+  std::string preset_file;  // the file LabelEvalRequest::preset named, if it named one (not a bundled name)
   int64_t frames_compared = 0;
   // What makes the score doubtful: frames on one side only, a ground truth of
   // another video than the session's.

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 void ExportOptions::Check() const {
   if (formats.empty()) throw Error("export", "--format", "no format chosen (hdf5, folder, tum)");
-  if (!(rate_hz > 0)) throw Error("export", "--rate", "must be > 0 Hz");
+  if (!(rate_hz > 0)) throw Error("export options", "rate_hz", "must be > 0 Hz");
 }
 
 std::set<std::string> ParseFormats(const std::string& list) {

@@ -47,7 +47,7 @@ std::unique_ptr<features::FeatureExtractor> CreateExtractor(const ProcessOptions
     NeedsTorch("--features superpoint");
 #endif
   }
-  throw Error("options", "", "unknown feature extractor '" + type + "' (known: orb, sift, superpoint)");
+  throw Error("extractor options", "type", "unknown feature extractor '" + type + "' (known: orb, sift, superpoint)");
 }
 
 std::unique_ptr<features::FeatureMatcher> CreateMatcher(const ProcessOptions& options) {
@@ -64,7 +64,7 @@ std::unique_ptr<features::FeatureMatcher> CreateMatcher(const ProcessOptions& op
     NeedsTorch("--matcher lightglue");
 #endif
   }
-  throw Error("options", "", "unknown matcher '" + type + "' (known: mnn, lightglue)");
+  throw Error("matcher options", "type", "unknown matcher '" + type + "' (known: mnn, lightglue)");
 }
 
 namespace {

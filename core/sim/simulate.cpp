@@ -115,8 +115,11 @@ void SimOptions::Check() const {
   auto fail = [](const std::string& field, const std::string& problem) { throw Error("sim options", field, problem); };
   if (!(duration_s > 0 && duration_s <= 3600)) fail("duration_s", "must be in (0, 3600] seconds");
   if (!(fps >= 1 && fps <= 480)) fail("fps", "must be between 1 and 480 frames per second");
-  if (width < 16 || width > 8192 || width % 2) fail("width", "must be an even number of pixels in [16, 8192]");
-  if (height < 16 || height > 8192 || height % 2) fail("height", "must be an even number of pixels in [16, 8192]");
+  // The value is named: one flag (--size WxH) sets both.
+  if (width < 16 || width > 8192 || width % 2)
+    fail("width", "must be an even number of pixels in [16, 8192], not " + std::to_string(width));
+  if (height < 16 || height > 8192 || height % 2)
+    fail("height", "must be an even number of pixels in [16, 8192], not " + std::to_string(height));
   if (!(hfov_deg >= 10 && hfov_deg <= 150))
     fail("hfov_deg", "must be between 10 and 150 degrees (a pinhole render wider than that is mostly stretched edges)");
   for (size_t i = 0; i < script.size(); ++i)

@@ -105,8 +105,16 @@ TEST(Cli, BadFlagValuesNameTheFlagTyped) {
   EXPECT_EQ(Egonav("process x.mp4" + out + " --frame-stride -1").out,
             "egonav: error: --frame-stride -1: must be >= 0 (1 measures every frame, 0 = auto from the frame rate)\n");
   EXPECT_EQ(Egonav("process x.mp4" + out + " --ratio 2").out, "egonav: error: --ratio 2: must be in (0, 1]\n");
-  EXPECT_EQ(Egonav("sim walk" + out + " --size 15x15").out,
-            "egonav: error: --size 15x15: must be an even number of pixels in [16, 8192]\n");
+  EXPECT_EQ(Egonav("sim walk" + out + " --size 15x16").out,
+            "egonav: error: --size 15x16: must be an even number of pixels in [16, 8192], not 15\n");
+  EXPECT_EQ(Egonav("sim walk" + out + " --size 16x15").out,
+            "egonav: error: --size 16x15: must be an even number of pixels in [16, 8192], not 15\n");
+  EXPECT_EQ(Egonav("process x.mp4" + out + " --features foo").out,
+            "egonav: error: --features foo: unknown feature extractor 'foo' (known: orb, sift, superpoint)\n");
+  EXPECT_EQ(Egonav("process x.mp4" + out + " --matcher foo").out,
+            "egonav: error: --matcher foo: unknown matcher 'foo' (known: mnn, lightglue)\n");
+  EXPECT_EQ(Egonav("export x" + out + " --rate 0").out, "egonav: error: --rate 0: must be > 0 Hz\n");
+  EXPECT_EQ(Egonav("batch x" + out + " -j 0").out, "egonav: error: --jobs 0: must be in [1, 64]\n");
   // A bad value in a preset file is that file's field, not a flag's.
   WriteFileAtomic(dir / "preset.json", "{\"base\": \"default\", \"kalman_q\": -1}");
   EXPECT_EQ(Egonav("process x.mp4" + out + " --preset " + (dir / "preset.json").string()).out,

@@ -69,6 +69,21 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   EXPECT_GT(eval.evaluation.accuracy, 0.75) << eval.ToText();
   EXPECT_EQ(eval.evaluation.sign_flips, 0) << eval.ToText();
   EXPECT_TRUE(eval.warnings.empty()) << eval.ToText();
+  EXPECT_FALSE(eval.ToJson().contains("preset_file"));
+
+  // Relabelled with another preset, the score carries that preset's warnings,
+  // as `process` would print them; a preset file is named.
+  request.preset = "paper";
+  LabelEvalResult paper = EvaluateLabelsAgainstGroundTruth(request);
+  EXPECT_EQ(paper.preset, "paper");
+  ASSERT_FALSE(paper.warnings.empty());
+  EXPECT_NE(paper.warnings[0].find("forward can never fire"), std::string::npos) << paper.warnings[0];
+  fs::copy_file(testing::SourceDir() / "assets" / "presets" / "default.json", dir / "mine.json");
+  request.preset = (dir / "mine.json").string();
+  LabelEvalResult mine = EvaluateLabelsAgainstGroundTruth(request);
+  EXPECT_EQ(mine.ToJson()["preset_file"], request.preset);
+  EXPECT_NE(mine.ToText().find("(preset 'default' from " + request.preset + ")"), std::string::npos) << mine.ToText();
+  request.preset.clear();
 
   // A ground truth that covers half the walk, beside another video: the score
   // is over the frames in common, and says what it left out and of what.
