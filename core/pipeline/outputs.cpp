@@ -37,17 +37,45 @@ void WriteDiagnosticsCsv(const dataset::Session& session, const fs::path& path) 
   WriteFileAtomic(path, text);
 }
 
+namespace {
+
+// Whether the replaced session's feature log is the file `session` has just
+// written (the folder's session.vo_features.bin): the earlier one is gone.
+bool FeatureLogWasReplaced(const nlohmann::json& replaced_head, const fs::path& replaced_file,
+                           const dataset::Session& session) {
+  const std::string earlier = replaced_head.value("vo_feature_log", "");
+  if (earlier.empty() || session.vo_feature_log.empty()) return false;
+  const fs::path earlier_log = fs::path(earlier).is_relative() ? replaced_file.parent_path() / earlier : fs::path(earlier);
+  return fs::absolute(earlier_log).lexically_normal() == fs::absolute(session.vo_feature_log).lexically_normal();
+}
+
+// A copy, not a move: until the new session is written the folder stays
+// complete. A copy whose feature log this run replaced names none: the studio
+// would draw the new run's keypoints and matches over the earlier labels.
+void KeepReplacedSession(const fs::path& earlier, const fs::path& kept, bool drop_feature_log) {
+  if (drop_feature_log) {
+    try {
+      dataset::Session replaced = dataset::LoadSession(earlier);
+      replaced.vo_feature_log.clear();
+      dataset::SaveSession(replaced, kept);
+      return;
+    } catch (const Error&) {
+      // Not readable as a session here (a newer schema, say): kept byte for byte.
+    }
+  }
+  std::error_code ec;
+  fs::copy_file(earlier, kept, fs::copy_options::overwrite_existing, ec);
+  if (ec) throw Error("output", kept.string(), "cannot keep the replaced session: " + ec.message());
+}
+
+}  // namespace
+
 void PrepareToReplace(dataset::Session& session, const fs::path& dir) {
   const fs::path earlier = dir / kSessionFileName;
   const std::optional<nlohmann::json> head = dataset::ReadSessionHead(earlier);
   if (!head) return;
   dataset::AdoptIdOfReplacedSession(session, *head);
-  // A copy, not a move: until the new session is written the folder stays complete.
-  std::error_code ec;
-  fs::copy_file(earlier, dir / kPreviousSessionFileName, fs::copy_options::overwrite_existing, ec);
-  if (ec)
-    throw Error("output", (dir / kPreviousSessionFileName).string(),
-                "cannot keep the replaced session: " + ec.message());
+  KeepReplacedSession(earlier, dir / kPreviousSessionFileName, FeatureLogWasReplaced(*head, earlier, session));
   // Edits are what the processing did not make: corrections, or episodes
   // other than the ones it made now (the same video and options give the same).
   const size_t corrections = head->contains("corrections") ? (*head)["corrections"].size() : 0;

@@ -161,12 +161,22 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   {
     dataset::Session edited = session;
     edited.corrections.push_back({{10, 40}, motion::Action{motion::Linear::kStop, motion::Angular::kStraight}});
+    edited.vo_feature_log = (dir / "edited" / "session.vo_features.bin").string();
     WriteProcessOutputs(edited, dir / "edited", false);
     dataset::Session again = session;
     again.id = dataset::NewSessionId();
+    again.vo_feature_log = edited.vo_feature_log;  // the new run has rewritten the folder's log
     PrepareToReplace(again, dir / "edited");
     EXPECT_EQ(again.id, session.id);
-    EXPECT_EQ(dataset::LoadSession(dir / "edited" / kPreviousSessionFileName).corrections, edited.corrections);
+    const dataset::Session kept = dataset::LoadSession(dir / "edited" / kPreviousSessionFileName);
+    EXPECT_EQ(kept.corrections, edited.corrections);
+    EXPECT_EQ(kept.vo_feature_log, "") << "the kept session must not draw the new run's features";
+    EXPECT_EQ(kept.frames.size(), edited.frames.size());
+    // A log elsewhere was not replaced: the kept session still names it.
+    edited.vo_feature_log = (dir / "logs" / "elsewhere.bin").string();
+    dataset::SaveSession(edited, dir / "edited" / kSessionFileName);
+    PrepareToReplace(again, dir / "edited");
+    EXPECT_EQ(dataset::LoadSession(dir / "edited" / kPreviousSessionFileName).vo_feature_log, edited.vo_feature_log);
     ASSERT_FALSE(again.warnings.empty());
     EXPECT_EQ(again.warnings.back(), "output: the session this replaced had 1 label correction; it is kept as " +
                                          (dir / "edited" / kPreviousSessionFileName).string());
