@@ -92,7 +92,7 @@ fs::path WriteEpisode(const fs::path& dir, const Session& session, const Episode
     row.angular_rad_s = cmd.angular_rad_s;
     row.source = ToString(sources[s.position]);
     rows.push_back(std::move(row));
-    progress.Update("export", ++done, total);
+    progress.Update("folder", ++done, total);
   }
   WriteActionsCsv(dir / "actions.csv", rows);
   // The camera of the frames as written (Prepare's crop or resize of the source's).
@@ -186,7 +186,7 @@ std::vector<fs::path> ExportFolder(const Session& session, video::FrameSource& s
   FrameCursor cursor(source, source.Info().path.empty() ? session.source.path : source.Info().path);
   std::vector<fs::path> dirs;
   int64_t done = 0;
-  progress.Update("export", 0, total);
+  progress.Update("folder", 0, total);
   for (size_t i = 0; i < episodes.size(); ++i) {
     WriteEpisode(out.staging() / episodes[i]->id, session, *episodes[i], plans[i], actions, sources, cursor, options,
                  progress, done, total);

@@ -91,7 +91,7 @@ Written WriteEpisode(const fs::path& path, const Session& session, const Episode
       file.Check(H5Dwrite(images, H5T_NATIVE_UINT8, mem_space, file_space, H5P_DEFAULT, rgb.data),
                  "cannot write image " + std::to_string(i) + " (disk full?)", 0);
       if (probes.count(static_cast<int64_t>(i))) written.probe_images.emplace_back(i, rgb);
-      progress.Update("export", ++done, total);
+      progress.Update("hdf5", ++done, total);
     }
   }
   file.Close();
@@ -177,7 +177,7 @@ std::vector<fs::path> ExportAloha(const Session& session, video::FrameSource& so
   FrameCursor cursor(source, source.Info().path.empty() ? session.source.path : source.Info().path);
   std::vector<fs::path> files;
   int64_t done = 0;
-  progress.Update("export", 0, total);
+  progress.Update("hdf5", 0, total);
   for (size_t i = 0; i < episodes.size(); ++i) {
     // Numbered by the episode's place in the session, not in this selection:
     // exporting one episode again replaces its own file, not episode_0's.

@@ -168,9 +168,12 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
     throw;
   }
   WriteExportManifest(out_dir, Reconcile(previous, session, out_dir, written, options.episode_ids.empty()));
+  // Every path as out_dir was given (relative paths stay relative), whatever
+  // form each exporter returned it in.
   std::vector<fs::path> all;
   for (const char* format : {"hdf5", "folder", "tum"})
-    if (auto it = written.find(format); it != written.end()) all.insert(all.end(), it->second.begin(), it->second.end());
+    if (auto it = written.find(format); it != written.end())
+      for (const fs::path& p : it->second) all.push_back(out_dir / RelativeTo(out_dir, p));
   return all;
 }
 

@@ -36,7 +36,8 @@ std::set<std::string> ParseFormats(const std::string& list);
 // the video is missing (moved since processing).
 std::filesystem::path LocateSourceVideo(const dataset::Session& session, const std::string& override_path);
 
-// Returns the files and folders written.
+// Returns the files and folders written, under `out_dir` as given (a relative
+// folder gives relative paths). Progress stages are the formats ("hdf5", "folder").
 std::vector<std::filesystem::path> ExportSession(const dataset::Session& session,
                                                  const std::filesystem::path& out_dir,
                                                  const ExportOptions& options, const Progress& progress = {});

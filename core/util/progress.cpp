@@ -56,7 +56,9 @@ ProgressCallback StderrProgressLine() {
     if (rate_known) std::snprintf(rate_text, sizeof rate_text, "%6.1f/s", rate);
     if (total > 0) {
       char eta_text[32] = "eta --";
-      if (rate_known) {
+      if (finished) {
+        std::snprintf(eta_text, sizeof eta_text, "in %.1f s", elapsed);  // what a log reader wants at the end
+      } else if (rate_known) {
         const int eta_s = static_cast<int>((total - done) / rate);
         std::snprintf(eta_text, sizeof eta_text, "eta %dm%02ds", eta_s / 60, eta_s % 60);
       }
