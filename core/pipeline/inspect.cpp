@@ -28,7 +28,7 @@ void WriteFeatureArrays(const features::Features& f, const fs::path& dir, const 
   for (const cv::Point2f& p : f.keypoints_px) xy.insert(xy.end(), {p.x, p.y});
   WriteNpy(dir / ("keypoints" + suffix + ".npy"), MakeNpy(xy, {n, 2}));
   WriteNpy(dir / ("scores" + suffix + ".npy"), MakeNpy(f.scores, {n}));
-  const int64_t d = f.descriptors.empty() ? 0 : f.descriptors.cols;
+  const int64_t d = f.descriptors.cols;  // kept by extractors for no keypoints too: shape (0, 32) for ORB
   if (f.type == features::DescriptorType::kBinary) {
     std::vector<uint8_t> values;
     for (int r = 0; r < f.descriptors.rows; ++r)

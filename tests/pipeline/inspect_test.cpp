@@ -51,6 +51,20 @@ TEST(Inspect, MatchesOfAShiftedImageShowTheShift) {
   EXPECT_GT(consistent, pairs.size() / 2 * 93 / 100) << consistent << " of " << pairs.size() / 2;
 }
 
+// A blank image has no keypoints; its arrays still have the descriptor's
+// width, so code that stacks them needs no special case.
+TEST(Inspect, NoKeypointsGiveArraysOfTheDescriptorsWidth) {
+  TempDir dir;
+  cv::imwrite((dir / "blank.png").string(), cv::Mat(240, 320, CV_8UC1, cv::Scalar(128)));
+  ProcessOptions options;  // ORB: 32-byte descriptors
+  EXPECT_EQ(WriteFeatures(options, dir / "blank.png", dir / "orb")["keypoints"], 0);
+  EXPECT_EQ(ReadNpy(dir / "orb" / "descriptors.npy").shape, (std::vector<int64_t>{0, 32}));
+  EXPECT_EQ(ReadNpy(dir / "orb" / "keypoints.npy").shape, (std::vector<int64_t>{0, 2}));
+  options.extractor.type = "sift";
+  WriteFeatures(options, dir / "blank.png", dir / "sift");
+  EXPECT_EQ(ReadNpy(dir / "sift" / "descriptors.npy").shape, (std::vector<int64_t>{0, 128}));
+}
+
 TEST(Inspect, AnEarlierRunIsReplacedOnlyWhenAsked) {
   TempDir dir;
   WriteShiftedPair(dir / "a.png", dir / "b.png", 3, 3);
