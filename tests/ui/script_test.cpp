@@ -84,26 +84,29 @@ TEST(Script, PresetsByNameAndAnyNumericFieldUndoable) {
 }
 
 // In a 1280x720 window the video gives way to the timeline: the action
-// legend (its last swatch, backward_right) is drawn above the status bar.
+// legend (its last swatch, backward_right) is drawn above the status bar. In
+// an 800 px wide one it takes short names rather than run off the window.
 TEST(Script, AtALaptopsWindowSizeTheStripsLegendShows) {
   egonav::testing::TempDir dir;
   dataset::SaveSession(testing::MakeSession(), dir / "s.json");
-  AppState state;
-  state.wait_for_frames = true;
-  OffscreenStudio studio(state, 1280, 720);
-  RunScriptLine(state, "open " + (dir / "s.json").string(), {});
-  studio.Screenshot(dir / "small.png");
-  const cv::Mat shot = cv::imread((dir / "small.png").string());
-  ASSERT_EQ(shot.rows, 720);
-  uint8_t r, g, b;
-  ColorToRgb(ActionColor(motion::Action{motion::Linear::kBackward, motion::Angular::kRight}.Index()), r, g, b);
-  int swatch = 0;
-  for (int y = shot.rows - 60; y < shot.rows - 20; ++y)
-    for (int x = 0; x < shot.cols; ++x) {
-      const auto p = shot.at<cv::Vec3b>(y, x);
-      swatch += std::abs(p[2] - r) < 4 && std::abs(p[1] - g) < 4 && std::abs(p[0] - b) < 4;
-    }
-  EXPECT_GE(swatch, 30) << "the legend's backward_right swatch (8x8 px) above the status bar";
+  for (const cv::Size size : {cv::Size(1280, 720), cv::Size(800, 640)}) {
+    AppState state;
+    state.wait_for_frames = true;
+    OffscreenStudio studio(state, size.width, size.height);
+    RunScriptLine(state, "open " + (dir / "s.json").string(), {});
+    studio.Screenshot(dir / "small.png");
+    const cv::Mat shot = cv::imread((dir / "small.png").string());
+    ASSERT_EQ(shot.size(), size);
+    uint8_t r, g, b;
+    ColorToRgb(ActionColor(motion::Action{motion::Linear::kBackward, motion::Angular::kRight}.Index()), r, g, b);
+    int swatch = 0;
+    for (int y = shot.rows - 60; y < shot.rows - 20; ++y)
+      for (int x = 0; x < shot.cols; ++x) {
+        const auto p = shot.at<cv::Vec3b>(y, x);
+        swatch += std::abs(p[2] - r) < 4 && std::abs(p[1] - g) < 4 && std::abs(p[0] - b) < 4;
+      }
+    EXPECT_GE(swatch, 30) << "the legend's backward_right swatch (8x8 px) above the status bar, at " << size;
+  }
 }
 
 // Words a script gets wrong are errors, not silent no-ops; a paint past the

@@ -15,9 +15,15 @@ uint32_t ActionColor(int i) {
 }
 
 uint32_t VoStatusColor(int s) {
-  static const uint32_t kColors[5] = {IM_COL32(60, 180, 90, 255), IM_COL32(220, 190, 60, 255),
-                                      IM_COL32(80, 150, 230, 255), IM_COL32(140, 140, 150, 255),
-                                      IM_COL32(220, 50, 50, 255)};
+  // Kept apart from every action colour (the two lanes sit side by side; see
+  // the palette test): ok is a dim green, the state nobody needs to look at;
+  // pure rotation is the teal of the turn-in-place threshold; failed is white,
+  // a gap where nothing was measured, since red already means backward.
+  static const uint32_t kColors[5] = {IM_COL32(40, 80, 60, 255),     // ok
+                                      IM_COL32(190, 160, 80, 255),   // low parallax
+                                      IM_COL32(40, 190, 190, 255),   // pure rotation
+                                      IM_COL32(110, 85, 65, 255),    // stationary
+                                      IM_COL32(245, 245, 245, 255)}; // failed
   return (s >= 0 && s < 5) ? kColors[s] : IM_COL32(255, 0, 255, 255);
 }
 

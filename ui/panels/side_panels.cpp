@@ -28,15 +28,37 @@ void WarningText(const std::string& text) {
   ImGui::PopStyleColor();
 }
 
+// Width of a button labelled `label`.
+float ButtonWidth(const char* label) {
+  return ImGui::CalcTextSize(label).x + 2 * ImGui::GetStyle().FramePadding.x;
+}
+
+// Keeps the next button on this line when it fits in the panel, else starts a
+// new line, so a row of buttons wraps instead of running off a narrow panel.
+void SameLineIfFits(const char* next_label) {
+  const float spacing = ImGui::GetStyle().ItemSpacing.x;
+  const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+  if (ImGui::GetItemRectMax().x + spacing + ButtonWidth(next_label) <= right) ImGui::SameLine();
+}
+
+// A dim explanatory line, wrapped at the panel's width (TextDisabled cuts it
+// off in a narrow side panel).
+void HintText(const std::string& text) {
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::TextWrapped("%s", text.c_str());
+  ImGui::PopStyleColor();
+}
+
 // The frame counts above are given for the preset's frame_counts_fps; says
 // what they become at this video's rate, where that differs.
 void FrameCountsAtThisRate(const motion::MotionOptions& o, double fps) {
   if (!(o.frame_counts_fps > 0 && fps > 0) || fps == o.frame_counts_fps) return;
   const motion::MotionOptions at_rate = motion::ScaledToFrameRate(o, fps);
-  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-  ImGui::TextWrapped("frame counts for %.4g fps; at this video's %.4g fps: median %d, min run %d, kalman q %.4f",
-                     o.frame_counts_fps, fps, at_rate.median_window_frames, at_rate.min_run_frames, at_rate.kalman_q);
-  ImGui::PopStyleColor();
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "frame counts for %.4g fps; at this video's %.4g fps: median %d, min run %d, kalman q %.4f",
+                o.frame_counts_fps, fps, at_rate.median_window_frames, at_rate.min_run_frames, at_rate.kalman_q);
+  HintText(text);
 }
 
 // Fits the point sets together into the rectangle (90% of its shorter side), forward up.
@@ -90,7 +112,7 @@ class TrajectoryPanel : public Panel {
     const ImVec2 size(ImGui::GetContentRegionAvail().x, ImGui::GetContentRegionAvail().y - footer_h);
     if (size.x < 20 || size.y < 20) return;
     ImGui::Dummy(size);
-    ImGui::TextDisabled("hollow dot: start   square: end   filled dot: current frame   forward is up");
+    HintText("hollow dot: start   square: end   filled dot: current frame   forward is up");
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), theme::kCanvasBg);
     dl->PushClipRect(p0, ImVec2(p0.x + size.x, p0.y + size.y), true);
@@ -294,7 +316,7 @@ class EpisodesPanel : public Panel {
       edit_for_ = &s.episodes[e];
       edit_rev_ = app.doc->undo.revision();
     }
-    ImGui::TextDisabled("instruction (the language prompt every export stores)");
+    HintText("instruction (the language prompt every export stores)");
     ImGui::InputTextMultiline("##instruction", &instruction_, ImVec2(-1, 50));
     if (ImGui::IsItemDeactivatedAfterEdit()) app.Do(SetInstruction(s, e, instruction_));
     ImGui::TextDisabled("tags");
@@ -321,12 +343,16 @@ class EpisodesPanel : public Panel {
     ImGui::TextDisabled("prompts");
     for (const auto& p : s.episodes[e].prompts)
       ImGui::BulletText("[%lld, %lld) %s", static_cast<long long>(p.range.begin), static_cast<long long>(p.range.end), p.text.c_str());
+    // The input takes what the button leaves (the button goes below it in a narrow panel).
+    const char* kAddPrompt = "add prompt on selection";
+    const float beside = ImGui::GetContentRegionAvail().x - ButtonWidth(kAddPrompt) - ImGui::GetStyle().ItemSpacing.x;
+    ImGui::SetNextItemWidth(beside >= 120 ? beside : -1);
     ImGui::InputTextWithHint("##prompt", "prompt for the selected frames", &prompt_);
-    ImGui::SameLine();
+    if (beside >= 120) ImGui::SameLine();
     // The selection-based edits are greyed out, with the reason, until frames are selected.
     const bool selected = v.selection.has_value();
     ImGui::BeginDisabled(!selected || prompt_.empty());
-    if (ImGui::Button("add prompt on selection")) {
+    if (ImGui::Button(kAddPrompt)) {
       auto prompts = s.episodes[e].prompts;
       prompts.push_back({*v.selection, prompt_});
       app.Do(SetPrompts(s, e, prompts));
@@ -336,17 +362,17 @@ class EpisodesPanel : public Panel {
     ImGui::BeginDisabled(!selected);
     if (ImGui::Button("trim to selection")) app.Do(TrimEpisode(s, e, *v.selection));
     ImGui::EndDisabled();
-    ImGui::SameLine();
+    SameLineIfFits("split at cursor");
     if (ImGui::Button("split at cursor")) app.Do(SplitEpisode(s, e, v.frame));
-    ImGui::SameLine();
+    SameLineIfFits("new from selection");
     ImGui::BeginDisabled(!selected);
     if (ImGui::Button("new from selection")) app.Do(AddEpisode(s, *v.selection));
     ImGui::EndDisabled();
-    ImGui::SameLine();
+    SameLineIfFits("remove");
     if (ImGui::Button("remove")) app.Do(RemoveEpisode(s, e));
     if (!selected)
-      ImGui::TextDisabled("Select frames in the strip (select tool, or Shift+drag) to trim, make an episode, or "
-                          "add the prompt typed above.");
+      HintText("Select frames in the strip (select tool, or Shift+drag) to trim, make an episode, or add the "
+               "prompt typed above.");
   }
 
  private:
@@ -462,7 +488,8 @@ class HistoryPanel : public Panel {
     auto& undo = app.doc->undo;
     auto& rows = app.geometry.history_rows;
     rows.clear();
-    ImGui::TextDisabled("%zu edits, %zu applied; click an entry to go back to it", undo.size(), undo.applied());
+    HintText(std::to_string(undo.size()) + " edits, " + std::to_string(undo.applied()) +
+             " applied; click an entry to go back to it");
     rows.push_back(ImGui::GetCursorScreenPos().y + ImGui::GetTextLineHeight() / 2);
     if (ImGui::Selectable("(opened)", undo.applied() == 0)) undo.JumpTo(0, app.doc->session);
     const auto history = undo.History();

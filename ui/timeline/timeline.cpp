@@ -168,19 +168,30 @@ TimelineLayout Timeline::Draw(AppState& app) {
   }
   if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) select_anchor_ = -1;
 
-  // Legend: the nine actions in their numpad layout order.
+  // Legend: the nine actions in their numpad layout order; short names
+  // ("fwd L", "stop", "back R") where the full ones would run off the window.
   ImGui::Dummy(ImVec2(0, 2));
+  static const char* kShortNames[motion::kNumActions] = {"fwd L",  "fwd",  "fwd R",  "stop L", "stop",
+                                                         "stop R", "back L", "back", "back R"};
+  constexpr float kSwatch = 12, kSwatchGap = 3, kEntryGap = 10;
+  float full_width = 0;
+  for (int i = 0; i < motion::kNumActions; ++i)
+    full_width += kSwatch + kSwatchGap + kEntryGap +
+                  ImGui::CalcTextSize(motion::ToString(motion::Action::FromIndex(i)).c_str()).x;
+  const bool short_names = full_width > ImGui::GetContentRegionAvail().x;
   for (int i = 0; i < motion::kNumActions; ++i) {
     uint8_t r, g, b;
     ColorToRgb(ActionColor(i), r, g, b);
     ImGui::ColorButton(("##a" + std::to_string(i)).c_str(), ImVec4(r / 255.f, g / 255.f, b / 255.f, 1),
-                       ImGuiColorEditFlags_NoTooltip, ImVec2(12, 12));
-    ImGui::SameLine(0, 3);
+                       ImGuiColorEditFlags_NoTooltip, ImVec2(kSwatch, kSwatch));
+    ImGui::SameLine(0, kSwatchGap);
     const bool brush = app.view.paint_action == i;
+    const std::string name = motion::ToString(motion::Action::FromIndex(i));
     ImGui::TextColored(brush ? ImVec4(1, 1, 0.4f, 1) : ImVec4(0.8f, 0.8f, 0.85f, 1), "%s",
-                       motion::ToString(motion::Action::FromIndex(i)).c_str());
+                       short_names ? kShortNames[i] : name.c_str());
+    if (short_names && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", name.c_str());
     if (ImGui::IsItemClicked()) app.view.paint_action = i;
-    if (i + 1 < motion::kNumActions) ImGui::SameLine(0, 10);
+    if (i + 1 < motion::kNumActions) ImGui::SameLine(0, kEntryGap);
   }
   return layout;
 }
