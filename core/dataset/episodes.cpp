@@ -89,6 +89,36 @@ std::vector<Episode> TrimEpisode(const Session& session, const std::string& id, 
   return out;
 }
 
+FrameRange EpisodeEdgeLimits(const Session& session, int64_t edge) {
+  const FrameRange span = session.FrameSpan();
+  FrameRange limits = span;
+  for (const Episode& e : session.episodes) {
+    if (e.range.end == edge) limits.begin = std::max(limits.begin, e.range.begin + 1);
+    if (e.range.begin == edge) limits.end = std::min(limits.end, e.range.end - 1);
+  }
+  return limits;
+}
+
+std::vector<Episode> MoveEpisodeEdge(const Session& session, int64_t edge, int64_t to) {
+  std::vector<Episode> out = session.episodes;
+  bool found = false;
+  for (Episode& e : out) {
+    if (e.range.begin != edge && e.range.end != edge) continue;
+    found = true;
+    const FrameRange before = e.range;
+    if (e.range.begin == edge) e.range.begin = to;
+    if (e.range.end == edge) e.range.end = to;
+    if (e.range.end <= e.range.begin)
+      throw Error("episode", e.id,
+                  "cannot move its edge at frame " + std::to_string(edge) + " to " + std::to_string(to) +
+                      ": " + RangeText(before) + " would become empty");
+    e.prompts = ClipPrompts(e.prompts, e.range);
+  }
+  if (!found) throw Error("episode", "", "no episode begins or ends at frame " + std::to_string(edge));
+  CheckEpisodes(session, out);
+  return out;
+}
+
 std::vector<Episode> AddEpisode(const Session& session, Episode episode) {
   if (episode.id.empty()) episode.id = NextEpisodeId(session);
   std::vector<Episode> out = session.episodes;

@@ -34,6 +34,16 @@ std::vector<Episode> SplitEpisode(const Session& session, const std::string& id,
 // Sets the range of episode `id` to `range` (non-empty, within the session's frames).
 std::vector<Episode> TrimEpisode(const Session& session, const std::string& id, const FrameRange& range);
 
+// Moves every episode edge at source frame `edge` to `to`: the boundary two
+// episodes share after a split moves as one (the studio's boundary drag).
+// Prompts are clipped to the new ranges. Throws Error when no episode begins
+// or ends at `edge`, or when an episode would become empty.
+std::vector<Episode> MoveEpisodeEdge(const Session& session, int64_t edge, int64_t to);
+
+// The frames `edge` can move to with MoveEpisodeEdge, [lo, hi] (inclusive):
+// each episode it bounds keeps at least one frame, within the session's frames.
+FrameRange EpisodeEdgeLimits(const Session& session, int64_t edge);
+
 // Appends an episode (id empty: NextEpisodeId); validates id and range.
 std::vector<Episode> AddEpisode(const Session& session, Episode episode);
 

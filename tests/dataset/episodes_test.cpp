@@ -2,9 +2,11 @@
 
 #include "core/dataset/episodes.h"
 #include "dataset_fixtures.h"
+#include "tests/test_support.h"
 
 namespace egonav::dataset {
 namespace {
+using egonav::testing::ErrorOf;
 
 TEST(Episodes, SplitKeepsMetadataAndClipsPrompts) {
   Session s = testing::MakeSession(90);  // ep000 [0, 60) prompts [0,30) [30,60); ep001 [60, 90)
@@ -64,6 +66,31 @@ TEST(Episodes, TrimAddRemove) {
   EXPECT_EQ(out[0].id, "ep001");
   EXPECT_THROW(RemoveEpisode(s, "zzz"), Error);
   EXPECT_EQ(FindEpisode(s, "ep001"), 1u);
+}
+
+// The boundary a split made moves as one: both episodes follow it, prompts
+// are clipped, and neither episode may become empty.
+TEST(Episodes, MovingASharedEdgeMovesBothEpisodes) {
+  Session s = testing::MakeSession(90);  // ep000 [0, 60) prompts [0,30) [30,60); ep001 [60, 90)
+  std::vector<Episode> out = MoveEpisodeEdge(s, 60, 45);
+  EXPECT_EQ(out[0].range, (FrameRange{0, 45}));
+  EXPECT_EQ(out[1].range, (FrameRange{45, 90}));
+  ASSERT_EQ(out[0].prompts.size(), 2u);
+  EXPECT_EQ(out[0].prompts[1].range, (FrameRange{30, 45}));
+  out = MoveEpisodeEdge(s, 60, 70);
+  EXPECT_EQ(out[0].range, (FrameRange{0, 70}));
+  EXPECT_EQ(out[1].range, (FrameRange{70, 90}));
+  EXPECT_EQ(out[0].prompts[1].range, (FrameRange{30, 60})) << "a prompt does not grow with its episode";
+  EXPECT_EQ(MoveEpisodeEdge(s, 0, 10)[0].range, (FrameRange{10, 60})) << "an edge of one episode moves alone";
+  EXPECT_EQ(EpisodeEdgeLimits(s, 60), (FrameRange{1, 89}));
+  EXPECT_EQ(EpisodeEdgeLimits(s, 0), (FrameRange{0, 59}));
+  EXPECT_EQ(EpisodeEdgeLimits(s, 90), (FrameRange{61, 90}));
+  EXPECT_NE(ErrorOf([&] { MoveEpisodeEdge(s, 60, 90); }).find("ep001: cannot move its edge at frame 60 to 90: "
+                                                                "[60, 90) would become empty"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { MoveEpisodeEdge(s, 50, 55); }).find("no episode begins or ends at frame 50"),
+            std::string::npos);
+  EXPECT_THROW(MoveEpisodeEdge(s, 90, 95), Error) << "past the session's frames";
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "tests/ui/video_fixture.h"
 #include "ui/app/app_state.h"
 #include "ui/app/offscreen_app.h"
+#include "ui/commands/session_commands.h"
 #include "ui/gfx/palette.h"
 #include "ui/timeline/timeline.h"
 
@@ -89,6 +90,40 @@ TEST(ActionStrip, MousePaintStrokeIsOneCorrectionAndOneUndoEntry) {
   EXPECT_EQ(h.app.doc->session.FinalAction(140), testing::kStop);
   h.app.Undo();
   EXPECT_TRUE(h.app.doc->session.corrections.empty());
+}
+
+// The boundary a split made is dragged in the episodes lane: both episodes
+// follow it, as one undoable edit, and the playhead stays where it was.
+TEST(ActionStrip, DraggingASplitBoundaryMovesBothEpisodes) {
+  TimelineHarness h;
+  Document doc;
+  doc.session = testing::MakeSession();
+  h.app.SetDocument(std::move(doc));
+  h.app.Do(SplitEpisode(h.app.doc->session, 0, 300));
+  ASSERT_EQ(h.app.doc->session.episodes.size(), 2u);
+  const int64_t end = h.app.doc->session.episodes[1].range.end;
+  h.app.SetFrame(50);
+  h.Render(1);  // layout
+  int lane = -1;
+  for (size_t i = 0; i < h.timeline.lanes().size(); ++i)
+    if (std::string(h.timeline.lanes()[i]->Name()) == "episodes") lane = static_cast<int>(i);
+  ASSERT_GE(lane, 0);
+  const float y = (h.layout.lanes[lane].y0 + h.layout.lanes[lane].y1) / 2;
+  const float xa = h.X(300) + 1, xb = h.X(360);
+  h.Render(8, [&](int i, InputFrame& in) {
+    in.mouse_y = y;
+    in.mouse_x = i <= 1 ? xa : std::min(xb, xa + (xb - xa) * (i - 1) / 5.0f);
+    in.mouse_down[0] = i >= 1 && i <= 6;
+  });
+  const auto& episodes = h.app.doc->session.episodes;
+  EXPECT_NEAR(static_cast<double>(episodes[0].range.end), 360, 1);
+  EXPECT_EQ(episodes[1].range.begin, episodes[0].range.end);
+  EXPECT_EQ(episodes[1].range.end, end);
+  EXPECT_EQ(h.app.view.frame, 50) << "dragging an edge does not scrub";
+  EXPECT_EQ(h.app.doc->undo.size(), 2u) << "the split, then the move";
+  h.app.Undo();
+  EXPECT_EQ(h.app.doc->session.episodes[0].range.end, 300);
+  EXPECT_EQ(h.app.doc->session.episodes[1].range.begin, 300);
 }
 
 TEST(Studio, FullUiShowsTheVideoFrameAndKeysLabelTheSelection) {

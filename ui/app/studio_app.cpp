@@ -44,6 +44,7 @@ const HelpRow kHelp[] = {
     {"Paint tool: drag on final or manual", "paint the brush's action over the frames dragged"},
     {"Click a legend entry", "choose the brush's action"},
     {"Shift+drag", "select a range on the strip"},
+    {"Drag an edge in the episodes lane", "move it (a split's boundary moves for both episodes)"},
     {"Wheel, right-drag", "zoom, pan the time axis (plots and strip together)"},
     {"Hover a lane", "what it shows there (the VO lane's colours)"},
     {"N / P", "next / previous item of the review queue"},

@@ -51,6 +51,9 @@ std::unique_ptr<Command> TrimEpisode(const dataset::Session& session, size_t epi
 // Splits at `frame` (begin < frame < end): the second part gets a fresh id and
 // the same instruction and tags; prompts go to the part they start in, clipped.
 std::unique_ptr<Command> SplitEpisode(const dataset::Session& session, size_t episode, int64_t frame);
+// Moves the episode edges at source frame `edge` to `to` (the boundary a split
+// made moves for both episodes): dataset::MoveEpisodeEdge.
+std::unique_ptr<Command> MoveEpisodeEdge(const dataset::Session& session, int64_t edge, int64_t to);
 std::unique_ptr<Command> AddEpisode(const dataset::Session& session, dataset::FrameRange range);
 std::unique_ptr<Command> RemoveEpisode(const dataset::Session& session, size_t episode);
 

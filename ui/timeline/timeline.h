@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/dataset/session.h"
 #include "ui/timeline/lanes.h"
 
 namespace egonav::ui {
@@ -33,6 +34,10 @@ class Timeline {
   bool stroke_open_ = false;
   int64_t stroke_last_pos_ = -1;
   int64_t select_anchor_ = -1;
+  // An episode edge being dragged in the episodes lane: where it was, where
+  // the mouse puts it, and how far it may go (source frames); -1: none.
+  int64_t edge_from_ = -1, edge_to_ = -1;
+  dataset::FrameRange edge_limits_;
 };
 
 }  // namespace egonav::ui
