@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <regex>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -37,6 +38,27 @@ std::string UnknownCommand(CLI::App& app, int argc, char** argv) {
   return "";
 }
 
+// CLI11 reports a value it cannot convert as "Could not convert: --jobs = abc";
+// said the way the other flag errors are: "--jobs abc: must be a whole number".
+std::string ConversionMessage(CLI::App& app, const std::string& message) {
+  static const std::regex kCannotConvert("^Could not convert: (\\S+) = (.*)$");
+  std::smatch m;
+  if (!std::regex_match(message, m, kCannotConvert)) return message;
+  const std::string flag = m[1], value = m[2];
+  // The option of the innermost command given that has this flag.
+  std::string type;
+  for (CLI::App* at = &app; at;) {
+    if (const CLI::Option* option = at->get_option_no_throw(flag)) type = option->get_type_name();
+    const std::vector<CLI::App*> given = at->get_subcommands();
+    at = given.empty() ? nullptr : given.front();
+  }
+  const std::string expected = type.find("INT") != std::string::npos ? "a whole number"
+                               : type.find("FLOAT") != std::string::npos || type.find("NUMBER") != std::string::npos
+                                   ? "a number"
+                                   : "a valid value";
+  return flag + " " + value + ": must be " + expected;
+}
+
 int Fail(const char* kind, const std::string& message, int status) {
   egonav::EndStderrProgressLine();
   std::fprintf(stderr, "egonav: %s: %s\n", kind, message.c_str());
@@ -63,6 +85,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
     return app.exit(e);  // --help, --version
+  } catch (const CLI::ConversionError& e) {
+    return Fail("error", ConversionMessage(app, e.what()) + " (see --help)", 2);
   } catch (const CLI::ParseError& e) {
     return Fail("error", std::string(e.what()) + " (see --help)", 2);
   } catch (const egonav::Cancelled&) {

@@ -1,6 +1,7 @@
 #include "core/pipeline/export.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -18,7 +19,7 @@ namespace fs = std::filesystem;
 
 void ExportOptions::Check() const {
   if (formats.empty()) throw Error("export", "--format", "no format chosen (hdf5, folder, tum)");
-  if (!(rate_hz > 0)) throw Error("export options", "rate_hz", "must be > 0 Hz");
+  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw Error("export options", "rate_hz", "must be a finite number > 0 Hz");
 }
 
 std::set<std::string> ParseFormats(const std::string& list) {

@@ -113,8 +113,14 @@ TEST(Cli, BadFlagValuesNameTheFlagTyped) {
             "egonav: error: --features foo: unknown feature extractor 'foo' (known: orb, sift, superpoint)\n");
   EXPECT_EQ(Egonav("process x.mp4" + out + " --matcher foo").out,
             "egonav: error: --matcher foo: unknown matcher 'foo' (known: mnn, lightglue)\n");
-  EXPECT_EQ(Egonav("export x" + out + " --rate 0").out, "egonav: error: --rate 0: must be > 0 Hz\n");
+  EXPECT_EQ(Egonav("export x" + out + " --rate 0").out, "egonav: error: --rate 0: must be a finite number > 0 Hz\n");
   EXPECT_EQ(Egonav("batch x" + out + " -j 0").out, "egonav: error: --jobs 0: must be in [1, 64]\n");
+  EXPECT_EQ(Egonav("export x" + out + " --rate 1e999").out, "egonav: error: --rate 1e999: must be a finite number > 0 Hz\n");
+  // A value that is not a number at all: the parser's error, worded the same way (exit 2, a usage error).
+  CliRun not_a_number = Egonav("batch x" + out + " --jobs abc");
+  EXPECT_EQ(not_a_number.status, 2);
+  EXPECT_EQ(not_a_number.out, "egonav: error: --jobs abc: must be a whole number (see --help)\n");
+  EXPECT_EQ(Egonav("process x.mp4" + out + " --ratio x").out, "egonav: error: --ratio x: must be a number (see --help)\n");
   // A bad value in a preset file is that file's field, not a flag's.
   WriteFileAtomic(dir / "preset.json", "{\"base\": \"default\", \"kalman_q\": -1}");
   EXPECT_EQ(Egonav("process x.mp4" + out + " --preset " + (dir / "preset.json").string()).out,
