@@ -14,9 +14,15 @@ namespace egonav::motion {
 namespace {
 
 // Above this median gaze-off-path angle while walking, a video looks head-worn.
-// VO on simulated walks (2026-12-18): 14 hand-held 6.0-12.3 deg, 10 head-worn
-// 11.9-26.6 deg (9 of them above 14).
-constexpr double kHeadWornGazeOffPathDeg = 14;
+// The figure carries VO's direction error (a median 10 deg per interval), more
+// so on short clips. VO on simulated walks: 30 s 720p60 (2026-12-18),
+// hand-held 6.0-12.3 deg (14 walks), head-worn 11.9-26.6 (10); 10 s 540p30
+// (2026-12-21, seeds 1-8), hand-held 8.8-15.7 and one 26.9, head-worn
+// 13.0-28.8 and one 54.7. At 14 it flagged 4 of those 8 hand-held clips, two
+// of which the head-worn preset labels 16 and 20 points worse; at 17 one
+// hand-held clip (which that preset labels 4 points better) and 7 of the 8
+// head-worn ones.
+constexpr double kHeadWornGazeOffPathDeg = 17;
 
 // A preset that reads the camera's forward as the body's on a video whose
 // camera looks far off its path.

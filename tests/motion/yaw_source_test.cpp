@@ -270,9 +270,9 @@ TEST(YawSource, GazeOffThePathIsMeasuredAndAHeadWornLookIsFlagged) {
   EXPECT_FALSE(mentions_head_worn(phone));
   EXPECT_TRUE(mentions_head_worn(head)) << ::testing::PrintToString(head.warnings);
   // The warning gives the angle to a tenth of a degree beside the threshold,
-  // so that 14.3 does not read "14 deg" next to "above 14".
+  // so that 17.3 does not read "17 deg" next to "above 17".
   char expected[32];
-  std::snprintf(expected, sizeof expected, "%.1f deg (above 14)", head.gaze_off_path_median_deg);
+  std::snprintf(expected, sizeof expected, "%.1f deg (above 17)", head.gaze_off_path_median_deg);
   EXPECT_NE(::testing::PrintToString(head.warnings).find(expected), std::string::npos)
       << expected << " in " << ::testing::PrintToString(head.warnings);
   EXPECT_FALSE(mentions_head_worn(RunMotionPipeline(walk(30), HeadWornPreset(), 60)));
