@@ -13,7 +13,7 @@ OUT=docs/screenshots
 mkdir -p "$WORK" "$OUT"
 if [ ! -f "$WORK/session/session.json" ]; then
   "$BUILD/app/egonav" sim walk -o "$WORK/walk" --duration 10 --fps 30 --size 960x540 --seed 2 \
-    --style handheld
+    --style handheld --overwrite
   "$BUILD/app/egonav" process "$WORK/walk/video.mp4" -o "$WORK/session"
 fi
 # HOME: keep the user's recent-files list out of it.
