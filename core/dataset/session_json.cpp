@@ -484,10 +484,12 @@ void AppendIndented(std::string& out, const std::string& text, const std::string
   }
 }
 
+}  // namespace
+
 // The document as WriteJsonFile would pretty-print it, except that each frame
 // row is one compact line: a one-value-per-line table of 36000 x 40 cells is
 // neither readable nor quick.
-std::string FormatSession(const json& doc) {
+std::string SessionDocumentText(const json& doc) {
   // Version first, the bulky frame table last; nlohmann objects sort keys.
   std::vector<std::string> keys = {"schema_version", "egonav_version", "session_id", "source",
                                    "vo_feature_log", "warnings", "episodes", "corrections",
@@ -521,8 +523,6 @@ std::string FormatSession(const json& doc) {
   return out;
 }
 
-}  // namespace
-
 void SaveSession(const Session& session, const std::filesystem::path& path) {
   std::string text;
   try {
@@ -532,7 +532,7 @@ void SaveSession(const Session& session, const std::filesystem::path& path) {
       const bool beside = log.parent_path() == fs::absolute(path).lexically_normal().parent_path();
       doc["vo_feature_log"] = beside ? log.filename().string() : log.string();  // beside: moves with the folder
     }
-    text = FormatSession(doc);
+    text = SessionDocumentText(doc);
   } catch (const nlohmann::json::exception& e) {
     // e.g. a string that is not UTF-8; nothing has been written yet.
     throw Error(kWhat, path.string(), std::string("cannot be saved: ") + e.what());

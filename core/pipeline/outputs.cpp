@@ -6,6 +6,7 @@
 #include "core/geometry/tum.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/json_io.h"
 
 namespace egonav::pipeline {
 namespace fs = std::filesystem;
@@ -43,25 +44,33 @@ namespace {
 // written (the folder's session.vo_features.bin): the earlier one is gone.
 bool FeatureLogWasReplaced(const nlohmann::json& replaced_head, const fs::path& replaced_file,
                            const dataset::Session& session) {
-  const std::string earlier = replaced_head.value("vo_feature_log", "");
-  if (earlier.empty() || session.vo_feature_log.empty()) return false;
+  const auto field = replaced_head.find("vo_feature_log");
+  if (field == replaced_head.end() || !field->is_string() || session.vo_feature_log.empty()) return false;
+  const std::string earlier = field->get<std::string>();
+  if (earlier.empty()) return false;
   const fs::path earlier_log = fs::path(earlier).is_relative() ? replaced_file.parent_path() / earlier : fs::path(earlier);
-  return fs::absolute(earlier_log).lexically_normal() == fs::absolute(session.vo_feature_log).lexically_normal();
+  std::error_code ec;  // the new log exists; equivalent() also sees through symlinked folders
+  return fs::equivalent(earlier_log, session.vo_feature_log, ec) ||
+         fs::absolute(earlier_log).lexically_normal() == fs::absolute(session.vo_feature_log).lexically_normal();
 }
 
 // A copy, not a move: until the new session is written the folder stays
 // complete. A copy whose feature log this run replaced names none: the studio
-// would draw the new run's keypoints and matches over the earlier labels.
+// would draw the new run's keypoints and matches over the earlier labels. The
+// field is removed from the file's JSON as it is (every other value kept as
+// written, whatever schema version wrote it).
 void KeepReplacedSession(const fs::path& earlier, const fs::path& kept, bool drop_feature_log) {
   if (drop_feature_log) {
+    nlohmann::json doc = ReadJsonFile(earlier, "session");
+    doc.erase("vo_feature_log");
+    std::string text;
     try {
-      dataset::Session replaced = dataset::LoadSession(earlier);
-      replaced.vo_feature_log.clear();
-      dataset::SaveSession(replaced, kept);
-      return;
-    } catch (const Error&) {
-      // Not readable as a session here (a newer schema, say): kept byte for byte.
+      text = dataset::SessionDocumentText(doc);
+    } catch (const nlohmann::json::exception&) {
+      text = doc.dump(1) + "\n";  // a frame table of another shape: plain JSON
     }
+    WriteFileAtomic(kept, text);
+    return;
   }
   std::error_code ec;
   fs::copy_file(earlier, kept, fs::copy_options::overwrite_existing, ec);

@@ -17,6 +17,7 @@
 #include "core/pipeline/export_manifest.h"
 #include "core/pipeline/outputs.h"
 #include "core/util/atomic_file.h"
+#include "core/util/json_io.h"
 #include "core/vo/feature_log.h"
 #include "tests/pipeline/pipeline_fixtures.h"
 
@@ -84,6 +85,14 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   EXPECT_EQ(mine.ToJson()["preset_file"], request.preset);
   EXPECT_NE(mine.ToText().find("(preset 'default' from " + request.preset + ")"), std::string::npos) << mine.ToText();
   request.preset.clear();
+  // Labels made with that preset and saved carry its warnings when scored as they are.
+  dataset::Session paper_session = LoadSessionFrom(dir / "out");
+  paper_session.motion = LoadPreset("paper");
+  dataset::RecomputeAutomaticLabels(paper_session);
+  dataset::SaveSession(paper_session, dir / "paper_session.json");
+  request.labels = dir / "paper_session.json";
+  EXPECT_EQ(EvaluateLabelsAgainstGroundTruth(request).warnings, paper.warnings);
+  request.labels = dir / "out";
 
   // A ground truth that covers half the walk, beside another video: the score
   // is over the frames in common, and says what it left out and of what.
@@ -105,8 +114,23 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   EXPECT_EQ(partial.ToJson()["warnings"], partial.warnings);
 
   ExportOptions export_options;
-  auto written = ExportSession(LoadSessionFrom(dir / "out"), dir / "episodes", export_options);
+  std::set<std::string> stages;
+  Progress progress;
+  progress.report = [&](std::string_view stage, int64_t, int64_t) { stages.insert(std::string(stage)); };
+  auto written = ExportSession(LoadSessionFrom(dir / "out"), dir / "episodes", export_options, progress);
   ASSERT_EQ(written.size(), 3u);
+  EXPECT_EQ(stages, (std::set<std::string>{"hdf5", "folder"})) << "progress names the format being written";
+  for (const fs::path& p : written)
+    EXPECT_EQ(p.string().rfind((dir / "episodes").string(), 0), 0u) << p << " lies under the folder as given";
+  // A relative folder gives relative paths, as the user typed them (HDF5 and
+  // folder paths had been absolute, TUM relative).
+  const fs::path relative = fs::relative(dir / "episodes_rel", fs::current_path());
+  ASSERT_TRUE(relative.is_relative());
+  for (const fs::path& p : ExportSession(LoadSessionFrom(dir / "out"), relative, export_options)) {
+    EXPECT_TRUE(p.is_relative()) << p;
+    EXPECT_EQ(p.string().rfind(relative.string(), 0), 0u) << p;
+    EXPECT_TRUE(fs::exists(p)) << p;
+  }
   dataset::AlohaEpisode episode = dataset::ReadAlohaEpisode(dir / "episodes" / "hdf5" / "episode_0.hdf5");
   EXPECT_EQ(episode.num_samples, 180);  // 30 Hz source exported at 30 Hz
   EXPECT_EQ(episode.image_width, 640);
@@ -171,12 +195,20 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
     const dataset::Session kept = dataset::LoadSession(dir / "edited" / kPreviousSessionFileName);
     EXPECT_EQ(kept.corrections, edited.corrections);
     EXPECT_EQ(kept.vo_feature_log, "") << "the kept session must not draw the new run's features";
-    EXPECT_EQ(kept.frames.size(), edited.frames.size());
+    // Otherwise it is the file as it was, value for value (no round trip through Session).
+    nlohmann::json replaced_doc = ReadJsonFile(dir / "edited" / kSessionFileName, "session");
+    replaced_doc.erase("vo_feature_log");
+    EXPECT_EQ(ReadJsonFile(dir / "edited" / kPreviousSessionFileName, "session"), replaced_doc);
     // A log elsewhere was not replaced: the kept session still names it.
     edited.vo_feature_log = (dir / "logs" / "elsewhere.bin").string();
     dataset::SaveSession(edited, dir / "edited" / kSessionFileName);
     PrepareToReplace(again, dir / "edited");
     EXPECT_EQ(dataset::LoadSession(dir / "edited" / kPreviousSessionFileName).vo_feature_log, edited.vo_feature_log);
+    // A field of the wrong type in the replaced file is no reason to fail after the VO run.
+    nlohmann::json odd = ReadJsonFile(dir / "edited" / kSessionFileName, "session");
+    odd["vo_feature_log"] = nullptr;
+    WriteFileAtomic(dir / "edited" / kSessionFileName, odd.dump());
+    EXPECT_NO_THROW(PrepareToReplace(again, dir / "edited"));
     ASSERT_FALSE(again.warnings.empty());
     EXPECT_EQ(again.warnings.back(), "output: the session this replaced had 1 label correction; it is kept as " +
                                          (dir / "edited" / kPreviousSessionFileName).string());
