@@ -18,7 +18,7 @@ struct Labels {
   std::map<int64_t, motion::Action> by_frame;
   std::string preset;
   fs::path source_video;  // the session's
-  std::vector<std::string> motion_warnings;  // of the relabelling preset ("forward can never fire")
+  std::vector<std::string> motion_warnings;  // of the preset that labelled them ("forward can never fire")
 };
 
 Labels ReadPredicted(const fs::path& path, const std::string& preset) {
@@ -31,10 +31,10 @@ Labels ReadPredicted(const fs::path& path, const std::string& preset) {
   dataset::Session session = LoadSessionFrom(path);
   if (!preset.empty()) {
     session.motion = LoadPreset(preset);
-    dataset::RecomputeAutomaticLabels(session);
-    for (const std::string& w : session.warnings)
-      if (w.rfind(dataset::kMotionWarningPrefix, 0) == 0) labels.motion_warnings.push_back(w);
+    dataset::RecomputeAutomaticLabels(session);  // replaces the motion warnings too
   }
+  for (const std::string& w : session.warnings)
+    if (w.rfind(dataset::kMotionWarningPrefix, 0) == 0) labels.motion_warnings.push_back(w);
   labels.preset = session.motion.name;
   labels.source_video = session.source.path;
   std::vector<motion::Action> actions = session.FinalActions();

@@ -27,8 +27,9 @@ struct LabelEvalResult {
   std::string preset;      // preset whose labels were scored (its name)
   std::string preset_file;  // the file LabelEvalRequest::preset named, if it named one (not a bundled name)
   int64_t frames_compared = 0;
-  // What makes the score doubtful: frames on one side only, a ground truth of
-  // another video than the session's.
+  // What makes the score doubtful: the motion warnings of the preset that made
+  // the labels (as `process` prints them), frames on one side only, a ground
+  // truth of another video than the session's.
   std::vector<std::string> warnings;
   nlohmann::json ToJson() const;
   std::string ToText() const;
