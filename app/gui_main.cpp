@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
   egonav::video::QuietLibraryLogs();
   CLI::App cli{"egonav studio: curate walking videos into robot episodes", "egonav-gui"};
   std::string session, screenshot, script;
-  int64_t frame = -1;
+  int64_t frame = 0;
   int width = 1600, height = 1000;
   bool window = false, no_scrub_proxy = false;
   cli.add_option("SESSION", session, "Session JSON (or a video) to open");
@@ -181,11 +181,12 @@ int main(int argc, char** argv) {
       state.recovery_offer.clear();
       state.video_missing = false;  // nobody to ask; render without frames
     }
-    if (frame >= 0) {
+    if (cli.count("--frame") > 0) {
       // A frame the session does not have is an error: a screenshot of the
       // nearest one would pass for the frame asked for.
+      if (!state.doc) throw egonav::Error("--frame", "", "shows a frame of a session; give the session's JSON");
       const int64_t first = state.first_frame(), end = first + state.frame_count();
-      if (state.doc && (frame < first || frame >= end))
+      if (frame < first || frame >= end)
         throw egonav::Error("--frame " + std::to_string(frame), "",
                             "not a frame of " + session + " (its frames are " + std::to_string(first) + " to " +
                                 std::to_string(end - 1) + ")");

@@ -52,6 +52,9 @@ std::string ConversionMessage(CLI::App& app, const std::string& message) {
     const std::vector<CLI::App*> given = at->get_subcommands();
     at = given.empty() ? nullptr : given.front();
   }
+  static const std::regex kWholeNumber("^[+-]?[0-9]+$");
+  if (type.find("INT") != std::string::npos && std::regex_match(value, kWholeNumber))
+    return flag + " " + value + ": is out of range";
   const std::string expected = type.find("INT") != std::string::npos ? "a whole number"
                                : type.find("FLOAT") != std::string::npos || type.find("NUMBER") != std::string::npos
                                    ? "a number"

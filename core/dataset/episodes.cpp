@@ -89,13 +89,16 @@ std::vector<Episode> TrimEpisode(const Session& session, const std::string& id, 
   return out;
 }
 
-FrameRange EpisodeEdgeLimits(const Session& session, int64_t edge) {
+EdgeLimits EpisodeEdgeLimits(const Session& session, int64_t edge) {
   const FrameRange span = session.FrameSpan();
-  FrameRange limits = span;
+  EdgeLimits limits{span.begin, span.end};
+  bool found = false;
   for (const Episode& e : session.episodes) {
-    if (e.range.end == edge) limits.begin = std::max(limits.begin, e.range.begin + 1);
-    if (e.range.begin == edge) limits.end = std::min(limits.end, e.range.end - 1);
+    if (e.range.end == edge) limits.first_frame = std::max(limits.first_frame, e.range.begin + 1);
+    if (e.range.begin == edge) limits.last_frame = std::min(limits.last_frame, e.range.end - 1);
+    found = found || e.range.begin == edge || e.range.end == edge;
   }
+  if (!found) throw Error("episode", "", "no episode begins or ends at frame " + std::to_string(edge));
   return limits;
 }
 

@@ -35,14 +35,20 @@ std::vector<Episode> SplitEpisode(const Session& session, const std::string& id,
 std::vector<Episode> TrimEpisode(const Session& session, const std::string& id, const FrameRange& range);
 
 // Moves every episode edge at source frame `edge` to `to`: the boundary two
-// episodes share after a split moves as one (the studio's boundary drag).
+// episodes share after a split moves as one (the studio's boundary drag), and
+// so do edges that merely coincide (they look like one edge on the strip).
 // Prompts are clipped to the new ranges. Throws Error when no episode begins
 // or ends at `edge`, or when an episode would become empty.
 std::vector<Episode> MoveEpisodeEdge(const Session& session, int64_t edge, int64_t to);
 
-// The frames `edge` can move to with MoveEpisodeEdge, [lo, hi] (inclusive):
-// each episode it bounds keeps at least one frame, within the session's frames.
-FrameRange EpisodeEdgeLimits(const Session& session, int64_t edge);
+// The frames an edge can move to with MoveEpisodeEdge, both included.
+struct EdgeLimits {
+  int64_t first_frame = 0, last_frame = 0;
+};
+// Where the edge at `edge` can go: each episode it bounds keeps at least one
+// frame, and every edge stays within the session's frames. Throws Error when
+// no episode begins or ends at `edge`.
+EdgeLimits EpisodeEdgeLimits(const Session& session, int64_t edge);
 
 // Appends an episode (id empty: NextEpisodeId); validates id and range.
 std::vector<Episode> AddEpisode(const Session& session, Episode episode);

@@ -82,9 +82,14 @@ TEST(Episodes, MovingASharedEdgeMovesBothEpisodes) {
   EXPECT_EQ(out[1].range, (FrameRange{70, 90}));
   EXPECT_EQ(out[0].prompts[1].range, (FrameRange{30, 60})) << "a prompt does not grow with its episode";
   EXPECT_EQ(MoveEpisodeEdge(s, 0, 10)[0].range, (FrameRange{10, 60})) << "an edge of one episode moves alone";
-  EXPECT_EQ(EpisodeEdgeLimits(s, 60), (FrameRange{1, 89}));
-  EXPECT_EQ(EpisodeEdgeLimits(s, 0), (FrameRange{0, 59}));
-  EXPECT_EQ(EpisodeEdgeLimits(s, 90), (FrameRange{61, 90}));
+  auto limits = [&](int64_t edge) {
+    const EdgeLimits l = EpisodeEdgeLimits(s, edge);
+    return std::make_pair(l.first_frame, l.last_frame);
+  };
+  EXPECT_EQ(limits(60), std::make_pair(int64_t{1}, int64_t{89}));
+  EXPECT_EQ(limits(0), std::make_pair(int64_t{0}, int64_t{59}));
+  EXPECT_EQ(limits(90), std::make_pair(int64_t{61}, int64_t{90}));
+  EXPECT_THROW(EpisodeEdgeLimits(s, 50), Error);
   EXPECT_NE(ErrorOf([&] { MoveEpisodeEdge(s, 60, 90); }).find("ep001: cannot move its edge at frame 60 to 90: "
                                                                 "[60, 90) would become empty"),
             std::string::npos);

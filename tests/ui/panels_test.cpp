@@ -126,6 +126,58 @@ TEST(ActionStrip, DraggingASplitBoundaryMovesBothEpisodes) {
   EXPECT_EQ(h.app.doc->session.episodes[1].range.begin, 300);
 }
 
+// An undo in the middle of a drag (the split it moves is gone) ends the drag
+// without an edit; an edge scrolled out of view cannot be grabbed from under
+// the lane names.
+TEST(ActionStrip, EdgeDragsEndWithoutAnEditWhenTheEdgeIsGoneOrOutOfView) {
+  TimelineHarness h;
+  Document doc;
+  doc.session = testing::MakeSession();
+  h.app.SetDocument(std::move(doc));
+  h.app.Do(SplitEpisode(h.app.doc->session, 0, 300));
+  h.Render(1);
+  int lane = -1;
+  for (size_t i = 0; i < h.timeline.lanes().size(); ++i)
+    if (std::string(h.timeline.lanes()[i]->Name()) == "episodes") lane = static_cast<int>(i);
+  const float y = (h.layout.lanes[lane].y0 + h.layout.lanes[lane].y1) / 2;
+  const float xa = h.X(300) + 1, xb = h.X(360);
+  h.Render(8, [&](int i, InputFrame& in) {
+    in.mouse_y = y;
+    in.mouse_x = i <= 1 ? xa : std::min(xb, xa + (xb - xa) * (i - 1) / 5.0f);
+    in.mouse_down[0] = i >= 1 && i <= 6;
+    if (i == 3) h.app.Undo();
+  });
+  ASSERT_EQ(h.app.doc->session.episodes.size(), 1u);
+  EXPECT_EQ(h.app.doc->session.episodes[0].range, (dataset::FrameRange{0, 600}));
+  EXPECT_EQ(h.app.doc->undo.applied(), 0u) << "no edit after the undo";
+  EXPECT_EQ(h.app.error_message, "") << "the drag ended quietly, not with a failed edit";
+  h.app.Redo();  // the split again
+  ASSERT_EQ(h.app.doc->session.episodes.size(), 2u);
+  h.app.view.axis.begin = 400;  // zoomed in past the edge at 300
+  h.app.view.axis.end = 600;
+  h.Render(1);
+  const float in_names = h.layout.x0 - 20;
+  h.Render(8, [&](int i, InputFrame& in) {
+    in.mouse_y = y;
+    in.mouse_x = i <= 1 ? in_names : h.X(450);
+    in.mouse_down[0] = i >= 1 && i <= 6;
+  });
+  EXPECT_EQ(h.app.doc->session.episodes[0].range.end, 300) << "the hidden edge stayed where it was";
+}
+
+// An edit that cannot be made (the Episodes tab's "split at cursor" with the
+// cursor on the episode's first frame) is an error shown to the user; it had
+// been thrown out of the UI frame, which ended the studio.
+TEST(Studio, AnEditThatCannotBeMadeIsShownNotThrown) {
+  AppState app;
+  Document doc;
+  doc.session = testing::MakeSession();
+  app.SetDocument(std::move(doc));
+  EXPECT_NO_THROW(app.Do([&] { return SplitEpisode(app.doc->session, 0, 0); }));
+  EXPECT_NE(app.error_message.find("cannot split at frame 0"), std::string::npos) << app.error_message;
+  EXPECT_EQ(app.doc->undo.size(), 0u);
+}
+
 TEST(Studio, FullUiShowsTheVideoFrameAndKeysLabelTheSelection) {
   egonav::testing::TempDir dir;
   const auto video = dir / "walk.avi";

@@ -137,6 +137,15 @@ TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {
   EXPECT_NE(message("frame 12 13").find("unexpected '13' (expected 'frame N')"), std::string::npos);
   EXPECT_EQ(state.view.frame, state.first_frame()) << "a line with an error changes nothing";
   EXPECT_NE(message("set kalman_q fast").find("expected 'set FIELD NUMBER'"), std::string::npos);
+  EXPECT_NE(message("frame 12.5").find("expected 'frame N'"), std::string::npos) << "not frame 12";
+  EXPECT_NE(message("undo 3").find("unexpected '3' (expected 'undo')"), std::string::npos);
+  // A comment after a command, and spaces after a name, are not part of it.
+  RunScriptLine(state, "frame 12 # go to twelve", {});
+  EXPECT_EQ(state.view.frame, 12);
+  RunScriptLine(state, "tab Episodes  \r", {});
+  EXPECT_EQ(state.view.side_tab, "Episodes");
+  RunScriptLine(state, "instruction Find room #3.", {});
+  EXPECT_EQ(state.doc->session.episodes[0].instruction, "Find room #3.");
   RunScriptLine(state, "tab Review", {});
   EXPECT_EQ(state.view.side_tab, "Review");
   RunScriptLine(state, "help on", {});

@@ -55,21 +55,23 @@ TEST(GuiCommandLine, FrameOutsideTheSessionIsAnErrorNamingItsFrames) {
   const dataset::Session session = testing::MakeSession();
   dataset::SaveSession(session, dir / "s.json");
   const int64_t first = session.frames.front().index, last = session.frames.back().index;
-  const std::string command = "HOME=" + dir.path().string() + " XDG_CONFIG_HOME= " + EGONAV_GUI_EXE + " " +
-                              (dir / "s.json").string() + " --frame " + std::to_string(last + 1) +
-                              " --screenshot " + (dir / "shot.png").string() + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string out;
-  char buf[4096];
-  for (size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
-  const int status = ::pclose(pipe);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << out;
-  EXPECT_NE(out.find("--frame " + std::to_string(last + 1) + ": not a frame of " + (dir / "s.json").string() +
-                     " (its frames are " + std::to_string(first) + " to " + std::to_string(last) + ")"),
-            std::string::npos)
-      << out;
-  EXPECT_FALSE(fs::exists(dir / "shot.png"));
+  for (const int64_t frame : {last + 1, first - 5}) {
+    const std::string command = "HOME=" + dir.path().string() + " XDG_CONFIG_HOME= " + EGONAV_GUI_EXE + " " +
+                                (dir / "s.json").string() + " --frame " + std::to_string(frame) + " --screenshot " +
+                                (dir / "shot.png").string() + " 2>&1";
+    FILE* pipe = ::popen(command.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::string out;
+    char buf[4096];
+    for (size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
+    const int status = ::pclose(pipe);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << out;
+    EXPECT_NE(out.find("--frame " + std::to_string(frame) + ": not a frame of " + (dir / "s.json").string() +
+                       " (its frames are " + std::to_string(first) + " to " + std::to_string(last) + ")"),
+              std::string::npos)
+        << out;
+    EXPECT_FALSE(fs::exists(dir / "shot.png"));
+  }
 }
 
 }  // namespace

@@ -127,6 +127,7 @@ void AppState::CloseDocument() {
   StopScrubProxy();
   frames.reset();
   ++video_serial;
+  ++document_serial;
   inspections.reset();
   thumbnails.reset();
   doc.reset();
@@ -249,6 +250,17 @@ void AppState::Do(std::unique_ptr<Command> command) {
     ShowError(e.what());
   }
   Refresh();
+}
+
+void AppState::Do(const std::function<std::unique_ptr<Command>()>& make) {
+  std::unique_ptr<Command> command;
+  try {
+    command = make();
+  } catch (const std::exception& e) {
+    ShowError(e.what());
+    return;
+  }
+  Do(std::move(command));
 }
 
 void AppState::Undo() {

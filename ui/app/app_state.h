@@ -132,6 +132,8 @@ class AppState {
   UiGeometry geometry;
   std::unique_ptr<FrameCache> frames;
   uint64_t video_serial = 0;  // changes whenever `frames` is opened anew or closed
+  // Counts documents closed or replaced: what began on one (an edge drag) can tell it is gone.
+  uint64_t document_serial = 0;
   std::unique_ptr<InspectionCache> inspections;
   std::unique_ptr<ThumbnailCache> thumbnails;
   FrameCacheOptions frame_cache_options;
@@ -198,6 +200,11 @@ class AppState {
 
   // Edits through the undo stack; failures become the error modal.
   void Do(std::unique_ptr<Command> command);
+  // The same for a command made by `make`, which may throw too (the commands
+  // of core/dataset/episodes.h check their arguments when made: a split at
+  // an episode's first frame): shown as the error modal, not let out of the
+  // UI frame.
+  void Do(const std::function<std::unique_ptr<Command>()>& make);
   void Undo();
   void Redo();
   void PaintFrames(dataset::FrameRange range, int action_index);  // part of an open group if any

@@ -1,10 +1,12 @@
 #include "ui/app/script.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <system_error>
 
 #include "core/pipeline/assets.h"
 #include "core/util/error.h"
@@ -20,11 +22,34 @@ void RequireDoc(const AppState& app, const std::string& cmd) {
   if (!app.doc) throw Error("script", cmd, "no session open (use 'open' or 'process' first)");
 }
 
+// The rest of the line, without the spaces (and a Windows line's '\r') around it.
 std::string Rest(std::istringstream& in) {
   std::string rest;
   std::getline(in, rest);
-  const auto b = rest.find_first_not_of(' ');
-  return b == std::string::npos ? "" : rest.substr(b);
+  const auto b = rest.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  return rest.substr(b, rest.find_last_not_of(" \t\r") - b + 1);
+}
+
+// A whole number written as one: "12", not "12.5" or "0x10" (which >> reads as 12 and 0).
+bool ReadWhole(std::istringstream& in, int64_t& value) {
+  std::string token;
+  if (!(in >> token)) return false;
+  const char* end = token.data() + token.size();
+  const auto [ptr, ec] = std::from_chars(token.data(), end, value);
+  return ec == std::errc() && ptr == end;
+}
+
+// The line without a trailing comment: '#' after a space starts one, except
+// in the free text of an instruction or prompt ("Find room #3").
+std::string WithoutComment(const std::string& line) {
+  std::istringstream in(line);
+  std::string cmd;
+  in >> cmd;
+  if (cmd == "instruction" || cmd == "prompt") return line;
+  for (size_t i = 1; i < line.size(); ++i)
+    if (line[i] == '#' && (line[i - 1] == ' ' || line[i - 1] == '\t')) return line.substr(0, i);
+  return line;
 }
 
 // Any numeric field of the motion preset, validated like a preset file; errors
@@ -84,7 +109,8 @@ void WaitForJob(AppState& app) {
 
 }  // namespace
 
-void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& hooks) {
+void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks& hooks) {
+  const std::string line = WithoutComment(written);
   std::istringstream in(line);
   std::string cmd;
   if (!(in >> cmd) || cmd[0] == '#') return;
@@ -109,18 +135,19 @@ void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& ho
     WaitForJob(app);
   } else if (cmd == "frame") {
     int64_t f;
-    check(static_cast<bool>(in >> f), "frame N");
+    check(ReadWhole(in, f), "frame N");
     RequireDoc(app, cmd);
     app.SetFrame(f);
   } else if (cmd == "paint") {
     int64_t b, e;
     std::string action;
-    check(static_cast<bool>(in >> b >> e >> action) && e > b, "paint FIRST END ACTION, END past FIRST, ACTION e.g. forward_left");
+    check(ReadWhole(in, b) && ReadWhole(in, e) && static_cast<bool>(in >> action) && e > b,
+          "paint FIRST END ACTION, END past FIRST, ACTION e.g. forward_left");
     RequireDoc(app, cmd);
     app.doc->Do(std::make_unique<PaintActionCommand>(WithinSession(app, {b, e}, line), motion::ActionFromString(action)));
   } else if (cmd == "clear") {
     int64_t b, e;
-    check(static_cast<bool>(in >> b >> e), "clear FIRST END");
+    check(ReadWhole(in, b) && ReadWhole(in, e), "clear FIRST END");
     RequireDoc(app, cmd);
     app.doc->Do(ClearCorrections({b, e}));
   } else if (cmd == "instruction" || cmd == "prompt") {
@@ -141,18 +168,20 @@ void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& ho
     app.doc->Do(std::make_unique<SetMotionOptionsCommand>(pipeline::LoadPreset(name), "preset " + name));
   } else if (cmd == "trim") {
     int64_t b, e;
-    check(static_cast<bool>(in >> b >> e), "trim FIRST END");
+    check(ReadWhole(in, b) && ReadWhole(in, e), "trim FIRST END");
     RequireDoc(app, cmd);
     app.doc->Do(TrimEpisode(app.doc->session, app.view.episode, {b, e}));
   } else if (cmd == "split") {
     int64_t f;
-    check(static_cast<bool>(in >> f), "split FRAME");
+    check(ReadWhole(in, f), "split FRAME");
     RequireDoc(app, cmd);
     app.doc->Do(SplitEpisode(app.doc->session, app.view.episode, f));
   } else if (cmd == "undo") {
+    check(true, "undo");
     RequireDoc(app, cmd);
     app.doc->Undo();
   } else if (cmd == "redo") {
+    check(true, "redo");
     RequireDoc(app, cmd);
     app.doc->Redo();
   } else if (cmd == "save") {
@@ -167,7 +196,7 @@ void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& ho
     WaitForJob(app);
   } else if (cmd == "select") {
     int64_t b, e;
-    check(static_cast<bool>(in >> b >> e) && e > b, "select FIRST END, END past FIRST");
+    check(ReadWhole(in, b) && ReadWhole(in, e) && e > b, "select FIRST END, END past FIRST");
     RequireDoc(app, cmd);
     app.view.selection = dataset::FrameRange{b, e};
   } else if (cmd == "brush") {

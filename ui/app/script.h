@@ -1,5 +1,7 @@
 // `egonav-gui --script FILE`: the GUI's edits without a person. One command
-// per line, '#' comments; errors name the file and line.
+// per line; '#' at a line's start or after a space starts a comment (not in
+// the text of instruction / prompt); errors name the file and line and say
+// how the command is written. Frame numbers are whole numbers.
 //
 //   open out/session.json        process walk.mp4 out/session.json (waits)
 //   frame 1200                   paint 100 200 stop_straight

@@ -318,7 +318,7 @@ class EpisodesPanel : public Panel {
     }
     HintText("instruction (the language prompt every export stores)");
     ImGui::InputTextMultiline("##instruction", &instruction_, ImVec2(-1, 50));
-    if (ImGui::IsItemDeactivatedAfterEdit()) app.Do(SetInstruction(s, e, instruction_));
+    if (ImGui::IsItemDeactivatedAfterEdit()) app.Do([&] { return SetInstruction(s, e, instruction_); });
     ImGui::TextDisabled("tags");
     for (const auto& [k, val] : s.episodes[e].tags) ImGui::BulletText("%s = %s", k.c_str(), val.c_str());
     ImGui::SetNextItemWidth(80);
@@ -338,7 +338,7 @@ class EpisodesPanel : public Panel {
       auto tags = s.episodes[e].tags;
       if (tag_value_.empty()) tags.erase(tag_key_);
       else tags[tag_key_] = tag_value_;
-      app.Do(SetTags(s, e, tags));
+      app.Do([&] { return SetTags(s, e, tags); });
     }
     ImGui::TextDisabled("prompts");
     for (const auto& p : s.episodes[e].prompts)
@@ -355,21 +355,21 @@ class EpisodesPanel : public Panel {
     if (ImGui::Button(kAddPrompt)) {
       auto prompts = s.episodes[e].prompts;
       prompts.push_back({*v.selection, prompt_});
-      app.Do(SetPrompts(s, e, prompts));
+      app.Do([&] { return SetPrompts(s, e, prompts); });
     }
     ImGui::EndDisabled();
     ImGui::Separator();
     ImGui::BeginDisabled(!selected);
-    if (ImGui::Button("trim to selection")) app.Do(TrimEpisode(s, e, *v.selection));
+    if (ImGui::Button("trim to selection")) app.Do([&] { return TrimEpisode(s, e, *v.selection); });
     ImGui::EndDisabled();
     SameLineIfFits("split at cursor");
-    if (ImGui::Button("split at cursor")) app.Do(SplitEpisode(s, e, v.frame));
+    if (ImGui::Button("split at cursor")) app.Do([&] { return SplitEpisode(s, e, v.frame); });
     SameLineIfFits("new from selection");
     ImGui::BeginDisabled(!selected);
-    if (ImGui::Button("new from selection")) app.Do(AddEpisode(s, *v.selection));
+    if (ImGui::Button("new from selection")) app.Do([&] { return AddEpisode(s, *v.selection); });
     ImGui::EndDisabled();
     SameLineIfFits("remove");
-    if (ImGui::Button("remove")) app.Do(RemoveEpisode(s, e));
+    if (ImGui::Button("remove")) app.Do([&] { return RemoveEpisode(s, e); });
     if (!selected)
       HintText("Select frames in the strip (select tool, or Shift+drag) to trim, make an episode, or add the "
                "prompt typed above.");

@@ -53,14 +53,16 @@ void Dim(ImDrawList* dl, const LaneRect& r, const TimeAxis& axis, int64_t first,
 }
 
 // The episode edge (a source frame where an episode begins or ends) within a
-// few pixels of screen x `mouse_x`, the nearest one; -1 if none.
+// few pixels of screen x `mouse_x`, the nearest one in view; -1 if none.
 int64_t EpisodeEdgeNear(const AppState& app, const TimeAxis& axis, float x0, float w, float mouse_x) {
   constexpr float kGrabPx = 4;
   int64_t best = -1;
   float best_px = kGrabPx + 1;
   for (const auto& ep : app.doc->session.episodes)
     for (const int64_t edge : {ep.range.begin, ep.range.end}) {
-      const float px = std::abs(axis.ToPixel(static_cast<double>(edge - app.first_frame()), x0, w) - mouse_x);
+      const float x = axis.ToPixel(static_cast<double>(edge - app.first_frame()), x0, w);
+      if (x < x0 - 1 || x > x0 + w + 1) continue;  // scrolled out of view (under the lane names, say)
+      const float px = std::abs(x - mouse_x);
       if (px < best_px) {
         best_px = px;
         best = edge;
@@ -155,28 +157,39 @@ TimelineLayout Timeline::Draw(AppState& app) {
   // Episode edges drag in the episodes lane, in any tool: the boundary of a
   // split moves for both episodes, as one undoable edit when released.
   const bool on_episodes = hovered_lane >= 0 && std::string(lanes_[hovered_lane]->Name()) == "episodes";
-  const int64_t edge_near = hovered && on_episodes ? EpisodeEdgeNear(app, axis, layout.x0, w, mouse.x) : -1;
-  if (edge_near >= 0 || edge_from_ >= 0) ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeEW);
+  const int64_t edge_near =
+      hovered && on_episodes && mouse.x >= layout.x0 ? EpisodeEdgeNear(app, axis, layout.x0, w, mouse.x) : -1;
   if (edge_near >= 0 && ImGui::IsItemActivated() && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
     edge_from_ = edge_to_ = edge_near;
     edge_limits_ = dataset::EpisodeEdgeLimits(app.doc->session, edge_near);
+    edge_document_ = app.document_serial;
+    edge_revision_ = app.doc->undo.revision();
   }
+  // Escape, an undo or redo, or another session opened mid-drag: the edge
+  // may be gone, so the drag ends without an edit.
+  // (Until the button is let go, the mouse neither scrubs nor paints.)
+  if (edge_from_ >= 0 && (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false) ||
+                          app.document_serial != edge_document_ || app.doc->undo.revision() != edge_revision_))
+    edge_from_ = edge_to_ = kEdgeDragCancelled;
+  if (edge_from_ == kEdgeDragCancelled && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) edge_from_ = edge_to_ = kNoEdge;
+  if (edge_near >= 0 || edge_from_ >= 0) ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeEW);
   if (edge_from_ >= 0) {
     if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
       const auto at_mouse = first + static_cast<int64_t>(std::lround(axis.FromPixel(mouse.x, layout.x0, w)));
-      edge_to_ = std::clamp(at_mouse, edge_limits_.begin, edge_limits_.end);
+      edge_to_ = std::clamp(at_mouse, edge_limits_.first_frame, edge_limits_.last_frame);
       const float x = axis.ToPixel(static_cast<double>(edge_to_ - first), layout.x0, w);
       dl->AddLine(ImVec2(x, origin.y), ImVec2(x, origin.y + height), IM_COL32(255, 230, 90, 255), 2.0f);
       ImGui::SetTooltip("%s: edge %lld -> %lld", EpisodesAtEdge(app, edge_from_).c_str(),
                         static_cast<long long>(edge_from_), static_cast<long long>(edge_to_));
     } else {
-      if (edge_to_ != edge_from_) app.Do(ui::MoveEpisodeEdge(app.doc->session, edge_from_, edge_to_));
-      edge_from_ = edge_to_ = -1;
+      if (edge_to_ != edge_from_)
+        app.Do([&] { return ui::MoveEpisodeEdge(app.doc->session, edge_from_, edge_to_); });
+      edge_from_ = edge_to_ = kNoEdge;
     }
   }
 
   // What is under the mouse, in words (the VO lane's colours are explained there).
-  if (edge_near >= 0 && edge_from_ < 0 && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+  if (edge_near >= 0 && edge_from_ == kNoEdge && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
     ImGui::SetTooltip("frame %lld: edge of %s\ndrag to move it", static_cast<long long>(edge_near),
                       EpisodesAtEdge(app, edge_near).c_str());
   } else if (hovered && hovered_lane >= 0 && mouse.x >= layout.x0 && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
@@ -184,7 +197,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
     if (!text.empty()) ImGui::SetTooltip("frame %lld\n%s", static_cast<long long>(first + pos_at_mouse()), text.c_str());
   }
   const bool on_paintable = hovered_lane >= 0 && lanes_[hovered_lane]->paintable();
-  if (edge_from_ < 0 && ImGui::IsItemActivated() && ImGui::IsMouseClicked(ImGuiMouseButton_Left) &&
+  if (edge_from_ == kNoEdge && ImGui::IsItemActivated() && ImGui::IsMouseClicked(ImGuiMouseButton_Left) &&
       mouse.x >= layout.x0) {
     const int64_t p = pos_at_mouse();
     if (app.view.tool == Tool::kPaint && on_paintable && !io.KeyShift) {
@@ -213,7 +226,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
     } else if (select_anchor_ >= 0) {
       app.view.selection = dataset::FrameRange{first + std::min(p, select_anchor_), first + std::max(p, select_anchor_) + 1};
     }
-    if (!stroke_open_ && select_anchor_ < 0 && edge_from_ < 0) app.SetFrame(first + p);
+    if (!stroke_open_ && select_anchor_ < 0 && edge_from_ == kNoEdge) app.SetFrame(first + p);
   }
   if (stroke_open_ && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
     app.doc->undo.EndGroup();

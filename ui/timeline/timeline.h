@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "core/dataset/session.h"
+#include "core/dataset/episodes.h"
 #include "ui/timeline/lanes.h"
 
 namespace egonav::ui {
@@ -35,9 +35,14 @@ class Timeline {
   int64_t stroke_last_pos_ = -1;
   int64_t select_anchor_ = -1;
   // An episode edge being dragged in the episodes lane: where it was, where
-  // the mouse puts it, and how far it may go (source frames); -1: none.
-  int64_t edge_from_ = -1, edge_to_ = -1;
-  dataset::FrameRange edge_limits_;
+  // the mouse puts it, and how far it may go (source frames); -1: none. The
+  // drag belongs to the document and revision it began on: an undo or a
+  // newly opened session meanwhile cancels it.
+  static constexpr int64_t kNoEdge = -1, kEdgeDragCancelled = -2;  // edge_from_ when no edge moves
+  int64_t edge_from_ = kNoEdge, edge_to_ = kNoEdge;
+  dataset::EdgeLimits edge_limits_;
+  uint64_t edge_document_ = 0;  // AppState::document_serial
+  uint64_t edge_revision_ = 0;
 };
 
 }  // namespace egonav::ui
