@@ -196,6 +196,9 @@ int main(int argc, char** argv) {
       egonav::ui::OffscreenStudio studio(state, width, height);
       if (!script.empty()) {
         egonav::ui::RunScript(state, script, {[&](const std::filesystem::path& png) { studio.Screenshot(png); }});
+        if (state.doc && state.doc->dirty())
+          std::fprintf(stderr, "egonav-gui: warning: %s: the script ended with unsaved changes to %s (add 'save')\n",
+                       script.c_str(), state.doc->path.empty() ? "the session" : state.doc->path.c_str());
       }
       if (!screenshot.empty()) studio.Screenshot(screenshot);
       return 0;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -23,10 +24,25 @@ void BatchOptions::Check() const {
 nlohmann::json BatchReport::ToJson() const {
   nlohmann::json failed = nlohmann::json::array();
   for (const auto& [input, error] : failures) failed.push_back({{"input", input}, {"error", error}});
-  return {{"processed", processed}, {"skipped", skipped}, {"failed", failed}};
+  return {{"processed", processed}, {"skipped", skipped}, {"failed", failed}, {"warnings", warnings}};
 }
 
 namespace {
+
+// Why a finished output is not `input`'s, or "" when it is: the session's
+// video is the input (the same file, or one of its name that is gone: the
+// folder was moved). Inputs renamed or replaced since would otherwise be
+// skipped as done while the folder holds another video's session.
+std::string OtherVideoIn(const fs::path& output_dir, const fs::path& input) {
+  const std::optional<nlohmann::json> head = dataset::ReadSessionHead(output_dir / kSessionFileName);
+  if (!head || !head->contains("source") || !(*head)["source"].is_object()) return "";
+  const fs::path recorded = (*head)["source"].value("path", std::string());
+  std::error_code ec;
+  if (recorded.empty() || fs::equivalent(recorded, input, ec)) return "";
+  if (!fs::exists(recorded, ec) && recorded.filename() == input.filename()) return "";
+  return output_dir.string() + " holds the session of " + recorded.string() +
+         ", not of this video (the inputs changed since it was made: use another output folder, or --overwrite)";
+}
 
 bool IsVideoFile(const fs::path& p) {
   std::string ext = p.extension().string();
@@ -68,6 +84,9 @@ std::vector<BatchItem> ListBatchInputs(const fs::path& source, const fs::path& o
       if (e.is_regular_file() && IsVideoFile(e.path())) entries.emplace_back(e.path(), "");
     std::sort(entries.begin(), entries.end());
     if (entries.empty()) throw Error("batch", source.string(), "folder contains no video files");
+  } else if (fs::is_regular_file(source) && IsVideoFile(source)) {
+    throw Error("batch", source.string(),
+                "is a video; batch takes a folder of videos or a manifest (for one video: egonav process)");
   } else if (fs::is_regular_file(source)) {
     entries = ReadManifest(source);
     if (entries.empty()) throw Error("manifest", source.string(), "lists no inputs");
@@ -121,7 +140,8 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
       if (progress.Cancelled()) return;
       const BatchItem& item = items[k];
       bool skipped = !batch.overwrite && IsCompleteOutput(item.output_dir);
-      std::string error;
+      std::string error = skipped ? OtherVideoIn(item.output_dir, item.input) : "";
+      if (!error.empty()) skipped = false;
       // A video that fails leaves no empty folder of its own behind.
       std::error_code exists_ec;
       const bool made_folder = !fs::exists(item.output_dir, exists_ec) && !exists_ec;
@@ -130,7 +150,7 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
         if (made_folder && fs::is_directory(item.output_dir, ec) && fs::is_empty(item.output_dir, ec))
           fs::remove(item.output_dir, ec);
       };
-      if (!skipped) {
+      if (!skipped && error.empty()) {
         try {
           // Per-video progress is not shown; the batch line counts videos.
           Progress inner{nullptr, progress.cancel};
@@ -142,6 +162,9 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
           dataset::Session session = ProcessVideo(item.input, item_options, inner);
           PrepareToReplace(session, item.output_dir);
           WriteProcessOutputs(session, item.output_dir, /*overwrite=*/true);
+          std::lock_guard<std::mutex> lock(mutex);
+          for (const std::string& w : session.warnings)
+            if (w.rfind("output: ", 0) == 0) report.warnings.push_back(item.input.string() + ": " + w);
         } catch (const egonav::Cancelled&) {
           remove_if_empty();
           return;

@@ -34,6 +34,9 @@ struct BatchReport {
   int processed = 0;
   int skipped = 0;  // already finished
   std::vector<std::pair<std::string, std::string>> failures;  // input, error
+  // What the processed sessions said of what they replaced (edits kept as
+  // session.previous.json), for the user to see.
+  std::vector<std::string> warnings;
   nlohmann::json ToJson() const;
 };
 

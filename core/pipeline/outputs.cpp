@@ -79,24 +79,68 @@ void KeepReplacedSession(const fs::path& earlier, const fs::path& kept, bool dro
 
 }  // namespace
 
-void PrepareToReplace(dataset::Session& session, const fs::path& dir) {
-  const fs::path earlier = dir / kSessionFileName;
-  const std::optional<nlohmann::json> head = dataset::ReadSessionHead(earlier);
-  if (!head) return;
-  dataset::AdoptIdOfReplacedSession(session, *head);
-  KeepReplacedSession(earlier, dir / kPreviousSessionFileName, FeatureLogWasReplaced(*head, earlier, session));
-  // Edits are what the processing did not make: corrections, or episodes
-  // other than the ones it made now (the same video and options give the same).
-  const size_t corrections = head->contains("corrections") ? (*head)["corrections"].size() : 0;
+namespace {
+
+// What a person made in a saved session that processing does not make:
+// corrections, or episodes other than the ones processing made now (the same
+// video and options give the same). "" when nothing.
+std::string EditsIn(const nlohmann::json& head, const dataset::Session& processed) {
+  const auto corrections_field = head.find("corrections");
+  const size_t corrections =
+      corrections_field != head.end() && corrections_field->is_array() ? corrections_field->size() : 0;
   const bool episodes_edited =
-      head->contains("episodes") && (*head)["episodes"] != dataset::EpisodesToJson(session.episodes);
-  if (corrections == 0 && !episodes_edited) return;
+      head.contains("episodes") && head["episodes"] != dataset::EpisodesToJson(processed.episodes);
   std::string edits = corrections > 0 ? std::to_string(corrections) + " label correction" +
                                             (corrections > 1 ? "s" : "")
                                       : "";
   if (episodes_edited) edits += std::string(edits.empty() ? "" : " and ") + "edited episodes";
-  session.warnings.push_back("output: the session this replaced had " + edits + "; it is kept as " +
-                             (dir / kPreviousSessionFileName).string());
+  return edits;
+}
+
+// `kept` with a number: session.previous.2.json, the first that is free.
+fs::path NumberedBackup(const fs::path& kept) {
+  const std::string stem = kept.stem().string();  // "session.previous"
+  for (int n = 2;; ++n) {
+    const fs::path candidate = kept.parent_path() / (stem + "." + std::to_string(n) + kept.extension().string());
+    if (!fs::exists(candidate)) return candidate;
+  }
+}
+
+}  // namespace
+
+fs::path PreviousSessionPath(const fs::path& session_file) {
+  fs::path kept = session_file;
+  return kept.replace_extension(".previous.json");  // session.json -> session.previous.json
+}
+
+void PrepareToReplaceSessionFile(dataset::Session& session, const fs::path& earlier) {
+  const std::optional<nlohmann::json> head = dataset::ReadSessionHead(earlier);
+  if (!head) return;
+  dataset::AdoptIdOfReplacedSession(session, *head);
+  const fs::path kept = PreviousSessionPath(earlier);
+  const std::string edits = EditsIn(*head, session);
+  // An earlier backup that holds a person's edits is never replaced: kept as
+  // it is when the session replaced now has none (a second --overwrite), else
+  // moved aside to a numbered name.
+  const std::optional<nlohmann::json> kept_head = dataset::ReadSessionHead(kept);
+  const std::string kept_edits = kept_head ? EditsIn(*kept_head, session) : "";
+  if (edits.empty() && !kept_edits.empty()) return;
+  std::string moved_aside;
+  if (!kept_edits.empty()) {
+    const fs::path aside = NumberedBackup(kept);
+    std::error_code ec;
+    fs::rename(kept, aside, ec);
+    if (ec) throw Error("output", kept.string(), "cannot move the earlier kept session aside: " + ec.message());
+    moved_aside = "; the one kept before, with " + kept_edits + ", is now " + aside.string();
+  }
+  KeepReplacedSession(earlier, kept, FeatureLogWasReplaced(*head, earlier, session));
+  if (edits.empty()) return;
+  session.warnings.push_back("output: the session this replaced had " + edits + "; it is kept as " + kept.string() +
+                             moved_aside);
+}
+
+void PrepareToReplace(dataset::Session& session, const fs::path& dir) {
+  PrepareToReplaceSessionFile(session, dir / kSessionFileName);
 }
 
 void WriteProcessOutputs(const dataset::Session& session, const fs::path& dir, bool overwrite) {

@@ -22,6 +22,13 @@ inline constexpr const char* kPreviousSessionFileName = "session.previous.json";
 // labels, episodes split, trimmed, prompted or retagged), `session` gets a
 // warning saying so and where they are, since they are not in the new one.
 void PrepareToReplace(dataset::Session& session, const std::filesystem::path& dir);
+// The same for any session file (the studio processing onto one): it is kept
+// as PreviousSessionPath(session_file). A kept session that holds a person's
+// edits is never replaced: a second run over an unedited session leaves it,
+// and one over an edited session moves it aside (session.previous.2.json).
+void PrepareToReplaceSessionFile(dataset::Session& session, const std::filesystem::path& session_file);
+// walk.session.json -> walk.session.previous.json (session.json -> session.previous.json).
+std::filesystem::path PreviousSessionPath(const std::filesystem::path& session_file);
 
 // Throws Error when `dir` holds a finished session and `overwrite` is false, or
 // cannot be written. Each file is replaced atomically.

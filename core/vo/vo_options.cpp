@@ -38,7 +38,8 @@ void VoOptions::Check() const {
                                  std::to_string(process_width_px));
   if (ransac_method != "ransac" && ransac_method != "magsac")
     fail("ransac_method", "must be \"ransac\" or \"magsac\", got \"" + ransac_method + "\"");
-  if (!(ransac_threshold_px > 0)) fail("ransac_threshold_px", "must be > 0 pixels");
+  if (!(ransac_threshold_px > 0) || !std::isfinite(ransac_threshold_px))
+    fail("ransac_threshold_px", "must be a finite number > 0 pixels");
   if (!(ransac_confidence > 0 && ransac_confidence < 1)) fail("ransac_confidence", "must be in (0, 1)");
   if (!(recover_pose_distance > 0)) fail("recover_pose_distance", "must be > 0");
   if (!(min_parallax_px > 0)) fail("min_parallax_px", "must be > 0 pixels");

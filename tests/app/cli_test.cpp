@@ -115,6 +115,8 @@ TEST(Cli, BadFlagValuesNameTheFlagTyped) {
             "egonav: error: --matcher foo: unknown matcher 'foo' (known: mnn, lightglue)\n");
   EXPECT_EQ(Egonav("export x" + out + " --rate 0").out, "egonav: error: --rate 0: must be a finite number > 0 Hz\n");
   EXPECT_EQ(Egonav("batch x" + out + " -j 0").out, "egonav: error: --jobs 0: must be in [1, 64]\n");
+  EXPECT_EQ(Egonav("process x.mp4" + out + " --ransac-threshold inf").out,
+            "egonav: error: --ransac-threshold inf: must be a finite number > 0 pixels\n");
   EXPECT_EQ(Egonav("export x" + out + " --rate 1e999").out, "egonav: error: --rate 1e999: must be a finite number > 0 Hz\n");
   // A value that is not a number at all: the parser's error, worded the same way (exit 2, a usage error).
   CliRun not_a_number = Egonav("batch x" + out + " --jobs abc");

@@ -27,6 +27,11 @@ TEST(Batch, ListsFoldersAndManifestsWithUniqueOutputs) {
   EXPECT_EQ(items[1].output_dir.filename(), "a_1");
   EXPECT_EQ(items[2].output_dir.filename(), "third");
 
+  // One video is not a manifest: it had been read as a list of its own bytes.
+  EXPECT_NE(testing::ErrorOf([&] { ListBatchInputs(dir / "videos" / "b.mp4", dir / "out"); })
+                .find("is a video; batch takes a folder of videos or a manifest"),
+            std::string::npos);
+
   WriteFileAtomic(dir / "bad.txt", "videos/missing.mp4\n");
   try {
     ListBatchInputs(dir / "bad.txt", dir / "out");
@@ -80,6 +85,20 @@ TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
   EXPECT_EQ(second.skipped, 1);
   EXPECT_EQ(second.processed, 1);
   EXPECT_TRUE(IsCompleteOutput(dir / "out" / "two"));
+
+  // The folder's videos changed (two.avi replaced by another video, so its
+  // output holds the session of one that is gone): that output is not "done".
+  fs::rename(dir / "videos" / "two.avi", dir / "videos" / "zz_two.avi");
+  testing::StaticVideo(dir / "videos" / "twin.avi", 20);
+  std::vector<BatchItem> changed = items;
+  changed[2].input = dir / "videos" / "twin.avi";  // into out/two, as a renamed input would be
+  BatchReport third = RunBatch(changed, options, {.jobs = 1});
+  EXPECT_EQ(third.skipped, 1) << "one.avi is still done";
+  ASSERT_EQ(third.failures.size(), 2u);  // broken.avi, and twin.avi refused
+  EXPECT_NE(third.failures[1].second.find("holds the session of " + (dir / "videos" / "two.avi").string() +
+                                          ", not of this video"),
+            std::string::npos)
+      << third.failures[1].second;
 }
 
 }  // namespace

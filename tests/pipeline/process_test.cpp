@@ -210,11 +210,34 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
     WriteFileAtomic(dir / "edited" / kSessionFileName, odd.dump());
     EXPECT_NO_THROW(PrepareToReplace(again, dir / "edited"));
     ASSERT_FALSE(again.warnings.empty());
-    EXPECT_EQ(again.warnings.back(), "output: the session this replaced had 1 label correction; it is kept as " +
-                                         (dir / "edited" / kPreviousSessionFileName).string());
+    const std::string kept_as = "output: the session this replaced had 1 label correction; it is kept as " +
+                                (dir / "edited" / kPreviousSessionFileName).string();
+    EXPECT_EQ(again.warnings.front(), kept_as) << "the first replacement: nothing kept before";
+    // Each later one over edited work moved the backup before it aside, numbered.
+    EXPECT_EQ(again.warnings.back(), kept_as + "; the one kept before, with 1 label correction, is now " +
+                                         (dir / "edited" / "session.previous.3.json").string());
+    EXPECT_TRUE(fs::exists(dir / "edited" / "session.previous.2.json"));
     dataset::Session unedited = session;
     PrepareToReplace(unedited, dir / "out");
     EXPECT_EQ(unedited.warnings, session.warnings) << "nothing a person made is lost: no warning";
+    // A second run over the unedited result never replaces the backup of the edits...
+    dataset::SaveSession(session, dir / "edited" / kSessionFileName);
+    dataset::Session third = session;
+    PrepareToReplace(third, dir / "edited");
+    EXPECT_EQ(dataset::LoadSession(dir / "edited" / kPreviousSessionFileName).corrections, edited.corrections);
+    // ...and a run over newly edited work moves it aside rather than over it.
+    dataset::Session edited_again = session;
+    edited_again.corrections.push_back({{50, 60}, motion::Action{motion::Linear::kStop, motion::Angular::kLeft}});
+    dataset::SaveSession(edited_again, dir / "edited" / kSessionFileName);
+    dataset::Session fourth = session;
+    PrepareToReplace(fourth, dir / "edited");
+    EXPECT_EQ(dataset::LoadSession(dir / "edited" / kPreviousSessionFileName).corrections, edited_again.corrections);
+    EXPECT_EQ(dataset::LoadSession(dir / "edited" / "session.previous.4.json").corrections, edited.corrections);
+    ASSERT_FALSE(fourth.warnings.empty());
+    EXPECT_NE(fourth.warnings.back().find("is now " + (dir / "edited" / "session.previous.4.json").string()),
+              std::string::npos)
+        << fourth.warnings.back();
+    EXPECT_EQ(PreviousSessionPath("a/walk.session.json"), fs::path("a/walk.session.previous.json"));
   }
   // A session from before ids is told by its video, as before.
   dataset::Session without_id = session;

@@ -146,6 +146,11 @@ TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {
   EXPECT_EQ(state.view.side_tab, "Episodes");
   RunScriptLine(state, "instruction Find room #3.", {});
   EXPECT_EQ(state.doc->session.episodes[0].instruction, "Find room #3.");
+  EXPECT_NE(message("frame " + std::to_string(end)).find("not a frame of the session"), std::string::npos)
+      << "a frame past the end is not clamped in silence";
+  // With unsaved edits, another session is not opened over them.
+  EXPECT_NE(message("open " + (dir / "s.json").string()).find("the open session has unsaved changes"),
+            std::string::npos);
   RunScriptLine(state, "tab Review", {});
   EXPECT_EQ(state.view.side_tab, "Review");
   RunScriptLine(state, "help on", {});

@@ -10,6 +10,7 @@
 #include "core/dataset/export_common.h"
 #include "core/geometry/rotation.h"
 #include "core/pipeline/export.h"
+#include "core/pipeline/outputs.h"
 #include "core/pipeline/process.h"
 #include "core/util/error.h"
 #include "core/video/frame_source.h"
@@ -290,7 +291,9 @@ void AppState::StartProcessing(const fs::path& video, const fs::path& session_ou
   options.feature_log_path = pipeline::FeatureLogPathFor(session_out);  // the overlays while playing
   job.Start("process " + video.filename().string(), [options, video, session_out](const Progress& progress) {
     dataset::Session session = pipeline::ProcessVideo(video, options, progress);
-    dataset::AdoptIdOfReplacedSession(session, session_out);
+    // Processing onto a saved session (a video dropped again) keeps that one
+    // beside it, with its corrections and episodes, as `process --overwrite` does.
+    pipeline::PrepareToReplaceSessionFile(session, session_out);
     dataset::SaveSession(session, session_out);
   });
   job_kind = "process";  // once started, as in StartExport

@@ -121,6 +121,10 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     if (!ok) throw Error("script", line, std::string("expected '") + usage + "'");
   };
   if (cmd == "open") {
+    // No one to ask: unsaved edits are not dropped in silence.
+    if (app.doc && app.doc->dirty())
+      throw Error("script", line,
+                  "the open session has unsaved changes (add 'save' before opening another, or 'undo' them)");
     app.OpenSession(Rest(in));
     app.recovery_offer.clear();
     if (app.video_missing) {
@@ -137,6 +141,10 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     int64_t f;
     check(ReadWhole(in, f), "frame N");
     RequireDoc(app, cmd);
+    if (f < app.first_frame() || f >= app.first_frame() + app.frame_count())
+      throw Error("script", line,
+                  "not a frame of the session (" + std::to_string(app.first_frame()) + " to " +
+                      std::to_string(app.first_frame() + app.frame_count() - 1) + ")");
     app.SetFrame(f);
   } else if (cmd == "paint") {
     int64_t b, e;
