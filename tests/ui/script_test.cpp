@@ -148,6 +148,11 @@ TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {
   EXPECT_EQ(state.doc->session.episodes[0].instruction, "Find room #3.");
   EXPECT_NE(message("frame " + std::to_string(end)).find("not a frame of the session"), std::string::npos)
       << "a frame past the end is not clamped in silence";
+  // A second split further on splits the part that holds the frame.
+  RunScriptLine(state, "split 60", {});
+  RunScriptLine(state, "split 61", {});
+  ASSERT_EQ(state.doc->session.episodes.size(), 3u);
+  EXPECT_EQ(state.doc->session.episodes[1].range, (dataset::FrameRange{60, 61}));
   // With unsaved edits, another session is not opened over them.
   EXPECT_NE(message("open " + (dir / "s.json").string()).find("the open session has unsaved changes"),
             std::string::npos);
@@ -185,6 +190,9 @@ TEST(Script, ErrorsNameFileAndLine) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("bad.txt:1"), std::string::npos) << e.what();
   }
+  EXPECT_EQ(egonav::testing::ErrorOf([&] { RunScript(state, dir.path(), {}); }),
+            "script: " + dir.path().string() + ": is a folder, not a script file")
+      << "a folder had run as an empty script";
   // Said once, in the script's terms: the line as written, then the problem.
   dataset::SaveSession(testing::MakeSession(), dir / "s.json");
   std::ofstream(dir / "set.txt") << "open " << (dir / "s.json").string() << "\nset kalman_q -1\n";

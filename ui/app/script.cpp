@@ -183,7 +183,14 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     int64_t f;
     check(ReadWhole(in, f), "split FRAME");
     RequireDoc(app, cmd);
-    app.doc->Do(SplitEpisode(app.doc->session, app.view.episode, f));
+    // The selected episode if it holds the frame, else the first that does
+    // (after a first split, a second one further on is in the new part).
+    const auto& episodes = app.doc->session.episodes;
+    auto holds = [&](size_t i) { return i < episodes.size() && f > episodes[i].range.begin && f < episodes[i].range.end; };
+    size_t episode = app.view.episode;
+    for (size_t i = 0; i < episodes.size() && !holds(episode); ++i)
+      if (holds(i)) episode = i;
+    app.doc->Do(SplitEpisode(app.doc->session, episode, f));
   } else if (cmd == "undo") {
     check(true, "undo");
     RequireDoc(app, cmd);
@@ -243,6 +250,8 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
 }
 
 void RunScript(AppState& app, const std::filesystem::path& script, const ScriptHooks& hooks) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(script, ec)) throw Error("script", script.string(), "is a folder, not a script file");
   std::ifstream in(script);
   if (!in) throw Error("script", script.string(), "cannot be read");
   std::string line;
