@@ -89,6 +89,13 @@ std::vector<Episode> TrimEpisode(const Session& session, const std::string& id, 
   return out;
 }
 
+std::string EpisodeIdsAtEdge(const Session& session, int64_t edge) {
+  std::string ids;
+  for (const Episode& e : session.episodes)
+    if (e.range.begin == edge || e.range.end == edge) ids += (ids.empty() ? "" : "/") + e.id;
+  return ids;
+}
+
 EdgeLimits EpisodeEdgeLimits(const Session& session, int64_t edge) {
   const FrameRange span = session.FrameSpan();
   EdgeLimits limits{span.begin, span.end};

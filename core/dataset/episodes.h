@@ -41,6 +41,9 @@ std::vector<Episode> TrimEpisode(const Session& session, const std::string& id, 
 // or ends at `edge`, or when an episode would become empty.
 std::vector<Episode> MoveEpisodeEdge(const Session& session, int64_t edge, int64_t to);
 
+// The ids of the episodes that begin or end at `edge`, joined: "ep000/ep001".
+std::string EpisodeIdsAtEdge(const Session& session, int64_t edge);
+
 // The frames an edge can move to with MoveEpisodeEdge, both included.
 struct EdgeLimits {
   int64_t first_frame = 0, last_frame = 0;

@@ -140,8 +140,11 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
       if (progress.Cancelled()) return;
       const BatchItem& item = items[k];
       bool skipped = !batch.overwrite && IsCompleteOutput(item.output_dir);
-      std::string error = skipped ? OtherVideoIn(item.output_dir, item.input) : "";
-      if (!error.empty()) skipped = false;
+      std::string error;
+      if (skipped) {  // finished, unless it holds another video's session
+        error = OtherVideoIn(item.output_dir, item.input);
+        skipped = error.empty();
+      }
       // A video that fails leaves no empty folder of its own behind.
       std::error_code exists_ec;
       const bool made_folder = !fs::exists(item.output_dir, exists_ec) && !exists_ec;

@@ -77,10 +77,6 @@ void KeepReplacedSession(const fs::path& earlier, const fs::path& kept, bool dro
   if (ec) throw Error("output", kept.string(), "cannot keep the replaced session: " + ec.message());
 }
 
-}  // namespace
-
-namespace {
-
 // What a person made in a saved session that processing does not make:
 // corrections, or episodes other than the ones processing made now (the same
 // video and options give the same). "" when nothing.

@@ -41,6 +41,22 @@ struct TimelineHarness {
         frames, input);
   }
   float X(double pos) const { return app.view.axis.ToPixel(pos, layout.x0, layout.x1 - layout.x0); }
+  // The middle of the lane called `name` (after a Render); -1 if there is none.
+  float LaneY(const std::string& name) const {
+    for (size_t i = 0; i < timeline.lanes().size(); ++i)
+      if (timeline.lanes()[i]->Name() == name) return (layout.lanes[i].y0 + layout.lanes[i].y1) / 2;
+    return -1;
+  }
+  // A left-button drag at height y from xa to xb over 8 UI frames: pressed on
+  // frame 1, moved on 2-6, released on 7; `during(i)` runs before frame i.
+  void Drag(float y, float xa, float xb, const std::function<void(int)>& during = {}) {
+    Render(8, [&](int i, InputFrame& in) {
+      in.mouse_y = y;
+      in.mouse_x = i <= 1 ? xa : std::min(xb, xa + (xb - xa) * (i - 1) / 5.0f);
+      in.mouse_down[0] = i >= 1 && i <= 6;
+      if (during) during(i);
+    });
+  }
 };
 
 TEST(ActionStrip, FinalLaneShowsLabelColoursAtTheirFrames) {
@@ -75,13 +91,7 @@ TEST(ActionStrip, MousePaintStrokeIsOneCorrectionAndOneUndoEntry) {
   h.app.view.tool = Tool::kPaint;
   h.app.view.paint_action = testing::kStop.Index();
   h.Render(1);  // layout
-  const float y = (h.layout.lanes[0].y0 + h.layout.lanes[0].y1) / 2;
-  const float xa = h.X(100.5), xb = h.X(180.5);
-  h.Render(8, [&](int i, InputFrame& in) {
-    in.mouse_y = y;
-    in.mouse_x = i <= 1 ? xa : std::min(xb, xa + (xb - xa) * (i - 1) / 5.0f);
-    in.mouse_down[0] = i >= 1 && i <= 6;
-  });
+  h.Drag(h.LaneY("final"), h.X(100.5), h.X(180.5));
   ASSERT_EQ(h.app.doc->undo.size(), 1u);
   ASSERT_EQ(h.app.doc->session.corrections.size(), 1u);
   const auto r = h.app.doc->session.corrections[0].range;
@@ -104,17 +114,9 @@ TEST(ActionStrip, DraggingASplitBoundaryMovesBothEpisodes) {
   const int64_t end = h.app.doc->session.episodes[1].range.end;
   h.app.SetFrame(50);
   h.Render(1);  // layout
-  int lane = -1;
-  for (size_t i = 0; i < h.timeline.lanes().size(); ++i)
-    if (std::string(h.timeline.lanes()[i]->Name()) == "episodes") lane = static_cast<int>(i);
-  ASSERT_GE(lane, 0);
-  const float y = (h.layout.lanes[lane].y0 + h.layout.lanes[lane].y1) / 2;
-  const float xa = h.X(300) + 1, xb = h.X(360);
-  h.Render(8, [&](int i, InputFrame& in) {
-    in.mouse_y = y;
-    in.mouse_x = i <= 1 ? xa : std::min(xb, xa + (xb - xa) * (i - 1) / 5.0f);
-    in.mouse_down[0] = i >= 1 && i <= 6;
-  });
+  const float y = h.LaneY("episodes");
+  ASSERT_GE(y, 0);
+  h.Drag(y, h.X(300) + 1, h.X(360));
   const auto& episodes = h.app.doc->session.episodes;
   EXPECT_NEAR(static_cast<double>(episodes[0].range.end), 360, 1);
   EXPECT_EQ(episodes[1].range.begin, episodes[0].range.end);
@@ -136,15 +138,9 @@ TEST(ActionStrip, EdgeDragsEndWithoutAnEditWhenTheEdgeIsGoneOrOutOfView) {
   h.app.SetDocument(std::move(doc));
   h.app.Do(SplitEpisode(h.app.doc->session, 0, 300));
   h.Render(1);
-  int lane = -1;
-  for (size_t i = 0; i < h.timeline.lanes().size(); ++i)
-    if (std::string(h.timeline.lanes()[i]->Name()) == "episodes") lane = static_cast<int>(i);
-  const float y = (h.layout.lanes[lane].y0 + h.layout.lanes[lane].y1) / 2;
-  const float xa = h.X(300) + 1, xb = h.X(360);
-  h.Render(8, [&](int i, InputFrame& in) {
-    in.mouse_y = y;
-    in.mouse_x = i <= 1 ? xa : std::min(xb, xa + (xb - xa) * (i - 1) / 5.0f);
-    in.mouse_down[0] = i >= 1 && i <= 6;
+  const float y = h.LaneY("episodes");
+  ASSERT_GE(y, 0);
+  h.Drag(y, h.X(300) + 1, h.X(360), [&](int i) {
     if (i == 3) h.app.Undo();
   });
   ASSERT_EQ(h.app.doc->session.episodes.size(), 1u);
@@ -156,12 +152,7 @@ TEST(ActionStrip, EdgeDragsEndWithoutAnEditWhenTheEdgeIsGoneOrOutOfView) {
   h.app.view.axis.begin = 400;  // zoomed in past the edge at 300
   h.app.view.axis.end = 600;
   h.Render(1);
-  const float in_names = h.layout.x0 - 20;
-  h.Render(8, [&](int i, InputFrame& in) {
-    in.mouse_y = y;
-    in.mouse_x = i <= 1 ? in_names : h.X(450);
-    in.mouse_down[0] = i >= 1 && i <= 6;
-  });
+  h.Drag(y, h.layout.x0 - 20, h.X(450));  // pressed under the lane names
   EXPECT_EQ(h.app.doc->session.episodes[0].range.end, 300) << "the hidden edge stayed where it was";
 }
 

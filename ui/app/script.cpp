@@ -88,12 +88,16 @@ std::string SideTabNamed(const std::string& name, const std::string& line) {
 
 // A frame range cut to the session's frames: a paint past the end had stored
 // a correction of frames that do not exist. Nothing left is an error.
+// "(0 to 599)": the session's frames, for errors.
+std::string SessionFrames(const AppState& app) {
+  return "(" + std::to_string(app.first_frame()) + " to " + std::to_string(app.first_frame() + app.frame_count() - 1) +
+         ")";
+}
+
 dataset::FrameRange WithinSession(const AppState& app, dataset::FrameRange range, const std::string& line) {
   const int64_t first = app.first_frame(), end = first + app.frame_count();
   const dataset::FrameRange cut{std::max(range.begin, first), std::min(range.end, end)};
-  if (cut.end <= cut.begin)
-    throw Error("script", line,
-                "no frame of the session (" + std::to_string(first) + " to " + std::to_string(end - 1) + ") in it");
+  if (cut.end <= cut.begin) throw Error("script", line, "no frame of the session " + SessionFrames(app) + " in it");
   return cut;
 }
 
@@ -142,9 +146,7 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     check(ReadWhole(in, f), "frame N");
     RequireDoc(app, cmd);
     if (f < app.first_frame() || f >= app.first_frame() + app.frame_count())
-      throw Error("script", line,
-                  "not a frame of the session (" + std::to_string(app.first_frame()) + " to " +
-                      std::to_string(app.first_frame() + app.frame_count() - 1) + ")");
+      throw Error("script", line, "not a frame of the session " + SessionFrames(app));
     app.SetFrame(f);
   } else if (cmd == "paint") {
     int64_t b, e;

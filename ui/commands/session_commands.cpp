@@ -144,11 +144,8 @@ std::unique_ptr<Command> SplitEpisode(const dataset::Session& s, size_t i, int64
 }
 
 std::unique_ptr<Command> MoveEpisodeEdge(const dataset::Session& s, int64_t edge, int64_t to) {
-  std::string ids;
-  for (const auto& ep : s.episodes)
-    if (ep.range.begin == edge || ep.range.end == edge) ids += (ids.empty() ? "" : "/") + ep.id;
-  return SetEpisodes(dataset::MoveEpisodeEdge(s, edge, to),
-                     "move " + ids + " edge " + std::to_string(edge) + " to " + std::to_string(to));
+  return SetEpisodes(dataset::MoveEpisodeEdge(s, edge, to), "move " + dataset::EpisodeIdsAtEdge(s, edge) + " edge " +
+                                                                std::to_string(edge) + " to " + std::to_string(to));
 }
 
 std::unique_ptr<Command> AddEpisode(const dataset::Session& s, dataset::FrameRange range) {

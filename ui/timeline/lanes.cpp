@@ -120,6 +120,7 @@ class EpisodeLane : public TimelineLane {
   const char* Name() const override { return "episodes"; }
   float Height() const override { return 18.0f; }
   bool dims_outside_episodes() const override { return false; }
+  bool moves_episode_edges() const override { return true; }
   void Draw(ImDrawList* dl, const LaneRect& r, const TimeAxis& axis, const AppState& app) const override {
     const int64_t first = app.first_frame();
     size_t i = 0;

@@ -26,6 +26,8 @@ class TimelineLane {
   virtual const char* Name() const = 0;
   virtual float Height() const { return 18.0f; }
   virtual bool paintable() const { return false; }
+  // The episodes lane: its episode edges drag (Timeline::Draw).
+  virtual bool moves_episode_edges() const { return false; }
   // Frames outside every episode (trimmed off: not exported) are dimmed.
   virtual bool dims_outside_episodes() const { return true; }
   virtual void Draw(ImDrawList* dl, const LaneRect& r, const TimeAxis& axis, const AppState& app) const = 0;

@@ -1,6 +1,7 @@
 #include "ui/timeline/timeline.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -69,13 +70,6 @@ int64_t EpisodeEdgeNear(const AppState& app, const TimeAxis& axis, float x0, flo
       }
     }
   return best;
-}
-
-std::string EpisodesAtEdge(const AppState& app, int64_t edge) {
-  std::string ids;
-  for (const auto& ep : app.doc->session.episodes)
-    if (ep.range.begin == edge || ep.range.end == edge) ids += (ids.empty() ? "" : " / ") + ep.id;
-  return ids;
 }
 
 }  // namespace
@@ -156,7 +150,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
 
   // Episode edges drag in the episodes lane, in any tool: the boundary of a
   // split moves for both episodes, as one undoable edit when released.
-  const bool on_episodes = hovered_lane >= 0 && std::string(lanes_[hovered_lane]->Name()) == "episodes";
+  const bool on_episodes = hovered_lane >= 0 && lanes_[hovered_lane]->moves_episode_edges();
   const int64_t edge_near =
       hovered && on_episodes && mouse.x >= layout.x0 ? EpisodeEdgeNear(app, axis, layout.x0, w, mouse.x) : -1;
   if (edge_near >= 0 && ImGui::IsItemActivated() && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
@@ -179,7 +173,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
       edge_to_ = std::clamp(at_mouse, edge_limits_.first_frame, edge_limits_.last_frame);
       const float x = axis.ToPixel(static_cast<double>(edge_to_ - first), layout.x0, w);
       dl->AddLine(ImVec2(x, origin.y), ImVec2(x, origin.y + height), IM_COL32(255, 230, 90, 255), 2.0f);
-      ImGui::SetTooltip("%s: edge %lld -> %lld", EpisodesAtEdge(app, edge_from_).c_str(),
+      ImGui::SetTooltip("%s: edge %lld -> %lld", dataset::EpisodeIdsAtEdge(app.doc->session, edge_from_).c_str(),
                         static_cast<long long>(edge_from_), static_cast<long long>(edge_to_));
     } else {
       if (edge_to_ != edge_from_)
@@ -191,7 +185,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
   // What is under the mouse, in words (the VO lane's colours are explained there).
   if (edge_near >= 0 && edge_from_ == kNoEdge && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
     ImGui::SetTooltip("frame %lld: edge of %s\ndrag to move it", static_cast<long long>(edge_near),
-                      EpisodesAtEdge(app, edge_near).c_str());
+                      dataset::EpisodeIdsAtEdge(app.doc->session, edge_near).c_str());
   } else if (hovered && hovered_lane >= 0 && mouse.x >= layout.x0 && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
     const std::string text = lanes_[hovered_lane]->Describe(app, pos_at_mouse());
     if (!text.empty()) ImGui::SetTooltip("frame %lld\n%s", static_cast<long long>(first + pos_at_mouse()), text.c_str());
@@ -239,11 +233,14 @@ TimelineLayout Timeline::Draw(AppState& app) {
   ImGui::Dummy(ImVec2(0, 2));
   static const char* kShortNames[motion::kNumActions] = {"fwd L",  "fwd",  "fwd R",  "stop L", "stop",
                                                          "stop R", "back L", "back", "back R"};
+  static const std::array<std::string, motion::kNumActions> kNames = [] {
+    std::array<std::string, motion::kNumActions> names;
+    for (int i = 0; i < motion::kNumActions; ++i) names[i] = motion::ToString(motion::Action::FromIndex(i));
+    return names;
+  }();
   constexpr float kSwatch = 12, kSwatchGap = 3, kEntryGap = 10;
   float full_width = 0;
-  for (int i = 0; i < motion::kNumActions; ++i)
-    full_width += kSwatch + kSwatchGap + kEntryGap +
-                  ImGui::CalcTextSize(motion::ToString(motion::Action::FromIndex(i)).c_str()).x;
+  for (const std::string& name : kNames) full_width += kSwatch + kSwatchGap + kEntryGap + ImGui::CalcTextSize(name.c_str()).x;
   const bool short_names = full_width > ImGui::GetContentRegionAvail().x;
   for (int i = 0; i < motion::kNumActions; ++i) {
     uint8_t r, g, b;
@@ -252,10 +249,9 @@ TimelineLayout Timeline::Draw(AppState& app) {
                        ImGuiColorEditFlags_NoTooltip, ImVec2(kSwatch, kSwatch));
     ImGui::SameLine(0, kSwatchGap);
     const bool brush = app.view.paint_action == i;
-    const std::string name = motion::ToString(motion::Action::FromIndex(i));
     ImGui::TextColored(brush ? ImVec4(1, 1, 0.4f, 1) : ImVec4(0.8f, 0.8f, 0.85f, 1), "%s",
-                       short_names ? kShortNames[i] : name.c_str());
-    if (short_names && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", name.c_str());
+                       short_names ? kShortNames[i] : kNames[i].c_str());
+    if (short_names && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", kNames[i].c_str());
     if (ImGui::IsItemClicked()) app.view.paint_action = i;
     if (i + 1 < motion::kNumActions) ImGui::SameLine(0, kEntryGap);
   }
