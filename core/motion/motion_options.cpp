@@ -240,6 +240,7 @@ nlohmann::json ToJson(const MotionOptions& o) {
 
 MotionOptions MotionOptionsFromJson(const nlohmann::json& j, const std::string& where, const MotionOptions& start) {
   JsonFields f(j, kWhat, where);
+  f.RejectNulls();
   MotionOptions o = start;
   f.Optional("name", o.name);
   f.Optional("notes", o.notes);

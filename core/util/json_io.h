@@ -33,6 +33,12 @@ class JsonFields {
 
   bool Has(const std::string& key) const;
 
+  // Options and presets: a null value is an error, not the default. Session
+  // fields keep null = unknown (JSON has no NaN); an option has no unknown
+  // value, and a null there is a typo or a non-finite number written out,
+  // which must not load as a different setting in silence.
+  void RejectNulls() { nulls_are_errors_ = true; }
+
   template <typename T>
   T Required(const std::string& key) {
     used_.insert(key);
@@ -40,11 +46,18 @@ class JsonFields {
     return Convert<T>(key, object_.at(key));
   }
 
-  // Leaves `value` unchanged (the default) when the key is absent.
+  // Leaves `value` unchanged (the default) when the key is absent, or null
+  // unless RejectNulls() was called.
   template <typename T>
   void Optional(const std::string& key, T& value) {
     used_.insert(key);
-    if (object_.contains(key) && !object_.at(key).is_null()) value = Convert<T>(key, object_.at(key));
+    if (!object_.contains(key)) return;
+    const nlohmann::json& found = object_.at(key);
+    if (found.is_null()) {
+      if (nulls_are_errors_) Fail(key, "is null (give a value, or leave the field out for the default)");
+      return;
+    }
+    value = Convert<T>(key, found);
   }
 
   const nlohmann::json& Object(const std::string& key);  // required, must be an object
@@ -71,6 +84,7 @@ class JsonFields {
   const nlohmann::json& object_;
   std::string what_, where_, prefix_;
   std::set<std::string> used_;
+  bool nulls_are_errors_ = false;
 };
 
 // Options structs whose fields are plain JSON values list them once, in a
@@ -94,6 +108,7 @@ template <typename Options, typename FieldList>
 Options FieldsFromJson(const nlohmann::json& j, const std::string& what, const std::string& where,
                        FieldList list) {
   JsonFields f(j, what, where);
+  f.RejectNulls();
   Options options;
   list(options, [&](const char* name, auto& value) { f.Optional(name, value); });
   f.RejectUnknown();

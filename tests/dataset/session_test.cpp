@@ -245,6 +245,12 @@ TEST(SessionJson, MissingAndWrongFieldsAreNamed) {
   j["motion"]["kalman_q"] = -1;
   ExpectError(j, {"/x/s.json", "in 'motion'", "kalman_q"});
   j = ValidJson();
+  j["motion"]["kalman_q"] = nullptr;  // had loaded as the default preset's value
+  ExpectError(j, {"/x/s.json", "in 'motion'", "'kalman_q' is null"});
+  j = ValidJson();
+  j["vo"]["min_parallax_px"] = nullptr;
+  ExpectError(j, {"/x/s.json", "in 'vo'", "'min_parallax_px' is null"});
+  j = ValidJson();
   j["surprise"] = 1;
   ExpectError(j, {"field 'surprise' is not a known field"});
   ExpectError(nlohmann::json::array(), {"/x/s.json", "must be a JSON object"});

@@ -73,6 +73,11 @@ TEST(MotionOptions, BadEnumAndWrongTypeNameTheField) {
   EXPECT_NE(e.find("rts"), std::string::npos) << e;
   e = ErrorOf({{"kalman_q", "small"}});
   EXPECT_NE(e.find("'kalman_q' has the wrong type"), std::string::npos) << e;
+  // A null had loaded as the built-in default: another preset in silence.
+  e = ErrorOf({{"kalman_q", nullptr}});
+  EXPECT_NE(e.find("'kalman_q' is null"), std::string::npos) << e;
+  e = ErrorOf({{"smoother", nullptr}});
+  EXPECT_NE(e.find("'smoother' is null"), std::string::npos) << e;
 }
 
 TEST(MotionOptions, CheckRejectsNonsenseNamingFieldAndFile) {

@@ -46,6 +46,20 @@ TEST(JsonFields, ErrorsNameTheField) {
             "calibration: c.json: field 'camera.typo_field' is not a known field");
 }
 
+TEST(JsonFields, NullIsTheDefaultUnlessNullsAreRejected) {
+  nlohmann::json j = {{"gaze_deg", nullptr}};
+  JsonFields session_fields(j, "session", "s.json");
+  double unknown = 7;
+  session_fields.Optional("gaze_deg", unknown);
+  EXPECT_EQ(unknown, 7) << "a session's null means unknown";
+
+  JsonFields option_fields(j, "vo options", "s.json");
+  option_fields.RejectNulls();
+  EXPECT_EQ(ErrorOf([&] { option_fields.Optional("gaze_deg", unknown); }),
+            "vo options: s.json: field 'gaze_deg' is null (give a value, or leave the field out for the "
+            "default)");
+}
+
 TEST(JsonFields, RejectsNonObjects) {
   nlohmann::json j = nlohmann::json::array({1, 2});
   EXPECT_EQ(ErrorOf([&] { JsonFields f(j, "session", "s.json"); }),
