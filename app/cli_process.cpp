@@ -17,7 +17,8 @@ void AddExtractorFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
   AddFieldOption(cmd, "--max-keypoints", o.extractor.max_keypoints,
                  "Keypoints per frame (-1 = all)",
                  "extractor options", "max_keypoints");
-  cmd.add_option("--superpoint-weights", o.superpoint_weights, "SuperPoint weights (.pth)");
+  SetsField(cmd.add_option("--superpoint-weights", o.superpoint_weights, "SuperPoint weights (.pth)"), "options",
+            "superpoint_weights");
 }
 
 void AddFeatureFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
@@ -28,7 +29,8 @@ void AddFeatureFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
   AddFieldOption(cmd, "--ratio", o.matcher.ratio,
                  "Lowe ratio of the mnn matcher (1 = off)",
                  "matcher options", "ratio");
-  cmd.add_option("--lightglue-weights", o.lightglue_weights, "LightGlue weights (.pth)");
+  SetsField(cmd.add_option("--lightglue-weights", o.lightglue_weights, "LightGlue weights (.pth)"), "options",
+            "lightglue_weights");
 }
 
 void AddVoFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
@@ -81,7 +83,11 @@ void AddProcessCommand(CLI::App& app) {
   AddFeatureFlags(*cmd, args->options);
   AddVoFlags(*cmd, args->options);
   AddOutputFlags(*cmd, args->output);
-  cmd->callback([args] {
+  cmd->callback([args, cmd] {
+    // A video carries its own frame rate; the flag was meant for something else.
+    if (cmd->count("--folder-fps") > 0 && std::filesystem::is_regular_file(args->input))
+      throw CLI::ValidationError("--folder-fps is for numbered image folders; " + args->input +
+                                 " is a file (a video's frame rate is in the video)");
     args->options.motion = pipeline::LoadPreset(args->preset);
     std::filesystem::path out(args->out_dir);
     if (pipeline::IsCompleteOutput(out) && !args->overwrite)

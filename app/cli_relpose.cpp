@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "app/cli_commands.h"
+#include "core/util/text.h"
 #include "core/vo/relpose_eval.h"
 
 namespace egonav::cli {
@@ -39,9 +40,10 @@ void AddEvalRelposeCommand(CLI::App& eval) {
     j["matcher"] = matcher->Name();
     char text[512];
     std::snprintf(text, sizeof(text),
-                  "%s + %s on %zu pairs: AUC@5/10/20 = %.1f / %.1f / %.1f, median rotation error %.2f deg, "
+                  "%s + %s on %s: AUC@5/10/20 = %.1f / %.1f / %.1f, median rotation error %.2f deg, "
                   "median translation error %.2f deg, sign flips %d, failures %d\n",
-                  extractor->Name().c_str(), matcher->Name().c_str(), report.rows.size(), report.auc5,
+                  extractor->Name().c_str(), matcher->Name().c_str(),
+                  CountOf(static_cast<int64_t>(report.rows.size()), "pair").c_str(), report.auc5,
                   report.auc10, report.auc20, report.median_rot_err_deg, report.median_t_err_deg,
                   report.sign_flips, report.failures);
     PrintResult(args->output, j, text);

@@ -8,6 +8,7 @@ namespace egonav::cli {
 void AddSimCommand(CLI::App& app) {
   struct Args {
     std::string out_dir, size = "1920x1080", trajectory, style = "head", preset = "default";
+    int64_t seed = 1;  // signed: CLI11 reads "-1" into an unsigned as 2^64 - 1
     sim::SimOptions options;
     OutputFlags output;
   };
@@ -20,7 +21,7 @@ void AddSimCommand(CLI::App& app) {
   AddFieldOption(*cmd, "--fps", args->options.fps, "Frame rate", "sim options", "fps");
   CLI::Option* size = cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
   SetsField(SetsField(size, "sim options", "width"), "sim options", "height");
-  cmd->add_option("--seed", args->options.seed, "Walk seed (intents and camera motion)")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Walk seed (intents and camera motion), >= 0")->capture_default_str();
   cmd->add_option("--style", args->style,
                   "Camera style: head (glasses, looking around like the measured walk of the method's SPEC "
                   "section 7) or handheld (a phone held in front of the chest, as the default preset expects)")
@@ -40,7 +41,15 @@ void AddSimCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--overwrite", args->options.overwrite, "Replace an existing output folder");
   AddOutputFlags(*cmd, args->output);
-  cmd->callback([args] {
+  cmd->callback([args, cmd] {
+    if (args->seed < 0) throw CLI::ValidationError("--seed " + std::to_string(args->seed), "must be >= 0");
+    args->options.seed = static_cast<uint64_t>(args->seed);
+    if (!args->trajectory.empty()) {
+      // The trajectory is the walk: its length, its motion and its camera.
+      for (const char* unused : {"--duration", "--seed", "--style"})
+        if (cmd->count(unused) > 0)
+          throw CLI::ValidationError(std::string(unused) + " is not used with --trajectory (the trajectory is the walk)");
+    }
     std::tie(args->options.width, args->options.height) = ParseSize(args->size);
     args->options.walker.style = sim::CameraStyleFromString(args->style, "--style");
     args->options.motion_preset_path = pipeline::ResolvePresetPath(args->preset).string();

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/util/error.h"
+#include "core/util/text.h"
 #include "core/video/frame_source.h"
 #ifdef EGONAV_HAVE_TORCH
 #include "core/features/learned/learned_features.h"
@@ -22,6 +23,14 @@ void ProcessOptions::Check() const {
   if (calibration_path.empty() && !(hfov_deg > 1 && hfov_deg < 179))
     throw Error("options", "", "field 'hfov_deg' must be in (1, 179) degrees");
   if (!(folder_fps > 0)) throw Error("options", "", "field 'folder_fps' must be > 0");
+  // Weights for a network that does not run were a mistake in the command
+  // (the run would measure something else than asked), not a no-op.
+  if (!superpoint_weights.empty() && extractor.type != "superpoint")
+    throw Error("options", "", "field 'superpoint_weights' is given but the extractor is '" + extractor.type +
+                                   "' (only superpoint reads them)");
+  if (!lightglue_weights.empty() && matcher.type != "lightglue")
+    throw Error("options", "", "field 'lightglue_weights' is given but the matcher is '" + matcher.type +
+                                   "' (only lightglue reads them)");
   if (max_frames == 0 || max_frames < -1)
     throw Error("options", "", "field 'max_frames' must be >= 1 (or -1 for all), got " + std::to_string(max_frames));
 }
@@ -252,11 +261,11 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
     // the one the user can act on: say it first.
     if (!source->EndWarning().empty())
       throw Error("video", input.string(),
-                  source->EndWarning() + "; the " + std::to_string(decoded) +
-                      " frames decoded show no camera motion, nothing to label");
+                  source->EndWarning() + "; the " + CountOf(decoded, "frame") +
+                      " decoded show no camera motion, nothing to label");
     throw Error("video", input.string(),
-                "no camera motion found in " + std::to_string(decoded) +
-                    " frames (VO saw the camera stand still or lost it throughout); "
+                "no camera motion found in " + CountOf(decoded, "frame") +
+                    " (VO saw the camera stand still or lost it throughout); "
                     "nothing to label (use --allow-no-motion to keep it)");
   }
 

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "core/dataset/actions_csv.h"
 #include "core/geometry/relative_motion.h"
@@ -43,7 +44,8 @@ class OutputDir {
     Rng rng(static_cast<uint64_t>(::getpid()) ^ static_cast<uint64_t>(Clock::now().time_since_epoch().count()));
     temp_ = parent / ("." + fs::absolute(target_).filename().string() + ".tmp-" + std::to_string(rng.Next() % 1000000000));
     fs::create_directories(temp_, ec);
-    if (ec) throw Error("sim output", temp_.string(), "cannot create folder: " + ec.message());
+    // The folder the user named, not the hidden one made beside it.
+    if (ec) throw Error("sim output", target_.string(), "cannot be made in " + parent.string() + ": " + ec.message());
   }
   ~OutputDir() {
     if (!committed_) {
@@ -115,6 +117,11 @@ void SimOptions::Check() const {
   auto fail = [](const std::string& field, const std::string& problem) { throw Error("sim options", field, problem); };
   if (!(duration_s > 0 && duration_s <= 3600)) fail("duration_s", "must be in (0, 3600] seconds");
   if (!(fps >= 1 && fps <= 480)) fail("fps", "must be between 1 and 480 frames per second");
+  if (duration_s * fps < 2) {  // no step to walk, and nothing for VO to measure
+    char shortest[96];
+    std::snprintf(shortest, sizeof shortest, "must last at least two frames (%.3g s at %g fps)", 2 / fps, fps);
+    fail("duration_s", shortest);
+  }
   // The value is named: one flag (--size WxH) sets both.
   if (width < 16 || width > 8192 || width % 2)
     fail("width", "must be an even number of pixels in [16, 8192], not " + std::to_string(width));

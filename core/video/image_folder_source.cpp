@@ -135,6 +135,11 @@ std::vector<FolderEntry> ListImageFolder(const fs::path& dir, double folder_fps)
   if (ec) throw Error("video", dir.string(), "cannot be listed: " + ec.message());
   if (files.empty())
     throw Error("video", dir.string(), "is a folder without images (png, jpg, bmp, tif, webp) or rgb.txt");
+  // One image is a stray file in the wrong folder, not a sequence to run VO on.
+  if (files.size() == 1)
+    throw Error("video", dir.string(),
+                "holds one image (" + files.front().filename().string() +
+                    "); an image sequence needs at least two frames");
 
   std::vector<FolderEntry> entries;
   bool all_timestamps = true;

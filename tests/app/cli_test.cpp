@@ -92,6 +92,17 @@ TEST(Cli, UsageMistakesSayWhatIsWrong) {
   EXPECT_NE(both_cameras.out.find("--calibration excludes --hfov"), std::string::npos) << both_cameras.out;
   CliRun no_source = Egonav("batch /nonexistent/videos -o y -q");
   EXPECT_EQ(no_source.out, "egonav: error: batch: /nonexistent/videos: does not exist\n");
+  // A misspelt flag is named, with the nearest one there is (CLI11 had listed its value first:
+  // "The following arguments were not expected: 320 --proces-width").
+  CliRun misspelt = Egonav("process x.mp4 -o y --proces-width 320");
+  EXPECT_EQ(misspelt.status, 2);
+  EXPECT_EQ(misspelt.out, "egonav: error: --proces-width is not a flag of egonav process (did you mean "
+                          "--process-width?); see egonav process --help\n");
+  EXPECT_EQ(Egonav("eval labels x --ground-truht y").out,
+            "egonav: error: --ground-truht is not a flag of egonav eval labels (did you mean --ground-truth?); see "
+            "egonav eval labels --help\n");
+  EXPECT_EQ(Egonav("process x.mp4 -o y --zzzzzz").out,
+            "egonav: error: --zzzzzz is not a flag of egonav process; see egonav process --help\n");
   CliRun version = Egonav("--version");
   EXPECT_EQ(version.status, 0);
   EXPECT_EQ(version.out.rfind("egonav 0.", 0), 0u) << version.out;
@@ -123,6 +134,19 @@ TEST(Cli, BadFlagValuesNameTheFlagTyped) {
   EXPECT_EQ(not_a_number.status, 2);
   EXPECT_EQ(not_a_number.out, "egonav: error: --jobs abc: must be a whole number (see --help)\n");
   EXPECT_EQ(Egonav("process x.mp4" + out + " --ratio x").out, "egonav: error: --ratio x: must be a number (see --help)\n");
+  // Flags that would be ignored are refused: the run would not be the one asked for.
+  EXPECT_EQ(Egonav("sim walk" + out + " --seed -1").out, "egonav: error: --seed -1: must be >= 0 (see --help)\n");
+  EXPECT_EQ(Egonav("sim walk" + out + " --trajectory t.tum --duration 5").out,
+            "egonav: error: --duration is not used with --trajectory (the trajectory is the walk) (see --help)\n");
+  EXPECT_EQ(Egonav("sim walk" + out + " --duration 0.01").out,
+            "egonav: error: --duration 0.01: must last at least two frames (0.0333 s at 60 fps)\n");
+  WriteFileAtomic(dir / "walk.mp4", "not a video");
+  EXPECT_EQ(Egonav("process " + (dir / "walk.mp4").string() + out + " --folder-fps 25").out,
+            "egonav: error: --folder-fps is for numbered image folders; " + (dir / "walk.mp4").string() +
+                " is a file (a video's frame rate is in the video) (see --help)\n");
+  EXPECT_EQ(Egonav("process x.mp4" + out + " --features sift --superpoint-weights sp.pth").out,
+            "egonav: error: --superpoint-weights sp.pth: is given but the extractor is 'sift' (only superpoint "
+            "reads them)\n");
   // A bad value in a preset file is that file's field, not a flag's.
   WriteFileAtomic(dir / "preset.json", "{\"base\": \"default\", \"kalman_q\": -1}");
   EXPECT_EQ(Egonav("process x.mp4" + out + " --preset " + (dir / "preset.json").string()).out,

@@ -304,6 +304,10 @@ TEST(VideoFile, BadInputsThrowErrorsNamingTheFile) {
   std::ofstream(no_images / "notes.txt") << "hello";
   msg = ErrorOf([&] { OpenFrameSource(no_images); });
   EXPECT_NE(msg.find("without images"), std::string::npos) << msg;
+  // One stray image is not a sequence ("no camera motion found in 1 frames" had followed).
+  cv::imwrite((no_images / "photo.png").string(), IndexedFrame(1));
+  EXPECT_EQ(ErrorOf([&] { OpenFrameSource(no_images); }),
+            "video: " + no_images.string() + ": holds one image (photo.png); an image sequence needs at least two frames");
 
   // An mp4 whose only stream is audio: it opens as a container but holds no video frame.
   fs::path audio = tmp / "audio.mp4";
