@@ -32,6 +32,7 @@ void AddExportCommand(CLI::App& app) {
     dataset::Session session = pipeline::LoadSessionFrom(args->session);
     for (dataset::Episode& episode : session.episodes)
       if (episode.instruction.empty()) episode.instruction = args->instruction;
+    const std::vector<std::string> warnings = pipeline::ExportWarnings(session, args->options);
     auto written = pipeline::ExportSession(session, args->out_dir, args->options, MakeProgress(args->output));
     nlohmann::json files = nlohmann::json::array();
     std::string text;
@@ -39,7 +40,7 @@ void AddExportCommand(CLI::App& app) {
       files.push_back(path.string());
       text += "wrote " + path.string() + "\n";
     }
-    PrintResult(args->output, {{"written", files}}, text);
+    PrintResult(args->output, {{"written", files}, {"warnings", warnings}}, text, warnings);
   });
 }
 

@@ -217,6 +217,14 @@ std::vector<const Episode*> SelectEpisodes(const Session& session, const std::ve
   return out;
 }
 
+void RequireInstructions(const std::vector<const Episode*>& episodes, const std::string& what) {
+  for (const Episode* e : episodes)
+    if (e->instruction.empty())
+      throw Error(what, e->id,
+                  "episode has no instruction, which a language-conditioned policy trains on; set one (the "
+                  "studio's Episodes tab, or egonav export --instruction TEXT)");
+}
+
 nlohmann::json ProvenanceJson(const Session& session, const Episode& episode, const nlohmann::json& export_options,
                               const geometry::CameraIntrinsics& image_camera) {
   // Everything but the bulky per-frame table.

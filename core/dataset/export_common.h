@@ -103,6 +103,10 @@ class FrameCursor {
 std::vector<const Episode*> SelectEpisodes(const Session& session, const std::vector<std::string>& episode_ids,
                                            const std::string& what);
 
+// Throws Error naming the first episode without an instruction: the exported
+// episodes train a language-conditioned policy. `what` prefixes the error.
+void RequireInstructions(const std::vector<const Episode*>& episodes, const std::string& what);
+
 // What made an export: egonav version, source video, episode (id, range,
 // tags, prompts), the session's extractor/matcher/VO/motion options and
 // mounting, and the exporter's own options. "camera" is VO's (at VO

@@ -158,6 +158,7 @@ constexpr auto kFolderFields = [](auto& o, auto&& field) {
   field("jpeg_quality", o.jpeg_quality);
   field("episode_ids", o.episode_ids);
   field("overwrite", o.overwrite);
+  field("require_instruction", o.require_instruction);
 };
 
 nlohmann::json ToJson(const FolderExportOptions& o) {
@@ -172,6 +173,7 @@ std::vector<fs::path> ExportFolder(const Session& session, video::FrameSource& s
                                    const FolderExportOptions& options, const Progress& progress) {
   options.Check();
   std::vector<const Episode*> episodes = SelectEpisodes(session, options.episode_ids, kWhat);
+  if (options.require_instruction) RequireInstructions(episodes, kWhat);
   std::vector<std::vector<EpisodeSample>> plans;
   int64_t total = 0;
   for (const Episode* e : episodes) {

@@ -43,6 +43,7 @@ struct FolderExportOptions {
   int jpeg_quality = 95;     // 1..100
   std::vector<std::string> episode_ids;  // episodes to export; empty = all
   bool overwrite = false;    // replace episode folders in a non-empty output directory
+  bool require_instruction = true;  // an episode without an instruction is an error (as in ALOHA export)
 
   void Check() const;
 };

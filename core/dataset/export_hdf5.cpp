@@ -162,13 +162,10 @@ std::vector<fs::path> ExportAloha(const Session& session, video::FrameSource& so
                                   const AlohaExportOptions& options, const Progress& progress) {
   options.Check();
   std::vector<const Episode*> episodes = SelectEpisodes(session, options.episode_ids, kWhat);
+  if (options.require_instruction) RequireInstructions(episodes, kWhat);
   std::vector<std::vector<EpisodeSample>> plans;
   int64_t total = 0;
   for (const Episode* e : episodes) {
-    if (options.require_instruction && e->instruction.empty())
-      throw Error(kWhat, e->id,
-                  "episode has no instruction, which a language-conditioned policy trains on; set one (the "
-                  "studio's Episodes tab, or egonav export --instruction TEXT)");
     plans.push_back(PlanSamples(session, *e, options.rate_hz));
     total += static_cast<int64_t>(plans.back().size());
   }

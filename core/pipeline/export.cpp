@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -46,6 +47,21 @@ fs::path LocateSourceVideo(const dataset::Session& session, const std::string& o
                     ? "the session's source video is not there (moved?); give its new location with --video"
                     : "does not exist");
   return path;
+}
+
+std::vector<std::string> ExportWarnings(const dataset::Session& session, const ExportOptions& options) {
+  std::vector<std::string> warnings;
+  const bool samples_images = options.formats.count("hdf5") || options.formats.count("folder");
+  const double fps = session.source.fps;
+  if (samples_images && fps > 0 && options.rate_hz > fps * 1.01) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "the export rate %g Hz is above the video's %g fps: each frame is written %.1f times on "
+                  "average (a rate at or below %g Hz writes each frame at most once)",
+                  options.rate_hz, fps, options.rate_hz / fps, fps);
+    warnings.push_back(text);
+  }
+  return warnings;
 }
 
 dataset::Session LoadSessionFrom(const fs::path& path) {

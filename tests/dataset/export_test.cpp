@@ -295,6 +295,16 @@ TEST_F(ExportTest, FailuresAndCancellationLeaveNothing) {
   s.episodes[1].instruction.clear();
   source = Open();
   EXPECT_THROW(ExportAloha(s, *source, dir_ / "a"), Error);
+  // The open format trains the same policy: the same rule, the same words.
+  try {
+    ExportFolder(s, *source, dir_ / "f");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("folder export: " + s.episodes[1].id + ": episode has no instruction", 0),
+              0u)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "f"));
   AlohaExportOptions bad;
   bad.arm_rest_qpos.resize(7);
   EXPECT_THROW(ExportAloha(session_, *source, dir_ / "a", bad), Error);

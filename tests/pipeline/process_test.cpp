@@ -114,6 +114,16 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   EXPECT_EQ(partial.ToJson()["warnings"], partial.warnings);
 
   ExportOptions export_options;
+  EXPECT_TRUE(ExportWarnings(LoadSessionFrom(dir / "out"), export_options).empty()) << "30 Hz from 30 fps";
+  ExportOptions too_fast = export_options;
+  too_fast.rate_hz = 1000;
+  const std::vector<std::string> repeat = ExportWarnings(LoadSessionFrom(dir / "out"), too_fast);
+  ASSERT_EQ(repeat.size(), 1u);
+  EXPECT_EQ(repeat[0].rfind("the export rate 1000 Hz is above the video's 30 fps: each frame is written 33.3 times", 0),
+            0u)
+      << repeat[0];
+  too_fast.formats = {"tum"};
+  EXPECT_TRUE(ExportWarnings(LoadSessionFrom(dir / "out"), too_fast).empty()) << "TUM writes poses, not frames";
   std::set<std::string> stages;
   Progress progress;
   progress.report = [&](std::string_view stage, int64_t, int64_t) { stages.insert(std::string(stage)); };
