@@ -44,6 +44,31 @@ std::string OtherVideoIn(const fs::path& output_dir, const fs::path& input) {
          ", not of this video (the inputs changed since it was made: use another output folder, or --overwrite)";
 }
 
+// A finished output made with other settings than this batch's (preset,
+// extractor, matcher) is still skipped: it may hold tuned labels. Said, so
+// that a rerun with a new preset does not pass for having applied it; "" when
+// the settings agree or the file does not say.
+std::string OtherSettingsIn(const fs::path& output_dir, const ProcessOptions& options) {
+  const std::optional<nlohmann::json> head = dataset::ReadSessionHead(output_dir / kSessionFileName);
+  if (!head) return "";
+  std::string differences;
+  auto compare = [&](const char* object, const char* field, const char* what, const std::string& asked) {
+    const nlohmann::json* recorded = nullptr;
+    if (head->contains(object) && (*head)[object].is_object() && (*head)[object].contains(field) &&
+        (*head)[object][field].is_string())
+      recorded = &(*head)[object][field];
+    if (!recorded || recorded->get<std::string>() == asked) return;
+    differences += std::string(differences.empty() ? "" : ", ") + what + " '" + recorded->get<std::string>() +
+                   "' (this batch: '" + asked + "')";
+  };
+  compare("motion", "name", "preset", options.motion.name);
+  compare("extractor", "type", "features", options.extractor.type);
+  compare("matcher", "type", "matcher", options.matcher.type);
+  if (differences.empty()) return "";
+  return "skipped as done, but " + output_dir.string() + " was made with " + differences +
+         "; --overwrite redoes it (the session as it is is kept as session.previous.json)";
+}
+
 bool IsVideoFile(const fs::path& p) {
   std::string ext = p.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
@@ -141,9 +166,11 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
       const BatchItem& item = items[k];
       bool skipped = !batch.overwrite && IsCompleteOutput(item.output_dir);
       std::string error;
+      std::string settings_warning;
       if (skipped) {  // finished, unless it holds another video's session
         error = OtherVideoIn(item.output_dir, item.input);
         skipped = error.empty();
+        if (skipped) settings_warning = OtherSettingsIn(item.output_dir, options);
       }
       // A video that fails leaves no empty folder of its own behind.
       std::error_code exists_ec;
@@ -177,6 +204,7 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
         }
       }
       std::lock_guard<std::mutex> lock(mutex);
+      if (!settings_warning.empty()) report.warnings.push_back(item.input.string() + ": " + settings_warning);
       if (skipped) ++report.skipped;
       else if (error.empty()) ++report.processed;
       else report.failures.emplace_back(item.input.string(), error);

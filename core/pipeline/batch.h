@@ -1,6 +1,7 @@
 // Batch processing of many videos: a folder or a manifest in, one `egonav
 // process` output folder per video out. Resumable (a finished output, marked by
-// its session.json, is skipped; a partial one is redone), parallel (--jobs), and
+// its session.json, is skipped, with a warning when it was made with another
+// preset, extractor or matcher; a partial one is redone), parallel (--jobs), and
 // shardable for cluster job arrays (--shard i/N takes every N-th video).
 //
 //   auto items = ListBatchInputs("videos/", "out/");
@@ -35,7 +36,8 @@ struct BatchReport {
   int skipped = 0;  // already finished
   std::vector<std::pair<std::string, std::string>> failures;  // input, error
   // What the processed sessions said of what they replaced (edits kept as
-  // session.previous.json), for the user to see.
+  // session.previous.json), and skipped outputs made with other settings,
+  // for the user to see.
   std::vector<std::string> warnings;
   nlohmann::json ToJson() const;
 };

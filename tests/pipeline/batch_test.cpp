@@ -1,5 +1,7 @@
 #include "core/pipeline/batch.h"
 
+#include <algorithm>
+
 #include "core/pipeline/assets.h"
 #include "core/pipeline/outputs.h"
 #include "core/util/atomic_file.h"
@@ -85,6 +87,20 @@ TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
   EXPECT_EQ(second.skipped, 1);
   EXPECT_EQ(second.processed, 1);
   EXPECT_TRUE(IsCompleteOutput(dir / "out" / "two"));
+  EXPECT_TRUE(second.warnings.empty()) << second.warnings.front();
+
+  // Another preset: finished outputs are still skipped (they may hold tuned
+  // labels), but the batch says they were not made with it.
+  ProcessOptions paper = options;
+  paper.motion = LoadPreset("paper");
+  auto one = std::find_if(items.begin(), items.end(), [](const BatchItem& i) { return i.input.filename() == "one.avi"; });
+  ASSERT_NE(one, items.end());
+  BatchReport other_preset = RunBatch({*one}, paper, {.jobs = 1});
+  EXPECT_EQ(other_preset.skipped, 1);
+  ASSERT_EQ(other_preset.warnings.size(), 1u);
+  EXPECT_NE(other_preset.warnings[0].find("was made with preset 'default' (this batch: 'paper'); --overwrite redoes it"),
+            std::string::npos)
+      << other_preset.warnings[0];
 
   // The folder's videos changed (two.avi replaced by another video, so its
   // output holds the session of one that is gone): that output is not "done".
