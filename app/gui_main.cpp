@@ -34,6 +34,10 @@ namespace {
 egonav::ui::AppState* g_state = nullptr;
 egonav::ui::WindowPresenter* g_presenter = nullptr;
 
+void PrintScriptWarning(const std::string& warning) {
+  std::fprintf(stderr, "egonav-gui: warning: %s\n", warning.c_str());
+}
+
 void OnDrop(GLFWwindow*, int count, const char** paths) {
   for (int i = 0; i < count && g_state; ++i) g_state->HandleDroppedPath(paths[i]);
 }
@@ -84,7 +88,7 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, const std::str
     };
     try {
       if (!script.empty()) {
-        egonav::ui::RunScript(state, script, {grab});
+        egonav::ui::RunScript(state, script, {grab, PrintScriptWarning});
       } else if (!screenshot.empty()) {
         grab(screenshot);
       } else {
@@ -195,7 +199,8 @@ int main(int argc, char** argv) {
     if (headless && !window) {
       egonav::ui::OffscreenStudio studio(state, width, height);
       if (!script.empty()) {
-        egonav::ui::RunScript(state, script, {[&](const std::filesystem::path& png) { studio.Screenshot(png); }});
+        egonav::ui::RunScript(state, script,
+                              {[&](const std::filesystem::path& png) { studio.Screenshot(png); }, PrintScriptWarning});
         if (state.doc && state.doc->dirty())
           std::fprintf(stderr, "egonav-gui: warning: %s: the script ended with unsaved changes to %s (add 'save')\n",
                        script.c_str(), state.doc->path.empty() ? "the session" : state.doc->path.c_str());

@@ -136,7 +136,28 @@ TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {
             std::string::npos);
   EXPECT_NE(message("frame 12 13").find("unexpected '13' (expected 'frame N')"), std::string::npos);
   EXPECT_EQ(state.view.frame, state.first_frame()) << "a line with an error changes nothing";
-  EXPECT_NE(message("set kalman_q fast").find("expected 'set FIELD NUMBER'"), std::string::npos);
+  EXPECT_NE(message("set kalman_q fast").find("set kalman_q fast: takes a number"), std::string::npos);
+  EXPECT_NE(message("set kalman_q").find("expected 'set FIELD VALUE'"), std::string::npos);
+  // Fields that are not numbers are set too: booleans and enums, checked as in a preset file.
+  EXPECT_NE(message("set estimate_mounting 0").find("set estimate_mounting 0: takes true or false"),
+            std::string::npos);
+  EXPECT_NE(message("set smoother kalmann").find("unknown value 'kalmann'"), std::string::npos);
+  const motion::MotionOptions before = state.doc->session.motion;
+  ASSERT_EQ(before.smoother, motion::Smoother::kRts);
+  RunScriptLine(state, "set smoother kalman", {});
+  EXPECT_EQ(state.doc->session.motion.smoother, motion::Smoother::kKalman);
+  RunScriptLine(state, std::string("set estimate_mounting ") + (before.estimate_mounting ? "false" : "true"), {});
+  EXPECT_NE(state.doc->session.motion.estimate_mounting, before.estimate_mounting);
+  RunScriptLine(state, "undo", {});
+  RunScriptLine(state, "undo", {});
+  EXPECT_EQ(state.doc->session.motion.smoother, before.smoother);
+  EXPECT_EQ(state.doc->session.motion.estimate_mounting, before.estimate_mounting);
+  // A preset that cannot fire an action is said, as the Review tab says it.
+  std::vector<std::string> warnings;
+  RunScriptLine(state, "set forward_threshold 1.5", {.warning = [&](const std::string& w) { warnings.push_back(w); }});
+  ASSERT_FALSE(warnings.empty());
+  EXPECT_EQ(warnings[0].rfind("set forward_threshold 1.5: ", 0), 0u) << warnings[0];
+  RunScriptLine(state, "undo", {});
   EXPECT_NE(message("frame 12.5").find("expected 'frame N'"), std::string::npos) << "not frame 12";
   EXPECT_NE(message("undo 3").find("unexpected '3' (expected 'undo')"), std::string::npos);
   // A comment after a command, and spaces after a name, are not part of it.
@@ -154,6 +175,10 @@ TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {
   ASSERT_EQ(state.doc->session.episodes.size(), 3u);
   EXPECT_EQ(state.doc->session.episodes[1].range, (dataset::FrameRange{60, 61}));
   // With unsaved edits, another session is not opened over them.
+  EXPECT_NE(message("open walk.mp4").find("open walk.mp4: opens a session JSON; a video is processed first: "
+                                          "'process VIDEO SESSION.json'"),
+            std::string::npos)
+      << "it had said the video was not valid JSON";
   EXPECT_NE(message("open " + (dir / "s.json").string()).find("the open session has unsaved changes"),
             std::string::npos);
   RunScriptLine(state, "tab Review", {});
@@ -201,7 +226,7 @@ TEST(Script, ErrorsNameFileAndLine) {
   std::ofstream(dir / "unknown.txt") << "set kalman_qq 1\n";
   EXPECT_EQ(egonav::testing::ErrorOf([&] { RunScript(state, dir / "unknown.txt", {}); }),
             "script: " + (dir / "unknown.txt").string() +
-                ":1: set kalman_qq 1: unknown motion parameter 'kalman_qq' (expected a numeric field of the preset)");
+                ":1: set kalman_qq 1: unknown motion parameter 'kalman_qq' (expected a field of the preset)");
 }
 
 }  // namespace

@@ -52,19 +52,34 @@ std::string WithoutComment(const std::string& line) {
   return line;
 }
 
-// Any numeric field of the motion preset, validated like a preset file; errors
-// name the line ("set kalman_q -1: must be > 0"), not the preset's field.
-void SetMotionParameter(motion::MotionOptions& o, const std::string& key, double value, const std::string& line) {
+// Any field of the motion preset but its name and notes, validated like a
+// preset file: a number, true|false, or one of an enum's names ("smoother
+// kalman"). Errors name the line ("set kalman_q -1: must be > 0"), not the
+// preset's field.
+void SetMotionParameter(motion::MotionOptions& o, const std::string& key, const std::string& value,
+                        const std::string& line) {
   nlohmann::json j = motion::ToJson(o);
-  if (!j.contains(key) || !j.at(key).is_number())  // booleans and strings are not numbers
-    throw Error("script", line, "unknown motion parameter '" + key + "' (expected a numeric field of the preset)");
-  if (j.at(key).is_number_integer()) {
-    if (value != std::round(value) || std::abs(value) > std::numeric_limits<int>::max())
-      throw Error("script", line, "takes a whole number");
-    j[key] = static_cast<int>(value);
+  if (!j.contains(key) || key == "name" || key == "notes" || key == "v_unit")
+    throw Error("script", line, "unknown motion parameter '" + key + "' (expected a field of the preset)");
+  nlohmann::json& field = j[key];
+  if (field.is_boolean()) {
+    if (value != "true" && value != "false") throw Error("script", line, "takes true or false");
+    field = value == "true";
+  } else if (field.is_number()) {
+    double number = 0;
+    std::istringstream in(value);
+    if (!(in >> number) || !(in >> std::ws).eof()) throw Error("script", line, "takes a number");
+    if (field.is_number_integer()) {
+      if (number != std::round(number) || std::abs(number) > std::numeric_limits<int>::max())
+        throw Error("script", line, "takes a whole number");
+      field = static_cast<int>(number);
+    } else {
+      field = number;
+    }
   } else {
-    j[key] = value;
+    field = value;  // an enum: MotionOptionsFromJson names the values it knows
   }
+  j.erase("v_unit");  // follows forward_signal, which the line may change
   try {
     o = motion::MotionOptionsFromJson(j, "");
   } catch (const Error& e) {
@@ -72,6 +87,13 @@ void SetMotionParameter(motion::MotionOptions& o, const std::string& key, double
     const std::string& problem = e.problem();
     throw Error("script", line, problem.rfind(field_prefix, 0) == 0 ? problem.substr(field_prefix.size()) : problem);
   }
+}
+
+// The open session's preset warnings, after a line changed the preset.
+void WarnAboutPreset(const AppState& app, const std::string& line, const ScriptHooks& hooks) {
+  if (!hooks.warning) return;
+  for (const std::string& w : app.doc->session.motion.Warnings(app.doc->session.source.fps))
+    hooks.warning(line + ": " + w);
 }
 
 // A side tab by its title, as the panels give it; an unknown one is an error
@@ -125,11 +147,20 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     if (!ok) throw Error("script", line, std::string("expected '") + usage + "'");
   };
   if (cmd == "open") {
+    std::filesystem::path path = Rest(in);
+    check(!path.empty(), "open SESSION.json");
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+      path /= "session.json";  // a process output folder, as egonav-gui takes it
+    } else if (path.extension() != ".json" && path.extension() != ".JSON") {
+      // A video, most likely: say what to type rather than "not valid JSON".
+      throw Error("script", line, "opens a session JSON; a video is processed first: 'process VIDEO SESSION.json'");
+    }
     // No one to ask: unsaved edits are not dropped in silence.
     if (app.doc && app.doc->dirty())
       throw Error("script", line,
                   "the open session has unsaved changes (add 'save' before opening another, or 'undo' them)");
-    app.OpenSession(Rest(in));
+    app.OpenSession(path);
     app.recovery_offer.clear();
     if (app.video_missing) {
       // No one to ask: carry on without frames (labels and plots still render).
@@ -164,18 +195,19 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     RequireDoc(app, cmd);
     app.doc->Do(SetInstruction(app.doc->session, app.view.episode, Rest(in)));
   } else if (cmd == "set") {
-    std::string key;
-    double value;
-    check(static_cast<bool>(in >> key >> value), "set FIELD NUMBER");
+    std::string key, value;
+    check(static_cast<bool>(in >> key >> value), "set FIELD VALUE");
     RequireDoc(app, cmd);
     motion::MotionOptions o = app.doc->session.motion;
     SetMotionParameter(o, key, value, line);
     app.doc->Do(std::make_unique<SetMotionOptionsCommand>(o, key));
+    WarnAboutPreset(app, line, hooks);
   } else if (cmd == "preset") {
     const std::string name = Rest(in);
     check(!name.empty(), "preset NAME|FILE");
     RequireDoc(app, cmd);
     app.doc->Do(std::make_unique<SetMotionOptionsCommand>(pipeline::LoadPreset(name), "preset " + name));
+    WarnAboutPreset(app, line, hooks);
   } else if (cmd == "trim") {
     int64_t b, e;
     check(ReadWhole(in, b) && ReadWhole(in, e), "trim FIRST END");
@@ -257,9 +289,13 @@ void RunScript(AppState& app, const std::filesystem::path& script, const ScriptH
   std::ifstream in(script);
   if (!in) throw Error("script", script.string(), "cannot be read");
   std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
+  int n = 1;
+  ScriptHooks located = hooks;
+  if (hooks.warning)
+    located.warning = [&](const std::string& w) { hooks.warning(script.string() + ":" + std::to_string(n) + ": " + w); };
+  for (; std::getline(in, line); ++n) {
     try {
-      RunScriptLine(app, line, hooks);
+      RunScriptLine(app, line, located);
     } catch (const Error& e) {
       // The line's own errors already say "script: "; said once.
       std::string message = e.what();

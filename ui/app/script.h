@@ -6,7 +6,7 @@
 //   open out/session.json        process walk.mp4 out/session.json (waits)
 //   frame 1200                   paint 100 200 stop_straight
 //   clear 150 160                instruction Find the red apple.
-//   set turn_threshold 0.4 (any numeric preset field)          preset head-worn (name or file)
+//   set turn_threshold 0.4 (any preset field: number, true|false, enum name)   preset head-worn (name or file)
 //   trim 30 900                  split 450
 //   undo | redo                  save [PATH]      export aloha|folder DIR (waits)
 //   screenshot shot.png          tool paint|scrub|select    overlays on|off
@@ -24,6 +24,10 @@ class AppState;
 
 struct ScriptHooks {
   std::function<void(const std::filesystem::path&)> screenshot;  // renders the full UI to a PNG
+  // Told what a line did that its author may not mean: the warnings of a
+  // preset that `set` or `preset` made (MotionOptions::Warnings), as the
+  // Review tab lists them. RunScript prefixes "FILE:LINE: ".
+  std::function<void(const std::string&)> warning;
 };
 
 void RunScriptLine(AppState& app, const std::string& line, const ScriptHooks& hooks);
