@@ -145,6 +145,9 @@ void StudioApp::DrawMenuBar() {
     };
     if (ImGui::MenuItem("Open session...", "Ctrl+O")) browse("open");
     if (ImGui::MenuItem("Process video...")) browse("process");
+    // After "Work without video": the prompt again, to point to the video.
+    if (ImGui::MenuItem("Locate video...", nullptr, false, state_.doc.has_value() && !state_.frames))
+      state_.video_missing = true;
     if (ImGui::BeginMenu("Recent", !state_.recent_files.empty())) {
       for (const auto& r : state_.recent_files)
         if (ImGui::MenuItem(r.c_str())) {

@@ -363,7 +363,14 @@ class EpisodesPanel : public Panel {
     if (ImGui::Button("trim to selection")) app.Do([&] { return TrimEpisode(s, e, *v.selection); });
     ImGui::EndDisabled();
     SameLineIfFits("split at cursor");
+    // Both parts must keep a frame: greyed out on the episode's first frame or outside it.
+    const dataset::FrameRange range = s.episodes[e].range;
+    const bool can_split = v.frame > range.begin && v.frame < range.end;
+    ImGui::BeginDisabled(!can_split);
     if (ImGui::Button("split at cursor")) app.Do([&] { return SplitEpisode(s, e, v.frame); });
+    ImGui::EndDisabled();
+    if (!can_split && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip("move the cursor inside the episode, past its first frame, to split it there");
     SameLineIfFits("new from selection");
     ImGui::BeginDisabled(!selected);
     if (ImGui::Button("new from selection")) app.Do([&] { return AddEpisode(s, *v.selection); });
@@ -462,6 +469,11 @@ class ReviewPanel : public Panel {
         app.view.review_index = i;
         Go(app, q[i]);
       }
+      // N / P move through the queue from anywhere: the list follows.
+      if (app.view.review_index == i && i != shown_index_) {
+        ImGui::SetScrollHereY(0.5f);
+        shown_index_ = i;
+      }
     }
     ImGui::EndChild();
   }
@@ -477,6 +489,9 @@ class ReviewPanel : public Panel {
     i = static_cast<size_t>((static_cast<int64_t>(i) + dir + static_cast<int64_t>(q.size())) % static_cast<int64_t>(q.size()));
     Go(app, q[i]);
   }
+
+ private:
+  size_t shown_index_ = static_cast<size_t>(-1);  // the item last scrolled into view
 };
 
 class HistoryPanel : public Panel {

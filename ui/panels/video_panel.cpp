@@ -113,7 +113,9 @@ class VideoPanel : public Panel {
     }
     if (texture_.empty()) {
       dl->AddText(ImVec2(p0.x + 12, p0.y + h / 2), IM_COL32(200, 200, 200, 255),
-                  app.video_missing ? "video not found (see the prompt)" : "decoding...");
+                  app.video_missing ? "video not found (see the prompt)"
+                  : !app.frames     ? "no video: labels and plots only (File > Locate video...)"
+                                    : "decoding...");
     }
     // Overlays are in VO-resolution pixel coordinates scaled to the view.
     const double sx = w / std::max(1, s.camera.width), sy = h / std::max(1, s.camera.height);
