@@ -33,6 +33,12 @@ class OutputDir {
  public:
   OutputDir(fs::path target, bool overwrite) : target_(std::move(target)) {
     if (target_.empty()) throw Error("sim output", "", "no output folder given");
+    // "walk/" names the folder walk: without the separator its parent is the
+    // folder beside which the hidden one is made (with it, the hidden folder
+    // went inside the target, and replacing the target deleted it).
+    target_ = target_.lexically_normal();
+    if (!target_.has_filename() && target_.has_parent_path() && target_ != target_.root_path())
+      target_ = target_.parent_path();
     std::error_code ec;
     if (fs::exists(target_, ec)) {
       if (!fs::is_directory(target_, ec)) throw Error("sim output", target_.string(), "exists and is not a folder");
@@ -117,7 +123,7 @@ void SimOptions::Check() const {
   auto fail = [](const std::string& field, const std::string& problem) { throw Error("sim options", field, problem); };
   if (!(duration_s > 0 && duration_s <= 3600)) fail("duration_s", "must be in (0, 3600] seconds");
   if (!(fps >= 1 && fps <= 480)) fail("fps", "must be between 1 and 480 frames per second");
-  if (duration_s * fps < 2) {  // no step to walk, and nothing for VO to measure
+  if (std::lround(duration_s * fps) < 2) {  // the walker's frame count: no step to walk, nothing for VO to measure
     char shortest[96];
     std::snprintf(shortest, sizeof shortest, "must last at least two frames (%.3g s at %g fps)", 2 / fps, fps);
     fail("duration_s", shortest);

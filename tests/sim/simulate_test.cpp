@@ -122,6 +122,20 @@ TEST(SimulateWalk, RefusesNonEmptyFolderUnlessOverwrite) {
   EXPECT_TRUE(fs::exists(out / "video.mp4"));
 }
 
+TEST(SimulateWalk, AFolderWithATrailingSlashIsThatFolder) {
+  // The README's own "sim walk -o walk/": the hidden folder had been made
+  // inside the target, deleted with it, and the finished render lost.
+  testing::TempDir tmp;
+  SimOptions o = QuickOptions();
+  o.duration_s = 0.5;
+  SimulateWalk(o, (tmp / "walk").string() + "/", {});
+  EXPECT_TRUE(fs::exists(tmp / "walk" / "video.mp4"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(tmp.path()), fs::directory_iterator()), 1) << "no hidden folder left";
+  o.overwrite = true;
+  SimulateWalk(o, (tmp / "walk").string() + "//", {});
+  EXPECT_TRUE(fs::exists(tmp / "walk" / "video.mp4"));
+}
+
 TEST(SimulateWalk, CancellationLeavesNothingBehind) {
   testing::TempDir tmp;
   SimOptions o = QuickOptions();
