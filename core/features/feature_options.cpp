@@ -8,22 +8,6 @@ namespace {
 }
 }  // namespace
 
-void ExtractorOptions::Check() const {
-  const char* what = "extractor options";
-  if (type.empty()) Fail(what, "type", "must name an extractor (orb, sift, superpoint)");
-  if (max_keypoints == 0 || max_keypoints < -1) Fail(what, "max_keypoints", "must be > 0 or -1 (all)");
-  if (!(orb_scale_factor > 1.0f)) Fail(what, "orb_scale_factor", "must be > 1");
-  if (orb_levels < 1) Fail(what, "orb_levels", "must be >= 1");
-  if (orb_fast_threshold < 1) Fail(what, "orb_fast_threshold", "must be >= 1");
-  if (!(sift_contrast_threshold > 0)) Fail(what, "sift_contrast_threshold", "must be > 0");
-  if (!(sift_edge_threshold > 0)) Fail(what, "sift_edge_threshold", "must be > 0");
-}
-
-void MatcherOptions::Check() const {
-  if (type.empty()) Fail("matcher options", "type", "must name a matcher (mnn, lightglue)");
-  if (!(ratio > 0.f && ratio <= 1.f)) Fail("matcher options", "ratio", "must be in (0, 1]");
-}
-
 // The fields of ExtractorOptions, listed once for both JSON directions.
 constexpr auto kExtractorFields = [](auto& o, auto&& field) {
   field("type", o.type);
@@ -36,16 +20,33 @@ constexpr auto kExtractorFields = [](auto& o, auto&& field) {
   field("sift_edge_threshold", o.sift_edge_threshold);
 };
 
-nlohmann::json ToJson(const ExtractorOptions& o) {
-  return FieldsToJson(o, kExtractorFields);
-}
-
 // The fields of MatcherOptions, listed once for both JSON directions.
 constexpr auto kMatcherFields = [](auto& o, auto&& field) {
   field("type", o.type);
   field("ratio", o.ratio);
   field("mutual", o.mutual);
 };
+
+void ExtractorOptions::Check() const {
+  const char* what = "extractor options";
+  if (type.empty()) Fail(what, "type", "must name an extractor (orb, sift, superpoint)");
+  if (max_keypoints == 0 || max_keypoints < -1) Fail(what, "max_keypoints", "must be > 0 or -1 (all)");
+  if (!(orb_scale_factor > 1.0f)) Fail(what, "orb_scale_factor", "must be > 1");
+  if (orb_levels < 1) Fail(what, "orb_levels", "must be >= 1");
+  if (orb_fast_threshold < 1) Fail(what, "orb_fast_threshold", "must be >= 1");
+  if (!(sift_contrast_threshold > 0)) Fail(what, "sift_contrast_threshold", "must be > 0");
+  if (!(sift_edge_threshold > 0)) Fail(what, "sift_edge_threshold", "must be > 0");
+  RequireFiniteFields(*this, what, kExtractorFields);  // what the bounds above leave open (+inf)
+}
+
+void MatcherOptions::Check() const {
+  if (type.empty()) Fail("matcher options", "type", "must name a matcher (mnn, lightglue)");
+  if (!(ratio > 0.f && ratio <= 1.f)) Fail("matcher options", "ratio", "must be in (0, 1]");
+}
+
+nlohmann::json ToJson(const ExtractorOptions& o) {
+  return FieldsToJson(o, kExtractorFields);
+}
 
 nlohmann::json ToJson(const MatcherOptions& o) {
   return FieldsToJson(o, kMatcherFields);

@@ -7,9 +7,11 @@
 //   f.RejectUnknown();   // a typo in a preset is an error, not a silent default
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <string>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -97,6 +99,17 @@ class JsonFields {
 //   };
 //   json j = FieldsToJson(options, kVoFields);
 //   VoOptions o = FieldsFromJson<VoOptions>(j, "vo options", path, kVoFields);
+// Throws Error(what, "", "field 'x' must be a finite number") for the first
+// floating-point field that is NaN or infinite: JSON writes those as null, so
+// options holding one would be saved into a session that cannot be read back.
+template <typename Options, typename FieldList>
+void RequireFiniteFields(const Options& options, const std::string& what, FieldList list) {
+  list(options, [&](const char* name, const auto& value) {
+    if constexpr (std::is_floating_point_v<std::decay_t<decltype(value)>>)
+      if (!std::isfinite(value)) throw Error(what, "", std::string("field '") + name + "' must be a finite number");
+  });
+}
+
 template <typename Options, typename FieldList>
 nlohmann::json FieldsToJson(const Options& options, FieldList list) {
   nlohmann::json j = nlohmann::json::object();

@@ -25,6 +25,37 @@ FrameStatus FrameStatusFromString(const std::string& name) {
   throw Error("vo", "", "unknown frame status '" + name + "'");
 }
 
+// The fields of VoOptions, listed once for both JSON directions.
+constexpr auto kVoFields = [](auto& o, auto&& field) {
+  field("process_width_px", o.process_width_px);
+  field("ransac_method", o.ransac_method);
+  field("ransac_threshold_px", o.ransac_threshold_px);
+  field("ransac_confidence", o.ransac_confidence);
+  field("refine_essential", o.refine_essential);
+  field("recover_pose_distance", o.recover_pose_distance);
+  field("min_parallax_px", o.min_parallax_px);
+  field("max_keyframe_gap_s", o.max_keyframe_gap_s);
+  field("static_parallax_px", o.static_parallax_px);
+  field("static_parallax_tail_px", o.static_parallax_tail_px);
+  field("static_parallax_tail_max_rotation_deg", o.static_parallax_tail_max_rotation_deg);
+  field("pure_rotation_min_deg", o.pure_rotation_min_deg);
+  field("speed_proxy_min_angle_deg", o.speed_proxy_min_angle_deg);
+  field("speed_chain", o.speed_chain);
+  field("speed_chain_structure_min_angle_deg", o.speed_chain_structure_min_angle_deg);
+  field("speed_chain_min_points", o.speed_chain_min_points);
+  field("speed_chain_threshold_px", o.speed_chain_threshold_px);
+  field("speed_chain_rate_sigma", o.speed_chain_rate_sigma);
+  field("speed_chain_slow_rate_sigma", o.speed_chain_slow_rate_sigma);
+  field("speed_chain_link_sigma_gain", o.speed_chain_link_sigma_gain);
+  field("speed_chain_min_link_sigma", o.speed_chain_min_link_sigma);
+  field("min_matches", o.min_matches);
+  field("min_inliers", o.min_inliers);
+  field("rotation_threshold_px", o.rotation_threshold_px);
+  field("min_sign_support", o.min_sign_support);
+  field("sign_prior_support", o.sign_prior_support);
+  field("frame_stride", o.frame_stride);
+};
+
 void VoOptions::Check() const {
   auto fail = [](const std::string& field, const std::string& problem) {
     throw Error("vo options", "", "field '" + field + "' " + problem);
@@ -67,38 +98,8 @@ void VoOptions::Check() const {
   if (!(sign_prior_support >= min_sign_support && sign_prior_support <= 1))
     fail("sign_prior_support", "must be in [min_sign_support, 1]");
   if (frame_stride < 0) fail("frame_stride", "must be >= 0 (1 measures every frame, 0 = auto from the frame rate)");
+  RequireFiniteFields(*this, "vo options", kVoFields);  // what the bounds above leave open (+inf)
 }
-
-// The fields of VoOptions, listed once for both JSON directions.
-constexpr auto kVoFields = [](auto& o, auto&& field) {
-  field("process_width_px", o.process_width_px);
-  field("ransac_method", o.ransac_method);
-  field("ransac_threshold_px", o.ransac_threshold_px);
-  field("ransac_confidence", o.ransac_confidence);
-  field("refine_essential", o.refine_essential);
-  field("recover_pose_distance", o.recover_pose_distance);
-  field("min_parallax_px", o.min_parallax_px);
-  field("max_keyframe_gap_s", o.max_keyframe_gap_s);
-  field("static_parallax_px", o.static_parallax_px);
-  field("static_parallax_tail_px", o.static_parallax_tail_px);
-  field("static_parallax_tail_max_rotation_deg", o.static_parallax_tail_max_rotation_deg);
-  field("pure_rotation_min_deg", o.pure_rotation_min_deg);
-  field("speed_proxy_min_angle_deg", o.speed_proxy_min_angle_deg);
-  field("speed_chain", o.speed_chain);
-  field("speed_chain_structure_min_angle_deg", o.speed_chain_structure_min_angle_deg);
-  field("speed_chain_min_points", o.speed_chain_min_points);
-  field("speed_chain_threshold_px", o.speed_chain_threshold_px);
-  field("speed_chain_rate_sigma", o.speed_chain_rate_sigma);
-  field("speed_chain_slow_rate_sigma", o.speed_chain_slow_rate_sigma);
-  field("speed_chain_link_sigma_gain", o.speed_chain_link_sigma_gain);
-  field("speed_chain_min_link_sigma", o.speed_chain_min_link_sigma);
-  field("min_matches", o.min_matches);
-  field("min_inliers", o.min_inliers);
-  field("rotation_threshold_px", o.rotation_threshold_px);
-  field("min_sign_support", o.min_sign_support);
-  field("sign_prior_support", o.sign_prior_support);
-  field("frame_stride", o.frame_stride);
-};
 
 int AutoFrameStride(double fps) {
   constexpr double kMeasuredRateHz = 30;

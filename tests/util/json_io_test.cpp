@@ -1,5 +1,7 @@
 #include "core/util/json_io.h"
 
+#include <limits>
+
 #include "core/util/atomic_file.h"
 #include "tests/test_support.h"
 
@@ -58,6 +60,24 @@ TEST(JsonFields, NullIsTheDefaultUnlessNullsAreRejected) {
   EXPECT_EQ(ErrorOf([&] { option_fields.Optional("gaze_deg", unknown); }),
             "vo options: s.json: field 'gaze_deg' is null (give a value, or leave the field out for the "
             "default)");
+}
+
+struct TwoFields {
+  int count = 1;
+  double rate_hz = 30;
+};
+constexpr auto kTwoFields = [](auto& o, auto&& field) {
+  field("count", o.count);
+  field("rate_hz", o.rate_hz);
+};
+
+TEST(JsonFields, NonFiniteOptionsAreRefusedBeforeTheyAreWrittenAsNull) {
+  TwoFields o;
+  EXPECT_NO_THROW(RequireFiniteFields(o, "rate options", kTwoFields));
+  o.rate_hz = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(FieldsToJson(o, kTwoFields).dump(), R"({"count":1,"rate_hz":null})") << "why: JSON has no infinity";
+  EXPECT_EQ(ErrorOf([&] { RequireFiniteFields(o, "rate options", kTwoFields); }),
+            "rate options: field 'rate_hz' must be a finite number");
 }
 
 TEST(JsonFields, RejectsNonObjects) {

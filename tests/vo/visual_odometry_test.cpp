@@ -1,3 +1,4 @@
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -285,6 +286,11 @@ TEST(VoOptions, AutoFrameStrideMeasuresAtAbout30Hz) {
             "16 frames is 0.27 s");
   o.frame_stride = -1;
   EXPECT_THROW(o.Check(), Error);
+  // +inf passes "> 0" but would be saved as null, into a session that cannot be read back.
+  VoOptions infinite;
+  infinite.min_parallax_px = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(egonav::testing::ErrorOf([&] { infinite.Check(); }),
+            "vo options: field 'min_parallax_px' must be a finite number");
 }
 
 }  // namespace
