@@ -7,12 +7,15 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "core/pipeline/outputs.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/text.h"
+#include "core/video/frame_source.h"
 
 namespace egonav::pipeline {
 namespace fs = std::filesystem;
@@ -33,10 +36,9 @@ namespace {
 // video is the input (the same file, or one of its name that is gone: the
 // folder was moved). Inputs renamed or replaced since would otherwise be
 // skipped as done while the folder holds another video's session.
-std::string OtherVideoIn(const fs::path& output_dir, const fs::path& input) {
-  const std::optional<nlohmann::json> head = dataset::ReadSessionHead(output_dir / kSessionFileName);
-  if (!head || !head->contains("source") || !(*head)["source"].is_object()) return "";
-  const fs::path recorded = (*head)["source"].value("path", std::string());
+std::string OtherVideoIn(const nlohmann::json& head, const fs::path& output_dir, const fs::path& input) {
+  if (!head.contains("source") || !head["source"].is_object()) return "";
+  const fs::path recorded = head["source"].value("path", std::string());
   std::error_code ec;
   if (recorded.empty() || fs::equivalent(recorded, input, ec)) return "";
   if (!fs::exists(recorded, ec) && recorded.filename() == input.filename()) return "";
@@ -44,36 +46,46 @@ std::string OtherVideoIn(const fs::path& output_dir, const fs::path& input) {
          ", not of this video (the inputs changed since it was made: use another output folder, or --overwrite)";
 }
 
-// A finished output made with other settings than this batch's (preset,
-// extractor, matcher) is still skipped: it may hold tuned labels. Said, so
-// that a rerun with a new preset does not pass for having applied it; "" when
-// the settings agree or the file does not say.
-std::string OtherSettingsIn(const fs::path& output_dir, const ProcessOptions& options) {
-  const std::optional<nlohmann::json> head = dataset::ReadSessionHead(output_dir / kSessionFileName);
-  if (!head) return "";
-  std::string differences;
-  auto compare = [&](const char* object, const char* field, const char* what, const std::string& asked) {
-    const nlohmann::json* recorded = nullptr;
-    if (head->contains(object) && (*head)[object].is_object() && (*head)[object].contains(field) &&
-        (*head)[object][field].is_string())
-      recorded = &(*head)[object][field];
-    if (!recorded || recorded->get<std::string>() == asked) return;
-    differences += std::string(differences.empty() ? "" : ", ") + what + " '" + recorded->get<std::string>() +
-                   "' (this batch: '" + asked + "')";
-  };
-  compare("motion", "name", "preset", options.motion.name);
-  compare("extractor", "type", "features", options.extractor.type);
-  compare("matcher", "type", "matcher", options.matcher.type);
-  if (differences.empty()) return "";
-  return "skipped as done, but " + output_dir.string() + " was made with " + differences +
-         "; --overwrite redoes it (the session as it is is kept as session.previous.json)";
+// The fields of `asked` whose value `recorded` holds otherwise, as
+// "kalman_q 0.01 (this batch: 0.005)". Fields `recorded` lacks (a session from
+// before they existed) and those in `ignore` are not compared.
+std::vector<std::string> DifferingFields(const nlohmann::json& recorded, const nlohmann::json& asked,
+                                         const std::set<std::string>& ignore) {
+  std::vector<std::string> out;
+  if (!recorded.is_object()) return out;
+  for (const auto& [field, value] : asked.items()) {
+    if (ignore.count(field) || !recorded.contains(field) || recorded[field] == value) continue;
+    out.push_back(field + " " + recorded[field].dump() + " (this batch: " + value.dump() + ")");
+  }
+  return out;
 }
 
-bool IsVideoFile(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-  static const char* kExtensions[] = {".mp4", ".mov", ".m4v", ".mkv", ".avi", ".webm"};
-  return std::any_of(std::begin(kExtensions), std::end(kExtensions), [&](const char* e) { return ext == e; });
+// A finished output made with other settings than this batch's (the motion
+// preset's values, the extractor's, the matcher's, VO's) is still skipped: it
+// may hold tuned labels. Said, naming the first few fields that differ, so
+// that a rerun with another preset does not pass for having applied it; ""
+// when the settings agree or the file does not say.
+std::string OtherSettingsIn(const nlohmann::json& head, const fs::path& output_dir, const fs::path& input,
+                            const ProcessOptions& options) {
+  std::vector<std::string> differences;
+  auto compare = [&](const char* object, const nlohmann::json& asked, const std::set<std::string>& ignore) {
+    if (!head.contains(object)) return;
+    for (const std::string& d : DifferingFields(head[object], asked, ignore))
+      differences.push_back(std::string(object) + " " + d);
+  };
+  compare("motion", motion::ToJson(options.motion), {"name", "notes", "v_unit"});
+  compare("extractor", features::ToJson(options.extractor), {});
+  compare("matcher", features::ToJson(options.matcher), {});
+  // Resolved when the video was read: auto stride 0 is recorded as the stride
+  // used, a width above the video's as 0.
+  compare("vo", vo::ToJson(options.vo), {"frame_stride", "process_width_px"});
+  if (differences.empty()) return "";
+  std::string listed;
+  for (size_t i = 0; i < differences.size() && i < 3; ++i) listed += (i ? ", " : "") + differences[i];
+  if (differences.size() > 3) listed += " and " + CountOf(static_cast<int64_t>(differences.size() - 3), "more field");
+  return "skipped as done, but " + output_dir.string() + " was made with other settings: " + listed +
+         "; 'egonav process " + input.string() + " -o " + output_dir.string() +
+         " --overwrite' redoes it alone (batch --overwrite redoes every output)";
 }
 
 std::vector<std::pair<fs::path, std::string>> ReadManifest(const fs::path& manifest) {
@@ -106,10 +118,10 @@ std::vector<BatchItem> ListBatchInputs(const fs::path& source, const fs::path& o
   std::vector<std::pair<fs::path, std::string>> entries;
   if (fs::is_directory(source)) {
     for (const auto& e : fs::directory_iterator(source))
-      if (e.is_regular_file() && IsVideoFile(e.path())) entries.emplace_back(e.path(), "");
+      if (e.is_regular_file() && video::HasVideoExtension(e.path())) entries.emplace_back(e.path(), "");
     std::sort(entries.begin(), entries.end());
     if (entries.empty()) throw Error("batch", source.string(), "folder contains no video files");
-  } else if (fs::is_regular_file(source) && IsVideoFile(source)) {
+  } else if (fs::is_regular_file(source) && video::HasVideoExtension(source)) {
     throw Error("batch", source.string(),
                 "is a video; batch takes a folder of videos or a manifest (for one video: egonav process)");
   } else if (fs::is_regular_file(source)) {
@@ -168,9 +180,10 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
       std::string error;
       std::string settings_warning;
       if (skipped) {  // finished, unless it holds another video's session
-        error = OtherVideoIn(item.output_dir, item.input);
+        const std::optional<nlohmann::json> head = dataset::ReadSessionHead(item.output_dir / kSessionFileName);
+        if (head) error = OtherVideoIn(*head, item.output_dir, item.input);
         skipped = error.empty();
-        if (skipped) settings_warning = OtherSettingsIn(item.output_dir, options);
+        if (skipped && head) settings_warning = OtherSettingsIn(*head, item.output_dir, item.input, options);
       }
       // A video that fails leaves no empty folder of its own behind.
       std::error_code exists_ec;

@@ -1,5 +1,7 @@
 #include "core/video/frame_source.h"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 
 #include "core/util/error.h"
@@ -7,6 +9,13 @@
 #include "core/video/video_file_source.h"
 
 namespace egonav::video {
+
+bool HasVideoExtension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  static const char* kExtensions[] = {".mp4", ".mov", ".m4v", ".mkv", ".avi", ".webm"};
+  return std::any_of(std::begin(kExtensions), std::end(kExtensions), [&](const char* e) { return ext == e; });
+}
 
 std::unique_ptr<FrameSource> OpenFrameSource(const std::filesystem::path& path, const VideoReadOptions& options,
                                              double folder_fps) {

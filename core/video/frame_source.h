@@ -102,6 +102,11 @@ class FrameSource {
   virtual int64_t FramesDecoded() const { return -1; }
 };
 
+// Whether the name ends like a phone or camera video (.mp4, .mov, .m4v, .mkv,
+// .avi, .webm, any case): what batch lists in a folder, and what a session
+// path is mistaken for.
+bool HasVideoExtension(const std::filesystem::path& path);
+
 // Opens a video file or an image folder (TUM `rgb.txt`, or image files whose
 // names are timestamps in seconds, or numbered files at `folder_fps`).
 // Throws Error naming the path for missing, unreadable or undecodable input.

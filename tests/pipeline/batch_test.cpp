@@ -89,18 +89,28 @@ TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
   EXPECT_TRUE(IsCompleteOutput(dir / "out" / "two"));
   EXPECT_TRUE(second.warnings.empty()) << second.warnings.front();
 
-  // Another preset: finished outputs are still skipped (they may hold tuned
-  // labels), but the batch says they were not made with it.
-  ProcessOptions paper = options;
-  paper.motion = LoadPreset("paper");
+  // Other settings: finished outputs are still skipped (they may hold tuned
+  // labels), but the batch says they were not made with them, by value: a
+  // preset file that keeps the name "default" but changes a value is caught,
+  // a renamed copy of the same values is not another setting.
   auto one = std::find_if(items.begin(), items.end(), [](const BatchItem& i) { return i.input.filename() == "one.avi"; });
   ASSERT_NE(one, items.end());
-  BatchReport other_preset = RunBatch({*one}, paper, {.jobs = 1});
-  EXPECT_EQ(other_preset.skipped, 1);
-  ASSERT_EQ(other_preset.warnings.size(), 1u);
-  EXPECT_NE(other_preset.warnings[0].find("was made with preset 'default' (this batch: 'paper'); --overwrite redoes it"),
+  ProcessOptions tuned = options;
+  tuned.motion.kalman_q = 0.01;
+  tuned.extractor.type = "sift";
+  BatchReport other_settings = RunBatch({*one}, tuned, {.jobs = 1});
+  EXPECT_EQ(other_settings.skipped, 1);
+  ASSERT_EQ(other_settings.warnings.size(), 1u);
+  const std::string& warning = other_settings.warnings[0];
+  EXPECT_NE(warning.find("was made with other settings: motion kalman_q " + nlohmann::json(options.motion.kalman_q).dump() +
+                         " (this batch: 0.01), extractor type \"orb\" (this batch: \"sift\")"),
             std::string::npos)
-      << other_preset.warnings[0];
+      << warning;
+  EXPECT_NE(warning.find("--overwrite' redoes it alone (batch --overwrite redoes every output)"), std::string::npos)
+      << warning;
+  ProcessOptions renamed = options;
+  renamed.motion.name = "my-copy";
+  EXPECT_TRUE(RunBatch({*one}, renamed, {.jobs = 1}).warnings.empty());
 
   // The folder's videos changed (two.avi replaced by another video, so its
   // output holds the session of one that is gone): that output is not "done".
