@@ -1,7 +1,10 @@
 // egonav batch SOURCE -o OUT_ROOT [--jobs N] [--shard i/N]
+#include <algorithm>
+
 #include "app/cli_commands.h"
 #include "core/pipeline/assets.h"
 #include "core/pipeline/batch.h"
+#include "core/util/text.h"
 
 namespace egonav::cli {
 
@@ -30,12 +33,18 @@ void AddBatchCommand(CLI::App& app) {
   AddFeatureFlags(*cmd, args->options);
   AddVoFlags(*cmd, args->options);
   AddOutputFlags(*cmd, args->output);
-  cmd->callback([args] {
+  cmd->callback([args, cmd] {
     args->options.motion = pipeline::LoadPreset(args->preset);
     args->batch.Check();  // what was typed first, before the source is listed
     auto [shard_index, shard_count] = pipeline::ParseShard(args->shard);
     auto items = pipeline::SelectShard(pipeline::ListBatchInputs(args->source, args->out_root),
                                        shard_index, shard_count);
+    std::error_code ec;
+    if (cmd->count("--folder-fps") > 0 &&
+        std::none_of(items.begin(), items.end(),
+                     [&](const pipeline::BatchItem& item) { return std::filesystem::is_directory(item.input, ec); }))
+      throw CLI::ValidationError("--folder-fps is for numbered image folders; none of the " +
+                                 CountOf(static_cast<int64_t>(items.size()), "input") + " is a folder");
     pipeline::BatchReport report =
         pipeline::RunBatch(items, args->options, args->batch, MakeProgress(args->output));
     std::string text = std::to_string(report.processed) + " processed, " +

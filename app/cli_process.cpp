@@ -85,9 +85,10 @@ void AddProcessCommand(CLI::App& app) {
   AddOutputFlags(*cmd, args->output);
   cmd->callback([args, cmd] {
     // A video carries its own frame rate; the flag was meant for something else.
-    if (cmd->count("--folder-fps") > 0 && std::filesystem::is_regular_file(args->input))
+    std::error_code ec;
+    if (cmd->count("--folder-fps") > 0 && std::filesystem::is_regular_file(args->input, ec))
       throw CLI::ValidationError("--folder-fps is for numbered image folders; " + args->input +
-                                 " is a file (a video's frame rate is in the video)");
+                                 " is a file, a video with its own frame rate");
     args->options.motion = pipeline::LoadPreset(args->preset);
     std::filesystem::path out(args->out_dir);
     if (pipeline::IsCompleteOutput(out) && !args->overwrite)

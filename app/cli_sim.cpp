@@ -8,7 +8,6 @@ namespace egonav::cli {
 void AddSimCommand(CLI::App& app) {
   struct Args {
     std::string out_dir, size = "1920x1080", trajectory, style = "head", preset = "default";
-    int64_t seed = 1;  // signed: CLI11 reads "-1" into an unsigned as 2^64 - 1
     sim::SimOptions options;
     OutputFlags output;
   };
@@ -21,7 +20,15 @@ void AddSimCommand(CLI::App& app) {
   AddFieldOption(*cmd, "--fps", args->options.fps, "Frame rate", "sim options", "fps");
   CLI::Option* size = cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
   SetsField(SetsField(size, "sim options", "width"), "sim options", "height");
-  cmd->add_option("--seed", args->seed, "Walk seed (intents and camera motion), >= 0")->capture_default_str();
+  // CLI11 reads "-1" into an unsigned as 2^64 - 1: refused before it converts.
+  const CLI::Validator not_negative(
+      [](std::string& text) {
+        return text.rfind('-', 0) == 0 ? "must be a whole number >= 0, got '" + text + "'" : std::string();
+      },
+      "UINT");
+  cmd->add_option("--seed", args->options.seed, "Walk seed (intents and camera motion), >= 0")
+      ->check(not_negative)
+      ->capture_default_str();
   cmd->add_option("--style", args->style,
                   "Camera style: head (glasses, looking around like the measured walk of the method's SPEC "
                   "section 7) or handheld (a phone held in front of the chest, as the default preset expects)")
@@ -42,13 +49,11 @@ void AddSimCommand(CLI::App& app) {
   cmd->add_flag("--overwrite", args->options.overwrite, "Replace an existing output folder");
   AddOutputFlags(*cmd, args->output);
   cmd->callback([args, cmd] {
-    if (args->seed < 0) throw CLI::ValidationError("--seed " + std::to_string(args->seed), "must be >= 0");
-    args->options.seed = static_cast<uint64_t>(args->seed);
     if (!args->trajectory.empty()) {
       // The trajectory is the walk: its length, its motion and its camera.
       for (const char* unused : {"--duration", "--seed", "--style"})
         if (cmd->count(unused) > 0)
-          throw CLI::ValidationError(std::string(unused) + " is not used with --trajectory (the trajectory is the walk)");
+          throw CLI::ValidationError(std::string(unused) + " is not used with --trajectory: the trajectory is the walk");
     }
     std::tie(args->options.width, args->options.height) = ParseSize(args->size);
     args->options.walker.style = sim::CameraStyleFromString(args->style, "--style");

@@ -15,6 +15,21 @@
 namespace egonav::pipeline {
 namespace fs = std::filesystem;
 
+namespace {
+// Weights for a network that does not run were a mistake in the command (the
+// run would measure something else than asked), not a no-op. Checked by every
+// path that builds features: process and batch (Check), eval relpose,
+// features and match (CreateExtractor, which each of them calls first).
+void CheckNetworkWeights(const ProcessOptions& options) {
+  if (!options.superpoint_weights.empty() && options.extractor.type != "superpoint")
+    throw Error("options", "", "field 'superpoint_weights' is given but the extractor is '" + options.extractor.type +
+                                   "' (only superpoint reads them)");
+  if (!options.lightglue_weights.empty() && options.matcher.type != "lightglue")
+    throw Error("options", "", "field 'lightglue_weights' is given but the matcher is '" + options.matcher.type +
+                                   "' (only lightglue reads them)");
+}
+}  // namespace
+
 void ProcessOptions::Check() const {
   extractor.Check();
   matcher.Check();
@@ -23,14 +38,7 @@ void ProcessOptions::Check() const {
   if (calibration_path.empty() && !(hfov_deg > 1 && hfov_deg < 179))
     throw Error("options", "", "field 'hfov_deg' must be in (1, 179) degrees");
   if (!(folder_fps > 0)) throw Error("options", "", "field 'folder_fps' must be > 0");
-  // Weights for a network that does not run were a mistake in the command
-  // (the run would measure something else than asked), not a no-op.
-  if (!superpoint_weights.empty() && extractor.type != "superpoint")
-    throw Error("options", "", "field 'superpoint_weights' is given but the extractor is '" + extractor.type +
-                                   "' (only superpoint reads them)");
-  if (!lightglue_weights.empty() && matcher.type != "lightglue")
-    throw Error("options", "", "field 'lightglue_weights' is given but the matcher is '" + matcher.type +
-                                   "' (only lightglue reads them)");
+  CheckNetworkWeights(*this);
   if (max_frames == 0 || max_frames < -1)
     throw Error("options", "", "field 'max_frames' must be >= 1 (or -1 for all), got " + std::to_string(max_frames));
 }
@@ -44,6 +52,7 @@ namespace {
 #endif
 
 std::unique_ptr<features::FeatureExtractor> CreateExtractor(const ProcessOptions& options) {
+  CheckNetworkWeights(options);
   const std::string& type = options.extractor.type;
   if (type == "orb" || type == "sift") return features::CreateClassicalExtractor(options.extractor);
   if (type == "superpoint") {
@@ -261,8 +270,8 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
     // the one the user can act on: say it first.
     if (!source->EndWarning().empty())
       throw Error("video", input.string(),
-                  source->EndWarning() + "; the " + CountOf(decoded, "frame") +
-                      " decoded show no camera motion, nothing to label");
+                  source->EndWarning() + "; the " + CountOf(decoded, "frame") + " decoded " +
+                      (decoded == 1 ? "shows" : "show") + " no camera motion, nothing to label");
     throw Error("video", input.string(),
                 "no camera motion found in " + CountOf(decoded, "frame") +
                     " (VO saw the camera stand still or lost it throughout); "

@@ -126,6 +126,8 @@ std::vector<FolderEntry> ListImageFolder(const fs::path& dir, double folder_fps)
   if (fs::exists(dir / "rgb.txt")) {
     auto entries = ReadRgbTxt(dir);
     if (entries.empty()) throw Error("video", (dir / "rgb.txt").string(), "lists no image");
+    if (entries.size() == 1)
+      throw Error("video", (dir / "rgb.txt").string(), "lists one image; an image sequence needs at least two frames");
     return entries;
   }
   std::vector<fs::path> files;

@@ -135,18 +135,27 @@ TEST(Cli, BadFlagValuesNameTheFlagTyped) {
   EXPECT_EQ(not_a_number.out, "egonav: error: --jobs abc: must be a whole number (see --help)\n");
   EXPECT_EQ(Egonav("process x.mp4" + out + " --ratio x").out, "egonav: error: --ratio x: must be a number (see --help)\n");
   // Flags that would be ignored are refused: the run would not be the one asked for.
-  EXPECT_EQ(Egonav("sim walk" + out + " --seed -1").out, "egonav: error: --seed -1: must be >= 0 (see --help)\n");
+  EXPECT_EQ(Egonav("sim walk" + out + " --seed -1").out,
+            "egonav: error: --seed: must be a whole number >= 0, got '-1' (see --help)\n");
   EXPECT_EQ(Egonav("sim walk" + out + " --trajectory t.tum --duration 5").out,
-            "egonav: error: --duration is not used with --trajectory (the trajectory is the walk) (see --help)\n");
+            "egonav: error: --duration is not used with --trajectory: the trajectory is the walk (see --help)\n");
   EXPECT_EQ(Egonav("sim walk" + out + " --duration 0.01").out,
             "egonav: error: --duration 0.01: must last at least two frames (0.0333 s at 60 fps)\n");
   WriteFileAtomic(dir / "walk.mp4", "not a video");
   EXPECT_EQ(Egonav("process " + (dir / "walk.mp4").string() + out + " --folder-fps 25").out,
             "egonav: error: --folder-fps is for numbered image folders; " + (dir / "walk.mp4").string() +
-                " is a file (a video's frame rate is in the video) (see --help)\n");
+                " is a file, a video with its own frame rate (see --help)\n");
   EXPECT_EQ(Egonav("process x.mp4" + out + " --features sift --superpoint-weights sp.pth").out,
             "egonav: error: --superpoint-weights sp.pth: is given but the extractor is 'sift' (only superpoint "
             "reads them)\n");
+  EXPECT_EQ(Egonav("eval relpose pairs.txt --images-root x --features sift --superpoint-weights sp.pth").out,
+            "egonav: error: --superpoint-weights sp.pth: is given but the extractor is 'sift' (only superpoint "
+            "reads them)\n")
+      << "every command that builds features checks it";
+  fs::create_directories(dir / "one_video");
+  WriteFileAtomic(dir / "one_video" / "walk.mp4", "not a video");
+  EXPECT_EQ(Egonav("batch " + (dir / "one_video").string() + out + " --folder-fps 25").out,
+            "egonav: error: --folder-fps is for numbered image folders; none of the 1 input is a folder (see --help)\n");
   // A bad value in a preset file is that file's field, not a flag's.
   WriteFileAtomic(dir / "preset.json", "{\"base\": \"default\", \"kalman_q\": -1}");
   EXPECT_EQ(Egonav("process x.mp4" + out + " --preset " + (dir / "preset.json").string()).out,
