@@ -53,7 +53,10 @@ std::vector<std::string> ExportWarnings(const dataset::Session& session, const E
   std::vector<std::string> warnings;
   const bool samples_images = options.formats.count("hdf5") || options.formats.count("folder");
   const double fps = session.source.fps;
-  if (samples_images && fps > 0 && options.rate_hz > fps * 1.01) {
+  // Half as many samples again as frames: a resampling to a slightly higher
+  // rate (30 Hz from 25 fps) repeats a frame now and then, which is the
+  // rate's purpose; a rate far above the video's only multiplies the data.
+  if (samples_images && fps > 0 && options.rate_hz >= fps * 1.5) {
     char text[256];
     std::snprintf(text, sizeof text,
                   "the export rate %g Hz is above the video's %g fps: each frame is written %.1f times on "

@@ -37,7 +37,8 @@ std::set<std::string> ParseFormats(const std::string& list);
 std::filesystem::path LocateSourceVideo(const dataset::Session& session, const std::string& override_path);
 
 // What the export will do that its user may not mean, before it runs: a rate
-// above the video's frame rate repeats frames in the hdf5 and folder formats.
+// 1.5 times the video's frame rate or more repeats every frame in the hdf5 and
+// folder formats.
 std::vector<std::string> ExportWarnings(const dataset::Session& session, const ExportOptions& options);
 
 // Returns the files and folders written, under `out_dir` as given (a relative

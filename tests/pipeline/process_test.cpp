@@ -115,6 +115,9 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
 
   ExportOptions export_options;
   EXPECT_TRUE(ExportWarnings(LoadSessionFrom(dir / "out"), export_options).empty()) << "30 Hz from 30 fps";
+  ExportOptions somewhat_faster = export_options;
+  somewhat_faster.rate_hz = 40;  // a frame repeated now and then: what resampling is for
+  EXPECT_TRUE(ExportWarnings(LoadSessionFrom(dir / "out"), somewhat_faster).empty());
   ExportOptions too_fast = export_options;
   too_fast.rate_hz = 1000;
   const std::vector<std::string> repeat = ExportWarnings(LoadSessionFrom(dir / "out"), too_fast);

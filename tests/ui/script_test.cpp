@@ -223,6 +223,17 @@ TEST(Script, ErrorsNameFileAndLine) {
   std::ofstream(dir / "set.txt") << "open " << (dir / "s.json").string() << "\nset kalman_q -1\n";
   EXPECT_EQ(egonav::testing::ErrorOf([&] { RunScript(state, dir / "set.txt", {}); }),
             "script: " + (dir / "set.txt").string() + ":2: set kalman_q -1: must be > 0");
+  // Warnings name the file and line too; a process output folder opens its session.
+  std::filesystem::create_directories(dir / "out");
+  dataset::SaveSession(testing::MakeSession(), dir / "out" / "session.json");
+  std::ofstream(dir / "warn.txt") << "open " << (dir / "out").string() << "\nset forward_threshold 1.5\nsave\n";
+  std::vector<std::string> warnings;
+  AppState fresh;
+  RunScript(fresh, dir / "warn.txt", {.warning = [&](const std::string& w) { warnings.push_back(w); }});
+  ASSERT_TRUE(fresh.doc.has_value());
+  EXPECT_EQ(fresh.doc->path, dir / "out" / "session.json");
+  ASSERT_FALSE(warnings.empty());
+  EXPECT_EQ(warnings[0].rfind((dir / "warn.txt").string() + ":2: set forward_threshold 1.5: ", 0), 0u) << warnings[0];
   std::ofstream(dir / "unknown.txt") << "set kalman_qq 1\n";
   EXPECT_EQ(egonav::testing::ErrorOf([&] { RunScript(state, dir / "unknown.txt", {}); }),
             "script: " + (dir / "unknown.txt").string() +

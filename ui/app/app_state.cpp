@@ -331,6 +331,7 @@ void AppState::StartExport(const std::string& format, const fs::path& out_dir) {
     *summary = "exported " + std::to_string(episodes) + (episodes == 1 ? " episode (" : " episodes (") +
                std::to_string(written.size()) + (written.size() == 1 ? " file or folder" : " files and folders") +
                ") to " + fs::absolute(out_dir).lexically_normal().string();
+    for (const std::string& warning : pipeline::ExportWarnings(*snapshot, options)) *summary += "; " + warning;
   });
   job_kind = "export";
   export_summary_ = summary;

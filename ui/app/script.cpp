@@ -9,7 +9,9 @@
 #include <system_error>
 
 #include "core/pipeline/assets.h"
+#include "core/pipeline/export.h"
 #include "core/util/error.h"
+#include "core/video/frame_source.h"
 #include "ui/app/app_state.h"
 #include "ui/commands/session_commands.h"
 #include "ui/panels/panel.h"
@@ -59,7 +61,9 @@ std::string WithoutComment(const std::string& line) {
 void SetMotionParameter(motion::MotionOptions& o, const std::string& key, const std::string& value,
                         const std::string& line) {
   nlohmann::json j = motion::ToJson(o);
-  if (!j.contains(key) || key == "name" || key == "notes" || key == "v_unit")
+  if (key == "name" || key == "notes" || key == "v_unit")
+    throw Error("script", line, "'" + key + "' is not set by a script (it describes the preset; v_unit follows forward_signal)");
+  if (!j.contains(key))
     throw Error("script", line, "unknown motion parameter '" + key + "' (expected a field of the preset)");
   nlohmann::json& field = j[key];
   if (field.is_boolean()) {
@@ -89,11 +93,14 @@ void SetMotionParameter(motion::MotionOptions& o, const std::string& key, const 
   }
 }
 
-// The open session's preset warnings, after a line changed the preset.
+// The open session's motion warnings, after a line changed the preset: the
+// relabelling's own (the preset at the video's rate, the mounting), which the
+// Review tab lists.
 void WarnAboutPreset(const AppState& app, const std::string& line, const ScriptHooks& hooks) {
   if (!hooks.warning) return;
-  for (const std::string& w : app.doc->session.motion.Warnings(app.doc->session.source.fps))
-    hooks.warning(line + ": " + w);
+  const std::string prefix = dataset::kMotionWarningPrefix;
+  for (const std::string& w : app.doc->session.warnings)
+    if (w.rfind(prefix, 0) == 0) hooks.warning(line + ": " + w.substr(prefix.size()));
 }
 
 // A side tab by its title, as the panels give it; an unknown one is an error
@@ -151,9 +158,12 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     check(!path.empty(), "open SESSION.json");
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) {
-      path /= "session.json";  // a process output folder, as egonav-gui takes it
-    } else if (path.extension() != ".json" && path.extension() != ".JSON") {
-      // A video, most likely: say what to type rather than "not valid JSON".
+      // A process output folder, as egonav-gui takes it.
+      if (!std::filesystem::exists(path / "session.json", ec))
+        throw Error("script", line, "the folder holds no session.json (a process output folder does)");
+      path /= "session.json";
+    } else if (video::HasVideoExtension(path)) {
+      // Said as what to type, rather than "not valid JSON".
       throw Error("script", line, "opens a session JSON; a video is processed first: 'process VIDEO SESSION.json'");
     }
     // No one to ask: unsaved edits are not dropped in silence.
@@ -243,6 +253,9 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     RequireDoc(app, cmd);
     app.StartExport(format, dir);
     WaitForJob(app);
+    if (hooks.warning)
+      for (const std::string& w : pipeline::ExportWarnings(app.doc->session, GuiExportOptions(format)))
+        hooks.warning(line + ": " + w);
   } else if (cmd == "select") {
     int64_t b, e;
     check(ReadWhole(in, b) && ReadWhole(in, e) && e > b, "select FIRST END, END past FIRST");

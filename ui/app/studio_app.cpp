@@ -146,7 +146,7 @@ void StudioApp::DrawMenuBar() {
     if (ImGui::MenuItem("Open session...", "Ctrl+O")) browse("open");
     if (ImGui::MenuItem("Process video...")) browse("process");
     // After "Work without video": the prompt again, to point to the video.
-    if (ImGui::MenuItem("Locate video...", nullptr, false, state_.doc.has_value() && !state_.frames))
+    if (ImGui::MenuItem("Locate video...", nullptr, false, state_.doc && !state_.frames && VideoMissing(state_.doc->session)))
       state_.video_missing = true;
     if (ImGui::BeginMenu("Recent", !state_.recent_files.empty())) {
       for (const auto& r : state_.recent_files)

@@ -26,7 +26,7 @@ enum class ReviewKind {
   kVoFailure,            // a run of frames where VO failed
   kLabelFlicker,         // final label changes too often in a short window
   kTurnWithoutRotation,  // a turn label where the camera barely rotated
-  kNoInstruction,        // an episode without its language instruction (the ALOHA export needs one)
+  kNoInstruction,        // an episode without its language instruction (the HDF5 and folder exports need one)
   kWeakVo,               // VO kept tracking, but on few of its matches: its motion there is doubtful
 };
 const char* ToString(ReviewKind kind);

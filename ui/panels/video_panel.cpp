@@ -114,7 +114,8 @@ class VideoPanel : public Panel {
     if (texture_.empty()) {
       dl->AddText(ImVec2(p0.x + 12, p0.y + h / 2), IM_COL32(200, 200, 200, 255),
                   app.video_missing ? "video not found (see the prompt)"
-                  : !app.frames     ? "no video: labels and plots only (File > Locate video...)"
+                  : !app.frames && VideoMissing(s) ? "no video: labels and plots only (File > Locate video...)"
+                  : !app.frames                    ? "the video could not be opened (see the status bar)"
                                     : "decoding...");
     }
     // Overlays are in VO-resolution pixel coordinates scaled to the view.
