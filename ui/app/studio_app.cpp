@@ -80,10 +80,11 @@ void StudioApp::Frame(double dt_s) {
   const float top = ImGui::GetFrameHeight(), status_h = ImGui::GetFontSize() + 12;
   const float split_x = std::floor(display.x * 0.62f);
   // The timeline needs its strip, legend and two readable plots (about 26 text
-  // lines); in a small window (1280x720) the video gives way to it, down to 40 %.
+  // lines); in a small window (1280x720) the video gives way to it, down to a
+  // third of the height (at 800x640 its toolbar takes two rows).
   const float body_h = display.y - top - status_h, timeline_min_h = 26 * ImGui::GetFontSize();
   const float split_y =
-      std::floor(std::max(top + body_h * 0.40f, std::min(top + body_h * 0.52f, display.y - status_h - timeline_min_h)));
+      std::floor(std::max(top + body_h * 0.34f, std::min(top + body_h * 0.52f, display.y - status_h - timeline_min_h)));
   // Video.
   for (auto& p : panels_) {
     if (p->Slot() != PanelSlot::kVideo) continue;
@@ -114,8 +115,12 @@ void StudioApp::Frame(double dt_s) {
   for (auto& p : panels_) {
     if (p->Slot() != PanelSlot::kBottom) continue;
     ImGui::SetNextWindowPos(ImVec2(0, split_y));
-    ImGui::SetNextWindowSize(ImVec2(display.x, display.y - split_y - status_h));
-    if (ImGui::Begin(p->Title(), nullptr, kPanelFlags | ImGuiWindowFlags_NoScrollbar)) p->Draw(state_);
+    const float timeline_h = display.y - split_y - status_h;
+    ImGui::SetNextWindowSize(ImVec2(display.x, timeline_h));
+    // Sized to fit; in a window too small for it (800x600) it scrolls rather
+    // than cutting off the strip's last lanes and legend.
+    const ImGuiWindowFlags fits = timeline_h >= timeline_min_h ? ImGuiWindowFlags_NoScrollbar : 0;
+    if (ImGui::Begin(p->Title(), nullptr, kPanelFlags | fits)) p->Draw(state_);
     ImGui::End();
   }
   DrawStatusBar(display.y - status_h, display.x);

@@ -17,6 +17,7 @@
 #include "ui/commands/session_commands.h"
 #include "ui/gfx/palette.h"
 #include "ui/gfx/theme.h"
+#include "ui/panels/layout.h"
 #include "ui/panels/panel.h"
 
 namespace egonav::ui {
@@ -24,27 +25,6 @@ namespace {
 
 void WarningText(const std::string& text) {
   ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.7f, 0.2f, 1));
-  ImGui::TextWrapped("%s", text.c_str());
-  ImGui::PopStyleColor();
-}
-
-// Width of a button labelled `label`.
-float ButtonWidth(const char* label) {
-  return ImGui::CalcTextSize(label).x + 2 * ImGui::GetStyle().FramePadding.x;
-}
-
-// Keeps the next button on this line when it fits in the panel, else starts a
-// new line, so a row of buttons wraps instead of running off a narrow panel.
-void SameLineIfFits(const char* next_label) {
-  const float spacing = ImGui::GetStyle().ItemSpacing.x;
-  const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
-  if (ImGui::GetItemRectMax().x + spacing + ButtonWidth(next_label) <= right) ImGui::SameLine();
-}
-
-// A dim explanatory line, wrapped at the panel's width (TextDisabled cuts it
-// off in a narrow side panel).
-void HintText(const std::string& text) {
-  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
   ImGui::TextWrapped("%s", text.c_str());
   ImGui::PopStyleColor();
 }
@@ -98,21 +78,26 @@ class TrajectoryPanel : public Panel {
       ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + fs * 0.45f), ImVec2(p.x + 16, p.y + fs * 0.45f + 3), colour);
       ImGui::Dummy(ImVec2(18, fs));
       ImGui::SameLine(0, 4);
-      ImGui::TextUnformatted(text);
+      ImGui::TextWrapped("%s", text);
     };
     // Both paths start at the first frame's robot pose, forward up, VO at the
     // unicycle's length, in one fit (fitting each to the panel on its own had
     // given them different scales and starts).
     const double vo_scale = app.derived.path_vo_scale;
-    legend("VO camera path (at the unicycle's length)", theme::kVoPath);
-    ImGui::SameLine(0, 18);
-    legend("unicycle of the final actions", theme::kUnicyclePath);
+    constexpr const char* kVoLegend = "VO camera path (at the unicycle's length)";
+    constexpr const char* kUnicycleLegend = "unicycle of the final actions";
+    legend(kVoLegend, theme::kVoPath);
+    SameLineIfFitsWidth(22 + ImGui::CalcTextSize(kUnicycleLegend).x);
+    legend(kUnicycleLegend, theme::kUnicyclePath);
     const ImVec2 p0 = ImGui::GetCursorScreenPos();
-    const float footer_h = ImGui::GetTextLineHeightWithSpacing();
+    constexpr const char* kFooter = "hollow dot: start   square: end   filled dot: current frame   forward is up";
+    // As many lines as the hint wraps to in this width.
+    const float footer_h = ImGui::CalcTextSize(kFooter, nullptr, false, ImGui::GetContentRegionAvail().x).y +
+                           ImGui::GetStyle().ItemSpacing.y;
     const ImVec2 size(ImGui::GetContentRegionAvail().x, ImGui::GetContentRegionAvail().y - footer_h);
     if (size.x < 20 || size.y < 20) return;
     ImGui::Dummy(size);
-    HintText("hollow dot: start   square: end   filled dot: current frame   forward is up");
+    HintText(kFooter);
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), theme::kCanvasBg);
     dl->PushClipRect(p0, ImVec2(p0.x + size.x, p0.y + size.y), true);

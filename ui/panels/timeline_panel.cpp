@@ -9,6 +9,7 @@
 
 #include "ui/app/app_state.h"
 #include "ui/gfx/texture.h"
+#include "ui/panels/layout.h"
 #include "ui/panels/panel.h"
 #include "ui/plot/time_plot.h"
 #include "ui/timeline/timeline.h"
@@ -159,19 +160,23 @@ class TimelinePanel : public Panel {
       }
       ImGui::EndCombo();
     }
-    ImGui::SameLine();
+    // The tools and what follows wrap onto a second row in a narrow window.
     int tool = static_cast<int>(v.tool);
+    SameLineIfFitsWidth(CheckboxWidth("scrub"));
     ImGui::RadioButton("scrub", &tool, 0);
-    ImGui::SameLine();
+    SameLineIfFitsWidth(CheckboxWidth("paint (B)"));
     ImGui::RadioButton("paint (B)", &tool, 1);
-    ImGui::SameLine();
+    SameLineIfFitsWidth(CheckboxWidth("select"));
     ImGui::RadioButton("select", &tool, 2);
     v.tool = static_cast<Tool>(tool);
-    ImGui::SameLine(0, 18);
+    SameLineIfFitsWidth(CheckboxWidth("thumbnails"), 18);
     ImGui::Checkbox("thumbnails", &v.show_thumbnails);
     if (v.selection) {
-      ImGui::SameLine();
-      ImGui::Text("sel %lld-%lld", static_cast<long long>(v.selection->begin), static_cast<long long>(v.selection->end));
+      char text[64];
+      std::snprintf(text, sizeof(text), "sel %lld-%lld", static_cast<long long>(v.selection->begin),
+                    static_cast<long long>(v.selection->end));
+      SameLineIfFitsWidth(ImGui::CalcTextSize(text).x);
+      ImGui::TextUnformatted(text);
     }
   }
 

@@ -19,21 +19,24 @@
 #include "ui/gfx/theme.h"
 #include "ui/gfx/video_canvas.h"
 #include "ui/model/vo_info.h"
+#include "ui/panels/layout.h"
 #include "ui/panels/panel.h"
 
 namespace egonav::ui {
 namespace {
 
 // A checkbox followed by a colour swatch: the toolbar doubles as the legend.
-void LayerToggle(const char* label, bool* on, uint32_t colour) {
+// Each after the first goes on the row when it fits, else starts the next.
+void LayerToggle(const char* label, bool* on, uint32_t colour, bool first = false) {
+  constexpr float kSwatchGap = 4, kSwatch = 10, kToggleGap = 14;
+  if (!first) SameLineIfFitsWidth(CheckboxWidth(label) + kSwatchGap + kSwatch, kToggleGap);
   ImGui::Checkbox(label, on);
-  ImGui::SameLine(0, 4);
+  ImGui::SameLine(0, kSwatchGap);
   const ImVec2 p = ImGui::GetCursorScreenPos();
   const float fs = ImGui::GetFontSize();
-  ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + fs * 0.3f + 2), ImVec2(p.x + 10, p.y + fs * 0.3f + 12),
-                                            colour | 0xFF000000u, 2.0f);
-  ImGui::Dummy(ImVec2(10, fs));
-  ImGui::SameLine(0, 14);
+  ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + fs * 0.3f + 2),
+                                            ImVec2(p.x + kSwatch, p.y + fs * 0.3f + 12), colour | 0xFF000000u, 2.0f);
+  ImGui::Dummy(ImVec2(kSwatch, fs));
 }
 
 class VideoPanel : public Panel {
@@ -45,10 +48,11 @@ class VideoPanel : public Panel {
   void Draw(AppState& app) override {
     ViewState& v = app.view;
     UiGeometry& geo = app.geometry;
-    LayerToggle("keypoints", &v.show_keypoints, theme::kKeypoint);
+    LayerToggle("keypoints", &v.show_keypoints, theme::kKeypoint, /*first=*/true);
     LayerToggle("inlier matches", &v.show_matches, theme::kInlier);
     LayerToggle("outliers", &v.show_outliers, theme::kOutlier);
     LayerToggle("horizon + forward", &v.show_horizon, theme::kHorizon);
+    SameLineIfFitsWidth(CheckboxWidth("VO info"), 14);
     ImGui::Checkbox("VO info", &v.show_vo_status);
     if (!app.doc) {
       ImGui::TextDisabled("No session open. File > Open, or drop a session JSON or a video here.");

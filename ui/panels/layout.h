@@ -1,0 +1,25 @@
+// Small layout helpers shared by the panels, so rows of controls wrap in a
+// narrow window (800x600) instead of running off its edge.
+#pragma once
+
+#include <string>
+
+namespace egonav::ui {
+
+// Width of a button labelled `label`, pixels.
+float ButtonWidth(const char* label);
+// Width of a checkbox or radio button labelled `label`, pixels.
+float CheckboxWidth(const char* label);
+
+// Keeps the next item, `next_width` pixels wide, on this line (`spacing`
+// pixels after the last item; < 0 = the style's) when it fits in the window,
+// else starts a new line.
+void SameLineIfFitsWidth(float next_width, float spacing = -1);
+// The same for a button labelled `next_label`.
+void SameLineIfFits(const char* next_label);
+
+// A dim explanatory line, wrapped at the panel's width (TextDisabled cuts it
+// off in a narrow side panel).
+void HintText(const std::string& text);
+
+}  // namespace egonav::ui
