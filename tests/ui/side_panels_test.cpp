@@ -159,6 +159,24 @@ TEST(HistoryPanel, ListsEditsAndClickingAnEntryGoesBackToIt) {
   EXPECT_EQ(f.state.doc->session.episodes[0].instruction, "Go to the kitchen.");
 }
 
+// "split at cursor" is greyed out where it cannot split: a click there makes
+// no edit and no error (the studio had shown "cannot split at frame ...").
+TEST(EpisodesPanel, SplitAtCursorOnlyWhereBothPartsKeepAFrame) {
+  PanelFixture f(testing::MakeSession());
+  const int64_t first = f.state.doc->session.episodes[0].range.begin;
+  f.state.SetFrame(first);
+  f.Render("Episodes");
+  const float x = f.state.geometry.split_button_x, y = f.state.geometry.split_button_y;
+  ASSERT_GT(x, 0);
+  f.Render("Episodes", 4, testing::ClickAt(x, y));
+  EXPECT_EQ(f.state.doc->undo.size(), 0u);
+  EXPECT_TRUE(f.state.error_message.empty()) << f.state.error_message;
+  f.state.SetFrame(first + 100);
+  f.Render("Episodes", 4, testing::ClickAt(x, y));
+  ASSERT_EQ(f.state.doc->session.episodes.size(), 2u);
+  EXPECT_EQ(f.state.doc->session.episodes[1].range.begin, first + 100);
+}
+
 // The strip's tooltips say in words what each lane shows under the mouse,
 // the VO lane's colour key included; frames trimmed off are said to be.
 TEST(TimelineLanes, DescribeWhatIsUnderTheMouse) {

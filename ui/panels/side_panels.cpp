@@ -353,6 +353,8 @@ class EpisodesPanel : public Panel {
     const bool can_split = v.frame > range.begin && v.frame < range.end;
     ImGui::BeginDisabled(!can_split);
     if (ImGui::Button("split at cursor")) app.Do([&] { return SplitEpisode(s, e, v.frame); });
+    app.geometry.split_button_x = (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x) / 2;
+    app.geometry.split_button_y = (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y) / 2;
     ImGui::EndDisabled();
     if (!can_split && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip("move the cursor inside the episode, past its first frame, to split it there");
