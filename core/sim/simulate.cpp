@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,8 +28,26 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// What a walk folder holds (WriteCommon and the two Simulate functions): with
+// --overwrite only such a folder is replaced, never one holding other work.
+constexpr const char* kWalkFiles[] = {"video.mp4", "groundtruth.tum", "actions.csv", "camera.json", "walk.json"};
+
+// The entries of `dir` a walk does not write, at most `limit` of them, named.
+std::vector<std::string> ForeignEntries(const fs::path& dir, size_t limit) {
+  std::vector<std::string> foreign;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (std::find(std::begin(kWalkFiles), std::end(kWalkFiles), name) != std::end(kWalkFiles)) continue;
+    foreign.push_back(name);
+    if (foreign.size() >= limit) break;
+  }
+  return foreign;
+}
+
 // The output folder as a transaction: everything is written into a hidden
-// sibling folder that replaces the target only on Commit().
+// sibling folder that replaces the target only on Commit(), and the folder it
+// replaces is moved aside first and removed only once the new one is in place.
 class OutputDir {
  public:
   OutputDir(fs::path target, bool overwrite) : target_(std::move(target)) {
@@ -40,15 +59,29 @@ class OutputDir {
     if (!target_.has_filename() && target_.has_parent_path() && target_ != target_.root_path())
       target_ = target_.parent_path();
     std::error_code ec;
+    // ".", "..", or a folder holding the one we run in: replacing it would
+    // pull the ground from under the shell (and had deleted its files).
+    const fs::path absolute = fs::weakly_canonical(fs::absolute(target_), ec);
+    const fs::path here = fs::current_path(ec);
+    if (absolute.filename().empty() || absolute == absolute.root_path() ||
+        std::mismatch(absolute.begin(), absolute.end(), here.begin(), here.end()).first == absolute.end())
+      throw Error("sim output", target_.string(),
+                  "is the current folder or holds it; name a new folder for the walk (e.g. -o walk)");
     if (fs::exists(target_, ec)) {
       if (!fs::is_directory(target_, ec)) throw Error("sim output", target_.string(), "exists and is not a folder");
       if (!fs::is_empty(target_, ec) && !overwrite)
         throw Error("sim output", target_.string(), "folder exists and is not empty (use --overwrite to replace it)");
+      if (const std::vector<std::string> foreign = ForeignEntries(target_, 3); !foreign.empty()) {
+        std::string names;
+        for (const std::string& n : foreign) names += (names.empty() ? "" : ", ") + n;
+        throw Error("sim output", target_.string(),
+                    "holds files a simulated walk does not write (" + names +
+                        "); --overwrite replaces only a walk's folder: choose a new folder");
+      }
     }
-    fs::path parent = fs::absolute(target_).parent_path();
+    fs::path parent = absolute.parent_path();
     EnsureWritableDirectory(parent, "sim output");
-    Rng rng(static_cast<uint64_t>(::getpid()) ^ static_cast<uint64_t>(Clock::now().time_since_epoch().count()));
-    temp_ = parent / ("." + fs::absolute(target_).filename().string() + ".tmp-" + std::to_string(rng.Next() % 1000000000));
+    temp_ = HiddenSibling("tmp");
     fs::create_directories(temp_, ec);
     // The folder the user named, not the hidden one made beside it.
     if (ec) throw Error("sim output", target_.string(), "cannot be made in " + parent.string() + ": " + ec.message());
@@ -62,14 +95,31 @@ class OutputDir {
   const fs::path& temp() const { return temp_; }
   void Commit() {
     std::error_code ec;
-    if (fs::exists(target_, ec)) fs::remove_all(target_, ec);
-    if (ec) throw Error("sim output", target_.string(), "cannot replace the folder: " + ec.message());
+    fs::path replaced;
+    if (fs::exists(target_, ec)) {
+      replaced = HiddenSibling("old");
+      fs::rename(target_, replaced, ec);
+      if (ec) throw Error("sim output", target_.string(), "cannot replace the folder: " + ec.message());
+    }
     fs::rename(temp_, target_, ec);
-    if (ec) throw Error("sim output", target_.string(), "cannot move the finished output into place: " + ec.message());
+    if (ec) {
+      std::error_code restore;
+      if (!replaced.empty()) fs::rename(replaced, target_, restore);  // the earlier walk stays
+      throw Error("sim output", target_.string(), "cannot move the finished output into place: " + ec.message());
+    }
     committed_ = true;
+    if (!replaced.empty()) fs::remove_all(replaced, ec);
   }
 
  private:
+  // ".walk.tmp-123456789" beside the target.
+  fs::path HiddenSibling(const char* kind) const {
+    Rng rng(static_cast<uint64_t>(::getpid()) ^ static_cast<uint64_t>(Clock::now().time_since_epoch().count()));
+    const fs::path absolute = fs::absolute(target_);
+    return absolute.parent_path() / ("." + absolute.filename().string() + "." + kind + "-" +
+                                     std::to_string(rng.Next() % 1000000000));
+  }
+
   fs::path target_, temp_;
   bool committed_ = false;
 };

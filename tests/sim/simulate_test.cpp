@@ -116,10 +116,40 @@ TEST(SimulateWalk, RefusesNonEmptyFolderUnlessOverwrite) {
   WriteFileAtomic(out / "keep.txt", "precious");
   EXPECT_THROW(SimulateWalk(o, out, {}), Error);
   EXPECT_TRUE(fs::exists(out / "keep.txt"));
+  // --overwrite replaces a walk, never a folder holding other work (it had
+  // deleted a processed session and the user's notes beside it).
   o.overwrite = true;
+  EXPECT_EQ(testing::ErrorOf([&] { SimulateWalk(o, out, {}); }),
+            "sim output: " + out.string() +
+                ": holds files a simulated walk does not write (keep.txt); --overwrite replaces only a walk's folder: "
+                "choose a new folder");
+  EXPECT_TRUE(fs::exists(out / "keep.txt"));
+  fs::remove(out / "keep.txt");
   SimulateWalk(o, out, {});
-  EXPECT_FALSE(fs::exists(out / "keep.txt"));
+  const auto first_video = fs::last_write_time(out / "video.mp4");
+  SimulateWalk(o, out, {});  // a walk over a walk
   EXPECT_TRUE(fs::exists(out / "video.mp4"));
+  EXPECT_GE(fs::last_write_time(out / "video.mp4"), first_video);
+  EXPECT_EQ(std::distance(fs::directory_iterator(tmp.path()), fs::directory_iterator()), 1) << "nothing left beside it";
+}
+
+TEST(SimulateWalk, NeverReplacesTheFolderItRunsIn) {
+  // "-o . --overwrite" had emptied the current folder, then failed.
+  testing::TempDir tmp;
+  fs::create_directories(tmp / "inner");
+  WriteFileAtomic(tmp / "video.mp4", "a walk's name, but the folder we stand in");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(tmp / "inner");
+  SimOptions o = QuickOptions();
+  o.duration_s = 0.5;
+  o.overwrite = true;
+  const std::string here = testing::ErrorOf([&] { SimulateWalk(o, ".", {}); });
+  const std::string above = testing::ErrorOf([&] { SimulateWalk(o, "..", {}); });
+  fs::current_path(cwd);
+  EXPECT_NE(here.find("is the current folder or holds it"), std::string::npos) << here;
+  EXPECT_NE(above.find("is the current folder or holds it"), std::string::npos) << above;
+  EXPECT_TRUE(fs::exists(tmp / "video.mp4"));
+  EXPECT_TRUE(fs::exists(tmp / "inner"));
 }
 
 TEST(SimulateWalk, AFolderWithATrailingSlashIsThatFolder) {
