@@ -83,6 +83,12 @@ std::vector<Episode> TrimEpisode(const Session& session, const std::string& id, 
   const size_t i = FindEpisode(session, id);
   std::vector<Episode> out = session.episodes;
   if (range.end <= range.begin) throw Error("episode", id, "cannot trim to the empty range " + RangeText(range));
+  // Trimming keeps part of the episode; a range reaching past it had grown
+  // the episode over its neighbours.
+  if (range.begin < out[i].range.begin || range.end > out[i].range.end)
+    throw Error("episode", id,
+                "cannot trim " + RangeText(out[i].range) + " to " + RangeText(range) +
+                    ": a trim keeps part of the episode (drag its edge in the episodes lane to extend it)");
   out[i].range = range;
   out[i].prompts = ClipPrompts(out[i].prompts, range);
   CheckEpisodes(session, out);

@@ -109,6 +109,33 @@ TEST(Script, AtALaptopsWindowSizeTheStripsLegendShows) {
   }
 }
 
+// A script edits the episode its frames are in: 'frame 120' then
+// 'instruction ...' had set the first episode's instruction over its own.
+TEST(Script, InstructionAndTrimEditTheEpisodeThatHoldsTheirFrames) {
+  egonav::testing::TempDir dir;
+  dataset::SaveSession(testing::MakeSession(), dir / "s.json");
+  AppState state;
+  RunScriptLine(state, "open " + (dir / "s.json").string(), {});
+  RunScriptLine(state, "split 90", {});
+  RunScriptLine(state, "frame 10", {});
+  RunScriptLine(state, "instruction First half goal.", {});
+  RunScriptLine(state, "frame 120", {});
+  RunScriptLine(state, "instruction Second half goal.", {});
+  const auto& episodes = state.doc->session.episodes;
+  ASSERT_EQ(episodes.size(), 2u);
+  EXPECT_EQ(episodes[0].instruction, "First half goal.");
+  EXPECT_EQ(episodes[1].instruction, "Second half goal.");
+  RunScriptLine(state, "trim 100 170", {});
+  EXPECT_EQ(episodes[1].range, (dataset::FrameRange{100, 170}));
+  EXPECT_EQ(episodes[0].range.end, 90) << "the first episode is left as it was";
+  // A trim keeps part of an episode; one reaching over the next is refused.
+  auto message = [&](const std::string& line) { return egonav::testing::ErrorOf([&] { RunScriptLine(state, line, {}); }); };
+  EXPECT_NE(message("trim 10 150").find("a trim keeps part of the episode"), std::string::npos);
+  EXPECT_NE(message("instruction").find("expected 'instruction TEXT'"), std::string::npos)
+      << "an empty instruction had cleared it";
+  EXPECT_EQ(episodes[1].instruction, "Second half goal.");
+}
+
 // Words a script gets wrong are errors, not silent no-ops; a paint past the
 // session's end keeps only the session's frames.
 TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {

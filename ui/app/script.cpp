@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <system_error>
@@ -130,6 +131,19 @@ dataset::FrameRange WithinSession(const AppState& app, dataset::FrameRange range
   return cut;
 }
 
+// The episode a line edits: the selected one if `wanted` holds for it, else
+// the first that it holds for (a script selects no episode: 'frame 120' then
+// 'instruction ...' had set the first episode's), else the selected one,
+// whose edit then says what is wrong. The choice stays selected.
+size_t EpisodeWhere(AppState& app, const std::function<bool(const dataset::Episode&)>& wanted) {
+  const auto& episodes = app.doc->session.episodes;
+  size_t& selected = app.view.episode;
+  if (selected < episodes.size() && wanted(episodes[selected])) return selected;
+  for (size_t i = 0; i < episodes.size(); ++i)
+    if (wanted(episodes[i])) return selected = i;
+  return selected;
+}
+
 void WaitForJob(AppState& app) {
   app.job.Join();
   app.PollJobs();
@@ -202,8 +216,12 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     RequireDoc(app, cmd);
     app.doc->Do(ClearCorrections({b, e}));
   } else if (cmd == "instruction" || cmd == "prompt") {
+    const std::string text = Rest(in);
+    check(!text.empty(), "instruction TEXT");  // an empty line had cleared the instruction
     RequireDoc(app, cmd);
-    app.doc->Do(SetInstruction(app.doc->session, app.view.episode, Rest(in)));
+    const int64_t f = app.view.frame;
+    const size_t episode = EpisodeWhere(app, [&](const dataset::Episode& e) { return e.range.Contains(f); });
+    app.doc->Do(SetInstruction(app.doc->session, episode, text));
   } else if (cmd == "set") {
     std::string key, value;
     check(static_cast<bool>(in >> key >> value), "set FIELD VALUE");
@@ -222,18 +240,16 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     int64_t b, e;
     check(ReadWhole(in, b) && ReadWhole(in, e), "trim FIRST END");
     RequireDoc(app, cmd);
-    app.doc->Do(TrimEpisode(app.doc->session, app.view.episode, {b, e}));
+    const size_t episode = EpisodeWhere(
+        app, [&](const dataset::Episode& ep) { return ep.range.begin <= b && e <= ep.range.end; });
+    app.doc->Do(TrimEpisode(app.doc->session, episode, {b, e}));
   } else if (cmd == "split") {
     int64_t f;
     check(ReadWhole(in, f), "split FRAME");
     RequireDoc(app, cmd);
-    // The selected episode if it holds the frame, else the first that does
-    // (after a first split, a second one further on is in the new part).
-    const auto& episodes = app.doc->session.episodes;
-    auto holds = [&](size_t i) { return i < episodes.size() && f > episodes[i].range.begin && f < episodes[i].range.end; };
-    size_t episode = app.view.episode;
-    for (size_t i = 0; i < episodes.size() && !holds(episode); ++i)
-      if (holds(i)) episode = i;
+    // After a first split, a second one further on is in the new part.
+    const size_t episode =
+        EpisodeWhere(app, [&](const dataset::Episode& e) { return f > e.range.begin && f < e.range.end; });
     app.doc->Do(SplitEpisode(app.doc->session, episode, f));
   } else if (cmd == "undo") {
     check(true, "undo");

@@ -1,7 +1,10 @@
 // `egonav-gui --script FILE`: the GUI's edits without a person. One command
 // per line; '#' at a line's start or after a space starts a comment (not in
 // the text of instruction / prompt); errors name the file and line and say
-// how the command is written. Frame numbers are whole numbers.
+// how the command is written. Frame numbers are whole numbers. An edit of an
+// episode applies to the one that holds its frames: `instruction` to the
+// episode of the current frame (`frame N` first), `trim` and `split` to the
+// one holding the frames they name.
 //
 //   open out/session.json        process walk.mp4 out/session.json (waits)
 //   frame 1200                   paint 100 200 stop_straight
