@@ -111,6 +111,29 @@ void ExportInto(const dataset::Session& session, const fs::path& out_dir, const 
   }
 }
 
+// Without overwrite, what an exporter would refuse once the formats before it
+// had been written (a TUM file after minutes of HDF5): refused first, so that
+// a refused export writes nothing.
+void RefuseEarlierExports(const dataset::Session& session, const fs::path& out_dir, const ExportOptions& options) {
+  const std::vector<const dataset::Episode*> episodes = dataset::SelectEpisodes(session, options.episode_ids, "export");
+  if (options.overwrite) return;
+  std::error_code ec;
+  for (const char* format : {"hdf5", "folder"}) {
+    const fs::path dir = out_dir / format;
+    if (options.formats.count(format) && fs::is_directory(dir, ec) && !fs::is_empty(dir, ec))
+      throw Error("export", dir.string(),
+                  "holds an earlier export; choose a new folder or replace it (egonav export --overwrite); nothing "
+                  "was written");
+  }
+  if (!options.formats.count("tum")) return;
+  for (const dataset::Episode* episode : episodes) {
+    const fs::path file = out_dir / "tum" / (episode->id + ".tum");
+    if (fs::exists(file, ec))
+      throw Error("export", file.string(),
+                  "exists; choose a new folder or replace it (egonav export --overwrite); nothing was written");
+  }
+}
+
 std::string RelativeTo(const fs::path& dir, const fs::path& path) {
   return fs::absolute(path).lexically_relative(fs::absolute(dir)).generic_string();
 }
@@ -155,7 +178,7 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
   // What can fail without writing anything is checked before any folder is made.
   const bool needs_video = options.formats.count("hdf5") || options.formats.count("folder");
   const fs::path video = needs_video ? LocateSourceVideo(session, options.video_override) : fs::path();
-  dataset::SelectEpisodes(session, options.episode_ids, "export");
+  RefuseEarlierExports(session, out_dir, options);
   const std::optional<ExportManifest> previous = ReadExportManifest(out_dir);
   if (previous &&
       !SameSession(*previous, session.id, session.source.path, static_cast<int64_t>(session.frames.size()))) {

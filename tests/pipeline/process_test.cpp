@@ -153,6 +153,18 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   EXPECT_TRUE(fs::exists(dir / "episodes" / "tum" / "ep000.tum"));
   // A second export into the same folder is refused without overwrite.
   EXPECT_THROW(ExportSession(LoadSessionFrom(dir / "out"), dir / "episodes", export_options), Error);
+  // Refused before anything is written: with only a TUM file there, the
+  // HDF5 and folder formats had been written first, then the TUM one refused.
+  {
+    ExportOptions tum_only = export_options;
+    tum_only.formats = {"tum"};
+    ExportSession(LoadSessionFrom(dir / "out"), dir / "tum_first", tum_only);
+    const std::string refused =
+        ErrorOf([&] { ExportSession(LoadSessionFrom(dir / "out"), dir / "tum_first", export_options); });
+    EXPECT_NE(refused.find("ep000.tum: exists"), std::string::npos) << refused;
+    EXPECT_FALSE(fs::exists(dir / "tum_first" / "hdf5"));
+    EXPECT_FALSE(fs::exists(dir / "tum_first" / "folder"));
+  }
 
   // The folder names its session and what it holds. Another session's export
   // is refused even with overwrite (its ep000 and episode_0.hdf5 would replace
