@@ -6,6 +6,7 @@
 
 #include "tests/test_support.h"
 #include "tests/ui/session_fixture.h"
+#include "tests/ui/video_fixture.h"
 #include "ui/app/app_state.h"
 #include "ui/app/offscreen_app.h"
 #include "ui/app/script.h"
@@ -134,6 +135,34 @@ TEST(Script, InstructionAndTrimEditTheEpisodeThatHoldsTheirFrames) {
   EXPECT_NE(message("instruction").find("expected 'instruction TEXT'"), std::string::npos)
       << "an empty instruction had cleared it";
   EXPECT_EQ(episodes[1].instruction, "Second half goal.");
+}
+
+// A script's export replaces an earlier one only when the line says so, as
+// `egonav export` does with --overwrite (it had replaced it in silence).
+TEST(Script, ExportReplacesAnEarlierExportOnlyWhenTold) {
+  egonav::testing::TempDir dir;
+  testing::SyntheticSpec spec;
+  spec.frames = 60;
+  spec.turn_begin = 20, spec.turn_end = 40, spec.stop_begin = 50;
+  spec.video_path = (dir / "walk.avi").string();
+  testing::WriteTestVideo(spec.video_path, 60);
+  dataset::SaveSession(testing::MakeSession(spec), dir / "s.json");
+  AppState state;
+  RunScriptLine(state, "open " + (dir / "s.json").string(), {});
+  RunScriptLine(state, "instruction Go to the door.", {});
+  const std::string out = (dir / "episodes").string();
+  RunScriptLine(state, "export folder " + out, {});
+  ASSERT_TRUE(std::filesystem::exists(dir / "episodes" / "folder" / "ep000" / "actions.csv"));
+  RunScriptLine(state, "instruction Go to the window.", {});
+  const std::string refused = egonav::testing::ErrorOf([&] { RunScriptLine(state, "export folder " + out, {}); });
+  EXPECT_NE(refused.find("holds an earlier export"), std::string::npos) << refused;
+  RunScriptLine(state, "export folder " + out + " overwrite", {});
+  std::ifstream meta(dir / "episodes" / "folder" / "ep000" / "episode.json");
+  const std::string text((std::istreambuf_iterator<char>(meta)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("Go to the window."), std::string::npos);
+  EXPECT_NE(egonav::testing::ErrorOf([&] { RunScriptLine(state, "export folder " + out + " now", {}); })
+                .find("expected 'export aloha|hdf5|folder|tum|all DIR [overwrite]'"),
+            std::string::npos);
 }
 
 // Words a script gets wrong are errors, not silent no-ops; a paint past the

@@ -316,9 +316,10 @@ pipeline::ExportOptions GuiExportOptions(const std::string& format) {
   return o;
 }
 
-void AppState::StartExport(const std::string& format, const fs::path& out_dir) {
+void AppState::StartExport(const std::string& format, const fs::path& out_dir, bool replace_earlier) {
   if (!doc) return;
-  const pipeline::ExportOptions options = GuiExportOptions(format);  // throws on an unknown format
+  pipeline::ExportOptions options = GuiExportOptions(format);  // throws on an unknown format
+  options.overwrite = replace_earlier;
   // The export reads a snapshot: edits made meanwhile do not race with it. It
   // runs the same pipeline::ExportSession as `egonav export`. The job's kind
   // is set once it has started (Start throws while another job runs, whose

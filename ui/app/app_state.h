@@ -215,7 +215,10 @@ class AppState {
   void StartProcessing(const std::filesystem::path& video, const std::filesystem::path& session_out);
   // pipeline::ExportSession into out_dir with GuiExportOptions(format), on the
   // job thread; when it ends, the log says where and how many episodes.
-  void StartExport(const std::string& format, const std::filesystem::path& out_dir);
+  // `replace_earlier` false: an earlier export of the format there is refused
+  // (scripts, as `egonav export` without --overwrite); the Export menu
+  // replaces this session's own earlier export.
+  void StartExport(const std::string& format, const std::filesystem::path& out_dir, bool replace_earlier = true);
   // Where an export goes unless the user says otherwise: beside the session
   // file, a folder of its own ("walk_export" for walk.json), so that exports
   // of different sessions never share a folder; "export" in the working

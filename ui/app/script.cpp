@@ -264,10 +264,12 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     const std::string path = Rest(in);
     path.empty() ? app.Save() : app.SaveAs(path);
   } else if (cmd == "export") {
-    std::string format, dir;
-    check(static_cast<bool>(in >> format >> dir), "export aloha|hdf5|folder|tum|all DIR");
+    std::string format, dir, replace;
+    const bool ok = static_cast<bool>(in >> format >> dir) && (!(in >> replace) || replace == "overwrite");
+    check(ok, "export aloha|hdf5|folder|tum|all DIR [overwrite]");
     RequireDoc(app, cmd);
-    app.StartExport(format, dir);
+    // As `egonav export`: an earlier export there is replaced only when the line says so.
+    app.StartExport(format, dir, /*replace_earlier=*/replace == "overwrite");
     WaitForJob(app);
     if (hooks.warning)
       for (const std::string& w : pipeline::ExportWarnings(app.doc->session, GuiExportOptions(format)))

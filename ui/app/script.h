@@ -11,7 +11,7 @@
 //   clear 150 160                instruction Find the red apple.
 //   set turn_threshold 0.4 (any preset field: number, true|false, enum name)   preset head-worn (name or file)
 //   trim 30 900                  split 450
-//   undo | redo                  save [PATH]      export aloha|folder DIR (waits)
+//   undo | redo                  save [PATH]      export aloha|folder DIR [overwrite] (waits)
 //   screenshot shot.png          tool paint|scrub|select    overlays on|off
 //   select 100 200 (selection)   brush stop_straight         tab Review (side tab to show)
 //   help on|off (shortcut overlay)   review next|prev (the review queue, as N / P)
