@@ -49,15 +49,32 @@ std::string OtherVideoIn(const nlohmann::json& head, const fs::path& output_dir,
 // The fields of `asked` whose value `recorded` holds otherwise, as
 // "kalman_q 0.01 (this batch: 0.005)". Fields `recorded` lacks (a session from
 // before they existed) and those in `ignore` are not compared.
+// A value as a person writes it: 0.8, not the float's 0.800000011920929.
+std::string ValueText(const nlohmann::json& value) {
+  if (!value.is_number_float()) return value.dump();
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value.get<double>());
+  return text;
+}
+
 std::vector<std::string> DifferingFields(const nlohmann::json& recorded, const nlohmann::json& asked,
                                          const std::set<std::string>& ignore) {
   std::vector<std::string> out;
   if (!recorded.is_object()) return out;
   for (const auto& [field, value] : asked.items()) {
     if (ignore.count(field) || !recorded.contains(field) || recorded[field] == value) continue;
-    out.push_back(field + " " + recorded[field].dump() + " (this batch: " + value.dump() + ")");
+    out.push_back(field + " " + ValueText(recorded[field]) + " (this batch: " + ValueText(value) + ")");
   }
   return out;
+}
+
+// A path as typed into a shell: quoted when it holds a space or a quote.
+std::string ShellWord(const fs::path& path) {
+  const std::string text = path.string();
+  if (text.find_first_of(" \t'\"$`\\&;|()<>*?") == std::string::npos) return text;
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
 }
 
 // A finished output made with other settings than this batch's (the motion
@@ -77,14 +94,33 @@ std::string OtherSettingsIn(const nlohmann::json& head, const fs::path& output_d
   compare("extractor", features::ToJson(options.extractor), {});
   compare("matcher", features::ToJson(options.matcher), {});
   // Resolved when the video was read: auto stride 0 is recorded as the stride
-  // used, a width above the video's as 0.
+  // used, a width above the video's as 0; compared where neither is.
   compare("vo", vo::ToJson(options.vo), {"frame_stride", "process_width_px"});
+  if (head.contains("vo") && head["vo"].is_object()) {
+    const nlohmann::json& vo = head["vo"];
+    const int asked_width = options.vo.process_width_px;
+    const int recorded_width = vo.value("process_width_px", 0);
+    if (asked_width > 0 && recorded_width > 0 && asked_width != recorded_width)
+      differences.push_back("vo process_width_px " + std::to_string(recorded_width) +
+                            " (this batch: " + std::to_string(asked_width) + ")");
+    if (options.vo.frame_stride > 0 && vo.value("frame_stride", 0) != options.vo.frame_stride)
+      differences.push_back("vo frame_stride " + std::to_string(vo.value("frame_stride", 0)) +
+                            " (this batch: " + std::to_string(options.vo.frame_stride) + ")");
+  }
+  // The instruction the batch gives every episode, where the first one has another.
+  if (!options.instruction.empty() && head.contains("episodes") && head["episodes"].is_array() &&
+      !head["episodes"].empty() && head["episodes"][0].is_object()) {
+    const std::string recorded = head["episodes"][0].value("instruction", std::string());
+    if (recorded != options.instruction)
+      differences.push_back("instruction " + nlohmann::json(recorded).dump() +
+                            " (this batch: " + nlohmann::json(options.instruction).dump() + ")");
+  }
   if (differences.empty()) return "";
   std::string listed;
   for (size_t i = 0; i < differences.size() && i < 3; ++i) listed += (i ? ", " : "") + differences[i];
   if (differences.size() > 3) listed += " and " + CountOf(static_cast<int64_t>(differences.size() - 3), "more field");
   return "skipped as done, but " + output_dir.string() + " was made with other settings: " + listed +
-         "; 'egonav process " + input.string() + " -o " + output_dir.string() +
+         "; 'egonav process " + ShellWord(input) + " -o " + ShellWord(output_dir) +
          " --overwrite' redoes it alone (batch --overwrite redoes every output)";
 }
 
@@ -206,8 +242,10 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
           PrepareToReplace(session, item.output_dir);
           WriteProcessOutputs(session, item.output_dir, /*overwrite=*/true);
           std::lock_guard<std::mutex> lock(mutex);
+          // What the session says of its video and its output (truncated,
+          // VO lost, edits kept aside), not the preset's notes every video repeats.
           for (const std::string& w : session.warnings)
-            if (w.rfind("output: ", 0) == 0) report.warnings.push_back(item.input.string() + ": " + w);
+            if (w.rfind(dataset::kMotionWarningPrefix, 0) != 0) report.warnings.push_back(item.input.string() + ": " + w);
         } catch (const egonav::Cancelled&) {
           remove_if_empty();
           return;

@@ -108,6 +108,29 @@ TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
       << warning;
   EXPECT_NE(warning.find("--overwrite' redoes it alone (batch --overwrite redoes every output)"), std::string::npos)
       << warning;
+  // Floats as typed, flags that change the run but not a preset, the batch's
+  // instruction: all said (they had been skipped in silence, or as 0.800000011920929).
+  ProcessOptions flags = options;
+  flags.matcher.ratio = 0.7f;
+  flags.instruction = "Find the apple.";
+  flags.vo.frame_stride = 3;
+  const std::vector<std::string> said = RunBatch({*one}, flags, {.jobs = 1}).warnings;
+  ASSERT_EQ(said.size(), 1u);
+  EXPECT_NE(said[0].find("matcher ratio 0.8 (this batch: 0.7)"), std::string::npos) << said[0];
+  EXPECT_NE(said[0].find("vo frame_stride 1 (this batch: 3)"), std::string::npos) << said[0];
+  EXPECT_NE(said[0].find("instruction \"\" (this batch: \"Find the apple.\")"), std::string::npos) << said[0];
+  // What a processed session says of its video reaches the batch's report:
+  // a truncated video had gone into the dataset unnoticed.
+  {
+    fs::create_directories(dir / "cut");
+    testing::StaticVideo(dir / "whole.avi", 40);
+    const std::string bytes = ReadFileBytes(dir / "whole.avi", "video");
+    WriteFileAtomic(dir / "cut" / "cut.avi", bytes.substr(0, bytes.size() / 2));
+    const BatchReport cut = RunBatch(ListBatchInputs(dir / "cut", dir / "cut_out"), options, {.jobs = 1});
+    ASSERT_EQ(cut.processed, 1);
+    ASSERT_FALSE(cut.warnings.empty());
+    EXPECT_NE(cut.warnings[0].find("cut.avi: truncated or corrupt"), std::string::npos) << cut.warnings[0];
+  }
   ProcessOptions renamed = options;
   renamed.motion.name = "my-copy";
   EXPECT_TRUE(RunBatch({*one}, renamed, {.jobs = 1}).warnings.empty());
