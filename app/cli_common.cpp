@@ -71,9 +71,11 @@ std::string PresetHelp(const std::string& what) {
 }
 
 std::pair<int, int> ParseSize(const std::string& text) {
-  int w = 0, h = 0;
+  int w = 0, h = 0, used = 0;
   char x = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w <= 0 || h <= 0)
+  // %n: the whole text must be read ("640x36O" had been taken as 640x36).
+  if (std::sscanf(text.c_str(), "%d%c%d%n", &w, &x, &h, &used) != 3 || used != static_cast<int>(text.size()) ||
+      (x != 'x' && x != 'X') || w <= 0 || h <= 0)
     throw CLI::ValidationError("--size", "expected WIDTHxHEIGHT, e.g. 1920x1080, got '" + text + "'");
   return {w, h};
 }

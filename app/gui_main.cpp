@@ -159,7 +159,16 @@ int main(int argc, char** argv) {
   cli.add_flag("--no-scrub-proxy", no_scrub_proxy,
                "do not make or use scrub proxies (small copies of videos for instant seeks, kept in "
                "$EGONAV_PROXY_DIR or ~/.cache/egonav/proxies)");
-  CLI11_PARSE(cli, argc, argv);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return cli.exit(e);  // --help
+  } catch (const CLI::ParseError& e) {
+    // One line and status 2, as egonav's usage mistakes (CLI11's own exit had
+    // printed its text and exited 109 for an unknown flag).
+    std::fprintf(stderr, "egonav-gui: error: %s (see --help)\n", e.what());
+    return 2;
+  }
 
   egonav::ui::AppState state;
   const bool headless = !screenshot.empty() || !script.empty();

@@ -118,6 +118,9 @@ TEST(Cli, BadFlagValuesNameTheFlagTyped) {
   EXPECT_EQ(Egonav("process x.mp4" + out + " --ratio 2").out, "egonav: error: --ratio 2: must be in (0, 1]\n");
   EXPECT_EQ(Egonav("sim walk" + out + " --size 15x16").out,
             "egonav: error: --size 15x16: must be an even number of pixels in [16, 8192], not 15\n");
+  EXPECT_EQ(Egonav("sim walk" + out + " --size 640x36O").out,
+            "egonav: error: --size: expected WIDTHxHEIGHT, e.g. 1920x1080, got '640x36O' (see --help)\n")
+      << "the letter O had been dropped: 640x36";
   EXPECT_EQ(Egonav("sim walk" + out + " --size 16x15").out,
             "egonav: error: --size 16x15: must be an even number of pixels in [16, 8192], not 15\n");
   EXPECT_EQ(Egonav("process x.mp4" + out + " --features foo").out,

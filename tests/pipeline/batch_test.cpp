@@ -34,6 +34,12 @@ TEST(Batch, ListsFoldersAndManifestsWithUniqueOutputs) {
                 .find("is a video; batch takes a folder of videos or a manifest"),
             std::string::npos);
 
+  // A video listed twice had been processed twice, into a and a_1.
+  WriteFileAtomic(dir / "twice.txt", "videos/b.mp4\n# again\nvideos/../videos/b.mp4\n");
+  EXPECT_NE(testing::ErrorOf([&] { ListBatchInputs(dir / "twice.txt", dir / "out"); })
+                .find("twice.txt:3: input '" + (dir / "videos/../videos/b.mp4").string() + "' is listed twice (line 1)"),
+            std::string::npos);
+
   WriteFileAtomic(dir / "bad.txt", "videos/missing.mp4\n");
   try {
     ListBatchInputs(dir / "bad.txt", dir / "out");

@@ -74,5 +74,18 @@ TEST(GuiCommandLine, FrameOutsideTheSessionIsAnErrorNamingItsFrames) {
   }
 }
 
+// A misspelt flag is one line and status 2, as in egonav (CLI11's own exit had been status 109).
+TEST(GuiCommandLine, UsageMistakesExitWithStatus2AndOneLine) {
+  const std::string command = std::string(EGONAV_GUI_EXE) + " --scrip x.txt 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
+  const int status = ::pclose(pipe);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << out;
+  EXPECT_EQ(out, "egonav-gui: error: The following argument was not expected: --scrip (see --help)\n");
+}
+
 }  // namespace
 }  // namespace egonav::ui
