@@ -45,8 +45,9 @@ namespace egonav::dataset {
 // 2: the optional top-level "vo_feature_log" (older builds reject it as an
 // unknown field, so they get the clear "newer schema" message instead).
 // 3: the optional top-level "session_id".
-// Version 1 and 2 files are read as they are.
-inline constexpr int kSessionSchemaVersion = 3;
+// 4: the optional "source.fingerprint".
+// Older files are read as they are.
+inline constexpr int kSessionSchemaVersion = 4;
 
 enum class LabelSource { kAutomatic, kManual };
 const char* ToString(LabelSource source);  // "automatic" | "manual"
@@ -91,6 +92,10 @@ struct SourceVideo {
   double fps = 0;          // nominal frame rate from the container
   int64_t frame_count = 0; // frames actually decoded
   int rotation_deg = 0;    // clockwise rotation applied from the container's tag
+  // video::FileFingerprint of the video file processed ("" = not recorded:
+  // an image folder, or a session from before schema 4). A file at `path`
+  // with another fingerprint is another video, whatever its name and length.
+  std::string fingerprint;
 };
 
 struct FrameRecord {

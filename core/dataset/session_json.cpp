@@ -367,7 +367,8 @@ nlohmann::json SessionToJson(const Session& s) {
         {"height", s.source.height},
         {"fps", s.source.fps},
         {"frame_count", s.source.frame_count},
-        {"rotation_deg", s.source.rotation_deg}}},
+        {"rotation_deg", s.source.rotation_deg},
+        {"fingerprint", s.source.fingerprint}}},
       {"camera", geometry::CameraToJson(s.camera)},
       {"extractor", features::ToJson(s.extractor)},
       {"matcher", features::ToJson(s.matcher)},
@@ -412,6 +413,7 @@ Session SessionFromJson(const nlohmann::json& j, const std::string& where) {
     s.source.fps = src.Required<double>("fps");
     s.source.frame_count = src.Required<int64_t>("frame_count");
     src.Optional("rotation_deg", s.source.rotation_deg);
+    src.Optional("fingerprint", s.source.fingerprint);
     src.RejectUnknown();
     if (s.source.width < 0 || s.source.height < 0) src.Fail("width", "and height must be >= 0");
     if (!(s.source.fps >= 0)) src.Fail("fps", "must be >= 0");

@@ -46,7 +46,17 @@ fs::path LocateSourceVideo(const dataset::Session& session, const std::string& o
                 override_path.empty()
                     ? "the session's source video is not there (moved?); give its new location with --video"
                     : "does not exist");
+  if (const std::string other = OtherVideoThanProcessed(session, path); !other.empty())
+    throw Error("video", path.string(), other + "; its frames would be exported under this session's labels");
   return path;
+}
+
+std::string OtherVideoThanProcessed(const dataset::Session& session, const fs::path& video) {
+  std::error_code ec;
+  if (session.source.fingerprint.empty() || !fs::is_regular_file(video, ec)) return "";
+  if (video::FileFingerprint(video) == session.source.fingerprint) return "";
+  return "is not the video this session was made from (its contents differ from those processed as " +
+         session.source.path + ": replaced, or another file)";
 }
 
 std::vector<std::string> ExportWarnings(const dataset::Session& session, const ExportOptions& options) {

@@ -33,8 +33,12 @@ struct ExportOptions {
 std::set<std::string> ParseFormats(const std::string& list);
 
 // The session's video, or `override` when given; throws Error with a hint when
-// the video is missing (moved since processing).
+// the video is missing (moved since processing), or when it is not the one
+// processed (OtherVideoThanProcessed).
 std::filesystem::path LocateSourceVideo(const dataset::Session& session, const std::string& override_path);
+// Why `video` is not the file the session was processed from (its
+// fingerprint differs), or "" when it is or the session does not say.
+std::string OtherVideoThanProcessed(const dataset::Session& session, const std::filesystem::path& video);
 
 // What the export will do that its user may not mean, before it runs: a rate
 // 1.5 times the video's frame rate or more repeats every frame in the hdf5 and

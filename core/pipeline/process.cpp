@@ -247,6 +247,8 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
   session.source.fps = EffectiveFps(vo_frames, info.nominal_fps);
   session.source.frame_count = decoded;
   session.source.rotation_deg = info.rotation_deg;
+  std::error_code ec;
+  if (fs::is_regular_file(input, ec)) session.source.fingerprint = video::FileFingerprint(input);
   session.camera = camera;
   session.extractor = options.extractor;
   session.matcher = options.matcher;

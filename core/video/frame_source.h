@@ -107,6 +107,12 @@ class FrameSource {
 // path is mistaken for.
 bool HasVideoExtension(const std::filesystem::path& path);
 
+// A cheap identity of a file's contents: its size and a 64-bit FNV-1a hash
+// of its first and last MiB, as "<bytes>-<16 hex digits>" (two videos of one
+// length and frame count differ there: the container's header, the first
+// frames). Throws Error naming the file when it cannot be read.
+std::string FileFingerprint(const std::filesystem::path& path);
+
 // Opens a video file or an image folder (TUM `rgb.txt`, or image files whose
 // names are timestamps in seconds, or numbered files at `folder_fps`).
 // Throws Error naming the path for missing, unreadable or undecodable input.

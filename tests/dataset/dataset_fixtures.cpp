@@ -13,7 +13,7 @@ namespace egonav::dataset::testing {
 Session MakeSession(int n, double fps) {
   Session s;
   s.egonav_version = "0.1.0-test";
-  s.source = {"/videos/walk.mp4", 1920, 1080, fps, n, 90};
+  s.source = {"/videos/walk.mp4", 1920, 1080, fps, n, 90, "123456-00ff00ff00ff00ff"};
   s.camera = geometry::CameraFromHorizontalFov(640, 360, 67.0);
   s.camera.distortion = {0.01, -0.002, 0.0, 0.0, 0.0005};
   s.extractor.type = "sift";

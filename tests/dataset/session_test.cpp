@@ -29,6 +29,7 @@ void ExpectSameSession(const Session& a, const Session& b) {
   EXPECT_EQ(a.source.fps, b.source.fps);
   EXPECT_EQ(a.source.frame_count, b.source.frame_count);
   EXPECT_EQ(a.source.rotation_deg, b.source.rotation_deg);
+  EXPECT_EQ(a.source.fingerprint, b.source.fingerprint);
   EXPECT_EQ(geometry::CameraToJson(a.camera), geometry::CameraToJson(b.camera));
   EXPECT_EQ(features::ToJson(a.extractor), features::ToJson(b.extractor));
   EXPECT_EQ(features::ToJson(a.matcher), features::ToJson(b.matcher));

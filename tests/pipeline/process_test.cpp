@@ -331,8 +331,23 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   ExportOptions junk_video;
   WriteFileAtomic(dir / "junk.mp4", std::string(4096, 'x'));
   junk_video.video_override = (dir / "junk.mp4").string();
-  EXPECT_THROW(ExportSession(session, dir / "failed4", junk_video), Error);
+  dataset::Session unrecorded = session;  // from before fingerprints: the video is opened, and fails
+  unrecorded.source.fingerprint.clear();
+  EXPECT_THROW(ExportSession(unrecorded, dir / "failed4", junk_video), Error);
   EXPECT_FALSE(fs::exists(dir / "failed4")) << "made, then the video failed to open: removed again";
+
+  // The video is known by its contents, not its name or length: a copy
+  // elsewhere is the same video, a file of the same size that differs is
+  // another one, whose frames would be exported under these labels.
+  ASSERT_FALSE(session.source.fingerprint.empty());
+  fs::copy_file(session.source.path, dir / "copy.mp4");
+  EXPECT_EQ(LocateSourceVideo(session, (dir / "copy.mp4").string()), dir / "copy.mp4");
+  std::string bytes = ReadFileBytes(dir / "copy.mp4", "video");
+  bytes[bytes.size() / 2 < (1u << 20) ? bytes.size() / 2 : 1000] ^= 0x55;
+  WriteFileAtomic(dir / "other.mp4", bytes);
+  EXPECT_NE(ErrorOf([&] { LocateSourceVideo(session, (dir / "other.mp4").string()); })
+                .find("other.mp4: is not the video this session was made from"),
+            std::string::npos);
 }
 
 // Spread (standard deviation of the log, after removing its median) of each

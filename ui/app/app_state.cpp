@@ -149,6 +149,13 @@ void AppState::OpenVideo() {
     return;
   }
   try {
+    if (const std::string other = pipeline::OtherVideoThanProcessed(doc->session, doc->session.source.path);
+        !other.empty())
+      Notify("video: " + doc->session.source.path + " " + other + "; the picture may not be the frames labelled");
+  } catch (const std::exception& e) {
+    Notify(std::string("video: ") + e.what());
+  }
+  try {
     auto wake = WakeUiCallback();
     FrameCacheOptions frame_options = frame_cache_options;
     frame_options.on_ready = wake;

@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/pipeline/export.h"
 #include "core/pipeline/process.h"
 #include "core/util/error.h"
 #include "core/video/frame_source.h"
@@ -45,6 +46,9 @@ void InspectionCache::OpenFeatureLog(const dataset::Session& session) {
         f.value("frame_stride", -1) != std::max(1, session.vo.frame_stride))
       throw Error("feature log", path,
                   "was written by another processing run of the video (its size, frame stride or feature counts differ)");
+    // The video replaced since: what VO measured is not what is shown.
+    if (const std::string other = pipeline::OtherVideoThanProcessed(session, session.source.path); !other.empty())
+      throw Error("feature log", path, "was measured on the video as processed; " + session.source.path + " " + other);
     log_ = std::move(reader);
   } catch (const std::exception& e) {
     log_note_ = std::string(e.what()) + "; recomputing the overlays";
