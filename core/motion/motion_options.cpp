@@ -175,12 +175,25 @@ std::vector<std::string> MotionOptions::Warnings(double fps) const {
                     Num(v_clip_max) + "] saturates it: v only says 'moving', not how much");
   }
   const double turn_rad_s = TurnThresholdRadPerSecond(fps);
+  // With the path yaw source, frames labelled stop have a threshold of their
+  // own: turns on the spot still fire when only the walking one is too high.
+  const double in_place = in_place_turn_threshold_rad_s;
+  const bool own_in_place = yaw_source == YawSource::kPath && in_place > 0;
+  const std::string which = own_in_place ? " while walking" : "";
+  const std::string on_the_spot =
+      own_in_place ? " (turns on the spot use in_place_turn_threshold_rad_s " + Num(in_place) + ")" : "";
   if (turn_rad_s >= w_clip_max_rad_s)
-    out.push_back(p + "left turn can never fire: turn threshold " + Num(turn_rad_s) +
-                  " rad/s >= w_clip_max_rad_s " + Num(w_clip_max_rad_s));
+    out.push_back(p + "left turn" + which + " can never fire: turn threshold " + Num(turn_rad_s) +
+                  " rad/s >= w_clip_max_rad_s " + Num(w_clip_max_rad_s) + on_the_spot);
   if (-turn_rad_s <= w_clip_min_rad_s)
-    out.push_back(p + "right turn can never fire: turn threshold -" + Num(turn_rad_s) +
-                  " rad/s <= w_clip_min_rad_s " + Num(w_clip_min_rad_s));
+    out.push_back(p + "right turn" + which + " can never fire: turn threshold -" + Num(turn_rad_s) +
+                  " rad/s <= w_clip_min_rad_s " + Num(w_clip_min_rad_s) + on_the_spot);
+  if (own_in_place && in_place >= w_clip_max_rad_s)
+    out.push_back(p + "left turn on the spot can never fire: in_place_turn_threshold_rad_s " + Num(in_place) +
+                  " >= w_clip_max_rad_s " + Num(w_clip_max_rad_s));
+  if (own_in_place && -in_place <= w_clip_min_rad_s)
+    out.push_back(p + "right turn on the spot can never fire: in_place_turn_threshold_rad_s -" + Num(in_place) +
+                  " <= w_clip_min_rad_s " + Num(w_clip_min_rad_s));
   if (turn_threshold_unit == TurnThresholdUnit::kRadPerFrame)
     out.push_back(p + "turn_threshold is per frame (" + Num(turn_threshold) +
                   " rad/frame) while w is per second; converted at " + Num(fps) + " fps to " +

@@ -150,6 +150,17 @@ TEST(MotionOptions, WarningsNameActionsThatCannotFire) {
   auto w = o.Warnings(60);
   EXPECT_TRUE(AnyContains(w, "forward can never fire")) << ::testing::PrintToString(w);
   EXPECT_TRUE(AnyContains(w, "backward can never fire"));
+  // Turns on the spot have their own threshold (path yaw source): only walking
+  // turns cannot fire ("left turn can never fire" had been said of a preset
+  // whose run labelled 19 % stop_left).
+  EXPECT_TRUE(AnyContains(w, "left turn while walking can never fire"));
+  EXPECT_TRUE(AnyContains(w, "right turn while walking can never fire"));
+  EXPECT_TRUE(AnyContains(w, "(turns on the spot use in_place_turn_threshold_rad_s 0.4)"));
+  EXPECT_FALSE(AnyContains(w, "on the spot can never fire"));
+  o.in_place_turn_threshold_rad_s = 0.5;
+  EXPECT_TRUE(AnyContains(o.Warnings(60), "left turn on the spot can never fire"));
+  o.yaw_source = YawSource::kCamera;
+  w = o.Warnings(60);
   EXPECT_TRUE(AnyContains(w, "left turn can never fire"));
   EXPECT_TRUE(AnyContains(w, "right turn can never fire"));
   // A cosine threshold beyond +-1 cannot fire even with a wide clip.
