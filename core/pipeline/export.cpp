@@ -74,6 +74,23 @@ std::vector<std::string> ExportWarnings(const dataset::Session& session, const E
                   options.rate_hz, fps, options.rate_hz / fps, fps);
     warnings.push_back(text);
   }
+  // Episodes may overlap (one made from a selection inside another); their
+  // shared frames are then in the dataset twice, which is said.
+  std::vector<const dataset::Episode*> episodes;
+  try {
+    episodes = dataset::SelectEpisodes(session, options.episode_ids, "export");
+  } catch (const Error&) {
+    return warnings;  // ExportSession says what is wrong with the selection
+  }
+  for (size_t i = 0; i < episodes.size(); ++i)
+    for (size_t j = i + 1; j < episodes.size(); ++j) {
+      const dataset::FrameRange a = episodes[i]->range, b = episodes[j]->range;
+      const int64_t first = std::max(a.begin, b.begin), end = std::min(a.end, b.end);
+      if (first < end)
+        warnings.push_back("episodes " + episodes[i]->id + " and " + episodes[j]->id + " share frames " +
+                           std::to_string(first) + " to " + std::to_string(end - 1) +
+                           ", which are exported in both");
+    }
   return warnings;
 }
 

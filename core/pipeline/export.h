@@ -42,7 +42,7 @@ std::string OtherVideoThanProcessed(const dataset::Session& session, const std::
 
 // What the export will do that its user may not mean, before it runs: a rate
 // 1.5 times the video's frame rate or more repeats every frame in the hdf5 and
-// folder formats.
+// folder formats; episodes that overlap export their shared frames twice.
 std::vector<std::string> ExportWarnings(const dataset::Session& session, const ExportOptions& options);
 
 // Returns the files and folders written, under `out_dir` as given (a relative

@@ -127,6 +127,14 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
       << repeat[0];
   too_fast.formats = {"tum"};
   EXPECT_TRUE(ExportWarnings(LoadSessionFrom(dir / "out"), too_fast).empty()) << "TUM writes poses, not frames";
+  dataset::Session overlapping = LoadSessionFrom(dir / "out");
+  dataset::Episode inner = overlapping.episodes[0];
+  inner.id = "ep001";
+  inner.range = {100, 150};
+  overlapping.episodes.push_back(inner);
+  const std::vector<std::string> twice = ExportWarnings(overlapping, export_options);
+  ASSERT_EQ(twice.size(), 1u);
+  EXPECT_EQ(twice[0], "episodes ep000 and ep001 share frames 100 to 149, which are exported in both");
   std::set<std::string> stages;
   Progress progress;
   progress.report = [&](std::string_view stage, int64_t, int64_t) { stages.insert(std::string(stage)); };

@@ -196,6 +196,10 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     check(static_cast<bool>(in >> video >> out), "process VIDEO SESSION.json");
     app.StartProcessing(video, out);
     WaitForJob(app);
+    // Where the session it replaced was kept, as `egonav process` says.
+    if (hooks.warning && app.doc)
+      for (const std::string& w : app.doc->session.warnings)
+        if (w.rfind("output: ", 0) == 0) hooks.warning(line + ": " + w);
   } else if (cmd == "frame") {
     int64_t f;
     check(ReadWhole(in, f), "frame N");
