@@ -46,7 +46,8 @@ void AddSimCommand(CLI::App& app) {
                  "walk options", "camera_height_m");
   cmd->add_option("--preset", args->preset, PresetHelp("Motion preset that labels a supplied trajectory"))
       ->capture_default_str();
-  cmd->add_flag("--overwrite", args->options.overwrite, "Replace an existing output folder");
+  cmd->add_flag("--overwrite", args->options.overwrite,
+                "Replace the walk in an existing output folder (a folder holding other files is refused)");
   AddOutputFlags(*cmd, args->output);
   cmd->callback([args, cmd] {
     if (!args->trajectory.empty()) {

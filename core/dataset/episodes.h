@@ -31,7 +31,8 @@ std::string NextEpisodeId(const Session& session);
 std::vector<Episode> SplitEpisode(const Session& session, const std::string& id, int64_t frame,
                                   const std::string& new_id = "");
 
-// Sets the range of episode `id` to `range` (non-empty, within the session's frames).
+// Sets the range of episode `id` to `range`: non-empty and within the
+// episode's own range (a trim keeps part of it; MoveEpisodeEdge extends it).
 std::vector<Episode> TrimEpisode(const Session& session, const std::string& id, const FrameRange& range);
 
 // Moves every episode edge at source frame `edge` to `to`: the boundary two

@@ -46,9 +46,6 @@ std::string OtherVideoIn(const nlohmann::json& head, const fs::path& output_dir,
          ", not of this video (the inputs changed since it was made: use another output folder, or --overwrite)";
 }
 
-// The fields of `asked` whose value `recorded` holds otherwise, as
-// "kalman_q 0.01 (this batch: 0.005)". Fields `recorded` lacks (a session from
-// before they existed) and those in `ignore` are not compared.
 // A value as a person writes it: 0.8, not the float's 0.800000011920929.
 std::string ValueText(const nlohmann::json& value) {
   if (!value.is_number_float()) return value.dump();
@@ -57,6 +54,9 @@ std::string ValueText(const nlohmann::json& value) {
   return text;
 }
 
+// The fields of `asked` whose value `recorded` holds otherwise, as
+// "kalman_q 0.01 (this batch: 0.005)". Fields `recorded` lacks (a session from
+// before they existed) and those in `ignore` are not compared.
 std::vector<std::string> DifferingFields(const nlohmann::json& recorded, const nlohmann::json& asked,
                                          const std::set<std::string>& ignore) {
   std::vector<std::string> out;
@@ -71,7 +71,7 @@ std::vector<std::string> DifferingFields(const nlohmann::json& recorded, const n
 // A path as typed into a shell: quoted when it holds a space or a quote.
 std::string ShellWord(const fs::path& path) {
   const std::string text = path.string();
-  if (text.find_first_of(" \t'\"$`\\&;|()<>*?") == std::string::npos) return text;
+  if (text.find_first_of(" \t\n'\"$`\\&;|()<>*?[]!~#") == std::string::npos) return text;
   std::string quoted = "'";
   for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return quoted + "'";

@@ -205,7 +205,7 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
   // What can fail without writing anything is checked before any folder is made.
   const bool needs_video = options.formats.count("hdf5") || options.formats.count("folder");
   const fs::path video = needs_video ? LocateSourceVideo(session, options.video_override) : fs::path();
-  RefuseEarlierExports(session, out_dir, options);
+  dataset::SelectEpisodes(session, options.episode_ids, "export");
   const std::optional<ExportManifest> previous = ReadExportManifest(out_dir);
   if (previous &&
       !SameSession(*previous, session.id, session.source.path, static_cast<int64_t>(session.frames.size()))) {
@@ -217,6 +217,8 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
                     "episode files alike: episode_0.hdf5, ep000/); export each session into a folder of its "
                     "own, or delete this folder if that session's episodes are no longer wanted");
   }
+  // After the other-session check: --overwrite, which this one suggests, cannot help there.
+  RefuseEarlierExports(session, out_dir, options);
   // A failed export leaves the episodes it finished (each file is complete)
   // but no empty folder it made itself.
   std::vector<fs::path> made;

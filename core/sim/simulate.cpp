@@ -32,17 +32,32 @@ double SecondsSince(Clock::time_point start) {
 // --overwrite only such a folder is replaced, never one holding other work.
 constexpr const char* kWalkFiles[] = {"video.mp4", "groundtruth.tum", "actions.csv", "camera.json", "walk.json"};
 
-// The entries of `dir` a walk does not write, at most `limit` of them, named.
-std::vector<std::string> ForeignEntries(const fs::path& dir, size_t limit) {
+// Why the non-empty folder `dir` is not a walk that --overwrite may replace,
+// or "": it must hold the walk.json a walk writes (a folder holding only the
+// user's own video.mp4 has walk files' names too) and nothing a walk does not.
+std::string NotAWalk(const fs::path& dir) {
   std::vector<std::string> foreign;
   std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (std::find(std::begin(kWalkFiles), std::end(kWalkFiles), name) != std::end(kWalkFiles)) continue;
-    foreign.push_back(name);
-    if (foreign.size() >= limit) break;
+  fs::directory_iterator entries(dir, ec);
+  if (ec) return "cannot be listed (" + ec.message() + ")";
+  for (; entries != fs::directory_iterator(); entries.increment(ec)) {
+    if (ec) return "cannot be listed (" + ec.message() + ")";
+    const std::string name = entries->path().filename().string();
+    if (std::find(std::begin(kWalkFiles), std::end(kWalkFiles), name) == std::end(kWalkFiles))
+      foreign.push_back(name);
   }
-  return foreign;
+  if (!foreign.empty()) {
+    std::string names;
+    for (size_t i = 0; i < foreign.size() && i < 3; ++i) names += (i ? ", " : "") + foreign[i];
+    if (foreign.size() > 3) names += ", ...";
+    return "holds files a simulated walk does not write (" + names + ")";
+  }
+  try {
+    const nlohmann::json walk = ReadJsonFile(dir / "walk.json", "sim output");
+    if (walk.is_object() && walk.contains("mode")) return "";
+  } catch (const std::exception&) {
+  }
+  return "holds no walk.json of a simulated walk";
 }
 
 // The output folder as a transaction: everything is written into a hidden
@@ -71,13 +86,9 @@ class OutputDir {
       if (!fs::is_directory(target_, ec)) throw Error("sim output", target_.string(), "exists and is not a folder");
       if (!fs::is_empty(target_, ec) && !overwrite)
         throw Error("sim output", target_.string(), "folder exists and is not empty (use --overwrite to replace it)");
-      if (const std::vector<std::string> foreign = ForeignEntries(target_, 3); !foreign.empty()) {
-        std::string names;
-        for (const std::string& n : foreign) names += (names.empty() ? "" : ", ") + n;
+      if (const std::string why = NotAWalk(target_); !why.empty() && !fs::is_empty(target_, ec))
         throw Error("sim output", target_.string(),
-                    "holds files a simulated walk does not write (" + names +
-                        "); --overwrite replaces only a walk's folder: choose a new folder");
-      }
+                    why + "; --overwrite replaces only a walk's folder: choose a new folder");
     }
     fs::path parent = absolute.parent_path();
     EnsureWritableDirectory(parent, "sim output");
@@ -105,7 +116,9 @@ class OutputDir {
     if (ec) {
       std::error_code restore;
       if (!replaced.empty()) fs::rename(replaced, target_, restore);  // the earlier walk stays
-      throw Error("sim output", target_.string(), "cannot move the finished output into place: " + ec.message());
+      throw Error("sim output", target_.string(),
+                  "cannot move the finished output into place: " + ec.message() +
+                      (restore ? "; the earlier walk is in " + replaced.string() : std::string()));
     }
     committed_ = true;
     if (!replaced.empty()) fs::remove_all(replaced, ec);

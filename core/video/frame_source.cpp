@@ -18,7 +18,7 @@ std::string FileFingerprint(const std::filesystem::path& path) {
   const uintmax_t size = std::filesystem::file_size(path, ec);
   if (!in || ec) throw Error("video", path.string(), "cannot be read to check which video it is");
   constexpr uintmax_t kPart = 1 << 20;
-  uint64_t hash = 1469598103934665603ull;  // FNV-1a offset basis
+  uint64_t hash = 14695981039346656037ull;  // FNV-1a offset basis
   std::vector<char> buffer(kPart);
   auto mix = [&](uintmax_t offset, uintmax_t length) {
     in.seekg(static_cast<std::streamoff>(offset));

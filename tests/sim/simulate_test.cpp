@@ -124,12 +124,18 @@ TEST(SimulateWalk, RefusesNonEmptyFolderUnlessOverwrite) {
                 ": holds files a simulated walk does not write (keep.txt); --overwrite replaces only a walk's folder: "
                 "choose a new folder");
   EXPECT_TRUE(fs::exists(out / "keep.txt"));
+  // A folder holding only the user's own video.mp4 is not a walk either.
   fs::remove(out / "keep.txt");
+  WriteFileAtomic(out / "video.mp4", "the user's own recording");
+  EXPECT_NE(testing::ErrorOf([&] { SimulateWalk(o, out, {}); }).find("holds no walk.json of a simulated walk"),
+            std::string::npos);
+  EXPECT_EQ(ReadFileBytes(out / "video.mp4", "video"), "the user's own recording");
+  fs::remove(out / "video.mp4");
   SimulateWalk(o, out, {});
-  const auto first_video = fs::last_write_time(out / "video.mp4");
+  WriteFileAtomic(out / "walk.json", R"({"mode": "walk", "marker": 1})");  // a walk's folder, marked
   SimulateWalk(o, out, {});  // a walk over a walk
+  EXPECT_EQ(ReadJsonFile(out / "walk.json", "walk").count("marker"), 0u) << "the walk was replaced";
   EXPECT_TRUE(fs::exists(out / "video.mp4"));
-  EXPECT_GE(fs::last_write_time(out / "video.mp4"), first_video);
   EXPECT_EQ(std::distance(fs::directory_iterator(tmp.path()), fs::directory_iterator()), 1) << "nothing left beside it";
 }
 

@@ -151,7 +151,8 @@ void AppState::OpenVideo() {
   try {
     if (const std::string other = pipeline::OtherVideoThanProcessed(doc->session, doc->session.source.path);
         !other.empty())
-      Notify("video: " + doc->session.source.path + " " + other + "; the picture may not be the frames labelled");
+      Notify("video: " + doc->session.source.path + " " + other +
+             "; the picture may not be the frames labelled, and export refuses it");
   } catch (const std::exception& e) {
     Notify(std::string("video: ") + e.what());
   }

@@ -133,8 +133,9 @@ dataset::FrameRange WithinSession(const AppState& app, dataset::FrameRange range
 
 // The episode a line edits: the selected one if `wanted` holds for it, else
 // the first that it holds for (a script selects no episode: 'frame 120' then
-// 'instruction ...' had set the first episode's), else the selected one,
-// whose edit then says what is wrong. The choice stays selected.
+// 'instruction ...' had set the first episode's), else the selected one
+// (trim and split then say what is wrong; an instruction for a frame that no
+// episode holds goes to it). The choice stays selected.
 size_t EpisodeWhere(AppState& app, const std::function<bool(const dataset::Episode&)>& wanted) {
   const auto& episodes = app.doc->session.episodes;
   size_t& selected = app.view.episode;

@@ -344,9 +344,14 @@ class EpisodesPanel : public Panel {
     }
     ImGui::EndDisabled();
     ImGui::Separator();
-    ImGui::BeginDisabled(!selected);
+    // A trim keeps part of the episode: greyed out for a selection reaching past it.
+    const dataset::FrameRange episode_range = s.episodes[e].range;
+    const bool inside = selected && v.selection->begin >= episode_range.begin && v.selection->end <= episode_range.end;
+    ImGui::BeginDisabled(!inside);
     if (ImGui::Button("trim to selection")) app.Do([&] { return TrimEpisode(s, e, *v.selection); });
     ImGui::EndDisabled();
+    if (selected && !inside && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip("the selection reaches past the episode; drag its edge in the episodes lane to extend it");
     SameLineIfFits("split at cursor");
     // Both parts must keep a frame: greyed out on the episode's first frame or outside it.
     const dataset::FrameRange range = s.episodes[e].range;
