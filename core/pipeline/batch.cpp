@@ -127,7 +127,7 @@ std::string OtherSettingsIn(const nlohmann::json& head, const fs::path& output_d
 std::vector<std::pair<fs::path, std::string>> ReadManifest(const fs::path& manifest) {
   std::istringstream in(ReadFileBytes(manifest, "manifest"));
   std::vector<std::pair<fs::path, std::string>> entries;
-  std::vector<int> entry_lines;  // the manifest line of each entry
+  std::map<fs::path, int> line_of;  // each input, resolved, and the manifest line that listed it
   std::string line;
   int line_no = 0;
   while (std::getline(in, line)) {
@@ -146,12 +146,12 @@ std::vector<std::pair<fs::path, std::string>> ReadManifest(const fs::path& manif
                   "input '" + input.string() + "' does not exist");
     // Listed twice, it would be processed twice, into two outputs of one video.
     std::error_code ec;
-    for (size_t i = 0; i < entries.size(); ++i)
-      if (fs::equivalent(entries[i].first, input, ec))
-        throw Error("manifest", manifest.string() + ":" + std::to_string(line_no),
-                    "input '" + input.string() + "' is listed twice (line " + std::to_string(entry_lines[i]) + ")");
+    const fs::path canonical = fs::weakly_canonical(input, ec);
+    const auto [seen, first_time] = line_of.emplace(ec ? input.lexically_normal() : canonical, line_no);
+    if (!first_time)
+      throw Error("manifest", manifest.string() + ":" + std::to_string(line_no),
+                  "input '" + input.string() + "' is listed twice (line " + std::to_string(seen->second) + ")");
     entries.emplace_back(input, name);
-    entry_lines.push_back(line_no);
   }
   return entries;
 }
