@@ -165,6 +165,34 @@ TEST(Script, ExportReplacesAnEarlierExportOnlyWhenTold) {
             std::string::npos);
 }
 
+// A session whose video moved: the script is told how to point to it, in its
+// own terms, and 'video PATH' does what the studio's prompt does.
+TEST(Script, AMovedVideoIsPointedToWithAVideoLine) {
+  egonav::testing::TempDir dir;
+  testing::SyntheticSpec spec;
+  spec.frames = 60;
+  spec.turn_begin = 20, spec.turn_end = 40, spec.stop_begin = 50;
+  spec.video_path = (dir / "gone.avi").string();
+  dataset::Session session = testing::MakeSession(spec);
+  session.episodes[0].instruction = "Go to the door.";
+  dataset::SaveSession(session, dir / "s.json");
+  testing::WriteTestVideo(dir / "moved.avi", 60);
+  AppState state;
+  RunScriptLine(state, "open " + (dir / "s.json").string(), {});
+  const std::string out = (dir / "episodes").string();
+  EXPECT_NE(egonav::testing::ErrorOf([&] { RunScriptLine(state, "export folder " + out, {}); })
+                .find("give its new location with a 'video PATH' line first"),
+            std::string::npos);
+  EXPECT_NE(egonav::testing::ErrorOf([&] { RunScriptLine(state, "video " + (dir / "nope.avi").string(), {}); })
+                .find("no video file there"),
+            std::string::npos);
+  RunScriptLine(state, "video " + (dir / "moved.avi").string(), {});
+  EXPECT_EQ(state.doc->session.source.path, (dir / "moved.avi").string());
+  EXPECT_TRUE(state.doc->dirty()) << "an edit, saved with the session";
+  RunScriptLine(state, "export folder " + out, {});
+  EXPECT_TRUE(std::filesystem::exists(dir / "episodes" / "folder" / "ep000" / "actions.csv"));
+}
+
 // Words a script gets wrong are errors, not silent no-ops; a paint past the
 // session's end keeps only the session's frames.
 TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {

@@ -273,12 +273,28 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     const bool ok = static_cast<bool>(in >> format >> dir) && (!(in >> replace) || replace == "overwrite");
     check(ok, "export aloha|hdf5|folder|tum|all DIR [overwrite]");
     RequireDoc(app, cmd);
+    // Said in the script's terms (the exporter's own error names egonav export's --video).
+    if (format != "tum" && VideoMissing(app.doc->session))
+      throw Error("script", line,
+                  "the session's video is not at " + app.doc->session.source.path +
+                      " (moved?); give its new location with a 'video PATH' line first");
     // As `egonav export`: an earlier export there is replaced only when the line says so.
     app.StartExport(format, dir, /*replace_earlier=*/replace == "overwrite");
     WaitForJob(app);
     if (hooks.warning)
       for (const std::string& w : pipeline::ExportWarnings(app.doc->session, GuiExportOptions(format)))
         hooks.warning(line + ": " + w);
+  } else if (cmd == "video") {
+    // The studio's "Video not found" prompt: the session's video moved.
+    const std::string path = Rest(in);
+    check(!path.empty(), "video PATH");
+    RequireDoc(app, cmd);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw Error("script", line, "no video file there");
+    if (const std::string other = pipeline::OtherVideoThanProcessed(app.doc->session, path); !other.empty())
+      throw Error("script", line, other);
+    app.Do(RelocateVideo(path));
+    app.OpenVideo();
   } else if (cmd == "select") {
     int64_t b, e;
     check(ReadWhole(in, b) && ReadWhole(in, e) && e > b, "select FIRST END, END past FIRST");
