@@ -1,10 +1,25 @@
 // egonav export SESSION -o OUT --format hdf5,folder,tum
+#include <charconv>
 #include <sstream>
 
 #include "app/cli_commands.h"
 #include "core/pipeline/export.h"
 
 namespace egonav::cli {
+
+namespace {
+// HDF5 files are named by the episode's place in the session (episode_2.hdf5,
+// the ALOHA loaders' convention), folders by its id: " (ep002)" says which
+// episode a file holds, as its egonav_episode_id attribute does.
+std::string EpisodeIdOfHdf5(const dataset::Session& session, const std::filesystem::path& path) {
+  const std::string name = path.filename().string();
+  if (path.parent_path().filename() != "hdf5" || name.rfind("episode_", 0) != 0) return "";
+  size_t index = 0;
+  const auto [end, error] = std::from_chars(name.data() + 8, name.data() + name.size(), index);
+  if (error != std::errc() || std::string(end) != ".hdf5" || index >= session.episodes.size()) return "";
+  return " (" + session.episodes[index].id + ")";
+}
+}  // namespace
 
 void AddExportCommand(CLI::App& app) {
   struct Args {
@@ -38,7 +53,7 @@ void AddExportCommand(CLI::App& app) {
     std::string text;
     for (const auto& path : written) {
       files.push_back(path.string());
-      text += "wrote " + path.string() + "\n";
+      text += "wrote " + path.string() + EpisodeIdOfHdf5(session, path) + "\n";
     }
     PrintResult(args->output, {{"written", files}, {"warnings", warnings}}, text, warnings);
   });

@@ -217,6 +217,12 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
   EXPECT_EQ(warned.out.find("warning"), std::string::npos) << warned.out;
   EXPECT_EQ(ReadFileBytes(err, "stderr").rfind("egonav: warning: 60 of the session's 120 frames have no ground truth", 0), 0u)
       << ReadFileBytes(err, "stderr");
+
+  // An HDF5 file is named by its episode's place; the line says which episode it holds.
+  const std::string episodes = (dir / "episodes").string();
+  CliRun exported = Egonav("export " + session + " -o " + episodes + " --format hdf5,folder -q --instruction Go.", false);
+  ASSERT_EQ(exported.status, 0) << exported.out;
+  EXPECT_EQ(exported.out, "wrote " + episodes + "/hdf5/episode_0.hdf5 (ep000)\nwrote " + episodes + "/folder/ep000\n");
 }
 
 TEST(Cli, RelposeJsonOnRealPairs) {
