@@ -255,7 +255,16 @@ class VideoPanel : public Panel {
                             .matches = static_cast<int>(ins->pair.inlier.size()), .from_log = ins->from_log};
       for (uint8_t in : ins->pair.inlier) drawn->inliers += in;
     }
-    const std::string text = VoInfoText(s, static_cast<size_t>(pos), drawn ? &*drawn : nullptr);
+    std::string text = VoInfoText(s, static_cast<size_t>(pos), drawn ? &*drawn : nullptr);
+    // In a small picture (a 640x480 window) the box keeps to the top 40 % of
+    // it, its first lines (frame, status) kept: it had covered the whole picture.
+    const float line_h = ImGui::GetTextLineHeight();
+    const size_t max_lines = static_cast<size_t>(std::max(1.0f, 0.4f * h / line_h));
+    for (size_t at = 0, lines = 0; (at = text.find('\n', at)) != std::string::npos; ++at)
+      if (++lines == max_lines) {
+        text.resize(at);
+        break;
+      }
     const char* buf = text.c_str();
     const ImVec2 ts = ImGui::CalcTextSize(buf);
     dl->AddRectFilled(ImVec2(p0.x + 8, p0.y + 8), ImVec2(p0.x + 22 + ts.x, p0.y + 16 + ts.y), IM_COL32(0, 0, 0, 170), 3.0f);
