@@ -87,7 +87,7 @@ class TrajectoryPanel : public Panel {
     constexpr const char* kVoLegend = "VO camera path (at the unicycle's length)";
     constexpr const char* kUnicycleLegend = "unicycle of the final actions";
     legend(kVoLegend, theme::kVoPath);
-    SameLineIfFitsWidth(22 + ImGui::CalcTextSize(kUnicycleLegend).x);
+    SameLineIfFitsWidth(22 + ImGui::CalcTextSize(kUnicycleLegend).x, 18);
     legend(kUnicycleLegend, theme::kUnicyclePath);
     const ImVec2 p0 = ImGui::GetCursorScreenPos();
     constexpr const char* kFooter = "hollow dot: start   square: end   filled dot: current frame   forward is up";
