@@ -41,8 +41,11 @@ void AddExportCommand(CLI::App& app) {
   cmd->callback([args] {
     args->options.formats = pipeline::ParseFormats(args->formats);
     std::stringstream ids(args->episodes);
-    for (std::string id; std::getline(ids, id, ',');)
+    for (std::string id; std::getline(ids, id, ',');) {
+      id.erase(0, id.find_first_not_of(" \t"));  // "ep000, ep001"
+      id.erase(id.find_last_not_of(" \t") + 1);
       if (!id.empty()) args->options.episode_ids.push_back(id);
+    }
     args->options.Check();  // what was typed first, before any file is read
     dataset::Session session = pipeline::LoadSessionFrom(args->session);
     for (dataset::Episode& episode : session.episodes)

@@ -153,8 +153,8 @@ int main(int argc, char** argv) {
   cli.add_option("--frame", frame, "Frame to show (with --screenshot)");
   cli.add_option("--screenshot", screenshot, "Render one frame of the UI to this PNG and exit");
   cli.add_option("--script", script, "Run the commands in this file and exit");
-  cli.add_option("--width", width, "Window / image width, pixels")->capture_default_str();
-  cli.add_option("--height", height, "Window / image height, pixels")->capture_default_str();
+  cli.add_option("--width", width, "Window / image width, pixels")->capture_default_str()->check(CLI::Range(64, 16384));
+  cli.add_option("--height", height, "Window / image height, pixels")->capture_default_str()->check(CLI::Range(64, 16384));
   cli.add_flag("--window", window, "Render --screenshot/--script through a GLFW window (Xvfb) instead of EGL");
   cli.add_flag("--no-scrub-proxy", no_scrub_proxy,
                "do not make or use scrub proxies (small copies of videos for instant seeks, kept in "

@@ -208,7 +208,11 @@ std::vector<const Episode*> SelectEpisodes(const Session& session, const std::ve
     for (const std::string& id : episode_ids) {
       auto it = std::find_if(session.episodes.begin(), session.episodes.end(),
                              [&](const Episode& e) { return e.id == id; });
-      if (it == session.episodes.end()) throw Error(what, id, "no such episode in the session");
+      if (it == session.episodes.end()) {
+        std::string ids;
+        for (const Episode& e : session.episodes) ids += (ids.empty() ? "" : ", ") + e.id;
+        throw Error(what, id, "no such episode in the session (it has " + (ids.empty() ? "none" : ids) + ")");
+      }
       if (!seen.insert(id).second) throw Error(what, id, "episode selected twice");
       out.push_back(&*it);
     }

@@ -393,6 +393,12 @@ nlohmann::json SessionToJson(const Session& s) {
 Session SessionFromJson(const nlohmann::json& j, const std::string& where) {
   JsonFields f(j, kWhat, where);
   Session s;
+  // Another JSON file given for a session (a simulated walk's walk.json, a
+  // calibration, a preset): said as such, not as a missing field.
+  if (!f.Has("schema_version"))
+    throw Error(kWhat, where,
+                "is not an egonav session (it has no schema_version; 'egonav process VIDEO -o DIR' makes "
+                "DIR/session.json)");
   s.schema_version = f.Required<int>("schema_version");
   if (s.schema_version > kSessionSchemaVersion)
     throw Error(kWhat, where,

@@ -134,6 +134,7 @@ std::vector<std::pair<fs::path, std::string>> ReadManifest(const fs::path& manif
     ++line_no;
     line = line.substr(0, line.find('#'));
     while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+    line.erase(0, line.find_first_not_of(" \t"));  // indented lines too
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
     std::string path = line, name;
     if (auto tab = line.find('\t'); tab != std::string::npos) {

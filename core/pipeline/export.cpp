@@ -1,6 +1,7 @@
 #include "core/pipeline/export.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -28,6 +29,10 @@ std::set<std::string> ParseFormats(const std::string& list) {
   std::stringstream in(list);
   std::string name;
   while (std::getline(in, name, ',')) {
+    // "hdf5, tum" and "HDF5" mean what they say.
+    name.erase(0, name.find_first_not_of(" \t"));
+    name.erase(name.find_last_not_of(" \t") + 1);
+    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
     if (name == "all") {
       formats.insert({"hdf5", "folder", "tum"});
     } else if (name == "hdf5" || name == "folder" || name == "tum") {

@@ -251,6 +251,8 @@ TEST(SessionJson, MissingAndWrongFieldsAreNamed) {
   j = ValidJson();
   j["vo"]["min_parallax_px"] = nullptr;
   ExpectError(j, {"/x/s.json", "in 'vo'", "'min_parallax_px' is null"});
+  // Another JSON file given for a session is named as such (it had been "field 'schema_version' is missing").
+  ExpectError(nlohmann::json{{"mode", "walk"}, {"seed", 1}}, {"/x/s.json", "is not an egonav session"});
   j = ValidJson();
   j["surprise"] = 1;
   ExpectError(j, {"field 'surprise' is not a known field"});

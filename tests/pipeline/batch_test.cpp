@@ -22,7 +22,7 @@ TEST(Batch, ListsFoldersAndManifestsWithUniqueOutputs) {
   EXPECT_EQ(items[0].input.filename(), "a.MOV");
   EXPECT_EQ(items[0].output_dir, dir / "out" / "a");
 
-  WriteFileAtomic(dir / "list.txt", "# two videos with the same stem\nvideos/a.MOV\nvideos/sub/a.mp4\nvideos/b.mp4\tthird\n");
+  WriteFileAtomic(dir / "list.txt", "# two videos with the same stem\nvideos/a.MOV\n  videos/sub/a.mp4\nvideos/b.mp4\tthird\n");
   items = ListBatchInputs(dir / "list.txt", dir / "out");
   ASSERT_EQ(items.size(), 3u);
   EXPECT_EQ(items[0].output_dir.filename(), "a");

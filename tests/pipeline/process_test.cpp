@@ -323,8 +323,10 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   ExportOptions unknown_episode;
   unknown_episode.formats = {"tum"};
   unknown_episode.episode_ids = {"ep999"};
-  EXPECT_NE(ErrorOf([&] { ExportSession(session, dir / "failed1", unknown_episode); }).find("ep999"),
+  EXPECT_NE(ErrorOf([&] { ExportSession(session, dir / "failed1", unknown_episode); })
+                .find("ep999: no such episode in the session (it has ep000)"),
             std::string::npos);
+  EXPECT_EQ(ParseFormats("HDF5, tum"), (std::set<std::string>{"hdf5", "tum"})) << "case and spaces forgiven";
   EXPECT_FALSE(fs::exists(dir / "failed1"));
   ExportOptions moved_video;
   moved_video.video_override = (dir / "nowhere.mp4").string();

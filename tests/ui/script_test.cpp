@@ -213,6 +213,10 @@ TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {
   EXPECT_NE(message("tab Nonexistent").find("no side tab 'Nonexistent' (Trajectory, Parameters, Episodes, Review, "
                                             "History)"),
             std::string::npos);
+  RunScriptLine(state, "tab history", {});
+  EXPECT_EQ(state.view.side_tab, "History") << "tab names in any case";
+  EXPECT_NE(message("Paint 10 20 stop_straight").find("unknown command (commands are lower case: 'paint')"),
+            std::string::npos);
   // A wrong argument says how the command is written; one too many is named.
   EXPECT_NE(message("tool brush").find("expected 'tool paint|select|scrub'"), std::string::npos);
   EXPECT_NE(message("overlays yes").find("expected 'overlays on|off'"), std::string::npos);

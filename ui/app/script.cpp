@@ -1,6 +1,7 @@
 #include "ui/app/script.h"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -110,7 +111,10 @@ std::string SideTabNamed(const std::string& name, const std::string& line) {
   std::string known;
   for (const auto& panel : MakeDefaultPanels()) {
     if (panel->Slot() != PanelSlot::kSide) continue;
-    if (name == panel->Title()) return name;
+    const std::string title = panel->Title();
+    if (name.size() == title.size() &&
+        std::equal(name.begin(), name.end(), title.begin(), [](char a, char b) { return std::tolower(a) == std::tolower(b); }))
+      return title;  // "tab review" is the Review tab
     known += (known.empty() ? "" : ", ") + std::string(panel->Title());
   }
   throw Error("script", line, "no side tab '" + name + "' (" + known + ")");
@@ -330,7 +334,11 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     if (!hooks.screenshot) throw Error("script", line, "screenshots need the studio's renderer (egonav-gui --script)");
     hooks.screenshot(path);
   } else {
-    throw Error("script", cmd, "unknown command");
+    std::string lower = cmd;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+    throw Error("script", cmd,
+                "unknown command" + (lower != cmd ? " (commands are lower case: '" + lower + "')" : std::string()) +
+                    "; the commands are listed at the top of ui/app/script.h and in the README");
   }
   app.Refresh();
 }
