@@ -49,9 +49,9 @@ CLI::Validator Bounded(double min, const std::string& unit, bool inclusive) {
       [=](std::string& text) -> std::string {
         char* end = nullptr;
         const double value = std::strtod(text.c_str(), &end);
-        const bool parsed = end != text.c_str() && *end == 0 && std::isfinite(value);
-        if (parsed && (inclusive ? value >= min : value > min)) return {};
-        return std::string("must be ") + bound + ", got '" + text + "'";
+        const bool numeric = end != text.c_str() && *end == 0;  // "inf" is one, "abc" is not
+        if (numeric && std::isfinite(value) && (inclusive ? value >= min : value > min)) return {};
+        return std::string(numeric ? "must be " : "must be a number ") + bound + ", got '" + text + "'";
       },
       description);
 }

@@ -192,7 +192,10 @@ int main(int argc, char** argv) {
     if (!session.empty() && !is_session && !headless) state.HandleDroppedPath(session);
     if (headless) {
       state.recovery_offer.clear();
-      state.video_missing = false;  // nobody to ask; render without frames
+      if (state.video_missing && state.doc)  // nobody to ask: render without frames, and say so
+        std::fprintf(stderr, "egonav-gui: warning: the session's video is not at %s: the picture is left out\n",
+                     state.doc->session.source.path.c_str());
+      state.video_missing = false;
     }
     if (cli.count("--frame") > 0) {
       // A frame the session does not have is an error: a screenshot of the

@@ -83,6 +83,8 @@ TEST(Cli, UsageMistakesSayWhatIsWrong) {
   CliRun zero_frames = Egonav("process x.mp4 -o y --max-frames 0");
   EXPECT_EQ(zero_frames.status, 2);
   EXPECT_NE(zero_frames.out.find("--max-frames: must be >= 1 frames, got '0'"), std::string::npos) << zero_frames.out;
+  EXPECT_NE(Egonav("process x.mp4 -o y --max-frames abc").out.find("--max-frames: must be a number >= 1 frames, got 'abc'"),
+            std::string::npos);
   CliRun zero_cache = Egonav("proxy x.mp4 --cache-limit-gib 0");
   EXPECT_EQ(zero_cache.status, 2);
   EXPECT_NE(Egonav("proxy x.mp4 --cache-limit-gib inf").out.find("must be > 0 GiB, got 'inf'"), std::string::npos);

@@ -248,6 +248,9 @@ TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {
   RunScriptLine(state, "undo", {});
   EXPECT_NE(message("frame 12.5").find("expected 'frame N'"), std::string::npos) << "not frame 12";
   EXPECT_NE(message("undo 3").find("unexpected '3' (expected 'undo')"), std::string::npos);
+  RunScriptLine(state, "redo", {});
+  EXPECT_NE(message("redo").find("nothing to redo"), std::string::npos) << "a script that lost count is told";
+  RunScriptLine(state, "undo", {});
   // A comment after a command, and spaces after a name, are not part of it.
   RunScriptLine(state, "frame 12 # go to twelve", {});
   EXPECT_EQ(state.view.frame, 12);

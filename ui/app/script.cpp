@@ -263,10 +263,13 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
   } else if (cmd == "undo") {
     check(true, "undo");
     RequireDoc(app, cmd);
+    // A script that undoes more than it did has lost count: said, not ignored.
+    if (!app.doc->undo.CanUndo()) throw Error("script", line, "nothing to undo");
     app.doc->Undo();
   } else if (cmd == "redo") {
     check(true, "redo");
     RequireDoc(app, cmd);
+    if (!app.doc->undo.CanRedo()) throw Error("script", line, "nothing to redo");
     app.doc->Redo();
   } else if (cmd == "save") {
     RequireDoc(app, cmd);
@@ -347,7 +350,8 @@ void RunScript(AppState& app, const std::filesystem::path& script, const ScriptH
   std::error_code ec;
   if (std::filesystem::is_directory(script, ec)) throw Error("script", script.string(), "is a folder, not a script file");
   std::ifstream in(script);
-  if (!in) throw Error("script", script.string(), "cannot be read");
+  if (!in)
+    throw Error("script", script.string(), std::filesystem::exists(script, ec) ? "cannot be read" : "does not exist");
   std::string line;
   int n = 1;
   ScriptHooks located = hooks;
