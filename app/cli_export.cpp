@@ -4,6 +4,7 @@
 
 #include "app/cli_commands.h"
 #include "core/pipeline/export.h"
+#include "core/util/text.h"
 
 namespace egonav::cli {
 
@@ -41,11 +42,8 @@ void AddExportCommand(CLI::App& app) {
   cmd->callback([args] {
     args->options.formats = pipeline::ParseFormats(args->formats);
     std::stringstream ids(args->episodes);
-    for (std::string id; std::getline(ids, id, ',');) {
-      id.erase(0, id.find_first_not_of(" \t"));  // "ep000, ep001"
-      id.erase(id.find_last_not_of(" \t") + 1);
-      if (!id.empty()) args->options.episode_ids.push_back(id);
-    }
+    for (std::string id; std::getline(ids, id, ',');)
+      if (!Trimmed(id).empty()) args->options.episode_ids.push_back(Trimmed(id));  // "ep000, ep001"
     args->options.Check();  // what was typed first, before any file is read
     dataset::Session session = pipeline::LoadSessionFrom(args->session);
     for (dataset::Episode& episode : session.episodes)

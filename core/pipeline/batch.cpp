@@ -1,7 +1,6 @@
 #include "core/pipeline/batch.h"
 
 #include <algorithm>
-#include <cctype>
 #include <atomic>
 #include <cstdio>
 #include <map>
@@ -132,10 +131,8 @@ std::vector<std::pair<fs::path, std::string>> ReadManifest(const fs::path& manif
   int line_no = 0;
   while (std::getline(in, line)) {
     ++line_no;
-    line = line.substr(0, line.find('#'));
-    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
-    line.erase(0, line.find_first_not_of(" \t"));  // indented lines too
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    line = Trimmed(line.substr(0, line.find('#')));  // indented lines too
+    if (line.empty()) continue;
     std::string path = line, name;
     if (auto tab = line.find('\t'); tab != std::string::npos) {
       path = line.substr(0, tab);

@@ -14,6 +14,7 @@
 #include "core/pipeline/outputs.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/text.h"
 #include "core/video/frame_source.h"
 
 namespace egonav::pipeline {
@@ -30,8 +31,7 @@ std::set<std::string> ParseFormats(const std::string& list) {
   std::string name;
   while (std::getline(in, name, ',')) {
     // "hdf5, tum" and "HDF5" mean what they say.
-    name.erase(0, name.find_first_not_of(" \t"));
-    name.erase(name.find_last_not_of(" \t") + 1);
+    name = Trimmed(name);
     std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
     if (name == "all") {
       formats.insert({"hdf5", "folder", "tum"});
@@ -146,8 +146,8 @@ void ExportInto(const dataset::Session& session, const fs::path& out_dir, const 
 // Without overwrite, what an exporter would refuse once the formats before it
 // had been written (a TUM file after minutes of HDF5): refused first, so that
 // a refused export writes nothing.
-void RefuseEarlierExports(const dataset::Session& session, const fs::path& out_dir, const ExportOptions& options) {
-  const std::vector<const dataset::Episode*> episodes = dataset::SelectEpisodes(session, options.episode_ids, "export");
+void RefuseEarlierExports(const std::vector<const dataset::Episode*>& episodes, const fs::path& out_dir,
+                          const ExportOptions& options) {
   if (options.overwrite) return;
   std::error_code ec;
   for (const char* format : {"hdf5", "folder"}) {
@@ -210,7 +210,7 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
   // What can fail without writing anything is checked before any folder is made.
   const bool needs_video = options.formats.count("hdf5") || options.formats.count("folder");
   const fs::path video = needs_video ? LocateSourceVideo(session, options.video_override) : fs::path();
-  dataset::SelectEpisodes(session, options.episode_ids, "export");
+  const std::vector<const dataset::Episode*> episodes = dataset::SelectEpisodes(session, options.episode_ids, "export");
   const std::optional<ExportManifest> previous = ReadExportManifest(out_dir);
   if (previous &&
       !SameSession(*previous, session.id, session.source.path, static_cast<int64_t>(session.frames.size()))) {
@@ -223,7 +223,7 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
                     "own, or delete this folder if that session's episodes are no longer wanted");
   }
   // After the other-session check: --overwrite, which this one suggests, cannot help there.
-  RefuseEarlierExports(session, out_dir, options);
+  RefuseEarlierExports(episodes, out_dir, options);
   // A failed export leaves the episodes it finished (each file is complete)
   // but no empty folder it made itself.
   std::vector<fs::path> made;

@@ -141,12 +141,8 @@ TEST(Script, InstructionAndTrimEditTheEpisodeThatHoldsTheirFrames) {
 // `egonav export` does with --overwrite (it had replaced it in silence).
 TEST(Script, ExportReplacesAnEarlierExportOnlyWhenTold) {
   egonav::testing::TempDir dir;
-  testing::SyntheticSpec spec;
-  spec.frames = 60;
-  spec.turn_begin = 20, spec.turn_end = 40, spec.stop_begin = 50;
-  spec.video_path = (dir / "walk.avi").string();
-  testing::WriteTestVideo(spec.video_path, 60);
-  dataset::SaveSession(testing::MakeSession(spec), dir / "s.json");
+  testing::WriteTestVideo(dir / "walk.avi", 60);
+  dataset::SaveSession(testing::MakeSession(testing::TestVideoSpec(dir / "walk.avi", 60)), dir / "s.json");
   AppState state;
   RunScriptLine(state, "open " + (dir / "s.json").string(), {});
   RunScriptLine(state, "instruction Go to the door.", {});
@@ -169,11 +165,7 @@ TEST(Script, ExportReplacesAnEarlierExportOnlyWhenTold) {
 // own terms, and 'video PATH' does what the studio's prompt does.
 TEST(Script, AMovedVideoIsPointedToWithAVideoLine) {
   egonav::testing::TempDir dir;
-  testing::SyntheticSpec spec;
-  spec.frames = 60;
-  spec.turn_begin = 20, spec.turn_end = 40, spec.stop_begin = 50;
-  spec.video_path = (dir / "gone.avi").string();
-  dataset::Session session = testing::MakeSession(spec);
+  dataset::Session session = testing::MakeSession(testing::TestVideoSpec(dir / "gone.avi", 60));
   session.episodes[0].instruction = "Go to the door.";
   dataset::SaveSession(session, dir / "s.json");
   testing::WriteTestVideo(dir / "moved.avi", 60);

@@ -25,6 +25,16 @@ inline void WriteTestVideo(const std::filesystem::path& path, int frames, int w 
   }
 }
 
+// A synthetic session of a test video of `frames` frames at `video`: a left
+// turn over its second quarter, and stopping for its last sixth.
+inline SyntheticSpec TestVideoSpec(const std::filesystem::path& video, int frames) {
+  SyntheticSpec spec;
+  spec.frames = frames;
+  spec.turn_begin = frames / 4, spec.turn_end = frames / 2, spec.stop_begin = frames * 5 / 6;
+  spec.video_path = video.string();
+  return spec;
+}
+
 // Mean blue of the untextured top-left corner -> frame index (mod 60).
 inline int DecodeFrameIndex(const cv::Mat& img) {
   cv::Scalar m = cv::mean(img(cv::Rect(0, 0, 16, 16)));

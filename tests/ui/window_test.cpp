@@ -2,6 +2,8 @@
 // through a real X window matches the EGL offscreen one of the same session.
 #include <cstdio>
 #include <cstdlib>
+#include <string>
+#include <utility>
 
 #include <sys/wait.h>
 
@@ -48,6 +50,17 @@ TEST(Window, XvfbScreenshotMatchesTheOffscreenOne) {
   EXPECT_GT(hi - lo, 100);
 }
 
+// Runs a shell command: its exit status (-1 when it did not exit) and its output.
+std::pair<int, std::string> RunCommand(const std::string& command) {
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return {-1, "popen failed: " + command};
+  std::string out;
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
+  const int status = ::pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
 // A frame the session does not have is refused, naming the session's frames,
 // and no screenshot is written: a picture of the last frame would pass for it.
 TEST(GuiCommandLine, FrameOutsideTheSessionIsAnErrorNamingItsFrames) {
@@ -59,13 +72,8 @@ TEST(GuiCommandLine, FrameOutsideTheSessionIsAnErrorNamingItsFrames) {
     const std::string command = "HOME=" + dir.path().string() + " XDG_CONFIG_HOME= " + EGONAV_GUI_EXE + " " +
                                 (dir / "s.json").string() + " --frame " + std::to_string(frame) + " --screenshot " +
                                 (dir / "shot.png").string() + " 2>&1";
-    FILE* pipe = ::popen(command.c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
-    std::string out;
-    char buf[4096];
-    for (size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
-    const int status = ::pclose(pipe);
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << out;
+    const auto [status, out] = RunCommand(command);
+    EXPECT_EQ(status, 1) << out;
     EXPECT_NE(out.find("--frame " + std::to_string(frame) + ": not a frame of " + (dir / "s.json").string() +
                        " (its frames are " + std::to_string(first) + " to " + std::to_string(last) + ")"),
               std::string::npos)
@@ -76,14 +84,8 @@ TEST(GuiCommandLine, FrameOutsideTheSessionIsAnErrorNamingItsFrames) {
 
 // A misspelt flag is one line and status 2, as in egonav (CLI11's own exit had been status 109).
 TEST(GuiCommandLine, UsageMistakesExitWithStatus2AndOneLine) {
-  const std::string command = std::string(EGONAV_GUI_EXE) + " --scrip x.txt 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string out;
-  char buf[4096];
-  for (size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
-  const int status = ::pclose(pipe);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << out;
+  const auto [status, out] = RunCommand(std::string(EGONAV_GUI_EXE) + " --scrip x.txt 2>&1");
+  EXPECT_EQ(status, 2) << out;
   EXPECT_EQ(out, "egonav-gui: error: The following argument was not expected: --scrip (see --help)\n");
 }
 

@@ -81,10 +81,7 @@ TEST(ProcessingJob, CancelStopsItAndWritesNothing) {
 
 TEST(ExportParity, GuiExportEqualsHeadlessExportOfTheSavedSession) {
   egonav::testing::TempDir dir;
-  testing::SyntheticSpec spec;
-  spec.frames = 120;
-  spec.turn_begin = 30, spec.turn_end = 60, spec.stop_begin = 100;
-  spec.video_path = (dir / "walk.avi").string();
+  const testing::SyntheticSpec spec = testing::TestVideoSpec(dir / "walk.avi", 120);  // turn 30-60, stop at 100
   testing::WriteTestVideo(spec.video_path, 120);
   AppState state;
   Document doc;

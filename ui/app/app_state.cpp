@@ -148,10 +148,11 @@ void AppState::OpenVideo() {
     video_missing = true;
     return;
   }
+  std::string other_video;  // read once: the note here, and the overlays not drawn from the feature log
   try {
-    if (const std::string other = pipeline::OtherVideoThanProcessed(doc->session, doc->session.source.path);
-        !other.empty())
-      Notify("video: " + doc->session.source.path + " " + other +
+    other_video = pipeline::OtherVideoThanProcessed(doc->session, doc->session.source.path);
+    if (!other_video.empty())
+      Notify("video: " + doc->session.source.path + " " + other_video +
              "; the picture may not be the frames labelled, and export refuses it");
   } catch (const std::exception& e) {
     Notify(std::string("video: ") + e.what());
@@ -163,7 +164,7 @@ void AppState::OpenVideo() {
     ThumbnailOptions thumb_options = thumbnail_options;
     thumb_options.on_ready = wake;
     frames = std::make_unique<FrameCache>(doc->session.source.path, frame_options);
-    inspections = std::make_unique<InspectionCache>(doc->session, 32, wake);
+    inspections = std::make_unique<InspectionCache>(doc->session, 32, wake, other_video);
     if (!inspections->FeatureLogNote().empty()) Notify("overlays: " + inspections->FeatureLogNote());
     thumbnails = std::make_unique<ThumbnailCache>(doc->session.source.path, thumb_options);
   } catch (const std::exception& e) {

@@ -6,7 +6,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "core/pipeline/export.h"
 #include "core/pipeline/process.h"
 #include "core/util/error.h"
 #include "core/video/frame_source.h"
@@ -14,7 +13,8 @@
 
 namespace egonav::ui {
 
-InspectionCache::InspectionCache(const dataset::Session& session, size_t capacity, std::function<void()> on_ready)
+InspectionCache::InspectionCache(const dataset::Session& session, size_t capacity, std::function<void()> on_ready,
+                                 const std::string& log_unusable)
     : video_(session.source.path), capacity_(capacity), on_ready_(std::move(on_ready)) {
   meta_.camera = session.camera;
   meta_.extractor = session.extractor;
@@ -27,11 +27,11 @@ InspectionCache::InspectionCache(const dataset::Session& session, size_t capacit
     r.vo.keyframe = f.vo.keyframe;
     meta_.frames.push_back(r);
   }
-  OpenFeatureLog(session);
+  OpenFeatureLog(session, log_unusable);
   if (!log_) worker_ = std::thread([this] { Run(); });  // with a log there is nothing to compute
 }
 
-void InspectionCache::OpenFeatureLog(const dataset::Session& session) {
+void InspectionCache::OpenFeatureLog(const dataset::Session& session, const std::string& log_unusable) {
   if (session.vo_feature_log.empty()) return;
   const std::string& path = session.vo_feature_log;
   try {
@@ -47,8 +47,8 @@ void InspectionCache::OpenFeatureLog(const dataset::Session& session) {
       throw Error("feature log", path,
                   "was written by another processing run of the video (its size, frame stride or feature counts differ)");
     // The video replaced since: what VO measured is not what is shown.
-    if (const std::string other = pipeline::OtherVideoThanProcessed(session, session.source.path); !other.empty())
-      throw Error("feature log", path, "was measured on the video as processed; " + session.source.path + " " + other);
+    if (!log_unusable.empty())
+      throw Error("feature log", path, "was measured on the video as processed; " + session.source.path + " " + log_unusable);
     log_ = std::move(reader);
   } catch (const std::exception& e) {
     log_note_ = std::string(e.what()) + "; recomputing the overlays";

@@ -40,8 +40,11 @@ class InspectionCache {
  public:
   // Copies what it needs from the session (video path, options, camera, keyframes).
   // `on_ready` is called on the worker thread after each finished inspection.
+  // `log_unusable`: why the session's feature log must not be drawn though it
+  // matches the session (the file at the video's path is another video, as
+  // AppState::OpenVideo finds), or "".
   explicit InspectionCache(const dataset::Session& session, size_t capacity = 32,
-                           std::function<void()> on_ready = {});
+                           std::function<void()> on_ready = {}, const std::string& log_unusable = "");
   ~InspectionCache();
   InspectionCache(const InspectionCache&) = delete;
   InspectionCache& operator=(const InspectionCache&) = delete;
@@ -66,7 +69,7 @@ class InspectionCache {
 
  private:
   void Run();
-  void OpenFeatureLog(const dataset::Session& session);
+  void OpenFeatureLog(const dataset::Session& session, const std::string& log_unusable);
   std::shared_ptr<const Inspection> FromLog(int64_t frame);
   void Keep(int64_t frame, std::shared_ptr<const Inspection> inspection);  // under mu_
   std::string video_;

@@ -28,9 +28,10 @@ class AppState;
 
 struct ScriptHooks {
   std::function<void(const std::filesystem::path&)> screenshot;  // renders the full UI to a PNG
-  // Told what a line did that its author may not mean: the warnings of a
-  // preset that `set` or `preset` made (MotionOptions::Warnings), as the
-  // Review tab lists them. RunScript prefixes "FILE:LINE: ".
+  // Told what a line did that its author may not mean: the session's motion
+  // warnings after `set` or `preset` (as the Review tab lists them), where
+  // `process` kept the session it replaced, what `export` repeats or
+  // exports twice. RunScript prefixes "FILE:LINE: ".
   std::function<void(const std::string&)> warning;
 };
 

@@ -345,8 +345,8 @@ class EpisodesPanel : public Panel {
     ImGui::EndDisabled();
     ImGui::Separator();
     // A trim keeps part of the episode: greyed out for a selection reaching past it.
-    const dataset::FrameRange episode_range = s.episodes[e].range;
-    const bool inside = selected && v.selection->begin >= episode_range.begin && v.selection->end <= episode_range.end;
+    const dataset::FrameRange range = s.episodes[e].range;
+    const bool inside = selected && v.selection->begin >= range.begin && v.selection->end <= range.end;
     ImGui::BeginDisabled(!inside);
     if (ImGui::Button("trim to selection")) app.Do([&] { return TrimEpisode(s, e, *v.selection); });
     ImGui::EndDisabled();
@@ -354,7 +354,6 @@ class EpisodesPanel : public Panel {
       ImGui::SetTooltip("the selection reaches past the episode; drag its edge in the episodes lane to extend it");
     SameLineIfFits("split at cursor");
     // Both parts must keep a frame: greyed out on the episode's first frame or outside it.
-    const dataset::FrameRange range = s.episodes[e].range;
     const bool can_split = v.frame > range.begin && v.frame < range.end;
     ImGui::BeginDisabled(!can_split);
     if (ImGui::Button("split at cursor")) app.Do([&] { return SplitEpisode(s, e, v.frame); });
