@@ -1,5 +1,4 @@
 // egonav export SESSION -o OUT --format hdf5,folder,tum
-#include <charconv>
 #include <sstream>
 
 #include "app/cli_commands.h"
@@ -7,20 +6,6 @@
 #include "core/util/text.h"
 
 namespace egonav::cli {
-
-namespace {
-// HDF5 files are named by the episode's place in the session (episode_2.hdf5,
-// the ALOHA loaders' convention), folders by its id: " (ep002)" says which
-// episode a file holds, as its egonav_episode_id attribute does.
-std::string EpisodeIdOfHdf5(const dataset::Session& session, const std::filesystem::path& path) {
-  const std::string name = path.filename().string();
-  if (path.parent_path().filename() != "hdf5" || name.rfind("episode_", 0) != 0) return "";
-  size_t index = 0;
-  const auto [end, error] = std::from_chars(name.data() + 8, name.data() + name.size(), index);
-  if (error != std::errc() || std::string(end) != ".hdf5" || index >= session.episodes.size()) return "";
-  return " (" + session.episodes[index].id + ")";
-}
-}  // namespace
 
 void AddExportCommand(CLI::App& app) {
   struct Args {
@@ -35,6 +20,9 @@ void AddExportCommand(CLI::App& app) {
   cmd->add_option("--format", args->formats, "Comma-separated: hdf5, folder, tum, all")->capture_default_str();
   cmd->add_option("--episodes", args->episodes, "Comma-separated episode ids (default: all)");
   AddFieldOption(*cmd, "--rate", args->options.rate_hz, "Resampling rate of image exports, Hz", "export options", "rate_hz");
+  AddFieldOption(*cmd, "--hdf5-gzip", args->options.aloha.image_gzip_level,
+                 "gzip level of HDF5 images, 0 (none, fastest to write) to 9", "aloha export options",
+                 "image_gzip_level");
   cmd->add_option("--video", args->options.video_override, "Source video, if it moved since processing");
   cmd->add_option("--instruction", args->instruction, "Language prompt for episodes that have none");
   cmd->add_flag("--overwrite", args->options.overwrite, "Replace earlier exports");
@@ -54,7 +42,8 @@ void AddExportCommand(CLI::App& app) {
     std::string text;
     for (const auto& path : written) {
       files.push_back(path.string());
-      text += "wrote " + path.string() + EpisodeIdOfHdf5(session, path) + "\n";
+      const std::string held = pipeline::EpisodeOfHdf5File(session, path);
+      text += "wrote " + path.string() + (held.empty() ? "" : " (" + held + ")") + "\n";
     }
     PrintResult(args->output, {{"written", files}, {"warnings", warnings}}, text, warnings);
   });

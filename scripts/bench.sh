@@ -32,6 +32,13 @@ if [ -z "${QUICK:-}" ]; then
     --overwrite --allow-no-motion
 fi
 
+echo "== HDF5 export of that session (600 samples at 30 Hz) by gzip level: wall time and file size"
+for level in 0 1 4 6; do
+  /usr/bin/time -f "gzip $level: wall %e s" "$egonav" export "$work/session1080" -o "$work/export-gzip$level" \
+    --format hdf5 --hdf5-gzip "$level" --instruction "Move to find a red apple in the room." -q --overwrite
+  du -sh "$work/export-gzip$level/hdf5"
+done
+
 echo "== relative pose on the TUM pairs (if ../shared/data is present)"
 if [ -d ../shared/data/tum_fr3_office ]; then
   "$egonav" eval relpose ../shared/data/tum_fr3_office/pairs_with_gt.txt --images-root ../shared/data/tum_fr3_office -q

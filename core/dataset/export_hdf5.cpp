@@ -75,7 +75,8 @@ Written WriteEpisode(const fs::path& path, const Session& session, const Episode
 
   // Images, one chunk per frame, written as they are decoded.
   {
-    h5::Handle images = file.CreateDataset(ImagesPath(options.camera_name), H5T_STD_U8LE, {T, H, W, 3}, {1, H, W, 3});
+    h5::Handle images = file.CreateDataset(ImagesPath(options.camera_name), H5T_STD_U8LE, {T, H, W, 3}, {1, H, W, 3},
+                                           options.image_gzip_level);
     h5::Handle file_space(H5Dget_space(images), H5Sclose);
     const hsize_t one[4] = {1, H, W, 3};
     h5::Handle mem_space(H5Screate_simple(4, one, nullptr), H5Sclose);
@@ -110,6 +111,9 @@ void VerifyEpisode(const fs::path& path, const Episode& episode, const Written& 
     fail("image shape differs from " + std::to_string(options.image_height_px) + "x" +
          std::to_string(options.image_width_px) + "x3");
   if (e.sim || e.compressed) fail("attributes sim/compress are not False");
+  if (e.image_gzip_level != options.image_gzip_level)
+    fail("images are stored with gzip level " + std::to_string(e.image_gzip_level) + ", not " +
+         std::to_string(options.image_gzip_level));
   if (e.instruction != episode.instruction) fail("instruction differs");
   if (e.base_action != written.base_action) fail("base_action differs from the labels");
   if (e.qpos_dim != kAlohaJointCount || e.action_dim != kAlohaJointCount) fail("qpos/action are not 14 wide");
@@ -129,6 +133,8 @@ void AlohaExportOptions::Check() const {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) fail("rate_hz", "must be > 0 Hz");
   if (image_width_px <= 0 || image_width_px > 8192) fail("image_width_px", "must be in 1..8192 pixels");
   if (image_height_px <= 0 || image_height_px > 8192) fail("image_height_px", "must be in 1..8192 pixels");
+  if (image_gzip_level < 0 || image_gzip_level > 9)
+    fail("image_gzip_level", "must be 0 (uncompressed) to 9, is " + std::to_string(image_gzip_level));
   if (camera_name.empty() || camera_name.find('/') != std::string::npos)
     fail("camera_name", "must be a non-empty name without '/'");
   if (arm_rest_qpos.size() != kAlohaJointCount)
@@ -144,6 +150,7 @@ constexpr auto kAlohaFields = [](auto& o, auto&& field) {
   field("image_width_px", o.image_width_px);
   field("image_height_px", o.image_height_px);
   field("camera_name", o.camera_name);
+  field("image_gzip_level", o.image_gzip_level);
   field("arm_rest_qpos", o.arm_rest_qpos);
   field("require_instruction", o.require_instruction);
   field("episode_ids", o.episode_ids);
@@ -218,6 +225,7 @@ AlohaEpisode ReadAlohaEpisode(const fs::path& path, const std::string& camera) {
 
   h5::Handle images = file.OpenDataset(ImagesPath(camera));
   std::vector<hsize_t> dims = file.Shape(images, ImagesPath(camera));
+  e.image_gzip_level = file.GzipLevel(images);
   if (dims.empty() || static_cast<int64_t>(dims[0]) != e.num_samples)
     file.Fail("dataset '" + ImagesPath(camera) + "' must hold T = " + std::to_string(e.num_samples) + " images");
   if (!e.compressed) {

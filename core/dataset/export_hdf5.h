@@ -4,7 +4,9 @@
 // `episode_<i>.hdf5` with i the episode's place in the session (0, 1, ...; an
 // export of some episodes keeps their numbers):
 //
-//   /observations/images/cam_high  (T, 480, 640, 3) uint8, RGB, chunked one frame per chunk
+//   /observations/images/cam_high  (T, 480, 640, 3) uint8, RGB, chunked one frame per chunk,
+//                                  gzip-compressed per chunk (image_gzip_level; h5py and
+//                                  every HDF5 reader decompress it transparently)
 //   /observations/qpos             (T, 14) float64   arm joint positions, rad (grippers: normalised)
 //   /observations/qvel             (T, 14) float64   arm joint velocities, rad/s
 //   /observations/effort           (T, 14) float64   zeros
@@ -12,7 +14,8 @@
 //   /base_action                   (T, 2)  float64   [linear m/s, angular rad/s], + angular = left
 //   /egonav/source_frame           (T,)    int64     source-video frame of each sample
 //   /egonav/t_s                    (T,)    float64   source timestamp of each sample, seconds
-//   root attributes: sim = False, compress = False (HDF5 enum bools as h5py writes them),
+//   root attributes: sim = False, compress = False (HDF5 enum bools as h5py writes them;
+//   compress = True would mean JPEG bytes per row, act-plus-plus's own scheme, which gzip is not),
 //   instruction (UTF-8 string), egonav_provenance (JSON: video, frame range,
 //   options), egonav_episode_id, egonav_source_video, egonav_frame_begin/end,
 //   egonav_rate_hz.
@@ -63,6 +66,10 @@ struct AlohaExportOptions {
   std::string camera_name = "cam_high";  // dataset under /observations/images
   // Pose the arms hold, 14 values [left 6 joints rad, left gripper, right 6 joints rad, right gripper].
   std::vector<double> arm_rest_qpos = std::vector<double>(kAlohaJointCount, 0.0);
+  // Deflate level of the image dataset, 0 (stored as is) to 9. Level 1 takes
+  // most of what gzip gains on video frames for half the time of level 6
+  // (scripts/bench.sh, "HDF5 export"): raw, a 10-minute walk at 30 Hz is ~16 GB.
+  int image_gzip_level = 1;
   bool require_instruction = true;     // an episode without an instruction is an error
   std::vector<std::string> episode_ids;  // episodes to export, in this order; empty = all
   bool overwrite = false;              // replace files in a non-empty output directory
@@ -89,6 +96,7 @@ struct AlohaEpisode {
   // for compress=True files (JPEG per frame) the size of the first decoded image.
   int image_height = 0, image_width = 0, image_channels = 0;
   bool compressed = false;            // root attribute compress
+  int image_gzip_level = 0;           // deflate level of the camera's image dataset, 0 = none
   bool sim = false;                   // root attribute sim
   std::string instruction;            // root attribute instruction ("" when absent)
   std::vector<std::array<double, 2>> base_action;  // (T, 2) [linear m/s, angular rad/s]

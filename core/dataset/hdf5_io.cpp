@@ -74,11 +74,16 @@ bool File::Exists(const std::string& path) const {
 }
 
 Handle File::CreateDataset(const std::string& path, hid_t type, const std::vector<hsize_t>& shape,
-                           const std::vector<hsize_t>& chunk) const {
+                           const std::vector<hsize_t>& chunk, int gzip_level) const {
   Handle space = Space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr));
   Handle dcpl = Plist(H5Pcreate(H5P_DATASET_CREATE));
   H5Pset_obj_track_times(dcpl, 0);  // byte-identical files for identical exports
   if (!chunk.empty()) Check(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()), "bad chunk", 0);
+  if (gzip_level > 0) {
+    if (chunk.empty()) Fail("dataset '" + path + "': gzip needs a chunked dataset");
+    if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0) Fail("this HDF5 library has no gzip (deflate) filter");
+    Check(H5Pset_deflate(dcpl, static_cast<unsigned>(gzip_level)), "cannot set gzip level for '" + path + "'", 0);
+  }
   Handle lcpl = Plist(H5Pcreate(H5P_LINK_CREATE));
   H5Pset_create_intermediate_group(lcpl, 1);
   return Handle(Check(H5Dcreate2(id(), path.c_str(), type, space, lcpl, dcpl, H5P_DEFAULT),
@@ -104,6 +109,14 @@ std::vector<hsize_t> File::Shape(hid_t dataset, const std::string& path) const {
   std::vector<hsize_t> dims(rank);
   H5Sget_simple_extent_dims(space, dims.data(), nullptr);
   return dims;
+}
+
+int File::GzipLevel(hid_t dataset) const {
+  Handle dcpl = Plist(Check(H5Dget_create_plist(dataset), "cannot read a dataset's creation properties"));
+  unsigned flags = 0, values[1] = {0};
+  size_t count = 1;
+  if (H5Pget_filter_by_id2(dcpl, H5Z_FILTER_DEFLATE, &flags, &count, values, 0, nullptr, nullptr) < 0) return 0;
+  return count >= 1 ? static_cast<int>(values[0]) : 0;
 }
 
 std::vector<double> File::ReadDoubles(const std::string& path, std::vector<hsize_t>* shape) const {

@@ -79,13 +79,17 @@ class File {
 
   Handle CreateGroup(const std::string& path) const;
   bool Exists(const std::string& path) const;  // every link on the path exists
-  // Creates a dataset of the given element type and shape; chunk empty = contiguous.
+  // Creates a dataset of the given element type and shape; chunk empty =
+  // contiguous. gzip_level 1..9 compresses each chunk with HDF5's deflate
+  // filter (what h5py's compression="gzip" writes; readers decompress
+  // transparently), 0 stores it as is; it needs a chunked dataset.
   Handle CreateDataset(const std::string& path, hid_t type, const std::vector<hsize_t>& shape,
-                       const std::vector<hsize_t>& chunk = {}) const;
+                       const std::vector<hsize_t>& chunk = {}, int gzip_level = 0) const;
   void WriteDataset(const std::string& path, hid_t mem_type, const std::vector<hsize_t>& shape,
                     const void* data) const;
   Handle OpenDataset(const std::string& path) const;  // "missing dataset '<path>'" if absent
   std::vector<hsize_t> Shape(hid_t dataset, const std::string& path) const;
+  int GzipLevel(hid_t dataset) const;  // the dataset's deflate level, 0 when it has no deflate filter
   // Reads a whole numeric dataset converted to double / int64.
   std::vector<double> ReadDoubles(const std::string& path, std::vector<hsize_t>* shape = nullptr) const;
   std::vector<int64_t> ReadInt64s(const std::string& path) const;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -23,6 +24,7 @@ namespace fs = std::filesystem;
 void ExportOptions::Check() const {
   if (formats.empty()) throw Error("export", "--format", "no format chosen (hdf5, folder, tum)");
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw Error("export options", "rate_hz", "must be a finite number > 0 Hz");
+  aloha.Check();  // before any file is read (rate, ids and overwrite are set from the fields above later)
 }
 
 std::set<std::string> ParseFormats(const std::string& list) {
@@ -97,6 +99,15 @@ std::vector<std::string> ExportWarnings(const dataset::Session& session, const E
                            ", which are exported in both");
     }
   return warnings;
+}
+
+std::string EpisodeOfHdf5File(const dataset::Session& session, const fs::path& path) {
+  const std::string name = path.filename().string();
+  if (path.parent_path().filename() != "hdf5" || name.rfind("episode_", 0) != 0) return "";
+  size_t index = 0;
+  const auto [end, error] = std::from_chars(name.data() + 8, name.data() + name.size(), index);
+  if (error != std::errc() || std::string(end) != ".hdf5" || index >= session.episodes.size()) return "";
+  return session.episodes[index].id;
 }
 
 dataset::Session LoadSessionFrom(const fs::path& path) {
@@ -174,18 +185,26 @@ std::string RelativeTo(const fs::path& dir, const fs::path& path) {
 // export of the same session wrote in a format this one rewrote whole, and
 // no longer has, is removed (entries are "<format>/<name>", checked on read);
 // an entry whose removal fails stays listed.
+// Each format's paths are in the order of `episodes`, as every exporter returns them.
 ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const dataset::Session& session,
-                         const fs::path& out_dir, const WrittenByFormat& written, bool remove_stale) {
+                         const std::vector<const dataset::Episode*>& episodes, const fs::path& out_dir,
+                         const WrittenByFormat& written, bool remove_stale) {
   ExportManifest next;
   // A session from before ids, accepted as the folder's by its video, keeps
   // the folder's id: the folder stays closed to other sessions of that video.
   next.session_id = session.id.empty() && previous ? previous->session_id : session.id;
   next.session_video = session.source.path;
   next.frame_count = static_cast<int64_t>(session.frames.size());
-  if (previous) next.files = previous->files;
+  if (previous) {
+    next.files = previous->files;
+    next.episode_of = previous->episode_of;
+  }
   for (const auto& [format, paths] : written) {
     std::vector<std::string> now;
-    for (const fs::path& p : paths) now.push_back(RelativeTo(out_dir, p));
+    for (size_t i = 0; i < paths.size(); ++i) {
+      now.push_back(RelativeTo(out_dir, paths[i]));
+      if (i < episodes.size()) next.episode_of[now.back()] = episodes[i]->id;
+    }
     for (const std::string& old : next.files[format]) {
       if (std::find(now.begin(), now.end(), old) != now.end()) continue;
       bool removed = false;
@@ -194,7 +213,8 @@ ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const da
         fs::remove_all(out_dir / old, ec);
         removed = !ec;
       }
-      if (!removed) now.push_back(old);  // kept, so still listed
+      if (removed) next.episode_of.erase(old);
+      else now.push_back(old);  // kept, so still listed
     }
     std::sort(now.begin(), now.end());
     next.files[format] = now;
@@ -236,7 +256,7 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
     // The formats that finished are listed (the folder keeps its session's
     // name); nothing is removed after a failure.
     try {
-      if (!written.empty()) WriteExportManifest(out_dir, Reconcile(previous, session, out_dir, written, false));
+      if (!written.empty()) WriteExportManifest(out_dir, Reconcile(previous, session, episodes, out_dir, written, false));
     } catch (const std::exception&) {  // the export's own error is the one to report
     }
     std::error_code ec;
@@ -244,7 +264,7 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
       if (fs::is_directory(folder, ec) && fs::is_empty(folder, ec)) fs::remove(folder, ec);
     throw;
   }
-  WriteExportManifest(out_dir, Reconcile(previous, session, out_dir, written, options.episode_ids.empty()));
+  WriteExportManifest(out_dir, Reconcile(previous, session, episodes, out_dir, written, options.episode_ids.empty()));
   // Every path as out_dir was given (relative paths stay relative), whatever
   // form each exporter returned it in.
   std::vector<fs::path> all;

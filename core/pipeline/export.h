@@ -45,6 +45,11 @@ std::string OtherVideoThanProcessed(const dataset::Session& session, const std::
 // folder formats; episodes that overlap export their shared frames twice.
 std::vector<std::string> ExportWarnings(const dataset::Session& session, const ExportOptions& options);
 
+// The id of the episode an exported `hdf5/episode_<i>.hdf5` holds: the
+// session's i-th (HDF5 files are named by position, the ALOHA loaders'
+// convention, folders and TUM files by id); "" for any other path.
+std::string EpisodeOfHdf5File(const dataset::Session& session, const std::filesystem::path& path);
+
 // Returns the files and folders written, under `out_dir` as given (a relative
 // folder gives relative paths). Progress stages are the formats ("hdf5", "folder").
 std::vector<std::filesystem::path> ExportSession(const dataset::Session& session,

@@ -36,6 +36,7 @@ std::optional<ExportManifest> ReadExportManifest(const fs::path& export_dir) {
   manifest.session_video = fields.Required<std::string>("session_video");
   manifest.frame_count = fields.Required<int64_t>("frame_count");
   manifest.files = fields.Required<std::map<std::string, std::vector<std::string>>>("files");
+  fields.Optional("episodes", manifest.episode_of);  // written since session 19
   for (const auto& [format, entries] : manifest.files)
     for (const std::string& entry : entries)
       if (!IsEpisodeEntry(format, entry))
@@ -60,7 +61,8 @@ void WriteExportManifest(const fs::path& export_dir, const ExportManifest& manif
   nlohmann::json j = {{"egonav_export", kManifestVersion},
                       {"session_video", manifest.session_video},
                       {"frame_count", manifest.frame_count},
-                      {"files", manifest.files}};
+                      {"files", manifest.files},
+                      {"episodes", manifest.episode_of}};
   if (!manifest.session_id.empty()) j["session_id"] = manifest.session_id;
   WriteJsonFile(export_dir / kExportManifestName, j);
 }

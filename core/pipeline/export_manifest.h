@@ -1,6 +1,7 @@
 // What an export folder holds: `egonav_export.json`, written by ExportSession
 // after each export, names the session's video and, per format, the files and
-// folders of its episodes (relative to the export folder).
+// folders of its episodes (relative to the export folder) and which episode
+// each holds.
 //
 // It lets an export into a folder that already holds one
 //  - refuse when that one is another session's: episode files are named by
@@ -30,6 +31,10 @@ struct ExportManifest {
   // format -> "<format>/<name>" entries, relative to the folder: an episode's
   // file or folder directly inside the format's folder, nothing else.
   std::map<std::string, std::vector<std::string>> files;
+  // entry -> the id of the episode it holds ("hdf5/episode_1.hdf5" -> "ep002":
+  // HDF5 files are numbered by position, which a split or a merge changes).
+  // Manifests from before it have none.
+  std::map<std::string, std::string> episode_of;
 };
 
 // The manifest of `export_dir`, or nullopt when it has none. Throws Error

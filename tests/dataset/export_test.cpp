@@ -223,6 +223,114 @@ TEST_F(ExportTest, AlohaEpisodesHaveTheRobotLayoutAndTheFinalLabels) {
   }
 }
 
+// The images are gzip-compressed per frame by default, as h5py's
+// compression="gzip" stores them: any HDF5 reader gets the same pixels back.
+TEST_F(ExportTest, AlohaImagesAreGzippedWithoutLoss) {
+  AlohaExportOptions raw;
+  raw.image_gzip_level = 0;
+  raw.episode_ids = {"ep001"};
+  AlohaExportOptions gzipped = raw;
+  gzipped.image_gzip_level = AlohaExportOptions{}.image_gzip_level;
+  ASSERT_EQ(gzipped.image_gzip_level, 1);
+  auto source = Open();
+  const fs::path raw_file = ExportAloha(session_, *source, dir_ / "raw", raw).at(0);
+  source = Open();
+  const fs::path gzip_file = ExportAloha(session_, *source, dir_ / "gzip", gzipped).at(0);
+
+  EXPECT_EQ(ReadAlohaEpisode(raw_file).image_gzip_level, 0);
+  EXPECT_EQ(ReadAlohaEpisode(gzip_file).image_gzip_level, 1);
+  {  // What another reader sees: the deflate filter on the image dataset, one frame per chunk.
+    H5 file{H5Fopen(gzip_file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+    H5 images{H5Dopen2(file, "/observations/images/cam_high", H5P_DEFAULT), H5Dclose};
+    H5 dcpl{H5Dget_create_plist(images), H5Pclose};
+    ASSERT_EQ(H5Pget_nfilters(dcpl), 1);
+    unsigned flags = 0, level = 0;
+    size_t count = 1;
+    EXPECT_EQ(H5Pget_filter2(dcpl, 0, &flags, &count, &level, 0, nullptr, nullptr), H5Z_FILTER_DEFLATE);
+    EXPECT_EQ(level, 1u);
+    hsize_t chunk[4] = {};
+    ASSERT_EQ(H5Pget_chunk(dcpl, 4, chunk), 4);
+    EXPECT_EQ(chunk[0], 1u);
+    EXPECT_EQ(chunk[1], 480u);
+  }
+  // Flat gray frames compress to a sliver of their 15 x 921,600 bytes.
+  EXPECT_LT(fs::file_size(gzip_file) * 10, fs::file_size(raw_file));
+  for (int sample : {0, 6, 14})
+    EXPECT_EQ(cv::norm(ReadAlohaImage(raw_file, sample), ReadAlohaImage(gzip_file, sample), cv::NORM_INF), 0)
+        << "sample " << sample;
+
+  AlohaExportOptions bad;
+  bad.image_gzip_level = 10;
+  try {
+    bad.Check();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'image_gzip_level' must be 0 (uncompressed) to 9, is 10"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// What robot-learning code sees: Debian's h5py (third_party/debian-packages.txt)
+// reads the episode as a training loader does, one timestep's image at a time.
+nlohmann::json ReadWithH5py(const fs::path& file, const std::vector<int>& samples) {
+  std::string command = "/usr/bin/python3 " +
+                        (::egonav::testing::SourceDir() / "tests" / "dataset" / "read_aloha_h5py.py").string() +
+                        " '" + file.string() + "'";
+  for (int t : samples) command += " " + std::to_string(t);
+  command += " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return nullptr;
+  std::string out;
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
+  const int status = ::pclose(pipe);
+  if (status != 0) {
+    ADD_FAILURE() << command << " failed (python3-h5py missing? run third_party/install-deps.sh):\n" << out;
+    return nullptr;
+  }
+  return nlohmann::json::parse(out);
+}
+
+TEST_F(ExportTest, H5pyReadsTheEpisodeAsTrainingCodeDoes) {
+  for (int level : {1, 0}) {
+    SCOPED_TRACE("gzip level " + std::to_string(level));
+    AlohaExportOptions options;
+    options.image_gzip_level = level;
+    options.episode_ids = {"ep000"};
+    auto source = Open();
+    const fs::path file = ExportAloha(session_, *source, dir_ / ("l" + std::to_string(level)), options).at(0);
+    const AlohaEpisode ours = ReadAlohaEpisode(file);
+    const std::vector<int> samples{0, 7, 29};
+    const nlohmann::json got = ReadWithH5py(file, samples);
+    ASSERT_TRUE(got.is_object());
+    EXPECT_EQ(got["sim"], false);
+    EXPECT_EQ(got["sim_type"], "bool_") << "h5py maps the enum {FALSE, TRUE} to numpy's bool";
+    EXPECT_EQ(got["compress"], false);
+    EXPECT_EQ(got["instruction"], "Move to find a red apple in the room.");
+    EXPECT_EQ(got["episode_id"], "ep000");
+    EXPECT_EQ(got["episode_len"], 30);
+    EXPECT_EQ(got["action_shape"], nlohmann::json::array({30, 14}));
+    EXPECT_EQ(got["qpos_shape"], nlohmann::json::array({30, 14}));
+    EXPECT_EQ(got["qvel_shape"], nlohmann::json::array({30, 14}));
+    using Rows = std::vector<std::array<double, 2>>;
+    EXPECT_EQ(got["base_action"].get<Rows>(), ours.base_action);
+    EXPECT_EQ(got["images_shape"], nlohmann::json::array({30, 480, 640, 3}));
+    EXPECT_EQ(got["images_dtype"], "uint8");
+    EXPECT_EQ(got["images_chunks"], nlohmann::json::array({1, 480, 640, 3}));
+    EXPECT_EQ(got["images_compression"], level > 0 ? nlohmann::json("gzip") : nlohmann::json());
+    EXPECT_EQ(got["cameras"], nlohmann::json::array({"cam_high"}));
+    for (int t : samples) {
+      const cv::Mat rgb = ReadAlohaImage(file, t);
+      const nlohmann::json& image = got["images"][std::to_string(t)];
+      EXPECT_EQ(image["shape"], nlohmann::json::array({480, 640, 3}));
+      EXPECT_EQ(image["byte_sum"].get<uint64_t>(), static_cast<uint64_t>(cv::sum(rgb.reshape(1))[0])) << t;
+      const cv::Vec3b centre = rgb.at<cv::Vec3b>(240, 320);
+      EXPECT_EQ(image["centre_rgb"], nlohmann::json::array({centre[0], centre[1], centre[2]})) << t;
+    }
+  }
+}
+
 TEST_F(ExportTest, AlohaReaderNamesFileAndMissingDataset) {
   const fs::path path = dir_ / "partial.hdf5";
   {

@@ -304,6 +304,22 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
             (std::vector<std::string>{"hdf5/episode_0.hdf5", "hdf5/episode_1.hdf5"}));
   EXPECT_EQ(dataset::ReadAlohaEpisode(dir / "episodes" / "hdf5" / "episode_0.hdf5").num_samples, 180)
       << "ep000's file, untouched";
+  // The manifest says which episode each entry holds: HDF5 files are numbered
+  // by position, so once ep000 is split again its second part, ep002, is
+  // episode_1.hdf5, the file that had held ep001.
+  {
+    const ExportManifest m = *ReadExportManifest(dir / "episodes");
+    EXPECT_EQ(m.episode_of.at("hdf5/episode_0.hdf5"), "ep000");
+    EXPECT_EQ(m.episode_of.at("hdf5/episode_1.hdf5"), "ep001");
+    EXPECT_EQ(m.episode_of.at("folder/ep000"), "ep000");
+    EXPECT_EQ(m.episode_of.count("folder/ep001"), 0u) << "its folder was removed with the merge";
+    dataset::Session split_again = split;
+    split_again.episodes = dataset::SplitEpisode(split_again, "ep000", 45);
+    ExportOptions third_part = second_only;
+    third_part.episode_ids = {"ep002"};
+    ExportSession(split_again, dir / "episodes", third_part);
+    EXPECT_EQ(ReadExportManifest(dir / "episodes")->episode_of.at("hdf5/episode_1.hdf5"), "ep002");
+  }
 
   // A manifest whose entries point outside its format's folder is refused
   // and nothing is removed.

@@ -123,6 +123,16 @@ TEST(ExportParity, GuiExportEqualsHeadlessExportOfTheSavedSession) {
   for (const auto& e : fs::recursive_directory_iterator(dir / "cli")) cli_files += e.is_regular_file();
   EXPECT_EQ(files, cli_files);
   EXPECT_GE(files, 6u);  // 2 episodes x (hdf5 + tum + folder files)
+
+  // ep000 split again: its second part, ep002, is the second HDF5 file. The
+  // summary says which file holds which, where the number and the id differ.
+  state.Do(SplitEpisode(state.doc->session, 0, 32));
+  state.StartExport("hdf5", dir / "renumbered");
+  state.job.Join();
+  state.PollJobs();
+  ASSERT_TRUE(state.error_message.empty()) << state.error_message;
+  EXPECT_EQ(state.log.back(), "exported 3 episodes (3 files and folders) to " + (dir / "renumbered").string() +
+                                  "; episode_1.hdf5 holds ep002, episode_2.hdf5 holds ep001");
 }
 
 TEST(WorkerPriority, LowersOnlyTheCallingThreadAndStopsAtNice19) {

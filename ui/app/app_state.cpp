@@ -1,7 +1,9 @@
 #include "ui/app/app_state.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <malloc.h>
@@ -318,6 +320,25 @@ FrameCacheOptions ScrubProxyFrameOptions() {
   return o;
 }
 
+namespace {
+// "episode_1.hdf5 holds ep002, ...": HDF5 files are numbered by position, so
+// after a split or a merge a file's number and its episode's id part ways.
+std::string RenumberedHdf5Files(const dataset::Session& session, const std::vector<fs::path>& written) {
+  std::string text;
+  for (const fs::path& file : written) {
+    const std::string held = pipeline::EpisodeOfHdf5File(session, file);
+    if (held.empty()) continue;
+    const auto position = std::find_if(session.episodes.begin(), session.episodes.end(),
+                                       [&](const dataset::Episode& e) { return e.id == held; }) -
+                          session.episodes.begin();
+    char same_number[32];
+    std::snprintf(same_number, sizeof same_number, "ep%03td", position);
+    if (held != same_number) text += (text.empty() ? "" : ", ") + file.filename().string() + " holds " + held;
+  }
+  return text;
+}
+}  // namespace
+
 pipeline::ExportOptions GuiExportOptions(const std::string& format) {
   pipeline::ExportOptions o;
   o.formats = pipeline::ParseFormats(format == "aloha" ? "hdf5" : format);
@@ -341,6 +362,8 @@ void AppState::StartExport(const std::string& format, const fs::path& out_dir, b
     *summary = "exported " + std::to_string(episodes) + (episodes == 1 ? " episode (" : " episodes (") +
                std::to_string(written.size()) + (written.size() == 1 ? " file or folder" : " files and folders") +
                ") to " + fs::absolute(out_dir).lexically_normal().string();
+    const std::string renumbered = RenumberedHdf5Files(*snapshot, written);
+    if (!renumbered.empty()) *summary += "; " + renumbered;
     for (const std::string& warning : pipeline::ExportWarnings(*snapshot, options)) *summary += "; " + warning;
   });
   job_kind = "export";
