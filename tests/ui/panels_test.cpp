@@ -1,4 +1,5 @@
 // Offscreen renders of the panels, checked pixel by pixel against the session.
+#include <algorithm>
 #include <cmath>
 
 #include <GLFW/glfw3.h>
@@ -6,6 +7,7 @@
 
 #include "tests/test_support.h"
 #include "tests/ui/gl_fixture.h"
+#include "tests/ui/panel_harness.h"
 #include "tests/ui/session_fixture.h"
 #include "tests/ui/video_fixture.h"
 #include "ui/app/app_state.h"
@@ -258,6 +260,75 @@ TEST(Studio, MissingVideoAndCloseWithUnsavedChangesAsk) {
   EXPECT_FALSE(state.quit);
   studio.Render(2);
   EXPECT_TRUE(state.doc.has_value());
+}
+
+// In a short window the video row is small; dragging the Timeline's title
+// bar down gives the picture height, a double click gives the layout back.
+TEST(Studio, DraggingTheTimelineTitleBarResizesTheVideo) {
+  AppState state;
+  Document doc;
+  doc.session = testing::MakeSession();
+  state.SetDocument(std::move(doc));
+  state.video_missing = false;  // no modal over the layout
+  OffscreenStudio studio(state, 1280, 420);
+  studio.Render(3);
+  const float picture_h0 = state.geometry.video_y1 - state.geometry.video_y0;
+  const float bar = state.geometry.timeline_y0 + 6;
+  ASSERT_GT(bar, 6);
+  // Pressed on frame 1, moved down 100 px over frames 2-6, released on frame 7.
+  studio.Render(8, [&](int i, InputFrame& in) {
+    in.mouse_x = 900;
+    in.mouse_y = bar + 20.0f * std::clamp(i - 1, 0, 5);
+    in.mouse_down[0] = i >= 1 && i <= 6;
+  });
+  studio.Render(2);
+  EXPECT_GT(state.view.top_share, 0);
+  EXPECT_NEAR(state.geometry.timeline_y0, bar - 6 + 100, 1.5);
+  const float picture_h1 = state.geometry.video_y1 - state.geometry.video_y0;
+  EXPECT_GT(picture_h1, picture_h0 + 80) << "the picture is height-bound here";
+  // Dragged up to the menu, the video keeps its toolbar and a picture.
+  studio.Render(8, [&](int i, InputFrame& in) {
+    in.mouse_x = 900;
+    in.mouse_y = i <= 1 ? state.geometry.timeline_y0 + 6 : 0;
+    in.mouse_down[0] = i >= 1 && i <= 6;
+  });
+  EXPECT_GT(state.geometry.video_y1 - state.geometry.video_y0, 20);
+  // A double click on the title bar: automatic again.
+  const float bar2 = state.geometry.timeline_y0 + 6;
+  studio.Render(6, [&](int i, InputFrame& in) {
+    in.mouse_x = 900;
+    in.mouse_y = bar2;
+    in.mouse_down[0] = i == 1 || i == 3;
+  });
+  studio.Render(2);
+  EXPECT_EQ(state.view.top_share, 0);
+  EXPECT_NEAR(state.geometry.video_y1 - state.geometry.video_y0, picture_h0, 1);
+}
+
+// In a narrow window the overlay toggles are one button with a list, so the
+// picture keeps their row; in a wide one they are a row of checkboxes.
+TEST(Studio, NarrowWindowPutsTheOverlayTogglesInAList) {
+  AppState state;
+  Document doc;
+  doc.session = testing::MakeSession();
+  state.SetDocument(std::move(doc));
+  state.video_missing = false;
+  {
+    OffscreenStudio wide(state, 1280, 800);
+    wide.Render(3);
+    EXPECT_EQ(state.geometry.overlays_button_x, 0);
+  }
+  OffscreenStudio narrow(state, 640, 480);
+  narrow.Render(3);
+  const float x = state.geometry.overlays_button_x, y = state.geometry.overlays_button_y;
+  ASSERT_GT(x, 0);
+  ASSERT_TRUE(state.view.show_keypoints);
+  // The list opens where the button was clicked; its first row is "keypoints".
+  narrow.Render(4, testing::ClickAt(x, y));
+  const float row = ImGui::GetFrameHeight(), pad = ImGui::GetStyle().WindowPadding.x;
+  narrow.Render(4, testing::ClickAt(x + pad + row / 2, y + ImGui::GetStyle().WindowPadding.y + row / 2));
+  EXPECT_FALSE(state.view.show_keypoints);
+  EXPECT_TRUE(state.view.show_matches);
 }
 
 }  // namespace

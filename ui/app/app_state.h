@@ -55,6 +55,9 @@ struct ViewState {
   size_t episode = 0;        // selected episode in the episodes panel
   size_t review_index = 0;   // position in the review queue
   std::string side_tab;      // side tab to bring to front on the next frame ("" = leave)
+  // The video row's share of the height between the menu and status bars, set
+  // by dragging the Timeline's title bar; 0 = automatic (StudioApp::Frame).
+  float top_share = 0;
 };
 
 // Maps robot-frame ground positions (metres or VO units; x forward, y left) to
@@ -84,6 +87,8 @@ struct UiGeometry {
   float histogram_bar_x0 = 0;
   float thumbs_x0 = 0, thumbs_y0 = 0, thumbs_y1 = 0;  // thumbnail strip: left end of the axis, rows (0 when hidden)
   float split_button_x = 0, split_button_y = 0;      // centre of the Episodes tab's "split at cursor" (0 when hidden)
+  float overlays_button_x = 0, overlays_button_y = 0;  // centre of the video's "overlays" button (0: toggles in a row)
+  float timeline_y0 = 0;                               // top of the Timeline window, its title bar
 };
 
 struct DerivedData {

@@ -46,6 +46,7 @@ const HelpRow kHelp[] = {
     {"Shift+drag", "select a range on the strip"},
     {"Drag an edge in the episodes lane", "move it (a split's boundary moves for both episodes)"},
     {"Wheel, right-drag", "zoom, pan the time axis (plots and strip together)"},
+    {"Drag the Timeline's title bar", "more or less height for the video (double-click: automatic)"},
     {"Hover a lane", "what it shows there (the VO lane's colours)"},
     {"N / P", "next / previous item of the review queue"},
     {"Escape", "clear the selection"},
@@ -83,8 +84,15 @@ void StudioApp::Frame(double dt_s) {
   // lines); in a small window (1280x720) the video gives way to it, down to a
   // third of the height (at 800x640 its toolbar takes two rows).
   const float body_h = display.y - top - status_h, timeline_min_h = 26 * ImGui::GetFontSize();
-  const float split_y =
+  float split_y =
       std::floor(std::max(top + body_h * 0.34f, std::min(top + body_h * 0.52f, display.y - status_h - timeline_min_h)));
+  if (state_.view.top_share > 0) {
+    // Where the user put it, keeping the video's toolbar and a picture above
+    // and the timeline's title and transport row below.
+    const float row = ImGui::GetFrameHeightWithSpacing();
+    split_y = std::floor(std::clamp(top + body_h * state_.view.top_share, top + 5 * row,
+                                    std::max(top + 5 * row, display.y - status_h - 3 * row)));
+  }
   // Video.
   for (auto& p : panels_) {
     if (p->Slot() != PanelSlot::kVideo) continue;
@@ -97,7 +105,17 @@ void StudioApp::Frame(double dt_s) {
   ImGui::SetNextWindowPos(ImVec2(split_x, top));
   ImGui::SetNextWindowSize(ImVec2(display.x - split_x, split_y - top));
   if (ImGui::Begin("Inspector", nullptr, kPanelFlags | ImGuiWindowFlags_NoTitleBar)) {
-    if (ImGui::BeginTabBar("side")) {
+    // Tabs that do not fit keep their names and scroll, with a list of all
+    // (ImGui's default shrinks them to "Tra... Par...").
+    const ImGuiStyle& style = ImGui::GetStyle();
+    float tabs_w = 0;
+    for (auto& p : panels_)
+      if (p->Slot() == PanelSlot::kSide)
+        tabs_w += ImGui::CalcTextSize(p->Title()).x + 2 * style.FramePadding.x + style.ItemInnerSpacing.x;
+    const ImGuiTabBarFlags fitting = tabs_w > ImGui::GetContentRegionAvail().x
+                                         ? ImGuiTabBarFlags_FittingPolicyScroll | ImGuiTabBarFlags_TabListPopupButton
+                                         : ImGuiTabBarFlags_None;
+    if (ImGui::BeginTabBar("side", fitting)) {
       for (auto& p : panels_) {
         if (p->Slot() != PanelSlot::kSide) continue;
         const bool bring = state_.view.side_tab == p->Title();
@@ -121,12 +139,33 @@ void StudioApp::Frame(double dt_s) {
     // than cutting off the strip's last lanes and legend.
     const ImGuiWindowFlags fits = timeline_h >= timeline_min_h ? ImGuiWindowFlags_NoScrollbar : 0;
     if (ImGui::Begin(p->Title(), nullptr, kPanelFlags | fits)) p->Draw(state_);
+    state_.geometry.timeline_y0 = split_y;
+    DragTimelineTitleBar(split_y, top, body_h);
     ImGui::End();
   }
   DrawStatusBar(display.y - status_h, display.x);
   DrawFileBrowser();
   DrawModals();
   if (state_.view.show_help) DrawHelp();
+}
+
+void StudioApp::DragTimelineTitleBar(float split_y, float top, float body_h) {
+  const ImGuiIO& io = ImGui::GetIO();
+  const bool over_bar = ImGui::IsWindowHovered() && io.MousePos.y >= split_y &&
+                        io.MousePos.y < split_y + ImGui::GetFrameHeight();
+  if (over_bar && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
+    state_.view.top_share = 0;
+    dragging_split_ = false;
+    return;
+  }
+  if (over_bar && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    dragging_split_ = true;
+    split_grab_y_ = io.MousePos.y - split_y;
+  }
+  if (dragging_split_ && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) dragging_split_ = false;
+  if (over_bar || dragging_split_) ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeNS);
+  if (dragging_split_ && body_h > 0)
+    state_.view.top_share = std::max(0.01f, (io.MousePos.y - split_grab_y_ - top) / body_h);
 }
 
 void StudioApp::FramePanelAlone(const std::string& title) {

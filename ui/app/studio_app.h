@@ -37,6 +37,9 @@ class StudioApp {
   void DrawModals();
   void DrawHelp();
   void DrawFileBrowser();
+  // Inside the Timeline window: dragging its title bar moves the split between
+  // the video row and the timeline (view.top_share); a double click makes it automatic.
+  void DragTimelineTitleBar(float split_y, float top, float body_h);
 
   AppState& state_;
   std::vector<std::unique_ptr<Panel>> panels_;
@@ -47,6 +50,8 @@ class StudioApp {
   std::string browser_name_;
   std::string export_dir_;  // empty: AppState::DefaultExportDir
   std::string relocate_path_;
+  bool dragging_split_ = false;
+  float split_grab_y_ = 0;  // where on the title bar the drag began, pixels below its top
 };
 
 }  // namespace egonav::ui

@@ -39,6 +39,53 @@ void LayerToggle(const char* label, bool* on, uint32_t colour, bool first = fals
   ImGui::Dummy(ImVec2(kSwatch, fs));
 }
 
+struct Layer {
+  const char* label;
+  bool ViewState::*on;
+  uint32_t colour;  // 0: no swatch
+};
+constexpr Layer kLayers[] = {{"keypoints", &ViewState::show_keypoints, theme::kKeypoint},
+                             {"inlier matches", &ViewState::show_matches, theme::kInlier},
+                             {"outliers", &ViewState::show_outliers, theme::kOutlier},
+                             {"horizon + forward", &ViewState::show_horizon, theme::kHorizon},
+                             {"VO info", &ViewState::show_vo_status, 0}};
+
+// The overlay toggles in one row when they fit; in a narrow window (640 px)
+// one "overlays" button opening them in a list, so the picture keeps the row.
+void DrawLayerToggles(ViewState& v, UiGeometry& geo) {
+  constexpr float kSwatchRoom = 4 + 10, kGap = 14;
+  float row_w = 0;
+  for (const Layer& layer : kLayers) row_w += CheckboxWidth(layer.label) + (layer.colour ? kSwatchRoom : 0) + kGap;
+  const bool one_row = row_w - kGap <= ImGui::GetContentRegionAvail().x;
+  auto draw = [&](bool in_row) {
+    for (size_t i = 0; i < std::size(kLayers); ++i) {
+      const Layer& layer = kLayers[i];
+      const bool first = !in_row || i == 0;
+      if (layer.colour) {
+        LayerToggle(layer.label, &(v.*layer.on), layer.colour, first);
+      } else {
+        if (!first) SameLineIfFitsWidth(CheckboxWidth(layer.label), kGap);
+        ImGui::Checkbox(layer.label, &(v.*layer.on));
+      }
+    }
+  };
+  geo.overlays_button_x = geo.overlays_button_y = 0;
+  if (one_row) {
+    draw(true);
+    return;
+  }
+  int on = 0;
+  for (const Layer& layer : kLayers) on += v.*layer.on;
+  const std::string button = "overlays (" + std::to_string(on) + " of " + std::to_string(std::size(kLayers)) + ")";
+  if (ImGui::Button(button.c_str())) ImGui::OpenPopup("overlays");
+  geo.overlays_button_x = (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x) / 2;
+  geo.overlays_button_y = (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y) / 2;
+  if (ImGui::BeginPopup("overlays")) {
+    draw(false);
+    ImGui::EndPopup();
+  }
+}
+
 class VideoPanel : public Panel {
  public:
   ~VideoPanel() override { ForgetTexture(reinterpret_cast<uintptr_t>(this)); }
@@ -48,12 +95,7 @@ class VideoPanel : public Panel {
   void Draw(AppState& app) override {
     ViewState& v = app.view;
     UiGeometry& geo = app.geometry;
-    LayerToggle("keypoints", &v.show_keypoints, theme::kKeypoint, /*first=*/true);
-    LayerToggle("inlier matches", &v.show_matches, theme::kInlier);
-    LayerToggle("outliers", &v.show_outliers, theme::kOutlier);
-    LayerToggle("horizon + forward", &v.show_horizon, theme::kHorizon);
-    SameLineIfFitsWidth(CheckboxWidth("VO info"), 14);
-    ImGui::Checkbox("VO info", &v.show_vo_status);
+    DrawLayerToggles(v, geo);
     if (!app.doc) {
       ImGui::TextDisabled("No session open. File > Open, or drop a session JSON or a video here.");
       return;
