@@ -27,8 +27,10 @@ void AddExportCommand(CLI::App& app) {
   cmd->add_option("--instruction", args->instruction, "Language prompt for episodes that have none");
   cmd->add_flag("--overwrite", args->options.overwrite, "Replace earlier exports");
   AddOutputFlags(*cmd, args->output);
-  cmd->callback([args] {
+  cmd->callback([args, cmd] {
     args->options.formats = pipeline::ParseFormats(args->formats);
+    if (cmd->count("--hdf5-gzip") > 0 && !args->options.formats.count("hdf5"))
+      throw CLI::ValidationError("--hdf5-gzip is not used without the hdf5 format (--format " + args->formats + ")");
     std::stringstream ids(args->episodes);
     for (std::string id; std::getline(ids, id, ',');)
       if (!Trimmed(id).empty()) args->options.episode_ids.push_back(Trimmed(id));  // "ep000, ep001"
@@ -38,14 +40,17 @@ void AddExportCommand(CLI::App& app) {
       if (episode.instruction.empty()) episode.instruction = args->instruction;
     const std::vector<std::string> warnings = pipeline::ExportWarnings(session, args->options);
     auto written = pipeline::ExportSession(session, args->out_dir, args->options, MakeProgress(args->output));
-    nlohmann::json files = nlohmann::json::array();
+    nlohmann::json files = nlohmann::json::array(), hdf5_episodes = nlohmann::json::object();
     std::string text;
     for (const auto& path : written) {
       files.push_back(path.string());
       const std::string held = pipeline::EpisodeOfHdf5File(session, path);
+      if (!held.empty()) hdf5_episodes[path.string()] = held;
       text += "wrote " + path.string() + (held.empty() ? "" : " (" + held + ")") + "\n";
     }
-    PrintResult(args->output, {{"written", files}, {"warnings", warnings}}, text, warnings);
+    // Which episode each HDF5 file holds: they are numbered by position.
+    PrintResult(args->output, {{"written", files}, {"hdf5_episodes", hdf5_episodes}, {"warnings", warnings}}, text,
+                warnings);
   });
 }
 

@@ -19,6 +19,7 @@
 #include <imgui.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "app/unknown_flag.h"
 #include "core/util/error.h"
 #include "core/video/library_log.h"
 #include "ui/app/app_state.h"
@@ -166,7 +167,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // One line and status 2, as egonav's usage mistakes (CLI11's own exit had
     // printed its text and exited 109 for an unknown flag).
-    std::fprintf(stderr, "egonav-gui: error: %s (see --help)\n", e.what());
+    const std::string flag = egonav::cli::UnknownFlag(cli, argc, argv);
+    if (!flag.empty()) std::fprintf(stderr, "egonav-gui: error: %s\n", flag.c_str());
+    else std::fprintf(stderr, "egonav-gui: error: %s (see --help)\n", e.what());
     return 2;
   }
 

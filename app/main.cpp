@@ -10,6 +10,7 @@
 
 #include "app/cli_commands.h"
 #include "app/cli_common.h"
+#include "app/unknown_flag.h"
 #include "core/util/error.h"
 #include "core/util/progress.h"
 #include "core/video/library_log.h"
@@ -62,66 +63,6 @@ std::string ConversionMessage(CLI::App& app, const std::string& message) {
   return flag + " " + value + ": must be " + expected;
 }
 
-size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-// CLI11 reports a misspelt flag as "The following arguments were not
-// expected: 320 --proces-width" (its value first). Returns "--proces-width is
-// not a flag of egonav process (did you mean --process-width?)", or "" when
-// every flag typed is known (the stray word is a positional argument).
-std::string UnknownFlag(CLI::App& app, int argc, char** argv) {
-  CLI::App* at = &app;
-  std::string path = "egonav";
-  std::vector<CLI::App*> chain = {at};
-  std::vector<std::string> flags;
-  for (int i = 1; i < argc; ++i) {
-    const std::string word = argv[i];
-    if (word == "--") break;
-    if (word.rfind("--", 0) == 0) {
-      flags.push_back(word.substr(0, word.find('=')));
-      continue;
-    }
-    const std::vector<CLI::App*> commands = at->get_subcommands([](CLI::App*) { return true; });
-    auto sub = std::find_if(commands.begin(), commands.end(), [&](CLI::App* c) { return c->check_name(word); });
-    if (sub != commands.end()) {
-      at = *sub;
-      chain.push_back(at);
-      path += " " + word;
-    }
-  }
-  for (const std::string& flag : flags) {
-    bool known = false;
-    std::string nearest;
-    size_t best = 3;  // at most two edits away: a typo, not another flag
-    for (CLI::App* command : chain)
-      for (const CLI::Option* option : command->get_options()) {
-        for (const std::string& name : option->get_lnames()) {
-          if ("--" + name == flag) known = true;
-          if (const size_t d = EditDistance("--" + name, flag); d < best) {
-            best = d;
-            nearest = "--" + name;
-          }
-        }
-      }
-    if (known) continue;
-    return flag + " is not a flag of " + path + (nearest.empty() ? "" : " (did you mean " + nearest + "?)") +
-           "; see " + path + " --help";
-  }
-  return "";
-}
-
 int Fail(const char* kind, const std::string& message, int status) {
   egonav::EndStderrProgressLine();
   std::fprintf(stderr, "egonav: %s: %s\n", kind, message.c_str());
@@ -153,7 +94,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // A misspelt flag is the cause of what CLI11 says first: a stray value,
     // or a required flag "missing" (--ground-truht for --ground-truth).
-    const std::string flag = UnknownFlag(app, argc, argv);
+    const std::string flag = egonav::cli::UnknownFlag(app, argc, argv);
     return Fail("error", flag.empty() ? std::string(e.what()) + " (see --help)" : flag, 2);
   } catch (const egonav::Cancelled&) {
     egonav::EndStderrProgressLine();

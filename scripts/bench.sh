@@ -36,7 +36,7 @@ echo "== HDF5 export of that session (600 samples at 30 Hz) by gzip level: wall 
 for level in 0 1 4 6; do
   /usr/bin/time -f "gzip $level: wall %e s" "$egonav" export "$work/session1080" -o "$work/export-gzip$level" \
     --format hdf5 --hdf5-gzip "$level" --instruction "Move to find a red apple in the room." -q --overwrite
-  du -sh "$work/export-gzip$level/hdf5"
+  du -s --block-size=1000000 "$work/export-gzip$level/hdf5" | awk '{print "  " $1 " MB (10^6 bytes)"}'
 done
 
 echo "== relative pose on the TUM pairs (if ../shared/data is present)"

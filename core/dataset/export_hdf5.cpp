@@ -115,6 +115,7 @@ void VerifyEpisode(const fs::path& path, const Episode& episode, const Written& 
     fail("images are stored with gzip level " + std::to_string(e.image_gzip_level) + ", not " +
          std::to_string(options.image_gzip_level));
   if (e.instruction != episode.instruction) fail("instruction differs");
+  if (e.egonav_episode_id != episode.id) fail("egonav_episode_id differs");
   if (e.base_action != written.base_action) fail("base_action differs from the labels");
   if (e.qpos_dim != kAlohaJointCount || e.action_dim != kAlohaJointCount) fail("qpos/action are not 14 wide");
   for (const auto& [sample, expected] : written.probe_images) {
@@ -134,7 +135,7 @@ void AlohaExportOptions::Check() const {
   if (image_width_px <= 0 || image_width_px > 8192) fail("image_width_px", "must be in 1..8192 pixels");
   if (image_height_px <= 0 || image_height_px > 8192) fail("image_height_px", "must be in 1..8192 pixels");
   if (image_gzip_level < 0 || image_gzip_level > 9)
-    fail("image_gzip_level", "must be 0 (uncompressed) to 9, is " + std::to_string(image_gzip_level));
+    fail("image_gzip_level", "must be 0 (uncompressed) to 9");
   if (camera_name.empty() || camera_name.find('/') != std::string::npos)
     fail("camera_name", "must be a non-empty name without '/'");
   if (arm_rest_qpos.size() != kAlohaJointCount)
@@ -165,6 +166,10 @@ AlohaExportOptions AlohaExportOptionsFromJson(const nlohmann::json& j, const std
   return FieldsFromJson<AlohaExportOptions>(j, "aloha export options", where, kAlohaFields);
 }
 
+std::string AlohaFileName(const Session& session, const std::string& episode_id) {
+  return "episode_" + std::to_string(FindEpisode(session, episode_id)) + ".hdf5";
+}
+
 std::vector<fs::path> ExportAloha(const Session& session, video::FrameSource& source, const fs::path& out_dir,
                                   const AlohaExportOptions& options, const Progress& progress) {
   options.Check();
@@ -185,8 +190,7 @@ std::vector<fs::path> ExportAloha(const Session& session, video::FrameSource& so
   for (size_t i = 0; i < episodes.size(); ++i) {
     // Numbered by the episode's place in the session, not in this selection:
     // exporting one episode again replaces its own file, not episode_0's.
-    const size_t index = FindEpisode(session, episodes[i]->id);
-    const std::string name = "episode_" + std::to_string(index) + ".hdf5";
+    const std::string name = AlohaFileName(session, episodes[i]->id);
     const fs::path staged = out.staging() / name;
     Written written =
         WriteEpisode(staged, session, *episodes[i], plans[i], final_actions, cursor, options, progress, done, total);
@@ -221,6 +225,7 @@ AlohaEpisode ReadAlohaEpisode(const fs::path& path, const std::string& camera) {
   e.sim = file.HasAttribute("sim") && file.ReadBoolAttribute("sim");
   e.compressed = file.HasAttribute("compress") && file.ReadBoolAttribute("compress");
   if (file.HasAttribute("instruction")) e.instruction = file.ReadStringAttribute("instruction");
+  if (file.HasAttribute("egonav_episode_id")) e.egonav_episode_id = file.ReadStringAttribute("egonav_episode_id");
   e.cameras = file.ListGroup("/observations/images");
 
   h5::Handle images = file.OpenDataset(ImagesPath(camera));

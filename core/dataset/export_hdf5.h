@@ -6,7 +6,7 @@
 //
 //   /observations/images/cam_high  (T, 480, 640, 3) uint8, RGB, chunked one frame per chunk,
 //                                  gzip-compressed per chunk (image_gzip_level; h5py and
-//                                  every HDF5 reader decompress it transparently)
+//                                  HDF5 builds with zlib, the usual ones, decompress it on read)
 //   /observations/qpos             (T, 14) float64   arm joint positions, rad (grippers: normalised)
 //   /observations/qvel             (T, 14) float64   arm joint velocities, rad/s
 //   /observations/effort           (T, 14) float64   zeros
@@ -87,6 +87,10 @@ std::vector<std::filesystem::path> ExportAloha(const Session& session, video::Fr
                                                const AlohaExportOptions& options = {},
                                                const Progress& progress = {});
 
+// "episode_<i>.hdf5", i the episode's place in the session (the ALOHA
+// loaders' numbering); throws Error for an id the session does not have.
+std::string AlohaFileName(const Session& session, const std::string& episode_id);
+
 // What a reader needs of an ALOHA episode file (robot-collected or ours).
 struct AlohaEpisode {
   std::filesystem::path path;
@@ -99,6 +103,7 @@ struct AlohaEpisode {
   int image_gzip_level = 0;           // deflate level of the camera's image dataset, 0 = none
   bool sim = false;                   // root attribute sim
   std::string instruction;            // root attribute instruction ("" when absent)
+  std::string egonav_episode_id;      // root attribute egonav_episode_id: egonav's exports only, else ""
   std::vector<std::array<double, 2>> base_action;  // (T, 2) [linear m/s, angular rad/s]
   std::vector<double> qpos;           // (T, qpos_dim) row-major
   int qpos_dim = 0;

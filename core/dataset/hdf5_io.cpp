@@ -81,7 +81,7 @@ Handle File::CreateDataset(const std::string& path, hid_t type, const std::vecto
   if (!chunk.empty()) Check(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()), "bad chunk", 0);
   if (gzip_level > 0) {
     if (chunk.empty()) Fail("dataset '" + path + "': gzip needs a chunked dataset");
-    if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0) Fail("this HDF5 library has no gzip (deflate) filter");
+    if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0) Fail("this HDF5 library has no gzip (deflate) filter; export without it (egonav export --hdf5-gzip 0)");
     Check(H5Pset_deflate(dcpl, static_cast<unsigned>(gzip_level)), "cannot set gzip level for '" + path + "'", 0);
   }
   Handle lcpl = Plist(H5Pcreate(H5P_LINK_CREATE));

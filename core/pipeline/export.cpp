@@ -177,6 +177,52 @@ void RefuseEarlierExports(const std::vector<const dataset::Episode*>& episodes, 
   }
 }
 
+// The episode a manifest entry of `out_dir` holds: as the manifest says, else
+// (a manifest from before it said) from the entry's name (folder/<id>,
+// tum/<id>.tum) or the HDF5 file's egonav_episode_id; "" when unknown.
+std::string HeldEpisode(const ExportManifest* manifest, const fs::path& out_dir, const std::string& entry) {
+  if (manifest)
+    if (auto it = manifest->episode_of.find(entry); it != manifest->episode_of.end()) return it->second;
+  const fs::path p(entry);
+  const std::string format = p.begin()->string();
+  if (format == "folder") return p.filename().string();
+  if (format == "tum" && p.extension() == ".tum") return p.stem().string();
+  std::error_code ec;
+  if (format != "hdf5" || !fs::is_regular_file(out_dir / p, ec)) return "";
+  try {
+    return dataset::ReadAlohaEpisode(out_dir / p).egonav_episode_id;
+  } catch (const Error&) {
+    return "";  // not readable: nothing known of it
+  }
+}
+
+// A partial export writes each episode's HDF5 file by its place in the
+// session. After a split or merge since the last export, that file can hold
+// another episode, one this export would leave without an HDF5 file: refused,
+// also with --overwrite, which replaces earlier exports of the same episodes.
+void RefuseReplacingAnotherEpisode(const dataset::Session& session, const std::vector<const dataset::Episode*>& episodes,
+                                   const std::optional<ExportManifest>& previous, const fs::path& out_dir,
+                                   const ExportOptions& options) {
+  if (!options.formats.count("hdf5") || options.episode_ids.empty()) return;  // a full export renumbers all
+  auto exported = [&](const std::string& id) {
+    return std::any_of(episodes.begin(), episodes.end(), [&](const dataset::Episode* e) { return e->id == id; });
+  };
+  auto in_session = [&](const std::string& id) {
+    return std::any_of(session.episodes.begin(), session.episodes.end(),
+                       [&](const dataset::Episode& e) { return e.id == id; });
+  };
+  for (const dataset::Episode* episode : episodes) {
+    const std::string entry = "hdf5/" + dataset::AlohaFileName(session, episode->id);
+    const std::string held = HeldEpisode(previous ? &*previous : nullptr, out_dir, entry);
+    if (held.empty() || held == episode->id || exported(held) || !in_session(held)) continue;
+    throw Error("export", (out_dir / entry).string(),
+                "holds episode " + held + ", which exporting " + episode->id + " would replace (HDF5 files are "
+                "numbered by the episode's place in the session, and a split or merge since the last export moved "
+                "them); export every episode (no --episodes) to renumber the files, or add " + held +
+                " to --episodes; nothing was written");
+  }
+}
+
 std::string RelativeTo(const fs::path& dir, const fs::path& path) {
   return fs::absolute(path).lexically_relative(fs::absolute(dir)).generic_string();
 }
@@ -219,6 +265,13 @@ ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const da
     std::sort(now.begin(), now.end());
     next.files[format] = now;
   }
+  // Every entry says what it holds (gaps left by a manifest from before the
+  // map are filled), and the map names nothing the folder no longer lists.
+  std::map<std::string, std::string> held;
+  for (const auto& [format, entries] : next.files)
+    for (const std::string& entry : entries)
+      if (std::string id = HeldEpisode(&next, out_dir, entry); !id.empty()) held[entry] = id;
+  next.episode_of = std::move(held);
   return next;
 }
 
@@ -244,6 +297,7 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
   }
   // After the other-session check: --overwrite, which this one suggests, cannot help there.
   RefuseEarlierExports(episodes, out_dir, options);
+  RefuseReplacingAnotherEpisode(session, episodes, previous, out_dir, options);
   // A failed export leaves the episodes it finished (each file is complete)
   // but no empty folder it made itself.
   std::vector<fs::path> made;

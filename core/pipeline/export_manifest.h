@@ -33,7 +33,8 @@ struct ExportManifest {
   std::map<std::string, std::vector<std::string>> files;
   // entry -> the id of the episode it holds ("hdf5/episode_1.hdf5" -> "ep002":
   // HDF5 files are numbered by position, which a split or a merge changes).
-  // Manifests from before it have none.
+  // Manifests from before it have none; the next export fills it in from the
+  // entries' names and the HDF5 files' egonav_episode_id attributes.
   std::map<std::string, std::string> episode_of;
 };
 

@@ -105,6 +105,10 @@ TEST(Cli, UsageMistakesSayWhatIsWrong) {
             "egonav eval labels --help\n");
   EXPECT_EQ(Egonav("process x.mp4 -o y --zzzzzz").out,
             "egonav: error: --zzzzzz is not a flag of egonav process; see egonav process --help\n");
+  EXPECT_EQ(Egonav("process x.mp4 -x y").out,
+            "egonav: error: -x is not a flag of egonav process; see egonav process --help\n");
+  EXPECT_EQ(Egonav("sim walk -o y --seed -1").out.find("is not a flag"), std::string::npos)
+      << "a negative value is not a flag";
   CliRun version = Egonav("--version");
   EXPECT_EQ(version.status, 0);
   EXPECT_EQ(version.out.rfind("egonav 0.", 0), 0u) << version.out;
@@ -225,6 +229,14 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
   CliRun exported = Egonav("export " + session + " -o " + episodes + " --format hdf5,folder -q --instruction Go.", false);
   ASSERT_EQ(exported.status, 0) << exported.out;
   EXPECT_EQ(exported.out, "wrote " + episodes + "/hdf5/episode_0.hdf5 (ep000)\nwrote " + episodes + "/folder/ep000\n");
+  // --json says it too; --hdf5-gzip without the hdf5 format would be ignored: refused.
+  CliRun json = Egonav("export " + session + " -o " + episodes + " --format hdf5 -q --overwrite --json --hdf5-gzip 0 "
+                       "--instruction Go.", false);
+  ASSERT_EQ(json.status, 0) << json.out;
+  EXPECT_EQ(nlohmann::json::parse(json.out)["hdf5_episodes"],
+            (nlohmann::json{{episodes + "/hdf5/episode_0.hdf5", "ep000"}}));
+  EXPECT_EQ(Egonav("export " + session + " -o " + episodes + " --format folder --hdf5-gzip 3").out,
+            "egonav: error: --hdf5-gzip is not used without the hdf5 format (--format folder) (see --help)\n");
 }
 
 TEST(Cli, RelposeJsonOnRealPairs) {

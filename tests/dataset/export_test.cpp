@@ -265,7 +265,7 @@ TEST_F(ExportTest, AlohaImagesAreGzippedWithoutLoss) {
     bad.Check();
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("'image_gzip_level' must be 0 (uncompressed) to 9, is 10"),
+    EXPECT_NE(std::string(e.what()).find("'image_gzip_level' must be 0 (uncompressed) to 9"),
               std::string::npos)
         << e.what();
   }
@@ -273,23 +273,39 @@ TEST_F(ExportTest, AlohaImagesAreGzippedWithoutLoss) {
 
 // What robot-learning code sees: Debian's h5py (third_party/debian-packages.txt)
 // reads the episode as a training loader does, one timestep's image at a time.
-nlohmann::json ReadWithH5py(const fs::path& file, const std::vector<int>& samples) {
-  std::string command = "/usr/bin/python3 " +
-                        (::egonav::testing::SourceDir() / "tests" / "dataset" / "read_aloha_h5py.py").string() +
-                        " '" + file.string() + "'";
+std::string ShellQuoted(const std::string& word) {
+  std::string quoted = "'";
+  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+// What robot-learning code sees: Debian's h5py (third_party/debian-packages.txt)
+// reads the episode as a training loader does, one timestep's image at a time.
+// `-I`: Debian's own packages, whatever PYTHONPATH or ~/.local hold.
+nlohmann::json ReadWithH5py(const fs::path& file, const std::vector<int>& samples, const fs::path& scratch) {
+  const fs::path script = ::egonav::testing::SourceDir() / "tests" / "dataset" / "read_aloha_h5py.py";
+  std::string command = "/usr/bin/python3 -I " + ShellQuoted(script.string()) + " " + ShellQuoted(file.string());
   for (int t : samples) command += " " + std::to_string(t);
-  command += " 2>&1";
+  const fs::path errors = scratch / "h5py_stderr.txt";
+  command += " 2>" + ShellQuoted(errors.string());
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return nullptr;
   std::string out;
   char buf[4096];
   for (size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
   const int status = ::pclose(pipe);
+  const std::string stderr_text = ReadFileBytes(errors, "h5py stderr");
   if (status != 0) {
-    ADD_FAILURE() << command << " failed (python3-h5py missing? run third_party/install-deps.sh):\n" << out;
+    ADD_FAILURE() << command << " failed (python3-h5py missing? run third_party/install-deps.sh):\n"
+                  << out << stderr_text;
     return nullptr;
   }
-  return nlohmann::json::parse(out);
+  try {
+    return nlohmann::json::parse(out);
+  } catch (const nlohmann::json::exception& e) {
+    ADD_FAILURE() << "h5py reader printed no JSON (" << e.what() << "):\n" << out << stderr_text;
+    return nullptr;
+  }
 }
 
 TEST_F(ExportTest, H5pyReadsTheEpisodeAsTrainingCodeDoes) {
@@ -302,10 +318,11 @@ TEST_F(ExportTest, H5pyReadsTheEpisodeAsTrainingCodeDoes) {
     const fs::path file = ExportAloha(session_, *source, dir_ / ("l" + std::to_string(level)), options).at(0);
     const AlohaEpisode ours = ReadAlohaEpisode(file);
     const std::vector<int> samples{0, 7, 29};
-    const nlohmann::json got = ReadWithH5py(file, samples);
+    const nlohmann::json got = ReadWithH5py(file, samples, dir_.path());
     ASSERT_TRUE(got.is_object());
     EXPECT_EQ(got["sim"], false);
-    EXPECT_EQ(got["sim_type"], "bool_") << "h5py maps the enum {FALSE, TRUE} to numpy's bool";
+    // h5py maps the enum {FALSE, TRUE} to numpy's bool ("bool_"; "bool" from numpy 2).
+    EXPECT_TRUE(got["sim_type"] == "bool_" || got["sim_type"] == "bool") << got["sim_type"];
     EXPECT_EQ(got["compress"], false);
     EXPECT_EQ(got["instruction"], "Move to find a red apple in the room.");
     EXPECT_EQ(got["episode_id"], "ep000");

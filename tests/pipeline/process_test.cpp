@@ -313,12 +313,37 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
     EXPECT_EQ(m.episode_of.at("hdf5/episode_1.hdf5"), "ep001");
     EXPECT_EQ(m.episode_of.at("folder/ep000"), "ep000");
     EXPECT_EQ(m.episode_of.count("folder/ep001"), 0u) << "its folder was removed with the merge";
+    // Exporting ep002 alone would put it in episode_1.hdf5 and leave ep001
+    // without an HDF5 file: refused, even with --overwrite, and nothing written.
     dataset::Session split_again = split;
     split_again.episodes = dataset::SplitEpisode(split_again, "ep000", 45);
     ExportOptions third_part = second_only;
     third_part.episode_ids = {"ep002"};
+    const std::string refused = ErrorOf([&] { ExportSession(split_again, dir / "episodes", third_part); });
+    EXPECT_NE(refused.find("episode_1.hdf5: holds episode ep001, which exporting ep002 would replace"),
+              std::string::npos)
+        << refused;
+    EXPECT_EQ(dataset::ReadAlohaEpisode(dir / "episodes" / "hdf5" / "episode_1.hdf5").egonav_episode_id, "ep001");
+    // With ep001 in the export too, ep001 moves on to episode_2.hdf5.
+    third_part.episode_ids = {"ep002", "ep001"};
     ExportSession(split_again, dir / "episodes", third_part);
-    EXPECT_EQ(ReadExportManifest(dir / "episodes")->episode_of.at("hdf5/episode_1.hdf5"), "ep002");
+    const ExportManifest after = *ReadExportManifest(dir / "episodes");
+    EXPECT_EQ(after.episode_of.at("hdf5/episode_1.hdf5"), "ep002");
+    EXPECT_EQ(after.episode_of.at("hdf5/episode_2.hdf5"), "ep001");
+    // A manifest from before the map: what each entry holds is filled in,
+    // from the names and the HDF5 files' own ids.
+    nlohmann::json old = ReadJsonFile(dir / "episodes" / kExportManifestName, "manifest");
+    old.erase("episodes");
+    WriteFileAtomic(dir / "episodes" / kExportManifestName, old.dump());
+    ExportSession(split_again, dir / "episodes", other_tum);
+    const ExportManifest filled = *ReadExportManifest(dir / "episodes");
+    EXPECT_EQ(filled.episode_of.at("hdf5/episode_0.hdf5"), "ep000");
+    EXPECT_EQ(filled.episode_of.at("hdf5/episode_2.hdf5"), "ep001");
+    EXPECT_EQ(filled.episode_of.at("folder/ep000"), "ep000");
+    EXPECT_EQ(filled.episode_of.at("tum/ep002.tum"), "ep002");
+    size_t entries = 0;
+    for (const auto& [format, list] : filled.files) entries += list.size();
+    EXPECT_EQ(filled.episode_of.size(), entries) << "every entry says what it holds";
   }
 
   // A manifest whose entries point outside its format's folder is refused

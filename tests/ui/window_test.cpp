@@ -82,11 +82,19 @@ TEST(GuiCommandLine, FrameOutsideTheSessionIsAnErrorNamingItsFrames) {
   }
 }
 
-// A misspelt flag is one line and status 2, as in egonav (CLI11's own exit had been status 109).
+// A misspelt flag is one line and status 2 naming the nearest flag, as in
+// egonav (CLI11's own exit had been status 109).
 TEST(GuiCommandLine, UsageMistakesExitWithStatus2AndOneLine) {
   const auto [status, out] = RunCommand(std::string(EGONAV_GUI_EXE) + " --scrip x.txt 2>&1");
   EXPECT_EQ(status, 2) << out;
-  EXPECT_EQ(out, "egonav-gui: error: The following argument was not expected: --scrip (see --help)\n");
+  EXPECT_EQ(out, "egonav-gui: error: --scrip is not a flag of egonav-gui (did you mean --script?); see egonav-gui "
+                 "--help\n");
+  const auto [short_status, short_out] = RunCommand(std::string(EGONAV_GUI_EXE) + " -x 2>&1");
+  EXPECT_EQ(short_status, 2);
+  EXPECT_EQ(short_out, "egonav-gui: error: -x is not a flag of egonav-gui; see egonav-gui --help\n");
+  const auto [value_status, value_out] = RunCommand(std::string(EGONAV_GUI_EXE) + " --width abc 2>&1");
+  EXPECT_EQ(value_status, 2);
+  EXPECT_NE(value_out.find("--width"), std::string::npos) << value_out;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <malloc.h>
 #include <optional>
 
+#include "core/dataset/episodes.h"
 #include "core/dataset/export_common.h"
 #include "core/geometry/rotation.h"
 #include "core/pipeline/export.h"
@@ -328,11 +329,8 @@ std::string RenumberedHdf5Files(const dataset::Session& session, const std::vect
   for (const fs::path& file : written) {
     const std::string held = pipeline::EpisodeOfHdf5File(session, file);
     if (held.empty()) continue;
-    const auto position = std::find_if(session.episodes.begin(), session.episodes.end(),
-                                       [&](const dataset::Episode& e) { return e.id == held; }) -
-                          session.episodes.begin();
     char same_number[32];
-    std::snprintf(same_number, sizeof same_number, "ep%03td", position);
+    std::snprintf(same_number, sizeof same_number, "ep%03zu", dataset::FindEpisode(session, held));
     if (held != same_number) text += (text.empty() ? "" : ", ") + file.filename().string() + " holds " + held;
   }
   return text;
