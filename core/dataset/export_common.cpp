@@ -11,6 +11,7 @@
 
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/text.h"
 
 namespace egonav::dataset {
 namespace fs = std::filesystem;
@@ -46,6 +47,8 @@ StagedOutput::StagedOutput(fs::path out_dir, bool overwrite, std::string what)
     if (::access(out_dir_.c_str(), W_OK) != 0) throw Error(what_, out_dir_.string(), "directory is not writable");
   }
   EnsureWritableDirectory(out_dir_.parent_path(), what_);
+  // What an export that was killed left (gigabytes of a long walk's images).
+  RemoveLeftoversOfDeadWriters(out_dir_.parent_path(), ".egonav-tmp.", /*directories=*/true);
   staging_ = SiblingName(out_dir_, "egonav-tmp");
   fs::create_directory(staging_, ec);
   if (ec) throw Error(what_, staging_.string(), "cannot create staging directory: " + ec.message());
@@ -223,7 +226,7 @@ std::vector<const Episode*> SelectEpisodes(const Session& session, const std::ve
 
 void RequireInstructions(const std::vector<const Episode*>& episodes, const std::string& what) {
   for (const Episode* e : episodes)
-    if (e->instruction.empty())
+    if (Trimmed(e->instruction).empty())  // "   " is no instruction either
       throw Error(what, e->id,
                   "episode has no instruction, which a language-conditioned policy trains on; set one (the "
                   "studio's Episodes tab, or egonav export --instruction TEXT)");

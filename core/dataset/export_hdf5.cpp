@@ -256,6 +256,11 @@ cv::Mat ReadAlohaImage(const fs::path& path, int64_t sample, const std::string& 
   std::vector<hsize_t> dims = file.Shape(images, name);
   if (dims.empty() || sample < 0 || static_cast<hsize_t>(sample) >= dims[0])
     file.Fail("image " + std::to_string(sample) + " is out of range for '" + name + "'");
+  {  // Other element types would be converted to bytes in silence (float 0..1 -> 0 or 1).
+    h5::Handle type(H5Dget_type(images), H5Tclose);
+    if (H5Tget_class(type) != H5T_INTEGER || H5Tget_size(type) != 1)
+      file.Fail("dataset '" + name + "' does not hold 8-bit images (uint8), which egonav reads");
+  }
   h5::Handle file_space(H5Dget_space(images), H5Sclose);
   std::vector<hsize_t> start(dims.size(), 0), count = dims;
   start[0] = static_cast<hsize_t>(sample);

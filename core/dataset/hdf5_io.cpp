@@ -20,6 +20,12 @@ Handle VlenStringType() {
 }
 }  // namespace
 
+// HDF5 closes what is still open at exit. After a failed close (a flush on a
+// full disk) its tables hold a half-freed file, and that exit-time close
+// crashed the process (status 139 after a clean error message). Every file
+// here is closed explicitly, so the exit handler is not needed.
+const bool kNoHdf5ExitHandler = (H5dont_atexit(), true);
+
 Quiet::Quiet() {
   H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
@@ -29,7 +35,7 @@ Quiet::~Quiet() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
 File File::Create(const std::filesystem::path& path) {
   hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (id < 0) throw Error("hdf5", path.string(), "cannot create file");
-  return File(id, path.string());
+  return File(id, path.string(), /*created=*/true);
 }
 
 File File::Open(const std::filesystem::path& path, const std::string& what) {
@@ -38,7 +44,7 @@ File File::Open(const std::filesystem::path& path, const std::string& what) {
   if (H5Fis_hdf5(path.c_str()) <= 0) throw Error(what, path.string(), "not an HDF5 file");
   hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id < 0) throw Error(what, path.string(), "cannot open HDF5 file");
-  return File(id, path.string());
+  return File(id, path.string(), /*created=*/false);
 }
 
 void File::Close() {
@@ -46,6 +52,16 @@ void File::Close() {
   hid_t raw = file_.Release();
   H5Fflush(raw, H5F_SCOPE_LOCAL);
   if (H5Fclose(raw) < 0) Fail("closing the file failed (disk full?)");
+}
+
+File::~File() {
+  if (file_.get() < 0) return;  // closed, or moved from
+  if (created_) {
+    std::error_code ec;
+    std::filesystem::resize_file(name_, 0, ec);  // an abandoned file: its content is not wanted
+  }
+  Quiet quiet;
+  H5Fclose(file_.Release());  // a failure leaves the id to HDF5, which no longer closes it at exit
 }
 
 void File::Fail(const std::string& problem) const { throw Error("hdf5", name_, problem); }
@@ -224,7 +240,9 @@ std::string File::ReadStringAttribute(const std::string& name) const {
     H5free_memory(p);
     return value;
   }
-  size_t size = H5Tget_size(type);
+  // One byte more than stored: a NULLTERM memory type of the stored size
+  // would drop the last character of a NULLPAD string (h5py's np.bytes_).
+  size_t size = H5Tget_size(type) + 1;
   std::string buf(size, '\0');
   Handle mem = Type(H5Tcopy(H5T_C_S1));
   H5Tset_size(mem, size);

@@ -64,6 +64,13 @@ class File {
  public:
   static File Create(const std::filesystem::path& path);  // truncates
   static File Open(const std::filesystem::path& path, const std::string& what);   // read-only
+  // A file not closed by Close() is being abandoned after an error: one that
+  // was created is emptied first (so that HDF5's closing flush has room on a
+  // full disk), then closed; a close that fails lets the id go (HDF5 1.10
+  // keeps a half-freed file after a failed close).
+  ~File();
+  File(File&&) = default;
+  File& operator=(File&&) = default;
   hid_t id() const { return file_.get(); }
   const std::string& name() const { return name_; }
   void Close();  // flushes; throws if HDF5 reports an error
@@ -107,9 +114,11 @@ class File {
   std::vector<std::string> ListGroup(const std::string& path) const;
 
  private:
-  File(hid_t file, std::string name) : file_(file, H5Fclose), name_(std::move(name)) {}
+  File(hid_t file, std::string name, bool created)
+      : file_(file, H5Fclose), name_(std::move(name)), created_(created) {}
   Handle file_;
   std::string name_;
+  bool created_ = false;
 };
 
 }  // namespace egonav::dataset::h5

@@ -154,19 +154,46 @@ void ExportInto(const dataset::Session& session, const fs::path& out_dir, const 
   }
 }
 
+// The manifest entry of `episode` in `format`: hdf5/episode_<place>.hdf5,
+// folder/<id>, tum/<id>.tum.
+std::string EntryOf(const dataset::Session& session, const std::string& format, const dataset::Episode& episode) {
+  if (format == "hdf5") return "hdf5/" + dataset::AlohaFileName(session, episode.id);
+  if (format == "folder") return "folder/" + episode.id;
+  return "tum/" + episode.id + ".tum";
+}
+
+bool Lists(const std::optional<ExportManifest>& manifest, const std::string& format, const std::string& entry) {
+  if (!manifest) return false;
+  const auto it = manifest->files.find(format);
+  return it != manifest->files.end() && std::find(it->second.begin(), it->second.end(), entry) != it->second.end();
+}
+
 // Without overwrite, what an exporter would refuse once the formats before it
 // had been written (a TUM file after minutes of HDF5): refused first, so that
 // a refused export writes nothing.
 void RefuseEarlierExports(const std::vector<const dataset::Episode*>& episodes, const fs::path& out_dir,
-                          const ExportOptions& options) {
+                          const std::optional<ExportManifest>& previous, const ExportOptions& options) {
   if (options.overwrite) return;
   std::error_code ec;
   for (const char* format : {"hdf5", "folder"}) {
     const fs::path dir = out_dir / format;
-    if (options.formats.count(format) && fs::is_directory(dir, ec) && !fs::is_empty(dir, ec))
+    if (!options.formats.count(format) || !fs::is_directory(dir, ec) || fs::is_empty(dir, ec)) continue;
+    std::vector<std::string> others;  // what no export of this session wrote
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string name = it->path().filename().string();
+      if (!Lists(previous, format, std::string(format) + "/" + name)) others.push_back(name);
+    }
+    std::sort(others.begin(), others.end());
+    if (others.empty())
       throw Error("export", dir.string(),
                   "holds an earlier export; choose a new folder or replace it (egonav export --overwrite); nothing "
                   "was written");
+    std::string listed;
+    for (size_t i = 0; i < others.size() && i < 3; ++i) listed += (i ? ", " : "") + others[i];
+    if (others.size() > 3) listed += ", ...";
+    throw Error("export", dir.string(),
+                "holds files no export of this session wrote (" + listed + "); --overwrite adds this session's "
+                "episodes beside them, and refuses to replace any of them; nothing was written");
   }
   if (!options.formats.count("tum")) return;
   for (const dataset::Episode* episode : episodes) {
@@ -196,6 +223,24 @@ std::string HeldEpisode(const ExportManifest* manifest, const fs::path& out_dir,
   }
 }
 
+// An export replaces only what an export of this session wrote (the
+// manifest lists it): robot-collected episode_<i>.hdf5 files put beside ours
+// for co-training, or anything else of that name, stay, --overwrite included.
+void RefuseReplacingOthersFiles(const dataset::Session& session, const std::vector<const dataset::Episode*>& episodes,
+                                const std::optional<ExportManifest>& previous, const fs::path& out_dir,
+                                const ExportOptions& options) {
+  std::error_code ec;
+  for (const std::string& format : options.formats)
+    for (const dataset::Episode* episode : episodes) {
+      const std::string entry = EntryOf(session, format, *episode);
+      if (!fs::exists(out_dir / entry, ec) || Lists(previous, format, entry)) continue;
+      throw Error("export", (out_dir / entry).string(),
+                  "was not written by an export of this session (" + std::string(kExportManifestName) +
+                      " does not list it), so no export replaces it, with --overwrite or without; move it away "
+                      "or export into another folder; nothing was written");
+    }
+}
+
 // A partial export writes each episode's HDF5 file by its place in the
 // session. After a split or merge since the last export, that file can hold
 // another episode, one this export would leave without an HDF5 file: refused,
@@ -212,7 +257,7 @@ void RefuseReplacingAnotherEpisode(const dataset::Session& session, const std::v
                        [&](const dataset::Episode& e) { return e.id == id; });
   };
   for (const dataset::Episode* episode : episodes) {
-    const std::string entry = "hdf5/" + dataset::AlohaFileName(session, episode->id);
+    const std::string entry = EntryOf(session, "hdf5", *episode);
     const std::string held = HeldEpisode(previous ? &*previous : nullptr, out_dir, entry);
     if (held.empty() || held == episode->id || exported(held) || !in_session(held)) continue;
     throw Error("export", (out_dir / entry).string(),
@@ -253,8 +298,13 @@ ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const da
     }
     for (const std::string& old : next.files[format]) {
       if (std::find(now.begin(), now.end(), old) != now.end()) continue;
+      // An HDF5 file that held an episode written now under another number
+      // (places moved by a split or merge) would be a second copy of it.
+      const std::string old_id = HeldEpisode(&next, out_dir, old);
+      const bool duplicate =
+          std::any_of(episodes.begin(), episodes.end(), [&](const dataset::Episode* e) { return e->id == old_id; });
       bool removed = false;
-      if (remove_stale) {
+      if (remove_stale || duplicate) {
         std::error_code ec;
         fs::remove_all(out_dir / old, ec);
         removed = !ec;
@@ -296,16 +346,27 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
                     "own, or delete this folder if that session's episodes are no longer wanted");
   }
   // After the other-session check: --overwrite, which this one suggests, cannot help there.
-  RefuseEarlierExports(episodes, out_dir, options);
+  RefuseEarlierExports(episodes, out_dir, previous, options);
+  RefuseReplacingOthersFiles(session, episodes, previous, out_dir, options);
   RefuseReplacingAnotherEpisode(session, episodes, previous, out_dir, options);
+  for (const std::string& format : options.formats)
+    if (std::error_code ec; fs::exists(out_dir / format, ec) && !fs::is_directory(out_dir / format, ec))
+      throw Error("export", (out_dir / format).string(), "exists and is not a folder; nothing was written");
   // A failed export leaves the episodes it finished (each file is complete)
   // but no empty folder it made itself.
   std::vector<fs::path> made;
   for (const fs::path& folder : {out_dir / "hdf5", out_dir / "folder", out_dir / "tum", out_dir})
     if (!fs::exists(folder)) made.push_back(folder);
+  // Episodes say which file their frames came from: with --video, that one
+  // (the manifest keeps the session's own name for it, which tells sessions apart).
+  std::optional<dataset::Session> relocated;
+  if (!options.video_override.empty() && !video.empty()) {
+    relocated = session;
+    relocated->source.path = fs::absolute(video).lexically_normal().string();
+  }
   WrittenByFormat written;
   try {
-    ExportInto(session, out_dir, video, options, progress, written);
+    ExportInto(relocated ? *relocated : session, out_dir, video, options, progress, written);
   } catch (...) {
     // The formats that finished are listed (the folder keeps its session's
     // name); nothing is removed after a failure.
@@ -316,7 +377,18 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
     std::error_code ec;
     for (const fs::path& folder : made)
       if (fs::is_directory(folder, ec) && fs::is_empty(folder, ec)) fs::remove(folder, ec);
-    throw;
+    if (written.empty()) throw;
+    std::string finished;
+    for (const auto& [format, paths] : written) finished += (finished.empty() ? "" : ", ") + format;
+    try {
+      throw;
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const Error& e) {
+      // Each format is complete or absent: say which are there, so a rerun knows.
+      throw Error(std::string(e.what()) + " (" + finished + " had been written and stays, listed in " +
+                  (out_dir / kExportManifestName).string() + "; rerun with --overwrite)");
+    }
   }
   WriteExportManifest(out_dir, Reconcile(previous, session, episodes, out_dir, written, options.episode_ids.empty()));
   // Every path as out_dir was given (relative paths stay relative), whatever

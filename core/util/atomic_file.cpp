@@ -72,12 +72,13 @@ void WriteFileAtomic(const fs::path& path, std::string_view bytes) {
 }
 
 namespace {
-// The writer's pid in one of TempPathFor's names, ".<target name>.tmp.<pid>.<counter>"
-// (both numbers plain digits to the end); 0 for any other name.
-pid_t TempFileWriter(const std::string& name) {
-  const size_t tag = name.rfind(".tmp.");
-  if (name.size() < 2 || name[0] != '.' || tag == std::string::npos || tag == 0) return 0;
-  const std::string rest = name.substr(tag + 5);
+// The writer's pid in a name ".<target name><tag><pid>.<counter>" (TempPathFor's
+// tag ".tmp.", an export's staging folder ".egonav-tmp."; both numbers plain
+// digits to the end); 0 for any other name.
+pid_t WriterOf(const std::string& name, const std::string& tag) {
+  const size_t at = name.rfind(tag);
+  if (name.size() < 2 || name[0] != '.' || at == std::string::npos || at == 0) return 0;
+  const std::string rest = name.substr(at + tag.size());
   const size_t dot = rest.find('.');
   auto digits = [](const std::string& t) {
     return !t.empty() && t.size() <= 9 && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
@@ -87,19 +88,21 @@ pid_t TempFileWriter(const std::string& name) {
 }
 }  // namespace
 
-int RemoveTempFilesOfDeadWriters(const fs::path& dir) {
+int RemoveLeftoversOfDeadWriters(const fs::path& dir, const std::string& tag, bool directories) {
   int removed = 0;
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    if (!it->is_regular_file(ec)) continue;
-    const pid_t pid = TempFileWriter(it->path().filename().string());
+    if (directories ? !it->is_directory(ec) : !it->is_regular_file(ec)) continue;
+    const pid_t pid = WriterOf(it->path().filename().string(), tag);
     if (pid <= 0 || pid == ::getpid()) continue;
     if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // running (or not ours to ask)
     std::error_code remove_ec;
-    if (fs::remove(it->path(), remove_ec)) ++removed;
+    if (fs::remove_all(it->path(), remove_ec) > 0 && !remove_ec) ++removed;
   }
   return removed;
 }
+
+int RemoveTempFilesOfDeadWriters(const fs::path& dir) { return RemoveLeftoversOfDeadWriters(dir, ".tmp.", false); }
 
 std::string ReadFileBytes(const fs::path& path, const std::string& what) {
   std::error_code ec;

@@ -41,6 +41,9 @@ class AtomicFile {
 // longer runs on this machine left when it was killed mid-write. Returns how
 // many it removed. Temporary files of running processes are kept.
 int RemoveTempFilesOfDeadWriters(const std::filesystem::path& dir);
+// The same for entries named ".<name><tag><pid>.<counter>" (regular files, or
+// with `directories` folders, removed whole): an export's staging folders.
+int RemoveLeftoversOfDeadWriters(const std::filesystem::path& dir, const std::string& tag, bool directories);
 
 // Makes `dir` (and parents); throws Error naming the directory if that fails
 // or if it is not writable.

@@ -368,6 +368,40 @@ TEST_F(ExportTest, AlohaReaderNamesFileAndMissingDataset) {
   EXPECT_THROW(ReadAlohaEpisode(dir_ / "none.hdf5"), Error);
 }
 
+// A file as a robot's recorder (h5py) writes it: the instruction a
+// fixed-length NULLPAD string (np.bytes_), images of another element type.
+TEST_F(ExportTest, AlohaReaderKeepsFixedLengthStringsAndRefusesNonByteImages) {
+  const fs::path path = dir_ / "robot.hdf5";
+  {
+    H5 file{H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+    auto dataset = [&](const char* name, hid_t type, std::vector<hsize_t> dims) {
+      H5 lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
+      H5Pset_create_intermediate_group(lcpl, 1);
+      H5 space{H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose};
+      H5 d{H5Dcreate2(file, name, type, space, lcpl, H5P_DEFAULT, H5P_DEFAULT), H5Dclose};
+      size_t n = 1;
+      for (hsize_t v : dims) n *= v;
+      std::vector<float> zeros(n, 0.5f);
+      EXPECT_GE(H5Dwrite(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros.data()), 0) << name;
+    };
+    dataset("/base_action", H5T_IEEE_F64LE, {3, 2});
+    dataset("/action", H5T_IEEE_F64LE, {3, 14});
+    dataset("/observations/qpos", H5T_IEEE_F64LE, {3, 14});
+    dataset("/observations/images/cam_high", H5T_IEEE_F32LE, {3, 4, 6, 3});
+    H5 type{H5Tcopy(H5T_C_S1), H5Tclose};
+    H5Tset_size(type, 7);
+    H5Tset_strpad(type, H5T_STR_NULLPAD);
+    H5 scalar{H5Screate(H5S_SCALAR), H5Sclose};
+    H5 attr{H5Acreate2(file, "instruction", type, scalar, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
+    ASSERT_GE(H5Awrite(attr, type, "go left"), 0);
+  }
+  const AlohaEpisode e = ReadAlohaEpisode(path);
+  EXPECT_EQ(e.instruction, "go left") << "the last byte had been dropped: 'go lef'";
+  EXPECT_EQ(e.egonav_episode_id, "");
+  const std::string refused = ::egonav::testing::ErrorOf([&] { ReadAlohaImage(path, 0); });
+  EXPECT_NE(refused.find("does not hold 8-bit images (uint8)"), std::string::npos) << refused;
+}
+
 TEST_F(ExportTest, ExistingOutputIsRefusedUnlessOverwrite) {
   fs::create_directories(dir_ / "out");
   std::ofstream(dir_ / "out" / "episode_0.hdf5") << "old";

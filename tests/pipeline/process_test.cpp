@@ -344,6 +344,46 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
     size_t entries = 0;
     for (const auto& [format, list] : filled.files) entries += list.size();
     EXPECT_EQ(filled.episode_of.size(), entries) << "every entry says what it holds";
+
+    // Merged back (ep002 gone), ep001 exported alone is episode_1.hdf5 again:
+    // its old file, episode_2.hdf5, would be a second copy and is removed.
+    ExportOptions merged_back = second_only;  // hdf5, ep001, overwrite
+    ExportSession(split, dir / "episodes", merged_back);
+    const ExportManifest merged = *ReadExportManifest(dir / "episodes");
+    EXPECT_EQ(merged.episode_of.at("hdf5/episode_1.hdf5"), "ep001");
+    EXPECT_FALSE(fs::exists(dir / "episodes" / "hdf5" / "episode_2.hdf5"));
+    EXPECT_EQ(merged.episode_of.count("hdf5/episode_2.hdf5"), 0u);
+  }
+
+  // Robot-collected episodes put beside ours for co-training are never
+  // replaced, --overwrite or not: the manifest does not list them.
+  {
+    const fs::path mixed = dir / "mixed";
+    fs::create_directories(mixed / "hdf5");
+    WriteFileAtomic(mixed / "hdf5" / "episode_0.hdf5", "a robot's recording");
+    ExportOptions hdf5_only;
+    hdf5_only.formats = {"hdf5"};
+    EXPECT_NE(ErrorOf([&] { ExportSession(session, mixed, hdf5_only); })
+                  .find("holds files no export of this session wrote (episode_0.hdf5)"),
+              std::string::npos);
+    hdf5_only.overwrite = true;
+    EXPECT_NE(ErrorOf([&] { ExportSession(session, mixed, hdf5_only); })
+                  .find("episode_0.hdf5: was not written by an export of this session"),
+              std::string::npos);
+    EXPECT_EQ(ReadFileBytes(mixed / "hdf5" / "episode_0.hdf5", "robot"), "a robot's recording");
+    fs::rename(mixed / "hdf5" / "episode_0.hdf5", mixed / "hdf5" / "episode_7.hdf5");
+    ExportSession(session, mixed, hdf5_only);  // beside it
+    EXPECT_EQ(ReadFileBytes(mixed / "hdf5" / "episode_7.hdf5", "robot"), "a robot's recording");
+    EXPECT_EQ(dataset::ReadAlohaEpisode(mixed / "hdf5" / "episode_0.hdf5").egonav_episode_id, "ep000");
+    // A format's folder that is a file is refused before any format is written.
+    fs::create_directories(dir / "blocked");
+    WriteFileAtomic(dir / "blocked" / "tum", "not a folder");
+    ExportOptions with_tum = hdf5_only;
+    with_tum.formats = {"hdf5", "tum"};
+    EXPECT_NE(ErrorOf([&] { ExportSession(session, dir / "blocked", with_tum); })
+                  .find("tum: exists and is not a folder; nothing was written"),
+              std::string::npos);
+    EXPECT_FALSE(fs::exists(dir / "blocked" / "hdf5"));
   }
 
   // A manifest whose entries point outside its format's folder is refused
