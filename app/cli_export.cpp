@@ -9,7 +9,7 @@ namespace egonav::cli {
 
 void AddExportCommand(CLI::App& app) {
   struct Args {
-    std::string session, out_dir, formats = "all", episodes, instruction;
+    std::string session, out_dir, formats = "all", episodes, instruction, arm_rest_from;
     pipeline::ExportOptions options;
     OutputFlags output;
   };
@@ -23,14 +23,24 @@ void AddExportCommand(CLI::App& app) {
   AddFieldOption(*cmd, "--hdf5-gzip", args->options.aloha.image_gzip_level,
                  "gzip level of HDF5 images, 0 (none, fastest to write) to 9", "aloha export options",
                  "image_gzip_level");
+  AddFieldOption(*cmd, "--hdf5-camera", args->options.aloha.camera_name,
+                 "HDF5 image dataset name under /observations/images (the robot's camera the policy reads)",
+                 "aloha export options", "camera_name");
+  cmd->add_option("--arm-rest-from", args->arm_rest_from,
+                  "Robot episode (HDF5) whose first /observations/qpos the arms hold in /action and qpos (default: "
+                  "all zeros), so that mixed episodes share the robot's statistics");
   cmd->add_option("--video", args->options.video_override, "Source video, if it moved since processing");
   cmd->add_option("--instruction", args->instruction, "Language prompt for episodes that have none");
   cmd->add_flag("--overwrite", args->options.overwrite, "Replace earlier exports");
   AddOutputFlags(*cmd, args->output);
   cmd->callback([args, cmd] {
     args->options.formats = pipeline::ParseFormats(args->formats);
-    if (cmd->count("--hdf5-gzip") > 0 && !args->options.formats.count("hdf5"))
-      throw CLI::ValidationError("--hdf5-gzip is not used without the hdf5 format (--format " + args->formats + ")");
+    for (const char* hdf5_only : {"--hdf5-gzip", "--hdf5-camera", "--arm-rest-from"})
+      if (cmd->count(hdf5_only) > 0 && !args->options.formats.count("hdf5"))
+        throw CLI::ValidationError(std::string(hdf5_only) + " is not used without the hdf5 format (--format " +
+                                   args->formats + ")");
+    if (!args->arm_rest_from.empty())
+      args->options.aloha.arm_rest_qpos = dataset::AlohaArmPose(args->arm_rest_from);
     std::stringstream ids(args->episodes);
     for (std::string id; std::getline(ids, id, ',');)
       if (!Trimmed(id).empty()) args->options.episode_ids.push_back(Trimmed(id));  // "ep000, ep001"

@@ -1,5 +1,7 @@
-// egonav features IMAGE -o OUT; egonav match IMAGE0 IMAGE1 -o OUT (NumPy arrays).
+// egonav features IMAGE -o OUT; egonav match IMAGE0 IMAGE1 -o OUT (NumPy arrays);
+// egonav episodes FILE_OR_FOLDER... (what ALOHA episode files hold).
 #include "app/cli_commands.h"
+#include "core/pipeline/episode_check.h"
 #include "core/pipeline/inspect.h"
 
 namespace egonav::cli {
@@ -39,6 +41,35 @@ void AddInspectCommands(CLI::App& app) {
                                match_args->overwrite);
     PrintResult(match_args->output, j,
                 std::to_string(j["matches"].get<size_t>()) + " matches -> " + match_args->out_dir + "\n");
+  });
+
+  struct EpisodesArgs {
+    std::vector<std::string> inputs;
+    std::string camera = "cam_high";
+    OutputFlags output;
+  };
+  auto episodes_args = std::make_shared<EpisodesArgs>();
+  CLI::App* episodes = app.add_subcommand(
+      "episodes", "What Mobile-ALOHA HDF5 episodes hold (robot-collected or exported), before co-training on them");
+  episodes->add_option("PATH", episodes_args->inputs, "Episode files, or folders of them")->required();
+  episodes->add_option("--camera", episodes_args->camera, "Camera the policy reads (under /observations/images)")
+      ->capture_default_str();
+  AddOutputFlags(*episodes, episodes_args->output);
+  episodes->callback([episodes_args] {
+    std::vector<std::filesystem::path> inputs(episodes_args->inputs.begin(), episodes_args->inputs.end());
+    const auto checks = pipeline::CheckAlohaEpisodes(pipeline::AlohaEpisodeFiles(inputs), episodes_args->camera);
+    nlohmann::json list = nlohmann::json::array();
+    std::string text;
+    size_t unusable = 0;
+    for (const auto& check : checks) {
+      list.push_back(pipeline::ToJson(check));
+      text += pipeline::ToText(check) + "\n";
+      unusable += !check.episode;
+    }
+    PrintResult(episodes_args->output, {{"episodes", list}, {"unusable", unusable}}, text);
+    if (unusable > 0)
+      throw Error("episodes", "", std::to_string(unusable) + " of " + std::to_string(checks.size()) +
+                                      " files cannot be used (see above)");
   });
 }
 

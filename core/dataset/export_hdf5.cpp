@@ -215,8 +215,10 @@ AlohaEpisode ReadAlohaEpisode(const fs::path& path, const std::string& camera) {
   auto read_matrix = [&](const std::string& name, std::vector<double>& data, int& dim) {
     std::vector<hsize_t> s;
     data = file.ReadDoubles(name, &s);
-    if (s.size() != 2 || static_cast<int64_t>(s[0]) != e.num_samples)
-      file.Fail("dataset '" + name + "' must have shape (T, n) with T = " + std::to_string(e.num_samples));
+    if (s.size() != 2) file.Fail("dataset '" + name + "' must have shape (T, n)");
+    if (static_cast<int64_t>(s[0]) != e.num_samples)
+      file.Fail("dataset '" + name + "' has " + std::to_string(s[0]) + " rows, '/base_action' " +
+                std::to_string(e.num_samples) + ": every dataset must have one row per sample");
     dim = static_cast<int>(s[1]);
   };
   read_matrix("/observations/qpos", e.qpos, e.qpos_dim);
@@ -246,6 +248,19 @@ AlohaEpisode ReadAlohaEpisode(const fs::path& path, const std::string& camera) {
     e.image_channels = first.channels();
   }
   return e;
+}
+
+std::vector<double> AlohaArmPose(const fs::path& robot_episode) {
+  h5::Quiet quiet;
+  h5::File file = h5::File::Open(robot_episode, "aloha episode");
+  std::vector<hsize_t> shape;
+  const std::vector<double> qpos = file.ReadDoubles("/observations/qpos", &shape);
+  if (shape.size() != 2 || shape[0] == 0 || shape[1] != kAlohaJointCount)
+    file.Fail("dataset '/observations/qpos' must have a first row of 14 values (2 arms x 6 joints + gripper) to "
+              "take the arms' pose from");
+  for (size_t j = 0; j < kAlohaJointCount; ++j)
+    if (!std::isfinite(qpos[j])) file.Fail("dataset '/observations/qpos' row 0 holds a non-finite value");
+  return std::vector<double>(qpos.begin(), qpos.begin() + kAlohaJointCount);
 }
 
 cv::Mat ReadAlohaImage(const fs::path& path, int64_t sample, const std::string& camera) {

@@ -111,6 +111,10 @@ struct AlohaEpisode {
   int action_dim = 0;
 };
 
+// The arms' pose at a robot episode's first sample (/observations/qpos row 0),
+// for AlohaExportOptions::arm_rest_qpos; throws Error unless it is 14 wide.
+std::vector<double> AlohaArmPose(const std::filesystem::path& robot_episode);
+
 // Throws Error naming the file and the missing or malformed dataset/attribute.
 // /base_action, /action, /observations/qpos and the camera's images are required.
 AlohaEpisode ReadAlohaEpisode(const std::filesystem::path& path, const std::string& camera = "cam_high");

@@ -75,7 +75,7 @@ TEST(Cli, UsageMistakesSayWhatIsWrong) {
   CliRun typo = Egonav("proces x.mp4 -o y");
   EXPECT_EQ(typo.status, 2);
   EXPECT_EQ(typo.out, "egonav: error: unknown command 'proces' (egonav has: process, batch, export, sim, eval, "
-                      "features, match, proxy); see egonav --help\n");
+                      "features, match, episodes, proxy); see egonav --help\n");
   CliRun nested = Egonav("eval lables x");
   EXPECT_EQ(nested.status, 2);
   EXPECT_NE(nested.out.find("(egonav eval has: labels, relpose); see egonav eval --help"), std::string::npos)
@@ -237,6 +237,28 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
             (nlohmann::json{{episodes + "/hdf5/episode_0.hdf5", "ep000"}}));
   EXPECT_EQ(Egonav("export " + session + " -o " + episodes + " --format folder --hdf5-gzip 3").out,
             "egonav: error: --hdf5-gzip is not used without the hdf5 format (--format folder) (see --help)\n");
+
+  // `egonav episodes` reads them as co-training will; a file that is no
+  // episode is named, the others still listed, and the status is 1.
+  CliRun listed = Egonav("episodes " + episodes + "/hdf5 --json", false);
+  ASSERT_EQ(listed.status, 0) << listed.out;
+  const nlohmann::json list = nlohmann::json::parse(listed.out)["episodes"];
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(list[0]["egonav_episode_id"], "ep000");
+  EXPECT_GT(list[0]["samples"].get<int>(), 0);
+  EXPECT_EQ(list[0]["qpos_dim"], 14);
+  EXPECT_EQ(list[0]["image_gzip_level"], 0) << "exported with --hdf5-gzip 0 above";
+  EXPECT_EQ(list[0]["image_shape"], nlohmann::json::array({480, 640, 3}));
+  EXPECT_EQ(list[0]["instruction"], "Go.");
+  WriteFileAtomic(dir / "broken.hdf5", "not an episode");
+  CliRun mixed = Egonav("episodes " + episodes + "/hdf5/episode_0.hdf5 " + (dir / "broken.hdf5").string());
+  EXPECT_EQ(mixed.status, 1);
+  EXPECT_NE(mixed.out.find(episodes + "/hdf5/episode_0.hdf5: 1"), std::string::npos) << mixed.out;
+  EXPECT_NE(mixed.out.find((dir / "broken.hdf5").string() + ": cannot be used: aloha episode: " +
+                           (dir / "broken.hdf5").string() + ": not an HDF5 file"),
+            std::string::npos)
+      << mixed.out;
+  EXPECT_NE(mixed.out.find("egonav: error: episodes: 1 of 2 files cannot be used"), std::string::npos) << mixed.out;
 }
 
 TEST(Cli, RelposeJsonOnRealPairs) {

@@ -397,6 +397,7 @@ TEST_F(ExportTest, AlohaReaderKeepsFixedLengthStringsAndRefusesNonByteImages) {
   }
   const AlohaEpisode e = ReadAlohaEpisode(path);
   EXPECT_EQ(e.instruction, "go left") << "the last byte had been dropped: 'go lef'";
+  EXPECT_EQ(AlohaArmPose(path), std::vector<double>(14, 0.5)) << "the robot's first qpos row";
   EXPECT_EQ(e.egonav_episode_id, "");
   const std::string refused = ::egonav::testing::ErrorOf([&] { ReadAlohaImage(path, 0); });
   EXPECT_NE(refused.find("does not hold 8-bit images (uint8)"), std::string::npos) << refused;
@@ -474,6 +475,25 @@ TEST_F(ExportTest, FailuresAndCancellationLeaveNothing) {
   std::ofstream(dir_ / "file") << "x";
   EXPECT_THROW(ExportAloha(session_, *source, dir_ / "file"), Error);
   EXPECT_EQ(Entries(dir_.path()), 2u);
+}
+
+// Human episodes hold the arms where the robot's do (--arm-rest-from), in the
+// camera the robot's policy reads (--hdf5-camera).
+TEST_F(ExportTest, ArmsHoldTheRobotsPoseInItsCamera) {
+  AlohaExportOptions options;
+  for (int j = 0; j < kAlohaJointCount; ++j) options.arm_rest_qpos[j] = 0.1 * j - 0.3;
+  options.camera_name = "cam_front";
+  options.episode_ids = {"ep001"};
+  auto source = Open();
+  const fs::path file = ExportAloha(session_, *source, dir_ / "arms", options).at(0);
+  const AlohaEpisode e = ReadAlohaEpisode(file, "cam_front");
+  EXPECT_EQ(e.cameras, std::vector<std::string>{"cam_front"});
+  for (int64_t t : {int64_t{0}, e.num_samples - 1})
+    for (int j = 0; j < kAlohaJointCount; ++j) {
+      EXPECT_EQ(e.qpos[t * kAlohaJointCount + j], options.arm_rest_qpos[j]);
+      EXPECT_EQ(e.action[t * kAlohaJointCount + j], options.arm_rest_qpos[j]);
+    }
+  EXPECT_EQ(AlohaArmPose(file), options.arm_rest_qpos);
 }
 
 TEST_F(ExportTest, AlohaOptionsJsonRoundTrip) {

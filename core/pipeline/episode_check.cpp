@@ -1,0 +1,140 @@
+#include "core/pipeline/episode_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/util/error.h"
+#include "core/util/text.h"
+
+namespace egonav::pipeline {
+namespace fs = std::filesystem;
+
+std::vector<fs::path> AlohaEpisodeFiles(const std::vector<fs::path>& inputs) {
+  std::vector<fs::path> files;
+  for (const fs::path& input : inputs) {
+    std::error_code ec;
+    if (!fs::exists(input, ec)) throw Error("episodes", input.string(), "does not exist");
+    if (!fs::is_directory(input, ec)) {
+      files.push_back(input);
+      continue;
+    }
+    std::vector<fs::path> inside;
+    for (fs::directory_iterator it(input, ec), end; !ec && it != end; it.increment(ec))
+      if (it->path().extension() == ".hdf5" && it->is_regular_file(ec)) inside.push_back(it->path());
+    if (inside.empty()) throw Error("episodes", input.string(), "folder holds no .hdf5 files");
+    std::sort(inside.begin(), inside.end());
+    files.insert(files.end(), inside.begin(), inside.end());
+  }
+  return files;
+}
+
+namespace {
+
+EpisodeCheck CheckOne(const fs::path& file, const std::string& camera) {
+  EpisodeCheck check;
+  check.path = file;
+  try {
+    check.episode = dataset::ReadAlohaEpisode(file, camera);
+    const dataset::AlohaEpisode& e = *check.episode;
+    // The images a loader reads first and last decode (JPEG rows, 8-bit pixels).
+    if (e.num_samples > 0) {
+      dataset::ReadAlohaImage(file, 0, camera);
+      dataset::ReadAlohaImage(file, e.num_samples - 1, camera);
+    }
+  } catch (const Error& e) {
+    check.episode.reset();
+    check.error = e.what();
+    return check;
+  }
+  const dataset::AlohaEpisode& e = *check.episode;
+  bool finite = true;
+  if (!e.base_action.empty()) {
+    check.linear_min_m_s = check.linear_max_m_s = e.base_action[0][0];
+    check.angular_min_rad_s = check.angular_max_rad_s = e.base_action[0][1];
+  }
+  for (const auto& [linear, angular] : e.base_action) {
+    finite = finite && std::isfinite(linear) && std::isfinite(angular);
+    check.linear_min_m_s = std::min(check.linear_min_m_s, linear);
+    check.linear_max_m_s = std::max(check.linear_max_m_s, linear);
+    check.angular_min_rad_s = std::min(check.angular_min_rad_s, angular);
+    check.angular_max_rad_s = std::max(check.angular_max_rad_s, angular);
+  }
+  if (!finite) check.warnings.push_back("base_action holds non-finite values");
+  if (Trimmed(e.instruction).empty()) check.warnings.push_back("no instruction (a language-conditioned policy needs one)");
+  if (e.num_samples == 0) check.warnings.push_back("holds no samples");
+  if (e.sim) check.warnings.push_back("sim = True (recorded in simulation)");
+  return check;
+}
+
+std::string Shape(const dataset::AlohaEpisode& e) {
+  return std::to_string(e.image_height) + "x" + std::to_string(e.image_width) + "x" + std::to_string(e.image_channels);
+}
+
+}  // namespace
+
+std::vector<EpisodeCheck> CheckAlohaEpisodes(const std::vector<fs::path>& files, const std::string& camera) {
+  std::vector<EpisodeCheck> checks;
+  for (const fs::path& file : files) checks.push_back(CheckOne(file, camera));
+  // A training set is loaded with one configuration: what differs from the first file breaks or skews it.
+  const auto first = std::find_if(checks.begin(), checks.end(), [](const EpisodeCheck& c) { return c.episode; });
+  if (first == checks.end()) return checks;
+  const dataset::AlohaEpisode& a = *first->episode;
+  const std::string versus = " (" + first->path.filename().string() + ": ";
+  for (EpisodeCheck& check : checks) {
+    if (!check.episode || &check == &*first) continue;
+    const dataset::AlohaEpisode& b = *check.episode;
+    if (b.cameras != a.cameras) {
+      std::string names;
+      for (const std::string& c : a.cameras) names += (names.empty() ? "" : ", ") + c;
+      check.warnings.push_back("other cameras than the first file" + versus + names + ")");
+    }
+    if (Shape(b) != Shape(a)) check.warnings.push_back("images " + Shape(b) + versus + Shape(a) + ")");
+    if (b.qpos_dim != a.qpos_dim || b.action_dim != a.action_dim)
+      check.warnings.push_back("qpos/action " + std::to_string(b.qpos_dim) + "/" + std::to_string(b.action_dim) +
+                               " wide" + versus + std::to_string(a.qpos_dim) + "/" + std::to_string(a.action_dim) + ")");
+  }
+  return checks;
+}
+
+nlohmann::json ToJson(const EpisodeCheck& check) {
+  nlohmann::json j = {{"path", check.path.string()}, {"warnings", check.warnings}};
+  if (!check.episode) {
+    j["error"] = check.error;
+    return j;
+  }
+  const dataset::AlohaEpisode& e = *check.episode;
+  j["samples"] = e.num_samples;
+  j["cameras"] = e.cameras;
+  j["image_shape"] = {e.image_height, e.image_width, e.image_channels};
+  j["compress"] = e.compressed;
+  j["image_gzip_level"] = e.image_gzip_level;
+  j["sim"] = e.sim;
+  j["instruction"] = e.instruction;
+  j["qpos_dim"] = e.qpos_dim;
+  j["action_dim"] = e.action_dim;
+  j["base_action_linear_m_s"] = {check.linear_min_m_s, check.linear_max_m_s};
+  j["base_action_angular_rad_s"] = {check.angular_min_rad_s, check.angular_max_rad_s};
+  j["egonav_episode_id"] = e.egonav_episode_id;
+  return j;
+}
+
+std::string ToText(const EpisodeCheck& check) {
+  if (!check.episode) return check.path.string() + ": cannot be used: " + check.error;
+  const dataset::AlohaEpisode& e = *check.episode;
+  char ranges[160];
+  std::snprintf(ranges, sizeof ranges, "linear %.2f..%.2f m/s, angular %.2f..%.2f rad/s", check.linear_min_m_s,
+                check.linear_max_m_s, check.angular_min_rad_s, check.angular_max_rad_s);
+  std::string text = check.path.string() + ": " + CountOf(e.num_samples, "sample") + ", ";
+  std::string cameras;
+  for (const std::string& c : e.cameras) cameras += (cameras.empty() ? "" : "+") + c;
+  text += cameras + " " + Shape(e) +
+          (e.compressed ? " (JPEG)" : e.image_gzip_level > 0 ? " (gzip " + std::to_string(e.image_gzip_level) + ")" : "") +
+          ", qpos " + std::to_string(e.qpos_dim) + ", " + ranges;
+  text += e.instruction.empty() ? ", no instruction" : ", \"" + e.instruction + "\"";
+  if (!e.egonav_episode_id.empty()) text += " (egonav " + e.egonav_episode_id + ")";
+  for (const std::string& w : check.warnings) text += "\n  warning: " + w;
+  return text;
+}
+
+}  // namespace egonav::pipeline
