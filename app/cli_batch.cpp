@@ -19,7 +19,9 @@ void AddBatchCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "batch", "Process a folder or manifest of videos (resumable: finished outputs are skipped)");
   cmd->add_option("SOURCE", args->source, "Folder of videos, or manifest (one path per line)")->required();
-  cmd->add_option("-o,--output", args->out_root, "Root folder; one subfolder per video")->required();
+  cmd->add_option("-o,--output", args->out_root, "Root folder; one subfolder per video")
+      ->required()
+      ->check(NonEmptyPath());
   AddFieldOption(*cmd, "-j,--jobs", args->batch.jobs, "Videos processed at once", "batch options", "jobs");
   cmd->add_option("--shard", args->shard,
                   "i/N: take every N-th video starting at the i-th, 0 <= i < N (cluster job arrays)")

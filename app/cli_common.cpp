@@ -40,6 +40,11 @@ void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std
   for (const std::string& warning : warnings) std::fprintf(stderr, "egonav: warning: %s\n", warning.c_str());
 }
 
+CLI::Validator NonEmptyPath() {
+  return CLI::Validator([](std::string& text) -> std::string { return text.empty() ? "must not be empty" : ""; },
+                        "PATH");
+}
+
 namespace {
 CLI::Validator Bounded(double min, const std::string& unit, bool inclusive) {
   char bound[64];

@@ -36,6 +36,8 @@ void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std
 // own ranges print their bounds as 300-digit numbers.
 CLI::Validator GreaterThan(double min, const std::string& unit);
 CLI::Validator AtLeast(double min, const std::string& unit);
+// A path that is not empty ("-o ''" had failed as "cannot create directory: Invalid argument").
+CLI::Validator NonEmptyPath();
 
 // A flag that turns a setting off: `--no-refine` sets `*on` to false. (CLI11's
 // "!--no-refine" prints "{false}" into the help.)

@@ -1,4 +1,5 @@
 // egonav export SESSION -o OUT --format hdf5,folder,tum
+#include <cstdio>
 #include <sstream>
 
 #include "app/cli_commands.h"
@@ -16,7 +17,9 @@ void AddExportCommand(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("export", "Session -> episodes (Mobile-ALOHA HDF5, folder, TUM)");
   cmd->add_option("SESSION", args->session, "Process output folder or session JSON")->required();
-  cmd->add_option("-o,--output", args->out_dir, "Output folder (hdf5/, folder/, tum/ inside)")->required();
+  cmd->add_option("-o,--output", args->out_dir, "Output folder (hdf5/, folder/, tum/ inside)")
+      ->required()
+      ->check(NonEmptyPath());
   cmd->add_option("--format", args->formats, "Comma-separated: hdf5, folder, tum, all")->capture_default_str();
   cmd->add_option("--episodes", args->episodes, "Comma-separated episode ids (default: all)");
   AddFieldOption(*cmd, "--rate", args->options.rate_hz, "Resampling rate of image exports, Hz", "export options", "rate_hz");
@@ -49,6 +52,9 @@ void AddExportCommand(CLI::App& app) {
     for (dataset::Episode& episode : session.episodes)
       if (episode.instruction.empty()) episode.instruction = args->instruction;
     const std::vector<std::string> warnings = pipeline::ExportWarnings(session, args->options);
+    // Said before the minutes of writing, when a wrong --rate can still be stopped (Ctrl+C).
+    if (!args->output.json)
+      for (const std::string& warning : warnings) std::fprintf(stderr, "egonav: warning: %s\n", warning.c_str());
     auto written = pipeline::ExportSession(session, args->out_dir, args->options, MakeProgress(args->output));
     nlohmann::json files = nlohmann::json::array(), hdf5_episodes = nlohmann::json::object();
     std::string text;
@@ -59,8 +65,7 @@ void AddExportCommand(CLI::App& app) {
       text += "wrote " + path.string() + (held.empty() ? "" : " (" + held + ")") + "\n";
     }
     // Which episode each HDF5 file holds: they are numbered by position.
-    PrintResult(args->output, {{"written", files}, {"hdf5_episodes", hdf5_episodes}, {"warnings", warnings}}, text,
-                warnings);
+    PrintResult(args->output, {{"written", files}, {"hdf5_episodes", hdf5_episodes}, {"warnings", warnings}}, text);
   });
 }
 

@@ -16,7 +16,7 @@ void AddInspectCommands(CLI::App& app) {
   auto features_args = std::make_shared<Args>();
   CLI::App* features = app.add_subcommand("features", "Keypoints, scores, descriptors of one image as .npy");
   features->add_option("IMAGE", features_args->image0, "Image file")->required();
-  features->add_option("-o,--output", features_args->out_dir, "Output folder")->required();
+  features->add_option("-o,--output", features_args->out_dir, "Output folder")->required()->check(NonEmptyPath());
   features->add_flag("--overwrite", features_args->overwrite, "Replace the arrays of an earlier run");
   AddExtractorFlags(*features, features_args->options);
   AddOutputFlags(*features, features_args->output);
@@ -31,7 +31,7 @@ void AddInspectCommands(CLI::App& app) {
   CLI::App* match = app.add_subcommand("match", "Matches, scores and the log-assignment matrix of a pair as .npy");
   match->add_option("IMAGE0", match_args->image0, "First image")->required();
   match->add_option("IMAGE1", match_args->image1, "Second image")->required();
-  match->add_option("-o,--output", match_args->out_dir, "Output folder")->required();
+  match->add_option("-o,--output", match_args->out_dir, "Output folder")->required()->check(NonEmptyPath());
   match->add_flag("--overwrite", match_args->overwrite, "Replace the arrays of an earlier run");
   AddFeatureFlags(*match, match_args->options);
   AddOutputFlags(*match, match_args->output);

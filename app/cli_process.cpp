@@ -70,7 +70,7 @@ void AddProcessCommand(CLI::App& app) {
   cmd->add_option("INPUT", args->input, "Video file (mp4/mov, H.264/HEVC) or image folder")->required();
   cmd->add_option("-o,--output", args->out_dir,
                   "Output folder (session.json, diagnostics.csv, trajectory.tum, session.vo_features.bin)")
-      ->required();
+      ->required()->check(NonEmptyPath());
   cmd->add_option("--preset", args->preset, PresetHelp())
       ->capture_default_str();
   cmd->add_option("--instruction", args->options.instruction, "Language prompt of the episode");

@@ -15,7 +15,7 @@ void AddSimCommand(CLI::App& app) {
   CLI::App* sim = app.add_subcommand("sim", "Synthetic walks with ground truth");
   sim->require_subcommand(1);
   CLI::App* cmd = sim->add_subcommand("walk", "Render a walk through a room: video.mp4, groundtruth.tum, actions.csv");
-  cmd->add_option("-o,--output", args->out_dir, "Output folder")->required();
+  cmd->add_option("-o,--output", args->out_dir, "Output folder")->required()->check(NonEmptyPath());
   AddFieldOption(*cmd, "--duration", args->options.duration_s, "Length, seconds", "sim options", "duration_s");
   AddFieldOption(*cmd, "--fps", args->options.fps, "Frame rate", "sim options", "fps");
   CLI::Option* size = cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT")->capture_default_str();

@@ -122,8 +122,12 @@ std::vector<EpisodeSample> PlanSamples(const Session& session, const Episode& ep
   for (int64_t i = 0;; ++i) {
     const double target = t0 + static_cast<double>(i) / rate_hz;
     if (target > t_end) break;
-    // Timestamps increase with p: advance while the next frame is strictly nearer.
-    while (p + 1 < last && std::abs(frames[p + 1].t_s - target) < std::abs(frames[p].t_s - target)) ++p;
+    // Timestamps increase with p: advance while the next frame is nearer by
+    // more than 1 µs. Exact ties (every other sample at twice the video's
+    // rate) must go to the earlier frame, whatever the last bit of a rate such
+    // as 30.000000000000107 does to the arithmetic: each frame is then written twice.
+    constexpr double kTieS = 1e-6;
+    while (p + 1 < last && std::abs(frames[p + 1].t_s - target) < std::abs(frames[p].t_s - target) - kTieS) ++p;
     samples.push_back(make(p));
   }
   return samples;

@@ -62,7 +62,7 @@ struct EpisodeSample {
 };
 
 // Resampling rule: sample i takes the session frame (within the episode) whose
-// timestamp is nearest to t0 + i / rate_hz, ties going to the earlier frame; t0
+// timestamp is nearest to t0 + i / rate_hz, ties (within 1 µs) going to the earlier frame; t0
 // is the timestamp of the episode's first frame and samples run while
 // t0 + i / rate_hz <= the last frame's timestamp (+1 µs). A rate above the
 // video's repeats frames, below it drops frames. rate_hz = 0 keeps every frame.

@@ -105,6 +105,7 @@ TEST(Cli, UsageMistakesSayWhatIsWrong) {
             "egonav eval labels --help\n");
   EXPECT_EQ(Egonav("process x.mp4 -o y --zzzzzz").out,
             "egonav: error: --zzzzzz is not a flag of egonav process; see egonav process --help\n");
+  EXPECT_EQ(Egonav("export x -o ''").out, "egonav: error: --output: must not be empty (see --help)\n");
   EXPECT_EQ(Egonav("process x.mp4 -x y").out,
             "egonav: error: -x is not a flag of egonav process; see egonav process --help\n");
   EXPECT_EQ(Egonav("sim walk -o y --seed -1").out.find("is not a flag"), std::string::npos)

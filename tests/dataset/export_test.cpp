@@ -575,6 +575,18 @@ TEST(PlanSamples, NearestFrameRule) {
   }
   EXPECT_EQ(PlanSamples(s, e, 0).size(), 60u);
   EXPECT_EQ(PlanSamples(s, e, 120).size(), 119u);  // upsampling repeats frames
+  // Twice the video's rate writes each frame twice, also when the session's
+  // rate is off in its last bits (30.000000000000107 had given 0 0 1 2 2 2 3 3).
+  for (double fps : {30.0, 30.000000000000107}) {
+    Session thirty = testing::MakeSession(40, fps);
+    for (auto& f : thirty.frames) f.t_s = f.index / fps;
+    Episode all;
+    all.id = "all";
+    all.range = {0, 40};
+    const std::vector<EpisodeSample> doubled = PlanSamples(thirty, all, 60.0);
+    ASSERT_EQ(doubled.size(), 79u);
+    for (size_t i = 0; i < doubled.size(); ++i) EXPECT_EQ(doubled[i].frame, static_cast<int64_t>(i / 2)) << i;
+  }
   e.range = {200, 300};
   EXPECT_THROW(PlanSamples(s, e, 30), Error);
 }
