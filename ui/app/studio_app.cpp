@@ -52,7 +52,7 @@ const HelpRow kHelp[] = {
     {"Escape", "clear the selection"},
     {"Ctrl+Z, Ctrl+Y", "undo, redo (Ctrl+Shift+Z redo)"},
     {"Ctrl+S, Ctrl+O", "save, open"},
-    {"Export menu", "ALOHA HDF5 or image folder, into the folder given (default: beside the session)"},
+    {"Export menu", "ALOHA HDF5, image folder, TUM or all, into the folder given (default: beside the session)"},
     {"F1 or ?", "this help"},
 };
 
@@ -234,6 +234,8 @@ void StudioApp::DrawMenuBar() {
     };
     if (ImGui::MenuItem("ALOHA HDF5 episodes")) run("aloha");
     if (ImGui::MenuItem("Image folder + actions CSV")) run("folder");
+    if (ImGui::MenuItem("TUM trajectories (VO poses)")) run("tum");
+    if (ImGui::MenuItem("All three")) run("all");
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("View")) {
