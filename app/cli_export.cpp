@@ -51,7 +51,7 @@ void AddExportCommand(CLI::App& app) {
     dataset::Session session = pipeline::LoadSessionFrom(args->session);
     for (dataset::Episode& episode : session.episodes)
       if (episode.instruction.empty()) episode.instruction = args->instruction;
-    const std::vector<std::string> warnings = pipeline::ExportWarnings(session, args->options);
+    const std::vector<std::string> warnings = pipeline::ExportWarnings(session, args->options, args->out_dir);
     // Said before the minutes of writing, when a wrong --rate can still be stopped (Ctrl+C).
     if (!args->output.json)
       for (const std::string& warning : warnings) std::fprintf(stderr, "egonav: warning: %s\n", warning.c_str());

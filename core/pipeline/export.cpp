@@ -66,8 +66,51 @@ std::string OtherVideoThanProcessed(const dataset::Session& session, const fs::p
          session.source.path + ": replaced, or another file)";
 }
 
-std::vector<std::string> ExportWarnings(const dataset::Session& session, const ExportOptions& options) {
+namespace {
+// What this export leaves in `out_dir` that no longer matches the session: an
+// entry of a format (or an episode) not exported now, written when its
+// episode spanned other frames. Its loader would train on the old cut.
+void OutdatedEntries(const dataset::Session& session, const ExportOptions& options, const fs::path& out_dir,
+                     std::vector<std::string>& warnings) {
+  std::optional<ExportManifest> manifest;
+  try {
+    manifest = ReadExportManifest(out_dir);
+  } catch (const Error&) {
+    return;  // ExportSession says what is wrong with it
+  }
+  if (!manifest) return;
+  auto rewritten = [&](const std::string& format, const std::string& id) {
+    if (!options.formats.count(format)) return false;
+    return options.episode_ids.empty() ||
+           std::find(options.episode_ids.begin(), options.episode_ids.end(), id) != options.episode_ids.end();
+  };
+  std::vector<std::string> outdated;
+  for (const auto& [entry, frames] : manifest->frames_of) {
+    const auto held = manifest->episode_of.find(entry);
+    if (held == manifest->episode_of.end()) continue;
+    const auto episode = std::find_if(session.episodes.begin(), session.episodes.end(),
+                                      [&](const dataset::Episode& e) { return e.id == held->second; });
+    if (episode == session.episodes.end()) continue;
+    const std::string format = fs::path(entry).begin()->string();
+    if (rewritten(format, episode->id)) continue;
+    if (frames[0] == episode->range.begin && frames[1] == episode->range.end) continue;
+    outdated.push_back(entry + " holds " + episode->id + " as frames " + std::to_string(frames[0]) + "-" +
+                       std::to_string(frames[1] - 1) + ", now " + std::to_string(episode->range.begin) + "-" +
+                       std::to_string(episode->range.end - 1));
+  }
+  if (outdated.empty()) return;
+  std::string listed;
+  for (size_t i = 0; i < outdated.size() && i < 3; ++i) listed += (i ? "; " : "") + outdated[i];
+  if (outdated.size() > 3) listed += "; and " + std::to_string(outdated.size() - 3) + " more";
+  warnings.push_back("this export leaves files of an earlier cut of its episodes (" + listed +
+                     "): export those formats and episodes again, so that every format holds the same episodes");
+}
+}  // namespace
+
+std::vector<std::string> ExportWarnings(const dataset::Session& session, const ExportOptions& options,
+                                        const fs::path& out_dir) {
   std::vector<std::string> warnings;
+  if (!out_dir.empty()) OutdatedEntries(session, options, out_dir, warnings);
   const bool samples_images = options.formats.count("hdf5") || options.formats.count("folder");
   const double fps = session.source.fps;
   // Half as many samples again as frames: a resampling to a slightly higher
@@ -289,12 +332,15 @@ ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const da
   if (previous) {
     next.files = previous->files;
     next.episode_of = previous->episode_of;
+    next.frames_of = previous->frames_of;
   }
   for (const auto& [format, paths] : written) {
     std::vector<std::string> now;
     for (size_t i = 0; i < paths.size(); ++i) {
       now.push_back(RelativeTo(out_dir, paths[i]));
-      if (i < episodes.size()) next.episode_of[now.back()] = episodes[i]->id;
+      if (i >= episodes.size()) continue;
+      next.episode_of[now.back()] = episodes[i]->id;
+      next.frames_of[now.back()] = {episodes[i]->range.begin, episodes[i]->range.end};
     }
     for (const std::string& old : next.files[format]) {
       if (std::find(now.begin(), now.end(), old) != now.end()) continue;
@@ -322,6 +368,8 @@ ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const da
     for (const std::string& entry : entries)
       if (std::string id = HeldEpisode(&next, out_dir, entry); !id.empty()) held[entry] = id;
   next.episode_of = std::move(held);
+  for (auto it = next.frames_of.begin(); it != next.frames_of.end();)
+    it = next.episode_of.count(it->first) ? std::next(it) : next.frames_of.erase(it);
   return next;
 }
 

@@ -43,7 +43,11 @@ std::string OtherVideoThanProcessed(const dataset::Session& session, const std::
 // What the export will do that its user may not mean, before it runs: a rate
 // 1.5 times the video's frame rate or more repeats every frame in the hdf5 and
 // folder formats; episodes that overlap export their shared frames twice.
-std::vector<std::string> ExportWarnings(const dataset::Session& session, const ExportOptions& options);
+// Given the folder exported into, also what the export leaves there that no
+// longer matches the session: files of a format or episode not exported now,
+// written when the episode spanned other frames.
+std::vector<std::string> ExportWarnings(const dataset::Session& session, const ExportOptions& options,
+                                        const std::filesystem::path& out_dir = {});
 
 // The id of the episode an exported `hdf5/episode_<i>.hdf5` holds: the
 // session's i-th (HDF5 files are named by position, the ALOHA loaders'

@@ -37,6 +37,7 @@ std::optional<ExportManifest> ReadExportManifest(const fs::path& export_dir) {
   manifest.frame_count = fields.Required<int64_t>("frame_count");
   manifest.files = fields.Required<std::map<std::string, std::vector<std::string>>>("files");
   fields.Optional("episodes", manifest.episode_of);  // written since session 19
+  fields.Optional("frames", manifest.frames_of);
   for (const auto& [format, entries] : manifest.files)
     for (const std::string& entry : entries)
       if (!IsEpisodeEntry(format, entry))
@@ -62,7 +63,8 @@ void WriteExportManifest(const fs::path& export_dir, const ExportManifest& manif
                       {"session_video", manifest.session_video},
                       {"frame_count", manifest.frame_count},
                       {"files", manifest.files},
-                      {"episodes", manifest.episode_of}};
+                      {"episodes", manifest.episode_of},
+                      {"frames", manifest.frames_of}};
   if (!manifest.session_id.empty()) j["session_id"] = manifest.session_id;
   WriteJsonFile(export_dir / kExportManifestName, j);
 }

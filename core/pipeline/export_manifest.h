@@ -13,6 +13,7 @@
 //    episode of a format.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -36,6 +37,10 @@ struct ExportManifest {
   // Manifests from before it have none; the next export fills it in from the
   // entries' names and the HDF5 files' egonav_episode_id attributes.
   std::map<std::string, std::string> episode_of;
+  // entry -> the source frames [begin, end) of the episode when that entry was
+  // written: formats exported at different times can hold different cuts of
+  // "the same" episode (ExportWarnings says so). Absent for older entries.
+  std::map<std::string, std::array<int64_t, 2>> frames_of;
 };
 
 // The manifest of `export_dir`, or nullopt when it has none. Throws Error

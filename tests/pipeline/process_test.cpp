@@ -279,7 +279,17 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   EXPECT_EQ(ReadExportManifest(dir / "episodes")->session_id, session.id) << "the folder keeps its session's id";
   dataset::Session split = session;
   split.episodes = dataset::SplitEpisode(split, "ep000", 90);
-  ExportSession(split, dir / "episodes", replace);
+  // Exporting the folder and TUM formats of the new cut leaves the HDF5 file
+  // of the old one: said before the export, and after it.
+  const std::string old_cut = "hdf5/episode_0.hdf5 holds ep000 as frames 0-" +
+                              std::to_string(session.episodes[0].range.end - 1) + ", now 0-89";
+  for (int when = 0; when < 2; ++when) {
+    const std::vector<std::string> warnings = ExportWarnings(split, replace, dir / "episodes");
+    ASSERT_FALSE(warnings.empty());
+    EXPECT_NE(warnings.back().find(old_cut), std::string::npos) << warnings.back();
+    EXPECT_EQ(warnings.back().find("folder/"), std::string::npos) << "the folder format is exported now";
+    if (when == 0) ExportSession(split, dir / "episodes", replace);
+  }
   EXPECT_TRUE(fs::exists(dir / "episodes" / "folder" / "ep001" / "actions.csv"));
   EXPECT_TRUE(fs::exists(dir / "episodes" / "tum" / "ep001.tum"));
   ExportSession(session, dir / "episodes", replace);

@@ -362,7 +362,7 @@ void AppState::StartExport(const std::string& format, const fs::path& out_dir, b
                ") to " + fs::absolute(out_dir).lexically_normal().string();
     const std::string renumbered = RenumberedHdf5Files(*snapshot, written);
     if (!renumbered.empty()) *summary += "; " + renumbered;
-    for (const std::string& warning : pipeline::ExportWarnings(*snapshot, options)) *summary += "; " + warning;
+    for (const std::string& warning : pipeline::ExportWarnings(*snapshot, options, out_dir)) *summary += "; " + warning;
   });
   job_kind = "export";
   export_summary_ = summary;

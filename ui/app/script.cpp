@@ -289,7 +289,7 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     app.StartExport(format, dir, /*replace_earlier=*/replace == "overwrite");
     WaitForJob(app);
     if (hooks.warning)
-      for (const std::string& w : pipeline::ExportWarnings(app.doc->session, GuiExportOptions(format)))
+      for (const std::string& w : pipeline::ExportWarnings(app.doc->session, GuiExportOptions(format), dir))
         hooks.warning(line + ": " + w);
   } else if (cmd == "video") {
     // The studio's "Video not found" prompt: the session's video moved.
