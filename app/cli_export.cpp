@@ -50,7 +50,7 @@ void AddExportCommand(CLI::App& app) {
     args->options.Check();  // what was typed first, before any file is read
     dataset::Session session = pipeline::LoadSessionFrom(args->session);
     for (dataset::Episode& episode : session.episodes)
-      if (episode.instruction.empty()) episode.instruction = args->instruction;
+      if (Trimmed(episode.instruction).empty()) episode.instruction = args->instruction;  // "   " is none
     const std::vector<std::string> warnings = pipeline::ExportWarnings(session, args->options, args->out_dir);
     // Said before the minutes of writing, when a wrong --rate can still be stopped (Ctrl+C).
     if (!args->output.json)

@@ -118,17 +118,18 @@ std::vector<EpisodeSample> PlanSamples(const Session& session, const Episode& ep
     return samples;
   }
   const double t0 = frames[first].t_s, t_end = frames[last - 1].t_s + 1e-6;
-  size_t p = first;
+  // Ties within 1 µs go to the earlier frame: at twice the video's rate every
+  // other target falls between two frames, and the last bit of a rate such as
+  // 30.000000000000107 must not pick the later one now and then (each frame
+  // is then written twice, not once or three times).
+  constexpr double kTieS = 1e-6;
+  size_t p = first;  // the last frame at or before the target (timestamps do not decrease)
   for (int64_t i = 0;; ++i) {
     const double target = t0 + static_cast<double>(i) / rate_hz;
     if (target > t_end) break;
-    // Timestamps increase with p: advance while the next frame is nearer by
-    // more than 1 µs. Exact ties (every other sample at twice the video's
-    // rate) must go to the earlier frame, whatever the last bit of a rate such
-    // as 30.000000000000107 does to the arithmetic: each frame is then written twice.
-    constexpr double kTieS = 1e-6;
-    while (p + 1 < last && std::abs(frames[p + 1].t_s - target) < std::abs(frames[p].t_s - target) - kTieS) ++p;
-    samples.push_back(make(p));
+    while (p + 1 < last && frames[p + 1].t_s <= target) ++p;
+    const bool next_nearer = p + 1 < last && frames[p + 1].t_s - target < (target - frames[p].t_s) - kTieS;
+    samples.push_back(make(next_nearer ? p + 1 : p));
   }
   return samples;
 }

@@ -250,6 +250,12 @@ AlohaEpisode ReadAlohaEpisode(const fs::path& path, const std::string& camera) {
   return e;
 }
 
+std::string ReadEgonavEpisodeId(const fs::path& path) {
+  h5::Quiet quiet;
+  h5::File file = h5::File::Open(path, "aloha episode");
+  return file.HasAttribute("egonav_episode_id") ? file.ReadStringAttribute("egonav_episode_id") : "";
+}
+
 std::vector<double> AlohaArmPose(const fs::path& robot_episode) {
   h5::Quiet quiet;
   h5::File file = h5::File::Open(robot_episode, "aloha episode");
@@ -273,7 +279,7 @@ cv::Mat ReadAlohaImage(const fs::path& path, int64_t sample, const std::string& 
     file.Fail("image " + std::to_string(sample) + " is out of range for '" + name + "'");
   {  // Other element types would be converted to bytes in silence (float 0..1 -> 0 or 1).
     h5::Handle type(H5Dget_type(images), H5Tclose);
-    if (H5Tget_class(type) != H5T_INTEGER || H5Tget_size(type) != 1)
+    if (H5Tget_class(type) != H5T_INTEGER || H5Tget_size(type) != 1 || H5Tget_sign(type) != H5T_SGN_NONE)
       file.Fail("dataset '" + name + "' does not hold 8-bit images (uint8), which egonav reads");
   }
   h5::Handle file_space(H5Dget_space(images), H5Sclose);

@@ -111,6 +111,11 @@ struct AlohaEpisode {
   int action_dim = 0;
 };
 
+// The root attribute egonav_episode_id of an HDF5 file: the episode an egonav
+// export wrote into it, "" for a file egonav did not write (a robot's).
+// Throws Error when the file cannot be opened as HDF5.
+std::string ReadEgonavEpisodeId(const std::filesystem::path& path);
+
 // The arms' pose at a robot episode's first sample (/observations/qpos row 0),
 // for AlohaExportOptions::arm_rest_qpos; throws Error unless it is 14 wide.
 std::vector<double> AlohaArmPose(const std::filesystem::path& robot_episode);

@@ -246,6 +246,7 @@ std::string File::ReadStringAttribute(const std::string& name) const {
   std::string buf(size, '\0');
   Handle mem = Type(H5Tcopy(H5T_C_S1));
   H5Tset_size(mem, size);
+  H5Tset_cset(mem, H5Tget_cset(type));  // HDF5 converts no UTF-8 string to ASCII
   Check(H5Aread(a, mem, buf.data()), "cannot read attribute '" + name + "'", 0);
   buf.resize(std::strlen(buf.c_str()));
   return buf;

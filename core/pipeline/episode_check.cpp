@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <new>
 
 #include "core/util/error.h"
 #include "core/util/text.h"
@@ -46,6 +47,10 @@ EpisodeCheck CheckOne(const fs::path& file, const std::string& camera) {
     check.episode.reset();
     check.error = e.what();
     return check;
+  } catch (const std::bad_alloc&) {  // a shape no memory holds: one file, not the whole listing
+    check.episode.reset();
+    check.error = "its datasets' shapes are too large to read (out of memory)";
+    return check;
   }
   const dataset::AlohaEpisode& e = *check.episode;
   bool finite = true;
@@ -61,6 +66,11 @@ EpisodeCheck CheckOne(const fs::path& file, const std::string& camera) {
     check.angular_max_rad_s = std::max(check.angular_max_rad_s, angular);
   }
   if (!finite) check.warnings.push_back("base_action holds non-finite values");
+  auto all_finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  if (!all_finite(e.qpos)) check.warnings.push_back("/observations/qpos holds non-finite values");
+  if (!all_finite(e.action)) check.warnings.push_back("/action holds non-finite values");
   if (Trimmed(e.instruction).empty()) check.warnings.push_back("no instruction (a language-conditioned policy needs one)");
   if (e.num_samples == 0) check.warnings.push_back("holds no samples");
   if (e.sim) check.warnings.push_back("sim = True (recorded in simulation)");

@@ -2,7 +2,8 @@
 // egonav's own exports) as co-training will, and says what each holds and what
 // would trouble a training run that mixes them: a file that cannot be read, a
 // missing camera, images that do not decode, no instruction, non-finite
-// actions, and files of one set that disagree (cameras, image size, qpos width).
+// actions or joint positions, and files of one set that disagree (cameras,
+// image size, qpos width; warnings: a loader may be set up for either).
 //
 //   std::vector<EpisodeCheck> checks = CheckAlohaEpisodes(AlohaEpisodeFiles({"robot/hdf5"}), "cam_high");
 #pragma once

@@ -260,9 +260,23 @@ std::string HeldEpisode(const ExportManifest* manifest, const fs::path& out_dir,
   std::error_code ec;
   if (format != "hdf5" || !fs::is_regular_file(out_dir / p, ec)) return "";
   try {
-    return dataset::ReadAlohaEpisode(out_dir / p).egonav_episode_id;
+    return dataset::ReadEgonavEpisodeId(out_dir / p);
   } catch (const Error&) {
     return "";  // not readable: nothing known of it
+  }
+}
+
+// Whether the file or folder at a manifest entry is egonav's to replace or
+// remove: an HDF5 file must carry an egonav_episode_id (a robot's episode
+// copied over one of ours has none); nothing there is nothing to lose.
+bool OursToReplace(const fs::path& out_dir, const std::string& entry) {
+  std::error_code ec;
+  if (!fs::exists(out_dir / entry, ec)) return true;
+  if (fs::path(entry).begin()->string() != "hdf5") return true;
+  try {
+    return !dataset::ReadEgonavEpisodeId(out_dir / entry).empty();
+  } catch (const Error&) {
+    return false;  // not even HDF5: not a file an export wrote
   }
 }
 
@@ -276,11 +290,17 @@ void RefuseReplacingOthersFiles(const dataset::Session& session, const std::vect
   for (const std::string& format : options.formats)
     for (const dataset::Episode* episode : episodes) {
       const std::string entry = EntryOf(session, format, *episode);
-      if (!fs::exists(out_dir / entry, ec) || Lists(previous, format, entry)) continue;
-      throw Error("export", (out_dir / entry).string(),
-                  "was not written by an export of this session (" + std::string(kExportManifestName) +
-                      " does not list it), so no export replaces it, with --overwrite or without; move it away "
-                      "or export into another folder; nothing was written");
+      if (!fs::exists(out_dir / entry, ec)) continue;
+      if (!Lists(previous, format, entry))
+        throw Error("export", (out_dir / entry).string(),
+                    "was not written by an export of this session (" + std::string(kExportManifestName) +
+                        " does not list it), so no export replaces it, with --overwrite or without; move it away "
+                        "or export into another folder; nothing was written");
+      if (!OursToReplace(out_dir, entry))
+        throw Error("export", (out_dir / entry).string(),
+                    "is not an episode file egonav wrote (it has no egonav_episode_id: another file was put in "
+                    "its place), so no export replaces it; move it away or export into another folder; nothing "
+                    "was written");
     }
 }
 
@@ -315,6 +335,35 @@ std::string RelativeTo(const fs::path& dir, const fs::path& path) {
   return fs::absolute(path).lexically_relative(fs::absolute(dir)).generic_string();
 }
 
+// The previous manifest (or a new one) as this session's: its entries, and
+// the session's id, video and frame count.
+ExportManifest ManifestOf(const std::optional<ExportManifest>& previous, const dataset::Session& session) {
+  ExportManifest m = previous ? *previous : ExportManifest{};
+  // A session from before ids, accepted as the folder's by its video, keeps
+  // the folder's id: the folder stays closed to other sessions of that video.
+  m.session_id = session.id.empty() && previous ? previous->session_id : session.id;
+  m.session_video = session.source.path;
+  m.frame_count = static_cast<int64_t>(session.frames.size());
+  return m;
+}
+
+// The manifest while the export runs: also what it is about to write, so that
+// an export killed part-way leaves the formats it finished listed as its own
+// (no export replaces what no manifest lists).
+ExportManifest WithPlannedEntries(const std::optional<ExportManifest>& previous, const dataset::Session& session,
+                                  const std::vector<const dataset::Episode*>& episodes, const ExportOptions& options) {
+  ExportManifest m = ManifestOf(previous, session);
+  for (const std::string& format : options.formats) {
+    std::vector<std::string>& listed = m.files[format];
+    for (const dataset::Episode* episode : episodes) {
+      const std::string entry = EntryOf(session, format, *episode);
+      if (std::find(listed.begin(), listed.end(), entry) == listed.end()) listed.push_back(entry);
+    }
+    std::sort(listed.begin(), listed.end());
+  }
+  return m;
+}
+
 // The manifest after this export. With `remove_stale`, what the earlier
 // export of the same session wrote in a format this one rewrote whole, and
 // no longer has, is removed (entries are "<format>/<name>", checked on read);
@@ -323,17 +372,7 @@ std::string RelativeTo(const fs::path& dir, const fs::path& path) {
 ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const dataset::Session& session,
                          const std::vector<const dataset::Episode*>& episodes, const fs::path& out_dir,
                          const WrittenByFormat& written, bool remove_stale) {
-  ExportManifest next;
-  // A session from before ids, accepted as the folder's by its video, keeps
-  // the folder's id: the folder stays closed to other sessions of that video.
-  next.session_id = session.id.empty() && previous ? previous->session_id : session.id;
-  next.session_video = session.source.path;
-  next.frame_count = static_cast<int64_t>(session.frames.size());
-  if (previous) {
-    next.files = previous->files;
-    next.episode_of = previous->episode_of;
-    next.frames_of = previous->frames_of;
-  }
+  ExportManifest next = ManifestOf(previous, session);
   for (const auto& [format, paths] : written) {
     std::vector<std::string> now;
     for (size_t i = 0; i < paths.size(); ++i) {
@@ -350,7 +389,7 @@ ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const da
       const bool duplicate =
           std::any_of(episodes.begin(), episodes.end(), [&](const dataset::Episode* e) { return e->id == old_id; });
       bool removed = false;
-      if (remove_stale || duplicate) {
+      if ((remove_stale || duplicate) && OursToReplace(out_dir, old)) {
         std::error_code ec;
         fs::remove_all(out_dir / old, ec);
         removed = !ec;
@@ -400,6 +439,10 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
   for (const std::string& format : options.formats)
     if (std::error_code ec; fs::exists(out_dir / format, ec) && !fs::is_directory(out_dir / format, ec))
       throw Error("export", (out_dir / format).string(), "exists and is not a folder; nothing was written");
+  if (options.formats.count("folder") || options.formats.count("tum"))
+    for (const dataset::Episode* e : episodes)  // they name a folder or file
+      if (e->id.empty() || e->id.find('/') != std::string::npos || e->id == "." || e->id == "..")
+        throw Error("export", e->id, "episode id cannot be used as a file or folder name; nothing was written");
   // A failed export leaves the episodes it finished (each file is complete)
   // but no empty folder it made itself.
   std::vector<fs::path> made;
@@ -414,12 +457,17 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
   }
   WrittenByFormat written;
   try {
+    EnsureWritableDirectory(out_dir, "export");
+    WriteExportManifest(out_dir, WithPlannedEntries(previous, session, episodes, options));
     ExportInto(relocated ? *relocated : session, out_dir, video, options, progress, written);
   } catch (...) {
     // The formats that finished are listed (the folder keeps its session's
-    // name); nothing is removed after a failure.
+    // name); nothing is removed after a failure. Nothing written: the
+    // manifest is as it was.
     try {
       if (!written.empty()) WriteExportManifest(out_dir, Reconcile(previous, session, episodes, out_dir, written, false));
+      else if (previous) WriteExportManifest(out_dir, *previous);
+      else fs::remove(out_dir / kExportManifestName);
     } catch (const std::exception&) {  // the export's own error is the one to report
     }
     std::error_code ec;

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstdlib>
+#include <chrono>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -86,6 +87,16 @@ pid_t WriterOf(const std::string& name, const std::string& tag) {
   if (dot == std::string::npos || !digits(rest.substr(0, dot)) || !digits(rest.substr(dot + 1))) return 0;
   return static_cast<pid_t>(std::stol(rest.substr(0, dot)));
 }
+
+// Whether `dir` or an entry directly in it changed in the last `minutes`.
+bool ChangedRecently(const fs::path& dir, int minutes) {
+  const auto since = fs::file_time_type::clock::now() - std::chrono::minutes(minutes);
+  std::error_code ec;
+  if (fs::last_write_time(dir, ec) > since) return true;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (std::error_code t; fs::last_write_time(it->path(), t) > since) return true;
+  return false;
+}
 }  // namespace
 
 int RemoveLeftoversOfDeadWriters(const fs::path& dir, const std::string& tag, bool directories) {
@@ -96,6 +107,10 @@ int RemoveLeftoversOfDeadWriters(const fs::path& dir, const std::string& tag, bo
     const pid_t pid = WriterOf(it->path().filename().string(), tag);
     if (pid <= 0 || pid == ::getpid()) continue;
     if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // running (or not ours to ask)
+    // A process id means something on this machine only: a folder shared with
+    // another (NFS, a container) may hold a live writer's staging folder, which
+    // is being written to. Leftovers are left a quarter of an hour.
+    if (directories && ChangedRecently(it->path(), 15)) continue;
     std::error_code remove_ec;
     if (fs::remove_all(it->path(), remove_ec) > 0 && !remove_ec) ++removed;
   }

@@ -42,7 +42,8 @@ class AtomicFile {
 // many it removed. Temporary files of running processes are kept.
 int RemoveTempFilesOfDeadWriters(const std::filesystem::path& dir);
 // The same for entries named ".<name><tag><pid>.<counter>" (regular files, or
-// with `directories` folders, removed whole): an export's staging folders.
+// with `directories` folders, removed whole, and only once nothing in them
+// changed for 15 minutes): an export's staging folders.
 int RemoveLeftoversOfDeadWriters(const std::filesystem::path& dir, const std::string& tag, bool directories);
 
 // Makes `dir` (and parents); throws Error naming the directory if that fails

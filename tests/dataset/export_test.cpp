@@ -587,6 +587,14 @@ TEST(PlanSamples, NearestFrameRule) {
     ASSERT_EQ(doubled.size(), 79u);
     for (size_t i = 0; i < doubled.size(); ++i) EXPECT_EQ(doubled[i].frame, static_cast<int64_t>(i / 2)) << i;
   }
+  // Two frames with one timestamp (an image folder's) do not hold the
+  // sampling on them: the frames after them are still reached.
+  for (auto& f : s.frames) f.t_s = f.index / 60.0;
+  s.frames[40].t_s = s.frames[41].t_s;
+  e.range = {30, 70};
+  const std::vector<EpisodeSample> past_twin = PlanSamples(s, e, 60.0);
+  EXPECT_EQ(past_twin.back().frame, 69);
+  EXPECT_EQ(past_twin[20].frame, 50);
   e.range = {200, 300};
   EXPECT_THROW(PlanSamples(s, e, 30), Error);
 }

@@ -385,6 +385,22 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
     ExportSession(session, mixed, hdf5_only);  // beside it
     EXPECT_EQ(ReadFileBytes(mixed / "hdf5" / "episode_7.hdf5", "robot"), "a robot's recording");
     EXPECT_EQ(dataset::ReadAlohaEpisode(mixed / "hdf5" / "episode_0.hdf5").egonav_episode_id, "ep000");
+    // A robot's file copied over one the manifest lists is not replaced either.
+    fs::copy_file(mixed / "hdf5" / "episode_7.hdf5", mixed / "hdf5" / "episode_0.hdf5",
+                  fs::copy_options::overwrite_existing);
+    EXPECT_NE(ErrorOf([&] { ExportSession(session, mixed, hdf5_only); })
+                  .find("episode_0.hdf5: is not an episode file egonav wrote"),
+              std::string::npos);
+    EXPECT_EQ(ReadFileBytes(mixed / "hdf5" / "episode_0.hdf5", "robot"), "a robot's recording");
+    fs::remove(mixed / "hdf5" / "episode_0.hdf5");
+    // An export that fails before writing anything leaves the manifest as it was
+    // (while it runs, the manifest lists what it is about to write).
+    const std::string manifest_before = ReadFileBytes(mixed / kExportManifestName, "manifest");
+    dataset::Session no_instruction = session;
+    no_instruction.episodes[0].instruction = "   ";  // blank is none
+    EXPECT_NE(ErrorOf([&] { ExportSession(no_instruction, mixed, hdf5_only); }).find("episode has no instruction"),
+              std::string::npos);
+    EXPECT_EQ(ReadFileBytes(mixed / kExportManifestName, "manifest"), manifest_before);
     // A format's folder that is a file is refused before any format is written.
     fs::create_directories(dir / "blocked");
     WriteFileAtomic(dir / "blocked" / "tum", "not a folder");

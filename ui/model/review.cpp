@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/util/text.h"
+
 namespace egonav::ui {
 
 const char* ToString(ReviewKind kind) {
@@ -125,7 +127,7 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
   // Episodes a language-conditioned policy cannot train on yet (the ALOHA
   // export refuses them): found before the export fails.
   for (const dataset::Episode& e : s.episodes)
-    if (e.instruction.empty())
+    if (Trimmed(e.instruction).empty())
       items.push_back({ReviewKind::kNoInstruction, e.range, "episode " + e.id + ": set its instruction (Episodes tab)"});
   std::sort(items.begin(), items.end(),
             [](const ReviewItem& a, const ReviewItem& b) { return a.range.begin < b.range.begin; });
