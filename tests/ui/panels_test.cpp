@@ -5,6 +5,7 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
+#include "core/dataset/episodes.h"
 #include "tests/test_support.h"
 #include "tests/ui/gl_fixture.h"
 #include "tests/ui/panel_harness.h"
@@ -12,6 +13,7 @@
 #include "tests/ui/video_fixture.h"
 #include "ui/app/app_state.h"
 #include "ui/app/offscreen_app.h"
+#include "ui/app/studio_app.h"
 #include "ui/commands/session_commands.h"
 #include "ui/gfx/palette.h"
 #include "ui/timeline/timeline.h"
@@ -329,6 +331,86 @@ TEST(Studio, NarrowWindowPutsTheOverlayTogglesInAList) {
   narrow.Render(4, testing::ClickAt(x + pad + row / 2, y + ImGui::GetStyle().WindowPadding.y + row / 2));
   EXPECT_FALSE(state.view.show_keypoints);
   EXPECT_TRUE(state.view.show_matches);
+}
+
+// The Episodes tab edits the episode under the playhead: seeking into
+// another episode selects it (split and trim had stayed greyed out for it).
+TEST(Studio, SelectedEpisodeFollowsThePlayhead) {
+  AppState state;
+  Document doc;
+  doc.session = testing::MakeSession();
+  doc.session.episodes = dataset::SplitEpisode(doc.session, doc.session.episodes[0].id, 300);
+  state.SetDocument(std::move(doc));
+  state.view.episode = 0;
+  state.SetFrame(400);
+  state.Refresh();
+  EXPECT_EQ(state.view.episode, 1u);
+  state.view.episode = 0;  // chosen in the list: stays while the playhead does not move
+  state.Refresh();
+  EXPECT_EQ(state.view.episode, 0u);
+  state.SetFrame(100);
+  state.Refresh();
+  EXPECT_EQ(state.view.episode, 0u);
+}
+
+// Nothing acts on the session behind the Files window (a digit had painted
+// labels), Escape closes it, and it fits a window smaller than itself.
+TEST(Studio, ShortcutsWaitWhileTheFilesWindowIsOpen) {
+  AppState state;
+  Document doc;
+  doc.session = testing::MakeSession();
+  state.SetDocument(std::move(doc));
+  state.video_missing = false;
+  state.SetFrame(30);
+  OffscreenStudio studio(state, 320, 240);
+  studio.Render(2, [](int i, InputFrame& in) {
+    if (i == 0) {
+      in.ctrl = true;
+      in.keys_down = {GLFW_KEY_O};
+    }
+  });
+  const motion::Action before = state.doc->session.FinalAction(30);
+  studio.Render(3, [](int i, InputFrame& in) {
+    if (i == 0) in.keys_down = {GLFW_KEY_5};
+    if (i == 1) in.keys_down = {GLFW_KEY_RIGHT};
+  });
+  EXPECT_EQ(state.doc->session.FinalAction(30), before);
+  EXPECT_EQ(state.view.frame, 30);
+  EXPECT_FALSE(state.doc->dirty());
+  // Escape closes it; then the keys work again.
+  studio.Render(2, [](int i, InputFrame& in) {
+    if (i == 0) in.keys_down = {GLFW_KEY_ESCAPE};
+  });
+  studio.Render(2, [](int i, InputFrame& in) {
+    if (i == 0) in.keys_down = {GLFW_KEY_RIGHT};
+  });
+  EXPECT_EQ(state.view.frame, 31);
+}
+
+// Text being typed is saved by Ctrl+S and counts as an unsaved change when
+// the window closes (it had been committed only when the box lost focus).
+TEST(Studio, PendingInstructionEditIsSavedAndAskedAbout) {
+  egonav::testing::TempDir dir;
+  AppState state;
+  Document doc;
+  doc.session = testing::MakeSession();
+  doc.path = dir / "s.json";
+  state.SetDocument(std::move(doc));
+  state.Save();
+  bool committed = false;
+  state.commit_pending_edit = [&] {
+    committed = true;
+    state.Do(SetInstruction(state.doc->session, 0, "Typed, not yet committed."));
+  };
+  StudioApp app(state);
+  app.RequestClose();
+  EXPECT_TRUE(committed);
+  EXPECT_TRUE(state.confirm_close) << "the typed text is an unsaved change";
+  EXPECT_FALSE(state.quit);
+  state.commit_pending_edit = [&] { state.Do(SetInstruction(state.doc->session, 0, "Typed again.")); };
+  state.Save();
+  EXPECT_EQ(dataset::LoadSession(dir / "s.json").episodes[0].instruction, "Typed again.");
+  EXPECT_FALSE(state.commit_pending_edit);
 }
 
 }  // namespace

@@ -135,6 +135,16 @@ TEST(Script, InstructionAndTrimEditTheEpisodeThatHoldsTheirFrames) {
   EXPECT_NE(message("instruction").find("expected 'instruction TEXT'"), std::string::npos)
       << "an empty instruction had cleared it";
   EXPECT_EQ(episodes[1].instruction, "Second half goal.");
+  // 'prompt' adds a prompt for some frames to the episode holding them; it
+  // had been another name for 'instruction' and replaced it.
+  RunScriptLine(state, "prompt 120 150 Turn left at the shelf. # not a comment", {});
+  EXPECT_EQ(episodes[1].instruction, "Second half goal.");
+  ASSERT_EQ(episodes[1].prompts.size(), 1u);
+  EXPECT_EQ(episodes[1].prompts[0].range, (dataset::FrameRange{120, 150}));
+  EXPECT_EQ(episodes[1].prompts[0].text, "Turn left at the shelf. # not a comment");
+  EXPECT_TRUE(episodes[0].prompts.empty());
+  EXPECT_NE(message("prompt 150 120 x").find("expected 'prompt FIRST END TEXT, END past FIRST'"), std::string::npos);
+  EXPECT_NE(message("prompt 120 150").find("expected 'prompt FIRST END TEXT"), std::string::npos);
 }
 
 // A script's export replaces an earlier one only when the line says so, as

@@ -242,14 +242,23 @@ void AppState::OpenScrubProxy() {
   }
 }
 
+void AppState::CommitPendingEdit() {
+  if (!commit_pending_edit) return;
+  auto commit = std::move(commit_pending_edit);
+  commit_pending_edit = nullptr;
+  commit();
+}
+
 void AppState::Save() {
   if (!doc) return;
+  CommitPendingEdit();
   doc->Save();
   Notify("saved " + doc->path.string());
 }
 
 void AppState::SaveAs(const fs::path& path) {
   if (!doc) return;
+  CommitPendingEdit();
   doc->Save(path);
   AddRecent(path);
   Notify("saved " + path.string());
@@ -443,8 +452,22 @@ void AppState::Tick(double dt_s) {
   }
 }
 
+void AppState::FollowPlayheadWithEpisode() {
+  if (!doc || view.frame == followed_frame_) return;
+  followed_frame_ = view.frame;
+  const auto& episodes = doc->session.episodes;
+  auto holds = [&](size_t i) { return i < episodes.size() && episodes[i].range.Contains(view.frame); };
+  if (holds(view.episode)) return;  // also where episodes overlap: the one chosen stays
+  for (size_t i = 0; i < episodes.size(); ++i)
+    if (holds(i)) {
+      view.episode = i;
+      return;
+    }
+}
+
 void AppState::Refresh() {
   if (!doc) return;
+  FollowPlayheadWithEpisode();
   if (derived.revision == doc->undo.revision() && derived.session == &doc->session) return;
   const auto t0 = std::chrono::steady_clock::now();
   const dataset::Session& s = doc->session;

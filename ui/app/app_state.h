@@ -199,8 +199,16 @@ class AppState {
   void OpenSession(const std::filesystem::path& path);
   void SetDocument(Document doc);
   void CloseDocument();
-  void Save();
+  void Save();  // commits a pending text edit first
   void SaveAs(const std::filesystem::path& path);
+  // A panel's text field holding an edit not yet made a command (the
+  // instruction box commits when it loses focus) sets this while it is being
+  // typed; saving, Ctrl+S and closing run it first, so the text is not lost.
+  std::function<void()> commit_pending_edit;
+  void CommitPendingEdit();
+  // The Episodes tab edits the episode under the playhead: when the frame
+  // moves out of the selected episode, the one holding it is selected.
+  void FollowPlayheadWithEpisode();
   // Opens the video of the current session into the caches (silent if missing).
   void OpenVideo();
 
@@ -257,6 +265,7 @@ class AppState {
   std::filesystem::path pending_session_;  // where the running process job writes its session
   std::shared_ptr<std::string> export_summary_;  // the export job's "exported N episodes to DIR"
   std::filesystem::path proxy_path_;       // the proxy proxy_job builds, or the one found
+  int64_t followed_frame_ = -1;            // the frame FollowPlayheadWithEpisode last looked at
 };
 
 }  // namespace egonav::ui

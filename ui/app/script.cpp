@@ -14,6 +14,7 @@
 #include "core/pipeline/export.h"
 #include "core/util/error.h"
 #include "core/video/frame_source.h"
+#include "core/util/text.h"
 #include "ui/app/app_state.h"
 #include "ui/commands/session_commands.h"
 #include "ui/panels/panel.h"
@@ -50,7 +51,7 @@ std::string WithoutComment(const std::string& line) {
   std::istringstream in(line);
   std::string cmd;
   in >> cmd;
-  if (cmd == "instruction" || cmd == "prompt") return line;
+  if (cmd == "instruction" || cmd == "prompt") return line;  // their text may hold '#'
   for (size_t i = 1; i < line.size(); ++i)
     if (line[i] == '#' && (line[i - 1] == ' ' || line[i - 1] == '\t')) return line.substr(0, i);
   return line;
@@ -224,13 +225,27 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     check(ReadWhole(in, b) && ReadWhole(in, e), "clear FIRST END");
     RequireDoc(app, cmd);
     app.doc->Do(ClearCorrections({b, e}));
-  } else if (cmd == "instruction" || cmd == "prompt") {
+  } else if (cmd == "instruction") {
     const std::string text = Rest(in);
-    check(!text.empty(), "instruction TEXT");  // an empty line had cleared the instruction
+    check(!Trimmed(text).empty(), "instruction TEXT");  // an empty line had cleared the instruction
     RequireDoc(app, cmd);
     const int64_t f = app.view.frame;
     const size_t episode = EpisodeWhere(app, [&](const dataset::Episode& e) { return e.range.Contains(f); });
     app.doc->Do(SetInstruction(app.doc->session, episode, text));
+  } else if (cmd == "prompt") {
+    // A prompt for some frames of an episode, beside its instruction (it had
+    // been another name for `instruction`, and replaced it).
+    int64_t b, e;
+    const bool frames = ReadWhole(in, b) && ReadWhole(in, e) && e > b;
+    const std::string text = frames ? Rest(in) : "";  // the rest of the line
+    check(frames && !Trimmed(text).empty(), "prompt FIRST END TEXT, END past FIRST");
+    RequireDoc(app, cmd);
+    const dataset::FrameRange range = WithinSession(app, {b, e}, line);
+    const size_t episode = EpisodeWhere(
+        app, [&](const dataset::Episode& ep) { return ep.range.begin <= range.begin && range.end <= ep.range.end; });
+    auto prompts = app.doc->session.episodes[episode].prompts;
+    prompts.push_back({range, text});
+    app.doc->Do(SetPrompts(app.doc->session, episode, prompts));
   } else if (cmd == "set") {
     std::string key, value;
     check(static_cast<bool>(in >> key >> value), "set FIELD VALUE");

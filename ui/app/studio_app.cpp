@@ -9,6 +9,7 @@
 
 #include "ui/app/app_state.h"
 #include "ui/commands/session_commands.h"
+#include "ui/panels/layout.h"
 
 namespace egonav::ui {
 
@@ -66,6 +67,7 @@ StudioApp::StudioApp(AppState& state) : state_(state), panels_(MakeDefaultPanels
 StudioApp::~StudioApp() = default;
 
 void StudioApp::RequestClose() {
+  state_.CommitPendingEdit();  // text being typed is an unsaved change too
   if (state_.doc && state_.doc->dirty()) state_.confirm_close = true;
   else state_.quit = true;
 }
@@ -104,7 +106,7 @@ void StudioApp::Frame(double dt_s) {
   // Side tabs.
   ImGui::SetNextWindowPos(ImVec2(split_x, top));
   ImGui::SetNextWindowSize(ImVec2(display.x - split_x, split_y - top));
-  if (ImGui::Begin("Inspector", nullptr, kPanelFlags | ImGuiWindowFlags_NoTitleBar)) {
+  if (ImGui::Begin("Inspector", nullptr, kPanelFlags | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar)) {
     // Tabs that do not fit keep their names and scroll, with a list of all
     // (ImGui's default shrinks them to "Tra... Par...").
     const ImGuiStyle& style = ImGui::GetStyle();
@@ -120,7 +122,11 @@ void StudioApp::Frame(double dt_s) {
         if (p->Slot() != PanelSlot::kSide) continue;
         const bool bring = state_.view.side_tab == p->Title();
         if (ImGui::BeginTabItem(p->Title(), nullptr, bring ? ImGuiTabItemFlags_SetSelected : 0)) {
+          // The tab's content scrolls under the tab bar, which stays (it had
+          // scrolled away with a long episode list, and clicks meant for a tab hit a row).
+          ImGui::BeginChild("tab content");
           p->Draw(state_);
+          ImGui::EndChild();
           ImGui::EndTabItem();
         }
       }
@@ -136,8 +142,10 @@ void StudioApp::Frame(double dt_s) {
     const float timeline_h = display.y - split_y - status_h;
     ImGui::SetNextWindowSize(ImVec2(display.x, timeline_h));
     // Sized to fit; in a window too small for it (800x600) it scrolls rather
-    // than cutting off the strip's last lanes and legend.
-    const ImGuiWindowFlags fits = timeline_h >= timeline_min_h ? ImGuiWindowFlags_NoScrollbar : 0;
+    // than cutting off the strip's last lanes and legend, by its scrollbar:
+    // the wheel zooms the time axis (it had scrolled the panel too, at once).
+    const ImGuiWindowFlags fits = timeline_h >= timeline_min_h ? ImGuiWindowFlags_NoScrollbar
+                                                               : ImGuiWindowFlags_NoScrollWithMouse;
     if (ImGui::Begin(p->Title(), nullptr, kPanelFlags | fits)) p->Draw(state_);
     state_.geometry.timeline_y0 = split_y;
     DragTimelineTitleBar(split_y, top, body_h);
@@ -339,25 +347,36 @@ void StudioApp::DrawStatusBar(float y, float w) {
   ImGui::PopStyleVar();
 }
 
+void StudioApp::SaveShortcut() {
+  if (!state_.doc) return;
+  try {
+    if (state_.doc->path.empty()) {
+      browser_open_ = true;
+      browser_purpose_ = "save_as";
+    } else {
+      state_.Save();
+    }
+  } catch (const std::exception& e) {
+    state_.ShowError(e.what());
+  }
+}
+
 void StudioApp::HandleShortcuts() {
   ImGuiIO& io = ImGui::GetIO();
-  if (io.WantTextInput) return;
+  // Nothing acts on the session behind a dialog (the Files window, a modal,
+  // an open menu): a digit typed there had painted labels.
+  if (browser_open_ || ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel)) return;
+  // Ctrl+S also while typing: the edit is committed first (AppState::Save).
+  if (io.WantTextInput && !(io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S, false))) return;
   auto pressed = [](int key) { return ImGui::IsKeyPressed(key, true); };
   if (io.KeyCtrl) {
+    if (io.WantTextInput) {
+      SaveShortcut();
+      return;
+    }
     if (pressed(GLFW_KEY_Z)) io.KeyShift ? state_.Redo() : state_.Undo();
     if (pressed(GLFW_KEY_Y)) state_.Redo();
-    if (ImGui::IsKeyPressed(GLFW_KEY_S, false) && state_.doc) {
-      try {
-        if (state_.doc->path.empty()) {
-          browser_open_ = true;
-          browser_purpose_ = "save_as";
-        } else {
-          state_.Save();
-        }
-      } catch (const std::exception& e) {
-        state_.ShowError(e.what());
-      }
-    }
+    if (ImGui::IsKeyPressed(GLFW_KEY_S, false)) SaveShortcut();
     if (ImGui::IsKeyPressed(GLFW_KEY_O, false)) {
       browser_open_ = true;
       browser_purpose_ = "open";
@@ -453,14 +472,30 @@ void StudioApp::DrawModals() {
   }
   if (state_.video_missing && state_.doc && state_.recovery_offer.empty()) ImGui::OpenPopup("Video not found");
   if (ImGui::BeginPopupModal("Video not found", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::Text("The session's video is not at\n  %s\nLabels are kept; point to its new location:",
-                state_.doc ? state_.doc->session.source.path.c_str() : "");
-    ImGui::SetNextItemWidth(420);
-    ImGui::InputText("##newpath", &relocate_path_);
-    if (ImGui::Button("Use this file") && fs::exists(relocate_path_)) {
-      state_.Do(RelocateVideo(relocate_path_));
-      state_.OpenVideo();
-      ImGui::CloseCurrentPopup();
+    // Wrapped to the window, the file's name first: a long path had been cut
+    // before it, and the name is what one looks for.
+    const fs::path old_path = state_.doc ? fs::path(state_.doc->session.source.path) : fs::path();
+    const float wrap = std::min(ImGui::GetIO().DisplaySize.x - 48, 560.0f);
+    if (ImGui::IsWindowAppearing()) {
+      relocate_path_ = old_path.string();  // to edit, rather than type again
+      relocate_error_.clear();
+    }
+    ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + wrap);
+    ImGui::TextWrapped("The session's video %s is not in %s. Labels are kept; point to its new location:",
+                       old_path.filename().c_str(), old_path.parent_path().c_str());
+    ImGui::PopTextWrapPos();
+    ImGui::SetNextItemWidth(wrap);
+    const bool entered = ImGui::InputText("##newpath", &relocate_path_, ImGuiInputTextFlags_EnterReturnsTrue);
+    if (!relocate_error_.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", relocate_error_.c_str());
+    if (ImGui::Button("Use this file") || entered) {
+      std::error_code ec;
+      if (!fs::is_regular_file(relocate_path_, ec)) {
+        relocate_error_ = "no such file: " + relocate_path_;  // it had done nothing, without a word
+      } else {
+        state_.Do(RelocateVideo(relocate_path_));
+        state_.OpenVideo();
+        ImGui::CloseCurrentPopup();
+      }
     }
     ImGui::SameLine();
     if (ImGui::Button("Browse...")) {
@@ -501,12 +536,17 @@ void StudioApp::DrawHelp() {
 void StudioApp::DrawFileBrowser() {
   if (!browser_open_) return;
   const ImVec2 d = ImGui::GetIO().DisplaySize;
+  // Inside the window however small it is: its title, name field and OK had
+  // been off-screen below 600x420, with no way out.
   ImGui::SetNextWindowPos(ImVec2(d.x / 2, d.y / 2), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-  ImGui::SetNextWindowSize(ImVec2(600, 420), ImGuiCond_Appearing);
+  ImGui::SetNextWindowSize(ImVec2(std::min(600.0f, d.x - 16), std::min(420.0f, d.y - 16)), ImGuiCond_Appearing);
   if (!ImGui::Begin("Files", &browser_open_, ImGuiWindowFlags_NoCollapse)) {
     ImGui::End();
     return;
   }
+  if (ImGui::IsWindowFocused(ImGuiFocusedFlags_ChildWindows) && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false))
+    browser_open_ = false;
+  bool confirmed = false;  // a double click on a file, Enter in the name, or OK
   ImGui::Text("%s: %s", browser_purpose_.c_str(), browser_dir_.c_str());
   if (ImGui::Button("..")) browser_dir_ = browser_dir_.parent_path();
   ImGui::BeginChild("entries", ImVec2(0, -ImGui::GetFrameHeightWithSpacing() * 1.5f), true);
@@ -521,15 +561,23 @@ void StudioApp::DrawFileBrowser() {
   for (const auto& e : entries) {
     const std::string name = e.path().filename().string() + (e.is_directory() ? "/" : "");
     if (ImGui::Selectable(name.c_str(), browser_name_ == name, ImGuiSelectableFlags_AllowDoubleClick)) {
-      if (e.is_directory()) browser_dir_ = e.path();
-      else browser_name_ = name;
+      if (e.is_directory()) {
+        browser_dir_ = e.path();
+      } else {
+        browser_name_ = name;
+        confirmed = ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left);
+      }
     }
   }
   ImGui::EndChild();
-  ImGui::SetNextItemWidth(400);
-  ImGui::InputText("##name", &browser_name_);
+  const float buttons_w = ButtonWidth("OK") + ButtonWidth("Cancel") + 2 * ImGui::GetStyle().ItemSpacing.x;
+  ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - buttons_w));
+  confirmed |= ImGui::InputText("##name", &browser_name_, ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
-  if (ImGui::Button("OK") && !browser_name_.empty()) {
+  confirmed |= ImGui::Button("OK");
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel")) browser_open_ = false;
+  if (confirmed && !browser_name_.empty()) {
     const fs::path chosen = browser_dir_ / browser_name_;
     try {
       if (browser_purpose_ == "open") state_.OpenSession(chosen);

@@ -34,6 +34,7 @@ class StudioApp {
   void DrawMenuBar();
   void DrawStatusBar(float y, float w);
   void HandleShortcuts();
+  void SaveShortcut();  // Ctrl+S: save, or Save as when the session has no file yet
   void DrawModals();
   void DrawHelp();
   void DrawFileBrowser();
@@ -50,6 +51,7 @@ class StudioApp {
   std::string browser_name_;
   std::string export_dir_;  // empty: AppState::DefaultExportDir
   std::string relocate_path_;
+  std::string relocate_error_;  // why the path typed in "Video not found" was not used
   bool dragging_split_ = false;
   float split_grab_y_ = 0;  // where on the title bar the drag began, pixels below its top
 };

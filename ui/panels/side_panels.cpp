@@ -303,7 +303,21 @@ class EpisodesPanel : public Panel {
     }
     HintText("instruction (the language prompt every export stores)");
     ImGui::InputTextMultiline("##instruction", &instruction_, ImVec2(-1, 50));
-    if (ImGui::IsItemDeactivatedAfterEdit()) app.Do([&] { return SetInstruction(s, e, instruction_); });
+    // Made a command when the box loses focus (one undo step per edit), or
+    // before a save or close that comes first (AppState::commit_pending_edit).
+    auto commit = [this, &app, e] {
+      if (!app.doc || e >= app.doc->session.episodes.size()) return;
+      if (instruction_ != app.doc->session.episodes[e].instruction)
+        app.Do([&] { return SetInstruction(app.doc->session, e, instruction_); });
+    };
+    if (ImGui::IsItemDeactivatedAfterEdit()) {
+      app.commit_pending_edit = nullptr;
+      commit();
+    } else if (ImGui::IsItemActive() && instruction_ != s.episodes[e].instruction) {
+      app.commit_pending_edit = commit;
+    } else if (!ImGui::IsItemActive()) {
+      app.commit_pending_edit = nullptr;
+    }
     ImGui::TextDisabled("tags");
     for (const auto& [k, val] : s.episodes[e].tags) ImGui::BulletText("%s = %s", k.c_str(), val.c_str());
     ImGui::SetNextItemWidth(80);
