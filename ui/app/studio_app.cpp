@@ -88,6 +88,9 @@ void StudioApp::Frame(double dt_s) {
   const float body_h = display.y - top - status_h, timeline_min_h = 26 * ImGui::GetFontSize();
   float split_y =
       std::floor(std::max(top + body_h * 0.34f, std::min(top + body_h * 0.52f, display.y - status_h - timeline_min_h)));
+  // Too short for the whole timeline even then (640x480, 1280x420): it scrolls
+  // anyway, so the picture gets a usable share rather than a strip.
+  if (display.y - status_h - split_y < timeline_min_h) split_y = std::floor(top + body_h * 0.45f);
   if (state_.view.top_share > 0) {
     // Where the user put it, keeping the video's toolbar and a picture above
     // and the timeline's title and transport row below.
@@ -323,10 +326,17 @@ void StudioApp::DrawStatusBar(float y, float w) {
                     state_.geometry.video_on_gpu ? "GLSL shaders" : "ImDrawList");
     }
   }
+  // In a narrow window the details give way to the message (an error had
+  // been cut to "erro..."): the short form, then nothing on the right.
+  const bool is_error = !state_.log.empty() && state_.log.back().rfind("error", 0) == 0;
+  const float left_x = ImGui::GetCursorPosX(), min_left = is_error ? w * 0.7f : std::min(280.0f, w * 0.45f);
+  if (right[0] && left_x + min_left + ImGui::CalcTextSize(right).x + 32 > w && state_.doc)
+    std::snprintf(right, sizeof(right), "frame %lld   %s", static_cast<long long>(state_.view.frame),
+                  state_.doc->SaveState());
+  if (right[0] && left_x + min_left + ImGui::CalcTextSize(right).x + 32 > w) right[0] = 0;
   const float right_w = right[0] ? ImGui::CalcTextSize(right).x : 0.0f;
-  const float left_room = std::max(40.0f, w - right_w - 32 - ImGui::GetCursorPosX());
+  const float left_room = std::max(40.0f, w - right_w - 32 - left_x);
   if (!state_.log.empty()) {
-    const bool is_error = state_.log.back().rfind("error", 0) == 0;
     TextCutToWidth(state_.log.back(), left_room, is_error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.75f, 0.78f, 0.82f, 1));
   } else if (!state_.doc) {
     ImGui::TextDisabled("Ready. Open a session (Ctrl+O) or drop a video to process it. F1: shortcuts.");
@@ -338,7 +348,8 @@ void StudioApp::DrawStatusBar(float y, float w) {
     TextCutToWidth(line, left_room, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
   }
   if (right[0]) {
-    ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 20, w - right_w - 12));
+    ImGui::SameLine();  // then right-aligned, never over the message (nor the Cancel button)
+    ImGui::SetCursorPosX(std::max(ImGui::GetCursorPosX() + 20, w - right_w - 12));
     ImGui::TextDisabled("%s", right);
     if (details[0] && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", details);
   }
@@ -517,15 +528,20 @@ void StudioApp::DrawHelp() {
   const ImVec2 d = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(d.x / 2, d.y / 2), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowBgAlpha(0.92f);
+  // Sized to its table where that fits; in a narrow window (640x480) the
+  // window's size, the descriptions wrapped (they had run off its edge).
+  const bool narrow = d.x < 900;
+  if (narrow) ImGui::SetNextWindowSize(ImVec2(d.x - 16, d.y - 16), ImGuiCond_Always);
   if (ImGui::Begin("Keyboard shortcuts", &state_.view.show_help,
-                   ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse)) {
-    if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
+                   (narrow ? 0 : ImGuiWindowFlags_AlwaysAutoResize) | ImGuiWindowFlags_NoCollapse)) {
+    if (ImGui::BeginTable("keys", 2,
+                          ImGuiTableFlags_RowBg | (narrow ? ImGuiTableFlags_SizingStretchProp : ImGuiTableFlags_SizingFixedFit))) {
       for (const HelpRow& row : kHelp) {
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
-        ImGui::TextUnformatted(row.keys);
+        ImGui::TextWrapped("%s", row.keys);
         ImGui::TableNextColumn();
-        ImGui::TextUnformatted(row.action);
+        ImGui::TextWrapped("%s", row.action);
       }
       ImGui::EndTable();
     }

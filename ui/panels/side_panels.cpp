@@ -175,6 +175,14 @@ class ParametersPanel : public Panel {
       }
       if (ImGui::IsItemDeactivated() && app.doc->undo.InGroup()) app.doc->undo.EndGroup();
     };
+    // In a narrow panel the sliders give their names room ("turn thr",
+    // "stop turn mi" had been cut); in a wide one ImGui's usual split.
+    const float label_w = ImGui::CalcTextSize("walking turn hold").x + ImGui::GetStyle().ItemInnerSpacing.x;
+    const bool narrow = ImGui::GetContentRegionAvail().x * 0.35f < label_w;
+    ImGui::PushItemWidth(narrow ? -label_w : ImGui::CalcItemWidth());
+    struct PopWidth {
+      ~PopWidth() { ImGui::PopItemWidth(); }
+    } pop_width;
     ImGui::Text("preset: %s", o.name.c_str());
     DrawBundledPresets(app);
     track(ImGui::SliderScalar("forward thr", ImGuiDataType_Double, &o.forward_threshold, &kZero, &kOne, "%.3f"), "forward threshold");
@@ -256,7 +264,8 @@ class ParametersPanel : public Panel {
       bundled_ = pipeline::BundledPresetNames();
     }
     for (const std::string& name : bundled_) {
-      ImGui::SameLine();
+      // Onto the next row when the panel is narrow ("paper" had been out of reach at 640 px).
+      SameLineIfFitsWidth(ImGui::CalcTextSize(name.c_str()).x + 2 * ImGui::GetStyle().FramePadding.x);
       if (ImGui::SmallButton(name.c_str())) {
         try {
           app.Do(std::make_unique<SetMotionOptionsCommand>(pipeline::LoadPreset(name), "preset " + name));

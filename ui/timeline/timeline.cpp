@@ -188,7 +188,15 @@ TimelineLayout Timeline::Draw(AppState& app) {
                       dataset::EpisodeIdsAtEdge(app.doc->session, edge_near).c_str());
   } else if (hovered && hovered_lane >= 0 && mouse.x >= layout.x0 && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
     const std::string text = lanes_[hovered_lane]->Describe(app, pos_at_mouse());
-    if (!text.empty()) ImGui::SetTooltip("frame %lld\n%s", static_cast<long long>(first + pos_at_mouse()), text.c_str());
+    if (!text.empty()) {
+      // Wrapped to the window: an episode's long instruction had run off it.
+      ImGui::BeginTooltip();
+      ImGui::PushTextWrapPos(std::min(ImGui::GetIO().DisplaySize.x * 0.6f, 640.0f));
+      ImGui::Text("frame %lld", static_cast<long long>(first + pos_at_mouse()));
+      ImGui::TextUnformatted(text.c_str());
+      ImGui::PopTextWrapPos();
+      ImGui::EndTooltip();
+    }
   }
   const bool on_paintable = hovered_lane >= 0 && lanes_[hovered_lane]->paintable();
   if (edge_from_ == kNoEdge && ImGui::IsItemActivated() && ImGui::IsMouseClicked(ImGuiMouseButton_Left) &&
