@@ -32,6 +32,13 @@
 
 namespace {
 
+// "walk.json * - egonav studio": the session's file, '*' with unsaved changes.
+std::string WindowTitle(const egonav::ui::AppState& state) {
+  if (!state.doc) return "egonav studio";
+  const std::string name = state.doc->path.empty() ? "unsaved session" : state.doc->path.filename().string();
+  return name + (state.doc->dirty() ? " *" : "") + " - egonav studio";
+}
+
 egonav::ui::AppState* g_state = nullptr;
 egonav::ui::WindowPresenter* g_presenter = nullptr;
 
@@ -103,6 +110,7 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, const std::str
         state.wake_ui = glfwPostEmptyEvent;
         double last = glfwGetTime();
         bool settle = false;
+        std::string title = "egonav studio";
         while (!state.quit) {
           const auto policy = state.RedrawPolicy();
           if (policy == egonav::ui::AppState::Redraw::kContinuous || settle) {
@@ -121,6 +129,9 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, const std::str
           const double now = glfwGetTime();
           render_once(now - last, true);
           last = now;
+          // The session and its unsaved state, to tell studio windows apart in a task bar.
+          const std::string wanted = WindowTitle(state);
+          if (wanted != title) glfwSetWindowTitle(window, (title = wanted).c_str());
           if (policy == egonav::ui::AppState::Redraw::kContinuous) {
             // Events (mouse moves, a decoded frame waking the loop) end a wait early: wait again.
             for (double spare_s; (spare_s = now + kFrameInterval_s - glfwGetTime()) > 1e-3;) glfwWaitEventsTimeout(spare_s);

@@ -7,6 +7,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "core/pipeline/export_manifest.h"
 #include "ui/app/app_state.h"
 #include "ui/commands/session_commands.h"
 #include "ui/panels/layout.h"
@@ -236,9 +237,21 @@ void StudioApp::DrawMenuBar() {
     ImGui::SetNextItemWidth(200);
     const std::string default_dir = state_.DefaultExportDir().string();
     ImGui::InputTextWithHint("directory", default_dir.c_str(), &export_dir_);
+    const fs::path target = export_dir_.empty() ? fs::path(default_dir) : fs::path(export_dir_);
+    // The whole folder it will write, which the field's hint shows only the start of.
+    ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + 400);
+    ImGui::TextDisabled("into %s", fs::absolute(target).lexically_normal().c_str());
+    ImGui::PopTextWrapPos();
     auto run = [&](const char* format) {
+      std::error_code ec;
+      if (fs::exists(target / pipeline::kExportManifestName, ec)) {
+        // As `egonav export` without --overwrite: an earlier export is replaced only when asked.
+        confirm_export_format_ = format;
+        confirm_export_dir_ = target;
+        return;
+      }
       try {
-        state_.StartExport(format, export_dir_.empty() ? default_dir : export_dir_);
+        state_.StartExport(format, target);
       } catch (const std::exception& e) {
         state_.ShowError(e.what());
       }
@@ -423,6 +436,28 @@ void StudioApp::HandleShortcuts() {
 }
 
 void StudioApp::DrawModals() {
+  if (!confirm_export_format_.empty()) ImGui::OpenPopup("Replace the earlier export?");
+  if (ImGui::BeginPopupModal("Replace the earlier export?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::PushTextWrapPos(std::min(ImGui::GetIO().DisplaySize.x - 48, 560.0f));
+    ImGui::TextWrapped("%s holds an earlier export. Replace it? (Its files of episodes this session no longer has "
+                       "are removed; files it did not write stay.)",
+                       fs::absolute(confirm_export_dir_).lexically_normal().c_str());
+    ImGui::PopTextWrapPos();
+    const bool replace = ImGui::Button("Replace");
+    ImGui::SameLine();
+    if (replace || ImGui::Button("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
+      if (replace) {
+        try {
+          state_.StartExport(confirm_export_format_, confirm_export_dir_, /*replace_earlier=*/true);
+        } catch (const std::exception& e) {
+          state_.ShowError(e.what());
+        }
+      }
+      confirm_export_format_.clear();
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
   if (!state_.error_message.empty()) ImGui::OpenPopup("Error");
   if (ImGui::BeginPopupModal("Error", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::PushTextWrapPos(600);

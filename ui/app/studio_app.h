@@ -52,6 +52,8 @@ class StudioApp {
   std::string export_dir_;  // empty: AppState::DefaultExportDir
   std::string relocate_path_;
   std::string relocate_error_;  // why the path typed in "Video not found" was not used
+  std::string confirm_export_format_;        // an export waiting for "Replace the earlier export?"
+  std::filesystem::path confirm_export_dir_;
   bool dragging_split_ = false;
   float split_grab_y_ = 0;  // where on the title bar the drag began, pixels below its top
 };

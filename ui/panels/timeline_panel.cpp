@@ -32,7 +32,8 @@ class TimelinePanel : public Panel {
     // and two readable plots always show.
     const float spacing = ImGui::GetStyle().ItemSpacing.y;
     const float without_thumbs = ImGui::GetFrameHeightWithSpacing() + 2 * (kMinPlotHeight + spacing) + StripHeight();
-    if (app.view.show_thumbnails && ImGui::GetContentRegionAvail().y >= without_thumbs + kThumbStripHeight + spacing)
+    thumbs_had_room_ = ImGui::GetContentRegionAvail().y >= without_thumbs + kThumbStripHeight + spacing;
+    if (app.view.show_thumbnails && thumbs_had_room_)
       DrawThumbnails(app);
     else
       app.geometry.thumbs_y0 = app.geometry.thumbs_y1 = 0;
@@ -125,7 +126,7 @@ class TimelinePanel : public Panel {
     return out;
   }
 
-  static void DrawTransport(AppState& app) {
+  void DrawTransport(AppState& app) {
     ViewState& v = app.view;
     const int64_t first = app.first_frame(), last = first + app.frame_count() - 1;
     if (ImGui::Button("|<")) app.SetFrame(first);
@@ -169,8 +170,12 @@ class TimelinePanel : public Panel {
     SameLineIfFitsWidth(CheckboxWidth("select"));
     ImGui::RadioButton("select", &tool, 2);
     v.tool = static_cast<Tool>(tool);
-    SameLineIfFitsWidth(CheckboxWidth("thumbnails"), 18);
-    ImGui::Checkbox("thumbnails", &v.show_thumbnails);
+    // Ticked but without room (the strip gives way first), it says so.
+    const char* thumbs_label = v.show_thumbnails && !thumbs_had_room_ ? "thumbnails (no room)" : "thumbnails";
+    SameLineIfFitsWidth(CheckboxWidth(thumbs_label), 18);
+    ImGui::Checkbox(thumbs_label, &v.show_thumbnails);
+    if (thumbs_label[10] != 0 && ImGui::IsItemHovered())
+      ImGui::SetTooltip("drag the Timeline's title bar up, or enlarge the window, to show them");
     if (v.selection) {
       char text[64];
       std::snprintf(text, sizeof(text), "sel %lld-%lld", static_cast<long long>(v.selection->begin),
@@ -246,6 +251,7 @@ class TimelinePanel : public Panel {
 
   Timeline timeline_;
   const void* thumbs_owner_ = nullptr;
+  bool thumbs_had_room_ = true;  // last frame: the thumbnail strip fitted
   std::unordered_map<int64_t, std::unique_ptr<Texture>> thumb_textures_;
   std::deque<int64_t> thumb_lru_;
 };
