@@ -351,6 +351,26 @@ TEST(Studio, SelectedEpisodeFollowsThePlayhead) {
   state.SetFrame(100);
   state.Refresh();
   EXPECT_EQ(state.view.episode, 0u);
+  // Text being typed for ep000 is committed into ep000 before the tab shows
+  // ep001 (played into it, it had been written into ep001).
+  std::string committed_for;
+  state.commit_pending_edit = [&] { committed_for = state.doc->session.episodes[state.view.episode].id; };
+  state.SetFrame(400);
+  state.Refresh();
+  EXPECT_EQ(committed_for, state.doc->session.episodes[0].id);
+  EXPECT_EQ(state.view.episode, 1u);
+  // An episode gone by an undo: the one under the playhead, without a move.
+  state.view.episode = 7;
+  state.Refresh();
+  EXPECT_EQ(state.view.episode, 1u);
+  // A pending edit never reaches the next document.
+  bool ran = false;
+  state.commit_pending_edit = [&] { ran = true; };
+  Document next;
+  next.session = testing::MakeSession();
+  state.SetDocument(std::move(next));
+  EXPECT_FALSE(ran);
+  EXPECT_FALSE(state.commit_pending_edit);
 }
 
 // Nothing acts on the session behind the Files window (a digit had painted

@@ -145,6 +145,10 @@ TEST(Script, InstructionAndTrimEditTheEpisodeThatHoldsTheirFrames) {
   EXPECT_TRUE(episodes[0].prompts.empty());
   EXPECT_NE(message("prompt 150 120 x").find("expected 'prompt FIRST END TEXT, END past FIRST'"), std::string::npos);
   EXPECT_NE(message("prompt 120 150").find("expected 'prompt FIRST END TEXT"), std::string::npos);
+  // A session without episodes (all removed in the Episodes tab): an error, not a crash.
+  state.doc->session.episodes.clear();
+  EXPECT_NE(message("prompt 120 150 x").find("the session has no episode"), std::string::npos);
+  EXPECT_NE(message("instruction x").find("the session has no episode"), std::string::npos);
 }
 
 // A script's export replaces an earlier one only when the line says so, as

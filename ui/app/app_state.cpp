@@ -128,6 +128,9 @@ void AppState::SetDocument(Document d) {
 }
 
 void AppState::CloseDocument() {
+  // An edit being typed belongs to the document it was typed in: never
+  // applied to the next one (a processed session had received it).
+  commit_pending_edit = nullptr;
   StopScrubProxy();
   frames.reset();
   ++video_serial;
@@ -453,13 +456,16 @@ void AppState::Tick(double dt_s) {
 }
 
 void AppState::FollowPlayheadWithEpisode() {
-  if (!doc || view.frame == followed_frame_) return;
-  followed_frame_ = view.frame;
+  if (!doc) return;
   const auto& episodes = doc->session.episodes;
+  // Also after an undo removed the selected episode, without a move.
+  if (view.frame == followed_frame_ && view.episode < episodes.size()) return;
+  followed_frame_ = view.frame;
   auto holds = [&](size_t i) { return i < episodes.size() && episodes[i].range.Contains(view.frame); };
   if (holds(view.episode)) return;  // also where episodes overlap: the one chosen stays
   for (size_t i = 0; i < episodes.size(); ++i)
     if (holds(i)) {
+      CommitPendingEdit();  // into the episode it was typed for, before the tab shows another
       view.episode = i;
       return;
     }

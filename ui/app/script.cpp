@@ -141,8 +141,10 @@ dataset::FrameRange WithinSession(const AppState& app, dataset::FrameRange range
 // 'instruction ...' had set the first episode's), else the selected one
 // (trim and split then say what is wrong; an instruction for a frame that no
 // episode holds goes to it). The choice stays selected.
-size_t EpisodeWhere(AppState& app, const std::function<bool(const dataset::Episode&)>& wanted) {
+size_t EpisodeWhere(AppState& app, const std::string& line,
+                    const std::function<bool(const dataset::Episode&)>& wanted) {
   const auto& episodes = app.doc->session.episodes;
+  if (episodes.empty()) throw Error("script", line, "the session has no episode");
   size_t& selected = app.view.episode;
   if (selected < episodes.size() && wanted(episodes[selected])) return selected;
   for (size_t i = 0; i < episodes.size(); ++i)
@@ -230,7 +232,7 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     check(!Trimmed(text).empty(), "instruction TEXT");  // an empty line had cleared the instruction
     RequireDoc(app, cmd);
     const int64_t f = app.view.frame;
-    const size_t episode = EpisodeWhere(app, [&](const dataset::Episode& e) { return e.range.Contains(f); });
+    const size_t episode = EpisodeWhere(app, line, [&](const dataset::Episode& e) { return e.range.Contains(f); });
     app.doc->Do(SetInstruction(app.doc->session, episode, text));
   } else if (cmd == "prompt") {
     // A prompt for some frames of an episode, beside its instruction (it had
@@ -241,8 +243,9 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     check(frames && !Trimmed(text).empty(), "prompt FIRST END TEXT, END past FIRST");
     RequireDoc(app, cmd);
     const dataset::FrameRange range = WithinSession(app, {b, e}, line);
-    const size_t episode = EpisodeWhere(
-        app, [&](const dataset::Episode& ep) { return ep.range.begin <= range.begin && range.end <= ep.range.end; });
+    const size_t episode = EpisodeWhere(app, line, [&](const dataset::Episode& ep) {
+      return ep.range.begin <= range.begin && range.end <= ep.range.end;
+    });
     auto prompts = app.doc->session.episodes[episode].prompts;
     prompts.push_back({range, text});
     app.doc->Do(SetPrompts(app.doc->session, episode, prompts));
@@ -265,7 +268,7 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     check(ReadWhole(in, b) && ReadWhole(in, e), "trim FIRST END");
     RequireDoc(app, cmd);
     const size_t episode = EpisodeWhere(
-        app, [&](const dataset::Episode& ep) { return ep.range.begin <= b && e <= ep.range.end; });
+        app, line, [&](const dataset::Episode& ep) { return ep.range.begin <= b && e <= ep.range.end; });
     app.doc->Do(TrimEpisode(app.doc->session, episode, {b, e}));
   } else if (cmd == "split") {
     int64_t f;
@@ -273,7 +276,7 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     RequireDoc(app, cmd);
     // After a first split, a second one further on is in the new part.
     const size_t episode =
-        EpisodeWhere(app, [&](const dataset::Episode& e) { return f > e.range.begin && f < e.range.end; });
+        EpisodeWhere(app, line, [&](const dataset::Episode& e) { return f > e.range.begin && f < e.range.end; });
     app.doc->Do(SplitEpisode(app.doc->session, episode, f));
   } else if (cmd == "undo") {
     check(true, "undo");

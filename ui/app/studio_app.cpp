@@ -128,7 +128,9 @@ void StudioApp::Frame(double dt_s) {
         if (ImGui::BeginTabItem(p->Title(), nullptr, bring ? ImGuiTabItemFlags_SetSelected : 0)) {
           // The tab's content scrolls under the tab bar, which stays (it had
           // scrolled away with a long episode list, and clicks meant for a tab hit a row).
+          ImGui::PushStyleColor(ImGuiCol_ChildBg, ImVec4(0, 0, 0, 0));  // the panel's own background
           ImGui::BeginChild("tab content");
+          ImGui::PopStyleColor();
           p->Draw(state_);
           ImGui::EndChild();
           ImGui::EndTabItem();
@@ -389,7 +391,10 @@ void StudioApp::HandleShortcuts() {
   ImGuiIO& io = ImGui::GetIO();
   // Nothing acts on the session behind a dialog (the Files window, a modal,
   // an open menu): a digit typed there had painted labels.
-  if (browser_open_ || ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel)) return;
+  if (browser_open_ || ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel)) {
+    if (browser_open_ && !io.WantTextInput && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) browser_open_ = false;
+    return;
+  }
   // Ctrl+S also while typing: the edit is committed first (AppState::Save).
   if (io.WantTextInput && !(io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S, false))) return;
   auto pressed = [](int key) { return ImGui::IsKeyPressed(key, true); };
@@ -571,12 +576,18 @@ void StudioApp::DrawHelp() {
                    (narrow ? 0 : ImGuiWindowFlags_AlwaysAutoResize) | ImGuiWindowFlags_NoCollapse)) {
     if (ImGui::BeginTable("keys", 2,
                           ImGuiTableFlags_RowBg | (narrow ? ImGuiTableFlags_SizingStretchProp : ImGuiTableFlags_SizingFixedFit))) {
+      // Wrapped only in the narrow layout: the wide one sizes itself to the
+      // text, which wrapped text would shrink to one character.
+      auto cell = [narrow](const char* text) {
+        if (narrow) ImGui::TextWrapped("%s", text);
+        else ImGui::TextUnformatted(text);
+      };
       for (const HelpRow& row : kHelp) {
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
-        ImGui::TextWrapped("%s", row.keys);
+        cell(row.keys);
         ImGui::TableNextColumn();
-        ImGui::TextWrapped("%s", row.action);
+        cell(row.action);
       }
       ImGui::EndTable();
     }
@@ -612,11 +623,17 @@ void StudioApp::DrawFileBrowser() {
   for (const auto& e : entries) {
     const std::string name = e.path().filename().string() + (e.is_directory() ? "/" : "");
     if (ImGui::Selectable(name.c_str(), browser_name_ == name, ImGuiSelectableFlags_AllowDoubleClick)) {
+      // A double click opens the file both clicks were on: after one that
+      // entered a folder, the second lands on whatever is in that row now
+      // (Save as had overwritten it).
+      const bool second_on_same = ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) &&
+                                  browser_clicked_ == browser_dir_ / name;
+      browser_clicked_ = browser_dir_ / name;
       if (e.is_directory()) {
         browser_dir_ = e.path();
       } else {
         browser_name_ = name;
-        confirmed = ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left);
+        confirmed = second_on_same;
       }
     }
   }

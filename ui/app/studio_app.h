@@ -49,6 +49,7 @@ class StudioApp {
   std::string browser_purpose_;  // "open" | "process" | "relocate" | "save_as"
   std::filesystem::path browser_dir_;
   std::string browser_name_;
+  std::filesystem::path browser_clicked_;  // the entry the last click in the list was on
   std::string export_dir_;  // empty: AppState::DefaultExportDir
   std::string relocate_path_;
   std::string relocate_error_;  // why the path typed in "Video not found" was not used

@@ -311,15 +311,31 @@ class EpisodesPanel : public Panel {
       edit_rev_ = app.doc->undo.revision();
     }
     HintText("instruction (the language prompt every export stores)");
+    // One box per episode and document: an edit never carries over to
+    // another (ImGui keeps an active box's text while its owner changes).
+    ImGui::PushID(static_cast<int>(app.document_serial));
+    ImGui::PushID(s.episodes[e].id.c_str());
     ImGui::InputTextMultiline("##instruction", &instruction_, ImVec2(-1, 50));
+    ImGui::PopID();
+    ImGui::PopID();
     // Made a command when the box loses focus (one undo step per edit), or
-    // before a save or close that comes first (AppState::commit_pending_edit).
-    auto commit = [this, &app, e] {
-      if (!app.doc || e >= app.doc->session.episodes.size()) return;
-      if (instruction_ != app.doc->session.episodes[e].instruction)
-        app.Do([&] { return SetInstruction(app.doc->session, e, instruction_); });
+    // before a save, a close or a change of episode that comes first
+    // (AppState::commit_pending_edit): into the episode it was typed for.
+    auto commit = [this, &app, id = s.episodes[e].id, serial = app.document_serial, text = instruction_] {
+      if (!app.doc || app.document_serial != serial) return;
+      const auto& episodes = app.doc->session.episodes;
+      const auto at = std::find_if(episodes.begin(), episodes.end(), [&](const auto& ep) { return ep.id == id; });
+      if (at == episodes.end() || at->instruction == text) return;
+      const size_t index = static_cast<size_t>(at - episodes.begin());
+      app.Do([&] { return SetInstruction(app.doc->session, index, text); });
+      edit_rev_ = ~0ull;  // the box reads the episode again
     };
-    if (ImGui::IsItemDeactivatedAfterEdit()) {
+    if (ImGui::IsItemDeactivated() && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false)) {
+      // Escape: ImGui put back the text from before the edit; the episode's
+      // own (maybe saved by Ctrl+S meanwhile) stays, and the box shows it.
+      app.commit_pending_edit = nullptr;
+      instruction_ = s.episodes[e].instruction;
+    } else if (ImGui::IsItemDeactivatedAfterEdit()) {
       app.commit_pending_edit = nullptr;
       commit();
     } else if (ImGui::IsItemActive() && instruction_ != s.episodes[e].instruction) {
