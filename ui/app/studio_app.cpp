@@ -285,16 +285,8 @@ namespace {
 // `text` in one line of at most `max_width` pixels: cut with "..." when longer,
 // the whole text in a tooltip then.
 void TextCutToWidth(const std::string& text, float max_width, const ImVec4& colour) {
-  std::string shown = text;
-  const bool cut = ImGui::CalcTextSize(text.c_str()).x > max_width;
-  if (cut) {
-    size_t keep = text.size();
-    do {
-      keep = keep * 9 / 10;
-      while (keep > 0 && (static_cast<unsigned char>(text[keep]) & 0xC0) == 0x80) --keep;  // not inside a UTF-8 character
-      shown = text.substr(0, keep) + "...";
-    } while (keep > 0 && ImGui::CalcTextSize(shown.c_str()).x > max_width);
-  }
+  const std::string shown = CutToWidth(text, max_width);
+  const bool cut = shown != text;
   ImGui::TextColored(colour, "%s", shown.c_str());
   if (cut && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text.c_str());
 }

@@ -26,4 +26,16 @@ void HintText(const std::string& text) {
   ImGui::PopStyleColor();
 }
 
+std::string CutToWidth(const std::string& text, float max_width) {
+  if (ImGui::CalcTextSize(text.c_str()).x <= max_width) return text;
+  size_t keep = text.size();
+  std::string shown;
+  do {
+    keep = keep * 9 / 10;
+    while (keep > 0 && (static_cast<unsigned char>(text[keep]) & 0xC0) == 0x80) --keep;  // not inside a UTF-8 character
+    shown = text.substr(0, keep) + "...";
+  } while (keep > 0 && ImGui::CalcTextSize(shown.c_str()).x > max_width);
+  return ImGui::CalcTextSize(shown.c_str()).x <= max_width ? shown : "";
+}
+
 }  // namespace egonav::ui

@@ -18,6 +18,10 @@ void SameLineIfFitsWidth(float next_width, float spacing = -1);
 // The same for a button labelled `next_label`.
 void SameLineIfFits(const char* next_label);
 
+// `text` cut to at most `max_width` pixels with "..." (whole UTF-8
+// characters); "" when not even "..." fits.
+std::string CutToWidth(const std::string& text, float max_width);
+
 // A dim explanatory line, wrapped at the panel's width (TextDisabled cuts it
 // off in a narrow side panel).
 void HintText(const std::string& text);

@@ -294,10 +294,17 @@ class EpisodesPanel : public Panel {
     auto& v = app.view;
     for (size_t i = 0; i < s.episodes.size(); ++i) {
       const auto& ep = s.episodes[i];
-      char label[128];
-      std::snprintf(label, sizeof(label), "%s  [%lld, %lld)  %.1f s", ep.id.c_str(), static_cast<long long>(ep.range.begin),
+      char head[128];
+      std::snprintf(head, sizeof(head), "%s  [%lld, %lld)  %.1f s", ep.id.c_str(), static_cast<long long>(ep.range.begin),
                     static_cast<long long>(ep.range.end), ep.range.size() / app.fps());
-      if (ImGui::Selectable(label, v.episode == i)) {
+      // Its instruction's start, so that one need not click through every
+      // episode to find one (the row's id after "##" keeps it one widget).
+      const std::string gap = "   ";
+      const float room = ImGui::GetContentRegionAvail().x - ImGui::CalcTextSize((head + gap).c_str()).x;
+      std::string instruction = ep.instruction.empty() ? "(no instruction)" : ep.instruction;
+      std::replace(instruction.begin(), instruction.end(), '\n', ' ');  // one row
+      const std::string label = head + gap + CutToWidth(instruction, room) + "##" + ep.id;
+      if (ImGui::Selectable(label.c_str(), v.episode == i)) {
         v.episode = i;
         app.SetFrame(ep.range.begin);
       }
