@@ -166,11 +166,11 @@ namespace {
 
 using WrittenByFormat = std::map<std::string, std::vector<fs::path>>;
 
-// Writes the formats into `out_dir`, whose writability is checked first;
-// `written` holds each format's files as it finishes (also when a later one fails).
+// Writes the formats into `out_dir`, which ExportSession has made and found
+// writable; `written` holds each format's files as it finishes (also when a
+// later one fails).
 void ExportInto(const dataset::Session& session, const fs::path& out_dir, const fs::path& video,
                 const ExportOptions& options, const Progress& progress, WrittenByFormat& written) {
-  EnsureWritableDirectory(out_dir, "export");
   if (options.formats.count("hdf5")) {
     dataset::AlohaExportOptions aloha = options.aloha;
     aloha.rate_hz = options.rate_hz;

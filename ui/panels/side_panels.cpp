@@ -328,14 +328,14 @@ class EpisodesPanel : public Panel {
     // Made a command when the box loses focus (one undo step per edit), or
     // before a save, a close or a change of episode that comes first
     // (AppState::commit_pending_edit): into the episode it was typed for.
-    auto commit = [this, &app, id = s.episodes[e].id, serial = app.document_serial, text = instruction_] {
+    // (The command changes the undo revision, so the box reads the episode again.)
+    auto commit = [&app, id = s.episodes[e].id, serial = app.document_serial, text = instruction_] {
       if (!app.doc || app.document_serial != serial) return;
       const auto& episodes = app.doc->session.episodes;
       const auto at = std::find_if(episodes.begin(), episodes.end(), [&](const auto& ep) { return ep.id == id; });
       if (at == episodes.end() || at->instruction == text) return;
       const size_t index = static_cast<size_t>(at - episodes.begin());
       app.Do([&] { return SetInstruction(app.doc->session, index, text); });
-      edit_rev_ = ~0ull;  // the box reads the episode again
     };
     if (ImGui::IsItemDeactivated() && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false)) {
       // Escape: ImGui put back the text from before the edit; the episode's
