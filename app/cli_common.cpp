@@ -101,7 +101,7 @@ CLI::Option* SetsField(CLI::Option* option, const std::string& what, const std::
   return option;
 }
 
-std::string InTermsOfFlags(const Error& e) {
+FlagErrorReport InTermsOfFlags(const Error& e) {
   // Two shapes: Error(what, "", "field 'x' problem") and Error(what, "x", problem).
   static const std::regex kFieldFirst("^field '([^']+)' (.*)$");
   const std::string message = e.what();
@@ -115,9 +115,9 @@ std::string InTermsOfFlags(const Error& e) {
     if (message.rfind(flag.what + ": ", 0) != 0) continue;
     std::string typed;
     for (const std::string& value : flag.option->results()) typed += " " + value;
-    return flag.option->get_name() + typed + ": " + problem;
+    return {flag.option->get_name() + typed + ": " + problem, true};
   }
-  return message;
+  return {message, e.where().rfind("--", 0) == 0};
 }
 
 }  // namespace egonav::cli

@@ -59,10 +59,17 @@ CLI::Option* AddFieldOption(CLI::App& command, const std::string& name, T& value
                             const std::string& what, const std::string& field) {
   return SetsField(command.add_option(name, value, help)->capture_default_str(), what, field);
 }
-// "--frame-stride -1: must be >= 0 (...)" when a flag the user gave set the
-// field `e` names; e.what() otherwise (the bad value came from elsewhere, a
-// preset or a default).
-std::string InTermsOfFlags(const Error& e);
+// What the command line says of a core Error: "--frame-stride -1: must be >= 0
+// (...)" when a flag the user gave set the field `e` names, e.what() otherwise
+// (the bad value came from elsewhere, a preset or a default). A bad flag value
+// is a usage mistake (exit status 2, as for the values the parser itself
+// checks), whether the parser or core found it; so is an Error whose `where`
+// is a flag ("--shard"). Anything else is bad input, a file (status 1).
+struct FlagErrorReport {
+  std::string message;
+  bool usage_mistake = false;
+};
+FlagErrorReport InTermsOfFlags(const Error& e);
 
 // Parses "WxH" (e.g. "1920x1080"); throws CLI::ValidationError.
 std::pair<int, int> ParseSize(const std::string& text);

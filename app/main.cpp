@@ -101,7 +101,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "egonav: cancelled\n");
     return 130;
   } catch (const egonav::Error& e) {
-    return Fail("error", egonav::cli::InTermsOfFlags(e), 1);
+    const egonav::cli::FlagErrorReport report = egonav::cli::InTermsOfFlags(e);
+    return Fail("error", report.message, report.usage_mistake ? 2 : 1);
   } catch (const std::exception& e) {
     return Fail("internal error", e.what(), 70);  // EX_SOFTWARE: a bug, not the user's input
   }

@@ -135,7 +135,13 @@ TEST(Cli, BadFlagValuesNameTheFlagTyped) {
   EXPECT_EQ(Egonav("process x.mp4" + out + " --matcher foo").out,
             "egonav: error: --matcher foo: unknown matcher 'foo' (known: mnn, lightglue)\n");
   EXPECT_EQ(Egonav("export x" + out + " --rate 0").out, "egonav: error: --rate 0: must be a finite number > 0 Hz\n");
-  EXPECT_EQ(Egonav("batch x" + out + " -j 0").out, "egonav: error: --jobs 0: must be in [1, 64]\n");
+  CliRun zero_jobs = Egonav("batch x" + out + " -j 0");
+  EXPECT_EQ(zero_jobs.out, "egonav: error: --jobs 0: must be in [1, 64]\n");
+  EXPECT_EQ(zero_jobs.status, 2) << "core checked the value, but the mistake is the flag's: a usage error, "
+                                    "as when the parser checks it (--jobs abc)";
+  CliRun bad_shard = Egonav("batch x" + out + " --shard 3/2");
+  EXPECT_EQ(bad_shard.out, "egonav: error: batch: --shard: expected i/N with 0 <= i < N, got '3/2'\n");
+  EXPECT_EQ(bad_shard.status, 2);
   EXPECT_EQ(Egonav("process x.mp4" + out + " --ransac-threshold inf").out,
             "egonav: error: --ransac-threshold inf: must be a finite number > 0 pixels\n");
   EXPECT_EQ(Egonav("export x" + out + " --rate 1e999").out, "egonav: error: --rate 1e999: must be a finite number > 0 Hz\n");
@@ -168,13 +174,15 @@ TEST(Cli, BadFlagValuesNameTheFlagTyped) {
             "egonav: error: --folder-fps is for numbered image folders; none of the 1 input is a folder (see --help)\n");
   // A bad value in a preset file is that file's field, not a flag's.
   WriteFileAtomic(dir / "preset.json", "{\"base\": \"default\", \"kalman_q\": -1}");
-  EXPECT_EQ(Egonav("process x.mp4" + out + " --preset " + (dir / "preset.json").string()).out,
+  CliRun bad_preset = Egonav("process x.mp4" + out + " --preset " + (dir / "preset.json").string());
+  EXPECT_EQ(bad_preset.out,
             "egonav: error: motion options: " + (dir / "preset.json").string() + ": field 'kalman_q' must be > 0\n");
+  EXPECT_EQ(bad_preset.status, 1) << "bad input (a file), not a usage mistake";
   // A batch with a bad flag fails once, before any video, and makes nothing.
   fs::create_directories(dir / "videos");
   WriteFileAtomic(dir / "videos" / "a.mp4", "not a video");
   CliRun batch = Egonav("batch " + (dir / "videos").string() + " -o " + (dir / "b").string() + " -q --ratio 3");
-  EXPECT_EQ(batch.status, 1);
+  EXPECT_EQ(batch.status, 2);
   EXPECT_EQ(batch.out, "egonav: error: --ratio 3: must be in (0, 1]\n");
   EXPECT_FALSE(fs::exists(dir / "b"));
 }
