@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -10,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/geometry/camera.h"
 #include "core/pipeline/outputs.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
@@ -31,16 +33,40 @@ nlohmann::json BatchReport::ToJson() const {
 
 namespace {
 
-// Why a finished output is not `input`'s, or "" when it is: the session's
-// video is the input (the same file, or one of its name that is gone: the
-// folder was moved). Inputs renamed or replaced since would otherwise be
-// skipped as done while the folder holds another video's session.
+// The fingerprint of `input`, "" when it cannot be read (that is the run's
+// error to report, not this check's).
+std::string FingerprintOrEmpty(const fs::path& input) {
+  try {
+    std::error_code ec;
+    return fs::is_regular_file(input, ec) ? video::FileFingerprint(input) : "";
+  } catch (const Error&) {
+    return "";
+  }
+}
+
+// Why a finished output is not `input`'s, or "" when it is. A session knows
+// its video by contents (source.fingerprint) and by path: it is the input's
+// when the contents agree, wherever the file is now (moved, copied, the
+// folder renamed); without a fingerprint (a session from before schema 4, an
+// image folder), when the path is the input's or, that being gone, the name
+// is. Inputs renamed or replaced since would otherwise be skipped as done
+// while the folder holds another video's session.
 std::string OtherVideoIn(const nlohmann::json& head, const fs::path& output_dir, const fs::path& input) {
   if (!head.contains("source") || !head["source"].is_object()) return "";
   const fs::path recorded = head["source"].value("path", std::string());
+  const std::string recorded_fingerprint = head["source"].value("fingerprint", std::string());
+  const std::string input_fingerprint = recorded_fingerprint.empty() ? "" : FingerprintOrEmpty(input);
+  if (!input_fingerprint.empty() && input_fingerprint == recorded_fingerprint) return "";
+  const bool contents_differ = !input_fingerprint.empty();
   std::error_code ec;
-  if (recorded.empty() || fs::equivalent(recorded, input, ec)) return "";
-  if (!fs::exists(recorded, ec) && recorded.filename() == input.filename()) return "";
+  if (recorded.empty()) return "";
+  if (fs::equivalent(recorded, input, ec)) {
+    if (!contents_differ) return "";
+    return output_dir.string() + " holds the session of an earlier " + input.string() +
+           ": the file's contents changed since (another size or bytes), so its labels are not this video's "
+           "(use another output folder, or --overwrite)";
+  }
+  if (!contents_differ && !fs::exists(recorded, ec) && recorded.filename() == input.filename()) return "";
   return output_dir.string() + " holds the session of " + recorded.string() +
          ", not of this video (the inputs changed since it was made: use another output folder, or --overwrite)";
 }
@@ -76,13 +102,43 @@ std::string ShellWord(const fs::path& path) {
   return quoted + "'";
 }
 
+// The horizontal field of view, in degrees, of intrinsics (a pinhole over
+// `width` pixels with focal length `fx` pixels).
+double HorizontalFovDeg(double width, double fx) { return 2 * std::atan(width / (2 * fx)) * 180 / M_PI; }
+
+// "camera hfov 67 deg (this batch: 80)" when the session's intrinsics are not
+// the ones this batch's --hfov or --calibration gives (a calibration matches
+// in either orientation: a phone video is often rotated from the sensor's).
+// Compared by field of view, which resizing for VO keeps.
+std::optional<std::string> OtherCameraIn(const nlohmann::json& head, const ProcessOptions& options,
+                                         const std::optional<geometry::CameraIntrinsics>& calibration) {
+  if (!head.contains("camera") || !head["camera"].is_object()) return std::nullopt;
+  const nlohmann::json& camera = head["camera"];
+  const double width = camera.value("width", 0.0), fx = camera.value("fx", 0.0);
+  if (!(width > 0 && fx > 0)) return std::nullopt;
+  const double recorded = HorizontalFovDeg(width, fx);
+  constexpr double kToleranceDeg = 0.05;
+  char text[96];
+  if (!calibration) {
+    if (std::abs(recorded - options.hfov_deg) <= kToleranceDeg) return std::nullopt;
+    std::snprintf(text, sizeof text, "camera hfov %.4g deg (this batch: %.4g)", recorded, options.hfov_deg);
+    return std::string(text);
+  }
+  const double across = HorizontalFovDeg(calibration->width, calibration->fx);
+  const double rotated = HorizontalFovDeg(calibration->height, calibration->fy);
+  if (std::abs(recorded - across) <= kToleranceDeg || std::abs(recorded - rotated) <= kToleranceDeg) return std::nullopt;
+  std::snprintf(text, sizeof text, "camera hfov %.4g deg (this batch's calibration: %.4g)", recorded, across);
+  return std::string(text);
+}
+
 // A finished output made with other settings than this batch's (the motion
 // preset's values, the extractor's, the matcher's, VO's) is still skipped: it
 // may hold tuned labels. Said, naming the first few fields that differ, so
 // that a rerun with another preset does not pass for having applied it; ""
 // when the settings agree or the file does not say.
 std::string OtherSettingsIn(const nlohmann::json& head, const fs::path& output_dir, const fs::path& input,
-                            const ProcessOptions& options) {
+                            const ProcessOptions& options,
+                            const std::optional<geometry::CameraIntrinsics>& calibration, bool feature_log) {
   std::vector<std::string> differences;
   auto compare = [&](const char* object, const nlohmann::json& asked, const std::set<std::string>& ignore) {
     if (!head.contains(object)) return;
@@ -113,6 +169,14 @@ std::string OtherSettingsIn(const nlohmann::json& head, const fs::path& output_d
     if (recorded != options.instruction)
       differences.push_back("instruction " + nlohmann::json(recorded).dump() +
                             " (this batch: " + nlohmann::json(options.instruction).dump() + ")");
+  }
+  if (std::optional<std::string> camera = OtherCameraIn(head, options, calibration)) differences.push_back(*camera);
+  // Made with --no-feature-log (or its log removed): the studio cannot show its keypoints and matches.
+  if (feature_log) {
+    const std::string log = head.value("vo_feature_log", std::string());
+    std::error_code ec;
+    if (log.empty() || !fs::is_regular_file(output_dir / log, ec))
+      differences.push_back("no VO feature log (this batch writes one)");
   }
   if (differences.empty()) return "";
   std::string listed;
@@ -207,6 +271,8 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
                      const BatchOptions& batch, const Progress& progress) {
   batch.Check();
   options.Check();  // bad options would fail every video alike: once, before any starts
+  std::optional<geometry::CameraIntrinsics> calibration;  // a broken file, too
+  if (!options.calibration_path.empty()) calibration = geometry::LoadCameraJson(options.calibration_path);
   BatchReport report;
   std::mutex mutex;
   std::atomic<size_t> next{0};
@@ -225,7 +291,8 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
         const std::optional<nlohmann::json> head = dataset::ReadSessionHead(item.output_dir / kSessionFileName);
         if (head) error = OtherVideoIn(*head, item.output_dir, item.input);
         skipped = error.empty();
-        if (skipped && head) settings_warning = OtherSettingsIn(*head, item.output_dir, item.input, options);
+        if (skipped && head) settings_warning = OtherSettingsIn(*head, item.output_dir, item.input, options, calibration,
+                                                                batch.feature_logs);
       }
       // A video that fails leaves no empty folder of its own behind.
       std::error_code exists_ec;

@@ -1,6 +1,7 @@
 #include "core/pipeline/batch.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/pipeline/assets.h"
 #include "core/pipeline/outputs.h"
@@ -140,11 +141,41 @@ TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
   ProcessOptions renamed = options;
   renamed.motion.name = "my-copy";
   EXPECT_TRUE(RunBatch({*one}, renamed, {.jobs = 1}).warnings.empty());
+  // The camera, by field of view (--hfov, or a --calibration in either
+  // orientation), and the feature log the studio's overlays read: both had
+  // passed in silence.
+  ProcessOptions wider = options;
+  wider.hfov_deg = 80;
+  const std::vector<std::string> camera = RunBatch({*one}, wider, {.jobs = 1}).warnings;
+  ASSERT_EQ(camera.size(), 1u);
+  EXPECT_NE(camera[0].find("other settings: camera hfov 67 deg (this batch: 80);"), std::string::npos) << camera[0];
+  ProcessOptions calibrated = options;
+  calibrated.calibration_path = (dir / "cam.json").string();
+  const double fx_67deg = 320 / std::tan(33.5 * M_PI / 180);  // one.avi is 640x360
+  WriteFileAtomic(calibrated.calibration_path, nlohmann::json{{"width", 360}, {"height", 640}, {"fx", 500.0},
+                                                              {"fy", fx_67deg}, {"cx", 180.0}, {"cy", 320.0}}
+                                                   .dump());
+  EXPECT_TRUE(RunBatch({*one}, calibrated, {.jobs = 1}).warnings.empty()) << "the sensor's orientation, rotated";
+  WriteFileAtomic(calibrated.calibration_path, nlohmann::json{{"width", 640}, {"height", 360}, {"fx", 400.0},
+                                                              {"fy", 400.0}, {"cx", 320.0}, {"cy", 180.0}}
+                                                   .dump());
+  const std::vector<std::string> calibration = RunBatch({*one}, calibrated, {.jobs = 1}).warnings;
+  ASSERT_EQ(calibration.size(), 1u);
+  EXPECT_NE(calibration[0].find("camera hfov 67 deg (this batch's calibration: 77.32)"), std::string::npos)
+      << calibration[0];
+  const fs::path log = dir / "out" / "one" / "session.vo_features.bin";
+  const std::string log_bytes = ReadFileBytes(log, "log");
+  fs::remove(log);
+  const std::vector<std::string> no_log = RunBatch({*one}, options, {.jobs = 1}).warnings;
+  ASSERT_EQ(no_log.size(), 1u);
+  EXPECT_NE(no_log[0].find("other settings: no VO feature log (this batch writes one)"), std::string::npos) << no_log[0];
+  EXPECT_TRUE(RunBatch({*one}, options, {.jobs = 1, .feature_logs = false}).warnings.empty());
+  WriteFileAtomic(log, log_bytes);
 
   // The folder's videos changed (two.avi replaced by another video, so its
   // output holds the session of one that is gone): that output is not "done".
   fs::rename(dir / "videos" / "two.avi", dir / "videos" / "zz_two.avi");
-  testing::StaticVideo(dir / "videos" / "twin.avi", 20);
+  testing::StaticVideo(dir / "videos" / "twin.avi", 21);
   std::vector<BatchItem> changed = items;
   changed[2].input = dir / "videos" / "twin.avi";  // into out/two, as a renamed input would be
   BatchReport third = RunBatch(changed, options, {.jobs = 1});
@@ -154,6 +185,43 @@ TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
                                           ", not of this video"),
             std::string::npos)
       << third.failures[1].second;
+}
+
+// A session knows its video by contents: a video replaced under the same
+// name is not done, and the same video moved or copied elsewhere still is.
+TEST(Batch, KnowsTheVideoOfAnOutputByItsContents) {
+  TempDir dir;
+  fs::create_directories(dir / "videos");
+  testing::StaticVideo(dir / "videos" / "walk.avi", 20);
+  ProcessOptions options;
+  options.motion = LoadPreset("default");
+  options.allow_no_motion = true;
+  const std::vector<BatchItem> items = ListBatchInputs(dir / "videos", dir / "out");
+  ASSERT_EQ(RunBatch(items, options, {.jobs = 1}).processed, 1);
+
+  fs::create_directories(dir / "elsewhere");
+  fs::copy_file(dir / "videos" / "walk.avi", dir / "elsewhere" / "renamed.avi");
+  const BatchReport copied = RunBatch({{dir / "elsewhere" / "renamed.avi", dir / "out" / "walk"}}, options, {.jobs = 1});
+  EXPECT_EQ(copied.skipped, 1) << "the same bytes under another name are the same video";
+  EXPECT_TRUE(copied.failures.empty());
+
+  testing::StaticVideo(dir / "videos" / "walk.avi", 21);  // another recording, the same name
+  const BatchReport replaced = RunBatch(items, options, {.jobs = 1});
+  EXPECT_EQ(replaced.skipped, 0) << "its labels are not this video's";
+  ASSERT_EQ(replaced.failures.size(), 1u);
+  EXPECT_NE(replaced.failures[0].second.find("holds the session of an earlier " + (dir / "videos" / "walk.avi").string() +
+                                             ": the file's contents changed since"),
+            std::string::npos)
+      << replaced.failures[0].second;
+  EXPECT_EQ(RunBatch(items, options, {.jobs = 1, .overwrite = true}).processed, 1);
+  EXPECT_EQ(RunBatch(items, options, {.jobs = 1}).skipped, 1);
+
+  // A broken calibration fails the batch once, before any video, even when every output is done.
+  ProcessOptions broken = options;
+  broken.calibration_path = (dir / "cam.json").string();
+  WriteFileAtomic(broken.calibration_path, "{\"width\": 640");
+  EXPECT_NE(testing::ErrorOf([&] { RunBatch(items, broken, {.jobs = 1}); }).find(broken.calibration_path),
+            std::string::npos);
 }
 
 }  // namespace
