@@ -1,7 +1,11 @@
 // Trajectory, review and history panels rendered alone offscreen, checked
 // against the session pixel by pixel and driven with the mouse.
+#include <algorithm>
 #include <cmath>
 
+#include <GLFW/glfw3.h>
+
+#include "core/dataset/episodes.h"
 #include "tests/ui/panel_harness.h"
 #include "tests/ui/session_fixture.h"
 #include "ui/commands/session_commands.h"
@@ -175,6 +179,55 @@ TEST(EpisodesPanel, SplitAtCursorOnlyWhereBothPartsKeepAFrame) {
   f.Render("Episodes", 4, testing::ClickAt(x, y));
   ASSERT_EQ(f.state.doc->session.episodes.size(), 2u);
   EXPECT_EQ(f.state.doc->session.episodes[1].range.begin, first + 100);
+}
+
+// Text typed for one episode and left by clicking another in the list goes
+// into the episode it was typed for, never into the one chosen.
+TEST(EpisodesPanel, TypedInstructionIsKeptWhenAnotherEpisodeIsChosen) {
+  dataset::Session s = testing::MakeSession();
+  s.episodes = dataset::SplitEpisode(s, s.episodes[0].id, 300);
+  PanelFixture f(std::move(s));
+  f.state.SetFrame(f.state.doc->session.episodes[0].range.begin);
+  f.Render("Episodes");
+  const std::vector<float> rows = f.state.geometry.episode_rows;
+  ASSERT_EQ(rows.size(), 2u);
+  const float bx = f.state.geometry.instruction_box_x, by = f.state.geometry.instruction_box_y;
+  ASSERT_GT(bx, 0);
+  f.Render("Episodes", 4, testing::ClickAt(bx, by));
+  f.Render("Episodes", 3, [](int i, InputFrame& in) {
+    if (i == 0) in.keys_down = {GLFW_KEY_END};
+    if (i == 1) in.text = " Then the door.";
+  });
+  ASSERT_TRUE(f.state.commit_pending_edit) << "the box is being typed into";
+  const std::string typed = f.state.doc->session.episodes[0].instruction + " Then the door.";
+  f.Render("Episodes", 4, testing::ClickAt(100, rows[1]));
+  EXPECT_EQ(f.state.view.episode, 1u);
+  EXPECT_EQ(f.state.doc->session.episodes[0].instruction, typed);
+  EXPECT_NE(f.state.doc->session.episodes[1].instruction, typed);
+  EXPECT_FALSE(f.state.commit_pending_edit);
+}
+
+// A review item about an episode selects it, also where it begins inside
+// another episode that was selected (that one had stayed in the tab).
+TEST(ReviewPanel, ItemAboutAnEpisodeSelectsIt) {
+  dataset::Session s = testing::MakeSession();
+  dataset::Episode inner = s.episodes[0];
+  inner.id = "ep001";
+  inner.range = {s.episodes[0].range.begin + 100, s.episodes[0].range.begin + 200};
+  inner.instruction.clear();
+  s.episodes.push_back(inner);
+  PanelFixture f(std::move(s));
+  f.state.SetFrame(f.state.doc->session.episodes[0].range.begin);
+  f.Render("Review");
+  ASSERT_EQ(f.state.view.episode, 0u);
+  const auto& q = f.state.derived.review;
+  const auto item = std::find_if(q.begin(), q.end(), [](const ReviewItem& r) { return r.kind == ReviewKind::kNoInstruction; });
+  ASSERT_NE(item, q.end());
+  const size_t index = static_cast<size_t>(item - q.begin());
+  ASSERT_LT(index, f.state.geometry.review_rows.size());
+  f.Render("Review", 4, testing::ClickAt(100, f.state.geometry.review_rows[index]));
+  EXPECT_EQ(f.state.view.frame, inner.range.begin);
+  EXPECT_EQ(f.state.view.episode, 1u);
 }
 
 // The strip's tooltips say in words what each lane shows under the mouse,

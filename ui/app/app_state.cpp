@@ -464,11 +464,20 @@ void AppState::FollowPlayheadWithEpisode() {
   auto holds = [&](size_t i) { return i < episodes.size() && episodes[i].range.Contains(view.frame); };
   if (holds(view.episode)) return;  // also where episodes overlap: the one chosen stays
   for (size_t i = 0; i < episodes.size(); ++i)
-    if (holds(i)) {
-      CommitPendingEdit();  // into the episode it was typed for, before the tab shows another
-      view.episode = i;
-      return;
-    }
+    if (holds(i)) return SelectEpisode(i);
+}
+
+void AppState::SelectEpisode(size_t index) {
+  if (!doc || index >= doc->session.episodes.size() || index == view.episode) return;
+  CommitPendingEdit();  // into the episode it was typed for, before the tab shows another
+  view.episode = index;
+}
+
+void AppState::SelectEpisode(const std::string& id) {
+  if (!doc) return;
+  const auto& episodes = doc->session.episodes;
+  const auto at = std::find_if(episodes.begin(), episodes.end(), [&](const auto& e) { return e.id == id; });
+  if (at != episodes.end()) SelectEpisode(static_cast<size_t>(at - episodes.begin()));
 }
 
 void AppState::Refresh() {

@@ -87,6 +87,8 @@ struct UiGeometry {
   float histogram_bar_x0 = 0;
   float thumbs_x0 = 0, thumbs_y0 = 0, thumbs_y1 = 0;  // thumbnail strip: left end of the axis, rows (0 when hidden)
   float split_button_x = 0, split_button_y = 0;      // centre of the Episodes tab's "split at cursor" (0 when hidden)
+  std::vector<float> episode_rows;                   // the Episodes tab's list, one row per episode
+  float instruction_box_x = 0, instruction_box_y = 0;  // centre of the Episodes tab's instruction box (0 when hidden)
   float overlays_button_x = 0, overlays_button_y = 0;  // centre of the video's "overlays" button (0: toggles in a row)
   float timeline_y0 = 0;                               // top of the Timeline window, its title bar
 };
@@ -209,6 +211,10 @@ class AppState {
   // The Episodes tab edits the episode under the playhead: when the frame
   // moves out of the selected episode, the one holding it is selected.
   void FollowPlayheadWithEpisode();
+  // Makes episode `index` (or the one with `id`) the selected one, committing
+  // an instruction being typed for the one selected before.
+  void SelectEpisode(size_t index);
+  void SelectEpisode(const std::string& id);
   // Opens the video of the current session into the caches (silent if missing).
   void OpenVideo();
 

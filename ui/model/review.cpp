@@ -128,7 +128,7 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
   // export refuses them): found before the export fails.
   for (const dataset::Episode& e : s.episodes)
     if (Trimmed(e.instruction).empty())
-      items.push_back({ReviewKind::kNoInstruction, e.range, "episode " + e.id + ": set its instruction (Episodes tab)"});
+      items.push_back({ReviewKind::kNoInstruction, e.range, "episode " + e.id + ": set its instruction (Episodes tab)", e.id});
   std::sort(items.begin(), items.end(),
             [](const ReviewItem& a, const ReviewItem& b) { return a.range.begin < b.range.begin; });
   return items;

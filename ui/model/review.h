@@ -35,6 +35,7 @@ struct ReviewItem {
   ReviewKind kind;
   dataset::FrameRange range;  // source frame indices
   std::string note;           // one line for the queue ("VO failed for 0.8 s")
+  std::string episode_id;     // the episode it is about (kNoInstruction), "" for spans of frames
 };
 
 struct ReviewOptions {

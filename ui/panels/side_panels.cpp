@@ -292,8 +292,11 @@ class EpisodesPanel : public Panel {
     if (!app.doc) return;
     auto& s = app.doc->session;
     auto& v = app.view;
+    app.geometry.episode_rows.clear();
+    app.geometry.instruction_box_x = app.geometry.instruction_box_y = 0;
     for (size_t i = 0; i < s.episodes.size(); ++i) {
       const auto& ep = s.episodes[i];
+      app.geometry.episode_rows.push_back(ImGui::GetCursorScreenPos().y + ImGui::GetTextLineHeight() / 2);
       char head[128];
       std::snprintf(head, sizeof(head), "%s  [%lld, %lld)  %.1f s", ep.id.c_str(), static_cast<long long>(ep.range.begin),
                     static_cast<long long>(ep.range.end), ep.range.size() / app.fps());
@@ -305,7 +308,7 @@ class EpisodesPanel : public Panel {
       std::replace(instruction.begin(), instruction.end(), '\n', ' ');  // one row
       const std::string label = head + gap + CutToWidth(instruction, room) + "##" + ep.id;
       if (ImGui::Selectable(label.c_str(), v.episode == i)) {
-        v.episode = i;
+        app.SelectEpisode(i);  // commits an instruction being typed for the last one
         app.SetFrame(ep.range.begin);
       }
     }
@@ -323,6 +326,8 @@ class EpisodesPanel : public Panel {
     ImGui::PushID(static_cast<int>(app.document_serial));
     ImGui::PushID(s.episodes[e].id.c_str());
     ImGui::InputTextMultiline("##instruction", &instruction_, ImVec2(-1, 50));
+    app.geometry.instruction_box_x = (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x) / 2;
+    app.geometry.instruction_box_y = (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y) / 2;
     ImGui::PopID();
     ImGui::PopID();
     // Made a command when the box loses focus (one undo step per edit), or
@@ -516,6 +521,8 @@ class ReviewPanel : public Panel {
   }
   static void Go(AppState& app, const ReviewItem& item) {
     app.SetFrame(item.range.begin);
+    // Its episode, also where it begins inside another one that was selected.
+    if (!item.episode_id.empty()) app.SelectEpisode(item.episode_id);
     app.view.selection = item.range;
     app.view.axis.Follow(static_cast<double>(app.Position(item.range.begin)));
   }
