@@ -46,16 +46,47 @@ std::set<std::string> ParseFormats(const std::string& list) {
   return formats;
 }
 
-fs::path LocateSourceVideo(const dataset::Session& session, const std::string& override_path) {
+fs::path LocateSourceVideo(const dataset::Session& session, const std::string& override_path, bool same_recording) {
   fs::path path = override_path.empty() ? fs::path(session.source.path) : fs::path(override_path);
   if (!fs::exists(path))
     throw Error("video", path.string(),
                 override_path.empty()
                     ? "the session's source video is not there (moved?); give its new location with --video"
                     : "does not exist");
-  if (const std::string other = OtherVideoThanProcessed(session, path); !other.empty())
-    throw Error("video", path.string(), other + "; its frames would be exported under this session's labels");
+  const std::string other = OtherVideoThanProcessed(session, path);
+  if (other.empty()) return path;
+  if (!same_recording)
+    throw Error("video", path.string(),
+                other + "; its frames would be exported under this session's labels (a remuxed or re-encoded "
+                        "copy of the same recording: add --same-recording)");
+  if (const std::string differences = RecordingDifferences(session, path); !differences.empty())
+    throw Error("video", path.string(), "is not the recording processed as " + session.source.path + ": " + differences);
   return path;
+}
+
+std::string RecordingDifferences(const dataset::Session& session, const fs::path& video) {
+  const video::VideoInfo info = video::OpenFrameSource(video)->Info();
+  const dataset::SourceVideo& processed = session.source;
+  std::vector<std::string> differences;
+  auto differ = [&](const std::string& what, const std::string& recorded, const std::string& here) {
+    differences.push_back(what + " " + recorded + " (this file: " + here + ")");
+  };
+  if (info.source_width != processed.width || info.source_height != processed.height)
+    differ("size", std::to_string(processed.width) + "x" + std::to_string(processed.height),
+           std::to_string(info.source_width) + "x" + std::to_string(info.source_height));
+  if (info.rotation_deg != processed.rotation_deg)
+    differ("rotation", std::to_string(processed.rotation_deg), std::to_string(info.rotation_deg));
+  if (processed.fps > 0 && !(std::abs(info.nominal_fps - processed.fps) <= 1e-3 * processed.fps)) {
+    char recorded[32], here[32];
+    std::snprintf(recorded, sizeof recorded, "%.3f fps", processed.fps);
+    std::snprintf(here, sizeof here, "%.3f fps", info.nominal_fps);
+    differ("frame rate", recorded, here);
+  }
+  if (info.frame_count_hint >= 0 && processed.frame_count > 0 && info.frame_count_hint != processed.frame_count)
+    differ("frame count", std::to_string(processed.frame_count), std::to_string(info.frame_count_hint));
+  std::string listed;
+  for (const std::string& d : differences) listed += (listed.empty() ? "" : ", ") + d;
+  return listed;
 }
 
 std::string OtherVideoThanProcessed(const dataset::Session& session, const fs::path& video) {
@@ -419,7 +450,8 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
   options.Check();
   // What can fail without writing anything is checked before any folder is made.
   const bool needs_video = options.formats.count("hdf5") || options.formats.count("folder");
-  const fs::path video = needs_video ? LocateSourceVideo(session, options.video_override) : fs::path();
+  const fs::path video =
+      needs_video ? LocateSourceVideo(session, options.video_override, options.same_recording) : fs::path();
   const std::vector<const dataset::Episode*> episodes = dataset::SelectEpisodes(session, options.episode_ids, "export");
   const std::optional<ExportManifest> previous = ReadExportManifest(out_dir);
   if (previous &&
@@ -450,10 +482,12 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
     if (!fs::exists(folder)) made.push_back(folder);
   // Episodes say which file their frames came from: with --video, that one
   // (the manifest keeps the session's own name for it, which tells sessions apart).
+  // A copy of the same recording (--same-recording) is named by its own fingerprint.
   std::optional<dataset::Session> relocated;
-  if (!options.video_override.empty() && !video.empty()) {
+  if (!video.empty() && (!options.video_override.empty() || !OtherVideoThanProcessed(session, video).empty())) {
     relocated = session;
     relocated->source.path = fs::absolute(video).lexically_normal().string();
+    if (!relocated->source.fingerprint.empty()) relocated->source.fingerprint = video::FileFingerprint(video);
   }
   WrittenByFormat written;
   try {

@@ -23,6 +23,10 @@ struct ExportOptions {
   double rate_hz = 30.0;        // resampling rate of hdf5 and folder exports, Hz
   bool overwrite = false;       // replace earlier exports in the output folder
   std::string video_override;   // the source video, when it moved since processing
+  // The video's bytes differ from the file processed, but it is the same
+  // recording, remuxed or re-encoded: accepted when RecordingDifferences finds
+  // none (egonav export --same-recording).
+  bool same_recording = false;
   dataset::AlohaExportOptions aloha;    // rate, ids and overwrite are set from the fields above
   dataset::FolderExportOptions folder;  // idem
 
@@ -35,10 +39,20 @@ std::set<std::string> ParseFormats(const std::string& list);
 // The session's video, or `override` when given; throws Error with a hint when
 // the video is missing (moved since processing), or when it is not the one
 // processed (OtherVideoThanProcessed).
-std::filesystem::path LocateSourceVideo(const dataset::Session& session, const std::string& override_path);
+// With `same_recording`, a file of other bytes passes RecordingDifferences instead.
+std::filesystem::path LocateSourceVideo(const dataset::Session& session, const std::string& override_path,
+                                        bool same_recording = false);
 // Why `video` is not the file the session was processed from (its
 // fingerprint differs), or "" when it is or the session does not say.
 std::string OtherVideoThanProcessed(const dataset::Session& session, const std::filesystem::path& video);
+// A video of other bytes may still be the recording processed, remuxed or
+// re-encoded (a phone's export, ffmpeg -c copy), frame for frame: the user
+// says so, and what can be checked must agree: the size after rotation, the
+// rotation, the frame rate (within 0.1 %) and, where the container gives it,
+// the frame count. Returns what differs ("frame count 1800 (this file:
+// 1200)"), "" when nothing does. Throws Error naming the file when it cannot
+// be opened as a video.
+std::string RecordingDifferences(const dataset::Session& session, const std::filesystem::path& video);
 
 // What the export will do that its user may not mean, before it runs: a rate
 // 1.5 times the video's frame rate or more repeats every frame in the hdf5 and

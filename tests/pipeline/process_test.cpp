@@ -465,6 +465,28 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   EXPECT_NE(ErrorOf([&] { LocateSourceVideo(session, (dir / "other.mp4").string()); })
                 .find("other.mp4: is not the video this session was made from"),
             std::string::npos);
+
+  // A remuxed copy (other bytes, the same frames) is refused unless the user
+  // says it is the same recording; then what can be checked must agree.
+  const std::string remuxed = (dir / "remuxed.mkv").string(), cut = (dir / "cut.mp4").string();
+  ASSERT_EQ(std::system(("ffmpeg -loglevel error -y -i '" + session.source.path + "' -c copy '" + remuxed + "'").c_str()), 0);
+  ASSERT_EQ(std::system(("ffmpeg -loglevel error -y -i '" + session.source.path + "' -c copy -frames:v 20 '" + cut + "'").c_str()),
+            0);
+  EXPECT_NE(ErrorOf([&] { LocateSourceVideo(session, remuxed); })
+                .find("(a remuxed or re-encoded copy of the same recording: add --same-recording)"),
+            std::string::npos);
+  EXPECT_EQ(LocateSourceVideo(session, remuxed, /*same_recording=*/true), remuxed);
+  EXPECT_NE(ErrorOf([&] { LocateSourceVideo(session, cut, true); })
+                .find("cut.mp4: is not the recording processed as " + session.source.path + ": frame count " +
+                      std::to_string(session.source.frame_count) + " (this file: 20)"),
+            std::string::npos);
+  ExportOptions from_remux;
+  from_remux.formats = {"folder"};
+  from_remux.video_override = remuxed;
+  EXPECT_THROW(ExportSession(session, dir / "from_remux", from_remux), Error);
+  from_remux.same_recording = true;
+  ExportSession(session, dir / "from_remux", from_remux);
+  EXPECT_TRUE(fs::exists(dir / "from_remux" / "folder" / session.episodes[0].id / "episode.json"));
 }
 
 // Spread (standard deviation of the log, after removing its median) of each

@@ -136,7 +136,7 @@ TEST(Document, MovedVideoIsDetectedAndRelocatingKeepsLabels) {
   EXPECT_TRUE(VideoMissing(doc.session));
   const auto moved = dir / "walk.mp4";
   std::ofstream(moved) << "x";
-  doc.Do(RelocateVideo(moved.string()));
+  doc.Do(RelocateVideo(doc.session, moved.string()));
   EXPECT_FALSE(VideoMissing(doc.session));
   EXPECT_EQ(doc.session.FinalAction(10), kStop);
   doc.Undo();

@@ -1,4 +1,5 @@
 // --script commands end to end: edits, undo, save, screenshot content.
+#include <cstdlib>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include "ui/app/offscreen_app.h"
 #include "ui/app/script.h"
 #include "ui/gfx/palette.h"
+#include "core/video/frame_source.h"
 
 namespace egonav::ui {
 namespace {
@@ -197,6 +199,44 @@ TEST(Script, AMovedVideoIsPointedToWithAVideoLine) {
   EXPECT_TRUE(state.doc->dirty()) << "an edit, saved with the session";
   RunScriptLine(state, "export folder " + out, {});
   EXPECT_TRUE(std::filesystem::exists(dir / "episodes" / "folder" / "ep000" / "actions.csv"));
+}
+
+// A remuxed copy of the video (other bytes, the same frames) is taken only
+// when the line says it is the same recording, and only when its frame count,
+// size and rate agree; the session then knows the copy, and exports from it.
+TEST(Script, ARemuxedVideoIsTakenAsTheSameRecordingWhenTold) {
+  egonav::testing::TempDir dir;
+  testing::WriteTestVideo(dir / "walk.avi", 60);
+  dataset::Session session = testing::MakeSession(testing::TestVideoSpec(dir / "walk.avi", 60));
+  session.source.fingerprint = video::FileFingerprint(dir / "walk.avi");
+  const video::VideoInfo info = video::OpenFrameSource(dir / "walk.avi")->Info();  // as processing records it
+  session.source.width = info.source_width;
+  session.source.height = info.source_height;
+  session.source.fps = info.nominal_fps;
+  session.source.frame_count = 60;
+  session.episodes[0].instruction = "Go to the door.";
+  dataset::SaveSession(session, dir / "s.json");
+  const std::string remuxed = (dir / "remuxed.mkv").string(), cut = (dir / "cut.avi").string();
+  const std::string ffmpeg = "ffmpeg -loglevel error -y -i '" + (dir / "walk.avi").string() + "' -c copy ";
+  ASSERT_EQ(std::system((ffmpeg + "'" + remuxed + "'").c_str()), 0);
+  ASSERT_EQ(std::system((ffmpeg + "-frames:v 20 '" + cut + "'").c_str()), 0);
+  AppState state;
+  RunScriptLine(state, "open " + (dir / "s.json").string(), {});
+  EXPECT_NE(egonav::testing::ErrorOf([&] { RunScriptLine(state, "video " + remuxed, {}); })
+                .find("is not the video this session was made from"),
+            std::string::npos);
+  EXPECT_NE(egonav::testing::ErrorOf([&] { RunScriptLine(state, "video " + cut + " same-recording", {}); })
+                .find("is not the recording processed as " + (dir / "walk.avi").string() +
+                      ": frame count 60 (this file: 20)"),
+            std::string::npos);
+  EXPECT_EQ(state.doc->session.source.path, (dir / "walk.avi").string()) << "refused lines change nothing";
+  RunScriptLine(state, "video " + remuxed + " same-recording", {});
+  EXPECT_EQ(state.doc->session.source.path, remuxed);
+  EXPECT_EQ(state.doc->session.source.fingerprint, video::FileFingerprint(remuxed));
+  RunScriptLine(state, "export folder " + (dir / "episodes").string(), {});
+  EXPECT_TRUE(std::filesystem::exists(dir / "episodes" / "folder" / "ep000" / "actions.csv"));
+  RunScriptLine(state, "undo", {});
+  EXPECT_EQ(state.doc->session.source.fingerprint, video::FileFingerprint(dir / "walk.avi"));
 }
 
 // Words a script gets wrong are errors, not silent no-ops; a paint past the

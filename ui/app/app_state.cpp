@@ -535,7 +535,7 @@ void AppState::HandleDroppedPath(const fs::path& path) {
     if (ext == ".json") {
       OpenSession(path);
     } else if (video_missing && doc) {
-      Do(RelocateVideo(path.string()));
+      Do(RelocateVideo(doc->session, path.string()));
       OpenVideo();
     } else {
       fs::path out = path;

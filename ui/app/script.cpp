@@ -311,14 +311,23 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
         hooks.warning(line + ": " + w);
   } else if (cmd == "video") {
     // The studio's "Video not found" prompt: the session's video moved.
-    const std::string path = Rest(in);
-    check(!path.empty(), "video PATH");
+    // 'video PATH same-recording': a remuxed or re-encoded copy, as egonav export --same-recording.
+    std::string path = Rest(in);
+    const std::string kSameRecording = " same-recording";
+    const bool same_recording = path.size() > kSameRecording.size() &&
+                                path.compare(path.size() - kSameRecording.size(), kSameRecording.size(), kSameRecording) == 0;
+    if (same_recording) path.resize(path.size() - kSameRecording.size());
+    check(!path.empty(), "video PATH [same-recording]");
     RequireDoc(app, cmd);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) throw Error("script", line, "no video file there");
-    if (const std::string other = pipeline::OtherVideoThanProcessed(app.doc->session, path); !other.empty())
-      throw Error("script", line, other);
-    app.Do(RelocateVideo(path));
+    if (const std::string other = pipeline::OtherVideoThanProcessed(app.doc->session, path); !other.empty()) {
+      if (!same_recording)
+        throw Error("script", line, other + " (a remuxed or re-encoded copy of the same recording: end the line with same-recording)");
+      if (const std::string differences = pipeline::RecordingDifferences(app.doc->session, path); !differences.empty())
+        throw Error("script", line, "is not the recording processed as " + app.doc->session.source.path + ": " + differences);
+    }
+    app.Do(RelocateVideo(app.doc->session, path, same_recording));
     app.OpenVideo();
   } else if (cmd == "select") {
     int64_t b, e;

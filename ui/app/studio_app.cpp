@@ -7,6 +7,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "core/pipeline/export.h"
 #include "core/pipeline/export_manifest.h"
 #include "ui/app/app_state.h"
 #include "ui/commands/session_commands.h"
@@ -519,26 +520,30 @@ void StudioApp::DrawModals() {
     // before it, and the name is what one looks for.
     const fs::path old_path = state_.doc ? fs::path(state_.doc->session.source.path) : fs::path();
     const float wrap = std::min(ImGui::GetIO().DisplaySize.x - 48, 560.0f);
-    if (ImGui::IsWindowAppearing()) {
+    if (ImGui::IsWindowAppearing() && !relocate_keep_path_) {
       relocate_path_ = old_path.string();  // to edit, rather than type again
       relocate_error_.clear();
+      relocate_other_bytes_ = false;
     }
+    relocate_keep_path_ = false;
     ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + wrap);
     ImGui::TextWrapped("The session's video %s is not in %s. Labels are kept; point to its new location:",
                        old_path.filename().c_str(), old_path.parent_path().c_str());
     ImGui::PopTextWrapPos();
     ImGui::SetNextItemWidth(wrap);
     const bool entered = ImGui::InputText("##newpath", &relocate_path_, ImGuiInputTextFlags_EnterReturnsTrue);
-    if (!relocate_error_.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", relocate_error_.c_str());
-    if (ImGui::Button("Use this file") || entered) {
-      std::error_code ec;
-      if (!fs::is_regular_file(relocate_path_, ec)) {
-        relocate_error_ = "no such file: " + relocate_path_;  // it had done nothing, without a word
-      } else {
-        state_.Do(RelocateVideo(relocate_path_));
-        state_.OpenVideo();
-        ImGui::CloseCurrentPopup();
-      }
+    if (!relocate_error_.empty()) {
+      ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + wrap);
+      ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", relocate_error_.c_str());
+      ImGui::PopTextWrapPos();
+    }
+    if ((ImGui::Button("Use this file") || entered) && TryRelocate(relocate_path_, false)) ImGui::CloseCurrentPopup();
+    if (relocate_other_bytes_ && relocate_path_ == relocate_checked_path_) {
+      ImGui::SameLine();
+      if (ImGui::Button("It is the same recording") && TryRelocate(relocate_path_, true)) ImGui::CloseCurrentPopup();
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Remuxed or re-encoded, frame for frame: its size, rotation, frame rate and frame count "
+                          "are checked, and the session takes this file's fingerprint");
     }
     ImGui::SameLine();
     if (ImGui::Button("Browse...")) {
@@ -554,6 +559,39 @@ void StudioApp::DrawModals() {
     }
     ImGui::EndPopup();
   }
+}
+
+bool StudioApp::TryRelocate(const std::string& path, bool same_recording) {
+  std::error_code ec;
+  relocate_other_bytes_ = false;
+  relocate_checked_path_ = path;
+  if (!state_.doc) return false;
+  if (!fs::is_regular_file(path, ec)) {
+    relocate_error_ = "no such file: " + path;  // it had done nothing, without a word
+    return false;
+  }
+  try {
+    const dataset::Session& session = state_.doc->session;
+    if (const std::string other = pipeline::OtherVideoThanProcessed(session, path); !other.empty()) {
+      if (!same_recording) {
+        relocate_error_ = fs::path(path).filename().string() + " " + other +
+                          ". If it is a remuxed or re-encoded copy of the same recording, say so below.";
+        relocate_other_bytes_ = true;
+        return false;
+      }
+      if (const std::string differences = pipeline::RecordingDifferences(session, path); !differences.empty()) {
+        relocate_error_ = "It is not the recording processed: " + differences + ".";
+        return false;
+      }
+    }
+    state_.Do(RelocateVideo(session, path, same_recording));
+  } catch (const std::exception& e) {
+    relocate_error_ = e.what();
+    return false;
+  }
+  relocate_error_.clear();
+  state_.OpenVideo();
+  return true;
 }
 
 void StudioApp::DrawHelp() {
@@ -643,8 +681,11 @@ void StudioApp::DrawFileBrowser() {
       if (browser_purpose_ == "open") state_.OpenSession(chosen);
       else if (browser_purpose_ == "save_as") state_.SaveAs(chosen);
       else if (browser_purpose_ == "relocate") {
-        state_.Do(RelocateVideo(chosen.string()));
-        state_.OpenVideo();
+        if (!TryRelocate(chosen.string(), false)) {  // back to "Video not found", saying why
+          relocate_path_ = chosen.string();
+          relocate_keep_path_ = true;
+          state_.video_missing = true;
+        }
       } else if (browser_purpose_ == "process") {
         fs::path out = chosen;
         out.replace_extension(".session.json");

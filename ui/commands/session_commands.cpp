@@ -4,6 +4,7 @@
 
 #include "core/dataset/episodes.h"
 #include "core/util/error.h"
+#include "core/video/frame_source.h"
 
 namespace egonav::ui {
 namespace {
@@ -190,9 +191,12 @@ bool SetMotionOptionsCommand::MergeWith(Command& next_command, dataset::Session&
   return true;
 }
 
-std::unique_ptr<Command> RelocateVideo(std::string new_path) {
-  auto get = [](dataset::Session& s) -> std::string& { return s.source.path; };
-  return MakeSnapshot(get, std::move(new_path), "relocate video");
+std::unique_ptr<Command> RelocateVideo(const dataset::Session& s, std::string new_path, bool same_recording) {
+  dataset::SourceVideo after = s.source;
+  after.path = std::move(new_path);
+  if (same_recording && !after.fingerprint.empty()) after.fingerprint = video::FileFingerprint(after.path);
+  auto get = [](dataset::Session& session) -> dataset::SourceVideo& { return session.source; };
+  return MakeSnapshot(get, std::move(after), same_recording ? "relocate video (same recording)" : "relocate video");
 }
 
 }  // namespace egonav::ui

@@ -77,8 +77,12 @@ class SetMotionOptionsCommand : public Command {
   dataset::AutomaticLabels labels_before_;
 };
 
-// Points the session at a video that moved; labels are kept.
-std::unique_ptr<Command> RelocateVideo(std::string new_path);
+// Points the session at a video that moved; labels are kept. With
+// `same_recording` the file's bytes differ from those processed (remuxed or
+// re-encoded, pipeline::RecordingDifferences found nothing else) and the user
+// says it is the recording labelled: the session takes its fingerprint, so
+// that the export accepts it.
+std::unique_ptr<Command> RelocateVideo(const dataset::Session& s, std::string new_path, bool same_recording = false);
 
 // Coverage of `range` removed from `corrections`, order kept (pure helper).
 std::vector<dataset::LabelCorrection> SubtractRange(const std::vector<dataset::LabelCorrection>& corrections,
