@@ -74,6 +74,18 @@ class OutputDir {
     if (!target_.has_filename() && target_.has_parent_path() && target_ != target_.root_path())
       target_ = target_.parent_path();
     std::error_code ec;
+    // A link to a folder (on a bigger disk, say) is followed: the walk goes
+    // where it points, and the link stays (replacing it had put a real folder
+    // in its place and left the earlier walk behind the link's old target).
+    if (fs::is_symlink(target_, ec)) {
+      const fs::path resolved = fs::canonical(target_, ec);
+      if (ec) {
+        std::error_code read;
+        throw Error("sim output", target_.string(),
+                    "is a symbolic link to " + fs::read_symlink(target_, read).string() + ", which is not there");
+      }
+      target_ = resolved;
+    }
     // ".", "..", or a folder holding the one we run in: replacing it would
     // pull the ground from under the shell (and had deleted its files).
     const fs::path absolute = fs::weakly_canonical(fs::absolute(target_), ec);

@@ -172,6 +172,27 @@ TEST(SimulateWalk, AFolderWithATrailingSlashIsThatFolder) {
   EXPECT_TRUE(fs::exists(tmp / "walk" / "video.mp4"));
 }
 
+// A link to a folder is followed: the walk is written where it points, and
+// the link stays a link (it had been replaced by a real folder).
+TEST(SimulateWalk, ALinkedFolderIsWrittenThroughItsLink) {
+  testing::TempDir tmp;
+  SimOptions o = QuickOptions();
+  o.duration_s = 0.5;
+  fs::create_directories(tmp / "big_disk");
+  fs::create_directory_symlink(tmp / "big_disk" / "walk", tmp / "walk");
+  EXPECT_NE(testing::ErrorOf([&] { SimulateWalk(o, tmp / "walk", {}); })
+                .find("walk: is a symbolic link to " + (tmp / "big_disk" / "walk").string() + ", which is not there"),
+            std::string::npos);
+  fs::create_directories(tmp / "big_disk" / "walk");
+  SimulateWalk(o, tmp / "walk", {});
+  o.overwrite = true;
+  SimulateWalk(o, tmp / "walk", {});
+  EXPECT_TRUE(fs::is_symlink(tmp / "walk"));
+  EXPECT_TRUE(fs::exists(tmp / "big_disk" / "walk" / "video.mp4"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(tmp / "big_disk"), fs::directory_iterator()), 1)
+      << "no hidden folder left beside the walk";
+}
+
 TEST(SimulateWalk, CancellationLeavesNothingBehind) {
   testing::TempDir tmp;
   SimOptions o = QuickOptions();
