@@ -25,6 +25,12 @@ std::vector<PromptSpan> ClipPrompts(const std::vector<PromptSpan>& prompts, cons
 
 }  // namespace
 
+const std::string& PromptAt(const Episode& episode, int64_t frame) {
+  for (auto p = episode.prompts.rbegin(); p != episode.prompts.rend(); ++p)
+    if (p->range.Contains(frame)) return p->text;
+  return episode.instruction;
+}
+
 size_t FindEpisode(const Session& session, const std::string& id) {
   for (size_t i = 0; i < session.episodes.size(); ++i)
     if (session.episodes[i].id == id) return i;

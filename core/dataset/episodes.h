@@ -22,6 +22,11 @@ namespace egonav::dataset {
 // Index of the episode `id` in session.episodes; throws Error if absent.
 size_t FindEpisode(const Session& session, const std::string& id);
 
+// The language prompt in effect at `frame`: the last of the episode's prompt
+// spans that holds it (a later span refines an earlier one), else the
+// episode's instruction.
+const std::string& PromptAt(const Episode& episode, int64_t frame);
+
 // The first free id of the form "ep000", "ep001", ...
 std::string NextEpisodeId(const Session& session);
 

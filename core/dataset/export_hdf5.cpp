@@ -22,6 +22,7 @@ struct Written {
   std::vector<std::array<double, 2>> base_action;
   std::vector<std::pair<int64_t, cv::Mat>> probe_images;  // (sample, RGB image)
   int64_t samples = 0;
+  std::vector<std::string> prompts;  // per sample
 };
 
 std::string ImagesPath(const std::string& camera) { return "/observations/images/" + camera; }
@@ -41,6 +42,7 @@ Written WriteEpisode(const fs::path& path, const Session& session, const Episode
   std::vector<double> arms(T * kAlohaJointCount), zeros(T * kAlohaJointCount, 0.0), base(T * 2);
   std::vector<int64_t> source_frame(T);
   std::vector<double> t_s(T);
+  std::vector<std::string> prompts(T);
   for (hsize_t i = 0; i < T; ++i) {
     for (int j = 0; j < kAlohaJointCount; ++j) arms[i * kAlohaJointCount + j] = options.arm_rest_qpos[j];
     motion::BaseCommand cmd = motion::ToBaseCommand(final_actions[samples[i].position],
@@ -50,6 +52,7 @@ Written WriteEpisode(const fs::path& path, const Session& session, const Episode
     written.base_action.push_back({cmd.linear_m_s, cmd.angular_rad_s});
     source_frame[i] = samples[i].frame;
     t_s[i] = samples[i].t_s;
+    prompts[i] = PromptAt(episode, samples[i].frame);
   }
   const std::vector<hsize_t> joints_shape{T, static_cast<hsize_t>(kAlohaJointCount)};
   file.WriteDataset("/observations/qpos", H5T_NATIVE_DOUBLE, joints_shape, arms.data());
@@ -59,6 +62,8 @@ Written WriteEpisode(const fs::path& path, const Session& session, const Episode
   file.WriteDataset("/base_action", H5T_NATIVE_DOUBLE, {T, 2}, base.data());
   file.WriteDataset("/egonav/source_frame", H5T_NATIVE_INT64, {T}, source_frame.data());
   file.WriteDataset("/egonav/t_s", H5T_NATIVE_DOUBLE, {T}, t_s.data());
+  file.WriteStrings("/egonav/prompt", prompts);
+  written.prompts = prompts;
 
   // Root attributes.
   file.SetBoolAttribute("sim", false);
@@ -116,6 +121,7 @@ void VerifyEpisode(const fs::path& path, const Episode& episode, const Written& 
          std::to_string(options.image_gzip_level));
   if (e.instruction != episode.instruction) fail("instruction differs");
   if (e.egonav_episode_id != episode.id) fail("egonav_episode_id differs");
+  if (e.prompts != written.prompts) fail("/egonav/prompt differs from the episode's prompts");
   if (e.base_action != written.base_action) fail("base_action differs from the labels");
   if (e.qpos_dim != kAlohaJointCount || e.action_dim != kAlohaJointCount) fail("qpos/action are not 14 wide");
   for (const auto& [sample, expected] : written.probe_images) {
@@ -228,6 +234,12 @@ AlohaEpisode ReadAlohaEpisode(const fs::path& path, const std::string& camera) {
   e.compressed = file.HasAttribute("compress") && file.ReadBoolAttribute("compress");
   if (file.HasAttribute("instruction")) e.instruction = file.ReadStringAttribute("instruction");
   if (file.HasAttribute("egonav_episode_id")) e.egonav_episode_id = file.ReadStringAttribute("egonav_episode_id");
+  if (file.Exists("/egonav/prompt")) {
+    e.prompts = file.ReadStrings("/egonav/prompt");
+    if (static_cast<int64_t>(e.prompts.size()) != e.num_samples)
+      throw Error(kWhat, path.string(), "/egonav/prompt has " + std::to_string(e.prompts.size()) + " entries for " +
+                                            std::to_string(e.num_samples) + " samples");
+  }
   e.cameras = file.ListGroup("/observations/images");
 
   h5::Handle images = file.OpenDataset(ImagesPath(camera));

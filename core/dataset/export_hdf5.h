@@ -14,6 +14,9 @@
 //   /base_action                   (T, 2)  float64   [linear m/s, angular rad/s], + angular = left
 //   /egonav/source_frame           (T,)    int64     source-video frame of each sample
 //   /egonav/t_s                    (T,)    float64   source timestamp of each sample, seconds
+//   /egonav/prompt                 (T,)    string    the prompt in effect at each sample
+//                                                    (dataset::PromptAt: a range prompt, else
+//                                                    the instruction), vlen UTF-8
 //   root attributes: sim = False, compress = False (HDF5 enum bools as h5py writes them;
 //   compress = True would mean JPEG bytes per row, act-plus-plus's own scheme, which gzip is not),
 //   instruction (UTF-8 string), egonav_provenance (JSON: video, frame range,
@@ -104,6 +107,9 @@ struct AlohaEpisode {
   bool sim = false;                   // root attribute sim
   std::string instruction;            // root attribute instruction ("" when absent)
   std::string egonav_episode_id;      // root attribute egonav_episode_id: egonav's exports only, else ""
+  // /egonav/prompt: the language prompt in effect at each sample (egonav's
+  // exports only, else empty).
+  std::vector<std::string> prompts;
   std::vector<std::array<double, 2>> base_action;  // (T, 2) [linear m/s, angular rad/s]
   std::vector<double> qpos;           // (T, qpos_dim) row-major
   int qpos_dim = 0;

@@ -113,6 +113,43 @@ void File::WriteDataset(const std::string& path, hid_t mem_type, const std::vect
   Check(H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "cannot write dataset '" + path + "'", 0);
 }
 
+void File::WriteStrings(const std::string& path, const std::vector<std::string>& values) const {
+  std::vector<const char*> pointers;
+  pointers.reserve(values.size());
+  for (const std::string& v : values) pointers.push_back(v.c_str());
+  Handle type = VlenStringType();
+  WriteDataset(path, type, {static_cast<hsize_t>(values.size())}, pointers.data());
+}
+
+std::vector<std::string> File::ReadStrings(const std::string& path) const {
+  Handle d = OpenDataset(path);
+  Handle type = Type(H5Dget_type(d));
+  if (H5Tget_class(type) != H5T_STRING) Fail("dataset '" + path + "' does not hold strings");
+  const std::vector<hsize_t> shape = Shape(d, path);
+  if (shape.size() != 1) Fail("dataset '" + path + "' is not one-dimensional");
+  std::vector<std::string> values(shape[0]);
+  if (values.empty()) return values;
+  if (H5Tis_variable_str(type) > 0) {
+    Handle mem = VlenStringType();
+    std::vector<char*> pointers(values.size(), nullptr);
+    Check(H5Dread(d, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data()), "cannot read dataset '" + path + "'", 0);
+    for (size_t i = 0; i < values.size(); ++i) {
+      values[i] = pointers[i] ? pointers[i] : "";
+      H5free_memory(pointers[i]);
+    }
+    return values;
+  }
+  // Fixed length: one byte more per string than stored (as ReadStringAttribute).
+  const size_t size = H5Tget_size(type) + 1;
+  std::string buf(size * values.size(), '\0');
+  Handle mem = Type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(mem, size);
+  H5Tset_cset(mem, H5Tget_cset(type));
+  Check(H5Dread(d, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "cannot read dataset '" + path + "'", 0);
+  for (size_t i = 0; i < values.size(); ++i) values[i] = std::string(buf.c_str() + i * size);
+  return values;
+}
+
 Handle File::OpenDataset(const std::string& path) const {
   if (!Exists(path)) Fail("missing dataset '" + path + "'");
   return Handle(Check(H5Dopen2(id(), path.c_str(), H5P_DEFAULT), "cannot open dataset '" + path + "'"), H5Dclose);

@@ -100,6 +100,10 @@ class File {
   // Reads a whole numeric dataset converted to double / int64.
   std::vector<double> ReadDoubles(const std::string& path, std::vector<hsize_t>* shape = nullptr) const;
   std::vector<int64_t> ReadInt64s(const std::string& path) const;
+  // A 1-D dataset of strings: written vlen UTF-8 (h5py reads them as bytes,
+  // .asstr() as str); read from vlen or fixed-length strings.
+  void WriteStrings(const std::string& path, const std::vector<std::string>& values) const;
+  std::vector<std::string> ReadStrings(const std::string& path) const;
 
   // Root-group attributes.
   void SetBoolAttribute(const std::string& name, bool value) const;  // h5py-style enum {FALSE, TRUE}

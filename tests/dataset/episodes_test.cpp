@@ -28,6 +28,19 @@ TEST(Episodes, SplitKeepsMetadataAndClipsPrompts) {
   EXPECT_EQ(SplitEpisode(s, "ep000", 30, "walk_b")[1].id, "walk_b");
 }
 
+// What the HDF5 export stores per sample (/egonav/prompt).
+TEST(Episodes, PromptAtAFrameIsItsSpansElseTheInstruction) {
+  Episode e;
+  e.range = {0, 100};
+  e.instruction = "Find the apple.";
+  e.prompts = {{{10, 50}, "walk to the table"}, {{40, 60}, "turn left at it"}};
+  EXPECT_EQ(PromptAt(e, 5), "Find the apple.");
+  EXPECT_EQ(PromptAt(e, 10), "walk to the table");
+  EXPECT_EQ(PromptAt(e, 45), "turn left at it") << "the later span refines the earlier";
+  EXPECT_EQ(PromptAt(e, 59), "turn left at it");
+  EXPECT_EQ(PromptAt(e, 60), "Find the apple.");
+}
+
 TEST(Episodes, SplitRejectsBadArguments) {
   Session s = testing::MakeSession(90);
   EXPECT_THROW(SplitEpisode(s, "nope", 20), Error);

@@ -337,6 +337,11 @@ TEST_F(ExportTest, H5pyReadsTheEpisodeAsTrainingCodeDoes) {
     EXPECT_EQ(got["images_chunks"], nlohmann::json::array({1, 480, 640, 3}));
     EXPECT_EQ(got["images_compression"], level > 0 ? nlohmann::json("gzip") : nlohmann::json());
     EXPECT_EQ(got["cameras"], nlohmann::json::array({"cam_high"}));
+    // Each timestep's prompt: the episode's two prompt spans, 15 samples each.
+    EXPECT_EQ(got["prompts"].get<std::vector<std::string>>(), ours.prompts);
+    std::vector<std::string> expected(15, "walk forward");
+    expected.resize(30, "turn left");
+    EXPECT_EQ(ours.prompts, expected);
     for (int t : samples) {
       const cv::Mat rgb = ReadAlohaImage(file, t);
       const nlohmann::json& image = got["images"][std::to_string(t)];

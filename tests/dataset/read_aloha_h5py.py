@@ -32,6 +32,8 @@ def main():
             "images_chunks": list(images.chunks),
             "images_compression": images.compression,
             "cameras": sorted(root["/observations/images"].keys()),
+            # The prompt in effect at each timestep, as str (h5py gives vlen strings as bytes).
+            "prompts": root["/egonav/prompt"].asstr()[()].tolist(),
         }
         # One timestep at a time, as a dataset's __getitem__ reads them.
         out["images"] = {}
