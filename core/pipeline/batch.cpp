@@ -33,6 +33,15 @@ nlohmann::json BatchReport::ToJson() const {
 
 namespace {
 
+// A path as typed into a shell: quoted when it holds a space or a quote.
+std::string ShellWord(const fs::path& path) {
+  const std::string text = path.string();
+  if (text.find_first_of(" \t\n'\"$`\\&;|()<>*?[]!~#") == std::string::npos) return text;
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
 // The fingerprint of `input`, "" when it cannot be read (that is the run's
 // error to report, not this check's).
 std::string FingerprintOrEmpty(const fs::path& input) {
@@ -64,11 +73,13 @@ std::string OtherVideoIn(const nlohmann::json& head, const fs::path& output_dir,
     if (!contents_differ) return "";
     return output_dir.string() + " holds the session of an earlier " + input.string() +
            ": the file's contents changed since (another size or bytes), so its labels are not this video's "
-           "(use another output folder, or --overwrite)";
+           "(use another output folder, or 'egonav process " + ShellWord(input) + " -o " + ShellWord(output_dir) +
+           " --overwrite' to redo it alone)";
   }
   if (!contents_differ && !fs::exists(recorded, ec) && recorded.filename() == input.filename()) return "";
   return output_dir.string() + " holds the session of " + recorded.string() +
-         ", not of this video (the inputs changed since it was made: use another output folder, or --overwrite)";
+         ", not of this video (the inputs changed since it was made: use another output folder, or 'egonav process " +
+         ShellWord(input) + " -o " + ShellWord(output_dir) + " --overwrite' to redo it alone)";
 }
 
 // A value as a person writes it: 0.8, not the float's 0.800000011920929.
@@ -93,14 +104,6 @@ std::vector<std::string> DifferingFields(const nlohmann::json& recorded, const n
   return out;
 }
 
-// A path as typed into a shell: quoted when it holds a space or a quote.
-std::string ShellWord(const fs::path& path) {
-  const std::string text = path.string();
-  if (text.find_first_of(" \t\n'\"$`\\&;|()<>*?[]!~#") == std::string::npos) return text;
-  std::string quoted = "'";
-  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
 
 // The horizontal field of view, in degrees, of intrinsics (a pinhole over
 // `width` pixels with focal length `fx` pixels).
@@ -288,11 +291,19 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
       std::string error;
       std::string settings_warning;
       if (skipped) {  // finished, unless it holds another video's session
-        const std::optional<nlohmann::json> head = dataset::ReadSessionHead(item.output_dir / kSessionFileName);
-        if (head) error = OtherVideoIn(*head, item.output_dir, item.input);
-        skipped = error.empty();
-        if (skipped && head) settings_warning = OtherSettingsIn(*head, item.output_dir, item.input, options, calibration,
-                                                                batch.feature_logs);
+        try {  // a field of the wrong type throws; it must not escape this thread
+          const std::optional<nlohmann::json> head = dataset::ReadSessionHead(item.output_dir / kSessionFileName);
+          if (head) error = OtherVideoIn(*head, item.output_dir, item.input);
+          skipped = error.empty();
+          if (skipped && head)
+            settings_warning = OtherSettingsIn(*head, item.output_dir, item.input, options, calibration,
+                                               batch.feature_logs);
+        } catch (const std::exception& e) {
+          error = (item.output_dir / kSessionFileName).string() + ": cannot be checked against this batch (" +
+                  e.what() + "); nothing was changed";
+          skipped = false;
+          settings_warning.clear();
+        }
       }
       // A video that fails leaves no empty folder of its own behind.
       std::error_code exists_ec;

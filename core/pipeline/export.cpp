@@ -76,13 +76,12 @@ std::string RecordingDifferences(const dataset::Session& session, const fs::path
            std::to_string(info.source_width) + "x" + std::to_string(info.source_height));
   if (info.rotation_deg != processed.rotation_deg)
     differ("rotation", std::to_string(processed.rotation_deg), std::to_string(info.rotation_deg));
-  if (processed.fps > 0 && !(std::abs(info.nominal_fps - processed.fps) <= 1e-3 * processed.fps)) {
-    char recorded[32], here[32];
-    std::snprintf(recorded, sizeof recorded, "%.3f fps", processed.fps);
-    std::snprintf(here, sizeof here, "%.3f fps", info.nominal_fps);
-    differ("frame rate", recorded, here);
-  }
-  if (info.frame_count_hint >= 0 && processed.frame_count > 0 && info.frame_count_hint != processed.frame_count)
+  // Fewer frames than were labelled. Not "another count": a session may end
+  // early (--max-frames, a damaged tail), and containers miscount (an AVI
+  // remux of H.264 with B-frames says twice as many). Nor the frame rate: the
+  // session's is measured from the timestamps, the container's is nominal,
+  // and they differ for variable-rate phone video.
+  if (info.frame_count_hint >= 0 && processed.frame_count > 0 && info.frame_count_hint < processed.frame_count)
     differ("frame count", std::to_string(processed.frame_count), std::to_string(info.frame_count_hint));
   std::string listed;
   for (const std::string& d : differences) listed += (listed.empty() ? "" : ", ") + d;

@@ -47,11 +47,12 @@ std::filesystem::path LocateSourceVideo(const dataset::Session& session, const s
 std::string OtherVideoThanProcessed(const dataset::Session& session, const std::filesystem::path& video);
 // A video of other bytes may still be the recording processed, remuxed or
 // re-encoded (a phone's export, ffmpeg -c copy), frame for frame: the user
-// says so, and what can be checked must agree: the size after rotation, the
-// rotation, the frame rate (within 0.1 %) and, where the container gives it,
-// the frame count. Returns what differs ("frame count 1800 (this file:
-// 1200)"), "" when nothing does. Throws Error naming the file when it cannot
-// be opened as a video.
+// says so, and what can be checked cheaply must agree: the size after
+// rotation, the rotation and, where the container gives a frame count, that
+// it holds the frames labelled. Two recordings alike in those pass: it is
+// the user's word that makes a file the same recording. Returns what differs
+// ("frame count 1800 (this file: 1200)"), "" when nothing does. Throws Error
+// naming the file when it cannot be opened as a video.
 std::string RecordingDifferences(const dataset::Session& session, const std::filesystem::path& video);
 
 // What the export will do that its user may not mean, before it runs: a rate

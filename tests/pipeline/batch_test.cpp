@@ -216,6 +216,20 @@ TEST(Batch, KnowsTheVideoOfAnOutputByItsContents) {
   EXPECT_EQ(RunBatch(items, options, {.jobs = 1, .overwrite = true}).processed, 1);
   EXPECT_EQ(RunBatch(items, options, {.jobs = 1}).skipped, 1);
 
+  // A session whose head has a field of the wrong type is that video's
+  // failure (it had ended the program: an exception out of a worker thread).
+  const fs::path session_file = dir / "out" / "walk" / kSessionFileName;
+  const std::string session_text = ReadFileBytes(session_file, "session");
+  nlohmann::json edited = nlohmann::json::parse(session_text);
+  edited["source"]["fingerprint"] = nullptr;
+  WriteFileAtomic(session_file, edited.dump());
+  const BatchReport wrong_type = RunBatch(items, options, {.jobs = 2});
+  ASSERT_EQ(wrong_type.failures.size(), 1u);
+  EXPECT_NE(wrong_type.failures[0].second.find("cannot be checked against this batch"), std::string::npos)
+      << wrong_type.failures[0].second;
+  EXPECT_EQ(ReadFileBytes(session_file, "session"), edited.dump()) << "nothing was changed";
+  WriteFileAtomic(session_file, session_text);
+
   // A broken calibration fails the batch once, before any video, even when every output is done.
   ProcessOptions broken = options;
   broken.calibration_path = (dir / "cam.json").string();

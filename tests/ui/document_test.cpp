@@ -141,6 +141,10 @@ TEST(Document, MovedVideoIsDetectedAndRelocatingKeepsLabels) {
   EXPECT_EQ(doc.session.FinalAction(10), kStop);
   doc.Undo();
   EXPECT_TRUE(VideoMissing(doc.session));
+  // Kept absolute, as processing writes it: a path typed relative to the
+  // studio's folder had lost the video when the session was opened elsewhere.
+  doc.Do(RelocateVideo(doc.session, "walk.mp4"));
+  EXPECT_EQ(doc.session.source.path, (std::filesystem::current_path() / "walk.mp4").string());
 }
 
 }  // namespace

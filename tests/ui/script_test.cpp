@@ -199,6 +199,10 @@ TEST(Script, AMovedVideoIsPointedToWithAVideoLine) {
   EXPECT_TRUE(state.doc->dirty()) << "an edit, saved with the session";
   RunScriptLine(state, "export folder " + out, {});
   EXPECT_TRUE(std::filesystem::exists(dir / "episodes" / "folder" / "ep000" / "actions.csv"));
+  EXPECT_FALSE(state.video_missing);
+  RunScriptLine(state, "undo", {});  // the relocation: the video is missing again, and said to be
+  EXPECT_EQ(state.doc->session.source.path, (dir / "gone.avi").string());
+  EXPECT_TRUE(state.video_missing) << "the player had kept showing the moved file";
 }
 
 // A remuxed copy of the video (other bytes, the same frames) is taken only

@@ -142,7 +142,16 @@ void AppState::CloseDocument() {
   ReturnFreedMemory();
 }
 
+namespace {
+// What OpenVideo opened, to notice an undo, redo or history jump that points
+// the session at another video (a relocation undone).
+std::string SourceKey(const Document* doc) {
+  return doc ? doc->session.source.path + '\n' + doc->session.source.fingerprint : std::string();
+}
+}  // namespace
+
 void AppState::OpenVideo() {
+  opened_source_ = SourceKey(doc ? &*doc : nullptr);
   StopScrubProxy();
   frames.reset();
   ++video_serial;
@@ -482,6 +491,7 @@ void AppState::SelectEpisode(const std::string& id) {
 
 void AppState::Refresh() {
   if (!doc) return;
+  if (SourceKey(doc ? &*doc : nullptr) != opened_source_) OpenVideo();  // a relocation undone or redone
   FollowPlayheadWithEpisode();
   if (derived.revision == doc->undo.revision() && derived.session == &doc->session) return;
   const auto t0 = std::chrono::steady_clock::now();

@@ -263,6 +263,7 @@ class AppState {
   void HandleDroppedPath(const std::filesystem::path& path);
 
  private:
+  std::string opened_source_;  // the session's video path and fingerprint when OpenVideo last ran
   std::function<void()> WakeUiCallback();  // calls wake_ui when it is set
   void StartScrubProxy(const std::filesystem::path& video);
   void StopScrubProxy();

@@ -542,8 +542,8 @@ void StudioApp::DrawModals() {
       ImGui::SameLine();
       if (ImGui::Button("It is the same recording") && TryRelocate(relocate_path_, true)) ImGui::CloseCurrentPopup();
       if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("Remuxed or re-encoded, frame for frame: its size, rotation, frame rate and frame count "
-                          "are checked, and the session takes this file's fingerprint");
+        ImGui::SetTooltip("Remuxed or re-encoded, frame for frame. Only its size, rotation and length are checked "
+                          "(two recordings alike in those pass): the session takes this file's fingerprint");
     }
     ImGui::SameLine();
     if (ImGui::Button("Browse...")) {
@@ -566,8 +566,8 @@ bool StudioApp::TryRelocate(const std::string& path, bool same_recording) {
   relocate_other_bytes_ = false;
   relocate_checked_path_ = path;
   if (!state_.doc) return false;
-  if (!fs::is_regular_file(path, ec)) {
-    relocate_error_ = "no such file: " + path;  // it had done nothing, without a word
+  if (!fs::is_regular_file(path, ec) && !fs::is_directory(path, ec)) {  // a folder: an image sequence's
+    relocate_error_ = "no such file or folder: " + path;  // it had done nothing, without a word
     return false;
   }
   try {

@@ -1,6 +1,7 @@
 #include "ui/commands/session_commands.h"
 
 #include <algorithm>
+#include <filesystem>
 
 #include "core/dataset/episodes.h"
 #include "core/util/error.h"
@@ -193,7 +194,9 @@ bool SetMotionOptionsCommand::MergeWith(Command& next_command, dataset::Session&
 
 std::unique_ptr<Command> RelocateVideo(const dataset::Session& s, std::string new_path, bool same_recording) {
   dataset::SourceVideo after = s.source;
-  after.path = std::move(new_path);
+  // Absolute, as processing records it: a session saved with "walk.mp4" had
+  // lost its video when opened from another folder.
+  after.path = std::filesystem::absolute(new_path).lexically_normal().string();
   if (same_recording && !after.fingerprint.empty()) after.fingerprint = video::FileFingerprint(after.path);
   auto get = [](dataset::Session& session) -> dataset::SourceVideo& { return session.source; };
   return MakeSnapshot(get, std::move(after), same_recording ? "relocate video (same recording)" : "relocate video");
