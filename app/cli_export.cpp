@@ -1,12 +1,26 @@
 // egonav export SESSION -o OUT --format hdf5,folder,tum
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
 #include "app/cli_commands.h"
+#include "core/dataset/export_common.h"
 #include "core/pipeline/export.h"
 #include "core/util/text.h"
 
 namespace egonav::cli {
+namespace {
+// An id that is not in the session was a mistake in what was typed: a usage
+// error naming --episodes (exit 2), not the bad input of a broken file.
+void CheckEpisodeIdsTyped(const dataset::Session& session, const std::vector<std::string>& ids) {
+  try {
+    dataset::SelectEpisodes(session, ids, "export");
+  } catch (const Error& e) {
+    if (std::find(ids.begin(), ids.end(), e.where()) == ids.end()) throw;
+    throw CLI::ValidationError("--episodes", e.where() + ": " + e.problem());
+  }
+}
+}  // namespace
 
 void AddExportCommand(CLI::App& app) {
   struct Args {
@@ -52,6 +66,7 @@ void AddExportCommand(CLI::App& app) {
       if (!Trimmed(id).empty()) args->options.episode_ids.push_back(Trimmed(id));  // "ep000, ep001"
     args->options.Check();  // what was typed first, before any file is read
     dataset::Session session = pipeline::LoadSessionFrom(args->session);
+    CheckEpisodeIdsTyped(session, args->options.episode_ids);
     for (dataset::Episode& episode : session.episodes)
       if (Trimmed(episode.instruction).empty()) episode.instruction = args->instruction;  // "   " is none
     const std::vector<std::string> warnings = pipeline::ExportWarnings(session, args->options, args->out_dir);

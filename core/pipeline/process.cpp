@@ -17,10 +17,14 @@ namespace fs = std::filesystem;
 
 namespace {
 // Weights for a network that does not run were a mistake in the command (the
-// run would measure something else than asked), not a no-op. Checked by every
-// path that builds features: process and batch (Check), eval relpose,
+// run would measure something else than asked), not a no-op; so is LightGlue
+// over features it was not trained on. Checked by every path that builds
+// features, with or without libtorch: process and batch (Check), eval relpose,
 // features and match (CreateExtractor, which each of them calls first).
-void CheckNetworkWeights(const ProcessOptions& options) {
+void CheckNetworkChoice(const ProcessOptions& options) {
+  if (options.matcher.type == "lightglue" && options.extractor.type != "superpoint")
+    throw Error("matcher options", "type", "lightglue matches SuperPoint features only, and the extractor is '" +
+                                               options.extractor.type + "' (use superpoint)");
   if (!options.superpoint_weights.empty() && options.extractor.type != "superpoint")
     throw Error("options", "", "field 'superpoint_weights' is given but the extractor is '" + options.extractor.type +
                                    "' (only superpoint reads them)");
@@ -38,7 +42,7 @@ void ProcessOptions::Check() const {
   if (calibration_path.empty() && !(hfov_deg > 1 && hfov_deg < 179))
     throw Error("options", "", "field 'hfov_deg' must be in (1, 179) degrees");
   if (!(folder_fps > 0)) throw Error("options", "", "field 'folder_fps' must be > 0");
-  CheckNetworkWeights(*this);
+  CheckNetworkChoice(*this);
   if (max_frames == 0 || max_frames < -1)
     throw Error("options", "", "field 'max_frames' must be >= 1 (or -1 for all), got " + std::to_string(max_frames));
 }
@@ -52,7 +56,7 @@ namespace {
 #endif
 
 std::unique_ptr<features::FeatureExtractor> CreateExtractor(const ProcessOptions& options) {
-  CheckNetworkWeights(options);
+  CheckNetworkChoice(options);
   const std::string& type = options.extractor.type;
   if (type == "orb" || type == "sift") return features::CreateClassicalExtractor(options.extractor);
   if (type == "superpoint") {
@@ -73,8 +77,6 @@ std::unique_ptr<features::FeatureMatcher> CreateMatcher(const ProcessOptions& op
   if (type == "mnn") return features::CreateClassicalMatcher(options.matcher);
   if (type == "lightglue") {
 #ifdef EGONAV_HAVE_TORCH
-    if (options.extractor.type != "superpoint")
-      throw Error("options", "", "--matcher lightglue matches SuperPoint features; use --features superpoint");
     features::LightGlueOptions lightglue;
     lightglue.weights_path = options.lightglue_weights;
     return features::CreateLightGlue(lightglue);

@@ -134,6 +134,11 @@ TEST(Cli, BadFlagValuesNameTheFlagTyped) {
             "egonav: error: --features foo: unknown feature extractor 'foo' (known: orb, sift, superpoint)\n");
   EXPECT_EQ(Egonav("process x.mp4" + out + " --matcher foo").out,
             "egonav: error: --matcher foo: unknown matcher 'foo' (known: mnn, lightglue)\n");
+  CliRun lightglue_on_orb = Egonav("process x.mp4" + out + " --matcher lightglue");
+  EXPECT_EQ(lightglue_on_orb.out, "egonav: error: --matcher lightglue: lightglue matches SuperPoint features only, "
+                                  "and the extractor is 'orb' (use superpoint)\n")
+      << "with or without libtorch: the pairing is wrong either way";
+  EXPECT_EQ(lightglue_on_orb.status, 2);
   EXPECT_EQ(Egonav("export x" + out + " --rate 0").out, "egonav: error: --rate 0: must be a finite number > 0 Hz\n");
   CliRun zero_jobs = Egonav("batch x" + out + " -j 0");
   EXPECT_EQ(zero_jobs.out, "egonav: error: --jobs 0: must be in [1, 64]\n");
@@ -246,6 +251,11 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
             (nlohmann::json{{episodes + "/hdf5/episode_0.hdf5", "ep000"}}));
   EXPECT_EQ(Egonav("export " + session + " -o " + episodes + " --format folder --hdf5-gzip 3").out,
             "egonav: error: --hdf5-gzip is not used without the hdf5 format (--format folder) (see --help)\n");
+  // An episode id that is not there was mistyped: a usage error, before anything is written.
+  CliRun no_episode = Egonav("export " + session + " -o " + (dir / "none").string() + " --episodes ep000,ep07 -q");
+  EXPECT_EQ(no_episode.status, 2);
+  EXPECT_EQ(no_episode.out, "egonav: error: --episodes: ep07: no such episode in the session (it has ep000) (see --help)\n");
+  EXPECT_FALSE(fs::exists(dir / "none"));
 
   // `egonav episodes` reads them as co-training will; a file that is no
   // episode is named, the others still listed, and the status is 1.
