@@ -209,7 +209,11 @@ int main(int argc, char** argv) {
       if (state.video_missing && state.doc)  // nobody to ask: render without frames, and say so
         std::fprintf(stderr, "egonav-gui: warning: the session's video is not at %s: the picture is left out\n",
                      state.doc->session.source.path.c_str());
+      if (!state.video_other_file.empty())
+        std::fprintf(stderr, "egonav-gui: warning: the session's video %s %s: the picture may not be the frames labelled\n",
+                     state.doc->session.source.path.c_str(), state.video_other_file.c_str());
       state.video_missing = false;
+      state.video_other_file.clear();
     }
     if (cli.count("--frame") > 0) {
       // A frame the session does not have is an error: a screenshot of the

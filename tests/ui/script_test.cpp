@@ -211,13 +211,7 @@ TEST(Script, AMovedVideoIsPointedToWithAVideoLine) {
 TEST(Script, ARemuxedVideoIsTakenAsTheSameRecordingWhenTold) {
   egonav::testing::TempDir dir;
   testing::WriteTestVideo(dir / "walk.avi", 60);
-  dataset::Session session = testing::MakeSession(testing::TestVideoSpec(dir / "walk.avi", 60));
-  session.source.fingerprint = video::FileFingerprint(dir / "walk.avi");
-  const video::VideoInfo info = video::OpenFrameSource(dir / "walk.avi")->Info();  // as processing records it
-  session.source.width = info.source_width;
-  session.source.height = info.source_height;
-  session.source.fps = info.nominal_fps;
-  session.source.frame_count = 60;
+  dataset::Session session = testing::MakeSessionOfVideo(dir / "walk.avi", 60);
   session.episodes[0].instruction = "Go to the door.";
   dataset::SaveSession(session, dir / "s.json");
   const std::string remuxed = (dir / "remuxed.mkv").string(), cut = (dir / "cut.avi").string();

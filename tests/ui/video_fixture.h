@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "core/video/frame_source.h"
 #include "tests/ui/session_fixture.h"
 #include "ui/app/app_state.h"
 
@@ -33,6 +34,21 @@ inline SyntheticSpec TestVideoSpec(const std::filesystem::path& video, int frame
   spec.turn_begin = frames / 4, spec.turn_end = frames / 2, spec.stop_begin = frames * 5 / 6;
   spec.video_path = video.string();
   return spec;
+}
+
+// The synthetic session of TestVideoSpec(video, frames) over a test video
+// already written there, with what processing records of the file: its
+// fingerprint, size, nominal rate and frame count (so that
+// pipeline::OtherVideoThanProcessed and RecordingDifferences can tell).
+inline dataset::Session MakeSessionOfVideo(const std::filesystem::path& video, int frames) {
+  dataset::Session session = MakeSession(TestVideoSpec(video, frames));
+  session.source.fingerprint = video::FileFingerprint(video);
+  const video::VideoInfo info = video::OpenFrameSource(video)->Info();
+  session.source.width = info.source_width;
+  session.source.height = info.source_height;
+  session.source.fps = info.nominal_fps;
+  session.source.frame_count = frames;
+  return session;
 }
 
 // Mean blue of the untextured top-left corner -> frame index (mod 60).

@@ -158,6 +158,7 @@ void AppState::OpenVideo() {
   inspections.reset();
   thumbnails.reset();
   video_missing = false;
+  video_other_file.clear();
   if (!doc) return;
   if (VideoMissing(doc->session)) {
     video_missing = true;
@@ -166,9 +167,12 @@ void AppState::OpenVideo() {
   std::string other_video;  // read once: the note here, and the overlays not drawn from the feature log
   try {
     other_video = pipeline::OtherVideoThanProcessed(doc->session, doc->session.source.path);
-    if (!other_video.empty())
+    if (!other_video.empty()) {
       Notify("video: " + doc->session.source.path + " " + other_video +
              "; the picture may not be the frames labelled, and export refuses it");
+      video_other_file = other_video;
+      relocation = {doc->session.source.path, "", true, relocation.serial + 1};
+    }
   } catch (const std::exception& e) {
     Notify(std::string("video: ") + e.what());
   }
@@ -544,9 +548,8 @@ void AppState::HandleDroppedPath(const fs::path& path) {
     const std::string ext = path.extension().string();
     if (ext == ".json") {
       OpenSession(path);
-    } else if (video_missing && doc) {
-      Do(RelocateVideo(doc->session, path.string()));
-      OpenVideo();
+    } else if ((video_missing || !video_other_file.empty()) && doc) {
+      TryRelocateVideo(path.string(), false);  // checked as a file chosen in the dialog; it shows why not
     } else {
       fs::path out = path;
       out.replace_extension(".session.json");
@@ -555,6 +558,37 @@ void AppState::HandleDroppedPath(const fs::path& path) {
   } catch (const std::exception& e) {
     ShowError(e.what());
   }
+}
+
+bool AppState::TryRelocateVideo(const std::string& path, bool same_recording) {
+  relocation = {path, "", false, relocation.serial + 1};
+  if (!doc) return false;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec) && !fs::is_directory(path, ec)) {  // a folder: an image sequence's
+    relocation.error = "no such file or folder: " + path;
+    return false;
+  }
+  try {
+    const dataset::Session& session = doc->session;
+    if (const std::string other = pipeline::OtherVideoThanProcessed(session, path); !other.empty()) {
+      if (!same_recording) {
+        relocation.error = fs::path(path).filename().string() + " " + other +
+                           ". If it is a remuxed or re-encoded copy of the same recording, say so below.";
+        relocation.other_bytes = true;
+        return false;
+      }
+      if (const std::string differences = pipeline::RecordingDifferences(session, path); !differences.empty()) {
+        relocation.error = "It is not the recording processed: " + differences + ".";
+        return false;
+      }
+    }
+    Do(RelocateVideo(session, path, same_recording));
+  } catch (const std::exception& e) {
+    relocation.error = e.what();
+    return false;
+  }
+  OpenVideo();
+  return true;
 }
 
 }  // namespace egonav::ui

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -91,6 +92,9 @@ struct UiGeometry {
   float instruction_box_x = 0, instruction_box_y = 0;  // centre of the Episodes tab's instruction box (0 when hidden)
   float overlays_button_x = 0, overlays_button_y = 0;  // centre of the video's "overlays" button (0: toggles in a row)
   float timeline_y0 = 0;                               // top of the Timeline window, its title bar
+  // The video dialog's buttons ("Video not found" / "Not the video
+  // processed"), by label: centres, x then y; empty while it is closed.
+  std::map<std::string, std::array<float, 2>> video_dialog_buttons;
 };
 
 struct DerivedData {
@@ -193,7 +197,20 @@ class AppState {
   bool confirm_close = false;      // unsaved-changes prompt is open
   bool quit = false;               // the app should exit now
   std::filesystem::path recovery_offer;  // autosave found for the session being opened
-  bool video_missing = false;      // ask for the new location
+  // Questions about the session's video, asked by the studio's video dialog:
+  // the file is not there (ask for its new location), or the file there is
+  // another one than was processed (say how: pipeline::OtherVideoThanProcessed),
+  // which may be a remux of the same recording. Cleared when answered.
+  bool video_missing = false;
+  std::string video_other_file;
+  // The last attempt to point the session at a file for its video.
+  struct RelocationAttempt {
+    std::string path;
+    std::string error;         // why the file was not taken; "" when it was
+    bool other_bytes = false;  // another file than processed: TryRelocateVideo(path, true) may take it
+    int serial = 0;            // counts attempts, so that the dialog shows a new one's path
+  };
+  RelocationAttempt relocation;
   double autosave_interval_s = 60;
   double since_autosave_s = 0;
 
@@ -217,6 +234,12 @@ class AppState {
   void SelectEpisode(const std::string& id);
   // Opens the video of the current session into the caches (silent if missing).
   void OpenVideo();
+  // Points the session at `path` (a video, or an image sequence's folder)
+  // when it holds the video processed, or, with `same_recording`, a copy
+  // that passes pipeline::RecordingDifferences (its fingerprint is then
+  // taken), and reopens the video; an undoable command. Else says why in
+  // `relocation`. True when relocated.
+  bool TryRelocateVideo(const std::string& path, bool same_recording);
 
   // Edits through the undo stack; failures become the error modal.
   void Do(std::unique_ptr<Command> command);

@@ -199,6 +199,7 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
       app.Notify("video not found: " + app.doc->session.source.path);
       app.video_missing = false;
     }
+    app.video_other_file.clear();  // noted in the log; a 'video PATH same-recording' line accepts it
   } else if (cmd == "process") {
     std::string video, out;
     check(static_cast<bool>(in >> video >> out), "process VIDEO SESSION.json");

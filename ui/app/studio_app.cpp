@@ -514,84 +514,88 @@ void StudioApp::DrawModals() {
     }
     ImGui::EndPopup();
   }
-  if (state_.video_missing && state_.doc && state_.recovery_offer.empty()) ImGui::OpenPopup("Video not found");
-  if (ImGui::BeginPopupModal("Video not found", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    // Wrapped to the window, the file's name first: a long path had been cut
-    // before it, and the name is what one looks for.
-    const fs::path old_path = state_.doc ? fs::path(state_.doc->session.source.path) : fs::path();
-    const float wrap = std::min(ImGui::GetIO().DisplaySize.x - 48, 560.0f);
-    if (ImGui::IsWindowAppearing() && !relocate_keep_path_) {
-      relocate_path_ = old_path.string();  // to edit, rather than type again
-      relocate_error_.clear();
-      relocate_other_bytes_ = false;
-    }
-    relocate_keep_path_ = false;
-    ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + wrap);
-    ImGui::TextWrapped("The session's video %s is not in %s. Labels are kept; point to its new location:",
-                       old_path.filename().c_str(), old_path.parent_path().c_str());
-    ImGui::PopTextWrapPos();
-    ImGui::SetNextItemWidth(wrap);
-    const bool entered = ImGui::InputText("##newpath", &relocate_path_, ImGuiInputTextFlags_EnterReturnsTrue);
-    if (!relocate_error_.empty()) {
-      ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + wrap);
-      ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", relocate_error_.c_str());
-      ImGui::PopTextWrapPos();
-    }
-    if ((ImGui::Button("Use this file") || entered) && TryRelocate(relocate_path_, false)) ImGui::CloseCurrentPopup();
-    if (relocate_other_bytes_ && relocate_path_ == relocate_checked_path_) {
-      ImGui::SameLine();
-      if (ImGui::Button("It is the same recording") && TryRelocate(relocate_path_, true)) ImGui::CloseCurrentPopup();
-      if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("Remuxed or re-encoded, frame for frame. Only its size, rotation and length are checked "
-                          "(two recordings alike in those pass): the session takes this file's fingerprint");
-    }
-    ImGui::SameLine();
-    if (ImGui::Button("Browse...")) {
-      browser_open_ = true;
-      browser_purpose_ = "relocate";
-      ImGui::CloseCurrentPopup();
-      state_.video_missing = false;
-    }
-    ImGui::SameLine();
-    if (ImGui::Button("Work without video")) {
-      state_.video_missing = false;
-      ImGui::CloseCurrentPopup();
-    }
-    ImGui::EndPopup();
-  }
+  DrawVideoQuestion();
 }
 
-bool StudioApp::TryRelocate(const std::string& path, bool same_recording) {
-  std::error_code ec;
-  relocate_other_bytes_ = false;
-  relocate_checked_path_ = path;
-  if (!state_.doc) return false;
-  if (!fs::is_regular_file(path, ec) && !fs::is_directory(path, ec)) {  // a folder: an image sequence's
-    relocate_error_ = "no such file or folder: " + path;  // it had done nothing, without a word
-    return false;
+// One dialog for both questions about the session's video (AppState):
+// where it went, or whether the different file in its place is the same
+// recording. Its ID is the same under both titles.
+void StudioApp::DrawVideoQuestion() {
+  const bool other_file = !state_.video_other_file.empty();
+  auto& buttons = state_.geometry.video_dialog_buttons;
+  buttons.clear();
+  if ((state_.video_missing || other_file) && state_.doc && state_.recovery_offer.empty() && !browser_open_)
+    ImGui::OpenPopup("Video not found###video");
+  if (!ImGui::BeginPopupModal(other_file ? "Not the video processed###video" : "Video not found###video", nullptr,
+                              ImGuiWindowFlags_AlwaysAutoResize))
+    return;
+  if (!(state_.video_missing || other_file) || !state_.doc) {  // answered elsewhere: a drop, an undo, another session
+    ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+    return;
   }
-  try {
-    const dataset::Session& session = state_.doc->session;
-    if (const std::string other = pipeline::OtherVideoThanProcessed(session, path); !other.empty()) {
-      if (!same_recording) {
-        relocate_error_ = fs::path(path).filename().string() + " " + other +
-                          ". If it is a remuxed or re-encoded copy of the same recording, say so below.";
-        relocate_other_bytes_ = true;
-        return false;
-      }
-      if (const std::string differences = pipeline::RecordingDifferences(session, path); !differences.empty()) {
-        relocate_error_ = "It is not the recording processed: " + differences + ".";
-        return false;
-      }
-    }
-    state_.Do(RelocateVideo(session, path, same_recording));
-  } catch (const std::exception& e) {
-    relocate_error_ = e.what();
-    return false;
+  const auto button = [&](const char* label) {
+    const bool pressed = ImGui::Button(label);
+    const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+    buttons[label] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
+    return pressed;
+  };
+  // Wrapped to the window, the file's name first: a long path had been cut
+  // before it, and the name is what one looks for.
+  const fs::path old_path = state_.doc ? fs::path(state_.doc->session.source.path) : fs::path();
+  const float wrap = std::min(ImGui::GetIO().DisplaySize.x - 48, 560.0f);
+  AppState::RelocationAttempt& attempt = state_.relocation;
+  if (ImGui::IsWindowAppearing() && attempt.serial == relocate_shown_serial_) {
+    relocate_path_ = old_path.string();  // to edit, rather than type again
+    attempt = {relocate_path_, "", other_file, attempt.serial};
   }
-  relocate_error_.clear();
-  state_.OpenVideo();
-  return true;
+  if (attempt.serial != relocate_shown_serial_) {  // chosen in the Files window, dropped on the window
+    relocate_path_ = attempt.path;
+    relocate_shown_serial_ = attempt.serial;
+  }
+  ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + wrap);
+  if (other_file)
+    ImGui::TextWrapped("The file at the session's video path, %s, %s. The picture may not be the frames labelled, "
+                       "and export refuses it. Labels are kept; point to the video processed, or say that this is "
+                       "the same recording:",
+                       old_path.filename().c_str(), state_.video_other_file.c_str());
+  else
+    ImGui::TextWrapped("The session's video %s is not in %s. Labels are kept; point to its new location:",
+                       old_path.filename().c_str(), old_path.parent_path().c_str());
+  ImGui::PopTextWrapPos();
+  ImGui::SetNextItemWidth(wrap);
+  const bool entered = ImGui::InputText("##newpath", &relocate_path_, ImGuiInputTextFlags_EnterReturnsTrue);
+  if (!attempt.error.empty()) {
+    ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + wrap);
+    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", attempt.error.c_str());
+    ImGui::PopTextWrapPos();
+  }
+  const auto relocate = [&](bool same_recording) {
+    const bool done = state_.TryRelocateVideo(relocate_path_, same_recording);
+    relocate_shown_serial_ = state_.relocation.serial;  // its path is the one typed
+    if (done) ImGui::CloseCurrentPopup();
+  };
+  if (button("Use this file") || entered) relocate(false);
+  if (attempt.other_bytes && relocate_path_ == attempt.path) {
+    ImGui::SameLine();
+    if (button("It is the same recording")) relocate(true);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Remuxed or re-encoded, frame for frame. Only its size, rotation and length are checked "
+                        "(two recordings alike in those pass): the session takes this file's fingerprint");
+  }
+  ImGui::SameLine();
+  if (button("Browse...")) {  // the dialog comes back if the Files window is closed without a choice
+    browser_open_ = true;
+    browser_purpose_ = "relocate";
+    ImGui::CloseCurrentPopup();
+  }
+  ImGui::SameLine();
+  if (button(other_file ? "Keep this file" : "Work without video")) {
+    state_.video_missing = false;
+    state_.video_other_file.clear();
+    ImGui::CloseCurrentPopup();
+  }
+  ImGui::EndPopup();
 }
 
 void StudioApp::DrawHelp() {
@@ -680,13 +684,8 @@ void StudioApp::DrawFileBrowser() {
     try {
       if (browser_purpose_ == "open") state_.OpenSession(chosen);
       else if (browser_purpose_ == "save_as") state_.SaveAs(chosen);
-      else if (browser_purpose_ == "relocate") {
-        if (!TryRelocate(chosen.string(), false)) {  // back to "Video not found", saying why
-          relocate_path_ = chosen.string();
-          relocate_keep_path_ = true;
-          state_.video_missing = true;
-        }
-      } else if (browser_purpose_ == "process") {
+      else if (browser_purpose_ == "relocate") state_.TryRelocateVideo(chosen.string(), false);  // else the dialog says why
+      else if (browser_purpose_ == "process") {
         fs::path out = chosen;
         out.replace_extension(".session.json");
         state_.StartProcessing(chosen, out);

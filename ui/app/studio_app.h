@@ -52,16 +52,8 @@ class StudioApp {
   std::filesystem::path browser_clicked_;  // the entry the last click in the list was on
   std::string export_dir_;  // empty: AppState::DefaultExportDir
   std::string relocate_path_;
-  std::string relocate_error_;  // why the path typed in "Video not found" was not used
-  // The path in "Video not found" is another file than the one processed: the
-  // modal offers to take it as the same recording (remuxed or re-encoded).
-  bool relocate_other_bytes_ = false;
-  std::string relocate_checked_path_;  // the path relocate_other_bytes_ is about
-  bool relocate_keep_path_ = false;  // the modal reopens on a path the Files window chose
-  // Points the session at `path` when it is the video processed (or, with
-  // `same_recording`, passes pipeline::RecordingDifferences); else says why in
-  // relocate_error_. True when relocated.
-  bool TryRelocate(const std::string& path, bool same_recording);
+  int relocate_shown_serial_ = 0;  // the AppState::relocation attempt the dialog's path shows
+  void DrawVideoQuestion();  // "Video not found" / "Not the video processed"
   std::string confirm_export_format_;        // an export waiting for "Replace the earlier export?"
   std::filesystem::path confirm_export_dir_;
   bool dragging_split_ = false;

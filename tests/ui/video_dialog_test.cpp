@@ -1,0 +1,137 @@
+// The studio's video dialog: "Video not found" when the session's video is
+// gone, "Not the video processed" when another file is in its place. Files
+// chosen in it, typed, picked in the Files window or dropped on the window are
+// all checked the same way, and a remux is taken only when the user says it is
+// the same recording.
+#include <cstdlib>
+#include <filesystem>
+
+#include <GLFW/glfw3.h>
+#include <gtest/gtest.h>
+
+#include "tests/test_support.h"
+#include "tests/ui/panel_harness.h"
+#include "tests/ui/video_fixture.h"
+
+namespace egonav::ui {
+namespace {
+namespace fs = std::filesystem;
+
+// Remuxes `from` into `to` with the ffmpeg CLI (the same frames, other bytes).
+void Remux(const fs::path& from, const fs::path& to) {
+  const std::string command = "ffmpeg -loglevel error -y -i '" + from.string() + "' -c copy -f avi '" + to.string() + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  ASSERT_NE(video::FileFingerprint(from), video::FileFingerprint(to)) << "a remux that kept every byte tests nothing";
+}
+
+// Clicks the dialog's button labelled `label`; fails when it is not shown.
+void ClickDialogButton(OffscreenStudio& studio, AppState& state, const std::string& label) {
+  const auto& buttons = state.geometry.video_dialog_buttons;
+  const auto it = buttons.find(label);
+  ASSERT_NE(it, buttons.end()) << "no '" << label << "' button in the video dialog";
+  const auto [x, y] = it->second;
+  studio.Render(4, testing::ClickAt(x, y));
+  studio.Render(2);
+}
+
+// A remux put in the video's own place (the session's path unchanged) is
+// asked about when the session opens, and accepted from the dialog as the
+// same recording: the session takes its fingerprint, undoably.
+TEST(VideoDialog, ARemuxInTheVideosPlaceIsAcceptedAsTheSameRecording) {
+  egonav::testing::TempDir dir;
+  const fs::path video = dir / "walk.avi";
+  testing::WriteTestVideo(video, 60);
+  dataset::SaveSession(testing::MakeSessionOfVideo(video, 60), dir / "s.json");
+  const std::string processed_fingerprint = video::FileFingerprint(video);
+  Remux(video, dir / "remuxed.avi");
+  fs::rename(dir / "remuxed.avi", video);
+
+  AppState state;
+  state.OpenSession(dir / "s.json");
+  EXPECT_FALSE(state.video_missing);
+  EXPECT_NE(state.video_other_file.find("is not the video this session was made from"), std::string::npos)
+      << state.video_other_file;
+  OffscreenStudio studio(state, 1000, 700);
+  studio.Render(3);
+  EXPECT_EQ(state.geometry.video_dialog_buttons.count("Keep this file"), 1u);
+  ClickDialogButton(studio, state, "It is the same recording");
+  EXPECT_TRUE(state.video_other_file.empty());
+  EXPECT_TRUE(state.geometry.video_dialog_buttons.empty()) << "the dialog closed";
+  EXPECT_EQ(state.doc->session.source.fingerprint, video::FileFingerprint(video));
+  EXPECT_EQ(state.doc->session.source.path, fs::absolute(video).string());
+  EXPECT_TRUE(state.doc->dirty()) << "an edit, saved with the session";
+  // Undone, the session knows the processed file again, and asks again.
+  state.Undo();
+  state.Refresh();
+  EXPECT_EQ(state.doc->session.source.fingerprint, processed_fingerprint);
+  EXPECT_FALSE(state.video_other_file.empty());
+  studio.Render(3);
+  ClickDialogButton(studio, state, "Keep this file");
+  EXPECT_TRUE(state.video_other_file.empty());
+  EXPECT_EQ(state.doc->session.source.fingerprint, processed_fingerprint) << "kept as it is, not taken";
+}
+
+// A video dropped on the window while the video is missing is checked as a
+// file chosen in the dialog (it had been taken without a look): another
+// recording is refused with the reason in the dialog, the moved one taken.
+TEST(VideoDialog, ADroppedVideoIsCheckedAsOneChosenInTheDialog) {
+  egonav::testing::TempDir dir;
+  const fs::path video = dir / "walk.avi", moved = dir / "moved.avi", other = dir / "other.avi";
+  testing::WriteTestVideo(video, 60);
+  dataset::SaveSession(testing::MakeSessionOfVideo(video, 60), dir / "s.json");
+  fs::rename(video, moved);
+  testing::WriteTestVideo(other, 30);
+
+  AppState state;
+  state.OpenSession(dir / "s.json");
+  ASSERT_TRUE(state.video_missing);
+  OffscreenStudio studio(state, 1000, 700);
+  studio.Render(3);
+  EXPECT_EQ(state.geometry.video_dialog_buttons.count("Work without video"), 1u);
+  EXPECT_EQ(state.geometry.video_dialog_buttons.count("It is the same recording"), 0u);
+
+  state.HandleDroppedPath(other);
+  EXPECT_NE(state.relocation.error.find("is not the video this session was made from"), std::string::npos)
+      << state.relocation.error;
+  EXPECT_EQ(state.doc->session.source.path, video.string());
+  EXPECT_FALSE(state.doc->dirty());
+  studio.Render(2);
+  // Said to be the same recording, it is still refused: it is 30 frames long.
+  ClickDialogButton(studio, state, "It is the same recording");
+  EXPECT_NE(state.relocation.error.find("It is not the recording processed: frame count 60 (this file: 30)"),
+            std::string::npos)
+      << state.relocation.error;
+  EXPECT_EQ(state.doc->session.source.path, video.string());
+  EXPECT_TRUE(state.video_missing);
+
+  state.HandleDroppedPath(moved);
+  EXPECT_EQ(state.doc->session.source.path, fs::absolute(moved).string());
+  EXPECT_FALSE(state.video_missing);
+  studio.Render(2);
+  EXPECT_TRUE(state.geometry.video_dialog_buttons.empty()) << "the dialog closed";
+}
+
+// "Browse..." hides the dialog behind the Files window; closing that window
+// without a choice brings the question back (it had been answered "work
+// without video" in silence).
+TEST(VideoDialog, ClosingTheFilesWindowWithoutAChoiceAsksAgain) {
+  egonav::testing::TempDir dir;
+  testing::WriteTestVideo(dir / "walk.avi", 60);
+  dataset::SaveSession(testing::MakeSessionOfVideo(dir / "walk.avi", 60), dir / "s.json");
+  fs::remove(dir / "walk.avi");
+  AppState state;
+  state.OpenSession(dir / "s.json");
+  OffscreenStudio studio(state, 1000, 700);
+  studio.Render(3);
+  ClickDialogButton(studio, state, "Browse...");
+  EXPECT_TRUE(state.geometry.video_dialog_buttons.empty()) << "the Files window is in front";
+  studio.Render(2, [](int i, InputFrame& in) {
+    if (i == 0) in.keys_down = {GLFW_KEY_ESCAPE};
+  });
+  studio.Render(3);
+  EXPECT_TRUE(state.video_missing);
+  EXPECT_EQ(state.geometry.video_dialog_buttons.count("Work without video"), 1u) << "asked again";
+}
+
+}  // namespace
+}  // namespace egonav::ui
