@@ -5,9 +5,13 @@
 //   egonav-gui SESSION.json --frame N --screenshot out.png   one frame, no display (EGL)
 //   egonav-gui --script edits.txt                    scripted edits, no display
 //   add --window to render scripts/screenshots through GLFW (e.g. under Xvfb)
+#include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -28,9 +32,28 @@
 #include "ui/app/studio_app.h"
 #include "ui/gfx/imgui_host.h"
 #include "ui/gfx/offscreen_gl.h"
+#include "ui/gfx/theme.h"
 #include "ui/gfx/window_presenter.h"
 
 namespace {
+
+// "1.5" -> 1.5 within the UI's range; nullopt for anything else ("auto").
+std::optional<float> ParseUiScale(const std::string& text) {
+  char* end = nullptr;
+  const float value = std::strtof(text.c_str(), &end);
+  if (end == text.c_str() || *end != 0 || !(value >= egonav::ui::kMinUiScale && value <= egonav::ui::kMaxUiScale))
+    return std::nullopt;
+  return value;
+}
+
+// The primary monitor's content scale (its dpi over 96), rounded to a
+// quarter: 1 where GLFW cannot tell.
+float ScreenUiScale() {
+  float x = 1, y = 1;
+  if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) glfwGetMonitorContentScale(monitor, &x, &y);
+  const float scale = std::round(std::max(x, y) * 4) / 4;
+  return std::isfinite(scale) && scale >= egonav::ui::kMinUiScale ? std::min(scale, egonav::ui::kMaxUiScale) : 1.0f;
+}
 
 // "walk.json * - egonav studio": the session's file, '*' with unsaved changes.
 std::string WindowTitle(const egonav::ui::AppState& state) {
@@ -56,10 +79,21 @@ void OnRefresh(GLFWwindow*) {
   if (g_state && g_state->wake_ui) g_state->wake_ui();
 }
 
-int RunWindow(egonav::ui::AppState& state, int width, int height, const std::string& screenshot, const std::string& script) {
+int RunWindow(egonav::ui::AppState& state, int width, int height, bool size_given, const std::string& screenshot,
+              const std::string& script) {
   if (!glfwInit()) {
     std::fprintf(stderr, "egonav-gui: cannot open a window (no display?); use --screenshot/--script without --window\n");
     return 1;
+  }
+  if (!(state.ui_scale > 0)) {  // nothing chosen: the screen's, and a window sized to match
+    state.ui_scale = ScreenUiScale();
+    if (!size_given && state.ui_scale != 1.0f) {
+      int x = 0, y = 0, w = 0, h = 0;
+      if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) glfwGetMonitorWorkarea(monitor, &x, &y, &w, &h);
+      width = static_cast<int>(width * state.ui_scale);
+      height = static_cast<int>(height * state.ui_scale);
+      if (w > 0 && h > 0) width = std::min(width, w * 9 / 10), height = std::min(height, h * 9 / 10);
+    }
   }
   GLFWwindow* window = egonav::ui::CreateGl33Window(width, height, "egonav studio");
   if (!window) {
@@ -70,7 +104,7 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, const std::str
   glfwSwapInterval(1);
   int rc = 0;
   {
-    egonav::ui::ImGuiHost host(false);
+    egonav::ui::ImGuiHost host(false, state.ui_scale);
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     egonav::ui::StudioApp app(state);
     egonav::ui::WindowPresenter presenter(window);
@@ -80,6 +114,7 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, const std::str
     glfwSetWindowRefreshCallback(window, OnRefresh);
     // `show`: present the frame on screen; otherwise it is only rendered into the back buffer (screenshots).
     auto render_once = [&](double dt, bool show) {
+      host.SetUiScale(state.ui_scale);
       ImGui_ImplGlfw_NewFrame();
       host.BeginFrameExternal();
       app.Frame(dt);
@@ -161,12 +196,20 @@ int main(int argc, char** argv) {
   int64_t frame = 0;
   int width = 1600, height = 1000;
   bool window = false, no_scrub_proxy = false;
+  std::string ui_scale = "auto";
   cli.add_option("SESSION", session, "Session JSON (or a video) to open");
   cli.add_option("--frame", frame, "Frame to show (with --screenshot)");
   cli.add_option("--screenshot", screenshot, "Render one frame of the UI to this PNG and exit");
   cli.add_option("--script", script, "Run the commands in this file and exit");
   cli.add_option("--width", width, "Window / image width, pixels")->capture_default_str()->check(CLI::Range(64, 16384));
   cli.add_option("--height", height, "Window / image height, pixels")->capture_default_str()->check(CLI::Range(64, 16384));
+  cli.add_option("--ui-scale", ui_scale,
+                 "UI size factor, e.g. 1.5 (default: $EGONAV_UI_SCALE, else the size last chosen in View > UI size, "
+                 "else the screen's content scale; 1 for --screenshot and --script)")
+      ->capture_default_str()
+      ->check([](const std::string& text) -> std::string {
+        return ParseUiScale(text) || text == "auto" ? "" : "must be a number in [0.5, 4] or auto";
+      });
   cli.add_flag("--window", window, "Render --screenshot/--script through a GLFW window (Xvfb) instead of EGL");
   cli.add_flag("--no-scrub-proxy", no_scrub_proxy,
                "do not make or use scrub proxies (small copies of videos for instant seeks, kept in "
@@ -186,6 +229,20 @@ int main(int argc, char** argv) {
 
   egonav::ui::AppState state;
   const bool headless = !screenshot.empty() || !script.empty();
+  // Screenshots and scripts render the same everywhere: a preference kept on
+  // this machine does not change them, an explicit flag or variable does.
+  const char* env_scale = std::getenv("EGONAV_UI_SCALE");
+  std::optional<float> scale = ParseUiScale(ui_scale);
+  if (!scale && ui_scale == "auto" && env_scale && *env_scale) {
+    scale = ParseUiScale(env_scale);
+    if (!scale) {
+      std::fprintf(stderr, "egonav-gui: error: EGONAV_UI_SCALE=%s: must be a number in [0.5, 4]\n", env_scale);
+      return 2;
+    }
+  }
+  if (!scale && !headless) scale = egonav::ui::SavedUiScale();
+  state.ui_scale = scale.value_or(headless ? 1.0f : 0.0f);  // 0: the screen's, once GLFW is up
+  state.remember_ui_scale = !headless;
   state.wait_for_frames = headless;
   state.scrub_proxy_enabled = !headless && !no_scrub_proxy;
   try {
@@ -242,5 +299,5 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "egonav-gui: %s\n", e.what());
     return 1;
   }
-  return RunWindow(state, width, height, screenshot, script);
+  return RunWindow(state, width, height, cli.count("--width") + cli.count("--height") > 0, screenshot, script);
 }

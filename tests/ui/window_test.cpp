@@ -95,6 +95,13 @@ TEST(GuiCommandLine, UsageMistakesExitWithStatus2AndOneLine) {
   const auto [value_status, value_out] = RunCommand(std::string(EGONAV_GUI_EXE) + " --width abc 2>&1");
   EXPECT_EQ(value_status, 2);
   EXPECT_NE(value_out.find("--width"), std::string::npos) << value_out;
+  const auto [scale_status, scale_out] = RunCommand(std::string(EGONAV_GUI_EXE) + " --ui-scale 9 2>&1");
+  EXPECT_EQ(scale_status, 2);
+  EXPECT_NE(scale_out.find("--ui-scale: must be a number in [0.5, 4] or auto"), std::string::npos) << scale_out;
+  const auto [env_status, env_out] =
+      RunCommand("EGONAV_UI_SCALE=big " + std::string(EGONAV_GUI_EXE) + " --script x.txt 2>&1");
+  EXPECT_EQ(env_status, 2);
+  EXPECT_EQ(env_out, "egonav-gui: error: EGONAV_UI_SCALE=big: must be a number in [0.5, 4]\n");
 }
 
 }  // namespace

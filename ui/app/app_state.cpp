@@ -15,9 +15,11 @@
 #include "core/pipeline/export.h"
 #include "core/pipeline/outputs.h"
 #include "core/pipeline/process.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/video/frame_source.h"
 #include "ui/commands/session_commands.h"
+#include "ui/gfx/theme.h"
 
 namespace egonav::ui {
 
@@ -25,7 +27,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path RecentFilesPath() {
+// The studio's settings folder: $XDG_CONFIG_HOME/egonav, else ~/.config/egonav.
+fs::path ConfigFolder() {
   // XDG: an unset, empty or relative XDG_CONFIG_HOME is ignored.
   auto absolute_env = [](const char* name) -> std::optional<fs::path> {
     const char* value = std::getenv(name);
@@ -34,8 +37,11 @@ fs::path RecentFilesPath() {
   };
   fs::path dir = absolute_env("XDG_CONFIG_HOME").value_or(
       absolute_env("HOME") ? *absolute_env("HOME") / ".config" : fs::temp_directory_path());
-  return dir / "egonav" / "recent.txt";
+  return dir / "egonav";
 }
+
+fs::path RecentFilesPath() { return ConfigFolder() / "recent.txt"; }
+fs::path UiScalePath() { return ConfigFolder() / "ui_scale.txt"; }
 
 std::vector<float> Column(const dataset::Session& s, double motion::FrameSignals::*field) {
   std::vector<float> out(s.frames.size());
@@ -541,6 +547,24 @@ void AppState::AddRecent(const fs::path& path) {
   fs::create_directories(file.parent_path(), ec);
   std::ofstream out(file);
   for (const auto& r : recent_files) out << r << "\n";
+}
+
+std::optional<float> SavedUiScale() {
+  std::ifstream in(UiScalePath());
+  float scale = 0;
+  if (!(in >> scale) || !(scale >= kMinUiScale && scale <= kMaxUiScale)) return std::nullopt;
+  return scale;
+}
+
+void AppState::SetUiScale(float scale) {
+  ui_scale = std::clamp(std::isfinite(scale) ? scale : 1.0f, kMinUiScale, kMaxUiScale);
+  if (!remember_ui_scale) return;
+  try {  // a preference: failing to keep it is not worth an error
+    std::error_code ec;
+    fs::create_directories(ConfigFolder(), ec);
+    WriteFileAtomic(UiScalePath(), std::to_string(ui_scale) + "\n");
+  } catch (const std::exception&) {
+  }
 }
 
 void AppState::HandleDroppedPath(const fs::path& path) {

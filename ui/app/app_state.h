@@ -31,6 +31,10 @@
 
 namespace egonav::ui {
 
+// The UI size last chosen in the studio (View > UI size), kept beside the
+// recent files; nullopt when none was chosen or the file does not hold one.
+std::optional<float> SavedUiScale();
+
 enum class Tool { kScrub, kPaint, kSelect };
 
 // View settings: never saved in the session.
@@ -283,6 +287,13 @@ class AppState {
   void Notify(std::string message);
   void ShowError(std::string message);
   void AddRecent(const std::filesystem::path& path);
+  // The UI's size factor (theme.h): View > UI size, Ctrl+= / Ctrl+-,
+  // --ui-scale. Not a view setting: it stays when another session opens.
+  float ui_scale = 1.0f;
+  // Sets ui_scale (clamped to theme.h's range); kept for the next start when
+  // remember_ui_scale (the interactive studio; not tests or scripts).
+  void SetUiScale(float scale);
+  bool remember_ui_scale = false;
   void HandleDroppedPath(const std::filesystem::path& path);
 
  private:

@@ -13,8 +13,9 @@ OffscreenStudio::OffscreenStudio(AppState& state, int width_px, int height_px)
     : width_(width_px), height_(height_px) {
   gl_ = std::make_unique<OffscreenGl>();
   fbo_ = std::make_unique<Framebuffer>(width_px, height_px);
-  host_ = std::make_unique<ImGuiHost>(true);
+  host_ = std::make_unique<ImGuiHost>(true, state.ui_scale);
   app_ = std::make_unique<StudioApp>(state);
+  state_ = &state;
 }
 
 cv::Mat OffscreenStudio::Render(int frames, const std::function<void(int, InputFrame&)>& input,
@@ -25,6 +26,7 @@ cv::Mat OffscreenStudio::Render(int frames, const std::function<void(int, InputF
     in.display_h = static_cast<float>(height_);
     if (input) input(i, in);
     fbo_->Bind();
+    host_->SetUiScale(state_->ui_scale);
     host_->BeginFrame(in);
     if (panel_alone.empty()) app_->Frame(0.0);
     else app_->FramePanelAlone(panel_alone);
@@ -40,6 +42,7 @@ void OffscreenStudio::Step(double dt_s) {
   in.dt_s = static_cast<float>(dt_s);
   const auto t0 = std::chrono::steady_clock::now();
   fbo_->Bind();
+  host_->SetUiScale(state_->ui_scale);
   host_->BeginFrame(in);
   app_->Frame(dt_s);
   const auto t1 = std::chrono::steady_clock::now();

@@ -42,6 +42,7 @@ class OffscreenStudio {
   std::unique_ptr<OffscreenGl> gl_;
   std::unique_ptr<Framebuffer> fbo_;
   std::unique_ptr<ImGuiHost> host_;
+  AppState* state_ = nullptr;  // for its view.ui_scale, each frame
   std::unique_ptr<StudioApp> app_;
   int width_, height_;
   double last_build_ms_ = 0, last_render_ms_ = 0;

@@ -11,6 +11,7 @@
 #include "core/pipeline/export_manifest.h"
 #include "ui/app/app_state.h"
 #include "ui/commands/session_commands.h"
+#include "ui/gfx/theme.h"
 #include "ui/panels/layout.h"
 
 namespace egonav::ui {
@@ -56,8 +57,25 @@ const HelpRow kHelp[] = {
     {"Ctrl+Z, Ctrl+Y", "undo, redo (Ctrl+Shift+Z redo)"},
     {"Ctrl+S, Ctrl+O", "save, open"},
     {"Export menu", "ALOHA HDF5, image folder, TUM or all, into the folder given (default: beside the session)"},
+    {"Ctrl+= / Ctrl+- / Ctrl+0", "larger / smaller / 100 % UI (View > UI size; kept for the next start)"},
     {"F1 or ?", "this help"},
 };
+
+// The sizes View > UI size offers, and Ctrl+= / Ctrl+- steps through.
+constexpr float kUiScaleSteps[] = {0.75f, 1.0f, 1.25f, 1.5f, 1.75f, 2.0f, 2.5f, 3.0f};
+
+// The step after `scale` in `direction` (+1 larger, -1 smaller), from any
+// scale (1.1 given by --ui-scale); the end steps stay.
+float NextUiScale(float scale, int direction) {
+  if (direction > 0) {
+    for (const float step : kUiScaleSteps)
+      if (step > scale + 1e-3f) return step;
+    return kUiScaleSteps[std::size(kUiScaleSteps) - 1];
+  }
+  for (auto it = std::rbegin(kUiScaleSteps); it != std::rend(kUiScaleSteps); ++it)
+    if (*it < scale - 1e-3f) return *it;
+  return kUiScaleSteps[0];
+}
 
 }  // namespace
 
@@ -82,7 +100,7 @@ void StudioApp::Frame(double dt_s) {
   HandleShortcuts();
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   DrawMenuBar();
-  const float top = ImGui::GetFrameHeight(), status_h = ImGui::GetFontSize() + 12;
+  const float top = ImGui::GetFrameHeight(), status_h = ImGui::GetFontSize() + Px(12);
   const float split_x = std::floor(display.x * 0.62f);
   // The timeline needs its strip, legend and two readable plots (about 26 text
   // lines); in a small window (1280x720) the video gives way to it, down to a
@@ -237,12 +255,12 @@ void StudioApp::DrawMenuBar() {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Export", state_.doc.has_value() && !state_.job.running())) {
-    ImGui::SetNextItemWidth(200);
+    ImGui::SetNextItemWidth(Px(200));
     const std::string default_dir = state_.DefaultExportDir().string();
     ImGui::InputTextWithHint("directory", default_dir.c_str(), &export_dir_);
     const fs::path target = export_dir_.empty() ? fs::path(default_dir) : fs::path(export_dir_);
     // The whole folder it will write, which the field's hint shows only the start of.
-    ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + 400);
+    ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + Px(400));
     ImGui::TextDisabled("into %s", fs::absolute(target).lexically_normal().c_str());
     ImGui::PopTextWrapPos();
     auto run = [&](const char* format) {
@@ -269,6 +287,18 @@ void StudioApp::DrawMenuBar() {
     // Disabled until the video's scrub proxy exists (the status bar shows its progress).
     ImGui::MenuItem("Play from the scrub proxy (lighter)", nullptr, &state_.view.play_from_proxy,
                     state_.proxy_frames != nullptr);
+    if (ImGui::BeginMenu("UI size")) {
+      for (const float step : kUiScaleSteps) {
+        char label[16];
+        std::snprintf(label, sizeof label, "%.0f %%", 100 * step);
+        if (ImGui::MenuItem(label, step == 1.0f ? "Ctrl+0" : nullptr, std::abs(state_.ui_scale - step) < 1e-3f))
+          state_.SetUiScale(step);
+      }
+      ImGui::Separator();
+      if (ImGui::MenuItem("Larger", "Ctrl+=")) state_.SetUiScale(NextUiScale(state_.ui_scale, +1));
+      if (ImGui::MenuItem("Smaller", "Ctrl+-")) state_.SetUiScale(NextUiScale(state_.ui_scale, -1));
+      ImGui::EndMenu();
+    }
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {
@@ -296,7 +326,7 @@ void TextCutToWidth(const std::string& text, float max_width, const ImVec4& colo
 void StudioApp::DrawStatusBar(float y, float w) {
   ImGui::SetNextWindowPos(ImVec2(0, y));
   ImGui::SetNextWindowSize(ImVec2(w, ImGui::GetIO().DisplaySize.y - y));
-  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 3));
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(Px(8), Px(3)));
   ImGui::PushStyleColor(ImGuiCol_WindowBg, ImVec4(0.09f, 0.10f, 0.11f, 1));
   ImGui::Begin("##status", nullptr, kPanelFlags | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
   const JobSnapshot job = state_.job.Snapshot();
@@ -337,13 +367,13 @@ void StudioApp::DrawStatusBar(float y, float w) {
   // In a narrow window the details give way to the message (an error had
   // been cut to "erro..."): the short form, then nothing on the right.
   const bool is_error = !state_.log.empty() && state_.log.back().rfind("error", 0) == 0;
-  const float left_x = ImGui::GetCursorPosX(), min_left = is_error ? w * 0.7f : std::min(280.0f, w * 0.45f);
-  if (right[0] && left_x + min_left + ImGui::CalcTextSize(right).x + 32 > w && state_.doc)
+  const float left_x = ImGui::GetCursorPosX(), min_left = is_error ? w * 0.7f : std::min(Px(280), w * 0.45f);
+  if (right[0] && left_x + min_left + ImGui::CalcTextSize(right).x + Px(32) > w && state_.doc)
     std::snprintf(right, sizeof(right), "frame %lld   %s", static_cast<long long>(state_.view.frame),
                   state_.doc->SaveState());
-  if (right[0] && left_x + min_left + ImGui::CalcTextSize(right).x + 32 > w) right[0] = 0;
+  if (right[0] && left_x + min_left + ImGui::CalcTextSize(right).x + Px(32) > w) right[0] = 0;
   const float right_w = right[0] ? ImGui::CalcTextSize(right).x : 0.0f;
-  const float left_room = std::max(40.0f, w - right_w - 32 - left_x);
+  const float left_room = std::max(Px(40), w - right_w - Px(32) - left_x);
   if (!state_.log.empty()) {
     TextCutToWidth(state_.log.back(), left_room, is_error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.75f, 0.78f, 0.82f, 1));
   } else if (!state_.doc) {
@@ -357,7 +387,7 @@ void StudioApp::DrawStatusBar(float y, float w) {
   }
   if (right[0]) {
     ImGui::SameLine();  // then right-aligned, never over the message (nor the Cancel button)
-    ImGui::SetCursorPosX(std::max(ImGui::GetCursorPosX() + 20, w - right_w - 12));
+    ImGui::SetCursorPosX(std::max(ImGui::GetCursorPosX() + Px(20), w - right_w - Px(12)));
     ImGui::TextDisabled("%s", right);
     if (details[0] && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", details);
   }
@@ -396,6 +426,10 @@ void StudioApp::HandleShortcuts() {
       SaveShortcut();
       return;
     }
+    if (pressed(GLFW_KEY_EQUAL) || pressed(GLFW_KEY_KP_ADD)) state_.SetUiScale(NextUiScale(state_.ui_scale, +1));
+    if (pressed(GLFW_KEY_MINUS) || pressed(GLFW_KEY_KP_SUBTRACT))
+      state_.SetUiScale(NextUiScale(state_.ui_scale, -1));
+    if (ImGui::IsKeyPressed(GLFW_KEY_0, false) || ImGui::IsKeyPressed(GLFW_KEY_KP_0, false)) state_.SetUiScale(1.0f);
     if (pressed(GLFW_KEY_Z)) io.KeyShift ? state_.Redo() : state_.Undo();
     if (pressed(GLFW_KEY_Y)) state_.Redo();
     if (ImGui::IsKeyPressed(GLFW_KEY_S, false)) SaveShortcut();
@@ -436,7 +470,7 @@ void StudioApp::HandleShortcuts() {
 void StudioApp::DrawModals() {
   if (!confirm_export_format_.empty()) ImGui::OpenPopup("Replace the earlier export?");
   if (ImGui::BeginPopupModal("Replace the earlier export?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::PushTextWrapPos(std::min(ImGui::GetIO().DisplaySize.x - 48, 560.0f));
+    ImGui::PushTextWrapPos(std::min(ImGui::GetIO().DisplaySize.x - Px(48), Px(560)));
     ImGui::TextWrapped("%s holds an earlier export. Replace it? (Its files of episodes this session no longer has "
                        "are removed; files it did not write stay.)",
                        fs::absolute(confirm_export_dir_).lexically_normal().c_str());
@@ -458,10 +492,10 @@ void StudioApp::DrawModals() {
   }
   if (!state_.error_message.empty()) ImGui::OpenPopup("Error");
   if (ImGui::BeginPopupModal("Error", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::PushTextWrapPos(600);
+    ImGui::PushTextWrapPos(Px(600));
     ImGui::TextUnformatted(state_.error_message.c_str());
     ImGui::PopTextWrapPos();
-    if (ImGui::Button("OK", ImVec2(120, 0))) {
+    if (ImGui::Button("OK", ImVec2(Px(120), 0))) {
       state_.error_message.clear();
       ImGui::CloseCurrentPopup();
     }
@@ -543,7 +577,7 @@ void StudioApp::DrawVideoQuestion() {
   // Wrapped to the window, the file's name first: a long path had been cut
   // before it, and the name is what one looks for.
   const fs::path old_path = state_.doc ? fs::path(state_.doc->session.source.path) : fs::path();
-  const float wrap = std::min(ImGui::GetIO().DisplaySize.x - 48, 560.0f);
+  const float wrap = std::min(ImGui::GetIO().DisplaySize.x - Px(48), Px(560));
   AppState::RelocationAttempt& attempt = state_.relocation;
   if (ImGui::IsWindowAppearing() && attempt.serial == relocate_shown_serial_) {
     relocate_path_ = old_path.string();  // to edit, rather than type again
@@ -604,7 +638,7 @@ void StudioApp::DrawHelp() {
   ImGui::SetNextWindowBgAlpha(0.92f);
   // Sized to its table where that fits; in a narrow window (640x480) the
   // window's size, the descriptions wrapped (they had run off its edge).
-  const bool narrow = d.x < 900;
+  const bool narrow = d.x < Px(900);
   if (narrow) ImGui::SetNextWindowSize(ImVec2(d.x - 16, d.y - 16), ImGuiCond_Always);
   if (ImGui::Begin("Keyboard shortcuts", &state_.view.show_help,
                    (narrow ? 0 : ImGuiWindowFlags_AlwaysAutoResize) | ImGuiWindowFlags_NoCollapse)) {
@@ -635,7 +669,7 @@ void StudioApp::DrawFileBrowser() {
   // Inside the window however small it is: its title, name field and OK had
   // been off-screen below 600x420, with no way out.
   ImGui::SetNextWindowPos(ImVec2(d.x / 2, d.y / 2), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-  ImGui::SetNextWindowSize(ImVec2(std::min(600.0f, d.x - 16), std::min(420.0f, d.y - 16)), ImGuiCond_Appearing);
+  ImGui::SetNextWindowSize(ImVec2(std::min(Px(600), d.x - 16), std::min(Px(420), d.y - 16)), ImGuiCond_Appearing);
   if (!ImGui::Begin("Files", &browser_open_, ImGuiWindowFlags_NoCollapse)) {
     ImGui::End();
     return;
@@ -673,7 +707,7 @@ void StudioApp::DrawFileBrowser() {
   }
   ImGui::EndChild();
   const float buttons_w = ButtonWidth("OK") + ButtonWidth("Cancel") + 2 * ImGui::GetStyle().ItemSpacing.x;
-  ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - buttons_w));
+  ImGui::SetNextItemWidth(std::max(Px(80), ImGui::GetContentRegionAvail().x - buttons_w));
   confirmed |= ImGui::InputText("##name", &browser_name_, ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
   confirmed |= ImGui::Button("OK");

@@ -38,7 +38,7 @@ void InstallGlfwKeyMap() {
   io.KeyMap[ImGuiKey_Z] = GLFW_KEY_Z;
 }
 
-ImGuiHost::ImGuiHost(bool manual_input) {
+ImGuiHost::ImGuiHost(bool manual_input, float ui_scale) {
   IMGUI_CHECKVERSION();
   context_ = ImGui::CreateContext();
   ImGui::SetCurrentContext(context_);
@@ -48,8 +48,8 @@ ImGuiHost::ImGuiHost(bool manual_input) {
     io.BackendPlatformName = "egonav_manual";
     InstallGlfwKeyMap();
   }
-  ApplyStudioTheme();
-  LoadStudioFont();
+  ApplyStudioLook(ui_scale);
+  scale_ = wanted_scale_ = UiScale();
   if (!ImGui_ImplOpenGL3_Init("#version 330 core"))
     throw Error("imgui", "ImGui_ImplOpenGL3_Init", "could not initialise the OpenGL3 backend");
   renderer_ = std::make_unique<IncrementalRenderer>();
@@ -88,6 +88,17 @@ void ImGuiHost::BeginFrameExternal() {
 }
 
 void ImGuiHost::NewFrame() {
+  if (wanted_scale_ != scale_ || UiScale() != scale_) {  // another host's scale may be the global one
+    const bool on_gpu = ImGui::GetIO().Fonts->TexID != nullptr;  // else the backend makes it below
+    if (on_gpu) {
+      if (noted_font_) ForgetTexture(noted_font_);
+      noted_font_ = 0;
+      ImGui_ImplOpenGL3_DestroyFontsTexture();
+    }
+    ApplyStudioLook(wanted_scale_);
+    scale_ = wanted_scale_ = UiScale();
+    if (on_gpu) ImGui_ImplOpenGL3_CreateFontsTexture();
+  }
   ImGui_ImplOpenGL3_NewFrame();  // creates the font atlas texture on the first frame
   const auto font = reinterpret_cast<uintptr_t>(ImGui::GetIO().Fonts->TexID);
   if (font != noted_font_) {  // its own notes, whatever a texture of that name had before

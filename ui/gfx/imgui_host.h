@@ -37,7 +37,8 @@ struct InputFrame {
 class ImGuiHost {
  public:
   // `manual_input`: true when frames are fed with InputFrame (no GLFW backend).
-  explicit ImGuiHost(bool manual_input = true);
+  // `ui_scale`: the UI's size factor (theme.h).
+  explicit ImGuiHost(bool manual_input = true, float ui_scale = 1.0f);
   ~ImGuiHost();
   ImGuiHost(const ImGuiHost&) = delete;
   ImGuiHost& operator=(const ImGuiHost&) = delete;
@@ -51,12 +52,17 @@ class ImGuiHost {
   // The same with the kept frame where `kept` says (incremental_renderer.h).
   void EndFrame(KeptFrame kept);
   IncrementalRenderer& renderer() const { return *renderer_; }
+  // The UI's size factor from the next frame on (fonts and style rebuilt
+  // then, between frames); clamped as ApplyStudioLook does.
+  void SetUiScale(float scale) { wanted_scale_ = scale; }
+  float ui_scale() const { return scale_; }
 
  private:
   void NewFrame();
   ImGuiContext* context_ = nullptr;
   std::unique_ptr<IncrementalRenderer> renderer_;
   uintptr_t noted_font_ = 0;  // the font atlas texture as noted in texture_registry.h
+  float scale_ = 1.0f, wanted_scale_ = 1.0f;
 };
 
 // Sets the GLFW-numbered key map into io.KeyMap (ImGui 1.86 legacy key API).

@@ -1,11 +1,15 @@
 #include "ui/gfx/theme.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
 #include <imgui.h>
 
 namespace egonav::ui {
+namespace {
+float g_ui_scale = 1.0f;  // the UI thread's; one ImGui context is drawn at a time
 
 void ApplyStudioTheme() {
   ImGui::StyleColorsDark();
@@ -61,16 +65,32 @@ void ApplyStudioTheme() {
   c[ImGuiCol_ModalWindowDimBg] = rgb(0, 0, 0, 0.5f);
 }
 
-bool LoadStudioFont(float size_px) {
+// DejaVu Sans at 15 px x scale; without it, ImGui's built-in 13 px font
+// scaled alike (a bitmap font: blurred above 1x, but the same layout).
+void LoadStudioFont(float scale) {
+  ImGuiIO& io = ImGui::GetIO();
+  io.Fonts->Clear();
   const char* env = std::getenv("EGONAV_UI_FONT");
   const std::filesystem::path path = env && *env ? env : "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return false;
-  ImGuiIO& io = ImGui::GetIO();
   ImFontConfig config;
-  config.OversampleH = 2;
-  config.PixelSnapH = true;
-  return io.Fonts->AddFontFromFileTTF(path.c_str(), size_px, &config) != nullptr;
+  if (std::filesystem::is_regular_file(path, ec)) {
+    config.OversampleH = 2;
+    config.PixelSnapH = true;
+    if (io.Fonts->AddFontFromFileTTF(path.c_str(), std::round(15.0f * scale), &config)) return;
+  }
+  config.SizePixels = std::round(13.0f * scale);
+  io.Fonts->AddFontDefault(&config);
 }
+}  // namespace
+
+void ApplyStudioLook(float scale) {
+  g_ui_scale = std::clamp(std::isfinite(scale) ? scale : 1.0f, kMinUiScale, kMaxUiScale);
+  ApplyStudioTheme();
+  ImGui::GetStyle().ScaleAllSizes(g_ui_scale);
+  LoadStudioFont(g_ui_scale);
+}
+
+float UiScale() { return g_ui_scale; }
 
 }  // namespace egonav::ui

@@ -8,10 +8,19 @@
 
 namespace egonav::ui {
 
-// Call once after ImGui::CreateContext and before the first frame.
-void ApplyStudioTheme();
-// Loads the UI font at `size_px`; returns false (built-in font kept) when the file is missing.
-bool LoadStudioFont(float size_px = 15.0f);
+// The UI's size factor: 1 is the design size (15 px text), 2 suits a
+// 192-dpi screen. ImGui's style sizes and the font follow it; what panels
+// draw in pixels of their own goes through Px().
+inline constexpr float kMinUiScale = 0.5f, kMaxUiScale = 4.0f;
+// Sets the theme, the style sizes and the font of the current ImGui context
+// for `scale` (clamped to [kMinUiScale, kMaxUiScale]); the font atlas is
+// rebuilt, so the renderer's font texture must be remade after it (ImGuiHost
+// does). Call before the first frame and between frames only.
+void ApplyStudioLook(float scale);
+// The scale ApplyStudioLook last set (1 before any).
+float UiScale();
+// A length of the 1x design in pixels at the current scale.
+inline float Px(float design_px) { return design_px * UiScale(); }
 
 // Shared UI colours (ImU32, IM_COL32 layout) for things drawn by hand.
 namespace theme {

@@ -75,9 +75,10 @@ class TrajectoryPanel : public Panel {
     auto legend = [](const char* text, uint32_t colour) {
       const ImVec2 p = ImGui::GetCursorScreenPos();
       const float fs = ImGui::GetFontSize();
-      ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + fs * 0.45f), ImVec2(p.x + 16, p.y + fs * 0.45f + 3), colour);
-      ImGui::Dummy(ImVec2(18, fs));
-      ImGui::SameLine(0, 4);
+      ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + fs * 0.45f),
+                                                ImVec2(p.x + Px(16), p.y + fs * 0.45f + Px(3)), colour);
+      ImGui::Dummy(ImVec2(Px(18), fs));
+      ImGui::SameLine(0, Px(4));
       ImGui::TextWrapped("%s", text);
     };
     // Both paths start at the first frame's robot pose, forward up, VO at the
@@ -87,7 +88,7 @@ class TrajectoryPanel : public Panel {
     constexpr const char* kVoLegend = "VO camera path (at the unicycle's length)";
     constexpr const char* kUnicycleLegend = "unicycle of the final actions";
     legend(kVoLegend, theme::kVoPath);
-    SameLineIfFitsWidth(22 + ImGui::CalcTextSize(kUnicycleLegend).x, 18);
+    SameLineIfFitsWidth(Px(22) + ImGui::CalcTextSize(kUnicycleLegend).x, Px(18));
     legend(kUnicycleLegend, theme::kUnicyclePath);
     const ImVec2 p0 = ImGui::GetCursorScreenPos();
     constexpr const char* kFooter = "hollow dot: start   square: end   filled dot: current frame   forward is up";
@@ -95,7 +96,7 @@ class TrajectoryPanel : public Panel {
     const float footer_h = ImGui::CalcTextSize(kFooter, nullptr, false, ImGui::GetContentRegionAvail().x).y +
                            ImGui::GetStyle().ItemSpacing.y;
     const ImVec2 size(ImGui::GetContentRegionAvail().x, ImGui::GetContentRegionAvail().y - footer_h);
-    if (size.x < 20 || size.y < 20) return;
+    if (size.x < Px(20) || size.y < Px(20)) return;
     ImGui::Dummy(size);
     HintText(kFooter);
     ImDrawList* dl = ImGui::GetWindowDrawList();
@@ -121,14 +122,14 @@ class TrajectoryPanel : public Panel {
       }
       map.ToScreen(pts.back()[0], pts.back()[1], x, y);
       line_.emplace_back(x, y);
-      dl->AddPolyline(line_.data(), static_cast<int>(line_.size()), colour, 0, 2.0f);
-      dl->AddRect(ImVec2(x - 4, y - 4), ImVec2(x + 4, y + 4), colour, 0, 0, 1.5f);  // end
+      dl->AddPolyline(line_.data(), static_cast<int>(line_.size()), colour, 0, Px(2));
+      dl->AddRect(ImVec2(x - Px(4), y - Px(4)), ImVec2(x + Px(4), y + Px(4)), colour, 0, 0, Px(1.5f));  // end
       map.ToScreen(pts.front()[0], pts.front()[1], x, y);
-      dl->AddCircle(ImVec2(x, y), 5, colour, 12, 1.5f);  // start
+      dl->AddCircle(ImVec2(x, y), Px(5), colour, 12, Px(1.5f));  // start
       map.ToScreen(pts[std::min(cur, pts.size() - 1)][0], pts[std::min(cur, pts.size() - 1)][1], x, y);
       x = std::floor(x) + 0.5f, y = std::floor(y) + 0.5f;  // on a pixel centre: a crisp, symmetric ring
-      dl->AddCircleFilled(ImVec2(x, y), 6, colour, 16);  // current frame
-      dl->AddCircle(ImVec2(x, y), 7, IM_COL32(255, 255, 255, 230), 16, 1.5f);
+      dl->AddCircleFilled(ImVec2(x, y), Px(6), colour, 16);  // current frame
+      dl->AddCircle(ImVec2(x, y), Px(7), IM_COL32(255, 255, 255, 230), 16, Px(1.5f));
     };
     draw(vo_placed, theme::kVoPath);
     draw(uni, theme::kUnicyclePath);
@@ -140,7 +141,7 @@ class TrajectoryPanel : public Panel {
   static void DrawGrid(ImDrawList* dl, const PlanMap& m, ImVec2 p0, ImVec2 size) {
     double step_m = 0.1;
     for (double cand : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0})
-      if (cand * m.scale_px >= 48) {
+      if (cand * m.scale_px >= Px(48)) {
         step_m = cand;
         break;
       }
@@ -151,7 +152,7 @@ class TrajectoryPanel : public Panel {
       dl->AddLine(ImVec2(p0.x, y), ImVec2(p0.x + size.x, y), IM_COL32(40, 43, 50, 255));
     char buf[48];
     std::snprintf(buf, sizeof(buf), "grid %g m (unicycle)", step_m);
-    dl->AddText(ImVec2(p0.x + 8, p0.y + 6), theme::kTextDim, buf);
+    dl->AddText(ImVec2(p0.x + Px(8), p0.y + Px(6)), theme::kTextDim, buf);
   }
 
   std::vector<ImVec2> line_;
@@ -325,7 +326,7 @@ class EpisodesPanel : public Panel {
     // another (ImGui keeps an active box's text while its owner changes).
     ImGui::PushID(static_cast<int>(app.document_serial));
     ImGui::PushID(s.episodes[e].id.c_str());
-    ImGui::InputTextMultiline("##instruction", &instruction_, ImVec2(-1, 50));
+    ImGui::InputTextMultiline("##instruction", &instruction_, ImVec2(-1, Px(50)));
     app.geometry.instruction_box_x = (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x) / 2;
     app.geometry.instruction_box_y = (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y) / 2;
     ImGui::PopID();
@@ -357,10 +358,10 @@ class EpisodesPanel : public Panel {
     }
     ImGui::TextDisabled("tags");
     for (const auto& [k, val] : s.episodes[e].tags) ImGui::BulletText("%s = %s", k.c_str(), val.c_str());
-    ImGui::SetNextItemWidth(80);
+    ImGui::SetNextItemWidth(Px(80));
     ImGui::InputTextWithHint("##tk", "key", &tag_key_);
     ImGui::SameLine();
-    ImGui::SetNextItemWidth(120);
+    ImGui::SetNextItemWidth(Px(120));
     ImGui::InputTextWithHint("##tv", "value", &tag_value_);
     ImGui::SameLine();
     // An empty value removes the key's tag, when there is one.
@@ -382,9 +383,9 @@ class EpisodesPanel : public Panel {
     // The input takes what the button leaves (the button goes below it in a narrow panel).
     const char* kAddPrompt = "add prompt on selection";
     const float beside = ImGui::GetContentRegionAvail().x - ButtonWidth(kAddPrompt) - ImGui::GetStyle().ItemSpacing.x;
-    ImGui::SetNextItemWidth(beside >= 120 ? beside : -1);
+    ImGui::SetNextItemWidth(beside >= Px(120) ? beside : -1);
     ImGui::InputTextWithHint("##prompt", "prompt for the selected frames", &prompt_);
-    if (beside >= 120) ImGui::SameLine();
+    if (beside >= Px(120)) ImGui::SameLine();
     // The selection-based edits are greyed out, with the reason, until frames are selected.
     const bool selected = v.selection.has_value();
     ImGui::BeginDisabled(!selected || prompt_.empty());
@@ -458,9 +459,10 @@ class ReviewPanel : public Panel {
     ImDrawList* dl = ImGui::GetWindowDrawList();
     UiGeometry& geo = app.geometry;
     // Histogram: name, percentage, then a bar scaled to the most frequent action.
-    const float name_w = ImGui::CalcTextSize("backward_straight").x + 12, pct_w = ImGui::CalcTextSize("100.0 %").x + 12;
+    const float name_w = ImGui::CalcTextSize("backward_straight").x + Px(12),
+                pct_w = ImGui::CalcTextSize("100.0 %").x + Px(12);
     const float bar_x0 = ImGui::GetCursorScreenPos().x + name_w + pct_w;
-    const float bar_w = std::max(20.0f, ImGui::GetContentRegionAvail().x - name_w - pct_w - 8);
+    const float bar_w = std::max(Px(20), ImGui::GetContentRegionAvail().x - name_w - pct_w - Px(8));
     const float fs = ImGui::GetFontSize();
     geo.histogram_bar_x0 = bar_x0;
     for (int i = 0; i < motion::kNumActions; ++i) {
@@ -479,9 +481,9 @@ class ReviewPanel : public Panel {
     ImGui::TextDisabled("VO status");
     for (int s = 0; s < 5; ++s) {
       const ImVec2 p = ImGui::GetCursorScreenPos();
-      dl->AddRectFilled(ImVec2(p.x, p.y + 3), ImVec2(p.x + 9, p.y + fs - 2), VoStatusColor(s), 2.0f);
-      ImGui::Dummy(ImVec2(10, fs));
-      ImGui::SameLine(0, 6);
+      dl->AddRectFilled(ImVec2(p.x, p.y + Px(3)), ImVec2(p.x + Px(9), p.y + fs - Px(2)), VoStatusColor(s), Px(2));
+      ImGui::Dummy(ImVec2(Px(10), fs));
+      ImGui::SameLine(0, Px(6));
       ImGui::TextUnformatted(vo::ToString(static_cast<vo::FrameStatus>(s)));
       ImGui::SameLine(name_w);
       ImGui::Text("%6.1f s", st.status_seconds[s]);

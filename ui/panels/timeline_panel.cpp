@@ -9,6 +9,7 @@
 
 #include "ui/app/app_state.h"
 #include "ui/gfx/texture.h"
+#include "ui/gfx/theme.h"
 #include "ui/panels/layout.h"
 #include "ui/panels/panel.h"
 #include "ui/plot/time_plot.h"
@@ -31,8 +32,9 @@ class TimelinePanel : public Panel {
     // Short of room, the thumbnails give way first: the strip with its legend
     // and two readable plots always show.
     const float spacing = ImGui::GetStyle().ItemSpacing.y;
-    const float without_thumbs = ImGui::GetFrameHeightWithSpacing() + 2 * (kMinPlotHeight + spacing) + StripHeight();
-    thumbs_had_room_ = ImGui::GetContentRegionAvail().y >= without_thumbs + kThumbStripHeight + spacing;
+    const float without_thumbs =
+        ImGui::GetFrameHeightWithSpacing() + 2 * (Px(kMinPlotHeight) + spacing) + StripHeight();
+    thumbs_had_room_ = ImGui::GetContentRegionAvail().y >= without_thumbs + Px(kThumbStripHeight) + spacing;
     if (app.view.show_thumbnails && thumbs_had_room_)
       DrawThumbnails(app);
     else
@@ -54,9 +56,9 @@ class TimelinePanel : public Panel {
   // Thumbnails along the shared time axis, one per slot of ThumbnailStep
   // frames, decoded by the ThumbnailCache worker. Click or drag to seek.
   void DrawThumbnails(AppState& app) {
-    const float label_w = 70.0f, strip_h = kThumbStripHeight;
+    const float label_w = AxisLabelWidth(), strip_h = Px(kThumbStripHeight);
     const ImVec2 origin = ImGui::GetCursorScreenPos();
-    const float width = std::max(ImGui::GetContentRegionAvail().x, label_w + 20);
+    const float width = std::max(ImGui::GetContentRegionAvail().x, label_w + Px(20));
     ImGui::InvisibleButton("##thumbs", ImVec2(width, strip_h));
     const float x0 = origin.x + label_w, w = width - label_w;
     app.geometry.thumbs_x0 = x0;
@@ -133,19 +135,19 @@ class TimelinePanel : public Panel {
     ImGui::SameLine();
     if (ImGui::Button("<")) app.Step(-1);
     ImGui::SameLine();
-    if (ImGui::Button(v.playing ? "Pause" : "Play", ImVec2(50, 0))) v.playing = !v.playing;
+    if (ImGui::Button(v.playing ? "Pause" : "Play", ImVec2(ButtonWidth("Pause"), 0))) v.playing = !v.playing;
     ImGui::SameLine();
     if (ImGui::Button(">")) app.Step(1);
     ImGui::SameLine();
     if (ImGui::Button(">|")) app.SetFrame(last);
     ImGui::SameLine();
-    ImGui::SetNextItemWidth(90);
+    ImGui::SetNextItemWidth(Px(90));
     long long frame = v.frame;
     if (ImGui::InputScalar("frame", ImGuiDataType_S64, &frame, nullptr, nullptr, "%lld",
                            ImGuiInputTextFlags_EnterReturnsTrue))
       app.SetFrame(frame);
     ImGui::SameLine();
-    ImGui::SetNextItemWidth(80);
+    ImGui::SetNextItemWidth(Px(80));
     double t = (v.frame - first) / app.fps();
     if (ImGui::InputDouble("s", &t, 0, 0, "%.2f", ImGuiInputTextFlags_EnterReturnsTrue))
       app.SetFrame(first + static_cast<int64_t>(t * app.fps() + 0.5));
@@ -153,7 +155,7 @@ class TimelinePanel : public Panel {
     static const double kSpeeds[] = {0.25, 0.5, 1, 2, 4};
     char label[16];
     std::snprintf(label, sizeof(label), "%gx", v.speed);
-    ImGui::SetNextItemWidth(60);
+    ImGui::SetNextItemWidth(Px(60));
     if (ImGui::BeginCombo("speed", label)) {
       for (double s : kSpeeds) {
         std::snprintf(label, sizeof(label), "%gx", s);
@@ -172,7 +174,7 @@ class TimelinePanel : public Panel {
     v.tool = static_cast<Tool>(tool);
     // Ticked but without room (the strip gives way first), it says so.
     const char* thumbs_label = v.show_thumbnails && !thumbs_had_room_ ? "thumbnails (no room)" : "thumbnails";
-    SameLineIfFitsWidth(CheckboxWidth(thumbs_label), 18);
+    SameLineIfFitsWidth(CheckboxWidth(thumbs_label), Px(18));
     ImGui::Checkbox(thumbs_label, &v.show_thumbnails);
     if (thumbs_label[10] != 0 && ImGui::IsItemHovered())
       ImGui::SetTooltip("drag the Timeline's title bar up, or enlarge the window, to show them");
@@ -201,7 +203,8 @@ class TimelinePanel : public Panel {
     int64_t cursor = app.Position(v.frame);
     // The strip (ruler, five lanes, legend) needs ~175 px; the plots share the rest.
     const float plot_h =
-        std::max(kMinPlotHeight, (ImGui::GetContentRegionAvail().y - StripHeight()) / 2 - ImGui::GetStyle().ItemSpacing.y);
+        std::max(Px(kMinPlotHeight),
+                 (ImGui::GetContentRegionAvail().y - StripHeight()) / 2 - ImGui::GetStyle().ItemSpacing.y);
     auto series_for = [&](const std::vector<float>& raw, const std::vector<float>& clipped,
                           const std::vector<float>& median, const std::vector<float>& filtered,
                           std::vector<PlotSeries>& out) {
@@ -246,7 +249,7 @@ class TimelinePanel : public Panel {
   }
 
  private:
-  static constexpr float kThumbStripHeight = 50.0f, kMinPlotHeight = 44.0f;
+  static constexpr float kThumbStripHeight = 50.0f, kMinPlotHeight = 44.0f;  // at 1x (theme.h)
   float StripHeight() const { return timeline_.Height() + 4; }
 
   Timeline timeline_;

@@ -28,14 +28,15 @@ namespace {
 // A checkbox followed by a colour swatch: the toolbar doubles as the legend.
 // Each after the first goes on the row when it fits, else starts the next.
 void LayerToggle(const char* label, bool* on, uint32_t colour, bool first = false) {
-  constexpr float kSwatchGap = 4, kSwatch = 10, kToggleGap = 14;
+  const float kSwatchGap = Px(4), kSwatch = Px(10), kToggleGap = Px(14);
   if (!first) SameLineIfFitsWidth(CheckboxWidth(label) + kSwatchGap + kSwatch, kToggleGap);
   ImGui::Checkbox(label, on);
   ImGui::SameLine(0, kSwatchGap);
   const ImVec2 p = ImGui::GetCursorScreenPos();
   const float fs = ImGui::GetFontSize();
-  ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + fs * 0.3f + 2),
-                                            ImVec2(p.x + kSwatch, p.y + fs * 0.3f + 12), colour | 0xFF000000u, 2.0f);
+  ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + fs * 0.3f + Px(2)),
+                                            ImVec2(p.x + kSwatch, p.y + fs * 0.3f + Px(12)), colour | 0xFF000000u,
+                                            Px(2));
   ImGui::Dummy(ImVec2(kSwatch, fs));
 }
 
@@ -53,7 +54,7 @@ constexpr Layer kLayers[] = {{"keypoints", &ViewState::show_keypoints, theme::kK
 // The overlay toggles in one row when they fit; in a narrow window (640 px)
 // one "overlays" button opening them in a list, so the picture keeps the row.
 void DrawLayerToggles(ViewState& v, UiGeometry& geo) {
-  constexpr float kSwatchRoom = 4 + 10, kGap = 14;
+  const float kSwatchRoom = Px(4 + 10), kGap = Px(14);
   float row_w = 0;
   for (const Layer& layer : kLayers) row_w += CheckboxWidth(layer.label) + (layer.colour ? kSwatchRoom : 0) + kGap;
   const bool one_row = row_w - kGap <= ImGui::GetContentRegionAvail().x;
@@ -244,7 +245,8 @@ class VideoPanel : public Panel {
 
   void BuildGeometry(const dataset::Session& s, const ViewState& v, const std::shared_ptr<const Inspection>& ins) {
     const bool kp = v.show_keypoints, m = v.show_matches, out = v.show_outliers;
-    if (geometry_built_ && ins == geometry_ins_ && kp == kp_ && m == m_ && out == out_) return;
+    const bool same_size = geometry_.point_size_px == Px(5);  // the UI size (theme.h) did not change
+    if (geometry_built_ && ins == geometry_ins_ && kp == kp_ && m == m_ && out == out_ && same_size) return;
     geometry_built_ = true;
     geometry_ins_ = ins;
     kp_ = kp;
@@ -254,6 +256,7 @@ class VideoPanel : public Panel {
     geometry_.lines.clear();
     geometry_.image_width_px = static_cast<float>(std::max(1, s.camera.width));
     geometry_.image_height_px = static_cast<float>(std::max(1, s.camera.height));
+    geometry_.point_size_px = Px(5);
     ++geometry_.version;
     if (!ins) return;
     const auto& pair = ins->pair;
@@ -309,18 +312,20 @@ class VideoPanel : public Panel {
       }
     const char* buf = text.c_str();
     const ImVec2 ts = ImGui::CalcTextSize(buf);
-    dl->AddRectFilled(ImVec2(p0.x + 8, p0.y + 8), ImVec2(p0.x + 22 + ts.x, p0.y + 16 + ts.y), IM_COL32(0, 0, 0, 170), 3.0f);
-    dl->AddRectFilled(ImVec2(p0.x + 8, p0.y + 8), ImVec2(p0.x + 12, p0.y + 16 + ts.y), VoStatusColor(static_cast<int>(d.status)));
-    dl->AddText(ImVec2(p0.x + 16, p0.y + 12), IM_COL32(240, 240, 240, 255), buf);
+    dl->AddRectFilled(ImVec2(p0.x + Px(8), p0.y + Px(8)), ImVec2(p0.x + Px(22) + ts.x, p0.y + Px(16) + ts.y),
+                      IM_COL32(0, 0, 0, 170), Px(3));
+    dl->AddRectFilled(ImVec2(p0.x + Px(8), p0.y + Px(8)), ImVec2(p0.x + Px(12), p0.y + Px(16) + ts.y),
+                      VoStatusColor(static_cast<int>(d.status)));
+    dl->AddText(ImVec2(p0.x + Px(16), p0.y + Px(12)), IM_COL32(240, 240, 240, 255), buf);
     // Final label of this frame, bottom-left, in its colour.
     if (pos < static_cast<int64_t>(app.derived.labels.size())) {
       const auto a = app.derived.labels[pos];
       const std::string label =
           motion::ToString(a) + (app.derived.sources[pos] == dataset::LabelSource::kManual ? "  (manual)" : "");
       const ImVec2 ls = ImGui::CalcTextSize(label.c_str());
-      dl->AddRectFilled(ImVec2(p0.x + 8, p0.y + h - ls.y - 18), ImVec2(p0.x + 20 + ls.x, p0.y + h - 8),
-                        ActionColor(a.Index()), 3.0f);
-      dl->AddText(ImVec2(p0.x + 14, p0.y + h - ls.y - 13), IM_COL32(0, 0, 0, 255), label.c_str());
+      dl->AddRectFilled(ImVec2(p0.x + Px(8), p0.y + h - ls.y - Px(18)), ImVec2(p0.x + Px(20) + ls.x, p0.y + h - Px(8)),
+                        ActionColor(a.Index()), Px(3));
+      dl->AddText(ImVec2(p0.x + Px(14), p0.y + h - ls.y - Px(13)), IM_COL32(0, 0, 0, 255), label.c_str());
     }
   }
 
@@ -340,12 +345,13 @@ class VideoPanel : public Panel {
     const double half = 0.6;  // rad either side of forward
     if (project({std::cos(half), std::sin(half), 0}, a) && project({std::cos(half), -std::sin(half), 0}, b)) {
       const ImVec2 d(b.x - a.x, b.y - a.y);
-      dl->AddLine(ImVec2(a.x - 4 * d.x, a.y - 4 * d.y), ImVec2(b.x + 4 * d.x, b.y + 4 * d.y), theme::kHorizon, 1.5f);
+      dl->AddLine(ImVec2(a.x - 4 * d.x, a.y - 4 * d.y), ImVec2(b.x + 4 * d.x, b.y + 4 * d.y), theme::kHorizon,
+                  Px(1.5f));
     }
     if (project({1, 0, 0}, f)) {
-      dl->AddCircle(f, 9, theme::kHorizon, 16, 2.0f);
-      dl->AddLine(ImVec2(f.x - 14, f.y), ImVec2(f.x + 14, f.y), theme::kHorizon, 1.5f);
-      dl->AddLine(ImVec2(f.x, f.y - 14), ImVec2(f.x, f.y + 14), theme::kHorizon, 1.5f);
+      dl->AddCircle(f, Px(9), theme::kHorizon, 16, Px(2));
+      dl->AddLine(ImVec2(f.x - Px(14), f.y), ImVec2(f.x + Px(14), f.y), theme::kHorizon, Px(1.5f));
+      dl->AddLine(ImVec2(f.x, f.y - Px(14)), ImVec2(f.x, f.y + Px(14)), theme::kHorizon, Px(1.5f));
     }
   }
 

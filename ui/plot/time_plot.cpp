@@ -6,6 +6,8 @@
 
 #include <imgui.h>
 
+#include "ui/gfx/theme.h"
+
 namespace egonav::ui {
 
 std::vector<ColumnEnvelope> DecimateMinMax(const float* y, size_t n, double x_begin, double x_end,
@@ -92,7 +94,7 @@ void DrawCursor(ImDrawList* dl, const TimeAxis& axis, int64_t cursor, float x0, 
     dl->AddLine(ImVec2(xc, y0), ImVec2(xc, y1), colour, 1.0f);
     return;
   }
-  const float half = std::min(6.0f, (y1 - y0) / 2), yc = (y0 + y1) / 2;
+  const float half = std::min(Px(6), (y1 - y0) / 2), yc = (y0 + y1) / 2;
   if (before)
     dl->AddTriangleFilled(ImVec2(x0 + 1, yc), ImVec2(x0 + 1 + half, yc - half), ImVec2(x0 + 1 + half, yc + half), colour);
   else
@@ -116,13 +118,15 @@ std::vector<ReadoutLine> HoverReadout(std::span<const PlotSeries> series, int64_
   return lines;
 }
 
+float AxisLabelWidth() { return Px(70); }
+
 PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<const PlotSeries> series,
                     std::span<const PlotLine> lines, const PlotOptions& o) {
   PlotResult r;
   ImGui::PushID(id);
   const ImVec2 origin = ImGui::GetCursorScreenPos();
-  const float label_w = 70.0f;  // room for the y range labels; equals the timeline's lane labels so x lines up
-  const float width = std::max(ImGui::GetContentRegionAvail().x, label_w + 10);
+  const float label_w = AxisLabelWidth();  // room for the y range labels
+  const float width = std::max(ImGui::GetContentRegionAvail().x, label_w + Px(10));
   const ImVec2 size(width, o.height_px);
   ImGui::InvisibleButton("##plot", size, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                                              ImGuiButtonFlags_MouseButtonMiddle);
@@ -182,19 +186,20 @@ PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<c
   dl->AddText(ImVec2(origin.x, r.y0), IM_COL32(160, 160, 170, 255), buf);
   std::snprintf(buf, sizeof(buf), "%.2g", o.y_min);
   dl->AddText(ImVec2(origin.x, r.y1 - ImGui::GetFontSize()), IM_COL32(160, 160, 170, 255), buf);
-  float lx = r.x0 + 6;
-  const float ly = r.y0 + 3, fs = ImGui::GetFontSize();
+  float lx = r.x0 + Px(6);
+  const float ly = r.y0 + Px(3), fs = ImGui::GetFontSize();
   // The legend sits on a dark backing, so that a trace under it does not
   // strike its words through.
-  // An entry: an 8 px swatch, 3 px, the label, 10 px to the next.
-  auto entry_width = [](const std::string& label) { return 11 + ImGui::CalcTextSize(label.c_str()).x + 10; };
+  // An entry: an 8 px swatch, 3 px, the label, 10 px to the next (at 1x).
+  auto entry_width = [](const std::string& label) { return Px(11) + ImGui::CalcTextSize(label.c_str()).x + Px(10); };
   float legend_w = 0;
   for (const PlotSeries& s : series)
     if (!s.label.empty()) legend_w += entry_width(s.label);
   for (const PlotLine& l : lines)
     if (!l.label.empty()) legend_w += entry_width(l.label);
   if (legend_w > 0)
-    dl->AddRectFilled(ImVec2(lx - 3, ly - 1), ImVec2(lx - 3 + legend_w, ly + fs + 1), IM_COL32(22, 24, 28, 210), 3.0f);
+    dl->AddRectFilled(ImVec2(lx - Px(3), ly - 1), ImVec2(lx - Px(3) + legend_w, ly + fs + 1), IM_COL32(22, 24, 28, 210),
+                      Px(3));
   // Each threshold's value at the right end of its line, in its colour; one
   // that would overlap a value already written (thresholds close together in
   // a short plot) is left out, its line and legend entry still say it.
@@ -206,12 +211,12 @@ PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<c
     if (std::any_of(value_rows.begin(), value_rows.end(), [&](float row) { return std::abs(row - y) < size.y; }))
       continue;
     value_rows.push_back(y);
-    dl->AddText(ImVec2(r.x1 - size.x - 4, y), line.color, buf);
+    dl->AddText(ImVec2(r.x1 - size.x - Px(4), y), line.color, buf);
   }
   auto legend = [&](const std::string& label, uint32_t color) {
     if (label.empty()) return;
-    dl->AddRectFilled(ImVec2(lx, ly + fs * 0.3f), ImVec2(lx + 8, ly + fs * 0.3f + 8), color);
-    dl->AddText(ImVec2(lx + 11, ly), IM_COL32(200, 200, 210, 255), label.c_str());
+    dl->AddRectFilled(ImVec2(lx, ly + fs * 0.3f), ImVec2(lx + Px(8), ly + fs * 0.3f + Px(8)), color);
+    dl->AddText(ImVec2(lx + Px(11), ly), IM_COL32(200, 200, 210, 255), label.c_str());
     lx += entry_width(label);
   };
   for (const PlotSeries& s : series) legend(s.label, s.color);

@@ -82,6 +82,10 @@ std::vector<ReadoutLine> HoverReadout(std::span<const PlotSeries> series, int64_
 // plots and the action strip.)
 void DrawCursor(ImDrawList* dl, const TimeAxis& axis, int64_t cursor, float x0, float x1, float y0, float y1);
 
+// The left margin of the plots, the timeline's lanes and the thumbnail strip
+// (the y range labels, the lane names), so that their x axes line up.
+float AxisLabelWidth();
+
 // Draws into the current ImGui window at the cursor position, full width.
 // Mouse: left drag moves the cursor, wheel zooms around the mouse, right or
 // middle drag pans; hovering shows each series' value at the frame under the

@@ -24,7 +24,7 @@ class TimelineLane {
  public:
   virtual ~TimelineLane() = default;
   virtual const char* Name() const = 0;
-  virtual float Height() const { return 18.0f; }
+  virtual float Height() const { return 18.0f; }  // at 1x (theme.h); the timeline draws it Px(Height())
   virtual bool paintable() const { return false; }
   // The episodes lane: its episode edges drag (Timeline::Draw).
   virtual bool moves_episode_edges() const { return false; }

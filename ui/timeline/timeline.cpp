@@ -13,6 +13,7 @@
 #include "ui/app/app_state.h"
 #include "ui/commands/session_commands.h"
 #include "ui/gfx/palette.h"
+#include "ui/gfx/theme.h"
 #include "ui/plot/time_plot.h"
 
 namespace egonav::ui {
@@ -20,8 +21,8 @@ namespace egonav::ui {
 Timeline::Timeline() : lanes_(MakeDefaultLanes()) {}
 
 float Timeline::Height() const {
-  float h = 16.0f + 2;  // ruler
-  for (const auto& lane : lanes_) h += lane->Height() + 2;
+  float h = Px(16) + 2;  // ruler
+  for (const auto& lane : lanes_) h += Px(lane->Height()) + 2;
   return h + ImGui::GetFrameHeightWithSpacing() + 2;  // legend row
 }
 
@@ -77,11 +78,11 @@ int64_t EpisodeEdgeNear(const AppState& app, const TimeAxis& axis, float x0, flo
 TimelineLayout Timeline::Draw(AppState& app) {
   TimelineLayout layout;
   if (!app.doc) return layout;
-  const float label_w = 70.0f, ruler_h = 16.0f;
+  const float label_w = AxisLabelWidth(), ruler_h = Px(16);
   const ImVec2 origin = ImGui::GetCursorScreenPos();
-  const float width = std::max(ImGui::GetContentRegionAvail().x, label_w + 20);
+  const float width = std::max(ImGui::GetContentRegionAvail().x, label_w + Px(20));
   float height = ruler_h;
-  for (const auto& lane : lanes_) height += lane->Height() + 2;
+  for (const auto& lane : lanes_) height += Px(lane->Height()) + 2;
   ImGui::InvisibleButton("##timeline", ImVec2(width, height),
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                              ImGuiButtonFlags_MouseButtonMiddle);
@@ -98,7 +99,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
   const double px_per_s = w / (axis.span() / fps);
   double tick_s = 1;
   for (double cand : {1.0, 2.0, 5.0, 10.0, 30.0, 60.0, 120.0, 300.0})
-    if (cand * px_per_s >= 60) {
+    if (cand * px_per_s >= Px(60)) {
       tick_s = cand;
       break;
     }
@@ -106,9 +107,9 @@ TimelineLayout Timeline::Draw(AppState& app) {
   char buf[64];
   for (double t = std::ceil(t_begin / tick_s) * tick_s; t < t_end; t += tick_s) {
     const float x = axis.ToPixel(t * fps, layout.x0, w);
-    dl->AddLine(ImVec2(x, origin.y + ruler_h - 5), ImVec2(x, origin.y + ruler_h), IM_COL32(150, 150, 160, 255));
+    dl->AddLine(ImVec2(x, origin.y + ruler_h - Px(5)), ImVec2(x, origin.y + ruler_h), IM_COL32(150, 150, 160, 255));
     std::snprintf(buf, sizeof(buf), "%d:%02d", static_cast<int>(t) / 60, static_cast<int>(t) % 60);
-    dl->AddText(ImVec2(x + 2, origin.y), IM_COL32(150, 150, 160, 255), buf);
+    dl->AddText(ImVec2(x + Px(2), origin.y), IM_COL32(150, 150, 160, 255), buf);
   }
 
   const std::vector<dataset::FrameRange> outside = OutsideEpisodes(app);
@@ -117,7 +118,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
   int hovered_lane = -1;
   const ImVec2 mouse = ImGui::GetIO().MousePos;
   for (size_t i = 0; i < lanes_.size(); ++i) {
-    const LaneRect r{layout.x0, y, layout.x1, y + lanes_[i]->Height()};
+    const LaneRect r{layout.x0, y, layout.x1, y + Px(lanes_[i]->Height())};
     layout.lanes.push_back(r);
     dl->AddRectFilled(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1), IM_COL32(28, 29, 33, 255));
     dl->AddText(ImVec2(origin.x + 2, r.y0 + (r.y1 - r.y0 - ImGui::GetFontSize()) / 2), IM_COL32(190, 190, 200, 255),
@@ -191,7 +192,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
     if (!text.empty()) {
       // Wrapped to the window: an episode's long instruction had run off it.
       ImGui::BeginTooltip();
-      ImGui::PushTextWrapPos(std::min(ImGui::GetIO().DisplaySize.x * 0.6f, 640.0f));
+      ImGui::PushTextWrapPos(std::min(ImGui::GetIO().DisplaySize.x * 0.6f, Px(640)));
       ImGui::Text("frame %lld", static_cast<long long>(first + pos_at_mouse()));
       ImGui::TextUnformatted(text.c_str());
       ImGui::PopTextWrapPos();
@@ -246,7 +247,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
     for (int i = 0; i < motion::kNumActions; ++i) names[i] = motion::ToString(motion::Action::FromIndex(i));
     return names;
   }();
-  constexpr float kSwatch = 12, kSwatchGap = 3, kEntryGap = 10;
+  const float kSwatch = Px(12), kSwatchGap = Px(3), kEntryGap = Px(10);
   float full_width = 0;
   for (const std::string& name : kNames) full_width += kSwatch + kSwatchGap + kEntryGap + ImGui::CalcTextSize(name.c_str()).x;
   const bool short_names = full_width > ImGui::GetContentRegionAvail().x;
