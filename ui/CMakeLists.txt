@@ -39,7 +39,7 @@ if(TARGET egonav_ui_model AND TARGET egonav_pipeline AND TARGET egonav_video AND
             app/workers.cpp app/offscreen_app.cpp app/thumbnail_cache.cpp
             timeline/lanes.cpp timeline/timeline.cpp
             panels/registry.cpp panels/layout.cpp panels/video_panel.cpp panels/timeline_panel.cpp
-            panels/side_panels.cpp
+            panels/side_panels.cpp panels/soft_wrap.cpp
     DEPS egonav_ui_model egonav_ui_gfx egonav_pipeline egonav_video egonav_vo egonav_features)
 else()
   message(WARNING "egonav_ui needs egonav_ui_model, egonav_pipeline, egonav_video, egonav_vo; not built")

@@ -19,6 +19,7 @@
 #include "ui/gfx/theme.h"
 #include "ui/panels/layout.h"
 #include "ui/panels/panel.h"
+#include "ui/panels/soft_wrap.h"
 
 namespace egonav::ui {
 namespace {
@@ -316,26 +317,37 @@ class EpisodesPanel : public Panel {
     if (v.episode >= s.episodes.size()) return;
     const size_t e = v.episode;
     ImGui::Separator();
+    HintText("instruction (the language prompt every export stores)");
+    // Wrapped at the box's width (soft_wrap.h): again when the episode or
+    // the document changed, and when the box got another width while idle.
+    const ImGuiStyle& style = ImGui::GetStyle();
+    const float wrap_w = ImGui::GetContentRegionAvail().x - 2 * style.FramePadding.x - style.ScrollbarSize;
     if (edit_for_ != &s.episodes[e] || edit_rev_ != app.doc->undo.revision()) {
-      instruction_ = s.episodes[e].instruction;
+      SetInstructionBox(s.episodes[e].instruction, wrap_w);
       edit_for_ = &s.episodes[e];
       edit_rev_ = app.doc->undo.revision();
+    } else if (wrap_w != wrap_w_ && !box_active_) {  // while typing, ImGui holds the text
+      SetInstructionBox(Unwrapped(wrapped_), wrap_w);
     }
-    HintText("instruction (the language prompt every export stores)");
     // One box per episode and document: an edit never carries over to
     // another (ImGui keeps an active box's text while its owner changes).
     ImGui::PushID(static_cast<int>(app.document_serial));
     ImGui::PushID(s.episodes[e].id.c_str());
-    ImGui::InputTextMultiline("##instruction", &instruction_, ImVec2(-1, Px(50)));
+    const float lines = static_cast<float>(std::count(instruction_.begin(), instruction_.end(), '\n') + 1);
+    const float box_h = std::clamp(lines, 2.0f, 6.0f) * ImGui::GetTextLineHeight() + 2 * style.FramePadding.y;
+    ImGui::InputTextMultiline("##instruction", &instruction_, ImVec2(-1, box_h), ImGuiInputTextFlags_CallbackEdit,
+                              &EpisodesPanel::RewrapWhileTyping, this);
+    box_active_ = ImGui::IsItemActive();
     app.geometry.instruction_box_x = (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x) / 2;
     app.geometry.instruction_box_y = (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y) / 2;
     ImGui::PopID();
     ImGui::PopID();
+    const std::string typed = Unwrapped(wrapped_);
     // Made a command when the box loses focus (one undo step per edit), or
     // before a save, a close or a change of episode that comes first
     // (AppState::commit_pending_edit): into the episode it was typed for.
     // (The command changes the undo revision, so the box reads the episode again.)
-    auto commit = [&app, id = s.episodes[e].id, serial = app.document_serial, text = instruction_] {
+    auto commit = [&app, id = s.episodes[e].id, serial = app.document_serial, text = typed] {
       if (!app.doc || app.document_serial != serial) return;
       const auto& episodes = app.doc->session.episodes;
       const auto at = std::find_if(episodes.begin(), episodes.end(), [&](const auto& ep) { return ep.id == id; });
@@ -347,11 +359,11 @@ class EpisodesPanel : public Panel {
       // Escape: ImGui put back the text from before the edit; the episode's
       // own (maybe saved by Ctrl+S meanwhile) stays, and the box shows it.
       app.commit_pending_edit = nullptr;
-      instruction_ = s.episodes[e].instruction;
+      SetInstructionBox(s.episodes[e].instruction, wrap_w);
     } else if (ImGui::IsItemDeactivatedAfterEdit()) {
       app.commit_pending_edit = nullptr;
       commit();
-    } else if (ImGui::IsItemActive() && instruction_ != s.episodes[e].instruction) {
+    } else if (ImGui::IsItemActive() && typed != s.episodes[e].instruction) {
       app.commit_pending_edit = commit;
     } else if (!ImGui::IsItemActive()) {
       app.commit_pending_edit = nullptr;
@@ -426,9 +438,30 @@ class EpisodesPanel : public Panel {
   }
 
  private:
+  // The instruction box: the text it holds (instruction_, soft line breaks
+  // in it) and what they are (wrapped_; soft_wrap.h), wrapped at wrap_w_.
+  void SetInstructionBox(const std::string& text, float wrap_w) {
+    wrapped_ = SoftWrap(text, TextWidthInFont, wrap_w);
+    instruction_ = wrapped_.shown;
+    wrap_w_ = wrap_w;
+  }
+  static float TextWidthInFont(std::string_view text) {
+    return ImGui::CalcTextSize(text.data(), text.data() + text.size()).x;
+  }
+  // Each edit: the soft breaks move (same length, so the cursor stays).
+  static int RewrapWhileTyping(ImGuiInputTextCallbackData* data) {
+    auto* self = static_cast<EpisodesPanel*>(data->UserData);
+    self->wrapped_ = Rewrap(self->wrapped_, std::string(data->Buf, data->BufTextLen), TextWidthInFont, self->wrap_w_);
+    std::copy(self->wrapped_.shown.begin(), self->wrapped_.shown.end(), data->Buf);
+    data->BufDirty = true;
+    return 0;
+  }
   const void* edit_for_ = nullptr;
   uint64_t edit_rev_ = 0;
   std::string instruction_, tag_key_ = "fruit", tag_value_, prompt_;
+  SoftWrapped wrapped_;
+  float wrap_w_ = 0;
+  bool box_active_ = false;  // being typed into, as of the last frame
 };
 
 class ReviewPanel : public Panel {
