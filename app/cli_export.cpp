@@ -49,7 +49,8 @@ void AddExportCommand(CLI::App& app) {
   cmd->add_option("--video", args->options.video_override, "Source video, if it moved since processing");
   cmd->add_flag("--same-recording", args->options.same_recording,
                 "The video's bytes differ from the file processed, but it is the same recording, remuxed or "
-                "re-encoded (only its size, rotation and length are checked)");
+                "re-encoded: its size, rotation and length are checked, and its picture on up to 8 frames where the "
+                "session kept thumbnails of them (sessions of schema 5 and later)");
   cmd->add_option("--instruction", args->instruction, "Language prompt for episodes that have none");
   cmd->add_flag("--overwrite", args->options.overwrite, "Replace earlier exports");
   AddOutputFlags(*cmd, args->output);

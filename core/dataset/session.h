@@ -38,6 +38,7 @@
 #include "core/geometry/camera.h"
 #include "core/motion/motion_pipeline.h"
 #include "core/util/error.h"
+#include "core/video/content_signature.h"
 #include "core/vo/visual_odometry.h"
 
 namespace egonav::dataset {
@@ -46,8 +47,9 @@ namespace egonav::dataset {
 // unknown field, so they get the clear "newer schema" message instead).
 // 3: the optional top-level "session_id".
 // 4: the optional "source.fingerprint".
+// 5: the optional "source.content_signature".
 // Older files are read as they are.
-inline constexpr int kSessionSchemaVersion = 4;
+inline constexpr int kSessionSchemaVersion = 5;
 
 enum class LabelSource { kAutomatic, kManual };
 const char* ToString(LabelSource source);  // "automatic" | "manual"
@@ -96,6 +98,10 @@ struct SourceVideo {
   // an image folder, or a session from before schema 4). A file at `path`
   // with another fingerprint is another video, whatever its name and length.
   std::string fingerprint;
+  // Thumbnails of frames spread over the video as processing decoded them
+  // (empty: a session from before schema 5): what tells a remux or
+  // re-encode of this recording from another recording (pipeline::RecordingDifferences).
+  video::ContentSignature content;
 };
 
 struct FrameRecord {

@@ -8,6 +8,7 @@
 #include <functional>
 #include <random>
 #include <set>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "core/dataset/session.h"
@@ -301,6 +302,43 @@ Episode EpisodeFromJson(const json& j, const std::string& prefix, const std::str
   return e;
 }
 
+json ContentSignatureToJson(const video::ContentSignature& c) {
+  json samples = json::array();
+  for (const video::ContentSample& sample : c.samples)
+    samples.push_back({{"frame", sample.frame}, {"grey", video::GreyToHex(sample.grey)}});
+  return {{"width", c.width}, {"height", c.height}, {"samples", std::move(samples)}};
+}
+
+video::ContentSignature ContentSignatureFromJson(const json& j, const std::string& where) {
+  const std::string prefix = "source.content_signature.";
+  JsonFields f(j, kWhat, where, prefix);
+  video::ContentSignature c;
+  c.width = f.Required<int>("width");
+  c.height = f.Required<int>("height");
+  if (c.width < 1 || c.height < 1 || c.width > 256 || c.height > 256)
+    f.Fail("width", "and height must be in [1, 256] pixels");
+  const json& samples = f.Array("samples");
+  for (size_t i = 0; i < samples.size(); ++i) {
+    JsonFields sf(samples[i], kWhat, where, prefix + "samples[" + std::to_string(i) + "].");
+    video::ContentSample sample;
+    sample.frame = sf.Required<int64_t>("frame");
+    const std::string hex = sf.Required<std::string>("grey");
+    try {
+      sample.grey = video::GreyFromHex(hex);
+    } catch (const std::invalid_argument& e) {
+      sf.Fail("grey", std::string("is not hex pixels (") + e.what() + ")");
+    }
+    sf.RejectUnknown();
+    if (sample.grey.size() != static_cast<size_t>(c.width) * c.height)
+      sf.Fail("grey", "holds " + std::to_string(sample.grey.size()) + " pixels, not width x height = " +
+                          std::to_string(c.width * c.height));
+    if (!c.samples.empty() && sample.frame <= c.samples.back().frame) sf.Fail("frame", "must be after the one before");
+    c.samples.push_back(std::move(sample));
+  }
+  f.RejectUnknown();
+  return c;
+}
+
 }  // namespace
 
 nlohmann::json EpisodesToJson(const std::vector<Episode>& episodes) {
@@ -385,6 +423,7 @@ nlohmann::json SessionToJson(const Session& s) {
       {"corrections", std::move(corrections)},
       {"frames", FramesToJson(s.frames)},
   };
+  if (!s.source.content.empty()) doc["source"]["content_signature"] = ContentSignatureToJson(s.source.content);
   if (!s.vo_feature_log.empty()) doc["vo_feature_log"] = s.vo_feature_log;
   if (!s.id.empty()) doc["session_id"] = s.id;
   return doc;
@@ -420,6 +459,7 @@ Session SessionFromJson(const nlohmann::json& j, const std::string& where) {
     s.source.frame_count = src.Required<int64_t>("frame_count");
     src.Optional("rotation_deg", s.source.rotation_deg);
     src.Optional("fingerprint", s.source.fingerprint);
+    if (src.Has("content_signature")) s.source.content = ContentSignatureFromJson(src.Object("content_signature"), where);
     src.RejectUnknown();
     if (s.source.width < 0 || s.source.height < 0) src.Fail("width", "and height must be >= 0");
     if (!(s.source.fps >= 0)) src.Fail("fps", "must be >= 0");

@@ -16,6 +16,7 @@
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/text.h"
+#include "core/video/content_signature.h"
 #include "core/video/frame_source.h"
 
 namespace egonav::pipeline {
@@ -83,6 +84,26 @@ std::string RecordingDifferences(const dataset::Session& session, const fs::path
   // and they differ for variable-rate phone video.
   if (info.frame_count_hint >= 0 && processed.frame_count > 0 && info.frame_count_hint < processed.frame_count)
     differ("frame count", std::to_string(processed.frame_count), std::to_string(info.frame_count_hint));
+  // The pictures, where the session kept thumbnails of them (schema 5): what
+  // tells this recording from another of the same size and length.
+  if (differences.empty() && !processed.content.empty()) {
+    video::VideoReadOptions read;  // as processing read the frames the thumbnails are of
+    read.grayscale = true;
+    read.resize_width_px = session.camera.width;
+    const auto source = video::OpenFrameSource(video, read);
+    const video::ContentMatch match = video::CompareContent(processed.content, *source);
+    char text[160];
+    if (match.missing_frame >= 0) {
+      differences.push_back("frame " + std::to_string(match.missing_frame) + " is not in this file");
+    } else if (match.worst_difference > video::kSamePictureMaxDifference) {
+      std::snprintf(text, sizeof text,
+                    "the picture: frame %lld differs from the one processed by %.0f grey levels on average (a "
+                    "copy of the same recording stays under %.0f)",
+                    static_cast<long long>(match.worst_frame), match.worst_difference,
+                    video::kSamePictureMaxDifference);
+      differences.push_back(text);
+    }
+  }
   std::string listed;
   for (const std::string& d : differences) listed += (listed.empty() ? "" : ", ") + d;
   return listed;
@@ -90,7 +111,10 @@ std::string RecordingDifferences(const dataset::Session& session, const fs::path
 
 std::string OtherVideoThanProcessed(const dataset::Session& session, const fs::path& video) {
   std::error_code ec;
-  if (session.source.fingerprint.empty() || !fs::is_regular_file(video, ec)) return "";
+  if (session.source.fingerprint.empty()) return "";
+  if (fs::is_directory(video, ec))  // frames extracted from the video, at best
+    return "is a folder of images, not the video file this session was made from (" + session.source.path + ")";
+  if (!fs::is_regular_file(video, ec)) return "";
   if (video::FileFingerprint(video) == session.source.fingerprint) return "";
   return "is not the video this session was made from (its contents differ from those processed as " +
          session.source.path + ": replaced, or another file)";

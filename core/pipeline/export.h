@@ -43,16 +43,19 @@ std::set<std::string> ParseFormats(const std::string& list);
 std::filesystem::path LocateSourceVideo(const dataset::Session& session, const std::string& override_path,
                                         bool same_recording = false);
 // Why `video` is not the file the session was processed from (its
-// fingerprint differs), or "" when it is or the session does not say.
+// fingerprint differs, or it is a folder of images where a video file was
+// processed), or "" when it is or the session does not say.
 std::string OtherVideoThanProcessed(const dataset::Session& session, const std::filesystem::path& video);
-// A video of other bytes may still be the recording processed, remuxed or
-// re-encoded (a phone's export, ffmpeg -c copy), frame for frame: the user
-// says so, and what can be checked cheaply must agree: the size after
-// rotation, the rotation and, where the container gives a frame count, that
-// it holds the frames labelled. Two recordings alike in those pass: it is
-// the user's word that makes a file the same recording. Returns what differs
-// ("frame count 1800 (this file: 1200)"), "" when nothing does. Throws Error
-// naming the file when it cannot be opened as a video.
+// Whether `video`, whose bytes differ from the file processed, can stand for
+// it as the same recording (remuxed or re-encoded): the user says so, and
+// what can be checked must agree: the size after rotation, the rotation,
+// where the container gives a frame count that it holds the frames labelled,
+// and, for sessions that kept thumbnails of their frames (schema 5,
+// SourceVideo::content), the picture on up to 8 of those frames (decoded,
+// within video::kSamePictureMaxDifference grey levels). Older sessions are
+// checked on metadata alone, where two recordings alike in size and length
+// pass. Returns what differs ("frame count 1800 (this file: 1200)"), "" when
+// nothing does. Throws Error naming the file when it cannot be opened as a video.
 std::string RecordingDifferences(const dataset::Session& session, const std::filesystem::path& video);
 
 // What the export will do that its user may not mean, before it runs: a rate

@@ -5,6 +5,7 @@
 
 #include "core/util/error.h"
 #include "core/util/text.h"
+#include "core/video/content_signature.h"
 #include "core/video/frame_source.h"
 #ifdef EGONAV_HAVE_TORCH
 #include "core/features/learned/learned_features.h"
@@ -231,7 +232,9 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
   int64_t total = info.frame_count_hint;
   if (options.max_frames > 0) total = total > 0 ? std::min(total, options.max_frames) : options.max_frames;
   int64_t decoded = 0;
+  video::ContentSignatureBuilder content;
   while (auto frame = source->Next()) {
+    content.Offer(frame->index, frame->image);  // before VO, which may keep the image
     odometry.AddFrame(frame->index, frame->t_s, frame->image);
     ++decoded;
     progress.Update("vo", decoded, total);
@@ -251,6 +254,7 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
   session.source.rotation_deg = info.rotation_deg;
   std::error_code ec;
   if (fs::is_regular_file(input, ec)) session.source.fingerprint = video::FileFingerprint(input);
+  session.source.content = content.Finish();
   session.camera = camera;
   session.extractor = options.extractor;
   session.matcher = options.matcher;

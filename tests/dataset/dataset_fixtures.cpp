@@ -13,7 +13,14 @@ namespace egonav::dataset::testing {
 Session MakeSession(int n, double fps) {
   Session s;
   s.egonav_version = "0.1.0-test";
-  s.source = {"/videos/walk.mp4", 1920, 1080, fps, n, 90, "123456-00ff00ff00ff00ff"};
+  s.source = {"/videos/walk.mp4", 1920, 1080, fps, n, 90, "123456-00ff00ff00ff00ff", {}};
+  s.source.content.width = 16;  // two thumbnails of the picture, a gradient and its inverse
+  s.source.content.height = 9;
+  for (int64_t frame : {int64_t{0}, int64_t{30}}) {
+    std::vector<uint8_t> grey(16 * 9);
+    for (size_t i = 0; i < grey.size(); ++i) grey[i] = static_cast<uint8_t>(frame == 0 ? i : 255 - i);
+    s.source.content.samples.push_back({frame, grey});
+  }
   s.camera = geometry::CameraFromHorizontalFov(640, 360, 67.0);
   s.camera.distortion = {0.01, -0.002, 0.0, 0.0, 0.0005};
   s.extractor.type = "sift";

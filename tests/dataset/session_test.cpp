@@ -30,6 +30,7 @@ void ExpectSameSession(const Session& a, const Session& b) {
   EXPECT_EQ(a.source.frame_count, b.source.frame_count);
   EXPECT_EQ(a.source.rotation_deg, b.source.rotation_deg);
   EXPECT_EQ(a.source.fingerprint, b.source.fingerprint);
+  EXPECT_EQ(a.source.content, b.source.content);
   EXPECT_EQ(geometry::CameraToJson(a.camera), geometry::CameraToJson(b.camera));
   EXPECT_EQ(features::ToJson(a.extractor), features::ToJson(b.extractor));
   EXPECT_EQ(features::ToJson(a.matcher), features::ToJson(b.matcher));
@@ -83,6 +84,10 @@ void ExpectSameSession(const Session& a, const Session& b) {
 
 TEST(SessionJson, RoundTripKeepsEveryField) {
   Session s = MakeSession(60);
+  ASSERT_FALSE(s.source.content.empty());
+  ExpectSameSession(s, SessionFromJson(SessionToJson(s), "mem"));
+  s.source.content = {};  // a session from before schema 5
+  EXPECT_FALSE(SessionToJson(s)["source"].contains("content_signature")) << "left out, not written empty";
   ExpectSameSession(s, SessionFromJson(SessionToJson(s), "mem"));
 }
 
@@ -99,7 +104,7 @@ TEST(SessionJson, SaveLoadRoundTripAndOneRowPerLine) {
     if (++lines == 2) second = line;
   EXPECT_EQ(second, " \"schema_version\": " + std::to_string(kSessionSchemaVersion) + ",");  // the version comes first
   EXPECT_GT(lines, 45);
-  EXPECT_LT(lines, 45 + 200);
+  EXPECT_LT(lines, 45 + 220);  // the header: fields, episodes, the picture's thumbnails (4 lines each)
   // The saved document is the JSON that SessionToJson produces.
   EXPECT_EQ(ReadJsonFile(dir / "s.json", "test"), SessionToJson(s));
 }
@@ -257,6 +262,25 @@ TEST(SessionJson, MissingAndWrongFieldsAreNamed) {
   j["surprise"] = 1;
   ExpectError(j, {"field 'surprise' is not a known field"});
   ExpectError(nlohmann::json::array(), {"/x/s.json", "must be a JSON object"});
+}
+
+// The picture's thumbnails are checked as they are read: their hex pixels,
+// their count against the size, their order.
+TEST(SessionJson, ContentSignatureIsChecked) {
+  nlohmann::json j = ValidJson();
+  nlohmann::json& samples = j["source"]["content_signature"]["samples"];
+  ASSERT_GE(samples.size(), 2u);
+  samples[1]["grey"] = "zz";
+  ExpectError(j, {"source.content_signature.samples[1].grey", "is not hex pixels"});
+  j = ValidJson();
+  j["source"]["content_signature"]["samples"][0]["grey"] = "00ff";
+  ExpectError(j, {"source.content_signature.samples[0].grey", "holds 2 pixels, not width x height = 144"});
+  j = ValidJson();
+  j["source"]["content_signature"]["samples"][1]["frame"] = 0;
+  ExpectError(j, {"source.content_signature.samples[1].frame", "must be after the one before"});
+  j = ValidJson();
+  j["source"]["content_signature"]["width"] = 0;
+  ExpectError(j, {"source.content_signature.width", "[1, 256]"});
 }
 
 TEST(SessionJson, NewerSchemaIsRejectedNamingBothVersions) {

@@ -18,6 +18,8 @@
 #include "core/pipeline/outputs.h"
 #include "core/util/atomic_file.h"
 #include "core/util/json_io.h"
+#include "core/video/content_signature.h"
+#include "core/video/frame_source.h"
 #include "core/vo/feature_log.h"
 #include "tests/pipeline/pipeline_fixtures.h"
 
@@ -487,6 +489,57 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   from_remux.same_recording = true;
   ExportSession(session, dir / "from_remux", from_remux);
   EXPECT_TRUE(fs::exists(dir / "from_remux" / "folder" / session.episodes[0].id / "episode.json"));
+}
+
+// "The same recording" is checked on the picture where the session kept
+// thumbnails of its frames: a re-encode passes, another walk of the same
+// size and length (which the metadata cannot tell apart) is refused.
+TEST(Pipeline, SameRecordingIsCheckedOnThePicture) {
+  TempDir dir;
+  const fs::path walk = testing::SmallWalk(dir.path());
+  const dataset::Session session = ProcessVideo(walk / "video.mp4", DefaultOptions());
+  const video::ContentSignature& content = session.source.content;
+  ASSERT_EQ(content.width, 16);
+  EXPECT_EQ(content.height, 9);
+  ASSERT_EQ(content.samples.size(), 6u) << "one every 30 frames of 180";
+  EXPECT_EQ(content.samples.back().frame, 150);
+
+  const std::string ffmpeg = "ffmpeg -loglevel error -y -i '" + (walk / "video.mp4").string() + "' ";
+  const std::string reencoded = (dir / "reencoded.mp4").string(), remuxed = (dir / "remuxed.mkv").string();
+  ASSERT_EQ(std::system((ffmpeg + "-c:v libx264 -crf 35 -preset veryfast '" + reencoded + "'").c_str()), 0);
+  ASSERT_EQ(std::system((ffmpeg + "-c copy '" + remuxed + "'").c_str()), 0);
+  video::VideoReadOptions read{.resize_width_px = session.camera.width, .grayscale = true};
+  EXPECT_EQ(video::CompareContent(content, *video::OpenFrameSource(remuxed, read)).worst_difference, 0.0)
+      << "a remux decodes to the same pixels";
+  const video::ContentMatch reencode = video::CompareContent(content, *video::OpenFrameSource(reencoded, read));
+  EXPECT_EQ(reencode.compared, 6);
+  EXPECT_LT(reencode.worst_difference, 3.0) << "crf 35 is rougher than any phone";
+  EXPECT_EQ(LocateSourceVideo(session, reencoded, /*same_recording=*/true), reencoded);
+
+  // Another walk: the same room, size, rate and length, another path.
+  sim::SimOptions other;
+  other.duration_s = 6;
+  other.fps = 30;
+  other.width = 640;
+  other.height = 360;
+  other.seed = 6;
+  other.script = {{sim::Intent::kWalk, 3.0}, {sim::Intent::kTurnRight, 1.5}, {sim::Intent::kWalk, 1.5}};
+  sim::SimulateWalk(other, dir / "other", {});
+  const std::string other_video = (dir / "other" / "video.mp4").string();
+  const video::ContentMatch another = video::CompareContent(content, *video::OpenFrameSource(other_video, read));
+  EXPECT_GT(another.worst_difference, 3 * video::kSamePictureMaxDifference);
+  EXPECT_NE(ErrorOf([&] { LocateSourceVideo(session, other_video, true); })
+                .find("is not the recording processed as " + session.source.path + ": the picture: frame "),
+            std::string::npos);
+  dataset::Session older = session;  // from before schema 5: the metadata alone, which agrees
+  older.source.content = {};
+  EXPECT_EQ(LocateSourceVideo(older, other_video, true), other_video);
+
+  // A folder of images where a video file was processed is another input,
+  // whatever frames it holds.
+  fs::create_directories(dir / "frames");
+  EXPECT_NE(OtherVideoThanProcessed(session, dir / "frames").find("is a folder of images, not the video file"),
+            std::string::npos);
 }
 
 // Spread (standard deviation of the log, after removing its median) of each

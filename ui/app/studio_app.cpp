@@ -614,8 +614,9 @@ void StudioApp::DrawVideoQuestion() {
     ImGui::SameLine();
     if (button("It is the same recording")) relocate(true);
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("Remuxed or re-encoded, frame for frame. Only its size, rotation and length are checked "
-                        "(two recordings alike in those pass): the session takes this file's fingerprint");
+      ImGui::SetTooltip("Remuxed or re-encoded, frame for frame. Its size, rotation and length are checked, and "
+                        "its picture on a few frames where the session kept thumbnails of them: the session then "
+                        "takes this file's fingerprint");
   }
   ImGui::SameLine();
   if (button("Browse...")) {  // the dialog comes back if the Files window is closed without a choice
