@@ -65,6 +65,9 @@ void AddExportCommand(CLI::App& app) {
     std::stringstream ids(args->episodes);
     for (std::string id; std::getline(ids, id, ',');)
       if (!Trimmed(id).empty()) args->options.episode_ids.push_back(Trimmed(id));  // "ep000, ep001"
+    // "--episodes ''" (an empty shell variable) would have exported every episode.
+    if (cmd->count("--episodes") > 0 && args->options.episode_ids.empty())
+      throw CLI::ValidationError("--episodes", "no episode id given (leave the flag out to export all)");
     args->options.Check();  // what was typed first, before any file is read
     dataset::Session session = pipeline::LoadSessionFrom(args->session);
     CheckEpisodeIdsTyped(session, args->options.episode_ids);

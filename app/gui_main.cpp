@@ -85,21 +85,28 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, bool size_give
     std::fprintf(stderr, "egonav-gui: cannot open a window (no display?); use --screenshot/--script without --window\n");
     return 1;
   }
-  if (!(state.ui_scale > 0)) {  // nothing chosen: the screen's, and a window sized to match
-    state.ui_scale = ScreenUiScale();
-    if (!size_given && state.ui_scale != 1.0f) {
-      int x = 0, y = 0, w = 0, h = 0;
-      if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) glfwGetMonitorWorkarea(monitor, &x, &y, &w, &h);
-      width = static_cast<int>(width * state.ui_scale);
-      height = static_cast<int>(height * state.ui_scale);
-      if (w > 0 && h > 0) width = std::min(width, w * 9 / 10), height = std::min(height, h * 9 / 10);
-    }
+  const bool screen_scale = !(state.ui_scale > 0);  // nothing chosen: the screen's
+  if (screen_scale) state.SetUiScale(ScreenUiScale(), /*keep=*/false);
+  if (!size_given && state.ui_scale != 1.0f) {  // the default window at that size, within the screen
+    int x = 0, y = 0, w = 0, h = 0;
+    if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) glfwGetMonitorWorkarea(monitor, &x, &y, &w, &h);
+    width = static_cast<int>(width * state.ui_scale);
+    height = static_cast<int>(height * state.ui_scale);
+    if (w > 0 && h > 0) width = std::min(width, w * 9 / 10), height = std::min(height, h * 9 / 10);
   }
   GLFWwindow* window = egonav::ui::CreateGl33Window(width, height, "egonav studio");
   if (!window) {
     std::fprintf(stderr, "egonav-gui: glfwCreateWindow failed\n");
     glfwTerminate();
     return 1;
+  }
+  if (screen_scale) {
+    // Where the platform scales windows itself (Wayland, macOS: more
+    // framebuffer pixels than window units), the screen's scale is in that.
+    int fw = 0, fh = 0, ww = 0, wh = 0;
+    glfwGetFramebufferSize(window, &fw, &fh);
+    glfwGetWindowSize(window, &ww, &wh);
+    if (ww > 0 && fw > ww) state.SetUiScale(state.ui_scale * static_cast<float>(ww) / fw, /*keep=*/false);
   }
   glfwSwapInterval(1);
   int rc = 0;
@@ -270,7 +277,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "egonav-gui: warning: the session's video %s %s: the picture may not be the frames labelled\n",
                      state.doc->session.source.path.c_str(), state.video_other_file.c_str());
       state.video_missing = false;
-      state.video_other_file.clear();
+      state.video_other_file_kept = true;  // said just above
     }
     if (cli.count("--frame") > 0) {
       // A frame the session does not have is an error: a screenshot of the

@@ -23,7 +23,8 @@ namespace {
 // features, with or without libtorch: process and batch (Check), eval relpose,
 // features and match (CreateExtractor, which each of them calls first).
 void CheckNetworkChoice(const ProcessOptions& options) {
-  if (options.matcher.type == "lightglue" && options.extractor.type != "superpoint")
+  const std::string& extractor = options.extractor.type;  // an unknown one is CreateExtractor's error
+  if (options.matcher.type == "lightglue" && (extractor == "orb" || extractor == "sift"))
     throw Error("matcher options", "type", "lightglue matches SuperPoint features only, and the extractor is '" +
                                                options.extractor.type + "' (use superpoint)");
   if (!options.superpoint_weights.empty() && options.extractor.type != "superpoint")

@@ -139,6 +139,9 @@ TEST(Cli, BadFlagValuesNameTheFlagTyped) {
                                   "and the extractor is 'orb' (use superpoint)\n")
       << "with or without libtorch: the pairing is wrong either way";
   EXPECT_EQ(lightglue_on_orb.status, 2);
+  EXPECT_EQ(Egonav("process x.mp4" + out + " --features ORB --matcher lightglue").out,
+            "egonav: error: --features ORB: unknown feature extractor 'ORB' (known: orb, sift, superpoint)\n")
+      << "the unknown name is the mistake to name";
   EXPECT_EQ(Egonav("export x" + out + " --rate 0").out, "egonav: error: --rate 0: must be a finite number > 0 Hz\n");
   CliRun zero_jobs = Egonav("batch x" + out + " -j 0");
   EXPECT_EQ(zero_jobs.out, "egonav: error: --jobs 0: must be in [1, 64]\n");
@@ -256,6 +259,9 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
   EXPECT_EQ(no_episode.status, 2);
   EXPECT_EQ(no_episode.out, "egonav: error: --episodes: ep07: no such episode in the session (it has ep000) (see --help)\n");
   EXPECT_FALSE(fs::exists(dir / "none"));
+  CliRun no_ids = Egonav("export " + session + " -o " + (dir / "none").string() + " --episodes ' , ' -q");
+  EXPECT_EQ(no_ids.status, 2);
+  EXPECT_EQ(no_ids.out, "egonav: error: --episodes: no episode id given (leave the flag out to export all) (see --help)\n");
 
   // `egonav episodes` reads them as co-training will; a file that is no
   // episode is named, the others still listed, and the status is 1.

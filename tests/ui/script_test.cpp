@@ -202,7 +202,9 @@ TEST(Script, AMovedVideoIsPointedToWithAVideoLine) {
   EXPECT_FALSE(state.video_missing);
   RunScriptLine(state, "undo", {});  // the relocation: the video is missing again, and said to be
   EXPECT_EQ(state.doc->session.source.path, (dir / "gone.avi").string());
-  EXPECT_TRUE(state.video_missing) << "the player had kept showing the moved file";
+  EXPECT_FALSE(state.frames) << "the player had kept showing the moved file";
+  EXPECT_EQ(state.log.back(), "video not found: " + (dir / "gone.avi").string());
+  EXPECT_FALSE(state.video_missing) << "no one to ask in a script: the studio's dialog stays out of screenshots";
 }
 
 // A remuxed copy of the video (other bytes, the same frames) is taken only

@@ -68,6 +68,7 @@ TEST(UiScale, ShortcutsChangeTheSizeBetweenFrames) {
   OffscreenStudio studio(state, 1000, 700);
   studio.Render(2);
   const float font_1x = ImGui::GetFontSize();
+  const ImGuiStyle style_1x = ImGui::GetStyle();
   const auto ctrl = [&](int key) {
     studio.Render(2, [key](int i, InputFrame& in) {
       in.ctrl = true;
@@ -86,9 +87,20 @@ TEST(UiScale, ShortcutsChangeTheSizeBetweenFrames) {
   EXPECT_EQ(state.ui_scale, 0.75f);
   ctrl(GLFW_KEY_MINUS);
   EXPECT_EQ(state.ui_scale, 0.75f) << "the smallest size stays";
+  state.SetUiScale(0.5f);  // below the steps (--ui-scale 0.5): smaller keeps it
+  ctrl(GLFW_KEY_MINUS);
+  EXPECT_EQ(state.ui_scale, 0.5f);
   ctrl(GLFW_KEY_0);
   EXPECT_EQ(state.ui_scale, 1.0f);
   EXPECT_FLOAT_EQ(ImGui::GetFontSize(), font_1x);
+  // Every style size is the 1x one again (the theme sets only some; the
+  // others had been multiplied on top of the last scale each time).
+  const ImGuiStyle& style = ImGui::GetStyle();
+  EXPECT_FLOAT_EQ(style.IndentSpacing, style_1x.IndentSpacing);
+  EXPECT_FLOAT_EQ(style.WindowMinSize.x, style_1x.WindowMinSize.x);
+  EXPECT_FLOAT_EQ(style.GrabMinSize, style_1x.GrabMinSize);
+  EXPECT_FLOAT_EQ(style.CellPadding.y, style_1x.CellPadding.y);
+  EXPECT_FLOAT_EQ(style.ItemSpacing.x, style_1x.ItemSpacing.x);
   // Text is still drawn after the font atlas was rebuilt three times: the
   // menu bar has its light letters.
   const cv::Mat img = studio.Render(2);

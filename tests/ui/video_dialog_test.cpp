@@ -67,8 +67,12 @@ TEST(VideoDialog, ARemuxInTheVideosPlaceIsAcceptedAsTheSameRecording) {
   EXPECT_FALSE(state.video_other_file.empty());
   studio.Render(3);
   ClickDialogButton(studio, state, "Keep this file");
-  EXPECT_TRUE(state.video_other_file.empty());
+  EXPECT_TRUE(state.geometry.video_dialog_buttons.empty()) << "the dialog closed";
   EXPECT_EQ(state.doc->session.source.fingerprint, processed_fingerprint) << "kept as it is, not taken";
+  EXPECT_FALSE(state.video_other_file.empty()) << "still another file: File > Locate video asks again";
+  state.video_other_file_kept = false;  // what Locate video does
+  studio.Render(3);
+  EXPECT_EQ(state.geometry.modal, "Not the video processed###video");
 }
 
 // A video dropped on the window while the video is missing is checked as a
@@ -131,6 +135,34 @@ TEST(VideoDialog, ClosingTheFilesWindowWithoutAChoiceAsksAgain) {
   studio.Render(3);
   EXPECT_TRUE(state.video_missing);
   EXPECT_EQ(state.geometry.video_dialog_buttons.count("Work without video"), 1u) << "asked again";
+}
+
+// Another question while the video is asked about is shown, and the video
+// question comes back after it: the two had closed each other every frame,
+// showing neither and taking no input (closing with unsaved changes, an error).
+TEST(VideoDialog, GivesWayToAnotherQuestionAndComesBack) {
+  egonav::testing::TempDir dir;
+  testing::WriteTestVideo(dir / "walk.avi", 60);
+  dataset::SaveSession(testing::MakeSessionOfVideo(dir / "walk.avi", 60), dir / "s.json");
+  fs::remove(dir / "walk.avi");
+  AppState state;
+  state.OpenSession(dir / "s.json");
+  state.PaintFrames({0, 10}, testing::kStop.Index());  // an unsaved change
+  OffscreenStudio studio(state, 1000, 700);
+  studio.Render(3);
+  EXPECT_EQ(state.geometry.modal, "Video not found###video");
+  studio.app().RequestClose();
+  studio.Render(3);
+  EXPECT_EQ(state.geometry.modal, "Unsaved changes");
+  state.confirm_close = false;  // its Cancel
+  studio.Render(3);
+  EXPECT_EQ(state.geometry.modal, "Video not found###video");
+  state.ShowError("export: something went wrong");
+  studio.Render(3);
+  EXPECT_EQ(state.geometry.modal, "Error");
+  state.error_message.clear();  // its OK
+  studio.Render(3);
+  EXPECT_EQ(state.geometry.modal, "Video not found###video");
 }
 
 }  // namespace

@@ -165,6 +165,7 @@ void AppState::OpenVideo() {
   thumbnails.reset();
   video_missing = false;
   video_other_file.clear();
+  video_other_file_kept = false;
   if (!doc) return;
   if (VideoMissing(doc->session)) {
     video_missing = true;
@@ -186,12 +187,10 @@ void AppState::OpenVideo() {
     auto wake = WakeUiCallback();
     FrameCacheOptions frame_options = frame_cache_options;
     frame_options.on_ready = wake;
-    ThumbnailOptions thumb_options = thumbnail_options;
-    thumb_options.on_ready = wake;
     frames = std::make_unique<FrameCache>(doc->session.source.path, frame_options);
     inspections = std::make_unique<InspectionCache>(doc->session, 32, wake, other_video);
     if (!inspections->FeatureLogNote().empty()) Notify("overlays: " + inspections->FeatureLogNote());
-    thumbnails = std::make_unique<ThumbnailCache>(doc->session.source.path, thumb_options);
+    OpenThumbnails(doc->session.source.path);
   } catch (const std::exception& e) {
     Notify(std::string("video: ") + e.what());
   }
@@ -251,9 +250,7 @@ void AppState::OpenScrubProxy() {
     proxy_frames = std::make_unique<FrameCache>(proxy_path_, o);
     keyframe_previews.reset();  // the proxy has every frame; the job that filled them is done
     // Thumbnails from the proxy: the same frames, decoded at a fifth of the cost.
-    ThumbnailOptions thumb_options = thumbnail_options;
-    thumb_options.on_ready = WakeUiCallback();
-    thumbnails = std::make_unique<ThumbnailCache>(proxy_path_, thumb_options);
+    OpenThumbnails(proxy_path_);
   } catch (const std::exception& e) {
     // A damaged proxy (a crash of the machine while it was written, say) is
     // removed, so the next opening makes it again.
@@ -556,9 +553,27 @@ std::optional<float> SavedUiScale() {
   return scale;
 }
 
-void AppState::SetUiScale(float scale) {
+void AppState::OpenThumbnails(const fs::path& video) {
+  ThumbnailOptions o = thumbnail_options;
+  // At the UI's size, so that they stay sharp above 1x.
+  o.width_px = static_cast<int>(std::lround(thumbnail_options.width_px * std::max(1.0f, ui_scale)));
+  o.on_ready = WakeUiCallback();
+  thumbnails = std::make_unique<ThumbnailCache>(video, o);
+  thumbnails_video_ = video;
+  thumbnails_width_px_ = o.width_px;
+}
+
+void AppState::SetUiScale(float scale, bool keep) {
   ui_scale = std::clamp(std::isfinite(scale) ? scale : 1.0f, kMinUiScale, kMaxUiScale);
-  if (!remember_ui_scale) return;
+  const int width_px = static_cast<int>(std::lround(thumbnail_options.width_px * std::max(1.0f, ui_scale)));
+  if (thumbnails && width_px != thumbnails_width_px_) {
+    try {
+      OpenThumbnails(thumbnails_video_);
+    } catch (const std::exception& e) {
+      Notify(std::string("thumbnails: ") + e.what());
+    }
+  }
+  if (!keep || !remember_ui_scale) return;
   try {  // a preference: failing to keep it is not worth an error
     std::error_code ec;
     fs::create_directories(ConfigFolder(), ec);
@@ -572,7 +587,7 @@ void AppState::HandleDroppedPath(const fs::path& path) {
     const std::string ext = path.extension().string();
     if (ext == ".json") {
       OpenSession(path);
-    } else if ((video_missing || !video_other_file.empty()) && doc) {
+    } else if ((video_missing || (!video_other_file.empty() && !video_other_file_kept)) && doc) {
       TryRelocateVideo(path.string(), false);  // checked as a file chosen in the dialog; it shows why not
     } else {
       fs::path out = path;
@@ -611,7 +626,9 @@ bool AppState::TryRelocateVideo(const std::string& path, bool same_recording) {
     relocation.error = e.what();
     return false;
   }
-  OpenVideo();
+  // Do's Refresh reopened the video, unless its path and fingerprint are the
+  // ones last opened (the file is back where it was): open it then.
+  if (video_missing || !frames) OpenVideo();
   return true;
 }
 

@@ -99,6 +99,7 @@ struct UiGeometry {
   // The video dialog's buttons ("Video not found" / "Not the video
   // processed"), by label: centres, x then y; empty while it is closed.
   std::map<std::string, std::array<float, 2>> video_dialog_buttons;
+  std::string modal;  // the title of the modal dialog drawn ("" none)
 };
 
 struct DerivedData {
@@ -207,6 +208,7 @@ class AppState {
   // which may be a remux of the same recording. Cleared when answered.
   bool video_missing = false;
   std::string video_other_file;
+  bool video_other_file_kept = false;  // answered "keep this file": not asked again until File > Locate video
   // The last attempt to point the session at a file for its video.
   struct RelocationAttempt {
     std::string path;
@@ -290,9 +292,10 @@ class AppState {
   // The UI's size factor (theme.h): View > UI size, Ctrl+= / Ctrl+-,
   // --ui-scale. Not a view setting: it stays when another session opens.
   float ui_scale = 1.0f;
-  // Sets ui_scale (clamped to theme.h's range); kept for the next start when
-  // remember_ui_scale (the interactive studio; not tests or scripts).
-  void SetUiScale(float scale);
+  // Sets ui_scale (clamped to theme.h's range) and remakes the thumbnails at
+  // that size; kept for the next start when `keep` and remember_ui_scale (the
+  // interactive studio; not tests or scripts, nor the screen's own scale).
+  void SetUiScale(float scale, bool keep = true);
   bool remember_ui_scale = false;
   void HandleDroppedPath(const std::filesystem::path& path);
 
@@ -300,6 +303,11 @@ class AppState {
   std::string opened_source_;  // the session's video path and fingerprint when OpenVideo last ran
   std::function<void()> WakeUiCallback();  // calls wake_ui when it is set
   void StartScrubProxy(const std::filesystem::path& video);
+  // The thumbnail strip's cache over `video` (the session's, or its proxy),
+  // at the UI's size.
+  void OpenThumbnails(const std::filesystem::path& video);
+  std::filesystem::path thumbnails_video_;
+  int thumbnails_width_px_ = 0;
   void StopScrubProxy();
   void OpenScrubProxy();
 

@@ -162,6 +162,19 @@ void WaitForJob(AppState& app) {
   }
 }
 
+// No one answers the studio's questions about the video in a script: it
+// carries on without frames (labels and plots still render), or with the
+// other file that is there, and says so in the log. A 'video PATH
+// [same-recording]' line points the session elsewhere.
+void SettleVideoQuestion(AppState& app) {
+  if (!app.doc) return;
+  if (app.video_missing) {
+    app.Notify("video not found: " + app.doc->session.source.path);
+    app.video_missing = false;
+  }
+  app.video_other_file_kept = true;  // OpenVideo noted it in the log
+}
+
 }  // namespace
 
 void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks& hooks) {
@@ -194,12 +207,6 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
                   "the open session has unsaved changes (add 'save' before opening another, or 'undo' them)");
     app.OpenSession(path);
     app.recovery_offer.clear();
-    if (app.video_missing) {
-      // No one to ask: carry on without frames (labels and plots still render).
-      app.Notify("video not found: " + app.doc->session.source.path);
-      app.video_missing = false;
-    }
-    app.video_other_file.clear();  // noted in the log; a 'video PATH same-recording' line accepts it
   } else if (cmd == "process") {
     std::string video, out;
     check(static_cast<bool>(in >> video >> out), "process VIDEO SESSION.json");
@@ -329,7 +336,7 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
         throw Error("script", line, "is not the recording processed as " + app.doc->session.source.path + ": " + differences);
     }
     app.Do(RelocateVideo(app.doc->session, path, same_recording));
-    app.OpenVideo();
+    if (app.video_missing || !app.frames) app.OpenVideo();  // else Do's Refresh reopened it
   } else if (cmd == "select") {
     int64_t b, e;
     check(ReadWhole(in, b) && ReadWhole(in, e) && e > b, "select FIRST END, END past FIRST");
@@ -372,6 +379,7 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
                     "; the commands are listed at the top of ui/app/script.h and in the README");
   }
   app.Refresh();
+  SettleVideoQuestion(app);  // also after an undo or redo of a relocation, which reopens the video
 }
 
 void RunScript(AppState& app, const std::filesystem::path& script, const ScriptHooks& hooks) {

@@ -65,16 +65,17 @@ const HelpRow kHelp[] = {
 constexpr float kUiScaleSteps[] = {0.75f, 1.0f, 1.25f, 1.5f, 1.75f, 2.0f, 2.5f, 3.0f};
 
 // The step after `scale` in `direction` (+1 larger, -1 smaller), from any
-// scale (1.1 given by --ui-scale); the end steps stay.
+// scale (1.1 given by --ui-scale); `scale` itself past the last step that way
+// (Ctrl+- at --ui-scale 0.5 had jumped up to 0.75).
 float NextUiScale(float scale, int direction) {
   if (direction > 0) {
     for (const float step : kUiScaleSteps)
       if (step > scale + 1e-3f) return step;
-    return kUiScaleSteps[std::size(kUiScaleSteps) - 1];
+    return scale;
   }
   for (auto it = std::rbegin(kUiScaleSteps); it != std::rend(kUiScaleSteps); ++it)
     if (*it < scale - 1e-3f) return *it;
-  return kUiScaleSteps[0];
+  return scale;
 }
 
 }  // namespace
@@ -222,9 +223,12 @@ void StudioApp::DrawMenuBar() {
     };
     if (ImGui::MenuItem("Open session...", "Ctrl+O")) browse("open");
     if (ImGui::MenuItem("Process video...")) browse("process");
-    // After "Work without video": the prompt again, to point to the video.
-    if (ImGui::MenuItem("Locate video...", nullptr, false, state_.doc && !state_.frames && VideoMissing(state_.doc->session)))
-      state_.video_missing = true;
+    // After "Work without video" or "Keep this file": the question again.
+    const bool missing = state_.doc && !state_.frames && VideoMissing(state_.doc->session);
+    if (ImGui::MenuItem("Locate video...", nullptr, false, missing || !state_.video_other_file.empty())) {
+      state_.video_missing = missing;
+      state_.video_other_file_kept = false;
+    }
     if (ImGui::BeginMenu("Recent", !state_.recent_files.empty())) {
       for (const auto& r : state_.recent_files)
         if (ImGui::MenuItem(r.c_str())) {
@@ -467,9 +471,16 @@ void StudioApp::HandleShortcuts() {
     state_.ClearFrames(target);
 }
 
+bool StudioApp::BeginModal(const char* title) {
+  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return false;
+  state_.geometry.modal = title;
+  return true;
+}
+
 void StudioApp::DrawModals() {
+  state_.geometry.modal.clear();
   if (!confirm_export_format_.empty()) ImGui::OpenPopup("Replace the earlier export?");
-  if (ImGui::BeginPopupModal("Replace the earlier export?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+  if (BeginModal("Replace the earlier export?")) {
     ImGui::PushTextWrapPos(std::min(ImGui::GetIO().DisplaySize.x - Px(48), Px(560)));
     ImGui::TextWrapped("%s holds an earlier export. Replace it? (Its files of episodes this session no longer has "
                        "are removed; files it did not write stay.)",
@@ -491,7 +502,7 @@ void StudioApp::DrawModals() {
     ImGui::EndPopup();
   }
   if (!state_.error_message.empty()) ImGui::OpenPopup("Error");
-  if (ImGui::BeginPopupModal("Error", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+  if (BeginModal("Error")) {
     ImGui::PushTextWrapPos(Px(600));
     ImGui::TextUnformatted(state_.error_message.c_str());
     ImGui::PopTextWrapPos();
@@ -502,7 +513,7 @@ void StudioApp::DrawModals() {
     ImGui::EndPopup();
   }
   if (state_.confirm_close) ImGui::OpenPopup("Unsaved changes");
-  if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+  if (BeginModal("Unsaved changes")) {
     ImGui::Text("The session has unsaved changes.");
     if (ImGui::Button("Save and quit")) {
       try {
@@ -528,7 +539,7 @@ void StudioApp::DrawModals() {
     ImGui::EndPopup();
   }
   if (!state_.recovery_offer.empty()) ImGui::OpenPopup("Recover");
-  if (ImGui::BeginPopupModal("Recover", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+  if (BeginModal("Recover")) {
     ImGui::TextUnformatted(DescribeRecovery(state_.recovery_offer).c_str());
     if (ImGui::Button("Restore autosave")) {
       try {
@@ -555,14 +566,17 @@ void StudioApp::DrawModals() {
 // where it went, or whether the different file in its place is the same
 // recording. Its ID is the same under both titles.
 void StudioApp::DrawVideoQuestion() {
-  const bool other_file = !state_.video_other_file.empty();
+  const bool other_file = !state_.video_other_file.empty() && !state_.video_other_file_kept;
   auto& buttons = state_.geometry.video_dialog_buttons;
   buttons.clear();
-  if ((state_.video_missing || other_file) && state_.doc && state_.recovery_offer.empty() && !browser_open_)
+  // Asked when no other question is: a modal opened every frame beside
+  // another (Unsaved changes, an error) closed it and was closed by it, each
+  // frame, and the studio showed neither and took no input.
+  const bool other_question = !state_.recovery_offer.empty() || state_.confirm_close ||
+                              !state_.error_message.empty() || !confirm_export_format_.empty() || browser_open_;
+  if ((state_.video_missing || other_file) && state_.doc && !other_question)
     ImGui::OpenPopup("Video not found###video");
-  if (!ImGui::BeginPopupModal(other_file ? "Not the video processed###video" : "Video not found###video", nullptr,
-                              ImGuiWindowFlags_AlwaysAutoResize))
-    return;
+  if (!BeginModal(other_file ? "Not the video processed###video" : "Video not found###video")) return;
   if (!(state_.video_missing || other_file) || !state_.doc) {  // answered elsewhere: a drop, an undo, another session
     ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
@@ -627,7 +641,7 @@ void StudioApp::DrawVideoQuestion() {
   ImGui::SameLine();
   if (button(other_file ? "Keep this file" : "Work without video")) {
     state_.video_missing = false;
-    state_.video_other_file.clear();
+    state_.video_other_file_kept = true;  // still not the video processed: export refuses it, File > Locate video asks
     ImGui::CloseCurrentPopup();
   }
   ImGui::EndPopup();

@@ -54,6 +54,8 @@ class StudioApp {
   std::string relocate_path_;
   int relocate_shown_serial_ = 0;  // the AppState::relocation attempt the dialog's path shows
   void DrawVideoQuestion();  // "Video not found" / "Not the video processed"
+  // ImGui::BeginPopupModal, noting the title drawn (UiGeometry::modal).
+  bool BeginModal(const char* title);
   std::string confirm_export_format_;        // an export waiting for "Replace the earlier export?"
   std::filesystem::path confirm_export_dir_;
   bool dragging_split_ = false;

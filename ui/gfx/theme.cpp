@@ -86,6 +86,9 @@ void LoadStudioFont(float scale) {
 
 void ApplyStudioLook(float scale) {
   g_ui_scale = std::clamp(std::isfinite(scale) ? scale : 1.0f, kMinUiScale, kMaxUiScale);
+  // From ImGui's own sizes each time: ScaleAllSizes multiplies what is there,
+  // and the theme sets only some of them (the rest had grown with every change).
+  ImGui::GetStyle() = ImGuiStyle();
   ApplyStudioTheme();
   ImGui::GetStyle().ScaleAllSizes(g_ui_scale);
   LoadStudioFont(g_ui_scale);

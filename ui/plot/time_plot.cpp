@@ -57,9 +57,9 @@ void DrawSeries(ImDrawList* dl, const PlotSeries& s, const TimeAxis& axis, const
       }
       const float x = r.x0 + c;
       const ImVec2 first(x, ClampY(r.YToPixel(e.first, o), r.y0, r.y1));
-      if (have_prev) dl->AddLine(prev, first, s.color, s.thickness_px);
+      if (have_prev) dl->AddLine(prev, first, s.color, Px(s.thickness_px));
       const float ylo = ClampY(r.YToPixel(e.lo, o), r.y0, r.y1), yhi = ClampY(r.YToPixel(e.hi, o), r.y0, r.y1);
-      dl->AddLine(ImVec2(x, ylo), ImVec2(x, yhi - 1.0f), s.color, s.thickness_px);
+      dl->AddLine(ImVec2(x, ylo), ImVec2(x, yhi - 1.0f), s.color, Px(s.thickness_px));
       prev = ImVec2(x, ClampY(r.YToPixel(e.last, o), r.y0, r.y1));
       have_prev = true;
     }
@@ -71,7 +71,8 @@ void DrawSeries(ImDrawList* dl, const PlotSeries& s, const TimeAxis& axis, const
   points.reserve(std::max<int64_t>(0, k1 - k0));
   for (int64_t k = k0; k < k1; ++k)
     points.emplace_back(axis.ToPixel(k, r.x0, width), ClampY(r.YToPixel(s.y[k], o), r.y0, r.y1));
-  if (points.size() >= 2) dl->AddPolyline(points.data(), static_cast<int>(points.size()), s.color, 0, s.thickness_px);
+  if (points.size() >= 2)
+    dl->AddPolyline(points.data(), static_cast<int>(points.size()), s.color, 0, Px(s.thickness_px));
 }
 
 // The hover read-out in a tooltip, each series' line in its colour.
@@ -91,7 +92,7 @@ void DrawCursor(ImDrawList* dl, const TimeAxis& axis, int64_t cursor, float x0, 
   const bool before = centre < axis.begin, after = centre > axis.end;
   if (!before && !after) {
     const float xc = std::floor(axis.ToPixel(centre, x0, x1 - x0));
-    dl->AddLine(ImVec2(xc, y0), ImVec2(xc, y1), colour, 1.0f);
+    dl->AddLine(ImVec2(xc, y0), ImVec2(xc, y1), colour, Px(1));
     return;
   }
   const float half = std::min(Px(6), (y1 - y0) / 2), yc = (y0 + y1) / 2;
@@ -161,11 +162,11 @@ PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<c
   // Zero line and thresholds under the data.
   if (o.y_min < 0 && o.y_max > 0) {
     const float yz = r.YToPixel(0, o);
-    dl->AddLine(ImVec2(r.x0, yz), ImVec2(r.x1, yz), IM_COL32(70, 70, 80, 255));
+    dl->AddLine(ImVec2(r.x0, yz), ImVec2(r.x1, yz), IM_COL32(70, 70, 80, 255), Px(1));
   }
   for (const PlotLine& line : lines) {
     const float y = std::floor(r.YToPixel(line.y, o));  // AddLine adds the half-pixel itself
-    dl->AddLine(ImVec2(r.x0, y), ImVec2(r.x1, y), line.color, 1.0f);
+    dl->AddLine(ImVec2(r.x0, y), ImVec2(r.x1, y), line.color, Px(1));
   }
   for (const PlotSeries& s : series)
     if (s.y && s.size) DrawSeries(dl, s, axis, r, o);
@@ -176,7 +177,7 @@ PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<c
     r.hover_frame = std::clamp<int64_t>(static_cast<int64_t>(std::floor(axis.FromPixel(io.MousePos.x, r.x0, plot_w))),
                                         0, static_cast<int64_t>(axis.limit_end) - 1);
     const float xh = std::floor(axis.ToPixel(r.hover_frame + 0.5, r.x0, plot_w));
-    dl->AddLine(ImVec2(xh, r.y0), ImVec2(xh, r.y1), IM_COL32(255, 255, 255, 70), 1.0f);
+    dl->AddLine(ImVec2(xh, r.y0), ImVec2(xh, r.y1), IM_COL32(255, 255, 255, 70), Px(1));
   }
   dl->PopClipRect();
 

@@ -21,9 +21,9 @@ namespace egonav::ui {
 Timeline::Timeline() : lanes_(MakeDefaultLanes()) {}
 
 float Timeline::Height() const {
-  float h = Px(16) + 2;  // ruler
-  for (const auto& lane : lanes_) h += Px(lane->Height()) + 2;
-  return h + ImGui::GetFrameHeightWithSpacing() + 2;  // legend row
+  float h = Px(16) + Px(2);  // ruler
+  for (const auto& lane : lanes_) h += Px(lane->Height()) + Px(2);
+  return h + ImGui::GetFrameHeightWithSpacing() + Px(2);  // legend row
 }
 
 namespace {
@@ -57,9 +57,9 @@ void Dim(ImDrawList* dl, const LaneRect& r, const TimeAxis& axis, int64_t first,
 // The episode edge (a source frame where an episode begins or ends) within a
 // few pixels of screen x `mouse_x`, the nearest one in view; -1 if none.
 int64_t EpisodeEdgeNear(const AppState& app, const TimeAxis& axis, float x0, float w, float mouse_x) {
-  constexpr float kGrabPx = 4;
+  const float grab_px = Px(4);
   int64_t best = -1;
-  float best_px = kGrabPx + 1;
+  float best_px = grab_px + 1;
   for (const auto& ep : app.doc->session.episodes)
     for (const int64_t edge : {ep.range.begin, ep.range.end}) {
       const float x = axis.ToPixel(static_cast<double>(edge - app.first_frame()), x0, w);
@@ -82,7 +82,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const float width = std::max(ImGui::GetContentRegionAvail().x, label_w + Px(20));
   float height = ruler_h;
-  for (const auto& lane : lanes_) height += Px(lane->Height()) + 2;
+  for (const auto& lane : lanes_) height += Px(lane->Height()) + Px(2);
   ImGui::InvisibleButton("##timeline", ImVec2(width, height),
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                              ImGuiButtonFlags_MouseButtonMiddle);
@@ -113,7 +113,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
   }
 
   const std::vector<dataset::FrameRange> outside = OutsideEpisodes(app);
-  float y = origin.y + ruler_h + 1;
+  float y = origin.y + ruler_h + Px(1);
   const auto n = static_cast<int64_t>(app.derived.labels.size());
   int hovered_lane = -1;
   const ImVec2 mouse = ImGui::GetIO().MousePos;
@@ -126,7 +126,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
     lanes_[i]->Draw(dl, r, axis, app);
     if (lanes_[i]->dims_outside_episodes()) Dim(dl, r, axis, app.first_frame(), outside);
     if (mouse.y >= r.y0 && mouse.y < r.y1) hovered_lane = static_cast<int>(i);
-    y = r.y1 + 2;
+    y = r.y1 + Px(2);
   }
 
   // Selection and cursor over the lanes.
@@ -239,7 +239,7 @@ TimelineLayout Timeline::Draw(AppState& app) {
 
   // Legend: the nine actions in their numpad layout order; short names
   // ("fwd L", "stop", "back R") where the full ones would run off the window.
-  ImGui::Dummy(ImVec2(0, 2));
+  ImGui::Dummy(ImVec2(0, Px(2)));
   static const char* kShortNames[motion::kNumActions] = {"fwd L",  "fwd",  "fwd R",  "stop L", "stop",
                                                          "stop R", "back L", "back", "back R"};
   static const std::array<std::string, motion::kNumActions> kNames = [] {
