@@ -85,28 +85,28 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, bool size_give
     std::fprintf(stderr, "egonav-gui: cannot open a window (no display?); use --screenshot/--script without --window\n");
     return 1;
   }
-  const bool screen_scale = !(state.ui_scale > 0);  // nothing chosen: the screen's
-  if (screen_scale) state.SetUiScale(ScreenUiScale(), /*keep=*/false);
-  if (!size_given && state.ui_scale != 1.0f) {  // the default window at that size, within the screen
-    int x = 0, y = 0, w = 0, h = 0;
-    if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) glfwGetMonitorWorkarea(monitor, &x, &y, &w, &h);
-    width = static_cast<int>(width * state.ui_scale);
-    height = static_cast<int>(height * state.ui_scale);
-    if (w > 0 && h > 0) width = std::min(width, w * 9 / 10), height = std::min(height, h * 9 / 10);
-  }
   GLFWwindow* window = egonav::ui::CreateGl33Window(width, height, "egonav studio");
   if (!window) {
     std::fprintf(stderr, "egonav-gui: glfwCreateWindow failed\n");
     glfwTerminate();
     return 1;
   }
-  if (screen_scale) {
+  if (!(state.ui_scale > 0)) {  // nothing chosen: the screen's
     // Where the platform scales windows itself (Wayland, macOS: more
     // framebuffer pixels than window units), the screen's scale is in that.
     int fw = 0, fh = 0, ww = 0, wh = 0;
     glfwGetFramebufferSize(window, &fw, &fh);
     glfwGetWindowSize(window, &ww, &wh);
-    if (ww > 0 && fw > ww) state.SetUiScale(state.ui_scale * static_cast<float>(ww) / fw, /*keep=*/false);
+    const float platform = ww > 0 && fw > ww ? static_cast<float>(fw) / ww : 1.0f;
+    state.SetUiScale(ScreenUiScale() / platform, /*keep=*/false);
+  }
+  if (!size_given && state.ui_scale != 1.0f) {  // the default window at that size, within the screen
+    int x = 0, y = 0, w = 0, h = 0;
+    if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) glfwGetMonitorWorkarea(monitor, &x, &y, &w, &h);
+    width = static_cast<int>(width * state.ui_scale);
+    height = static_cast<int>(height * state.ui_scale);
+    if (w > 0 && h > 0) width = std::min(width, w * 9 / 10), height = std::min(height, h * 9 / 10);
+    glfwSetWindowSize(window, width, height);
   }
   glfwSwapInterval(1);
   int rc = 0;

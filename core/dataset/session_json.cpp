@@ -309,7 +309,8 @@ json ContentSignatureToJson(const video::ContentSignature& c) {
   return {{"width", c.width}, {"height", c.height}, {"samples", std::move(samples)}};
 }
 
-video::ContentSignature ContentSignatureFromJson(const json& j, const std::string& where) {
+// `frame_count`: the session's; every sampled frame is one of them.
+video::ContentSignature ContentSignatureFromJson(const json& j, int64_t frame_count, const std::string& where) {
   const std::string prefix = "source.content_signature.";
   JsonFields f(j, kWhat, where, prefix);
   video::ContentSignature c;
@@ -318,6 +319,7 @@ video::ContentSignature ContentSignatureFromJson(const json& j, const std::strin
   if (c.width < 1 || c.height < 1 || c.width > 256 || c.height > 256)
     f.Fail("width", "and height must be in [1, 256] pixels");
   const json& samples = f.Array("samples");
+  if (samples.empty()) f.Fail("samples", "is empty (leave content_signature out instead)");
   for (size_t i = 0; i < samples.size(); ++i) {
     JsonFields sf(samples[i], kWhat, where, prefix + "samples[" + std::to_string(i) + "].");
     video::ContentSample sample;
@@ -333,6 +335,8 @@ video::ContentSignature ContentSignatureFromJson(const json& j, const std::strin
       sf.Fail("grey", "holds " + std::to_string(sample.grey.size()) + " pixels, not width x height = " +
                           std::to_string(c.width * c.height));
     if (!c.samples.empty() && sample.frame <= c.samples.back().frame) sf.Fail("frame", "must be after the one before");
+    if (sample.frame < 0 || sample.frame >= frame_count)
+      sf.Fail("frame", "must be one of the session's frames [0, " + std::to_string(frame_count) + ")");
     c.samples.push_back(std::move(sample));
   }
   f.RejectUnknown();
@@ -459,7 +463,8 @@ Session SessionFromJson(const nlohmann::json& j, const std::string& where) {
     s.source.frame_count = src.Required<int64_t>("frame_count");
     src.Optional("rotation_deg", s.source.rotation_deg);
     src.Optional("fingerprint", s.source.fingerprint);
-    if (src.Has("content_signature")) s.source.content = ContentSignatureFromJson(src.Object("content_signature"), where);
+    if (src.Has("content_signature"))
+      s.source.content = ContentSignatureFromJson(src.Object("content_signature"), s.source.frame_count, where);
     src.RejectUnknown();
     if (s.source.width < 0 || s.source.height < 0) src.Fail("width", "and height must be >= 0");
     if (!(s.source.fps >= 0)) src.Fail("fps", "must be >= 0");

@@ -54,6 +54,8 @@ fs::path LocateSourceVideo(const dataset::Session& session, const std::string& o
                 override_path.empty()
                     ? "the session's source video is not there (moved?); give its new location with --video"
                     : "does not exist");
+  if (const std::string cannot = CannotStandFor(session, path); !cannot.empty())
+    throw Error("video", path.string(), cannot);
   const std::string other = OtherVideoThanProcessed(session, path);
   if (other.empty()) return path;
   if (!same_recording)
@@ -65,8 +67,13 @@ fs::path LocateSourceVideo(const dataset::Session& session, const std::string& o
   return path;
 }
 
-std::string RecordingDifferences(const dataset::Session& session, const fs::path& video) {
-  const video::VideoInfo info = video::OpenFrameSource(video)->Info();
+std::string RecordingDifferences(const dataset::Session& session, const fs::path& video,
+                                 const std::function<void(int, int)>& on_sample) {
+  video::VideoReadOptions read;  // as processing read the frames the thumbnails are of
+  read.grayscale = true;
+  read.resize_width_px = session.camera.width;
+  const auto source = video::OpenFrameSource(video, read);
+  const video::VideoInfo& info = source->Info();
   const dataset::SourceVideo& processed = session.source;
   std::vector<std::string> differences;
   auto differ = [&](const std::string& what, const std::string& recorded, const std::string& here) {
@@ -75,7 +82,10 @@ std::string RecordingDifferences(const dataset::Session& session, const fs::path
   if (info.source_width != processed.width || info.source_height != processed.height)
     differ("size", std::to_string(processed.width) + "x" + std::to_string(processed.height),
            std::to_string(info.source_width) + "x" + std::to_string(info.source_height));
-  if (info.rotation_deg != processed.rotation_deg)
+  // The rotation tag, where the picture cannot be compared: a re-encode that
+  // turned the frames upright (ffmpeg does by default) has none, and the same
+  // picture.
+  if (processed.content.empty() && info.rotation_deg != processed.rotation_deg)
     differ("rotation", std::to_string(processed.rotation_deg), std::to_string(info.rotation_deg));
   // Fewer frames than were labelled. Not "another count": a session may end
   // early (--max-frames, a damaged tail), and containers miscount (an AVI
@@ -87,14 +97,18 @@ std::string RecordingDifferences(const dataset::Session& session, const fs::path
   // The pictures, where the session kept thumbnails of them (schema 5): what
   // tells this recording from another of the same size and length.
   if (differences.empty() && !processed.content.empty()) {
-    video::VideoReadOptions read;  // as processing read the frames the thumbnails are of
-    read.grayscale = true;
-    read.resize_width_px = session.camera.width;
-    const auto source = video::OpenFrameSource(video, read);
-    const video::ContentMatch match = video::CompareContent(processed.content, *source);
-    char text[160];
+    const video::ContentMatch match = video::CompareContent(processed.content, *source, 8, on_sample);
+    char text[200];
     if (match.missing_frame >= 0) {
       differences.push_back("frame " + std::to_string(match.missing_frame) + " is not in this file");
+    } else if (match.offset_frames != 0) {
+      std::snprintf(text, sizeof text,
+                    "the picture: frame %lld processed is this file's frame %lld (%d frame%s %s before it), so "
+                    "every label would land on another frame",
+                    static_cast<long long>(match.offset_frame),
+                    static_cast<long long>(match.offset_frame + match.offset_frames), std::abs(match.offset_frames),
+                    std::abs(match.offset_frames) == 1 ? "" : "s", match.offset_frames > 0 ? "added" : "dropped");
+      differences.push_back(text);
     } else if (match.worst_difference > video::kSamePictureMaxDifference) {
       std::snprintf(text, sizeof text,
                     "the picture: frame %lld differs from the one processed by %.0f grey levels on average (a "
@@ -109,12 +123,24 @@ std::string RecordingDifferences(const dataset::Session& session, const fs::path
   return listed;
 }
 
+std::string CannotStandFor(const dataset::Session& session, const fs::path& video,
+                           const std::function<void(int, int)>& on_sample) {
+  std::error_code ec;
+  const dataset::SourceVideo& source = session.source;
+  if (!source.fingerprint.empty())  // made from a video file
+    return fs::is_directory(video, ec)
+               ? "is a folder of images, not the video file this session was made from (" + source.path + ")"
+               : "";
+  if (source.content.empty()) return "";  // a folder's session from before schema 5: nothing to tell by
+  // An image folder's session: its frames are known by their picture alone.
+  if (const std::string differences = RecordingDifferences(session, video, on_sample); !differences.empty())
+    return "is not the recording processed as " + source.path + ": " + differences;
+  return "";
+}
+
 std::string OtherVideoThanProcessed(const dataset::Session& session, const fs::path& video) {
   std::error_code ec;
-  if (session.source.fingerprint.empty()) return "";
-  if (fs::is_directory(video, ec))  // frames extracted from the video, at best
-    return "is a folder of images, not the video file this session was made from (" + session.source.path + ")";
-  if (!fs::is_regular_file(video, ec)) return "";
+  if (session.source.fingerprint.empty() || !fs::is_regular_file(video, ec)) return "";
   if (video::FileFingerprint(video) == session.source.fingerprint) return "";
   return "is not the video this session was made from (its contents differ from those processed as " +
          session.source.path + ": replaced, or another file)";

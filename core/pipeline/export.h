@@ -6,6 +6,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <set>
 #include <string>
 #include <vector>
@@ -43,8 +44,7 @@ std::set<std::string> ParseFormats(const std::string& list);
 std::filesystem::path LocateSourceVideo(const dataset::Session& session, const std::string& override_path,
                                         bool same_recording = false);
 // Why `video` is not the file the session was processed from (its
-// fingerprint differs, or it is a folder of images where a video file was
-// processed), or "" when it is or the session does not say.
+// fingerprint differs), or "" when it is or the session does not say.
 std::string OtherVideoThanProcessed(const dataset::Session& session, const std::filesystem::path& video);
 // Whether `video`, whose bytes differ from the file processed, can stand for
 // it as the same recording (remuxed or re-encoded): the user says so, and
@@ -52,11 +52,21 @@ std::string OtherVideoThanProcessed(const dataset::Session& session, const std::
 // where the container gives a frame count that it holds the frames labelled,
 // and, for sessions that kept thumbnails of their frames (schema 5,
 // SourceVideo::content), the picture on up to 8 of those frames (decoded,
-// within video::kSamePictureMaxDifference grey levels). Older sessions are
-// checked on metadata alone, where two recordings alike in size and length
-// pass. Returns what differs ("frame count 1800 (this file: 1200)"), "" when
+// within video::kSamePictureMaxDifference grey levels, and not offset by a
+// frame or two; the rotation tag is then not compared, since a re-encode
+// turns the frames upright). Older sessions are checked on metadata alone,
+// where two recordings alike in size and length pass. Returns what differs ("frame count 1800 (this file: 1200)"), "" when
 // nothing does. Throws Error naming the file when it cannot be opened as a video.
-std::string RecordingDifferences(const dataset::Session& session, const std::filesystem::path& video);
+// `on_sample(done, total)` after each frame compared (a progress line; it may
+// throw Cancelled).
+std::string RecordingDifferences(const dataset::Session& session, const std::filesystem::path& video,
+                                 const std::function<void(int, int)>& on_sample = {});
+// Why `video` cannot stand for the session's video whatever the user says,
+// "" when it may: a folder of images where a video file was processed; for a
+// session made from an image folder (no fingerprint: known by its picture
+// alone), RecordingDifferences. The latter decodes frames: as slow as it.
+std::string CannotStandFor(const dataset::Session& session, const std::filesystem::path& video,
+                           const std::function<void(int, int)>& on_sample = {});
 
 // What the export will do that its user may not mean, before it runs: a rate
 // 1.5 times the video's frame rate or more repeats every frame in the hdf5 and

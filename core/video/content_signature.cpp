@@ -1,7 +1,9 @@
 #include "core/video/content_signature.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -35,33 +37,60 @@ void ContentSignatureBuilder::Offer(int64_t frame, const cv::Mat& image) {
 }
 
 namespace {
-double MeanAbsoluteDifference(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+double Mean(const std::vector<uint8_t>& v) {
   double sum = 0;
-  for (size_t i = 0; i < a.size(); ++i) sum += std::abs(int(a[i]) - int(b[i]));
-  return a.empty() ? 0 : sum / static_cast<double>(a.size());
+  for (const uint8_t x : v) sum += x;
+  return v.empty() ? 0 : sum / static_cast<double>(v.size());
+}
+
+// Mean absolute difference of the two thumbnails, their means taken out.
+double PictureDifference(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+  if (a.empty() || a.size() != b.size()) return 255;
+  const double shift = Mean(a) - Mean(b);
+  double sum = 0;
+  for (size_t i = 0; i < a.size(); ++i) sum += std::abs(a[i] - b[i] - shift);
+  return sum / static_cast<double>(a.size());
 }
 }  // namespace
 
-ContentMatch CompareContent(const ContentSignature& signature, FrameSource& source, int max_samples) {
+ContentMatch CompareContent(const ContentSignature& signature, FrameSource& source, int max_samples,
+                            const std::function<void(int, int)>& on_sample) {
   ContentMatch match;
   const size_t n = signature.samples.size();
   if (n == 0 || max_samples < 1) return match;
-  const size_t picks = std::min(n, static_cast<size_t>(max_samples));
-  for (size_t i = 0; i < picks; ++i) {
-    const size_t at = picks == 1 ? 0 : i * (n - 1) / (picks - 1);
+  const int picks = static_cast<int>(std::min(n, static_cast<size_t>(max_samples)));
+  for (int i = 0; i < picks; ++i) {
+    const size_t at = picks == 1 ? 0 : static_cast<size_t>(i) * (n - 1) / (picks - 1);
     const ContentSample& sample = signature.samples[at];
-    std::optional<VideoFrame> frame;
-    if (source.Seek(sample.frame)) frame = source.Next();
-    if (!frame || frame->index != sample.frame) {
+    // The frames around the sample, decoded in one run after one seek.
+    const int64_t first = std::max<int64_t>(0, sample.frame - kOffsetSearchFrames);
+    std::vector<std::pair<int, double>> by_offset;  // offset from the sample's frame, difference
+    if (source.Seek(first))
+      while (auto frame = source.Next()) {
+        if (frame->index > sample.frame + kOffsetSearchFrames) break;
+        by_offset.emplace_back(static_cast<int>(frame->index - sample.frame),
+                               PictureDifference(sample.grey, ContentThumbnail(frame->image, signature.width,
+                                                                               signature.height)));
+      }
+    const auto same = std::find_if(by_offset.begin(), by_offset.end(), [](const auto& o) { return o.first == 0; });
+    if (same == by_offset.end()) {
       match.missing_frame = sample.frame;
       return match;
     }
-    const double d = MeanAbsoluteDifference(sample.grey, ContentThumbnail(frame->image, signature.width, signature.height));
     ++match.compared;
-    if (d > match.worst_difference || match.worst_frame < 0) {
-      match.worst_difference = d;
+    if (same->second > match.worst_difference || match.worst_frame < 0) {
+      match.worst_difference = same->second;
       match.worst_frame = sample.frame;
     }
+    // Another frame clearly closer than the sample's own (on a still picture
+    // every neighbour is as close, and none is taken for an offset).
+    const auto best = std::min_element(by_offset.begin(), by_offset.end(),
+                                       [](const auto& a, const auto& b) { return a.second < b.second; });
+    if (best->first != 0 && best->second < 0.5 * same->second && same->second > 1.0 && match.offset_frames == 0) {
+      match.offset_frames = best->first;
+      match.offset_frame = sample.frame;
+    }
+    if (on_sample) on_sample(i + 1, picks);
   }
   return match;
 }

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -57,23 +58,36 @@ class ContentSignatureBuilder {
   int64_t stride_ = kFirstStride;
 };
 
-// How a video's pictures compare with a signature.
+// How a video's pictures compare with a signature. Differences are mean
+// absolute grey differences, levels (0-255), of the thumbnails with their
+// means taken out (a copy made brighter or darker is the same picture).
 struct ContentMatch {
-  int compared = 0;                  // samples decoded and compared
-  double worst_difference = 0;       // largest mean absolute grey difference of a sample, levels (0-255)
-  int64_t worst_frame = -1;          // the frame it was at
-  int64_t missing_frame = -1;        // a sampled frame the video does not have; -1 none
+  int compared = 0;              // samples decoded and compared
+  double worst_difference = 0;   // the largest difference of a sample with the same frame of the video
+  int64_t worst_frame = -1;      // the frame it was at
+  int64_t missing_frame = -1;    // a sampled frame the video does not have; -1 none
+  // Where the video's frame k + offset matches the sample of frame k clearly
+  // better than its frame k does (frames added or dropped before it: every
+  // label would land on another frame); 0 none.
+  int offset_frames = 0;
+  int64_t offset_frame = -1;     // the sample it was found at
 };
 
-// Mean absolute grey difference, levels, under which a sample counts as the
-// same picture: a re-encode at a phone's or a web video's quality stays well
-// under it, another walk through the same room is tens of levels off.
+// Difference under which a sample counts as the same picture: a re-encode at
+// a phone's or a web video's quality stays well under it (a crf-35 x264
+// re-encode of a synthetic walk: under 3), another walk through the same
+// room is tens of levels off.
 inline constexpr double kSamePictureMaxDifference = 8.0;
+// How far either side of each sample CompareContent looks for an offset.
+inline constexpr int kOffsetSearchFrames = 2;
 
 // Decodes up to `max_samples` of the signature's frames (spread over it:
-// the first, the last and between) from `source`, which must deliver frames
-// as processing read them (the session's VO width, grey), and compares them.
-ContentMatch CompareContent(const ContentSignature& signature, FrameSource& source, int max_samples = 8);
+// the first, the last and between), each with kOffsetSearchFrames either
+// side, from `source`, which must deliver frames as processing read them
+// (the session's VO width, grey), and compares them. `on_sample(done, total)`
+// after each sample (a progress line; it may throw to cancel).
+ContentMatch CompareContent(const ContentSignature& signature, FrameSource& source, int max_samples = 8,
+                            const std::function<void(int, int)>& on_sample = {});
 
 // Hex text of a thumbnail and back (the session JSON's form); throws
 // std::invalid_argument on a malformed one.

@@ -16,7 +16,7 @@ Session MakeSession(int n, double fps) {
   s.source = {"/videos/walk.mp4", 1920, 1080, fps, n, 90, "123456-00ff00ff00ff00ff", {}};
   s.source.content.width = 16;  // two thumbnails of the picture, a gradient and its inverse
   s.source.content.height = 9;
-  for (int64_t frame : {int64_t{0}, int64_t{30}}) {
+  for (int64_t frame : {int64_t{0}, int64_t{15}}) {
     std::vector<uint8_t> grey(16 * 9);
     for (size_t i = 0; i < grey.size(); ++i) grey[i] = static_cast<uint8_t>(frame == 0 ? i : 255 - i);
     s.source.content.samples.push_back({frame, grey});

@@ -281,6 +281,12 @@ TEST(SessionJson, ContentSignatureIsChecked) {
   j = ValidJson();
   j["source"]["content_signature"]["width"] = 0;
   ExpectError(j, {"source.content_signature.width", "[1, 256]"});
+  j = ValidJson();
+  j["source"]["content_signature"]["samples"] = nlohmann::json::array();  // would have dropped the check in silence
+  ExpectError(j, {"source.content_signature.samples", "is empty"});
+  j = ValidJson();
+  j["source"]["content_signature"]["samples"][1]["frame"] = 30;  // the session has frames [0, 30)
+  ExpectError(j, {"source.content_signature.samples[1].frame", "one of the session's frames [0, 30)"});
 }
 
 TEST(SessionJson, NewerSchemaIsRejectedNamingBothVersions) {

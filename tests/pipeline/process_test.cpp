@@ -515,6 +515,16 @@ TEST(Pipeline, SameRecordingIsCheckedOnThePicture) {
   EXPECT_EQ(reencode.compared, 6);
   EXPECT_LT(reencode.worst_difference, 3.0) << "crf 35 is rougher than any phone";
   EXPECT_EQ(LocateSourceVideo(session, reencoded, /*same_recording=*/true), reencoded);
+  // Made brighter, it is the same picture; one frame added at its start, every
+  // label would land on the frame before its own.
+  const std::string brighter = (dir / "brighter.mp4").string(), padded = (dir / "padded.mp4").string();
+  ASSERT_EQ(std::system((ffmpeg + "-vf eq=brightness=0.06 -c:v libx264 -crf 20 '" + brighter + "'").c_str()), 0);
+  ASSERT_EQ(std::system((ffmpeg + "-vf tpad=start=1:start_mode=clone -c:v libx264 -crf 20 '" + padded + "'").c_str()),
+            0);
+  EXPECT_EQ(LocateSourceVideo(session, brighter, true), brighter);
+  EXPECT_NE(ErrorOf([&] { LocateSourceVideo(session, padded, true); }).find("(1 frame added before it)"),
+            std::string::npos)
+      << ErrorOf([&] { LocateSourceVideo(session, padded, true); });
 
   // Another walk: the same room, size, rate and length, another path.
   sim::SimOptions other;
@@ -536,9 +546,21 @@ TEST(Pipeline, SameRecordingIsCheckedOnThePicture) {
   EXPECT_EQ(LocateSourceVideo(older, other_video, true), other_video);
 
   // A folder of images where a video file was processed is another input,
-  // whatever frames it holds.
+  // whatever frames it holds: refused, same recording or not.
   fs::create_directories(dir / "frames");
-  EXPECT_NE(OtherVideoThanProcessed(session, dir / "frames").find("is a folder of images, not the video file"),
+  ASSERT_EQ(std::system((ffmpeg + "'" + (dir / "frames").string() + "/%04d.png'").c_str()), 0);
+  EXPECT_NE(ErrorOf([&] { LocateSourceVideo(session, (dir / "frames").string(), true); })
+                .find("is a folder of images, not the video file this session was made from"),
+            std::string::npos);
+  // A session made from that folder has no fingerprint: it is known by its
+  // picture, and another recording does not pass for it (any had).
+  ProcessOptions folder_options = DefaultOptions();
+  folder_options.folder_fps = 30;
+  const dataset::Session from_folder = ProcessVideo(dir / "frames", folder_options);
+  ASSERT_TRUE(from_folder.source.fingerprint.empty());
+  ASSERT_FALSE(from_folder.source.content.empty());
+  EXPECT_EQ(LocateSourceVideo(from_folder, ""), dir / "frames");
+  EXPECT_NE(ErrorOf([&] { LocateSourceVideo(from_folder, other_video); }).find("the picture: frame "),
             std::string::npos);
 }
 

@@ -209,34 +209,40 @@ TEST(EpisodesPanel, TypedInstructionIsKeptWhenAnotherEpisodeIsChosen) {
 
 // A long instruction wraps at the box's width (ImGui's box has no word
 // wrap: it had run off the panel), the box grows to show it, and what is
-// saved is the text as typed: no line break the wrap made, the one typed kept.
+// saved is the text as typed, one paragraph: no line break the wrap made.
 TEST(EpisodesPanel, ALongInstructionWrapsInTheBoxAndIsSavedAsTyped) {
   dataset::Session s = testing::MakeSession();
-  s.episodes[0].instruction.clear();
+  s.episodes[0].instruction = "Go to the\ndoor.";  // made elsewhere, with a line break
   PanelFixture f(std::move(s));
   f.Render("Episodes");
   const float bx = f.state.geometry.instruction_box_x, by = f.state.geometry.instruction_box_y;
   ASSERT_GT(bx, 0);
-  const std::string sentence =
-      "Walk down the corridor past the kitchen and the two chairs, turn left at the blue sofa, go on slowly along "
-      "the bookshelf, and stop in front of the tall window";
-  const std::string rest = "where the red apple lies on the table.";
+  // Clicked into and left without typing: the instruction stays as it was.
   f.Render("Episodes", 4, testing::ClickAt(bx, by));
-  f.Render("Episodes", 4, [&](int i, InputFrame& in) {
-    if (i == 0) in.text = sentence;
-    if (i == 1) in.keys_down = {GLFW_KEY_ENTER};  // a line break of the user's
-    if (i == 2) in.text = rest;
+  f.Render("Episodes", 4, testing::ClickAt(bx, 590));
+  EXPECT_EQ(f.state.doc->session.episodes[0].instruction, "Go to the\ndoor.");
+  EXPECT_FALSE(f.state.doc->dirty());
+  const std::string sentence =
+      " Walk down the corridor past the kitchen and the two chairs, turn left at the blue sofa, go on slowly along "
+      "the bookshelf, and stop in front of the tall window where the red apple lies on the table, then wait there "
+      "until the person next to the door has put the green apple and the orange down on the small round table.";
+  f.Render("Episodes", 4, testing::ClickAt(bx, by));
+  f.Render("Episodes", 3, [&](int i, InputFrame& in) {
+    if (i == 0) in.ctrl = true, in.keys_down = {GLFW_KEY_END};
+    if (i == 1) in.text = sentence;
   });
-  // Three lines (a wrap, then the typed break) where two had been all it showed.
+  // Three lines or more where two had been all it showed.
   EXPECT_GE(f.state.geometry.instruction_box_y, by + ImGui::GetTextLineHeight() / 2)
       << "the box grew for the wrapped lines";
-  f.Render("Episodes", 4, testing::ClickAt(bx, 590));  // elsewhere: the edit is made a command
-  EXPECT_EQ(f.state.doc->session.episodes[0].instruction, sentence + "\n" + rest);
+  f.Render("Episodes", 3, [](int i, InputFrame& in) {
+    if (i == 0) in.keys_down = {GLFW_KEY_ENTER};  // ends the edit: a prompt is one paragraph
+  });
+  EXPECT_EQ(f.state.doc->session.episodes[0].instruction, "Go to the door." + sentence);
   // Reopened (another revision), it wraps again from the saved text.
   f.state.Undo();
   f.state.Redo();
   f.Render("Episodes");
-  EXPECT_EQ(f.state.doc->session.episodes[0].instruction, sentence + "\n" + rest);
+  EXPECT_EQ(f.state.doc->session.episodes[0].instruction, "Go to the door." + sentence);
 }
 
 // A review item about an episode selects it, also where it begins inside

@@ -9,6 +9,8 @@
 #include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
 
+#include "core/video/content_signature.h"
+#include "core/video/frame_source.h"
 #include "tests/test_support.h"
 #include "tests/ui/panel_harness.h"
 #include "tests/ui/video_fixture.h"
@@ -26,7 +28,7 @@ void Remux(const fs::path& from, const fs::path& to) {
 
 // Clicks the dialog's button labelled `label`; fails when it is not shown.
 void ClickDialogButton(OffscreenStudio& studio, AppState& state, const std::string& label) {
-  const auto& buttons = state.geometry.video_dialog_buttons;
+  const auto& buttons = state.geometry.modal_buttons;
   const auto it = buttons.find(label);
   ASSERT_NE(it, buttons.end()) << "no '" << label << "' button in the video dialog";
   const auto [x, y] = it->second;
@@ -53,10 +55,10 @@ TEST(VideoDialog, ARemuxInTheVideosPlaceIsAcceptedAsTheSameRecording) {
       << state.video_other_file;
   OffscreenStudio studio(state, 1000, 700);
   studio.Render(3);
-  EXPECT_EQ(state.geometry.video_dialog_buttons.count("Keep this file"), 1u);
+  EXPECT_EQ(state.geometry.modal_buttons.count("Keep this file"), 1u);
   ClickDialogButton(studio, state, "It is the same recording");
   EXPECT_TRUE(state.video_other_file.empty());
-  EXPECT_TRUE(state.geometry.video_dialog_buttons.empty()) << "the dialog closed";
+  EXPECT_TRUE(state.geometry.modal_buttons.empty()) << "the dialog closed";
   EXPECT_EQ(state.doc->session.source.fingerprint, video::FileFingerprint(video));
   EXPECT_EQ(state.doc->session.source.path, fs::absolute(video).string());
   EXPECT_TRUE(state.doc->dirty()) << "an edit, saved with the session";
@@ -67,12 +69,55 @@ TEST(VideoDialog, ARemuxInTheVideosPlaceIsAcceptedAsTheSameRecording) {
   EXPECT_FALSE(state.video_other_file.empty());
   studio.Render(3);
   ClickDialogButton(studio, state, "Keep this file");
-  EXPECT_TRUE(state.geometry.video_dialog_buttons.empty()) << "the dialog closed";
+  EXPECT_TRUE(state.geometry.modal_buttons.empty()) << "the dialog closed";
   EXPECT_EQ(state.doc->session.source.fingerprint, processed_fingerprint) << "kept as it is, not taken";
   EXPECT_FALSE(state.video_other_file.empty()) << "still another file: File > Locate video asks again";
   state.video_other_file_kept = false;  // what Locate video does
   studio.Render(3);
   EXPECT_EQ(state.geometry.modal, "Not the video processed###video");
+}
+
+// Where the session kept thumbnails of its frames, "the same recording" has
+// the picture compared on the job thread (seconds for a long video; the
+// studio had stood still): the dialog shows the check and can stop it, and
+// the relocation is made when it passes.
+TEST(VideoDialog, TheSameRecordingsPictureIsComparedOnTheJobThread) {
+  egonav::testing::TempDir dir;
+  const fs::path video = dir / "walk.avi";
+  testing::WriteTestVideo(video, 60);
+  dataset::Session session = testing::MakeSessionOfVideo(video, 60);
+  {
+    video::VideoReadOptions read;  // as processing reads the frames it keeps thumbnails of
+    read.grayscale = true;
+    read.resize_width_px = session.camera.width;
+    auto source = video::OpenFrameSource(video, read);
+    video::ContentSignatureBuilder builder;
+    while (auto frame = source->Next()) builder.Offer(frame->index, frame->image);
+    session.source.content = builder.Finish();
+  }
+  ASSERT_FALSE(session.source.content.empty());
+  dataset::SaveSession(session, dir / "s.json");
+  Remux(video, dir / "remuxed.avi");
+  fs::rename(dir / "remuxed.avi", video);
+
+  AppState state;
+  state.OpenSession(dir / "s.json");
+  ASSERT_FALSE(state.video_other_file.empty());
+  OffscreenStudio studio(state, 1000, 700);
+  studio.Render(3);
+  const auto [x, y] = state.geometry.modal_buttons.at("It is the same recording");
+  studio.Render(4, testing::ClickAt(x, y));  // released on the last frame
+  EXPECT_TRUE(state.relocation.checking);
+  studio.Render(1);
+  if (state.relocation.checking)  // unless it ended already: then the dialog has closed
+    EXPECT_EQ(state.geometry.modal_buttons.count("Stop the check"), 1u) << "the check shows, and can be stopped";
+  state.job.Join();
+  studio.Render(3);
+  EXPECT_FALSE(state.relocation.checking);
+  EXPECT_TRUE(state.relocation.error.empty()) << state.relocation.error;
+  EXPECT_EQ(state.doc->session.source.fingerprint, video::FileFingerprint(video)) << "taken as the same recording";
+  EXPECT_TRUE(state.video_other_file.empty());
+  EXPECT_TRUE(state.geometry.modal.empty()) << "the dialog closed";
 }
 
 // A video dropped on the window while the video is missing is checked as a
@@ -91,8 +136,8 @@ TEST(VideoDialog, ADroppedVideoIsCheckedAsOneChosenInTheDialog) {
   ASSERT_TRUE(state.video_missing);
   OffscreenStudio studio(state, 1000, 700);
   studio.Render(3);
-  EXPECT_EQ(state.geometry.video_dialog_buttons.count("Work without video"), 1u);
-  EXPECT_EQ(state.geometry.video_dialog_buttons.count("It is the same recording"), 0u);
+  EXPECT_EQ(state.geometry.modal_buttons.count("Work without video"), 1u);
+  EXPECT_EQ(state.geometry.modal_buttons.count("It is the same recording"), 0u);
 
   state.HandleDroppedPath(other);
   EXPECT_NE(state.relocation.error.find("is not the video this session was made from"), std::string::npos)
@@ -112,7 +157,7 @@ TEST(VideoDialog, ADroppedVideoIsCheckedAsOneChosenInTheDialog) {
   EXPECT_EQ(state.doc->session.source.path, fs::absolute(moved).string());
   EXPECT_FALSE(state.video_missing);
   studio.Render(2);
-  EXPECT_TRUE(state.geometry.video_dialog_buttons.empty()) << "the dialog closed";
+  EXPECT_TRUE(state.geometry.modal_buttons.empty()) << "the dialog closed";
 }
 
 // "Browse..." hides the dialog behind the Files window; closing that window
@@ -128,13 +173,13 @@ TEST(VideoDialog, ClosingTheFilesWindowWithoutAChoiceAsksAgain) {
   OffscreenStudio studio(state, 1000, 700);
   studio.Render(3);
   ClickDialogButton(studio, state, "Browse...");
-  EXPECT_TRUE(state.geometry.video_dialog_buttons.empty()) << "the Files window is in front";
+  EXPECT_TRUE(state.geometry.modal_buttons.empty()) << "the Files window is in front";
   studio.Render(2, [](int i, InputFrame& in) {
     if (i == 0) in.keys_down = {GLFW_KEY_ESCAPE};
   });
   studio.Render(3);
   EXPECT_TRUE(state.video_missing);
-  EXPECT_EQ(state.geometry.video_dialog_buttons.count("Work without video"), 1u) << "asked again";
+  EXPECT_EQ(state.geometry.modal_buttons.count("Work without video"), 1u) << "asked again";
 }
 
 // Another question while the video is asked about is shown, and the video

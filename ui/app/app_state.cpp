@@ -8,11 +8,13 @@
 #include <fstream>
 #include <malloc.h>
 #include <optional>
+#include <utility>
 
 #include "core/dataset/episodes.h"
 #include "core/dataset/export_common.h"
 #include "core/geometry/rotation.h"
 #include "core/pipeline/export.h"
+#include "core/pipeline/export_manifest.h"
 #include "core/pipeline/outputs.h"
 #include "core/pipeline/process.h"
 #include "core/util/atomic_file.h"
@@ -178,7 +180,7 @@ void AppState::OpenVideo() {
       Notify("video: " + doc->session.source.path + " " + other_video +
              "; the picture may not be the frames labelled, and export refuses it");
       video_other_file = other_video;
-      relocation = {doc->session.source.path, "", true, relocation.serial + 1};
+      relocation = relocation.Next(doc->session.source.path, /*other=*/true);
     }
   } catch (const std::exception& e) {
     Notify(std::string("video: ") + e.what());
@@ -408,6 +410,10 @@ void AppState::PollJobs() {
   }
   auto outcome = job.TakeOutcome();
   if (!outcome) return;
+  if (job_kind == "check") {  // the picture of a file chosen for the session's video: the dialog says
+    FinishRelocationCheck(*outcome);
+    return;
+  }
   if (!outcome->empty()) {
     if (*outcome == "cancelled") Notify(job_kind + " cancelled");
     else ShowError(*outcome);
@@ -546,6 +552,30 @@ void AppState::AddRecent(const fs::path& path) {
   for (const auto& r : recent_files) out << r << "\n";
 }
 
+void AppState::RequestExport(const std::string& format, const fs::path& out_dir) {
+  std::error_code ec;
+  if (fs::exists(out_dir / pipeline::kExportManifestName, ec)) {
+    // As `egonav export` without --overwrite: an earlier export is replaced only when asked.
+    export_to_confirm = {format, out_dir};
+    return;
+  }
+  try {
+    StartExport(format, out_dir);
+  } catch (const std::exception& e) {
+    ShowError(e.what());
+  }
+}
+
+void AppState::ConfirmExport(bool replace) {
+  const PendingExport pending = std::exchange(export_to_confirm, {});
+  if (!replace || pending.format.empty()) return;
+  try {
+    StartExport(pending.format, pending.out_dir, /*replace_earlier=*/true);
+  } catch (const std::exception& e) {
+    ShowError(e.what());
+  }
+}
+
 std::optional<float> SavedUiScale() {
   std::ifstream in(UiScalePath());
   float scale = 0;
@@ -600,22 +630,38 @@ void AppState::HandleDroppedPath(const fs::path& path) {
 }
 
 bool AppState::TryRelocateVideo(const std::string& path, bool same_recording) {
-  relocation = {path, "", false, relocation.serial + 1};
+  relocation = relocation.Next(path);
   if (!doc) return false;
   std::error_code ec;
   if (!fs::is_regular_file(path, ec) && !fs::is_directory(path, ec)) {  // a folder: an image sequence's
     relocation.error = "no such file or folder: " + path;
     return false;
   }
+  const std::string name = fs::path(path).filename().string();
   try {
     const dataset::Session& session = doc->session;
-    if (const std::string other = pipeline::OtherVideoThanProcessed(session, path); !other.empty()) {
-      if (!same_recording) {
-        relocation.error = fs::path(path).filename().string() + " " + other +
-                           ". If it is a remuxed or re-encoded copy of the same recording, say so below.";
+    const dataset::SourceVideo& source = session.source;
+    std::string other;
+    if (!source.fingerprint.empty()) {  // cheap: a file's bytes, or a folder where a file was processed
+      if (const std::string cannot = pipeline::CannotStandFor(session, path); !cannot.empty()) {
+        relocation.error = name + " " + cannot + ".";
+        return false;
+      }
+      other = pipeline::OtherVideoThanProcessed(session, path);
+      if (!other.empty() && !same_recording) {
+        relocation.error = name + " " + other + ". If it is a remuxed or re-encoded copy of the same recording, say so below.";
         relocation.other_bytes = true;
         return false;
       }
+    }
+    // The picture is compared on a worker (seconds for a long video), or the
+    // metadata inline where the session kept no thumbnails.
+    const bool check_picture = !source.content.empty() && (source.fingerprint.empty() || !other.empty());
+    if (check_picture) {
+      StartRelocationCheck(path, same_recording);
+      return false;
+    }
+    if (!other.empty()) {
       if (const std::string differences = pipeline::RecordingDifferences(session, path); !differences.empty()) {
         relocation.error = "It is not the recording processed: " + differences + ".";
         return false;
@@ -630,6 +676,38 @@ bool AppState::TryRelocateVideo(const std::string& path, bool same_recording) {
   // ones last opened (the file is back where it was): open it then.
   if (video_missing || !frames) OpenVideo();
   return true;
+}
+
+void AppState::StartRelocationCheck(const std::string& path, bool same_recording) {
+  dataset::Session session;  // what the check reads: the source and the camera, not the frames
+  session.source = doc->session.source;
+  session.camera = doc->session.camera;
+  auto differences = std::make_shared<std::string>();
+  job.Start("check " + fs::path(path).filename().string(), [session, path, differences](const Progress& progress) {
+    const auto on_sample = [&](int done, int total) { progress.Update("picture", done, total); };
+    *differences = session.source.fingerprint.empty() ? pipeline::CannotStandFor(session, path, on_sample)
+                                                     : pipeline::RecordingDifferences(session, path, on_sample);
+  });
+  job_kind = "check";
+  relocation_check_ = {path, same_recording, differences, document_serial};
+  relocation.checking = true;
+}
+
+void AppState::FinishRelocationCheck(const std::string& outcome) {
+  const RelocationCheck check = std::exchange(relocation_check_, {});
+  relocation = relocation.Next(check.path);
+  if (!doc || document_serial != check.document_serial || !check.differences) return;  // another session by now
+  if (outcome == "cancelled") return;
+  if (!outcome.empty()) {
+    relocation.error = outcome;
+  } else if (!check.differences->empty()) {
+    relocation.error = doc->session.source.fingerprint.empty()
+                           ? fs::path(check.path).filename().string() + " " + *check.differences + "."
+                           : "It is not the recording processed: " + *check.differences + ".";
+  } else {
+    Do(RelocateVideo(doc->session, check.path, check.same_recording));
+    if (video_missing || !frames) OpenVideo();
+  }
 }
 
 }  // namespace egonav::ui

@@ -96,10 +96,9 @@ struct UiGeometry {
   float instruction_box_x = 0, instruction_box_y = 0;  // centre of the Episodes tab's instruction box (0 when hidden)
   float overlays_button_x = 0, overlays_button_y = 0;  // centre of the video's "overlays" button (0: toggles in a row)
   float timeline_y0 = 0;                               // top of the Timeline window, its title bar
-  // The video dialog's buttons ("Video not found" / "Not the video
-  // processed"), by label: centres, x then y; empty while it is closed.
-  std::map<std::string, std::array<float, 2>> video_dialog_buttons;
   std::string modal;  // the title of the modal dialog drawn ("" none)
+  // Its buttons, by label: centres, x then y.
+  std::map<std::string, std::array<float, 2>> modal_buttons;
 };
 
 struct DerivedData {
@@ -214,7 +213,16 @@ class AppState {
     std::string path;
     std::string error;         // why the file was not taken; "" when it was
     bool other_bytes = false;  // another file than processed: TryRelocateVideo(path, true) may take it
+    bool checking = false;     // its picture is being compared on the job thread
     int serial = 0;            // counts attempts, so that the dialog shows a new one's path
+    // A new attempt at `at` (the next serial).
+    RelocationAttempt Next(std::string at, bool other = false) const {
+      RelocationAttempt next;
+      next.path = std::move(at);
+      next.other_bytes = other;
+      next.serial = serial + 1;
+      return next;
+    }
   };
   RelocationAttempt relocation;
   double autosave_interval_s = 60;
@@ -244,7 +252,9 @@ class AppState {
   // when it holds the video processed, or, with `same_recording`, a copy
   // that passes pipeline::RecordingDifferences (its fingerprint is then
   // taken), and reopens the video; an undoable command. Else says why in
-  // `relocation`. True when relocated.
+  // `relocation`. True when relocated now; where the picture must be
+  // compared (seconds), false with relocation.checking: a job does it, and
+  // PollJobs relocates or says why when it ends.
   bool TryRelocateVideo(const std::string& path, bool same_recording);
 
   // Edits through the undo stack; failures become the error modal.
@@ -267,6 +277,16 @@ class AppState {
   // (scripts, as `egonav export` without --overwrite); the Export menu
   // replaces this session's own earlier export.
   void StartExport(const std::string& format, const std::filesystem::path& out_dir, bool replace_earlier = true);
+  // The Export menu: StartExport, unless `out_dir` holds an earlier export,
+  // which is replaced only when the user says so (export_to_confirm, the
+  // studio's "Replace the earlier export?"; ConfirmExport answers it).
+  void RequestExport(const std::string& format, const std::filesystem::path& out_dir);
+  void ConfirmExport(bool replace);
+  struct PendingExport {
+    std::string format;  // "" none
+    std::filesystem::path out_dir;
+  };
+  PendingExport export_to_confirm;
   // Where an export goes unless the user says otherwise: beside the session
   // file, a folder of its own ("walk_export" for walk.json), so that exports
   // of different sessions never share a folder; "export" in the working
@@ -308,6 +328,16 @@ class AppState {
   void OpenThumbnails(const std::filesystem::path& video);
   std::filesystem::path thumbnails_video_;
   int thumbnails_width_px_ = 0;
+  // The picture check TryRelocateVideo started on `job`.
+  struct RelocationCheck {
+    std::string path;
+    bool same_recording = false;
+    std::shared_ptr<std::string> differences;  // written by the job
+    uint64_t document_serial = 0;
+  };
+  RelocationCheck relocation_check_;
+  void StartRelocationCheck(const std::string& path, bool same_recording);
+  void FinishRelocationCheck(const std::string& outcome);
   void StopScrubProxy();
   void OpenScrubProxy();
 

@@ -267,20 +267,7 @@ void StudioApp::DrawMenuBar() {
     ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + Px(400));
     ImGui::TextDisabled("into %s", fs::absolute(target).lexically_normal().c_str());
     ImGui::PopTextWrapPos();
-    auto run = [&](const char* format) {
-      std::error_code ec;
-      if (fs::exists(target / pipeline::kExportManifestName, ec)) {
-        // As `egonav export` without --overwrite: an earlier export is replaced only when asked.
-        confirm_export_format_ = format;
-        confirm_export_dir_ = target;
-        return;
-      }
-      try {
-        state_.StartExport(format, target);
-      } catch (const std::exception& e) {
-        state_.ShowError(e.what());
-      }
-    };
+    auto run = [&](const char* format) { state_.RequestExport(format, target); };
     if (ImGui::MenuItem("ALOHA HDF5 episodes")) run("aloha");
     if (ImGui::MenuItem("Image folder + actions CSV")) run("folder");
     if (ImGui::MenuItem("TUM trajectories (VO poses)")) run("tum");
@@ -477,26 +464,27 @@ bool StudioApp::BeginModal(const char* title) {
   return true;
 }
 
+bool StudioApp::ModalButton(const char* label, float width) {
+  const bool pressed = ImGui::Button(label, ImVec2(width, 0));
+  const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+  state_.geometry.modal_buttons[label] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
+  return pressed;
+}
+
 void StudioApp::DrawModals() {
   state_.geometry.modal.clear();
-  if (!confirm_export_format_.empty()) ImGui::OpenPopup("Replace the earlier export?");
+  state_.geometry.modal_buttons.clear();
+  if (!state_.export_to_confirm.format.empty()) ImGui::OpenPopup("Replace the earlier export?");
   if (BeginModal("Replace the earlier export?")) {
     ImGui::PushTextWrapPos(std::min(ImGui::GetIO().DisplaySize.x - Px(48), Px(560)));
     ImGui::TextWrapped("%s holds an earlier export. Replace it? (Its files of episodes this session no longer has "
                        "are removed; files it did not write stay.)",
-                       fs::absolute(confirm_export_dir_).lexically_normal().c_str());
+                       fs::absolute(state_.export_to_confirm.out_dir).lexically_normal().c_str());
     ImGui::PopTextWrapPos();
-    const bool replace = ImGui::Button("Replace");
+    const bool replace = ModalButton("Replace");
     ImGui::SameLine();
-    if (replace || ImGui::Button("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
-      if (replace) {
-        try {
-          state_.StartExport(confirm_export_format_, confirm_export_dir_, /*replace_earlier=*/true);
-        } catch (const std::exception& e) {
-          state_.ShowError(e.what());
-        }
-      }
-      confirm_export_format_.clear();
+    if (replace || ModalButton("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
+      state_.ConfirmExport(replace);
       ImGui::CloseCurrentPopup();
     }
     ImGui::EndPopup();
@@ -506,7 +494,7 @@ void StudioApp::DrawModals() {
     ImGui::PushTextWrapPos(Px(600));
     ImGui::TextUnformatted(state_.error_message.c_str());
     ImGui::PopTextWrapPos();
-    if (ImGui::Button("OK", ImVec2(Px(120), 0))) {
+    if (ModalButton("OK", Px(120))) {
       state_.error_message.clear();
       ImGui::CloseCurrentPopup();
     }
@@ -515,7 +503,7 @@ void StudioApp::DrawModals() {
   if (state_.confirm_close) ImGui::OpenPopup("Unsaved changes");
   if (BeginModal("Unsaved changes")) {
     ImGui::Text("The session has unsaved changes.");
-    if (ImGui::Button("Save and quit")) {
+    if (ModalButton("Save and quit")) {
       try {
         state_.Save();
         state_.quit = true;
@@ -526,13 +514,13 @@ void StudioApp::DrawModals() {
       ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
-    if (ImGui::Button("Discard")) {
+    if (ModalButton("Discard")) {
       state_.quit = true;
       state_.confirm_close = false;
       ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
-    if (ImGui::Button("Cancel")) {
+    if (ModalButton("Cancel")) {
       state_.confirm_close = false;
       ImGui::CloseCurrentPopup();
     }
@@ -541,7 +529,7 @@ void StudioApp::DrawModals() {
   if (!state_.recovery_offer.empty()) ImGui::OpenPopup("Recover");
   if (BeginModal("Recover")) {
     ImGui::TextUnformatted(DescribeRecovery(state_.recovery_offer).c_str());
-    if (ImGui::Button("Restore autosave")) {
+    if (ModalButton("Restore autosave")) {
       try {
         state_.SetDocument(RecoverDocument(state_.recovery_offer));
       } catch (const std::exception& e) {
@@ -551,7 +539,7 @@ void StudioApp::DrawModals() {
       ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
-    if (ImGui::Button("Keep the saved file")) {
+    if (ModalButton("Keep the saved file")) {
       std::error_code ec;
       fs::remove(AutosavePath(state_.recovery_offer), ec);
       state_.recovery_offer.clear();
@@ -567,13 +555,12 @@ void StudioApp::DrawModals() {
 // recording. Its ID is the same under both titles.
 void StudioApp::DrawVideoQuestion() {
   const bool other_file = !state_.video_other_file.empty() && !state_.video_other_file_kept;
-  auto& buttons = state_.geometry.video_dialog_buttons;
-  buttons.clear();
   // Asked when no other question is: a modal opened every frame beside
   // another (Unsaved changes, an error) closed it and was closed by it, each
   // frame, and the studio showed neither and took no input.
   const bool other_question = !state_.recovery_offer.empty() || state_.confirm_close ||
-                              !state_.error_message.empty() || !confirm_export_format_.empty() || browser_open_;
+                              !state_.error_message.empty() || !state_.export_to_confirm.format.empty() ||
+                              browser_open_;
   if ((state_.video_missing || other_file) && state_.doc && !other_question)
     ImGui::OpenPopup("Video not found###video");
   if (!BeginModal(other_file ? "Not the video processed###video" : "Video not found###video")) return;
@@ -582,12 +569,7 @@ void StudioApp::DrawVideoQuestion() {
     ImGui::EndPopup();
     return;
   }
-  const auto button = [&](const char* label) {
-    const bool pressed = ImGui::Button(label);
-    const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
-    buttons[label] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
-    return pressed;
-  };
+  const auto button = [this](const char* label) { return ModalButton(label); };
   // Wrapped to the window, the file's name first: a long path had been cut
   // before it, and the name is what one looks for.
   const fs::path old_path = state_.doc ? fs::path(state_.doc->session.source.path) : fs::path();
@@ -595,7 +577,9 @@ void StudioApp::DrawVideoQuestion() {
   AppState::RelocationAttempt& attempt = state_.relocation;
   if (ImGui::IsWindowAppearing() && attempt.serial == relocate_shown_serial_) {
     relocate_path_ = old_path.string();  // to edit, rather than type again
-    attempt = {relocate_path_, "", other_file, attempt.serial};
+    attempt.path = relocate_path_;  // the same attempt, shown afresh
+    attempt.error.clear();
+    attempt.other_bytes = other_file;
   }
   if (attempt.serial != relocate_shown_serial_) {  // chosen in the Files window, dropped on the window
     relocate_path_ = attempt.path;
@@ -617,6 +601,15 @@ void StudioApp::DrawVideoQuestion() {
     ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + wrap);
     ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", attempt.error.c_str());
     ImGui::PopTextWrapPos();
+  }
+  if (attempt.checking) {  // the picture is being compared on the job thread; PollJobs ends it
+    const JobSnapshot job = state_.job.Snapshot();
+    ImGui::Text("Comparing the picture of %s with the frames processed: %lld of %lld",
+                fs::path(attempt.path).filename().c_str(), static_cast<long long>(job.done),
+                static_cast<long long>(job.total));
+    if (ModalButton("Stop the check")) state_.job.Cancel();
+    ImGui::EndPopup();
+    return;
   }
   const auto relocate = [&](bool same_recording) {
     const bool done = state_.TryRelocateVideo(relocate_path_, same_recording);

@@ -56,8 +56,9 @@ class StudioApp {
   void DrawVideoQuestion();  // "Video not found" / "Not the video processed"
   // ImGui::BeginPopupModal, noting the title drawn (UiGeometry::modal).
   bool BeginModal(const char* title);
-  std::string confirm_export_format_;        // an export waiting for "Replace the earlier export?"
-  std::filesystem::path confirm_export_dir_;
+  // ImGui::Button in a modal (`width` 0: its label's), noting where it is
+  // (UiGeometry::modal_buttons).
+  bool ModalButton(const char* label, float width = 0);
   bool dragging_split_ = false;
   float split_grab_y_ = 0;  // where on the title bar the drag began, pixels below its top
 };

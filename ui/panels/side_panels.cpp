@@ -327,7 +327,7 @@ class EpisodesPanel : public Panel {
       edit_for_ = &s.episodes[e];
       edit_rev_ = app.doc->undo.revision();
     } else if (wrap_w != wrap_w_ && !box_active_) {  // while typing, ImGui holds the text
-      SetInstructionBox(Unwrapped(wrapped_), wrap_w);
+      SetInstructionBox(instruction_, wrap_w);
     }
     // One box per episode and document: an edit never carries over to
     // another (ImGui keeps an active box's text while its owner changes).
@@ -335,14 +335,16 @@ class EpisodesPanel : public Panel {
     ImGui::PushID(s.episodes[e].id.c_str());
     const float lines = static_cast<float>(std::count(instruction_.begin(), instruction_.end(), '\n') + 1);
     const float box_h = std::clamp(lines, 2.0f, 6.0f) * ImGui::GetTextLineHeight() + 2 * style.FramePadding.y;
-    ImGui::InputTextMultiline("##instruction", &instruction_, ImVec2(-1, box_h), ImGuiInputTextFlags_CallbackEdit,
+    // Enter ends the edit (a prompt is one paragraph); Ctrl+Enter would add a space.
+    ImGui::InputTextMultiline("##instruction", &instruction_, ImVec2(-1, box_h),
+                              ImGuiInputTextFlags_CallbackEdit | ImGuiInputTextFlags_CtrlEnterForNewLine,
                               &EpisodesPanel::RewrapWhileTyping, this);
     box_active_ = ImGui::IsItemActive();
     app.geometry.instruction_box_x = (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x) / 2;
     app.geometry.instruction_box_y = (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y) / 2;
     ImGui::PopID();
     ImGui::PopID();
-    const std::string typed = Unwrapped(wrapped_);
+    const std::string typed = Flattened(instruction_);
     // Made a command when the box loses focus (one undo step per edit), or
     // before a save, a close or a change of episode that comes first
     // (AppState::commit_pending_edit): into the episode it was typed for.
@@ -351,7 +353,7 @@ class EpisodesPanel : public Panel {
       if (!app.doc || app.document_serial != serial) return;
       const auto& episodes = app.doc->session.episodes;
       const auto at = std::find_if(episodes.begin(), episodes.end(), [&](const auto& ep) { return ep.id == id; });
-      if (at == episodes.end() || at->instruction == text) return;
+      if (at == episodes.end() || Flattened(at->instruction) == text) return;
       const size_t index = static_cast<size_t>(at - episodes.begin());
       app.Do([&] { return SetInstruction(app.doc->session, index, text); });
     };
@@ -363,7 +365,7 @@ class EpisodesPanel : public Panel {
     } else if (ImGui::IsItemDeactivatedAfterEdit()) {
       app.commit_pending_edit = nullptr;
       commit();
-    } else if (ImGui::IsItemActive() && typed != s.episodes[e].instruction) {
+    } else if (ImGui::IsItemActive() && typed != Flattened(s.episodes[e].instruction)) {
       app.commit_pending_edit = commit;
     } else if (!ImGui::IsItemActive()) {
       app.commit_pending_edit = nullptr;
@@ -438,28 +440,28 @@ class EpisodesPanel : public Panel {
   }
 
  private:
-  // The instruction box: the text it holds (instruction_, soft line breaks
-  // in it) and what they are (wrapped_; soft_wrap.h), wrapped at wrap_w_.
+  // The instruction box's text: `text` as one paragraph wrapped at `wrap_w`
+  // (soft_wrap.h). A line break in an instruction made elsewhere (a JSON
+  // file) is shown as a space, and becomes one only when the instruction is
+  // edited here.
   void SetInstructionBox(const std::string& text, float wrap_w) {
-    wrapped_ = SoftWrap(text, TextWidthInFont, wrap_w);
-    instruction_ = wrapped_.shown;
+    instruction_ = SoftWrap(Flattened(text), TextWidthInFont, wrap_w);
     wrap_w_ = wrap_w;
   }
   static float TextWidthInFont(std::string_view text) {
     return ImGui::CalcTextSize(text.data(), text.data() + text.size()).x;
   }
-  // Each edit: the soft breaks move (same length, so the cursor stays).
+  // Each edit: wrapped again (the same length, so the cursor stays).
   static int RewrapWhileTyping(ImGuiInputTextCallbackData* data) {
-    auto* self = static_cast<EpisodesPanel*>(data->UserData);
-    self->wrapped_ = Rewrap(self->wrapped_, std::string(data->Buf, data->BufTextLen), TextWidthInFont, self->wrap_w_);
-    std::copy(self->wrapped_.shown.begin(), self->wrapped_.shown.end(), data->Buf);
+    const auto* self = static_cast<const EpisodesPanel*>(data->UserData);
+    const std::string shown = SoftWrap(Flattened(std::string(data->Buf, data->BufTextLen)), TextWidthInFont, self->wrap_w_);
+    std::copy(shown.begin(), shown.end(), data->Buf);
     data->BufDirty = true;
     return 0;
   }
   const void* edit_for_ = nullptr;
   uint64_t edit_rev_ = 0;
   std::string instruction_, tag_key_ = "fruit", tag_value_, prompt_;
-  SoftWrapped wrapped_;
   float wrap_w_ = 0;
   bool box_active_ = false;  // being typed into, as of the last frame
 };
