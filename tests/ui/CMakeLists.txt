@@ -9,7 +9,7 @@ if(TARGET egonav_ui_model)
 endif()
 if(TARGET egonav_ui)
   list(APPEND UI_TEST_SOURCES panels_test.cpp frame_cache_test.cpp script_test.cpp side_panels_test.cpp
-       video_panel_test.cpp video_dialog_test.cpp ui_scale_test.cpp soft_wrap_test.cpp workers_test.cpp window_test.cpp
+       video_panel_test.cpp dialogs_test.cpp ui_scale_test.cpp soft_wrap_test.cpp workers_test.cpp window_test.cpp
        incremental_renderer_test.cpp
        ../video/video_fixtures.cpp)
   list(APPEND UI_TEST_DEPS egonav_ui)

@@ -1,8 +1,9 @@
-// The studio's video dialog: "Video not found" when the session's video is
-// gone, "Not the video processed" when another file is in its place. Files
-// chosen in it, typed, picked in the Files window or dropped on the window are
-// all checked the same way, and a remux is taken only when the user says it is
-// the same recording.
+// The studio's dialogs, clicked as a user would (UiGeometry::modal_buttons).
+// The video dialog: "Video not found" when the session's video is gone, "Not
+// the video processed" when another file is in its place; files chosen in it,
+// typed, picked in the Files window or dropped on the window are all checked
+// the same way, and a remux is taken only when the user says it is the same
+// recording. The export dialog: an earlier export is replaced when asked.
 #include <cstdlib>
 #include <filesystem>
 
@@ -208,6 +209,43 @@ TEST(VideoDialog, GivesWayToAnotherQuestionAndComesBack) {
   state.error_message.clear();  // its OK
   studio.Render(3);
   EXPECT_EQ(state.geometry.modal, "Video not found###video");
+}
+
+// The Export menu's answer to an earlier export in the folder: "Replace the
+// earlier export?", where Cancel writes nothing and Replace exports.
+TEST(ExportDialog, AnEarlierExportIsReplacedOnlyWhenTheUserSaysSo) {
+  egonav::testing::TempDir dir;
+  testing::WriteTestVideo(dir / "walk.avi", 60);
+  dataset::Session session = testing::MakeSessionOfVideo(dir / "walk.avi", 60);
+  session.episodes[0].instruction = "Go to the door.";
+  dataset::SaveSession(session, dir / "s.json");
+  AppState state;
+  state.OpenSession(dir / "s.json");
+  const fs::path out = dir / "episodes", actions = out / "folder" / "ep000" / "actions.csv";
+  state.RequestExport("folder", out);
+  state.job.Join();
+  state.PollJobs();
+  ASSERT_TRUE(fs::exists(actions));
+  EXPECT_TRUE(state.geometry.modal.empty());
+  fs::remove(actions);  // to see whether the next export writes
+
+  OffscreenStudio studio(state, 1000, 700);
+  state.RequestExport("folder", out);
+  EXPECT_FALSE(state.job.running()) << "nothing starts before the answer";
+  studio.Render(3);
+  EXPECT_EQ(state.geometry.modal, "Replace the earlier export?");
+  ClickDialogButton(studio, state, "Cancel");
+  EXPECT_TRUE(state.geometry.modal.empty());
+  state.job.Join();
+  EXPECT_FALSE(fs::exists(actions)) << "cancelled: nothing written";
+
+  state.RequestExport("folder", out);
+  studio.Render(3);
+  ClickDialogButton(studio, state, "Replace");
+  state.job.Join();
+  studio.Render(2);
+  EXPECT_TRUE(fs::exists(actions));
+  EXPECT_TRUE(state.error_message.empty()) << state.error_message;
 }
 
 }  // namespace
