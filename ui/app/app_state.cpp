@@ -649,7 +649,8 @@ bool AppState::TryRelocateVideo(const std::string& path, bool same_recording) {
       }
       other = pipeline::OtherVideoThanProcessed(session, path);
       if (!other.empty() && !same_recording) {
-        relocation.error = name + " " + other + ". If it is a remuxed or re-encoded copy of the same recording, say so below.";
+        relocation.error =
+            name + " " + other + ". If it is a remuxed or re-encoded copy of the same recording, say so below.";
         relocation.other_bytes = true;
         return false;
       }

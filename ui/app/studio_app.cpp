@@ -569,7 +569,6 @@ void StudioApp::DrawVideoQuestion() {
     ImGui::EndPopup();
     return;
   }
-  const auto button = [this](const char* label) { return ModalButton(label); };
   // Wrapped to the window, the file's name first: a long path had been cut
   // before it, and the name is what one looks for.
   const fs::path old_path = state_.doc ? fs::path(state_.doc->session.source.path) : fs::path();
@@ -616,23 +615,23 @@ void StudioApp::DrawVideoQuestion() {
     relocate_shown_serial_ = state_.relocation.serial;  // its path is the one typed
     if (done) ImGui::CloseCurrentPopup();
   };
-  if (button("Use this file") || entered) relocate(false);
+  if (ModalButton("Use this file") || entered) relocate(false);
   if (attempt.other_bytes && relocate_path_ == attempt.path) {
     ImGui::SameLine();
-    if (button("It is the same recording")) relocate(true);
+    if (ModalButton("It is the same recording")) relocate(true);
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("Remuxed or re-encoded, frame for frame. Its size, rotation and length are checked, and "
                         "its picture on a few frames where the session kept thumbnails of them: the session then "
                         "takes this file's fingerprint");
   }
   ImGui::SameLine();
-  if (button("Browse...")) {  // the dialog comes back if the Files window is closed without a choice
+  if (ModalButton("Browse...")) {  // the dialog comes back if the Files window is closed without a choice
     browser_open_ = true;
     browser_purpose_ = "relocate";
     ImGui::CloseCurrentPopup();
   }
   ImGui::SameLine();
-  if (button(other_file ? "Keep this file" : "Work without video")) {
+  if (ModalButton(other_file ? "Keep this file" : "Work without video")) {
     state_.video_missing = false;
     state_.video_other_file_kept = true;  // still not the video processed: export refuses it, File > Locate video asks
     ImGui::CloseCurrentPopup();
