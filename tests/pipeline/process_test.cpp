@@ -545,6 +545,17 @@ TEST(Pipeline, SameRecordingIsCheckedOnThePicture) {
   older.source.content = {};
   EXPECT_EQ(LocateSourceVideo(older, other_video, true), other_video);
 
+  // A phone's rotated video re-encoded: ffmpeg turns the frames upright and
+  // drops the rotation tag; the picture is the same (the tag had been compared).
+  const std::string rotated = (dir / "rotated.mp4").string(), upright = (dir / "upright.mp4").string();
+  ASSERT_EQ(std::system((ffmpeg + "-c copy -metadata:s:v:0 rotate=90 '" + rotated + "'").c_str()), 0);
+  const dataset::Session of_rotated = ProcessVideo(rotated, DefaultOptions());
+  ASSERT_EQ(of_rotated.source.rotation_deg, 270) << "the tag is read (clockwise)";
+  ASSERT_EQ(std::system(("ffmpeg -loglevel error -y -i '" + rotated + "' -c:v libx264 -crf 23 '" + upright + "'").c_str()),
+            0);
+  EXPECT_EQ(video::OpenFrameSource(upright)->Info().rotation_deg, 0);
+  EXPECT_EQ(LocateSourceVideo(of_rotated, upright, true), upright);
+
   // A folder of images where a video file was processed is another input,
   // whatever frames it holds: refused, same recording or not.
   fs::create_directories(dir / "frames");
