@@ -13,10 +13,8 @@
 namespace egonav::testing {
 
 // A 6 s, 30 fps, 640x360 hand-held walk with a fixed script: walk, stop, turn
-// left in place, walk. Rendered once per process into `dir`.
-inline std::filesystem::path SmallWalk(const std::filesystem::path& dir) {
-  std::filesystem::path out = dir / "walk";
-  if (std::filesystem::exists(out / "actions.csv")) return out;
+// left in place, walk.
+inline sim::SimOptions SmallWalkOptions() {
   sim::SimOptions options;
   options.duration_s = 6;
   options.fps = 30;
@@ -27,7 +25,14 @@ inline std::filesystem::path SmallWalk(const std::filesystem::path& dir) {
   options.script = {{sim::Intent::kWalk, 2.0}, {sim::Intent::kStop, 1.0},
                     {sim::Intent::kTurnLeft, 1.5}, {sim::Intent::kWalk, 1.5}};
   options.motion_preset_path = (SourceDir() / "assets/presets/default.json").string();
-  sim::SimulateWalk(options, out, {});
+  return options;
+}
+
+// SmallWalkOptions rendered once per process into `dir`.
+inline std::filesystem::path SmallWalk(const std::filesystem::path& dir) {
+  std::filesystem::path out = dir / "walk";
+  if (std::filesystem::exists(out / "actions.csv")) return out;
+  sim::SimulateWalk(SmallWalkOptions(), out, {});
   return out;
 }
 

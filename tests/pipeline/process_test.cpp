@@ -522,16 +522,11 @@ TEST(Pipeline, SameRecordingIsCheckedOnThePicture) {
   ASSERT_EQ(std::system((ffmpeg + "-vf tpad=start=1:start_mode=clone -c:v libx264 -crf 20 '" + padded + "'").c_str()),
             0);
   EXPECT_EQ(LocateSourceVideo(session, brighter, true), brighter);
-  EXPECT_NE(ErrorOf([&] { LocateSourceVideo(session, padded, true); }).find("(1 frame added before it)"),
-            std::string::npos)
-      << ErrorOf([&] { LocateSourceVideo(session, padded, true); });
+  const std::string padded_error = ErrorOf([&] { LocateSourceVideo(session, padded, true); });
+  EXPECT_NE(padded_error.find("(1 frame added before it)"), std::string::npos) << padded_error;
 
   // Another walk: the same room, size, rate and length, another path.
-  sim::SimOptions other;
-  other.duration_s = 6;
-  other.fps = 30;
-  other.width = 640;
-  other.height = 360;
+  sim::SimOptions other = testing::SmallWalkOptions();
   other.seed = 6;
   other.script = {{sim::Intent::kWalk, 3.0}, {sim::Intent::kTurnRight, 1.5}, {sim::Intent::kWalk, 1.5}};
   sim::SimulateWalk(other, dir / "other", {});

@@ -27,6 +27,14 @@ void Remux(const fs::path& from, const fs::path& to) {
   ASSERT_NE(video::FileFingerprint(from), video::FileFingerprint(to)) << "a remux that kept every byte tests nothing";
 }
 
+// A session saved in `dir` of a video processed there and then deleted.
+void OpenSessionWhoseVideoIsGone(AppState& state, const fs::path& dir) {
+  testing::WriteTestVideo(dir / "walk.avi", 60);
+  dataset::SaveSession(testing::MakeSessionOfVideo(dir / "walk.avi", 60), dir / "s.json");
+  fs::remove(dir / "walk.avi");
+  state.OpenSession(dir / "s.json");
+}
+
 // Clicks the dialog's button labelled `label`; fails when it is not shown.
 void ClickDialogButton(OffscreenStudio& studio, AppState& state, const std::string& label) {
   const auto& buttons = state.geometry.modal_buttons;
@@ -166,11 +174,8 @@ TEST(VideoDialog, ADroppedVideoIsCheckedAsOneChosenInTheDialog) {
 // without video" in silence).
 TEST(VideoDialog, ClosingTheFilesWindowWithoutAChoiceAsksAgain) {
   egonav::testing::TempDir dir;
-  testing::WriteTestVideo(dir / "walk.avi", 60);
-  dataset::SaveSession(testing::MakeSessionOfVideo(dir / "walk.avi", 60), dir / "s.json");
-  fs::remove(dir / "walk.avi");
   AppState state;
-  state.OpenSession(dir / "s.json");
+  OpenSessionWhoseVideoIsGone(state, dir.path());
   OffscreenStudio studio(state, 1000, 700);
   studio.Render(3);
   ClickDialogButton(studio, state, "Browse...");
@@ -188,11 +193,8 @@ TEST(VideoDialog, ClosingTheFilesWindowWithoutAChoiceAsksAgain) {
 // showing neither and taking no input (closing with unsaved changes, an error).
 TEST(VideoDialog, GivesWayToAnotherQuestionAndComesBack) {
   egonav::testing::TempDir dir;
-  testing::WriteTestVideo(dir / "walk.avi", 60);
-  dataset::SaveSession(testing::MakeSessionOfVideo(dir / "walk.avi", 60), dir / "s.json");
-  fs::remove(dir / "walk.avi");
   AppState state;
-  state.OpenSession(dir / "s.json");
+  OpenSessionWhoseVideoIsGone(state, dir.path());
   state.PaintFrames({0, 10}, testing::kStop.Index());  // an unsaved change
   OffscreenStudio studio(state, 1000, 700);
   studio.Render(3);

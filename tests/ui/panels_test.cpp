@@ -63,14 +63,6 @@ struct TimelineHarness {
   }
 };
 
-// The test session, its missing video waved away: no modal over the layout.
-void OpenTestSessionWithoutVideo(AppState& state) {
-  Document doc;
-  doc.session = testing::MakeSession();
-  state.SetDocument(std::move(doc));
-  state.video_missing = false;
-}
-
 TEST(ActionStrip, FinalLaneShowsLabelColoursAtTheirFrames) {
   TimelineHarness h;
   Document doc;
@@ -276,7 +268,7 @@ TEST(Studio, MissingVideoAndCloseWithUnsavedChangesAsk) {
 // bar down gives the picture height, a double click gives the layout back.
 TEST(Studio, DraggingTheTimelineTitleBarResizesTheVideo) {
   AppState state;
-  OpenTestSessionWithoutVideo(state);
+  testing::OpenTestSessionWithoutVideo(state);
   OffscreenStudio studio(state, 1280, 420);
   studio.Render(3);
   const float picture_h0 = state.geometry.video_y1 - state.geometry.video_y0;
@@ -316,7 +308,7 @@ TEST(Studio, DraggingTheTimelineTitleBarResizesTheVideo) {
 // picture keeps their row; in a wide one they are a row of checkboxes.
 TEST(Studio, NarrowWindowPutsTheOverlayTogglesInAList) {
   AppState state;
-  OpenTestSessionWithoutVideo(state);
+  testing::OpenTestSessionWithoutVideo(state);
   {
     OffscreenStudio wide(state, 1280, 800);
     wide.Render(3);
@@ -379,7 +371,7 @@ TEST(Studio, SelectedEpisodeFollowsThePlayhead) {
 // labels), Escape closes it, and it fits a window smaller than itself.
 TEST(Studio, ShortcutsWaitWhileTheFilesWindowIsOpen) {
   AppState state;
-  OpenTestSessionWithoutVideo(state);
+  testing::OpenTestSessionWithoutVideo(state);
   state.SetFrame(30);
   OffscreenStudio studio(state, 320, 240);
   studio.Render(2, [](int i, InputFrame& in) {

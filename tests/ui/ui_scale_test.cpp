@@ -31,13 +31,6 @@ Layout RenderedLayout(AppState& state, int width, int height) {
   return {ImGui::GetFontSize(), g.video_x1, g.video_y1, g.timeline_y0, g.thumbs_x0, g.thumbs_y1 - g.thumbs_y0};
 }
 
-void OpenTestSession(AppState& state) {
-  Document doc;
-  doc.session = testing::MakeSession();
-  state.SetDocument(std::move(doc));
-  state.video_missing = false;
-}
-
 // Everything measured in pixels doubles: the panes (proportional), the text,
 // the lane names' margin the plots and strip share, the thumbnail strip.
 TEST(UiScale, TwiceTheScaleInTwiceTheWindowIsTheSameLayoutTwiceAsLarge) {
@@ -56,7 +49,7 @@ TEST(UiScale, TwiceTheScaleInTwiceTheWindowIsTheSameLayoutTwiceAsLarge) {
   EXPECT_NEAR(two.thumbs_h, 2 * one.thumbs_h, 1) << "the thumbnail strip had stayed 50 px";
   EXPECT_GT(one.thumbs_h, 0);
   // The scale is the studio's, not the session's: another session keeps it.
-  OpenTestSession(state);
+  testing::OpenTestSessionWithoutVideo(state);
   EXPECT_EQ(state.ui_scale, 2.0f);
 }
 
@@ -64,7 +57,7 @@ TEST(UiScale, TwiceTheScaleInTwiceTheWindowIsTheSameLayoutTwiceAsLarge) {
 // the new size applies from the next frame (fonts rebuilt between frames).
 TEST(UiScale, ShortcutsChangeTheSizeBetweenFrames) {
   AppState state;
-  OpenTestSession(state);
+  testing::OpenTestSessionWithoutVideo(state);
   OffscreenStudio studio(state, 1000, 700);
   studio.Render(2);
   const float font_1x = ImGui::GetFontSize();

@@ -57,6 +57,15 @@ inline int DecodeFrameIndex(const cv::Mat& img) {
   return static_cast<int>(std::lround(m[0] / 4));
 }
 
+// The synthetic session (no video file), its missing video waved away: no
+// modal over the layout.
+inline void OpenTestSessionWithoutVideo(AppState& state) {
+  Document doc;
+  doc.session = MakeSession();
+  state.SetDocument(std::move(doc));
+  state.video_missing = false;
+}
+
 // Writes a `spec.frames`-frame test video into `dir` and opens the synthetic
 // session of `spec` over it in `state`, frames and inspections waited for
 // (the same pixels every run).

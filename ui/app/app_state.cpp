@@ -583,10 +583,14 @@ std::optional<float> SavedUiScale() {
   return scale;
 }
 
+// At the UI's size, so that they stay sharp above 1x.
+int AppState::ThumbnailWidthPx() const {
+  return static_cast<int>(std::lround(thumbnail_options.width_px * std::max(1.0f, ui_scale)));
+}
+
 void AppState::OpenThumbnails(const fs::path& video) {
   ThumbnailOptions o = thumbnail_options;
-  // At the UI's size, so that they stay sharp above 1x.
-  o.width_px = static_cast<int>(std::lround(thumbnail_options.width_px * std::max(1.0f, ui_scale)));
+  o.width_px = ThumbnailWidthPx();
   o.on_ready = WakeUiCallback();
   thumbnails = std::make_unique<ThumbnailCache>(video, o);
   thumbnails_video_ = video;
@@ -595,8 +599,7 @@ void AppState::OpenThumbnails(const fs::path& video) {
 
 void AppState::SetUiScale(float scale, bool keep) {
   ui_scale = std::clamp(std::isfinite(scale) ? scale : 1.0f, kMinUiScale, kMaxUiScale);
-  const int width_px = static_cast<int>(std::lround(thumbnail_options.width_px * std::max(1.0f, ui_scale)));
-  if (thumbnails && width_px != thumbnails_width_px_) {
+  if (thumbnails && ThumbnailWidthPx() != thumbnails_width_px_) {
     try {
       OpenThumbnails(thumbnails_video_);
     } catch (const std::exception& e) {

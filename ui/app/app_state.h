@@ -326,6 +326,7 @@ class AppState {
   // The thumbnail strip's cache over `video` (the session's, or its proxy),
   // at the UI's size.
   void OpenThumbnails(const std::filesystem::path& video);
+  int ThumbnailWidthPx() const;
   std::filesystem::path thumbnails_video_;
   int thumbnails_width_px_ = 0;
   // The picture check TryRelocateVideo started on `job`.
