@@ -1,5 +1,5 @@
-// The GLSL canvas of the video panel: frame texture plus GL_POINTS / GL_LINES
-// overlays land on the pixels their image coordinates map to.
+// The GLSL canvas of the video panel: frame texture plus GL_POINTS dots and
+// instanced-quad lines land on the pixels their image coordinates map to.
 #include <opencv2/imgproc.hpp>
 
 #include "core/util/error.h"
@@ -49,6 +49,44 @@ TEST(VideoCanvas, DrawsFramePointsAndLinesAtTheirPixels) {
   img = fbo.ReadBgr();
   EXPECT_TRUE(testing::Near(testing::Px(img, 20, 120), 20, 40, 200, 3)) << "points removed";
   EXPECT_EQ(canvas.draws(), 2);
+}
+
+// Core-profile GL_LINES are one pixel wide at any UI size; the quads are as
+// wide as asked, across the segment whatever its direction.
+TEST(VideoCanvas, MatchLinesAreAsWideAsAsked) {
+  testing::SharedGl();
+  VideoCanvas canvas;
+  ASSERT_TRUE(canvas.available()) << canvas.error();
+  Texture frame;
+  frame.Upload(cv::Mat(90, 160, CV_8UC3, cv::Scalar(0, 0, 0)));
+  OverlayGeometry g;
+  g.image_width_px = 160;
+  g.image_height_px = 90;
+  g.line_width_px = 6;
+  g.lines = {{10, 20, 0xFF00FF00u}, {150, 20, 0xFF00FF00u},    // horizontal, green
+             {20, 30, 0xFF0000FFu}, {80, 90, 0xFF0000FFu},     // diagonal, red
+             {120, 50, 0xFF0000FFu}, {120, 50, 0xFF0000FFu}};  // a match that did not move: nothing
+  g.version = 1;
+  Framebuffer fbo(320, 180);
+  fbo.Bind();
+  CanvasPlacement whole;
+  whole.framebuffer_height_px = 180;
+  whole.scissor_gl[2] = 320, whole.scissor_gl[3] = 180;
+  canvas.Draw({320, 180, 1, 1.0f}, &frame, g, whole);
+  const cv::Mat img = fbo.ReadBgr();
+  // The horizontal line is at canvas row 40: 6 rows (37..42) wide.
+  int green_rows = 0;
+  for (int y = 30; y < 50; ++y) green_rows += testing::Near(testing::Px(img, 160, y), 0, 255, 0, 3);
+  EXPECT_EQ(green_rows, 6);
+  EXPECT_TRUE(testing::Near(testing::Px(img, 160, 38), 0, 255, 0, 3));
+  EXPECT_TRUE(testing::Near(testing::Px(img, 160, 41), 0, 255, 0, 3));
+  // The diagonal from (40, 60) to (160, 180) on the canvas crosses row 100 at
+  // x = 80: 6 px across is 8.5 px along a row.
+  int red_columns = 0;
+  for (int x = 60; x < 100; ++x) red_columns += testing::Near(testing::Px(img, x, 100), 255, 0, 0, 3);
+  EXPECT_GE(red_columns, 8);
+  EXPECT_LE(red_columns, 9);
+  EXPECT_TRUE(testing::Near(testing::Px(img, 240, 100), 0, 0, 0, 3)) << "the match that did not move";
 }
 
 TEST(VideoCanvas, DrawsStraightIntoTheBoundFramebufferWithinItsScissorOnly) {

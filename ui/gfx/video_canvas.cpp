@@ -54,7 +54,7 @@ VideoCanvas::VideoCanvas() {
   try {
     frame_program_ = ShaderProgram::FromFiles("frame.vert", "frame.frag");
     point_program_ = ShaderProgram::FromFiles("overlay.vert", "overlay_point.frag");
-    line_program_ = ShaderProgram::FromFiles("overlay.vert", "overlay_line.frag");
+    line_program_ = ShaderProgram::FromFiles("overlay_segment.vert", "overlay_line.frag");
   } catch (const std::exception& e) {
     error_ = e.what();
     return;
@@ -65,16 +65,24 @@ VideoCanvas::VideoCanvas() {
   glGenVertexArrays(1, &empty_vao_);
   glGenVertexArrays(2, vao_);
   glGenBuffers(2, vbo_);
-  for (int i = 0; i < 2; ++i) {
-    glBindVertexArray(vao_[i]);
-    glBindBuffer(GL_ARRAY_BUFFER, vbo_[i]);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex),
-                          reinterpret_cast<void*>(offsetof(OverlayVertex, x_px)));
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(OverlayVertex),
-                          reinterpret_cast<void*>(offsetof(OverlayVertex, rgba)));
-  }
+  // Points: one vertex each. Lines: one instance per segment, its two
+  // vertices read as the instance's ends (overlay_segment.vert).
+  const GLsizei point_stride = sizeof(OverlayVertex), segment_stride = 2 * sizeof(OverlayVertex);
+  const auto attribute = [](GLuint location, GLint size, GLenum type, GLboolean normalised, GLsizei stride,
+                            size_t offset, GLuint divisor) {
+    glEnableVertexAttribArray(location);
+    glVertexAttribPointer(location, size, type, normalised, stride, reinterpret_cast<void*>(offset));
+    glVertexAttribDivisor(location, divisor);
+  };
+  glBindVertexArray(vao_[0]);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_[0]);
+  attribute(0, 2, GL_FLOAT, GL_FALSE, point_stride, offsetof(OverlayVertex, x_px), 0);
+  attribute(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, point_stride, offsetof(OverlayVertex, rgba), 0);
+  glBindVertexArray(vao_[1]);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_[1]);
+  attribute(0, 2, GL_FLOAT, GL_FALSE, segment_stride, offsetof(OverlayVertex, x_px), 1);
+  attribute(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, segment_stride, offsetof(OverlayVertex, rgba), 1);
+  attribute(2, 2, GL_FLOAT, GL_FALSE, segment_stride, sizeof(OverlayVertex) + offsetof(OverlayVertex, x_px), 1);
   glBindVertexArray(saved_vao);
   glBindBuffer(GL_ARRAY_BUFFER, saved_buffer);
   available_ = true;
@@ -130,18 +138,24 @@ void VideoCanvas::DrawContent(const CanvasRequest& req, const Texture* frame, co
   // Alpha blends colour; destination alpha stays 1, so the picture is opaque.
   glEnable(GL_BLEND);
   glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
-  auto draw = [&](const ShaderProgram& program, int i, GLenum mode) {
-    if (counts_[i] == 0) return;
-    glUseProgram(program.id());
-    glUniform2f(program.Uniform("u_image_size_px"), g.image_width_px, g.image_height_px);
-    glUniform1f(program.Uniform("u_point_size_px"), g.point_size_px);
-    glBindVertexArray(vao_[i]);
-    glDrawArrays(mode, 0, counts_[i]);
-  };
-  draw(line_program_, 1, GL_LINES);
-  glEnable(GL_PROGRAM_POINT_SIZE);
-  draw(point_program_, 0, GL_POINTS);
-  glDisable(GL_PROGRAM_POINT_SIZE);
+  if (counts_[1] >= 2) {
+    glUseProgram(line_program_.id());
+    glUniform2f(line_program_.Uniform("u_image_size_px"), g.image_width_px, g.image_height_px);
+    glUniform2f(line_program_.Uniform("u_viewport_px"), static_cast<float>(req.width_px),
+                static_cast<float>(req.height_px));
+    glUniform1f(line_program_.Uniform("u_line_width_px"), g.line_width_px);
+    glBindVertexArray(vao_[1]);
+    glDrawArraysInstanced(GL_TRIANGLES, 0, 6, counts_[1] / 2);
+  }
+  if (counts_[0] > 0) {
+    glEnable(GL_PROGRAM_POINT_SIZE);
+    glUseProgram(point_program_.id());
+    glUniform2f(point_program_.Uniform("u_image_size_px"), g.image_width_px, g.image_height_px);
+    glUniform1f(point_program_.Uniform("u_point_size_px"), g.point_size_px);
+    glBindVertexArray(vao_[0]);
+    glDrawArrays(GL_POINTS, 0, counts_[0]);
+    glDisable(GL_PROGRAM_POINT_SIZE);
+  }
 }
 
 }  // namespace egonav::ui

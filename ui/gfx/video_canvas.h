@@ -1,6 +1,6 @@
 // The video panel's picture: the frame texture and the VO overlays (thousands
-// of keypoints as GL_POINTS, match lines as GL_LINES, from one vertex buffer
-// each) drawn by the programs in shaders/ straight into the bound framebuffer,
+// of keypoints as GL_POINTS, match lines as instanced quads, from one vertex
+// buffer each) drawn by the programs in shaders/ straight into the bound framebuffer,
 // from an ImGui draw callback (VideoPanel), so the picture is drawn once where
 // it is shown. Geometry is uploaded only when its version changes.
 //
@@ -29,6 +29,7 @@ struct OverlayGeometry {
   std::vector<OverlayVertex> points;  // one per keypoint
   std::vector<OverlayVertex> lines;   // two per segment
   float point_size_px = 5;            // dot diameter on the canvas, pixels
+  float line_width_px = 1;            // match line width on the canvas, pixels
   uint64_t version = 0;               // change it whenever the contents change
 };
 

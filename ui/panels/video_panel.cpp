@@ -257,6 +257,7 @@ class VideoPanel : public Panel {
     geometry_.image_width_px = static_cast<float>(std::max(1, s.camera.width));
     geometry_.image_height_px = static_cast<float>(std::max(1, s.camera.height));
     geometry_.point_size_px = Px(5);
+    geometry_.line_width_px = Px(1);
     ++geometry_.version;
     if (!ins) return;
     const auto& pair = ins->pair;
