@@ -188,6 +188,43 @@ TEST(VideoDialog, ClosingTheFilesWindowWithoutAChoiceAsksAgain) {
   EXPECT_EQ(state.geometry.modal_buttons.count("Work without video"), 1u) << "asked again";
 }
 
+// Double-clicks the Files window's entry `name` ("dir/" for a folder); fails when it is not shown.
+void DoubleClickEntry(OffscreenStudio& studio, AppState& state, const std::string& name) {
+  const auto& entries = state.geometry.browser_entries;
+  const auto it = entries.find(name);
+  ASSERT_NE(it, entries.end()) << "no '" << name << "' in the Files window";
+  const auto [x, y] = it->second;
+  studio.Render(5, testing::DoubleClickAt(x, y));
+  studio.Render(30);  // half a second: ImGui takes a click soon after a double click for a third click
+}
+
+// "Browse..." opens the Files window in the video's old folder, its file name
+// ready; a double click enters a folder and, on a file, chooses it. The
+// second click of a double click that entered a folder lands on whatever is
+// in that row now, and only selects it.
+TEST(VideoDialog, AVideoIsFoundInTheFilesWindowByDoubleClicks) {
+  egonav::testing::TempDir dir;
+  AppState state;
+  OpenSessionWhoseVideoIsGone(state, dir.path());
+  const std::string old_path = state.doc->session.source.path;
+  fs::create_directories(dir / "moved");
+  testing::WriteTestVideo(dir / "moved" / "walk.avi", 60);  // the same frames: the same recording
+  OffscreenStudio studio(state, 1000, 700);
+  studio.Render(3);
+  ClickDialogButton(studio, state, "Browse...");
+  ASSERT_EQ(state.geometry.browser_entries.count("moved/"), 1u) << "opened in the video's old folder";
+  DoubleClickEntry(studio, state, "moved/");
+  ASSERT_EQ(state.geometry.browser_entries.count("walk.avi"), 1u) << "the folder was entered";
+  EXPECT_EQ(state.geometry.browser_entries.size(), 1u);
+  EXPECT_EQ(state.doc->session.source.path, old_path) << "the second click only selected the file in its row";
+  DoubleClickEntry(studio, state, "walk.avi");
+  studio.Render(3);
+  EXPECT_TRUE(state.geometry.browser_entries.empty()) << "the Files window closed";
+  EXPECT_EQ(state.doc->session.source.path, fs::absolute(dir / "moved" / "walk.avi").string());
+  EXPECT_FALSE(state.video_missing);
+  EXPECT_TRUE(state.geometry.modal.empty()) << state.geometry.modal;
+}
+
 // Another question while the video is asked about is shown, and the video
 // question comes back after it: the two had closed each other every frame,
 // showing neither and taking no input (closing with unsaved changes, an error).

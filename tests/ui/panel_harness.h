@@ -21,6 +21,16 @@ inline std::function<void(int, InputFrame&)> ClickAt(float x, float y) {
   };
 }
 
+// Frames that move the mouse to (x, y) and click twice, 2 frames (33 ms) apart:
+// a double click.
+inline std::function<void(int, InputFrame&)> DoubleClickAt(float x, float y) {
+  return [x, y](int i, InputFrame& in) {
+    in.mouse_x = x;
+    in.mouse_y = y;
+    in.mouse_down[0] = i == 1 || i == 3;
+  };
+}
+
 inline bool HasColour(const cv::Mat& img, int x, int y, uint32_t colour, int tol = 8) {
   uint8_t r, g, b;
   ColorToRgb(colour, r, g, b);

@@ -217,10 +217,7 @@ void StudioApp::FramePanelAlone(const std::string& title) {
 void StudioApp::DrawMenuBar() {
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
-    auto browse = [&](const char* purpose) {
-      browser_open_ = true;
-      browser_purpose_ = purpose;
-    };
+    auto browse = [&](const char* purpose) { OpenBrowser(purpose); };
     if (ImGui::MenuItem("Open session...", "Ctrl+O")) browse("open");
     if (ImGui::MenuItem("Process video...")) browse("process");
     // After "Work without video" or "Keep this file": the question again.
@@ -391,8 +388,7 @@ void StudioApp::SaveShortcut() {
   if (!state_.doc) return;
   try {
     if (state_.doc->path.empty()) {
-      browser_open_ = true;
-      browser_purpose_ = "save_as";
+      OpenBrowser("save_as");
     } else {
       state_.Save();
     }
@@ -425,8 +421,7 @@ void StudioApp::HandleShortcuts() {
     if (pressed(GLFW_KEY_Y)) state_.Redo();
     if (ImGui::IsKeyPressed(GLFW_KEY_S, false)) SaveShortcut();
     if (ImGui::IsKeyPressed(GLFW_KEY_O, false)) {
-      browser_open_ = true;
-      browser_purpose_ = "open";
+      OpenBrowser("open");
     }
     return;
   }
@@ -626,8 +621,7 @@ void StudioApp::DrawVideoQuestion() {
   }
   ImGui::SameLine();
   if (ModalButton("Browse...")) {  // the dialog comes back if the Files window is closed without a choice
-    browser_open_ = true;
-    browser_purpose_ = "relocate";
+    OpenBrowser("relocate");
     ImGui::CloseCurrentPopup();
   }
   ImGui::SameLine();
@@ -670,7 +664,39 @@ void StudioApp::DrawHelp() {
   ImGui::End();
 }
 
+namespace {
+
+// `path` itself or its nearest ancestor that is a folder; empty when none is.
+fs::path NearestExistingFolder(fs::path path) {
+  std::error_code ec;
+  while (!path.empty() && !fs::is_directory(path, ec)) {
+    if (path == path.parent_path()) return {};
+    path = path.parent_path();
+  }
+  return path;
+}
+
+}  // namespace
+
+// The Files window opens where a user would look first: for the session's
+// video, the nearest folder of its old place that is still there, with its
+// file name to find; for Save as, the session's folder and name; otherwise
+// where the window was last.
+void StudioApp::OpenBrowser(const char* purpose) {
+  browser_open_ = true;
+  browser_purpose_ = purpose;
+  browser_clicked_.clear();
+  if (!state_.doc) return;
+  const fs::path file = browser_purpose_ == "relocate" ? fs::path(state_.doc->session.source.path)
+                        : browser_purpose_ == "save_as" ? state_.doc->path
+                                                        : fs::path();
+  if (file.empty()) return;
+  if (fs::path folder = NearestExistingFolder(fs::absolute(file).parent_path()); !folder.empty()) browser_dir_ = folder;
+  browser_name_ = file.filename().string();
+}
+
 void StudioApp::DrawFileBrowser() {
+  state_.geometry.browser_entries.clear();
   if (!browser_open_) return;
   const ImVec2 d = ImGui::GetIO().DisplaySize;
   // Inside the window however small it is: its title, name field and OK had
@@ -697,7 +723,12 @@ void StudioApp::DrawFileBrowser() {
   });
   for (const auto& e : entries) {
     const std::string name = e.path().filename().string() + (e.is_directory() ? "/" : "");
-    if (ImGui::Selectable(name.c_str(), browser_name_ == name, ImGuiSelectableFlags_AllowDoubleClick)) {
+    const bool clicked = ImGui::Selectable(name.c_str(), browser_name_ == name, ImGuiSelectableFlags_AllowDoubleClick);
+    if (ImGui::IsItemVisible()) {
+      const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+      state_.geometry.browser_entries[name] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
+    }
+    if (clicked) {
       // A double click opens the file both clicks were on: after one that
       // entered a folder, the second lands on whatever is in that row now
       // (Save as had overwritten it).

@@ -38,6 +38,7 @@ class StudioApp {
   void DrawModals();
   void DrawHelp();
   void DrawFileBrowser();
+  void OpenBrowser(const char* purpose);  // the Files window, for browser_purpose_
   // Inside the Timeline window: dragging its title bar moves the split between
   // the video row and the timeline (view.top_share); a double click makes it automatic.
   void DragTimelineTitleBar(float split_y, float top, float body_h);
