@@ -96,5 +96,26 @@ TEST(Review, QueueFindsEpisodesWithoutInstruction) {
   EXPECT_NE(it->note.find(s.episodes[0].id), std::string::npos) << it->note;
 }
 
+// Spans that no episode reaches into do not export (trimmed off, between
+// episodes): not listed. Without episodes every span is.
+TEST(Review, QueueLeavesOutSpansOutsideEveryEpisode) {
+  dataset::Session s = testing::MakeSession();
+  for (int k = 100; k < 112; ++k) s.frames[k].vo.status = vo::FrameStatus::kFailed;
+  for (int k = 500; k < 512; ++k) s.frames[k].vo.status = vo::FrameStatus::kFailed;
+  auto failures_at = [&] {
+    std::vector<int64_t> begins;
+    for (const ReviewItem& item : FindReviewItems(s, s.FinalActions(), {}))
+      if (item.kind == ReviewKind::kVoFailure) begins.push_back(item.range.begin);
+    return begins;
+  };
+  EXPECT_EQ(failures_at(), (std::vector<int64_t>{100, 500}));
+  s.episodes[0].range = {0, 300};
+  EXPECT_EQ(failures_at(), (std::vector<int64_t>{100})) << "500 is trimmed off";
+  s.episodes[0].range = {105, 300};
+  EXPECT_EQ(failures_at(), (std::vector<int64_t>{100})) << "a span reaching into the episode stays";
+  s.episodes.clear();
+  EXPECT_EQ(failures_at(), (std::vector<int64_t>{100, 500})) << "no episodes: every span";
+}
+
 }  // namespace
 }  // namespace egonav::ui

@@ -330,16 +330,26 @@ TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {
 TEST(Script, ReviewNextGoesToTheQueuesItems) {
   egonav::testing::TempDir dir;
   dataset::Session s = testing::MakeSession();
-  for (int k = 100; k < 112; ++k) s.frames[k].vo.status = vo::FrameStatus::kFailed;
+  for (int k : {100, 300})
+    for (int i = k; i < k + 12; ++i) s.frames[i].vo.status = vo::FrameStatus::kFailed;
   dataset::SaveSession(s, dir / "s.json");
   AppState state;
   RunScriptLine(state, "open " + (dir / "s.json").string(), {});
-  ASSERT_FALSE(state.derived.review.empty());
-  const ReviewItem first = state.derived.review[(state.view.review_index + 1) % state.derived.review.size()];
+  ASSERT_GE(state.derived.review.size(), 2u);
+  EXPECT_EQ(state.view.review_index, kNoReviewItem) << "no item is chosen on opening";
+  // The first N goes to the first item (it had skipped it: item 0 counted as shown).
+  const ReviewItem first = state.derived.review.front();
   RunScriptLine(state, "review next", {});
   EXPECT_EQ(state.view.frame, first.range.begin);
   ASSERT_TRUE(state.view.selection.has_value());
   EXPECT_EQ(*state.view.selection, first.range);
+  RunScriptLine(state, "review prev", {});
+  EXPECT_EQ(state.view.frame, state.derived.review.back().range.begin) << "P from the first wraps to the last";
+  // P before any item was chosen goes to the last.
+  AppState fresh;
+  RunScriptLine(fresh, "open " + (dir / "s.json").string(), {});
+  RunScriptLine(fresh, "review prev", {});
+  EXPECT_EQ(fresh.view.review_index, fresh.derived.review.size() - 1);
 }
 
 TEST(Script, ErrorsNameFileAndLine) {

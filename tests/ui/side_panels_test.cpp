@@ -18,12 +18,12 @@ namespace {
 struct PanelFixture {
   AppState state;
   std::unique_ptr<OffscreenStudio> studio;
-  explicit PanelFixture(dataset::Session s) {
+  explicit PanelFixture(dataset::Session s, int width_px = 800, int height_px = 600) {
     Document doc;
     doc.session = std::move(s);
     state.SetDocument(std::move(doc));
     state.video_missing = false;
-    studio = std::make_unique<OffscreenStudio>(state, 800, 600);
+    studio = std::make_unique<OffscreenStudio>(state, width_px, height_px);
   }
   cv::Mat Render(const std::string& panel, int frames = 2, const std::function<void(int, InputFrame&)>& input = {}) {
     return studio->Render(frames, input, panel);
@@ -122,6 +122,29 @@ TEST(ReviewPanel, HistogramBarsAndQueueRowsMatchTheSession) {
   ASSERT_TRUE(f.state.view.selection.has_value());
   EXPECT_EQ(f.state.view.selection->begin, q[pick].range.begin);
   EXPECT_EQ(f.state.view.review_index, pick);
+}
+
+// In a narrow panel the queue's lines wrap (they had been cut off), and a
+// click on a wrapped row's second line still chooses that row.
+TEST(ReviewPanel, QueueLinesWrapInANarrowPanel) {
+  dataset::Session s = testing::MakeSession();
+  s.episodes[0].instruction.clear();
+  s.episodes[0].range = {0, 300};
+  dataset::Episode second = s.episodes[0];
+  second.id = "ep001";
+  second.range = {300, 600};
+  s.episodes.push_back(second);
+  PanelFixture f(std::move(s), 300, 600);
+  f.Render("Review");
+  const auto& q = f.state.derived.review;
+  const auto& rows = f.state.geometry.review_rows;
+  ASSERT_EQ(q.size(), 2u) << "the two episodes without an instruction";
+  ASSERT_EQ(rows.size(), 2u);
+  const float line = ImGui::GetTextLineHeightWithSpacing();
+  EXPECT_GT(rows[1] - rows[0], 1.5f * line) << "the first item takes more than one line";
+  f.Render("Review", 4, testing::ClickAt(150, rows[0] + line));
+  EXPECT_EQ(f.state.view.review_index, 0u);
+  EXPECT_EQ(f.state.view.frame, 0);
 }
 
 // The session's warnings (VO failures, a head-worn look labelled with a

@@ -37,6 +37,9 @@ std::optional<float> SavedUiScale();
 
 enum class Tool { kScrub, kPaint, kSelect };
 
+// ViewState::review_index before an item of the queue was chosen.
+inline constexpr size_t kNoReviewItem = static_cast<size_t>(-1);
+
 // View settings: never saved in the session.
 struct ViewState {
   int64_t frame = 0;  // current source frame index
@@ -58,7 +61,7 @@ struct ViewState {
   bool show_help = false;
   bool show_thumbnails = true;
   size_t episode = 0;        // selected episode in the episodes panel
-  size_t review_index = 0;   // position in the review queue
+  size_t review_index = kNoReviewItem;  // position in the review queue; none until one is chosen
   std::string side_tab;      // side tab to bring to front on the next frame ("" = leave)
   // The video row's share of the height between the menu and status bars, set
   // by dragging the Timeline's title bar; 0 = automatic (StudioApp::Frame).

@@ -129,6 +129,14 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
   for (const dataset::Episode& e : s.episodes)
     if (Trimmed(e.instruction).empty())
       items.push_back({ReviewKind::kNoInstruction, e.range, "episode " + e.id + ": set its instruction (Episodes tab)", e.id});
+  // Spans outside every episode do not export: not worth a look (trimmed
+  // off, or between episodes). A session without episodes keeps them all.
+  if (!s.episodes.empty())
+    std::erase_if(items, [&](const ReviewItem& item) {
+      return std::none_of(s.episodes.begin(), s.episodes.end(), [&](const dataset::Episode& e) {
+        return item.range.begin < e.range.end && e.range.begin < item.range.end;
+      });
+    });
   std::sort(items.begin(), items.end(),
             [](const ReviewItem& a, const ReviewItem& b) { return a.range.begin < b.range.begin; });
   return items;

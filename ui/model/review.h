@@ -56,7 +56,8 @@ struct ReviewOptions {
 
 // `labels` are the final labels aligned with session.frames (Session::FinalActions).
 ReviewStats ComputeReviewStats(const dataset::Session& session, const std::vector<motion::Action>& labels);
-// Items sorted by start frame.
+// Items sorted by start frame; where the session has episodes, only spans
+// that reach into one (the rest does not export).
 std::vector<ReviewItem> FindReviewItems(const dataset::Session& session, const std::vector<motion::Action>& labels,
                                         const ReviewOptions& options);
 

@@ -24,6 +24,21 @@
 namespace egonav::ui {
 namespace {
 
+// A Selectable whose label wraps at the panel's width (ImGui 1.86's does not,
+// and a narrow side panel cut the review queue's notes off). `id` keeps rows
+// with the same text apart.
+bool WrappedSelectable(int id, const std::string& text, bool selected) {
+  const float wrap_w = std::max(Px(40), ImGui::GetContentRegionAvail().x);
+  const ImVec2 at = ImGui::GetCursorScreenPos();
+  const float text_h = ImGui::CalcTextSize(text.c_str(), nullptr, false, wrap_w).y;
+  ImGui::PushID(id);
+  const bool pressed = ImGui::Selectable("##row", selected, 0, ImVec2(0, text_h));
+  ImGui::PopID();
+  ImGui::GetWindowDrawList()->AddText(ImGui::GetFont(), ImGui::GetFontSize(), at, ImGui::GetColorU32(ImGuiCol_Text),
+                                      text.c_str(), nullptr, wrap_w);
+  return pressed;
+}
+
 void WarningText(const std::string& text) {
   ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.7f, 0.2f, 1));
   ImGui::TextWrapped("%s", text.c_str());
@@ -484,12 +499,12 @@ class ReviewPanel : public Panel {
                                 ImGuiTreeNodeFlags_DefaultOpen))
       for (const std::string& w : warnings) WarningText(w);
     if (std::isfinite(app.doc->session.gaze_off_path_median_deg))
-      ImGui::Text("camera off its path while walking: median %.1f deg", app.doc->session.gaze_off_path_median_deg);
+      ImGui::TextWrapped("camera off its path while walking: median %.1f deg", app.doc->session.gaze_off_path_median_deg);
     if (total == st.session_frames)
-      ImGui::Text("final labels (%lld frames, %lld corrected)", static_cast<long long>(total),
+      ImGui::TextWrapped("final labels (%lld frames, %lld corrected)", static_cast<long long>(total),
                   static_cast<long long>(st.corrected_frames));
     else  // trimmed: the frames that export
-      ImGui::Text("final labels in episodes (%lld of %lld frames, %lld corrected)", static_cast<long long>(total),
+      ImGui::TextWrapped("final labels in episodes (%lld of %lld frames, %lld corrected)", static_cast<long long>(total),
                   static_cast<long long>(st.session_frames), static_cast<long long>(st.corrected_frames));
     ImDrawList* dl = ImGui::GetWindowDrawList();
     UiGeometry& geo = app.geometry;
@@ -544,7 +559,7 @@ class ReviewPanel : public Panel {
       char label[200];
       std::snprintf(label, sizeof(label), "%6lld  %-22s %s", static_cast<long long>(q[i].range.begin), ToString(q[i].kind),
                     q[i].note.c_str());
-      if (ImGui::Selectable(label, app.view.review_index == i)) {
+      if (WrappedSelectable(static_cast<int>(i), label, app.view.review_index == i)) {
         app.view.review_index = i;
         Go(app, q[i]);
       }
@@ -567,7 +582,11 @@ class ReviewPanel : public Panel {
     const auto& q = app.derived.review;
     if (q.empty()) return;
     auto& i = app.view.review_index;
-    i = static_cast<size_t>((static_cast<int64_t>(i) + dir + static_cast<int64_t>(q.size())) % static_cast<int64_t>(q.size()));
+    const auto count = static_cast<int64_t>(q.size());
+    if (i >= q.size())  // none chosen yet (or the queue shrank): N goes to the first item, P to the last
+      i = dir > 0 ? 0 : q.size() - 1;
+    else
+      i = static_cast<size_t>((static_cast<int64_t>(i) + dir + count) % count);
     Go(app, q[i]);
   }
 
