@@ -22,22 +22,59 @@ bool IsImageFile(const fs::path& p) {
          ext == ".tiff" || ext == ".webp";
 }
 
-// "1341847980.722988" -> seconds; nullopt unless the whole stem is a decimal number with a point.
+// The name's time, for names that are timestamps: "1341847980.722988" or
+// "frame_1341847980.722988" (seconds with a decimal point, after any
+// prefix), or whole Unix times in integer milli-, micro- or nanoseconds (13,
+// 16 or 19 digits and nothing else, as ROS bag extractors write them).
+// nullopt otherwise.
 std::optional<double> TimestampName(const std::string& stem) {
-  if (stem.find('.') == std::string::npos) return std::nullopt;
-  double value = 0;
-  auto [end, ec] = std::from_chars(stem.data(), stem.data() + stem.size(), value);
-  if (ec != std::errc() || end != stem.data() + stem.size()) return std::nullopt;
-  return value;
+  size_t begin = stem.size();
+  while (begin > 0 && (std::isdigit(static_cast<unsigned char>(stem[begin - 1])) || stem[begin - 1] == '.')) --begin;
+  const std::string digits = stem.substr(begin);
+  if (digits.find('.') != std::string::npos) {
+    double value = 0;
+    auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+    if (ec != std::errc() || end != digits.data() + digits.size()) return std::nullopt;
+    return value;
+  }
+  if (begin != 0 || (digits.size() != 13 && digits.size() != 16 && digits.size() != 19)) return std::nullopt;
+  long long whole = 0;
+  auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), whole);
+  if (ec != std::errc() || end != digits.data() + digits.size()) return std::nullopt;
+  const double per_second = digits.size() == 13 ? 1e3 : digits.size() == 16 ? 1e6 : 1e9;
+  // Whole seconds and the rest apart: a double keeps the fraction exact enough.
+  const auto unit = static_cast<long long>(per_second);
+  return static_cast<double>(whole / unit) + static_cast<double>(whole % unit) / per_second;
 }
 
-// The last run of digits in the name ("frame_000123" -> 123); -1 if none.
-long long NumberInName(const std::string& stem) {
-  size_t end = stem.find_last_of("0123456789");
-  if (end == std::string::npos) return -1;
-  size_t begin = end;
-  while (begin > 0 && std::isdigit(static_cast<unsigned char>(stem[begin - 1]))) --begin;
-  return std::stoll(stem.substr(begin, std::min<size_t>(end - begin + 1, 18)));
+// Natural order of file names: runs of digits compare as numbers, the rest
+// as text ("frame_9" < "frame_10"; "IMG_20240101_235959_990" <
+// "IMG_20240102_000000_010", which the last number alone had put the other
+// way round).
+bool NaturalLess(const std::string& a, const std::string& b) {
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const bool da = std::isdigit(static_cast<unsigned char>(a[i])), db = std::isdigit(static_cast<unsigned char>(b[j]));
+    if (da && db) {
+      size_t ie = i, je = j;
+      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
+      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
+      // Leading zeros aside, the longer run is the larger number.
+      size_t ia = i, jb = j;
+      while (ia + 1 < ie && a[ia] == '0') ++ia;
+      while (jb + 1 < je && b[jb] == '0') ++jb;
+      if (ie - ia != je - jb) return ie - ia < je - jb;
+      if (int c = a.compare(ia, ie - ia, b, jb, je - jb); c != 0) return c < 0;
+      if (ie - i != je - j) return ie - i < je - j;  // "01" before "1": an order, whichever
+      i = ie;
+      j = je;
+      continue;
+    }
+    if (a[i] != b[j]) return a[i] < b[j];
+    ++i;
+    ++j;
+  }
+  return a.size() - i < b.size() - j;
 }
 
 std::vector<FolderEntry> ReadRgbTxt(const fs::path& dir) {
@@ -132,8 +169,11 @@ std::vector<FolderEntry> ListImageFolder(const fs::path& dir, double folder_fps)
   }
   std::vector<fs::path> files;
   std::error_code ec;
+  // Hidden files are not frames: macOS writes "._frame_0050.jpg" beside each
+  // image copied to a foreign disk, and the first unreadable one ended the sequence.
   for (const auto& item : fs::directory_iterator(dir, ec))
-    if (item.is_regular_file() && IsImageFile(item.path())) files.push_back(item.path());
+    if (item.is_regular_file() && IsImageFile(item.path()) && item.path().filename().string()[0] != '.')
+      files.push_back(item.path());
   if (ec) throw Error("video", dir.string(), "cannot be listed: " + ec.message());
   if (files.empty())
     throw Error("video", dir.string(), "is a folder without images (png, jpg, bmp, tif, webp) or rgb.txt");
@@ -156,8 +196,7 @@ std::vector<FolderEntry> ListImageFolder(const fs::path& dir, double folder_fps)
   }
   if (!(folder_fps > 0)) throw Error("video", dir.string(), "numbered images need a frame rate > 0");
   std::sort(entries.begin(), entries.end(), [](const FolderEntry& a, const FolderEntry& b) {
-    long long na = NumberInName(a.file.stem().string()), nb = NumberInName(b.file.stem().string());
-    return na != nb ? na < nb : a.file.filename() < b.file.filename();
+    return NaturalLess(a.file.filename().string(), b.file.filename().string());
   });
   for (size_t i = 0; i < entries.size(); ++i) entries[i].t_s = static_cast<double>(i) / folder_fps;
   return entries;

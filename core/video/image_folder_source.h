@@ -17,9 +17,13 @@ struct FolderEntry {
 
 // The frames of an image folder, in order, with timestamps:
 //  1. `rgb.txt` (TUM RGB-D: "timestamp relative/path" lines, '#' comments);
-//  2. otherwise image files whose names are timestamps in seconds
-//     ("1341847980.722988.png"), sorted by time;
-//  3. otherwise image files sorted by the number in their name, at `folder_fps`.
+//  2. otherwise image files whose names are timestamps, sorted by time:
+//     seconds with a decimal point after any prefix ("1341847980.722988.png",
+//     "frame_1341847980.722988.png"), or integer Unix milli-, micro- or
+//     nanoseconds (13, 16 or 19 digits: "1341847980722988000.png");
+//  3. otherwise image files in the natural order of their names (numbers
+//     compare as numbers: "frame_9" before "frame_10"), at `folder_fps`.
+// Hidden files (".name", macOS's "._name") are left out.
 // Throws Error naming the folder when it holds no image.
 std::vector<FolderEntry> ListImageFolder(const std::filesystem::path& dir, double folder_fps);
 

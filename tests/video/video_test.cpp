@@ -376,6 +376,45 @@ TEST(ImageFolder, NumberedFilesUseFolderFps) {
   EXPECT_EQ(DecodeIndex(source->Next()->image), 2);
 }
 
+// Phone burst names: the order is the whole name's, numbers compared as
+// numbers (the last number alone, the milliseconds, had scrambled them).
+TEST(ImageFolder, NamesSortInNaturalOrder) {
+  TempDir tmp;
+  const char* names[] = {"IMG_20240101_235959_990.jpg", "IMG_20240102_000000_010.jpg", "IMG_20240102_000000_043.jpg",
+                         "IMG_20240102_000001_000.jpg", "IMG_20240102_000009_500.jpg", "IMG_20240102_000010_000.jpg"};
+  for (int i = 0; i < 6; ++i) cv::imwrite((tmp / names[5 - i]).string(), IndexedFrame(5 - i));
+  // macOS's "._" companion of a copied image: hidden, not a frame (it had ended the sequence).
+  std::ofstream(tmp / "._IMG_20240102_000000_043.jpg") << "AppleDouble";
+  auto source = OpenFrameSource(tmp.path(), {}, 30.0);
+  auto frames = ReadAll(*source);
+  ASSERT_EQ(frames.size(), 6u);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(DecodeIndex(frames[i].image), i) << names[i];
+  EXPECT_TRUE(source->EndWarning().empty()) << source->EndWarning();
+}
+
+// Timestamps after a prefix, and integer nanoseconds (ROS bag extractors):
+// the frames keep their own times.
+TEST(ImageFolder, PrefixedAndNanosecondTimestampNames) {
+  for (const bool nanoseconds : {false, true}) {
+    TempDir tmp;
+    const double stamps[] = {1341847980.0, 1341847980.05, 1341847980.15};  // variable rate: a frame missing
+    for (int i = 0; i < 3; ++i) {
+      char name[64];
+      if (nanoseconds)
+        std::snprintf(name, sizeof name, "%lld.png", 1341847980000000000LL + 50000000LL * (i == 2 ? 3 : i));
+      else
+        std::snprintf(name, sizeof name, "frame_%.6f.png", stamps[i]);
+      cv::imwrite((tmp / name).string(), IndexedFrame(i));
+    }
+    auto frames = ReadAll(*OpenFrameSource(tmp.path(), {}, 30.0));
+    ASSERT_EQ(frames.size(), 3u);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(DecodeIndex(frames[i].image), i);
+      EXPECT_NEAR(frames[i].t_s, stamps[i], 1e-6) << (nanoseconds ? "nanoseconds " : "prefixed ") << i;
+    }
+  }
+}
+
 TEST(ImageFolder, UnreadableImageStopsWithWarning) {
   TempDir tmp;
   cv::imwrite((tmp / "0001.png").string(), IndexedFrame(1));
