@@ -18,8 +18,11 @@ void AddBatchCommand(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "batch", "Process a folder or manifest of videos (resumable: finished outputs are skipped)");
-  cmd->add_option("SOURCE", args->source, "Folder of videos, or manifest (one path per line)")->required();
-  cmd->add_option("-o,--output", args->out_root, "Root folder; one subfolder per video")
+  cmd->add_option("SOURCE", args->source,
+                  "Folder of videos, or manifest (one path per line, optionally a tab and the output's name)")
+      ->required();
+  cmd->add_option("-o,--output", args->out_root,
+                  "Root folder; one subfolder per video, named by its stem (clashing stems: walk, walk_mp4, ...)")
       ->required()
       ->check(NonEmptyPath());
   AddFieldOption(*cmd, "-j,--jobs", args->batch.jobs, "Videos processed at once", "batch options", "jobs");

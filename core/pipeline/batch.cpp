@@ -191,7 +191,10 @@ std::string OtherSettingsIn(const nlohmann::json& head, const fs::path& output_d
 }
 
 std::vector<std::pair<fs::path, std::string>> ReadManifest(const fs::path& manifest) {
-  std::istringstream in(ReadFileBytes(manifest, "manifest"));
+  std::string text = ReadFileBytes(manifest, "manifest");
+  // A byte-order mark (Windows editors write one) is not part of the first path.
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  std::istringstream in(text);
   std::vector<std::pair<fs::path, std::string>> entries;
   std::map<fs::path, int> line_of;  // each input, resolved, and the manifest line that listed it
   std::string line;
@@ -221,6 +224,38 @@ std::vector<std::pair<fs::path, std::string>> ReadManifest(const fs::path& manif
   return entries;
 }
 
+// Output folder names, one per input: the manifest's name, else the input's
+// stem. Where stems clash, the first input keeps it and the others are told
+// apart by their extension ("walk.mov" -> walk, "walk.mp4" -> walk_mp4),
+// then by a number (_2, _3, ...), never taking a name that another input
+// has as its own (a "walk_1.mp4" beside two "walk" videos had had its folder
+// taken, and could never be processed). Two outputs named alike by the
+// manifest are an error.
+std::vector<std::string> OutputNames(const std::vector<std::pair<fs::path, std::string>>& entries,
+                                     const fs::path& source) {
+  std::set<std::string> own, given;
+  for (const auto& [input, name] : entries) {
+    if (!name.empty() && !given.insert(name).second)
+      throw Error("manifest", source.string(), "names the output '" + name + "' twice");
+    own.insert(name.empty() ? input.stem().string() : name);
+  }
+  std::set<std::string> taken;
+  std::vector<std::string> names;
+  for (const auto& [input, name] : entries) {
+    std::string chosen = name.empty() ? input.stem().string() : name;
+    if (taken.count(chosen)) {
+      std::string ext = input.extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+      const std::string stem = ext.size() > 1 ? chosen + "_" + ext.substr(1) : chosen;
+      chosen = stem;
+      for (int n = 2; taken.count(chosen) || own.count(chosen); ++n) chosen = stem + "_" + std::to_string(n);
+    }
+    taken.insert(chosen);
+    names.push_back(chosen);
+  }
+  return names;
+}
+
 }  // namespace
 
 std::vector<BatchItem> ListBatchInputs(const fs::path& source, const fs::path& out_root) {
@@ -241,14 +276,9 @@ std::vector<BatchItem> ListBatchInputs(const fs::path& source, const fs::path& o
   } else {
     throw Error("batch", source.string(), "is neither a folder nor a manifest file");
   }
-  std::map<std::string, int> used;
   std::vector<BatchItem> items;
-  for (const auto& [input, given] : entries) {
-    std::string name = given.empty() ? input.stem().string() : given;
-    int n = used[name]++;
-    if (n > 0) name += "_" + std::to_string(n);
-    items.push_back({input, out_root / name});
-  }
+  const std::vector<std::string> names = OutputNames(entries, source);
+  for (size_t i = 0; i < entries.size(); ++i) items.push_back({entries[i].first, out_root / names[i]});
   return items;
 }
 

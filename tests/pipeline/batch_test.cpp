@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "core/pipeline/assets.h"
 #include "core/pipeline/outputs.h"
@@ -23,12 +24,29 @@ TEST(Batch, ListsFoldersAndManifestsWithUniqueOutputs) {
   EXPECT_EQ(items[0].input.filename(), "a.MOV");
   EXPECT_EQ(items[0].output_dir, dir / "out" / "a");
 
-  WriteFileAtomic(dir / "list.txt", "# two videos with the same stem\nvideos/a.MOV\n  videos/sub/a.mp4\nvideos/b.mp4\tthird\n");
+  // A byte-order mark first (Windows editors) is not part of the path.
+  WriteFileAtomic(dir / "list.txt",
+                  "\xEF\xBB\xBF# two videos with the same stem\nvideos/a.MOV\n  videos/sub/a.mp4\nvideos/b.mp4\tthird\n");
   items = ListBatchInputs(dir / "list.txt", dir / "out");
   ASSERT_EQ(items.size(), 3u);
   EXPECT_EQ(items[0].output_dir.filename(), "a");
-  EXPECT_EQ(items[1].output_dir.filename(), "a_1");
+  EXPECT_EQ(items[1].output_dir.filename(), "a_mp4");
   EXPECT_EQ(items[2].output_dir.filename(), "third");
+
+  // Clashing stems never take a name another input has as its own: walk_1.mp4
+  // had found its folder holding walk.mp4's session, on every run.
+  fs::create_directories(dir / "clash");
+  for (const char* name : {"walk.mov", "walk.mp4", "walk_1.mp4", "walk_mp4.mp4"}) WriteFileAtomic(dir / "clash" / name, "x");
+  items = ListBatchInputs(dir / "clash", dir / "out");
+  ASSERT_EQ(items.size(), 4u);
+  std::set<std::string> outputs;
+  for (const BatchItem& item : items) outputs.insert(item.output_dir.filename().string());
+  EXPECT_EQ(outputs, (std::set<std::string>{"walk", "walk_mp4_2", "walk_1", "walk_mp4"}));
+  EXPECT_EQ(items[1].input.filename(), "walk.mp4");
+  EXPECT_EQ(items[1].output_dir.filename(), "walk_mp4_2");
+  WriteFileAtomic(dir / "named.txt", "videos/a.MOV\tsame\nvideos/b.mp4\tsame\n");
+  EXPECT_NE(testing::ErrorOf([&] { ListBatchInputs(dir / "named.txt", dir / "out"); }).find("names the output 'same' twice"),
+            std::string::npos);
 
   // One video is not a manifest: it had been read as a list of its own bytes.
   EXPECT_NE(testing::ErrorOf([&] { ListBatchInputs(dir / "videos" / "b.mp4", dir / "out"); })
