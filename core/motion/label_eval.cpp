@@ -72,15 +72,25 @@ LabelEvaluation EvaluateLabels(const std::vector<Action>& predicted,
   std::vector<Segment> gs = Segments(ground_truth), ps = Segments(predicted);
   e.gt_segments = static_cast<int64_t>(gs.size());
   e.predicted_segments = static_cast<int64_t>(ps.size());
-  // Both lists are sorted by frame: sweep the predicted segments overlapping each gt one.
+  // Both lists are sorted by frame: sweep the predicted segments overlapping
+  // each gt one, and match it to the best of those not matched yet. One to
+  // one: below an IoU of 0.5 one long predicted segment could otherwise match
+  // several gt ones (precision above 1).
+  std::vector<bool> matched(ps.size(), false);
   size_t first = 0;
   for (const Segment& g : gs) {
     while (first < ps.size() && ps[first].end <= g.begin) ++first;
+    size_t best = ps.size();
+    double best_iou = -1;
     for (size_t j = first; j < ps.size() && ps[j].begin < g.end; ++j)
-      if (ps[j].action == g.action && Iou(ps[j], g) >= options.segment_iou) {
-        ++e.matched_segments;
-        break;
+      if (!matched[j] && ps[j].action == g.action && Iou(ps[j], g) >= options.segment_iou && Iou(ps[j], g) > best_iou) {
+        best = j;
+        best_iou = Iou(ps[j], g);
       }
+    if (best < ps.size()) {
+      matched[best] = true;
+      ++e.matched_segments;
+    }
   }
   e.segment_precision = static_cast<double>(e.matched_segments) / static_cast<double>(ps.size());
   e.segment_recall = static_cast<double>(e.matched_segments) / static_cast<double>(gs.size());

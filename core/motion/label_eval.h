@@ -10,9 +10,10 @@
 //   prediction has index p (Action::Index(), rows = ground truth).
 // - Segments are maximal runs of one action. A predicted segment matches a
 //   ground-truth segment of the same action when their IoU (in frames) is
-//   >= segment_iou. For IoU >= 0.5 a segment can match at most one other (two
-//   disjoint runs cannot both cover half of one interval), so matches are
-//   counted directly; precision = matched / predicted segments, recall =
+//   >= segment_iou, one to one: each ground-truth segment takes the unmatched
+//   predicted one of highest IoU (for IoU >= 0.5 there is at most one, since
+//   two disjoint runs cannot both cover half of one interval; below it one
+//   long prediction would otherwise match several); precision = matched / predicted segments, recall =
 //   matched / ground-truth segments, F1 = 2 matched / (predicted + gt); 0 when
 //   there are no segments on either side.
 // - Turn onsets: each frame k > 0 where the ground-truth angular part changes

@@ -26,6 +26,12 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& path, const std::string
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(what, path.string(), ParseErrorText(e));
+  } catch (const nlohmann::json::exception& e) {
+    // The parser's other complaint: a number too large for a double ("1e400").
+    std::string message = e.what();
+    if (const size_t tag_end = message.find("] "); message.rfind("[json.exception.", 0) == 0 && tag_end != std::string::npos)
+      message.erase(0, tag_end + 2);
+    throw Error(what, path.string(), "not valid JSON: " + message);
   }
 }
 

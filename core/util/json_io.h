@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <utility>
 #include <set>
 #include <string>
 #include <type_traits>
@@ -76,6 +78,21 @@ class JsonFields {
  private:
   template <typename T>
   T Convert(const std::string& key, const nlohmann::json& value) const {
+    // A count given as 12.7 had been taken as 12 in silence, and 1e10 as
+    // whatever the conversion made of it.
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      if (value.is_number_float()) {
+        const double x = value.get<double>();
+        const double end = std::ldexp(1.0, std::numeric_limits<T>::digits);  // the first value past T's range
+        if (x != std::floor(x)) Fail(key, "must be a whole number, got " + value.dump());
+        if (!(x >= (std::is_signed_v<T> ? -end : 0.0) && x < end)) Fail(key, "is out of range, got " + value.dump());
+        return static_cast<T>(x);
+      }
+      const bool out_of_range = value.is_number_unsigned() ? !std::in_range<T>(value.template get<uint64_t>())
+                                                           : value.is_number_integer() &&
+                                                                 !std::in_range<T>(value.template get<int64_t>());
+      if (out_of_range) Fail(key, "is out of range, got " + value.dump());
+    }
     try {
       return value.get<T>();
     } catch (const nlohmann::json::exception&) {

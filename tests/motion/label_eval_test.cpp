@@ -58,6 +58,18 @@ TEST(LabelEval, SegmentBelowHalfIouDoesNotMatch) {
   EXPECT_DOUBLE_EQ(e.segment_f1, 2.0 / 4.0);
 }
 
+// At a low IoU threshold one long predicted segment overlaps several gt ones
+// of its action: it matches one of them (precision had gone above 1).
+TEST(LabelEval, APredictedSegmentMatchesOneGroundTruthSegment) {
+  auto gt = Runs({{F, 14}, {S, 1}, {F, 12}, {S, 1}, {F, 13}});
+  auto pred = Runs({{F, 41}});
+  LabelEvaluation e = EvaluateLabels(pred, gt, {.segment_iou = 0.1});
+  EXPECT_EQ(e.matched_segments, 1);
+  EXPECT_DOUBLE_EQ(e.segment_precision, 1.0);
+  EXPECT_DOUBLE_EQ(e.segment_recall, 1.0 / 5.0);
+  EXPECT_DOUBLE_EQ(e.segment_f1, 2.0 / 6.0);
+}
+
 TEST(LabelEval, OnsetLatencyEarlyLateMissedAndWrongDirection) {
   // Onsets: L at 100 (pred L from 90: -10), R at 200 (pred L only: missed),
   // forward_left at 300 (pred FL from 340: 40), R at 500 (pred R at 570: beyond +60, missed).

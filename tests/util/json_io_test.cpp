@@ -21,6 +21,36 @@ TEST(JsonIo, SyntaxErrorNamesFileAndOffset) {
   EXPECT_EQ(message.find("json.exception"), std::string::npos) << "the library's tag is no help: " << message;
 }
 
+// A number too large for a double is the parser's other complaint: it had
+// ended the program as an internal error (exit 70).
+TEST(JsonIo, NumberOverflowIsAnErrorNamingTheFile) {
+  TempDir dir;
+  WriteFileAtomic(dir / "big.json", "{\"fx\": 1e400}");
+  const std::string message = ErrorOf([&] { ReadJsonFile(dir / "big.json", "calibration"); });
+  EXPECT_NE(message.find("calibration: " + (dir / "big.json").string() + ": not valid JSON: number overflow"),
+            std::string::npos)
+      << message;
+  EXPECT_EQ(message.find("json.exception"), std::string::npos) << message;
+}
+
+// Counts are whole numbers in range: 12.7 had been taken as 12 in silence.
+TEST(JsonFields, IntegerFieldsRefuseFractionsAndOutOfRange) {
+  const nlohmann::json j = {{"a", 12.7}, {"b", 1e10}, {"c", 10000000000LL}, {"d", 12.0}, {"e", -3}};
+  JsonFields f(j, "preset", "p.json");
+  int value = 0;
+  EXPECT_NE(ErrorOf([&] { f.Optional("a", value); }).find("'a' must be a whole number, got 12.7"), std::string::npos)
+      << ErrorOf([&] { f.Optional("a", value); });
+  EXPECT_NE(ErrorOf([&] { f.Optional("b", value); }).find("is out of range"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { f.Optional("c", value); }).find("is out of range"), std::string::npos);
+  f.Optional("d", value);
+  EXPECT_EQ(value, 12);
+  int64_t wide = 0;
+  f.Optional("c", wide);
+  EXPECT_EQ(wide, 10000000000LL);
+  unsigned count = 0;
+  EXPECT_NE(ErrorOf([&] { f.Optional("e", count); }).find("is out of range"), std::string::npos);
+}
+
 TEST(JsonFields, TypedAccessAndDefaults) {
   nlohmann::json j = {{"fx", 500.5}, {"name", "cam"}, {"n", 3}};
   JsonFields f(j, "calibration", "c.json");
