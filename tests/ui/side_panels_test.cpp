@@ -204,6 +204,55 @@ TEST(EpisodesPanel, SplitAtCursorOnlyWhereBothPartsKeepAFrame) {
   EXPECT_EQ(f.state.doc->session.episodes[1].range.begin, first + 100);
 }
 
+// With its last episode removed a session exports nothing; the tab offers
+// the way back (it had been blank, with only undo to get out).
+TEST(EpisodesPanel, WithoutEpisodesOffersNewOnes) {
+  PanelFixture f(testing::MakeSession());
+  f.state.Do([&] { return RemoveEpisode(f.state.doc->session, 0); });
+  ASSERT_TRUE(f.state.doc->session.episodes.empty());
+  f.Render("Episodes");
+  const auto& buttons = f.state.geometry.panel_buttons;
+  ASSERT_EQ(buttons.count("whole video"), 1u);
+  ASSERT_EQ(buttons.count("new from selection"), 1u);
+  const auto [sx, sy] = buttons.at("new from selection");
+  f.Render("Episodes", 4, testing::ClickAt(sx, sy));
+  EXPECT_TRUE(f.state.doc->session.episodes.empty()) << "greyed out without a selection";
+  f.state.view.selection = dataset::FrameRange{100, 200};
+  f.Render("Episodes", 4, testing::ClickAt(sx, sy));
+  ASSERT_EQ(f.state.doc->session.episodes.size(), 1u);
+  EXPECT_EQ(f.state.doc->session.episodes[0].range, (dataset::FrameRange{100, 200}));
+  f.state.Undo();
+  f.Render("Episodes");
+  const auto [wx, wy] = f.state.geometry.panel_buttons.at("whole video");
+  f.Render("Episodes", 4, testing::ClickAt(wx, wy));
+  ASSERT_EQ(f.state.doc->session.episodes.size(), 1u);
+  EXPECT_EQ(f.state.doc->session.episodes[0].range, (dataset::FrameRange{0, 600}));
+}
+
+// Many episodes scroll in a list of six rows: two dozen had pushed the
+// instruction box and the buttons below the panel.
+TEST(EpisodesPanel, ManyEpisodesScrollAndLeaveRoomForTheEditor) {
+  dataset::Session s = testing::MakeSession();
+  for (int64_t at = 575; at > 0; at -= 25) s.episodes = dataset::SplitEpisode(s, s.episodes[0].id, at);
+  ASSERT_EQ(s.episodes.size(), 24u);
+  PanelFixture f(std::move(s), 800, 600);
+  f.state.SetFrame(0);
+  f.Render("Episodes");
+  const float box_y = f.state.geometry.instruction_box_y, split_y = f.state.geometry.split_button_y;
+  ASSERT_GT(box_y, 0);
+  EXPECT_LT(split_y, 600) << "the buttons are inside the panel";
+  const float row_h = ImGui::GetTextLineHeightWithSpacing();
+  EXPECT_LT(box_y - f.state.geometry.episode_rows.front(), 9 * row_h) << "six rows and the hint above the box";
+  // An episode chosen elsewhere (the strip) is scrolled into view.
+  const float list_top = f.state.geometry.episode_rows.front();
+  EXPECT_GT(f.state.geometry.episode_rows[20], list_top + 6 * row_h) << "below the list at first";
+  f.state.SelectEpisode(20);
+  f.Render("Episodes", 3);
+  const float row20 = f.state.geometry.episode_rows[20];
+  EXPECT_GT(row20, list_top);
+  EXPECT_LT(row20, list_top + 6 * row_h);
+}
+
 // Text typed for one episode and left by clicking another in the list goes
 // into the episode it was typed for, never into the one chosen.
 TEST(EpisodesPanel, TypedInstructionIsKeptWhenAnotherEpisodeIsChosen) {

@@ -310,7 +310,17 @@ class EpisodesPanel : public Panel {
     auto& s = app.doc->session;
     auto& v = app.view;
     app.geometry.episode_rows.clear();
+    app.geometry.panel_buttons.clear();
     app.geometry.instruction_box_x = app.geometry.instruction_box_y = 0;
+    if (s.episodes.empty()) {
+      DrawWithoutEpisodes(app);
+      return;
+    }
+    // Six rows at most, scrolling: with two dozen episodes the list had
+    // pushed the instruction, tags and buttons below the panel.
+    const float row_h = ImGui::GetTextLineHeightWithSpacing();
+    const bool scrolls = s.episodes.size() > kListRows;
+    if (scrolls) ImGui::BeginChild("episode list", ImVec2(0, row_h * kListRows + ImGui::GetStyle().ItemSpacing.y), false);
     for (size_t i = 0; i < s.episodes.size(); ++i) {
       const auto& ep = s.episodes[i];
       app.geometry.episode_rows.push_back(ImGui::GetCursorScreenPos().y + ImGui::GetTextLineHeight() / 2);
@@ -328,7 +338,12 @@ class EpisodesPanel : public Panel {
         app.SelectEpisode(i);  // commits an instruction being typed for the last one
         app.SetFrame(ep.range.begin);
       }
+      if (scrolls && v.episode == i && shown_episode_ != i) {  // chosen elsewhere (strip, queue): the list follows
+        ImGui::SetScrollHereY(0.5f);
+        shown_episode_ = i;
+      }
     }
+    if (scrolls) ImGui::EndChild();
     if (v.episode >= s.episodes.size()) return;
     const size_t e = v.episode;
     ImGui::Separator();
@@ -455,6 +470,31 @@ class EpisodesPanel : public Panel {
   }
 
  private:
+  static constexpr size_t kListRows = 6;
+
+  // A session whose last episode was removed exports nothing: the way back
+  // (it had been a blank tab, with only undo to get out).
+  static void DrawWithoutEpisodes(AppState& app) {
+    const auto& s = app.doc->session;
+    ImGui::TextWrapped("No episodes: nothing exports. Make one from the selected frames, or of the whole video.");
+    const bool selected = app.view.selection.has_value();
+    ImGui::BeginDisabled(!selected);
+    if (NotedButton(app, "new from selection")) app.Do([&] { return AddEpisode(s, *app.view.selection); });
+    ImGui::EndDisabled();
+    SameLineIfFits("whole video");
+    ImGui::BeginDisabled(s.frames.empty());
+    if (NotedButton(app, "whole video"))
+      app.Do([&] { return AddEpisode(s, {s.frames.front().index, s.frames.back().index + 1}); });
+    ImGui::EndDisabled();
+  }
+  // ImGui::Button, its centre noted for tests (UiGeometry::panel_buttons).
+  static bool NotedButton(AppState& app, const char* label) {
+    const bool pressed = ImGui::Button(label);
+    const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+    app.geometry.panel_buttons[label] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
+    return pressed;
+  }
+
   // The instruction box's text: `text` as one paragraph wrapped at `wrap_w`
   // (soft_wrap.h). A line break in an instruction made elsewhere (a JSON
   // file) is shown as a space, and becomes one only when the instruction is
@@ -475,6 +515,7 @@ class EpisodesPanel : public Panel {
     return 0;
   }
   const void* edit_for_ = nullptr;
+  size_t shown_episode_ = static_cast<size_t>(-1);  // the row last scrolled into view
   uint64_t edit_rev_ = 0;
   std::string instruction_, tag_key_ = "fruit", tag_value_, prompt_;
   float wrap_w_ = 0;

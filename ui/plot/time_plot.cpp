@@ -119,7 +119,9 @@ std::vector<ReadoutLine> HoverReadout(std::span<const PlotSeries> series, int64_
   return lines;
 }
 
-float AxisLabelWidth() { return Px(70); }
+// The widest label it holds ("automatic", the strip's lane; "-1.8 rad/s") and
+// a margin: a fixed 70 px had let "automatic" run into its lane.
+float AxisLabelWidth() { return std::max(Px(70), ImGui::CalcTextSize("automatic").x + Px(14)); }
 
 PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<const PlotSeries> series,
                     std::span<const PlotLine> lines, const PlotOptions& o) {
