@@ -136,6 +136,30 @@ Eigen::Matrix3d RotationOf(const Eigen::Quaterniond& q, const std::string& field
   return q.normalized().toRotationMatrix();
 }
 
+// The quaternion a rotation is saved as: rounded to 12 decimals (1e-12 rad,
+// far below any pose's accuracy), and where such a quaternion reads back as
+// the very same matrix (the session was loaded from a file), that one. An
+// unedited session so saves the same numbers again: matrix -> quaternion ->
+// matrix had moved their last digits on every save, and never settled.
+Eigen::Quaterniond QuaternionForFile(const Eigen::Matrix3d& rotation) {
+  constexpr double kSteps = 1e12;  // per unit: the values are k / 1e12, the doubles nearest those
+  const Eigen::Quaterniond exact = Eigen::Quaterniond(rotation).normalized();
+  const Eigen::Vector4d steps = (exact.coeffs() * kSteps).array().round();
+  auto quaternion = [&](const Eigen::Vector4d& k) {
+    return Eigen::Quaterniond(k[3] / kSteps, k[0] / kSteps, k[1] / kSteps, k[2] / kSteps);
+  };
+  // The rounded quaternion first, then those a step off in some components
+  // (reading normalises, which can move a rounded value across half a step).
+  constexpr double kOffset[3] = {0, -1, 1};
+  for (int offsets = 0; offsets < 81; ++offsets) {
+    Eigen::Vector4d k = steps;
+    for (int i = 0, code = offsets; i < 4; ++i, code /= 3) k[i] += kOffset[code % 3];
+    const Eigen::Quaterniond q = quaternion(k);
+    if (q.normalized().toRotationMatrix() == rotation) return q;
+  }
+  return quaternion(steps);
+}
+
 bool CellTypeOk(Cell cell, const json& v) {
   switch (cell) {
     case Cell::kInt: return v.is_number_integer();
@@ -153,8 +177,7 @@ json FramesToJson(const std::vector<FrameRecord>& frames) {
   json rows = json::array();
   rows.get_ref<json::array_t&>().reserve(frames.size());
   for (const FrameRecord& f : frames) {
-    RowScratch scratch{Eigen::Quaterniond(f.motion.prev_R_curr).normalized(),
-                       Eigen::Quaterniond(f.world_from_cam.rotation()).normalized()};
+    RowScratch scratch{QuaternionForFile(f.motion.prev_R_curr), QuaternionForFile(f.world_from_cam.linear())};
     json row = json::array();
     row.get_ref<json::array_t&>().reserve(columns.size());
     for (const Column& c : columns) c.write(f, scratch, row);

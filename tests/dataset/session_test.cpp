@@ -58,12 +58,13 @@ void ExpectSameSession(const Session& a, const Session& b) {
     EXPECT_EQ(x.vo.measured, y.vo.measured);
     EXPECT_EQ(x.motion.t_s, y.motion.t_s);
     EXPECT_EQ(x.motion.dt_s, y.motion.dt_s);
-    ExpectMatrixNear(x.motion.prev_R_curr, y.motion.prev_R_curr, 1e-15);
+    // Rotations are saved as quaternions rounded to 1e-12 (QuaternionForFile).
+    ExpectMatrixNear(x.motion.prev_R_curr, y.motion.prev_R_curr, 4e-12);
     EXPECT_EQ(x.motion.direction_in_prev, y.motion.direction_in_prev);
     EXPECT_EQ(x.motion.rotation_valid, y.motion.rotation_valid);
     EXPECT_EQ(x.motion.translation_valid, y.motion.translation_valid);
     EXPECT_EQ(x.motion.stationary, y.motion.stationary);
-    ExpectMatrixNear(x.world_from_cam.linear(), y.world_from_cam.linear(), 1e-15);
+    ExpectMatrixNear(x.world_from_cam.linear(), y.world_from_cam.linear(), 4e-12);
     EXPECT_EQ(x.world_from_cam.translation(), y.world_from_cam.translation());
     EXPECT_EQ(y.world_from_cam.matrix().row(3), Eigen::RowVector4d(0, 0, 0, 1));
     EXPECT_EQ(x.signals.v_raw, y.signals.v_raw);
@@ -107,6 +108,29 @@ TEST(SessionJson, SaveLoadRoundTripAndOneRowPerLine) {
   EXPECT_LT(lines, 45 + 220);  // the header: fields, episodes, the picture's thumbnails (4 lines each)
   // The saved document is the JSON that SessionToJson produces.
   EXPECT_EQ(ReadJsonFile(dir / "s.json", "test"), SessionToJson(s));
+}
+
+// An unedited session saves the same bytes again: the rotations' conversions
+// back and forth had moved their last digits on every save (version-control
+// diffs full of noise). The first save rounds them to 1e-12.
+TEST(SessionJson, ResavingAnUneditedSessionWritesTheSameBytes) {
+  ::egonav::testing::TempDir dir;
+  Session s = MakeSession(120);
+  for (size_t k = 0; k < s.frames.size(); ++k) {  // rotations about every axis, near 180 deg too
+    const double a = 0.05 * static_cast<double>(k);
+    s.frames[k].motion.prev_R_curr = Eigen::AngleAxisd(a, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    s.frames[k].world_from_cam.linear() = Eigen::AngleAxisd(3.14159 - 0.01 * a, Eigen::Vector3d(0.3, -1, 0.2).normalized())
+                                              .toRotationMatrix();
+  }
+  SaveSession(s, dir / "first.json");
+  const Session loaded = LoadSession(dir / "first.json");
+  for (size_t k = 0; k < s.frames.size(); ++k)
+    EXPECT_LT((loaded.frames[k].world_from_cam.linear() - s.frames[k].world_from_cam.linear()).norm(), 1e-11);
+  SaveSession(loaded, dir / "second.json");
+  SaveSession(LoadSession(dir / "second.json"), dir / "third.json");
+  const std::string second = ReadFileBytes(dir / "second.json", "test");
+  EXPECT_EQ(second, ReadFileBytes(dir / "first.json", "test"));
+  EXPECT_EQ(second, ReadFileBytes(dir / "third.json", "test"));
 }
 
 TEST(SessionJson, EmptySessionRoundTrips) {
