@@ -185,6 +185,48 @@ void OutdatedEntries(const dataset::Session& session, const ExportOptions& optio
   warnings.push_back("this export leaves files of an earlier cut of its episodes (" + listed +
                      "): export those formats and episodes again, so that every format holds the same episodes");
 }
+
+// A prompt on fewer frames than the export's sampling interval may hold no
+// sample: it is then in no exported file (it had vanished in silence).
+void PromptsWithoutSamples(const dataset::Session& session, const dataset::Episode& episode, double rate_hz,
+                           std::vector<std::string>& warnings) {
+  if (episode.prompts.empty()) return;
+  std::vector<dataset::EpisodeSample> samples;
+  try {
+    samples = dataset::PlanSamples(session, episode, rate_hz);
+  } catch (const Error&) {
+    return;  // the export says what is wrong with the episode
+  }
+  for (const dataset::PromptSpan& prompt : episode.prompts) {
+    const bool sampled = std::any_of(samples.begin(), samples.end(),
+                                     [&](const dataset::EpisodeSample& x) { return prompt.range.Contains(x.frame); });
+    if (sampled) continue;
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%g Hz", rate_hz);
+    warnings.push_back("episode " + episode.id + ": the prompt '" + prompt.text + "' on frames " +
+                       std::to_string(prompt.range.begin) + " to " + std::to_string(prompt.range.end - 1) +
+                       " falls between the " + rate + " samples, so no exported sample holds it: widen it");
+  }
+}
+
+// The HDF5's fixed image size (640x480, 4:3) keeps a centre crop: a quarter of
+// a 16:9 picture is cut off, which is expected; far more of a portrait
+// phone video is (58 % of 9:16), which is said.
+void CropWarning(const dataset::Session& session, const dataset::AlohaExportOptions& aloha,
+                 std::vector<std::string>& warnings) {
+  const cv::Size picture(session.camera.width, session.camera.height);
+  if (picture.width <= 0 || picture.height <= 0) return;
+  const cv::Rect kept = dataset::CropResizeWindow(picture, aloha.image_width_px, aloha.image_height_px);
+  const double kept_share = static_cast<double>(kept.area()) / picture.area();
+  if (kept_share >= 0.7) return;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "the HDF5 images (%dx%d, the robot camera's shape) keep a centre crop of %.0f %% of the %dx%d "
+                "picture (%s cut off): walks filmed in landscape keep three quarters",
+                aloha.image_width_px, aloha.image_height_px, 100 * kept_share, picture.width, picture.height,
+                kept.height < picture.height ? "its top and bottom" : "its sides");
+  warnings.push_back(text);
+}
 }  // namespace
 
 std::vector<std::string> ExportWarnings(const dataset::Session& session, const ExportOptions& options,
@@ -204,6 +246,7 @@ std::vector<std::string> ExportWarnings(const dataset::Session& session, const E
                   options.rate_hz, fps, options.rate_hz / fps, fps);
     warnings.push_back(text);
   }
+  if (options.formats.count("hdf5")) CropWarning(session, options.aloha, warnings);
   // Episodes may overlap (one made from a selection inside another); their
   // shared frames are then in the dataset twice, which is said.
   std::vector<const dataset::Episode*> episodes;
@@ -212,6 +255,8 @@ std::vector<std::string> ExportWarnings(const dataset::Session& session, const E
   } catch (const Error&) {
     return warnings;  // ExportSession says what is wrong with the selection
   }
+  if (samples_images)
+    for (const dataset::Episode* episode : episodes) PromptsWithoutSamples(session, *episode, options.rate_hz, warnings);
   for (size_t i = 0; i < episodes.size(); ++i)
     for (size_t j = i + 1; j < episodes.size(); ++j) {
       const dataset::FrameRange a = episodes[i]->range, b = episodes[j]->range;

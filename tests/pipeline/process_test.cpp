@@ -137,6 +137,26 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   const std::vector<std::string> twice = ExportWarnings(overlapping, export_options);
   ASSERT_EQ(twice.size(), 1u);
   EXPECT_EQ(twice[0], "episodes ep000 and ep001 share frames 100 to 149, which are exported in both");
+  // A prompt on one frame between two 10 Hz samples is in no exported file
+  // (it had vanished in silence); one holding a sample is.
+  dataset::Session prompted = LoadSessionFrom(dir / "out");
+  prompted.episodes[0].prompts = {{{31, 32}, "glance left"}, {{60, 61}, "stop here"}};
+  ExportOptions ten_hz = export_options;
+  ten_hz.rate_hz = 10;  // every third frame of 30 fps: 0, 3, ..., 30, 33, ..., 60
+  const std::vector<std::string> unsampled = ExportWarnings(prompted, ten_hz);
+  ASSERT_EQ(unsampled.size(), 1u);
+  EXPECT_EQ(unsampled[0], "episode ep000: the prompt 'glance left' on frames 31 to 31 falls between the 10 Hz samples, "
+                          "so no exported sample holds it: widen it");
+  ten_hz.formats = {"tum"};
+  EXPECT_TRUE(ExportWarnings(prompted, ten_hz).empty()) << "TUM holds no prompts";
+  // A portrait video loses more than half its picture to the HDF5's 4:3 crop: said.
+  dataset::Session portrait = LoadSessionFrom(dir / "out");
+  std::swap(portrait.camera.width, portrait.camera.height);
+  const std::vector<std::string> cropped = ExportWarnings(portrait, export_options);
+  ASSERT_EQ(cropped.size(), 1u);
+  EXPECT_NE(cropped[0].find("keep a centre crop of 42 % of the 360x640 picture (its top and bottom cut off)"),
+            std::string::npos)
+      << cropped[0];
   std::set<std::string> stages;
   Progress progress;
   progress.report = [&](std::string_view stage, int64_t, int64_t) { stages.insert(std::string(stage)); };
