@@ -256,6 +256,17 @@ TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {
   EXPECT_NE(message("paint " + std::to_string(end + 5) + " " + std::to_string(end + 9) + " stop_straight")
                 .find("no frame of the session"),
             std::string::npos);
+  // clear and select keep to the session's frames too: outside it, clear had
+  // made an undo step of nothing, and select a selection digits would paint.
+  const size_t steps = state.doc->undo.size();
+  EXPECT_NE(message("clear " + std::to_string(end + 5) + " " + std::to_string(end + 9)).find("no frame of the session"),
+            std::string::npos);
+  EXPECT_NE(message("clear -5 -1").find("no frame of the session"), std::string::npos);
+  EXPECT_EQ(state.doc->undo.size(), steps);
+  EXPECT_NE(message("select " + std::to_string(end + 5) + " " + std::to_string(end + 9)).find("no frame of the session"),
+            std::string::npos);
+  RunScriptLine(state, "select " + std::to_string(end - 5) + " " + std::to_string(end + 50), {});
+  EXPECT_EQ(state.view.selection, (dataset::FrameRange{end - 5, end}));
   EXPECT_NE(message("tab Nonexistent").find("no side tab 'Nonexistent' (Trajectory, Parameters, Episodes, Review, "
                                             "History)"),
             std::string::npos);

@@ -232,9 +232,9 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     app.doc->Do(std::make_unique<PaintActionCommand>(WithinSession(app, {b, e}, line), motion::ActionFromString(action)));
   } else if (cmd == "clear") {
     int64_t b, e;
-    check(ReadWhole(in, b) && ReadWhole(in, e), "clear FIRST END");
+    check(ReadWhole(in, b) && ReadWhole(in, e) && e > b, "clear FIRST END, END past FIRST");
     RequireDoc(app, cmd);
-    app.doc->Do(ClearCorrections({b, e}));
+    app.doc->Do(ClearCorrections(WithinSession(app, {b, e}, line)));
   } else if (cmd == "instruction") {
     const std::string text = Rest(in);
     check(!Trimmed(text).empty(), "instruction TEXT");  // an empty line had cleared the instruction
@@ -341,7 +341,7 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     int64_t b, e;
     check(ReadWhole(in, b) && ReadWhole(in, e) && e > b, "select FIRST END, END past FIRST");
     RequireDoc(app, cmd);
-    app.view.selection = dataset::FrameRange{b, e};
+    app.view.selection = WithinSession(app, {b, e}, line);
   } else if (cmd == "brush") {
     std::string action;
     check(static_cast<bool>(in >> action), "brush ACTION");
