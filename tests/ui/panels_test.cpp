@@ -225,6 +225,19 @@ TEST(Studio, FullUiShowsTheVideoFrameAndKeysLabelTheSelection) {
     }
   });
   EXPECT_EQ(state.doc->session.SourceOf(250), dataset::LabelSource::kManual);
+  // A digit held down for half a second auto-repeats: one correction, one
+  // undo step (each repeat had added both).
+  const size_t steps = state.doc->undo.applied(), corrections = state.doc->session.corrections.size();
+  state.view.selection = dataset::FrameRange{400, 420};
+  studio.Render(32, [](int i, InputFrame& in) {
+    if (i < 30) in.keys_down = {GLFW_KEY_1};
+  });
+  EXPECT_EQ(state.doc->session.FinalAction(410), (motion::Action{motion::Linear::kBackward, motion::Angular::kLeft})) << "1: backward_left (numpad layout)";
+  EXPECT_EQ(state.doc->session.corrections.size(), corrections + 1);
+  EXPECT_EQ(state.doc->undo.applied(), steps + 1);
+  EXPECT_FALSE(state.doc->undo.InGroup()) << "the edit ended with the key";
+  state.Undo();
+  EXPECT_EQ(state.doc->session.corrections.size(), corrections);
 }
 
 // With the 'path' yaw source a turn on the spot needs its own rate; the w

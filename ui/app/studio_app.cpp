@@ -402,9 +402,11 @@ void StudioApp::HandleShortcuts() {
   // Nothing acts on the session behind a dialog (the Files window, a modal,
   // an open menu): a digit typed there had painted labels.
   if (browser_open_ || ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel)) {
+    EndHeldDigitPaint(true);
     if (browser_open_ && !io.WantTextInput && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) browser_open_ = false;
     return;
   }
+  EndHeldDigitPaint(io.WantTextInput || io.KeyCtrl);
   // Ctrl+S also while typing: the edit is committed first (AppState::Save).
   if (io.WantTextInput && !(io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S, false))) return;
   auto pressed = [](int key) { return ImGui::IsKeyPressed(key, true); };
@@ -446,11 +448,30 @@ void StudioApp::HandleShortcuts() {
     if (!pressed(GLFW_KEY_0 + d) && !pressed(GLFW_KEY_KP_0 + d)) continue;
     const int a = ActionForDigit(d);
     v.paint_action = a;
+    if (ImGui::IsKeyPressed(GLFW_KEY_0 + d, false) || ImGui::IsKeyPressed(GLFW_KEY_KP_0 + d, false)) {
+      EndHeldDigitPaint(true);  // another digit while one was held
+      state_.doc->undo.BeginGroup("paint " + motion::ToString(motion::Action::FromIndex(a)));
+      held_digit_ = d;
+      held_digit_document_ = state_.document_serial;
+    }
+    // Holding the key while playing extends the label frame by frame; its
+    // repeats merge into one correction, one undo step.
     state_.PaintFrames(target, a);
-    // Holding the key while playing extends the label frame by frame.
   }
   if (ImGui::IsKeyPressed(GLFW_KEY_DELETE, false) || ImGui::IsKeyPressed(GLFW_KEY_BACKSPACE, false))
     state_.ClearFrames(target);
+}
+
+// A digit held down paints as one edit, ended when the key is let go (or
+// `now`): its auto-repeat, and while playing each new frame, had made an undo
+// step and a correction per repeat.
+void StudioApp::EndHeldDigitPaint(bool now) {
+  if (held_digit_ == 0) return;
+  const bool down = ImGui::IsKeyDown(GLFW_KEY_0 + held_digit_) || ImGui::IsKeyDown(GLFW_KEY_KP_0 + held_digit_);
+  if (down && !now) return;
+  if (state_.doc && state_.document_serial == held_digit_document_ && state_.doc->undo.InGroup())
+    state_.doc->undo.EndGroup();
+  held_digit_ = 0;
 }
 
 bool StudioApp::BeginModal(const char* title) {

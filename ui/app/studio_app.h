@@ -35,6 +35,7 @@ class StudioApp {
   void DrawStatusBar(float y, float w);
   void HandleShortcuts();
   void SaveShortcut();  // Ctrl+S: save, or Save as when the session has no file yet
+  void EndHeldDigitPaint(bool now);
   void DrawModals();
   void DrawHelp();
   void DrawFileBrowser();
@@ -51,6 +52,8 @@ class StudioApp {
   std::filesystem::path browser_dir_;
   std::string browser_name_;
   std::filesystem::path browser_clicked_;  // the entry the last click in the list was on
+  int held_digit_ = 0;  // the digit key painting as one undo group (HandleShortcuts), 0 none
+  uint64_t held_digit_document_ = 0;  // the AppState::document_serial it paints in
   std::string export_dir_;  // empty: AppState::DefaultExportDir
   std::string relocate_path_;
   int relocate_shown_serial_ = 0;  // the AppState::relocation attempt the dialog's path shows
