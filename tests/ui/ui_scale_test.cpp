@@ -3,6 +3,7 @@
 // 1x layout, twice as large; it changes between frames and can be kept.
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -102,6 +103,26 @@ TEST(UiScale, ShortcutsChangeTheSizeBetweenFrames) {
     for (int x = 0; x < 200; ++x)
       if (testing::Px(img, x, y)[1] > 180) ++light;
   EXPECT_GT(light, 40);
+}
+
+// Prompts and file names beyond ASCII are drawn with their own glyphs, at
+// every size (ImGui's default ranges had baked Latin-1 only: the rest was '?').
+TEST(UiScale, TextBeyondLatin1HasItsGlyphs) {
+  if (!std::filesystem::is_regular_file("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"))
+    GTEST_SKIP() << "DejaVu Sans is not installed (fonts-dejavu-core): the built-in font has Latin-1 only";
+  AppState state;
+  testing::OpenTestSessionWithoutVideo(state);
+  for (float scale : {1.0f, 2.0f}) {
+    state.SetUiScale(scale);
+    OffscreenStudio studio(state, 800, 600);
+    studio.Render(2);
+    ImFont* font = ImGui::GetFont();
+    // em dash, right double quote, ellipsis, Czech e caron, Cyrillic Zhe,
+    // Greek omega, right arrow, minus sign
+    for (ImWchar c : {0x2014, 0x201D, 0x2026, 0x011B, 0x0416, 0x03C9, 0x2192, 0x2212})
+      EXPECT_NE(font->FindGlyphNoFallback(c), nullptr) << "U+" << std::hex << c << " at " << scale << "x";
+    EXPECT_EQ(font->FindGlyphNoFallback(0x4E2D), nullptr) << "CJK is not in DejaVu Sans: not baked";
+  }
 }
 
 // The size chosen in the studio is kept for the next start (beside the recent

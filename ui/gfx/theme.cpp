@@ -65,6 +65,25 @@ void ApplyStudioTheme() {
   c[ImGuiCol_ModalWindowDimBg] = rgb(0, 0, 0, 0.5f);
 }
 
+// What prompts, tags and file names are written in, beyond ASCII: ImGui
+// bakes only the glyphs asked for, and its default (Latin-1) had drawn an em
+// dash, curly quotes, a Czech "ě" or a Russian "Ж" as '?'. All are in DejaVu
+// Sans; scripts it lacks (CJK, emoji) still show '?'. Kept to what text
+// needs: each range is baked at every UI size change.
+constexpr ImWchar kStudioGlyphRanges[] = {
+    0x0020, 0x024F,  // Basic Latin, Latin-1, Latin Extended-A and -B
+    0x0370, 0x03FF,  // Greek
+    0x0400, 0x052F,  // Cyrillic and its supplement
+    0x1E00, 0x1EFF,  // Latin Extended Additional (Vietnamese)
+    0x2000, 0x206F,  // General Punctuation: dashes, curly quotes, ellipsis
+    0x20A0, 0x20CF,  // currency signs
+    0x2190, 0x21FF,  // arrows
+    0x2212, 0x2212,  // minus sign
+    0x2248, 0x2248,  // almost equal to
+    0x2260, 0x2265,  // not equal, less- and greater-or-equal
+    0,
+};
+
 // DejaVu Sans at 15 px x scale; without it, ImGui's built-in 13 px font
 // scaled alike (a bitmap font: blurred above 1x, but the same layout).
 void LoadStudioFont(float scale) {
@@ -77,7 +96,7 @@ void LoadStudioFont(float scale) {
   if (std::filesystem::is_regular_file(path, ec)) {
     config.OversampleH = 2;
     config.PixelSnapH = true;
-    if (io.Fonts->AddFontFromFileTTF(path.c_str(), std::round(15.0f * scale), &config)) return;
+    if (io.Fonts->AddFontFromFileTTF(path.c_str(), std::round(15.0f * scale), &config, kStudioGlyphRanges)) return;
   }
   config.SizePixels = std::round(13.0f * scale);
   io.Fonts->AddFontDefault(&config);
