@@ -118,17 +118,22 @@ std::vector<EpisodeSample> PlanSamples(const Session& session, const Episode& ep
     return samples;
   }
   const double t0 = frames[first].t_s, t_end = frames[last - 1].t_s + 1e-6;
-  // Ties within 1 µs go to the earlier frame: at twice the video's rate every
-  // other target falls between two frames, and the last bit of a rate such as
-  // 30.000000000000107 must not pick the later one now and then (each frame
-  // is then written twice, not once or three times).
-  constexpr double kTieS = 1e-6;
+  // Ties go to the earlier frame: at twice the video's rate every other
+  // target falls between two frames, and neither the last bit of a rate such
+  // as 30.000000000000107 nor image names rounded to the millisecond (frames
+  // 33 and 34 ms apart) may pick the later one now and then (each frame is
+  // then written twice, not once or three times). A tie is within 1 µs or 5 %
+  // of the two frames' spacing.
+  constexpr double kTieS = 1e-6, kTieOfSpacing = 0.05;
   size_t p = first;  // the last frame at or before the target (timestamps do not decrease)
   for (int64_t i = 0;; ++i) {
     const double target = t0 + static_cast<double>(i) / rate_hz;
     if (target > t_end) break;
     while (p + 1 < last && frames[p + 1].t_s <= target) ++p;
-    const bool next_nearer = p + 1 < last && frames[p + 1].t_s - target < (target - frames[p].t_s) - kTieS;
+    const bool next_nearer =
+        p + 1 < last && frames[p + 1].t_s - target <
+                            (target - frames[p].t_s) -
+                                std::max(kTieS, kTieOfSpacing * (frames[p + 1].t_s - frames[p].t_s));
     samples.push_back(make(next_nearer ? p + 1 : p));
   }
   return samples;

@@ -592,6 +592,21 @@ TEST(PlanSamples, NearestFrameRule) {
     ASSERT_EQ(doubled.size(), 79u);
     for (size_t i = 0; i < doubled.size(); ++i) EXPECT_EQ(doubled[i].frame, static_cast<int64_t>(i / 2)) << i;
   }
+  // Image names in Unix milliseconds: frames 33 and 34 ms apart, at 1.7e9 s.
+  // Twice their rate still writes each frame twice, their rate once.
+  {
+    Session named = testing::MakeSession(60, 30.0);
+    for (auto& f : named.frames) f.t_s = 1700000000.0 + std::round(f.index * 1000.0 / 30.0) / 1000.0;
+    Episode all;
+    all.id = "all";
+    all.range = {0, 60};
+    const std::vector<EpisodeSample> doubled = PlanSamples(named, all, 60.0);
+    ASSERT_EQ(doubled.size(), 119u);
+    for (size_t i = 0; i < doubled.size(); ++i) EXPECT_EQ(doubled[i].frame, static_cast<int64_t>(i / 2)) << i;
+    const std::vector<EpisodeSample> same = PlanSamples(named, all, 30.0);
+    ASSERT_EQ(same.size(), 60u);
+    for (size_t i = 0; i < same.size(); ++i) EXPECT_EQ(same[i].frame, static_cast<int64_t>(i)) << i;
+  }
   // Two frames with one timestamp (an image folder's) do not hold the
   // sampling on them: the frames after them are still reached.
   for (auto& f : s.frames) f.t_s = f.index / 60.0;
