@@ -70,6 +70,11 @@ void AddExportCommand(CLI::App& app) {
       throw CLI::ValidationError("--episodes", "no episode id given (leave the flag out to export all)");
     args->options.Check();  // what was typed first, before any file is read
     dataset::Session session = pipeline::LoadSessionFrom(args->session);
+    // Named by the session file typed (the core's error can name only the video).
+    if (session.episodes.empty())
+      throw Error("export", args->session,
+                  "the session has no episodes to export (the studio's Episodes tab makes them: 'whole video' or "
+                  "'new from selection')");
     CheckEpisodeIdsTyped(session, args->options.episode_ids);
     for (dataset::Episode& episode : session.episodes)
       if (Trimmed(episode.instruction).empty()) episode.instruction = args->instruction;  // "   " is none

@@ -230,7 +230,7 @@ std::vector<const Episode*> SelectEpisodes(const Session& session, const std::ve
       out.push_back(&*it);
     }
   }
-  if (out.empty()) throw Error(what, session.source.path, "the session has no episodes to export");
+  if (out.empty()) throw Error(what, session.source.path, "the session of this video has no episodes to export");
   return out;
 }
 

@@ -262,6 +262,17 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
   CliRun no_ids = Egonav("export " + session + " -o " + (dir / "none").string() + " --episodes ' , ' -q");
   EXPECT_EQ(no_ids.status, 2);
   EXPECT_EQ(no_ids.out, "egonav: error: --episodes: no episode id given (leave the flag out to export all) (see --help)\n");
+  // A session without episodes is named by its own file, not by its video.
+  {
+    nlohmann::json bare_session = nlohmann::json::parse(ReadFileBytes(dir / "session" / "session.json", "session"));
+    bare_session["episodes"] = nlohmann::json::array();
+    WriteFileAtomic(dir / "no_episodes.json", bare_session.dump());
+  }
+  CliRun empty = Egonav("export " + (dir / "no_episodes.json").string() + " -o " + (dir / "none").string() + " -q");
+  EXPECT_EQ(empty.status, 1);
+  EXPECT_EQ(empty.out.rfind("egonav: error: export: " + (dir / "no_episodes.json").string() +
+                                ": the session has no episodes to export", 0), 0u) << empty.out;
+  EXPECT_FALSE(fs::exists(dir / "none"));
 
   // `egonav episodes` reads them as co-training will; a file that is no
   // episode is named, the others still listed, and the status is 1.
