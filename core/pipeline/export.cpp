@@ -339,8 +339,9 @@ bool Lists(const std::optional<ExportManifest>& manifest, const std::string& for
 // Without overwrite, what an exporter would refuse once the formats before it
 // had been written (a TUM file after minutes of HDF5): refused first, so that
 // a refused export writes nothing.
-void RefuseEarlierExports(const std::vector<const dataset::Episode*>& episodes, const fs::path& out_dir,
-                          const std::optional<ExportManifest>& previous, const ExportOptions& options) {
+void RefuseEarlierExports(const dataset::Session& session, const std::vector<const dataset::Episode*>& episodes,
+                          const fs::path& out_dir, const std::optional<ExportManifest>& previous,
+                          const ExportOptions& options) {
   if (options.overwrite) return;
   std::error_code ec;
   for (const char* format : {"hdf5", "folder"}) {
@@ -359,6 +360,22 @@ void RefuseEarlierExports(const std::vector<const dataset::Episode*>& episodes, 
     std::string listed;
     for (size_t i = 0; i < others.size() && i < 3; ++i) listed += (i ? ", " : "") + others[i];
     if (others.size() > 3) listed += ", ...";
+    // Robot episodes are named episode_<i>.hdf5 as ours are: --overwrite
+    // could add beside them only where no name is shared, which is said.
+    std::string clash;
+    for (const dataset::Episode* episode : episodes) {
+      const std::string name = fs::path(EntryOf(session, format, *episode)).filename().string();
+      if (std::binary_search(others.begin(), others.end(), name)) {
+        clash = name;
+        break;
+      }
+    }
+    if (!clash.empty())
+      throw Error("export", dir.string(),
+                  "holds files no export of this session wrote (" + listed + "), " + clash +
+                      " among them, a name this export writes (HDF5 files are numbered by the episode's place), "
+                      "so no export replaces it, --overwrite or not; keep robot-collected episodes in a folder "
+                      "of their own, or export into another folder; nothing was written");
     throw Error("export", dir.string(),
                 "holds files no export of this session wrote (" + listed + "); --overwrite adds this session's "
                 "episodes beside them, and refuses to replace any of them; nothing was written");
@@ -559,7 +576,7 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
                     "own, or delete this folder if that session's episodes are no longer wanted");
   }
   // After the other-session check: --overwrite, which this one suggests, cannot help there.
-  RefuseEarlierExports(episodes, out_dir, previous, options);
+  RefuseEarlierExports(session, episodes, out_dir, previous, options);
   RefuseReplacingOthersFiles(session, episodes, previous, out_dir, options);
   RefuseReplacingAnotherEpisode(session, episodes, previous, out_dir, options);
   for (const std::string& format : options.formats)

@@ -396,14 +396,21 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
     ExportOptions hdf5_only;
     hdf5_only.formats = {"hdf5"};
     EXPECT_NE(ErrorOf([&] { ExportSession(session, mixed, hdf5_only); })
-                  .find("holds files no export of this session wrote (episode_0.hdf5)"),
-              std::string::npos);
+                  .find("holds files no export of this session wrote (episode_0.hdf5), episode_0.hdf5 among them, "
+                        "a name this export writes"),
+              std::string::npos)
+        << "not the hint that --overwrite would add beside it";
     hdf5_only.overwrite = true;
     EXPECT_NE(ErrorOf([&] { ExportSession(session, mixed, hdf5_only); })
                   .find("episode_0.hdf5: was not written by an export of this session"),
               std::string::npos);
     EXPECT_EQ(ReadFileBytes(mixed / "hdf5" / "episode_0.hdf5", "robot"), "a robot's recording");
     fs::rename(mixed / "hdf5" / "episode_0.hdf5", mixed / "hdf5" / "episode_7.hdf5");
+    ExportOptions asked_first = hdf5_only;
+    asked_first.overwrite = false;
+    EXPECT_NE(ErrorOf([&] { ExportSession(session, mixed, asked_first); })
+                  .find("(episode_7.hdf5); --overwrite adds this session's episodes beside them"),
+              std::string::npos);
     ExportSession(session, mixed, hdf5_only);  // beside it
     EXPECT_EQ(ReadFileBytes(mixed / "hdf5" / "episode_7.hdf5", "robot"), "a robot's recording");
     EXPECT_EQ(dataset::ReadAlohaEpisode(mixed / "hdf5" / "episode_0.hdf5").egonav_episode_id, "ep000");
