@@ -187,7 +187,8 @@ std::string OtherSettingsIn(const nlohmann::json& head, const fs::path& output_d
   if (differences.size() > 3) listed += " and " + CountOf(static_cast<int64_t>(differences.size() - 3), "more field");
   return "skipped as done, but " + output_dir.string() + " was made with other settings: " + listed +
          "; 'egonav process " + ShellWord(input) + " -o " + ShellWord(output_dir) +
-         " --overwrite' redoes it alone (batch --overwrite redoes every output)";
+         " --overwrite' with this batch's flags (--preset and the rest) redoes it alone (batch --overwrite "
+         "redoes every output)";
 }
 
 std::vector<std::pair<fs::path, std::string>> ReadManifest(const fs::path& manifest) {

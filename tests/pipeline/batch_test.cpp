@@ -131,7 +131,7 @@ TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
                          " (this batch: 0.01), extractor type \"orb\" (this batch: \"sift\")"),
             std::string::npos)
       << warning;
-  EXPECT_NE(warning.find("--overwrite' redoes it alone (batch --overwrite redoes every output)"), std::string::npos)
+  EXPECT_NE(warning.find("--overwrite' with this batch's flags (--preset and the rest) redoes it alone"), std::string::npos)
       << warning;
   // Floats as typed, flags that change the run but not a preset, the batch's
   // instruction: all said (they had been skipped in silence, or as 0.800000011920929).
