@@ -23,15 +23,17 @@ bool IsImageFile(const fs::path& p) {
 }
 
 // The name's time, for names that are timestamps: "1341847980.722988" or
-// "frame_1341847980.722988" (seconds with a decimal point, after any
-// prefix), or whole Unix times in integer milli-, micro- or nanoseconds (13,
-// 16 or 19 digits and nothing else, as ROS bag extractors write them).
-// nullopt otherwise.
+// "frame_1341847980.722988" (seconds with a decimal point; after a prefix,
+// Unix seconds of 9 digits or more), or whole Unix times in integer milli-,
+// micro- or nanoseconds (13, 16 or 19 digits and nothing else, as ROS bag
+// extractors write them). nullopt otherwise: "IMG_20240101_235959.990" is a
+// time of day after a date, not seconds, and is sorted by name.
 std::optional<double> TimestampName(const std::string& stem) {
   size_t begin = stem.size();
   while (begin > 0 && (std::isdigit(static_cast<unsigned char>(stem[begin - 1])) || stem[begin - 1] == '.')) --begin;
   const std::string digits = stem.substr(begin);
-  if (digits.find('.') != std::string::npos) {
+  if (const size_t point = digits.find('.'); point != std::string::npos) {
+    if (begin != 0 && point < 9) return std::nullopt;
     double value = 0;
     auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
     if (ec != std::errc() || end != digits.data() + digits.size()) return std::nullopt;

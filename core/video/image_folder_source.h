@@ -18,8 +18,8 @@ struct FolderEntry {
 // The frames of an image folder, in order, with timestamps:
 //  1. `rgb.txt` (TUM RGB-D: "timestamp relative/path" lines, '#' comments);
 //  2. otherwise image files whose names are timestamps, sorted by time:
-//     seconds with a decimal point after any prefix ("1341847980.722988.png",
-//     "frame_1341847980.722988.png"), or integer Unix milli-, micro- or
+//     seconds with a decimal point ("1341847980.722988.png"; after a prefix,
+//     9 digits or more: "frame_1341847980.722988.png"), or integer Unix milli-, micro- or
 //     nanoseconds (13, 16 or 19 digits: "1341847980722988000.png");
 //  3. otherwise image files in the natural order of their names (numbers
 //     compare as numbers: "frame_9" before "frame_10"), at `folder_fps`.

@@ -415,6 +415,18 @@ TEST(ImageFolder, PrefixedAndNanosecondTimestampNames) {
   }
 }
 
+// A phone's "IMG_<date>_<time>.<ms>" ends in a time of day, not in seconds:
+// sorted by name (the date first), across midnight too.
+TEST(ImageFolder, DateAndTimeOfDayNamesAreNoTimestamps) {
+  TempDir tmp;
+  const char* names[] = {"IMG_20240101_235959.980.png", "IMG_20240102_000000.010.png"};
+  for (int i = 0; i < 2; ++i) cv::imwrite((tmp / names[i]).string(), IndexedFrame(i));
+  auto frames = ReadAll(*OpenFrameSource(tmp.path(), {}, 30.0));
+  ASSERT_EQ(frames.size(), 2u);
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(DecodeIndex(frames[i].image), i) << "read as seconds, 235959.98 came last";
+  EXPECT_NEAR(frames[1].t_s, 1 / 30.0, 1e-9) << "at the folder rate";
+}
+
 TEST(ImageFolder, UnreadableImageStopsWithWarning) {
   TempDir tmp;
   cv::imwrite((tmp / "0001.png").string(), IndexedFrame(1));
