@@ -1,6 +1,10 @@
 // The action strip's lanes sit side by side: a VO status must not be read as
 // an action, nor one action as another.
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <map>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -27,6 +31,25 @@ TEST(Palette, VoStatusesAndActionsAreTellableApart) {
   for (int a = 0; a < kActions; ++a)
     for (int b = a + 1; b < kActions; ++b)
       EXPECT_GT(RgbDistance(ActionColor(a), ActionColor(b)), 40.0) << "action " << a << " vs " << b;
+}
+
+// The VO lane's tooltip names its colours: each name fits the colour drawn
+// (it had said red for failed, which the lane draws white).
+TEST(Palette, VoStatusColourNamesFitTheColours) {
+  const std::map<std::string, std::function<bool(int, int, int)>> fits = {
+      {"dim green", [](int r, int g, int b) { return g > r && g > b && g < 140; }},
+      {"amber", [](int r, int g, int b) { return r > 150 && g > 110 && b < 0.6 * r; }},
+      {"teal", [](int r, int g, int b) { return g > 150 && b > 150 && r < 0.5 * g; }},
+      {"brown", [](int r, int g, int b) { return r > g && g > b && r < 160; }},
+      {"white", [](int r, int g, int b) { return std::min({r, g, b}) > 220; }},
+  };
+  for (int status = 0; status < 5; ++status) {
+    uint8_t r, g, b;
+    ColorToRgb(VoStatusColor(status), r, g, b);
+    const auto it = fits.find(VoStatusColorName(status));
+    ASSERT_NE(it, fits.end()) << VoStatusColorName(status);
+    EXPECT_TRUE(it->second(r, g, b)) << VoStatusColorName(status) << " for " << int(r) << "," << int(g) << "," << int(b);
+  }
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 // --script commands end to end: edits, undo, save, screenshot content.
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 
@@ -361,6 +362,22 @@ TEST(Script, ReviewNextGoesToTheQueuesItems) {
   RunScriptLine(fresh, "open " + (dir / "s.json").string(), {});
   RunScriptLine(fresh, "review prev", {});
   EXPECT_EQ(fresh.view.review_index, fresh.derived.review.size() - 1);
+  // An episode without its instruction: the Episodes tab, and no selection
+  // (the whole episode selected, the next digit key had relabelled all of it).
+  s.episodes = {dataset::Episode{}};
+  s.episodes[0].id = "ep000";
+  s.episodes[0].range = s.FrameSpan();
+  dataset::SaveSession(s, dir / "bare.json");
+  AppState bare;
+  RunScriptLine(bare, "open " + (dir / "bare.json").string(), {});
+  RunScriptLine(bare, "select 10 20", {});
+  const auto& q = bare.derived.review;
+  const auto it = std::find_if(q.begin(), q.end(), [](const ReviewItem& i) { return i.kind == ReviewKind::kNoInstruction; });
+  ASSERT_NE(it, q.end());
+  for (size_t k = 0; k <= static_cast<size_t>(it - q.begin()); ++k) RunScriptLine(bare, "review next", {});
+  EXPECT_EQ(bare.view.review_index, static_cast<size_t>(it - q.begin()));
+  EXPECT_FALSE(bare.view.selection.has_value());
+  EXPECT_EQ(bare.view.side_tab, "Episodes");
 }
 
 TEST(Script, ErrorsNameFileAndLine) {

@@ -229,6 +229,40 @@ TEST(EpisodesPanel, WithoutEpisodesOffersNewOnes) {
   EXPECT_EQ(f.state.doc->session.episodes[0].range, (dataset::FrameRange{0, 600}));
 }
 
+// Prompts can be changed: 'x' removes one (undoably), a click on one selects
+// its frames and takes its text, and a prompt added on a selection reaching
+// past the episode keeps to the episode (it had been refused as outside it).
+TEST(EpisodesPanel, PromptsAreRemovedReusedAndKeptInsideTheEpisode) {
+  dataset::Session s = testing::MakeSession();
+  s.episodes[0].range = {100, 400};
+  s.episodes[0].prompts = {{{120, 200}, "walk to the shelf"}, {{300, 350}, "turn left"}};
+  PanelFixture f(std::move(s), 700, 900);
+  f.state.SetFrame(150);
+  f.Render("Episodes");
+  const auto& buttons = f.state.geometry.panel_buttons;
+  ASSERT_EQ(buttons.count("remove prompt 0"), 1u);
+  ASSERT_EQ(buttons.count("prompt 1"), 1u);
+  const auto [rx, ry] = buttons.at("remove prompt 0");
+  f.Render("Episodes", 4, testing::ClickAt(rx, ry));
+  const auto& prompts = f.state.doc->session.episodes[0].prompts;
+  ASSERT_EQ(prompts.size(), 1u);
+  EXPECT_EQ(prompts[0].text, "turn left");
+  f.state.Undo();
+  ASSERT_EQ(f.state.doc->session.episodes[0].prompts.size(), 2u);
+  f.Render("Episodes");
+  const auto [px, py] = f.state.geometry.panel_buttons.at("prompt 1");
+  f.Render("Episodes", 4, testing::ClickAt(px, py));
+  EXPECT_EQ(f.state.view.selection, (dataset::FrameRange{300, 350}));
+  EXPECT_EQ(f.state.view.frame, 300);
+  f.state.view.selection = dataset::FrameRange{350, 500};  // past the episode's end, 400
+  f.Render("Episodes");
+  const auto [ax, ay] = f.state.geometry.panel_buttons.at("add prompt on selection");
+  f.Render("Episodes", 4, testing::ClickAt(ax, ay));
+  ASSERT_EQ(f.state.doc->session.episodes[0].prompts.size(), 3u);
+  EXPECT_EQ(f.state.doc->session.episodes[0].prompts[2].range, (dataset::FrameRange{350, 400}));
+  EXPECT_EQ(f.state.doc->session.episodes[0].prompts[2].text, "turn left") << "the text of the prompt clicked";
+}
+
 // Many episodes scroll in a list of six rows: two dozen had pushed the
 // instruction box and the buttons below the panel.
 TEST(EpisodesPanel, ManyEpisodesScrollAndLeaveRoomForTheEditor) {
@@ -346,6 +380,7 @@ TEST(TimelineLanes, DescribeWhatIsUnderTheMouse) {
   dataset::Session s = testing::MakeSession();
   s.episodes[0].range = {100, 400};
   s.episodes[0].prompts.push_back({{120, 200}, "walk to the bookshelf"});
+  s.episodes[0].prompts.push_back({{180, 220}, "turn at the shelf"});
   PanelFixture f(std::move(s));
   f.state.Refresh();
   const auto lanes = MakeDefaultLanes();
@@ -354,11 +389,15 @@ TEST(TimelineLanes, DescribeWhatIsUnderTheMouse) {
   for (const auto& lane : lanes) names.push_back(lane->Name());
   EXPECT_EQ(names, (std::vector<std::string>{"final", "manual", "automatic", "VO", "episodes", "prompts"}));
   const int64_t first = f.state.first_frame();
-  EXPECT_NE(lanes[3]->Describe(f.state, 10).find("(green ok, yellow low parallax"), std::string::npos);
+  EXPECT_NE(lanes[3]->Describe(f.state, 10).find("(dim green ok, amber low_parallax, teal pure_rotation, brown stationary, white failed)"), std::string::npos);
   EXPECT_EQ(lanes[4]->Describe(f.state, 50 - first), "not in any episode (not exported)");
   EXPECT_NE(lanes[4]->Describe(f.state, 150 - first).find("episode ep000 (frames 100-399)"), std::string::npos);
   EXPECT_EQ(lanes[5]->Describe(f.state, 150 - first), "prompt (ep000): \"walk to the bookshelf\"");
   EXPECT_TRUE(lanes[5]->Describe(f.state, 250 - first).empty());
+  // Where prompts overlap, the one exported (the last), and that there are others.
+  EXPECT_EQ(dataset::PromptAt(f.state.doc->session.episodes[0], 190), "turn at the shelf");
+  EXPECT_EQ(lanes[5]->Describe(f.state, 190 - first),
+            "prompt (ep000): \"turn at the shelf\"\nover 1 earlier prompt here: the last added is the one exported");
   EXPECT_EQ(lanes[0]->Describe(f.state, 150 - first).rfind("final: ", 0), 0u);
   EXPECT_FALSE(lanes[4]->dims_outside_episodes());
   EXPECT_TRUE(lanes[0]->dims_outside_episodes());

@@ -40,7 +40,7 @@ TEST(UndoStack, PushAfterUndoDropsTheRedoTail) {
   undo.Push(std::make_unique<PaintActionCommand>(dataset::FrameRange{30, 40}, kBackRight), s);
   EXPECT_FALSE(undo.CanRedo());
   ASSERT_EQ(undo.History().size(), 2u);
-  EXPECT_EQ(undo.History()[1], "paint backward_right 30-40");
+  EXPECT_EQ(undo.History()[1], "paint backward_right 30-39") << "first and last frame, as everywhere in the studio";
   EXPECT_EQ(s.FinalAction(15), kForward);
   EXPECT_EQ(s.FinalAction(35), kBackRight);
 }

@@ -99,7 +99,8 @@ struct UiGeometry {
   float instruction_box_x = 0, instruction_box_y = 0;  // centre of the Episodes tab's instruction box (0 when hidden)
   float overlays_button_x = 0, overlays_button_y = 0;  // centre of the video's "overlays" button (0: toggles in a row)
   float timeline_y0 = 0;                               // top of the Timeline window, its title bar
-  // Buttons of the Episodes tab without episodes, by label: centres, x then y.
+  // Buttons and rows of the Episodes tab, by label ("whole video", "prompt 0",
+  // "remove prompt 0"): centres, x then y.
   std::map<std::string, std::array<float, 2>> panel_buttons;
   // The Files window's entries shown, by name ("dir/" for folders): centres, x then y.
   std::map<std::string, std::array<float, 2>> browser_entries;

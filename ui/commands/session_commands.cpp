@@ -8,10 +8,16 @@
 #include "core/video/frame_source.h"
 
 namespace egonav::ui {
+
+std::string FramesText(dataset::FrameRange r) {
+  return std::to_string(r.begin) + "-" + std::to_string(r.end - 1);
+}
+
 namespace {
 
+// An edit's range in an error: half-open, which an empty range can be.
 std::string RangeText(dataset::FrameRange r) {
-  return std::to_string(r.begin) + "-" + std::to_string(r.end);
+  return "[" + std::to_string(r.begin) + ", " + std::to_string(r.end) + ")";
 }
 
 // Snapshot-based command: stores the state before Apply and puts it back.
@@ -74,7 +80,7 @@ void PaintActionCommand::Revert(dataset::Session& s) {
 }
 
 std::string PaintActionCommand::Describe() const {
-  return "paint " + motion::ToString(correction_.action) + " " + RangeText(correction_.range);
+  return "paint " + motion::ToString(correction_.action) + " " + FramesText(correction_.range);
 }
 
 bool PaintActionCommand::MergeWith(Command& next_command, dataset::Session& s) {
@@ -98,7 +104,7 @@ std::unique_ptr<Command> ClearCorrections(dataset::FrameRange range) {
       s.corrections = SubtractRange(s.corrections, range_);
     }
     void Revert(dataset::Session& s) override { s.corrections = before_; }
-    std::string Describe() const override { return "clear corrections " + RangeText(range_); }
+    std::string Describe() const override { return "clear corrections " + FramesText(range_); }
 
    private:
     dataset::FrameRange range_;
@@ -137,7 +143,7 @@ std::unique_ptr<Command> SetTags(const dataset::Session& s, size_t i, std::map<s
 
 std::unique_ptr<Command> TrimEpisode(const dataset::Session& s, size_t i, dataset::FrameRange range) {
   const auto& ep = EpisodeAt(s, i);
-  return SetEpisodes(dataset::TrimEpisode(s, ep.id, range), "trim " + ep.id + " to " + RangeText(range));
+  return SetEpisodes(dataset::TrimEpisode(s, ep.id, range), "trim " + ep.id + " to " + FramesText(range));
 }
 
 std::unique_ptr<Command> SplitEpisode(const dataset::Session& s, size_t i, int64_t frame) {

@@ -16,6 +16,11 @@
 
 namespace egonav::ui {
 
+// A frame range as the studio writes it for people: first and last frame,
+// both included ("30-39" for [30, 40)), in the history, the episode list,
+// the prompts and the selection alike.
+std::string FramesText(dataset::FrameRange range);
+
 // Adds a correction giving `range` the final label `action`. Inside a group,
 // consecutive paints of the same action over touching ranges fold into one
 // correction (one stroke = one correction).

@@ -27,6 +27,11 @@ uint32_t VoStatusColor(int s) {
   return (s >= 0 && s < 5) ? kColors[s] : IM_COL32(255, 0, 255, 255);
 }
 
+const char* VoStatusColorName(int s) {
+  static const char* kNames[5] = {"dim green", "amber", "teal", "brown", "white"};
+  return (s >= 0 && s < 5) ? kNames[s] : "magenta";
+}
+
 void ColorToRgb(uint32_t c, uint8_t& r, uint8_t& g, uint8_t& b) {
   r = c & 0xff;
   g = (c >> 8) & 0xff;

@@ -10,6 +10,8 @@ namespace egonav::ui {
 // ImU32 colours (IM_COL32 layout: 0xAABBGGRR).
 uint32_t ActionColor(int action_index);
 uint32_t VoStatusColor(int status_index);  // vo::FrameStatus as int
+// The name of VoStatusColor's colour, for tooltips that explain the VO lane.
+const char* VoStatusColorName(int status_index);
 // Same colours as 8-bit RGB, for tests that read pixels back.
 void ColorToRgb(uint32_t color, uint8_t& r, uint8_t& g, uint8_t& b);
 

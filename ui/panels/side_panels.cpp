@@ -13,6 +13,7 @@
 #include "core/motion/motion_options.h"
 #include "core/pipeline/assets.h"
 #include "core/util/json_io.h"
+#include "core/util/text.h"
 #include "ui/app/app_state.h"
 #include "ui/commands/session_commands.h"
 #include "ui/gfx/palette.h"
@@ -325,8 +326,8 @@ class EpisodesPanel : public Panel {
       const auto& ep = s.episodes[i];
       app.geometry.episode_rows.push_back(ImGui::GetCursorScreenPos().y + ImGui::GetTextLineHeight() / 2);
       char head[128];
-      std::snprintf(head, sizeof(head), "%s  [%lld, %lld)  %.1f s", ep.id.c_str(), static_cast<long long>(ep.range.begin),
-                    static_cast<long long>(ep.range.end), ep.range.size() / app.fps());
+      std::snprintf(head, sizeof(head), "%s  %s  %.1f s", ep.id.c_str(), FramesText(ep.range).c_str(),
+                    ep.range.size() / app.fps());
       // Its instruction's start, so that one need not click through every
       // episode to find one (the row's id after "##" keeps it one widget).
       const std::string gap = "   ";
@@ -401,9 +402,18 @@ class EpisodesPanel : public Panel {
       app.commit_pending_edit = nullptr;
     }
     ImGui::TextDisabled("tags");
-    for (const auto& [k, val] : s.episodes[e].tags) ImGui::BulletText("%s = %s", k.c_str(), val.c_str());
+    int row_id = 0;
+    // A click on a tag puts it in the boxes below, to change or remove it.
+    for (const auto& [k, val] : s.episodes[e].tags)
+      if (WrappedSelectable(++row_id, k + " = " + val, k == tag_key_)) {
+        tag_key_ = k;
+        tag_value_ = val;
+      }
     ImGui::SetNextItemWidth(Px(80));
+    // Empty, with the usual keys as the hint: a key filled in ("fruit") had
+    // been set by a click on 'set tag' after typing only a value.
     ImGui::InputTextWithHint("##tk", "key", &tag_key_);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("usual keys: source (human/robot), fruit, goal, start, condition");
     ImGui::SameLine();
     ImGui::SetNextItemWidth(Px(120));
     ImGui::InputTextWithHint("##tv", "value", &tag_value_);
@@ -422,8 +432,7 @@ class EpisodesPanel : public Panel {
       app.Do([&] { return SetTags(s, e, tags); });
     }
     ImGui::TextDisabled("prompts");
-    for (const auto& p : s.episodes[e].prompts)
-      ImGui::BulletText("[%lld, %lld) %s", static_cast<long long>(p.range.begin), static_cast<long long>(p.range.end), p.text.c_str());
+    DrawPrompts(app, e);
     // The input takes what the button leaves (the button goes below it in a narrow panel).
     const char* kAddPrompt = "add prompt on selection";
     const float beside = ImGui::GetContentRegionAvail().x - ButtonWidth(kAddPrompt) - ImGui::GetStyle().ItemSpacing.x;
@@ -432,13 +441,21 @@ class EpisodesPanel : public Panel {
     if (beside >= Px(120)) ImGui::SameLine();
     // The selection-based edits are greyed out, with the reason, until frames are selected.
     const bool selected = v.selection.has_value();
-    ImGui::BeginDisabled(!selected || prompt_.empty());
-    if (ImGui::Button(kAddPrompt)) {
+    // On the selected frames inside the episode: a selection reaching past
+    // its edge had been refused as "outside the episode".
+    const dataset::FrameRange episode_range = s.episodes[e].range;
+    const dataset::FrameRange on = selected ? dataset::FrameRange{std::max(v.selection->begin, episode_range.begin),
+                                                                  std::min(v.selection->end, episode_range.end)}
+                                            : dataset::FrameRange{};
+    ImGui::BeginDisabled(on.size() <= 0 || Trimmed(prompt_).empty());
+    if (NotedButton(app, kAddPrompt)) {
       auto prompts = s.episodes[e].prompts;
-      prompts.push_back({*v.selection, prompt_});
+      prompts.push_back({on, prompt_});
       app.Do([&] { return SetPrompts(s, e, prompts); });
     }
     ImGui::EndDisabled();
+    if (selected && on.size() <= 0 && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip("the selection is outside episode %s", s.episodes[e].id.c_str());
     ImGui::Separator();
     // A trim keeps part of the episode: greyed out for a selection reaching past it.
     const dataset::FrameRange range = s.episodes[e].range;
@@ -471,6 +488,39 @@ class EpisodesPanel : public Panel {
 
  private:
   static constexpr size_t kListRows = 6;
+
+  // The episode's prompts, one wrapped row each: a click selects its frames
+  // and puts its text in the box below (to add it again changed), 'x' removes
+  // it. They had been bullets that nothing could change.
+  void DrawPrompts(AppState& app, size_t e) {
+    const auto& prompts = app.doc->session.episodes[e].prompts;
+    for (size_t k = 0; k < prompts.size(); ++k) {
+      const dataset::PromptSpan& p = prompts[k];
+      ImGui::PushID(static_cast<int>(k));
+      const std::string remove_label = "remove prompt " + std::to_string(k);
+      const bool remove = ImGui::SmallButton("x");
+      const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+      app.geometry.panel_buttons[remove_label] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("remove this prompt");
+      ImGui::SameLine();
+      const bool chosen = app.view.selection == p.range;
+      const bool clicked = WrappedSelectable(static_cast<int>(k), FramesText(p.range) + "  " + p.text, chosen);
+      const ImVec2 row_lo = ImGui::GetItemRectMin(), row_hi = ImGui::GetItemRectMax();
+      app.geometry.panel_buttons["prompt " + std::to_string(k)] = {(row_lo.x + row_hi.x) / 2, (row_lo.y + row_hi.y) / 2};
+      ImGui::PopID();
+      if (clicked) {
+        app.view.selection = p.range;
+        app.SetFrame(p.range.begin);
+        prompt_ = p.text;
+      }
+      if (remove) {
+        auto kept = prompts;
+        kept.erase(kept.begin() + static_cast<std::ptrdiff_t>(k));
+        app.Do([&] { return SetPrompts(app.doc->session, e, kept); });
+        return;  // the list changed under the loop
+      }
+    }
+  }
 
   // A session whose last episode was removed exports nothing: the way back
   // (it had been a blank tab, with only undo to get out).
@@ -517,7 +567,7 @@ class EpisodesPanel : public Panel {
   const void* edit_for_ = nullptr;
   size_t shown_episode_ = static_cast<size_t>(-1);  // the row last scrolled into view
   uint64_t edit_rev_ = 0;
-  std::string instruction_, tag_key_ = "fruit", tag_value_, prompt_;
+  std::string instruction_, tag_key_, tag_value_, prompt_;
   float wrap_w_ = 0;
   bool box_active_ = false;  // being typed into, as of the last frame
 };
@@ -616,7 +666,16 @@ class ReviewPanel : public Panel {
     app.SetFrame(item.range.begin);
     // Its episode, also where it begins inside another one that was selected.
     if (!item.episode_id.empty()) app.SelectEpisode(item.episode_id);
-    app.view.selection = item.range;
+    // A span of frames is selected, for a digit to relabel it. An item about
+    // a whole episode (its instruction) is fixed in the Episodes tab, which
+    // comes to the front: selecting the episode had let the next digit key
+    // relabel every frame of it.
+    if (item.kind == ReviewKind::kNoInstruction) {
+      app.view.selection.reset();
+      app.view.side_tab = "Episodes";
+    } else {
+      app.view.selection = item.range;
+    }
     app.view.axis.Follow(static_cast<double>(app.Position(item.range.begin)));
   }
   static void Jump(AppState& app, int dir) {

@@ -8,6 +8,7 @@
 #include <imgui.h>
 
 #include "ui/app/app_state.h"
+#include "ui/commands/session_commands.h"
 #include "ui/gfx/texture.h"
 #include "ui/gfx/theme.h"
 #include "ui/panels/layout.h"
@@ -179,9 +180,9 @@ class TimelinePanel : public Panel {
     if (thumbs_label[10] != 0 && ImGui::IsItemHovered())
       ImGui::SetTooltip("drag the Timeline's title bar up, or enlarge the window, to show them");
     if (v.selection) {
-      char text[64];
-      std::snprintf(text, sizeof(text), "sel %lld-%lld", static_cast<long long>(v.selection->begin),
-                    static_cast<long long>(v.selection->end));
+      char text[96];
+      std::snprintf(text, sizeof(text), "sel %s (%lld frames)", FramesText(*v.selection).c_str(),
+                    static_cast<long long>(v.selection->size()));
       SameLineIfFitsWidth(ImGui::CalcTextSize(text).x);
       ImGui::TextUnformatted(text);
     }

@@ -95,8 +95,13 @@ class VoStatusLane : public TimelineLane {
   std::string Describe(const AppState& app, int64_t pos) const override {
     const auto& frames = app.doc->session.frames;
     if (pos >= static_cast<int64_t>(frames.size())) return {};
-    return std::string("VO: ") + vo::ToString(frames[pos].vo.status) +
-           "\n(green ok, yellow low parallax, blue pure rotation, grey stationary, red failed)";
+    // The colours named from the palette the lane is drawn with (this text
+    // had named other ones: red, which means backward in the label lanes, for failed).
+    std::string legend;
+    for (int status = 0; status < 5; ++status)
+      legend += std::string(status ? ", " : "") + VoStatusColorName(status) + " " +
+                vo::ToString(static_cast<vo::FrameStatus>(status));
+    return std::string("VO: ") + vo::ToString(frames[pos].vo.status) + "\n(" + legend + ")";
   }
 };
 
@@ -152,10 +157,24 @@ class PromptLane : public TimelineLane {
         DrawSpan(dl, r, axis, first, p.range, IM_COL32(150, 110, 40, 255), IM_COL32(255, 240, 200, 255), p.text);
   }
   std::string Describe(const AppState& app, int64_t pos) const override {
+    // The prompt in effect, as exported (dataset::PromptAt: the last span
+    // holding the frame, drawn on top); this text had named the first.
     const int64_t frame = app.first_frame() + pos;
-    for (const auto& ep : app.doc->session.episodes)
+    for (const auto& ep : app.doc->session.episodes) {
+      const dataset::PromptSpan* shown = nullptr;
+      int under = 0;
       for (const auto& p : ep.prompts)
-        if (p.range.Contains(frame)) return "prompt (" + ep.id + "): \"" + p.text + "\"";
+        if (p.range.Contains(frame)) {
+          under += shown != nullptr;
+          shown = &p;
+        }
+      if (!shown) continue;
+      std::string text = "prompt (" + ep.id + "): \"" + shown->text + "\"";
+      if (under > 0)
+        text += "\nover " + std::to_string(under) + (under == 1 ? " earlier prompt" : " earlier prompts") +
+                " here: the last added is the one exported";
+      return text;
+    }
     return {};
   }
 };
