@@ -234,12 +234,20 @@ std::vector<const Episode*> SelectEpisodes(const Session& session, const std::ve
   return out;
 }
 
+// Every episode without one is named at once: one at a time, a session of a
+// dozen had taken a dozen exports to find them.
 void RequireInstructions(const std::vector<const Episode*>& episodes, const std::string& what) {
+  std::vector<std::string> missing;
   for (const Episode* e : episodes)
-    if (Trimmed(e->instruction).empty())  // "   " is no instruction either
-      throw Error(what, e->id,
-                  "episode has no instruction, which a language-conditioned policy trains on; set one (the "
-                  "studio's Episodes tab, or egonav export --instruction TEXT)");
+    if (Trimmed(e->instruction).empty()) missing.push_back(e->id);  // "   " is no instruction either
+  if (missing.empty()) return;
+  std::string ids;
+  for (size_t i = 0; i < missing.size() && i < 8; ++i) ids += (i ? ", " : "") + missing[i];
+  if (missing.size() > 8) ids += " and " + std::to_string(missing.size() - 8) + " more";
+  throw Error(what, ids,
+              std::string(missing.size() == 1 ? "episode has" : "episodes have") +
+                  " no instruction, which a language-conditioned policy trains on; set one (the studio's "
+                  "Episodes tab, or egonav export --instruction TEXT for every episode without one)");
 }
 
 nlohmann::json ProvenanceJson(const Session& session, const Episode& episode, const nlohmann::json& export_options,

@@ -470,6 +470,17 @@ TEST_F(ExportTest, FailuresAndCancellationLeaveNothing) {
         << e.what();
   }
   EXPECT_FALSE(fs::exists(dir_ / "f"));
+  // All the episodes without one are named in one go.
+  s.episodes[0].instruction = " ";
+  try {
+    ExportFolder(s, *source, dir_ / "f");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("folder export: " + s.episodes[0].id + ", " + s.episodes[1].id +
+                                              ": episodes have no instruction", 0),
+              0u)
+        << e.what();
+  }
   AlohaExportOptions bad;
   bad.arm_rest_qpos.resize(7);
   EXPECT_THROW(ExportAloha(session_, *source, dir_ / "a", bad), Error);
