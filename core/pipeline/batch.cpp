@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -202,13 +203,19 @@ std::vector<std::pair<fs::path, std::string>> ReadManifest(const fs::path& manif
   int line_no = 0;
   while (std::getline(in, line)) {
     ++line_no;
-    line = Trimmed(line.substr(0, line.find('#')));  // indented lines too
-    if (line.empty()) continue;
+    // A comment is a line of its own: "take #2.mp4" is a file name (a '#'
+    // anywhere had cut it to "take").
+    line = Trimmed(line);  // indented lines too
+    if (line.empty() || line[0] == '#') continue;
     std::string path = line, name;
     if (auto tab = line.find('\t'); tab != std::string::npos) {
-      path = line.substr(0, tab);
-      name = line.substr(tab + 1);
+      path = Trimmed(line.substr(0, tab));
+      name = Trimmed(line.substr(tab + 1));
     }
+    // An output name is one folder inside -o: "../x" or "/data/x" had written outside it.
+    if (!name.empty() && (name == "." || name == ".." || name.find('/') != std::string::npos))
+      throw Error("manifest", manifest.string() + ":" + std::to_string(line_no),
+                  "output name '" + name + "' must be a folder name inside the output root (no '/', not '.' or '..')");
     fs::path input = fs::path(path).is_absolute() ? fs::path(path) : manifest.parent_path() / path;
     if (!fs::exists(input))
       throw Error("manifest", manifest.string() + ":" + std::to_string(line_no),
@@ -225,24 +232,75 @@ std::vector<std::pair<fs::path, std::string>> ReadManifest(const fs::path& manif
   return entries;
 }
 
-// Output folder names, one per input: the manifest's name, else the input's
+fs::path CanonicalOrNormal(const fs::path& path) {
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(path, ec);
+  return ec ? path.lexically_normal() : canonical;
+}
+
+// The output folders under `out_root` whose name `wanted` accepts and that
+// hold a session, by the input it was made from (canonical path).
+std::map<fs::path, std::string> FinishedOutputs(const fs::path& out_root,
+                                                const std::function<bool(const std::string&)>& wanted) {
+  std::map<fs::path, std::string> made_from;
+  std::error_code ec;
+  for (fs::directory_iterator it(out_root, ec), end; !ec && it != end; it.increment(ec)) {
+    if (std::error_code t; !it->is_directory(t) || !wanted(it->path().filename().string())) continue;
+    const std::optional<nlohmann::json> head = dataset::ReadSessionHead(it->path() / kSessionFileName);
+    if (!head || !head->contains("source") || !(*head)["source"].is_object()) continue;
+    const std::string recorded = (*head)["source"].value("path", std::string());
+    if (!recorded.empty()) made_from.emplace(CanonicalOrNormal(recorded), it->path().filename().string());
+  }
+  return made_from;
+}
+
+// Output folder names, one per input: the manifest's name, else the folder
+// under `out_root` that already holds this input's session, else the input's
 // stem. Where stems clash, the first input keeps it and the others are told
 // apart by their extension ("walk.mov" -> walk, "walk.mp4" -> walk_mp4),
 // then by a number (_2, _3, ...), never taking a name that another input
 // has as its own (a "walk_1.mp4" beside two "walk" videos had had its folder
-// taken, and could never be processed). Two outputs named alike by the
+// taken, and could never be processed). Finished outputs keep their names: a
+// video added to the list had shifted the names after it, so that each later
+// input met another's session and failed. Two outputs named alike by the
 // manifest are an error.
 std::vector<std::string> OutputNames(const std::vector<std::pair<fs::path, std::string>>& entries,
-                                     const fs::path& source) {
+                                     const fs::path& source, const fs::path& out_root) {
   std::set<std::string> own, given;
   for (const auto& [input, name] : entries) {
     if (!name.empty() && !given.insert(name).second)
       throw Error("manifest", source.string(), "names the output '" + name + "' twice");
     own.insert(name.empty() ? input.stem().string() : name);
   }
+  // Only names can move whose stem several inputs share: the sessions of
+  // those outputs alone are read (a session file is megabytes).
+  std::map<std::string, int> stem_count;
+  for (const auto& [input, name] : entries)
+    if (name.empty()) ++stem_count[input.stem().string()];
+  std::vector<std::string> shared_stems;
+  for (const auto& [stem, count] : stem_count)
+    if (count > 1) shared_stems.push_back(stem);
+  const std::map<fs::path, std::string> finished = FinishedOutputs(out_root, [&](const std::string& folder) {
+    return std::any_of(shared_stems.begin(), shared_stems.end(), [&](const std::string& stem) {
+      return folder.compare(0, stem.size(), stem) == 0 && (folder.size() == stem.size() || folder[stem.size()] == '_');
+    });
+  });
+  std::vector<std::string> kept(entries.size());  // the finished output of an input without a given name
   std::set<std::string> taken;
+  for (size_t i = 0; i < entries.size(); ++i) {
+    if (!entries[i].second.empty()) continue;
+    const auto it = finished.find(CanonicalOrNormal(entries[i].first));
+    if (it == finished.end() || given.count(it->second) || taken.count(it->second)) continue;
+    kept[i] = it->second;
+    taken.insert(it->second);
+  }
   std::vector<std::string> names;
-  for (const auto& [input, name] : entries) {
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const auto& [input, name] = entries[i];
+    if (!kept[i].empty()) {
+      names.push_back(kept[i]);
+      continue;
+    }
     std::string chosen = name.empty() ? input.stem().string() : name;
     if (taken.count(chosen)) {
       std::string ext = input.extension().string();
@@ -278,7 +336,7 @@ std::vector<BatchItem> ListBatchInputs(const fs::path& source, const fs::path& o
     throw Error("batch", source.string(), "is neither a folder nor a manifest file");
   }
   std::vector<BatchItem> items;
-  const std::vector<std::string> names = OutputNames(entries, source);
+  const std::vector<std::string> names = OutputNames(entries, source, out_root);
   for (size_t i = 0; i < entries.size(); ++i) items.push_back({entries[i].first, out_root / names[i]});
   return items;
 }
@@ -349,10 +407,10 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
           // Per-video progress is not shown; the batch line counts videos.
           Progress inner{nullptr, progress.cancel};
           ProcessOptions item_options = options;
-          if (batch.feature_logs) {
-            EnsureWritableDirectory(item.output_dir, "output");
-            item_options.feature_log_path = FeatureLogPathFor(item.output_dir / kSessionFileName);
-          }
+          // Before minutes of VO, feature log or not: an output root that
+          // cannot hold folders had failed each video only once it was done.
+          EnsureWritableDirectory(item.output_dir, "output");
+          if (batch.feature_logs) item_options.feature_log_path = FeatureLogPathFor(item.output_dir / kSessionFileName);
           dataset::Session session = ProcessVideo(item.input, item_options, inner);
           PrepareToReplace(session, item.output_dir);
           WriteProcessOutputs(session, item.output_dir, /*overwrite=*/true);

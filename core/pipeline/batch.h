@@ -45,8 +45,10 @@ struct BatchReport {
 // `source` is a folder (its video files, sorted by name; image-sequence
 // subfolders are not searched) or a manifest text file: one input path per
 // line, relative to the manifest's folder, optionally followed by a tab and an
-// output name; '#' starts a comment. Output folders are `out_root/<name>`,
-// named after the input's stem, made unique when two inputs share one.
+// output name (a folder name: no '/'); a line starting with '#' is a comment.
+// Output folders are `out_root/<name>`, named after the input's stem, made
+// unique when two inputs share one; an input whose session is already in a
+// folder there keeps that folder.
 std::vector<BatchItem> ListBatchInputs(const std::filesystem::path& source,
                                        const std::filesystem::path& out_root);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "core/pipeline/assets.h"
@@ -44,6 +45,20 @@ TEST(Batch, ListsFoldersAndManifestsWithUniqueOutputs) {
   EXPECT_EQ(outputs, (std::set<std::string>{"walk", "walk_mp4_2", "walk_1", "walk_mp4"}));
   EXPECT_EQ(items[1].input.filename(), "walk.mp4");
   EXPECT_EQ(items[1].output_dir.filename(), "walk_mp4_2");
+  // A finished output keeps its name when a video joins the list before its
+  // own: the names after it had shifted, and each of those inputs met
+  // another's session and failed.
+  for (const auto& [folder, input] : {std::pair{"walk", "walk.mp4"}, std::pair{"walk_mp4", "walk_1.mp4"}}) {
+    fs::create_directories(dir / "kept" / folder);
+    WriteFileAtomic(dir / "kept" / folder / kSessionFileName,
+                    nlohmann::json{{"source", {{"path", (dir / "clash" / input).string()}}}}.dump());
+  }
+  items = ListBatchInputs(dir / "clash", dir / "kept");
+  std::map<std::string, std::string> output_of;
+  for (const BatchItem& item : items) output_of[item.input.filename().string()] = item.output_dir.filename().string();
+  EXPECT_EQ(output_of, (std::map<std::string, std::string>{
+                           {"walk.mp4", "walk"}, {"walk_1.mp4", "walk_mp4"}, {"walk.mov", "walk_mov"},
+                           {"walk_mp4.mp4", "walk_mp4_mp4"}}));
   WriteFileAtomic(dir / "named.txt", "videos/a.MOV\tsame\nvideos/b.mp4\tsame\n");
   EXPECT_NE(testing::ErrorOf([&] { ListBatchInputs(dir / "named.txt", dir / "out"); }).find("names the output 'same' twice"),
             std::string::npos);
@@ -58,6 +73,21 @@ TEST(Batch, ListsFoldersAndManifestsWithUniqueOutputs) {
   EXPECT_NE(testing::ErrorOf([&] { ListBatchInputs(dir / "twice.txt", dir / "out"); })
                 .find("twice.txt:3: input '" + (dir / "videos/../videos/b.mp4").string() + "' is listed twice (line 1)"),
             std::string::npos);
+
+  // '#' starts a comment only at the start of a line: "take #2.mp4" is a name.
+  WriteFileAtomic(dir / "videos" / "take #2.mp4", "x");
+  WriteFileAtomic(dir / "hash.txt", "# comment\n  # indented comment\nvideos/take #2.mp4\n");
+  items = ListBatchInputs(dir / "hash.txt", dir / "out");
+  ASSERT_EQ(items.size(), 1u);
+  EXPECT_EQ(items[0].input.filename(), "take #2.mp4");
+  // An output name is a folder inside the output root, never a path out of it.
+  for (const char* name : {"../escaped", "/tmp/elsewhere", "..", "a/b"}) {
+    WriteFileAtomic(dir / "escape.txt", std::string("videos/b.mp4\t") + name + "\n");
+    EXPECT_NE(testing::ErrorOf([&] { ListBatchInputs(dir / "escape.txt", dir / "out"); })
+                  .find("escape.txt:1: output name '" + std::string(name) + "' must be a folder name inside the output root"),
+              std::string::npos)
+        << name;
+  }
 
   WriteFileAtomic(dir / "bad.txt", "videos/missing.mp4\n");
   try {
@@ -189,6 +219,15 @@ TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
   EXPECT_NE(no_log[0].find("other settings: no VO feature log (this batch writes one)"), std::string::npos) << no_log[0];
   EXPECT_TRUE(RunBatch({*one}, options, {.jobs = 1, .feature_logs = false}).warnings.empty());
   WriteFileAtomic(log, log_bytes);
+  // An output root that cannot hold folders fails each video before its VO,
+  // without a feature log too (the output error, not the video's own).
+  WriteFileAtomic(dir / "a_file", "not a folder");
+  WriteFileAtomic(dir / "broken.mp4", "not a video");
+  const BatchReport blocked = RunBatch({{dir / "broken.mp4", dir / "a_file" / "broken"}}, options,
+                                       {.jobs = 1, .feature_logs = false});
+  ASSERT_EQ(blocked.failures.size(), 1u);
+  EXPECT_NE(blocked.failures[0].second.find("output: " + (dir / "a_file" / "broken").string()), std::string::npos)
+      << blocked.failures[0].second;
 
   // The folder's videos changed (two.avi replaced by another video, so its
   // output holds the session of one that is gone): that output is not "done".
