@@ -60,6 +60,11 @@ void AddExportCommand(CLI::App& app) {
       if (cmd->count(hdf5_only) > 0 && !args->options.formats.count("hdf5"))
         throw CLI::ValidationError(std::string(hdf5_only) + " is not used without the hdf5 format (--format " +
                                    args->formats + ")");
+    // TUM files hold poses: the video is read only for images.
+    for (const char* image_only : {"--video", "--same-recording"})
+      if (cmd->count(image_only) > 0 && !args->options.formats.count("hdf5") && !args->options.formats.count("folder"))
+        throw CLI::ValidationError(std::string(image_only) + " is not used without the hdf5 or folder format (--format " +
+                                   args->formats + ")");
     if (!args->arm_rest_from.empty())
       args->options.aloha.arm_rest_qpos = dataset::AlohaArmPose(args->arm_rest_from);
     std::stringstream ids(args->episodes);

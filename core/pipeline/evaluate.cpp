@@ -93,6 +93,13 @@ std::optional<std::string> OtherVideo(const fs::path& session_video, const fs::p
 LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request) {
   fs::path gt_path = fs::is_directory(request.ground_truth) ? request.ground_truth / "actions.csv"
                                                             : request.ground_truth;
+  // A folder export's actions.csv looks like the simulator's, but its frames
+  // are sample numbers at the export rate: scored as video frames it had
+  // given 20 % for the session's own labels, in silence.
+  if (std::error_code ec; fs::exists(gt_path.parent_path() / "episode.json", ec))
+    throw Error("eval", gt_path.string(),
+                "is a folder export's actions.csv (its frames are sample numbers at the export rate, not the "
+                "video's frames); give the simulator's walk folder or an actions.csv numbered by video frame");
   std::vector<dataset::ActionRow> gt_rows = dataset::ReadActionsCsv(gt_path);
   Labels predicted = ReadPredicted(request.labels, request.preset);
 

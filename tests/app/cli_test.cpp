@@ -254,6 +254,8 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
             (nlohmann::json{{episodes + "/hdf5/episode_0.hdf5", "ep000"}}));
   EXPECT_EQ(Egonav("export " + session + " -o " + episodes + " --format folder --hdf5-gzip 3").out,
             "egonav: error: --hdf5-gzip is not used without the hdf5 format (--format folder) (see --help)\n");
+  EXPECT_EQ(Egonav("export " + session + " -o " + episodes + " --format tum --video /nonexistent.mp4").out,
+            "egonav: error: --video is not used without the hdf5 or folder format (--format tum) (see --help)\n");
   // An episode id that is not there was mistyped: a usage error, before anything is written.
   CliRun no_episode = Egonav("export " + session + " -o " + (dir / "none").string() + " --episodes ep000,ep07 -q");
   EXPECT_EQ(no_episode.status, 2);

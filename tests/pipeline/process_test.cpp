@@ -114,6 +114,14 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
       << partial.warnings[0];
   EXPECT_NE(partial.warnings[1].find("another video?"), std::string::npos) << partial.warnings[1];
   EXPECT_EQ(partial.ToJson()["warnings"], partial.warnings);
+  // A folder export's actions.csv is numbered by sample, not by video frame: refused.
+  fs::create_directories(dir / "exported" / "ep000");
+  fs::copy_file(walk / "actions.csv", dir / "exported" / "ep000" / "actions.csv");
+  WriteFileAtomic(dir / "exported" / "ep000" / "episode.json", "{}");
+  request.ground_truth = dir / "exported" / "ep000";
+  EXPECT_NE(ErrorOf([&] { EvaluateLabelsAgainstGroundTruth(request); })
+                .find("ep000/actions.csv: is a folder export's actions.csv (its frames are sample numbers"),
+            std::string::npos);
 
   ExportOptions export_options;
   EXPECT_TRUE(ExportWarnings(LoadSessionFrom(dir / "out"), export_options).empty()) << "30 Hz from 30 fps";
