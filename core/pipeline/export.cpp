@@ -496,13 +496,16 @@ ExportManifest WithPlannedEntries(const std::optional<ExportManifest>& previous,
                                   const std::vector<const dataset::Episode*>& episodes, const ExportOptions& options) {
   ExportManifest m = ManifestOf(previous, session);
   for (const std::string& format : options.formats) {
-    std::vector<std::string>& listed = m.files[format];
+    const std::vector<std::string>& listed = m.files[format];
+    std::vector<std::string>& planned = m.writing[format];
     for (const dataset::Episode* episode : episodes) {
       const std::string entry = EntryOf(session, format, *episode);
-      if (std::find(listed.begin(), listed.end(), entry) == listed.end()) listed.push_back(entry);
+      if (std::find(listed.begin(), listed.end(), entry) == listed.end()) planned.push_back(entry);
     }
-    std::sort(listed.begin(), listed.end());
+    std::sort(planned.begin(), planned.end());
   }
+  std::erase_if(m.files, [](const auto& format_entries) { return format_entries.second.empty(); });
+  std::erase_if(m.writing, [](const auto& format_entries) { return format_entries.second.empty(); });
   return m;
 }
 

@@ -1,5 +1,7 @@
 #include "core/pipeline/export_manifest.h"
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "core/util/error.h"
@@ -38,12 +40,32 @@ std::optional<ExportManifest> ReadExportManifest(const fs::path& export_dir) {
   manifest.files = fields.Required<std::map<std::string, std::vector<std::string>>>("files");
   fields.Optional("episodes", manifest.episode_of);  // written since session 19
   fields.Optional("frames", manifest.frames_of);
-  for (const auto& [format, entries] : manifest.files)
-    for (const std::string& entry : entries)
-      if (!IsEpisodeEntry(format, entry))
-        throw Error("export manifest", path.string(),
-                    "entry '" + entry + "' of '" + format + "' is not " + format +
-                        "/<episode file>; not a manifest egonav wrote, so nothing in the folder is touched");
+  std::map<std::string, std::vector<std::string>> writing;  // of an export that did not finish
+  fields.Optional("writing", writing);
+  for (const auto* listing : {&manifest.files, &writing})
+    for (const auto& [format, entries] : *listing)
+      for (const std::string& entry : entries)
+        if (!IsEpisodeEntry(format, entry))
+          throw Error("export manifest", path.string(),
+                      "entry '" + entry + "' of '" + format + "' is not " + format +
+                          "/<episode file>; not a manifest egonav wrote, so nothing in the folder is touched");
+  // What is there is listed, what is not is forgotten: an interrupted
+  // export's finished formats become the folder's, the rest never was.
+  for (const auto& [format, entries] : writing)
+    for (const std::string& entry : entries) {
+      std::vector<std::string>& listed = manifest.files[format];
+      if (std::find(listed.begin(), listed.end(), entry) == listed.end()) listed.push_back(entry);
+    }
+  for (auto& [format, entries] : manifest.files) {
+    std::erase_if(entries, [&](const std::string& entry) {
+      if (std::error_code e; fs::exists(export_dir / entry, e)) return false;
+      manifest.episode_of.erase(entry);
+      manifest.frames_of.erase(entry);
+      return true;
+    });
+    std::sort(entries.begin(), entries.end());
+  }
+  std::erase_if(manifest.files, [](const auto& format_entries) { return format_entries.second.empty(); });
   return manifest;
 }
 
@@ -66,6 +88,7 @@ void WriteExportManifest(const fs::path& export_dir, const ExportManifest& manif
                       {"episodes", manifest.episode_of},
                       {"frames", manifest.frames_of}};
   if (!manifest.session_id.empty()) j["session_id"] = manifest.session_id;
+  if (!manifest.writing.empty()) j["writing"] = manifest.writing;
   WriteJsonFile(export_dir / kExportManifestName, j);
 }
 

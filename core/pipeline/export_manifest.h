@@ -32,6 +32,11 @@ struct ExportManifest {
   // format -> "<format>/<name>" entries, relative to the folder: an episode's
   // file or folder directly inside the format's folder, nothing else.
   std::map<std::string, std::vector<std::string>> files;
+  // While an export runs, what it is about to write, in the same form: an
+  // export killed part-way leaves the formats it finished to the next one,
+  // which reads those that exist as `files` and forgets the rest (listed in
+  // `files` at once, they had stayed listed though never written).
+  std::map<std::string, std::vector<std::string>> writing;
   // entry -> the id of the episode it holds ("hdf5/episode_1.hdf5" -> "ep002":
   // HDF5 files are numbered by position, which a split or a merge changes).
   // Manifests from before it have none; the next export fills it in from the

@@ -430,6 +430,7 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
               std::string::npos);
     EXPECT_EQ(ReadFileBytes(mixed / "hdf5" / "episode_0.hdf5", "robot"), "a robot's recording");
     fs::remove(mixed / "hdf5" / "episode_0.hdf5");
+    WriteExportManifest(mixed, *ReadExportManifest(mixed));  // as read: without the file gone
     // An export that fails before writing anything leaves the manifest as it was
     // (while it runs, the manifest lists what it is about to write).
     const std::string manifest_before = ReadFileBytes(mixed / kExportManifestName, "manifest");
@@ -438,6 +439,21 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
     EXPECT_NE(ErrorOf([&] { ExportSession(no_instruction, mixed, hdf5_only); }).find("episode has no instruction"),
               std::string::npos);
     EXPECT_EQ(ReadFileBytes(mixed / kExportManifestName, "manifest"), manifest_before);
+    // An export killed part-way had left its plan listed as files never
+    // written: what it was writing is read as the folder's where it exists
+    // (a format it finished), and forgotten where it does not; so are files gone since.
+    {
+      nlohmann::json killed = nlohmann::json::parse(manifest_before);
+      killed["writing"] = {{"hdf5", {"hdf5/episode_1.hdf5"}}, {"tum", {"tum/ep000.tum"}}};
+      fs::create_directories(mixed / "tum");
+      WriteFileAtomic(mixed / "tum" / "ep000.tum", "");
+      WriteFileAtomic(mixed / kExportManifestName, killed.dump());
+      const ExportManifest read = *ReadExportManifest(mixed);
+      EXPECT_EQ(read.files, (std::map<std::string, std::vector<std::string>>{{"tum", {"tum/ep000.tum"}}}));
+      EXPECT_TRUE(read.episode_of.empty()) << "nothing listed of files never written or gone";
+      fs::remove_all(mixed / "tum");
+      WriteFileAtomic(mixed / kExportManifestName, manifest_before);
+    }
     // A format's folder that is a file is refused before any format is written.
     fs::create_directories(dir / "blocked");
     WriteFileAtomic(dir / "blocked" / "tum", "not a folder");
