@@ -322,6 +322,11 @@ SimResult SimulateWalk(const SimOptions& o, const fs::path& out_dir, const Progr
   return r;
 }
 
+int FramesSpanning(double span_s, double fps) {
+  constexpr double kReachedFrames = 1e-3;
+  return static_cast<int>(std::floor(span_s * fps + kReachedFrames)) + 1;
+}
+
 SimResult SimulateAlongTrajectory(const fs::path& tum_path, const SimOptions& o, const fs::path& out_dir,
                                   const Progress& progress) {
   const auto start = Clock::now();
@@ -337,7 +342,7 @@ SimResult SimulateAlongTrajectory(const fs::path& tum_path, const SimOptions& o,
   SimResult r;
   r.out_dir = out_dir;
   r.camera = o.Camera();
-  const int n = static_cast<int>(std::floor(span * o.fps + 1e-9)) + 1;
+  const int n = FramesSpanning(span, o.fps);
   for (int k = 0; k < n; ++k) {
     std::optional<Eigen::Isometry3d> pose = geometry::InterpolatePose(input, t0 + k / o.fps);
     if (!pose) pose = input.back().world_from_cam;

@@ -100,4 +100,10 @@ SimResult SimulateWalk(const SimOptions& options, const std::filesystem::path& o
 SimResult SimulateAlongTrajectory(const std::filesystem::path& tum_path, const SimOptions& options,
                                   const std::filesystem::path& out_dir, const Progress& progress);
 
+// The frames at `fps` from 0 to `span_s` both included, where an end within a
+// thousandth of a frame counts as reached: TUM files keep microseconds, so a
+// trajectory's last pose (egonav's own groundtruth.tum too) lies a fraction
+// of a microsecond before or after its frame time.
+int FramesSpanning(double span_s, double fps);
+
 }  // namespace egonav::sim

@@ -298,6 +298,15 @@ TEST(SimulateAlongTrajectory, FloorBelowFirstPoseRoomAroundPathActionsFromPipeli
   EXPECT_EQ(static_cast<int>(cap.get(cv::CAP_PROP_FRAME_COUNT)), 181);
 }
 
+// A trajectory's last pose, its time kept to the microsecond, is a frame:
+// egonav's own 240-pose groundtruth.tum at 60 fps had given 239 frames.
+TEST(SimulateAlongTrajectory, TheLastPoseRoundedToTheMicrosecondIsAFrame) {
+  EXPECT_EQ(FramesSpanning(3.983333, 60), 240);  // 239 / 60 = 3.9833333...
+  EXPECT_EQ(FramesSpanning(3.983334, 60), 240);
+  EXPECT_EQ(FramesSpanning(6.0, 30), 181);
+  EXPECT_EQ(FramesSpanning(6.02, 30), 181) << "half a frame past the last is not another";
+}
+
 TEST(SimulateAlongTrajectory, BadInputNamesTheFile) {
   testing::TempDir tmp;
   SimOptions o = QuickOptions();
