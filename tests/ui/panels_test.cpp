@@ -240,6 +240,26 @@ TEST(Studio, FullUiShowsTheVideoFrameAndKeysLabelTheSelection) {
   EXPECT_EQ(state.doc->session.corrections.size(), corrections);
 }
 
+// The v and w plots are scaled to what the signals reach: the filtered
+// signal's extreme, or the clipped one's 99th percentile (a few spikes held
+// at the clip limit do not set the scale, more than 1 % do).
+TEST(Studio, PlotsAreScaledToWhatTheSignalsReach) {
+  for (const int spikes : {5, 8}) {
+    AppState state;
+    Document doc;
+    doc.session = testing::MakeSession();  // 600 frames
+    ASSERT_EQ(doc.session.frames.size(), 600u);
+    for (size_t k = 0; k < doc.session.frames.size(); ++k) {
+      motion::FrameSignals& f = doc.session.frames[k].signals;
+      f.w_filtered = k % 2 ? 0.2 : -0.2;
+      f.w_clipped = static_cast<int>(k) < spikes ? -1.8 : 0.1;
+    }
+    state.SetDocument(std::move(doc));
+    state.Refresh();
+    EXPECT_NEAR(state.derived.w_reach, spikes == 5 ? 0.2 : 1.8, 1e-6) << spikes << " spikes";
+  }
+}
+
 // With the 'path' yaw source a turn on the spot needs its own rate; the w
 // plot draws that threshold beside the walking one, and neither without it.
 TEST(Studio, WPlotDrawsTheTurnInPlaceThreshold) {

@@ -48,6 +48,18 @@ TEST(TimeAxis, ZoomKeepsTheFrameUnderTheMouseAndClamps) {
   EXPECT_DOUBLE_EQ(axis.span(), axis.min_span);
 }
 
+// One plot of one series and one threshold in an 800x260 window.
+cv::Mat RenderPlot(TimeAxis& axis, int64_t& cursor, const PlotSeries& series, const PlotLine& line,
+                   const PlotOptions& o, PlotResult& result) {
+  return testing::RenderFrames(800, 260, [&] {
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(800, 260));
+    ImGui::Begin("plot", nullptr, ImGuiWindowFlags_NoDecoration);
+    result = TimePlot("v", axis, cursor, {&series, 1}, {&line, 1}, o);
+    ImGui::End();
+  });
+}
+
 TEST(TimePlot, ThresholdLineSeriesAndCursorAtTheirPixels) {
   std::vector<float> y(36000, -0.5f);
   TimeAxis axis;
@@ -56,15 +68,8 @@ TEST(TimePlot, ThresholdLineSeriesAndCursorAtTheirPixels) {
   PlotOptions o{.y_min = -1, .y_max = 1, .height_px = 200};
   PlotResult result;
   const uint32_t thr_color = IM_COL32(255, 200, 0, 255), series_color = IM_COL32(40, 120, 255, 255);
-  cv::Mat img = testing::RenderFrames(800, 260, [&] {
-    ImGui::SetNextWindowPos(ImVec2(0, 0));
-    ImGui::SetNextWindowSize(ImVec2(800, 260));
-    ImGui::Begin("plot", nullptr, ImGuiWindowFlags_NoDecoration);
-    PlotSeries s{"v", y.data(), y.size(), series_color, 1.0f};
-    PlotLine thr{"forward", 0.5, thr_color};
-    result = TimePlot("v", axis, cursor, {&s, 1}, {&thr, 1}, o);
-    ImGui::End();
-  });
+  cv::Mat img = RenderPlot(axis, cursor, {"v", y.data(), y.size(), series_color, 1.0f}, {"forward", 0.5, thr_color}, o,
+                           result);
   const int x = static_cast<int>(result.x1) - 30;  // right side, clear of the legend
   const int y_thr = static_cast<int>(std::floor(result.YToPixel(0.5, o)));
   const int y_series = static_cast<int>(std::floor(result.YToPixel(-0.5, o)));
@@ -80,6 +85,40 @@ TEST(TimePlot, ThresholdLineSeriesAndCursorAtTheirPixels) {
   bool cursor_found = false;
   for (int dx = -1; dx <= 1; ++dx) cursor_found |= testing::Px(img, xc + dx, y_empty)[0] > 200;
   EXPECT_TRUE(cursor_found);
+}
+
+// A threshold's value is written in the margin beside its line, as an axis
+// tick (at the right end it had been over the data); without the legend the
+// data under the plot's top left is free.
+TEST(TimePlot, ThresholdValuesSitInTheMarginAndTheLegendCanBeLeftOut) {
+  std::vector<float> y(1000, 0.9f);  // a series across the top left, where the legend would be
+  TimeAxis axis;
+  axis.SetLimit(1000);
+  int64_t cursor = 999;
+  const uint32_t thr_color = IM_COL32(255, 200, 0, 255), series_color = IM_COL32(40, 120, 255, 255);
+  for (const bool legend : {true, false}) {
+    PlotOptions o{.y_min = -1, .y_max = 1, .height_px = 200, .legend = legend};
+    PlotResult result;
+    cv::Mat img = RenderPlot(axis, cursor, {"velocity", y.data(), y.size(), series_color, 1.0f},
+                             {"forward", 0.4, thr_color}, o, result);
+    // The value "0.40": threshold-coloured pixels left of the plot at its line's height.
+    const int y_thr = static_cast<int>(result.YToPixel(0.4, o));
+    int in_margin = 0;
+    for (int yy = y_thr - 8; yy <= y_thr + 8; ++yy)
+      for (int x = 0; x < static_cast<int>(result.x0); ++x) in_margin += testing::Near(testing::Px(img, x, yy), 255, 200, 0, 60);
+    EXPECT_GT(in_margin, 10) << "legend " << legend;
+    int at_right_end = 0;  // above the line at the plot's right end, where the value had been
+    for (int yy = y_thr - 16; yy < y_thr - 2; ++yy)
+      for (int x = static_cast<int>(result.x1) - 40; x < static_cast<int>(result.x1) - 2; ++x)
+        at_right_end += testing::Near(testing::Px(img, x, yy), 255, 200, 0, 60);
+    EXPECT_EQ(at_right_end, 0);
+    // The series at the top left: hidden by the legend's box with it, seen without.
+    const int y_series = static_cast<int>(std::floor(result.YToPixel(0.9, o)));
+    bool series_seen = false;
+    for (int dy = -1; dy <= 1; ++dy)
+      series_seen |= testing::Near(testing::Px(img, static_cast<int>(result.x0) + 30, y_series + dy), 40, 120, 255, 40);
+    EXPECT_EQ(series_seen, !legend);
+  }
 }
 
 TEST(TimePlot, WheelZoomsTheSharedAxisAndLeftDragMovesTheCursor) {

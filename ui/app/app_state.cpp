@@ -51,6 +51,24 @@ std::vector<float> Column(const dataset::Session& s, double motion::FrameSignals
   return out;
 }
 
+// How far a signal goes from 0: the filtered one's extreme, and where the
+// clipped one has spikes (held at the clip limit), its 99th percentile.
+double SignalReach(const std::vector<float>& clipped, const std::vector<float>& filtered) {
+  double reach = 0;
+  for (float x : filtered)
+    if (std::isfinite(x)) reach = std::max(reach, static_cast<double>(std::abs(x)));
+  std::vector<float> size;
+  size.reserve(clipped.size());
+  for (float x : clipped)
+    if (std::isfinite(x)) size.push_back(std::abs(x));
+  if (!size.empty()) {
+    const auto at = size.begin() + static_cast<std::ptrdiff_t>((size.size() - 1) * 99 / 100);
+    std::nth_element(size.begin(), at, size.end());
+    reach = std::max(reach, static_cast<double>(*at));
+  }
+  return reach;
+}
+
 }  // namespace
 
 void ComputePaths(const dataset::Session& s, const std::vector<motion::Action>& labels,
@@ -520,6 +538,8 @@ void AppState::Refresh() {
   derived.w_clipped = Column(s, &FS::w_clipped);
   derived.w_median = Column(s, &FS::w_median);
   derived.w_filtered = Column(s, &FS::w_filtered);
+  derived.v_reach = SignalReach(derived.v_clipped, derived.v_filtered);
+  derived.w_reach = SignalReach(derived.w_clipped, derived.w_filtered);
   derived.stats = ComputeReviewStats(s, derived.labels);
   derived.review = FindReviewItems(s, derived.labels, {});
   ComputePaths(s, derived.labels, derived.path_vo, derived.path_unicycle);

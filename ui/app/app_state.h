@@ -115,6 +115,9 @@ struct DerivedData {
   std::vector<motion::Action> labels;          // final, aligned with session.frames
   std::vector<dataset::LabelSource> sources;
   std::vector<float> v_raw, v_clipped, v_median, v_filtered, w_raw, w_clipped, w_median, w_filtered;
+  // How far v and w go from 0 (their plots' scale): the filtered signal's
+  // extreme or the clipped one's 99th percentile, whichever is larger.
+  double v_reach = 0, w_reach = 0;
   ReviewStats stats;
   std::vector<ReviewItem> review;
   // Bird's-eye paths in the robot frame of the first camera (x forward, y left):

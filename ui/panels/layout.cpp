@@ -2,6 +2,8 @@
 
 #include <imgui.h>
 
+#include "ui/gfx/theme.h"
+
 namespace egonav::ui {
 
 float ButtonWidth(const char* label) {
@@ -19,6 +21,41 @@ void SameLineIfFitsWidth(float next_width, float spacing) {
 }
 
 void SameLineIfFits(const char* next_label) { SameLineIfFitsWidth(ButtonWidth(next_label)); }
+
+namespace {
+constexpr float kSwatchGap = 4, kSwatch = 10, kEntryGap = 14;  // pixels at 1x (theme.h Px)
+
+// A swatch at the cursor, on the text's middle, and the room it takes.
+void Swatch(uint32_t colour) {
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  const float fs = ImGui::GetFontSize();
+  ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + fs * 0.3f + Px(2)),
+                                            ImVec2(p.x + Px(kSwatch), p.y + fs * 0.3f + Px(12)), colour | 0xFF000000u,
+                                            Px(2));
+  ImGui::Dummy(ImVec2(Px(kSwatch), fs));
+}
+}  // namespace
+
+float CheckboxWithSwatchWidth(const char* label) { return CheckboxWidth(label) + Px(kSwatchGap + kSwatch); }
+float LegendEntryWidth(const char* label) {
+  return Px(kSwatch + kSwatchGap) + ImGui::CalcTextSize(label).x;
+}
+
+void CheckboxWithSwatch(const char* label, bool* on, uint32_t colour, bool first) {
+  if (!first) SameLineIfFitsWidth(CheckboxWithSwatchWidth(label), Px(kEntryGap));
+  ImGui::Checkbox(label, on);
+  ImGui::SameLine(0, Px(kSwatchGap));
+  Swatch(colour);
+}
+
+void LegendEntry(const char* label, uint32_t colour, bool first) {
+  if (!first) SameLineIfFitsWidth(LegendEntryWidth(label), Px(kEntryGap));
+  // The frame's padding above the text, as a checkbox beside it has.
+  ImGui::AlignTextToFramePadding();
+  Swatch(colour);
+  ImGui::SameLine(0, Px(kSwatchGap));
+  ImGui::TextUnformatted(label);
+}
 
 void HintText(const std::string& text) {
   ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));

@@ -2,6 +2,7 @@
 // narrow window (800x600) instead of running off its edge.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 namespace egonav::ui {
@@ -17,6 +18,16 @@ float CheckboxWidth(const char* label);
 void SameLineIfFitsWidth(float next_width, float spacing = -1);
 // The same for a button labelled `next_label`.
 void SameLineIfFits(const char* next_label);
+
+// A checkbox followed by a colour swatch (a toolbar that doubles as the
+// legend), and a legend entry alone (swatch, then label). Each after the
+// first goes on the row when it fits, else starts the next. `colour` is an
+// ImU32.
+void CheckboxWithSwatch(const char* label, bool* on, uint32_t colour, bool first = false);
+void LegendEntry(const char* label, uint32_t colour, bool first = false);
+// Width of CheckboxWithSwatch's or LegendEntry's item, pixels.
+float CheckboxWithSwatchWidth(const char* label);
+float LegendEntryWidth(const char* label);
 
 // `text` cut to at most `max_width` pixels with "..." (whole UTF-8
 // characters); "" when not even "..." fits.

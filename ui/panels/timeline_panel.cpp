@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <limits>
+#include <span>
 #include <unordered_map>
 
 #include <imgui.h>
@@ -190,17 +192,33 @@ class TimelinePanel : public Panel {
 
   void DrawSignals(AppState& app) {
     ViewState& v = app.view;
-    ImGui::TextDisabled("signals");
-    ImGui::SameLine();
-    ImGui::Checkbox("raw", &v.show_raw);
-    ImGui::SameLine();
-    ImGui::Checkbox("clipped", &v.show_clipped);
-    ImGui::SameLine();
-    ImGui::Checkbox("median", &v.show_median);
-    ImGui::SameLine();
-    ImGui::Checkbox("filtered", &v.show_filtered);
     const auto& d = app.derived;
     const auto& mo = app.doc->session.motion;
+    // The row above the plots is their legend: each stage's checkbox with its
+    // colour, then the thresholds' (a legend inside the plots had hidden the
+    // first half second of the data).
+    constexpr uint32_t kRaw = IM_COL32(120, 120, 130, 255), kClipped = IM_COL32(200, 140, 80, 255),
+                       kMedian = IM_COL32(160, 110, 220, 255), kFiltered = IM_COL32(80, 180, 255, 255);
+    constexpr uint32_t kForward = IM_COL32(90, 220, 90, 255), kBackward = IM_COL32(230, 80, 80, 255),
+                       kTurn = IM_COL32(240, 180, 40, 255), kTurnInPlace = IM_COL32(60, 200, 180, 255);
+    ImGui::AlignTextToFramePadding();
+    ImGui::TextDisabled("signals");
+    CheckboxWithSwatch("raw", &v.show_raw, kRaw);
+    CheckboxWithSwatch("clipped", &v.show_clipped, kClipped);
+    CheckboxWithSwatch("median", &v.show_median, kMedian);
+    CheckboxWithSwatch("filtered", &v.show_filtered, kFiltered);
+    // Where the camera stands still (yaw source 'path'), a turn on the spot has its own threshold.
+    const double w_thr = mo.TurnThresholdRadPerSecond(app.fps());
+    const double w_in_place = mo.in_place_turn_threshold_rad_s;
+    const bool in_place_shown =
+        mo.yaw_source == motion::YawSource::kPath && w_in_place > 0 && std::abs(w_in_place - w_thr) > 1e-9;
+    SameLineIfFitsWidth(ImGui::CalcTextSize("thresholds").x, Px(18));
+    ImGui::AlignTextToFramePadding();
+    ImGui::TextDisabled("thresholds");
+    LegendEntry("forward", kForward);
+    LegendEntry("backward", kBackward);
+    LegendEntry("turn", kTurn);
+    if (in_place_shown) LegendEntry("turn in place", kTurnInPlace);
     int64_t cursor = app.Position(v.frame);
     // The strip (ruler, five lanes, legend) needs ~175 px; the plots share the rest.
     const float plot_h =
@@ -209,31 +227,30 @@ class TimelinePanel : public Panel {
     auto series_for = [&](const std::vector<float>& raw, const std::vector<float>& clipped,
                           const std::vector<float>& median, const std::vector<float>& filtered,
                           std::vector<PlotSeries>& out) {
-      if (v.show_raw) out.push_back({"raw", raw.data(), raw.size(), IM_COL32(120, 120, 130, 255)});
-      if (v.show_clipped) out.push_back({"clipped", clipped.data(), clipped.size(), IM_COL32(200, 140, 80, 255)});
-      if (v.show_median) out.push_back({"median", median.data(), median.size(), IM_COL32(160, 110, 220, 255)});
-      if (v.show_filtered)
-        out.push_back({"filtered", filtered.data(), filtered.size(), IM_COL32(80, 180, 255, 255), 1.5f});
+      if (v.show_raw) out.push_back({"raw", raw.data(), raw.size(), kRaw});
+      if (v.show_clipped) out.push_back({"clipped", clipped.data(), clipped.size(), kClipped});
+      if (v.show_median) out.push_back({"median", median.data(), median.size(), kMedian});
+      if (v.show_filtered) out.push_back({"filtered", filtered.data(), filtered.size(), kFiltered, 1.5f});
     };
     std::vector<PlotSeries> vs, ws;
     series_for(d.v_raw, d.v_clipped, d.v_median, d.v_filtered, vs);
     series_for(d.w_raw, d.w_clipped, d.w_median, d.w_filtered, ws);
-    const PlotLine v_lines[] = {{"forward", mo.forward_threshold, IM_COL32(90, 220, 90, 255)},
-                                {"backward", mo.backward_threshold, IM_COL32(230, 80, 80, 255)}};
-    const double w_thr = mo.TurnThresholdRadPerSecond(app.fps());
-    std::vector<PlotLine> w_lines = {{"turn", w_thr, IM_COL32(240, 180, 40, 255)}, {"", -w_thr, IM_COL32(240, 180, 40, 255)}};
-    // Where the camera stands still (yaw source 'path'), a turn on the spot has its own threshold.
-    const double w_in_place = mo.in_place_turn_threshold_rad_s;
-    if (mo.yaw_source == motion::YawSource::kPath && w_in_place > 0 && std::abs(w_in_place - w_thr) > 1e-9) {
+    const PlotLine v_lines[] = {{"forward", mo.forward_threshold, kForward},
+                                {"backward", mo.backward_threshold, kBackward}};
+    std::vector<PlotLine> w_lines = {{"turn", w_thr, kTurn}, {"", -w_thr, kTurn}};
+    if (in_place_shown) {
       // Teal, apart from the walking threshold's amber and from every series' colour.
-      w_lines.push_back({"turn in place", w_in_place, IM_COL32(60, 200, 180, 255)});
-      w_lines.push_back({"", -w_in_place, IM_COL32(60, 200, 180, 255)});
+      w_lines.push_back({"turn in place", w_in_place, kTurnInPlace});
+      w_lines.push_back({"", -w_in_place, kTurnInPlace});
     }
-    const double v_span = std::max(std::abs(mo.v_clip_min), std::abs(mo.v_clip_max)) * 1.2;
-    const double w_span = std::max(std::abs(mo.w_clip_min_rad_s), std::abs(mo.w_clip_max_rad_s)) * 1.2;
+    const double v_span = PlotSpan(d.v_reach, v_lines,
+                                   std::max(std::abs(mo.v_clip_min), std::abs(mo.v_clip_max)));
+    const double w_span = PlotSpan(d.w_reach, w_lines,
+                                   std::max(std::abs(mo.w_clip_min_rad_s), std::abs(mo.w_clip_max_rad_s)));
     // v's unit is the preset's: a cosine has none ("1.2 v" had read as volts).
     const std::string v_unit = mo.forward_signal == motion::ForwardSignal::kCosine ? " cos" : " units/s";
     const PlotOptions v_options{.y_min = -v_span, .y_max = v_span, .height_px = plot_h, .y_unit = v_unit,
+                                .legend = false,
                                 .frame_offset = app.first_frame(),
                                 .time_of_frame_s = [&frames = app.doc->session.frames](int64_t k) {
                                   if (frames.empty()) return 0.0;
@@ -250,6 +267,19 @@ class TimelinePanel : public Panel {
   }
 
  private:
+  // The half-height of a plot: what the signal reaches (DerivedData, over
+  // the whole session so that panning does not rescale) and the thresholds,
+  // with room above; at most the clip limit's. Scaled to the clip limits
+  // alone, a w within +-0.5 had filled a third of a +-1.8 plot and its +-0.3
+  // band a few pixels. Rare spikes of the raw and clipped signals run off it.
+  static double PlotSpan(double signal_reach, std::span<const PlotLine> lines, double clip_limit) {
+    double reach = signal_reach;
+    for (const PlotLine& line : lines) reach = std::max(reach, std::abs(line.y));
+    const double cap = clip_limit > 0 ? clip_limit * 1.2 : std::numeric_limits<double>::infinity();
+    const double span = std::min(cap, reach * 1.25);
+    return span > 0 ? span : 1.0;
+  }
+
   static constexpr float kThumbStripHeight = 50.0f, kMinPlotHeight = 44.0f;  // at 1x (theme.h)
   float StripHeight() const { return timeline_.Height() + 4; }
 

@@ -25,21 +25,6 @@
 namespace egonav::ui {
 namespace {
 
-// A checkbox followed by a colour swatch: the toolbar doubles as the legend.
-// Each after the first goes on the row when it fits, else starts the next.
-void LayerToggle(const char* label, bool* on, uint32_t colour, bool first = false) {
-  const float kSwatchGap = Px(4), kSwatch = Px(10), kToggleGap = Px(14);
-  if (!first) SameLineIfFitsWidth(CheckboxWidth(label) + kSwatchGap + kSwatch, kToggleGap);
-  ImGui::Checkbox(label, on);
-  ImGui::SameLine(0, kSwatchGap);
-  const ImVec2 p = ImGui::GetCursorScreenPos();
-  const float fs = ImGui::GetFontSize();
-  ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + fs * 0.3f + Px(2)),
-                                            ImVec2(p.x + kSwatch, p.y + fs * 0.3f + Px(12)), colour | 0xFF000000u,
-                                            Px(2));
-  ImGui::Dummy(ImVec2(kSwatch, fs));
-}
-
 struct Layer {
   const char* label;
   bool ViewState::*on;
@@ -54,16 +39,17 @@ constexpr Layer kLayers[] = {{"keypoints", &ViewState::show_keypoints, theme::kK
 // The overlay toggles in one row when they fit; in a narrow window (640 px)
 // one "overlays" button opening them in a list, so the picture keeps the row.
 void DrawLayerToggles(ViewState& v, UiGeometry& geo) {
-  const float kSwatchRoom = Px(4 + 10), kGap = Px(14);
+  const float kGap = Px(14);
   float row_w = 0;
-  for (const Layer& layer : kLayers) row_w += CheckboxWidth(layer.label) + (layer.colour ? kSwatchRoom : 0) + kGap;
+  for (const Layer& layer : kLayers)
+    row_w += (layer.colour ? CheckboxWithSwatchWidth(layer.label) : CheckboxWidth(layer.label)) + kGap;
   const bool one_row = row_w - kGap <= ImGui::GetContentRegionAvail().x;
   auto draw = [&](bool in_row) {
     for (size_t i = 0; i < std::size(kLayers); ++i) {
       const Layer& layer = kLayers[i];
       const bool first = !in_row || i == 0;
       if (layer.colour) {
-        LayerToggle(layer.label, &(v.*layer.on), layer.colour, first);
+        CheckboxWithSwatch(layer.label, &(v.*layer.on), layer.colour, first);
       } else {
         if (!first) SameLineIfFitsWidth(CheckboxWidth(layer.label), kGap);
         ImGui::Checkbox(layer.label, &(v.*layer.on));

@@ -200,21 +200,24 @@ PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<c
     if (!s.label.empty()) legend_w += entry_width(s.label);
   for (const PlotLine& l : lines)
     if (!l.label.empty()) legend_w += entry_width(l.label);
+  if (!o.legend) legend_w = 0;
   if (legend_w > 0)
     dl->AddRectFilled(ImVec2(lx - Px(3), ly - 1), ImVec2(lx - Px(3) + legend_w, ly + fs + 1), IM_COL32(22, 24, 28, 210),
                       Px(3));
-  // Each threshold's value at the right end of its line, in its colour; one
-  // that would overlap a value already written (thresholds close together in
-  // a short plot) is left out, its line and legend entry still say it.
-  std::vector<float> value_rows;
+  // Each threshold's value in the margin at its line's height, in its colour,
+  // as an axis tick (at the plot's right end it had been written over the
+  // data). One that would overlap the range labels or a value already written
+  // (thresholds close together in a short plot) is left out: its line, and
+  // the legend, still say it.
+  std::vector<float> value_rows = {r.y0, r.y1 - fs};  // the range labels'
   for (const PlotLine& line : lines) {
     std::snprintf(buf, sizeof(buf), "%.2f", line.y);
     const ImVec2 size = ImGui::CalcTextSize(buf);
-    const float y = std::clamp(r.YToPixel(line.y, o) - (line.y >= 0 ? size.y + 1 : -1), r.y0, r.y1 - size.y);
+    const float y = std::clamp(r.YToPixel(line.y, o) - size.y / 2, r.y0, r.y1 - size.y);
     if (std::any_of(value_rows.begin(), value_rows.end(), [&](float row) { return std::abs(row - y) < size.y; }))
       continue;
     value_rows.push_back(y);
-    dl->AddText(ImVec2(r.x1 - size.x - Px(4), y), line.color, buf);
+    dl->AddText(ImVec2(r.x0 - size.x - Px(4), y), line.color, buf);
   }
   auto legend = [&](const std::string& label, uint32_t color) {
     if (label.empty()) return;
@@ -222,8 +225,10 @@ PlotResult TimePlot(const char* id, TimeAxis& axis, int64_t& cursor, std::span<c
     dl->AddText(ImVec2(lx + Px(11), ly), IM_COL32(200, 200, 210, 255), label.c_str());
     lx += entry_width(label);
   };
-  for (const PlotSeries& s : series) legend(s.label, s.color);
-  for (const PlotLine& l : lines) legend(l.label, l.color);
+  if (o.legend) {
+    for (const PlotSeries& s : series) legend(s.label, s.color);
+    for (const PlotLine& l : lines) legend(l.label, l.color);
+  }
   if (r.hover_frame >= 0) DrawReadout(series, r.hover_frame, o);
   ImGui::PopID();
   return r;

@@ -40,6 +40,9 @@ struct PlotOptions {
   double y_min = -1, y_max = 1;  // vertical range, in series units
   float height_px = 120;
   std::string y_unit;            // shown beside the range labels
+  // The series' and lines' names in a box at the plot's top left; off where
+  // the controls above the plot name them (it hides the data under it).
+  bool legend = true;
   // For the hover read-out: the video frame of the plot's frame 0, and the
   // time of a plot frame, seconds (the video's own timestamps, which a phone's
   // variable frame rate makes uneven); empty = no time shown.
