@@ -240,6 +240,23 @@ TEST(Studio, FullUiShowsTheVideoFrameAndKeysLabelTheSelection) {
   EXPECT_EQ(state.doc->session.corrections.size(), corrections);
 }
 
+// The review queue comes first in its tab, under the warnings: in a
+// 1600x900 window it had been below the histograms, out of sight.
+TEST(Studio, ReviewQueueIsInSightInTheReviewTab) {
+  AppState state;
+  Document doc;
+  doc.session = testing::MakeSession();
+  doc.session.warnings = {"motion: a long warning of the kind a head-worn camera gives, which wraps over lines",
+                          "video: another"};
+  for (int k = 100; k < 112; ++k) doc.session.frames[k].vo.status = vo::FrameStatus::kFailed;
+  state.SetDocument(std::move(doc));
+  state.view.side_tab = "Review";
+  OffscreenStudio studio(state, 1600, 900);
+  studio.Render(3);
+  ASSERT_FALSE(state.geometry.review_rows.empty());
+  EXPECT_LT(state.geometry.review_rows.front(), state.geometry.timeline_y0) << "above the Timeline, in the tab";
+}
+
 // The v and w plots are scaled to what the signals reach: the filtered
 // signal's extreme, or the clipped one's 99th percentile (a few spikes held
 // at the clip limit do not set the scale, more than 1 % do).

@@ -589,6 +589,10 @@ class ReviewPanel : public Panel {
         ImGui::CollapsingHeader(("Warnings (" + std::to_string(warnings.size()) + ")###warnings").c_str(),
                                 ImGuiTreeNodeFlags_DefaultOpen))
       for (const std::string& w : warnings) WarningText(w);
+    // The queue first, what a reviewer works through; the figures below it
+    // (under them, it had been below the fold of a 900 px window).
+    DrawQueue(app);
+    ImGui::Separator();
     if (std::isfinite(app.doc->session.gaze_off_path_median_deg))
       ImGui::TextWrapped("camera off its path while walking: median %.1f deg", app.doc->session.gaze_off_path_median_deg);
     if (total == st.session_frames)
@@ -629,18 +633,20 @@ class ReviewPanel : public Panel {
       ImGui::SameLine(name_w);
       ImGui::Text("%6.1f s", st.status_seconds[s]);
     }
-    ImGui::Separator();
+  }
+  void DrawQueue(AppState& app) {
+    UiGeometry& geo = app.geometry;
     const auto& q = app.derived.review;
     ImGui::Text("review queue: %zu item%s", q.size(), q.size() == 1 ? "" : "s");
     ImGui::SameLine();
     if (ImGui::Button("prev (P)")) Jump(app, -1);
     ImGui::SameLine();
     if (ImGui::Button("next (N)")) Jump(app, +1);
-    // The rest of the tab, but never less than six rows: with warnings and
-    // the histograms above, "the rest" had been too little to show one item
-    // (the tab scrolls instead).
-    const float rows_h = ImGui::GetTextLineHeightWithSpacing() * 6 + ImGui::GetStyle().WindowPadding.y * 2;
-    ImGui::BeginChild("queue", ImVec2(0, std::max(ImGui::GetContentRegionAvail().y, rows_h)), true);
+    // As tall as its items, up to eight rows, then scrolling: the label and
+    // VO figures follow it (a wrapped item takes more than its row).
+    const float rows = static_cast<float>(std::clamp<size_t>(q.size() + 1, 2, 8));
+    const float rows_h = ImGui::GetTextLineHeightWithSpacing() * rows + ImGui::GetStyle().WindowPadding.y * 2;
+    ImGui::BeginChild("queue", ImVec2(0, rows_h), true);
     geo.review_rows.clear();
     if (q.empty())
       ImGui::TextWrapped("Nothing to review: no VO failures, weak VO, label flicker, turns without rotation or "
