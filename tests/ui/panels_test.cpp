@@ -16,6 +16,7 @@
 #include "ui/app/studio_app.h"
 #include "ui/commands/session_commands.h"
 #include "ui/gfx/palette.h"
+#include "ui/gfx/theme.h"
 #include "ui/timeline/timeline.h"
 
 namespace egonav::ui {
@@ -238,6 +239,24 @@ TEST(Studio, FullUiShowsTheVideoFrameAndKeysLabelTheSelection) {
   EXPECT_FALSE(state.doc->undo.InGroup()) << "the edit ended with the key";
   state.Undo();
   EXPECT_EQ(state.doc->session.corrections.size(), corrections);
+}
+
+// A laptop screen at 125 % (1366x768): too short for the timeline's usual
+// share, it gets what it takes with the smallest plots, legend included, and
+// the video keeps over a quarter (the legend had been cut off, the video given 45 %).
+TEST(Studio, AShortWindowFitsTheWholeTimeline) {
+  egonav::testing::TempDir dir;
+  AppState state;
+  testing::OpenVideoSession(state, dir.path(), testing::TestVideoSpec(dir / "walk.avi", 120));
+  state.SetUiScale(1.25f);
+  OffscreenStudio studio(state, 1366, 768);
+  studio.Render(4);
+  const UiGeometry& g = state.geometry;
+  ASSERT_GT(g.timeline_min_content_h, 0);
+  const float status_h = ImGui::GetFontSize() + Px(12), top = ImGui::GetFrameHeight();
+  const float timeline_h = 768 - status_h - g.timeline_y0;
+  EXPECT_GE(timeline_h, g.timeline_min_content_h + ImGui::GetFrameHeight() + 2 * ImGui::GetStyle().WindowPadding.y);
+  EXPECT_GT(g.timeline_y0 - top, 0.25f * (768 - top - status_h));
 }
 
 // The review queue comes first in its tab, under the warnings: in a

@@ -99,6 +99,9 @@ struct UiGeometry {
   float instruction_box_x = 0, instruction_box_y = 0;  // centre of the Episodes tab's instruction box (0 when hidden)
   float overlays_button_x = 0, overlays_button_y = 0;  // centre of the video's "overlays" button (0: toggles in a row)
   float timeline_y0 = 0;                               // top of the Timeline window, its title bar
+  // The Timeline's content without thumbnails and with the smallest plots,
+  // pixels (0 before it was drawn).
+  float timeline_min_content_h = 0;
   // Buttons and rows of the Episodes tab, by label ("whole video", "prompt 0",
   // "remove prompt 0"): centres, x then y.
   std::map<std::string, std::array<float, 2>> panel_buttons;

@@ -109,9 +109,18 @@ void StudioApp::Frame(double dt_s) {
   const float body_h = display.y - top - status_h, timeline_min_h = 26 * ImGui::GetFontSize();
   float split_y =
       std::floor(std::max(top + body_h * 0.34f, std::min(top + body_h * 0.52f, display.y - status_h - timeline_min_h)));
-  // Too short for the whole timeline even then (640x480, 1280x420): it scrolls
-  // anyway, so the picture gets a usable share rather than a strip.
-  if (display.y - status_h - split_y < timeline_min_h) split_y = std::floor(top + body_h * 0.45f);
+  // Too short for that (1366x768 at 125 %): the timeline gets what it takes
+  // with the smallest plots and no thumbnails (measured in the last frame),
+  // while the video keeps a quarter; its legend had been cut off, and the
+  // video given 45 %. Shorter still (640x480, 1280x420): it scrolls anyway,
+  // so the picture gets a usable share rather than a strip.
+  if (display.y - status_h - split_y < timeline_min_h) {
+    const float content_h = state_.geometry.timeline_min_content_h;
+    const float least_h = content_h + ImGui::GetFrameHeight() + 2 * ImGui::GetStyle().WindowPadding.y + Px(2);
+    const float at_least_split = display.y - status_h - least_h;
+    split_y = content_h > 0 && at_least_split >= top + body_h * 0.25f ? std::floor(at_least_split)
+                                                                       : std::floor(top + body_h * 0.45f);
+  }
   if (state_.view.top_share > 0) {
     // Where the user put it, keeping the video's toolbar and a picture above
     // and the timeline's title and transport row below.
@@ -170,8 +179,11 @@ void StudioApp::Frame(double dt_s) {
     // Sized to fit; in a window too small for it (800x600) it scrolls rather
     // than cutting off the strip's last lanes and legend, by its scrollbar:
     // the wheel zooms the time axis (it had scrolled the panel too, at once).
-    const ImGuiWindowFlags fits = timeline_h >= timeline_min_h ? ImGuiWindowFlags_NoScrollbar
-                                                               : ImGuiWindowFlags_NoScrollWithMouse;
+    const float content_h = state_.geometry.timeline_min_content_h;
+    const bool has_room = timeline_h >= timeline_min_h ||
+                          (content_h > 0 && timeline_h >= content_h + ImGui::GetFrameHeight() +
+                                                              2 * ImGui::GetStyle().WindowPadding.y);
+    const ImGuiWindowFlags fits = has_room ? ImGuiWindowFlags_NoScrollbar : ImGuiWindowFlags_NoScrollWithMouse;
     if (ImGui::Begin(p->Title(), nullptr, kPanelFlags | fits)) p->Draw(state_);
     state_.geometry.timeline_y0 = split_y;
     DragTimelineTitleBar(split_y, top, body_h);

@@ -31,6 +31,7 @@ class TimelinePanel : public Panel {
       ImGui::TextDisabled("No session.");
       return;
     }
+    const float start_y = ImGui::GetCursorPosY();
     DrawTransport(app);
     // Short of room, the thumbnails give way first: the strip with its legend
     // and two readable plots always show.
@@ -38,12 +39,17 @@ class TimelinePanel : public Panel {
     const float without_thumbs =
         ImGui::GetFrameHeightWithSpacing() + 2 * (Px(kMinPlotHeight) + spacing) + StripHeight();
     thumbs_had_room_ = ImGui::GetContentRegionAvail().y >= without_thumbs + Px(kThumbStripHeight) + spacing;
-    if (app.view.show_thumbnails && thumbs_had_room_)
+    const bool thumbs = app.view.show_thumbnails && thumbs_had_room_;
+    if (thumbs)
       DrawThumbnails(app);
     else
       app.geometry.thumbs_y0 = app.geometry.thumbs_y1 = 0;
     DrawSignals(app);
     timeline_.Draw(app);
+    // What it takes without thumbnails and with the smallest plots, for the
+    // layout of a window too short for the usual share (StudioApp::Frame).
+    app.geometry.timeline_min_content_h = ImGui::GetCursorPosY() - start_y - 2 * (plot_h_ - Px(kMinPlotHeight)) -
+                                          (thumbs ? Px(kThumbStripHeight) + spacing : 0.0f);
   }
 
   // The smallest "nice" frame step (1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 x 10^k)
@@ -224,6 +230,7 @@ class TimelinePanel : public Panel {
     const float plot_h =
         std::max(Px(kMinPlotHeight),
                  (ImGui::GetContentRegionAvail().y - StripHeight()) / 2 - ImGui::GetStyle().ItemSpacing.y);
+    plot_h_ = plot_h;
     auto series_for = [&](const std::vector<float>& raw, const std::vector<float>& clipped,
                           const std::vector<float>& median, const std::vector<float>& filtered,
                           std::vector<PlotSeries>& out) {
@@ -284,6 +291,7 @@ class TimelinePanel : public Panel {
   float StripHeight() const { return timeline_.Height() + 4; }
 
   Timeline timeline_;
+  float plot_h_ = 0;  // each plot's height in the last frame
   const void* thumbs_owner_ = nullptr;
   bool thumbs_had_room_ = true;  // last frame: the thumbnail strip fitted
   std::unordered_map<int64_t, std::unique_ptr<Texture>> thumb_textures_;
