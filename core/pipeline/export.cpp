@@ -158,7 +158,11 @@ void OutdatedEntries(const dataset::Session& session, const ExportOptions& optio
   } catch (const Error&) {
     return;  // ExportSession says what is wrong with it
   }
-  if (!manifest) return;
+  // Another session's folder: ExportSession refuses it, and its episodes are
+  // no cut of this session's (a warning about them had come before the refusal).
+  if (!manifest ||
+      !SameSession(*manifest, session.id, session.source.path, static_cast<int64_t>(session.frames.size())))
+    return;
   auto rewritten = [&](const std::string& format, const std::string& id) {
     if (!options.formats.count(format)) return false;
     return options.episode_ids.empty() ||

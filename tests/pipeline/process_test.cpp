@@ -231,6 +231,12 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
                 .find("another session (of the same video, processed separately)"),
             std::string::npos);
   EXPECT_EQ(ReadExportManifest(dir / "episodes")->session_id, session.id);
+  // Nor are another session's files "an earlier cut" of its episodes: no
+  // warning of them before the refusal.
+  dataset::Session recut = reprocessed;
+  recut.episodes[0].range.end -= 10;
+  for (const std::string& warning : ExportWarnings(recut, other_tum, dir / "episodes"))
+    EXPECT_EQ(warning.find("earlier cut"), std::string::npos) << warning;
   // The video processed again into the same folder (process --overwrite)
   // replaces that session: it keeps its id, and so its export folder.
   dataset::AdoptIdOfReplacedSession(reprocessed, dir / "out" / kSessionFileName);
