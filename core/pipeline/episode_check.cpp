@@ -23,7 +23,14 @@ std::vector<fs::path> AlohaEpisodeFiles(const std::vector<fs::path>& inputs) {
     std::vector<fs::path> inside;
     for (fs::directory_iterator it(input, ec), end; !ec && it != end; it.increment(ec))
       if (it->path().extension() == ".hdf5" && it->is_regular_file(ec)) inside.push_back(it->path());
-    if (inside.empty()) throw Error("episodes", input.string(), "folder holds no .hdf5 files");
+    if (inside.empty()) {
+      // An export's own folder: its episodes are in hdf5/, which is said.
+      if (fs::is_directory(input / "hdf5", ec))
+        throw Error("episodes", input.string(),
+                    "folder holds no .hdf5 files (an export folder? its episodes are in " + (input / "hdf5").string() +
+                        ")");
+      throw Error("episodes", input.string(), "folder holds no .hdf5 files");
+    }
     std::sort(inside.begin(), inside.end());
     files.insert(files.end(), inside.begin(), inside.end());
   }

@@ -163,11 +163,11 @@ std::string LabelEvalResult::ToText() const {
   text += buf;
   text += TransitionsText(e.transitions);
   text += "  confusion (rows = ground truth, columns = predicted; F/S/B = forward/stop/backward,\n"
-          "  L/-/R = left/straight/right):\n                 ";
+          "  L/-/R = left/straight/right):\n                   ";  // under the names, "backward_straight" the longest
   for (int p = 0; p < motion::kNumActions; ++p) text += "    " + ShortName(motion::Action::FromIndex(p));
   text += "\n";
   for (int g = 0; g < motion::kNumActions; ++g) {
-    std::snprintf(buf, sizeof(buf), "  %-15s", motion::ToString(motion::Action::FromIndex(g)).c_str());
+    std::snprintf(buf, sizeof(buf), "  %-17s", motion::ToString(motion::Action::FromIndex(g)).c_str());
     text += buf;
     for (int p = 0; p < motion::kNumActions; ++p) {
       std::snprintf(buf, sizeof(buf), "%6lld", static_cast<long long>(e.confusion[g][p]));

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
@@ -227,6 +228,19 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
   for (const auto& row : j["confusion"]) for (const auto& c : row) total += c.get<int64_t>();
   EXPECT_EQ(total, 120);
 
+  // The confusion table's columns line up under their heads, the longest
+  // name ("backward_straight") included.
+  {
+    const CliRun table = Egonav("eval labels " + session + " --ground-truth " + walk, false);
+    std::istringstream lines(table.out);
+    std::vector<size_t> widths;
+    for (std::string line; std::getline(lines, line);)
+      if (line.find("FL    F-") != std::string::npos || line.rfind("  forward_", 0) == 0 ||
+          line.rfind("  stop_", 0) == 0 || line.rfind("  backward_", 0) == 0)
+        widths.push_back(line.size());
+    ASSERT_EQ(widths.size(), 10u) << table.out;
+    EXPECT_EQ(std::count(widths.begin(), widths.end(), widths[0]), 10) << table.out;
+  }
   // Warnings go to stderr, so that a summary piped to a file does not hide them.
   {
     std::ifstream in(dir / "walk" / "actions.csv");
@@ -288,6 +302,12 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
   EXPECT_EQ(list[0]["image_gzip_level"], 0) << "exported with --hdf5-gzip 0 above";
   EXPECT_EQ(list[0]["image_shape"], nlohmann::json::array({480, 640, 3}));
   EXPECT_EQ(list[0]["instruction"], "Go.");
+  // The export's own folder is pointed to its hdf5/.
+  CliRun root = Egonav("episodes " + episodes);
+  EXPECT_EQ(root.status, 1);
+  EXPECT_NE(root.out.find("folder holds no .hdf5 files (an export folder? its episodes are in " + episodes + "/hdf5)"),
+            std::string::npos)
+      << root.out;
   WriteFileAtomic(dir / "broken.hdf5", "not an episode");
   CliRun mixed = Egonav("episodes " + episodes + "/hdf5/episode_0.hdf5 " + (dir / "broken.hdf5").string());
   EXPECT_EQ(mixed.status, 1);
