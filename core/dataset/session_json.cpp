@@ -544,6 +544,13 @@ Session SessionFromJson(const nlohmann::json& j, const std::string& where) {
     c.range = RangeFromJson(cf.Array("range"), prefix + "range", where);
     c.action = ActionFromJson(cf.Required<json>("action"), prefix + "action", where);
     cf.RejectUnknown();
+    // As for episodes: a correction of frames the session does not have (an
+    // edit made for another cut, by hand) had loaded, counted and exported nothing.
+    if (c.range.begin < span.begin || c.range.end > span.end)
+      throw Error(kWhat, where,
+                  "field '" + prefix + "range' [" + std::to_string(c.range.begin) + ", " +
+                      std::to_string(c.range.end) + ") lies outside the session's frames [" +
+                      std::to_string(span.begin) + ", " + std::to_string(span.end) + ")");
     s.corrections.push_back(c);
   }
   f.RejectUnknown();

@@ -266,6 +266,9 @@ TEST(SessionJson, MissingAndWrongFieldsAreNamed) {
   j["corrections"][0]["action"] = 3;
   ExpectError(j, {"corrections[0].action"});
   j = ValidJson();
+  j["corrections"][0]["range"] = {20, 40};
+  ExpectError(j, {"corrections[0].range", "outside the session's frames [0, 30)"});
+  j = ValidJson();
   j["episodes"][0]["tags"]["fruit"] = 7;
   ExpectError(j, {"episodes[0].tags.fruit"});
   j = ValidJson();
