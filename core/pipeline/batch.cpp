@@ -29,7 +29,9 @@ void BatchOptions::Check() const {
 nlohmann::json BatchReport::ToJson() const {
   nlohmann::json failed = nlohmann::json::array();
   for (const auto& [input, error] : failures) failed.push_back({{"input", input}, {"error", error}});
-  return {{"processed", processed}, {"skipped", skipped}, {"failed", failed}, {"warnings", warnings}};
+  nlohmann::json items = nlohmann::json::array();
+  for (const Outcome& o : outcomes) items.push_back({{"input", o.input}, {"output", o.output}, {"result", o.result}});
+  return {{"processed", processed}, {"skipped", skipped}, {"failed", failed}, {"warnings", warnings}, {"items", items}};
 }
 
 namespace {
@@ -366,6 +368,7 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
   std::optional<geometry::CameraIntrinsics> calibration;  // a broken file, too
   if (!options.calibration_path.empty()) calibration = geometry::LoadCameraJson(options.calibration_path);
   BatchReport report;
+  for (const BatchItem& item : items) report.outcomes.push_back({item.input.string(), item.output_dir.string(), ""});
   std::mutex mutex;
   std::atomic<size_t> next{0};
   std::atomic<int64_t> done{0};
@@ -432,6 +435,7 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
       if (skipped) ++report.skipped;
       else if (error.empty()) ++report.processed;
       else report.failures.emplace_back(item.input.string(), error);
+      report.outcomes[k].result = skipped ? "skipped" : error.empty() ? "processed" : "failed";
       if (progress.report) progress.report("batch", ++done, total);
     }
   };

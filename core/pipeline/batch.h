@@ -39,6 +39,13 @@ struct BatchReport {
   // session.previous.json), and skipped outputs made with other settings,
   // for the user to see.
   std::vector<std::string> warnings;
+  // Per item, in the list's order: its output folder, and "processed",
+  // "skipped" or "failed" ("" for one a cancel left undone). Output names
+  // depend on the other inputs (clashing stems), so the JSON says them.
+  struct Outcome {
+    std::string input, output, result;
+  };
+  std::vector<Outcome> outcomes;
   nlohmann::json ToJson() const;
 };
 

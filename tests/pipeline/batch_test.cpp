@@ -133,6 +133,14 @@ TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
   EXPECT_NE(first.failures[0].second.find("broken.avi"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "out" / "one" / "session.vo_features.bin"));
   EXPECT_FALSE(fs::exists(dir / "out" / "broken")) << "a failed video leaves no log and no empty folder";
+  // Each input's output folder and what became of it, in the list's order (jobs 2 or not).
+  const nlohmann::json listed = first.ToJson()["items"];
+  ASSERT_EQ(listed.size(), 3u);
+  EXPECT_EQ(listed[0], (nlohmann::json{{"input", (dir / "videos" / "broken.avi").string()},
+                                       {"output", (dir / "out" / "broken").string()},
+                                       {"result", "failed"}}));
+  EXPECT_EQ(listed[1]["result"], "processed");
+  EXPECT_EQ(listed[2]["output"], (dir / "out" / "two").string());
   for (const auto& entry : fs::recursive_directory_iterator(dir / "out"))
     EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
 
