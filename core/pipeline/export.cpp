@@ -174,8 +174,15 @@ void OutdatedEntries(const dataset::Session& session, const ExportOptions& optio
     if (held == manifest->episode_of.end()) continue;
     const auto episode = std::find_if(session.episodes.begin(), session.episodes.end(),
                                       [&](const dataset::Episode& e) { return e.id == held->second; });
-    if (episode == session.episodes.end()) continue;
     const std::string format = fs::path(entry).begin()->string();
+    if (episode == session.episodes.end()) {
+      // A removed episode's files stay unless this export writes their format
+      // whole (which removes what the session no longer has); they had stayed
+      // in silence, for a loader to train on an episode deleted.
+      if (options.formats.count(format) && options.episode_ids.empty()) continue;
+      outdated.push_back(entry + " holds " + held->second + ", an episode the session no longer has");
+      continue;
+    }
     if (rewritten(format, episode->id)) continue;
     if (frames[0] == episode->range.begin && frames[1] == episode->range.end) continue;
     outdated.push_back(entry + " holds " + episode->id + " as frames " + std::to_string(frames[0]) + "-" +
@@ -187,7 +194,8 @@ void OutdatedEntries(const dataset::Session& session, const ExportOptions& optio
   for (size_t i = 0; i < outdated.size() && i < 3; ++i) listed += (i ? "; " : "") + outdated[i];
   if (outdated.size() > 3) listed += "; and " + std::to_string(outdated.size() - 3) + " more";
   warnings.push_back("this export leaves files of an earlier cut of its episodes (" + listed +
-                     "): export those formats and episodes again, so that every format holds the same episodes");
+                     "): export those formats again, all episodes (a format exported whole loses what the session "
+                     "no longer has), so that every format holds the same episodes");
 }
 
 // A prompt on fewer frames than the export's sampling interval may hold no

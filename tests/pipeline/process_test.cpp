@@ -328,6 +328,16 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   }
   EXPECT_TRUE(fs::exists(dir / "episodes" / "folder" / "ep001" / "actions.csv"));
   EXPECT_TRUE(fs::exists(dir / "episodes" / "tum" / "ep001.tum"));
+  // Merged back (ep001 gone), an export of some formats or episodes leaves
+  // ep001's files: said (they had stayed in silence).
+  ExportOptions tum_of_ep000 = other_tum;
+  tum_of_ep000.episode_ids = {"ep000"};
+  const std::vector<std::string> gone = ExportWarnings(session, tum_of_ep000, dir / "episodes");
+  ASSERT_FALSE(gone.empty());
+  EXPECT_NE(gone.back().find("folder/ep001 holds ep001, an episode the session no longer has"), std::string::npos)
+      << gone.back();
+  for (const std::string& warning : ExportWarnings(session, replace, dir / "episodes"))
+    EXPECT_EQ(warning.find("folder/ep001"), std::string::npos) << "exported whole, the folder format loses it";
   ExportSession(session, dir / "episodes", replace);
   EXPECT_FALSE(fs::exists(dir / "episodes" / "folder" / "ep001"));
   EXPECT_FALSE(fs::exists(dir / "episodes" / "tum" / "ep001.tum"));
