@@ -14,7 +14,9 @@
 #include "core/video/frame_source.h"
 #include "tests/test_support.h"
 #include "tests/ui/panel_harness.h"
+#include "tests/ui/session_fixture.h"
 #include "tests/ui/video_fixture.h"
+#include "ui/model/document.h"
 
 namespace egonav::ui {
 namespace {
@@ -285,6 +287,45 @@ TEST(ExportDialog, AnEarlierExportIsReplacedOnlyWhenTheUserSaysSo) {
   studio.Render(2);
   EXPECT_TRUE(fs::exists(actions));
   EXPECT_TRUE(state.error_message.empty()) << state.error_message;
+}
+
+// Opening another session over unsaved edits asks first (the menu, the
+// Files window and a drop had replaced it at once, the edits lost): Cancel
+// keeps it, Save and open saves it, Discard opens without and drops the
+// autosave, which the next start had offered back as a crash's.
+TEST(UnsavedDialog, OpeningAnotherSessionAsksFirst) {
+  egonav::testing::TempDir dir;
+  testing::WriteTestVideo(dir / "walk.avi", 60);
+  dataset::SaveSession(testing::MakeSessionOfVideo(dir / "walk.avi", 60), dir / "a.json");
+  dataset::SaveSession(testing::MakeSessionOfVideo(dir / "walk.avi", 60), dir / "b.json");
+  AppState state;
+  state.OpenSession(dir / "a.json");
+  OffscreenStudio studio(state, 1000, 700);
+  studio.Render(2);
+  state.PaintFrames({10, 20}, testing::kStop.Index());
+  state.HandleDroppedPath(dir / "b.json");
+  studio.Render(3);
+  EXPECT_EQ(state.geometry.modal, "Replace the session?");
+  EXPECT_EQ(state.doc->path, dir / "a.json") << "nothing replaced before the answer";
+  ClickDialogButton(studio, state, "Cancel");
+  EXPECT_EQ(state.doc->path, dir / "a.json");
+  EXPECT_TRUE(state.doc->dirty()) << "the edits are still there";
+
+  state.OpenSessionAsking(dir / "b.json");
+  studio.Render(3);
+  ClickDialogButton(studio, state, "Save and open");
+  EXPECT_EQ(state.doc->path, dir / "b.json");
+  EXPECT_EQ(dataset::LoadSession(dir / "a.json").corrections.size(), 1u) << "saved before b opened";
+
+  state.PaintFrames({30, 40}, testing::kStop.Index());
+  WriteAutosave(*state.doc);
+  ASSERT_TRUE(fs::exists(AutosavePath(dir / "b.json")));
+  state.OpenSessionAsking(dir / "a.json");
+  studio.Render(3);
+  ClickDialogButton(studio, state, "Discard");
+  EXPECT_EQ(state.doc->path, dir / "a.json");
+  EXPECT_TRUE(dataset::LoadSession(dir / "b.json").corrections.empty());
+  EXPECT_FALSE(fs::exists(AutosavePath(dir / "b.json"))) << "discarded edits are not offered back";
 }
 
 }  // namespace

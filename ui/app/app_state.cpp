@@ -136,6 +136,29 @@ void AppState::OpenSession(const fs::path& path) {
   if (FindRecovery(path)) recovery_offer = path;
 }
 
+void AppState::OpenSessionAsking(const fs::path& path) {
+  auto open = [this, path] {
+    try {
+      OpenSession(path);
+    } catch (const std::exception& e) {
+      ShowError(e.what());
+    }
+  };
+  CommitPendingEdit();  // text being typed is an unsaved change too
+  if (doc && doc->dirty()) {
+    pending_replace = open;
+    pending_replace_what = "Opening " + path.string();
+    return;
+  }
+  open();
+}
+
+void AppState::DiscardChanges() {
+  if (!doc || doc->path.empty()) return;
+  std::error_code ec;
+  fs::remove(AutosavePath(doc->path), ec);
+}
+
 namespace {
 // A closed video leaves hundreds of MB of decoded frames and a session's
 // per-frame arrays on glibc's free lists, which it keeps; hand them back so
@@ -438,12 +461,8 @@ void AppState::PollJobs() {
     return;
   }
   if (job_kind == "process" && !pending_session_.empty()) {
-    try {
-      OpenSession(pending_session_);
-      Notify("processed into " + pending_session_.string());
-    } catch (const std::exception& e) {
-      ShowError(e.what());
-    }
+    Notify("processed into " + pending_session_.string());
+    OpenSessionAsking(pending_session_);  // edits made meanwhile are asked about
     pending_session_.clear();
   } else if (job_kind == "export" && export_summary_ && !export_summary_->empty()) {
     Notify(*export_summary_);
@@ -639,7 +658,7 @@ void AppState::HandleDroppedPath(const fs::path& path) {
   try {
     const std::string ext = path.extension().string();
     if (ext == ".json") {
-      OpenSession(path);
+      OpenSessionAsking(path);
     } else if ((video_missing || (!video_other_file.empty() && !video_other_file_kept)) && doc) {
       TryRelocateVideo(path.string(), false);  // checked as a file chosen in the dialog; it shows why not
     } else {

@@ -214,6 +214,11 @@ class AppState {
   std::string error_message;       // shown in a modal until dismissed
   bool confirm_close = false;      // unsaved-changes prompt is open
   bool quit = false;               // the app should exit now
+  // Another session to replace one with unsaved changes (opened, dropped, a
+  // video's processing finished): waits for the studio's question (Save,
+  // Discard, Cancel); `pending_replace_what` says what it is.
+  std::function<void()> pending_replace;
+  std::string pending_replace_what;
   std::filesystem::path recovery_offer;  // autosave found for the session being opened
   // Questions about the session's video, asked by the studio's video dialog:
   // the file is not there (ask for its new location), or the file there is
@@ -244,6 +249,13 @@ class AppState {
 
   // Document lifecycle. Errors are thrown (callers show them).
   void OpenSession(const std::filesystem::path& path);
+  // OpenSession for a person's request (menu, Files window, drop, a finished
+  // processing): with unsaved changes it waits for the question instead
+  // (pending_replace); errors are shown. Opening had dropped the edits.
+  void OpenSessionAsking(const std::filesystem::path& path);
+  // The unsaved edits are given up: the document's autosave goes with them
+  // (the next start had offered them back as a crash's).
+  void DiscardChanges();
   void SetDocument(Document doc);
   void CloseDocument();
   void Save();  // commits a pending text edit first

@@ -240,13 +240,7 @@ void StudioApp::DrawMenuBar() {
     }
     if (ImGui::BeginMenu("Recent", !state_.recent_files.empty())) {
       for (const auto& r : state_.recent_files)
-        if (ImGui::MenuItem(r.c_str())) {
-          try {
-            state_.OpenSession(r);
-          } catch (const std::exception& e) {
-            state_.ShowError(e.what());
-          }
-        }
+        if (ImGui::MenuItem(r.c_str())) state_.OpenSessionAsking(r);
       ImGui::EndMenu();
     }
     if (ImGui::MenuItem("Save", "Ctrl+S", false, state_.doc.has_value())) {
@@ -543,6 +537,7 @@ void StudioApp::DrawModals() {
     }
     ImGui::SameLine();
     if (ModalButton("Discard")) {
+      state_.DiscardChanges();
       state_.quit = true;
       state_.confirm_close = false;
       ImGui::CloseCurrentPopup();
@@ -550,6 +545,34 @@ void StudioApp::DrawModals() {
     ImGui::SameLine();
     if (ModalButton("Cancel")) {
       state_.confirm_close = false;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+  // Another session for one with unsaved changes: the same question, before it replaces it.
+  if (state_.pending_replace && !state_.confirm_close && state_.error_message.empty())
+    ImGui::OpenPopup("Replace the session?");
+  if (BeginModal("Replace the session?")) {
+    ImGui::Text("The session has unsaved changes. %s replaces it.", state_.pending_replace_what.c_str());
+    auto go_on = [&](bool save) {
+      std::function<void()> replace = std::move(state_.pending_replace);
+      state_.pending_replace = nullptr;
+      ImGui::CloseCurrentPopup();
+      try {
+        if (save) state_.Save();
+        else state_.DiscardChanges();
+      } catch (const std::exception& e) {
+        state_.ShowError(e.what());
+        return;  // not saved: the session stays
+      }
+      replace();
+    };
+    if (ModalButton("Save and open")) go_on(true);
+    ImGui::SameLine();
+    if (ModalButton("Discard")) go_on(false);
+    ImGui::SameLine();
+    if (ModalButton("Cancel")) {
+      state_.pending_replace = nullptr;
       ImGui::CloseCurrentPopup();
     }
     ImGui::EndPopup();
@@ -586,7 +609,7 @@ void StudioApp::DrawVideoQuestion() {
   // Asked when no other question is: a modal opened every frame beside
   // another (Unsaved changes, an error) closed it and was closed by it, each
   // frame, and the studio showed neither and took no input.
-  const bool other_question = !state_.recovery_offer.empty() || state_.confirm_close ||
+  const bool other_question = !state_.recovery_offer.empty() || state_.confirm_close || state_.pending_replace ||
                               !state_.error_message.empty() || !state_.export_to_confirm.format.empty() ||
                               browser_open_;
   if ((state_.video_missing || other_file) && state_.doc && !other_question)
@@ -787,7 +810,7 @@ void StudioApp::DrawFileBrowser() {
   if (confirmed && !browser_name_.empty()) {
     const fs::path chosen = browser_dir_ / browser_name_;
     try {
-      if (browser_purpose_ == "open") state_.OpenSession(chosen);
+      if (browser_purpose_ == "open") state_.OpenSessionAsking(chosen);
       else if (browser_purpose_ == "save_as") state_.SaveAs(chosen);
       else if (browser_purpose_ == "relocate") state_.TryRelocateVideo(chosen.string(), false);  // else the dialog says why
       else if (browser_purpose_ == "process") {
