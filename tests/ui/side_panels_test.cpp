@@ -261,6 +261,40 @@ TEST(EpisodesPanel, PromptsAreRemovedReusedAndKeptInsideTheEpisode) {
   ASSERT_EQ(f.state.doc->session.episodes[0].prompts.size(), 3u);
   EXPECT_EQ(f.state.doc->session.episodes[0].prompts[2].range, (dataset::FrameRange{350, 400}));
   EXPECT_EQ(f.state.doc->session.episodes[0].prompts[2].text, "turn left") << "the text of the prompt clicked";
+  // Clicked, its frames still selected, a prompt is changed, not added again.
+  f.Render("Episodes");
+  const auto [qx, qy] = f.state.geometry.panel_buttons.at("prompt 1");
+  f.Render("Episodes", 4, testing::ClickAt(qx, qy));
+  ASSERT_EQ(f.state.geometry.panel_buttons.count("change prompt"), 1u);
+  const auto [bx, by] = f.state.geometry.panel_buttons.at("prompt box");
+  f.Render("Episodes", 4, testing::ClickAt(bx, by));
+  f.Render("Episodes", 2, [](int i, InputFrame& in) {
+    if (i == 0) in.text = " now";
+  });
+  const auto [cx, cy] = f.state.geometry.panel_buttons.at("change prompt");
+  f.Render("Episodes", 4, testing::ClickAt(cx, cy));
+  ASSERT_EQ(f.state.doc->session.episodes[0].prompts.size(), 3u);
+  EXPECT_EQ(f.state.doc->session.episodes[0].prompts[1].text, "turn left now");
+  EXPECT_EQ(f.state.doc->session.episodes[0].prompts[1].range, (dataset::FrameRange{300, 350}));
+}
+
+// The tag and prompt boxes belong to one episode: a tag loaded for one is
+// not ready to set on another (it had been, and on another session too).
+TEST(EpisodesPanel, TagAndPromptBoxesStartEmptyForAnotherEpisode) {
+  dataset::Session s = testing::MakeSession();
+  s.episodes = dataset::SplitEpisode(s, s.episodes[0].id, 300);
+  s.episodes[0].tags = {{"goal", "door"}};
+  PanelFixture f(std::move(s), 700, 900);
+  f.state.SetFrame(10);
+  f.Render("Episodes");
+  const auto [tx, ty] = f.state.geometry.panel_buttons.at("tag goal");
+  f.Render("Episodes", 4, testing::ClickAt(tx, ty));  // goal = door in the boxes
+  f.state.SelectEpisode(1);
+  f.state.SetFrame(400);
+  f.Render("Episodes", 2);
+  const auto [bx, by] = f.state.geometry.panel_buttons.at("set tag");
+  f.Render("Episodes", 4, testing::ClickAt(bx, by));
+  EXPECT_TRUE(f.state.doc->session.episodes[1].tags.empty()) << "the other episode's tag was not set here";
 }
 
 // Many episodes scroll in a list of six rows: two dozen had pushed the

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
+#include <optional>
+#include <utility>
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -353,6 +355,15 @@ class EpisodesPanel : public Panel {
     // the document changed, and when the box got another width while idle.
     const ImGuiStyle& style = ImGui::GetStyle();
     const float wrap_w = ImGui::GetContentRegionAvail().x - 2 * style.FramePadding.x - style.ScrollbarSize;
+    // The tag and prompt boxes are of one episode of one document too: a tag
+    // typed for one had stood ready to set on the next, or in another session.
+    if (boxes_for_ != std::pair{app.document_serial, s.episodes[e].id}) {
+      boxes_for_ = {app.document_serial, s.episodes[e].id};
+      tag_key_.clear();
+      tag_value_.clear();
+      prompt_.clear();
+      changed_prompt_.reset();
+    }
     if (edit_for_ != &s.episodes[e] || edit_rev_ != app.doc->undo.revision()) {
       SetInstructionBox(s.episodes[e].instruction, wrap_w);
       edit_for_ = &s.episodes[e];
@@ -404,11 +415,15 @@ class EpisodesPanel : public Panel {
     ImGui::TextDisabled("tags");
     int row_id = 0;
     // A click on a tag puts it in the boxes below, to change or remove it.
-    for (const auto& [k, val] : s.episodes[e].tags)
-      if (WrappedSelectable(++row_id, k + " = " + val, k == tag_key_)) {
+    for (const auto& [k, val] : s.episodes[e].tags) {
+      const bool clicked = WrappedSelectable(++row_id, k + " = " + val, k == tag_key_);
+      const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+      app.geometry.panel_buttons["tag " + k] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
+      if (clicked) {
         tag_key_ = k;
         tag_value_ = val;
       }
+    }
     ImGui::SetNextItemWidth(Px(80));
     // Empty, with the usual keys as the hint: a key filled in ("fruit") had
     // been set by a click on 'set tag' after typing only a value.
@@ -423,7 +438,7 @@ class EpisodesPanel : public Panel {
     const bool has_tag = tag != s.episodes[e].tags.end(), removes = tag_value_.empty() && has_tag;
     const bool unchanged = has_tag && tag->second == tag_value_;
     ImGui::BeginDisabled(tag_key_.empty() || (tag_value_.empty() && !removes) || unchanged);
-    const bool tag_clicked = ImGui::Button(removes ? "remove tag" : "set tag");
+    const bool tag_clicked = NotedButton(app, removes ? "remove tag" : "set tag");
     ImGui::EndDisabled();
     if (tag_clicked) {
       auto tags = s.episodes[e].tags;
@@ -433,11 +448,21 @@ class EpisodesPanel : public Panel {
     }
     ImGui::TextDisabled("prompts");
     DrawPrompts(app, e);
+    // A prompt clicked in the list, its frames still selected, is changed by
+    // the button; otherwise it adds one (a changed text had been added as a
+    // second prompt over the same frames).
+    const auto& prompts_now = s.episodes[e].prompts;
+    const bool changes = changed_prompt_ && *changed_prompt_ < prompts_now.size() &&
+                         v.selection == prompts_now[*changed_prompt_].range;
+    const char* kAddPrompt = changes ? "change prompt" : "add prompt on selection";
     // The input takes what the button leaves (the button goes below it in a narrow panel).
-    const char* kAddPrompt = "add prompt on selection";
     const float beside = ImGui::GetContentRegionAvail().x - ButtonWidth(kAddPrompt) - ImGui::GetStyle().ItemSpacing.x;
     ImGui::SetNextItemWidth(beside >= Px(120) ? beside : -1);
     ImGui::InputTextWithHint("##prompt", "prompt for the selected frames", &prompt_);
+    {
+      const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+      app.geometry.panel_buttons["prompt box"] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
+    }
     if (beside >= Px(120)) ImGui::SameLine();
     // The selection-based edits are greyed out, with the reason, until frames are selected.
     const bool selected = v.selection.has_value();
@@ -450,8 +475,10 @@ class EpisodesPanel : public Panel {
     ImGui::BeginDisabled(on.size() <= 0 || Trimmed(prompt_).empty());
     if (NotedButton(app, kAddPrompt)) {
       auto prompts = s.episodes[e].prompts;
-      prompts.push_back({on, prompt_});
+      if (changes) prompts[*changed_prompt_].text = prompt_;
+      else prompts.push_back({on, prompt_});
       app.Do([&] { return SetPrompts(s, e, prompts); });
+      changed_prompt_.reset();
     }
     ImGui::EndDisabled();
     if (selected && on.size() <= 0 && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
@@ -503,7 +530,7 @@ class EpisodesPanel : public Panel {
       app.geometry.panel_buttons[remove_label] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("remove this prompt");
       ImGui::SameLine();
-      const bool chosen = app.view.selection == p.range;
+      const bool chosen = changed_prompt_ == k;
       const bool clicked = WrappedSelectable(static_cast<int>(k), FramesText(p.range) + "  " + p.text, chosen);
       const ImVec2 row_lo = ImGui::GetItemRectMin(), row_hi = ImGui::GetItemRectMax();
       app.geometry.panel_buttons["prompt " + std::to_string(k)] = {(row_lo.x + row_hi.x) / 2, (row_lo.y + row_hi.y) / 2};
@@ -512,8 +539,10 @@ class EpisodesPanel : public Panel {
         app.view.selection = p.range;
         app.SetFrame(p.range.begin);
         prompt_ = p.text;
+        changed_prompt_ = k;
       }
       if (remove) {
+        changed_prompt_.reset();
         auto kept = prompts;
         kept.erase(kept.begin() + static_cast<std::ptrdiff_t>(k));
         app.Do([&] { return SetPrompts(app.doc->session, e, kept); });
@@ -568,6 +597,8 @@ class EpisodesPanel : public Panel {
   size_t shown_episode_ = static_cast<size_t>(-1);  // the row last scrolled into view
   uint64_t edit_rev_ = 0;
   std::string instruction_, tag_key_, tag_value_, prompt_;
+  std::pair<uint64_t, std::string> boxes_for_;  // the document and episode the tag and prompt boxes belong to
+  std::optional<size_t> changed_prompt_;        // the prompt clicked in the list, for "change prompt"
   float wrap_w_ = 0;
   bool box_active_ = false;  // being typed into, as of the last frame
 };
