@@ -378,6 +378,10 @@ TEST(Script, ReviewNextGoesToTheQueuesItems) {
   EXPECT_EQ(bare.view.review_index, static_cast<size_t>(it - q.begin()));
   EXPECT_FALSE(bare.view.selection.has_value());
   EXPECT_EQ(bare.view.side_tab, "Episodes");
+  // The next item, a span, brings the queue back (the Episodes tab had stayed in front).
+  RunScriptLine(bare, "review next", {});
+  EXPECT_TRUE(bare.view.selection.has_value());
+  EXPECT_EQ(bare.view.side_tab, "Review");
 }
 
 TEST(Script, ErrorsNameFileAndLine) {

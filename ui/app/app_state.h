@@ -63,6 +63,7 @@ struct ViewState {
   size_t episode = 0;        // selected episode in the episodes panel
   size_t review_index = kNoReviewItem;  // position in the review queue; none until one is chosen
   std::string side_tab;      // side tab to bring to front on the next frame ("" = leave)
+  bool review_brought_episodes = false;  // the review queue brought the Episodes tab forward (its next item goes back)
   // The video row's share of the height between the menu and status bars, set
   // by dragging the Timeline's title bar; 0 = automatic (StudioApp::Frame).
   float top_share = 0;

@@ -710,8 +710,12 @@ class ReviewPanel : public Panel {
     if (item.kind == ReviewKind::kNoInstruction) {
       app.view.selection.reset();
       app.view.side_tab = "Episodes";
+      app.view.review_brought_episodes = true;
     } else {
       app.view.selection = item.range;
+      // Back to the queue, which the Episodes tab had hidden for the rest of the review.
+      if (app.view.review_brought_episodes) app.view.side_tab = "Review";
+      app.view.review_brought_episodes = false;
     }
     app.view.axis.Follow(static_cast<double>(app.Position(item.range.begin)));
   }

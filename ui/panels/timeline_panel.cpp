@@ -221,10 +221,17 @@ class TimelinePanel : public Panel {
     SameLineIfFitsWidth(ImGui::CalcTextSize("thresholds").x, Px(18));
     ImGui::AlignTextToFramePadding();
     ImGui::TextDisabled("thresholds");
-    LegendEntry("forward", kForward);
-    LegendEntry("backward", kBackward);
-    LegendEntry("turn", kTurn);
-    if (in_place_shown) LegendEntry("turn in place", kTurnInPlace);
+    // With their values: the plots' margin has room for them only when the
+    // plots are tall (at their smallest, none had shown anywhere).
+    auto entry = [](const char* name, double value, bool both_signs, uint32_t colour) {
+      char text[64];
+      std::snprintf(text, sizeof text, both_signs ? "%s \xC2\xB1%.2f" : "%s %.2f", name, value);  // U+00B1
+      LegendEntry(text, colour);
+    };
+    entry("forward", mo.forward_threshold, false, kForward);
+    entry("backward", mo.backward_threshold, false, kBackward);
+    entry("turn", w_thr, true, kTurn);
+    if (in_place_shown) entry("turn in place", w_in_place, true, kTurnInPlace);
     int64_t cursor = app.Position(v.frame);
     // The strip (ruler, five lanes, legend) needs ~175 px; the plots share the rest.
     const float plot_h =
