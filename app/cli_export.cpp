@@ -36,7 +36,7 @@ void AddExportCommand(CLI::App& app) {
       ->check(NonEmptyPath());
   cmd->add_option("--format", args->formats, "Comma-separated: hdf5, folder, tum, all")->capture_default_str();
   cmd->add_option("--episodes", args->episodes, "Comma-separated episode ids (default: all)");
-  AddFieldOption(*cmd, "--rate", args->options.rate_hz, "Resampling rate of image exports, Hz", "export options", "rate_hz");
+  AddFieldOption(*cmd, "--rate", args->options.rate_hz, "Resampling rate of image exports, Hz (0: every frame, folder format only)", "export options", "rate_hz");
   AddFieldOption(*cmd, "--hdf5-gzip", args->options.aloha.image_gzip_level,
                  "gzip level of HDF5 images, 0 (none, fastest to write) to 9", "aloha export options",
                  "image_gzip_level");

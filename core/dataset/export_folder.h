@@ -3,9 +3,12 @@
 //
 //   <out_dir>/<episode id>/frames/000000.jpg ...   one JPEG per sample (BGR->standard JPEG colour)
 //   <out_dir>/<episode id>/actions.csv             one row per sample (actions_csv.h):
-//        frame = sample index (= JPEG number), t_s = seconds since the episode's
-//        first sample, the final label, the robot command (m/s, rad/s) and
-//        source "automatic" | "manual"
+//        frame = sample index (= JPEG number), t_s = the sample's time on the
+//        export's grid, i / rate_hz (at rate 0, the frame's own time since the
+//        first); the frame shown there is the nearest, whose time since the
+//        first sample's is episode.json's source_t_s minus its first (up to
+//        half a frame off the grid, as the HDF5's /egonav/t_s); the final
+//        label, the robot command (m/s, rad/s) and source "automatic" | "manual"
 //   <out_dir>/<episode id>/episode.json            {"format": "egonav-folder", "format_version": 1,
 //        "episode": {id, range, instruction, tags, prompts (source frame ranges
 //        and the matching sample ranges)}, "rate_hz", "num_samples",

@@ -24,7 +24,14 @@ namespace fs = std::filesystem;
 
 void ExportOptions::Check() const {
   if (formats.empty()) throw Error("export", "--format", "no format chosen (hdf5, folder, tum)");
-  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw Error("export options", "rate_hz", "must be a finite number > 0 Hz");
+  if (!(rate_hz >= 0) || !std::isfinite(rate_hz))
+    throw Error("export options", "rate_hz", "must be a finite number >= 0 Hz (0: every frame, folder format only)");
+  // The folder format takes every frame at its own time (documented as
+  // rate 0, and refused here for every format); HDF5 episodes keep one rate.
+  if (rate_hz == 0 && formats.count("hdf5"))
+    throw Error("export options", "rate_hz",
+                "0 (every frame) is for the folder format: HDF5 episodes are at one fixed rate, the robot's "
+                "(default 30 Hz)");
   aloha.Check();  // before any file is read (rate, ids and overwrite are set from the fields above later)
 }
 

@@ -143,7 +143,11 @@ TEST(Cli, BadFlagValuesNameTheFlagTyped) {
   EXPECT_EQ(Egonav("process x.mp4" + out + " --features ORB --matcher lightglue").out,
             "egonav: error: --features ORB: unknown feature extractor 'ORB' (known: orb, sift, superpoint)\n")
       << "the unknown name is the mistake to name";
-  EXPECT_EQ(Egonav("export x" + out + " --rate 0").out, "egonav: error: --rate 0: must be a finite number > 0 Hz\n");
+  EXPECT_EQ(Egonav("export x" + out + " --rate 0").out,
+            "egonav: error: --rate 0: 0 (every frame) is for the folder format: HDF5 episodes are at one fixed rate, "
+            "the robot's (default 30 Hz)\n");
+  EXPECT_EQ(Egonav("export x" + out + " --rate -1").out,
+            "egonav: error: --rate -1: must be a finite number >= 0 Hz (0: every frame, folder format only)\n");
   CliRun zero_jobs = Egonav("batch x" + out + " -j 0");
   EXPECT_EQ(zero_jobs.out, "egonav: error: --jobs 0: must be in [1, 64]\n");
   EXPECT_EQ(zero_jobs.status, 2) << "core checked the value, but the mistake is the flag's: a usage error, "
@@ -153,7 +157,8 @@ TEST(Cli, BadFlagValuesNameTheFlagTyped) {
   EXPECT_EQ(bad_shard.status, 2);
   EXPECT_EQ(Egonav("process x.mp4" + out + " --ransac-threshold inf").out,
             "egonav: error: --ransac-threshold inf: must be a finite number > 0 pixels\n");
-  EXPECT_EQ(Egonav("export x" + out + " --rate 1e999").out, "egonav: error: --rate 1e999: must be a finite number > 0 Hz\n");
+  EXPECT_EQ(Egonav("export x" + out + " --rate 1e999").out,
+            "egonav: error: --rate 1e999: must be a finite number >= 0 Hz (0: every frame, folder format only)\n");
   // A value that is not a number at all: the parser's error, worded the same way (exit 2, a usage error).
   CliRun not_a_number = Egonav("batch x" + out + " --jobs abc");
   EXPECT_EQ(not_a_number.status, 2);
@@ -270,6 +275,9 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
             "egonav: error: --hdf5-gzip is not used without the hdf5 format (--format folder) (see --help)\n");
   EXPECT_EQ(Egonav("export " + session + " -o " + episodes + " --format tum --video /nonexistent.mp4").out,
             "egonav: error: --video is not used without the hdf5 or folder format (--format tum) (see --help)\n");
+  // --rate 0 writes every frame (the folder format).
+  ASSERT_EQ(Egonav("export " + session + " -o " + (dir / "every").string() + " --format folder --rate 0 -q --instruction Go.").status, 0);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir / "every" / "folder" / "ep000" / "frames"), fs::directory_iterator()), 120);
   // An episode id that is not there was mistyped: a usage error, before anything is written.
   CliRun no_episode = Egonav("export " + session + " -o " + (dir / "none").string() + " --episodes ep000,ep07 -q");
   EXPECT_EQ(no_episode.status, 2);
