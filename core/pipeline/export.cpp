@@ -154,9 +154,11 @@ std::string OtherVideoThanProcessed(const dataset::Session& session, const fs::p
 }
 
 namespace {
-// What this export leaves in `out_dir` that no longer matches the session: an
-// entry of a format (or an episode) not exported now, written when its
-// episode spanned other frames. Its loader would train on the old cut.
+// What this export leaves in `out_dir` that no longer matches the session or
+// this export: an entry of a format (or an episode) not exported now, written
+// when its episode spanned other frames or of an episode removed since (its
+// loader would train on the old cut), or sampled at another rate than the
+// episodes written beside it now.
 void OutdatedEntries(const dataset::Session& session, const ExportOptions& options, const fs::path& out_dir,
                      std::vector<std::string>& warnings) {
   std::optional<ExportManifest> manifest;
@@ -195,6 +197,29 @@ void OutdatedEntries(const dataset::Session& session, const ExportOptions& optio
     outdated.push_back(entry + " holds " + episode->id + " as frames " + std::to_string(frames[0]) + "-" +
                        std::to_string(frames[1] - 1) + ", now " + std::to_string(episode->range.begin) + "-" +
                        std::to_string(episode->range.end - 1));
+  }
+  // Episodes kept in a format this export writes, sampled at another rate:
+  // the folder would mix step lengths (an action chunk's 32 steps spanning
+  // 1 s in one episode, 3 s in the next).
+  std::map<std::string, std::vector<std::string>> other_rate;  // format -> "entry at R Hz"
+  for (const auto& [entry, rate] : manifest->rate_of) {
+    const std::string format = fs::path(entry).begin()->string();
+    const auto held = manifest->episode_of.find(entry);
+    if (!options.formats.count(format) || std::abs(rate - options.rate_hz) < 1e-9) continue;
+    if (held != manifest->episode_of.end() && rewritten(format, held->second)) continue;
+    if (options.episode_ids.empty()) continue;  // a format written whole replaces them all
+    char text[64];
+    std::snprintf(text, sizeof text, " at %g Hz", rate);
+    other_rate[format].push_back(entry + text);
+  }
+  for (const auto& [format, entries] : other_rate) {
+    std::string listed;
+    for (size_t i = 0; i < entries.size() && i < 3; ++i) listed += (i ? ", " : "") + entries[i];
+    if (entries.size() > 3) listed += " and " + std::to_string(entries.size() - 3) + " more";
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%g Hz", options.rate_hz);
+    warnings.push_back(format + "/ would hold episodes sampled at " + rate + " (this export) beside others (" + listed +
+                       "): one step would span another time in each; export every episode at one rate");
   }
   if (outdated.empty()) return;
   std::string listed;
@@ -535,7 +560,7 @@ ExportManifest WithPlannedEntries(const std::optional<ExportManifest>& previous,
 // Each format's paths are in the order of `episodes`, as every exporter returns them.
 ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const dataset::Session& session,
                          const std::vector<const dataset::Episode*>& episodes, const fs::path& out_dir,
-                         const WrittenByFormat& written, bool remove_stale) {
+                         const WrittenByFormat& written, double rate_hz, bool remove_stale) {
   ExportManifest next = ManifestOf(previous, session);
   for (const auto& [format, paths] : written) {
     std::vector<std::string> now;
@@ -544,6 +569,7 @@ ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const da
       if (i >= episodes.size()) continue;
       next.episode_of[now.back()] = episodes[i]->id;
       next.frames_of[now.back()] = {episodes[i]->range.begin, episodes[i]->range.end};
+      if (format != "tum") next.rate_of[now.back()] = rate_hz;
     }
     for (const std::string& old : next.files[format]) {
       if (std::find(now.begin(), now.end(), old) != now.end()) continue;
@@ -573,6 +599,8 @@ ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const da
   next.episode_of = std::move(held);
   for (auto it = next.frames_of.begin(); it != next.frames_of.end();)
     it = next.episode_of.count(it->first) ? std::next(it) : next.frames_of.erase(it);
+  for (auto it = next.rate_of.begin(); it != next.rate_of.end();)
+    it = next.episode_of.count(it->first) ? std::next(it) : next.rate_of.erase(it);
   return next;
 }
 
@@ -632,7 +660,7 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
     // name); nothing is removed after a failure. Nothing written: the
     // manifest is as it was.
     try {
-      if (!written.empty()) WriteExportManifest(out_dir, Reconcile(previous, session, episodes, out_dir, written, false));
+      if (!written.empty()) WriteExportManifest(out_dir, Reconcile(previous, session, episodes, out_dir, written, options.rate_hz, false));
       else if (previous) WriteExportManifest(out_dir, *previous);
       else fs::remove(out_dir / kExportManifestName);
     } catch (const std::exception&) {  // the export's own error is the one to report
@@ -653,7 +681,7 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
                   (out_dir / kExportManifestName).string() + "; rerun with --overwrite)");
     }
   }
-  WriteExportManifest(out_dir, Reconcile(previous, session, episodes, out_dir, written, options.episode_ids.empty()));
+  WriteExportManifest(out_dir, Reconcile(previous, session, episodes, out_dir, written, options.rate_hz, options.episode_ids.empty()));
   // Every path as out_dir was given (relative paths stay relative), whatever
   // form each exporter returned it in.
   std::vector<fs::path> all;

@@ -40,6 +40,7 @@ std::optional<ExportManifest> ReadExportManifest(const fs::path& export_dir) {
   manifest.files = fields.Required<std::map<std::string, std::vector<std::string>>>("files");
   fields.Optional("episodes", manifest.episode_of);  // written since session 19
   fields.Optional("frames", manifest.frames_of);
+  fields.Optional("rates", manifest.rate_of);
   std::map<std::string, std::vector<std::string>> writing;  // of an export that did not finish
   fields.Optional("writing", writing);
   for (const auto* listing : {&manifest.files, &writing})
@@ -61,6 +62,7 @@ std::optional<ExportManifest> ReadExportManifest(const fs::path& export_dir) {
       if (std::error_code e; fs::exists(export_dir / entry, e)) return false;
       manifest.episode_of.erase(entry);
       manifest.frames_of.erase(entry);
+      manifest.rate_of.erase(entry);
       return true;
     });
     std::sort(entries.begin(), entries.end());
@@ -86,7 +88,8 @@ void WriteExportManifest(const fs::path& export_dir, const ExportManifest& manif
                       {"frame_count", manifest.frame_count},
                       {"files", manifest.files},
                       {"episodes", manifest.episode_of},
-                      {"frames", manifest.frames_of}};
+                      {"frames", manifest.frames_of},
+                      {"rates", manifest.rate_of}};
   if (!manifest.session_id.empty()) j["session_id"] = manifest.session_id;
   if (!manifest.writing.empty()) j["writing"] = manifest.writing;
   WriteJsonFile(export_dir / kExportManifestName, j);

@@ -46,6 +46,10 @@ struct ExportManifest {
   // written: formats exported at different times can hold different cuts of
   // "the same" episode (ExportWarnings says so). Absent for older entries.
   std::map<std::string, std::array<int64_t, 2>> frames_of;
+  // entry -> the sampling rate its images were written at, Hz (hdf5 and
+  // folder; 0 = every frame): episodes written at another rate beside it
+  // would mix step lengths (ExportWarnings says so). Absent for older entries.
+  std::map<std::string, double> rate_of;
 };
 
 // The manifest of `export_dir`, or nullopt when it has none. Throws Error

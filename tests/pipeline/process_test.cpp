@@ -360,6 +360,23 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
             (std::vector<std::string>{"hdf5/episode_0.hdf5", "hdf5/episode_1.hdf5"}));
   EXPECT_EQ(dataset::ReadAlohaEpisode(dir / "episodes" / "hdf5" / "episode_0.hdf5").num_samples, 180)
       << "ep000's file, untouched";
+  // ep001 again at another rate would sit beside ep000's file at 30 Hz: said
+  // (the folder had mixed rates in silence).
+  {
+    ExportOptions slower = second_only;
+    slower.rate_hz = 10;
+    const std::vector<std::string> mixed = ExportWarnings(split, slower, dir / "episodes");
+    EXPECT_EQ(std::count(mixed.begin(), mixed.end(),
+                         "hdf5/ would hold episodes sampled at 10 Hz (this export) beside others "
+                         "(hdf5/episode_0.hdf5 at 30 Hz): one step would span another time in each; export "
+                         "every episode at one rate"),
+              1);
+    for (const std::string& w : ExportWarnings(split, second_only, dir / "episodes"))
+      EXPECT_EQ(w.find("sampled at"), std::string::npos) << "the same rate: " << w;
+    slower.episode_ids.clear();
+    for (const std::string& w : ExportWarnings(split, slower, dir / "episodes"))
+      EXPECT_EQ(w.find("sampled at"), std::string::npos) << "all episodes at the new rate: " << w;
+  }
   // The manifest says which episode each entry holds: HDF5 files are numbered
   // by position, so once ep000 is split again its second part, ep002, is
   // episode_1.hdf5, the file that had held ep001.
