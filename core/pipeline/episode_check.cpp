@@ -88,6 +88,51 @@ std::string Shape(const dataset::AlohaEpisode& e) {
   return std::to_string(e.image_height) + "x" + std::to_string(e.image_width) + "x" + std::to_string(e.image_channels);
 }
 
+// The mean of each qpos joint over an episode's samples.
+std::vector<double> MeanPose(const dataset::AlohaEpisode& e) {
+  std::vector<double> mean(static_cast<size_t>(e.qpos_dim), 0.0);
+  if (e.qpos_dim <= 0 || e.qpos.empty()) return mean;
+  const size_t rows = e.qpos.size() / static_cast<size_t>(e.qpos_dim);
+  for (size_t r = 0; r < rows; ++r)
+    for (size_t j = 0; j < mean.size(); ++j) mean[j] += e.qpos[r * mean.size() + j] / static_cast<double>(rows);
+  return mean;
+}
+
+// Human episodes hold the arms still at one rest pose (qpos and /action); a
+// pose other than the robot's, or than another human episode's, gives a
+// policy a feature that tells the two sources apart. Said on the human
+// (egonav) file, against the first robot file, or else the first egonav one.
+void CheckArmRestPoses(std::vector<EpisodeCheck>& checks) {
+  constexpr double kToleranceRad = 0.05;
+  auto first_of = [&](bool ours) {
+    return std::find_if(checks.begin(), checks.end(), [&](const EpisodeCheck& c) {
+      return c.episode && c.episode->egonav_episode_id.empty() != ours && c.episode->qpos_dim > 0;
+    });
+  };
+  const auto robot = first_of(false), human = first_of(true);
+  const auto reference = robot != checks.end() ? robot : human;
+  if (reference == checks.end()) return;
+  const std::vector<double> pose = MeanPose(*reference->episode);
+  for (EpisodeCheck& check : checks) {
+    if (!check.episode || check.episode->egonav_episode_id.empty() || &check == &*reference) continue;
+    if (check.episode->qpos_dim != reference->episode->qpos_dim) continue;  // said above
+    const std::vector<double> own = MeanPose(*check.episode);
+    size_t worst = 0;
+    for (size_t j = 1; j < own.size(); ++j)
+      if (std::abs(own[j] - pose[j]) > std::abs(own[worst] - pose[worst])) worst = j;
+    const double off = own.empty() ? 0.0 : std::abs(own[worst] - pose[worst]);
+    if (off <= kToleranceRad) continue;
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "arm rest pose %.2f rad off %s's in qpos[%zu]%s", off, reference->path.filename().string().c_str(),
+                  worst,
+                  robot != checks.end() ? " (the robot's: export with --arm-rest-from that file, so that both "
+                                          "sources share its statistics)"
+                                        : " (episodes exported with other --arm-rest-from files)");
+    check.warnings.push_back(text);
+  }
+}
+
 }  // namespace
 
 std::vector<EpisodeCheck> CheckAlohaEpisodes(const std::vector<fs::path>& files, const std::string& camera) {
@@ -111,6 +156,7 @@ std::vector<EpisodeCheck> CheckAlohaEpisodes(const std::vector<fs::path>& files,
       check.warnings.push_back("qpos/action " + std::to_string(b.qpos_dim) + "/" + std::to_string(b.action_dim) +
                                " wide" + versus + std::to_string(a.qpos_dim) + "/" + std::to_string(a.action_dim) + ")");
   }
+  CheckArmRestPoses(checks);
   return checks;
 }
 

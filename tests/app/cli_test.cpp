@@ -316,6 +316,33 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
   EXPECT_NE(root.out.find("folder holds no .hdf5 files (an export folder? its episodes are in " + episodes + "/hdf5)"),
             std::string::npos)
       << root.out;
+  // Beside a robot's episode whose arms rest elsewhere, egonav's (arms at
+  // the default pose) is flagged, with the flag that fixes it; exported with
+  // --arm-rest-from that file, it is not.
+  const std::string robot = (dir / "robot.hdf5").string();
+  ASSERT_EQ(std::system(("/usr/bin/python3 -I -c 'import h5py, numpy as np\n"
+                         "with h5py.File(\"" + robot + "\", \"w\") as f:\n"
+                         "  f.attrs[\"sim\"] = False\n"
+                         "  f[\"/observations/images/cam_high\"] = np.zeros((2, 480, 640, 3), np.uint8)\n"
+                         "  f[\"/observations/qpos\"] = np.full((2, 14), 0.3)\n"
+                         "  f[\"/action\"] = np.full((2, 14), 0.3)\n"
+                         "  f[\"/base_action\"] = np.zeros((2, 2))\n'")
+                            .c_str()),
+            0);
+  CliRun apart = Egonav("episodes " + robot + " " + episodes + "/hdf5 --json", false);
+  const nlohmann::json apart_list = nlohmann::json::parse(apart.out)["episodes"];
+  ASSERT_EQ(apart_list.size(), 2u);
+  EXPECT_NE(apart_list[1]["warnings"].dump().find("arm rest pose 0.30 rad off robot.hdf5's in qpos[0] (the robot's: "
+                                                  "export with --arm-rest-from that file"),
+            std::string::npos)
+      << apart_list[1]["warnings"].dump();
+  ASSERT_EQ(Egonav("export " + session + " -o " + (dir / "rested").string() + " --format hdf5 -q --instruction Go. "
+                   "--arm-rest-from " + robot).status,
+            0);
+  const nlohmann::json rested = nlohmann::json::parse(
+      Egonav("episodes " + robot + " " + (dir / "rested" / "hdf5").string() + " --json", false).out)["episodes"];
+  ASSERT_EQ(rested.size(), 2u);
+  EXPECT_EQ(rested[1]["warnings"].dump().find("arm rest pose"), std::string::npos) << rested[1]["warnings"].dump();
   WriteFileAtomic(dir / "broken.hdf5", "not an episode");
   CliRun mixed = Egonav("episodes " + episodes + "/hdf5/episode_0.hdf5 " + (dir / "broken.hdf5").string());
   EXPECT_EQ(mixed.status, 1);

@@ -271,8 +271,7 @@ TEST_F(ExportTest, AlohaImagesAreGzippedWithoutLoss) {
   }
 }
 
-// What robot-learning code sees: Debian's h5py (third_party/debian-packages.txt)
-// reads the episode as a training loader does, one timestep's image at a time.
+// `word` as one shell word.
 std::string ShellQuoted(const std::string& word) {
   std::string quoted = "'";
   for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
