@@ -229,6 +229,16 @@ AlohaEpisode ReadAlohaEpisode(const fs::path& path, const std::string& camera) {
   };
   read_matrix("/observations/qpos", e.qpos, e.qpos_dim);
   read_matrix("/action", e.action, e.action_dim);
+  // Not read, but checked where present: ACT-style loaders index them at a
+  // random step, and a short one failed only there, mid-training.
+  for (const std::string name : {"/observations/qvel", "/observations/effort"}) {
+    if (!file.Exists(name)) continue;
+    const std::vector<hsize_t> s = file.Shape(file.OpenDataset(name), name);
+    if (s.size() != 2 || static_cast<int64_t>(s[0]) != e.num_samples)
+      file.Fail("dataset '" + name + "' has " + (s.empty() ? std::string("no") : std::to_string(s[0])) +
+                " rows, '/base_action' " + std::to_string(e.num_samples) +
+                ": every dataset must have one row per sample");
+  }
 
   e.sim = file.HasAttribute("sim") && file.ReadBoolAttribute("sim");
   e.compressed = file.HasAttribute("compress") && file.ReadBoolAttribute("compress");

@@ -336,6 +336,17 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
                                                   "export with --arm-rest-from that file"),
             std::string::npos)
       << apart_list[1]["warnings"].dump();
+  // A robot file whose qvel is short would fail a loader at a random step: unusable, said now.
+  const std::string short_qvel = (dir / "short_qvel.hdf5").string();
+  ASSERT_EQ(std::system(("cp " + robot + " " + short_qvel + " && /usr/bin/python3 -I -c 'import h5py, numpy as np\n"
+                         "with h5py.File(\"" + short_qvel + "\", \"a\") as f:\n"
+                         "  f[\"/observations/qvel\"] = np.zeros((1, 14))\n'")
+                            .c_str()),
+            0);
+  CliRun short_run = Egonav("episodes " + short_qvel);
+  EXPECT_EQ(short_run.status, 1);
+  EXPECT_NE(short_run.out.find("dataset '/observations/qvel' has 1 rows, '/base_action' 2"), std::string::npos)
+      << short_run.out;
   ASSERT_EQ(Egonav("export " + session + " -o " + (dir / "rested").string() + " --format hdf5 -q --instruction Go. "
                    "--arm-rest-from " + robot).status,
             0);
