@@ -14,7 +14,9 @@ void AddEvalLabelsCommand(CLI::App& eval) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = eval.add_subcommand("labels", "Score labels against ground-truth actions");
   cmd->add_option("EPISODE_DIR", args->labels, "Process output folder or session JSON")->required();
-  cmd->add_option("--ground-truth", args->ground_truth, "sim walk folder (actions.csv) or an actions CSV")
+  cmd->add_option("--ground-truth", args->ground_truth,
+                  "sim walk folder (actions.csv), an actions CSV, or a session (its final labels: a score against "
+                  "corrected labels)")
       ->required();
   cmd->add_option("--preset", args->request.preset, PresetHelp("Relabel with this preset before scoring"));
   AddFieldOption(*cmd, "--segment-iou", args->request.options.segment_iou,

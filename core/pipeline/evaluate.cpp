@@ -7,6 +7,7 @@
 #include "core/dataset/actions_csv.h"
 #include "core/pipeline/assets.h"
 #include "core/pipeline/export.h"
+#include "core/pipeline/outputs.h"
 #include "core/util/error.h"
 
 namespace egonav::pipeline {
@@ -88,11 +89,35 @@ std::optional<std::string> OtherVideo(const fs::path& session_video, const fs::p
          truth_video.string() + ": another video?";
 }
 
+// A session given as the ground truth (its folder or JSON): a preset, or
+// another processing, scored against the labels a person corrected there.
+bool IsSession(const fs::path& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return fs::exists(path / kSessionFileName, ec) && !fs::exists(path / "actions.csv", ec);
+  return path.extension() == ".json";
+}
+
+// Its final labels (automatic where not corrected), one row per frame.
+std::vector<dataset::ActionRow> SessionLabelRows(const dataset::Session& session) {
+  const std::vector<motion::Action> labels = session.FinalActions();
+  std::vector<dataset::ActionRow> rows(labels.size());
+  for (size_t k = 0; k < labels.size(); ++k) {
+    rows[k].frame = session.frames[k].index;
+    rows[k].t_s = session.frames[k].t_s;
+    rows[k].action = labels[k];
+  }
+  return rows;
+}
+
 }  // namespace
 
 LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request) {
-  fs::path gt_path = fs::is_directory(request.ground_truth) ? request.ground_truth / "actions.csv"
-                                                            : request.ground_truth;
+  const bool truth_is_session = IsSession(request.ground_truth);
+  std::optional<dataset::Session> truth_session;
+  if (truth_is_session) truth_session = LoadSessionFrom(request.ground_truth);
+  fs::path gt_path = truth_is_session ? request.ground_truth
+                     : fs::is_directory(request.ground_truth) ? request.ground_truth / "actions.csv"
+                                                              : request.ground_truth;
   // A folder export's actions.csv looks like the simulator's, but its frames
   // are sample numbers at the export rate: scored as video frames it had
   // given 20 % for the session's own labels, in silence.
@@ -100,7 +125,8 @@ LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request
     throw Error("eval", gt_path.string(),
                 "is a folder export's actions.csv (its frames are sample numbers at the export rate, not the "
                 "video's frames); give the simulator's walk folder or an actions.csv numbered by video frame");
-  std::vector<dataset::ActionRow> gt_rows = dataset::ReadActionsCsv(gt_path);
+  std::vector<dataset::ActionRow> gt_rows =
+      truth_session ? SessionLabelRows(*truth_session) : dataset::ReadActionsCsv(gt_path);
   Labels predicted = ReadPredicted(request.labels, request.preset);
 
   std::vector<motion::Action> pred, gt;
@@ -127,6 +153,9 @@ LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request
                               " ground-truth frames are not in the session (not scored)");
   if (std::optional<std::string> other = OtherVideo(predicted.source_video, request.ground_truth))
     result.warnings.push_back(*other);
+  if (truth_session && !predicted.source_video.empty() && truth_session->source.path != predicted.source_video.string())
+    result.warnings.push_back("the session was made from " + predicted.source_video.string() +
+                              ", the ground-truth session from " + truth_session->source.path + ": another video?");
   result.evaluation = motion::EvaluateLabels(pred, gt, request.options);
   result.preset = predicted.preset;
   result.frames_compared = static_cast<int64_t>(gt.size());

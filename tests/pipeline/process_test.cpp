@@ -114,6 +114,30 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
       << partial.warnings[0];
   EXPECT_NE(partial.warnings[1].find("another video?"), std::string::npos) << partial.warnings[1];
   EXPECT_EQ(partial.ToJson()["warnings"], partial.warnings);
+  // A session as the ground truth: its final labels, corrections included
+  // (a preset scored against the labels a person corrected).
+  {
+    dataset::Session corrected = LoadSessionFrom(dir / "out");
+    const std::vector<motion::Action> before = corrected.FinalActions();
+    const motion::Action other = before[10] == motion::Action{motion::Linear::kBackward, motion::Angular::kRight}
+                                     ? motion::Action{motion::Linear::kStop, motion::Angular::kStraight}
+                                     : motion::Action{motion::Linear::kBackward, motion::Angular::kRight};
+    corrected.corrections.push_back({{0, 30}, other});
+    dataset::SaveSession(corrected, dir / "corrected.json");
+    const std::vector<motion::Action> after = corrected.FinalActions();
+    int64_t differ = 0;
+    for (size_t k = 0; k < after.size(); ++k) differ += after[k] != before[k];
+    ASSERT_GT(differ, 0);
+    LabelEvalRequest against = request;
+    against.labels = dir / "out";
+    against.preset.clear();
+    against.ground_truth = dir / "out";
+    EXPECT_DOUBLE_EQ(EvaluateLabelsAgainstGroundTruth(against).evaluation.accuracy, 1.0) << "itself";
+    against.ground_truth = dir / "corrected.json";
+    const LabelEvalResult scored = EvaluateLabelsAgainstGroundTruth(against);
+    EXPECT_NEAR(scored.evaluation.accuracy, 1.0 - static_cast<double>(differ) / static_cast<double>(after.size()), 1e-12);
+    EXPECT_TRUE(scored.warnings.empty() || scored.warnings[0].find("no ground truth") == std::string::npos);
+  }
   // A folder export's actions.csv is numbered by sample, not by video frame: refused.
   fs::create_directories(dir / "exported" / "ep000");
   fs::copy_file(walk / "actions.csv", dir / "exported" / "ep000" / "actions.csv");
