@@ -256,10 +256,7 @@ TEST(VideoDialog, GivesWayToAnotherQuestionAndComesBack) {
 // earlier export?", where Cancel writes nothing and Replace exports.
 TEST(ExportDialog, AnEarlierExportIsReplacedOnlyWhenTheUserSaysSo) {
   egonav::testing::TempDir dir;
-  testing::WriteTestVideo(dir / "walk.avi", 60);
-  dataset::Session session = testing::MakeSessionOfVideo(dir / "walk.avi", 60);
-  session.episodes[0].instruction = "Go to the door.";
-  dataset::SaveSession(session, dir / "s.json");
+  testing::SaveExportableVideoSession(dir.path());
   AppState state;
   state.OpenSession(dir / "s.json");
   const fs::path out = dir / "episodes", actions = out / "folder" / "ep000" / "actions.csv";

@@ -213,10 +213,7 @@ TEST(Script, AMovedVideoIsPointedToWithAVideoLine) {
 // size and rate agree; the session then knows the copy, and exports from it.
 TEST(Script, ARemuxedVideoIsTakenAsTheSameRecordingWhenTold) {
   egonav::testing::TempDir dir;
-  testing::WriteTestVideo(dir / "walk.avi", 60);
-  dataset::Session session = testing::MakeSessionOfVideo(dir / "walk.avi", 60);
-  session.episodes[0].instruction = "Go to the door.";
-  dataset::SaveSession(session, dir / "s.json");
+  testing::SaveExportableVideoSession(dir.path());
   const std::string remuxed = (dir / "remuxed.mkv").string(), cut = (dir / "cut.avi").string();
   const std::string ffmpeg = "ffmpeg -loglevel error -y -i '" + (dir / "walk.avi").string() + "' -c copy ";
   ASSERT_EQ(std::system((ffmpeg + "'" + remuxed + "'").c_str()), 0);

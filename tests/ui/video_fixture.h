@@ -51,6 +51,16 @@ inline dataset::Session MakeSessionOfVideo(const std::filesystem::path& video, i
   return session;
 }
 
+// `dir`/walk.avi (60 frames) and its session saved as `dir`/s.json, its
+// episode with an instruction, so that it exports; returns the session file.
+inline std::filesystem::path SaveExportableVideoSession(const std::filesystem::path& dir) {
+  WriteTestVideo(dir / "walk.avi", 60);
+  dataset::Session session = MakeSessionOfVideo(dir / "walk.avi", 60);
+  session.episodes[0].instruction = "Go to the door.";
+  dataset::SaveSession(session, dir / "s.json");
+  return dir / "s.json";
+}
+
 // Mean blue of the untextured top-left corner -> frame index (mod 60).
 inline int DecodeFrameIndex(const cv::Mat& img) {
   cv::Scalar m = cv::mean(img(cv::Rect(0, 0, 16, 16)));

@@ -107,6 +107,11 @@ void StudioApp::Frame(double dt_s) {
   // lines); in a small window (1280x720) the video gives way to it, down to a
   // third of the height (at 800x640 its toolbar takes two rows).
   const float body_h = display.y - top - status_h, timeline_min_h = 26 * ImGui::GetFontSize();
+  // What the timeline takes at the least (smallest plots, no thumbnails),
+  // measured in the last frame, with its title bar and padding; 0 before.
+  const float content_h = state_.geometry.timeline_min_content_h;
+  const float least_h =
+      content_h > 0 ? content_h + ImGui::GetFrameHeight() + 2 * ImGui::GetStyle().WindowPadding.y : 0.0f;
   float split_y =
       std::floor(std::max(top + body_h * 0.34f, std::min(top + body_h * 0.52f, display.y - status_h - timeline_min_h)));
   // Too short for that (1366x768 at 125 %): the timeline gets what it takes
@@ -115,10 +120,8 @@ void StudioApp::Frame(double dt_s) {
   // video given 45 %. Shorter still (640x480, 1280x420): it scrolls anyway,
   // so the picture gets a usable share rather than a strip.
   if (display.y - status_h - split_y < timeline_min_h) {
-    const float content_h = state_.geometry.timeline_min_content_h;
-    const float least_h = content_h + ImGui::GetFrameHeight() + 2 * ImGui::GetStyle().WindowPadding.y + Px(2);
-    const float at_least_split = display.y - status_h - least_h;
-    split_y = content_h > 0 && at_least_split >= top + body_h * 0.25f ? std::floor(at_least_split)
+    const float at_least_split = display.y - status_h - least_h - Px(2);
+    split_y = least_h > 0 && at_least_split >= top + body_h * 0.25f ? std::floor(at_least_split)
                                                                        : std::floor(top + body_h * 0.45f);
   }
   if (state_.view.top_share > 0) {
@@ -179,10 +182,7 @@ void StudioApp::Frame(double dt_s) {
     // Sized to fit; in a window too small for it (800x600) it scrolls rather
     // than cutting off the strip's last lanes and legend, by its scrollbar:
     // the wheel zooms the time axis (it had scrolled the panel too, at once).
-    const float content_h = state_.geometry.timeline_min_content_h;
-    const bool has_room = timeline_h >= timeline_min_h ||
-                          (content_h > 0 && timeline_h >= content_h + ImGui::GetFrameHeight() +
-                                                              2 * ImGui::GetStyle().WindowPadding.y);
+    const bool has_room = timeline_h >= timeline_min_h || (least_h > 0 && timeline_h >= least_h);
     const ImGuiWindowFlags fits = has_room ? ImGuiWindowFlags_NoScrollbar : ImGuiWindowFlags_NoScrollWithMouse;
     if (ImGui::Begin(p->Title(), nullptr, kPanelFlags | fits)) p->Draw(state_);
     state_.geometry.timeline_y0 = split_y;
@@ -488,8 +488,7 @@ bool StudioApp::BeginModal(const char* title) {
 
 bool StudioApp::ModalButton(const char* label, float width) {
   const bool pressed = ImGui::Button(label, ImVec2(width, 0));
-  const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
-  state_.geometry.modal_buttons[label] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
+  state_.geometry.modal_buttons[label] = LastItemCentre();
   return pressed;
 }
 
@@ -780,10 +779,7 @@ void StudioApp::DrawFileBrowser() {
   for (const auto& e : entries) {
     const std::string name = e.path().filename().string() + (e.is_directory() ? "/" : "");
     const bool clicked = ImGui::Selectable(name.c_str(), browser_name_ == name, ImGuiSelectableFlags_AllowDoubleClick);
-    if (ImGui::IsItemVisible()) {
-      const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
-      state_.geometry.browser_entries[name] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
-    }
+    if (ImGui::IsItemVisible()) state_.geometry.browser_entries[name] = LastItemCentre();
     if (clicked) {
       // A double click opens the file both clicks were on: after one that
       // entered a folder, the second lands on whatever is in that row now

@@ -6,6 +6,11 @@
 
 namespace egonav::ui {
 
+std::array<float, 2> LastItemCentre() {
+  const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+  return {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
+}
+
 float ButtonWidth(const char* label) {
   return ImGui::CalcTextSize(label).x + 2 * ImGui::GetStyle().FramePadding.x;
 }

@@ -2,10 +2,15 @@
 // narrow window (800x600) instead of running off its edge.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 
 namespace egonav::ui {
+
+// The centre of the item just drawn, screen pixels (x, y): where tests and
+// scripts click it (UiGeometry).
+std::array<float, 2> LastItemCentre();
 
 // Width of a button labelled `label`, pixels.
 float ButtonWidth(const char* label);

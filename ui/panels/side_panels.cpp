@@ -417,8 +417,7 @@ class EpisodesPanel : public Panel {
     // A click on a tag puts it in the boxes below, to change or remove it.
     for (const auto& [k, val] : s.episodes[e].tags) {
       const bool clicked = WrappedSelectable(++row_id, k + " = " + val, k == tag_key_);
-      const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
-      app.geometry.panel_buttons["tag " + k] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
+      app.geometry.panel_buttons["tag " + k] = LastItemCentre();
       if (clicked) {
         tag_key_ = k;
         tag_value_ = val;
@@ -459,10 +458,7 @@ class EpisodesPanel : public Panel {
     const float beside = ImGui::GetContentRegionAvail().x - ButtonWidth(kAddPrompt) - ImGui::GetStyle().ItemSpacing.x;
     ImGui::SetNextItemWidth(beside >= Px(120) ? beside : -1);
     ImGui::InputTextWithHint("##prompt", "prompt for the selected frames", &prompt_);
-    {
-      const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
-      app.geometry.panel_buttons["prompt box"] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
-    }
+    app.geometry.panel_buttons["prompt box"] = LastItemCentre();
     if (beside >= Px(120)) ImGui::SameLine();
     // The selection-based edits are greyed out, with the reason, until frames are selected.
     const bool selected = v.selection.has_value();
@@ -526,14 +522,12 @@ class EpisodesPanel : public Panel {
       ImGui::PushID(static_cast<int>(k));
       const std::string remove_label = "remove prompt " + std::to_string(k);
       const bool remove = ImGui::SmallButton("x");
-      const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
-      app.geometry.panel_buttons[remove_label] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
+      app.geometry.panel_buttons[remove_label] = LastItemCentre();
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("remove this prompt");
       ImGui::SameLine();
       const bool chosen = changed_prompt_ == k;
       const bool clicked = WrappedSelectable(static_cast<int>(k), FramesText(p.range) + "  " + p.text, chosen);
-      const ImVec2 row_lo = ImGui::GetItemRectMin(), row_hi = ImGui::GetItemRectMax();
-      app.geometry.panel_buttons["prompt " + std::to_string(k)] = {(row_lo.x + row_hi.x) / 2, (row_lo.y + row_hi.y) / 2};
+      app.geometry.panel_buttons["prompt " + std::to_string(k)] = LastItemCentre();
       ImGui::PopID();
       if (clicked) {
         app.view.selection = p.range;
@@ -569,8 +563,7 @@ class EpisodesPanel : public Panel {
   // ImGui::Button, its centre noted for tests (UiGeometry::panel_buttons).
   static bool NotedButton(AppState& app, const char* label) {
     const bool pressed = ImGui::Button(label);
-    const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
-    app.geometry.panel_buttons[label] = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2};
+    app.geometry.panel_buttons[label] = LastItemCentre();
     return pressed;
   }
 
