@@ -116,10 +116,27 @@ EdgeLimits EpisodeEdgeLimits(const Session& session, int64_t edge) {
     if (e.range.end == edge) limits.first_frame = std::max(limits.first_frame, e.range.begin + 1);
     if (e.range.begin == edge) limits.last_frame = std::min(limits.last_frame, e.range.end - 1);
     found = found || e.range.begin == edge || e.range.end == edge;
+    // Nor into another episode: a drag had grown one over its neighbour,
+    // whose frames were then exported twice.
+    if (e.range.begin == edge || e.range.end == edge) continue;
+    if (e.range.begin >= edge) limits.last_frame = std::min(limits.last_frame, e.range.begin);
+    if (e.range.end <= edge) limits.first_frame = std::max(limits.first_frame, e.range.end);
   }
   if (!found) throw Error("episode", "", "no episode begins or ends at frame " + std::to_string(edge));
   return limits;
 }
+
+namespace {
+// The episode an edge moved from `edge` to `to` would run into, if any.
+const Episode* EpisodeInTheWay(const Session& session, int64_t edge, int64_t to) {
+  for (const Episode& e : session.episodes) {
+    if (e.range.begin == edge || e.range.end == edge) continue;
+    if (to > edge && e.range.begin >= edge && to > e.range.begin) return &e;
+    if (to < edge && e.range.end <= edge && to < e.range.end) return &e;
+  }
+  return nullptr;
+}
+}  // namespace
 
 std::vector<Episode> MoveEpisodeEdge(const Session& session, int64_t edge, int64_t to) {
   std::vector<Episode> out = session.episodes;
@@ -137,6 +154,10 @@ std::vector<Episode> MoveEpisodeEdge(const Session& session, int64_t edge, int64
     e.prompts = ClipPrompts(e.prompts, e.range);
   }
   if (!found) throw Error("episode", "", "no episode begins or ends at frame " + std::to_string(edge));
+  if (const Episode* other = EpisodeInTheWay(session, edge, to))
+    throw Error("episode", EpisodeIdsAtEdge(session, edge),
+                "cannot move its edge at frame " + std::to_string(edge) + " to " + std::to_string(to) +
+                    ": it would run into " + other->id + " " + RangeText(other->range));
   CheckEpisodes(session, out);
   return out;
 }

@@ -32,7 +32,8 @@ std::string NextEpisodeId(const Session& session);
 
 // Splits episode `id` at source frame `frame` (begin < frame < end): the first
 // part keeps the id, the second gets `new_id` (default: NextEpisodeId), the
-// same instruction and tags, and is inserted right after the first.
+// same instruction and tags, and is inserted right after the first. Each part
+// keeps the prompts over its frames, clipped: one across `frame` is in both.
 std::vector<Episode> SplitEpisode(const Session& session, const std::string& id, int64_t frame,
                                   const std::string& new_id = "");
 
@@ -55,7 +56,8 @@ struct EdgeLimits {
   int64_t first_frame = 0, last_frame = 0;
 };
 // Where the edge at `edge` can go: each episode it bounds keeps at least one
-// frame, and every edge stays within the session's frames. Throws Error when
+// frame, no edge moves into another episode (up to its first or last frame),
+// and every edge stays within the session's frames. Throws Error when
 // no episode begins or ends at `edge`.
 EdgeLimits EpisodeEdgeLimits(const Session& session, int64_t edge);
 

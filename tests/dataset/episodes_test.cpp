@@ -111,5 +111,26 @@ TEST(Episodes, MovingASharedEdgeMovesBothEpisodes) {
   EXPECT_THROW(MoveEpisodeEdge(s, 90, 95), Error) << "past the session's frames";
 }
 
+// An edge stops at the next episode: dragging ep000's end over ep001 had
+// made them share frames, exported twice, with ep001 drawn over the overlap.
+TEST(Episodes, AnEdgeDoesNotMoveIntoAnotherEpisode) {
+  Session s = testing::MakeSession(90);
+  s.episodes[0].range = {0, 30};
+  s.episodes[0].prompts = {};
+  s.episodes[1].range = {50, 80};
+  const EdgeLimits end_of_first = EpisodeEdgeLimits(s, 30);
+  EXPECT_EQ(end_of_first.first_frame, 1);
+  EXPECT_EQ(end_of_first.last_frame, 50) << "up to where ep001 begins";
+  const EdgeLimits begin_of_second = EpisodeEdgeLimits(s, 50);
+  EXPECT_EQ(begin_of_second.first_frame, 30) << "back to where ep000 ends";
+  EXPECT_EQ(begin_of_second.last_frame, 79);
+  EXPECT_EQ(MoveEpisodeEdge(s, 30, 50)[0].range, (FrameRange{0, 50})) << "touching is fine";
+  EXPECT_NE(ErrorOf([&] { MoveEpisodeEdge(s, 30, 60); })
+                .find("ep000: cannot move its edge at frame 30 to 60: it would run into ep001 [50, 80)"),
+            std::string::npos);
+  EXPECT_THROW(MoveEpisodeEdge(s, 50, 20), Error);
+  EXPECT_EQ(EpisodeEdgeLimits(s, 80).last_frame, 90) << "nothing after ep001";
+}
+
 }  // namespace
 }  // namespace egonav::dataset

@@ -55,14 +55,30 @@ TEST(SessionCommands, InstructionPromptsAndTags) {
   EXPECT_TRUE(s.episodes[0].prompts.empty());
   undo.Undo(s);
   EXPECT_EQ(s.episodes[0].instruction, "Walk to the door.");
-  EXPECT_EQ(undo.History()[0], "set instruction of ep000");
+  // The history says what each edit did, with its text and frames.
+  const auto history = undo.History();
+  EXPECT_EQ(history[0], "set instruction of ep000 to \"Move to find a red apple in the room.\"");
+  EXPECT_EQ(history[1], "add prompt \"go to the table\" 10-199 of ep000");
+  EXPECT_EQ(history[2], "set tags of ep000") << "two tags at once";
+  undo.Redo(s);
+  undo.Redo(s);
+  EXPECT_EQ(SetPrompts(s, 0, {{{10, 200}, "go to the red table"}})->Describe(),
+            "change prompt to \"go to the red table\" 10-199 of ep000");
+  EXPECT_EQ(SetPrompts(s, 0, {})->Describe(), "remove prompt \"go to the table\" 10-199 of ep000");
+  EXPECT_EQ(SetTags(s, 0, {{"fruit", "red apple"}})->Describe(), "set tag fruit = red apple of ep000");
+  undo.Redo(s);
+  EXPECT_EQ(SetTags(s, 0, {{"fruit", "apple"}})->Describe(), "remove tag source of ep000");
+  EXPECT_EQ(SetInstruction(s, 0, std::string(60, 'a'))->Describe(),
+            "set instruction of ep000 to \"" + std::string(40, 'a') + "...\"");
 }
 
 TEST(SessionCommands, TrimAndSplitEpisodes) {
   dataset::Session s = testing::MakeSession();
   UndoStack undo;
+  s.episodes[0].prompts = {{{0, 20}, "wait"}, {{25, 100}, "go"}};
   undo.Push(TrimEpisode(s, 0, {30, 450}), s);
   EXPECT_EQ(s.episodes[0].range, (FrameRange{30, 450}));
+  EXPECT_EQ(undo.History().back(), "trim ep000 to 30-449 (drops 1 prompt)") << "a prompt outside is said to go";
   EXPECT_THROW(TrimEpisode(s, 0, {30, 100000}), Error);
   EXPECT_THROW(TrimEpisode(s, 3, {30, 40}), Error);
   undo.Push(SplitEpisode(s, 0, 200), s);
@@ -111,6 +127,10 @@ TEST(SessionCommands, SliderDragInAGroupIsOneEntryWithTheFirstBefore) {
   }
   undo.EndGroup();
   EXPECT_EQ(undo.size(), 1u);
+  char expected[96];
+  std::snprintf(expected, sizeof expected, "change motion parameters (turn_threshold %s -> 1.4)",
+                nlohmann::json(threshold_before).dump().c_str());
+  EXPECT_EQ(undo.History()[0], expected) << "the value before the drag and the one after";
   EXPECT_EQ(s.FinalAction(260), kForward);
   undo.Undo(s);
   EXPECT_DOUBLE_EQ(s.motion.turn_threshold, threshold_before);

@@ -387,6 +387,45 @@ TEST(EpisodesPanel, ALongInstructionWrapsInTheBoxAndIsSavedAsTyped) {
 
 // A review item about an episode selects it, also where it begins inside
 // another episode that was selected (that one had stayed in the tab).
+// Typing a value passes through ones the options refuse ("0.02" starts with
+// "0"): those are named in the panel, not applied and not an error modal,
+// whose focus had left the slider's undo group open, swallowing every later
+// edit and leaving Undo dead.
+TEST(ParametersPanel, TypedValueIsAppliedWhenValidAndItsUndoGroupEnds) {
+  PanelFixture f(testing::MakeSession(), 800, 900);
+  const double q_before = f.state.doc->session.motion.kalman_q;
+  ASSERT_NE(q_before, 0.02);
+  f.Render("Parameters");
+  const auto [qx, qy] = f.state.geometry.panel_buttons.at("parameter kalman q");
+  f.Render("Parameters", 4, [&](int i, InputFrame& in) {  // Ctrl+click: type a value
+    in.mouse_x = qx;
+    in.mouse_y = qy;
+    in.ctrl = i <= 2;
+    in.mouse_down[0] = i == 1;
+  });
+  f.Render("Parameters", 2, [](int i, InputFrame& in) {
+    if (i == 0) in.text = "0";
+  });
+  EXPECT_EQ(f.state.doc->session.motion.kalman_q, q_before) << "0 is refused, not applied";
+  EXPECT_TRUE(f.state.error_message.empty()) << f.state.error_message;
+  f.Render("Parameters", 2, [](int i, InputFrame& in) {
+    if (i == 0) in.text = ".02";
+  });
+  EXPECT_DOUBLE_EQ(f.state.doc->session.motion.kalman_q, 0.02);
+  f.Render("Parameters", 3, [](int i, InputFrame& in) {
+    if (i == 0) in.keys_down = {GLFW_KEY_ENTER};
+  });
+  EXPECT_FALSE(f.state.doc->undo.InGroup()) << "the typed value's group ended with the typing";
+  f.state.PaintFrames({100, 120}, motion::Action{motion::Linear::kForward, motion::Angular::kLeft}.Index());
+  ASSERT_EQ(f.state.doc->undo.History().size(), 2u);
+  EXPECT_EQ(f.state.doc->undo.History()[0].rfind("change kalman q", 0), 0u) << f.state.doc->undo.History()[0];
+  f.state.Undo();
+  EXPECT_TRUE(f.state.doc->session.corrections.empty());
+  EXPECT_DOUBLE_EQ(f.state.doc->session.motion.kalman_q, 0.02);
+  f.state.Undo();
+  EXPECT_EQ(f.state.doc->session.motion.kalman_q, q_before);
+}
+
 TEST(ReviewPanel, ItemAboutAnEpisodeSelectsIt) {
   dataset::Session s = testing::MakeSession();
   dataset::Episode inner = s.episodes[0];

@@ -53,7 +53,7 @@ TEST(UndoStack, GroupFoldsAStrokeIntoOneEntryAndOneCorrection) {
     undo.Push(std::make_unique<PaintActionCommand>(dataset::FrameRange{f, f + 2}, kStop), s);
   undo.EndGroup();
   EXPECT_EQ(undo.size(), 1u);
-  EXPECT_EQ(undo.History()[0], "paint stroke");
+  EXPECT_EQ(undo.History()[0], "paint stop_straight 50-149") << "the merged stroke's own words, with its frames";
   ASSERT_EQ(s.corrections.size(), 1u);
   EXPECT_EQ(s.corrections[0].range, (dataset::FrameRange{50, 150}));
   undo.Undo(s);
@@ -109,6 +109,13 @@ TEST(UndoStack, JumpToAndRevisionCounter) {
   EXPECT_EQ(s.corrections.size(), 1u);
   undo.JumpTo(4, s);
   EXPECT_EQ(s.corrections.size(), 4u);
+  // Inside an open group (a drag in progress) it does nothing; it had spun for ever.
+  undo.BeginGroup("drag");
+  undo.JumpTo(0, s);
+  EXPECT_EQ(undo.applied(), 4u);
+  undo.EndGroup();
+  undo.JumpTo(0, s);
+  EXPECT_EQ(undo.applied(), 0u);
 }
 
 TEST(UndoStack, FailingApplyRecordsNothing) {

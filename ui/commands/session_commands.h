@@ -54,7 +54,8 @@ std::unique_ptr<Command> SetTags(const dataset::Session& session, size_t episode
 // Session::FrameSpan(); prompts are clipped to it.
 std::unique_ptr<Command> TrimEpisode(const dataset::Session& session, size_t episode, dataset::FrameRange range);
 // Splits at `frame` (begin < frame < end): the second part gets a fresh id and
-// the same instruction and tags; prompts go to the part they start in, clipped.
+// the same instruction and tags; a prompt across `frame` is kept in both
+// parts, clipped to each (it is said over both halves of the walk).
 std::unique_ptr<Command> SplitEpisode(const dataset::Session& session, size_t episode, int64_t frame);
 // Moves the episode edges at source frame `edge` to `to` (the boundary a split
 // made moves for both episodes): dataset::MoveEpisodeEdge.

@@ -17,7 +17,12 @@ class UndoStack::Group : public Command {
   void Revert(dataset::Session& session) override {
     for (auto it = children_.rbegin(); it != children_.rend(); ++it) (*it)->Revert(session);
   }
-  std::string Describe() const override { return description_; }
+  // One step folded together (a stroke's paints merge into one): that step's
+  // own words, which name its frames and values.
+  std::string Describe() const override {
+    if (children_.size() == 1) return children_.front()->Describe();
+    return description_ + " (" + std::to_string(children_.size()) + " steps)";
+  }
 
  private:
   std::string description_;
@@ -77,8 +82,12 @@ bool UndoStack::Redo(dataset::Session& session) {
 
 void UndoStack::JumpTo(size_t applied, dataset::Session& session) {
   applied = std::min(applied, entries_.size());
-  while (cursor_ > applied) Undo(session);
-  while (cursor_ < applied) Redo(session);
+  // Undo and Redo refuse inside an open group: then this does nothing (it
+  // had spun for ever).
+  while (cursor_ > applied && Undo(session)) {
+  }
+  while (cursor_ < applied && Redo(session)) {
+  }
 }
 
 std::vector<std::string> UndoStack::History() const {

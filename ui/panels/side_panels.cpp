@@ -186,14 +186,24 @@ class ParametersPanel : public Panel {
     motion::MotionOptions o = app.doc->session.motion;
     bool changed = false;
     std::string what;
+    // A group this panel opened ends with the drag or typing that opened it,
+    // also when that was cut short without a deactivation (a modal taking
+    // the focus had left it open, and every later edit inside it).
+    if (group_open_ && (!ImGui::IsAnyItemActive() || group_document_ != app.document_serial)) EndGroup(app);
+    if (rejected_document_ != app.document_serial) rejected_.clear();
     auto track = [&](bool edited, const char* name) {
       // One slider drag = one undo entry: the group spans activation..deactivation.
-      if (ImGui::IsItemActivated()) app.doc->undo.BeginGroup(std::string("change ") + name);
+      if (ImGui::IsItemActivated() && !group_open_) {
+        app.doc->undo.BeginGroup(std::string("change ") + name);
+        group_open_ = true;
+        group_document_ = app.document_serial;
+      }
+      app.geometry.panel_buttons[std::string("parameter ") + name] = LastItemCentre();  // for tests and scripts
       if (edited) {
         changed = true;
         what = name;
       }
-      if (ImGui::IsItemDeactivated() && app.doc->undo.InGroup()) app.doc->undo.EndGroup();
+      if (ImGui::IsItemDeactivated() && group_open_) EndGroup(app);
     };
     // In a narrow panel the sliders give their names room ("turn thr",
     // "stop turn mi" had been cut); in a wide one ImGui's usual split.
@@ -243,13 +253,11 @@ class ParametersPanel : public Panel {
     track(ImGui::Combo("smoother", &smoother, "kalman\0rts\0none\0"), "smoother");
     o.smoother = static_cast<motion::Smoother>(smoother);
     FrameCountsAtThisRate(o, app.fps());
-    if (changed) {
-      try {
-        app.Do(std::make_unique<SetMotionOptionsCommand>(o, what));
-      } catch (const std::exception& e) {
-        app.ShowError(e.what());
-      }
-    }
+    if (changed) ApplyEdit(app, o, what);
+    // A value the options refuse (typing "0.01" passes through "0", a clip
+    // range dragged inside out) is not applied: it is named here, and the
+    // sliders show the values in effect once the edit ends.
+    if (!rejected_.empty()) WarningText(rejected_);
     ImGui::Text("labels rebuilt in %.1f ms", app.derived.refresh_ms);
     // What the last relabelling said about these options on this video (the
     // preset's own warnings, the mounting, a head-worn look with a phone's preset).
@@ -277,6 +285,27 @@ class ParametersPanel : public Panel {
   }
 
  private:
+  void EndGroup(AppState& app) {
+    if (app.doc && group_document_ == app.document_serial && app.doc->undo.InGroup()) app.doc->undo.EndGroup();
+    group_open_ = false;
+  }
+
+  void ApplyEdit(AppState& app, const motion::MotionOptions& o, const std::string& what) {
+    try {
+      o.Check();
+    } catch (const std::exception& e) {
+      rejected_ = what + " not applied: " + e.what();
+      rejected_document_ = app.document_serial;
+      return;
+    }
+    rejected_.clear();
+    try {
+      app.Do(std::make_unique<SetMotionOptionsCommand>(o, what));
+    } catch (const std::exception& e) {
+      app.ShowError(e.what());
+    }
+  }
+
   // The presets shipped in assets/presets (default, head-worn, paper), one click each.
   void DrawBundledPresets(AppState& app) {
     if (!bundled_listed_) {
@@ -302,6 +331,10 @@ class ParametersPanel : public Panel {
   std::vector<std::string> bundled_;
   bool bundled_listed_ = false;
   std::string preset_path_ = "preset.json";
+  bool group_open_ = false;      // this panel's undo group (one drag, one typed value) is open
+  uint64_t group_document_ = 0;  // ... on this document
+  std::string rejected_;         // why the last edit was not applied; empty once one is
+  uint64_t rejected_document_ = 0;
 };
 
 class EpisodesPanel : public Panel {
