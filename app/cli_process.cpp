@@ -53,7 +53,8 @@ void AddVoFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
       cmd.add_option("--calibration", o.calibration_path, "Camera intrinsics JSON (default: from --hfov)");
   // Both at once: the calibration wins, so an --hfov given with it was a mistake.
   AddFieldOption(cmd, "--hfov", o.hfov_deg,
-                 "Horizontal field of view without calibration, degrees",
+                 "Field of view across the picture's long side without calibration, degrees (a phone's "
+                 "horizontal one; a portrait video's vertical one)",
                  "options", "hfov_deg")->excludes(calibration);
   AddFieldOption(cmd, "--folder-fps", o.folder_fps, "Frame rate of numbered image folders", "options", "folder_fps");
 }

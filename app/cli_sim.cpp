@@ -34,7 +34,7 @@ void AddSimCommand(CLI::App& app) {
                   "section 7) or handheld (a phone held in front of the chest, as the default preset expects)")
       ->capture_default_str();
   AddFieldOption(*cmd, "--hfov", args->options.hfov_deg,
-                 "Horizontal field of view, degrees",
+                 "Field of view across the picture's long side, degrees (a portrait render's vertical one)",
                  "sim options", "hfov_deg");
   AddFieldOption(*cmd, "--keyframe-interval", args->options.video.keyframe_interval_s,
                  "Seconds between keyframes in the MP4 (phones: about 1)",

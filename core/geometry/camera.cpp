@@ -34,7 +34,16 @@ CameraIntrinsics CameraIntrinsics::Rotated(int clockwise_deg) const {
     out.fx = fy; out.fy = fx;
     out.cx = cy; out.cy = width - 1 - cx;
   }
-  if (r != 0) out.distortion.clear();  // a rotated distortion model is not representable here
+  // Normalised image coordinates turn with the picture ((x, y) -> (-y, x) per
+  // 90 degrees clockwise): radial terms stay, the tangential pair (p1, p2)
+  // becomes (p2, -p1). (The distortion had been dropped, and with it the
+  // calibration's lens model, for every rotation-tagged phone video.)
+  if (out.distortion.size() >= 4)
+    for (int turn = 0; turn < r / 90; ++turn) {
+      const double p1 = out.distortion[2], p2 = out.distortion[3];
+      out.distortion[2] = p2;
+      out.distortion[3] = -p1;
+    }
   return out;
 }
 
@@ -66,6 +75,14 @@ CameraIntrinsics CameraFromHorizontalFov(int width, int height, double hfov_deg)
   cam.fx = cam.fy = 0.5 * width / std::tan(0.5 * hfov_deg * M_PI / 180.0);
   cam.cx = 0.5 * width - 0.5;
   cam.cy = 0.5 * height - 0.5;
+  return cam;
+}
+
+CameraIntrinsics CameraFromLongSideFov(int width, int height, double fov_deg) {
+  if (width >= height) return CameraFromHorizontalFov(width, height, fov_deg);
+  CameraIntrinsics cam = CameraFromHorizontalFov(height, width, fov_deg);  // as filmed in landscape
+  std::swap(cam.width, cam.height);
+  std::swap(cam.cx, cam.cy);
   return cam;
 }
 

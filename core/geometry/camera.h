@@ -16,8 +16,8 @@
 
 namespace egonav::geometry {
 
-// Horizontal field of view of a typical phone main camera in 16:9 video
-// (26 mm-equivalent lens, video crop): about 67 degrees.
+// Field of view of a typical phone main camera across the long side of 16:9
+// video (26 mm-equivalent lens, video crop): about 67 degrees.
 inline constexpr double kPhoneMainCameraHfovDeg = 67.0;
 
 struct CameraIntrinsics {
@@ -37,6 +37,11 @@ struct CameraIntrinsics {
 };
 
 CameraIntrinsics CameraFromHorizontalFov(int width, int height, double hfov_deg);
+// `fov_deg` across the picture's long side: a phone's field of view is its
+// landscape one, also for a video filmed upright (portrait), whose width is
+// the sensor's short side (taking it as the width had made the focal length
+// 1.78x too short for 9:16 video).
+CameraIntrinsics CameraFromLongSideFov(int width, int height, double fov_deg);
 
 CameraIntrinsics LoadCameraJson(const std::filesystem::path& path);
 nlohmann::json CameraToJson(const CameraIntrinsics& camera);

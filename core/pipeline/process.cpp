@@ -111,7 +111,7 @@ geometry::CameraIntrinsics CameraFor(const video::VideoInfo& info, const Process
     }
     camera = camera.Scaled(info.source_width, info.source_height);
   } else {
-    camera = geometry::CameraFromHorizontalFov(info.source_width, info.source_height, options.hfov_deg);
+    camera = geometry::CameraFromLongSideFov(info.source_width, info.source_height, options.hfov_deg);
   }
   return camera.Scaled(info.width, info.height);
 }

@@ -25,9 +25,11 @@ struct ProcessOptions {
   vo::VoOptions vo;
   motion::MotionOptions motion;
   // Intrinsics: a calibration JSON (at the video's decoded size), else from the
-  // horizontal field of view below.
+  // field of view below.
   std::string calibration_path;
-  double hfov_deg = geometry::kPhoneMainCameraHfovDeg;  // used without a calibration file
+  // Without a calibration file: the field of view across the picture's long
+  // side, degrees (a phone's horizontal one, also for portrait video).
+  double hfov_deg = geometry::kPhoneMainCameraHfovDeg;
   // Learned features: folder or files holding SuperPoint / LightGlue weights.
   std::string superpoint_weights;
   std::string lightglue_weights;

@@ -222,7 +222,7 @@ void SimOptions::Check() const {
   if (!(robot_turn_rate_rad_s > 0 && robot_turn_rate_rad_s <= 10)) fail("robot_turn_rate_rad_s", "must be in (0, 10] rad/s");
 }
 
-geometry::CameraIntrinsics SimOptions::Camera() const { return geometry::CameraFromHorizontalFov(width, height, hfov_deg); }
+geometry::CameraIntrinsics SimOptions::Camera() const { return geometry::CameraFromLongSideFov(width, height, hfov_deg); }
 
 nlohmann::json ToJson(const SimOptions& o) {
   return {{"duration_s", o.duration_s},

@@ -44,7 +44,9 @@ struct SimOptions {
   double fps = 60.0;         // frames per second of the video and the poses
   int width = 1920;          // image width, pixels (even)
   int height = 1080;         // image height, pixels (even)
-  double hfov_deg = geometry::kPhoneMainCameraHfovDeg;  // horizontal field of view, degrees
+  // Field of view across the picture's long side, degrees (a phone's; a
+  // portrait render's vertical one, as egonav process assumes without calibration).
+  double hfov_deg = geometry::kPhoneMainCameraHfovDeg;
   uint64_t seed = 1;         // the walk: intent script (when none is given) and camera motion
   // A given intent script (replaces the random one); empty = random from `seed`.
   IntentScript script;
@@ -62,7 +64,7 @@ struct SimOptions {
   bool overwrite = false;    // replace an existing non-empty output folder
 
   void Check() const;  // throws Error naming the field
-  geometry::CameraIntrinsics Camera() const;  // CameraFromHorizontalFov(width, height, hfov_deg)
+  geometry::CameraIntrinsics Camera() const;  // CameraFromLongSideFov(width, height, hfov_deg)
 };
 
 nlohmann::json ToJson(const SimOptions& options);

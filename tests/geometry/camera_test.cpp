@@ -41,6 +41,55 @@ TEST(Camera, RotationBy90SwapsAxes) {
   EXPECT_DOUBLE_EQ(back.cy, cam.cy);
 }
 
+// A phone's field of view is across the long side: a portrait video (filmed
+// upright) has the focal length of the same phone held sideways.
+TEST(Camera, FieldOfViewIsAcrossTheLongSide) {
+  const CameraIntrinsics landscape = CameraFromLongSideFov(1920, 1080, 67.0);
+  const CameraIntrinsics portrait = CameraFromLongSideFov(1080, 1920, 67.0);
+  EXPECT_DOUBLE_EQ(landscape.fx, CameraFromHorizontalFov(1920, 1080, 67.0).fx);
+  EXPECT_DOUBLE_EQ(portrait.fx, landscape.fx);
+  EXPECT_DOUBLE_EQ(portrait.fy, landscape.fy);
+  EXPECT_EQ(portrait.width, 1080);
+  EXPECT_EQ(portrait.height, 1920);
+  EXPECT_DOUBLE_EQ(portrait.cx, 539.5);
+  EXPECT_DOUBLE_EQ(portrait.cy, 959.5);
+}
+
+// OpenCV's distortion model (k1 k2 p1 p2 k3) of normalised coordinates, in pixels.
+Eigen::Vector2d ProjectDistorted(const CameraIntrinsics& c, const Eigen::Vector3d& p) {
+  const double x = p.x() / p.z(), y = p.y() / p.z(), r2 = x * x + y * y;
+  const auto& d = c.distortion;
+  const double radial = 1 + d[0] * r2 + d[1] * r2 * r2 + d[4] * r2 * r2 * r2;
+  const double xd = x * radial + 2 * d[2] * x * y + d[3] * (r2 + 2 * x * x);
+  const double yd = y * radial + d[2] * (r2 + 2 * y * y) + 2 * d[3] * x * y;
+  return {c.fx * xd + c.cx, c.fy * yd + c.cy};
+}
+
+// A calibration keeps its lens model on a rotation-tagged video: a point
+// projects where the rotated picture shows it (the distortion had been dropped).
+TEST(Camera, RotationKeepsTheDistortion) {
+  const CameraIntrinsics cam{640, 480, 500, 510, 330, 250, {0.12, -0.25, 0.004, -0.007, 0.05}};
+  const Eigen::Vector3d point(0.4, -0.3, 1.2);
+  const Eigen::Vector2d uv = ProjectDistorted(cam, point);
+  for (int deg : {90, 180, 270}) {
+    const CameraIntrinsics r = cam.Rotated(deg);
+    ASSERT_EQ(r.distortion.size(), 5u);
+    EXPECT_EQ(r.distortion[0], 0.12);
+    // The point and its pixel, turned with the picture 90 degrees clockwise each time.
+    Eigen::Vector3d turned = point;
+    Eigen::Vector2d pixel = uv;
+    int w = cam.width, h = cam.height;
+    for (int t = 0; t < deg / 90; ++t) {
+      turned = Eigen::Vector3d(-turned.y(), turned.x(), turned.z());
+      pixel = Eigen::Vector2d(h - 1 - pixel.y(), pixel.x());
+      std::swap(w, h);
+    }
+    const Eigen::Vector2d seen = ProjectDistorted(r, turned);
+    EXPECT_NEAR(seen.x(), pixel.x(), 1e-9) << deg;
+    EXPECT_NEAR(seen.y(), pixel.y(), 1e-9) << deg;
+  }
+}
+
 TEST(Camera, JsonRoundTripAndValidation) {
   TempDir dir;
   CameraIntrinsics cam{1920, 1080, 1400, 1401, 960, 540, {0.1, -0.05, 0, 0, 0.01}};

@@ -37,8 +37,9 @@ inline std::filesystem::path SmallWalk(const std::filesystem::path& dir) {
 }
 
 // `frames` copies of one textured image: a camera that never moves.
-inline std::filesystem::path StaticVideo(const std::filesystem::path& path, int frames = 45) {
-  cv::Mat image(360, 640, CV_8UC3);
+inline std::filesystem::path StaticVideo(const std::filesystem::path& path, int frames = 45,
+                                         cv::Size size = cv::Size(640, 360)) {
+  cv::Mat image(size, CV_8UC3);
   cv::RNG rng(7);
   rng.fill(image, cv::RNG::UNIFORM, 0, 255);
   cv::GaussianBlur(image, image, cv::Size(5, 5), 1.5);

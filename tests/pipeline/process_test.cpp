@@ -894,6 +894,20 @@ TEST(Pipeline, PresetFilesNameEveryFieldOrABase) {
   EXPECT_NE(ErrorOf([&] { LoadPreset((dir / "bad_base.json").string()); }).find("'base'"), std::string::npos);
 }
 
+// Without a calibration the phone's field of view spans the long side, also
+// of a portrait video (it had spanned the width: focal length 1.78x too short).
+TEST(Pipeline, DefaultFieldOfViewSpansThePortraitVideosHeight) {
+  TempDir dir;
+  ProcessOptions options = DefaultOptions();
+  options.allow_no_motion = true;
+  const dataset::Session landscape = ProcessVideo(testing::StaticVideo(dir / "l.avi"), options);
+  const dataset::Session portrait = ProcessVideo(testing::StaticVideo(dir / "p.avi", 45, cv::Size(360, 640)), options);
+  EXPECT_NEAR(landscape.camera.fx, 320 / std::tan(33.5 * M_PI / 180), 1e-6);
+  EXPECT_EQ(portrait.camera.width, 360);
+  EXPECT_NEAR(portrait.camera.fx, landscape.camera.fx, 1e-6);
+  EXPECT_NEAR(portrait.camera.cy, 319.5, 1e-9);
+}
+
 TEST(Pipeline, CalibrationForTheRotatedSensorIsRotated) {
   TempDir dir;
   fs::path video = testing::StaticVideo(dir / "v.avi");
