@@ -21,8 +21,11 @@ fs::path SiblingName(const fs::path& dir, const std::string& tag) {
   static std::atomic<unsigned> counter{0};
   fs::path name = dir.filename();
   if (name.empty()) name = dir.parent_path().filename();  // "out/" -> "out"
-  return dir.parent_path() / ("." + name.string() + "." + tag + "." + std::to_string(::getpid()) + "." +
-                              std::to_string(counter++));
+  // Appended piece by piece: GCC 12's -Wrestrict misreads "." + std::string.
+  std::string sibling = ".";
+  sibling += name.string();
+  sibling += "." + tag + "." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  return dir.parent_path() / sibling;
 }
 
 fs::path WithoutTrailingSlash(fs::path p) {
@@ -64,8 +67,19 @@ bool StagedOutput::Replaces(const std::string& name) const {
   return merge_ && fs::exists(out_dir_ / name, ec);
 }
 
+fs::path StagedOutput::StagedFile(const std::string& name) const { return staging_ / (name + kUnfinishedSuffix); }
+
 void StagedOutput::Commit() {
   std::error_code ec;
+  // Files keep their unfinished names until now, the moment before they move
+  // into place.
+  const std::string suffix = kUnfinishedSuffix;
+  for (const fs::directory_entry& entry : fs::directory_iterator(staging_)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+    fs::rename(entry.path(), staging_ / name.substr(0, name.size() - suffix.size()), ec);
+    if (ec) throw Error(what_, entry.path().string(), "cannot rename the finished file: " + ec.message());
+  }
   if (!merge_) {
     // rename(2) replaces an empty directory, so a new or empty out_dir gets the
     // whole export in one step. It may have been filled meanwhile: then merge.

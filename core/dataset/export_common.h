@@ -42,6 +42,12 @@ class StagedOutput {
   StagedOutput& operator=(const StagedOutput&) = delete;
 
   const std::filesystem::path& staging() const { return staging_; }
+  // Where to write the file `name` in the staging directory: `name` +
+  // kUnfinishedSuffix, which Commit() takes off. A killed export then leaves
+  // no "episode_0.hdf5" beside the export's files, which loaders that walk
+  // every folder for *.hdf5 (ACT's find_all_hdf5) had picked up, half written.
+  std::filesystem::path StagedFile(const std::string& name) const;
+  static constexpr const char* kUnfinishedSuffix = ".unfinished";
   const std::filesystem::path& out_dir() const { return out_dir_; }
   // True when `out_dir/name` exists already (it will be replaced by Commit()).
   bool Replaces(const std::string& name) const;

@@ -197,7 +197,7 @@ std::vector<fs::path> ExportAloha(const Session& session, video::FrameSource& so
     // Numbered by the episode's place in the session, not in this selection:
     // exporting one episode again replaces its own file, not episode_0's.
     const std::string name = AlohaFileName(session, episodes[i]->id);
-    const fs::path staged = out.staging() / name;
+    const fs::path staged = out.StagedFile(name);
     Written written =
         WriteEpisode(staged, session, *episodes[i], plans[i], final_actions, cursor, options, progress, done, total);
     VerifyEpisode(staged, *episodes[i], written, options);

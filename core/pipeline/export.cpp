@@ -544,7 +544,14 @@ ExportManifest WithPlannedEntries(const std::optional<ExportManifest>& previous,
     std::vector<std::string>& planned = m.writing[format];
     for (const dataset::Episode* episode : episodes) {
       const std::string entry = EntryOf(session, format, *episode);
-      if (std::find(listed.begin(), listed.end(), entry) == listed.end()) planned.push_back(entry);
+      if (std::find(listed.begin(), listed.end(), entry) != listed.end()) continue;
+      planned.push_back(entry);
+      // What it will hold, as Reconcile says of written entries: a killed
+      // export's finished entries, adopted by the next, had come without
+      // them, and a rate mixed beside them went unwarned.
+      m.episode_of[entry] = episode->id;
+      m.frames_of[entry] = {episode->range.begin, episode->range.end};
+      if (format != "tum") m.rate_of[entry] = options.rate_hz;
     }
     std::sort(planned.begin(), planned.end());
   }

@@ -433,14 +433,24 @@ TEST_F(ExportTest, ExistingOutputIsRefusedUnlessOverwrite) {
 }
 
 TEST_F(ExportTest, FailuresAndCancellationLeaveNothing) {
-  // Cancelled half way.
+  // Cancelled half way. Meanwhile no file anywhere is named *.hdf5: loaders
+  // that walk every folder (ACT's find_all_hdf5) had found the half-written
+  // one a killed export leaves in its staging folder.
   std::atomic<bool> cancel{false};
+  int hdf5_files_while_writing = 0, unfinished_files = 0;
   Progress progress{[&](std::string_view, int64_t done, int64_t) {
-                      if (done == 20) cancel = true;
+                      if (done != 20) return;
+                      for (const auto& entry : fs::recursive_directory_iterator(dir_.path())) {
+                        hdf5_files_while_writing += entry.path().extension() == ".hdf5";
+                        unfinished_files += entry.path().extension() == StagedOutput::kUnfinishedSuffix;
+                      }
+                      cancel = true;
                     },
                     &cancel};
   auto source = Open();
   EXPECT_THROW(ExportAloha(session_, *source, dir_ / "a", {}, progress), Cancelled);
+  EXPECT_EQ(hdf5_files_while_writing, 0);
+  EXPECT_EQ(unfinished_files, 1);
   EXPECT_FALSE(fs::exists(dir_ / "a"));
   EXPECT_EQ(Entries(dir_.path()), 1u);
   // The video is shorter than the session: error naming the video, nothing written.

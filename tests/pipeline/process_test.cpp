@@ -401,6 +401,35 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
     for (const std::string& w : ExportWarnings(split, slower, dir / "episodes"))
       EXPECT_EQ(w.find("sampled at"), std::string::npos) << "all episodes at the new rate: " << w;
   }
+  // Killed once its HDF5 files were in place (the manifest then as the kill
+  // leaves it): those files keep their rate, so ep001 again at another rate
+  // is said to mix rates. The plan had named the files alone, and the next
+  // export adopted them without their rate, in silence.
+  {
+    const fs::path killed = dir / "killed";
+    ExportOptions both;
+    both.formats = {"hdf5", "folder"};
+    both.rate_hz = 15;
+    std::string manifest_at_kill;
+    std::atomic<bool> cancel{false};
+    const Progress kill_during_folder{[&](std::string_view stage, int64_t, int64_t) {
+                                        if (stage != "folder" || cancel) return;
+                                        manifest_at_kill = ReadFileBytes(killed / kExportManifestName, "manifest");
+                                        cancel = true;
+                                      },
+                                      &cancel};
+    EXPECT_THROW(ExportSession(split, killed, both, kill_during_folder), Cancelled);
+    ASSERT_FALSE(manifest_at_kill.empty());
+    WriteFileAtomic(killed / kExportManifestName, manifest_at_kill);
+    ExportOptions again = second_only;  // hdf5, ep001, overwrite
+    again.rate_hz = 30;
+    const std::vector<std::string> warnings = ExportWarnings(split, again, killed);
+    EXPECT_EQ(std::count(warnings.begin(), warnings.end(),
+                         "hdf5/ would hold episodes sampled at 30 Hz (this export) beside others "
+                         "(hdf5/episode_0.hdf5 at 15 Hz): one step would span another time in each; export "
+                         "every episode at one rate"),
+              1);
+  }
   // The manifest says which episode each entry holds: HDF5 files are numbered
   // by position, so once ep000 is split again its second part, ep002, is
   // episode_1.hdf5, the file that had held ep001.
