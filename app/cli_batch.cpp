@@ -57,7 +57,9 @@ void AddBatchCommand(CLI::App& app) {
                        std::to_string(report.skipped) + " skipped (already done), " +
                        std::to_string(report.failures.size()) + " failed\n";
     for (const auto& [input, error] : report.failures) text += "  failed: " + error + "\n";
+    if (report.cancelled) text = "cancelled: " + text;
     PrintResult(args->output, report.ToJson(), text, report.warnings);
+    if (report.cancelled) throw Cancelled();  // exit 130, after saying what was done
     if (!report.failures.empty())
       throw Error("batch", args->source,
                   std::to_string(report.failures.size()) + " of " + std::to_string(items.size()) +

@@ -31,7 +31,10 @@ nlohmann::json BatchReport::ToJson() const {
   for (const auto& [input, error] : failures) failed.push_back({{"input", input}, {"error", error}});
   nlohmann::json items = nlohmann::json::array();
   for (const Outcome& o : outcomes) items.push_back({{"input", o.input}, {"output", o.output}, {"result", o.result}});
-  return {{"processed", processed}, {"skipped", skipped}, {"failed", failed}, {"warnings", warnings}, {"items", items}};
+  nlohmann::json j = {{"processed", processed}, {"skipped", skipped}, {"failed", failed}, {"warnings", warnings},
+                      {"items", items}};
+  if (cancelled) j["cancelled"] = true;
+  return j;
 }
 
 namespace {
@@ -442,7 +445,7 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
   std::vector<std::thread> threads;
   for (int j = 0; j < std::min<int>(batch.jobs, std::max<int64_t>(1, total)); ++j) threads.emplace_back(worker);
   for (auto& t : threads) t.join();
-  if (progress.Cancelled()) throw egonav::Cancelled();
+  report.cancelled = progress.Cancelled();
   return report;
 }
 

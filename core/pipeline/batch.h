@@ -46,6 +46,9 @@ struct BatchReport {
     std::string input, output, result;
   };
   std::vector<Outcome> outcomes;
+  // Cancelled (Ctrl+C): the report of what was done until then, whose items
+  // not done have result "" (a script reads what finished without rescanning).
+  bool cancelled = false;
   nlohmann::json ToJson() const;
 };
 
@@ -65,6 +68,7 @@ std::vector<BatchItem> SelectShard(const std::vector<BatchItem>& items, int shar
 std::pair<int, int> ParseShard(const std::string& text);
 
 // Failures of single videos are recorded, not thrown; Cancelled is thrown.
+// Cancelling through `progress` ends it with the report so far, `cancelled` set.
 BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& options,
                      const BatchOptions& batch, const Progress& progress = {});
 

@@ -26,6 +26,12 @@ void ExportOptions::Check() const {
   if (formats.empty()) throw Error("export", "--format", "no format chosen (hdf5, folder, tum)");
   if (!(rate_hz >= 0) || !std::isfinite(rate_hz))
     throw Error("export options", "rate_hz", "must be a finite number >= 0 Hz (0: every frame, folder format only)");
+  // Robots take actions at tens of Hz and phones film at up to 240 fps: a
+  // rate far past both is a typo (1e9 had run out of memory planning samples).
+  if (rate_hz > kMaxExportRateHz)
+    throw Error("export options", "rate_hz",
+                "must be at most " + std::to_string(static_cast<int>(kMaxExportRateHz)) +
+                    " Hz (the robot's control rate, typically 30; 0: every frame)");
   // The folder format takes every frame at its own time (documented as
   // rate 0, and refused here for every format); HDF5 episodes keep one rate.
   if (rate_hz == 0 && formats.count("hdf5"))

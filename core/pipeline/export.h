@@ -18,10 +18,12 @@
 
 namespace egonav::pipeline {
 
+inline constexpr double kMaxExportRateHz = 1000;  // past any robot or phone: a typo
+
 struct ExportOptions {
   std::set<std::string> formats = {"hdf5", "folder", "tum"};  // any of these three
   std::vector<std::string> episode_ids;                         // empty = all
-  double rate_hz = 30.0;        // resampling rate of hdf5 and folder exports, Hz
+  double rate_hz = 30.0;        // resampling rate of hdf5 and folder exports, Hz (0 ... kMaxExportRateHz)
   bool overwrite = false;       // replace earlier exports in the output folder
   std::string video_override;   // the source video, when it moved since processing
   // The video's bytes differ from the file processed, but it is the same

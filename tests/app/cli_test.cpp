@@ -148,6 +148,12 @@ TEST(Cli, BadFlagValuesNameTheFlagTyped) {
             "the robot's (default 30 Hz)\n");
   EXPECT_EQ(Egonav("export x" + out + " --rate -1").out,
             "egonav: error: --rate -1: must be a finite number >= 0 Hz (0: every frame, folder format only)\n");
+  CliRun huge_rate = Egonav("export x" + out + " --rate 1e9");
+  EXPECT_EQ(huge_rate.out,
+            "egonav: error: --rate 1e9: must be at most 1000 Hz (the robot's control rate, typically 30; 0: every "
+            "frame)\n")
+      << "it had run out of memory planning the samples (an internal error, exit 70)";
+  EXPECT_EQ(huge_rate.status, 2);
   CliRun zero_jobs = Egonav("batch x" + out + " -j 0");
   EXPECT_EQ(zero_jobs.out, "egonav: error: --jobs 0: must be in [1, 64]\n");
   EXPECT_EQ(zero_jobs.status, 2) << "core checked the value, but the mistake is the flag's: a usage error, "

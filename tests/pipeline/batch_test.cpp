@@ -115,6 +115,31 @@ TEST(Batch, ShardsPartitionTheList) {
   EXPECT_THROW(ParseShard("1/2 "), Error);
 }
 
+// Cancelled (Ctrl+C), the batch still reports what it did: --json had
+// printed nothing, though videos were finished.
+TEST(Batch, CancelledReportsWhatWasDone) {
+  TempDir dir;
+  fs::create_directories(dir / "videos");
+  testing::StaticVideo(dir / "videos" / "a.avi", 20);
+  testing::StaticVideo(dir / "videos" / "b.avi", 20);
+  ProcessOptions options;
+  options.motion = LoadPreset("default");
+  options.allow_no_motion = true;
+  std::atomic<bool> cancel{false};
+  const Progress after_the_first{[&](std::string_view, int64_t done, int64_t) { cancel = cancel || done >= 1; },
+                                 &cancel};
+  const BatchReport report =
+      RunBatch(ListBatchInputs(dir / "videos", dir / "out"), options, {.jobs = 1}, after_the_first);
+  EXPECT_TRUE(report.cancelled);
+  EXPECT_EQ(report.processed, 1);
+  const nlohmann::json j = report.ToJson();
+  EXPECT_EQ(j["cancelled"], true);
+  EXPECT_EQ(j["items"][0]["result"], "processed");
+  EXPECT_EQ(j["items"][1]["result"], "") << "not done";
+  EXPECT_TRUE(IsCompleteOutput(dir / "out" / "a"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "b"));
+}
+
 TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
   TempDir dir;
   fs::create_directories(dir / "videos");
