@@ -14,6 +14,7 @@
 #include <set>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -96,9 +97,23 @@ class JsonFields {
     try {
       return value.get<T>();
     } catch (const nlohmann::json::exception&) {
+      // A list is the right type with a wrong element: that element is named
+      // ([0.1, 0, 0, 0, null] had been "has the wrong type (array)").
+      if constexpr (IsVector<T>::value)
+        if (value.is_array())
+          for (size_t i = 0; i < value.size(); ++i) try {
+              (void)value[i].template get<typename T::value_type>();
+            } catch (const nlohmann::json::exception&) {
+              Fail(key, "element " + std::to_string(i) + " has the wrong type (" + value[i].type_name() + ")");
+            }
       Fail(key, "has the wrong type (" + std::string(value.type_name()) + ")");
     }
   }
+
+  template <typename U>
+  struct IsVector : std::false_type {};
+  template <typename U, typename A>
+  struct IsVector<std::vector<U, A>> : std::true_type {};
 
   const nlohmann::json& object_;
   std::string what_, where_, prefix_;

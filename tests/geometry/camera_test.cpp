@@ -8,6 +8,7 @@
 
 namespace egonav::geometry {
 namespace {
+using testing::ErrorOf;
 using testing::TempDir;
 
 TEST(Camera, FromHorizontalFov) {
@@ -109,6 +110,12 @@ TEST(Camera, JsonRoundTripAndValidation) {
   }
   WriteFileAtomic(dir / "type.json", R"({"width": "640", "height": 480, "fx": 1, "fy": 500, "cx": 320, "cy": 240})");
   EXPECT_THROW(LoadCameraJson(dir / "type.json"), Error);
+  WriteFileAtomic(dir / "element.json",
+                  R"({"width": 640, "height": 480, "fx": 1, "fy": 500, "cx": 320, "cy": 240, "distortion": [0, 0, 0, 0, null]})");
+  EXPECT_NE(ErrorOf([&] { LoadCameraJson(dir / "element.json"); })
+                .find("field 'distortion' element 4 has the wrong type (null)"),
+            std::string::npos)
+      << "the list is an array: its null element is the mistake";
 }
 
 }  // namespace
