@@ -266,7 +266,19 @@ int main(int argc, char** argv) {
       throw egonav::Error("session", session,
                           "--screenshot and --script open a session JSON; process a video first (egonav process, or "
                           "the script's process command)");
-    if (!session.empty() && is_session) state.OpenSession(session);
+    if (!session.empty() && is_session) {
+      try {
+        state.OpenSession(session);
+      } catch (const std::exception& e) {
+        // Started from a file manager or a launcher, a session that cannot be
+        // opened (from a newer egonav, damaged) is said in the window, which
+        // stays open; the process had exited with the error on a terminal
+        // nobody saw.
+        if (headless) throw;
+        std::fprintf(stderr, "egonav-gui: %s\n", e.what());
+        state.ShowError(e.what());
+      }
+    }
     if (!session.empty() && !is_session && !headless) state.HandleDroppedPath(session);
     if (headless) {
       state.recovery_offer.clear();

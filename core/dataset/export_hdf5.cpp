@@ -244,6 +244,7 @@ AlohaEpisode ReadAlohaEpisode(const fs::path& path, const std::string& camera) {
   e.compressed = file.HasAttribute("compress") && file.ReadBoolAttribute("compress");
   if (file.HasAttribute("instruction")) e.instruction = file.ReadStringAttribute("instruction");
   if (file.HasAttribute("egonav_episode_id")) e.egonav_episode_id = file.ReadStringAttribute("egonav_episode_id");
+  if (file.HasAttribute("egonav_rate_hz")) e.egonav_rate_hz = file.ReadDoubleAttribute("egonav_rate_hz");
   if (file.Exists("/egonav/prompt")) {
     e.prompts = file.ReadStrings("/egonav/prompt");
     if (static_cast<int64_t>(e.prompts.size()) != e.num_samples)

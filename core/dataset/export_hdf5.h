@@ -107,6 +107,7 @@ struct AlohaEpisode {
   bool sim = false;                   // root attribute sim
   std::string instruction;            // root attribute instruction ("" when absent)
   std::string egonav_episode_id;      // root attribute egonav_episode_id: egonav's exports only, else ""
+  double egonav_rate_hz = 0;          // root attribute egonav_rate_hz: egonav's exports only, else 0
   // /egonav/prompt: the language prompt in effect at each sample (egonav's
   // exports only, else empty).
   std::vector<std::string> prompts;

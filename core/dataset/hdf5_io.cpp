@@ -235,6 +235,19 @@ void File::SetDoubleAttribute(const std::string& name, double value) const {
 
 bool File::HasAttribute(const std::string& name) const { return H5Aexists(id(), name.c_str()) > 0; }
 
+double File::ReadDoubleAttribute(const std::string& name) const {
+  if (!HasAttribute(name)) Fail("missing attribute '" + name + "'");
+  Handle a = Attr(Check(H5Aopen(id(), name.c_str(), H5P_DEFAULT), "cannot open attribute '" + name + "'"));
+  Handle type = Type(H5Aget_type(a));
+  const H5T_class_t cls = H5Tget_class(type);
+  Handle space = Space(H5Aget_space(a));
+  if ((cls != H5T_FLOAT && cls != H5T_INTEGER) || H5Sget_simple_extent_npoints(space) != 1)
+    Fail("attribute '" + name + "' is not a number");
+  double value = 0;  // HDF5 converts integers and floats of any size
+  Check(H5Aread(a, H5T_NATIVE_DOUBLE, &value), "cannot read attribute '" + name + "'", 0);
+  return value;
+}
+
 bool File::ReadBoolAttribute(const std::string& name) const {
   if (!HasAttribute(name)) Fail("missing attribute '" + name + "'");
   Handle a = Attr(Check(H5Aopen(id(), name.c_str(), H5P_DEFAULT), "cannot open attribute '" + name + "'"));

@@ -113,6 +113,7 @@ class File {
   bool HasAttribute(const std::string& name) const;
   bool ReadBoolAttribute(const std::string& name) const;  // enum, integer or bool-like
   std::string ReadStringAttribute(const std::string& name) const;  // vlen or fixed
+  double ReadDoubleAttribute(const std::string& name) const;       // any numeric attribute, one value
 
   // Names of the links in a group, in name order.
   std::vector<std::string> ListGroup(const std::string& path) const;

@@ -45,11 +45,10 @@ EpisodeCheck CheckOne(const fs::path& file, const std::string& camera) {
   try {
     check.episode = dataset::ReadAlohaEpisode(file, camera);
     const dataset::AlohaEpisode& e = *check.episode;
-    // The images a loader reads first and last decode (JPEG rows, 8-bit pixels).
-    if (e.num_samples > 0) {
-      dataset::ReadAlohaImage(file, 0, camera);
-      dataset::ReadAlohaImage(file, e.num_samples - 1, camera);
-    }
+    // Every image decodes (JPEG rows, 8-bit pixels): ACT-style loaders read
+    // a random step, so one bad row fails training mid-run, not at the
+    // start (the first and the last alone had been read).
+    for (int64_t sample = 0; sample < e.num_samples; ++sample) dataset::ReadAlohaImage(file, sample, camera);
   } catch (const Error& e) {
     check.episode.reset();
     check.error = e.what();
@@ -152,6 +151,12 @@ std::vector<EpisodeCheck> CheckAlohaEpisodes(const std::vector<fs::path>& files,
       check.warnings.push_back("other cameras than the first file" + versus + names + ")");
     }
     if (Shape(b) != Shape(a)) check.warnings.push_back("images " + Shape(b) + versus + Shape(a) + ")");
+    if (b.egonav_rate_hz > 0 && a.egonav_rate_hz > 0 && std::abs(b.egonav_rate_hz - a.egonav_rate_hz) > 1e-9) {
+      char rates[96];
+      std::snprintf(rates, sizeof rates, "sampled at %g Hz%s%g Hz): one step spans another time", b.egonav_rate_hz,
+                    versus.c_str(), a.egonav_rate_hz);
+      check.warnings.push_back(rates);
+    }
     if (b.qpos_dim != a.qpos_dim || b.action_dim != a.action_dim)
       check.warnings.push_back("qpos/action " + std::to_string(b.qpos_dim) + "/" + std::to_string(b.action_dim) +
                                " wide" + versus + std::to_string(a.qpos_dim) + "/" + std::to_string(a.action_dim) + ")");

@@ -619,6 +619,20 @@ ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const da
 
 }  // namespace
 
+void RefuseAnotherSessionsFolder(const dataset::Session& session, const fs::path& out_dir,
+                                 const std::optional<ExportManifest>& manifest) {
+  if (!manifest ||
+      SameSession(*manifest, session.id, session.source.path, static_cast<int64_t>(session.frames.size())))
+    return;
+  const bool same_video = manifest->session_video == session.source.path;
+  throw Error("export", out_dir.string(),
+              "holds the episodes of another session (" +
+                  (same_video ? "of the same video, processed separately" : "of " + manifest->session_video) +
+                  "), which this export would overwrite or mix with its own (every session names its "
+                  "episode files alike: episode_0.hdf5, ep000/); export each session into a folder of its "
+                  "own, or delete this folder if that session's episodes are no longer wanted");
+}
+
 std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::path& out_dir,
                                     const ExportOptions& options, const Progress& progress) {
   options.Check();
@@ -628,16 +642,7 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
       needs_video ? LocateSourceVideo(session, options.video_override, options.same_recording) : fs::path();
   const std::vector<const dataset::Episode*> episodes = dataset::SelectEpisodes(session, options.episode_ids, "export");
   const std::optional<ExportManifest> previous = ReadExportManifest(out_dir);
-  if (previous &&
-      !SameSession(*previous, session.id, session.source.path, static_cast<int64_t>(session.frames.size()))) {
-    const bool same_video = previous->session_video == session.source.path;
-    throw Error("export", out_dir.string(),
-                "holds the episodes of another session (" +
-                    (same_video ? "of the same video, processed separately" : "of " + previous->session_video) +
-                    "), which this export would overwrite or mix with its own (every session names its "
-                    "episode files alike: episode_0.hdf5, ep000/); export each session into a folder of its "
-                    "own, or delete this folder if that session's episodes are no longer wanted");
-  }
+  RefuseAnotherSessionsFolder(session, out_dir, previous);
   // After the other-session check: --overwrite, which this one suggests, cannot help there.
   RefuseEarlierExports(session, episodes, out_dir, previous, options);
   RefuseReplacingOthersFiles(session, episodes, previous, out_dir, options);

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "core/dataset/export_folder.h"
 #include "core/dataset/export_hdf5.h"
 #include "core/dataset/session.h"
+#include "core/pipeline/export_manifest.h"
 #include "core/util/progress.h"
 
 namespace egonav::pipeline {
@@ -83,6 +85,12 @@ std::vector<std::string> ExportWarnings(const dataset::Session& session, const E
 // session's i-th (HDF5 files are named by position, the ALOHA loaders'
 // convention, folders and TUM files by id); "" for any other path.
 std::string EpisodeOfHdf5File(const dataset::Session& session, const std::filesystem::path& path);
+
+// Throws Error naming `out_dir` when `manifest` (its egonav_export.json, as
+// ReadExportManifest gives it) is another session's: no export of this one
+// goes there, --overwrite or not. ExportSession checks it first.
+void RefuseAnotherSessionsFolder(const dataset::Session& session, const std::filesystem::path& out_dir,
+                                 const std::optional<ExportManifest>& manifest);
 
 // Returns the files and folders written, under `out_dir` as given (a relative
 // folder gives relative paths). Progress stages are the formats ("hdf5", "folder").

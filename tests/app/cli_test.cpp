@@ -360,6 +360,36 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
       Egonav("episodes " + robot + " " + (dir / "rested" / "hdf5").string() + " --json", false).out)["episodes"];
   ASSERT_EQ(rested.size(), 2u);
   EXPECT_EQ(rested[1]["warnings"].dump().find("arm rest pose"), std::string::npos) << rested[1]["warnings"].dump();
+  // Every image is decoded: a compressed robot file whose middle JPEG is
+  // damaged is unusable (loaders read a random step; the first and the last
+  // image alone had been read, and it passed).
+  const std::string jpeg = (dir / "frame.jpg").string(), damaged = (dir / "damaged.hdf5").string();
+  ASSERT_EQ(std::system(("ffmpeg -v error -y -f lavfi -i color=red:s=64x48 -frames:v 1 " + jpeg +
+                         " && /usr/bin/python3 -I -c 'import h5py, numpy as np\n"
+                         "jpeg = np.frombuffer(open(\"" + jpeg + "\", \"rb\").read(), np.uint8)\n"
+                         "rows = np.zeros((3, jpeg.size + 16), np.uint8)\n"
+                         "rows[0, :jpeg.size] = jpeg; rows[2, :jpeg.size] = jpeg; rows[1, :] = 7\n"
+                         "with h5py.File(\"" + damaged + "\", \"w\") as f:\n"
+                         "  f.attrs[\"sim\"] = False; f.attrs[\"compress\"] = True\n"
+                         "  f[\"/observations/images/cam_high\"] = rows\n"
+                         "  f[\"/observations/qpos\"] = np.zeros((3, 14)); f[\"/action\"] = np.zeros((3, 14))\n"
+                         "  f[\"/base_action\"] = np.zeros((3, 2))\n'")
+                            .c_str()),
+            0);
+  CliRun damaged_run = Egonav("episodes " + damaged);
+  EXPECT_EQ(damaged_run.status, 1);
+  EXPECT_NE(damaged_run.out.find(damaged + ": cannot be used: "), std::string::npos) << damaged_run.out;
+  EXPECT_NE(damaged_run.out.find("image 1"), std::string::npos) << damaged_run.out;
+  // Episodes exported at another rate beside these are flagged.
+  ASSERT_EQ(Egonav("export " + session + " -o " + (dir / "slow").string() + " --format hdf5 -q --instruction Go. "
+                   "--rate 15").status,
+            0);
+  const nlohmann::json rates = nlohmann::json::parse(
+      Egonav("episodes " + episodes + "/hdf5 " + (dir / "slow" / "hdf5").string() + " --json", false).out)["episodes"];
+  ASSERT_EQ(rates.size(), 2u);
+  EXPECT_NE(rates[1]["warnings"].dump().find("sampled at 15 Hz (episode_0.hdf5: 30 Hz): one step spans another time"),
+            std::string::npos)
+      << rates[1]["warnings"].dump();
   WriteFileAtomic(dir / "broken.hdf5", "not an episode");
   CliRun mixed = Egonav("episodes " + episodes + "/hdf5/episode_0.hdf5 " + (dir / "broken.hdf5").string());
   EXPECT_EQ(mixed.status, 1);

@@ -10,6 +10,8 @@
 #include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
 
+#include "core/pipeline/export_manifest.h"
+#include "core/util/atomic_file.h"
 #include "core/video/content_signature.h"
 #include "core/video/frame_source.h"
 #include "tests/test_support.h"
@@ -284,6 +286,29 @@ TEST(ExportDialog, AnEarlierExportIsReplacedOnlyWhenTheUserSaysSo) {
   studio.Render(2);
   EXPECT_TRUE(fs::exists(actions));
   EXPECT_TRUE(state.error_message.empty()) << state.error_message;
+
+  // Another session's folder is refused at once: "Replace?" had been asked,
+  // and the export refused only after the user said yes.
+  {
+    nlohmann::json manifest = nlohmann::json::parse(ReadFileBytes(out / pipeline::kExportManifestName, "manifest"));
+    manifest["session_id"] = dataset::NewSessionId();
+    manifest["session_video"] = (dir / "another_walk.mp4").string();
+    WriteFileAtomic(out / pipeline::kExportManifestName, manifest.dump());
+  }
+  state.RequestExport("folder", out);
+  studio.Render(3);
+  EXPECT_EQ(state.geometry.modal, "Error");
+  EXPECT_NE(state.error_message.find("holds the episodes of another session"), std::string::npos)
+      << state.error_message;
+  EXPECT_TRUE(state.export_to_confirm.format.empty()) << "no question asked";
+
+  // A video that moved is pointed to the studio's own way to find it, not
+  // to egonav export's --video.
+  state.error_message.clear();
+  state.doc->session.source.path = (dir / "moved.avi").string();
+  state.RequestExport("folder", dir / "elsewhere");
+  EXPECT_EQ(state.error_message, "the session's video is not at " + (dir / "moved.avi").string() +
+                                     " (moved?); point to its new location with File > Locate video..., then export");
 }
 
 // Opening another session over unsaved edits asks first (the menu, the

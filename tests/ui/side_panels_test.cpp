@@ -6,6 +6,9 @@
 #include <GLFW/glfw3.h>
 
 #include "core/dataset/episodes.h"
+#include "core/motion/motion_options.h"
+#include "core/util/atomic_file.h"
+#include "tests/test_support.h"
 #include "tests/ui/panel_harness.h"
 #include "tests/ui/session_fixture.h"
 #include "ui/commands/session_commands.h"
@@ -14,6 +17,8 @@
 
 namespace egonav::ui {
 namespace {
+namespace fs = std::filesystem;
+
 
 struct PanelFixture {
   AppState state;
@@ -422,8 +427,36 @@ TEST(ParametersPanel, TypedValueIsAppliedWhenValidAndItsUndoGroupEnds) {
   f.state.Undo();
   EXPECT_TRUE(f.state.doc->session.corrections.empty());
   EXPECT_DOUBLE_EQ(f.state.doc->session.motion.kalman_q, 0.02);
+  EXPECT_EQ(f.state.doc->session.motion.name, "default (edited)") << "no longer the preset it came from";
   f.state.Undo();
   EXPECT_EQ(f.state.doc->session.motion.kalman_q, q_before);
+}
+
+// Save preset replaces a file only when asked, and names the preset after
+// its file (it had overwritten in silence and kept the name "default").
+TEST(ParametersPanel, SavePresetAsksBeforeReplacingAndNamesThePresetAfterItsFile) {
+  egonav::testing::TempDir dir;
+  PanelFixture f(testing::MakeSession(), 800, 900);
+  const fs::path file = dir / "mine.json";
+  WriteFileAtomic(file, "{\"precious\": true}");
+  f.Render("Parameters");
+  const auto [px, py] = f.state.geometry.panel_buttons.at("preset file");
+  f.Render("Parameters", 4, testing::ClickAt(px, py));
+  f.Render("Parameters", 26, [&](int i, InputFrame& in) {  // "preset.json" erased, the file's path typed
+    if (i == 0) in.keys_down = {GLFW_KEY_END};
+    if (i > 0 && i < 25 && i % 2 == 1) in.keys_down = {GLFW_KEY_BACKSPACE};
+    if (i == 25) in.text = file.string();
+  });
+  const auto [sx, sy] = f.state.geometry.panel_buttons.at("save preset");
+  f.Render("Parameters", 4, testing::ClickAt(sx, sy));
+  EXPECT_EQ(ReadFileBytes(file, "preset"), "{\"precious\": true}") << "not replaced before the answer";
+  ASSERT_EQ(f.state.geometry.panel_buttons.count("replace preset"), 1u);
+  const auto [rx, ry] = f.state.geometry.panel_buttons.at("replace preset");
+  f.Render("Parameters", 4, testing::ClickAt(rx, ry));
+  ASSERT_NE(ReadFileBytes(file, "preset"), "{\"precious\": true}") << f.state.log.back();
+  const motion::MotionOptions saved = motion::LoadMotionPreset(file.string());
+  EXPECT_EQ(saved.name, "mine");
+  EXPECT_EQ(saved.kalman_q, f.state.doc->session.motion.kalman_q);
 }
 
 TEST(ReviewPanel, ItemAboutAnEpisodeSelectsIt) {

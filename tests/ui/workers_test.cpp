@@ -133,6 +133,19 @@ TEST(ExportParity, GuiExportEqualsHeadlessExportOfTheSavedSession) {
   ASSERT_TRUE(state.error_message.empty()) << state.error_message;
   EXPECT_EQ(state.log.back(), "exported 3 episodes (3 files and folders) to " + (dir / "renumbered").string() +
                                   "; episode_1.hdf5 holds ep002, episode_2.hdf5 holds ep001");
+  // What the export warns of is one message each, and the Messages window
+  // opens to show them: appended to the summary, they had been cut off in
+  // the status bar.
+  state.Do(AddEpisode(state.doc->session, {10, 20}));  // inside ep000: exported twice
+  state.StartExport("tum", dir / "overlap");
+  state.job.Join();
+  state.PollJobs();
+  ASSERT_GE(state.log.size(), 2u);
+  EXPECT_EQ(state.log.back(), "exported 4 episodes (4 files and folders) to " + (dir / "overlap").string() +
+                                  "; 1 warning (Messages)");
+  EXPECT_EQ(state.log[state.log.size() - 2].rfind("warning: episodes ep000 and ep003 share frames 10 to 19", 0), 0u)
+      << state.log[state.log.size() - 2];
+  EXPECT_TRUE(state.view.show_messages);
 }
 
 TEST(WorkerPriority, LowersOnlyTheCallingThreadAndStopsAtNice19) {

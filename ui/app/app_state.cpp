@@ -425,7 +425,8 @@ void AppState::StartExport(const std::string& format, const fs::path& out_dir, b
   // end must still read as its own).
   auto snapshot = std::make_shared<dataset::Session>(doc->session);
   auto summary = std::make_shared<std::string>();
-  job.Start("export " + format, [snapshot, options, out_dir, summary](const Progress& progress) {
+  auto warnings = std::make_shared<std::vector<std::string>>();
+  job.Start("export " + format, [snapshot, options, out_dir, summary, warnings](const Progress& progress) {
     const auto written = pipeline::ExportSession(*snapshot, out_dir, options, progress);
     const size_t episodes = dataset::SelectEpisodes(*snapshot, options.episode_ids, "export").size();
     *summary = "exported " + std::to_string(episodes) + (episodes == 1 ? " episode (" : " episodes (") +
@@ -433,10 +434,11 @@ void AppState::StartExport(const std::string& format, const fs::path& out_dir, b
                ") to " + fs::absolute(out_dir).lexically_normal().string();
     const std::string renumbered = RenumberedHdf5Files(*snapshot, written);
     if (!renumbered.empty()) *summary += "; " + renumbered;
-    for (const std::string& warning : pipeline::ExportWarnings(*snapshot, options, out_dir)) *summary += "; " + warning;
+    *warnings = pipeline::ExportWarnings(*snapshot, options, out_dir);
   });
   job_kind = "export";
   export_summary_ = summary;
+  export_warnings_ = warnings;
 }
 
 fs::path AppState::DefaultExportDir() const {
@@ -465,7 +467,13 @@ void AppState::PollJobs() {
     OpenSessionAsking(pending_session_);  // edits made meanwhile are asked about
     pending_session_.clear();
   } else if (job_kind == "export" && export_summary_ && !export_summary_->empty()) {
-    Notify(*export_summary_);
+    // One entry per warning, then the summary (the status bar's line), and
+    // the Messages window opened to read them: appended to one line, they
+    // had been cut off in the status bar.
+    const size_t warned = export_warnings_ ? export_warnings_->size() : 0;
+    for (size_t i = 0; i < warned; ++i) Notify("warning: " + (*export_warnings_)[i]);
+    Notify(*export_summary_ + (warned == 0 ? "" : warned == 1 ? "; 1 warning (Messages)" : "; " + std::to_string(warned) + " warnings (Messages)"));
+    if (warned > 0) view.show_messages = true;
   } else {
     Notify(job_kind + " finished");
   }
@@ -592,13 +600,21 @@ void AppState::AddRecent(const fs::path& path) {
 }
 
 void AppState::RequestExport(const std::string& format, const fs::path& out_dir) {
-  std::error_code ec;
-  if (fs::exists(out_dir / pipeline::kExportManifestName, ec)) {
-    // As `egonav export` without --overwrite: an earlier export is replaced only when asked.
-    export_to_confirm = {format, out_dir};
+  // Said in the studio's terms (the exporter's own error names egonav export's --video).
+  if (doc && format != "tum" && VideoMissing(doc->session)) {
+    ShowError("the session's video is not at " + doc->session.source.path +
+              " (moved?); point to its new location with File > Locate video..., then export");
     return;
   }
   try {
+    // Another session's folder is refused before "Replace it?" is asked: the
+    // export had been refused only after the user agreed to replace it.
+    if (const auto manifest = pipeline::ReadExportManifest(out_dir)) {
+      if (doc) pipeline::RefuseAnotherSessionsFolder(doc->session, out_dir, manifest);
+      // As `egonav export` without --overwrite: an earlier export is replaced only when asked.
+      export_to_confirm = {format, out_dir};
+      return;
+    }
     StartExport(format, out_dir);
   } catch (const std::exception& e) {
     ShowError(e.what());

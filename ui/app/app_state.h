@@ -59,6 +59,7 @@ struct ViewState {
   // Signal plots.
   bool show_raw = true, show_clipped = false, show_median = false, show_filtered = true;
   bool show_help = false;
+  bool show_messages = false;  // the Messages window: the log in full, wrapped
   bool show_thumbnails = true;
   size_t episode = 0;        // selected episode in the episodes panel
   size_t review_index = kNoReviewItem;  // position in the review queue; none until one is chosen
@@ -371,6 +372,7 @@ class AppState {
 
   std::filesystem::path pending_session_;  // where the running process job writes its session
   std::shared_ptr<std::string> export_summary_;  // the export job's "exported N episodes to DIR"
+  std::shared_ptr<std::vector<std::string>> export_warnings_;  // ... and what it warned of
   std::filesystem::path proxy_path_;       // the proxy proxy_job builds, or the one found
   int64_t followed_frame_ = -1;            // the frame FollowPlayheadWithEpisode last looked at
 };

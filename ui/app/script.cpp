@@ -361,6 +361,10 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     std::string on;
     check(static_cast<bool>(in >> on) && (on == "on" || on == "off"), "help on|off");
     app.view.show_help = on == "on";
+  } else if (cmd == "messages") {
+    std::string on;
+    check(static_cast<bool>(in >> on) && (on == "on" || on == "off"), "messages on|off");
+    app.view.show_messages = on == "on";
   } else if (cmd == "review") {
     std::string where;
     check(static_cast<bool>(in >> where) && (where == "next" || where == "prev"), "review next|prev");

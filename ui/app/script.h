@@ -16,6 +16,7 @@
 //   screenshot shot.png          tool paint|scrub|select    overlays on|off
 //   select 100 200 (selection)   brush stop_straight         tab Review (side tab to show)
 //   help on|off (shortcut overlay)   review next|prev (the review queue, as N / P)
+//   messages on|off (the Messages window: every message in full)
 //   video NEW/PATH.mp4 (the session's video moved: the studio's "Video not found" prompt)
 #pragma once
 

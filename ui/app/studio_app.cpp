@@ -193,6 +193,7 @@ void StudioApp::Frame(double dt_s) {
   DrawFileBrowser();
   DrawModals();
   if (state_.view.show_help) DrawHelp();
+  if (state_.view.show_messages) DrawMessages();
 }
 
 void StudioApp::DragTimelineTitleBar(float split_y, float top, float body_h) {
@@ -262,6 +263,12 @@ void StudioApp::DrawMenuBar() {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Export", state_.doc.has_value() && !state_.job.running())) {
+    // A folder typed for one session is not the next one's default (its
+    // export had gone into the session before's folder).
+    if (export_dir_document_ != state_.document_serial) {
+      export_dir_.clear();
+      export_dir_document_ = state_.document_serial;
+    }
     ImGui::SetNextItemWidth(Px(200));
     const std::string default_dir = state_.DefaultExportDir().string();
     ImGui::InputTextWithHint("directory", default_dir.c_str(), &export_dir_);
@@ -281,6 +288,7 @@ void StudioApp::DrawMenuBar() {
     // Disabled until the video's scrub proxy exists (the status bar shows its progress).
     ImGui::MenuItem("Play from the scrub proxy (lighter)", nullptr, &state_.view.play_from_proxy,
                     state_.proxy_frames != nullptr);
+    ImGui::MenuItem("Messages", nullptr, &state_.view.show_messages);
     if (ImGui::BeginMenu("UI size")) {
       for (const float step : kUiScaleSteps) {
         char label[16];
@@ -308,14 +316,59 @@ void StudioApp::DrawMenuBar() {
 
 namespace {
 // `text` in one line of at most `max_width` pixels: cut with "..." when longer,
-// the whole text in a tooltip then.
-void TextCutToWidth(const std::string& text, float max_width, const ImVec4& colour) {
+// the whole text in a tooltip then, wrapped (one line had run off the window).
+// True when clicked.
+bool TextCutToWidth(const std::string& text, float max_width, const ImVec4& colour) {
   const std::string shown = CutToWidth(text, max_width);
   const bool cut = shown != text;
   ImGui::TextColored(colour, "%s", shown.c_str());
-  if (cut && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text.c_str());
+  if (cut && ImGui::IsItemHovered()) {
+    ImGui::BeginTooltip();
+    ImGui::PushTextWrapPos(std::min(ImGui::GetIO().DisplaySize.x * 0.6f, Px(640)));
+    ImGui::TextUnformatted(text.c_str());
+    ImGui::TextDisabled("click: all messages");
+    ImGui::PopTextWrapPos();
+    ImGui::EndTooltip();
+  }
+  return ImGui::IsItemClicked();
+}
+
+// A log line's colour: errors red, warnings amber, the rest plain.
+ImVec4 MessageColour(const std::string& message) {
+  if (message.rfind("error", 0) == 0) return ImVec4(1, 0.45f, 0.4f, 1);
+  if (message.rfind("warning", 0) == 0) return ImVec4(1, 0.78f, 0.35f, 1);
+  return ImVec4(0.75f, 0.78f, 0.82f, 1);
 }
 }  // namespace
+
+// Every message of the session (errors, warnings, what finished), newest
+// first and wrapped: the status bar shows only the last one, cut to its width.
+void StudioApp::DrawMessages() {
+  const ImVec2 d = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowSize(ImVec2(std::min(d.x * 0.6f, Px(760)), std::min(d.y * 0.5f, Px(420))), ImGuiCond_Appearing);
+  ImGui::SetNextWindowPos(ImVec2(d.x / 2, d.y / 2), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  if (ImGui::Begin("Messages", &state_.view.show_messages, ImGuiWindowFlags_NoCollapse)) {
+    if (ImGui::SmallButton("Copy all")) {
+      std::string all;
+      for (const std::string& m : state_.log) all += m + "\n";
+      ImGui::SetClipboardText(all.c_str());
+    }
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Clear")) state_.log.clear();
+    ImGui::Separator();
+    ImGui::BeginChild("messages");
+    if (state_.log.empty()) ImGui::TextDisabled("No messages yet.");
+    ImGui::PushTextWrapPos(0);
+    for (auto it = state_.log.rbegin(); it != state_.log.rend(); ++it) {
+      ImGui::PushStyleColor(ImGuiCol_Text, MessageColour(*it));
+      ImGui::TextUnformatted(it->c_str());
+      ImGui::PopStyleColor();
+    }
+    ImGui::PopTextWrapPos();
+    ImGui::EndChild();
+  }
+  ImGui::End();
+}
 
 void StudioApp::DrawStatusBar(float y, float w) {
   ImGui::SetNextWindowPos(ImVec2(0, y));
@@ -369,7 +422,8 @@ void StudioApp::DrawStatusBar(float y, float w) {
   const float right_w = right[0] ? ImGui::CalcTextSize(right).x : 0.0f;
   const float left_room = std::max(Px(40), w - right_w - Px(32) - left_x);
   if (!state_.log.empty()) {
-    TextCutToWidth(state_.log.back(), left_room, is_error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.75f, 0.78f, 0.82f, 1));
+    if (TextCutToWidth(state_.log.back(), left_room, MessageColour(state_.log.back())))
+      state_.view.show_messages = !state_.view.show_messages;
   } else if (!state_.doc) {
     ImGui::TextDisabled("Ready. Open a session (Ctrl+O) or drop a video to process it. F1: shortcuts.");
   } else {

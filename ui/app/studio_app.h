@@ -38,6 +38,7 @@ class StudioApp {
   void EndHeldDigitPaint(bool now);
   void DrawModals();
   void DrawHelp();
+  void DrawMessages();
   void DrawFileBrowser();
   void OpenBrowser(const char* purpose);  // the Files window, for browser_purpose_
   // Inside the Timeline window: dragging its title bar moves the split between
@@ -55,6 +56,7 @@ class StudioApp {
   int held_digit_ = 0;  // the digit key painting as one undo group (HandleShortcuts), 0 none
   uint64_t held_digit_document_ = 0;  // the AppState::document_serial it paints in
   std::string export_dir_;  // empty: AppState::DefaultExportDir
+  uint64_t export_dir_document_ = 0;  // the document export_dir_ was typed for
   std::string relocate_path_;
   int relocate_shown_serial_ = 0;  // the AppState::relocation attempt the dialog's path shows
   void DrawVideoQuestion();  // "Video not found" / "Not the video processed"

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <initializer_list>
 #include <optional>
 #include <utility>
@@ -25,6 +26,7 @@
 #include "ui/panels/soft_wrap.h"
 
 namespace egonav::ui {
+namespace fs = std::filesystem;
 namespace {
 
 // A Selectable whose label wraps at the panel's width (ImGui 1.86's does not,
@@ -266,6 +268,7 @@ class ParametersPanel : public Panel {
       if (w.rfind(prefix, 0) == 0) WarningText(w.substr(prefix.size()));
     ImGui::Separator();
     ImGui::InputText("preset file", &preset_path_);
+    app.geometry.panel_buttons["preset file"] = LastItemCentre();
     if (ImGui::Button("Load preset")) {
       try {
         app.Do(std::make_unique<SetMotionOptionsCommand>(pipeline::LoadPreset(preset_path_), "preset " + preset_path_));
@@ -274,13 +277,22 @@ class ParametersPanel : public Panel {
       }
     }
     ImGui::SameLine();
-    if (ImGui::Button("Save preset")) {
-      try {
-        WriteJsonFile(preset_path_, motion::ToJson(app.doc->session.motion));
-        app.Notify("preset saved to " + preset_path_);
-      } catch (const std::exception& e) {
-        app.ShowError(e.what());
-      }
+    const bool save_clicked = ImGui::Button("Save preset");
+    app.geometry.panel_buttons["save preset"] = LastItemCentre();
+    if (save_clicked) {
+      const fs::path target = fs::absolute(preset_path_).lexically_normal();
+      std::error_code ec;
+      // A file there is replaced only when the user says so (it had been, in silence).
+      if (fs::exists(target, ec)) replace_asked_ = target;
+      else SavePreset(app, target);
+    }
+    if (!replace_asked_.empty()) {
+      WarningText(replace_asked_.string() + " exists.");
+      const bool replace = ImGui::SmallButton("Replace it");
+      app.geometry.panel_buttons["replace preset"] = LastItemCentre();
+      if (replace) SavePreset(app, replace_asked_);
+      ImGui::SameLine();
+      if (ImGui::SmallButton("Cancel")) replace_asked_.clear();
     }
   }
 
@@ -290,7 +302,29 @@ class ParametersPanel : public Panel {
     group_open_ = false;
   }
 
-  void ApplyEdit(AppState& app, const motion::MotionOptions& o, const std::string& what) {
+  // The session's options written as a preset named after its file, which
+  // says what it was saved from (it had kept "default" and that preset's
+  // notes on how it was measured, whatever the edits).
+  void SavePreset(AppState& app, fs::path target) {  // by value: often replace_asked_, cleared here
+    replace_asked_.clear();
+    try {
+      const motion::MotionOptions& o = app.doc->session.motion;
+      nlohmann::json preset = motion::ToJson(o);
+      preset["name"] = target.stem().string();
+      preset["notes"] = "Saved in egonav studio from the options '" + o.name + "'.";
+      WriteJsonFile(target, preset);
+      app.Notify("preset saved to " + target.string());
+    } catch (const std::exception& e) {
+      app.ShowError(e.what());
+    }
+  }
+
+  void ApplyEdit(AppState& app, motion::MotionOptions o, const std::string& what) {
+    // Edited options are not the preset they started from: the session, its
+    // exports and the panel say so.
+    static const std::string kEdited = " (edited)";
+    if (o.name.size() < kEdited.size() || o.name.compare(o.name.size() - kEdited.size(), kEdited.size(), kEdited) != 0)
+      o.name += kEdited;
     try {
       o.Check();
     } catch (const std::exception& e) {
@@ -331,6 +365,7 @@ class ParametersPanel : public Panel {
   std::vector<std::string> bundled_;
   bool bundled_listed_ = false;
   std::string preset_path_ = "preset.json";
+  fs::path replace_asked_;  // Save preset found this file there: replace it?
   bool group_open_ = false;      // this panel's undo group (one drag, one typed value) is open
   uint64_t group_document_ = 0;  // ... on this document
   std::string rejected_;         // why the last edit was not applied; empty once one is
