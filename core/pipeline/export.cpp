@@ -9,6 +9,8 @@
 #include <optional>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "core/dataset/export_common.h"
 #include "core/dataset/export_tum.h"
 #include "core/pipeline/export_manifest.h"
@@ -650,6 +652,11 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
   for (const std::string& format : options.formats)
     if (std::error_code ec; fs::exists(out_dir / format, ec) && !fs::is_directory(out_dir / format, ec))
       throw Error("export", (out_dir / format).string(), "exists and is not a folder; nothing was written");
+  // Nor a format's folder this user cannot write: found only when that format
+  // began, it had failed an export whose earlier formats were replaced already.
+  for (const std::string& format : options.formats)
+    if (std::error_code ec; fs::is_directory(out_dir / format, ec) && ::access((out_dir / format).c_str(), W_OK) != 0)
+      throw Error("export", (out_dir / format).string(), "is not writable; nothing was written");
   if (options.formats.count("folder") || options.formats.count("tum"))
     for (const dataset::Episode* e : episodes)  // they name a folder or file
       if (e->id.empty() || e->id.find('/') != std::string::npos || e->id == "." || e->id == "..")
