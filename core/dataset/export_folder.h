@@ -12,13 +12,17 @@
 //   <out_dir>/<episode id>/episode.json            {"format": "egonav-folder", "format_version": 1,
 //        "episode": {id, range, instruction, tags, prompts (source frame ranges
 //        and the matching sample ranges)}, "rate_hz", "num_samples",
-//        "image": {width, height, format}, "samples": {"source_frame": [...],
-//        "source_t_s": [...]}, "robot": {forward_speed_m_s, turn_rate_rad_s},
-//        "provenance": {video, options, mounting, export options}}
+//        "image": {width, height, format, camera (the intrinsics of these
+//        images)}, "samples": {"source_frame": [...], "source_t_s": [...]},
+//        "robot": {forward_speed_m_s, turn_rate_rad_s}, "provenance":
+//        ProvenanceJson (export_common.h): {egonav_version, session_id, source
+//        (the video), camera (VO's), extractor, matcher, vo, motion, mounting,
+//        gaze_off_path_median_deg, episode, export (these options), image_camera}}
 //
 // Resampling follows PlanSamples (export_common.h; rate_hz 0 = every frame),
 // images CropResize when both width and height are set, else a plain resize to
-// `image_width_px` keeping the aspect (0 = native size). Every episode is
+// `image_width_px` keeping the aspect (0 = native size): the whole picture, not
+// the HDF5's 4:3 crop, and a video narrower than 640 px is enlarged to it. Every episode is
 // re-read after writing (actions.csv, episode.json, first and last JPEG) and
 // the export throws when the check fails. Output policy: StagedOutput.
 //
