@@ -257,6 +257,22 @@ TEST(Studio, AShortWindowFitsTheWholeTimeline) {
   const float timeline_h = 768 - status_h - g.timeline_y0;
   EXPECT_GE(timeline_h, g.timeline_min_content_h + ImGui::GetFrameHeight() + 2 * ImGui::GetStyle().WindowPadding.y);
   EXPECT_GT(g.timeline_y0 - top, 0.25f * (768 - top - status_h));
+  EXPECT_TRUE(g.signal_plots_shown);
+}
+
+// Shorter still (1280x720 at 150 %), the signal plots give way to the action
+// strip, which had been below the panel, behind its scroll bar.
+TEST(Studio, AVeryShortWindowKeepsTheActionStripInSight) {
+  egonav::testing::TempDir dir;
+  AppState state;
+  testing::OpenVideoSession(state, dir.path(), testing::TestVideoSpec(dir / "walk.avi", 120));
+  state.SetUiScale(1.5f);
+  OffscreenStudio studio(state, 1280, 720);
+  studio.Render(4);
+  const UiGeometry& g = state.geometry;
+  EXPECT_FALSE(g.signal_plots_shown);
+  const float status_h = ImGui::GetFontSize() + Px(12);
+  EXPECT_LT(g.strip_y0 + 0.15f * 720, 720 - status_h) << "the ruler and the final and manual lanes show";
 }
 
 // The review queue comes first in its tab, under the warnings: in a

@@ -104,6 +104,8 @@ struct UiGeometry {
   // The Timeline's content without thumbnails and with the smallest plots,
   // pixels (0 before it was drawn).
   float timeline_min_content_h = 0;
+  bool signal_plots_shown = true;  // false: too short, the action strip kept instead
+  float strip_y0 = 0;              // top of the action strip (its ruler), screen pixels
   // Buttons and rows of the Episodes tab, by label ("whole video", "prompt 0",
   // "remove prompt 0"): centres, x then y.
   std::map<std::string, std::array<float, 2>> panel_buttons;

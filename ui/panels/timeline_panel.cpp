@@ -44,11 +44,26 @@ class TimelinePanel : public Panel {
       DrawThumbnails(app);
     else
       app.geometry.thumbs_y0 = app.geometry.thumbs_y1 = 0;
-    DrawSignals(app);
+    // Shorter still, the plots give way to the action strip, which is what a
+    // labeller paints on (at 1280x720 and 150 % the strip had been below the
+    // panel, behind its scroll bar).
+    const float signals_y = ImGui::GetCursorPosY();
+    const bool plots_fit =
+        signals_min_h_ <= 0 || ImGui::GetContentRegionAvail().y >= signals_min_h_ + StripHeight();
+    if (plots_fit) {
+      DrawSignals(app);
+      signals_min_h_ = ImGui::GetCursorPosY() - signals_y - 2 * (plot_h_ - Px(kMinPlotHeight));
+    } else {
+      ImGui::AlignTextToFramePadding();
+      ImGui::TextDisabled("signal plots: no room here (drag the Timeline's title bar up, or a taller window)");
+    }
+    app.geometry.signal_plots_shown = plots_fit;
+    const float signals_h = ImGui::GetCursorPosY() - signals_y;
+    app.geometry.strip_y0 = ImGui::GetCursorScreenPos().y;
     timeline_.Draw(app);
     // What it takes without thumbnails and with the smallest plots, for the
     // layout of a window too short for the usual share (StudioApp::Frame).
-    app.geometry.timeline_min_content_h = ImGui::GetCursorPosY() - start_y - 2 * (plot_h_ - Px(kMinPlotHeight)) -
+    app.geometry.timeline_min_content_h = ImGui::GetCursorPosY() - start_y - signals_h + signals_min_h_ -
                                           (thumbs ? Px(kThumbStripHeight) + spacing : 0.0f);
   }
 
@@ -299,6 +314,7 @@ class TimelinePanel : public Panel {
 
   Timeline timeline_;
   float plot_h_ = 0;  // each plot's height in the last frame
+  float signals_min_h_ = 0;  // the legend and both plots at their smallest, as last drawn (0: not yet)
   const void* thumbs_owner_ = nullptr;
   bool thumbs_had_room_ = true;  // last frame: the thumbnail strip fitted
   std::unordered_map<int64_t, std::unique_ptr<Texture>> thumb_textures_;
