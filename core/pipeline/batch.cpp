@@ -124,11 +124,21 @@ std::optional<std::string> OtherCameraIn(const nlohmann::json& head, const Proce
   if (!head.contains("camera") || !head["camera"].is_object()) return std::nullopt;
   const nlohmann::json& camera = head["camera"];
   const double width = camera.value("width", 0.0), fx = camera.value("fx", 0.0);
+  const double height = camera.value("height", 0.0), fy = camera.value("fy", fx);
   if (!(width > 0 && fx > 0)) return std::nullopt;
   const double recorded = HorizontalFovDeg(width, fx);
   constexpr double kToleranceDeg = 0.05;
   char text[96];
   if (!calibration) {
+    // --hfov spans the long side (CameraFromLongSideFov): a portrait
+    // session's is across its height.
+    if (height > width && fy > 0) {
+      const double long_side = HorizontalFovDeg(height, fy);
+      if (std::abs(long_side - options.hfov_deg) <= kToleranceDeg) return std::nullopt;
+      std::snprintf(text, sizeof text, "camera field of view %.4g deg across the long side (this batch: %.4g)",
+                    long_side, options.hfov_deg);
+      return std::string(text);
+    }
     if (std::abs(recorded - options.hfov_deg) <= kToleranceDeg) return std::nullopt;
     std::snprintf(text, sizeof text, "camera hfov %.4g deg (this batch: %.4g)", recorded, options.hfov_deg);
     return std::string(text);

@@ -230,6 +230,20 @@ TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
   const std::vector<std::string> camera = RunBatch({*one}, wider, {.jobs = 1}).warnings;
   ASSERT_EQ(camera.size(), 1u);
   EXPECT_NE(camera[0].find("other settings: camera hfov 67 deg (this batch: 80);"), std::string::npos) << camera[0];
+  // A portrait video's field of view is across its long side, as processing
+  // takes it: its finished session is not "other settings" on a rerun.
+  fs::create_directories(dir / "portrait");
+  testing::StaticVideo(dir / "portrait" / "upright.avi", 20, cv::Size(360, 640));
+  const auto upright = ListBatchInputs(dir / "portrait", dir / "portrait_out");
+  ASSERT_EQ(RunBatch(upright, options, {.jobs = 1}).processed, 1);
+  const BatchReport again = RunBatch(upright, options, {.jobs = 1});
+  EXPECT_EQ(again.skipped, 1);
+  EXPECT_TRUE(again.warnings.empty()) << again.warnings.front();
+  const std::vector<std::string> upright_wider = RunBatch(upright, wider, {.jobs = 1}).warnings;
+  ASSERT_EQ(upright_wider.size(), 1u);
+  EXPECT_NE(upright_wider[0].find("camera field of view 67 deg across the long side (this batch: 80)"),
+            std::string::npos)
+      << upright_wider[0];
   ProcessOptions calibrated = options;
   calibrated.calibration_path = (dir / "cam.json").string();
   const double fx_67deg = 320 / std::tan(33.5 * M_PI / 180);  // one.avi is 640x360

@@ -47,9 +47,16 @@ class TimelinePanel : public Panel {
     // Shorter still, the plots give way to the action strip, which is what a
     // labeller paints on (at 1280x720 and 150 % the strip had been below the
     // panel, behind its scroll bar).
-    const float signals_y = ImGui::GetCursorPosY();
-    const bool plots_fit =
-        signals_min_h_ <= 0 || ImGui::GetContentRegionAvail().y >= signals_min_h_ + StripHeight();
+    // Measured as last drawn, at this UI size and width (the legend wraps):
+    // anything else is measured again by drawing them.
+    const float signals_y = ImGui::GetCursorPosY(), width = ImGui::GetContentRegionAvail().x;
+    if (measured_scale_ != Px(1) || measured_width_ != width) signals_min_h_ = strip_h_ = 0;
+    measured_scale_ = Px(1);
+    measured_width_ = width;
+    // The plots shrink below their usual least height before they go.
+    const float signals_tiny_h = signals_min_h_ - 2 * (Px(kMinPlotHeight) - Px(kTinyPlotHeight));
+    const bool plots_fit = signals_min_h_ <= 0 || strip_h_ <= 0 ||
+                           ImGui::GetContentRegionAvail().y + Px(2) >= signals_tiny_h + strip_h_;
     if (plots_fit) {
       DrawSignals(app);
       signals_min_h_ = ImGui::GetCursorPosY() - signals_y - 2 * (plot_h_ - Px(kMinPlotHeight));
@@ -60,7 +67,9 @@ class TimelinePanel : public Panel {
     app.geometry.signal_plots_shown = plots_fit;
     const float signals_h = ImGui::GetCursorPosY() - signals_y;
     app.geometry.strip_y0 = ImGui::GetCursorScreenPos().y;
+    const float strip_y = ImGui::GetCursorPosY();
     timeline_.Draw(app);
+    strip_h_ = ImGui::GetCursorPosY() - strip_y;
     // What it takes without thumbnails and with the smallest plots, for the
     // layout of a window too short for the usual share (StudioApp::Frame).
     app.geometry.timeline_min_content_h = ImGui::GetCursorPosY() - start_y - signals_h + signals_min_h_ -
@@ -250,7 +259,7 @@ class TimelinePanel : public Panel {
     int64_t cursor = app.Position(v.frame);
     // The strip (ruler, five lanes, legend) needs ~175 px; the plots share the rest.
     const float plot_h =
-        std::max(Px(kMinPlotHeight),
+        std::max(Px(kTinyPlotHeight),
                  (ImGui::GetContentRegionAvail().y - StripHeight()) / 2 - ImGui::GetStyle().ItemSpacing.y);
     plot_h_ = plot_h;
     auto series_for = [&](const std::vector<float>& raw, const std::vector<float>& clipped,
@@ -309,12 +318,16 @@ class TimelinePanel : public Panel {
     return span > 0 ? span : 1.0;
   }
 
-  static constexpr float kThumbStripHeight = 50.0f, kMinPlotHeight = 44.0f;  // at 1x (theme.h)
+  // At 1x (theme.h). The layout asks for plots of kMinPlotHeight; short of
+  // that they shrink to kTinyPlotHeight, then give way to the strip.
+  static constexpr float kThumbStripHeight = 50.0f, kMinPlotHeight = 44.0f, kTinyPlotHeight = 24.0f;
   float StripHeight() const { return timeline_.Height() + 4; }
 
   Timeline timeline_;
   float plot_h_ = 0;  // each plot's height in the last frame
   float signals_min_h_ = 0;  // the legend and both plots at their smallest, as last drawn (0: not yet)
+  float strip_h_ = 0;        // the action strip with its legend, as last drawn
+  float measured_scale_ = 0, measured_width_ = 0;  // Px(1) and the width they were measured at
   const void* thumbs_owner_ = nullptr;
   bool thumbs_had_room_ = true;  // last frame: the thumbnail strip fitted
   std::unordered_map<int64_t, std::unique_ptr<Texture>> thumb_textures_;
