@@ -432,6 +432,31 @@ TEST(ParametersPanel, TypedValueIsAppliedWhenValidAndItsUndoGroupEnds) {
   EXPECT_EQ(f.state.doc->session.motion.kalman_q, q_before);
 }
 
+// A drag whose tab goes to the back (N during the drag brings another tab)
+// ends its undo group: it had stayed open, every later edit inside it and
+// Undo dead until the Parameters tab came back.
+TEST(ParametersPanel, ADragEndsItsUndoGroupWhenTheTabIsNoLongerDrawn) {
+  PanelFixture f(testing::MakeSession(), 800, 900);
+  f.Render("Parameters");
+  const auto [tx, ty] = f.state.geometry.panel_buttons.at("parameter turn threshold");
+  f.Render("Parameters", 4, [&](int i, InputFrame& in) {  // press and drag to the right
+    in.mouse_x = tx + 40.0f * i;
+    in.mouse_y = ty;
+    in.mouse_down[0] = true;
+  });
+  ASSERT_TRUE(f.state.doc->undo.InGroup());
+  f.Render("Episodes", 3, [&](int, InputFrame& in) {  // the button still held
+    in.mouse_x = tx + 160;
+    in.mouse_y = ty;
+    in.mouse_down[0] = true;
+  });
+  EXPECT_FALSE(f.state.doc->undo.InGroup());
+  f.state.PaintFrames({100, 120}, motion::Action{motion::Linear::kForward, motion::Angular::kLeft}.Index());
+  EXPECT_EQ(f.state.doc->undo.History().size(), 2u) << "the paint is an edit of its own";
+  f.state.Undo();
+  EXPECT_TRUE(f.state.doc->session.corrections.empty()) << "Undo works";
+}
+
 // Save preset replaces a file only when asked, and names the preset after
 // its file (it had overwritten in silence and kept the name "default").
 TEST(ParametersPanel, SavePresetAsksBeforeReplacingAndNamesThePresetAfterItsFile) {

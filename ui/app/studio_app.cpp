@@ -194,6 +194,7 @@ void StudioApp::Frame(double dt_s) {
   DrawModals();
   if (state_.view.show_help) DrawHelp();
   if (state_.view.show_messages) DrawMessages();
+  for (auto& p : panels_) p->AfterFrame(state_);
 }
 
 void StudioApp::DragTimelineTitleBar(float split_y, float top, float body_h) {
@@ -225,6 +226,7 @@ void StudioApp::FramePanelAlone(const std::string& title) {
     if (ImGui::Begin(p->Title(), nullptr, kPanelFlags)) p->Draw(state_);
     ImGui::End();
   }
+  for (auto& p : panels_) p->AfterFrame(state_);
 }
 
 void StudioApp::DrawMenuBar() {

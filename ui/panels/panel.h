@@ -18,6 +18,9 @@ class Panel {
   virtual const char* Title() const = 0;
   virtual PanelSlot Slot() const = 0;
   virtual void Draw(AppState& app) = 0;
+  // Called once per UI frame after the panels were drawn, whether or not this
+  // one was (a side tab in the back): what an edit begun here must end.
+  virtual void AfterFrame(AppState& /*app*/) {}
 };
 
 // Video, transport + signals + action strip, and the side tabs (trajectory,

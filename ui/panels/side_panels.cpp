@@ -10,6 +10,7 @@
 #include <utility>
 
 #include <imgui.h>
+#include <imgui_internal.h>  // ImGui::GetActiveID: whose edit is under way
 #include <imgui_stdlib.h>
 
 #include "core/geometry/rotation.h"
@@ -188,16 +189,18 @@ class ParametersPanel : public Panel {
     motion::MotionOptions o = app.doc->session.motion;
     bool changed = false;
     std::string what;
-    // A group this panel opened ends with the drag or typing that opened it,
-    // also when that was cut short without a deactivation (a modal taking
-    // the focus had left it open, and every later edit inside it).
-    if (group_open_ && (!ImGui::IsAnyItemActive() || group_document_ != app.document_serial)) EndGroup(app);
     if (rejected_document_ != app.document_serial) rejected_.clear();
     auto track = [&](bool edited, const char* name) {
-      // One slider drag = one undo entry: the group spans activation..deactivation.
-      if (ImGui::IsItemActivated() && !group_open_) {
+      // One slider drag = one undo entry: the group belongs to the widget
+      // that opened it and spans its activation..deactivation. Another
+      // widget activated first (a click from one slider onto another) ends
+      // it and opens its own.
+      const ImGuiID id = ImGui::GetItemID();
+      if (ImGui::IsItemActivated() && !(group_open_ && group_item_ == id)) {
+        if (group_open_) EndGroup(app);
         app.doc->undo.BeginGroup(std::string("change ") + name);
         group_open_ = true;
+        group_item_ = id;
         group_document_ = app.document_serial;
       }
       app.geometry.panel_buttons[std::string("parameter ") + name] = LastItemCentre();  // for tests and scripts
@@ -205,7 +208,7 @@ class ParametersPanel : public Panel {
         changed = true;
         what = name;
       }
-      if (ImGui::IsItemDeactivated() && group_open_) EndGroup(app);
+      if (ImGui::IsItemDeactivated() && group_open_ && group_item_ == id) EndGroup(app);
     };
     // In a narrow panel the sliders give their names room ("turn thr",
     // "stop turn mi" had been cut); in a wide one ImGui's usual split.
@@ -297,9 +300,18 @@ class ParametersPanel : public Panel {
   }
 
  private:
+  // The group ends with the edit that opened it however that ends: without
+  // a deactivation when a modal takes the focus, or the tab goes to the back
+  // (N during a drag), which had left it open with every later edit inside.
+  void AfterFrame(AppState& app) override {
+    if (group_open_ && (ImGui::GetActiveID() != group_item_ || group_document_ != app.document_serial))
+      EndGroup(app);
+  }
+
   void EndGroup(AppState& app) {
     if (app.doc && group_document_ == app.document_serial && app.doc->undo.InGroup()) app.doc->undo.EndGroup();
     group_open_ = false;
+    group_item_ = 0;
   }
 
   // The session's options written as a preset named after its file, which
@@ -367,6 +379,7 @@ class ParametersPanel : public Panel {
   std::string preset_path_ = "preset.json";
   fs::path replace_asked_;  // Save preset found this file there: replace it?
   bool group_open_ = false;      // this panel's undo group (one drag, one typed value) is open
+  ImGuiID group_item_ = 0;       // ... for this widget
   uint64_t group_document_ = 0;  // ... on this document
   std::string rejected_;         // why the last edit was not applied; empty once one is
   uint64_t rejected_document_ = 0;
