@@ -108,6 +108,30 @@ std::string EpisodeIdsAtEdge(const Session& session, int64_t edge) {
   return ids;
 }
 
+namespace {
+bool Bounds(const Episode& e, int64_t edge) { return e.range.begin == edge || e.range.end == edge; }
+
+// An episode an edge must not move into: not one it bounds, nor one that
+// already shares frames with an episode it bounds (made so on purpose, "new
+// from selection" over another: its edges had become immovable).
+bool Obstacle(const Session& session, const Episode& other, int64_t edge) {
+  if (Bounds(other, edge)) return false;
+  return std::none_of(session.episodes.begin(), session.episodes.end(), [&](const Episode& e) {
+    return Bounds(e, edge) && e.range.begin < other.range.end && other.range.begin < e.range.end;
+  });
+}
+
+// The episode an edge moved from `edge` to `to` would run into, if any.
+const Episode* EpisodeInTheWay(const Session& session, int64_t edge, int64_t to) {
+  for (const Episode& e : session.episodes) {
+    if (!Obstacle(session, e, edge)) continue;
+    if (to > edge && e.range.begin >= edge && to > e.range.begin) return &e;
+    if (to < edge && e.range.end <= edge && to < e.range.end) return &e;
+  }
+  return nullptr;
+}
+}  // namespace
+
 EdgeLimits EpisodeEdgeLimits(const Session& session, int64_t edge) {
   const FrameRange span = session.FrameSpan();
   EdgeLimits limits{span.begin, span.end};
@@ -115,28 +139,16 @@ EdgeLimits EpisodeEdgeLimits(const Session& session, int64_t edge) {
   for (const Episode& e : session.episodes) {
     if (e.range.end == edge) limits.first_frame = std::max(limits.first_frame, e.range.begin + 1);
     if (e.range.begin == edge) limits.last_frame = std::min(limits.last_frame, e.range.end - 1);
-    found = found || e.range.begin == edge || e.range.end == edge;
+    found = found || Bounds(e, edge);
     // Nor into another episode: a drag had grown one over its neighbour,
     // whose frames were then exported twice.
-    if (e.range.begin == edge || e.range.end == edge) continue;
+    if (!Obstacle(session, e, edge)) continue;
     if (e.range.begin >= edge) limits.last_frame = std::min(limits.last_frame, e.range.begin);
     if (e.range.end <= edge) limits.first_frame = std::max(limits.first_frame, e.range.end);
   }
   if (!found) throw Error("episode", "", "no episode begins or ends at frame " + std::to_string(edge));
   return limits;
 }
-
-namespace {
-// The episode an edge moved from `edge` to `to` would run into, if any.
-const Episode* EpisodeInTheWay(const Session& session, int64_t edge, int64_t to) {
-  for (const Episode& e : session.episodes) {
-    if (e.range.begin == edge || e.range.end == edge) continue;
-    if (to > edge && e.range.begin >= edge && to > e.range.begin) return &e;
-    if (to < edge && e.range.end <= edge && to < e.range.end) return &e;
-  }
-  return nullptr;
-}
-}  // namespace
 
 std::vector<Episode> MoveEpisodeEdge(const Session& session, int64_t edge, int64_t to) {
   std::vector<Episode> out = session.episodes;

@@ -67,19 +67,21 @@ bool StagedOutput::Replaces(const std::string& name) const {
   return merge_ && fs::exists(out_dir_ / name, ec);
 }
 
-fs::path StagedOutput::StagedFile(const std::string& name) const { return staging_ / (name + kUnfinishedSuffix); }
+fs::path StagedOutput::StagedFile(const std::string& name) {
+  unfinished_.push_back(name);
+  return staging_ / (name + kUnfinishedSuffix);
+}
 
 void StagedOutput::Commit() {
   std::error_code ec;
-  // Files keep their unfinished names until now, the moment before they move
-  // into place.
-  const std::string suffix = kUnfinishedSuffix;
-  for (const fs::directory_entry& entry : fs::directory_iterator(staging_)) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
-    fs::rename(entry.path(), staging_ / name.substr(0, name.size() - suffix.size()), ec);
-    if (ec) throw Error(what_, entry.path().string(), "cannot rename the finished file: " + ec.message());
+  // The files handed out by StagedFile keep their unfinished names until now,
+  // the moment before they move into place (only those: an episode folder
+  // may end in the suffix too).
+  for (const std::string& name : unfinished_) {
+    fs::rename(staging_ / (name + kUnfinishedSuffix), staging_ / name, ec);
+    if (ec) throw Error(what_, (staging_ / name).string(), "cannot rename the finished file: " + ec.message());
   }
+  unfinished_.clear();
   if (!merge_) {
     // rename(2) replaces an empty directory, so a new or empty out_dir gets the
     // whole export in one step. It may have been filled meanwhile: then merge.

@@ -14,8 +14,8 @@
 //     entries are left alone.
 //
 //   StagedOutput out(dir, options.overwrite, "aloha export");
-//   WriteHdf5(out.staging() / "episode_0.hdf5");   // plus re-read checks
-//   out.Commit();
+//   WriteHdf5(out.StagedFile("episode_0.hdf5"));   // "...hdf5.unfinished", plus re-read checks
+//   out.Commit();                                   // renamed "episode_0.hdf5", moved into place
 #pragma once
 
 #include <cstdint>
@@ -46,7 +46,7 @@ class StagedOutput {
   // kUnfinishedSuffix, which Commit() takes off. A killed export then leaves
   // no "episode_0.hdf5" beside the export's files, which loaders that walk
   // every folder for *.hdf5 (ACT's find_all_hdf5) had picked up, half written.
-  std::filesystem::path StagedFile(const std::string& name) const;
+  std::filesystem::path StagedFile(const std::string& name);
   static constexpr const char* kUnfinishedSuffix = ".unfinished";
   const std::filesystem::path& out_dir() const { return out_dir_; }
   // True when `out_dir/name` exists already (it will be replaced by Commit()).
@@ -58,6 +58,7 @@ class StagedOutput {
   std::string what_;
   bool merge_ = false;  // out_dir is not empty: move entries one by one
   bool committed_ = false;
+  std::vector<std::string> unfinished_;  // names StagedFile handed out
 };
 
 // One output sample of an episode.

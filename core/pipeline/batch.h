@@ -67,7 +67,7 @@ std::vector<BatchItem> SelectShard(const std::vector<BatchItem>& items, int shar
 // Parses "i/N" (0 <= i < N); throws Error.
 std::pair<int, int> ParseShard(const std::string& text);
 
-// Failures of single videos are recorded, not thrown; Cancelled is thrown.
+// Failures of single videos are recorded, not thrown.
 // Cancelling through `progress` ends it with the report so far, `cancelled` set.
 BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& options,
                      const BatchOptions& batch, const Progress& progress = {});

@@ -132,6 +132,26 @@ void CheckArmRestPoses(std::vector<EpisodeCheck>& checks) {
   }
 }
 
+// egonav's episodes say the rate they were sampled at (robot files do not):
+// one at another rate than the first egonav file's gives a policy steps of
+// another length.
+void CheckEgonavRates(std::vector<EpisodeCheck>& checks) {
+  const auto first = std::find_if(checks.begin(), checks.end(),
+                                  [](const EpisodeCheck& c) { return c.episode && c.episode->egonav_rate_hz > 0; });
+  if (first == checks.end()) return;
+  const double rate = first->episode->egonav_rate_hz;
+  for (EpisodeCheck& check : checks) {
+    if (!check.episode || &check == &*first) continue;
+    const double own = check.episode->egonav_rate_hz;
+    if (!(own > 0) || std::abs(own - rate) <= 1e-9) continue;
+    char rates[64];
+    std::snprintf(rates, sizeof rates, "sampled at %g Hz (", own);
+    char theirs[32];
+    std::snprintf(theirs, sizeof theirs, ": %g Hz)", rate);
+    check.warnings.push_back(rates + first->path.filename().string() + theirs + ": one step spans another time");
+  }
+}
+
 }  // namespace
 
 std::vector<EpisodeCheck> CheckAlohaEpisodes(const std::vector<fs::path>& files, const std::string& camera) {
@@ -151,17 +171,12 @@ std::vector<EpisodeCheck> CheckAlohaEpisodes(const std::vector<fs::path>& files,
       check.warnings.push_back("other cameras than the first file" + versus + names + ")");
     }
     if (Shape(b) != Shape(a)) check.warnings.push_back("images " + Shape(b) + versus + Shape(a) + ")");
-    if (b.egonav_rate_hz > 0 && a.egonav_rate_hz > 0 && std::abs(b.egonav_rate_hz - a.egonav_rate_hz) > 1e-9) {
-      char rates[96];
-      std::snprintf(rates, sizeof rates, "sampled at %g Hz%s%g Hz): one step spans another time", b.egonav_rate_hz,
-                    versus.c_str(), a.egonav_rate_hz);
-      check.warnings.push_back(rates);
-    }
     if (b.qpos_dim != a.qpos_dim || b.action_dim != a.action_dim)
       check.warnings.push_back("qpos/action " + std::to_string(b.qpos_dim) + "/" + std::to_string(b.action_dim) +
                                " wide" + versus + std::to_string(a.qpos_dim) + "/" + std::to_string(a.action_dim) + ")");
   }
   CheckArmRestPoses(checks);
+  CheckEgonavRates(checks);
   return checks;
 }
 

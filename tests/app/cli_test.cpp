@@ -385,11 +385,12 @@ TEST(Cli, SimProcessEvalJsonHasTheDocumentedKeys) {
                    "--rate 15").status,
             0);
   const nlohmann::json rates = nlohmann::json::parse(
-      Egonav("episodes " + episodes + "/hdf5 " + (dir / "slow" / "hdf5").string() + " --json", false).out)["episodes"];
-  ASSERT_EQ(rates.size(), 2u);
-  EXPECT_NE(rates[1]["warnings"].dump().find("sampled at 15 Hz (episode_0.hdf5: 30 Hz): one step spans another time"),
+      Egonav("episodes " + robot + " " + episodes + "/hdf5 " + (dir / "slow" / "hdf5").string() + " --json", false)
+          .out)["episodes"];
+  ASSERT_EQ(rates.size(), 3u);
+  EXPECT_NE(rates[2]["warnings"].dump().find("sampled at 15 Hz (episode_0.hdf5: 30 Hz): one step spans another time"),
             std::string::npos)
-      << rates[1]["warnings"].dump();
+      << "against the first egonav file, the robot's listed first: " << rates[2]["warnings"].dump();
   WriteFileAtomic(dir / "broken.hdf5", "not an episode");
   CliRun mixed = Egonav("episodes " + episodes + "/hdf5/episode_0.hdf5 " + (dir / "broken.hdf5").string());
   EXPECT_EQ(mixed.status, 1);

@@ -130,6 +130,11 @@ TEST(Episodes, AnEdgeDoesNotMoveIntoAnotherEpisode) {
             std::string::npos);
   EXPECT_THROW(MoveEpisodeEdge(s, 50, 20), Error);
   EXPECT_EQ(EpisodeEdgeLimits(s, 80).last_frame, 90) << "nothing after ep001";
+  // Episodes that share frames already (one made inside another on purpose)
+  // do not block each other's edges.
+  s.episodes[1].range = {10, 20};
+  EXPECT_EQ(MoveEpisodeEdge(s, 0, 15)[0].range, (FrameRange{15, 30}));
+  EXPECT_EQ(EpisodeEdgeLimits(s, 0).last_frame, 29);
 }
 
 }  // namespace

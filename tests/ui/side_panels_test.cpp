@@ -390,8 +390,6 @@ TEST(EpisodesPanel, ALongInstructionWrapsInTheBoxAndIsSavedAsTyped) {
   EXPECT_EQ(f.state.doc->session.episodes[0].instruction, "Go to the door." + sentence);
 }
 
-// A review item about an episode selects it, also where it begins inside
-// another episode that was selected (that one had stayed in the tab).
 // Typing a value passes through ones the options refuse ("0.02" starts with
 // "0"): those are named in the panel, not applied and not an error modal,
 // whose focus had left the slider's undo group open, swallowing every later
@@ -484,6 +482,8 @@ TEST(ParametersPanel, SavePresetAsksBeforeReplacingAndNamesThePresetAfterItsFile
   EXPECT_EQ(saved.kalman_q, f.state.doc->session.motion.kalman_q);
 }
 
+// A review item about an episode selects it, also where it begins inside
+// another episode that was selected (that one had stayed in the tab).
 TEST(ReviewPanel, ItemAboutAnEpisodeSelectsIt) {
   dataset::Session s = testing::MakeSession();
   dataset::Episode inner = s.episodes[0];

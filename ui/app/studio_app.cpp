@@ -320,7 +320,7 @@ namespace {
 // `text` in one line of at most `max_width` pixels: cut with "..." when longer,
 // the whole text in a tooltip then, wrapped (one line had run off the window).
 // True when clicked.
-bool TextCutToWidth(const std::string& text, float max_width, const ImVec4& colour) {
+bool TextCutToWidth(const std::string& text, float max_width, const ImVec4& colour, const char* click_hint = nullptr) {
   const std::string shown = CutToWidth(text, max_width);
   const bool cut = shown != text;
   ImGui::TextColored(colour, "%s", shown.c_str());
@@ -328,7 +328,7 @@ bool TextCutToWidth(const std::string& text, float max_width, const ImVec4& colo
     ImGui::BeginTooltip();
     ImGui::PushTextWrapPos(std::min(ImGui::GetIO().DisplaySize.x * 0.6f, Px(640)));
     ImGui::TextUnformatted(text.c_str());
-    ImGui::TextDisabled("click: all messages");
+    if (click_hint) ImGui::TextDisabled("%s", click_hint);
     ImGui::PopTextWrapPos();
     ImGui::EndTooltip();
   }
@@ -424,7 +424,7 @@ void StudioApp::DrawStatusBar(float y, float w) {
   const float right_w = right[0] ? ImGui::CalcTextSize(right).x : 0.0f;
   const float left_room = std::max(Px(40), w - right_w - Px(32) - left_x);
   if (!state_.log.empty()) {
-    if (TextCutToWidth(state_.log.back(), left_room, MessageColour(state_.log.back())))
+    if (TextCutToWidth(state_.log.back(), left_room, MessageColour(state_.log.back()), "click: all messages"))
       state_.view.show_messages = !state_.view.show_messages;
   } else if (!state_.doc) {
     ImGui::TextDisabled("Ready. Open a session (Ctrl+O) or drop a video to process it. F1: shortcuts.");
