@@ -346,8 +346,10 @@ using WrittenByFormat = std::map<std::string, std::vector<fs::path>>;
 // Writes the formats into `out_dir`, which ExportSession has made and found
 // writable; `written` holds each format's files as it finishes (also when a
 // later one fails).
+// `format_done` is called after each format is in place.
 void ExportInto(const dataset::Session& session, const fs::path& out_dir, const fs::path& video,
-                const ExportOptions& options, const Progress& progress, WrittenByFormat& written) {
+                const ExportOptions& options, const Progress& progress, WrittenByFormat& written,
+                const std::function<void()>& format_done) {
   if (options.formats.count("hdf5")) {
     dataset::AlohaExportOptions aloha = options.aloha;
     aloha.rate_hz = options.rate_hz;
@@ -355,6 +357,7 @@ void ExportInto(const dataset::Session& session, const fs::path& out_dir, const 
     aloha.overwrite = options.overwrite;
     auto source = video::OpenFrameSource(video);
     written["hdf5"] = dataset::ExportAloha(session, *source, out_dir / "hdf5", aloha, progress);
+    format_done();
   }
   if (options.formats.count("folder")) {
     dataset::FolderExportOptions folder = options.folder;
@@ -363,6 +366,7 @@ void ExportInto(const dataset::Session& session, const fs::path& out_dir, const 
     folder.overwrite = options.overwrite;
     auto source = video::OpenFrameSource(video);
     written["folder"] = dataset::ExportFolder(session, *source, out_dir / "folder", folder, progress);
+    format_done();
   }
   if (options.formats.count("tum")) {
     EnsureWritableDirectory(out_dir / "tum", "export");
@@ -679,7 +683,19 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
   try {
     EnsureWritableDirectory(out_dir, "export");
     WriteExportManifest(out_dir, WithPlannedEntries(previous, session, episodes, options));
-    ExportInto(relocated ? *relocated : session, out_dir, video, options, progress, written);
+    // Once a format is in place the manifest says so, with its rate, frames
+    // and episodes, and plans the rest: files it replaced had kept their old
+    // rate in the manifest after a kill.
+    auto format_done = [&] {
+      ExportOptions rest = options;
+      rest.formats.clear();
+      for (const std::string& format : options.formats)
+        if (!written.count(format)) rest.formats.insert(format);
+      WriteExportManifest(out_dir, WithPlannedEntries(Reconcile(previous, session, episodes, out_dir, written,
+                                                                options.rate_hz, false),
+                                                      session, episodes, rest));
+    };
+    ExportInto(relocated ? *relocated : session, out_dir, video, options, progress, written, format_done);
   } catch (...) {
     // The formats that finished are listed (the folder keeps its session's
     // name); nothing is removed after a failure. Nothing written: the

@@ -429,6 +429,17 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
                          "(hdf5/episode_0.hdf5 at 15 Hz): one step would span another time in each; export "
                          "every episode at one rate"),
               1);
+    // Rewritten at 30 Hz and killed again once the HDF5 files were replaced:
+    // the manifest gives them their new rate (it had kept the old one).
+    both.overwrite = true;
+    ExportSession(split, killed, both);  // a whole export at 15 Hz first
+    both.rate_hz = 30;
+    cancel = false;
+    manifest_at_kill.clear();
+    EXPECT_THROW(ExportSession(split, killed, both, kill_during_folder), Cancelled);
+    const nlohmann::json at_kill = nlohmann::json::parse(manifest_at_kill);
+    EXPECT_EQ(at_kill["rates"]["hdf5/episode_0.hdf5"], 30.0) << at_kill.dump();
+    EXPECT_EQ(at_kill["rates"]["folder/ep000"], 15.0) << "not replaced yet when killed";
   }
   // The manifest says which episode each entry holds: HDF5 files are numbered
   // by position, so once ep000 is split again its second part, ep002, is
