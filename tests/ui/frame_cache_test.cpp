@@ -57,12 +57,15 @@ TEST(FrameCache, WakesTheUiWhenTheAskedForFrameIsDecodedNotForFramesDecodedAhead
   std::atomic<int> wakes{0};
   FrameCache cache(video, {.display_width_px = 320, .capacity_frames = 40, .ahead_frames = 20,
                            .on_ready = [&] { ++wakes; }});
-  EXPECT_FALSE(cache.Get(10));  // not decoded yet: the UI draws a placeholder and sleeps
-  ASSERT_TRUE(Eventually([&] { return wakes > 0; }));
-  ASSERT_TRUE(cache.Get(10));
-  // Frames 11..30 are decoded ahead for the same request without waking the UI again.
-  ASSERT_TRUE(Eventually([&] { return cache.Stats().decoded >= 21; }));
-  EXPECT_EQ(wakes, 1);
+  // It starts at frame 0, where a session opens, and wakes the UI once that
+  // is decoded (the test had raced it: a wake before frame 10 was there).
+  ASSERT_TRUE(Eventually([&] { return wakes == 1 && cache.Stats().decoded >= 21; }));
+  EXPECT_FALSE(cache.Get(40));  // not decoded yet: the UI draws a placeholder and sleeps
+  ASSERT_TRUE(Eventually([&] { return wakes == 2; }));
+  ASSERT_TRUE(cache.Get(40));
+  // Frames 41..59 are decoded ahead for the same request without waking the UI again.
+  ASSERT_TRUE(Eventually([&] { return cache.Stats().decoded >= 21 + 20; }));
+  EXPECT_EQ(wakes, 2);
 }
 
 // A cache over a 60-frame test video written into `dir`, whose decoding
