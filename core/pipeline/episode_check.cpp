@@ -144,11 +144,8 @@ void CheckEgonavRates(std::vector<EpisodeCheck>& checks) {
     if (!check.episode || &check == &*first) continue;
     const double own = check.episode->egonav_rate_hz;
     if (!(own > 0) || std::abs(own - rate) <= 1e-9) continue;
-    char rates[64];
-    std::snprintf(rates, sizeof rates, "sampled at %g Hz (", own);
-    char theirs[32];
-    std::snprintf(theirs, sizeof theirs, ": %g Hz)", rate);
-    check.warnings.push_back(rates + first->path.filename().string() + theirs + ": one step spans another time");
+    check.warnings.push_back("sampled at " + RateText(own) + " (" + first->path.filename().string() + ": " +
+                             RateText(rate) + "): one step spans another time");
   }
 }
 

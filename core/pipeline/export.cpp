@@ -216,17 +216,14 @@ void OutdatedEntries(const dataset::Session& session, const ExportOptions& optio
     if (!options.formats.count(format) || std::abs(rate - options.rate_hz) < 1e-9) continue;
     if (held != manifest->episode_of.end() && rewritten(format, held->second)) continue;
     if (options.episode_ids.empty()) continue;  // a format written whole replaces them all
-    char text[64];
-    std::snprintf(text, sizeof text, " at %g Hz", rate);
-    other_rate[format].push_back(entry + text);
+    other_rate[format].push_back(entry + " at " + RateText(rate));
   }
   for (const auto& [format, entries] : other_rate) {
     std::string listed;
     for (size_t i = 0; i < entries.size() && i < 3; ++i) listed += (i ? ", " : "") + entries[i];
     if (entries.size() > 3) listed += " and " + std::to_string(entries.size() - 3) + " more";
-    char rate[32];
-    std::snprintf(rate, sizeof rate, "%g Hz", options.rate_hz);
-    warnings.push_back(format + "/ would hold episodes sampled at " + rate + " (this export) beside others (" + listed +
+    warnings.push_back(format + "/ would hold episodes sampled at " + RateText(options.rate_hz) +
+                       " (this export) beside others (" + listed +
                        "): one step would span another time in each; export every episode at one rate");
   }
   if (outdated.empty()) return;
@@ -253,11 +250,9 @@ void PromptsWithoutSamples(const dataset::Session& session, const dataset::Episo
     const bool sampled = std::any_of(samples.begin(), samples.end(),
                                      [&](const dataset::EpisodeSample& x) { return prompt.range.Contains(x.frame); });
     if (sampled) continue;
-    char rate[32];
-    std::snprintf(rate, sizeof rate, "%g Hz", rate_hz);
     warnings.push_back("episode " + episode.id + ": the prompt '" + prompt.text + "' on frames " +
                        std::to_string(prompt.range.begin) + " to " + std::to_string(prompt.range.end - 1) +
-                       " falls between the " + rate + " samples, so no exported sample holds it: widen it");
+                       " falls between the " + RateText(rate_hz) + " samples, so no exported sample holds it: widen it");
   }
 }
 
@@ -545,6 +540,15 @@ ExportManifest ManifestOf(const std::optional<ExportManifest>& previous, const d
   return m;
 }
 
+// What `entry` holds, in the manifest: its episode, that episode's frames
+// and, for image formats, the rate it is sampled at.
+void NoteEntry(ExportManifest& m, const std::string& format, const std::string& entry, const dataset::Episode& episode,
+               double rate_hz) {
+  m.episode_of[entry] = episode.id;
+  m.frames_of[entry] = {episode.range.begin, episode.range.end};
+  if (format != "tum") m.rate_of[entry] = rate_hz;
+}
+
 // The manifest while the export runs: also what it is about to write, so that
 // an export killed part-way leaves the formats it finished listed as its own
 // (no export replaces what no manifest lists).
@@ -558,12 +562,10 @@ ExportManifest WithPlannedEntries(const std::optional<ExportManifest>& previous,
       const std::string entry = EntryOf(session, format, *episode);
       if (std::find(listed.begin(), listed.end(), entry) != listed.end()) continue;
       planned.push_back(entry);
-      // What it will hold, as Reconcile says of written entries: a killed
-      // export's finished entries, adopted by the next, had come without
-      // them, and a rate mixed beside them went unwarned.
-      m.episode_of[entry] = episode->id;
-      m.frames_of[entry] = {episode->range.begin, episode->range.end};
-      if (format != "tum") m.rate_of[entry] = options.rate_hz;
+      // What it will hold, as for written entries: a killed export's
+      // finished entries, adopted by the next, had come without it, and a
+      // rate mixed beside them went unwarned.
+      NoteEntry(m, format, entry, *episode, options.rate_hz);
     }
     std::sort(planned.begin(), planned.end());
   }
@@ -586,9 +588,7 @@ ExportManifest Reconcile(const std::optional<ExportManifest>& previous, const da
     for (size_t i = 0; i < paths.size(); ++i) {
       now.push_back(RelativeTo(out_dir, paths[i]));
       if (i >= episodes.size()) continue;
-      next.episode_of[now.back()] = episodes[i]->id;
-      next.frames_of[now.back()] = {episodes[i]->range.begin, episodes[i]->range.end};
-      if (format != "tum") next.rate_of[now.back()] = rate_hz;
+      NoteEntry(next, format, now.back(), *episodes[i], rate_hz);
     }
     for (const std::string& old : next.files[format]) {
       if (std::find(now.begin(), now.end(), old) != now.end()) continue;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <string>
 
 namespace egonav {
@@ -17,6 +18,13 @@ inline std::string Trimmed(const std::string& text) {
 // "1 frame", "0 frames", "2 frames": `noun` is the singular, made plural with "s".
 inline std::string CountOf(int64_t count, const std::string& noun) {
   return std::to_string(count) + " " + noun + (count == 1 ? "" : "s");
+}
+
+// "30 Hz", "12.5 Hz": a sampling rate as messages write it.
+inline std::string RateText(double hz) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g Hz", hz);
+  return text;
 }
 
 }  // namespace egonav

@@ -1,6 +1,7 @@
 // Offscreen renders of the panels, checked pixel by pixel against the session.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -241,17 +242,26 @@ TEST(Studio, FullUiShowsTheVideoFrameAndKeysLabelTheSelection) {
   EXPECT_EQ(state.doc->session.corrections.size(), corrections);
 }
 
+// The studio over a 120-frame test video at `ui_scale` in a `width` x
+// `height` window, its layout settled (4 frames rendered).
+struct StudioAtSize {
+  egonav::testing::TempDir dir;
+  AppState state;
+  std::unique_ptr<OffscreenStudio> studio;
+  StudioAtSize(float ui_scale, int width, int height) {
+    testing::OpenVideoSession(state, dir.path(), testing::TestVideoSpec(dir / "walk.avi", 120));
+    state.SetUiScale(ui_scale);
+    studio = std::make_unique<OffscreenStudio>(state, width, height);
+    studio->Render(4);
+  }
+};
+
 // A laptop screen at 125 % (1366x768): too short for the timeline's usual
 // share, it gets what it takes with the smallest plots, legend included, and
 // the video keeps over a quarter (the legend had been cut off, the video given 45 %).
 TEST(Studio, AShortWindowFitsTheWholeTimeline) {
-  egonav::testing::TempDir dir;
-  AppState state;
-  testing::OpenVideoSession(state, dir.path(), testing::TestVideoSpec(dir / "walk.avi", 120));
-  state.SetUiScale(1.25f);
-  OffscreenStudio studio(state, 1366, 768);
-  studio.Render(4);
-  const UiGeometry& g = state.geometry;
+  const StudioAtSize s(1.25f, 1366, 768);
+  const UiGeometry& g = s.state.geometry;
   ASSERT_GT(g.timeline_min_content_h, 0);
   const float status_h = ImGui::GetFontSize() + Px(12), top = ImGui::GetFrameHeight();
   const float timeline_h = 768 - status_h - g.timeline_y0;
@@ -263,13 +273,8 @@ TEST(Studio, AShortWindowFitsTheWholeTimeline) {
 // Shorter still (1280x720 at 150 %), the signal plots give way to the action
 // strip, which had been below the panel, behind its scroll bar.
 TEST(Studio, AVeryShortWindowKeepsTheActionStripInSight) {
-  egonav::testing::TempDir dir;
-  AppState state;
-  testing::OpenVideoSession(state, dir.path(), testing::TestVideoSpec(dir / "walk.avi", 120));
-  state.SetUiScale(1.5f);
-  OffscreenStudio studio(state, 1280, 720);
-  studio.Render(4);
-  const UiGeometry& g = state.geometry;
+  const StudioAtSize s(1.5f, 1280, 720);
+  const UiGeometry& g = s.state.geometry;
   EXPECT_FALSE(g.signal_plots_shown);
   const float status_h = ImGui::GetFontSize() + Px(12);
   EXPECT_LT(g.strip_y0 + 0.15f * 720, 720 - status_h) << "the ruler and the final and manual lanes show";

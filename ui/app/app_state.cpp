@@ -19,6 +19,7 @@
 #include "core/pipeline/process.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/text.h"
 #include "core/video/frame_source.h"
 #include "ui/commands/session_commands.h"
 #include "ui/gfx/theme.h"
@@ -472,7 +473,7 @@ void AppState::PollJobs() {
     // had been cut off in the status bar.
     const size_t warned = export_warnings_ ? export_warnings_->size() : 0;
     for (size_t i = 0; i < warned; ++i) Notify("warning: " + (*export_warnings_)[i]);
-    Notify(*export_summary_ + (warned == 0 ? "" : warned == 1 ? "; 1 warning (Messages)" : "; " + std::to_string(warned) + " warnings (Messages)"));
+    Notify(*export_summary_ + (warned == 0 ? "" : "; " + CountOf(static_cast<int64_t>(warned), "warning") + " (Messages)"));
     if (warned > 0) view.show_messages = true;
   } else {
     Notify(job_kind + " finished");

@@ -5,6 +5,7 @@
 
 #include "core/dataset/episodes.h"
 #include "core/util/error.h"
+#include "core/util/text.h"
 #include "core/video/frame_source.h"
 
 namespace egonav::ui {
@@ -49,6 +50,70 @@ const dataset::Episode& EpisodeAt(const dataset::Session& s, size_t i) {
     throw Error("episode", "#" + std::to_string(i),
                 "does not exist (session has " + std::to_string(s.episodes.size()) + " episodes)");
   return s.episodes[i];
+}
+
+// A user's text in a history entry: quoted, cut after `max_chars` bytes (at a
+// UTF-8 character boundary).
+std::string Quoted(const std::string& text, size_t max_chars = 40) {
+  if (text.size() <= max_chars) return "\"" + text + "\"";
+  size_t cut = max_chars;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return "\"" + text.substr(0, cut) + "...\"";
+}
+
+// What an edit of an episode's prompts did, for the history: "add prompt
+// "..." 120-300", "remove prompt ...", "change prompt ..." (one prompt), else
+// "set prompts".
+std::string PromptEditText(const std::vector<dataset::PromptSpan>& before, const std::vector<dataset::PromptSpan>& after) {
+  auto missing_from = [](const std::vector<dataset::PromptSpan>& from, const std::vector<dataset::PromptSpan>& in) {
+    std::vector<const dataset::PromptSpan*> out;
+    for (const auto& p : from)
+      if (std::find(in.begin(), in.end(), p) == in.end()) out.push_back(&p);
+    return out;
+  };
+  const auto removed = missing_from(before, after), added = missing_from(after, before);
+  auto text = [](const dataset::PromptSpan& p) { return Quoted(p.text) + " " + FramesText(p.range); };
+  if (removed.empty() && added.size() == 1) return "add prompt " + text(*added[0]);
+  if (added.empty() && removed.size() == 1) return "remove prompt " + text(*removed[0]);
+  if (added.size() == 1 && removed.size() == 1) return "change prompt to " + text(*added[0]);
+  return "set prompts";
+}
+
+// "set tag fruit = red apple", "remove tag fruit", else "set tags".
+std::string TagEditText(const std::map<std::string, std::string>& before, const std::map<std::string, std::string>& after) {
+  std::vector<std::string> set, removed;
+  for (const auto& [k, v] : after)
+    if (auto it = before.find(k); it == before.end() || it->second != v) set.push_back(k + " = " + v);
+  for (const auto& [k, v] : before)
+    if (!after.count(k)) removed.push_back(k);
+  if (set.size() == 1 && removed.empty()) return "set tag " + set[0];
+  if (removed.size() == 1 && set.empty()) return "remove tag " + removed[0];
+  return "set tags";
+}
+
+// ", drops 2 prompts": prompts a trim or an edge move left wholly outside
+// their episode, which go with the frames (said in the history, which had
+// been silent about them).
+std::string DroppedPromptsText(const dataset::Session& s, const std::vector<dataset::Episode>& after) {
+  size_t before_count = 0, after_count = 0;
+  for (const auto& e : s.episodes) before_count += e.prompts.size();
+  for (const auto& e : after) after_count += e.prompts.size();
+  if (after_count >= before_count) return "";
+  return " (drops " + CountOf(static_cast<int64_t>(before_count - after_count), "prompt") + ")";
+}
+
+// "kalman_q 0.004 -> 0.02": the fields an edit changed, with their values
+// (the history had said only "change kalman q"); empty past three fields.
+std::string ChangedFields(const motion::MotionOptions& before, const motion::MotionOptions& after) {
+  const nlohmann::json a = motion::ToJson(before), b = motion::ToJson(after);
+  std::string text;
+  int changed = 0;
+  for (const auto& [field, value] : b.items()) {
+    if (field == "name" || field == "notes" || (a.contains(field) && a[field] == value)) continue;
+    if (++changed > 3) return "";
+    text += (text.empty() ? "" : ", ") + field + " " + (a.contains(field) ? a[field].dump() : "-") + " -> " + value.dump();
+  }
+  return text;
 }
 
 }  // namespace
@@ -119,47 +184,6 @@ std::unique_ptr<Command> SetEpisodes(std::vector<dataset::Episode> episodes, std
   return MakeSnapshot(get, std::move(episodes), std::move(description));
 }
 
-namespace {
-// A user's text in a history entry: quoted, cut after `max_chars` bytes (at a
-// UTF-8 character boundary).
-std::string Quoted(const std::string& text, size_t max_chars = 40) {
-  if (text.size() <= max_chars) return "\"" + text + "\"";
-  size_t cut = max_chars;
-  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
-  return "\"" + text.substr(0, cut) + "...\"";
-}
-
-// What an edit of an episode's prompts did, for the history: "add prompt
-// "..." 120-300", "remove prompt ...", "change prompt ..." (one prompt), else
-// "set prompts".
-std::string PromptEditText(const std::vector<dataset::PromptSpan>& before, const std::vector<dataset::PromptSpan>& after) {
-  auto missing_from = [](const std::vector<dataset::PromptSpan>& from, const std::vector<dataset::PromptSpan>& in) {
-    std::vector<const dataset::PromptSpan*> out;
-    for (const auto& p : from)
-      if (std::find(in.begin(), in.end(), p) == in.end()) out.push_back(&p);
-    return out;
-  };
-  const auto removed = missing_from(before, after), added = missing_from(after, before);
-  auto text = [](const dataset::PromptSpan& p) { return Quoted(p.text) + " " + FramesText(p.range); };
-  if (removed.empty() && added.size() == 1) return "add prompt " + text(*added[0]);
-  if (added.empty() && removed.size() == 1) return "remove prompt " + text(*removed[0]);
-  if (added.size() == 1 && removed.size() == 1) return "change prompt to " + text(*added[0]);
-  return "set prompts";
-}
-
-// "set tag fruit = red apple", "remove tag fruit", else "set tags".
-std::string TagEditText(const std::map<std::string, std::string>& before, const std::map<std::string, std::string>& after) {
-  std::vector<std::string> set, removed;
-  for (const auto& [k, v] : after)
-    if (auto it = before.find(k); it == before.end() || it->second != v) set.push_back(k + " = " + v);
-  for (const auto& [k, v] : before)
-    if (!after.count(k)) removed.push_back(k);
-  if (set.size() == 1 && removed.empty()) return "set tag " + set[0];
-  if (removed.size() == 1 && set.empty()) return "remove tag " + removed[0];
-  return "set tags";
-}
-}  // namespace
-
 std::unique_ptr<Command> SetInstruction(const dataset::Session& s, size_t i, std::string text) {
   auto episodes = s.episodes;
   EpisodeAt(s, i);
@@ -184,20 +208,6 @@ std::unique_ptr<Command> SetTags(const dataset::Session& s, size_t i, std::map<s
   episodes[i].tags = std::move(tags);
   return SetEpisodes(std::move(episodes), description);
 }
-
-namespace {
-// ", drops 2 prompts": prompts a trim or an edge move left wholly outside
-// their episode, which go with the frames (said in the history, which had
-// been silent about them).
-std::string DroppedPromptsText(const dataset::Session& s, const std::vector<dataset::Episode>& after) {
-  size_t before_count = 0, after_count = 0;
-  for (const auto& e : s.episodes) before_count += e.prompts.size();
-  for (const auto& e : after) after_count += e.prompts.size();
-  if (after_count >= before_count) return "";
-  const size_t n = before_count - after_count;
-  return " (drops " + std::to_string(n) + (n == 1 ? " prompt)" : " prompts)");
-}
-}  // namespace
 
 std::unique_ptr<Command> TrimEpisode(const dataset::Session& s, size_t i, dataset::FrameRange range) {
   const auto& ep = EpisodeAt(s, i);
@@ -248,22 +258,6 @@ void SetMotionOptionsCommand::Revert(dataset::Session& s) {
   s.motion = before_;
   dataset::RestoreAutomaticLabels(s, labels_before_);
 }
-
-namespace {
-// "kalman_q 0.004 -> 0.02": the fields an edit changed, with their values
-// (the history had said only "change kalman q"); empty past three fields.
-std::string ChangedFields(const motion::MotionOptions& before, const motion::MotionOptions& after) {
-  const nlohmann::json a = motion::ToJson(before), b = motion::ToJson(after);
-  std::string text;
-  int changed = 0;
-  for (const auto& [field, value] : b.items()) {
-    if (field == "name" || field == "notes" || (a.contains(field) && a[field] == value)) continue;
-    if (++changed > 3) return "";
-    text += (text.empty() ? "" : ", ") + field + " " + (a.contains(field) ? a[field].dump() : "-") + " -> " + value.dump();
-  }
-  return text;
-}
-}  // namespace
 
 std::string SetMotionOptionsCommand::Describe() const {
   const std::string fields = have_before_ ? ChangedFields(before_, after_) : "";

@@ -196,10 +196,9 @@ class ParametersPanel : public Panel {
       // widget activated first (a click from one slider onto another) ends
       // it and opens its own.
       const ImGuiID id = ImGui::GetItemID();
-      if (ImGui::IsItemActivated() && !(group_open_ && group_item_ == id)) {
-        if (group_open_) EndGroup(app);
+      if (ImGui::IsItemActivated() && group_item_ != id) {
+        if (group_item_ != 0) EndGroup(app);
         app.doc->undo.BeginGroup(std::string("change ") + name);
-        group_open_ = true;
         group_item_ = id;
         group_document_ = app.document_serial;
       }
@@ -208,7 +207,7 @@ class ParametersPanel : public Panel {
         changed = true;
         what = name;
       }
-      if (ImGui::IsItemDeactivated() && group_open_ && group_item_ == id) EndGroup(app);
+      if (ImGui::IsItemDeactivated() && group_item_ == id && id != 0) EndGroup(app);
     };
     // In a narrow panel the sliders give their names room ("turn thr",
     // "stop turn mi" had been cut); in a wide one ImGui's usual split.
@@ -304,13 +303,12 @@ class ParametersPanel : public Panel {
   // a deactivation when a modal takes the focus, or the tab goes to the back
   // (N during a drag), which had left it open with every later edit inside.
   void AfterFrame(AppState& app) override {
-    if (group_open_ && (ImGui::GetActiveID() != group_item_ || group_document_ != app.document_serial))
+    if (group_item_ != 0 && (ImGui::GetActiveID() != group_item_ || group_document_ != app.document_serial))
       EndGroup(app);
   }
 
   void EndGroup(AppState& app) {
     if (app.doc && group_document_ == app.document_serial && app.doc->undo.InGroup()) app.doc->undo.EndGroup();
-    group_open_ = false;
     group_item_ = 0;
   }
 
@@ -334,9 +332,8 @@ class ParametersPanel : public Panel {
   void ApplyEdit(AppState& app, motion::MotionOptions o, const std::string& what) {
     // Edited options are not the preset they started from: the session, its
     // exports and the panel say so.
-    static const std::string kEdited = " (edited)";
-    if (o.name.size() < kEdited.size() || o.name.compare(o.name.size() - kEdited.size(), kEdited.size(), kEdited) != 0)
-      o.name += kEdited;
+    constexpr const char* kEdited = " (edited)";
+    if (!o.name.ends_with(kEdited)) o.name += kEdited;
     try {
       o.Check();
     } catch (const std::exception& e) {
@@ -378,9 +375,10 @@ class ParametersPanel : public Panel {
   bool bundled_listed_ = false;
   std::string preset_path_ = "preset.json";
   fs::path replace_asked_;  // Save preset found this file there: replace it?
-  bool group_open_ = false;      // this panel's undo group (one drag, one typed value) is open
-  ImGuiID group_item_ = 0;       // ... for this widget
-  uint64_t group_document_ = 0;  // ... on this document
+  // The widget whose undo group (one drag, one typed value) is open, 0: none;
+  // and the document it is open on.
+  ImGuiID group_item_ = 0;
+  uint64_t group_document_ = 0;
   std::string rejected_;         // why the last edit was not applied; empty once one is
   uint64_t rejected_document_ = 0;
 };
