@@ -1,5 +1,6 @@
 #include "core/vo/visual_odometry.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -83,6 +84,10 @@ struct VisualOdometry::Impl {
   std::vector<PendingFrame> pending;
   std::vector<SkippedFrame> skipped;
   cv::Mat last_skipped_gray;   // the newest skipped frame's image: measured by Finish if the video ends on it
+  // The features of the open interval's last measured frame (pending.back()
+  // when that is measured): Finish relates them to the keyframe once more, as
+  // at a gap end, when the video ends inside an interval.
+  std::optional<features::Features> last_pending_features;
   int64_t frames_since_measured = 0;
 
   bool any_frame = false;
@@ -351,11 +356,45 @@ struct VisualOdometry::Impl {
     auto start = Clock::now();
     features::Features f = gray.empty() ? features::Features{} : extractor.Extract(gray);
     timings.extract_s += Since(start);
+    last_pending_features.reset();
+    Relate(index, t_s, std::move(f), false);
+  }
+
+  // The video ended inside a keyframe interval that has run at least half of
+  // max_keyframe_gap_s: its last measured frame is related to the keyframe
+  // again as at a gap end, so that a camera which stands still or turns on
+  // the spot to the end is called so, instead of leaving the interval
+  // low_parallax (its speed and yaw then held from the walk before). E is not
+  // tried on a slow end: on simulated walks its direction, from a walker
+  // slowing down, turned a stop into a turn (the make-demo walk 92.5 -> 91.2 %).
+  // Shorter intervals say too little either way and stay low_parallax.
+  void RelateLastPendingAsGapEnd() {
+    if (!last_pending_features || pending.empty() || !pending.back().diagnostics.measured) return;
+    const PendingFrame last = pending.back();
+    if (last.t_s - kf_t_s < 0.5 * options.max_keyframe_gap_s) return;
+    pending.pop_back();
+    features::Features f = std::move(*last_pending_features);
+    last_pending_features.reset();
+    Relate(last.index, last.t_s, std::move(f), true);
+  }
+
+  // Relates a measured frame's features to the keyframe and closes the
+  // interval when they say enough. `video_end`: the video ends at this frame,
+  // which Measure has already related once (and the observer has seen); it
+  // is classified as at a gap end, without a slow E, with the static parallax
+  // threshold scaled to the interval's share of the gap (the threshold is a
+  // rate of image motion), and is not reported to the observer again.
+  void Relate(int64_t index, double t_s, features::Features f, bool video_end) {
+    auto start = Clock::now();
+    const auto observe = [&](const std::vector<features::Match>& matches, const std::vector<uint8_t>& inlier,
+                             bool essential) {
+      if (!video_end) Observe(index, f, matches, inlier, essential);
+    };
     FrameDiagnostics diag;
     diag.keypoints = static_cast<int>(f.size());
 
     if (!has_keyframe) {
-      Observe(index, f, {}, {}, false);
+      observe({}, {}, false);
       bool usable = diag.keypoints >= options.min_matches;
       if (usable && !any_frame) {
         PendingFrame p;
@@ -380,7 +419,7 @@ struct VisualOdometry::Impl {
     diag.matches = static_cast<int>(matches.size());
     diag.keyframe = kf_index;
     if (diag.matches < options.min_matches) {
-      Observe(index, f, matches, {}, false);
+      observe(matches, {}, false);
       return Fail(index, t_s, std::move(f), diag);
     }
 
@@ -392,7 +431,7 @@ struct VisualOdometry::Impl {
     diag.inlier_ratio = static_cast<double>(rot.inliers) / diag.matches;
     if (!rot.valid) {
       timings.geometry_s += Since(start);
-      Observe(index, f, matches, rot.inlier, false);
+      observe(matches, rot.inlier, false);
       return Fail(index, t_s, std::move(f), diag);
     }
     diag.parallax_px = DerotatedParallaxPx(c, camera, rot.R1_from_0);
@@ -412,7 +451,7 @@ struct VisualOdometry::Impl {
                                                       options.speed_proxy_min_angle_deg * kPi / 180);
       p.diagnostics.inliers = e.inliers;
       p.diagnostics.inlier_ratio = static_cast<double>(e.inliers) / diag.matches;
-      Observe(index, f, matches, e.inlier, true);
+      observe(matches, e.inlier, true);
       AddPending(p);
       prior_direction_world = world_R_kf * *direction;
       prior_t_s = t_s;
@@ -442,18 +481,20 @@ struct VisualOdometry::Impl {
       return true;
     };
     interval_high_parallax = diag.parallax_px >= options.min_parallax_px;
-    if (interval_high_parallax && try_essential(false)) return;
-    const bool gap_end = t_s - kf_t_s >= options.max_keyframe_gap_s;
+    if (interval_high_parallax && !video_end && try_essential(false)) return;  // tried when first measured
+    const bool gap_end = video_end || t_s - kf_t_s >= options.max_keyframe_gap_s;
+    const double gap_share = video_end ? std::min(1.0, (t_s - kf_t_s) / options.max_keyframe_gap_s) : 1.0;
     // A slow walk may not reach min_parallax_px within the gap, but parallax
     // above what a camera that does not translate shows (noise) is still a
     // translation: try E on it rather than call the interval pure rotation.
     // So is a step along the line of sight, which moves the edges of the view
     // but not its middle; when E finds no direction in it, the median's
     // status below stands.
-    const bool some_parallax = diag.parallax_px >= options.static_parallax_px;
-    if (gap_end && !interval_high_parallax && (some_parallax || EdgesMoved(c, rot.R1_from_0)) && try_essential(true))
+    const bool some_parallax = diag.parallax_px >= gap_share * options.static_parallax_px;
+    if (gap_end && !video_end && !interval_high_parallax && (some_parallax || EdgesMoved(c, rot.R1_from_0)) &&
+        try_essential(true))
       return;
-    Observe(index, f, matches, rot.inlier, false);
+    observe(matches, rot.inlier, false);
     AddPending(p);
     if (gap_end) {
       double turned_deg = geometry::RotationAngle(p.kf_from_cur) * 180 / kPi;
@@ -470,6 +511,8 @@ struct VisualOdometry::Impl {
         carried = {MovedRanges(*fit, c, matches, ranges, f.size()), kf_ranges.interval_s};
       SetKeyframe(index, t_s, std::move(f));
       kf_ranges = std::move(carried);
+    } else {
+      last_pending_features = std::move(f);
     }
     timings.geometry_s += Since(start);
   }
@@ -494,6 +537,7 @@ const VisualOdometry::Timings& VisualOdometry::GetTimings() const { return impl_
 
 std::vector<VoFrame> VisualOdometry::Finish() {
   impl_->MeasureTrailingSkipped();
+  impl_->RelateLastPendingAsGapEnd();
   impl_->CloseInterval(FrameStatus::kLowParallax, std::nullopt);
   impl_->has_keyframe = false;
   impl_->FuseRates();

@@ -10,7 +10,12 @@
 // above `static_parallax_px` (a slow walk) or, at its edges,
 // `static_parallax_tail_px` (a step along the line of sight), and is labelled
 // pure rotation or stationary only when E then finds no direction (instead of
-// inventing a translation). Poses are chained from the per-frame motions; the
+// inventing a translation). A video that ends inside an interval of at least
+// half that gap is classified the same way at its last measured frame (the
+// static threshold scaled to the interval's length, E not tried again), so a
+// stand or a turn on the spot that lasts to the end is called so; a shorter
+// tail stays low_parallax.
+// Poses are chained from the per-frame motions; the
 // trajectory has no metric scale: world_from_cam translation advances one
 // unit per second along every valid translation direction (as if walking at a
 // constant speed of 1) and stands still where no direction is known.

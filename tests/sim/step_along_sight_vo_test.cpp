@@ -29,10 +29,10 @@ Eigen::Isometry3d LookingAlongX(const Eigen::Vector3d& pos, double yaw_deg, doub
   return T;
 }
 
-// 31 frames at 60 fps (one keyframe gap of 0.5 s) of a camera 1.6 m up, 4.5 m
-// from the far wall, stepping back `step_m` along its line of sight while
-// turning left by `yaw_deg`.
-std::vector<vo::VoFrame> RunStepBack(double step_m, double yaw_deg, const vo::VoOptions& options) {
+// `n` frames at 60 fps (31: one keyframe gap of 0.5 s) of a camera 1.6 m up,
+// 4.5 m from the far wall, stepping back `step_m` along its line of sight
+// (forward when negative) while turning left by `yaw_deg`.
+std::vector<vo::VoFrame> RunStepBack(double step_m, double yaw_deg, const vo::VoOptions& options, int n = 31) {
   std::vector<Eigen::Vector3d> path;
   for (double x = 0; x <= 4.0; x += 0.5) path.emplace_back(x, 0, 0);
   SceneOptions scene_options;
@@ -52,7 +52,6 @@ std::vector<vo::VoFrame> RunStepBack(double step_m, double yaw_deg, const vo::Vo
   auto matcher = features::CreateClassicalMatcher({});
   vo::VisualOdometry vo(options, camera, *extractor, *matcher);
 
-  const int n = 31;
   cv::Mat bgr, gray;
   for (int i = 0; i < n; ++i) {
     const double s = static_cast<double>(i) / (n - 1);
@@ -92,6 +91,43 @@ TEST(StepAlongTheLineOfSight, TurningOnTheSpotStaysPureRotation) {
     SCOPED_TRACE("frame " + std::to_string(i));
     EXPECT_EQ(frames[i].diagnostics.status, vo::FrameStatus::kPureRotation);
     EXPECT_FALSE(frames[i].motion.translation_valid);
+  }
+}
+
+// A video that ends inside a keyframe interval of at least half a gap: its
+// last frame is classified as at the end of a gap, so a camera that stands
+// still to the end is stationary (it had been low_parallax, its speed held
+// from the walk before), while a walk to the end is not mistaken for one.
+TEST(VideoEnd, AWalkToTheLastFrameIsNotStandingStill) {
+  const std::vector<vo::VoFrame> frames = RunStepBack(-0.15, 0, {}, 22);  // 0.35 s: 70 % of a gap
+  ASSERT_EQ(frames.size(), 22u);
+  for (const vo::VoFrame& f : frames) EXPECT_EQ(f.diagnostics.keyframe, 0) << "frame " << f.index;
+  const vo::VoFrame& last = frames.back();
+  EXPECT_LT(last.diagnostics.parallax_px, vo::VoOptions{}.min_parallax_px) << "no keyframe may close before the end";
+  EXPECT_EQ(last.diagnostics.status, vo::FrameStatus::kLowParallax) << "parallax " << last.diagnostics.parallax_px;
+  EXPECT_FALSE(last.motion.stationary);
+  EXPECT_FALSE(last.motion.translation_valid);
+}
+
+TEST(VideoEnd, StandingStillToTheLastFrameIsStationary) {
+  const std::vector<vo::VoFrame> frames = RunStepBack(0.0, 0, {}, 22);
+  ASSERT_EQ(frames.size(), 22u);
+  for (size_t i = 1; i < frames.size(); ++i) {
+    SCOPED_TRACE("frame " + std::to_string(i));
+    EXPECT_EQ(frames[i].diagnostics.status, vo::FrameStatus::kStationary);
+    EXPECT_TRUE(frames[i].motion.stationary);
+  }
+}
+
+// Under half a gap after the last keyframe says too little either way.
+TEST(VideoEnd, AShortTailStaysLowParallax) {
+  const std::vector<vo::VoFrame> frames = RunStepBack(0.0, 0, {}, 31 + 10);
+  ASSERT_EQ(frames.size(), 41u);
+  EXPECT_EQ(frames[30].diagnostics.status, vo::FrameStatus::kStationary);
+  for (size_t i = 31; i < frames.size(); ++i) {
+    SCOPED_TRACE("frame " + std::to_string(i));
+    EXPECT_EQ(frames[i].diagnostics.status, vo::FrameStatus::kLowParallax);
+    EXPECT_FALSE(frames[i].motion.stationary);
   }
 }
 
