@@ -57,7 +57,8 @@ void AddInspectCommands(CLI::App& app) {
   AddOutputFlags(*episodes, episodes_args->output);
   episodes->callback([episodes_args] {
     std::vector<std::filesystem::path> inputs(episodes_args->inputs.begin(), episodes_args->inputs.end());
-    const auto checks = pipeline::CheckAlohaEpisodes(pipeline::AlohaEpisodeFiles(inputs), episodes_args->camera);
+    const auto checks = pipeline::CheckAlohaEpisodes(pipeline::AlohaEpisodeFiles(inputs), episodes_args->camera,
+                                                     MakeProgress(episodes_args->output));
     nlohmann::json list = nlohmann::json::array();
     std::string text;
     size_t unusable = 0;

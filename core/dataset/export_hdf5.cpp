@@ -124,8 +124,9 @@ void VerifyEpisode(const fs::path& path, const Episode& episode, const Written& 
   if (e.prompts != written.prompts) fail("/egonav/prompt differs from the episode's prompts");
   if (e.base_action != written.base_action) fail("base_action differs from the labels");
   if (e.qpos_dim != kAlohaJointCount || e.action_dim != kAlohaJointCount) fail("qpos/action are not 14 wide");
+  AlohaImageReader images(path, options.camera_name);
   for (const auto& [sample, expected] : written.probe_images) {
-    cv::Mat got = ReadAlohaImage(path, sample, options.camera_name);
+    cv::Mat got = images.Read(sample);
     if (got.size() != expected.size() || cv::norm(got, expected, cv::NORM_INF) != 0)
       fail("image " + std::to_string(sample) + " differs from what was written");
   }
@@ -292,42 +293,60 @@ std::vector<double> AlohaArmPose(const fs::path& robot_episode) {
   return std::vector<double>(qpos.begin(), qpos.begin() + kAlohaJointCount);
 }
 
-cv::Mat ReadAlohaImage(const fs::path& path, int64_t sample, const std::string& camera) {
+// The open file and image dataset; the dataset's shape and type are checked once.
+struct AlohaImageReader::Impl {
   h5::Quiet quiet;
-  h5::File file = h5::File::Open(path, "aloha episode");
-  const std::string name = ImagesPath(camera);
-  h5::Handle images = file.OpenDataset(name);
-  std::vector<hsize_t> dims = file.Shape(images, name);
-  if (dims.empty() || sample < 0 || static_cast<hsize_t>(sample) >= dims[0])
-    file.Fail("image " + std::to_string(sample) + " is out of range for '" + name + "'");
-  {  // Other element types would be converted to bytes in silence (float 0..1 -> 0 or 1).
+  h5::File file;
+  std::string name;
+  h5::Handle images;
+  std::vector<hsize_t> dims;
+  size_t bytes = 1;  // one sample's
+
+  Impl(const fs::path& path, const std::string& camera)
+      : file(h5::File::Open(path, "aloha episode")), name(ImagesPath(camera)), images(file.OpenDataset(name)) {
+    dims = file.Shape(images, name);
+    if (dims.size() != 4 && dims.size() != 2) file.Fail("dataset '" + name + "' has an unexpected shape");
+    // Other element types would be converted to bytes in silence (float 0..1 -> 0 or 1).
     h5::Handle type(H5Dget_type(images), H5Tclose);
     if (H5Tget_class(type) != H5T_INTEGER || H5Tget_size(type) != 1 || H5Tget_sign(type) != H5T_SGN_NONE)
       file.Fail("dataset '" + name + "' does not hold 8-bit images (uint8), which egonav reads");
+    for (size_t k = 1; k < dims.size(); ++k) bytes *= dims[k];
   }
-  h5::Handle file_space(H5Dget_space(images), H5Sclose);
-  std::vector<hsize_t> start(dims.size(), 0), count = dims;
+};
+
+AlohaImageReader::AlohaImageReader(const fs::path& path, const std::string& camera)
+    : impl_(std::make_unique<Impl>(path, camera)) {}
+
+AlohaImageReader::~AlohaImageReader() = default;
+
+int64_t AlohaImageReader::Samples() const { return static_cast<int64_t>(impl_->dims[0]); }
+
+cv::Mat AlohaImageReader::Read(int64_t sample) {
+  Impl& r = *impl_;
+  if (sample < 0 || sample >= Samples())
+    r.file.Fail("image " + std::to_string(sample) + " is out of range for '" + r.name + "'");
+  h5::Handle file_space(H5Dget_space(r.images), H5Sclose);
+  std::vector<hsize_t> start(r.dims.size(), 0), count = r.dims;
   start[0] = static_cast<hsize_t>(sample);
   count[0] = 1;
-  file.Check(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
-             "cannot select image " + std::to_string(sample), 0);
+  r.file.Check(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+               "cannot select image " + std::to_string(sample), 0);
   h5::Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
-  size_t bytes = 1;
-  for (size_t k = 1; k < dims.size(); ++k) bytes *= dims[k];
-  std::vector<uint8_t> buffer(bytes);
-  file.Check(H5Dread(images, H5T_NATIVE_UINT8, mem_space, file_space, H5P_DEFAULT, buffer.data()),
-             "cannot read image " + std::to_string(sample) + " of '" + name + "'", 0);
-  if (dims.size() == 4) {
-    cv::Mat image(static_cast<int>(dims[1]), static_cast<int>(dims[2]), CV_8UC(static_cast<int>(dims[3])),
-                  buffer.data());
-    return image.clone();
-  }
-  if (dims.size() == 2) {  // compress=True: one zero-padded JPEG per row
-    cv::Mat decoded = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
-    if (decoded.empty()) file.Fail("image " + std::to_string(sample) + " of '" + name + "' is not a valid JPEG");
-    return decoded;
-  }
-  file.Fail("dataset '" + name + "' has an unexpected shape");
+  buffer_.resize(r.bytes);
+  r.file.Check(H5Dread(r.images, H5T_NATIVE_UINT8, mem_space, file_space, H5P_DEFAULT, buffer_.data()),
+               "cannot read image " + std::to_string(sample) + " of '" + r.name + "'", 0);
+  if (r.dims.size() == 4)
+    return cv::Mat(static_cast<int>(r.dims[1]), static_cast<int>(r.dims[2]), CV_8UC(static_cast<int>(r.dims[3])),
+                   buffer_.data())
+        .clone();
+  // compress=True: one zero-padded JPEG per row
+  cv::Mat decoded = cv::imdecode(buffer_, cv::IMREAD_UNCHANGED);
+  if (decoded.empty()) r.file.Fail("image " + std::to_string(sample) + " of '" + r.name + "' is not a valid JPEG");
+  return decoded;
+}
+
+cv::Mat ReadAlohaImage(const fs::path& path, int64_t sample, const std::string& camera) {
+  return AlohaImageReader(path, camera).Read(sample);
 }
 
 }  // namespace egonav::dataset

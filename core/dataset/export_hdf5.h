@@ -48,6 +48,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -132,5 +133,22 @@ std::vector<double> AlohaArmPose(const std::filesystem::path& robot_episode);
 AlohaEpisode ReadAlohaEpisode(const std::filesystem::path& path, const std::string& camera = "cam_high");
 // Image `sample` of `camera` as an RGB (or as stored) 8-bit cv::Mat; decodes JPEG for compress=True files.
 cv::Mat ReadAlohaImage(const std::filesystem::path& path, int64_t sample, const std::string& camera = "cam_high");
+
+// The images of one camera of an episode file, read one by one with the file
+// kept open (ReadAlohaImage opens it for each image: `egonav episodes` on a 900-image
+// export took 19.0 s that way, 6.8 s with the file kept open, 2 busy cores).
+// Throws Error naming the file when it, the dataset, a sample or a JPEG is unusable.
+class AlohaImageReader {
+ public:
+  AlohaImageReader(const std::filesystem::path& path, const std::string& camera = "cam_high");
+  ~AlohaImageReader();
+  int64_t Samples() const;
+  cv::Mat Read(int64_t sample);  // as ReadAlohaImage
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<uint8_t> buffer_;  // one sample's bytes, reused
+};
 
 }  // namespace egonav::dataset

@@ -39,7 +39,9 @@ std::vector<fs::path> AlohaEpisodeFiles(const std::vector<fs::path>& inputs) {
 
 namespace {
 
-EpisodeCheck CheckOne(const fs::path& file, const std::string& camera) {
+// `progress` is reported at every image as (files done, files); cancelling it throws Cancelled.
+EpisodeCheck CheckOne(const fs::path& file, const std::string& camera, const Progress& progress, int64_t done,
+                      int64_t files) {
   EpisodeCheck check;
   check.path = file;
   try {
@@ -48,7 +50,13 @@ EpisodeCheck CheckOne(const fs::path& file, const std::string& camera) {
     // Every image decodes (JPEG rows, 8-bit pixels): ACT-style loaders read
     // a random step, so one bad row fails training mid-run, not at the
     // start (the first and the last alone had been read).
-    for (int64_t sample = 0; sample < e.num_samples; ++sample) dataset::ReadAlohaImage(file, sample, camera);
+    dataset::AlohaImageReader images(file, camera);
+    for (int64_t sample = 0; sample < e.num_samples; ++sample) {
+      progress.Update("episodes", done, files);
+      images.Read(sample);
+    }
+  } catch (const Cancelled&) {
+    throw;
   } catch (const Error& e) {
     check.episode.reset();
     check.error = e.what();
@@ -151,9 +159,15 @@ void CheckEgonavRates(std::vector<EpisodeCheck>& checks) {
 
 }  // namespace
 
-std::vector<EpisodeCheck> CheckAlohaEpisodes(const std::vector<fs::path>& files, const std::string& camera) {
+std::vector<EpisodeCheck> CheckAlohaEpisodes(const std::vector<fs::path>& files, const std::string& camera,
+                                             const Progress& progress) {
   std::vector<EpisodeCheck> checks;
-  for (const fs::path& file : files) checks.push_back(CheckOne(file, camera));
+  const auto total = static_cast<int64_t>(files.size());
+  for (const fs::path& file : files) {
+    progress.Update("episodes", static_cast<int64_t>(checks.size()), total);
+    checks.push_back(CheckOne(file, camera, progress, static_cast<int64_t>(checks.size()), total));
+  }
+  progress.Update("episodes", total, total);
   // A training set is loaded with one configuration: what differs from the first file breaks or skews it.
   const auto first = std::find_if(checks.begin(), checks.end(), [](const EpisodeCheck& c) { return c.episode; });
   if (first == checks.end()) return checks;

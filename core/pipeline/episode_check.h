@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/dataset/export_hdf5.h"
+#include "core/util/progress.h"
 
 namespace egonav::pipeline {
 
@@ -32,8 +33,9 @@ struct EpisodeCheck {
 std::vector<std::filesystem::path> AlohaEpisodeFiles(const std::vector<std::filesystem::path>& inputs);
 
 // Checks each file, then adds to each the ways it differs from the first readable one.
+// `progress` counts files; a cancel (checked at every image) throws Cancelled.
 std::vector<EpisodeCheck> CheckAlohaEpisodes(const std::vector<std::filesystem::path>& files,
-                                             const std::string& camera = "cam_high");
+                                             const std::string& camera = "cam_high", const Progress& progress = {});
 
 nlohmann::json ToJson(const EpisodeCheck& check);
 // "episode_0.hdf5: 600 samples, cam_high 480x640x3 (gzip 1), qpos 14, linear -0.30..0.65 m/s, ..."

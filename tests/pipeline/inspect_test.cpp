@@ -6,8 +6,13 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/dataset/export_hdf5.h"
+#include "core/pipeline/episode_check.h"
 #include "core/pipeline/inspect.h"
+#include "core/pipeline/process.h"
+#include "core/video/frame_source.h"
 #include "core/util/npy.h"
+#include "tests/pipeline/pipeline_fixtures.h"
 #include "tests/test_support.h"
 
 namespace egonav::pipeline {
@@ -90,6 +95,31 @@ TEST(Inspect, AnEarlierRunIsReplacedOnlyWhenAsked) {
   size_t files = 0;
   for (const auto& entry : fs::directory_iterator(dir / "f")) files += entry.path().extension() == ".npy";
   EXPECT_EQ(files, 3u) << "keypoints, scores and descriptors only";
+}
+
+// `egonav episodes` on a file whose images it is reading: a cancel ends the
+// listing (exit 130) instead of being reported as that file's error.
+TEST(EpisodeCheck, CancelWhileReadingImagesStopsTheListing) {
+  TempDir dir;
+  ProcessOptions options;
+  options.allow_no_motion = true;
+  options.instruction = "Stand still.";
+  const fs::path video = testing::StaticVideo(dir / "still.avi");
+  dataset::Session session = ProcessVideo(video, options);
+  auto source = video::OpenFrameSource(video);
+  const std::vector<fs::path> files = dataset::ExportAloha(session, *source, dir / "hdf5", {}, {});
+  ASSERT_EQ(files.size(), 1u);
+  dataset::AlohaImageReader reader(files[0]);
+  ASSERT_GT(reader.Samples(), 3);
+  EXPECT_EQ(cv::norm(reader.Read(2), dataset::ReadAlohaImage(files[0], 2), cv::NORM_INF), 0);
+  EXPECT_NE(ErrorOf([&] { reader.Read(reader.Samples()); }).find("out of range"), std::string::npos);
+
+  const std::vector<EpisodeCheck> fine = CheckAlohaEpisodes(files);
+  ASSERT_TRUE(fine[0].episode.has_value()) << fine[0].error;
+  std::atomic<bool> cancel{false};
+  int reports = 0;
+  const Progress progress{[&](std::string_view, int64_t, int64_t) { cancel = ++reports == 3; }, &cancel};
+  EXPECT_THROW(CheckAlohaEpisodes(files, "cam_high", progress), Cancelled);
 }
 
 }  // namespace
