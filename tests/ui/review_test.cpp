@@ -117,5 +117,27 @@ TEST(Review, QueueLeavesOutSpansOutsideEveryEpisode) {
   EXPECT_EQ(failures_at(), (std::vector<int64_t>{100, 500})) << "no episodes: every span";
 }
 
+// N and P step through the queue from the item last chosen; once that item
+// has left the queue (fixed), they go on from where it stood instead of
+// from its old position, which now names the item after it.
+TEST(Review, StepGoesOnFromAnItemThatWasFixed) {
+  auto item = [](int64_t begin) { return ReviewItem{ReviewKind::kLabelFlicker, {begin, begin + 30}, "", ""}; };
+  const std::vector<ReviewItem> queue = {item(100), item(300), item(500)};
+  EXPECT_EQ(StepReviewQueue(queue, std::nullopt, +1), 0u);
+  EXPECT_EQ(StepReviewQueue(queue, std::nullopt, -1), 2u);
+  EXPECT_EQ(StepReviewQueue(queue, item(300), +1), 2u);
+  EXPECT_EQ(StepReviewQueue(queue, item(300), -1), 0u);
+  EXPECT_EQ(StepReviewQueue(queue, item(500), +1), 0u) << "wraps";
+  const std::vector<ReviewItem> fixed = {item(100), item(500)};  // 300 was relabelled
+  EXPECT_EQ(StepReviewQueue(fixed, item(300), +1), 1u) << "500, the item after the one fixed";
+  EXPECT_EQ(StepReviewQueue(fixed, item(300), -1), 0u);
+  EXPECT_EQ(StepReviewQueue({item(100)}, item(300), +1), 0u) << "none after it: wraps to the first";
+  EXPECT_EQ(StepReviewQueue({item(500)}, item(300), -1), 0u) << "none before it: wraps to the last";
+  // The same frame, another kind of trouble: a different item.
+  ReviewItem weak = item(300);
+  weak.kind = ReviewKind::kWeakVo;
+  EXPECT_EQ(StepReviewQueue({item(100), weak, item(500)}, item(300), +1), 1u);
+}
+
 }  // namespace
 }  // namespace egonav::ui

@@ -334,6 +334,43 @@ TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {
   EXPECT_NE(message("review sideways").find("expected 'review next|prev'"), std::string::npos);
 }
 
+// Relabelling the item the queue is on removes it; the next N goes to the
+// item after it (it had skipped that one: the position had stayed put while
+// the items after it moved up).
+TEST(Script, ReviewNextAfterFixingAnItemGoesToTheOneAfterIt) {
+  egonav::testing::TempDir dir;
+  dataset::Session s = testing::MakeSession();
+  dataset::SaveSession(s, dir / "s.json");
+  AppState state;
+  RunScriptLine(state, "open " + (dir / "s.json").string(), {});
+  RunScriptLine(state, "instruction Walk.", {});
+  for (int k : {100, 300, 450})  // three flickering spans: a label change every 6 frames
+    for (int i = 0; i < 4; ++i)
+      RunScriptLine(state, "paint " + std::to_string(k + 6 * i) + " " + std::to_string(k + 6 * i + 6) +
+                               (i % 2 ? " stop_straight" : " backward_straight"), {});
+  const auto& q = state.derived.review;
+  auto begins = [&] {
+    std::vector<int64_t> b;
+    for (const ReviewItem& item : q) b.push_back(item.range.begin);
+    return b;
+  };
+  ASSERT_EQ(q.size(), 3u) << ::testing::PrintToString(begins());
+  RunScriptLine(state, "review next", {});
+  RunScriptLine(state, "review next", {});
+  const ReviewItem second = q[1];
+  EXPECT_EQ(state.view.frame, second.range.begin);
+  RunScriptLine(state, "paint " + std::to_string(second.range.begin) + " " + std::to_string(second.range.end) +
+                           " forward_straight", {});
+  ASSERT_EQ(q.size(), 2u) << "the relabelled span no longer flickers";
+  EXPECT_EQ(state.view.review_index, kNoReviewItem) << "the item chosen has left the queue";
+  RunScriptLine(state, "review next", {});
+  EXPECT_EQ(state.view.frame, q[1].range.begin) << "the item after the one fixed, not the first";
+  EXPECT_EQ(state.view.review_index, 1u);
+  RunScriptLine(state, "undo", {});
+  ASSERT_EQ(q.size(), 3u);
+  EXPECT_EQ(state.view.review_index, 2u) << "the position follows the item when items before it come back";
+}
+
 // The review queue walked from a script, as N / P do: to each item's first
 // frame, with the item selected.
 TEST(Script, ReviewNextGoesToTheQueuesItems) {

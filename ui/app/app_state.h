@@ -62,7 +62,11 @@ struct ViewState {
   bool show_messages = false;  // the Messages window: the log in full, wrapped
   bool show_thumbnails = true;
   size_t episode = 0;        // selected episode in the episodes panel
-  size_t review_index = kNoReviewItem;  // position in the review queue; none until one is chosen
+  // The review item last chosen (N, P or a click), and its position in the
+  // queue (kNoReviewItem when none was chosen or it has left the queue, fixed:
+  // AppState::Refresh keeps the position in step with the item).
+  std::optional<ReviewItem> review_item;
+  size_t review_index = kNoReviewItem;
   std::string side_tab;      // side tab to bring to front on the next frame ("" = leave)
   bool review_brought_episodes = false;  // the review queue brought the Episodes tab forward (its next item goes back)
   // The video row's share of the height between the menu and status bars, set

@@ -142,4 +142,18 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
   return items;
 }
 
+size_t StepReviewQueue(const std::vector<ReviewItem>& queue, const std::optional<ReviewItem>& current, int dir) {
+  const size_t n = queue.size();
+  if (!current) return dir > 0 ? 0 : n - 1;
+  const auto at = std::find(queue.begin(), queue.end(), *current);
+  if (at != queue.end()) {
+    const auto i = static_cast<size_t>(at - queue.begin());
+    return dir > 0 ? (i + 1) % n : (i + n - 1) % n;
+  }
+  const auto after = std::find_if(queue.begin(), queue.end(),
+                                  [&](const ReviewItem& item) { return item.range.begin >= current->range.begin; });
+  const auto first_after = static_cast<size_t>(after - queue.begin());  // n: none
+  return dir > 0 ? first_after % n : (first_after + n - 1) % n;
+}
+
 }  // namespace egonav::ui

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,7 @@ struct ReviewItem {
   dataset::FrameRange range;  // source frame indices
   std::string note;           // one line for the queue ("VO failed for 0.8 s")
   std::string episode_id;     // the episode it is about (kNoInstruction), "" for spans of frames
+  friend bool operator==(const ReviewItem&, const ReviewItem&) = default;
 };
 
 struct ReviewOptions {
@@ -60,5 +62,12 @@ ReviewStats ComputeReviewStats(const dataset::Session& session, const std::vecto
 // that reach into one (the rest does not export).
 std::vector<ReviewItem> FindReviewItems(const dataset::Session& session, const std::vector<motion::Action>& labels,
                                         const ReviewOptions& options);
+
+// Where N (`dir` +1) or P (-1) goes in `queue` (sorted by start frame) from
+// `current`, the item last chosen (nullopt: none yet: the first or the last
+// item). When `current` has left the queue, as an item does once it is fixed,
+// the queue goes on from where it stood: the first item starting at or after
+// its frame, or the last starting before it. Wraps; `queue` must not be empty.
+size_t StepReviewQueue(const std::vector<ReviewItem>& queue, const std::optional<ReviewItem>& current, int dir);
 
 }  // namespace egonav::ui

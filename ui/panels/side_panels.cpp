@@ -759,10 +759,7 @@ class ReviewPanel : public Panel {
       char label[200];
       std::snprintf(label, sizeof(label), "%6lld  %-22s %s", static_cast<long long>(q[i].range.begin), ToString(q[i].kind),
                     q[i].note.c_str());
-      if (WrappedSelectable(static_cast<int>(i), label, app.view.review_index == i)) {
-        app.view.review_index = i;
-        Go(app, q[i]);
-      }
+      if (WrappedSelectable(static_cast<int>(i), label, app.view.review_index == i)) Choose(app, i);
       // N / P move through the queue from anywhere: the list follows.
       if (app.view.review_index == i && i != shown_index_) {
         ImGui::SetScrollHereY(0.5f);
@@ -791,16 +788,14 @@ class ReviewPanel : public Panel {
     }
     app.view.axis.Follow(static_cast<double>(app.Position(item.range.begin)));
   }
+  static void Choose(AppState& app, size_t i) {
+    app.view.review_index = i;
+    app.view.review_item = app.derived.review[i];
+    Go(app, app.derived.review[i]);
+  }
   static void Jump(AppState& app, int dir) {
-    const auto& q = app.derived.review;
-    if (q.empty()) return;
-    auto& i = app.view.review_index;
-    const auto count = static_cast<int64_t>(q.size());
-    if (i >= q.size())  // none chosen yet (or the queue shrank): N goes to the first item, P to the last
-      i = dir > 0 ? 0 : q.size() - 1;
-    else
-      i = static_cast<size_t>((static_cast<int64_t>(i) + dir + count) % count);
-    Go(app, q[i]);
+    if (app.derived.review.empty()) return;
+    Choose(app, StepReviewQueue(app.derived.review, app.view.review_item, dir));
   }
 
  private:
