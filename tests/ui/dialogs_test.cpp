@@ -311,6 +311,41 @@ TEST(ExportDialog, AnEarlierExportIsReplacedOnlyWhenTheUserSaysSo) {
                                      " (moved?); point to its new location with File > Locate video..., then export");
 }
 
+// An autosave outlives the edits it holds once they are undone: the next
+// start had offered it as a crash's ("did not close cleanly") and restored
+// the undone edits. Back at the saved state it is removed, also when the
+// studio quits (without asking: nothing is unsaved).
+TEST(UnsavedDialog, UndoneEditsLeaveNoAutosave) {
+  egonav::testing::TempDir dir;
+  testing::WriteTestVideo(dir / "walk.avi", 60);
+  dataset::SaveSession(testing::MakeSessionOfVideo(dir / "walk.avi", 60), dir / "a.json");
+  AppState state;
+  state.OpenSession(dir / "a.json");
+  OffscreenStudio studio(state, 1000, 700);
+  studio.Render(2);
+  state.PaintFrames({10, 20}, testing::kStop.Index());
+  state.Tick(state.autosave_interval_s + 1);
+  ASSERT_TRUE(fs::exists(AutosavePath(dir / "a.json")));
+  ASSERT_TRUE(state.doc->Undo());
+  EXPECT_FALSE(state.doc->dirty());
+  state.Tick(0.016);
+  EXPECT_FALSE(fs::exists(AutosavePath(dir / "a.json"))) << "the undone edits would come back on the next start";
+  EXPECT_FALSE(FindRecovery(dir / "a.json").has_value());
+
+  state.PaintFrames({10, 20}, testing::kStop.Index());
+  state.Tick(state.autosave_interval_s + 1);
+  ASSERT_TRUE(fs::exists(AutosavePath(dir / "a.json")));
+  ASSERT_TRUE(state.doc->Undo());
+  studio.app().RequestClose();
+  EXPECT_TRUE(state.quit) << "nothing unsaved: no question";
+  EXPECT_FALSE(fs::exists(AutosavePath(dir / "a.json")));
+  // An autosave this studio did not write (another instance's, or a crash's
+  // that the user kept) is left alone.
+  WriteAutosave(*state.doc);
+  state.Tick(0.016);
+  EXPECT_TRUE(fs::exists(AutosavePath(dir / "a.json")));
+}
+
 // Opening another session over unsaved edits asks first (the menu, the
 // Files window and a drop had replaced it at once, the edits lost): Cancel
 // keeps it, Save and open saves it, Discard opens without and drops the

@@ -500,12 +500,14 @@ void AppState::SetFrame(int64_t frame) {
 double AppState::fps() const { return doc && doc->session.source.fps > 0 ? doc->session.source.fps : 30.0; }
 
 void AppState::Tick(double dt_s) {
+  if (doc) doc->DropStaleAutosave();
   if (doc && doc->dirty() && !doc->path.empty()) {
     since_autosave_s += dt_s;
     if (since_autosave_s >= autosave_interval_s) {
       since_autosave_s = 0;
       try {
         WriteAutosave(*doc);
+        doc->autosaved = true;
       } catch (const std::exception& e) {
         Notify(std::string("autosave failed: ") + e.what());
       }

@@ -89,8 +89,12 @@ StudioApp::~StudioApp() = default;
 
 void StudioApp::RequestClose() {
   state_.CommitPendingEdit();  // text being typed is an unsaved change too
-  if (state_.doc && state_.doc->dirty()) state_.confirm_close = true;
-  else state_.quit = true;
+  if (state_.doc && state_.doc->dirty()) {
+    state_.confirm_close = true;
+  } else {
+    if (state_.doc) state_.doc->DropStaleAutosave();
+    state_.quit = true;
+  }
 }
 
 void StudioApp::Frame(double dt_s) {

@@ -28,6 +28,7 @@ void Document::Save(const fs::path& to) {
   path = target;
   undo.MarkClean();
   recovered = false;
+  autosaved = false;
 }
 
 dataset::Session ReadSessionFile(const fs::path& path) {
@@ -49,6 +50,13 @@ Document OpenDocument(const fs::path& path) {
   doc.session = ReadSessionFile(path);
   doc.path = path;
   return doc;
+}
+
+void Document::DropStaleAutosave() {
+  if (!autosaved || dirty() || path.empty()) return;
+  std::error_code ec;
+  fs::remove(AutosavePath(path), ec);
+  autosaved = false;
 }
 
 fs::path AutosavePath(const fs::path& session_path) {

@@ -23,6 +23,10 @@ struct Document {
   // Set when the document was read from an autosave (crash recovery): it
   // differs from the file at `path` until saved.
   bool recovered = false;
+  // An autosave of this document's unsaved edits is on disk (set by whoever
+  // wrote it). Once the edits are undone back to the saved state it is
+  // stale: kept, the next start would offer to restore the undone edits.
+  bool autosaved = false;
 
   void Do(std::unique_ptr<Command> command) { undo.Push(std::move(command), session); }
   bool Undo() { return undo.Undo(session); }
@@ -32,6 +36,8 @@ struct Document {
   const char* SaveState() const;
   // Saves to `to` (default: path) atomically, removes the autosave, and marks clean.
   void Save(const std::filesystem::path& to = {});
+  // Removes the autosave this document wrote once it holds nothing unsaved.
+  void DropStaleAutosave();
 };
 
 // Reads a session file. A schema newer than this build gives a clear Error
