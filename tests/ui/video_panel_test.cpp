@@ -60,6 +60,38 @@ TEST(VideoPanel, KeypointsAreDrawnByTheShaderAtTheirImagePositions) {
   EXPECT_EQ(f.state.geometry.overlay_points, 0u);
 }
 
+// A seek whose frame is not decoded yet, with no scrub proxy: the picture
+// stays the frame before, and so do the keypoints and matches (the new
+// frame's had been drawn over the old picture for seconds); a note says so.
+TEST(VideoPanel, OverlaysWaitForThePictureOfTheirFrame) {
+  VideoFixture f;
+  auto& v = f.state.view;
+  v.show_keypoints = v.show_matches = true;
+  f.state.SetFrame(30);
+  f.studio->Render(2, {}, "Video");
+  ASSERT_TRUE(f.state.inspections->Wait(30, 30.0));
+  f.studio->Render(2, {}, "Video");
+  const UiGeometry& g = f.state.geometry;
+  ASSERT_EQ(g.video_picture_frame, 30);
+  ASSERT_GT(g.overlay_points, 40u);
+  // Exact frames past 9 never come from here on (a cache over a 10-frame video).
+  video::testing::MakeVideo(f.dir.path() / "short.mp4", 10, 60.0);
+  f.state.frames = std::make_unique<FrameCache>(f.dir.path() / "short.mp4");
+  f.state.SetFrame(50);
+  ASSERT_TRUE(f.state.inspections->Wait(50, 30.0)) << "its overlays are ready";
+  f.studio->Render(3, {}, "Video");
+  EXPECT_EQ(g.video_picture_frame, 30) << "the picture is still frame 30's";
+  EXPECT_EQ(g.overlay_points, 0u);
+  EXPECT_EQ(g.overlay_lines, 0u);
+  // Once a picture of the frame is there, its overlays are drawn.
+  f.state.SetFrame(5);
+  ASSERT_TRUE(f.state.frames->Wait(5, 30.0));
+  ASSERT_TRUE(f.state.inspections->Wait(5, 30.0));
+  f.studio->Render(3, {}, "Video");
+  EXPECT_EQ(g.video_picture_frame, 5);
+  EXPECT_GT(g.overlay_points, 40u);
+}
+
 TEST(VideoPanel, MatchLinesJoinKeypointsToTheirKeyframeMatches) {
   VideoFixture f;
   auto& v = f.state.view;

@@ -92,6 +92,7 @@ struct UiGeometry {
   bool video_on_gpu = false;               // drawn by VideoCanvas (shaders/); else ImDrawList
   bool video_from_proxy = false;           // the picture is not the exact frame: the scrub proxy's or a keyframe preview
   int64_t video_keyframe_preview = -1;     // the picture is this keyframe's preview (the frame is being decoded); -1 not
+  int64_t video_picture_frame = -1;        // the frame the picture shows (another while a seek decodes); -1 none
   size_t overlay_points = 0, overlay_lines = 0;
   PlanMap trajectory_vo, trajectory_unicycle;
   std::vector<float> history_rows;         // "(opened)" first, then each entry

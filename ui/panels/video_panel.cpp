@@ -123,10 +123,18 @@ class VideoPanel : public Panel {
       if (!ins && app.inspections->LastError().empty() && !app.inspections->FromFeatureLog())
         app.awaiting_background = true;
     }
+    // The picture is still another frame's (a seek not decoded yet, with no
+    // scrub-proxy frame; or a keyframe's preview): this frame's keypoints and
+    // matches would sit on the wrong image, so none are drawn until it comes.
+    // Not while playing: a picture a frame behind the playhead would blink them
+    // (playback falls back to the proxy when it stays behind).
+    const bool picture_lags =
+        !texture_.empty() && !v.playing && (shown_frame_ != v.frame || shown_ == Shown::kKeyframe);
+    geo.video_picture_frame = texture_.empty() ? -1 : shown_ == Shown::kKeyframe ? shown_keyframe_ : shown_frame_;
     // No inspection yet for this frame: draw none rather than another frame's
     // keypoints (a frame VO skipped by its stride gets the measured one before
     // it from the feature log, and the info box says so).
-    BuildGeometry(s, v, ins);
+    BuildGeometry(s, v, picture_lags ? nullptr : ins);
     geo.overlay_points = geometry_.points.size();
     geo.overlay_lines = geometry_.lines.size() / 2;
 
@@ -160,10 +168,13 @@ class VideoPanel : public Panel {
     if (v.show_vo_status) DrawInfo(app, dl, p0, h, ins);
     geo.video_from_proxy = !texture_.empty() && shown_ != Shown::kExact;
     geo.video_keyframe_preview = !texture_.empty() && shown_ == Shown::kKeyframe ? shown_keyframe_ : -1;
-    if (geo.video_from_proxy) {  // say why the picture is soft, or not this frame yet
-      char note[64] = "scrub proxy";
+    if (geo.video_from_proxy || picture_lags) {  // say why the picture is soft, or not this frame yet
+      char note[96] = "scrub proxy";
       if (shown_ == Shown::kKeyframe)
         std::snprintf(note, sizeof note, "keyframe %lld (decoding this frame)", static_cast<long long>(shown_keyframe_));
+      else if (picture_lags)
+        std::snprintf(note, sizeof note, "frame %lld (decoding frame %lld)", static_cast<long long>(shown_frame_),
+                      static_cast<long long>(v.frame));
       const ImVec2 size = ImGui::CalcTextSize(note);
       dl->AddText(ImVec2(p0.x + w - size.x - 8, p0.y + h - size.y - 6), IM_COL32(230, 230, 230, 200), note);
     }
