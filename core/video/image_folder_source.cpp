@@ -186,13 +186,25 @@ std::vector<FolderEntry> ListImageFolder(const fs::path& dir, double folder_fps)
                     "); an image sequence needs at least two frames");
 
   std::vector<FolderEntry> entries;
-  bool all_timestamps = true;
+  std::vector<std::string> untimed;  // names that are no timestamp
   for (const auto& f : files) {
     auto t = TimestampName(f.stem().string());
-    if (!t) all_timestamps = false;
+    if (!t) untimed.push_back(f.filename().string());
     entries.push_back({f, t.value_or(0)});
   }
-  if (all_timestamps) {
+  // Timestamped frames beside a stray image (a cover.jpg): numbering them all
+  // by the folder rate had thrown every timestamp away in silence.
+  if (!untimed.empty() && untimed.size() < files.size()) {
+    std::sort(untimed.begin(), untimed.end());
+    std::string names;
+    for (size_t i = 0; i < untimed.size() && i < 3; ++i) names += (i ? ", " : "") + untimed[i];
+    if (untimed.size() > 3) names += ", ...";
+    throw Error("video", dir.string(),
+                "holds " + std::to_string(files.size() - untimed.size()) + " images named by their timestamps and " +
+                    std::to_string(untimed.size()) + " that are not (" + names +
+                    "): move those out of the folder, or name every frame by its time or number");
+  }
+  if (untimed.empty()) {
     std::sort(entries.begin(), entries.end(), [](const FolderEntry& a, const FolderEntry& b) { return a.t_s < b.t_s; });
     return entries;
   }

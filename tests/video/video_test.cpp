@@ -343,6 +343,23 @@ TEST(ImageFolder, TimestampNamesSortByTime) {
   EXPECT_NEAR(source->Info().nominal_fps, 3 / (stamps[2] - stamps[3]), 1e-6);
 }
 
+// A stray image among timestamped frames is refused by name: numbering them
+// all by the folder rate had thrown away every timestamp in silence, and the
+// stray image became the last frame.
+TEST(ImageFolder, AStrayImageAmongTimestampedFramesIsRefused) {
+  TempDir tmp;
+  for (int i = 0; i < 3; ++i) cv::imwrite((tmp / (std::to_string(1700000000000 + 33 * i) + ".png")).string(), IndexedFrame(i));
+  cv::imwrite((tmp / "cover.png").string(), IndexedFrame(9));
+  const std::string message = ErrorOf([&] { OpenFrameSource(tmp.path()); });
+  EXPECT_NE(message.find(tmp.path().string()), std::string::npos) << message;
+  EXPECT_NE(message.find("3 images named by their timestamps and 1 that are not (cover.png)"), std::string::npos)
+      << message;
+  fs::remove(tmp / "cover.png");
+  auto frames = ReadAll(*OpenFrameSource(tmp.path()));
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_NEAR(frames[2].t_s - frames[0].t_s, 0.066, 1e-6);
+}
+
 TEST(ImageFolder, TumRgbTxt) {
   TempDir tmp;
   fs::create_directories(tmp / "rgb");
