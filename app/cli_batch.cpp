@@ -19,8 +19,8 @@ void AddBatchCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "batch", "Process a folder or manifest of videos (resumable: finished outputs are skipped)");
   cmd->add_option("SOURCE", args->source,
-                  "Folder of videos, or manifest (one path per line, optionally a tab and the output's name; "
-                  "lines starting with '#' are comments)")
+                  "Folder of videos (not its subfolders; hidden files skipped), or manifest (one path per line, "
+                  "optionally a tab and the output's name; lines starting with '#' are comments)")
       ->required();
   cmd->add_option("-o,--output", args->out_root,
                   "Root folder; one subfolder per video, named by its stem (clashing stems: walk, walk_mp4, ...)")

@@ -335,10 +335,25 @@ std::vector<std::string> OutputNames(const std::vector<std::pair<fs::path, std::
 std::vector<BatchItem> ListBatchInputs(const fs::path& source, const fs::path& out_root) {
   std::vector<std::pair<fs::path, std::string>> entries;
   if (fs::is_directory(source)) {
-    for (const auto& e : fs::directory_iterator(source))
-      if (e.is_regular_file() && video::HasVideoExtension(e.path())) entries.emplace_back(e.path(), "");
+    bool videos_in_subfolders = false;
+    for (const auto& e : fs::directory_iterator(source)) {
+      // Hidden files are no videos: macOS writes "._walk.mp4" beside each
+      // video copied to a foreign disk, which failed on every rerun.
+      if (e.path().filename().string().starts_with('.') || !video::HasVideoExtension(e.path())) continue;
+      if (e.is_regular_file()) entries.emplace_back(e.path(), "");
+    }
     std::sort(entries.begin(), entries.end());
-    if (entries.empty()) throw Error("batch", source.string(), "folder contains no video files");
+    if (entries.empty()) {
+      std::error_code ec;
+      for (fs::recursive_directory_iterator it(source, ec), end; !ec && it != end && !videos_in_subfolders;
+           it.increment(ec))
+        videos_in_subfolders = it->is_regular_file() && video::HasVideoExtension(it->path()) &&
+                               !it->path().filename().string().starts_with('.');
+      throw Error("batch", source.string(),
+                  videos_in_subfolders ? "folder contains no video files itself, only in its subfolders (not "
+                                         "searched: give each subfolder, or list the videos in a manifest)"
+                                       : "folder contains no video files");
+    }
   } else if (fs::is_regular_file(source) && video::HasVideoExtension(source)) {
     throw Error("batch", source.string(),
                 "is a video; batch takes a folder of videos or a manifest (for one video: egonav process)");

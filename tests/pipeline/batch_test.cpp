@@ -18,10 +18,14 @@ using testing::TempDir;
 TEST(Batch, ListsFoldersAndManifestsWithUniqueOutputs) {
   TempDir dir;
   fs::create_directories(dir / "videos" / "sub");
-  for (const char* name : {"b.mp4", "a.MOV", "notes.txt"}) WriteFileAtomic(dir / "videos" / name, "x");
+  // "._b.mp4": the resource fork macOS writes beside a video copied to a foreign disk.
+  for (const char* name : {"b.mp4", "a.MOV", "notes.txt", "._b.mp4"}) WriteFileAtomic(dir / "videos" / name, "x");
   WriteFileAtomic(dir / "videos" / "sub" / "a.mp4", "x");
   auto items = ListBatchInputs(dir / "videos", dir / "out");
   ASSERT_EQ(items.size(), 2u);
+  // Videos only in subfolders: the error says where they are.
+  const std::string nested = testing::ErrorOf([&] { ListBatchInputs(dir / "videos" / "..", dir / "out"); });
+  EXPECT_NE(nested.find("only in its subfolders"), std::string::npos) << nested;
   EXPECT_EQ(items[0].input.filename(), "a.MOV");
   EXPECT_EQ(items[0].output_dir, dir / "out" / "a");
 
