@@ -52,6 +52,32 @@ nlohmann::json ToJson(const RelPoseOptions& o) {
           {"refine", o.refine}};
 }
 
+namespace {
+
+// A mistyped line is refused rather than scored: a value too many in K
+// shifts every later field, and a column-major T reads as no translation
+// (each such pair had scored a direction error of 0).
+void CheckIntrinsics(const double k[9], const char* name, const std::string& where) {
+  if (!(k[0] > 0) || !(k[4] > 0) || !std::isfinite(k[0] + k[2] + k[4] + k[5]))
+    throw Error("relpose pairs", where, std::string(name) + " needs fx, fy > 0 (its values 1 and 5)");
+  if (k[1] != 0 || k[3] != 0 || k[6] != 0 || k[7] != 0 || k[8] != 1)
+    throw Error("relpose pairs", where, std::string(name) + " must read fx 0 cx 0 fy cy 0 0 1 (row-major)");
+}
+
+void CheckPose(const double T[16], const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const std::string& where) {
+  if (T[12] != 0 || T[13] != 0 || T[14] != 0 || T[15] != 1)
+    throw Error("relpose pairs", where, "T_0to1's last row must be 0 0 0 1 (row-major 4x4; column-major?)");
+  constexpr double kTolerance = 1e-3;  // what 9 printed digits and a normalised quaternion leave
+  if (!R.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > kTolerance ||
+      R.determinant() < 0)
+    throw Error("relpose pairs", where, "T_0to1's rotation is not a rotation matrix (orthonormal, determinant 1)");
+  if (!t.allFinite() || t.norm() == 0)
+    throw Error("relpose pairs", where,
+                "T_0to1 has no translation: a pair without a baseline has no direction to score");
+}
+
+}  // namespace
+
 std::vector<RelPosePair> ReadRelPosePairs(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw Error("relpose pairs", path.string(), "cannot be read");
@@ -70,8 +96,13 @@ std::vector<RelPosePair> ReadRelPosePairs(const std::filesystem::path& path) {
     for (double& v : k1) fields >> v;
     for (double& v : T) fields >> v;
     std::string where = path.string() + ":" + std::to_string(line_no);
-    if (!fields) throw Error("relpose pairs", where, "expected name0 name1 rot0 rot1 K0(9) K1(9) T_0to1(16)");
+    constexpr const char* kFields = "expected name0 name1 rot0 rot1 K0(9) K1(9) T_0to1(16, row-major)";
+    if (!fields) throw Error("relpose pairs", where, kFields);
+    if (std::string extra; fields >> extra)
+      throw Error("relpose pairs", where, std::string(kFields) + ", then the line ends; found '" + extra + "' after them");
     if (rot0 != 0 || rot1 != 0) throw Error("relpose pairs", where, "image rotations other than 0 are not supported");
+    CheckIntrinsics(k0, "K0", where);
+    CheckIntrinsics(k1, "K1", where);
     // Image size is only known once the image is read; set it then.
     p.camera0 = CameraFromK(k0, 0, 0);
     p.camera1 = CameraFromK(k1, 0, 0);
@@ -79,6 +110,7 @@ std::vector<RelPosePair> ReadRelPosePairs(const std::filesystem::path& path) {
       for (int c = 0; c < 3; ++c) p.R1_from_0(r, c) = T[r * 4 + c];
       p.t1_from_0(r) = T[r * 4 + 3];
     }
+    CheckPose(T, p.R1_from_0, p.t1_from_0, where);
     pairs.push_back(std::move(p));
   }
   if (pairs.empty()) throw Error("relpose pairs", path.string(), "holds no pair");

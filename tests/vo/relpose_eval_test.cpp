@@ -34,5 +34,33 @@ TEST(RelPosePairs, MalformedLinesNameTheFileAndLine) {
   EXPECT_THROW(ReadRelPosePairs(tmp / "missing.txt"), Error);
 }
 
+// Lines that parse but say something else than meant are refused, not
+// scored: each had given a plausible number (a column-major T: translation 0,
+// direction error 0 on every pair).
+TEST(RelPosePairs, MistypedPosesAndIntrinsicsAreRefused) {
+  egonav::testing::TempDir tmp;
+  const std::string K = "500 0 320 0 500 240 0 0 1 ";
+  const std::string R = "1 0 0 0.1 0 1 0 0 0 0 1 0 ";  // rows of [R | t]
+  auto refusal = [&](const std::string& line) {
+    std::ofstream(tmp / "p.txt") << line << "\n";
+    return ::egonav::testing::ErrorOf([&] { ReadRelPosePairs(tmp / "p.txt"); });
+  };
+  EXPECT_EQ(refusal("a.png b.png 0 0 " + K + K + R + "0 0 0 1"), "") << "a good line";
+  EXPECT_NE(refusal("a.png b.png 0 0 " + K + K + R + "0 0 0 1 7").find("found '7'"), std::string::npos);
+  EXPECT_NE(refusal("a.png b.png 0 0 " + K + K + "1 0 0 0 0 1 0 0 0 0 1 0 0.1 0 0 1").find("last row"),
+            std::string::npos)
+      << "column-major";
+  EXPECT_NE(refusal("a.png b.png 0 0 " + K + K + "2 0 0 0.1 0 2 0 0 0 0 2 0 0 0 0 1").find("not a rotation"),
+            std::string::npos);
+  EXPECT_NE(refusal("a.png b.png 0 0 " + K + K + "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1").find("no translation"),
+            std::string::npos);
+  EXPECT_NE(refusal("a.png b.png 0 0 500 0 320 0 0 500 240 0 0 1 " + K + R + "0 0 0").find("K0"),
+            std::string::npos)
+      << "a value too many in K0 shifts the rest";
+  const std::string message = refusal("a.png b.png 0 0 " + K + "-1 0 320 0 500 240 0 0 1 " + R + "0 0 0 1");
+  EXPECT_NE(message.find("p.txt:1"), std::string::npos) << message;
+  EXPECT_NE(message.find("K1 needs fx, fy > 0"), std::string::npos) << message;
+}
+
 }  // namespace
 }  // namespace egonav::vo
