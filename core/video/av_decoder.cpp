@@ -80,11 +80,23 @@ double AvDecoder::NominalFps() const {
 }
 
 int64_t AvDecoder::FrameCountHint() const {
-  if (input_.stream->nb_frames > 0) return input_.stream->nb_frames;
+  const AVStream* stream = input_.stream;
+  const double stream_s = stream->duration != AV_NOPTS_VALUE
+                              ? static_cast<double>(stream->duration) * av_q2d(stream->time_base)
+                              : 0;
+  if (stream->nb_frames > 0) {
+    // An edit list (a stream-copied trim, `ffmpeg -ss 1.5 -t 4 -c copy`)
+    // hides the frames before its cut from decoding, but nb_frames counts
+    // them: 272 announced, 242 decoded, and a false "truncated" warning. The
+    // stream's duration is the edited one.
+    const double average_fps = av_q2d(stream->avg_frame_rate);
+    if (stream_s > 0 && average_fps > 0)
+      return std::min<int64_t>(stream->nb_frames, static_cast<int64_t>(std::floor(stream_s * average_fps + 0.5)));
+    return stream->nb_frames;
+  }
   // As OpenCV: container duration, else stream duration, times the rate.
   double duration_s = static_cast<double>(input_.format->duration) / AV_TIME_BASE;
-  if (!(duration_s > 0) && input_.stream->duration != AV_NOPTS_VALUE)
-    duration_s = static_cast<double>(input_.stream->duration) * av_q2d(input_.stream->time_base);
+  if (!(duration_s > 0)) duration_s = stream_s;
   const auto count = static_cast<int64_t>(std::floor(duration_s * NominalFps() + 0.5));
   return count > 0 ? count : -1;
 }

@@ -35,7 +35,7 @@ class AvDecoder {
   int Width() const;
   int Height() const;
   double NominalFps() const;      // av_guess_frame_rate
-  int64_t FrameCountHint() const;  // nb_frames, else duration x fps; -1 unknown
+  int64_t FrameCountHint() const;  // nb_frames (less what an edit list hides), else duration x fps; -1 unknown
   std::string Codec() const;       // FourCC (codec tag), else FFmpeg's codec name
   // Counter-clockwise angle of the stream's display matrix (0 without one).
   double DisplayRotationDeg() const;

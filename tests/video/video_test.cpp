@@ -263,6 +263,22 @@ TEST(VideoFile, TruncatedFileKeepsFramesAndWarns) {
   EXPECT_NE(source->EndWarning().find("truncated"), std::string::npos) << source->EndWarning();
 }
 
+// A stream-copied trim starts at a keyframe before its cut, and its edit
+// list hides the frames up to the cut: nb_frames counts them, decoding does
+// not, and that is no truncation (it had warned "truncated or corrupt").
+TEST(VideoFile, AStreamCopiedTrimIsNotCalledTruncated) {
+  TempDir tmp;
+  MakeVideo(tmp / "full.mp4", 120, 30, "-g 60");
+  ASSERT_EQ(RunShell("ffmpeg -y -loglevel error -ss 1.5 -t 2 -i '" + (tmp / "full.mp4").string() +
+                     "' -c copy '" + (tmp / "trim.mp4").string() + "'"),
+            0);
+  auto source = OpenFrameSource(tmp / "trim.mp4");
+  const auto frames = ReadAll(*source);
+  EXPECT_NEAR(static_cast<double>(frames.size()), 60, 2);
+  EXPECT_EQ(source->EndWarning(), "");
+  EXPECT_NEAR(static_cast<double>(source->Info().frame_count_hint), static_cast<double>(frames.size()), 2);
+}
+
 TEST(VideoFile, CorruptBytesInsideTheStreamDoNotCrash) {
   TempDir tmp;
   MakeVideo(tmp / "v.mp4", 60, 30, "-movflags +faststart");
