@@ -55,6 +55,7 @@ void AddBatchCommand(CLI::App& app) {
         pipeline::RunBatch(items, args->options, args->batch, MakeProgress(args->output));
     std::string text = std::to_string(report.processed) + " processed, " +
                        std::to_string(report.skipped) + " skipped (already done), " +
+                       (report.busy ? std::to_string(report.busy) + " left to another run (busy), " : "") +
                        std::to_string(report.failures.size()) + " failed\n";
     for (const auto& [input, error] : report.failures) text += "  failed: " + error + "\n";
     if (report.cancelled) text = "cancelled: " + text;

@@ -16,6 +16,7 @@
 #include "core/pipeline/outputs.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/folder_lock.h"
 #include "core/util/text.h"
 #include "core/video/frame_source.h"
 
@@ -31,8 +32,8 @@ nlohmann::json BatchReport::ToJson() const {
   for (const auto& [input, error] : failures) failed.push_back({{"input", input}, {"error", error}});
   nlohmann::json items = nlohmann::json::array();
   for (const Outcome& o : outcomes) items.push_back({{"input", o.input}, {"output", o.output}, {"result", o.result}});
-  nlohmann::json j = {{"processed", processed}, {"skipped", skipped}, {"failed", failed}, {"warnings", warnings},
-                      {"items", items}};
+  nlohmann::json j = {{"processed", processed}, {"skipped", skipped}, {"busy", busy}, {"failed", failed},
+                      {"warnings", warnings}, {"items", items}};
   if (cancelled) j["cancelled"] = true;
   return j;
 }
@@ -407,6 +408,27 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
     for (size_t k = next++; k < items.size(); k = next++) {
       if (progress.Cancelled()) return;
       const BatchItem& item = items[k];
+      // A video that fails leaves no empty folder of its own behind.
+      std::error_code exists_ec;
+      const bool made_folder = !fs::exists(item.output_dir, exists_ec) && !exists_ec;
+      auto remove_if_empty = [&] {
+        std::error_code ec;
+        if (made_folder && fs::is_directory(item.output_dir, ec) && fs::is_empty(item.output_dir, ec))
+          fs::remove(item.output_dir, ec);
+      };
+      // Made now to be locked (a root that cannot hold it fails below, as before).
+      if (made_folder) fs::create_directories(item.output_dir, exists_ec);
+      const FolderLock folder_lock(item.output_dir);
+      if (folder_lock.state() == FolderLock::kBusy) {  // another batch run is processing this video
+        std::lock_guard<std::mutex> lock(mutex);
+        ++report.busy;
+        report.warnings.push_back(item.input.string() + ": another egonav run is processing it into " +
+                                  item.output_dir.string() + " (its folder is locked); left to that run");
+        report.outcomes[k].result = "busy";
+        if (progress.report) progress.report("batch", ++done, total);
+        continue;
+      }
+      // Checked with the folder held: a run that finished it a moment ago is seen.
       bool skipped = !batch.overwrite && IsCompleteOutput(item.output_dir);
       std::string error;
       std::string settings_warning;
@@ -425,14 +447,6 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
           settings_warning.clear();
         }
       }
-      // A video that fails leaves no empty folder of its own behind.
-      std::error_code exists_ec;
-      const bool made_folder = !fs::exists(item.output_dir, exists_ec) && !exists_ec;
-      auto remove_if_empty = [&] {
-        std::error_code ec;
-        if (made_folder && fs::is_directory(item.output_dir, ec) && fs::is_empty(item.output_dir, ec))
-          fs::remove(item.output_dir, ec);
-      };
       if (!skipped && error.empty()) {
         try {
           // Per-video progress is not shown; the batch line counts videos.

@@ -34,13 +34,14 @@ struct BatchOptions {
 struct BatchReport {
   int processed = 0;
   int skipped = 0;  // already finished
+  int busy = 0;     // another run held the output folder (two runs over one root): left to it
   std::vector<std::pair<std::string, std::string>> failures;  // input, error
   // What the processed sessions said of what they replaced (edits kept as
   // session.previous.json), and skipped outputs made with other settings,
   // for the user to see.
   std::vector<std::string> warnings;
   // Per item, in the list's order: its output folder, and "processed",
-  // "skipped" or "failed" ("" for one a cancel left undone). Output names
+  // "skipped", "busy" or "failed" ("" for one a cancel left undone). Output names
   // depend on the other inputs (clashing stems), so the JSON says them.
   struct Outcome {
     std::string input, output, result;

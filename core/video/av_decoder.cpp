@@ -1,6 +1,7 @@
 #include "core/video/av_decoder.h"
 
 #include <algorithm>
+#include <string_view>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -85,12 +86,14 @@ int64_t AvDecoder::FrameCountHint() const {
                               ? static_cast<double>(stream->duration) * av_q2d(stream->time_base)
                               : 0;
   if (stream->nb_frames > 0) {
-    // An edit list (a stream-copied trim, `ffmpeg -ss 1.5 -t 4 -c copy`)
-    // hides the frames before its cut from decoding, but nb_frames counts
-    // them: 272 announced, 242 decoded, and a false "truncated" warning. The
-    // stream's duration is the edited one.
+    // An MP4/MOV edit list (a stream-copied trim, `ffmpeg -ss 1.5 -t 4 -c
+    // copy`) hides the frames before its cut from decoding, but nb_frames
+    // counts them: 272 announced, 242 decoded, and a false "truncated"
+    // warning. The stream's duration is the edited one. (Other containers
+    // have no edit lists; a cut AVI's duration counts only what is left.)
     const double average_fps = av_q2d(stream->avg_frame_rate);
-    if (stream_s > 0 && average_fps > 0)
+    const bool quicktime = std::string_view(input_.format->iformat->name).starts_with("mov,");
+    if (quicktime && stream_s > 0 && average_fps > 0)
       return std::min<int64_t>(stream->nb_frames, static_cast<int64_t>(std::floor(stream_s * average_fps + 0.5)));
     return stream->nb_frames;
   }

@@ -8,6 +8,7 @@
 #include "core/pipeline/assets.h"
 #include "core/pipeline/outputs.h"
 #include "core/util/atomic_file.h"
+#include "core/util/folder_lock.h"
 #include "tests/pipeline/pipeline_fixtures.h"
 
 namespace egonav::pipeline {
@@ -142,6 +143,39 @@ TEST(Batch, CancelledReportsWhatWasDone) {
   EXPECT_EQ(j["items"][1]["result"], "") << "not done";
   EXPECT_TRUE(IsCompleteOutput(dir / "out" / "a"));
   EXPECT_FALSE(fs::exists(dir / "out" / "b"));
+}
+
+// Two runs over one output root: a video whose folder another run holds is
+// left to it (both had processed every video, each replacing the other's
+// session and keeping it aside as session.previous.json).
+TEST(Batch, AVideoAnotherRunIsProcessingIsLeftToIt) {
+  TempDir dir;
+  fs::create_directories(dir / "videos");
+  testing::StaticVideo(dir / "videos" / "a.avi", 20);
+  testing::StaticVideo(dir / "videos" / "b.avi", 20);
+  ProcessOptions options;
+  options.motion = LoadPreset("default");
+  options.allow_no_motion = true;
+  const auto items = ListBatchInputs(dir / "videos", dir / "out");
+  fs::create_directories(dir / "out" / "a");
+  BatchReport report;
+  {
+    const FolderLock other_run(dir / "out" / "a");
+    ASSERT_EQ(other_run.state(), FolderLock::kHeld);
+    EXPECT_EQ(FolderLock(dir / "out" / "a").state(), FolderLock::kBusy) << "one holder at a time";
+    report = RunBatch(items, options, {.jobs = 2});
+  }
+  EXPECT_EQ(report.busy, 1);
+  EXPECT_EQ(report.processed, 1);
+  EXPECT_EQ(report.ToJson()["items"][0]["result"], "busy");
+  EXPECT_FALSE(IsCompleteOutput(dir / "out" / "a")) << "not touched";
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_NE(report.warnings[0].find("another egonav run is processing it"), std::string::npos) << report.warnings[0];
+  // Released (the other run ended or was killed): the next run does it.
+  const BatchReport next = RunBatch(items, options, {.jobs = 1});
+  EXPECT_EQ(next.processed, 1);
+  EXPECT_EQ(next.skipped, 1);
+  EXPECT_TRUE(IsCompleteOutput(dir / "out" / "a"));
 }
 
 TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
