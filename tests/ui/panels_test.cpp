@@ -175,6 +175,49 @@ TEST(Studio, AnEditThatCannotBeMadeIsShownNotThrown) {
   EXPECT_EQ(app.doc->undo.size(), 0u);
 }
 
+// The keys the help lists beyond labelling: episodes, playback speed, all
+// overlays, quit.
+TEST(Studio, KeysStepEpisodesSpeedAndOverlays) {
+  egonav::testing::TempDir dir;
+  testing::WriteTestVideo(dir / "walk.avi", 600);
+  testing::SyntheticSpec spec;
+  spec.video_path = (dir / "walk.avi").string();
+  AppState state;
+  Document doc;
+  doc.session = testing::MakeSession(spec);
+  state.SetDocument(std::move(doc));
+  ASSERT_NO_THROW(state.doc->Do(SplitEpisode(state.doc->session, 0, 300)));
+  OffscreenStudio studio(state, 1280, 800);
+  studio.Render(2);
+  auto press = [&](int key, bool ctrl = false) {
+    studio.Render(2, [&](int i, InputFrame& in) {
+      if (i == 0) in.keys_down = {key}, in.ctrl = ctrl;
+    });
+  };
+  press(GLFW_KEY_PAGE_DOWN);
+  EXPECT_EQ(state.view.episode, 1u);
+  EXPECT_EQ(state.view.frame, 300) << "the second episode's first frame";
+  press(GLFW_KEY_PAGE_DOWN);
+  EXPECT_EQ(state.view.episode, 1u) << "the last stays";
+  press(GLFW_KEY_PAGE_UP);
+  EXPECT_EQ(state.view.episode, 0u);
+  EXPECT_EQ(state.view.frame, 0);
+  press(GLFW_KEY_RIGHT_BRACKET);
+  EXPECT_EQ(state.view.speed, 2.0);
+  press(GLFW_KEY_LEFT_BRACKET);
+  press(GLFW_KEY_LEFT_BRACKET);
+  EXPECT_EQ(state.view.speed, 0.5);
+  press(GLFW_KEY_O);
+  EXPECT_FALSE(state.view.show_keypoints || state.view.show_matches || state.view.show_outliers ||
+               state.view.show_horizon || state.view.show_vo_status);
+  press(GLFW_KEY_O);
+  EXPECT_TRUE(state.view.show_keypoints && state.view.show_matches && state.view.show_outliers &&
+              state.view.show_horizon && state.view.show_vo_status);
+  press(GLFW_KEY_Q, true);
+  EXPECT_TRUE(state.confirm_close) << "the split is unsaved: asks first";
+  EXPECT_FALSE(state.quit);
+}
+
 TEST(Studio, FullUiShowsTheVideoFrameAndKeysLabelTheSelection) {
   egonav::testing::TempDir dir;
   const auto video = dir / "walk.avi";

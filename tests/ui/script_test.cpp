@@ -334,6 +334,27 @@ TEST(Script, UnknownWordsAreErrorsAndPaintsStayInsideTheSession) {
   EXPECT_NE(message("review sideways").find("expected 'review next|prev'"), std::string::npos);
 }
 
+// Tags from a script, as the Episodes tab sets them: on the current frame's
+// episode; a key alone removes the tag.
+TEST(Script, TagSetsAndRemovesEpisodeTags) {
+  egonav::testing::TempDir dir;
+  dataset::SaveSession(testing::MakeSession(), dir / "s.json");
+  AppState state;
+  RunScriptLine(state, "open " + (dir / "s.json").string(), {});
+  RunScriptLine(state, "tag fruit red apple", {});
+  RunScriptLine(state, "tag condition NoD", {});
+  EXPECT_EQ(state.doc->session.episodes[0].tags,
+            (std::map<std::string, std::string>{{"condition", "NoD"}, {"fruit", "red apple"}}));
+  RunScriptLine(state, "tag fruit", {});
+  EXPECT_EQ(state.doc->session.episodes[0].tags, (std::map<std::string, std::string>{{"condition", "NoD"}}));
+  EXPECT_NE(::egonav::testing::ErrorOf([&] { RunScriptLine(state, "tag fruit", {}); }).find("no tag 'fruit'"),
+            std::string::npos);
+  RunScriptLine(state, "undo", {});
+  EXPECT_EQ(state.doc->session.episodes[0].tags.count("fruit"), 1u) << "one undo step per tag";
+  RunScriptLine(state, "overlays off", {});
+  EXPECT_FALSE(state.view.show_vo_status) << "every layer, the VO info too";
+}
+
 // Relabelling the item the queue is on removes it; the next N goes to the
 // item after it (it had skipped that one: the position had stayed put while
 // the items after it moved up).

@@ -543,6 +543,26 @@ void AppState::SelectEpisode(size_t index) {
   view.episode = index;
 }
 
+void AppState::StepEpisode(int direction) {
+  if (!doc || doc->session.episodes.empty()) return;
+  const auto count = static_cast<int64_t>(doc->session.episodes.size());
+  const int64_t at = std::clamp<int64_t>(static_cast<int64_t>(view.episode) + direction, 0, count - 1);
+  SelectEpisode(static_cast<size_t>(at));
+  SetFrame(doc->session.episodes[static_cast<size_t>(at)].range.begin);
+  view.axis.Follow(static_cast<double>(Position(view.frame)));
+}
+
+double NextPlaybackSpeed(double speed, int direction) {
+  if (direction > 0) {
+    for (const double step : kPlaybackSpeeds)
+      if (step > speed + 1e-9) return step;
+  } else {
+    for (auto it = std::rbegin(kPlaybackSpeeds); it != std::rend(kPlaybackSpeeds); ++it)
+      if (*it < speed - 1e-9) return *it;
+  }
+  return speed;
+}
+
 void AppState::SelectEpisode(const std::string& id) {
   if (!doc) return;
   const auto& episodes = doc->session.episodes;

@@ -37,6 +37,11 @@ std::optional<float> SavedUiScale();
 
 enum class Tool { kScrub, kPaint, kSelect };
 
+// Playback speeds the Timeline offers and [ / ] step through.
+inline constexpr double kPlaybackSpeeds[] = {0.25, 0.5, 1, 2, 4};
+// The speed after `speed` in `direction` (+1 faster, -1 slower); `speed` at either end.
+double NextPlaybackSpeed(double speed, int direction);
+
 // ViewState::review_index before an item of the queue was chosen.
 inline constexpr size_t kNoReviewItem = static_cast<size_t>(-1);
 
@@ -281,6 +286,8 @@ class AppState {
   // an instruction being typed for the one selected before.
   void SelectEpisode(size_t index);
   void SelectEpisode(const std::string& id);
+  // Selects the episode `direction` (+1 / -1) from the selected one and goes to its first frame.
+  void StepEpisode(int direction);
   // Opens the video of the current session into the caches (silent if missing).
   void OpenVideo();
   // Points the session at `path` (a video, or an image sequence's folder)

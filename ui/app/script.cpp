@@ -242,6 +242,23 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     const int64_t f = app.view.frame;
     const size_t episode = EpisodeWhere(app, line, [&](const dataset::Episode& e) { return e.range.Contains(f); });
     app.doc->Do(SetInstruction(app.doc->session, episode, text));
+  } else if (cmd == "tag") {
+    // A tag of the current frame's episode, as the Episodes tab sets it;
+    // without a value, the tag is removed.
+    std::string key;
+    in >> key;
+    const std::string value = Trimmed(Rest(in));  // the rest of the line: "red apple"
+    check(!key.empty(), "tag KEY [VALUE] (fruit, goal, start, condition, source or any key)");
+    RequireDoc(app, cmd);
+    const int64_t f = app.view.frame;
+    const size_t episode = EpisodeWhere(app, line, [&](const dataset::Episode& e) { return e.range.Contains(f); });
+    auto tags = app.doc->session.episodes[episode].tags;
+    if (value.empty()) {
+      if (!tags.erase(key)) throw Error("script", line, "the episode has no tag '" + key + "' to remove");
+    } else {
+      tags[key] = value;
+    }
+    app.doc->Do(SetTags(app.doc->session, episode, tags));
   } else if (cmd == "prompt") {
     // A prompt for some frames of an episode, beside its instruction (it had
     // been another name for `instruction`, and replaced it).
@@ -355,8 +372,7 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
   } else if (cmd == "overlays") {
     std::string on;
     check(static_cast<bool>(in >> on) && (on == "on" || on == "off"), "overlays on|off");
-    const bool v = on == "on";
-    app.view.show_keypoints = app.view.show_matches = app.view.show_outliers = app.view.show_horizon = v;
+    SetAllOverlays(app.view, on == "on");
   } else if (cmd == "help") {
     std::string on;
     check(static_cast<bool>(in >> on) && (on == "on" || on == "off"), "help on|off");

@@ -10,6 +10,7 @@
 //   frame 1200                   paint 100 200 stop_straight
 //   clear 150 160                instruction Find the red apple.
 //   prompt 300 420 Turn left at the shelf. (a prompt for those frames of their episode)
+//   tag fruit red apple (a tag of the current frame's episode; `tag fruit` alone removes it)
 //   set turn_threshold 0.4 (any preset field: number, true|false, enum name)   preset head-worn (name or file)
 //   trim 30 900                  split 450
 //   undo | redo                  save [PATH]      export aloha|folder DIR [overwrite] (waits)

@@ -43,21 +43,24 @@ const HelpRow kHelp[] = {
     {"4 5 6", "label stop left / straight / right"},
     {"1 2 3", "label backward left / straight / right"},
     {"", "(on the selection, else the current frame; also sets the brush)"},
-    {"Delete", "clear corrections (selection or frame) back to automatic"},
+    {"Delete or Backspace", "clear corrections (selection or frame) back to automatic"},
     {"B / V / S", "paint tool / scrub tool / select tool"},
     {"Paint tool: drag on final or manual", "paint the brush's action over the frames dragged"},
     {"Click a legend entry", "choose the brush's action"},
     {"Shift+drag", "select a range on the strip"},
     {"Drag an edge in the episodes lane", "move it (a split's boundary moves for both episodes)"},
-    {"Wheel, right-drag", "zoom, pan the time axis (plots and strip together)"},
+    {"Wheel, right- or middle-drag", "zoom, pan the time axis (plots and strip together)"},
     {"Drag the Timeline's title bar", "more or less height for the video (double-click: automatic)"},
     {"Hover a lane", "what it shows there (the VO lane's colours)"},
     {"N / P", "next / previous item of the review queue"},
-    {"Escape", "clear the selection"},
+    {"Page Down / Page Up", "next / previous episode (to its first frame)"},
+    {"[ / ]", "slower / faster playback (0.25x to 4x)"},
+    {"O", "video overlays all off / back on"},
+    {"Escape", "clear the selection; cancel an edge drag"},
     {"Ctrl+Z, Ctrl+Y", "undo, redo (Ctrl+Shift+Z redo)"},
-    {"Ctrl+S, Ctrl+O", "save, open"},
+    {"Ctrl+S, Ctrl+O, Ctrl+Q", "save, open, quit (asks first with unsaved changes)"},
     {"Export menu", "ALOHA HDF5, image folder, TUM or all, into the folder given (default: beside the session)"},
-    {"Ctrl+= / Ctrl+- / Ctrl+0", "larger / smaller / 100 % UI (View > UI size; kept for the next start)"},
+    {"Ctrl+= / Ctrl+- / Ctrl+0", "larger / smaller / 100 % UI (also keypad + / -; View > UI size; kept)"},
     {"F1 or ?", "this help"},
 };
 
@@ -491,6 +494,7 @@ void StudioApp::HandleShortcuts() {
     if (ImGui::IsKeyPressed(GLFW_KEY_O, false)) {
       OpenBrowser("open");
     }
+    if (ImGui::IsKeyPressed(GLFW_KEY_Q, false)) RequestClose();
     return;
   }
   if (ImGui::IsKeyPressed(GLFW_KEY_F1, false) || (io.KeyShift && ImGui::IsKeyPressed(GLFW_KEY_SLASH, false)))
@@ -509,6 +513,11 @@ void StudioApp::HandleShortcuts() {
   if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) v.selection.reset();
   if (ImGui::IsKeyPressed(GLFW_KEY_N, false)) ReviewJump(state_, +1);
   if (ImGui::IsKeyPressed(GLFW_KEY_P, false)) ReviewJump(state_, -1);
+  if (ImGui::IsKeyPressed(GLFW_KEY_PAGE_DOWN, false)) state_.StepEpisode(+1);
+  if (ImGui::IsKeyPressed(GLFW_KEY_PAGE_UP, false)) state_.StepEpisode(-1);
+  if (pressed(GLFW_KEY_LEFT_BRACKET)) v.speed = NextPlaybackSpeed(v.speed, -1);
+  if (pressed(GLFW_KEY_RIGHT_BRACKET)) v.speed = NextPlaybackSpeed(v.speed, +1);
+  if (ImGui::IsKeyPressed(GLFW_KEY_O, false)) ToggleAllOverlays(v);
   const dataset::FrameRange target = v.selection ? *v.selection : dataset::FrameRange{v.frame, v.frame + 1};
   for (int d = 1; d <= 9; ++d) {
     if (!pressed(GLFW_KEY_0 + d) && !pressed(GLFW_KEY_KP_0 + d)) continue;

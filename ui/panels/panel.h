@@ -9,6 +9,7 @@
 namespace egonav::ui {
 
 class AppState;
+struct ViewState;
 
 enum class PanelSlot { kVideo, kSide, kBottom };
 
@@ -38,5 +39,10 @@ std::unique_ptr<Panel> MakeHistoryPanel();
 
 // Moves through the review queue (dir = +1 next, -1 previous) and selects the span.
 void ReviewJump(AppState& app, int dir);
+
+// Every video overlay layer (keypoints, matches, outliers, horizon, VO info) on or off.
+void SetAllOverlays(ViewState& view, bool on);
+// O: all layers off, or all on when none is.
+void ToggleAllOverlays(ViewState& view);
 
 }  // namespace egonav::ui

@@ -185,12 +185,11 @@ class TimelinePanel : public Panel {
     if (ImGui::InputDouble("s", &t, 0, 0, "%.2f", ImGuiInputTextFlags_EnterReturnsTrue))
       app.SetFrame(first + static_cast<int64_t>(t * app.fps() + 0.5));
     ImGui::SameLine();
-    static const double kSpeeds[] = {0.25, 0.5, 1, 2, 4};
     char label[16];
     std::snprintf(label, sizeof(label), "%gx", v.speed);
     ImGui::SetNextItemWidth(Px(60));
     if (ImGui::BeginCombo("speed", label)) {
-      for (double s : kSpeeds) {
+      for (double s : kPlaybackSpeeds) {
         std::snprintf(label, sizeof(label), "%gx", s);
         if (ImGui::Selectable(label, s == v.speed)) v.speed = s;
       }

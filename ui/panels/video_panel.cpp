@@ -418,6 +418,15 @@ class VideoPanel : public Panel {
 
 }  // namespace
 
+void SetAllOverlays(ViewState& view, bool on) {
+  for (const Layer& layer : kLayers) view.*layer.on = on;
+}
+
+void ToggleAllOverlays(ViewState& view) {
+  SetAllOverlays(view, std::none_of(std::begin(kLayers), std::end(kLayers),
+                                    [&](const Layer& layer) { return view.*layer.on; }));
+}
+
 std::unique_ptr<Panel> MakeVideoPanel() { return std::make_unique<VideoPanel>(); }
 
 }  // namespace egonav::ui
