@@ -23,20 +23,33 @@ TEST(Review, HistogramAndStatusTimesMatchTheSyntheticWalk) {
   EXPECT_EQ(st.session_frames, 600);
 }
 
-// Trimmed-off frames are not exported, so the label counts leave them out;
-// VO's time per status still covers the whole video.
-TEST(Review, LabelStatsCountOnlyTheFramesOfEpisodes) {
+// Trimmed-off frames are not exported, so the figures leave them out: the
+// labels and VO's time per status alike (the status had covered the whole
+// video, beside labels of the episodes only).
+TEST(Review, StatsCountOnlyTheFramesOfEpisodes) {
   dataset::Session s = testing::MakeSession();
-  const double stationary_s = ComputeReviewStats(s, s.FinalActions()).status_seconds[3];
-  s.episodes[0].range = {100, 400};
+  EXPECT_NEAR(ComputeReviewStats(s, s.FinalActions()).status_seconds[3], 120 / 60.0, 0.05);
+  s.episodes[0].range = {100, 500};
   s.corrections.push_back({{50, 150}, testing::kStop});
   const ReviewStats st = ComputeReviewStats(s, s.FinalActions());
   int64_t total = 0;
   for (auto n : st.action_frames) total += n;
-  EXPECT_EQ(total, 300);
+  EXPECT_EQ(total, 400);
   EXPECT_EQ(st.session_frames, 600);
   EXPECT_EQ(st.corrected_frames, 50) << "only the corrected frames inside the episode";
-  EXPECT_DOUBLE_EQ(st.status_seconds[3], stationary_s);
+  EXPECT_NEAR(st.status_seconds[3], 20 / 60.0, 1e-9) << "stationary from 480: 20 frames of the episode";
+  double seconds = 0;
+  for (double t : st.status_seconds) seconds += t;
+  EXPECT_NEAR(seconds, 400 / 60.0, 1e-9);
+
+  // One episode's own figures, for the Review tab's "episode" choice.
+  s.episodes.push_back(s.episodes[0]);
+  s.episodes[1].id = "ep001";
+  s.episodes[1].range = {500, 600};
+  const ReviewStats second = ComputeReviewStats(s, s.FinalActions(), s.episodes[1].range);
+  EXPECT_EQ(second.action_frames[testing::kStop.Index()], 100);
+  EXPECT_EQ(second.corrected_frames, 0);
+  EXPECT_NEAR(second.status_seconds[3], 100 / 60.0, 1e-9);
 }
 
 TEST(Review, QueueFindsVoFailureFlickerAndTurnWithoutRotation) {

@@ -88,6 +88,68 @@ TEST(TrajectoryPanel, PathsAndCurrentFrameMarkerAtTheirPixels) {
   EXPECT_TRUE(testing::ColourNear(img, x + 7, y, IM_COL32(255, 255, 255, 255), 1, 40));
 }
 
+// The plan is driven with the mouse: a click on a path goes to that frame,
+// the wheel zooms about the mouse, a drag pans, a double-click fits again.
+TEST(TrajectoryPanel, ClickGoesToTheFrameAndWheelZoomsAboutTheMouse) {
+  PanelFixture f(testing::MakeSession());
+  f.Render("Trajectory");
+  const auto& uni = f.state.derived.path_unicycle;
+  const PlanMap fitted = f.state.geometry.trajectory_unicycle;
+  float x, y;
+  fitted.ToScreen(uni[150][0], uni[150][1], x, y);
+  auto click = [&](float cx, float cy, bool twice = false) {
+    f.Render("Trajectory", twice ? 6 : 3, [&](int i, InputFrame& in) {
+      in.mouse_x = cx, in.mouse_y = cy;
+      in.mouse_down[0] = i == 1 || (twice && i == 3);
+    });
+  };
+  click(x, y);
+  EXPECT_NEAR(static_cast<double>(f.state.view.frame), 150, 3) << "the frame of the point clicked";
+  // Two notches up at that point: larger, and the point stays under the mouse.
+  f.Render("Trajectory", 2, [&](int i, InputFrame& in) {
+    in.mouse_x = x, in.mouse_y = y;
+    in.wheel = i == 0 ? 2.0f : 0.0f;
+  });
+  const PlanMap zoomed = f.state.geometry.trajectory_unicycle;
+  EXPECT_NEAR(zoomed.scale_px, fitted.scale_px * 1.5625, 1e-6 * fitted.scale_px);
+  float zx, zy;
+  zoomed.ToScreen(uni[150][0], uni[150][1], zx, zy);
+  EXPECT_NEAR(zx, x, 1.0);
+  EXPECT_NEAR(zy, y, 1.0);
+  // A drag pans by as much as the mouse moved, and does not seek.
+  f.state.SetFrame(10);
+  f.Render("Trajectory", 6, [&](int i, InputFrame& in) {
+    in.mouse_x = x + 8.0f * static_cast<float>(std::min(i, 4)), in.mouse_y = y;
+    in.mouse_down[0] = i >= 1 && i <= 4;
+  });
+  const PlanMap panned = f.state.geometry.trajectory_unicycle;
+  EXPECT_NEAR(panned.center_x - zoomed.center_x, 24.0, 1.5) << "three moves of 8 px while held";
+  EXPECT_EQ(f.state.view.frame, 10) << "a drag is no click";
+  click(x + 50, y - 50, true);  // double-click: fitted again
+  EXPECT_NEAR(f.state.geometry.trajectory_unicycle.scale_px, fitted.scale_px, 1e-9);
+  EXPECT_NEAR(f.state.geometry.trajectory_unicycle.center_x, fitted.center_x, 1e-3);
+}
+
+// With several episodes the Review tab shows either all of them or the
+// selected one: its histogram and VO times, not the session's.
+TEST(ReviewPanel, FiguresOfTheSelectedEpisode) {
+  dataset::Session s = testing::MakeSession();
+  PanelFixture f(std::move(s));
+  ASSERT_NO_THROW(f.state.doc->Do(SplitEpisode(f.state.doc->session, 0, 510)));
+  f.Render("Review");
+  const auto& g = f.state.geometry;
+  const int forward = motion::Action{motion::Linear::kForward, motion::Angular::kStraight}.Index();
+  const float all_stop = g.histogram_bar_x1[testing::kStop.Index()];
+  const float all_forward = g.histogram_bar_x1[forward];
+  ASSERT_GT(all_forward, g.histogram_bar_x0 + 1) << "walking in the first episode";
+  f.state.SetFrame(550);  // the Episodes tab follows the playhead into the second episode
+  f.state.SelectEpisode(1);  // frames 510-600: standing still (from 480)
+  f.state.view.review_stats_scope = 1;
+  f.Render("Review");
+  EXPECT_GT(g.histogram_bar_x1[testing::kStop.Index()], all_stop) << "all of its frames: the longest bar";
+  EXPECT_EQ(g.histogram_bar_x1[forward], g.histogram_bar_x0) << "no walking in it: no bar";
+}
+
 TEST(ReviewPanel, HistogramBarsAndQueueRowsMatchTheSession) {
   dataset::Session s = testing::MakeSession();
   for (int k = 100; k < 112; ++k) s.frames[k].vo.status = vo::FrameStatus::kFailed;

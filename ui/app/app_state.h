@@ -71,6 +71,7 @@ struct ViewState {
   // queue (kNoReviewItem when none was chosen or it has left the queue, fixed:
   // AppState::Refresh keeps the position in step with the item).
   std::optional<ReviewItem> review_item;
+  int review_stats_scope = 0;  // the Review tab's figures: 0 every episode's, 1 the selected episode's
   size_t review_index = kNoReviewItem;
   std::string side_tab;      // side tab to bring to front on the next frame ("" = leave)
   bool review_brought_episodes = false;  // the review queue brought the Episodes tab forward (its next item goes back)

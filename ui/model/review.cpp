@@ -19,19 +19,20 @@ const char* ToString(ReviewKind kind) {
   return "?";
 }
 
-ReviewStats ComputeReviewStats(const dataset::Session& s, const std::vector<motion::Action>& labels) {
+ReviewStats ComputeReviewStats(const dataset::Session& s, const std::vector<motion::Action>& labels,
+                               const std::optional<dataset::FrameRange>& only) {
   ReviewStats stats;
   stats.session_frames = static_cast<int64_t>(s.frames.size());
   const auto sources = s.FinalSources();
-  auto in_episode = [&](int64_t frame) {
-    return std::any_of(s.episodes.begin(), s.episodes.end(),
-                       [&](const dataset::Episode& e) { return e.range.Contains(frame); });
+  auto counted = [&](int64_t frame) {
+    if (only) return only->Contains(frame);
+    return s.episodes.empty() || std::any_of(s.episodes.begin(), s.episodes.end(),
+                                             [&](const dataset::Episode& e) { return e.range.Contains(frame); });
   };
   for (size_t k = 0; k < s.frames.size(); ++k) {
-    if (in_episode(s.frames[k].index)) {
-      if (k < labels.size()) ++stats.action_frames[labels[k].Index()];
-      if (k < sources.size() && sources[k] == dataset::LabelSource::kManual) ++stats.corrected_frames;
-    }
+    if (!counted(s.frames[k].index)) continue;
+    if (k < labels.size()) ++stats.action_frames[labels[k].Index()];
+    if (k < sources.size() && sources[k] == dataset::LabelSource::kManual) ++stats.corrected_frames;
     const double dt = k + 1 < s.frames.size() ? s.frames[k + 1].t_s - s.frames[k].t_s
                                               : (s.source.fps > 0 ? 1.0 / s.source.fps : 0.0);
     const int status = static_cast<int>(s.frames[k].vo.status);

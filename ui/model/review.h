@@ -14,11 +14,12 @@
 
 namespace egonav::ui {
 
-// The labels counted are those that export: frames inside an episode (a
-// trimmed-off frame is not). VO's time per status is over the whole video.
+// The frames counted are those that export: frames inside an episode (a
+// trimmed-off frame is not; a session without episodes counts all), or those
+// of one episode. Labels and VO's time per status count the same frames.
 struct ReviewStats {
-  std::array<int64_t, motion::kNumActions> action_frames{};  // final labels in episodes, by Action::Index
-  std::array<double, 5> status_seconds{};                     // by vo::FrameStatus, seconds, whole video
+  std::array<int64_t, motion::kNumActions> action_frames{};  // final labels, by Action::Index
+  std::array<double, 5> status_seconds{};                     // by vo::FrameStatus, seconds
   int64_t corrected_frames = 0;                               // frames in episodes whose final label is manual
   int64_t session_frames = 0;                                 // all frames, in episodes or not
 };
@@ -57,7 +58,9 @@ struct ReviewOptions {
 };
 
 // `labels` are the final labels aligned with session.frames (Session::FinalActions).
-ReviewStats ComputeReviewStats(const dataset::Session& session, const std::vector<motion::Action>& labels);
+// `only`: the frames of one episode (its range), else every episode's.
+ReviewStats ComputeReviewStats(const dataset::Session& session, const std::vector<motion::Action>& labels,
+                               const std::optional<dataset::FrameRange>& only = std::nullopt);
 // Items sorted by start frame; where the session has episodes, only spans
 // that reach into one (the rest does not export).
 std::vector<ReviewItem> FindReviewItems(const dataset::Session& session, const std::vector<motion::Action>& labels,

@@ -113,18 +113,30 @@ class TrajectoryPanel : public Panel {
     SameLineIfFitsWidth(Px(22) + ImGui::CalcTextSize(kUnicycleLegend).x, Px(18));
     legend(kUnicycleLegend, theme::kUnicyclePath);
     const ImVec2 p0 = ImGui::GetCursorScreenPos();
-    constexpr const char* kFooter = "hollow dot: start   square: end   filled dot: current frame   forward is up";
+    constexpr const char* kFooter =
+        "hollow dot: start   square: end   filled dot: current frame   forward is up   faint: outside every "
+        "episode   click: go to that frame   wheel: zoom   drag: pan   double-click: fit";
     // As many lines as the hint wraps to in this width.
     const float footer_h = ImGui::CalcTextSize(kFooter, nullptr, false, ImGui::GetContentRegionAvail().x).y +
                            ImGui::GetStyle().ItemSpacing.y;
     const ImVec2 size(ImGui::GetContentRegionAvail().x, ImGui::GetContentRegionAvail().y - footer_h);
     if (size.x < Px(20) || size.y < Px(20)) return;
-    ImGui::Dummy(size);
+    ImGui::InvisibleButton("plan", size);
+    const PlanMouse mouse{ImGui::IsItemHovered(), ImGui::IsItemActive(), ImGui::IsItemDeactivated()};
     HintText(kFooter);
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), theme::kCanvasBg);
     dl->PushClipRect(p0, ImVec2(p0.x + size.x, p0.y + size.y), true);
-    const PlanMap map = FitPlan({&uni, &vo_placed}, p0, size);
+    if (app.document_serial != view_document_) {  // another session: fit it afresh
+      view_document_ = app.document_serial;
+      zoom_ = 1, pan_x_ = pan_y_ = 0;
+    }
+    PlanMap map = FitPlan({&uni, &vo_placed}, p0, size);
+    const PlanMap fitted = map;
+    HandleInput(app, mouse, fitted, uni, vo_placed);
+    map.scale_px *= zoom_;
+    map.center_x += pan_x_;
+    map.center_y += pan_y_;
     PlanMap vo_map = map;  // the VO path's own units on screen: the inverse of the placement above
     vo_map.scale_px = map.scale_px * vo_scale;
     vo_map.mid_x = vo[0][0] + (map.mid_x - uni[0][0]) / vo_scale;
@@ -133,32 +145,120 @@ class TrajectoryPanel : public Panel {
     app.geometry.trajectory_unicycle = map;
     DrawGrid(dl, map, p0, size);
     const size_t cur = static_cast<size_t>(app.Position(app.view.frame));
+    const std::vector<bool> exported = ExportedPositions(app);
     auto draw = [&](const std::vector<std::array<double, 2>>& pts, uint32_t colour) {
-      line_.clear();
-      // A polyline of at most ~4000 vertices: enough for any panel width.
+      // A polyline of at most ~4000 vertices: enough for any panel width;
+      // one per run of frames in or out of the episodes, the latter faint.
       const size_t stride = std::max<size_t>(1, pts.size() / 4000);
+      const uint32_t faint = (colour & 0x00FFFFFFu) | (70u << 24);
       float x, y;
-      for (size_t k = 0; k < pts.size(); k += stride) {
-        map.ToScreen(pts[k][0], pts[k][1], x, y);
+      for (size_t begin = 0; begin < pts.size();) {
+        size_t end = begin + 1;
+        while (end < pts.size() && exported[end] == exported[begin]) ++end;
+        line_.clear();
+        for (size_t k = begin; k < end; k += stride) {
+          map.ToScreen(pts[k][0], pts[k][1], x, y);
+          line_.emplace_back(x, y);
+        }
+        const size_t last = std::min(end, pts.size() - 1);  // joined to the next run's first point
+        map.ToScreen(pts[last][0], pts[last][1], x, y);
         line_.emplace_back(x, y);
+        dl->AddPolyline(line_.data(), static_cast<int>(line_.size()), exported[begin] ? colour : faint, 0, Px(2));
+        begin = end;
       }
       map.ToScreen(pts.back()[0], pts.back()[1], x, y);
-      line_.emplace_back(x, y);
-      dl->AddPolyline(line_.data(), static_cast<int>(line_.size()), colour, 0, Px(2));
       dl->AddRect(ImVec2(x - Px(4), y - Px(4)), ImVec2(x + Px(4), y + Px(4)), colour, 0, 0, Px(1.5f));  // end
-      map.ToScreen(pts.front()[0], pts.front()[1], x, y);
-      dl->AddCircle(ImVec2(x, y), Px(5), colour, 12, Px(1.5f));  // start
+      float sx, sy;
+      map.ToScreen(pts.front()[0], pts.front()[1], sx, sy);
       map.ToScreen(pts[std::min(cur, pts.size() - 1)][0], pts[std::min(cur, pts.size() - 1)][1], x, y);
       x = std::floor(x) + 0.5f, y = std::floor(y) + 0.5f;  // on a pixel centre: a crisp, symmetric ring
       dl->AddCircleFilled(ImVec2(x, y), Px(6), colour, 16);  // current frame
       dl->AddCircle(ImVec2(x, y), Px(7), IM_COL32(255, 255, 255, 230), 16, Px(1.5f));
+      // The start after it, wider than the current frame's ring: at frame 0 it had been hidden under it.
+      dl->AddCircle(ImVec2(sx, sy), Px(cur == 0 ? 10.0f : 5.0f), colour, 16, Px(1.5f));
     };
     draw(vo_placed, theme::kVoPath);
     draw(uni, theme::kUnicyclePath);
+    if (mouse.hovered && hover_position_ >= 0) {
+      const int64_t frame = app.first_frame() + hover_position_;
+      ImGui::SetTooltip("frame %lld (%.2f s)", static_cast<long long>(frame),
+                        app.doc->session.frames[static_cast<size_t>(hover_position_)].t_s);
+    }
     dl->PopClipRect();
   }
 
  private:
+  // Wheel zooms about the mouse, a drag pans, a click goes to the frame of
+  // the path point nearest to it, a double-click fits the paths again.
+  struct PlanMouse {
+    bool hovered, active, released;  // of the plan's canvas, this frame
+  };
+  void HandleInput(AppState& app, const PlanMouse& mouse, const PlanMap& fitted,
+                   const std::vector<std::array<double, 2>>& uni, const std::vector<std::array<double, 2>>& vo) {
+    const ImGuiIO& io = ImGui::GetIO();
+    PlanMap map = fitted;
+    map.scale_px *= zoom_;
+    map.center_x += pan_x_;
+    map.center_y += pan_y_;
+    hover_position_ = mouse.hovered ? NearestPosition(map, {&uni, &vo}, io.MousePos.x, io.MousePos.y, Px(12)) : -1;
+    if (!mouse.hovered && !mouse.active && !mouse.released) return;
+    if (mouse.hovered && io.MouseWheel != 0) {
+      const float factor = std::pow(1.25f, io.MouseWheel);
+      const float new_zoom = std::clamp(zoom_ * factor, 0.25f, 200.0f);
+      // The point under the mouse stays there: its offset from the centre scales.
+      const float applied = new_zoom / zoom_;
+      pan_x_ = io.MousePos.x - fitted.center_x - (io.MousePos.x - map.center_x) * applied;
+      pan_y_ = io.MousePos.y - fitted.center_y - (io.MousePos.y - map.center_y) * applied;
+      zoom_ = new_zoom;
+    }
+    if (mouse.active && ImGui::IsMouseDragging(ImGuiMouseButton_Left, Px(3))) {
+      pan_x_ += io.MouseDelta.x;
+      pan_y_ += io.MouseDelta.y;
+      dragged_ = true;
+    }
+    if (mouse.hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
+      zoom_ = 1, pan_x_ = pan_y_ = 0;
+      dragged_ = true;  // the release that ends it is no click
+    } else if (mouse.released) {
+      if (!dragged_ && hover_position_ >= 0) {
+        app.SetFrame(app.first_frame() + hover_position_);
+        app.view.axis.Follow(static_cast<double>(hover_position_));
+      }
+      dragged_ = false;
+    }
+  }
+
+  // The position (index into the paths) of the point nearest to (x, y) on
+  // screen within `radius_px`, -1 when none is that near.
+  static int64_t NearestPosition(const PlanMap& map, std::initializer_list<const std::vector<std::array<double, 2>>*> paths,
+                                 float x, float y, float radius_px) {
+    int64_t best = -1;
+    float best_d2 = radius_px * radius_px;
+    for (const auto* pts : paths)
+      for (size_t k = 0; k < pts->size(); ++k) {
+        float sx, sy;
+        map.ToScreen((*pts)[k][0], (*pts)[k][1], sx, sy);
+        const float d2 = (sx - x) * (sx - x) + (sy - y) * (sy - y);
+        if (d2 < best_d2) best_d2 = d2, best = static_cast<int64_t>(k);
+      }
+    return best;
+  }
+
+  // Per position of the session's frames: inside some episode (exported).
+  static std::vector<bool> ExportedPositions(const AppState& app) {
+    const dataset::Session& s = app.doc->session;
+    std::vector<bool> in(s.frames.size(), s.episodes.empty());
+    for (const dataset::Episode& e : s.episodes)
+      for (size_t k = 0; k < s.frames.size(); ++k)
+        if (e.range.Contains(s.frames[k].index)) in[k] = true;
+    return in;
+  }
+
+  float zoom_ = 1, pan_x_ = 0, pan_y_ = 0;  // on top of the fit: scale factor, screen pixels
+  uint64_t view_document_ = 0;
+  int64_t hover_position_ = -1;
+  bool dragged_ = false;
+
   // Metric grid of the unicycle map, with its spacing written in the corner.
   static void DrawGrid(ImDrawList* dl, const PlanMap& m, ImVec2 p0, ImVec2 size) {
     double step_m = 0.1;
@@ -681,7 +781,7 @@ class ReviewPanel : public Panel {
   PanelSlot Slot() const override { return PanelSlot::kSide; }
   void Draw(AppState& app) override {
     if (!app.doc) return;
-    const auto& st = app.derived.stats;
+    const ReviewStats& st = StatsShown(app);
     int64_t total = 0, top = 1;
     for (auto n : st.action_frames) {
       total += n;
@@ -698,7 +798,17 @@ class ReviewPanel : public Panel {
     ImGui::Separator();
     if (std::isfinite(app.doc->session.gaze_off_path_median_deg))
       ImGui::TextWrapped("camera off its path while walking: median %.1f deg", app.doc->session.gaze_off_path_median_deg);
-    if (total == st.session_frames)
+    const auto& episodes = app.doc->session.episodes;
+    if (episodes.size() > 1 && app.view.episode < episodes.size()) {  // whose figures: all episodes or the selected one
+      ImGui::RadioButton("all episodes", &app.view.review_stats_scope, 0);
+      ImGui::SameLine();
+      ImGui::RadioButton(("episode " + episodes[app.view.episode].id).c_str(), &app.view.review_stats_scope, 1);
+    }
+    if (shown_episode_ >= 0)
+      ImGui::TextWrapped("final labels of episode %s (%lld frames, %lld corrected)",
+                         episodes[static_cast<size_t>(shown_episode_)].id.c_str(), static_cast<long long>(total),
+                         static_cast<long long>(st.corrected_frames));
+    else if (total == st.session_frames)
       ImGui::TextWrapped("final labels (%lld frames, %lld corrected)", static_cast<long long>(total),
                   static_cast<long long>(st.corrected_frames));
     else  // trimmed: the frames that export
@@ -736,6 +846,22 @@ class ReviewPanel : public Panel {
       ImGui::SameLine(name_w);
       ImGui::Text("%6.1f s", st.status_seconds[s]);
     }
+  }
+  // The figures of every episode (AppState's), or of the selected one when
+  // asked for, recomputed when the session or the episode changes.
+  const ReviewStats& StatsShown(AppState& app) {
+    const auto& episodes = app.doc->session.episodes;
+    const bool one = app.view.review_stats_scope == 1 && episodes.size() > 1 && app.view.episode < episodes.size();
+    shown_episode_ = one ? static_cast<int64_t>(app.view.episode) : -1;
+    if (!one) return app.derived.stats;
+    if (episode_stats_revision_ != app.derived.revision || episode_stats_of_ != app.view.episode ||
+        episode_stats_document_ != app.document_serial) {
+      episode_stats_ = ComputeReviewStats(app.doc->session, app.derived.labels, episodes[app.view.episode].range);
+      episode_stats_revision_ = app.derived.revision;
+      episode_stats_of_ = app.view.episode;
+      episode_stats_document_ = app.document_serial;
+    }
+    return episode_stats_;
   }
   void DrawQueue(AppState& app) {
     UiGeometry& geo = app.geometry;
@@ -800,6 +926,11 @@ class ReviewPanel : public Panel {
 
  private:
   size_t shown_index_ = static_cast<size_t>(-1);  // the item last scrolled into view
+  ReviewStats episode_stats_;                     // of episode episode_stats_of_ at that revision
+  uint64_t episode_stats_revision_ = ~0ull;
+  size_t episode_stats_of_ = 0;
+  uint64_t episode_stats_document_ = 0;
+  int64_t shown_episode_ = -1;                    // the episode whose figures are drawn; -1: all
 };
 
 class HistoryPanel : public Panel {
