@@ -152,5 +152,19 @@ TEST(Review, StepGoesOnFromAnItemThatWasFixed) {
   EXPECT_EQ(StepReviewQueue({item(100), weak, item(500)}, item(300), +1), 1u);
 }
 
+// The Review tab's filter: one kind, and items reaching into one range.
+TEST(Review, FilterKeepsOneKindAndOneEpisodesItems) {
+  auto item = [](ReviewKind kind, int64_t begin) { return ReviewItem{kind, {begin, begin + 30}, "", ""}; };
+  const std::vector<ReviewItem> items = {item(ReviewKind::kVoFailure, 100), item(ReviewKind::kLabelFlicker, 280),
+                                         item(ReviewKind::kVoFailure, 500)};
+  EXPECT_EQ(FilterReviewItems(items, {}), items);
+  EXPECT_EQ(FilterReviewItems(items, {ReviewKind::kVoFailure, std::nullopt}),
+            (std::vector<ReviewItem>{items[0], items[2]}));
+  EXPECT_EQ(FilterReviewItems(items, {std::nullopt, dataset::FrameRange{300, 600}}),
+            (std::vector<ReviewItem>{items[1], items[2]}))
+      << "the flicker from 280 reaches into it";
+  EXPECT_TRUE(FilterReviewItems(items, {ReviewKind::kWeakVo, std::nullopt}).empty());
+}
+
 }  // namespace
 }  // namespace egonav::ui

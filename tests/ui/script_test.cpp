@@ -390,6 +390,14 @@ TEST(Script, ReviewNextAfterFixingAnItemGoesToTheOneAfterIt) {
   RunScriptLine(state, "undo", {});
   ASSERT_EQ(q.size(), 3u);
   EXPECT_EQ(state.view.review_index, 2u) << "the position follows the item when items before it come back";
+  // With the queue filtered to the second episode, N stays in it.
+  RunScriptLine(state, "split 250", {});
+  RunScriptLine(state, "frame 300", {});
+  state.view.review_episode_only = true;
+  for (int i = 0; i < 3; ++i) {
+    RunScriptLine(state, "review next", {});
+    EXPECT_GE(state.view.frame, 250) << "an item of the other episode";
+  }
 }
 
 // The review queue walked from a script, as N / P do: to each item's first

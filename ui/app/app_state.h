@@ -72,6 +72,8 @@ struct ViewState {
   // AppState::Refresh keeps the position in step with the item).
   std::optional<ReviewItem> review_item;
   int review_stats_scope = 0;  // the Review tab's figures: 0 every episode's, 1 the selected episode's
+  int review_kind_shown = -1;  // the queue's filter: -1 every kind, else a ReviewKind
+  bool review_episode_only = false;  // the queue shows the selected episode's items only
   size_t review_index = kNoReviewItem;
   std::string side_tab;      // side tab to bring to front on the next frame ("" = leave)
   bool review_brought_episodes = false;  // the review queue brought the Episodes tab forward (its next item goes back)

@@ -143,6 +143,15 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
   return items;
 }
 
+std::vector<ReviewItem> FilterReviewItems(const std::vector<ReviewItem>& items, const ReviewFilter& filter) {
+  std::vector<ReviewItem> kept;
+  for (const ReviewItem& item : items)
+    if ((!filter.kind || item.kind == *filter.kind) &&
+        (!filter.within || (item.range.begin < filter.within->end && filter.within->begin < item.range.end)))
+      kept.push_back(item);
+  return kept;
+}
+
 size_t StepReviewQueue(const std::vector<ReviewItem>& queue, const std::optional<ReviewItem>& current, int dir) {
   const size_t n = queue.size();
   if (!current) return dir > 0 ? 0 : n - 1;

@@ -66,6 +66,14 @@ ReviewStats ComputeReviewStats(const dataset::Session& session, const std::vecto
 std::vector<ReviewItem> FindReviewItems(const dataset::Session& session, const std::vector<motion::Action>& labels,
                                         const ReviewOptions& options);
 
+// Which items the queue shows (the Review tab's filter): of one kind, and
+// reaching into one range (the selected episode); unset: all.
+struct ReviewFilter {
+  std::optional<ReviewKind> kind;
+  std::optional<dataset::FrameRange> within;
+};
+std::vector<ReviewItem> FilterReviewItems(const std::vector<ReviewItem>& items, const ReviewFilter& filter);
+
 // Where N (`dir` +1) or P (-1) goes in `queue` (sorted by start frame) from
 // `current`, the item last chosen (nullopt: none yet: the first or the last
 // item). When `current` has left the queue, as an item does once it is fixed,

@@ -863,21 +863,55 @@ class ReviewPanel : public Panel {
     }
     return episode_stats_;
   }
+  // The queue as the filter shows it; N and P walk this one.
+  static std::vector<ReviewItem> ShownQueue(const AppState& app) {
+    ReviewFilter filter;
+    if (app.view.review_kind_shown >= 0) filter.kind = static_cast<ReviewKind>(app.view.review_kind_shown);
+    const auto& episodes = app.doc->session.episodes;
+    if (app.view.review_episode_only && app.view.episode < episodes.size())
+      filter.within = episodes[app.view.episode].range;
+    return FilterReviewItems(app.derived.review, filter);
+  }
+  void DrawFilter(AppState& app) {
+    static constexpr ReviewKind kKinds[] = {ReviewKind::kVoFailure, ReviewKind::kWeakVo, ReviewKind::kLabelFlicker,
+                                            ReviewKind::kTurnWithoutRotation, ReviewKind::kNoInstruction};
+    ImGui::SetNextItemWidth(Px(190));
+    const char* shown = app.view.review_kind_shown < 0 ? "every kind"
+                                                       : ToString(static_cast<ReviewKind>(app.view.review_kind_shown));
+    if (ImGui::BeginCombo("##kind", shown)) {
+      if (ImGui::Selectable("every kind", app.view.review_kind_shown < 0)) app.view.review_kind_shown = -1;
+      for (const ReviewKind kind : kKinds)
+        if (ImGui::Selectable(ToString(kind), app.view.review_kind_shown == static_cast<int>(kind)))
+          app.view.review_kind_shown = static_cast<int>(kind);
+      ImGui::EndCombo();
+    }
+    if (app.doc->session.episodes.size() > 1) {
+      SameLineIfFitsWidth(CheckboxWidth("this episode only"), Px(10));
+      ImGui::Checkbox("this episode only", &app.view.review_episode_only);
+    }
+  }
   void DrawQueue(AppState& app) {
     UiGeometry& geo = app.geometry;
-    const auto& q = app.derived.review;
-    ImGui::Text("review queue: %zu item%s", q.size(), q.size() == 1 ? "" : "s");
+    const std::vector<ReviewItem> q = ShownQueue(app);
+    const size_t all = app.derived.review.size();
+    if (q.size() == all)
+      ImGui::Text("review queue: %zu item%s", q.size(), q.size() == 1 ? "" : "s");
+    else
+      ImGui::Text("review queue: %zu of %zu items", q.size(), all);
     ImGui::SameLine();
     if (ImGui::Button("prev (P)")) Jump(app, -1);
     ImGui::SameLine();
     if (ImGui::Button("next (N)")) Jump(app, +1);
+    DrawFilter(app);
     // As tall as its items, up to eight rows, then scrolling: the label and
     // VO figures follow it (a wrapped item takes more than its row).
     const float rows = static_cast<float>(std::clamp<size_t>(q.size() + 1, 2, 8));
     const float rows_h = ImGui::GetTextLineHeightWithSpacing() * rows + ImGui::GetStyle().WindowPadding.y * 2;
     ImGui::BeginChild("queue", ImVec2(0, rows_h), true);
     geo.review_rows.clear();
-    if (q.empty())
+    if (q.empty() && all > 0)
+      ImGui::TextWrapped("Nothing of this kind here (%zu other item%s: see every kind).", all, all == 1 ? "" : "s");
+    else if (q.empty())
       ImGui::TextWrapped("Nothing to review: no VO failures, weak VO, label flicker, turns without rotation or "
                          "episodes without an instruction.");
     for (size_t i = 0; i < q.size(); ++i) {
@@ -885,9 +919,10 @@ class ReviewPanel : public Panel {
       char label[200];
       std::snprintf(label, sizeof(label), "%6lld  %-22s %s", static_cast<long long>(q[i].range.begin), ToString(q[i].kind),
                     q[i].note.c_str());
-      if (WrappedSelectable(static_cast<int>(i), label, app.view.review_index == i)) Choose(app, i);
+      const bool chosen = app.view.review_item == q[i];
+      if (WrappedSelectable(static_cast<int>(i), label, chosen)) Choose(app, q[i]);
       // N / P move through the queue from anywhere: the list follows.
-      if (app.view.review_index == i && i != shown_index_) {
+      if (chosen && i != shown_index_) {
         ImGui::SetScrollHereY(0.5f);
         shown_index_ = i;
       }
@@ -914,14 +949,16 @@ class ReviewPanel : public Panel {
     }
     app.view.axis.Follow(static_cast<double>(app.Position(item.range.begin)));
   }
-  static void Choose(AppState& app, size_t i) {
-    app.view.review_index = i;
-    app.view.review_item = app.derived.review[i];
-    Go(app, app.derived.review[i]);
+  static void Choose(AppState& app, const ReviewItem& item) {
+    const auto& all = app.derived.review;
+    app.view.review_index = static_cast<size_t>(std::find(all.begin(), all.end(), item) - all.begin());
+    app.view.review_item = item;
+    Go(app, item);
   }
   static void Jump(AppState& app, int dir) {
-    if (app.derived.review.empty()) return;
-    Choose(app, StepReviewQueue(app.derived.review, app.view.review_item, dir));
+    const std::vector<ReviewItem> q = ShownQueue(app);
+    if (q.empty()) return;
+    Choose(app, q[StepReviewQueue(q, app.view.review_item, dir)]);
   }
 
  private:
