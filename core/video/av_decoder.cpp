@@ -81,25 +81,26 @@ double AvDecoder::NominalFps() const {
 }
 
 int64_t AvDecoder::FrameCountHint() const {
-  const AVStream* stream = input_.stream;
-  const double stream_s = stream->duration != AV_NOPTS_VALUE
-                              ? static_cast<double>(stream->duration) * av_q2d(stream->time_base)
-                              : 0;
+  AVStream* stream = input_.stream;
   if (stream->nb_frames > 0) {
     // An MP4/MOV edit list (a stream-copied trim, `ffmpeg -ss 1.5 -t 4 -c
     // copy`) hides the frames before its cut from decoding, but nb_frames
     // counts them: 272 announced, 242 decoded, and a false "truncated"
-    // warning. The stream's duration is the edited one. (Other containers
-    // have no edit lists; a cut AVI's duration counts only what is left.)
-    const double average_fps = av_q2d(stream->avg_frame_rate);
+    // warning. The demuxer flags those samples in its index (also in a
+    // variable-rate file, where no duration times a rate counts them).
+    const int entries = avformat_index_get_entries_count(stream);
     const bool quicktime = std::string_view(input_.format->iformat->name).starts_with("mov,");
-    if (quicktime && stream_s > 0 && average_fps > 0)
-      return std::min<int64_t>(stream->nb_frames, static_cast<int64_t>(std::floor(stream_s * average_fps + 0.5)));
+    if (quicktime && entries > 0) {
+      int64_t kept = 0;
+      for (int i = 0; i < entries; ++i) kept += !(avformat_index_get_entry(stream, i)->flags & AVINDEX_DISCARD_FRAME);
+      if (kept > 0) return std::min<int64_t>(stream->nb_frames, kept);
+    }
     return stream->nb_frames;
   }
   // As OpenCV: container duration, else stream duration, times the rate.
   double duration_s = static_cast<double>(input_.format->duration) / AV_TIME_BASE;
-  if (!(duration_s > 0)) duration_s = stream_s;
+  if (!(duration_s > 0) && stream->duration != AV_NOPTS_VALUE)
+    duration_s = static_cast<double>(stream->duration) * av_q2d(stream->time_base);
   const auto count = static_cast<int64_t>(std::floor(duration_s * NominalFps() + 0.5));
   return count > 0 ? count : -1;
 }

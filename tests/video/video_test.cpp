@@ -277,6 +277,24 @@ TEST(VideoFile, AStreamCopiedTrimIsNotCalledTruncated) {
   EXPECT_NEAR(static_cast<double>(frames.size()), 60, 2);
   EXPECT_EQ(source->EndWarning(), "");
   EXPECT_NEAR(static_cast<double>(source->Info().frame_count_hint), static_cast<double>(frames.size()), 2);
+
+  // Variable frame rate (10 fps, then 30): the count is the frames kept, not
+  // the trimmed duration times the file's average rate (100 for 150 frames).
+  MakeVideo(tmp / "slow.mp4", 30, 10);
+  MakeVideo(tmp / "fast.mp4", 150, 30);
+  std::ofstream(tmp / "list.txt") << "file '" << (tmp / "slow.mp4").string() << "'\nfile '" << (tmp / "fast.mp4").string()
+                                  << "'\n";
+  ASSERT_EQ(RunShell("ffmpeg -y -loglevel error -f concat -safe 0 -i '" + (tmp / "list.txt").string() + "' -c copy '" +
+                     (tmp / "vfr.mp4").string() + "'"),
+            0);
+  ASSERT_EQ(RunShell("ffmpeg -y -loglevel error -ss 3.5 -i '" + (tmp / "vfr.mp4").string() + "' -c copy '" +
+                     (tmp / "vfr_trim.mp4").string() + "'"),
+            0);
+  auto vfr = OpenFrameSource(tmp / "vfr_trim.mp4");
+  const size_t decoded = ReadAll(*vfr).size();
+  EXPECT_GT(decoded, 100u);
+  EXPECT_EQ(vfr->Info().frame_count_hint, static_cast<int64_t>(decoded));
+  EXPECT_EQ(vfr->EndWarning(), "");
 }
 
 TEST(VideoFile, CorruptBytesInsideTheStreamDoNotCrash) {
