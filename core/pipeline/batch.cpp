@@ -345,11 +345,14 @@ std::vector<BatchItem> ListBatchInputs(const fs::path& source, const fs::path& o
     }
     std::sort(entries.begin(), entries.end());
     if (entries.empty()) {
+      // One level of subfolders (day folders), not hidden ones: a hint, not a crawl of a whole disk.
       std::error_code ec;
       for (fs::recursive_directory_iterator it(source, ec), end; !ec && it != end && !videos_in_subfolders;
-           it.increment(ec))
-        videos_in_subfolders = it->is_regular_file() && video::HasVideoExtension(it->path()) &&
-                               !it->path().filename().string().starts_with('.');
+           it.increment(ec)) {
+        const bool hidden = it->path().filename().string().starts_with('.');
+        if (it->is_directory() && (hidden || it.depth() >= 1)) it.disable_recursion_pending();
+        videos_in_subfolders = !hidden && it->is_regular_file() && video::HasVideoExtension(it->path());
+      }
       throw Error("batch", source.string(),
                   videos_in_subfolders ? "folder contains no video files itself, only in its subfolders (not "
                                          "searched: give each subfolder, or list the videos in a manifest)"
@@ -401,6 +404,7 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
   std::mutex mutex;
   std::atomic<size_t> next{0};
   std::atomic<int64_t> done{0};
+  bool warned_unlocked = false;  // under `mutex`
   const int64_t total = static_cast<int64_t>(items.size());
   progress.Update("batch", 0, total);
 
@@ -408,16 +412,8 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
     for (size_t k = next++; k < items.size(); k = next++) {
       if (progress.Cancelled()) return;
       const BatchItem& item = items[k];
-      // A video that fails leaves no empty folder of its own behind.
-      std::error_code exists_ec;
-      const bool made_folder = !fs::exists(item.output_dir, exists_ec) && !exists_ec;
-      auto remove_if_empty = [&] {
-        std::error_code ec;
-        if (made_folder && fs::is_directory(item.output_dir, ec) && fs::is_empty(item.output_dir, ec))
-          fs::remove(item.output_dir, ec);
-      };
-      // Made now to be locked (a root that cannot hold it fails below, as before).
-      if (made_folder) fs::create_directories(item.output_dir, exists_ec);
+      std::error_code root_ec;  // the root holds the lock files (one that cannot be made fails below, as before)
+      fs::create_directories(item.output_dir.parent_path(), root_ec);
       const FolderLock folder_lock(item.output_dir);
       if (folder_lock.state() == FolderLock::kBusy) {  // another batch run is processing this video
         std::lock_guard<std::mutex> lock(mutex);
@@ -430,6 +426,14 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
       }
       // Checked with the folder held: a run that finished it a moment ago is seen.
       bool skipped = !batch.overwrite && IsCompleteOutput(item.output_dir);
+      // A video that fails leaves no empty folder of its own behind.
+      std::error_code exists_ec;
+      const bool made_folder = !fs::exists(item.output_dir, exists_ec) && !exists_ec;
+      auto remove_if_empty = [&] {
+        std::error_code ec;
+        if (made_folder && fs::is_directory(item.output_dir, ec) && fs::is_empty(item.output_dir, ec))
+          fs::remove(item.output_dir, ec);
+      };
       std::string error;
       std::string settings_warning;
       if (skipped) {  // finished, unless it holds another video's session
@@ -473,6 +477,12 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
         }
       }
       std::lock_guard<std::mutex> lock(mutex);
+      if (!skipped && folder_lock.state() == FolderLock::kUnavailable && !warned_unlocked) {
+        warned_unlocked = true;  // once: every video of the root is alike
+        report.warnings.push_back(item.output_dir.parent_path().string() +
+                                  ": output folders cannot be locked here (" + folder_lock.lock_file().string() +
+                                  "); another run over the same root would process the same videos");
+      }
       if (!settings_warning.empty()) report.warnings.push_back(item.input.string() + ": " + settings_warning);
       if (skipped) ++report.skipped;
       else if (error.empty()) ++report.processed;

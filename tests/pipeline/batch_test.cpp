@@ -157,18 +157,21 @@ TEST(Batch, AVideoAnotherRunIsProcessingIsLeftToIt) {
   options.motion = LoadPreset("default");
   options.allow_no_motion = true;
   const auto items = ListBatchInputs(dir / "videos", dir / "out");
-  fs::create_directories(dir / "out" / "a");
+  fs::create_directories(dir / "out");
   BatchReport report;
   {
-    const FolderLock other_run(dir / "out" / "a");
+    const FolderLock other_run(dir / "out" / "a");  // the folder need not exist yet
     ASSERT_EQ(other_run.state(), FolderLock::kHeld);
+    EXPECT_EQ(other_run.lock_file(), dir / "out" / ".a.lock");
     EXPECT_EQ(FolderLock(dir / "out" / "a").state(), FolderLock::kBusy) << "one holder at a time";
     report = RunBatch(items, options, {.jobs = 2});
   }
+  EXPECT_FALSE(fs::exists(dir / "out" / ".a.lock")) << "removed on release";
+  EXPECT_FALSE(fs::exists(dir / "out" / ".b.lock"));
   EXPECT_EQ(report.busy, 1);
   EXPECT_EQ(report.processed, 1);
   EXPECT_EQ(report.ToJson()["items"][0]["result"], "busy");
-  EXPECT_FALSE(IsCompleteOutput(dir / "out" / "a")) << "not touched";
+  EXPECT_FALSE(fs::exists(dir / "out" / "a")) << "not touched";
   ASSERT_EQ(report.warnings.size(), 1u);
   EXPECT_NE(report.warnings[0].find("another egonav run is processing it"), std::string::npos) << report.warnings[0];
   // Released (the other run ended or was killed): the next run does it.
