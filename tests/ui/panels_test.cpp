@@ -207,12 +207,14 @@ TEST(Studio, KeysStepEpisodesSpeedAndOverlays) {
   press(GLFW_KEY_LEFT_BRACKET);
   press(GLFW_KEY_LEFT_BRACKET);
   EXPECT_EQ(state.view.speed, 0.5);
+  state.view.show_outliers = false;  // the user's choice of layers
   press(GLFW_KEY_O);
   EXPECT_FALSE(state.view.show_keypoints || state.view.show_matches || state.view.show_outliers ||
                state.view.show_horizon || state.view.show_vo_status);
   press(GLFW_KEY_O);
-  EXPECT_TRUE(state.view.show_keypoints && state.view.show_matches && state.view.show_outliers &&
-              state.view.show_horizon && state.view.show_vo_status);
+  EXPECT_TRUE(state.view.show_keypoints && state.view.show_matches && state.view.show_horizon &&
+              state.view.show_vo_status);
+  EXPECT_FALSE(state.view.show_outliers) << "the layers that were on come back, not every one";
   press(GLFW_KEY_Q, true);
   EXPECT_TRUE(state.confirm_close) << "the split is unsaved: asks first";
   EXPECT_FALSE(state.quit);

@@ -146,10 +146,21 @@ TEST(Review, StepGoesOnFromAnItemThatWasFixed) {
   EXPECT_EQ(StepReviewQueue(fixed, item(300), -1), 0u);
   EXPECT_EQ(StepReviewQueue({item(100)}, item(300), +1), 0u) << "none after it: wraps to the first";
   EXPECT_EQ(StepReviewQueue({item(500)}, item(300), -1), 0u) << "none before it: wraps to the last";
-  // The same frame, another kind of trouble: a different item.
-  ReviewItem weak = item(300);
+  // Items that start on one frame: after the one fixed comes the next in
+  // the queue's order, not one before it (sorting by frame alone had let N
+  // go back to an item already seen).
+  ReviewItem failure = item(300), weak = item(300);
+  failure.kind = ReviewKind::kVoFailure;
   weak.kind = ReviewKind::kWeakVo;
-  EXPECT_EQ(StepReviewQueue({item(100), weak, item(500)}, item(300), +1), 1u);
+  std::vector<ReviewItem> same_frame = {item(300), failure, weak, item(500)};
+  std::sort(same_frame.begin(), same_frame.end(), ReviewOrder);
+  ASSERT_EQ(same_frame[0], failure);  // kinds in their enum's order
+  const std::vector<ReviewItem> failure_fixed = {same_frame[1], same_frame[2], same_frame[3]};
+  EXPECT_EQ(failure_fixed[StepReviewQueue(failure_fixed, failure, +1)], same_frame[1]);
+  EXPECT_EQ(failure_fixed[StepReviewQueue(failure_fixed, failure, -1)], item(500)) << "none before it: wraps";
+  const std::vector<ReviewItem> flicker_fixed = {failure, weak, item(500)};
+  EXPECT_EQ(flicker_fixed[StepReviewQueue(flicker_fixed, item(300), +1)], weak)
+      << "past the failure at the same frame, seen before it";
 }
 
 // The Review tab's filter: one kind, and items reaching into one range.

@@ -125,7 +125,9 @@ TEST(TrajectoryPanel, ClickGoesToTheFrameAndWheelZoomsAboutTheMouse) {
   const PlanMap panned = f.state.geometry.trajectory_unicycle;
   EXPECT_NEAR(panned.center_x - zoomed.center_x, 24.0, 1.5) << "three moves of 8 px while held";
   EXPECT_EQ(f.state.view.frame, 10) << "a drag is no click";
-  click(x + 50, y - 50, true);  // double-click: fitted again
+  f.state.geometry.trajectory_unicycle.ToScreen(uni[40][0], uni[40][1], x, y);  // on the path as drawn now
+  click(x, y, true);  // double-click: fitted again, the playhead where it was
+  EXPECT_EQ(f.state.view.frame, 10) << "its first click's seek is undone";
   EXPECT_NEAR(f.state.geometry.trajectory_unicycle.scale_px, fitted.scale_px, 1e-9);
   EXPECT_NEAR(f.state.geometry.trajectory_unicycle.center_x, fitted.center_x, 1e-3);
 }

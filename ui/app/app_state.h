@@ -61,6 +61,7 @@ struct ViewState {
   // Video overlays.
   bool show_keypoints = true, show_matches = true, show_outliers = true, show_vo_status = true,
        show_horizon = true;
+  std::array<bool, 5> overlays_before_off{};  // the layers on when O turned them all off (ToggleAllOverlays)
   // Signal plots.
   bool show_raw = true, show_clipped = false, show_median = false, show_filtered = true;
   bool show_help = false;

@@ -55,7 +55,7 @@ const HelpRow kHelp[] = {
     {"N / P", "next / previous item of the review queue"},
     {"Page Down / Page Up", "next / previous episode (to its first frame)"},
     {"[ / ]", "slower / faster playback (0.25x to 4x)"},
-    {"O", "video overlays all off / back on"},
+    {"O", "video overlays all off / the ones that were on back on"},
     {"Escape", "clear the selection; cancel an edge drag"},
     {"Ctrl+Z, Ctrl+Y", "undo, redo (Ctrl+Shift+Z redo)"},
     {"Ctrl+S, Ctrl+O, Ctrl+Q", "save, open, quit (asks first with unsaved changes)"},

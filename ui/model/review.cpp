@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "core/util/text.h"
 
@@ -138,9 +139,13 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
         return item.range.begin < e.range.end && e.range.begin < item.range.end;
       });
     });
-  std::sort(items.begin(), items.end(),
-            [](const ReviewItem& a, const ReviewItem& b) { return a.range.begin < b.range.begin; });
+  std::sort(items.begin(), items.end(), ReviewOrder);
   return items;
+}
+
+bool ReviewOrder(const ReviewItem& a, const ReviewItem& b) {
+  return std::tie(a.range.begin, a.kind, a.range.end, a.episode_id, a.note) <
+         std::tie(b.range.begin, b.kind, b.range.end, b.episode_id, b.note);
 }
 
 std::vector<ReviewItem> FilterReviewItems(const std::vector<ReviewItem>& items, const ReviewFilter& filter) {
@@ -161,7 +166,7 @@ size_t StepReviewQueue(const std::vector<ReviewItem>& queue, const std::optional
     return dir > 0 ? (i + 1) % n : (i + n - 1) % n;
   }
   const auto after = std::find_if(queue.begin(), queue.end(),
-                                  [&](const ReviewItem& item) { return item.range.begin >= current->range.begin; });
+                                  [&](const ReviewItem& item) { return ReviewOrder(*current, item); });
   const auto first_after = static_cast<size_t>(after - queue.begin());  // n: none
   return dir > 0 ? first_after % n : (first_after + n - 1) % n;
 }

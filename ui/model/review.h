@@ -61,10 +61,15 @@ struct ReviewOptions {
 // `only`: the frames of one episode (its range), else every episode's.
 ReviewStats ComputeReviewStats(const dataset::Session& session, const std::vector<motion::Action>& labels,
                                const std::optional<dataset::FrameRange>& only = std::nullopt);
-// Items sorted by start frame; where the session has episodes, only spans
+// Items in ReviewOrder; where the session has episodes, only spans
 // that reach into one (the rest does not export).
 std::vector<ReviewItem> FindReviewItems(const dataset::Session& session, const std::vector<motion::Action>& labels,
                                         const ReviewOptions& options);
+
+// The queue's order: by start frame, then kind, end, episode and note (a
+// total order: N after an item that was fixed goes on strictly past it, also
+// among items that start on one frame).
+bool ReviewOrder(const ReviewItem& a, const ReviewItem& b);
 
 // Which items the queue shows (the Review tab's filter): of one kind, and
 // reaching into one range (the selected episode); unset: all.
@@ -74,11 +79,11 @@ struct ReviewFilter {
 };
 std::vector<ReviewItem> FilterReviewItems(const std::vector<ReviewItem>& items, const ReviewFilter& filter);
 
-// Where N (`dir` +1) or P (-1) goes in `queue` (sorted by start frame) from
+// Where N (`dir` +1) or P (-1) goes in `queue` (in ReviewOrder) from
 // `current`, the item last chosen (nullopt: none yet: the first or the last
 // item). When `current` has left the queue, as an item does once it is fixed,
-// the queue goes on from where it stood: the first item starting at or after
-// its frame, or the last starting before it. Wraps; `queue` must not be empty.
+// the queue goes on from where it stood: the first item after it in
+// ReviewOrder, or the last before it. Wraps; `queue` must not be empty.
 size_t StepReviewQueue(const std::vector<ReviewItem>& queue, const std::optional<ReviewItem>& current, int dir);
 
 }  // namespace egonav::ui

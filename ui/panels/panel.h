@@ -42,7 +42,7 @@ void ReviewJump(AppState& app, int dir);
 
 // Every video overlay layer (keypoints, matches, outliers, horizon, VO info) on or off.
 void SetAllOverlays(ViewState& view, bool on);
-// O: all layers off, or all on when none is.
+// O: all layers off, remembering which were on; again: those back on (all, when none was remembered).
 void ToggleAllOverlays(ViewState& view);
 
 }  // namespace egonav::ui

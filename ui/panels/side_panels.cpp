@@ -145,7 +145,7 @@ class TrajectoryPanel : public Panel {
     app.geometry.trajectory_unicycle = map;
     DrawGrid(dl, map, p0, size);
     const size_t cur = static_cast<size_t>(app.Position(app.view.frame));
-    const std::vector<bool> exported = ExportedPositions(app);
+    const std::vector<bool>& exported = ExportedPositions(app);
     auto draw = [&](const std::vector<std::array<double, 2>>& pts, uint32_t colour) {
       // A polyline of at most ~4000 vertices: enough for any panel width;
       // one per run of frames in or out of the episodes, the latter faint.
@@ -219,8 +219,12 @@ class TrajectoryPanel : public Panel {
     if (mouse.hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
       zoom_ = 1, pan_x_ = pan_y_ = 0;
       dragged_ = true;  // the release that ends it is no click
+      // Its first click went to a frame: back to where the playhead was.
+      if (frame_before_click_ >= 0) app.SetFrame(frame_before_click_);
+      frame_before_click_ = -1;
     } else if (mouse.released) {
       if (!dragged_ && hover_position_ >= 0) {
+        frame_before_click_ = app.view.frame;
         app.SetFrame(app.first_frame() + hover_position_);
         app.view.axis.Follow(static_cast<double>(hover_position_));
       }
@@ -244,20 +248,27 @@ class TrajectoryPanel : public Panel {
     return best;
   }
 
-  // Per position of the session's frames: inside some episode (exported).
-  static std::vector<bool> ExportedPositions(const AppState& app) {
+  // Per position of the session's frames: inside some episode (exported);
+  // made again when the session changes.
+  const std::vector<bool>& ExportedPositions(const AppState& app) {
+    if (exported_revision_ == app.derived.revision && exported_document_ == app.document_serial) return exported_;
     const dataset::Session& s = app.doc->session;
-    std::vector<bool> in(s.frames.size(), s.episodes.empty());
+    exported_.assign(s.frames.size(), s.episodes.empty());
     for (const dataset::Episode& e : s.episodes)
       for (size_t k = 0; k < s.frames.size(); ++k)
-        if (e.range.Contains(s.frames[k].index)) in[k] = true;
-    return in;
+        if (e.range.Contains(s.frames[k].index)) exported_[k] = true;
+    exported_revision_ = app.derived.revision;
+    exported_document_ = app.document_serial;
+    return exported_;
   }
 
   float zoom_ = 1, pan_x_ = 0, pan_y_ = 0;  // on top of the fit: scale factor, screen pixels
   uint64_t view_document_ = 0;
   int64_t hover_position_ = -1;
   bool dragged_ = false;
+  int64_t frame_before_click_ = -1;  // where the playhead was before the last click moved it
+  std::vector<bool> exported_;
+  uint64_t exported_revision_ = ~0ull, exported_document_ = 0;
 
   // Metric grid of the unicycle map, with its spacing written in the corner.
   static void DrawGrid(ImDrawList* dl, const PlanMap& m, ImVec2 p0, ImVec2 size) {

@@ -128,9 +128,10 @@ class VideoPanel : public Panel {
     // matches would sit on the wrong image, so none are drawn until it comes.
     // Not while playing: a picture a frame behind the playhead would blink them
     // (playback falls back to the proxy when it stays behind).
-    const bool picture_lags =
-        !texture_.empty() && !v.playing && (shown_frame_ != v.frame || shown_ == Shown::kKeyframe);
-    geo.video_picture_frame = texture_.empty() ? -1 : shown_ == Shown::kKeyframe ? shown_keyframe_ : shown_frame_;
+    // No picture yet of this video (another video's is still in the texture).
+    const bool picture = !texture_.empty() && shown_ != Shown::kNothing;
+    const bool picture_lags = picture && !v.playing && (shown_frame_ != v.frame || shown_ == Shown::kKeyframe);
+    geo.video_picture_frame = !picture ? -1 : shown_ == Shown::kKeyframe ? shown_keyframe_ : shown_frame_;
     // No inspection yet for this frame: draw none rather than another frame's
     // keypoints (a frame VO skipped by its stride gets the measured one before
     // it from the feature log, and the info box says so).
@@ -143,16 +144,17 @@ class VideoPanel : public Panel {
     // The canvas draws the frame with its overlays straight into the UI's
     // framebuffer, from a draw callback at this point of the window's drawing
     // (under the text and horizon drawn next).
-    if (canvas_->available()) {
+    // The canvas draws the texture under the overlays: not another video's.
+    if (canvas_->available() && (picture || texture_.empty())) {
       const float dim = v.show_matches && !geometry_.lines.empty() ? 0.8f : 1.0f;
       QueueCanvasDraw(dl, {static_cast<int>(w), static_cast<int>(h), frame_version_, dim}, p0);
       ImGui::Dummy(ImVec2(w, h));
-    } else if (!texture_.empty()) {
+    } else if (picture) {
       ImGui::Image(texture_.imgui_id(), ImVec2(w, h));
     } else {
       ImGui::Dummy(ImVec2(w, h));
     }
-    if (texture_.empty()) {
+    if (!picture) {
       dl->AddText(ImVec2(p0.x + 12, p0.y + h / 2), IM_COL32(200, 200, 200, 255),
                   app.video_missing ? "video not found (see the prompt)"
                   : !app.frames && VideoMissing(s) ? "no video: labels and plots only (File > Locate video...)"
@@ -166,15 +168,17 @@ class VideoPanel : public Panel {
     if (!canvas_->available()) DrawGeometryFallback(dl, to_screen);
     if (v.show_horizon) DrawHorizon(dl, s, to_screen);
     if (v.show_vo_status) DrawInfo(app, dl, p0, h, ins);
-    geo.video_from_proxy = !texture_.empty() && shown_ != Shown::kExact;
-    geo.video_keyframe_preview = !texture_.empty() && shown_ == Shown::kKeyframe ? shown_keyframe_ : -1;
+    geo.video_from_proxy = picture && shown_ != Shown::kExact;
+    geo.video_keyframe_preview = picture && shown_ == Shown::kKeyframe ? shown_keyframe_ : -1;
     if (geo.video_from_proxy || picture_lags) {  // say why the picture is soft, or not this frame yet
       char note[96] = "scrub proxy";
       if (shown_ == Shown::kKeyframe)
         std::snprintf(note, sizeof note, "keyframe %lld (decoding this frame)", static_cast<long long>(shown_keyframe_));
       else if (picture_lags)
-        std::snprintf(note, sizeof note, "frame %lld (decoding frame %lld)", static_cast<long long>(shown_frame_),
-                      static_cast<long long>(v.frame));
+        std::snprintf(note, sizeof note,
+                      app.frames && !app.frames->LastError().empty() ? "frame %lld (frame %lld could not be decoded)"
+                                                                     : "frame %lld (decoding frame %lld)",
+                      static_cast<long long>(shown_frame_), static_cast<long long>(v.frame));
       const ImVec2 size = ImGui::CalcTextSize(note);
       dl->AddText(ImVec2(p0.x + w - size.x - 8, p0.y + h - size.y - 6), IM_COL32(230, 230, 230, 200), note);
     }
@@ -423,8 +427,15 @@ void SetAllOverlays(ViewState& view, bool on) {
 }
 
 void ToggleAllOverlays(ViewState& view) {
-  SetAllOverlays(view, std::none_of(std::begin(kLayers), std::end(kLayers),
-                                    [&](const Layer& layer) { return view.*layer.on; }));
+  const bool any_on = std::any_of(std::begin(kLayers), std::end(kLayers), [&](const Layer& l) { return view.*l.on; });
+  if (any_on) {  // remembered, so that O brings back the layers chosen, not every one
+    for (size_t i = 0; i < std::size(kLayers); ++i) view.overlays_before_off[i] = view.*kLayers[i].on;
+    SetAllOverlays(view, false);
+    return;
+  }
+  const bool remembered = std::any_of(view.overlays_before_off.begin(), view.overlays_before_off.end(),
+                                      [](bool on) { return on; });
+  for (size_t i = 0; i < std::size(kLayers); ++i) view.*kLayers[i].on = !remembered || view.overlays_before_off[i];
 }
 
 std::unique_ptr<Panel> MakeVideoPanel() { return std::make_unique<VideoPanel>(); }
