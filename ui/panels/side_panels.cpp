@@ -152,9 +152,10 @@ class TrajectoryPanel : public Panel {
       const size_t stride = std::max<size_t>(1, pts.size() / 4000);
       const uint32_t faint = (colour & 0x00FFFFFFu) | (70u << 24);
       float x, y;
+      auto in_episode = [&](size_t k) { return k >= exported.size() || exported[k]; };  // sized as the frames
       for (size_t begin = 0; begin < pts.size();) {
         size_t end = begin + 1;
-        while (end < pts.size() && exported[end] == exported[begin]) ++end;
+        while (end < pts.size() && in_episode(end) == in_episode(begin)) ++end;
         line_.clear();
         for (size_t k = begin; k < end; k += stride) {
           map.ToScreen(pts[k][0], pts[k][1], x, y);
@@ -163,7 +164,7 @@ class TrajectoryPanel : public Panel {
         const size_t last = std::min(end, pts.size() - 1);  // joined to the next run's first point
         map.ToScreen(pts[last][0], pts[last][1], x, y);
         line_.emplace_back(x, y);
-        dl->AddPolyline(line_.data(), static_cast<int>(line_.size()), exported[begin] ? colour : faint, 0, Px(2));
+        dl->AddPolyline(line_.data(), static_cast<int>(line_.size()), in_episode(begin) ? colour : faint, 0, Px(2));
         begin = end;
       }
       map.ToScreen(pts.back()[0], pts.back()[1], x, y);
