@@ -106,6 +106,23 @@ CameraIntrinsics LoadCameraJson(const std::filesystem::path& path) {
   return CameraFromJson(ReadJsonFile(path, "calibration"), "calibration", path.string());
 }
 
+Calibration LoadCalibrationJson(const std::filesystem::path& path) {
+  nlohmann::json j = ReadJsonFile(path, "calibration");
+  Calibration calibration;
+  if (j.is_object() && j.contains("orientation")) {
+    const nlohmann::json& o = j["orientation"];
+    const std::string text = o.is_string() ? o.get<std::string>() : o.dump();
+    if (text == "displayed") calibration.orientation = CalibrationOrientation::kDisplayed;
+    else if (text == "stored") calibration.orientation = CalibrationOrientation::kStored;
+    else if (text != "auto")
+      throw Error("calibration", path.string(),
+                  "field 'orientation' must be \"auto\", \"displayed\" or \"stored\", got " + o.dump());
+    j.erase("orientation");
+  }
+  calibration.camera = CameraFromJson(j, "calibration", path.string());
+  return calibration;
+}
+
 nlohmann::json CameraToJson(const CameraIntrinsics& c) {
   nlohmann::json j = {{"width", c.width}, {"height", c.height}, {"fx", c.fx},
                       {"fy", c.fy},       {"cx", c.cx},         {"cy", c.cy}};

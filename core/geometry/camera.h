@@ -44,6 +44,20 @@ CameraIntrinsics CameraFromHorizontalFov(int width, int height, double hfov_deg)
 CameraIntrinsics CameraFromLongSideFov(int width, int height, double fov_deg);
 
 CameraIntrinsics LoadCameraJson(const std::filesystem::path& path);
+
+// A calibration file: the intrinsics and which frames they were measured on
+// ("orientation"), which matters for a rotation-tagged video (a phone's).
+enum class CalibrationOrientation {
+  kAuto,       // "auto" (the default): as displayed, unless the aspect says the sensor's (90/270 deg only)
+  kDisplayed,  // "displayed": frames as the video shows them, after its rotation tag
+  kStored,     // "stored": frames as the file stores them, before the tag (the sensor's); also tells 180 deg
+};
+struct Calibration {
+  CameraIntrinsics camera;
+  CalibrationOrientation orientation = CalibrationOrientation::kAuto;
+};
+// The camera JSON with an optional "orientation": "auto" | "displayed" | "stored".
+Calibration LoadCalibrationJson(const std::filesystem::path& path);
 nlohmann::json CameraToJson(const CameraIntrinsics& camera);
 CameraIntrinsics CameraFromJson(const nlohmann::json& j, const std::string& what,
                                 const std::string& where);

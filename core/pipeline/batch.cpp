@@ -398,7 +398,7 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
   batch.Check();
   options.Check();  // bad options would fail every video alike: once, before any starts
   std::optional<geometry::CameraIntrinsics> calibration;  // a broken file, too
-  if (!options.calibration_path.empty()) calibration = geometry::LoadCameraJson(options.calibration_path);
+  if (!options.calibration_path.empty()) calibration = geometry::LoadCalibrationJson(options.calibration_path).camera;
   BatchReport report;
   for (const BatchItem& item : items) report.outcomes.push_back({item.input.string(), item.output_dir.string(), ""});
   std::mutex mutex;

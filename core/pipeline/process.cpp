@@ -95,19 +95,29 @@ namespace {
 geometry::CameraIntrinsics CameraFor(const video::VideoInfo& info, const ProcessOptions& options) {
   geometry::CameraIntrinsics camera;
   if (!options.calibration_path.empty()) {
-    camera = geometry::LoadCameraJson(options.calibration_path);
+    using geometry::CalibrationOrientation;
+    const geometry::Calibration calibration = geometry::LoadCalibrationJson(options.calibration_path);
+    camera = calibration.camera;
     bool same_aspect = std::abs(static_cast<double>(camera.width) / camera.height -
                                 static_cast<double>(info.source_width) / info.source_height) < 0.01;
     bool rotated_aspect = std::abs(static_cast<double>(camera.height) / camera.width -
                                    static_cast<double>(info.source_width) / info.source_height) < 0.01;
-    if (!same_aspect && rotated_aspect && info.rotation_deg % 180 != 0) {
-      // Calibrated on the sensor's native orientation; the video is displayed rotated.
+    // Calibrated on the sensor's native orientation (said, or told by the
+    // aspect at 90/270 deg); the video is displayed rotated. At 180 deg the
+    // aspect cannot tell, and "orientation": "stored" must.
+    const bool stored = calibration.orientation == CalibrationOrientation::kStored ||
+                        (calibration.orientation == CalibrationOrientation::kAuto && !same_aspect && rotated_aspect &&
+                         info.rotation_deg % 180 != 0);
+    if (stored && info.rotation_deg != 0) {
       camera = camera.Rotated(info.rotation_deg);
-    } else if (!same_aspect) {
+      same_aspect = std::abs(static_cast<double>(camera.width) / camera.height -
+                             static_cast<double>(info.source_width) / info.source_height) < 0.01;
+    }
+    if (!same_aspect) {
       throw Error("calibration", options.calibration_path,
-                  "is for " + std::to_string(camera.width) + "x" + std::to_string(camera.height) +
-                      " images but the video is " + std::to_string(info.source_width) + "x" +
-                      std::to_string(info.source_height));
+                  "is for " + std::to_string(calibration.camera.width) + "x" +
+                      std::to_string(calibration.camera.height) + " images but the video is " +
+                      std::to_string(info.source_width) + "x" + std::to_string(info.source_height));
     }
     camera = camera.Scaled(info.source_width, info.source_height);
   } else {

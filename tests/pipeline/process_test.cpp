@@ -962,6 +962,26 @@ TEST(Pipeline, CalibrationForTheRotatedSensorIsRotated) {
   dataset::Session session = ProcessVideo(video, options);
   EXPECT_NEAR(session.camera.fx, 500.0, 1e-9);
   EXPECT_NEAR(session.camera.cx, 319.5, 1e-9);
+
+  // A video filmed upside down (tag 180): the aspect cannot say which frames
+  // were calibrated; "orientation": "stored" says the file's, and the
+  // principal point turns with the picture. By default it is the displayed one.
+  const fs::path upside_down = dir / "upside_down.mp4";
+  ASSERT_EQ(std::system(("ffmpeg -loglevel error -y -i '" + video.string() + "' -c copy -metadata:s:v:0 rotate=180 '" +
+                         upside_down.string() + "'")
+                            .c_str()),
+            0);
+  const std::string off_centre = R"("width": 640, "height": 360, "fx": 500, "fy": 500, "cx": 300, "cy": 170)";
+  WriteFileAtomic(dir / "cam.json", "{" + off_centre + "}");
+  session = ProcessVideo(upside_down, options);
+  ASSERT_EQ(session.source.rotation_deg, 180);
+  EXPECT_NEAR(session.camera.cx, 300, 1e-9);
+  WriteFileAtomic(dir / "cam.json", "{" + off_centre + R"(, "orientation": "stored"})");
+  session = ProcessVideo(upside_down, options);
+  EXPECT_NEAR(session.camera.cx, 639 - 300, 1e-9);
+  EXPECT_NEAR(session.camera.cy, 359 - 170, 1e-9);
+  WriteFileAtomic(dir / "cam.json", "{" + off_centre + R"(, "orientation": "sideways"})");
+  EXPECT_NE(ErrorOf([&] { ProcessVideo(upside_down, options); }).find("'orientation' must be"), std::string::npos);
 }
 
 }  // namespace

@@ -58,7 +58,7 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
     while (e < n && s.frames[e].vo.status == vo::FrameStatus::kFailed) ++e;
     if (static_cast<int64_t>(e - k) >= o.min_failure_frames) {
       std::snprintf(note, sizeof(note), "VO failed for %.2f s", s.frames[e - 1].t_s - s.frames[k].t_s);
-      items.push_back({ReviewKind::kVoFailure, {s.frames[k].index, s.frames[e - 1].index + 1}, note});
+      items.push_back({ReviewKind::kVoFailure, {s.frames[k].index, s.frames[e - 1].index + 1}, note, ""});
     }
     k = e;
   }
@@ -87,7 +87,7 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
     const double seconds = t_end - s.frames[k].t_s;
     if (seconds >= o.min_weak_vo_s) {
       std::snprintf(note, sizeof(note), "VO on %.0f %% inliers for %.2f s", 100 * ratio_sum / measured, seconds);
-      items.push_back({ReviewKind::kWeakVo, {s.frames[k].index, s.frames[end - 1].index + 1}, note});
+      items.push_back({ReviewKind::kWeakVo, {s.frames[k].index, s.frames[end - 1].index + 1}, note, ""});
     }
     k = end;
   }
@@ -103,7 +103,7 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
         ++last;
       std::snprintf(note, sizeof(note), "%zu label changes in %.2f s", last - i + 1,
                     s.frames[changes[last]].t_s - s.frames[changes[i]].t_s);
-      items.push_back({ReviewKind::kLabelFlicker, {s.frames[changes[i] - 1].index, s.frames[changes[last]].index + 1}, note});
+      items.push_back({ReviewKind::kLabelFlicker, {s.frames[changes[i] - 1].index, s.frames[changes[last]].index + 1}, note, ""});
       i = last + 1;
     } else {
       ++i;
@@ -121,7 +121,7 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
       const double mean = sum / (e - k);
       if (mean < o.turn_rotation_fraction * turn_thr) {
         std::snprintf(note, sizeof(note), "turn label, mean |w| %.2f rad/s (threshold %.2f)", mean, turn_thr);
-        items.push_back({ReviewKind::kTurnWithoutRotation, {s.frames[k].index, s.frames[e - 1].index + 1}, note});
+        items.push_back({ReviewKind::kTurnWithoutRotation, {s.frames[k].index, s.frames[e - 1].index + 1}, note, ""});
       }
     }
     k = e;
