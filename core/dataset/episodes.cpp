@@ -37,6 +37,14 @@ size_t FindEpisode(const Session& session, const std::string& id) {
   throw Error("episode", id, "no such episode in the session");
 }
 
+std::vector<bool> FramesInEpisodes(const Session& session) {
+  std::vector<bool> in(session.frames.size(), session.episodes.empty());
+  for (const Episode& e : session.episodes)
+    for (size_t k = 0; k < session.frames.size(); ++k)
+      if (e.range.Contains(session.frames[k].index)) in[k] = true;
+  return in;
+}
+
 std::string NextEpisodeId(const Session& session) {
   std::set<std::string> used;
   for (const Episode& e : session.episodes) used.insert(e.id);

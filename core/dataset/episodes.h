@@ -22,6 +22,10 @@ namespace egonav::dataset {
 // Index of the episode `id` in session.episodes; throws Error if absent.
 size_t FindEpisode(const Session& session, const std::string& id);
 
+// Per frame of session.frames: whether some episode holds it (what exports);
+// every frame of a session without episodes.
+std::vector<bool> FramesInEpisodes(const Session& session);
+
 // The language prompt in effect at `frame`: the last of the episode's prompt
 // spans that holds it (a later span refines an earlier one), else the
 // episode's instruction.

@@ -336,7 +336,6 @@ std::vector<std::string> OutputNames(const std::vector<std::pair<fs::path, std::
 std::vector<BatchItem> ListBatchInputs(const fs::path& source, const fs::path& out_root) {
   std::vector<std::pair<fs::path, std::string>> entries;
   if (fs::is_directory(source)) {
-    bool videos_in_subfolders = false;
     for (const auto& e : fs::directory_iterator(source)) {
       // Hidden files are no videos: macOS writes "._walk.mp4" beside each
       // video copied to a foreign disk, which failed on every rerun.
@@ -346,6 +345,7 @@ std::vector<BatchItem> ListBatchInputs(const fs::path& source, const fs::path& o
     std::sort(entries.begin(), entries.end());
     if (entries.empty()) {
       // One level of subfolders (day folders), not hidden ones: a hint, not a crawl of a whole disk.
+      bool videos_in_subfolders = false;
       std::error_code ec;
       for (fs::recursive_directory_iterator it(source, ec), end; !ec && it != end && !videos_in_subfolders;
            it.increment(ec)) {

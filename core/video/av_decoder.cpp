@@ -1,10 +1,10 @@
 #include "core/video/av_decoder.h"
 
 #include <algorithm>
-#include <string_view>
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <string_view>
 #include <thread>
 
 extern "C" {

@@ -16,6 +16,17 @@ namespace {
 namespace fs = std::filesystem;
 using testing::TempDir;
 
+// Still 20-frame videos named `names` in `folder` (made), and the options
+// that process such a video (no motion allowed).
+ProcessOptions StillVideos(const fs::path& folder, std::initializer_list<const char*> names) {
+  fs::create_directories(folder);
+  for (const char* name : names) testing::StaticVideo(folder / name, 20);
+  ProcessOptions options;
+  options.motion = LoadPreset("default");
+  options.allow_no_motion = true;
+  return options;
+}
+
 TEST(Batch, ListsFoldersAndManifestsWithUniqueOutputs) {
   TempDir dir;
   fs::create_directories(dir / "videos" / "sub");
@@ -124,12 +135,7 @@ TEST(Batch, ShardsPartitionTheList) {
 // printed nothing, though videos were finished.
 TEST(Batch, CancelledReportsWhatWasDone) {
   TempDir dir;
-  fs::create_directories(dir / "videos");
-  testing::StaticVideo(dir / "videos" / "a.avi", 20);
-  testing::StaticVideo(dir / "videos" / "b.avi", 20);
-  ProcessOptions options;
-  options.motion = LoadPreset("default");
-  options.allow_no_motion = true;
+  const ProcessOptions options = StillVideos(dir / "videos", {"a.avi", "b.avi"});
   std::atomic<bool> cancel{false};
   const Progress after_the_first{[&](std::string_view, int64_t done, int64_t) { cancel = cancel || done >= 1; },
                                  &cancel};
@@ -150,12 +156,7 @@ TEST(Batch, CancelledReportsWhatWasDone) {
 // session and keeping it aside as session.previous.json).
 TEST(Batch, AVideoAnotherRunIsProcessingIsLeftToIt) {
   TempDir dir;
-  fs::create_directories(dir / "videos");
-  testing::StaticVideo(dir / "videos" / "a.avi", 20);
-  testing::StaticVideo(dir / "videos" / "b.avi", 20);
-  ProcessOptions options;
-  options.motion = LoadPreset("default");
-  options.allow_no_motion = true;
+  const ProcessOptions options = StillVideos(dir / "videos", {"a.avi", "b.avi"});
   const auto items = ListBatchInputs(dir / "videos", dir / "out");
   fs::create_directories(dir / "out");
   BatchReport report;
@@ -183,13 +184,8 @@ TEST(Batch, AVideoAnotherRunIsProcessingIsLeftToIt) {
 
 TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
   TempDir dir;
-  fs::create_directories(dir / "videos");
-  testing::StaticVideo(dir / "videos" / "one.avi", 20);
-  testing::StaticVideo(dir / "videos" / "two.avi", 20);
+  const ProcessOptions options = StillVideos(dir / "videos", {"one.avi", "two.avi"});
   WriteFileAtomic(dir / "videos" / "broken.avi", "not a video");
-  ProcessOptions options;
-  options.motion = LoadPreset("default");
-  options.allow_no_motion = true;
   auto items = ListBatchInputs(dir / "videos", dir / "out");
   ASSERT_EQ(items.size(), 3u);
 
@@ -336,11 +332,7 @@ TEST(Batch, ResumesSkippingFinishedAndRedoingPartialOutputs) {
 // name is not done, and the same video moved or copied elsewhere still is.
 TEST(Batch, KnowsTheVideoOfAnOutputByItsContents) {
   TempDir dir;
-  fs::create_directories(dir / "videos");
-  testing::StaticVideo(dir / "videos" / "walk.avi", 20);
-  ProcessOptions options;
-  options.motion = LoadPreset("default");
-  options.allow_no_motion = true;
+  const ProcessOptions options = StillVideos(dir / "videos", {"walk.avi"});
   const std::vector<BatchItem> items = ListBatchInputs(dir / "videos", dir / "out");
   ASSERT_EQ(RunBatch(items, options, {.jobs = 1}).processed, 1);
 

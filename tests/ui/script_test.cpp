@@ -383,13 +383,13 @@ TEST(Script, ReviewNextAfterFixingAnItemGoesToTheOneAfterIt) {
   RunScriptLine(state, "paint " + std::to_string(second.range.begin) + " " + std::to_string(second.range.end) +
                            " forward_straight", {});
   ASSERT_EQ(q.size(), 2u) << "the relabelled span no longer flickers";
-  EXPECT_EQ(state.view.review_index, kNoReviewItem) << "the item chosen has left the queue";
+  EXPECT_EQ(state.ReviewIndex(), kNoReviewItem) << "the item chosen has left the queue";
   RunScriptLine(state, "review next", {});
   EXPECT_EQ(state.view.frame, q[1].range.begin) << "the item after the one fixed, not the first";
-  EXPECT_EQ(state.view.review_index, 1u);
+  EXPECT_EQ(state.ReviewIndex(), 1u);
   RunScriptLine(state, "undo", {});
   ASSERT_EQ(q.size(), 3u);
-  EXPECT_EQ(state.view.review_index, 2u) << "the position follows the item when items before it come back";
+  EXPECT_EQ(state.ReviewIndex(), 2u) << "the position follows the item when items before it come back";
   // With the queue filtered to the second episode, N stays in it.
   RunScriptLine(state, "split 250", {});
   RunScriptLine(state, "frame 300", {});
@@ -411,7 +411,7 @@ TEST(Script, ReviewNextGoesToTheQueuesItems) {
   AppState state;
   RunScriptLine(state, "open " + (dir / "s.json").string(), {});
   ASSERT_GE(state.derived.review.size(), 2u);
-  EXPECT_EQ(state.view.review_index, kNoReviewItem) << "no item is chosen on opening";
+  EXPECT_EQ(state.ReviewIndex(), kNoReviewItem) << "no item is chosen on opening";
   // The first N goes to the first item (it had skipped it: item 0 counted as shown).
   const ReviewItem first = state.derived.review.front();
   RunScriptLine(state, "review next", {});
@@ -424,7 +424,7 @@ TEST(Script, ReviewNextGoesToTheQueuesItems) {
   AppState fresh;
   RunScriptLine(fresh, "open " + (dir / "s.json").string(), {});
   RunScriptLine(fresh, "review prev", {});
-  EXPECT_EQ(fresh.view.review_index, fresh.derived.review.size() - 1);
+  EXPECT_EQ(fresh.ReviewIndex(), fresh.derived.review.size() - 1);
   // An episode without its instruction: the Episodes tab, and no selection
   // (the whole episode selected, the next digit key had relabelled all of it).
   s.episodes = {dataset::Episode{}};
@@ -438,7 +438,7 @@ TEST(Script, ReviewNextGoesToTheQueuesItems) {
   const auto it = std::find_if(q.begin(), q.end(), [](const ReviewItem& i) { return i.kind == ReviewKind::kNoInstruction; });
   ASSERT_NE(it, q.end());
   for (size_t k = 0; k <= static_cast<size_t>(it - q.begin()); ++k) RunScriptLine(bare, "review next", {});
-  EXPECT_EQ(bare.view.review_index, static_cast<size_t>(it - q.begin()));
+  EXPECT_EQ(bare.ReviewIndex(), static_cast<size_t>(it - q.begin()));
   EXPECT_FALSE(bare.view.selection.has_value());
   EXPECT_EQ(bare.view.side_tab, "Episodes");
   // The next item, a span, brings the queue back (the Episodes tab had stayed in front).

@@ -190,7 +190,7 @@ TEST(ReviewPanel, HistogramBarsAndQueueRowsMatchTheSession) {
   EXPECT_EQ(f.state.view.frame, q[pick].range.begin);
   ASSERT_TRUE(f.state.view.selection.has_value());
   EXPECT_EQ(f.state.view.selection->begin, q[pick].range.begin);
-  EXPECT_EQ(f.state.view.review_index, pick);
+  EXPECT_EQ(f.state.ReviewIndex(), pick);
 }
 
 // In a narrow panel the queue's lines wrap (they had been cut off), and a
@@ -212,7 +212,7 @@ TEST(ReviewPanel, QueueLinesWrapInANarrowPanel) {
   const float line = ImGui::GetTextLineHeightWithSpacing();
   EXPECT_GT(rows[1] - rows[0], 1.5f * line) << "the first item takes more than one line";
   f.Render("Review", 4, testing::ClickAt(150, rows[0] + line));
-  EXPECT_EQ(f.state.view.review_index, 0u);
+  EXPECT_EQ(f.state.ReviewIndex(), 0u);
   EXPECT_EQ(f.state.view.frame, 0);
 }
 

@@ -552,6 +552,12 @@ void AppState::StepEpisode(int direction) {
   view.axis.Follow(static_cast<double>(Position(view.frame)));
 }
 
+size_t AppState::ReviewIndex() const {
+  const auto& q = derived.review;
+  const auto chosen = view.review_item ? std::find(q.begin(), q.end(), *view.review_item) : q.end();
+  return chosen == q.end() ? kNoReviewItem : static_cast<size_t>(chosen - q.begin());
+}
+
 double NextPlaybackSpeed(double speed, int direction) {
   if (direction > 0) {
     for (const double step : kPlaybackSpeeds)
@@ -592,10 +598,6 @@ void AppState::Refresh() {
   derived.w_reach = SignalReach(derived.w_clipped, derived.w_filtered);
   derived.stats = ComputeReviewStats(s, derived.labels);
   derived.review = FindReviewItems(s, derived.labels, {});
-  const auto chosen = view.review_item ? std::find(derived.review.begin(), derived.review.end(), *view.review_item)
-                                       : derived.review.end();
-  view.review_index =
-      chosen == derived.review.end() ? kNoReviewItem : static_cast<size_t>(chosen - derived.review.begin());
   ComputePaths(s, derived.labels, derived.path_vo, derived.path_unicycle);
   if (!derived.path_vo.empty() && derived.path_vo.size() == derived.path_unicycle.size())
     PlaceVoOnUnicycle(derived.path_vo, derived.path_unicycle, derived.path_vo_placed, derived.path_vo_scale);

@@ -42,7 +42,7 @@ inline constexpr double kPlaybackSpeeds[] = {0.25, 0.5, 1, 2, 4};
 // The speed after `speed` in `direction` (+1 faster, -1 slower); `speed` at either end.
 double NextPlaybackSpeed(double speed, int direction);
 
-// ViewState::review_index before an item of the queue was chosen.
+// AppState::ReviewIndex() when no item of the queue is the chosen one.
 inline constexpr size_t kNoReviewItem = static_cast<size_t>(-1);
 
 // View settings: never saved in the session.
@@ -68,14 +68,11 @@ struct ViewState {
   bool show_messages = false;  // the Messages window: the log in full, wrapped
   bool show_thumbnails = true;
   size_t episode = 0;        // selected episode in the episodes panel
-  // The review item last chosen (N, P or a click), and its position in the
-  // queue (kNoReviewItem when none was chosen or it has left the queue, fixed:
-  // AppState::Refresh keeps the position in step with the item).
+  // The review item last chosen (N, P or a click); it leaves the queue once fixed.
   std::optional<ReviewItem> review_item;
   int review_stats_scope = 0;  // the Review tab's figures: 0 every episode's, 1 the selected episode's
   int review_kind_shown = -1;  // the queue's filter: -1 every kind, else a ReviewKind
   bool review_episode_only = false;  // the queue shows the selected episode's items only
-  size_t review_index = kNoReviewItem;
   std::string side_tab;      // side tab to bring to front on the next frame ("" = leave)
   bool review_brought_episodes = false;  // the review queue brought the Episodes tab forward (its next item goes back)
   // The video row's share of the height between the menu and status bars, set
@@ -292,6 +289,9 @@ class AppState {
   void SelectEpisode(const std::string& id);
   // Selects the episode `direction` (+1 / -1) from the selected one and goes to its first frame.
   void StepEpisode(int direction);
+  // The position of view.review_item in derived.review; kNoReviewItem when
+  // none was chosen or it has left the queue (fixed).
+  size_t ReviewIndex() const;
   // Opens the video of the current session into the caches (silent if missing).
   void OpenVideo();
   // Points the session at `path` (a video, or an image sequence's folder)

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <tuple>
 
+#include "core/dataset/episodes.h"
 #include "core/util/text.h"
 
 namespace egonav::ui {
@@ -25,13 +26,9 @@ ReviewStats ComputeReviewStats(const dataset::Session& s, const std::vector<moti
   ReviewStats stats;
   stats.session_frames = static_cast<int64_t>(s.frames.size());
   const auto sources = s.FinalSources();
-  auto counted = [&](int64_t frame) {
-    if (only) return only->Contains(frame);
-    return s.episodes.empty() || std::any_of(s.episodes.begin(), s.episodes.end(),
-                                             [&](const dataset::Episode& e) { return e.range.Contains(frame); });
-  };
+  const std::vector<bool> in_episodes = only ? std::vector<bool>{} : dataset::FramesInEpisodes(s);
   for (size_t k = 0; k < s.frames.size(); ++k) {
-    if (!counted(s.frames[k].index)) continue;
+    if (only ? !only->Contains(s.frames[k].index) : !in_episodes[k]) continue;
     if (k < labels.size()) ++stats.action_frames[labels[k].Index()];
     if (k < sources.size() && sources[k] == dataset::LabelSource::kManual) ++stats.corrected_frames;
     const double dt = k + 1 < s.frames.size() ? s.frames[k + 1].t_s - s.frames[k].t_s

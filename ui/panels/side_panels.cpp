@@ -13,6 +13,7 @@
 #include <imgui_internal.h>  // ImGui::GetActiveID: whose edit is under way
 #include <imgui_stdlib.h>
 
+#include "core/dataset/episodes.h"
 #include "core/geometry/rotation.h"
 #include "core/motion/motion_options.h"
 #include "core/pipeline/assets.h"
@@ -253,11 +254,7 @@ class TrajectoryPanel : public Panel {
   // made again when the session changes.
   const std::vector<bool>& ExportedPositions(const AppState& app) {
     if (exported_revision_ == app.derived.revision && exported_document_ == app.document_serial) return exported_;
-    const dataset::Session& s = app.doc->session;
-    exported_.assign(s.frames.size(), s.episodes.empty());
-    for (const dataset::Episode& e : s.episodes)
-      for (size_t k = 0; k < s.frames.size(); ++k)
-        if (e.range.Contains(s.frames[k].index)) exported_[k] = true;
+    exported_ = dataset::FramesInEpisodes(app.doc->session);
     exported_revision_ = app.derived.revision;
     exported_document_ = app.document_serial;
     return exported_;
@@ -962,8 +959,6 @@ class ReviewPanel : public Panel {
     app.view.axis.Follow(static_cast<double>(app.Position(item.range.begin)));
   }
   static void Choose(AppState& app, const ReviewItem& item) {
-    const auto& all = app.derived.review;
-    app.view.review_index = static_cast<size_t>(std::find(all.begin(), all.end(), item) - all.begin());
     app.view.review_item = item;
     Go(app, item);
   }
