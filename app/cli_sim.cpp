@@ -31,7 +31,8 @@ void AddSimCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--style", args->style,
                   "Camera style: head (glasses, looking around like the measured walk of the method's SPEC "
-                  "section 7) or handheld (a phone held in front of the chest, as the default preset expects)")
+                  "section 7), handheld (a phone held in front of the chest, as the default preset expects) or chest "
+                  "(a camera strapped to the chest: no gaze, turning with the torso)")
       ->capture_default_str();
   AddFieldOption(*cmd, "--hfov", args->options.hfov_deg,
                  "Field of view across the picture's long side, degrees (a portrait render's vertical one)",

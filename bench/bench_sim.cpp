@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", repeat, "passes over the frames; the best is reported");
   app.add_option("--supersampling", ss, "rays per pixel side");
   app.add_option("--texels-per-m", texels_per_m, "texture resolution");
-  app.add_option("--style", style, "head or handheld");
+  app.add_option("--style", style, "head, handheld or chest");
   app.add_option("--preset", preset, "x264 preset");
   double walk_s = 0;
   app.add_option("--walk-s", walk_s, "also time SimulateWalk end to end for this many seconds at each size");

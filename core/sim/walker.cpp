@@ -132,9 +132,34 @@ struct StyleAmplitudes {
 };
 
 StyleAmplitudes AmplitudesFor(CameraStyle style) {
-  if (style == CameraStyle::kHead)
-    return {0.040, 0.025, 0.010, 1.5 * kDeg, 2.0 * kDeg, 1.5 * kDeg, 0.4 * kDeg};
-  return {0.022, 0.015, 0.008, 1.2 * kDeg, 1.5 * kDeg, 2.5 * kDeg, 0.3 * kDeg};
+  switch (style) {
+    case CameraStyle::kHead: return {0.040, 0.025, 0.010, 1.5 * kDeg, 2.0 * kDeg, 1.5 * kDeg, 0.4 * kDeg};
+    case CameraStyle::kHandheld: return {0.022, 0.015, 0.008, 1.2 * kDeg, 1.5 * kDeg, 2.5 * kDeg, 0.3 * kDeg};
+    // The thorax counter-rotates against the pelvis by a few degrees each
+    // stride (more than a hand-held phone, which the arm steadies); a strap
+    // leaves little jitter.
+    case CameraStyle::kChest: return {0.030, 0.020, 0.010, 1.0 * kDeg, 1.5 * kDeg, 3.0 * kDeg, 0.15 * kDeg};
+  }
+  return {};
+}
+
+// Height of the camera above the floor at rest, and its mean downward pitch.
+double RestHeight(const WalkerOptions& o) {
+  switch (o.style) {
+    case CameraStyle::kHead: return o.camera_height_m;
+    case CameraStyle::kHandheld: return o.camera_height_m - o.handheld_below_eyes_m;
+    case CameraStyle::kChest: return o.camera_height_m - o.chest_below_eyes_m;
+  }
+  return o.camera_height_m;
+}
+
+double MeanPitchDown(const WalkerOptions& o) {
+  switch (o.style) {
+    case CameraStyle::kHead: return 8.0 * kDeg;
+    case CameraStyle::kHandheld: return o.handheld_pitch_down_deg * kDeg;
+    case CameraStyle::kChest: return o.chest_pitch_down_deg * kDeg;
+  }
+  return 0;
 }
 
 Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
@@ -143,12 +168,19 @@ Eigen::Matrix3d Rx(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::Unit
 
 }  // namespace
 
-std::string ToString(CameraStyle style) { return style == CameraStyle::kHead ? "head" : "handheld"; }
+std::string ToString(CameraStyle style) {
+  switch (style) {
+    case CameraStyle::kHead: return "head";
+    case CameraStyle::kHandheld: return "handheld";
+    case CameraStyle::kChest: return "chest";
+  }
+  return "?";
+}
 
 CameraStyle CameraStyleFromString(const std::string& name, const std::string& where) {
-  if (name == "head") return CameraStyle::kHead;
-  if (name == "handheld") return CameraStyle::kHandheld;
-  throw Error("walk options", where, "unknown camera style '" + name + "' (expected head or handheld)");
+  for (CameraStyle style : {CameraStyle::kHead, CameraStyle::kHandheld, CameraStyle::kChest})
+    if (name == ToString(style)) return style;
+  throw Error("walk options", where, "unknown camera style '" + name + "' (expected head, handheld or chest)");
 }
 
 void WalkerOptions::Check() const {
@@ -165,6 +197,10 @@ void WalkerOptions::Check() const {
     fail("handheld_below_eyes_m", "must be at least 0 and leave the phone 0.2 m above the floor");
   if (!(handheld_pitch_down_deg >= -45 && handheld_pitch_down_deg <= 60))
     fail("handheld_pitch_down_deg", "must be between -45 and 60 degrees");
+  if (!(chest_below_eyes_m >= 0 && chest_below_eyes_m < camera_height_m - 0.2))
+    fail("chest_below_eyes_m", "must be at least 0 and leave the camera 0.2 m above the floor");
+  if (!(chest_pitch_down_deg >= -45 && chest_pitch_down_deg <= 60))
+    fail("chest_pitch_down_deg", "must be between -45 and 60 degrees");
   positive(walk_speed_m_s, "walk_speed_m_s", 3.0);
   positive(step_back_speed_m_s, "step_back_speed_m_s", 2.0);
   positive(turn_rate_rad_s, "turn_rate_rad_s", 4.0);
@@ -183,6 +219,8 @@ nlohmann::json ToJson(const WalkerOptions& o) {
           {"camera_height_m", o.camera_height_m},
           {"handheld_below_eyes_m", o.handheld_below_eyes_m},
           {"handheld_pitch_down_deg", o.handheld_pitch_down_deg},
+          {"chest_below_eyes_m", o.chest_below_eyes_m},
+          {"chest_pitch_down_deg", o.chest_pitch_down_deg},
           {"walk_speed_m_s", o.walk_speed_m_s},
           {"step_back_speed_m_s", o.step_back_speed_m_s},
           {"turn_rate_rad_s", o.turn_rate_rad_s},
@@ -204,6 +242,8 @@ WalkerOptions WalkerOptionsFromJson(const nlohmann::json& j, const std::string& 
   f.Optional("camera_height_m", o.camera_height_m);
   f.Optional("handheld_below_eyes_m", o.handheld_below_eyes_m);
   f.Optional("handheld_pitch_down_deg", o.handheld_pitch_down_deg);
+  f.Optional("chest_below_eyes_m", o.chest_below_eyes_m);
+  f.Optional("chest_pitch_down_deg", o.chest_pitch_down_deg);
   f.Optional("walk_speed_m_s", o.walk_speed_m_s);
   f.Optional("step_back_speed_m_s", o.step_back_speed_m_s);
   f.Optional("turn_rate_rad_s", o.turn_rate_rad_s);
@@ -253,8 +293,9 @@ std::vector<WalkFrame> SimulateWalker(const IntentScript& script, const WalkerOp
   const StyleAmplitudes amp = AmplitudesFor(o.style);
   const double scale = o.camera_motion_scale;
   const bool head = o.style == CameraStyle::kHead;
-  const double height = head ? o.camera_height_m : o.camera_height_m - o.handheld_below_eyes_m;
-  const double base_pitch = head ? 8.0 * kDeg : o.handheld_pitch_down_deg * kDeg;
+  const bool chest = o.style == CameraStyle::kChest;
+  const double height = RestHeight(o);
+  const double base_pitch = MeanPitchDown(o);
 
   Rng rng(seed ^ 0x6A17E5ull);
   BodyState body;
@@ -280,15 +321,15 @@ std::vector<WalkFrame> SimulateWalker(const IntentScript& script, const WalkerOp
       jitter_roll.Step(rng, amp.jitter_rad, 0.3, dt);
       height_noise.Step(rng, 0.003, 1.0, dt);
     }
-    gaze.Update(t, rng, o.style, base_pitch);
+    if (!chest) gaze.Update(t, rng, o.style, base_pitch);  // a chest mount looks where the torso faces
 
     // Walking activity: full while walking at speed, partial while stepping
     // around during a turn in place; lags ~0.2 s like a real gait.
     double activity = std::max(std::clamp(std::abs(body.v) / o.walk_speed_m_s, 0.0, 1.0),
                                0.35 * std::clamp(std::abs(body.w) / o.turn_rate_rad_s, 0.0, 1.0));
     gait += (activity - gait) * (1.0 - std::exp(-dt / 0.2));
-    // People look into a turn before and while making it.
-    double lead_target = (head ? 0.35 : 0.1) * body.w;
+    // People look into a turn before and while making it (the torso does not).
+    double lead_target = (head ? 0.35 : chest ? 0.0 : 0.1) * body.w;
     lead += (lead_target - lead) * (1.0 - std::exp(-dt / 0.3));
 
     const double step = 2.0 * kPi * phase;  // one cycle per step
@@ -307,9 +348,11 @@ std::vector<WalkFrame> SimulateWalker(const IntentScript& script, const WalkerOp
     double cam_yaw = body.yaw + gaze_yaw;
 
     Eigen::Vector3d body_pos(body.x, body.y, 0);
-    Eigen::Vector3d offset_body = head ? Eigen::Vector3d(surge, sway, 0) : Eigen::Vector3d(0.30 + surge, -0.08 + sway, 0);
+    Eigen::Vector3d offset_body = head || chest ? Eigen::Vector3d(surge, sway, 0)
+                                                : Eigen::Vector3d(0.30 + surge, -0.08 + sway, 0);
     Eigen::Vector3d pos = body_pos + Rz(body.yaw) * offset_body;
-    if (head) pos += Rz(cam_yaw) * Eigen::Vector3d(0.08, 0, 0);  // eyes in front of the neck
+    if (head) pos += Rz(cam_yaw) * Eigen::Vector3d(0.08, 0, 0);   // eyes in front of the neck
+    if (chest) pos += Rz(cam_yaw) * Eigen::Vector3d(0.12, 0, 0);  // on the sternum, turning with the torso
     pos.z() = height + bob + scale * height_noise.value;
 
     WalkFrame f;

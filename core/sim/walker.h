@@ -1,7 +1,8 @@
 // The synthetic walker: a body driven by scripted intents with smooth,
 // acceleration- and jerk-limited velocity changes, and a camera (head-worn or
 // hand-held) moving on top of it with the head bob, sway, pitch/roll
-// oscillation and wandering gaze of real walking (SPEC §7).
+// oscillation and wandering gaze of real walking (SPEC §7), or chest-mounted,
+// riding the torso without any gaze.
 //
 // World frame: z up, floor at z = 0; the body starts at the origin facing +x.
 // Body frame: x forward, y left, z up. The camera pose is world_from_cam in the
@@ -37,18 +38,23 @@ namespace egonav::sim {
 enum class CameraStyle {
   kHead,      // head-worn camera (glasses): eye height, large gaze wander
   kHandheld,  // phone held in front of the chest (0.3 m below the eyes), pitched down, steadier
+  kChest,     // phone or action camera strapped to the chest: no gaze, turns with the torso's
+              // counter-rotation against the pelvis at the stride frequency
 };
-std::string ToString(CameraStyle style);  // "head", "handheld"
+std::string ToString(CameraStyle style);  // "head", "handheld", "chest"
 CameraStyle CameraStyleFromString(const std::string& name, const std::string& where);
 
 struct WalkerOptions {
   CameraStyle style = CameraStyle::kHead;
   // Eye height above the floor, metres: the head camera's height; a phone is
-  // held handheld_below_eyes_m lower (1.3 m by default). Trajectory mode puts
-  // the floor this far below the first pose.
+  // held handheld_below_eyes_m lower (1.3 m by default), a chest mount
+  // chest_below_eyes_m lower (1.27 m). Trajectory mode puts the floor this far
+  // below the first pose.
   double camera_height_m = 1.6;
   double handheld_below_eyes_m = 0.3;  // handheld style: phone this far below the eyes, metres
   double handheld_pitch_down_deg = 12.0;  // handheld style: mean downward pitch of the phone
+  double chest_below_eyes_m = 0.33;       // chest style: the mount this far below the eyes (sternum), metres
+  double chest_pitch_down_deg = 10.0;     // chest style: downward pitch of the mount
 
   double walk_speed_m_s = 0.65;       // nominal walking speed
   double step_back_speed_m_s = 0.3;   // nominal backward speed (positive number)

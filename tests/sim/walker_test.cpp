@@ -153,6 +153,38 @@ TEST(Walker, HandheldIsLowerAndPitchedDown) {
   }
 }
 
+// A chest mount has no gaze of its own: standing, it faces where the body
+// faces; walking, it only swings with the torso's counter-rotation, at the
+// stride frequency; it does not look into turns before the body makes them.
+TEST(Walker, ChestMountTurnsOnlyWithTheTorso) {
+  WalkerOptions o;
+  o.style = CameraStyle::kChest;
+  const double fps = 60;
+  IntentScript script = {{Intent::kStop, 2.0}, {Intent::kWalk, 10.0}, {Intent::kStop, 1.0}, {Intent::kTurnLeft, 3.0}};
+  auto frames = SimulateWalker(script, o, fps, ScriptDuration(script), 4);
+  std::vector<double> walking_offset_deg;
+  for (const WalkFrame& f : frames) {
+    const double offset_deg = f.gaze_yaw_offset_rad * 180 / kPi;
+    const double pitch_down_deg = std::asin(-f.world_from_cam.rotation().col(2).z()) * 180 / kPi;
+    if (f.t_s < 1.9) {  // standing: level with the body, 1.27 m up, pitched down 10 deg
+      EXPECT_NEAR(offset_deg, 0.0, 0.5) << f.t_s;
+      EXPECT_NEAR(f.world_from_cam.translation().z(), 1.27, 0.01) << f.t_s;
+      EXPECT_NEAR(pitch_down_deg, 10.0, 0.5) << f.t_s;
+    }
+    if (f.t_s > 4 && f.t_s < 11) walking_offset_deg.push_back(offset_deg);
+    EXPECT_LT(std::abs(offset_deg), 4.0) << f.t_s;  // never more than the torso's swing
+  }
+  std::printf("chest yaw swing while walking: std %.1f deg at %.2f Hz\n", StdDev(walking_offset_deg),
+              DominantFrequency(walking_offset_deg, fps, 0.3, 4.0));
+  EXPECT_GT(StdDev(walking_offset_deg), 1.0);
+  EXPECT_NEAR(DominantFrequency(walking_offset_deg, fps, 0.3, 4.0), o.step_frequency_hz / 2, 0.1);
+  // Into the turn on the spot: the camera's yaw stays with the body's.
+  const double turn_start_s = 13.0;
+  for (const WalkFrame& f : frames)
+    if (f.t_s > turn_start_s - 0.5 && f.t_s < turn_start_s + 0.3)
+      EXPECT_LT(std::abs(f.gaze_yaw_offset_rad) * 180 / kPi, 1.5) << f.t_s;
+}
+
 TEST(Walker, IntentsGiveTheirLabels) {
   WalkerOptions o;
   IntentScript script = {{Intent::kStop, 2}, {Intent::kWalk, 3},      {Intent::kStop, 2},
@@ -243,6 +275,8 @@ TEST(SimOptions, BadOptionsAreRejected) {
   rejects([](SimOptions& o) { o.hfov_deg = 200; });
   rejects([](SimOptions& o) { o.walker.walk_speed_m_s = -0.5; });
   rejects([](SimOptions& o) { o.walker.camera_height_m = 0; });
+  rejects([](SimOptions& o) { o.walker.chest_below_eyes_m = 1.5; });  // 0.1 m above the floor
+  rejects([](SimOptions& o) { o.walker.chest_pitch_down_deg = 70; });
   rejects([](SimOptions& o) { o.scene.room_margin_m = 0.5; });
   rejects([](SimOptions& o) { o.scene.texels_per_m = 0; });
   rejects([](SimOptions& o) { o.render.threads = 0; });
@@ -258,7 +292,8 @@ TEST(SimOptions, JsonRoundTripAndUnknownFields) {
   SimOptions o;
   o.duration_s = 7;
   o.seed = 42;
-  o.walker.style = CameraStyle::kHandheld;
+  o.walker.style = CameraStyle::kChest;
+  o.walker.chest_pitch_down_deg = 15;
   o.scene.texture_seed = 9;
   o.scene.orange = false;
   o.script = {{Intent::kWalk, 2.0}};
@@ -269,7 +304,8 @@ TEST(SimOptions, JsonRoundTripAndUnknownFields) {
   EXPECT_EQ(ToJson(back), j);
   EXPECT_DOUBLE_EQ(back.video.keyframe_interval_s, 0.5);
   EXPECT_DOUBLE_EQ(SimOptions{}.video.keyframe_interval_s, 1.0);  // phone-like default
-  EXPECT_EQ(back.walker.style, CameraStyle::kHandheld);
+  EXPECT_EQ(back.walker.style, CameraStyle::kChest);
+  EXPECT_DOUBLE_EQ(back.walker.chest_pitch_down_deg, 15);
   EXPECT_FALSE(back.scene.orange);
   j["walker"]["walk_sped_m_s"] = 1.0;
   EXPECT_THROW(SimOptionsFromJson(j, "test.json"), Error);
