@@ -69,6 +69,14 @@ void PrintScriptWarning(const std::string& warning) {
   std::fprintf(stderr, "egonav-gui: warning: %s\n", warning.c_str());
 }
 
+// A script ends the studio without the unsaved-changes question: its edits
+// not saved are said, in a window as offscreen.
+void WarnOfUnsavedScriptEdits(const egonav::ui::AppState& state, const std::string& script) {
+  if (state.doc && state.doc->dirty())
+    std::fprintf(stderr, "egonav-gui: warning: %s: the script ended with unsaved changes to %s (add 'save')\n",
+                 script.c_str(), state.doc->path.empty() ? "the session" : state.doc->path.c_str());
+}
+
 void OnDrop(GLFWwindow*, int count, const char** paths) {
   for (int i = 0; i < count && g_state; ++i) g_state->HandleDroppedPath(paths[i]);
 }
@@ -139,6 +147,7 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, bool size_give
     try {
       if (!script.empty()) {
         egonav::ui::RunScript(state, script, {grab, PrintScriptWarning});
+        WarnOfUnsavedScriptEdits(state, script);
       } else if (!screenshot.empty()) {
         grab(screenshot);
       } else {
@@ -307,9 +316,7 @@ int main(int argc, char** argv) {
       if (!script.empty()) {
         egonav::ui::RunScript(state, script,
                               {[&](const std::filesystem::path& png) { studio.Screenshot(png); }, PrintScriptWarning});
-        if (state.doc && state.doc->dirty())
-          std::fprintf(stderr, "egonav-gui: warning: %s: the script ended with unsaved changes to %s (add 'save')\n",
-                       script.c_str(), state.doc->path.empty() ? "the session" : state.doc->path.c_str());
+        WarnOfUnsavedScriptEdits(state, script);
       }
       if (!screenshot.empty()) studio.Screenshot(screenshot);
       return 0;

@@ -1,6 +1,7 @@
 #include "core/util/atomic_file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -115,6 +116,14 @@ int RemoveLeftoversOfDeadWriters(const fs::path& dir, const std::string& tag, bo
     if (fs::remove_all(it->path(), remove_ec) > 0 && !remove_ec) ++removed;
   }
   return removed;
+}
+
+std::optional<FileStamp> StampOf(const fs::path& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return std::nullopt;
+  return FileStamp{static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec,
+                   static_cast<uintmax_t>(st.st_size), static_cast<uint64_t>(st.st_ino),
+                   static_cast<uint64_t>(st.st_dev)};
 }
 
 int RemoveTempFilesOfDeadWriters(const fs::path& dir) { return RemoveLeftoversOfDeadWriters(dir, ".tmp.", false); }

@@ -9,7 +9,9 @@
 //   out.Commit();                                       // rename; dtor removes temp if not committed
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -45,6 +47,17 @@ int RemoveTempFilesOfDeadWriters(const std::filesystem::path& dir);
 // with `directories` folders, removed whole, and only once nothing in them
 // changed for 15 minutes): an export's staging folders.
 int RemoveLeftoversOfDeadWriters(const std::filesystem::path& dir, const std::string& tag, bool directories);
+
+// One version of a file on disk: a save (a new file renamed over it), an edit
+// in place or a copy over it gives another stamp. For "did someone else write
+// it since I read it".
+struct FileStamp {
+  int64_t modified_ns = 0;
+  uintmax_t size_bytes = 0;
+  uint64_t inode = 0, device = 0;
+  friend bool operator==(const FileStamp&, const FileStamp&) = default;
+};
+std::optional<FileStamp> StampOf(const std::filesystem::path& path);  // nullopt: no such file
 
 // Makes `dir` (and parents); throws Error naming the directory if that fails
 // or if it is not writable.

@@ -109,6 +109,39 @@ TEST(Document, AutosaveIsOfferedAfterACrashAndRemovedBySave) {
   EXPECT_EQ(OpenDocument(doc.path).session.FinalAction(10), kStop);
 }
 
+// Two writers of one session file (a second studio window, a script, egonav
+// process onto it): a save over what the other wrote since is refused, and
+// Save As keeps both.
+TEST(Document, SaveRefusesAFileChangedOnDiskSinceItWasRead) {
+  egonav::testing::TempDir dir;
+  Document first;
+  first.session = testing::MakeSession();
+  first.path = dir / "session.json";
+  first.Save();
+  Document second = OpenDocument(first.path);
+  first.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{0, 10}, kStop));
+  first.Save();
+  first.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{20, 30}, kStop));
+  EXPECT_NO_THROW(first.Save()) << "its own saves do not count as someone else's";
+  second.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{100, 110}, kBackRight));
+  try {
+    second.Save();
+    FAIL() << "saved over the first writer's work";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("session.json: changed on disk since it was opened"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(second.dirty());
+  EXPECT_EQ(OpenDocument(first.path).session.FinalAction(25), kStop);
+  // A save killed mid-write left its temporary file; the next save removes it.
+  const std::filesystem::path leftover = dir / ".b.json.tmp.999999999.0";
+  std::ofstream(leftover) << "{";
+  second.Save(dir / "b.json");
+  EXPECT_FALSE(std::filesystem::exists(leftover));
+  EXPECT_EQ(OpenDocument(dir / "b.json").session.FinalAction(105), kBackRight);
+  EXPECT_EQ(OpenDocument(first.path).session.FinalAction(25), kStop);
+}
+
 TEST(Document, NewerSchemaGivesAClearMessage) {
   egonav::testing::TempDir dir;
   Document doc;

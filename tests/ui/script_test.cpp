@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -12,6 +13,7 @@
 #include "ui/app/app_state.h"
 #include "ui/app/offscreen_app.h"
 #include "ui/app/script.h"
+#include "ui/commands/session_commands.h"
 #include "ui/gfx/palette.h"
 #include "core/video/frame_source.h"
 
@@ -138,6 +140,15 @@ TEST(Script, InstructionAndTrimEditTheEpisodeThatHoldsTheirFrames) {
   EXPECT_NE(message("instruction").find("expected 'instruction TEXT'"), std::string::npos)
       << "an empty instruction had cleared it";
   EXPECT_EQ(episodes[1].instruction, "Second half goal.");
+  // A frame between the episodes (90-99, trimmed off) is in none: 'instruction'
+  // and 'tag' had edited the selected episode there.
+  RunScriptLine(state, "frame 95", {});
+  EXPECT_NE(message("instruction Gap goal.").find("frame 95 is in no episode (ep000 0-89, ep001 100-169)"),
+            std::string::npos)
+      << message("instruction Gap goal.");
+  EXPECT_NE(message("tag fruit kiwi").find("frame 95 is in no episode"), std::string::npos);
+  EXPECT_EQ(episodes[1].instruction, "Second half goal.");
+  EXPECT_EQ(episodes[1].tags.count("fruit"), 0u);
   // 'prompt' adds a prompt for some frames to the episode holding them; it
   // had been another name for 'instruction' and replaced it.
   RunScriptLine(state, "prompt 120 150 Turn left at the shelf. # not a comment", {});
@@ -235,6 +246,48 @@ TEST(Script, ARemuxedVideoIsTakenAsTheSameRecordingWhenTold) {
   EXPECT_TRUE(std::filesystem::exists(dir / "episodes" / "folder" / "ep000" / "actions.csv"));
   RunScriptLine(state, "undo", {});
   EXPECT_EQ(state.doc->session.source.fingerprint, video::FileFingerprint(dir / "walk.avi"));
+  // Another file put where the video was: the export's refusal is said in the
+  // script's words, not egonav export's --same-recording.
+  std::filesystem::copy_file(cut, dir / "walk.avi", std::filesystem::copy_options::overwrite_existing);
+  const std::string refused =
+      egonav::testing::ErrorOf([&] { RunScriptLine(state, "export folder " + (dir / "again").string(), {}); });
+  EXPECT_NE(refused.find("say so with a 'video " + (dir / "walk.avi").string() + " same-recording' line first"),
+            std::string::npos)
+      << refused;
+  EXPECT_EQ(refused.find("--same-recording"), std::string::npos) << refused;
+}
+
+// No one answers the studio's questions in a script: a session with unsaved
+// edits is not replaced by processing, and an autosave holding edits nobody
+// saved (a studio that crashed) is neither recovered nor dropped by a save.
+TEST(Script, UnansweredQuestionsLoseNoEdits) {
+  egonav::testing::TempDir dir;
+  Document crashed;
+  crashed.session = testing::MakeSession();
+  crashed.path = dir / "s.json";
+  crashed.Save();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  crashed.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{0, 50}, testing::kStop));
+  WriteAutosave(crashed);
+  std::vector<std::string> warnings;
+  ScriptHooks hooks{.warning = [&](const std::string& w) { warnings.push_back(w); }};
+  AppState state;
+  RunScriptLine(state, "open " + crashed.path.string(), hooks);
+  ASSERT_EQ(warnings.size(), 2u);  // the autosave; the fixture's video is nowhere
+  EXPECT_NE(warnings[0].find("s.json.autosave holds edits that were never saved"), std::string::npos) << warnings[0];
+  RunScriptLine(state, "paint 60 70 stop_left", hooks);
+  const std::string refused = egonav::testing::ErrorOf([&] { RunScriptLine(state, "save", hooks); });
+  EXPECT_NE(refused.find("saving would drop them"), std::string::npos) << refused;
+  ASSERT_TRUE(FindRecovery(crashed.path));
+  EXPECT_EQ(RecoverDocument(crashed.path).session.FinalAction(10), testing::kStop);
+  EXPECT_NE(egonav::testing::ErrorOf([&] { RunScriptLine(state, "process walk.mp4 other.session.json", hooks); })
+                .find("the open session has unsaved changes"),
+            std::string::npos);
+  EXPECT_EQ(state.doc->path, crashed.path);
+  EXPECT_FALSE(state.job.running());
+  // Saved elsewhere, the autosave is not this file's: kept, and the save goes ahead.
+  RunScriptLine(state, "save " + (dir / "copy.json").string(), hooks);
+  EXPECT_TRUE(FindRecovery(crashed.path));
 }
 
 // Words a script gets wrong are errors, not silent no-ops; a paint past the
@@ -474,8 +527,11 @@ TEST(Script, ErrorsNameFileAndLine) {
   RunScript(fresh, dir / "warn.txt", {.warning = [&](const std::string& w) { warnings.push_back(w); }});
   ASSERT_TRUE(fresh.doc.has_value());
   EXPECT_EQ(fresh.doc->path, dir / "out" / "session.json");
-  ASSERT_FALSE(warnings.empty());
-  EXPECT_EQ(warnings[0].rfind((dir / "warn.txt").string() + ":2: set forward_threshold 1.5: ", 0), 0u) << warnings[0];
+  ASSERT_GE(warnings.size(), 2u);
+  // The fixture's video is nowhere: said as the studio's status bar says it.
+  EXPECT_EQ(warnings[0], (dir / "warn.txt").string() + ":1: open " + (dir / "out").string() +
+                             ": video not found: /nonexistent/walk.mp4");
+  EXPECT_EQ(warnings[1].rfind((dir / "warn.txt").string() + ":2: set forward_threshold 1.5: ", 0), 0u) << warnings[1];
   std::ofstream(dir / "unknown.txt") << "set kalman_qq 1\n";
   EXPECT_EQ(egonav::testing::ErrorOf([&] { RunScript(state, dir / "unknown.txt", {}); }),
             "script: " + (dir / "unknown.txt").string() +

@@ -83,6 +83,12 @@ TEST(VideoPanel, OverlaysWaitForThePictureOfTheirFrame) {
   EXPECT_EQ(g.video_picture_frame, 30) << "the picture is still frame 30's";
   EXPECT_EQ(g.overlay_points, 0u);
   EXPECT_EQ(g.overlay_lines, 0u);
+  // Once the decoder has found the file ending before it, the note says so
+  // (it had said "decoding frame 50" for good: a truncated file).
+  EXPECT_FALSE(f.state.frames->Wait(50, 30.0));
+  ASSERT_TRUE(f.state.frames->PastEnd(50));
+  f.studio->Render(3, {}, "Video");
+  EXPECT_EQ(g.video_note, "frame 30 (frame 50 is not in the video file)");
   // Once a picture of the frame is there, its overlays are drawn.
   f.state.SetFrame(5);
   ASSERT_TRUE(f.state.frames->Wait(5, 30.0));

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/pipeline/assets.h"
 #include "core/pipeline/export.h"
 #include "tests/test_support.h"
 #include "tests/ui/session_fixture.h"
@@ -58,6 +59,44 @@ TEST(ProcessingJob, ReportsProgressTo100PercentAndOpensTheSession) {
   EXPECT_TRUE(fs::exists(dir / "v.session.json"));
   EXPECT_EQ(state.frame_count(), 45);
   EXPECT_EQ(state.doc->path, dir / "v.session.json");
+  // Labelled with the bundled default preset, as `egonav process` labels it,
+  // not with MotionOptions' built-in values.
+  EXPECT_EQ(motion::ToJson(state.doc->session.motion), motion::ToJson(pipeline::LoadPreset("default")));
+  EXPECT_NE(motion::ToJson(motion::MotionOptions{}), motion::ToJson(pipeline::LoadPreset("default")));
+}
+
+// Processing a video onto the open session's own file: refused while it has
+// unsaved changes; edits made while it runs are not saved over the new
+// session (the question offers Discard, and a save is refused).
+TEST(ProcessingJob, OntoTheOpenEditedSessionLosesNeitherTheEditsNorTheNewSession) {
+  egonav::testing::TempDir dir;
+  testing::WriteTestVideo(dir / "v.avi", 45);
+  AppState state;
+  state.process_options.vo.process_width_px = 320;
+  auto process = [&] {
+    state.StartProcessing(dir / "v.avi", dir / "v.session.json");
+    state.job.Join();
+    state.PollJobs();
+  };
+  process();
+  ASSERT_TRUE(state.doc.has_value());
+  state.PaintFrames({5, 15}, testing::kStop.Index());
+  for (const fs::path& spelling : {dir / "v.session.json", dir / "." / "v.session.json"}) {
+    const std::string refused = egonav::testing::ErrorOf([&] { state.StartProcessing(dir / "v.avi", spelling); });
+    EXPECT_NE(refused.find("is the open session's file, and the session has unsaved changes"), std::string::npos)
+        << refused;
+  }
+  EXPECT_FALSE(state.job.running());
+  state.Save();
+  state.StartProcessing(dir / "v.avi", dir / "v.session.json");
+  state.PaintFrames({20, 30}, testing::kStop.Index());  // while it runs
+  state.job.Join();
+  state.PollJobs();
+  ASSERT_TRUE(state.pending_replace);
+  EXPECT_TRUE(state.pending_replace_is_own_file);
+  EXPECT_THROW(state.Save(), Error) << "the edits had been saved over the new session";
+  EXPECT_TRUE(state.doc->dirty());
+  EXPECT_TRUE(OpenDocument(dir / "v.session.json").session.corrections.empty()) << "the new session";
 }
 
 TEST(ProcessingJob, CancelStopsItAndWritesNothing) {

@@ -13,6 +13,7 @@
 #include "core/dataset/episodes.h"
 #include "core/dataset/export_common.h"
 #include "core/geometry/rotation.h"
+#include "core/pipeline/assets.h"
 #include "core/pipeline/export.h"
 #include "core/pipeline/export_manifest.h"
 #include "core/pipeline/outputs.h"
@@ -29,6 +30,12 @@ namespace egonav::ui {
 namespace fs = std::filesystem;
 
 namespace {
+// Whether two paths name one file, also when one of them does not exist yet.
+bool SameFile(const fs::path& a, const fs::path& b) {
+  if (a.empty() || b.empty()) return false;
+  std::error_code ec;
+  return fs::weakly_canonical(fs::absolute(a), ec) == fs::weakly_canonical(fs::absolute(b), ec);
+}
 
 // The studio's settings folder: $XDG_CONFIG_HOME/egonav, else ~/.config/egonav.
 fs::path ConfigFolder() {
@@ -148,7 +155,10 @@ void AppState::OpenSessionAsking(const fs::path& path) {
   CommitPendingEdit();  // text being typed is an unsaved change too
   if (doc && doc->dirty()) {
     pending_replace = open;
-    pending_replace_what = "Opening " + path.string();
+    pending_replace_is_own_file = SameFile(doc->path, path);
+    pending_replace_what = pending_replace_is_own_file
+                               ? path.string() + " now holds a new session; opening it"
+                               : "Opening " + path.string();
     return;
   }
   open();
@@ -371,9 +381,19 @@ void AppState::ClearFrames(dataset::FrameRange range) {
 }
 
 void AppState::StartProcessing(const fs::path& video, const fs::path& session_out) {
+  // The new session would replace the file these edits are to be saved in.
+  CommitPendingEdit();
+  if (doc && doc->dirty() && SameFile(doc->path, session_out))
+    throw Error("process", session_out.string(),
+                "is the open session's file, and the session has unsaved changes: save or undo them first, or "
+                "process into another file");
   pipeline::ProcessOptions options = process_options;
   options.feature_log_path = pipeline::FeatureLogPathFor(session_out);  // the overlays while playing
-  job.Start("process " + video.filename().string(), [options, video, session_out](const Progress& progress) {
+  job.Start("process " + video.filename().string(), [options, preset = process_preset, video,
+                                                     session_out](const Progress& progress) mutable {
+    // The same labels as `egonav process` gives the video: the bundled preset,
+    // not MotionOptions' built-in values.
+    if (!preset.empty()) options.motion = pipeline::LoadPreset(preset);
     dataset::Session session = pipeline::ProcessVideo(video, options, progress);
     // Processing onto a saved session (a video dropped again) keeps that one
     // beside it, with its corrections and episodes, as `process --overwrite` does.
@@ -608,6 +628,7 @@ void AppState::Refresh() {
 
 void AppState::Notify(std::string message) {
   log.push_back(std::move(message));
+  ++notifications;
   if (log.size() > 200) log.erase(log.begin());
 }
 

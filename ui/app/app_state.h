@@ -99,6 +99,7 @@ struct UiGeometry {
   bool video_from_proxy = false;           // the picture is not the exact frame: the scrub proxy's or a keyframe preview
   int64_t video_keyframe_preview = -1;     // the picture is this keyframe's preview (the frame is being decoded); -1 not
   int64_t video_picture_frame = -1;        // the frame the picture shows (another while a seek decodes); -1 none
+  std::string video_note;                  // the note on the picture ("frame 30 (decoding frame 50)"); empty: none
   size_t overlay_points = 0, overlay_lines = 0;
   PlanMap trajectory_vo, trajectory_unicycle;
   std::vector<float> history_rows;         // "(opened)" first, then each entry
@@ -184,6 +185,9 @@ class AppState {
   FrameCacheOptions frame_cache_options;
   ThumbnailOptions thumbnail_options;
   pipeline::ProcessOptions process_options;  // what StartProcessing runs with
+  // The motion preset StartProcessing labels with (a name in assets/presets or
+  // a file), as `egonav process --preset` does; empty = process_options.motion.
+  std::string process_preset = "default";
   // Scrub proxy (core/video/scrub_proxy.h): when a video opens, its proxy is
   // found in the cache folder or built on `proxy_job` at low priority; once it
   // exists, `proxy_frames` serves a frame the exact cache has not decoded yet
@@ -226,6 +230,7 @@ class AppState {
   std::string job_kind;  // "process" | "export"
   std::vector<std::string> recent_files;
   std::vector<std::string> log;    // messages, newest last
+  uint64_t notifications = 0;      // Notify calls so far: a script tells which messages a line added
   std::string error_message;       // shown in a modal until dismissed
   bool confirm_close = false;      // unsaved-changes prompt is open
   bool quit = false;               // the app should exit now
@@ -234,6 +239,10 @@ class AppState {
   // Discard, Cancel); `pending_replace_what` says what it is.
   std::function<void()> pending_replace;
   std::string pending_replace_what;
+  // The session to open is the open one's own file, rewritten meanwhile (a
+  // video processed onto it): saving the edits there would destroy it, so the
+  // question offers Discard or Cancel (then Save As), not Save.
+  bool pending_replace_is_own_file = false;
   std::filesystem::path recovery_offer;  // autosave found for the session being opened
   // Questions about the session's video, asked by the studio's video dialog:
   // the file is not there (ask for its new location), or the file there is

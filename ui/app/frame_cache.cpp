@@ -95,6 +95,11 @@ std::string FrameCache::LastError() const {
   return error_;
 }
 
+bool FrameCache::PastEnd(int64_t index) const {
+  std::lock_guard lock(mu_);
+  return end_index_ >= 0 && index >= end_index_;
+}
+
 void FrameCache::Run() {
   std::unique_lock lock(mu_);
   while (!stop_) {

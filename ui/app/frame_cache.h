@@ -76,6 +76,9 @@ class FrameCache {
   const video::VideoInfo& Info() const { return info_; }
   FrameCacheStats Stats() const;
   std::string LastError() const;
+  // Whether the decoder found the file ending before `index` (a truncated
+  // file, or frames the session has and this file not): it never comes.
+  bool PastEnd(int64_t index) const;
 
  private:
   void Run();

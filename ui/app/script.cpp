@@ -139,8 +139,7 @@ dataset::FrameRange WithinSession(const AppState& app, dataset::FrameRange range
 // The episode a line edits: the selected one if `wanted` holds for it, else
 // the first that it holds for (a script selects no episode: 'frame 120' then
 // 'instruction ...' had set the first episode's), else the selected one
-// (trim and split then say what is wrong; an instruction for a frame that no
-// episode holds goes to it). The choice stays selected.
+// (trim and split then say what is wrong). The choice stays selected.
 size_t EpisodeWhere(AppState& app, const std::string& line,
                     const std::function<bool(const dataset::Episode&)>& wanted) {
   const auto& episodes = app.doc->session.episodes;
@@ -150,6 +149,23 @@ size_t EpisodeWhere(AppState& app, const std::string& line,
   for (size_t i = 0; i < episodes.size(); ++i)
     if (wanted(episodes[i])) return selected = i;
   return selected;
+}
+
+// The episode holding the current frame, for lines that edit "this frame's
+// episode"; a frame between episodes is an error (it had edited the selected
+// episode, which the line's author may not be looking at).
+size_t EpisodeOfCurrentFrame(AppState& app, const std::string& line) {
+  const int64_t f = app.view.frame;
+  const size_t episode = EpisodeWhere(app, line, [&](const dataset::Episode& e) { return e.range.Contains(f); });
+  if (!app.doc->session.episodes[episode].range.Contains(f)) {
+    std::string ranges;
+    for (const dataset::Episode& e : app.doc->session.episodes)
+      ranges += (ranges.empty() ? "" : ", ") + e.id + " " + std::to_string(e.range.begin) + "-" +
+                std::to_string(e.range.end - 1);
+    throw Error("script", line, "frame " + std::to_string(f) + " is in no episode (" + ranges +
+                                    "): go to one of their frames with 'frame N' first");
+  }
+  return episode;
 }
 
 void WaitForJob(AppState& app) {
@@ -179,6 +195,7 @@ void SettleVideoQuestion(AppState& app) {
 
 void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks& hooks) {
   const std::string line = WithoutComment(written);
+  const uint64_t notified_before = app.notifications;
   std::istringstream in(line);
   std::string cmd;
   if (!(in >> cmd) || cmd[0] == '#') return;
@@ -206,16 +223,24 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
       throw Error("script", line,
                   "the open session has unsaved changes (add 'save' before opening another, or 'undo' them)");
     app.OpenSession(path);
+    if (!app.recovery_offer.empty() && hooks.warning)  // the studio's Recover question; 'save' refuses to drop it
+      hooks.warning(line + ": " + AutosavePath(app.recovery_offer).string() +
+                    " holds edits that were never saved (a studio that crashed?); left as it is: open the session "
+                    "in the studio to recover or discard them");
     app.recovery_offer.clear();
   } else if (cmd == "process") {
     std::string video, out;
     check(static_cast<bool>(in >> video >> out), "process VIDEO SESSION.json");
+    // The studio asks before the new session replaces an edited one; no one answers here.
+    if (app.doc && app.doc->dirty())
+      throw Error("script", line,
+                  "the open session has unsaved changes (add 'save' before processing another, or 'undo' them)");
     app.StartProcessing(video, out);
     WaitForJob(app);
-    // Where the session it replaced was kept, as `egonav process` says.
+    // What `egonav process` warns about: a video that ended early, VO
+    // failures, where the session it replaced was kept.
     if (hooks.warning && app.doc)
-      for (const std::string& w : app.doc->session.warnings)
-        if (w.rfind("output: ", 0) == 0) hooks.warning(line + ": " + w);
+      for (const std::string& w : app.doc->session.warnings) hooks.warning(line + ": " + w);
   } else if (cmd == "frame") {
     int64_t f;
     check(ReadWhole(in, f), "frame N");
@@ -239,9 +264,7 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     const std::string text = Rest(in);
     check(!Trimmed(text).empty(), "instruction TEXT");  // an empty line had cleared the instruction
     RequireDoc(app, cmd);
-    const int64_t f = app.view.frame;
-    const size_t episode = EpisodeWhere(app, line, [&](const dataset::Episode& e) { return e.range.Contains(f); });
-    app.doc->Do(SetInstruction(app.doc->session, episode, text));
+    app.doc->Do(SetInstruction(app.doc->session, EpisodeOfCurrentFrame(app, line), text));
   } else if (cmd == "tag") {
     // A tag of the current frame's episode, as the Episodes tab sets it;
     // without a value, the tag is removed.
@@ -250,8 +273,7 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     const std::string value = Trimmed(Rest(in));  // the rest of the line: "red apple"
     check(!key.empty(), "tag KEY [VALUE] (fruit, goal, start, condition, source or any key)");
     RequireDoc(app, cmd);
-    const int64_t f = app.view.frame;
-    const size_t episode = EpisodeWhere(app, line, [&](const dataset::Episode& e) { return e.range.Contains(f); });
+    const size_t episode = EpisodeOfCurrentFrame(app, line);
     auto tags = app.doc->session.episodes[episode].tags;
     if (value.empty()) {
       if (!tags.erase(key)) throw Error("script", line, "the episode has no tag '" + key + "' to remove");
@@ -317,6 +339,14 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
   } else if (cmd == "save") {
     RequireDoc(app, cmd);
     const std::string path = Rest(in);
+    // A save drops the session's autosave; one left by a studio that crashed
+    // holds edits nobody saved, which the studio offers to recover.
+    const std::filesystem::path target = path.empty() ? app.doc->path : std::filesystem::path(path);
+    if (!app.doc->recovered && !app.doc->autosaved && !target.empty())
+      if (const auto autosave = FindRecovery(target))
+        throw Error("script", line,
+                    autosave->string() + " holds edits that were never saved (a studio that crashed?); saving "
+                    "would drop them: open the session in the studio to recover or discard them first");
     path.empty() ? app.Save() : app.SaveAs(path);
   } else if (cmd == "export") {
     std::string format, dir, replace;
@@ -328,6 +358,13 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
       throw Error("script", line,
                   "the session's video is not at " + app.doc->session.source.path +
                       " (moved?); give its new location with a 'video PATH' line first");
+    if (format != "tum")
+      if (const std::string other = pipeline::OtherVideoThanProcessed(app.doc->session, app.doc->session.source.path);
+          !other.empty())
+        throw Error("script", line,
+                    "the session's video " + app.doc->session.source.path + " " + other +
+                        "; if it is a remuxed or re-encoded copy of the same recording, say so with a 'video " +
+                        app.doc->session.source.path + " same-recording' line first");
     // As `egonav export`: an earlier export there is replaced only when the line says so.
     app.StartExport(format, dir, /*replace_earlier=*/replace == "overwrite");
     WaitForJob(app);
@@ -400,6 +437,13 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
   }
   app.Refresh();
   SettleVideoQuestion(app);  // also after an undo or redo of a relocation, which reopens the video
+  // What the studio says about the video and its overlays (not found, another
+  // file, unreadable, no feature log), which its status bar would show.
+  if (hooks.warning) {
+    const uint64_t added = std::min<uint64_t>(app.notifications - notified_before, app.log.size());
+    for (size_t i = app.log.size() - added; i < app.log.size(); ++i)
+      if (app.log[i].rfind("video", 0) == 0 || app.log[i].rfind("overlays: ", 0) == 0) hooks.warning(line + ": " + app.log[i]);
+  }
 }
 
 void RunScript(AppState& app, const std::filesystem::path& script, const ScriptHooks& hooks) {

@@ -622,6 +622,9 @@ void StudioApp::DrawModals() {
     ImGui::OpenPopup("Replace the session?");
   if (BeginModal("Replace the session?")) {
     ImGui::Text("The session has unsaved changes. %s replaces it.", state_.pending_replace_what.c_str());
+    if (state_.pending_replace_is_own_file)
+      ImGui::TextUnformatted("Saving the changes there would overwrite the new session: Discard opens it;\n"
+                             "Cancel keeps editing (Save As keeps the changes in another file).");
     auto go_on = [&](bool save) {
       std::function<void()> replace = std::move(state_.pending_replace);
       state_.pending_replace = nullptr;
@@ -635,8 +638,10 @@ void StudioApp::DrawModals() {
       }
       replace();
     };
-    if (ModalButton("Save and open")) go_on(true);
-    ImGui::SameLine();
+    if (!state_.pending_replace_is_own_file) {
+      if (ModalButton("Save and open")) go_on(true);
+      ImGui::SameLine();
+    }
     if (ModalButton("Discard")) go_on(false);
     ImGui::SameLine();
     if (ModalButton("Cancel")) {

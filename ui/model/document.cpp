@@ -19,12 +19,23 @@ namespace fs = std::filesystem;
 void Document::Save(const fs::path& to) {
   const fs::path target = to.empty() ? path : to;
   if (target.empty()) throw Error("save", "", "the session has no file name yet; use Save As");
+  if (target == path && disk_stamp) {
+    const std::optional<FileStamp> now = StampOf(target);
+    if (now && *now != *disk_stamp)
+      throw Error("save", target.string(),
+                  "changed on disk since it was opened (saved by another studio window, a script or egonav "
+                  "process): use Save As to keep both, or reopen it");
+  }
   if (target != path) dataset::AdoptIdOfReplacedSession(session, target);  // Save As over another session
   if (session.id.empty()) session.id = dataset::NewSessionId();  // a session from before ids gets one
+  RemoveTempFilesOfDeadWriters(target.parent_path().empty() ? "." : target.parent_path());  // a save killed mid-write
   dataset::SaveSession(session, target);
+  disk_stamp = StampOf(target);
   std::error_code ec;
   fs::remove(AutosavePath(target), ec);
-  if (!path.empty() && path != target) fs::remove(AutosavePath(path), ec);
+  // Saved elsewhere: the old file's autosave goes if it held this document's
+  // edits, not if a studio that crashed left it there (still to recover).
+  if (!path.empty() && path != target && (autosaved || recovered)) fs::remove(AutosavePath(path), ec);
   path = target;
   undo.MarkClean();
   recovered = false;
@@ -47,6 +58,7 @@ dataset::Session ReadSessionFile(const fs::path& path) {
 
 Document OpenDocument(const fs::path& path) {
   Document doc;
+  doc.disk_stamp = StampOf(path);  // before reading: a write while it is read is caught on save
   doc.session = ReadSessionFile(path);
   doc.path = path;
   return doc;
@@ -113,6 +125,7 @@ std::string DescribeRecovery(const fs::path& session_path) {
 
 Document RecoverDocument(const fs::path& session_path) {
   Document doc;
+  doc.disk_stamp = StampOf(session_path);
   doc.session = ReadSessionFile(AutosavePath(session_path));
   doc.path = session_path;
   doc.recovered = true;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "core/dataset/session.h"
+#include "core/util/atomic_file.h"
 #include "ui/commands/undo_stack.h"
 
 namespace egonav::ui {
@@ -27,6 +28,10 @@ struct Document {
   // wrote it). Once the edits are undone back to the saved state it is
   // stale: kept, the next start would offer to restore the undone edits.
   bool autosaved = false;
+  // The file at `path` as this document last read or wrote it: a save over a
+  // file someone else wrote since (another studio window, a script, egonav
+  // process) is refused rather than dropping their work. Unset: not checked.
+  std::optional<FileStamp> disk_stamp;
 
   void Do(std::unique_ptr<Command> command) { undo.Push(std::move(command), session); }
   bool Undo() { return undo.Undo(session); }
@@ -34,7 +39,9 @@ struct Document {
   bool dirty() const { return recovered || !undo.IsClean(); }
   // For the status bar: "not saved yet" (no file), "unsaved changes" or "saved".
   const char* SaveState() const;
-  // Saves to `to` (default: path) atomically, removes the autosave, and marks clean.
+  // Saves to `to` (default: path) atomically, removes the autosave, and marks
+  // clean. Throws Error when `path` changed on disk since it was read (see
+  // disk_stamp).
   void Save(const std::filesystem::path& to = {});
   // Removes the autosave this document wrote once it holds nothing unsaved.
   void DropStaleAutosave();

@@ -170,15 +170,20 @@ class VideoPanel : public Panel {
     if (v.show_vo_status) DrawInfo(app, dl, p0, h, ins);
     geo.video_from_proxy = picture && shown_ != Shown::kExact;
     geo.video_keyframe_preview = picture && shown_ == Shown::kKeyframe ? shown_keyframe_ : -1;
+    geo.video_note.clear();
     if (geo.video_from_proxy || picture_lags) {  // say why the picture is soft, or not this frame yet
       char note[96] = "scrub proxy";
       if (shown_ == Shown::kKeyframe)
         std::snprintf(note, sizeof note, "keyframe %lld (decoding this frame)", static_cast<long long>(shown_keyframe_));
       else if (picture_lags)
+        // Past the end of the file (truncated, or not the file processed) the
+        // frame never comes: said so, rather than "decoding" for good.
         std::snprintf(note, sizeof note,
-                      app.frames && !app.frames->LastError().empty() ? "frame %lld (frame %lld could not be decoded)"
-                                                                     : "frame %lld (decoding frame %lld)",
+                      app.frames && app.frames->PastEnd(v.frame)    ? "frame %lld (frame %lld is not in the video file)"
+                      : app.frames && !app.frames->LastError().empty() ? "frame %lld (frame %lld could not be decoded)"
+                                                                       : "frame %lld (decoding frame %lld)",
                       static_cast<long long>(shown_frame_), static_cast<long long>(v.frame));
+      geo.video_note = note;
       const ImVec2 size = ImGui::CalcTextSize(note);
       dl->AddText(ImVec2(p0.x + w - size.x - 8, p0.y + h - size.y - 6), IM_COL32(230, 230, 230, 200), note);
     }
