@@ -13,7 +13,11 @@
 namespace egonav::cli {
 namespace {
 std::atomic<bool> g_cancel{false};
-extern "C" void OnInterrupt(int) { g_cancel = true; }
+std::atomic<int> g_signal{0};
+extern "C" void OnInterrupt(int signal) {
+  g_signal = signal;
+  g_cancel = true;
+}
 }  // namespace
 
 void AddOutputFlags(CLI::App& command, OutputFlags& flags) {
@@ -22,12 +26,17 @@ void AddOutputFlags(CLI::App& command, OutputFlags& flags) {
 }
 
 Progress MakeProgress(const OutputFlags& flags) {
+  // Ctrl+C and a scheduler's SIGTERM end the work the same way: what it has
+  // written so far is left whole, its temporary files removed.
   std::signal(SIGINT, OnInterrupt);
+  std::signal(SIGTERM, OnInterrupt);
   Progress progress;
   progress.cancel = &g_cancel;
   if (!flags.quiet) progress.report = StderrProgressLine();
   return progress;
 }
+
+int CancellingSignal() { return g_signal; }
 
 void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std::string& text,
                  const std::vector<std::string>& warnings) {

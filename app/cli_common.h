@@ -23,6 +23,9 @@ void AddOutputFlags(CLI::App& command, OutputFlags& flags);
 
 // Progress on stderr (unless quiet); Ctrl+C requests cancellation.
 Progress MakeProgress(const OutputFlags& flags);
+// The signal that cancelled the work (SIGINT from Ctrl+C, SIGTERM from a
+// cluster scheduler's preemption); 0 when none came.
+int CancellingSignal();
 
 // Prints `json` when --json, otherwise `text`, on stdout, and then (without
 // --json: the JSON carries them) each warning as "egonav: warning: ..." on

@@ -98,6 +98,7 @@ void AddProcessCommand(CLI::App& app) {
     // feature log is written into it); removed again if the run fails.
     const bool made_folder = !std::filesystem::exists(out);
     EnsureWritableDirectory(out, "output");
+    RemoveTempFilesOfDeadWriters(out);  // a run killed here before (it may fail again, never reaching the clean-up)
     if (!args->no_feature_log) args->options.feature_log_path = pipeline::FeatureLogPathFor(out / pipeline::kSessionFileName);
     dataset::Session session;
     try {

@@ -1,6 +1,7 @@
 // egonav: the headless command line. Thin: parses arguments, calls core/pipeline,
 // prints one clear line on error.
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <regex>
@@ -96,10 +97,12 @@ int main(int argc, char** argv) {
     // or a required flag "missing" (--ground-truht for --ground-truth).
     const std::string flag = egonav::cli::UnknownFlag(app, argc, argv);
     return Fail("error", flag.empty() ? std::string(e.what()) + " (see --help)" : flag, 2);
-  } catch (const egonav::Cancelled&) {
+  } catch (const egonav::Cancelled& e) {
     egonav::EndStderrProgressLine();
-    std::fprintf(stderr, "egonav: cancelled\n");
-    return 130;
+    std::fprintf(stderr, "egonav: cancelled%s%s%s\n", e.note().empty() ? "" : " (", e.note().c_str(),
+                 e.note().empty() ? "" : ")");
+    const int signal = egonav::cli::CancellingSignal();
+    return 128 + (signal ? signal : SIGINT);  // 130 for Ctrl+C, 143 for SIGTERM, as the shell reports them
   } catch (const egonav::Error& e) {
     const egonav::cli::FlagErrorReport report = egonav::cli::InTermsOfFlags(e);
     return Fail("error", report.message, report.usage_mistake ? 2 : 1);

@@ -295,6 +295,11 @@ nlohmann::json ProvenanceJson(const Session& session, const Episode& episode, co
     prompts.push_back({{"range", {p.range.begin, p.range.end}}, {"text", p.text}});
   j["episode"]["prompts"] = std::move(prompts);
   j["export"] = export_options;
+  // How the output folder was treated and which other episodes went with this
+  // one did not make it: an episode's file is the same bytes with or without
+  // --overwrite, exported alone or with the whole session.
+  j["export"].erase("overwrite");
+  j["export"].erase("episode_ids");
   j["image_camera"] = geometry::CameraToJson(image_camera);
   return j;
 }

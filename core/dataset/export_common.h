@@ -116,7 +116,8 @@ void RequireInstructions(const std::vector<const Episode*>& episodes, const std:
 
 // What made an export: egonav version, source video, episode (id, range,
 // tags, prompts), the session's extractor/matcher/VO/motion options and
-// mounting, and the exporter's own options. "camera" is VO's (at VO
+// mounting, and the exporter's own options (but for overwrite and
+// episode_ids, which change no episode's content). "camera" is VO's (at VO
 // resolution); "image_camera" is that of the exported images.
 nlohmann::json ProvenanceJson(const Session& session, const Episode& episode, const nlohmann::json& export_options,
                               const geometry::CameraIntrinsics& image_camera);

@@ -4,6 +4,7 @@
 
 #include "core/dataset/episodes.h"
 #include "core/geometry/tum.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
 namespace egonav::dataset {
@@ -26,10 +27,18 @@ void ExportTum(const Session& session, const std::string& episode_id, const std:
   comment += "episode: " + episode.id + " frames [" + std::to_string(episode.range.begin) + ", " +
              std::to_string(episode.range.end) + ")\n";
   comment += "t tx ty tz qx qy qz qw";
-  geometry::WriteTum(path, poses, comment);
+  // Checked before it takes the file's name: a file that fails the check is
+  // not left in place (nor the file it would have replaced lost).
+  AtomicFile file(path);
+  std::vector<geometry::TimedPose> back;
+  try {
+    geometry::WriteTum(file.temp_path(), poses, comment);
+    back = geometry::ReadTum(file.temp_path());  // the check below
+  } catch (const Error& e) {
+    throw Error("tum export", path.string(), e.problem());  // named as the file it is for
+  }
 
   // Check what was written: the writer rounds to 1e-6 s and 1e-9 units.
-  std::vector<geometry::TimedPose> back = geometry::ReadTum(path);
   auto fail = [&](const std::string& problem) {
     throw Error("tum export", path.string(), "check after writing failed: " + problem);
   };
@@ -40,6 +49,7 @@ void ExportTum(const Session& session, const std::string& episode_id, const std:
     if ((back[k].world_from_cam.translation() - poses[k].world_from_cam.translation()).norm() > 1e-6)
       fail("position of pose " + std::to_string(k) + " differs");
   }
+  file.Commit();
 }
 
 }  // namespace egonav::dataset

@@ -242,6 +242,15 @@ std::vector<FrameRecord> FramesFromJson(const json& j, const std::string& where)
       throw Error(kWhat, where, "field '" + row_name + ".index' must be larger than the previous frame's (" +
                                     std::to_string(frames[k - 1].index) + ")");
     if (fr.index < 0) throw Error(kWhat, where, "field '" + row_name + ".index' must be >= 0");
+    // Exports sample frames by their time: a time going back (or not a
+    // number) would repeat one frame over most of an episode.
+    if (!std::isfinite(fr.t_s)) throw Error(kWhat, where, "field '" + row_name + ".t_s' must be a finite number");
+    if (k > 0 && fr.t_s < frames[k - 1].t_s) {
+      char previous[48];
+      std::snprintf(previous, sizeof previous, "%.6f s", frames[k - 1].t_s);
+      throw Error(kWhat, where, "field '" + row_name + ".t_s' must not be smaller than the previous frame's (" +
+                                    previous + ")");
+    }
   }
   return frames;
 }
@@ -588,7 +597,9 @@ std::string SessionDocumentText(const json& doc) {
     if (it == doc.end()) continue;
     if (!first) out += ",\n";
     first = false;
-    out += " " + json(key).dump() + ": ";
+    out += ' ';  // appended piece by piece: GCC 12's -Wrestrict misreads " " + std::string
+    out += json(key).dump();
+    out += ": ";
     if (key != "frames") {
       AppendIndented(out, it.value().dump(1), " ");
       continue;

@@ -1,6 +1,7 @@
 #include "core/geometry/camera.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/util/json_io.h"
 
@@ -58,6 +59,21 @@ void CameraIntrinsics::Check(const std::string& where) const {
   if (width <= 0 || height <= 0) fail("image size must be positive");
   if (!(fx > 0) || !(fy > 0) || !std::isfinite(fx) || !std::isfinite(fy))
     fail("focal lengths fx, fy must be positive numbers");
+  // As --hfov's range: a focal length for another image size, or in other
+  // units, gives a field of view no camera has (and VO rates past a double's range).
+  auto check_view = [&](double focal, int size_px, const char* name, const char* across) {
+    const double view_deg = 2.0 * std::atan(0.5 * size_px / focal) * 180.0 / 3.14159265358979323846;
+    if (view_deg < 1.0 || view_deg > 179.0) {
+      char problem[200];
+      std::snprintf(problem, sizeof problem,
+                    "%s = %g px gives a field of view of %.3g deg across the %s (%d px); it must be 1 to 179 deg "
+                    "(a focal length in pixels of this image size)",
+                    name, focal, view_deg, across, size_px);
+      fail(problem);
+    }
+  };
+  check_view(fx, width, "fx", "width");
+  check_view(fy, height, "fy", "height");
   if (!std::isfinite(cx) || !std::isfinite(cy)) fail("principal point must be finite");
   if (cx < -width || cx > 2.0 * width || cy < -height || cy > 2.0 * height)
     fail("principal point lies far outside the image");

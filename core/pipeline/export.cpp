@@ -1,6 +1,7 @@
 #include "core/pipeline/export.h"
 
 #include <algorithm>
+#include <set>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -167,6 +168,8 @@ namespace {
 // when its episode spanned other frames or of an episode removed since (its
 // loader would train on the old cut), or sampled at another rate than the
 // episodes written beside it now.
+std::string EntryOf(const dataset::Session& session, const std::string& format, const dataset::Episode& episode);
+
 void OutdatedEntries(const dataset::Session& session, const ExportOptions& options, const fs::path& out_dir,
                      std::vector<std::string>& warnings) {
   std::optional<ExportManifest> manifest;
@@ -185,10 +188,20 @@ void OutdatedEntries(const dataset::Session& session, const ExportOptions& optio
     return options.episode_ids.empty() ||
            std::find(options.episode_ids.begin(), options.episode_ids.end(), id) != options.episode_ids.end();
   };
+  // What this export writes now, by name: an HDF5 file is named by its
+  // episode's place, so after an episode is removed another one's file takes
+  // its name, and the manifest read before this export still names the old one.
+  std::set<std::string> written_now;
+  try {
+    for (const dataset::Episode* episode : dataset::SelectEpisodes(session, options.episode_ids, "export"))
+      for (const std::string& format : options.formats) written_now.insert(EntryOf(session, format, *episode));
+  } catch (const Error&) {
+    return;  // ExportSession says what is wrong with the selection
+  }
   std::vector<std::string> outdated;
   for (const auto& [entry, frames] : manifest->frames_of) {
     const auto held = manifest->episode_of.find(entry);
-    if (held == manifest->episode_of.end()) continue;
+    if (held == manifest->episode_of.end() || written_now.count(entry)) continue;
     const auto episode = std::find_if(session.episodes.begin(), session.episodes.end(),
                                       [&](const dataset::Episode& e) { return e.id == held->second; });
     const std::string format = fs::path(entry).begin()->string();
@@ -200,7 +213,14 @@ void OutdatedEntries(const dataset::Session& session, const ExportOptions& optio
       outdated.push_back(entry + " holds " + held->second + ", an episode the session no longer has");
       continue;
     }
-    if (rewritten(format, episode->id)) continue;
+    if (rewritten(format, episode->id)) {
+      // Written now under another name (an HDF5 file is named by its place,
+      // and an episode before it was removed): this one is a second copy.
+      if (!options.episode_ids.empty())
+        outdated.push_back(entry + " holds " + episode->id + ", written now as " + EntryOf(session, format, *episode) +
+                           " (an episode before it was removed)");
+      continue;
+    }
     if (frames[0] == episode->range.begin && frames[1] == episode->range.end) continue;
     outdated.push_back(entry + " holds " + episode->id + " as frames " + std::to_string(frames[0]) + "-" +
                        std::to_string(frames[1] - 1) + ", now " + std::to_string(episode->range.begin) + "-" +
@@ -712,14 +732,16 @@ std::vector<fs::path> ExportSession(const dataset::Session& session, const fs::p
     if (written.empty()) throw;
     std::string finished;
     for (const auto& [format, paths] : written) finished += (finished.empty() ? "" : ", ") + format;
+    // Each format is complete or absent: say which are there, so a rerun knows
+    // (a cancelled --overwrite leaves them beside the earlier export's others).
+    const std::string stays = finished + " had been written and stays, listed in " +
+                              (out_dir / kExportManifestName).string() + "; rerun with --overwrite";
     try {
       throw;
     } catch (const Cancelled&) {
-      throw;
+      throw Cancelled(stays);
     } catch (const Error& e) {
-      // Each format is complete or absent: say which are there, so a rerun knows.
-      throw Error(std::string(e.what()) + " (" + finished + " had been written and stays, listed in " +
-                  (out_dir / kExportManifestName).string() + "; rerun with --overwrite)");
+      throw Error(std::string(e.what()) + " (" + stays + ")");
     }
   }
   WriteExportManifest(out_dir, Reconcile(previous, session, episodes, out_dir, written, options.rate_hz, options.episode_ids.empty()));

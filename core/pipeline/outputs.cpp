@@ -1,6 +1,7 @@
 #include "core/pipeline/outputs.h"
 
 #include <cstdio>
+#include <functional>
 #include <optional>
 
 #include "core/geometry/tum.h"
@@ -72,9 +73,9 @@ void KeepReplacedSession(const fs::path& earlier, const fs::path& kept, bool dro
     WriteFileAtomic(kept, text);
     return;
   }
-  std::error_code ec;
-  fs::copy_file(earlier, kept, fs::copy_options::overwrite_existing, ec);
-  if (ec) throw Error("output", kept.string(), "cannot keep the replaced session: " + ec.message());
+  // Whole or not at all, as every other file here: a copy cut short by a full
+  // disk had left half a session under the backup's name.
+  WriteFileAtomic(kept, ReadFileBytes(earlier, "session"));
 }
 
 // What a person made in a saved session that processing does not make:
@@ -144,14 +145,33 @@ void WriteProcessOutputs(const dataset::Session& session, const fs::path& dir, b
     throw Error("output", dir.string(),
                 "already holds a processed session (use --overwrite to replace it)");
   EnsureWritableDirectory(dir, "output");
-  WriteDiagnosticsCsv(session, dir / "diagnostics.csv");
+  // All three are written beside their targets first and put in place only
+  // once every one is complete: a disk filling up on the session had left
+  // this run's diagnostics beside the earlier run's session, a folder that
+  // still read as finished.
+  AtomicFile diagnostics(dir / "diagnostics.csv"), trajectory(dir / "trajectory.tum"),
+      session_file(dir / kSessionFileName);
+  // A failure is said of the file it is for, not of its temporary name.
+  auto stage = [](AtomicFile& file, const std::function<void(const fs::path&)>& write) {
+    try {
+      write(file.temp_path());
+    } catch (const Error& e) {
+      throw Error("output", file.target().string(), e.problem());
+    }
+  };
+  stage(diagnostics, [&](const fs::path& temp) { WriteDiagnosticsCsv(session, temp); });
   std::vector<geometry::TimedPose> poses;
   poses.reserve(session.frames.size());
   for (const auto& f : session.frames) poses.push_back({f.t_s, f.world_from_cam});
-  geometry::WriteTum(dir / "trajectory.tum", poses,
-                     "egonav VO trajectory of " + session.source.path +
-                         "\nT_world_cam, camera optical frame; monocular: no metric scale");
-  dataset::SaveSession(session, dir / kSessionFileName);  // last: marks the folder complete
+  stage(trajectory, [&](const fs::path& temp) {
+    geometry::WriteTum(temp, poses,
+                       "egonav VO trajectory of " + session.source.path +
+                           "\nT_world_cam, camera optical frame; monocular: no metric scale");
+  });
+  stage(session_file, [&](const fs::path& temp) { dataset::SaveSession(session, temp); });
+  diagnostics.Commit();
+  trajectory.Commit();
+  session_file.Commit();  // last: marks the folder complete
   // An earlier run into this folder that was killed left its temporary files.
   RemoveTempFilesOfDeadWriters(dir);
 }

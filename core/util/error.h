@@ -31,6 +31,12 @@ class Error : public std::runtime_error {
 class Cancelled : public Error {
  public:
   Cancelled() : Error("cancelled by user") {}
+  // `note`: what the cancelled work left behind, for the user ("hdf5 had been written and stays ...").
+  explicit Cancelled(std::string note) : Error("cancelled by user; " + note), note_(std::move(note)) {}
+  const std::string& note() const { return note_; }
+
+ private:
+  std::string note_;
 };
 
 }  // namespace egonav

@@ -573,6 +573,29 @@ TEST_F(ExportTest, FolderFormat) {
   EXPECT_EQ(ReadActionsCsv(dir_ / "folder" / "ep001" / "actions.csv").size(), 15u);
 }
 
+// An episode's files do not depend on whether the folder was overwritten or
+// which other episodes were exported with it (the studio's and the CLI's
+// exports are compared byte for byte).
+TEST_F(ExportTest, EpisodeBytesDoNotDependOnOverwriteOrSelection) {
+  auto source = Open();
+  ExportFolder(session_, *source, dir_ / "all", FolderExportOptions{});
+  FolderExportOptions again;
+  again.overwrite = true;
+  again.episode_ids = {"ep001"};
+  source = Open();
+  ExportFolder(session_, *source, dir_ / "one", again);
+  EXPECT_EQ(ReadFileBytes(dir_ / "one" / "ep001" / "episode.json", "t"),
+            ReadFileBytes(dir_ / "all" / "ep001" / "episode.json", "t"));
+  AlohaExportOptions aloha;
+  source = Open();
+  ExportAloha(session_, *source, dir_ / "h_all", aloha);
+  aloha.overwrite = true;
+  aloha.episode_ids = {"ep001"};
+  source = Open();
+  ExportAloha(session_, *source, dir_ / "h_one", aloha);
+  EXPECT_EQ(ReadFileBytes(dir_ / "h_one" / "episode_1.hdf5", "t"), ReadFileBytes(dir_ / "h_all" / "episode_1.hdf5", "t"));
+}
+
 TEST_F(ExportTest, TumTrajectory) {
   ExportTum(session_, "ep001", dir_ / "ep001.tum");
   std::vector<geometry::TimedPose> poses = geometry::ReadTum(dir_ / "ep001.tum");
@@ -584,6 +607,16 @@ TEST_F(ExportTest, TumTrajectory) {
   ExportTum(session_, "ep000", dir_ / "ep001.tum", /*overwrite=*/true);
   EXPECT_EQ(geometry::ReadTum(dir_ / "ep001.tum").size(), 60u);
   EXPECT_THROW(ExportTum(session_, "nope", dir_ / "x.tum"), Error);
+  // A trajectory that fails the check after writing (time going back) takes
+  // neither a new file's name nor the place of the file there.
+  Session backwards = session_;
+  backwards.frames[70].t_s = 100.0;
+  const std::string before = ReadFileBytes(dir_ / "ep001.tum", "t");
+  EXPECT_THROW(ExportTum(backwards, "ep001", dir_ / "new.tum"), Error);
+  EXPECT_FALSE(fs::exists(dir_ / "new.tum"));
+  EXPECT_THROW(ExportTum(backwards, "ep001", dir_ / "ep001.tum", /*overwrite=*/true), Error);
+  EXPECT_EQ(ReadFileBytes(dir_ / "ep001.tum", "t"), before);
+  EXPECT_EQ(Entries(dir_.path()), 2u) << "walk.avi and ep001.tum only";
 }
 
 TEST(PlanSamples, NearestFrameRule) {

@@ -181,6 +181,10 @@ TEST(SessionJson, BadCellsAndRowsAreNamed) {
   j = ValidJson();
   j["frames"]["rows"][7][col(j, "index")] = 2;
   ExpectError(j, {"frames[7].index", "larger than the previous"});
+  // Frame times that go back would repeat one frame over an exported episode.
+  j = ValidJson();
+  j["frames"]["rows"][7][col(j, "t_s")] = -5.0;
+  ExpectError(j, {"frames[7].t_s", "must not be smaller than the previous frame's"});
   j = ValidJson();
   for (const char* q : {"world_qx", "world_qy", "world_qz", "world_qw"}) j["frames"]["rows"][8][col(j, q)] = 0.0;
   ExpectError(j, {"frames[8].world_q", "zero quaternion"});

@@ -352,6 +352,23 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   }
   EXPECT_TRUE(fs::exists(dir / "episodes" / "folder" / "ep001" / "actions.csv"));
   EXPECT_TRUE(fs::exists(dir / "episodes" / "tum" / "ep001.tum"));
+  // The first episode removed, the second's HDF5 file is named episode_0 (by
+  // its place), which the manifest read before the export still gives ep000:
+  // the export of ep001 alone rewrites that file, which is not said to hold a
+  // removed episode.
+  ExportOptions hdf5_only = replace;
+  hdf5_only.formats = {"hdf5"};
+  ExportSession(split, dir / "renamed", hdf5_only);
+  dataset::Session without_first = split;
+  without_first.episodes.erase(without_first.episodes.begin());
+  hdf5_only.episode_ids = {"ep001"};
+  const std::vector<std::string> renamed = ExportWarnings(without_first, hdf5_only, dir / "renamed");
+  for (const std::string& warning : renamed)
+    EXPECT_EQ(warning.find("episode_0.hdf5 holds ep000"), std::string::npos) << warning;
+  ASSERT_FALSE(renamed.empty());
+  EXPECT_NE(renamed.back().find("hdf5/episode_1.hdf5 holds ep001, written now as hdf5/episode_0.hdf5"),
+            std::string::npos)
+      << renamed.back();
   // Merged back (ep001 gone), an export of some formats or episodes leaves
   // ep001's files: said (they had stayed in silence).
   ExportOptions tum_of_ep000 = other_tum;
@@ -760,6 +777,33 @@ TEST(Pipeline, ScaleChainMakesTheSpeedProxyTrackTheWalkingSpeed) {
   // polished on its inliers).
   EXPECT_LT(chained, 0.7 * per_interval) << "chained " << chained << ", per interval " << per_interval;
   EXPECT_LT(chained, 0.09);
+}
+
+// A run that fails while writing its outputs over an earlier run's (a disk
+// filling up) leaves the earlier run's three files as they were: it had left
+// its own diagnostics and trajectory beside the earlier session, a folder that
+// still read as finished.
+TEST(Pipeline, AFailedOverwriteLeavesTheEarlierOutputWhole) {
+  TempDir dir;
+  fs::path walk = testing::SmallWalk(dir.path());
+  ProcessOptions options = DefaultOptions();
+  options.max_frames = 30;
+  const dataset::Session session = ProcessVideo(walk / "video.mp4", options);
+  WriteProcessOutputs(session, dir / "out", false);
+  auto bytes = [&](const char* name) { return ReadFileBytes(dir / "out" / name, "output"); };
+  const std::string diagnostics = bytes("diagnostics.csv"), trajectory = bytes("trajectory.tum"),
+                    saved = bytes(kSessionFileName);
+  dataset::Session later = session;
+  later.frames.resize(20);                    // other diagnostics and trajectory
+  later.source.path = "walk\xff\xfe.mp4";   // not UTF-8: the session file cannot be written
+  const std::string error = egonav::testing::ErrorOf([&] { WriteProcessOutputs(later, dir / "out", true); });
+  EXPECT_NE(error.find((dir / "out" / kSessionFileName).string() + ": "), std::string::npos) << error;
+  EXPECT_EQ(error.find(".tmp."), std::string::npos) << "named by its temporary file: " << error;
+  EXPECT_EQ(bytes("diagnostics.csv"), diagnostics);
+  EXPECT_EQ(bytes("trajectory.tum"), trajectory);
+  EXPECT_EQ(bytes(kSessionFileName), saved);
+  for (const auto& entry : fs::directory_iterator(dir / "out"))
+    EXPECT_NE(entry.path().filename().string()[0], '.') << "left behind: " << entry.path();
 }
 
 // The feature log holds every measured frame; the session finds it again

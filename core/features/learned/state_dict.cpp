@@ -555,7 +555,10 @@ int64_t FloatArray::NumElements() const {
 std::string FloatArray::ShapeString() const {
   if (shape.empty()) return "scalar";
   std::string s;
-  for (size_t i = 0; i < shape.size(); ++i) s += (i ? "x" : "") + std::to_string(shape[i]);
+  for (size_t i = 0; i < shape.size(); ++i) {
+    if (i) s += 'x';
+    s += std::to_string(shape[i]);  // appended apart: GCC 12's -Wrestrict misreads "x" + std::string
+  }
   return s;
 }
 
