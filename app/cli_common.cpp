@@ -14,9 +14,15 @@ namespace egonav::cli {
 namespace {
 std::atomic<bool> g_cancel{false};
 std::atomic<int> g_signal{0};
+// The first signal asks the work to stop cleanly; a second one (the work did
+// not stop soon enough for someone) ends the process as the signal would.
 extern "C" void OnInterrupt(int signal) {
+  if (g_cancel.exchange(true)) {
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+    return;
+  }
   g_signal = signal;
-  g_cancel = true;
 }
 }  // namespace
 

@@ -59,21 +59,6 @@ void CameraIntrinsics::Check(const std::string& where) const {
   if (width <= 0 || height <= 0) fail("image size must be positive");
   if (!(fx > 0) || !(fy > 0) || !std::isfinite(fx) || !std::isfinite(fy))
     fail("focal lengths fx, fy must be positive numbers");
-  // As --hfov's range: a focal length for another image size, or in other
-  // units, gives a field of view no camera has (and VO rates past a double's range).
-  auto check_view = [&](double focal, int size_px, const char* name, const char* across) {
-    const double view_deg = 2.0 * std::atan(0.5 * size_px / focal) * 180.0 / 3.14159265358979323846;
-    if (view_deg < 1.0 || view_deg > 179.0) {
-      char problem[200];
-      std::snprintf(problem, sizeof problem,
-                    "%s = %g px gives a field of view of %.3g deg across the %s (%d px); it must be 1 to 179 deg "
-                    "(a focal length in pixels of this image size)",
-                    name, focal, view_deg, across, size_px);
-      fail(problem);
-    }
-  };
-  check_view(fx, width, "fx", "width");
-  check_view(fy, height, "fy", "height");
   if (!std::isfinite(cx) || !std::isfinite(cy)) fail("principal point must be finite");
   if (cx < -width || cx > 2.0 * width || cy < -height || cy > 2.0 * height)
     fail("principal point lies far outside the image");
@@ -118,8 +103,33 @@ CameraIntrinsics CameraFromJson(const nlohmann::json& j, const std::string& what
   return cam;
 }
 
+namespace {
+// A calibration file's focal lengths, not a saved session's (one that an
+// earlier egonav accepted still opens): a focal length for another image
+// size gives a field of view no camera has, and VO rates past a double's range
+// (fx = 1e308). Per axis, a little wider than --hfov's 1-179 deg across the
+// long side (at 1.5 deg on 16:9 the short side spans 0.84 deg).
+void CheckFieldOfView(const CameraIntrinsics& cam, const std::string& where) {
+  auto check = [&](double focal, int size_px, const char* name, const char* across) {
+    const double view_deg = 2.0 * std::atan(0.5 * size_px / focal) * 180.0 / 3.14159265358979323846;
+    if (view_deg < 0.5 || view_deg > 179.5) {
+      char problem[200];
+      std::snprintf(problem, sizeof problem,
+                    "%s = %g px gives a field of view of %.3g deg across the %s (%d px); it must be 0.5 to 179.5 "
+                    "deg (a focal length in pixels of this image size)",
+                    name, focal, view_deg, across, size_px);
+      throw Error("calibration", where, problem);
+    }
+  };
+  check(cam.fx, cam.width, "fx", "width");
+  check(cam.fy, cam.height, "fy", "height");
+}
+}  // namespace
+
 CameraIntrinsics LoadCameraJson(const std::filesystem::path& path) {
-  return CameraFromJson(ReadJsonFile(path, "calibration"), "calibration", path.string());
+  CameraIntrinsics cam = CameraFromJson(ReadJsonFile(path, "calibration"), "calibration", path.string());
+  CheckFieldOfView(cam, path.string());
+  return cam;
 }
 
 Calibration LoadCalibrationJson(const std::filesystem::path& path) {
@@ -136,6 +146,7 @@ Calibration LoadCalibrationJson(const std::filesystem::path& path) {
     j.erase("orientation");
   }
   calibration.camera = CameraFromJson(j, "calibration", path.string());
+  CheckFieldOfView(calibration.camera, path.string());
   return calibration;
 }
 

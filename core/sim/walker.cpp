@@ -193,11 +193,14 @@ void WalkerOptions::Check() const {
     if (!(x > 0) || !(x <= max)) fail(field, range);
   };
   positive(camera_height_m, "camera_height_m", 3.0);
-  if (!(handheld_below_eyes_m >= 0 && handheld_below_eyes_m < camera_height_m - 0.2))
+  // A style's own offsets are checked against the height only for that style:
+  // a low camera height (a trajectory at a robot's height) is no phone's.
+  if (!(handheld_below_eyes_m >= 0) ||
+      (style == CameraStyle::kHandheld && !(handheld_below_eyes_m < camera_height_m - 0.2)))
     fail("handheld_below_eyes_m", "must be at least 0 and leave the phone 0.2 m above the floor");
   if (!(handheld_pitch_down_deg >= -45 && handheld_pitch_down_deg <= 60))
     fail("handheld_pitch_down_deg", "must be between -45 and 60 degrees");
-  if (!(chest_below_eyes_m >= 0 && chest_below_eyes_m < camera_height_m - 0.2))
+  if (!(chest_below_eyes_m >= 0) || (style == CameraStyle::kChest && !(chest_below_eyes_m < camera_height_m - 0.2)))
     fail("chest_below_eyes_m", "must be at least 0 and leave the camera 0.2 m above the floor");
   if (!(chest_pitch_down_deg >= -45 && chest_pitch_down_deg <= 60))
     fail("chest_pitch_down_deg", "must be between -45 and 60 degrees");

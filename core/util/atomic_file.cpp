@@ -98,25 +98,28 @@ bool ChangedRecently(const fs::path& dir, int minutes) {
     if (std::error_code t; fs::last_write_time(it->path(), t) > since) return true;
   return false;
 }
-}  // namespace
 
-int RemoveLeftoversOfDeadWriters(const fs::path& dir, const std::string& tag, bool directories) {
+// Those whose name starts with `prefix` ("" = all).
+int RemoveLeftovers(const fs::path& dir, const std::string& tag, bool directories, const std::string& prefix) {
   int removed = 0;
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().filename().string().rfind(prefix, 0) != 0) continue;
     if (directories ? !it->is_directory(ec) : !it->is_regular_file(ec)) continue;
     const pid_t pid = WriterOf(it->path().filename().string(), tag);
     if (pid <= 0 || pid == ::getpid()) continue;
     if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // running (or not ours to ask)
     // A process id means something on this machine only: a folder shared with
-    // another (NFS, a container) may hold a live writer's staging folder, which
-    // is being written to. Leftovers are left a quarter of an hour.
-    if (directories && ChangedRecently(it->path(), 15)) continue;
+    // another (NFS, a container) may hold a live writer's file or staging
+    // folder, which is being written to. Leftovers are left a quarter of an hour.
+    if (ChangedRecently(it->path(), 15)) continue;
     std::error_code remove_ec;
     if (fs::remove_all(it->path(), remove_ec) > 0 && !remove_ec) ++removed;
   }
   return removed;
 }
+
+}  // namespace
 
 std::optional<FileStamp> StampOf(const fs::path& path) {
   struct stat st {};
@@ -126,7 +129,19 @@ std::optional<FileStamp> StampOf(const fs::path& path) {
                    static_cast<uint64_t>(st.st_dev)};
 }
 
-int RemoveTempFilesOfDeadWriters(const fs::path& dir) { return RemoveLeftoversOfDeadWriters(dir, ".tmp.", false); }
+int RemoveLeftoversOfDeadWriters(const fs::path& dir, const std::string& tag, bool directories) {
+  return RemoveLeftovers(dir, tag, directories, "");
+}
+
+int RemoveTempFilesOfDeadWriters(const fs::path& dir) { return RemoveLeftovers(dir, ".tmp.", false, ""); }
+
+int RemoveTempFilesOfDeadWritersOf(const fs::path& target) {
+  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  std::string prefix(".");  // appended apart: GCC 12's -Wrestrict misreads "." + std::string
+  prefix += target.filename().string();
+  prefix += ".tmp.";
+  return RemoveLeftovers(dir, ".tmp.", false, prefix);
+}
 
 std::string ReadFileBytes(const fs::path& path, const std::string& what) {
   std::error_code ec;

@@ -41,8 +41,11 @@ class AtomicFile {
 
 // Removes the temporary files in `dir` (not below it) that a process which no
 // longer runs on this machine left when it was killed mid-write. Returns how
-// many it removed. Temporary files of running processes are kept.
+// many it removed. Temporary files of running processes are kept, and so is
+// any written to in the last 15 minutes (a writer on another machine).
 int RemoveTempFilesOfDeadWriters(const std::filesystem::path& dir);
+// Those of one target only (".session.json.tmp.<pid>.<n>" for session.json).
+int RemoveTempFilesOfDeadWritersOf(const std::filesystem::path& target);
 // The same for entries named ".<name><tag><pid>.<counter>" (regular files, or
 // with `directories` folders, removed whole, and only once nothing in them
 // changed for 15 minutes): an export's staging folders.

@@ -118,22 +118,29 @@ TEST(Camera, JsonRoundTripAndValidation) {
       << "the list is an array: its null element is the mistake";
 }
 
-// A focal length no camera of this image size has (another image size's, or
-// millimetres) is refused, as --hfov outside 1-179 deg is: fx = 1e308 had run
-// VO into infinite rates and a session its own export could not read.
-TEST(Camera, FocalLengthsOutsideAnyFieldOfViewAreRefused) {
-  CameraIntrinsics cam{640, 360, 480, 480, 319.5, 179.5, {}};
-  EXPECT_NO_THROW(cam.Check("cam.json"));
-  cam.fx = 1e308;
-  EXPECT_NE(ErrorOf([&] { cam.Check("cam.json"); }).find("fx = 1e+308 px gives a field of view of"), std::string::npos)
-      << ErrorOf([&] { cam.Check("cam.json"); });
-  cam.fx = 4.5;  // a focal length in millimetres: 172 deg, still a (fisheye) view
-  EXPECT_NO_THROW(cam.Check("cam.json"));
-  cam.fx = 480;
-  cam.fy = 0.5;
-  EXPECT_NE(ErrorOf([&] { cam.Check("cam.json"); }).find("across the height (360 px)"), std::string::npos);
-  cam.fy = 360.0 / (2.0 * std::tan(0.4 * 3.14159265358979323846 / 180.0));  // 0.8 deg across the height
-  EXPECT_THROW(cam.Check("cam.json"), Error);
+// A calibration file's focal length that no camera of its image size has
+// (another image size's) is refused: fx = 1e308 had run VO into infinite
+// rates and a session its own export could not read. A saved session's
+// camera is not checked so (one an earlier egonav accepted still opens).
+TEST(Camera, CalibrationFocalLengthsOutsideAnyFieldOfViewAreRefused) {
+  TempDir dir;
+  auto write = [&](double fx, double fy) {
+    CameraIntrinsics cam{640, 360, fx, fy, 319.5, 179.5, {}};
+    WriteFileAtomic(dir / "cam.json", CameraToJson(cam).dump());
+    return dir / "cam.json";
+  };
+  EXPECT_NO_THROW(LoadCameraJson(write(480, 480)));
+  EXPECT_NE(ErrorOf([&] { LoadCameraJson(write(1e308, 480)); }).find("fx = 1e+308 px gives a field of view of"),
+            std::string::npos)
+      << ErrorOf([&] { LoadCameraJson(write(1e308, 480)); });
+  EXPECT_NE(ErrorOf([&] { LoadCalibrationJson(write(480, 0.5)); }).find("across the height (360 px)"),
+            std::string::npos);
+  EXPECT_NO_THROW(LoadCameraJson(write(100, 100))) << "a fisheye's pinhole focal length: 145 deg";
+  const double telephoto = 360.0 / (2.0 * std::tan(0.3 * 3.14159265358979323846 / 180.0));  // 0.6 deg high
+  EXPECT_NO_THROW(LoadCameraJson(write(telephoto, telephoto)));
+  EXPECT_THROW(LoadCameraJson(write(2 * telephoto, 2 * telephoto)), Error);
+  CameraIntrinsics saved{640, 360, 1e308, 480, 319.5, 179.5, {}};
+  EXPECT_NO_THROW(saved.Check("session.json"));
 }
 
 }  // namespace

@@ -275,7 +275,10 @@ TEST(SimOptions, BadOptionsAreRejected) {
   rejects([](SimOptions& o) { o.hfov_deg = 200; });
   rejects([](SimOptions& o) { o.walker.walk_speed_m_s = -0.5; });
   rejects([](SimOptions& o) { o.walker.camera_height_m = 0; });
-  rejects([](SimOptions& o) { o.walker.chest_below_eyes_m = 1.5; });  // 0.1 m above the floor
+  rejects([](SimOptions& o) {
+    o.walker.style = CameraStyle::kChest;
+    o.walker.chest_below_eyes_m = 1.5;  // 0.1 m above the floor
+  });
   rejects([](SimOptions& o) { o.walker.chest_pitch_down_deg = 70; });
   rejects([](SimOptions& o) { o.scene.room_margin_m = 0.5; });
   rejects([](SimOptions& o) { o.scene.texels_per_m = 0; });
@@ -285,6 +288,8 @@ TEST(SimOptions, BadOptionsAreRejected) {
   rejects([](SimOptions& o) { o.video.keyframe_interval_s = 0; });
   rejects([](SimOptions& o) { o.script = {{Intent::kWalk, 0.0}}; });
   SimOptions ok;
+  EXPECT_NO_THROW(ok.Check());
+  ok.walker.camera_height_m = 0.45;  // a robot-height trajectory: no phone's offset applies to a head camera
   EXPECT_NO_THROW(ok.Check());
 }
 

@@ -133,13 +133,25 @@ TEST(Document, SaveRefusesAFileChangedOnDiskSinceItWasRead) {
   }
   EXPECT_TRUE(second.dirty());
   EXPECT_EQ(OpenDocument(first.path).session.FinalAction(25), kStop);
-  // A save killed mid-write left its temporary file; the next save removes it.
-  const std::filesystem::path leftover = dir / ".b.json.tmp.999999999.0";
-  std::ofstream(leftover) << "{";
+  // Save As onto the same file under another spelling is refused too.
+  EXPECT_THROW(second.Save(dir / "." / "session.json"), Error);
+  // A save killed mid-write (an hour ago) left its temporary file; the next
+  // save of that file removes it, and no other file's.
+  const std::filesystem::path leftover = dir / ".b.json.tmp.999999999.0", other = dir / ".c.json.tmp.999999999.0";
+  for (const auto& p : {leftover, other}) {
+    std::ofstream(p) << "{";
+    std::filesystem::last_write_time(p, std::filesystem::file_time_type::clock::now() - std::chrono::hours(1));
+  }
   second.Save(dir / "b.json");
   EXPECT_FALSE(std::filesystem::exists(leftover));
+  EXPECT_TRUE(std::filesystem::exists(other));
   EXPECT_EQ(OpenDocument(dir / "b.json").session.FinalAction(105), kBackRight);
   EXPECT_EQ(OpenDocument(first.path).session.FinalAction(25), kStop);
+  // The same bytes with another time stamp (a sync tool, touch; a file system
+  // without stable inode numbers) are not someone else's work.
+  std::filesystem::last_write_time(first.path, std::filesystem::file_time_type::clock::now() - std::chrono::hours(2));
+  first.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{40, 50}, kStop));
+  EXPECT_NO_THROW(first.Save());
 }
 
 TEST(Document, NewerSchemaGivesAClearMessage) {

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <fstream>
 #include <string>
@@ -101,8 +102,19 @@ TEST(AtomicFile, TempFilesOfDeadWritersAreRemoved) {
                                           ".session.json.tmp." + dead + ".3", ".session.json.tmp." + alive + ".0",
                                           "notes.tmp." + dead + ".0", ".notes.tmp." + dead + ".bak",
                                           ".x.tmp.+" + dead + ".1", "session.json"};
-  for (const std::string& name : names) WriteFileAtomic(dir / name, "x");
-  EXPECT_EQ(RemoveTempFilesOfDeadWriters(dir.path()), 2);
+  // Written an hour ago; one of a dead writer's written just now could be a
+  // live writer's on another machine sharing the folder (NFS): it is kept.
+  const auto hour_ago = fs::file_time_type::clock::now() - std::chrono::hours(1);
+  for (const std::string& name : names) {
+    WriteFileAtomic(dir / name, "x");
+    fs::last_write_time(dir / name, hour_ago);
+  }
+  const std::string fresh = ".trajectory.tum.tmp." + dead + ".2";
+  WriteFileAtomic(dir / fresh, "x");
+  EXPECT_EQ(RemoveTempFilesOfDeadWritersOf(dir / "other.json"), 0) << "another target's";
+  EXPECT_EQ(RemoveTempFilesOfDeadWritersOf(dir / "session.json"), 1);
+  EXPECT_EQ(RemoveTempFilesOfDeadWriters(dir.path()), 1);
+  EXPECT_TRUE(fs::exists(dir / fresh)) << "written to in the last quarter of an hour";
   ::kill(running, SIGKILL);
   ::waitpid(running, nullptr, 0);
   EXPECT_FALSE(fs::exists(dir / (".session.vo_features.bin.tmp." + dead + ".0")));

@@ -30,13 +30,6 @@ namespace egonav::ui {
 namespace fs = std::filesystem;
 
 namespace {
-// Whether two paths name one file, also when one of them does not exist yet.
-bool SameFile(const fs::path& a, const fs::path& b) {
-  if (a.empty() || b.empty()) return false;
-  std::error_code ec;
-  return fs::weakly_canonical(fs::absolute(a), ec) == fs::weakly_canonical(fs::absolute(b), ec);
-}
-
 // The studio's settings folder: $XDG_CONFIG_HOME/egonav, else ~/.config/egonav.
 fs::path ConfigFolder() {
   // XDG: an unset, empty or relative XDG_CONFIG_HOME is ignored.
@@ -155,7 +148,8 @@ void AppState::OpenSessionAsking(const fs::path& path) {
   CommitPendingEdit();  // text being typed is an unsaved change too
   if (doc && doc->dirty()) {
     pending_replace = open;
-    pending_replace_is_own_file = SameFile(doc->path, path);
+    // Rewritten since it was opened (processing onto it): saving there would destroy the new one.
+    pending_replace_is_own_file = SameFile(doc->path, path) && doc->ChangedOnDisk();
     pending_replace_what = pending_replace_is_own_file
                                ? path.string() + " now holds a new session; opening it"
                                : "Opening " + path.string();
@@ -479,7 +473,7 @@ void AppState::PollJobs() {
     return;
   }
   if (!outcome->empty()) {
-    if (*outcome == "cancelled") Notify(job_kind + " cancelled");
+    if (outcome->rfind("cancelled", 0) == 0) Notify(job_kind + " " + *outcome);  // with what it left, if anything
     else ShowError(*outcome);
     return;
   }

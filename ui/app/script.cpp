@@ -157,7 +157,7 @@ size_t EpisodeWhere(AppState& app, const std::string& line,
 size_t EpisodeOfCurrentFrame(AppState& app, const std::string& line) {
   const int64_t f = app.view.frame;
   const size_t episode = EpisodeWhere(app, line, [&](const dataset::Episode& e) { return e.range.Contains(f); });
-  if (!app.doc->session.episodes[episode].range.Contains(f)) {
+  if (episode >= app.doc->session.episodes.size() || !app.doc->session.episodes[episode].range.Contains(f)) {
     std::string ranges;
     for (const dataset::Episode& e : app.doc->session.episodes)
       ranges += (ranges.empty() ? "" : ", ") + e.id + " " + std::to_string(e.range.begin) + "-" +

@@ -43,8 +43,9 @@ void Job::Start(std::string name, std::function<void(const Progress&)> work) {
     std::string outcome;
     try {
       work(progress);
-    } catch (const Cancelled&) {
-      outcome = "cancelled";
+    } catch (const Cancelled& e) {
+      // What the cancelled work left is said with it ("hdf5 had been written and stays ...").
+      outcome = e.note().empty() ? "cancelled" : "cancelled; " + e.note();
     } catch (const std::exception& e) {
       outcome = e.what();
     }

@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <functional>
 
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/json_io.h"
 
@@ -16,26 +18,52 @@ const char* Document::SaveState() const {
 
 namespace fs = std::filesystem;
 
+std::optional<DiskVersion> DiskVersionOf(const fs::path& path) {
+  const std::optional<FileStamp> stamp = StampOf(path);
+  if (!stamp) return std::nullopt;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return DiskVersion{*stamp, 0};
+  return DiskVersion{*stamp, std::hash<std::string>{}(ReadFileBytes(path, "session"))};
+}
+
+bool SameFile(const fs::path& a, const fs::path& b) {
+  if (a.empty() || b.empty()) return false;
+  std::error_code ec_a, ec_b;
+  if (fs::equivalent(a, b, ec_a)) return true;  // both exist: hard links and symlinks too
+  const fs::path abs_a = fs::absolute(a, ec_a), abs_b = fs::absolute(b, ec_b);
+  if (ec_a || ec_b) return a.lexically_normal() == b.lexically_normal();
+  const fs::path canon_a = fs::weakly_canonical(abs_a, ec_a), canon_b = fs::weakly_canonical(abs_b, ec_b);
+  if (ec_a || ec_b) return abs_a.lexically_normal() == abs_b.lexically_normal();
+  return canon_a == canon_b;
+}
+
+bool Document::ChangedOnDisk() const {
+  if (!on_disk || path.empty()) return false;
+  const std::optional<FileStamp> now = StampOf(path);
+  if (!now || *now == on_disk->stamp) return false;
+  const std::optional<DiskVersion> version = DiskVersionOf(path);
+  return version && version->content_hash != on_disk->content_hash;
+}
+
 void Document::Save(const fs::path& to) {
-  const fs::path target = to.empty() ? path : to;
+  // Save As onto the open file under another spelling is a save of it.
+  const bool own_file = to.empty() || SameFile(to, path);
+  const fs::path target = own_file ? path : to;
   if (target.empty()) throw Error("save", "", "the session has no file name yet; use Save As");
-  if (target == path && disk_stamp) {
-    const std::optional<FileStamp> now = StampOf(target);
-    if (now && *now != *disk_stamp)
-      throw Error("save", target.string(),
-                  "changed on disk since it was opened (saved by another studio window, a script or egonav "
-                  "process): use Save As to keep both, or reopen it");
-  }
-  if (target != path) dataset::AdoptIdOfReplacedSession(session, target);  // Save As over another session
+  if (own_file && ChangedOnDisk())
+    throw Error("save", target.string(),
+                "changed on disk since it was opened (saved by another studio window, a script or egonav "
+                "process): use Save As to keep both, or reopen it");
+  if (!own_file) dataset::AdoptIdOfReplacedSession(session, target);  // Save As over another session
   if (session.id.empty()) session.id = dataset::NewSessionId();  // a session from before ids gets one
-  RemoveTempFilesOfDeadWriters(target.parent_path().empty() ? "." : target.parent_path());  // a save killed mid-write
+  RemoveTempFilesOfDeadWritersOf(target);  // a save of it killed mid-write
   dataset::SaveSession(session, target);
-  disk_stamp = StampOf(target);
+  on_disk = DiskVersionOf(target);
   std::error_code ec;
   fs::remove(AutosavePath(target), ec);
   // Saved elsewhere: the old file's autosave goes if it held this document's
   // edits, not if a studio that crashed left it there (still to recover).
-  if (!path.empty() && path != target && (autosaved || recovered)) fs::remove(AutosavePath(path), ec);
+  if (!path.empty() && !own_file && (autosaved || recovered)) fs::remove(AutosavePath(path), ec);
   path = target;
   undo.MarkClean();
   recovered = false;
@@ -58,7 +86,7 @@ dataset::Session ReadSessionFile(const fs::path& path) {
 
 Document OpenDocument(const fs::path& path) {
   Document doc;
-  doc.disk_stamp = StampOf(path);  // before reading: a write while it is read is caught on save
+  doc.on_disk = DiskVersionOf(path);  // before reading: a write while it is read is caught on save
   doc.session = ReadSessionFile(path);
   doc.path = path;
   return doc;
@@ -125,7 +153,7 @@ std::string DescribeRecovery(const fs::path& session_path) {
 
 Document RecoverDocument(const fs::path& session_path) {
   Document doc;
-  doc.disk_stamp = StampOf(session_path);
+  doc.on_disk = DiskVersionOf(session_path);
   doc.session = ReadSessionFile(AutosavePath(session_path));
   doc.path = session_path;
   doc.recovered = true;

@@ -17,6 +17,18 @@
 
 namespace egonav::ui {
 
+// One version of a file's contents: the stamp says "unchanged" at once; a
+// stamp that moved (a file system without stable inode numbers, exFAT or
+// sshfs; a sync tool rewriting the same bytes) is confirmed by the contents.
+struct DiskVersion {
+  FileStamp stamp;
+  size_t content_hash = 0;
+};
+std::optional<DiskVersion> DiskVersionOf(const std::filesystem::path& path);  // nullopt: no such file
+
+// Whether two paths name one file, also when one of them does not exist yet.
+bool SameFile(const std::filesystem::path& a, const std::filesystem::path& b);
+
 struct Document {
   dataset::Session session;
   std::filesystem::path path;  // empty: never saved
@@ -31,7 +43,11 @@ struct Document {
   // The file at `path` as this document last read or wrote it: a save over a
   // file someone else wrote since (another studio window, a script, egonav
   // process) is refused rather than dropping their work. Unset: not checked.
-  std::optional<FileStamp> disk_stamp;
+  std::optional<DiskVersion> on_disk;
+
+  // Whether the file at `path` holds other bytes than this document last read
+  // or wrote there (not when it is gone: a save makes it again).
+  bool ChangedOnDisk() const;
 
   void Do(std::unique_ptr<Command> command) { undo.Push(std::move(command), session); }
   bool Undo() { return undo.Undo(session); }
@@ -41,7 +57,7 @@ struct Document {
   const char* SaveState() const;
   // Saves to `to` (default: path) atomically, removes the autosave, and marks
   // clean. Throws Error when `path` changed on disk since it was read (see
-  // disk_stamp).
+  // on_disk).
   void Save(const std::filesystem::path& to = {});
   // Removes the autosave this document wrote once it holds nothing unsaved.
   void DropStaleAutosave();
