@@ -1,13 +1,13 @@
 #include "core/pipeline/export.h"
 
 #include <algorithm>
-#include <set>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include <unistd.h>
@@ -163,13 +163,14 @@ std::string OtherVideoThanProcessed(const dataset::Session& session, const fs::p
 }
 
 namespace {
+// Below: the manifest entry of an episode in a format.
+std::string EntryOf(const dataset::Session& session, const std::string& format, const dataset::Episode& episode);
+
 // What this export leaves in `out_dir` that no longer matches the session or
 // this export: an entry of a format (or an episode) not exported now, written
 // when its episode spanned other frames or of an episode removed since (its
 // loader would train on the old cut), or sampled at another rate than the
 // episodes written beside it now.
-std::string EntryOf(const dataset::Session& session, const std::string& format, const dataset::Episode& episode);
-
 void OutdatedEntries(const dataset::Session& session, const ExportOptions& options, const fs::path& out_dir,
                      std::vector<std::string>& warnings) {
   std::optional<ExportManifest> manifest;

@@ -593,7 +593,8 @@ TEST_F(ExportTest, EpisodeBytesDoNotDependOnOverwriteOrSelection) {
   aloha.episode_ids = {"ep001"};
   source = Open();
   ExportAloha(session_, *source, dir_ / "h_one", aloha);
-  EXPECT_EQ(ReadFileBytes(dir_ / "h_one" / "episode_1.hdf5", "t"), ReadFileBytes(dir_ / "h_all" / "episode_1.hdf5", "t"));
+  EXPECT_EQ(ReadFileBytes(dir_ / "h_one" / "episode_1.hdf5", "t"),
+            ReadFileBytes(dir_ / "h_all" / "episode_1.hdf5", "t"));
 }
 
 TEST_F(ExportTest, TumTrajectory) {

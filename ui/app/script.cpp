@@ -441,8 +441,10 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
   // file, unreadable, no feature log), which its status bar would show.
   if (hooks.warning) {
     const uint64_t added = std::min<uint64_t>(app.notifications - notified_before, app.log.size());
-    for (size_t i = app.log.size() - added; i < app.log.size(); ++i)
-      if (app.log[i].rfind("video", 0) == 0 || app.log[i].rfind("overlays: ", 0) == 0) hooks.warning(line + ": " + app.log[i]);
+    for (size_t i = app.log.size() - added; i < app.log.size(); ++i) {
+      const std::string& message = app.log[i];
+      if (message.rfind("video", 0) == 0 || message.rfind("overlays: ", 0) == 0) hooks.warning(line + ": " + message);
+    }
   }
 }
 
