@@ -367,6 +367,17 @@ TEST(UnsavedDialog, OpeningAnotherSessionAsksFirst) {
   ClickDialogButton(studio, state, "Cancel");
   EXPECT_EQ(state.doc->path, dir / "a.json");
   EXPECT_TRUE(state.doc->dirty()) << "the edits are still there";
+  // Escape answers Cancel too.
+  state.HandleDroppedPath(dir / "b.json");
+  studio.Render(3);
+  ASSERT_EQ(state.geometry.modal, "Replace the session?");
+  studio.Render(3, [](int i, InputFrame& in) {
+    if (i == 0) in.keys_down = {GLFW_KEY_ESCAPE};
+  });
+  EXPECT_TRUE(state.geometry.modal.empty()) << state.geometry.modal;
+  EXPECT_FALSE(state.pending_replace);
+  EXPECT_EQ(state.doc->path, dir / "a.json");
+  EXPECT_TRUE(state.doc->dirty());
 
   state.OpenSessionAsking(dir / "b.json");
   studio.Render(3);

@@ -611,7 +611,8 @@ void StudioApp::DrawModals() {
       ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
-    if (ModalButton("Cancel")) {
+    // Escape answers Cancel, as in the other questions: nothing is lost.
+    if (ModalButton("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
       state_.confirm_close = false;
       ImGui::CloseCurrentPopup();
     }
@@ -644,7 +645,7 @@ void StudioApp::DrawModals() {
     }
     if (ModalButton("Discard")) go_on(false);
     ImGui::SameLine();
-    if (ModalButton("Cancel")) {
+    if (ModalButton("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
       state_.pending_replace = nullptr;
       ImGui::CloseCurrentPopup();
     }
