@@ -416,6 +416,29 @@ TEST(EpisodesPanel, TypedInstructionIsKeptWhenAnotherEpisodeIsChosen) {
   EXPECT_FALSE(f.state.commit_pending_edit);
 }
 
+// Ctrl+Q while typing an instruction asks about the typed text, as the
+// window's close button does (it had done nothing while the box had focus).
+TEST(EpisodesPanel, CtrlQWhileTypingAsksAboutTheTypedText) {
+  PanelFixture f(testing::MakeSession(), 1280, 800);
+  f.state.view.side_tab = "Episodes";
+  OffscreenStudio& studio = *f.studio;  // the whole studio: its shortcuts
+  studio.Render(3);
+  const float bx = f.state.geometry.instruction_box_x, by = f.state.geometry.instruction_box_y;
+  ASSERT_GT(bx, 0);
+  studio.Render(4, testing::ClickAt(bx, by));
+  studio.Render(3, [](int i, InputFrame& in) {
+    if (i == 0) in.keys_down = {GLFW_KEY_END};
+    if (i == 1) in.text = " Then the door.";
+  });
+  ASSERT_TRUE(f.state.commit_pending_edit) << "the box is being typed into";
+  studio.Render(2, [](int i, InputFrame& in) {
+    if (i == 0) in.keys_down = {GLFW_KEY_Q}, in.ctrl = true;
+  });
+  EXPECT_TRUE(f.state.confirm_close) << "the typed text is an unsaved change";
+  EXPECT_FALSE(f.state.quit);
+  EXPECT_NE(f.state.doc->session.episodes[0].instruction.find("Then the door."), std::string::npos);
+}
+
 // A long instruction wraps at the box's width (ImGui's box has no word
 // wrap: it had run off the panel), the box grows to show it, and what is
 // saved is the text as typed, one paragraph: no line break the wrap made.

@@ -476,12 +476,15 @@ void StudioApp::HandleShortcuts() {
     return;
   }
   EndHeldDigitPaint(io.WantTextInput || io.KeyCtrl);
-  // Ctrl+S also while typing: the edit is committed first (AppState::Save).
-  if (io.WantTextInput && !(io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S, false))) return;
+  // Ctrl+S and Ctrl+Q also while typing: the edit is committed first
+  // (AppState::Save; quitting asks about it, as the window's close button does).
+  const bool save_key = io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S, false);
+  const bool quit_key = io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false);
+  if (io.WantTextInput && !save_key && !quit_key) return;
   auto pressed = [](int key) { return ImGui::IsKeyPressed(key, true); };
   if (io.KeyCtrl) {
     if (io.WantTextInput) {
-      SaveShortcut();
+      save_key ? SaveShortcut() : RequestClose();
       return;
     }
     if (pressed(GLFW_KEY_EQUAL) || pressed(GLFW_KEY_KP_ADD)) state_.SetUiScale(NextUiScale(state_.ui_scale, +1));
