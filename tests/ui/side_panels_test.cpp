@@ -416,6 +416,20 @@ TEST(EpisodesPanel, TypedInstructionIsKeptWhenAnotherEpisodeIsChosen) {
   EXPECT_FALSE(f.state.commit_pending_edit);
 }
 
+// Between episodes the tab keeps the episode chosen last, and says the
+// frame on screen is in none (an edit there had looked like one of the frame).
+TEST(EpisodesPanel, SaysWhenThePlayheadIsInNoEpisode) {
+  PanelFixture f(testing::MakeSession());
+  f.state.Do(TrimEpisode(f.state.doc->session, 0, {10, 500}));
+  f.state.SetFrame(20);
+  f.Render("Episodes");
+  EXPECT_FALSE(f.state.geometry.episode_not_at_playhead);
+  f.state.SetFrame(5);
+  f.Render("Episodes");
+  EXPECT_TRUE(f.state.geometry.episode_not_at_playhead);
+  EXPECT_EQ(f.state.view.episode, 0u) << "the episode chosen last stays";
+}
+
 // Ctrl+Q while typing an instruction asks about the typed text, as the
 // window's close button does (it had done nothing while the box had focus).
 TEST(EpisodesPanel, CtrlQWhileTypingAsksAboutTheTypedText) {

@@ -535,9 +535,16 @@ class EpisodesPanel : public Panel {
       }
     }
     if (scrolls) ImGui::EndChild();
+    app.geometry.episode_not_at_playhead = false;
     if (v.episode >= s.episodes.size()) return;
     const size_t e = v.episode;
     ImGui::Separator();
+    // Between episodes the tab keeps the one chosen last: said, so that an
+    // edit here is not taken for one of the frame on screen.
+    if (!s.episodes[e].range.Contains(v.frame)) {
+      app.geometry.episode_not_at_playhead = true;
+      HintText("frame " + std::to_string(v.frame) + " is in no episode; below: " + s.episodes[e].id);
+    }
     HintText("instruction (the language prompt every export stores)");
     // Wrapped at the box's width (soft_wrap.h): again when the episode or
     // the document changed, and when the box got another width while idle.
