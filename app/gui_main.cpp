@@ -6,10 +6,12 @@
 //   egonav-gui --script edits.txt                    scripted edits, no display
 //   add --window to render scripts/screenshots through GLFW (e.g. under Xvfb)
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
-#include <cstdlib>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -64,6 +66,10 @@ std::string WindowTitle(const egonav::ui::AppState& state) {
 
 egonav::ui::AppState* g_state = nullptr;
 egonav::ui::WindowPresenter* g_presenter = nullptr;
+
+// Set by SIGTERM or SIGHUP (a logout, `kill`): the loop keeps the edits and quits.
+std::atomic<bool> g_terminate{false};
+extern "C" void OnTerminate(int) { g_terminate = true; }
 
 void PrintScriptWarning(const std::string& warning) {
   std::fprintf(stderr, "egonav-gui: warning: %s\n", warning.c_str());
@@ -162,7 +168,13 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, bool size_give
         double last = glfwGetTime();
         bool settle = false;
         std::string title = "egonav studio";
+        std::signal(SIGTERM, OnTerminate);
+        std::signal(SIGHUP, OnTerminate);
         while (!state.quit) {
+          if (g_terminate) {  // noticed within a wait's timeout (1 s at most)
+            state.KeepEditsAndQuit();
+            break;
+          }
           const auto policy = state.RedrawPolicy();
           if (policy == egonav::ui::AppState::Redraw::kContinuous || settle) {
             glfwPollEvents();

@@ -18,6 +18,7 @@
 #include "tests/ui/panel_harness.h"
 #include "tests/ui/session_fixture.h"
 #include "tests/ui/video_fixture.h"
+#include "ui/commands/session_commands.h"
 #include "ui/model/document.h"
 
 namespace egonav::ui {
@@ -315,6 +316,25 @@ TEST(ExportDialog, AnEarlierExportIsReplacedOnlyWhenTheUserSaysSo) {
 // start had offered it as a crash's ("did not close cleanly") and restored
 // the undone edits. Back at the saved state it is removed, also when the
 // studio quits (without asking: nothing is unsaved).
+// A logout or `kill` (SIGTERM): no one answers a question; the edits, the
+// text being typed too, go to the autosave that the next start offers back.
+TEST(UnsavedDialog, TerminatedTheEditsAreKeptInTheAutosave) {
+  egonav::testing::TempDir dir;
+  dataset::SaveSession(testing::MakeSession(), dir / "s.json");
+  AppState state;
+  state.OpenSession(dir / "s.json");
+  state.PaintFrames({10, 20}, testing::kStop.Index());
+  state.commit_pending_edit = [&] { state.Do(SetInstruction(state.doc->session, 0, "Typed, not committed.")); };
+  state.KeepEditsAndQuit();
+  EXPECT_TRUE(state.quit);
+  EXPECT_FALSE(state.confirm_close) << "nobody to ask";
+  ASSERT_TRUE(FindRecovery(dir / "s.json"));
+  const Document recovered = RecoverDocument(dir / "s.json");
+  EXPECT_EQ(recovered.session.FinalAction(15), testing::kStop);
+  EXPECT_EQ(recovered.session.episodes[0].instruction, "Typed, not committed.");
+  EXPECT_TRUE(dataset::LoadSession(dir / "s.json").corrections.empty()) << "the session file is left as saved";
+}
+
 TEST(UnsavedDialog, UndoneEditsLeaveNoAutosave) {
   egonav::testing::TempDir dir;
   testing::WriteTestVideo(dir / "walk.avi", 60);

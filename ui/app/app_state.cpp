@@ -158,6 +158,19 @@ void AppState::OpenSessionAsking(const fs::path& path) {
   open();
 }
 
+void AppState::KeepEditsAndQuit() {
+  CommitPendingEdit();
+  if (doc && doc->dirty() && !doc->path.empty()) {
+    try {
+      WriteAutosave(*doc);
+      doc->autosaved = true;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "egonav-gui: the unsaved edits could not be kept: %s\n", e.what());
+    }
+  }
+  quit = true;
+}
+
 void AppState::DiscardChanges() {
   if (!doc || doc->path.empty()) return;
   std::error_code ec;
