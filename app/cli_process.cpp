@@ -6,7 +6,6 @@
 #include "core/pipeline/outputs.h"
 #include "core/pipeline/process.h"
 #include "core/pipeline/summary.h"
-#include "core/util/atomic_file.h"
 
 namespace egonav::cli {
 
@@ -97,8 +96,7 @@ void AddProcessCommand(CLI::App& app) {
     // Made before minutes of VO (an unwritable folder fails now, and the
     // feature log is written into it); removed again if the run fails.
     const bool made_folder = !std::filesystem::exists(out);
-    EnsureWritableDirectory(out, "output");
-    RemoveTempFilesOfDeadWriters(out);  // a run killed here before (it may fail again, never reaching the clean-up)
+    pipeline::PrepareOutputFolder(out);
     if (!args->no_feature_log) args->options.feature_log_path = pipeline::FeatureLogPathFor(out / pipeline::kSessionFileName);
     dataset::Session session;
     try {

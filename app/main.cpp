@@ -99,8 +99,8 @@ int main(int argc, char** argv) {
     return Fail("error", flag.empty() ? std::string(e.what()) + " (see --help)" : flag, 2);
   } catch (const egonav::Cancelled& e) {
     egonav::EndStderrProgressLine();
-    std::fprintf(stderr, "egonav: cancelled%s%s%s\n", e.note().empty() ? "" : " (", e.note().c_str(),
-                 e.note().empty() ? "" : ")");
+    const std::string left = e.note().empty() ? "" : " (" + e.note() + ")";  // what the cancelled work left
+    std::fprintf(stderr, "egonav: cancelled%s\n", left.c_str());
     const int signal = egonav::cli::CancellingSignal();
     return 128 + (signal ? signal : SIGINT);  // 130 for Ctrl+C, 143 for SIGTERM, as the shell reports them
   } catch (const egonav::Error& e) {

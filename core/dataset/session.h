@@ -167,6 +167,8 @@ nlohmann::json SessionToJson(const Session& session);
 // Throws Error naming `where` and the bad field; rejects newer schema versions.
 Session SessionFromJson(const nlohmann::json& j, const std::string& where);
 void SaveSession(const Session& session, const std::filesystem::path& path);  // atomic
+// The text SaveSession writes at `path` (a feature log beside it is named relative to it).
+std::string SessionFileText(const Session& session, const std::filesystem::path& path);
 // The text SaveSession writes for a session document (SessionToJson's shape:
 // fields pretty-printed, one line per frame row). Throws nlohmann::json's
 // exceptions for a "frames" without columns and rows.

@@ -618,6 +618,10 @@ std::string SessionDocumentText(const json& doc) {
 }
 
 void SaveSession(const Session& session, const std::filesystem::path& path) {
+  WriteFileAtomic(path, SessionFileText(session, path));
+}
+
+std::string SessionFileText(const Session& session, const std::filesystem::path& path) {
   std::string text;
   try {
     json doc = SessionToJson(session);
@@ -631,7 +635,7 @@ void SaveSession(const Session& session, const std::filesystem::path& path) {
     // e.g. a string that is not UTF-8; nothing has been written yet.
     throw Error(kWhat, path.string(), std::string("cannot be saved: ") + e.what());
   }
-  WriteFileAtomic(path, text);
+  return text;
 }
 
 void ResolveSessionPaths(Session& s, const std::filesystem::path& session_file) {

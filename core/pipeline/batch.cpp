@@ -458,10 +458,7 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const ProcessOptions& 
           ProcessOptions item_options = options;
           // Before minutes of VO, feature log or not: an output root that
           // cannot hold folders had failed each video only once it was done.
-          EnsureWritableDirectory(item.output_dir, "output");
-          // A run killed on this video left temporary files; a video that
-          // fails again would never get to the clean-up after a success.
-          RemoveTempFilesOfDeadWriters(item.output_dir);
+          PrepareOutputFolder(item.output_dir);
           if (batch.feature_logs) item_options.feature_log_path = FeatureLogPathFor(item.output_dir / kSessionFileName);
           dataset::Session session = ProcessVideo(item.input, item_options, inner);
           PrepareToReplace(session, item.output_dir);

@@ -140,6 +140,11 @@ void PrepareToReplace(dataset::Session& session, const fs::path& dir) {
   PrepareToReplaceSessionFile(session, dir / kSessionFileName);
 }
 
+void PrepareOutputFolder(const fs::path& dir) {
+  EnsureWritableDirectory(dir, "output");
+  RemoveTempFilesOfDeadWriters(dir);
+}
+
 void WriteProcessOutputs(const dataset::Session& session, const fs::path& dir, bool overwrite) {
   if (IsCompleteOutput(dir) && !overwrite)
     throw Error("output", dir.string(),
@@ -172,8 +177,6 @@ void WriteProcessOutputs(const dataset::Session& session, const fs::path& dir, b
   diagnostics.Commit();
   trajectory.Commit();
   session_file.Commit();  // last: marks the folder complete
-  // An earlier run into this folder that was killed left its temporary files.
-  RemoveTempFilesOfDeadWriters(dir);
 }
 
 }  // namespace egonav::pipeline

@@ -30,6 +30,11 @@ void PrepareToReplaceSessionFile(dataset::Session& session, const std::filesyste
 // walk.session.json -> walk.session.previous.json (session.json -> session.previous.json).
 std::filesystem::path PreviousSessionPath(const std::filesystem::path& session_file);
 
+// Before a run into `dir`: makes it (throws Error when it cannot be written)
+// and removes the temporary files a run killed there left (a video that fails
+// again never gets to a clean-up after its outputs).
+void PrepareOutputFolder(const std::filesystem::path& dir);
+
 // Throws Error when `dir` holds a finished session and `overwrite` is false, or
 // cannot be written. Each file is replaced atomically.
 void WriteProcessOutputs(const dataset::Session& session, const std::filesystem::path& dir,

@@ -98,10 +98,10 @@ geometry::CameraIntrinsics CameraFor(const video::VideoInfo& info, const Process
     using geometry::CalibrationOrientation;
     const geometry::Calibration calibration = geometry::LoadCalibrationJson(options.calibration_path);
     camera = calibration.camera;
-    bool same_aspect = std::abs(static_cast<double>(camera.width) / camera.height -
-                                static_cast<double>(info.source_width) / info.source_height) < 0.01;
-    bool rotated_aspect = std::abs(static_cast<double>(camera.height) / camera.width -
-                                   static_cast<double>(info.source_width) / info.source_height) < 0.01;
+    const double video_aspect = static_cast<double>(info.source_width) / info.source_height;
+    auto aspect_is_video = [&](double width, double height) { return std::abs(width / height - video_aspect) < 0.01; };
+    bool same_aspect = aspect_is_video(camera.width, camera.height);
+    const bool rotated_aspect = aspect_is_video(camera.height, camera.width);
     // Calibrated on the sensor's native orientation (said, or told by the
     // aspect at 90/270 deg); the video is displayed rotated. At 180 deg the
     // aspect cannot tell, and "orientation": "stored" must.
@@ -110,8 +110,7 @@ geometry::CameraIntrinsics CameraFor(const video::VideoInfo& info, const Process
                          info.rotation_deg % 180 != 0);
     if (stored && info.rotation_deg != 0) {
       camera = camera.Rotated(info.rotation_deg);
-      same_aspect = std::abs(static_cast<double>(camera.width) / camera.height -
-                             static_cast<double>(info.source_width) / info.source_height) < 0.01;
+      same_aspect = aspect_is_video(camera.width, camera.height);
     }
     if (!same_aspect) {
       throw Error("calibration", options.calibration_path,

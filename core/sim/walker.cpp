@@ -193,17 +193,17 @@ void WalkerOptions::Check() const {
     if (!(x > 0) || !(x <= max)) fail(field, range);
   };
   positive(camera_height_m, "camera_height_m", 3.0);
-  // A style's own offsets are checked against the height only for that style:
+  // A style's own offset is checked against the height only for that style:
   // a low camera height (a trajectory at a robot's height) is no phone's.
-  if (!(handheld_below_eyes_m >= 0) ||
-      (style == CameraStyle::kHandheld && !(handheld_below_eyes_m < camera_height_m - 0.2)))
-    fail("handheld_below_eyes_m", "must be at least 0 and leave the phone 0.2 m above the floor");
-  if (!(handheld_pitch_down_deg >= -45 && handheld_pitch_down_deg <= 60))
-    fail("handheld_pitch_down_deg", "must be between -45 and 60 degrees");
-  if (!(chest_below_eyes_m >= 0) || (style == CameraStyle::kChest && !(chest_below_eyes_m < camera_height_m - 0.2)))
-    fail("chest_below_eyes_m", "must be at least 0 and leave the camera 0.2 m above the floor");
-  if (!(chest_pitch_down_deg >= -45 && chest_pitch_down_deg <= 60))
-    fail("chest_pitch_down_deg", "must be between -45 and 60 degrees");
+  auto mount = [&](double below_eyes_m, double pitch_down_deg, CameraStyle of, const char* below_field,
+                   const char* pitch_field, const char* problem) {
+    if (!(below_eyes_m >= 0) || (style == of && !(below_eyes_m < camera_height_m - 0.2))) fail(below_field, problem);
+    if (!(pitch_down_deg >= -45 && pitch_down_deg <= 60)) fail(pitch_field, "must be between -45 and 60 degrees");
+  };
+  mount(handheld_below_eyes_m, handheld_pitch_down_deg, CameraStyle::kHandheld, "handheld_below_eyes_m",
+        "handheld_pitch_down_deg", "must be at least 0 and leave the phone 0.2 m above the floor");
+  mount(chest_below_eyes_m, chest_pitch_down_deg, CameraStyle::kChest, "chest_below_eyes_m", "chest_pitch_down_deg",
+        "must be at least 0 and leave the camera 0.2 m above the floor");
   positive(walk_speed_m_s, "walk_speed_m_s", 3.0);
   positive(step_back_speed_m_s, "step_back_speed_m_s", 2.0);
   positive(turn_rate_rad_s, "turn_rate_rad_s", 4.0);

@@ -21,7 +21,10 @@ std::string ParseErrorText(const nlohmann::json::parse_error& e) {
 }  // namespace
 
 nlohmann::json ReadJsonFile(const std::filesystem::path& path, const std::string& what) {
-  std::string text = ReadFileBytes(path, what);
+  return ParseJsonText(ReadFileBytes(path, what), what, path);
+}
+
+nlohmann::json ParseJsonText(const std::string& text, const std::string& what, const std::filesystem::path& path) {
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {

@@ -24,6 +24,8 @@ namespace egonav {
 
 // Parses a JSON file; a syntax error names the file and the byte offset.
 nlohmann::json ReadJsonFile(const std::filesystem::path& path, const std::string& what);
+// The same for a file's bytes already read.
+nlohmann::json ParseJsonText(const std::string& text, const std::string& what, const std::filesystem::path& path);
 
 // Writes `doc` (pretty-printed) atomically.
 void WriteJsonFile(const std::filesystem::path& path, const nlohmann::json& doc);

@@ -74,10 +74,7 @@ TEST(Document, FeatureLogBesideTheSessionResolvesAgainstItsFolder) {
 
 TEST(Document, AutosaveIsOfferedAfterACrashAndRemovedBySave) {
   egonav::testing::TempDir dir;
-  Document doc;
-  doc.session = testing::MakeSession();
-  doc.path = dir / "session.json";
-  doc.Save();
+  Document doc = testing::SavedDocument(dir / "session.json");
   EXPECT_FALSE(FindRecovery(doc.path));
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   doc.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{0, 50}, kStop));
@@ -114,10 +111,7 @@ TEST(Document, AutosaveIsOfferedAfterACrashAndRemovedBySave) {
 // Save As keeps both.
 TEST(Document, SaveRefusesAFileChangedOnDiskSinceItWasRead) {
   egonav::testing::TempDir dir;
-  Document first;
-  first.session = testing::MakeSession();
-  first.path = dir / "session.json";
-  first.Save();
+  Document first = testing::SavedDocument(dir / "session.json");
   Document second = OpenDocument(first.path);
   first.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{0, 10}, kStop));
   first.Save();

@@ -262,10 +262,7 @@ TEST(Script, ARemuxedVideoIsTakenAsTheSameRecordingWhenTold) {
 // saved (a studio that crashed) is neither recovered nor dropped by a save.
 TEST(Script, UnansweredQuestionsLoseNoEdits) {
   egonav::testing::TempDir dir;
-  Document crashed;
-  crashed.session = testing::MakeSession();
-  crashed.path = dir / "s.json";
-  crashed.Save();
+  Document crashed = testing::SavedDocument(dir / "s.json");
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   crashed.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{0, 50}, testing::kStop));
   WriteAutosave(crashed);

@@ -9,6 +9,7 @@
 
 #include "core/dataset/session.h"
 #include "core/geometry/camera.h"
+#include "ui/model/document.h"
 
 namespace egonav::ui::testing {
 
@@ -73,5 +74,14 @@ inline const motion::Action kForward{motion::Linear::kForward, motion::Angular::
 inline const motion::Action kForwardLeft{motion::Linear::kForward, motion::Angular::kLeft};
 inline const motion::Action kStop{motion::Linear::kStop, motion::Angular::kStraight};
 inline const motion::Action kBackRight{motion::Linear::kBackward, motion::Angular::kRight};
+
+// MakeSession's session as a document saved at `path` (its file on disk).
+inline Document SavedDocument(const std::filesystem::path& path) {
+  Document doc;
+  doc.session = MakeSession();
+  doc.path = path;
+  doc.Save();
+  return doc;
+}
 
 }  // namespace egonav::ui::testing

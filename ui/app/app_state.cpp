@@ -162,8 +162,7 @@ void AppState::KeepEditsAndQuit() {
   CommitPendingEdit();
   if (doc && doc->dirty() && !doc->path.empty()) {
     try {
-      WriteAutosave(*doc);
-      doc->autosaved = true;
+      doc->Autosave();
     } catch (const std::exception& e) {
       std::fprintf(stderr, "egonav-gui: the unsaved edits could not be kept: %s\n", e.what());
     }
@@ -533,8 +532,7 @@ void AppState::Tick(double dt_s) {
     if (since_autosave_s >= autosave_interval_s) {
       since_autosave_s = 0;
       try {
-        WriteAutosave(*doc);
-        doc->autosaved = true;
+        doc->Autosave();
       } catch (const std::exception& e) {
         Notify(std::string("autosave failed: ") + e.what());
       }

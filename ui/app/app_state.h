@@ -278,12 +278,12 @@ class AppState {
   // processing): with unsaved changes it waits for the question instead
   // (pending_replace); errors are shown. Opening had dropped the edits.
   void OpenSessionAsking(const std::filesystem::path& path);
-  // The unsaved edits are given up: the document's autosave goes with them
-  // (the next start had offered them back as a crash's).
   // A logout or `kill` (SIGTERM, SIGHUP): the unsaved edits, text being typed
   // included, go to the session's autosave (the next start offers them back)
   // and the studio quits without asking.
   void KeepEditsAndQuit();
+  // The unsaved edits are given up: the document's autosave goes with them
+  // (the next start had offered them back as a crash's).
   void DiscardChanges();
   void SetDocument(Document doc);
   void CloseDocument();

@@ -18,12 +18,35 @@ const char* Document::SaveState() const {
 
 namespace fs = std::filesystem;
 
+namespace {
+// The file's version from its stamp and the bytes read from it or written to it.
+std::optional<DiskVersion> VersionOf(const std::optional<FileStamp>& stamp, const std::string& bytes) {
+  if (!stamp) return std::nullopt;
+  return DiskVersion{*stamp, std::hash<std::string>{}(bytes)};
+}
+
+// A session from its file's bytes, named by the file.
+dataset::Session SessionFromFileText(const std::string& text, const fs::path& path) {
+  nlohmann::json j = ParseJsonText(text, "session", path);
+  if (j.is_object() && j.contains("schema_version") && j["schema_version"].is_number_integer()) {
+    const int version = j["schema_version"].get<int>();
+    if (version > dataset::kSessionSchemaVersion)
+      throw Error("session", path.string(),
+                  "was written by a newer egonav (schema " + std::to_string(version) + "); this build reads up to schema " +
+                      std::to_string(dataset::kSessionSchemaVersion) + ". Update egonav to open it.");
+  }
+  dataset::Session session = dataset::SessionFromJson(j, path.string());
+  dataset::ResolveSessionPaths(session, path);
+  return session;
+}
+}  // namespace
+
 std::optional<DiskVersion> DiskVersionOf(const fs::path& path) {
   const std::optional<FileStamp> stamp = StampOf(path);
   if (!stamp) return std::nullopt;
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return DiskVersion{*stamp, 0};
-  return DiskVersion{*stamp, std::hash<std::string>{}(ReadFileBytes(path, "session"))};
+  return VersionOf(stamp, ReadFileBytes(path, "session"));
 }
 
 bool SameFile(const fs::path& a, const fs::path& b) {
@@ -57,8 +80,9 @@ void Document::Save(const fs::path& to) {
   if (!own_file) dataset::AdoptIdOfReplacedSession(session, target);  // Save As over another session
   if (session.id.empty()) session.id = dataset::NewSessionId();  // a session from before ids gets one
   RemoveTempFilesOfDeadWritersOf(target);  // a save of it killed mid-write
-  dataset::SaveSession(session, target);
-  on_disk = DiskVersionOf(target);
+  const std::string text = dataset::SessionFileText(session, target);
+  WriteFileAtomic(target, text);
+  on_disk = VersionOf(StampOf(target), text);
   std::error_code ec;
   fs::remove(AutosavePath(target), ec);
   // Saved elsewhere: the old file's autosave goes if it held this document's
@@ -71,25 +95,24 @@ void Document::Save(const fs::path& to) {
 }
 
 dataset::Session ReadSessionFile(const fs::path& path) {
-  nlohmann::json j = ReadJsonFile(path, "session");
-  if (j.is_object() && j.contains("schema_version") && j["schema_version"].is_number_integer()) {
-    const int version = j["schema_version"].get<int>();
-    if (version > dataset::kSessionSchemaVersion)
-      throw Error("session", path.string(),
-                  "was written by a newer egonav (schema " + std::to_string(version) + "); this build reads up to schema " +
-                      std::to_string(dataset::kSessionSchemaVersion) + ". Update egonav to open it.");
-  }
-  dataset::Session session = dataset::SessionFromJson(j, path.string());
-  dataset::ResolveSessionPaths(session, path);
-  return session;
+  return SessionFromFileText(ReadFileBytes(path, "session"), path);
 }
 
 Document OpenDocument(const fs::path& path) {
   Document doc;
-  doc.on_disk = DiskVersionOf(path);  // before reading: a write while it is read is caught on save
-  doc.session = ReadSessionFile(path);
+  // Read once, for the session and its version; stamped first: a write while
+  // it is read is caught on save.
+  const std::optional<FileStamp> stamp = StampOf(path);
+  const std::string text = ReadFileBytes(path, "session");
+  doc.session = SessionFromFileText(text, path);
+  doc.on_disk = VersionOf(stamp, text);
   doc.path = path;
   return doc;
+}
+
+void Document::Autosave() {
+  WriteAutosave(*this);
+  autosaved = true;
 }
 
 void Document::DropStaleAutosave() {

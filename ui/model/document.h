@@ -59,6 +59,9 @@ struct Document {
   // clean. Throws Error when `path` changed on disk since it was read (see
   // on_disk).
   void Save(const std::filesystem::path& to = {});
+  // Writes the autosave of the unsaved edits (WriteAutosave) and notes that
+  // this document wrote it.
+  void Autosave();
   // Removes the autosave this document wrote once it holds nothing unsaved.
   void DropStaleAutosave();
 };
