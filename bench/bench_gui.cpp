@@ -11,6 +11,7 @@
 //   seek      time from asking for a random frame to having it shown (scrub proxy or exact) and to
 //             having it decoded exactly (< 150 ms); the proxy is made first, into $TMPDIR/egonav-bench-proxy
 //   strip     parameter change -> derived labels rebuilt -> strip drawn, 36000-frame session (< 100 ms)
+//   save      writing that session (Ctrl+S; autosaves do it on their own thread)
 //   first     --first-open: seeks on a video's first opening, before its proxy exists (keyframe previews)
 //   memory    VmRSS / VmHWM with the long video open, after playing and seeking (< 1.5 GB)
 // Sessions are built in memory: frames of --session (or a synthetic walk)
@@ -483,6 +484,22 @@ void BenchFirstOpenSeek(const std::string& video, int seeks, const char* label) 
   std::printf("        exact: mean %.0f ms  p95 %.0f  max %.0f (target < 150 ms)\n", ex.mean, ex.p95, ex.max);
 }
 
+// Writing the 10-minute session: what a Ctrl+S waits for, and what the
+// autosave thread takes off the UI thread.
+void BenchSave(const dataset::Session& session) {
+  const auto path = std::filesystem::temp_directory_path() / ("egonav-bench-save-" + std::to_string(::getpid()) + ".json");
+  std::vector<double> save;
+  for (int i = 0; i < 3; ++i) {
+    const auto t0 = Clock::now();
+    dataset::SaveSession(session, path);
+    save.push_back(Ms(t0, Clock::now()));
+  }
+  const Summary s = Summarise(save);
+  std::printf("save    the same session written (%.1f MB): mean %.0f ms  max %.0f (autosaves are written on their own thread)\n",
+              std::filesystem::file_size(path) / 1e6, s.mean, s.max);
+  std::filesystem::remove(path);
+}
+
 void BenchStrip(const std::string& base, int width, int height) {
   const int64_t n = 36000;
   ui::AppState state;
@@ -511,7 +528,9 @@ void BenchStrip(const std::string& base, int width, int height) {
               static_cast<long long>(n), width, height);
   std::printf("        total mean %.1f ms  p95 %.1f  max %.1f | relabel + derived data mean %.1f (refresh %.1f) | draw mean %.1f\n",
               t.mean, t.p95, t.max, r.mean, state.derived.refresh_ms, d.mean);
+  BenchSave(state.doc->session);
 }
+
 
 void BenchMemory(const std::string& long_video, const std::string& base, int width, int height,
                  bool scrub_proxy) {

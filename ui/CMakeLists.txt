@@ -26,7 +26,8 @@ target_include_directories(egonav_ui_gfx PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen
 
 if(TARGET egonav_dataset AND TARGET egonav_motion)
   egonav_add_library(ui_model
-    SOURCES commands/undo_stack.cpp commands/session_commands.cpp model/document.cpp model/review.cpp
+    SOURCES commands/undo_stack.cpp commands/session_commands.cpp model/autosave_writer.cpp model/document.cpp
+            model/review.cpp
             model/vo_info.cpp
     DEPS egonav_dataset egonav_motion egonav_util)
 else()

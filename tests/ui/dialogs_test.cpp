@@ -345,6 +345,7 @@ TEST(UnsavedDialog, UndoneEditsLeaveNoAutosave) {
   studio.Render(2);
   state.PaintFrames({10, 20}, testing::kStop.Index());
   state.Tick(state.autosave_interval_s + 1);
+  state.doc->FinishAutosave();  // written on the autosave thread
   ASSERT_TRUE(fs::exists(AutosavePath(dir / "a.json")));
   ASSERT_TRUE(state.doc->Undo());
   EXPECT_FALSE(state.doc->dirty());
@@ -354,6 +355,7 @@ TEST(UnsavedDialog, UndoneEditsLeaveNoAutosave) {
 
   state.PaintFrames({10, 20}, testing::kStop.Index());
   state.Tick(state.autosave_interval_s + 1);
+  state.doc->FinishAutosave();  // written on the autosave thread
   ASSERT_TRUE(fs::exists(AutosavePath(dir / "a.json")));
   ASSERT_TRUE(state.doc->Undo());
   studio.app().RequestClose();

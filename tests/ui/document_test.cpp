@@ -106,6 +106,50 @@ TEST(Document, AutosaveIsOfferedAfterACrashAndRemovedBySave) {
   EXPECT_EQ(OpenDocument(doc.path).session.FinalAction(10), kStop);
 }
 
+// The studio autosaves on a thread (a long session takes a visible fraction
+// of a second to write): what it writes is the session as it was when asked,
+// and a save made while that write is in flight leaves no autosave behind
+// (a late write would be offered as a crash's edits on the next start).
+TEST(Document, BackgroundAutosaveHoldsTheEditsAndASaveLeavesNone) {
+  egonav::testing::TempDir dir;
+  Document doc = testing::SavedDocument(dir / "session.json");
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  doc.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{0, 50}, kStop));
+  doc.AutosaveInBackground();
+  doc.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{100, 150}, kBackRight));  // after the copy
+  doc.FinishAutosave();
+  EXPECT_EQ(doc.autosaved_revision, doc.undo.revision() - 1);
+  Document recovered = RecoverDocument(doc.path);
+  EXPECT_EQ(recovered.session.FinalAction(20), kStop);
+  EXPECT_NE(recovered.session.FinalAction(120), kBackRight) << "the autosave holds the session as it was asked for";
+
+  for (int i = 0; i < 20; ++i) {  // a save racing the write in flight, many times
+    doc.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{200 + i, 210 + i}, kStop));
+    doc.AutosaveInBackground();
+    doc.Save();
+    ASSERT_FALSE(std::filesystem::exists(AutosavePath(doc.path))) << "round " << i;
+  }
+  EXPECT_EQ(doc.TakeAutosaveError(), "");
+}
+
+TEST(AutosaveWriter, TheNewestRequestWinsAndAFailedWriteNamesItsFile) {
+  egonav::testing::TempDir dir;
+  AutosaveWriter writer;
+  dataset::Session a = testing::MakeSession(), b = testing::MakeSession();
+  a.episodes[0].instruction = "first";
+  b.episodes[0].instruction = "second";
+  writer.Submit(a, dir / "s.json.autosave");
+  writer.Submit(b, dir / "s.json.autosave");
+  writer.Wait();
+  EXPECT_EQ(dataset::LoadSession(dir / "s.json.autosave").episodes[0].instruction, "second");
+  EXPECT_EQ(writer.TakeError(), "");
+  writer.Submit(a, dir / "no such folder" / "s.json.autosave");
+  writer.Wait();
+  const std::string error = writer.TakeError();
+  EXPECT_NE(error.find("no such folder"), std::string::npos) << error;
+  EXPECT_EQ(writer.TakeError(), "") << "reported once";
+}
+
 // Two writers of one session file (a second studio window, a script, egonav
 // process onto it): a save over what the other wrote since is refused, and
 // Save As keeps both.

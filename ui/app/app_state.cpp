@@ -172,6 +172,7 @@ void AppState::KeepEditsAndQuit() {
 
 void AppState::DiscardChanges() {
   if (!doc || doc->path.empty()) return;
+  doc->FinishAutosave();
   std::error_code ec;
   fs::remove(AutosavePath(doc->path), ec);
 }
@@ -526,16 +527,17 @@ void AppState::SetFrame(int64_t frame) {
 double AppState::fps() const { return doc && doc->session.source.fps > 0 ? doc->session.source.fps : 30.0; }
 
 void AppState::Tick(double dt_s) {
-  if (doc) doc->DropStaleAutosave();
-  if (doc && doc->dirty() && !doc->path.empty()) {
+  if (doc) {
+    doc->DropStaleAutosave();
+    if (const std::string error = doc->TakeAutosaveError(); !error.empty()) Notify("autosave failed: " + error);
+  }
+  // Edits not yet in the autosave: written once they are autosave_interval_s
+  // old, on the writer's thread (the frame does not wait for it).
+  if (doc && doc->dirty() && !doc->path.empty() && doc->autosaved_revision != doc->undo.revision()) {
     since_autosave_s += dt_s;
     if (since_autosave_s >= autosave_interval_s) {
       since_autosave_s = 0;
-      try {
-        doc->Autosave();
-      } catch (const std::exception& e) {
-        Notify(std::string("autosave failed: ") + e.what());
-      }
+      doc->AutosaveInBackground();
     }
   }
   if (!view.playing || !doc) return;

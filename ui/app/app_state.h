@@ -269,7 +269,9 @@ class AppState {
     }
   };
   RelocationAttempt relocation;
-  double autosave_interval_s = 60;
+  // Unsaved edits reach the autosave this long after the first one not yet in
+  // it (a crash loses at most that much work), seconds.
+  double autosave_interval_s = 10;
   double since_autosave_s = 0;
 
   // Document lifecycle. Errors are thrown (callers show them).

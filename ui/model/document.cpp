@@ -69,6 +69,7 @@ bool Document::ChangedOnDisk() const {
 }
 
 void Document::Save(const fs::path& to) {
+  FinishAutosave();  // a write still in flight would bring back the autosave this save removes
   // Save As onto the open file under another spelling is a save of it.
   const bool own_file = to.empty() || SameFile(to, path);
   const fs::path target = own_file ? path : to;
@@ -92,6 +93,7 @@ void Document::Save(const fs::path& to) {
   undo.MarkClean();
   recovered = false;
   autosaved = false;
+  autosaved_revision.reset();
 }
 
 dataset::Session ReadSessionFile(const fs::path& path) {
@@ -111,12 +113,29 @@ Document OpenDocument(const fs::path& path) {
 }
 
 void Document::Autosave() {
+  FinishAutosave();
   WriteAutosave(*this);
   autosaved = true;
+  autosaved_revision = undo.revision();
 }
+
+void Document::AutosaveInBackground() {
+  if (path.empty()) return;
+  if (!autosave_writer_) autosave_writer_ = std::make_unique<AutosaveWriter>();
+  autosave_writer_->Submit(session, AutosavePath(path));
+  autosaved = true;
+  autosaved_revision = undo.revision();
+}
+
+void Document::FinishAutosave() {
+  if (autosave_writer_) autosave_writer_->Wait();
+}
+
+std::string Document::TakeAutosaveError() { return autosave_writer_ ? autosave_writer_->TakeError() : std::string(); }
 
 void Document::DropStaleAutosave() {
   if (!autosaved || dirty() || path.empty()) return;
+  FinishAutosave();
   std::error_code ec;
   fs::remove(AutosavePath(path), ec);
   autosaved = false;

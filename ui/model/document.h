@@ -14,6 +14,7 @@
 #include "core/dataset/session.h"
 #include "core/util/atomic_file.h"
 #include "ui/commands/undo_stack.h"
+#include "ui/model/autosave_writer.h"
 
 namespace egonav::ui {
 
@@ -36,10 +37,14 @@ struct Document {
   // Set when the document was read from an autosave (crash recovery): it
   // differs from the file at `path` until saved.
   bool recovered = false;
-  // An autosave of this document's unsaved edits is on disk (set by whoever
-  // wrote it). Once the edits are undone back to the saved state it is
-  // stale: kept, the next start would offer to restore the undone edits.
+  // An autosave of this document's unsaved edits is on disk or being written
+  // (set by whoever wrote it). Once the edits are undone back to the saved
+  // state it is stale: kept, the next start would offer to restore the
+  // undone edits.
   bool autosaved = false;
+  // undo.revision() when the last autosave was written or queued: nothing
+  // new to autosave while it has not moved.
+  std::optional<uint64_t> autosaved_revision;
   // The file at `path` as this document last read or wrote it: a save over a
   // file someone else wrote since (another studio window, a script, egonav
   // process) is refused rather than dropping their work. Unset: not checked.
@@ -60,10 +65,21 @@ struct Document {
   // on_disk).
   void Save(const std::filesystem::path& to = {});
   // Writes the autosave of the unsaved edits (WriteAutosave) and notes that
-  // this document wrote it.
+  // this document wrote it; waits for a background autosave first.
   void Autosave();
+  // Autosave without waiting: the session is copied and written on the
+  // autosave writer's thread. Its errors come from TakeAutosaveError().
+  void AutosaveInBackground();
+  // Waits until no background autosave is being written or waiting: before
+  // the autosave file is removed or the document's path changes, so that no
+  // late write brings the autosave back.
+  void FinishAutosave();
+  std::string TakeAutosaveError();
   // Removes the autosave this document wrote once it holds nothing unsaved.
   void DropStaleAutosave();
+
+ private:
+  std::unique_ptr<AutosaveWriter> autosave_writer_;  // made on the first background autosave
 };
 
 // Reads a session file. A schema newer than this build gives a clear Error
