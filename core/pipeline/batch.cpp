@@ -256,18 +256,42 @@ fs::path CanonicalOrNormal(const fs::path& path) {
 
 // The output folders under `out_root` whose name `wanted` accepts and that
 // hold a session, by the input it was made from (canonical path).
-std::map<fs::path, std::string> FinishedOutputs(const fs::path& out_root,
-                                                const std::function<bool(const std::string&)>& wanted) {
-  std::map<fs::path, std::string> made_from;
+// A finished output folder under the output root and the video its session
+// was made from (its head's source path and fingerprint).
+struct FinishedOutput {
+  std::string folder;
+  fs::path recorded;
+  std::string fingerprint;
+};
+std::vector<FinishedOutput> FinishedOutputs(const fs::path& out_root,
+                                            const std::function<bool(const std::string&)>& wanted) {
+  std::vector<FinishedOutput> finished;
   std::error_code ec;
   for (fs::directory_iterator it(out_root, ec), end; !ec && it != end; it.increment(ec)) {
     if (std::error_code t; !it->is_directory(t) || !wanted(it->path().filename().string())) continue;
     const std::optional<nlohmann::json> head = dataset::ReadSessionHead(it->path() / kSessionFileName);
     if (!head || !head->contains("source") || !(*head)["source"].is_object()) continue;
     const std::string recorded = (*head)["source"].value("path", std::string());
-    if (!recorded.empty()) made_from.emplace(CanonicalOrNormal(recorded), it->path().filename().string());
+    if (!recorded.empty())
+      finished.push_back({it->path().filename().string(), recorded, (*head)["source"].value("fingerprint", std::string())});
   }
-  return made_from;
+  return finished;
+}
+
+// Whether `output` holds the session of another video than `input`, one
+// that is still there: a name to pass by rather than fail on. Not when that
+// video is gone (moved: the input may be it) or has the input's contents (a
+// copy, done already); nor when it is the input itself (replaced since:
+// that is refused, see OtherVideoIn).
+bool SameVideoPath(const fs::path& recorded, const fs::path& input) {
+  std::error_code ec;
+  return fs::equivalent(recorded, input, ec) || CanonicalOrNormal(recorded) == CanonicalOrNormal(input);
+}
+
+bool HeldByAnotherVideo(const FinishedOutput& output, const fs::path& input) {
+  std::error_code ec;
+  if (!fs::exists(output.recorded, ec) || SameVideoPath(output.recorded, input)) return false;
+  return output.fingerprint.empty() || output.fingerprint != FingerprintOrEmpty(input);
 }
 
 // Output folder names, one per input: the manifest's name, else the folder
@@ -278,8 +302,9 @@ std::map<fs::path, std::string> FinishedOutputs(const fs::path& out_root,
 // has as its own (a "walk_1.mp4" beside two "walk" videos had had its folder
 // taken, and could never be processed). Finished outputs keep their names: a
 // video added to the list had shifted the names after it, so that each later
-// input met another's session and failed. Two outputs named alike by the
-// manifest are an error.
+// input met another's session and failed. A name whose folder holds the
+// session of another video still on disk is passed by in the same way. Two
+// outputs named alike by the manifest are an error.
 std::vector<std::string> OutputNames(const std::vector<std::pair<fs::path, std::string>>& entries,
                                      const fs::path& source, const fs::path& out_root) {
   std::set<std::string> own, given;
@@ -288,28 +313,51 @@ std::vector<std::string> OutputNames(const std::vector<std::pair<fs::path, std::
       throw Error("manifest", source.string(), "names the output '" + name + "' twice");
     own.insert(name.empty() ? input.stem().string() : name);
   }
-  // Only names can move whose stem several inputs share: the sessions of
-  // those outputs alone are read (a session file is megabytes).
-  std::map<std::string, int> stem_count;
+  // The outputs an input without a given name may have: its stem, or its
+  // stem told apart ("walk_mp4", "walk_2"). Only their session heads are read.
+  std::set<std::string> stems;
   for (const auto& [input, name] : entries)
-    if (name.empty()) ++stem_count[input.stem().string()];
-  std::vector<std::string> shared_stems;
-  for (const auto& [stem, count] : stem_count)
-    if (count > 1) shared_stems.push_back(stem);
-  const std::map<fs::path, std::string> finished = FinishedOutputs(out_root, [&](const std::string& folder) {
-    return std::any_of(shared_stems.begin(), shared_stems.end(), [&](const std::string& stem) {
-      return folder.compare(0, stem.size(), stem) == 0 && (folder.size() == stem.size() || folder[stem.size()] == '_');
-    });
-  });
+    if (name.empty()) stems.insert(input.stem().string());
+  const auto may_be_named_by_stem = [&](const std::string& folder) {
+    for (size_t cut = folder.find('_'); cut != std::string::npos; cut = folder.find('_', cut + 1))
+      if (stems.count(folder.substr(0, cut))) return true;
+    return stems.count(folder) > 0;
+  };
+  std::map<fs::path, std::string> folder_of_video;
+  std::map<std::string, FinishedOutput> finished_in;
+  for (FinishedOutput& f : FinishedOutputs(out_root, may_be_named_by_stem)) {
+    folder_of_video.emplace(CanonicalOrNormal(f.recorded), f.folder);
+    finished_in.emplace(f.folder, std::move(f));
+  }
   std::vector<std::string> kept(entries.size());  // the finished output of an input without a given name
   std::set<std::string> taken;
+  const auto free_name = [&](const std::string& folder) { return !given.count(folder) && !taken.count(folder); };
   for (size_t i = 0; i < entries.size(); ++i) {
     if (!entries[i].second.empty()) continue;
-    const auto it = finished.find(CanonicalOrNormal(entries[i].first));
-    if (it == finished.end() || given.count(it->second) || taken.count(it->second)) continue;
-    kept[i] = it->second;
-    taken.insert(it->second);
+    const fs::path& input = entries[i].first;
+    std::string folder;
+    if (const auto it = folder_of_video.find(CanonicalOrNormal(input)); it != folder_of_video.end()) {
+      folder = it->second;
+    } else if (const auto by_stem = finished_in.find(input.stem().string());
+               by_stem != finished_in.end() && !SameVideoPath(by_stem->second.recorded, input)) {
+      // Its stem's folder holds another video: a copy or a moved file may be
+      // done under another name (walk_mp4), known by its contents. Only
+      // then is the input fingerprinted (2 MB read).
+      const std::string fingerprint = FingerprintOrEmpty(input);
+      for (const auto& [name, output] : finished_in)
+        if (!fingerprint.empty() && output.fingerprint == fingerprint && free_name(name)) folder = name;
+    }
+    if (folder.empty() || !free_name(folder)) continue;
+    kept[i] = folder;
+    taken.insert(folder);
   }
+  // A name whose folder holds another video's session, that video still
+  // there but no longer listed (renamed, say): told apart as a clash. Its
+  // name free again, an input had been given that folder and failed on it.
+  const auto held_by_another = [&](const std::string& folder, const fs::path& input) {
+    const auto it = finished_in.find(folder);
+    return it != finished_in.end() && HeldByAnotherVideo(it->second, input);
+  };
   std::vector<std::string> names;
   for (size_t i = 0; i < entries.size(); ++i) {
     const auto& [input, name] = entries[i];
@@ -318,12 +366,13 @@ std::vector<std::string> OutputNames(const std::vector<std::pair<fs::path, std::
       continue;
     }
     std::string chosen = name.empty() ? input.stem().string() : name;
-    if (taken.count(chosen)) {
+    if (taken.count(chosen) || (name.empty() && held_by_another(chosen, input))) {
       std::string ext = input.extension().string();
       std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
       const std::string stem = ext.size() > 1 ? chosen + "_" + ext.substr(1) : chosen;
       chosen = stem;
-      for (int n = 2; taken.count(chosen) || own.count(chosen); ++n) chosen = stem + "_" + std::to_string(n);
+      for (int n = 2; taken.count(chosen) || own.count(chosen) || held_by_another(chosen, input); ++n)
+        chosen = stem + "_" + std::to_string(n);
     }
     taken.insert(chosen);
     names.push_back(chosen);

@@ -9,6 +9,7 @@
 #include "core/pipeline/outputs.h"
 #include "core/util/atomic_file.h"
 #include "core/util/folder_lock.h"
+#include "core/video/frame_source.h"
 #include "tests/pipeline/pipeline_fixtures.h"
 
 namespace egonav::pipeline {
@@ -112,6 +113,42 @@ TEST(Batch, ListsFoldersAndManifestsWithUniqueOutputs) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("bad.txt:1"), std::string::npos) << e.what();
   }
+}
+
+// An output whose folder holds another video's session: an input named like
+// it had been given that folder (its name free again once the other video
+// was renamed) and failed on it, told to --overwrite the other's session.
+TEST(Batch, AnInputPassesByAFolderThatHoldsAnotherVideo) {
+  TempDir dir;
+  fs::create_directories(dir / "v");
+  fs::create_directories(dir / "elsewhere");
+  WriteFileAtomic(dir / "v" / "a.mp4", "the a.mp4 video");
+  WriteFileAtomic(dir / "elsewhere" / "a.mov", "another video");
+  const auto finished = [&](const std::string& folder, const fs::path& video, const std::string& fingerprint) {
+    fs::create_directories(dir / "out" / folder);
+    WriteFileAtomic(dir / "out" / folder / kSessionFileName,
+                    nlohmann::json{{"source", {{"path", video.string()}, {"fingerprint", fingerprint}}}}.dump());
+  };
+  finished("a", dir / "elsewhere" / "a.mov", video::FileFingerprint(dir / "elsewhere" / "a.mov"));
+  auto items = ListBatchInputs(dir / "v", dir / "out");
+  ASSERT_EQ(items.size(), 1u);
+  EXPECT_EQ(items[0].output_dir.filename(), "a_mp4");
+
+  // A copy of a video done under a told-apart name is found by its contents.
+  finished("a_mp4", dir / "v" / "a.mp4", video::FileFingerprint(dir / "v" / "a.mp4"));
+  fs::create_directories(dir / "copy");
+  fs::copy_file(dir / "v" / "a.mp4", dir / "copy" / "a.mp4");
+  fs::remove(dir / "elsewhere" / "a.mov");  // its stem's folder now holds a video that is gone
+  items = ListBatchInputs(dir / "copy", dir / "out");
+  ASSERT_EQ(items.size(), 1u);
+  EXPECT_EQ(items[0].output_dir.filename(), "a_mp4");
+
+  // The input itself, replaced since: its folder stays, to be refused when processed.
+  finished("a", dir / "v" / "a.mp4", "1-0000000000000000");
+  fs::remove_all(dir / "out" / "a_mp4");
+  items = ListBatchInputs(dir / "v", dir / "out");
+  ASSERT_EQ(items.size(), 1u);
+  EXPECT_EQ(items[0].output_dir.filename(), "a");
 }
 
 TEST(Batch, ShardsPartitionTheList) {
