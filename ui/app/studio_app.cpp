@@ -43,6 +43,7 @@ const HelpRow kHelp[] = {
     {"4 5 6", "label stop left / straight / right"},
     {"1 2 3", "label backward left / straight / right"},
     {"", "(on the selection, else the current frame; also sets the brush)"},
+    {"", "(held while playing or stepping: every frame passed)"},
     {"Delete or Backspace", "clear corrections (selection or frame) back to automatic"},
     {"B / V / S", "paint tool / scrub tool / select tool"},
     {"Paint tool: drag on final or manual", "paint the brush's action over the frames dragged"},
@@ -522,6 +523,7 @@ void StudioApp::HandleShortcuts() {
   if (pressed(GLFW_KEY_RIGHT_BRACKET)) v.speed = NextPlaybackSpeed(v.speed, +1);
   if (ImGui::IsKeyPressed(GLFW_KEY_O, false)) ToggleAllOverlays(v);
   const dataset::FrameRange target = v.selection ? *v.selection : dataset::FrameRange{v.frame, v.frame + 1};
+  ExtendHeldDigitPaint();  // before a repeat paints this frame alone
   for (int d = 1; d <= 9; ++d) {
     if (!pressed(GLFW_KEY_0 + d) && !pressed(GLFW_KEY_KP_0 + d)) continue;
     const int a = ActionForDigit(d);
@@ -532,12 +534,30 @@ void StudioApp::HandleShortcuts() {
       held_digit_ = d;
       held_digit_document_ = state_.document_serial;
     }
-    // Holding the key while playing extends the label frame by frame; its
-    // repeats merge into one correction, one undo step.
     state_.PaintFrames(target, a);
+    held_digit_frame_ = v.frame;
   }
   if (ImGui::IsKeyPressed(GLFW_KEY_DELETE, false) || ImGui::IsKeyPressed(GLFW_KEY_BACKSPACE, false))
     state_.ClearFrames(target);
+}
+
+// Holding a digit while playing (or stepping) labels every frame the playhead
+// passes: from the frame painted last to this one, one correction and one
+// undo step. Key repeats alone come every 50 ms, several frames apart while
+// playing, and had left a comb of one-frame corrections. A jump (a click on
+// the timeline) starts afresh at the new frame rather than paint the frames
+// jumped over.
+void StudioApp::ExtendHeldDigitPaint() {
+  ViewState& v = state_.view;
+  if (held_digit_ == 0 || v.selection || !state_.doc || state_.document_serial != held_digit_document_) return;
+  if (!ImGui::IsKeyDown(GLFW_KEY_0 + held_digit_) && !ImGui::IsKeyDown(GLFW_KEY_KP_0 + held_digit_)) return;
+  if (v.frame == held_digit_frame_) return;
+  constexpr int64_t kLongestStepFrames = 10;  // Shift+arrow
+  const bool passed = v.playing || std::abs(v.frame - held_digit_frame_) <= kLongestStepFrames;
+  const int64_t from = passed ? std::min(v.frame, held_digit_frame_) : v.frame;
+  const int64_t to = passed ? std::max(v.frame, held_digit_frame_) : v.frame;
+  state_.PaintFrames({from, to + 1}, ActionForDigit(held_digit_));
+  held_digit_frame_ = v.frame;
 }
 
 // A digit held down paints as one edit, ended when the key is let go (or

@@ -36,6 +36,7 @@ class StudioApp {
   void HandleShortcuts();
   void SaveShortcut();  // Ctrl+S: save, or Save as when the session has no file yet
   void EndHeldDigitPaint(bool now);
+  void ExtendHeldDigitPaint();
   void DrawModals();
   void DrawHelp();
   void DrawMessages();
@@ -55,6 +56,7 @@ class StudioApp {
   std::filesystem::path browser_clicked_;  // the entry the last click in the list was on
   int held_digit_ = 0;  // the digit key painting as one undo group (HandleShortcuts), 0 none
   uint64_t held_digit_document_ = 0;  // the AppState::document_serial it paints in
+  int64_t held_digit_frame_ = 0;      // the frame it painted last (ExtendHeldDigitPaint)
   std::string export_dir_;  // empty: AppState::DefaultExportDir
   uint64_t export_dir_document_ = 0;  // the document export_dir_ was typed for
   std::string relocate_path_;
