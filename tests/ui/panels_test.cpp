@@ -504,7 +504,7 @@ TEST(Studio, SelectedEpisodeFollowsThePlayhead) {
   state.SetFrame(400);
   state.Refresh();
   EXPECT_EQ(state.view.episode, 1u);
-  state.view.episode = 0;  // chosen in the list: stays while the playhead does not move
+  state.SelectEpisode(0);  // chosen (the review queue, overlapping episodes): stays while the playhead does not move
   state.Refresh();
   EXPECT_EQ(state.view.episode, 0u);
   state.SetFrame(100);

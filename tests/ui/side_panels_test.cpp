@@ -271,6 +271,27 @@ TEST(EpisodesPanel, SplitAtCursorOnlyWhereBothPartsKeepAFrame) {
   f.Render("Episodes", 4, testing::ClickAt(x, y));
   ASSERT_EQ(f.state.doc->session.episodes.size(), 2u);
   EXPECT_EQ(f.state.doc->session.episodes[1].range.begin, first + 100);
+  // The tab goes on with the part under the playhead: it had stayed on the
+  // first part, said the frame was in no episode, and an instruction typed
+  // next went to the part before the playhead.
+  f.Render("Episodes");
+  EXPECT_EQ(f.state.view.episode, 1u);
+  EXPECT_FALSE(f.state.geometry.episode_not_at_playhead);
+  // So after an edge moved past the playhead (the split undone and redone
+  // elsewhere), and an edit of the selected episode's text keeps it.
+  f.state.Undo();
+  f.Render("Episodes");
+  EXPECT_EQ(f.state.view.episode, 0u);
+  f.state.Do([&] { return SplitEpisode(f.state.doc->session, 0, first + 150); });
+  f.Render("Episodes");
+  EXPECT_EQ(f.state.view.episode, 0u) << "frame " << first + 100 << " is still in the first part";
+  f.state.Do([&] { return SplitEpisode(f.state.doc->session, 0, first + 50); });
+  f.Render("Episodes");
+  EXPECT_EQ(f.state.view.episode, 1u);
+  f.state.SelectEpisode(2);
+  f.state.Do(SetInstruction(f.state.doc->session, 2, "Chosen in the list."));
+  f.Render("Episodes");
+  EXPECT_EQ(f.state.view.episode, 2u) << "a text edit does not move the selection";
 }
 
 // With its last episode removed a session exports nothing; the tab offers

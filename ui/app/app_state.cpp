@@ -555,19 +555,36 @@ void AppState::Tick(double dt_s) {
 void AppState::FollowPlayheadWithEpisode() {
   if (!doc) return;
   const auto& episodes = doc->session.episodes;
-  // Also after an undo removed the selected episode, without a move.
-  if (view.frame == followed_frame_ && view.episode < episodes.size()) return;
+  // Looked at again when the frame moved, and when an edit changed the
+  // episodes (an undo removed the selected one; a split or a dragged edge
+  // left the playhead in another, and the tab had gone on editing the old
+  // one), not after an edit of the selected one's text or tags.
+  const bool same_episodes = view.episode < episodes.size() && episodes.size() == followed_count_ &&
+                             episodes[view.episode].range == followed_range_;
+  if (view.frame == followed_frame_ && same_episodes) return;
   followed_frame_ = view.frame;
+  followed_count_ = episodes.size();
+  const auto remember = [&] {
+    if (view.episode < episodes.size()) followed_range_ = episodes[view.episode].range;
+  };
   auto holds = [&](size_t i) { return i < episodes.size() && episodes[i].range.Contains(view.frame); };
-  if (holds(view.episode)) return;  // also where episodes overlap: the one chosen stays
-  for (size_t i = 0; i < episodes.size(); ++i)
-    if (holds(i)) return SelectEpisode(i);
+  if (!holds(view.episode)) {  // where episodes overlap, the one chosen stays
+    for (size_t i = 0; i < episodes.size(); ++i)
+      if (holds(i)) {
+        SelectEpisode(i);
+        break;
+      }
+  }
+  remember();
 }
 
 void AppState::SelectEpisode(size_t index) {
   if (!doc || index >= doc->session.episodes.size() || index == view.episode) return;
   CommitPendingEdit();  // into the episode it was typed for, before the tab shows another
   view.episode = index;
+  // Chosen, not changed by an edit: FollowPlayheadWithEpisode keeps it until the frame moves.
+  followed_count_ = doc->session.episodes.size();
+  followed_range_ = doc->session.episodes[index].range;
 }
 
 void AppState::StepEpisode(int direction) {

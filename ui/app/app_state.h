@@ -408,7 +408,9 @@ class AppState {
   std::shared_ptr<std::string> export_summary_;  // the export job's "exported N episodes to DIR"
   std::shared_ptr<std::vector<std::string>> export_warnings_;  // ... and what it warned of
   std::filesystem::path proxy_path_;       // the proxy proxy_job builds, or the one found
-  int64_t followed_frame_ = -1;            // the frame FollowPlayheadWithEpisode last looked at
+  int64_t followed_frame_ = -1;            // the frame FollowPlayheadWithEpisode last looked at,
+  size_t followed_count_ = 0;              // how many episodes there were then,
+  dataset::FrameRange followed_range_;     // and the selected one's frames
 };
 
 }  // namespace egonav::ui

@@ -543,7 +543,10 @@ class EpisodesPanel : public Panel {
     // edit here is not taken for one of the frame on screen.
     if (!s.episodes[e].range.Contains(v.frame)) {
       app.geometry.episode_not_at_playhead = true;
-      HintText("frame " + std::to_string(v.frame) + " is in no episode; below: " + s.episodes[e].id);
+      const bool in_another = std::any_of(s.episodes.begin(), s.episodes.end(),
+                                          [&](const dataset::Episode& other) { return other.range.Contains(v.frame); });
+      HintText("frame " + std::to_string(v.frame) + (in_another ? " is in another episode" : " is in no episode") +
+               "; below: " + s.episodes[e].id);
     }
     HintText("instruction (the language prompt every export stores)");
     // Wrapped at the box's width (soft_wrap.h): again when the episode or
