@@ -148,6 +148,11 @@ double MotionOptions::TurnThresholdRadPerSecond(double fps) const {
                                                                  : turn_threshold * fps;
 }
 
+double MotionOptions::TurnThresholdRadPerSecond(double fps, bool stopped) const {
+  const bool own_in_place = yaw_source == YawSource::kPath && in_place_turn_threshold_rad_s > 0;
+  return stopped && own_in_place ? in_place_turn_threshold_rad_s : TurnThresholdRadPerSecond(fps);
+}
+
 std::vector<std::string> MotionOptions::Warnings(double fps) const {
   std::vector<std::string> out;
   const std::string p = "preset '" + name + "': ";

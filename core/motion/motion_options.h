@@ -210,6 +210,10 @@ struct MotionOptions {
   std::vector<std::string> Warnings(double fps) const;
   // Turn threshold converted to rad/s at the given frame rate.
   double TurnThresholdRadPerSecond(double fps) const;
+  // The threshold (rad/s) that starts a turn on a frame labelled `stopped`
+  // or not: with the path yaw source, turns on the spot have their own
+  // (in_place_turn_threshold_rad_s, when set).
+  double TurnThresholdRadPerSecond(double fps, bool stopped) const;
 };
 
 // `options` with the frame-count fields rescaled from frame_counts_fps to

@@ -143,10 +143,7 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
     f.w_valid = p.w_valid[k];
     f.valid = f.v_valid && f.w_valid;
     f.discrete = Discretize(v_f[k], w_f[k], options, fps);
-    turn_threshold[k] = options.yaw_source == YawSource::kPath && options.in_place_turn_threshold_rad_s > 0 &&
-                                f.discrete.linear == Linear::kStop
-                            ? options.in_place_turn_threshold_rad_s
-                            : options.TurnThresholdRadPerSecond(fps);
+    turn_threshold[k] = options.TurnThresholdRadPerSecond(fps, f.discrete.linear == Linear::kStop);
   }
   std::vector<Linear> linear(n);
   for (size_t k = 0; k < n; ++k) linear[k] = result.frames[k].discrete.linear;

@@ -74,6 +74,37 @@ TEST(Review, QueueFindsVoFailureFlickerAndTurnWithoutRotation) {
   for (size_t i = 1; i < items.size(); ++i) EXPECT_LE(items[i - 1].range.begin, items[i].range.begin);
 }
 
+// Each item spans what is wrong, no more: painting over a flicker item with
+// one action must not relabel the correct frames around it.
+TEST(Review, ItemsSpanExactlyTheirFrames) {
+  dataset::Session s = testing::MakeSession();  // 60 fps, walking straight at 400
+  for (int k = 100; k < 112; ++k) s.frames[k].vo.status = vo::FrameStatus::kFailed;
+  s.corrections.push_back({{360, 400}, testing::kForwardLeft});  // an ordinary change at 360, 0.67 s before
+  for (int64_t f = 400; f < 440; f += 10) s.corrections.push_back({{f, f + 5}, testing::kStop});
+  // A turn on the spot at 0.17 rad/s: above half the walking threshold (0.15),
+  // below half the in-place one (0.20), which is what labels it.
+  s.corrections.push_back({{500, 540}, motion::Action{motion::Linear::kStop, motion::Angular::kLeft}});
+  for (int64_t k = 500; k < 540; ++k) s.frames[k].signals.w_raw = 0.17;
+  const auto items = FindReviewItems(s, s.FinalActions(), {});
+  const auto find = [&](ReviewKind kind, int64_t inside) -> const ReviewItem* {
+    for (const auto& it : items)
+      if (it.kind == kind && it.range.Contains(inside)) return &it;
+    return nullptr;
+  };
+  const ReviewItem* failure = find(ReviewKind::kVoFailure, 105);
+  ASSERT_TRUE(failure);
+  EXPECT_EQ(failure->range, (dataset::FrameRange{100, 112}));
+  EXPECT_EQ(failure->note, "VO failed for 0.20 s") << "12 frames at 60 fps (it had said 0.18)";
+  const ReviewItem* flicker = find(ReviewKind::kLabelFlicker, 420);
+  ASSERT_TRUE(flicker);
+  EXPECT_EQ(flicker->range, (dataset::FrameRange{400, 435})) << "it had begun at 359, before the change at 360";
+  EXPECT_EQ(flicker->note, "8 label changes in 0.58 s");
+  const ReviewItem* spot = find(ReviewKind::kTurnWithoutRotation, 520);
+  ASSERT_TRUE(spot) << "a turn on the spot is judged by the in-place threshold";
+  EXPECT_EQ(spot->range, (dataset::FrameRange{500, 540}));
+  EXPECT_EQ(spot->note, "turn label, mean |w| 0.17 rad/s (threshold 0.40)");
+}
+
 // VO that tracks on a fifth of its matches for 0.5 s or more is queued, over
 // the frames it lasts; interpolated frames in between do not end it.
 TEST(Review, QueueFindsSustainedWeakVo) {

@@ -54,7 +54,8 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
     size_t e = k;
     while (e < n && s.frames[e].vo.status == vo::FrameStatus::kFailed) ++e;
     if (static_cast<int64_t>(e - k) >= o.min_failure_frames) {
-      std::snprintf(note, sizeof(note), "VO failed for %.2f s", s.frames[e - 1].t_s - s.frames[k].t_s);
+      const double t_end = e < n ? s.frames[e].t_s : s.frames[n - 1].t_s + 1.0 / fps;  // the last frame's end
+      std::snprintf(note, sizeof(note), "VO failed for %.2f s", t_end - s.frames[k].t_s);
       items.push_back({ReviewKind::kVoFailure, {s.frames[k].index, s.frames[e - 1].index + 1}, note, ""});
     }
     k = e;
@@ -88,30 +89,41 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
     }
     k = end;
   }
-  // Flicker: windows with too many label changes, merged into spans.
+  // Flicker: flicker_changes label changes within flicker_window_s, merged
+  // while the next follows within window / (changes - 1) (a short run). The
+  // span is the short runs between the changes, so that painting it over
+  // fixes the flicker and nothing else: a change a long run away at either
+  // end is an ordinary transition (it had started the span, and a digit on
+  // the span relabelled the correct frames before the flicker).
   std::vector<size_t> changes;
   for (size_t k = 1; k < n; ++k)
     if (!(labels[k] == labels[k - 1])) changes.push_back(k);
+  const double short_run_s = o.flicker_window_s / std::max(1, o.flicker_changes - 1);
+  const auto t_of = [&](size_t change) { return s.frames[changes[change]].t_s; };
   for (size_t i = 0; i + o.flicker_changes <= changes.size();) {
     const size_t j = i + o.flicker_changes - 1;
-    if (s.frames[changes[j]].t_s - s.frames[changes[i]].t_s <= o.flicker_window_s) {
-      size_t last = j;
-      while (last + 1 < changes.size() && s.frames[changes[last + 1]].t_s - s.frames[changes[last]].t_s <= o.flicker_window_s / (o.flicker_changes - 1))
-        ++last;
-      std::snprintf(note, sizeof(note), "%zu label changes in %.2f s", last - i + 1,
-                    s.frames[changes[last]].t_s - s.frames[changes[i]].t_s);
-      items.push_back({ReviewKind::kLabelFlicker, {s.frames[changes[i] - 1].index, s.frames[changes[last]].index + 1}, note, ""});
-      i = last + 1;
-    } else {
+    if (t_of(j) - t_of(i) > o.flicker_window_s) {
       ++i;
+      continue;
     }
+    size_t last = j;
+    while (last + 1 < changes.size() && t_of(last + 1) - t_of(last) <= short_run_s) ++last;
+    size_t first = i, end = last;
+    while (first < end && t_of(first + 1) - t_of(first) > short_run_s) ++first;
+    while (end > first && t_of(end) - t_of(end - 1) > short_run_s) --end;
+    std::snprintf(note, sizeof(note), "%zu label changes in %.2f s", end - first + 1, t_of(end) - t_of(first));
+    items.push_back({ReviewKind::kLabelFlicker, {s.frames[changes[first]].index, s.frames[changes[end]].index}, note, ""});
+    i = last + 1;
   }
-  // Turn runs with little measured rotation.
-  const double turn_thr = s.motion.TurnThresholdRadPerSecond(fps);
+  // Turn runs with little measured rotation, each against the threshold that
+  // starts it: a turn on the spot against the in-place one (0.4 rad/s in the
+  // default preset), a walking turn against the walking one.
   for (size_t k = 0; k < n;) {
     const motion::Angular a = labels[k].angular;
+    const bool stopped = labels[k].linear == motion::Linear::kStop;
     size_t e = k;
-    while (e < n && labels[e].angular == a) ++e;
+    while (e < n && labels[e].angular == a && (labels[e].linear == motion::Linear::kStop) == stopped) ++e;
+    const double turn_thr = s.motion.TurnThresholdRadPerSecond(fps, stopped);
     if (a != motion::Angular::kStraight && static_cast<int64_t>(e - k) >= o.min_turn_frames) {
       double sum = 0;
       for (size_t m = k; m < e; ++m) sum += std::abs(s.frames[m].signals.w_raw);
