@@ -132,8 +132,10 @@ void MotionOptions::Check() const {
   if (!(turn_rate_rad_s >= 0)) Fail("turn_rate_rad_s", "must be >= 0");
 }
 
+bool SameFrameRate(double a_fps, double b_fps) { return std::abs(a_fps - b_fps) <= 1e-6 * std::max(a_fps, b_fps); }
+
 MotionOptions ScaledToFrameRate(MotionOptions o, double fps) {
-  if (!(o.frame_counts_fps > 0) || !(fps > 0) || fps == o.frame_counts_fps) return o;
+  if (!(o.frame_counts_fps > 0) || !(fps > 0) || SameFrameRate(fps, o.frame_counts_fps)) return o;
   const double ratio = fps / o.frame_counts_fps;
   const int half_width = (o.median_window_frames - 1) / 2;
   o.median_window_frames = 2 * static_cast<int>(std::lround(half_width * ratio)) + 1;

@@ -222,6 +222,9 @@ struct MotionOptions {
 // frame_counts_fps is `fps`, so rescaling it again changes nothing. Unchanged
 // when frame_counts_fps is 0 or equals fps. RunMotionPipeline applies it.
 MotionOptions ScaledToFrameRate(MotionOptions options, double fps);
+// Whether two frame rates are one (within 1 ppm: a container's 60 fps comes
+// out as 60.00000000000021 from its time base).
+bool SameFrameRate(double a_fps, double b_fps);
 
 nlohmann::json ToJson(const MotionOptions& options);
 // `where` (a file path or "") prefixes errors; unknown fields are errors.

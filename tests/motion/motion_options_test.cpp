@@ -128,6 +128,9 @@ TEST(MotionOptions, FrameCountsLastAsLongInSecondsAtOtherRates) {
   EXPECT_DOUBLE_EQ(at30.kalman_r, o.kalman_r);
   EXPECT_EQ(ScaledToFrameRate(o, 10).median_window_frames, 1);  // under a frame each side: off
   EXPECT_EQ(ToJson(ScaledToFrameRate(o, 60)), ToJson(o));
+  // A container's 60 fps, off in the 15th digit, is 60 fps: nothing is rescaled (kalman_q had moved in its last bits).
+  EXPECT_EQ(ToJson(ScaledToFrameRate(o, 60.00000000000021)), ToJson(o));
+  EXPECT_FALSE(SameFrameRate(59.94, 60));
   o.frame_counts_fps = 0;  // as given at every rate
   EXPECT_EQ(ToJson(ScaledToFrameRate(o, 30)), ToJson(o));
 }

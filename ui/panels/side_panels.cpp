@@ -55,7 +55,7 @@ void WarningText(const std::string& text) {
 // The frame counts above are given for the preset's frame_counts_fps; says
 // what they become at this video's rate, where that differs.
 void FrameCountsAtThisRate(const motion::MotionOptions& o, double fps) {
-  if (!(o.frame_counts_fps > 0 && fps > 0) || fps == o.frame_counts_fps) return;
+  if (!(o.frame_counts_fps > 0 && fps > 0) || motion::SameFrameRate(fps, o.frame_counts_fps)) return;
   const motion::MotionOptions at_rate = motion::ScaledToFrameRate(o, fps);
   char text[256];
   std::snprintf(text, sizeof text,
