@@ -165,11 +165,11 @@ std::vector<std::string> MotionOptions::Warnings(double fps) const {
   if (backward_threshold <= v_clip_min)
     out.push_back(p + "backward can never fire: backward_threshold " + Num(backward_threshold) +
                   " <= v_clip_min " + Num(v_clip_min) + " (" + unit + ")");
-  if (forward_signal == ForwardSignal::kCosine) {
-    if (forward_threshold >= 1)
+  if (forward_signal == ForwardSignal::kCosine) {  // each said once: the clip limits may be the cosine's too
+    if (forward_threshold >= 1 && forward_threshold < v_clip_max)
       out.push_back(p + "forward can never fire: forward_threshold " + Num(forward_threshold) +
                     " >= 1, the largest cosine");
-    if (backward_threshold <= -1)
+    if (backward_threshold <= -1 && backward_threshold > v_clip_min)
       out.push_back(p + "backward can never fire: backward_threshold " + Num(backward_threshold) +
                     " <= -1, the smallest cosine");
   } else if (fps > 0) {

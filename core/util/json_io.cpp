@@ -1,5 +1,9 @@
 #include "core/util/json_io.h"
 
+#include <set>
+#include <string>
+#include <vector>
+
 #include "core/util/atomic_file.h"
 
 namespace egonav {
@@ -18,6 +22,53 @@ std::string ParseErrorText(const nlohmann::json::parse_error& e) {
   return "not valid JSON at " + message.substr(place, colon - place) + " " + byte + message.substr(colon);
 }
 
+// JSON allows a key twice in one object and nlohmann keeps the last value;
+// in a preset or a calibration that is a slip (two edits of one field), and
+// which one counts must not be decided in silence. Tracks the keys of every
+// open object while parsing and throws at the second one.
+class DuplicateKeyCheck {
+ public:
+  DuplicateKeyCheck(const std::string& what, const std::filesystem::path& path) : what_(what), path_(path) {}
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, const nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start: open_.push_back({Name(), {}, {}, false}); break;
+      case Event::array_start: open_.push_back({Name(), {}, {}, true}); break;
+      case Event::object_end:
+      case Event::array_end:
+        if (!open_.empty()) open_.pop_back();
+        break;
+      case Event::key: {
+        Open& object = open_.back();
+        object.key = parsed.get<std::string>();
+        if (!object.keys.insert(object.key).second)
+          throw Error(what_, path_.string(), "names '" + Name() + "' twice (JSON keeps the last; remove one)");
+        break;
+      }
+      case Event::value: break;
+    }
+    return true;
+  }
+
+ private:
+  struct Open {
+    std::string name;  // dotted path of the object or array
+    std::set<std::string> keys;
+    std::string key;  // the key whose value is being read
+    bool array;
+  };
+  // Where the parser is: "motion.kalman_q", "episodes[].tags".
+  std::string Name() const {
+    if (open_.empty()) return "";
+    const Open& inner = open_.back();
+    if (inner.array) return inner.name + "[]";
+    return inner.name.empty() ? inner.key : inner.name + "." + inner.key;
+  }
+  const std::string& what_;
+  const std::filesystem::path& path_;
+  std::vector<Open> open_;
+};
+
 }  // namespace
 
 nlohmann::json ReadJsonFile(const std::filesystem::path& path, const std::string& what) {
@@ -26,7 +77,7 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& path, const std::string
 
 nlohmann::json ParseJsonText(const std::string& text, const std::string& what, const std::filesystem::path& path) {
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, DuplicateKeyCheck(what, path));
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(what, path.string(), ParseErrorText(e));
   } catch (const nlohmann::json::exception& e) {

@@ -61,7 +61,8 @@ class JsonFields {
     if (!object_.contains(key)) return;
     const nlohmann::json& found = object_.at(key);
     if (found.is_null()) {
-      if (nulls_are_errors_) Fail(key, "is null (give a value, or leave the field out for the default)");
+      // Not "leave it out": a preset without "base" must name every field.
+      if (nulls_are_errors_) Fail(key, "is null: give a value (JSON writes a number that is not finite as null)");
       return;
     }
     value = Convert<T>(key, found);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include "core/motion/motion_options.h"
@@ -153,6 +154,8 @@ TEST(MotionOptions, WarningsNameActionsThatCannotFire) {
   auto w = o.Warnings(60);
   EXPECT_TRUE(AnyContains(w, "forward can never fire")) << ::testing::PrintToString(w);
   EXPECT_TRUE(AnyContains(w, "backward can never fire"));
+  EXPECT_EQ(std::count_if(w.begin(), w.end(), [](const std::string& s) { return s.find("backward can never fire") != std::string::npos; }), 1)
+      << "said once, though -1.5 is past both v_clip_min and the smallest cosine";
   // Turns on the spot have their own threshold (path yaw source): only walking
   // turns cannot fire ("left turn can never fire" had been said of a preset
   // whose run labelled 19 % stop_left).

@@ -88,8 +88,22 @@ TEST(JsonFields, NullIsTheDefaultUnlessNullsAreRejected) {
   JsonFields option_fields(j, "vo options", "s.json");
   option_fields.RejectNulls();
   EXPECT_EQ(ErrorOf([&] { option_fields.Optional("gaze_deg", unknown); }),
-            "vo options: s.json: field 'gaze_deg' is null (give a value, or leave the field out for the "
-            "default)");
+            "vo options: s.json: field 'gaze_deg' is null: give a value (JSON writes a number that is not finite "
+            "as null)");
+}
+
+// A key twice in one object is refused, naming it: JSON keeps the last value,
+// and which of two edits of a preset's field counted had been decided in silence.
+TEST(JsonIo, AKeyTwiceInOneObjectIsAnError) {
+  TempDir dir;
+  WriteFileAtomic(dir / "p.json", R"({"base": "default", "kalman_q": 0.01, "kalman_q": 0.02})");
+  EXPECT_EQ(ErrorOf([&] { ReadJsonFile(dir / "p.json", "motion preset"); }),
+            "motion preset: " + (dir / "p.json").string() + ": names 'kalman_q' twice (JSON keeps the last; remove one)");
+  WriteFileAtomic(dir / "n.json", R"({"a": {"x": 1}, "b": [{"x": 1, "y": {"x": 2}}, {"x": 3, "x": 4}]})");
+  EXPECT_NE(ErrorOf([&] { ReadJsonFile(dir / "n.json", "session"); }).find("names 'b[].x' twice"), std::string::npos);
+  // The same key in different objects is fine.
+  WriteFileAtomic(dir / "ok.json", R"({"x": 0, "a": {"x": 1}, "b": [{"x": 1}, {"x": 2}]})");
+  EXPECT_EQ(ReadJsonFile(dir / "ok.json", "session")["b"][1]["x"], 2);
 }
 
 struct TwoFields {
