@@ -470,6 +470,10 @@ TEST(Script, ReviewNextGoesToTheQueuesItems) {
   EXPECT_EQ(*state.view.selection, first.range);
   RunScriptLine(state, "review prev", {});
   EXPECT_EQ(state.view.frame, state.derived.review.back().range.begin) << "P from the first wraps to the last";
+  EXPECT_EQ(state.log.back(), "review queue: before the first item, on to the last") << "and says so";
+  RunScriptLine(state, "review next", {});
+  EXPECT_EQ(state.view.frame, first.range.begin);
+  EXPECT_EQ(state.log.back(), "review queue: past the last item, back to the first");
   // P before any item was chosen goes to the last.
   AppState fresh;
   RunScriptLine(fresh, "open " + (dir / "s.json").string(), {});

@@ -975,7 +975,17 @@ class ReviewPanel : public Panel {
   static void Jump(AppState& app, int dir) {
     const std::vector<ReviewItem> q = ShownQueue(app);
     if (q.empty()) return;
-    Choose(app, q[StepReviewQueue(q, app.view.review_item, dir)]);
+    const size_t next = StepReviewQueue(q, app.view.review_item, dir);
+    // Past the last item N starts again at the first (P the other way): said,
+    // so that going round is not taken for more items.
+    if (app.view.review_item) {
+      const auto at = std::find(q.begin(), q.end(), *app.view.review_item);
+      const bool wrapped = at != q.end() && (dir > 0 ? next <= static_cast<size_t>(at - q.begin())
+                                                     : next >= static_cast<size_t>(at - q.begin()));
+      if (wrapped) app.Notify(dir > 0 ? "review queue: past the last item, back to the first" :
+                                        "review queue: before the first item, on to the last");
+    }
+    Choose(app, q[next]);
   }
 
  private:
