@@ -51,6 +51,7 @@ void AddBatchCommand(CLI::App& app) {
                      [&](const pipeline::BatchItem& item) { return std::filesystem::is_directory(item.input, ec); }))
       throw CLI::ValidationError("--folder-fps is for numbered image folders; none of the " +
                                  CountOf(static_cast<int64_t>(items.size()), "input") + " is a folder");
+    args->options.folder_fps_assumed = cmd->count("--folder-fps") == 0;
     pipeline::BatchReport report =
         pipeline::RunBatch(items, args->options, args->batch, MakeProgress(args->output));
     std::string text = std::to_string(report.processed) + " processed, " +

@@ -89,6 +89,7 @@ void AddProcessCommand(CLI::App& app) {
     if (cmd->count("--folder-fps") > 0 && std::filesystem::is_regular_file(args->input, ec))
       throw CLI::ValidationError("--folder-fps is for numbered image folders; " + args->input +
                                  " is a file, a video with its own frame rate");
+    args->options.folder_fps_assumed = cmd->count("--folder-fps") == 0;
     args->options.motion = pipeline::LoadPreset(args->preset);
     std::filesystem::path out(args->out_dir);
     if (pipeline::IsCompleteOutput(out) && !args->overwrite)

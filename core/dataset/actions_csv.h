@@ -5,7 +5,8 @@
 // Columns written:
 //   frame,t_s,linear,angular,action,linear_m_s,angular_rad_s,source
 //   linear/angular in {-1,0,1}; action e.g. "forward_left"; linear_m_s /
-//   angular_rad_s the robot command; source "ground_truth" | "automatic" | "manual".
+//   angular_rad_s the robot command; source "ground_truth" | "automatic" |
+//   "manual" | kLabelsFromExactPoses.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +17,10 @@
 #include "core/motion/action.h"
 
 namespace egonav::dataset {
+
+// The source of the simulator's labels along a given trajectory: a motion
+// preset run on the exact poses, not commands a walker followed.
+inline constexpr char kLabelsFromExactPoses[] = "preset_on_exact_poses";
 
 struct ActionRow {
   int64_t frame = 0;

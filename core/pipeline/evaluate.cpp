@@ -1,3 +1,4 @@
+#include <algorithm>
 #include "core/pipeline/evaluate.h"
 
 #include <cstdio>
@@ -153,6 +154,11 @@ LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request
                               " ground-truth frames are not in the session (not scored)");
   if (std::optional<std::string> other = OtherVideo(predicted.source_video, request.ground_truth))
     result.warnings.push_back(*other);
+  if (std::any_of(gt_rows.begin(), gt_rows.end(),
+                  [](const dataset::ActionRow& row) { return row.source == dataset::kLabelsFromExactPoses; }))
+    result.warnings.push_back(gt_path.string() + " holds a motion preset's labels of the exact poses (sim walk "
+                              "--trajectory), not a walker's commands: this scores what VO's errors do to the "
+                              "labels, not how right the preset is");
   if (truth_session && !predicted.source_video.empty() && truth_session->source.path != predicted.source_video.string())
     result.warnings.push_back("the session was made from " + predicted.source_video.string() +
                               ", the ground-truth session from " + truth_session->source.path + ": another video?");

@@ -271,6 +271,13 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
   session.vo = vo_options;
   session.motion = options.motion;
   if (!source->EndWarning().empty()) session.warnings.push_back(source->EndWarning());
+  if (info.times_from_folder_fps && options.folder_fps_assumed) {
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%g", options.folder_fps);
+    session.warnings.push_back(input.string() + ": numbered images carry no times: read as " + rate +
+                               " fps, the default (--folder-fps); at another real rate every time, speed and turn "
+                               "rate is off by the ratio (a phone's 60 fps frames: turns half as fast)");
+  }
 
   session.frames.resize(vo_frames.size());
   for (size_t k = 0; k < vo_frames.size(); ++k) {

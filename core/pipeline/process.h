@@ -34,6 +34,10 @@ struct ProcessOptions {
   std::string superpoint_weights;
   std::string lightglue_weights;
   double folder_fps = 30.0;   // frame rate of numbered image folders without timestamps
+  // folder_fps is the default rather than a rate someone named: a numbered
+  // folder's session then warns that its times (and every speed and turn
+  // rate) rest on it.
+  bool folder_fps_assumed = true;
   int64_t max_frames = -1;    // stop after this many frames (-1 = all)
   std::string instruction;    // language prompt given to the default episode
   // A video in which VO never sees the camera move is rejected (it would give

@@ -141,16 +141,23 @@ class OutputDir {
   fs::path HiddenSibling(const char* kind) const {
     Rng rng(static_cast<uint64_t>(::getpid()) ^ static_cast<uint64_t>(Clock::now().time_since_epoch().count()));
     const fs::path absolute = fs::absolute(target_);
-    return absolute.parent_path() / ("." + absolute.filename().string() + "." + kind + "-" +
-                                     std::to_string(rng.Next() % 1000000000));
+    std::string name = ".";  // appended piece by piece: GCC 12 warns (-Wrestrict) on "." + string
+    name += absolute.filename().string();
+    name += ".";
+    name += kind;
+    name += "-";
+    name += std::to_string(rng.Next() % 1000000000);
+    return absolute.parent_path() / name;
   }
 
   fs::path target_, temp_;
   bool committed_ = false;
 };
 
+// `source`: "ground_truth" (the walker's commands) or
+// dataset::kLabelsFromExactPoses (a trajectory's labels, from the motion pipeline).
 void WriteActions(const fs::path& path, const std::vector<motion::Action>& actions, double fps,
-                  const SimOptions& o) {
+                  const SimOptions& o, const std::string& source) {
   std::vector<dataset::ActionRow> rows;
   rows.reserve(actions.size());
   for (size_t k = 0; k < actions.size(); ++k) {
@@ -161,7 +168,7 @@ void WriteActions(const fs::path& path, const std::vector<motion::Action>& actio
     motion::BaseCommand cmd = motion::ToBaseCommand(actions[k], o.robot_forward_speed_m_s, o.robot_turn_rate_rad_s);
     row.linear_m_s = cmd.linear_m_s;
     row.angular_rad_s = cmd.angular_rad_s;
-    row.source = "ground_truth";
+    row.source = source;
     rows.push_back(row);
   }
   dataset::WriteActionsCsv(path, rows);
@@ -306,7 +313,7 @@ SimResult SimulateWalk(const SimOptions& o, const fs::path& out_dir, const Progr
   geometry::WriteTum(out.temp() / "groundtruth.tum", r.poses,
                      "egonav sim walk: T_world_cam, camera optical frame (x right, y down, z forward), z-up world, "
                      "floor at z = 0");
-  WriteActions(out.temp() / "actions.csv", r.actions, o.fps, o);
+  WriteActions(out.temp() / "actions.csv", r.actions, o.fps, o, "ground_truth");
   nlohmann::json walk = {{"mode", "walk"},
                          {"options", ToJson(o)},
                          {"script", ScriptToJson(plan.script)},
@@ -380,7 +387,7 @@ SimResult SimulateAlongTrajectory(const fs::path& tum_path, const SimOptions& o,
                      "egonav sim along " + tum_path.filename().string() +
                          ": T_world_cam in the input's world frame, resampled at " + std::to_string(o.fps) +
                          " fps, timestamps from 0");
-  WriteActions(out.temp() / "actions.csv", r.actions, o.fps, o);
+  WriteActions(out.temp() / "actions.csv", r.actions, o.fps, o, std::string(dataset::kLabelsFromExactPoses));
   nlohmann::json walk = {{"mode", "trajectory"},
                          {"options", ToJson(o)},
                          {"source_trajectory", fs::absolute(tum_path).string()},

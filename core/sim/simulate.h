@@ -8,7 +8,9 @@
 //   groundtruth.tum   T_world_cam per frame, camera optical frame (x right, y down,
 //                     z forward), z-up world; timestamps k / fps
 //   actions.csv       per-frame ground-truth actions (dataset::WriteActionsCsv,
-//                     source "ground_truth", robot commands 0.2 m/s / 0.4 rad/s)
+//                     source "ground_truth", robot commands 0.2 m/s / 0.4 rad/s);
+//                     along a given trajectory, what the motion preset makes of
+//                     the exact poses, source dataset::kLabelsFromExactPoses
 //   camera.json       intrinsics (geometry::CameraToJson)
 //   walk.json         {"mode", "options", "script", "scene", "frames", ...}
 //

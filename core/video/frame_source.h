@@ -52,6 +52,7 @@ struct VideoInfo {
   int64_t frame_count_hint = -1;            // container's frame count; may be wrong, -1 unknown
   int rotation_deg = 0;                     // clockwise rotation applied (0, 90, 180, 270)
   std::string codec;                        // FourCC or "images"
+  bool times_from_folder_fps = false;       // numbered images: frame k is at k / folder_fps, not a time it carries
 };
 
 struct VideoReadOptions {

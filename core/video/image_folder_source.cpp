@@ -120,6 +120,7 @@ class ImageFolderSource : public FrameSource {
     double span = entries_.back().t_s - entries_.front().t_s;
     info_.nominal_fps = entries_.size() > 1 && span > 0 ? (entries_.size() - 1) / span : folder_fps;
     info_.codec = "images";
+    info_.times_from_folder_fps = entries_.front().numbered;
   }
 
   const VideoInfo& Info() const override { return info_; }
@@ -212,7 +213,10 @@ std::vector<FolderEntry> ListImageFolder(const fs::path& dir, double folder_fps)
   std::sort(entries.begin(), entries.end(), [](const FolderEntry& a, const FolderEntry& b) {
     return NaturalLess(a.file.filename().string(), b.file.filename().string());
   });
-  for (size_t i = 0; i < entries.size(); ++i) entries[i].t_s = static_cast<double>(i) / folder_fps;
+  for (size_t i = 0; i < entries.size(); ++i) {
+    entries[i].t_s = static_cast<double>(i) / folder_fps;
+    entries[i].numbered = true;
+  }
   return entries;
 }
 

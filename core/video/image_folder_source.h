@@ -13,6 +13,7 @@ namespace egonav::video::detail {
 struct FolderEntry {
   std::filesystem::path file;
   double t_s = 0;
+  bool numbered = false;  // t_s is its place in the folder over folder_fps (case 3 below)
 };
 
 // The frames of an image folder, in order, with timestamps:

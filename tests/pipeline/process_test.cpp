@@ -114,6 +114,19 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
       << partial.warnings[0];
   EXPECT_NE(partial.warnings[1].find("another video?"), std::string::npos) << partial.warnings[1];
   EXPECT_EQ(partial.ToJson()["warnings"], partial.warnings);
+  // Labels a preset made of exact poses (sim walk --trajectory) are scored with a word on what that measures.
+  {
+    std::vector<dataset::ActionRow> rows = dataset::ReadActionsCsv(walk / "actions.csv");
+    for (dataset::ActionRow& row : rows) row.source = dataset::kLabelsFromExactPoses;
+    fs::create_directories(dir / "along_poses");
+    dataset::WriteActionsCsv(dir / "along_poses" / "actions.csv", rows);
+    LabelEvalRequest along = request;
+    along.ground_truth = dir / "along_poses";
+    const std::vector<std::string> w = EvaluateLabelsAgainstGroundTruth(along).warnings;
+    EXPECT_TRUE(std::any_of(w.begin(), w.end(), [](const std::string& s) {
+      return s.find("holds a motion preset's labels of the exact poses (sim walk --trajectory)") != std::string::npos;
+    })) << ::testing::PrintToString(w);
+  }
   // A session as the ground truth: its final labels, corrections included
   // (a preset scored against the labels a person corrected).
   {
@@ -728,6 +741,16 @@ TEST(Pipeline, SameRecordingIsCheckedOnThePicture) {
   ProcessOptions folder_options = DefaultOptions();
   folder_options.folder_fps = 30;
   const dataset::Session from_folder = ProcessVideo(dir / "frames", folder_options);
+  // Numbered frames carry no times: the rate they were read at is said,
+  // unless someone named it (--folder-fps).
+  const auto says_rate = [](const dataset::Session& s) {
+    return std::any_of(s.warnings.begin(), s.warnings.end(), [](const std::string& w) {
+      return w.find("numbered images carry no times: read as 30 fps, the default (--folder-fps)") != std::string::npos;
+    });
+  };
+  EXPECT_TRUE(says_rate(from_folder)) << ::testing::PrintToString(from_folder.warnings);
+  folder_options.folder_fps_assumed = false;
+  EXPECT_FALSE(says_rate(ProcessVideo(dir / "frames", folder_options)));
   ASSERT_TRUE(from_folder.source.fingerprint.empty());
   ASSERT_FALSE(from_folder.source.content.empty());
   EXPECT_EQ(LocateSourceVideo(from_folder, ""), dir / "frames");

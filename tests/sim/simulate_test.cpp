@@ -286,6 +286,8 @@ TEST(SimulateAlongTrajectory, FloorBelowFirstPoseRoomAroundPathActionsFromPipeli
   // Actions: what the motion pipeline makes of the exact poses.
   auto rows = dataset::ReadActionsCsv(tmp / "out" / "actions.csv");
   ASSERT_EQ(rows.size(), 181u);
+  // Marked as a preset's labels, not a walker's commands (they had said "ground_truth").
+  EXPECT_EQ(rows.front().source, dataset::kLabelsFromExactPoses);
   auto count = [&](double t0, double t1, auto pred) {
     int n = 0, total = 0;
     for (const auto& row : rows)
