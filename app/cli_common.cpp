@@ -47,11 +47,10 @@ int CancellingSignal() { return g_signal; }
 void PrintResult(const OutputFlags& flags, const nlohmann::json& json, const std::string& text,
                  const std::vector<std::string>& warnings) {
   EndStderrProgressLine();
-  if (flags.json) {
-    std::cout << json.dump(2) << std::endl;  // the JSON carries the warnings
-    return;
-  }
-  std::cout << text << std::flush;
+  if (flags.json) std::cout << json.dump(2) << std::endl;  // the JSON carries the warnings too
+  else std::cout << text << std::flush;
+  // Also with --json: a script's stdout goes to a file, and a truncated video
+  // or a preset that can never label forward must still reach the terminal.
   for (const std::string& warning : warnings) std::fprintf(stderr, "egonav: warning: %s\n", warning.c_str());
 }
 

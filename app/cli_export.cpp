@@ -85,8 +85,7 @@ void AddExportCommand(CLI::App& app) {
       if (Trimmed(episode.instruction).empty()) episode.instruction = args->instruction;  // "   " is none
     const std::vector<std::string> warnings = pipeline::ExportWarnings(session, args->options, args->out_dir);
     // Said before the minutes of writing, when a wrong --rate can still be stopped (Ctrl+C).
-    if (!args->output.json)
-      for (const std::string& warning : warnings) std::fprintf(stderr, "egonav: warning: %s\n", warning.c_str());
+    for (const std::string& warning : warnings) std::fprintf(stderr, "egonav: warning: %s\n", warning.c_str());
     auto written = pipeline::ExportSession(session, args->out_dir, args->options, MakeProgress(args->output));
     nlohmann::json files = nlohmann::json::array(), hdf5_episodes = nlohmann::json::object();
     std::string text;

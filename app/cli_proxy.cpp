@@ -44,10 +44,12 @@ void AddProxyCommand(CLI::App& app) {
       nlohmann::json entry = {{"video", video}, {"proxy", path.string()}, {"made", false}, {"frames", -1}};
       if (std::filesystem::exists(path)) {
         video::TouchScrubProxy(path);
+        entry["found"] = true;
         text += "found " + path.string() + "\n";
       } else if (video::OpenFrameSource(video)->Info().width <= args->options.width_px) {
         entry["proxy"] = nullptr;
-        text += "skipped " + video + " (not wider than a proxy: the studio seeks in it directly)\n";
+        entry["skipped"] = "not wider than a proxy: the studio seeks in it directly";
+        text += "skipped " + video + " (" + entry["skipped"].get<std::string>() + ")\n";
       } else {
         video::PruneScrubProxyFolder(args->folder, static_cast<uintmax_t>(args->cache_limit_gib * (1ull << 30)), path);
         const int64_t frames = video::BuildScrubProxy(video, path, args->options, progress);

@@ -96,12 +96,12 @@ void OnRefresh(GLFWwindow*) {
 int RunWindow(egonav::ui::AppState& state, int width, int height, bool size_given, const std::string& screenshot,
               const std::string& script) {
   if (!glfwInit()) {
-    std::fprintf(stderr, "egonav-gui: cannot open a window (no display?); use --screenshot/--script without --window\n");
+    std::fprintf(stderr, "egonav-gui: error: cannot open a window (no display?); use --screenshot/--script without --window\n");
     return 1;
   }
   GLFWwindow* window = egonav::ui::CreateGl33Window(width, height, "egonav studio");
   if (!window) {
-    std::fprintf(stderr, "egonav-gui: glfwCreateWindow failed\n");
+    std::fprintf(stderr, "egonav-gui: error: glfwCreateWindow failed\n");
     glfwTerminate();
     return 1;
   }
@@ -202,7 +202,7 @@ int RunWindow(egonav::ui::AppState& state, int width, int height, bool size_give
         }
       }
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "egonav-gui: %s\n", e.what());
+      std::fprintf(stderr, "egonav-gui: error: %s\n", e.what());
       rc = 1;
     }
     g_state = nullptr;
@@ -296,7 +296,7 @@ int main(int argc, char** argv) {
         // stays open; the process had exited with the error on a terminal
         // nobody saw.
         if (headless) throw;
-        std::fprintf(stderr, "egonav-gui: %s\n", e.what());
+        std::fprintf(stderr, "egonav-gui: error: %s\n", e.what());
         state.ShowError(e.what());
       }
     }
@@ -334,7 +334,7 @@ int main(int argc, char** argv) {
       return 0;
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "egonav-gui: %s\n", e.what());
+    std::fprintf(stderr, "egonav-gui: error: %s\n", e.what());
     return 1;
   }
   return RunWindow(state, width, height, cli.count("--width") + cli.count("--height") > 0, screenshot, script);

@@ -79,6 +79,8 @@ void CheckPose(const double T[16], const Eigen::Matrix3d& R, const Eigen::Vector
 }  // namespace
 
 std::vector<RelPosePair> ReadRelPosePairs(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error("relpose pairs", path.string(), "does not exist");
   std::ifstream in(path);
   if (!in) throw Error("relpose pairs", path.string(), "cannot be read");
   std::vector<RelPosePair> pairs;
