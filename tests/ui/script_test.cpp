@@ -209,6 +209,7 @@ TEST(Script, AMovedVideoIsPointedToWithAVideoLine) {
   RunScriptLine(state, "video " + (dir / "moved.avi").string(), {});
   EXPECT_EQ(state.doc->session.source.path, (dir / "moved.avi").string());
   EXPECT_TRUE(state.doc->dirty()) << "an edit, saved with the session";
+  EXPECT_EQ(state.log.back(), "video: " + (dir / "moved.avi").string()) << "the status bar had gone on with 'not found'";
   RunScriptLine(state, "export folder " + out, {});
   EXPECT_TRUE(std::filesystem::exists(dir / "episodes" / "folder" / "ep000" / "actions.csv"));
   EXPECT_FALSE(state.video_missing);

@@ -391,6 +391,8 @@ void RunScriptLine(AppState& app, const std::string& written, const ScriptHooks&
     }
     app.Do(RelocateVideo(app.doc->session, path, same_recording));
     if (app.video_missing || !app.frames) app.OpenVideo();  // else Do's Refresh reopened it
+    // The status bar shows the newest message: it had gone on saying "video not found".
+    if (app.frames) app.Notify("video: " + app.doc->session.source.path);
   } else if (cmd == "select") {
     int64_t b, e;
     check(ReadWhole(in, b) && ReadWhole(in, e) && e > b, "select FIRST END, END past FIRST");
