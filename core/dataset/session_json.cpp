@@ -4,12 +4,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cctype>
 #include <cstdio>
+#include <fstream>
 #include <functional>
 #include <random>
 #include <set>
 #include <stdexcept>
+#include <string>
 #include <unordered_map>
+#include <vector>
 
 #include "core/dataset/session.h"
 #include "core/util/atomic_file.h"
@@ -392,10 +396,62 @@ std::string NewSessionId() {
   return buf;
 }
 
+namespace {
+// The session's text before its top-level "frames" key, read in chunks and
+// no further (nullopt when the file has no such key): egonav writes the
+// frame table last (SessionDocumentText), and it is most of the file.
+std::optional<std::string> TextBeforeFrames(const std::filesystem::path& session_file) {
+  std::ifstream in(session_file, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::string text;
+  std::vector<char> chunk(1 << 16);
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  size_t string_begin = 0, string_end = 0;  // the last string token, quotes included
+  for (size_t at = 0; in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0;) {
+    text.append(chunk.data(), static_cast<size_t>(in.gcount()));
+    for (; at < text.size(); ++at) {
+      const char c = text[at];
+      if (in_string) {
+        if (escaped) escaped = false;
+        else if (c == '\\') escaped = true;
+        else if (c == '"') in_string = false, string_end = at + 1;
+      } else if (c == '"') {
+        in_string = true;
+        string_begin = at;
+      } else if (c == '{' || c == '[') {
+        ++depth;
+      } else if (c == '}' || c == ']') {
+        --depth;
+      } else if (c == ':' && depth == 1 && text.compare(string_begin, string_end - string_begin, "\"frames\"") == 0) {
+        text.resize(string_begin);
+        return text;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+// The head from the text before the frame table, when that holds the whole
+// head as egonav writes it (its last key before the frames is there; a file
+// in another order is read in full instead).
+std::optional<json> HeadBeforeFrames(const std::filesystem::path& session_file) {
+  std::optional<std::string> text = TextBeforeFrames(session_file);
+  if (!text) return std::nullopt;
+  while (!text->empty() && (std::isspace(static_cast<unsigned char>(text->back())) || text->back() == ',')) text->pop_back();
+  *text += "}";
+  json head = json::parse(*text, nullptr, /*allow_exceptions=*/false);
+  if (!head.is_object() || !head.contains("gaze_off_path_median_deg")) return std::nullopt;
+  return head;
+}
+}  // namespace
+
 std::optional<json> ReadSessionHead(const std::filesystem::path& session_file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(session_file, ec)) return std::nullopt;
   try {
+    // A batch lists every finished output's source: a 10-minute session is 13 MB, its head a few KB.
+    if (std::optional<json> head = HeadBeforeFrames(session_file)) return head;
     // The frame table is most of the file and holds nothing the head has: skipped while parsing.
     json head = json::parse(ReadFileBytes(session_file, "session"), [](int depth, json::parse_event_t event, json& parsed) {
       return !(depth == 1 && event == json::parse_event_t::key && parsed == "frames");

@@ -288,10 +288,11 @@ bool SameVideoPath(const fs::path& recorded, const fs::path& input) {
   return fs::equivalent(recorded, input, ec) || CanonicalOrNormal(recorded) == CanonicalOrNormal(input);
 }
 
-bool HeldByAnotherVideo(const FinishedOutput& output, const fs::path& input) {
+bool HeldByAnotherVideo(const FinishedOutput& output, const fs::path& input,
+                        const std::function<const std::string&()>& input_fingerprint) {
   std::error_code ec;
   if (!fs::exists(output.recorded, ec) || SameVideoPath(output.recorded, input)) return false;
-  return output.fingerprint.empty() || output.fingerprint != FingerprintOrEmpty(input);
+  return output.fingerprint.empty() || output.fingerprint != input_fingerprint();
 }
 
 // Output folder names, one per input: the manifest's name, else the folder
@@ -332,31 +333,49 @@ std::vector<std::string> OutputNames(const std::vector<std::pair<fs::path, std::
   std::vector<std::string> kept(entries.size());  // the finished output of an input without a given name
   std::set<std::string> taken;
   const auto free_name = [&](const std::string& folder) { return !given.count(folder) && !taken.count(folder); };
+  // Each input's fingerprint (2 MB read), once, and only where a name is in doubt.
+  std::map<fs::path, std::string> fingerprints;
+  const auto fingerprint_of = [&](const fs::path& input) -> const std::string& {
+    const auto [it, fresh] = fingerprints.try_emplace(input);
+    if (fresh) it->second = FingerprintOrEmpty(input);
+    return it->second;
+  };
+  // Every input's own output first, by path, so that no other input's
+  // content match below takes it: names must come out the same in every
+  // shard of a batch, whichever outputs the others have finished.
+  std::set<fs::path> listed;
   for (size_t i = 0; i < entries.size(); ++i) {
+    listed.insert(CanonicalOrNormal(entries[i].first));
     if (!entries[i].second.empty()) continue;
+    const auto it = folder_of_video.find(CanonicalOrNormal(entries[i].first));
+    if (it == folder_of_video.end() || !free_name(it->second)) continue;
+    kept[i] = it->second;
+    taken.insert(it->second);
+  }
+  // Then a copy or a moved file whose stem's folder holds another video: it
+  // may be done under a told-apart name (walk_mp4), known by its contents,
+  // in a folder no listed input has by path.
+  for (size_t i = 0; i < entries.size(); ++i) {
     const fs::path& input = entries[i].first;
-    std::string folder;
-    if (const auto it = folder_of_video.find(CanonicalOrNormal(input)); it != folder_of_video.end()) {
-      folder = it->second;
-    } else if (const auto by_stem = finished_in.find(input.stem().string());
-               by_stem != finished_in.end() && !SameVideoPath(by_stem->second.recorded, input)) {
-      // Its stem's folder holds another video: a copy or a moved file may be
-      // done under another name (walk_mp4), known by its contents. Only
-      // then is the input fingerprinted (2 MB read).
-      const std::string fingerprint = FingerprintOrEmpty(input);
-      for (const auto& [name, output] : finished_in)
-        if (!fingerprint.empty() && output.fingerprint == fingerprint && free_name(name)) folder = name;
-    }
-    if (folder.empty() || !free_name(folder)) continue;
-    kept[i] = folder;
-    taken.insert(folder);
+    if (!entries[i].second.empty() || !kept[i].empty()) continue;
+    const auto by_stem = finished_in.find(input.stem().string());
+    if (by_stem == finished_in.end() || SameVideoPath(by_stem->second.recorded, input)) continue;
+    const std::string& fingerprint = fingerprint_of(input);
+    if (fingerprint.empty()) continue;
+    for (const auto& [folder, output] : finished_in)
+      if (output.fingerprint == fingerprint && free_name(folder) && !listed.count(CanonicalOrNormal(output.recorded))) {
+        kept[i] = folder;
+        taken.insert(folder);
+        break;
+      }
   }
   // A name whose folder holds another video's session, that video still
   // there but no longer listed (renamed, say): told apart as a clash. Its
   // name free again, an input had been given that folder and failed on it.
   const auto held_by_another = [&](const std::string& folder, const fs::path& input) {
     const auto it = finished_in.find(folder);
-    return it != finished_in.end() && HeldByAnotherVideo(it->second, input);
+    return it != finished_in.end() &&
+           HeldByAnotherVideo(it->second, input, [&]() -> const std::string& { return fingerprint_of(input); });
   };
   std::vector<std::string> names;
   for (size_t i = 0; i < entries.size(); ++i) {

@@ -275,7 +275,7 @@ dataset::Session ProcessVideo(const fs::path& input, const ProcessOptions& optio
     char rate[32];
     std::snprintf(rate, sizeof rate, "%g", options.folder_fps);
     session.warnings.push_back(input.string() + ": numbered images carry no times: read as " + rate +
-                               " fps, the default (--folder-fps); at another real rate every time, speed and turn "
+                               " fps, the default (egonav process --folder-fps); at another real rate every time, speed and turn "
                                "rate is off by the ratio (a phone's 60 fps frames: turns half as fast)");
   }
 

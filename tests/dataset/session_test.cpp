@@ -110,6 +110,35 @@ TEST(SessionJson, SaveLoadRoundTripAndOneRowPerLine) {
   EXPECT_EQ(ReadJsonFile(dir / "s.json", "test"), SessionToJson(s));
 }
 
+// A session's head (what batch listings and replacements read) is read up to
+// the frame table, which is most of the file; a file in another key order is
+// read in full.
+TEST(SessionJson, HeadIsReadWithoutTheFrameTable) {
+  ::egonav::testing::TempDir dir;
+  Session s = MakeSession(45);
+  s.source.path = "/videos/a \"quoted\" {name}.mp4";  // braces and quotes inside strings do not count
+  SaveSession(s, dir / "s.json");
+  nlohmann::json full = SessionToJson(s);
+  full.erase("frames");
+  const std::optional<nlohmann::json> head = ReadSessionHead(dir / "s.json");
+  ASSERT_TRUE(head);
+  EXPECT_EQ(*head, full);
+  // The frame table damaged past the head: the head is still read, so its bytes were not.
+  std::string text = ReadFileBytes(dir / "s.json", "test");
+  const size_t rows = text.find("\"rows\"");
+  ASSERT_NE(rows, std::string::npos);
+  WriteFileAtomic(dir / "cut.json", text.substr(0, rows + 20));
+  ASSERT_TRUE(ReadSessionHead(dir / "cut.json"));
+  EXPECT_EQ(*ReadSessionHead(dir / "cut.json"), full);
+  // The frames first (a file rewritten by another tool): every key is still there.
+  std::string frames_first = "{\"frames\": " + SessionToJson(s)["frames"].dump();
+  for (auto it = full.begin(); it != full.end(); ++it) frames_first += ", " + nlohmann::json(it.key()).dump() + ": " + it.value().dump();
+  WriteFileAtomic(dir / "reordered.json", frames_first + "}");
+  ASSERT_TRUE(ReadSessionHead(dir / "reordered.json"));
+  EXPECT_EQ(*ReadSessionHead(dir / "reordered.json"), full);
+  EXPECT_FALSE(ReadSessionHead(dir / "missing.json"));
+}
+
 // An unedited session saves the same bytes again: the rotations' conversions
 // back and forth had moved their last digits on every save (version-control
 // diffs full of noise). The first save rounds them to 1e-12.

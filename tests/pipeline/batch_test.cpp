@@ -143,6 +143,29 @@ TEST(Batch, AnInputPassesByAFolderThatHoldsAnotherVideo) {
   ASSERT_EQ(items.size(), 1u);
   EXPECT_EQ(items[0].output_dir.filename(), "a_mp4");
 
+  // Names do not depend on which outputs are finished (shards list alike
+  // while others finish): y's own folder is not taken by its copy x.
+  for (const char* d : {"w", "x", "y"}) fs::create_directories(dir / d);
+  WriteFileAtomic(dir / "w" / "a.mp4", "G");
+  WriteFileAtomic(dir / "x" / "a.mp4", "F");
+  WriteFileAtomic(dir / "y" / "a.mp4", "F");
+  WriteFileAtomic(dir / "three.txt", "w/a.mp4\nx/a.mp4\ny/a.mp4\n");
+  const auto names = [&](const fs::path& out) {
+    std::vector<std::string> n;
+    for (const BatchItem& item : ListBatchInputs(dir / "three.txt", out)) n.push_back(item.output_dir.filename().string());
+    return n;
+  };
+  const std::vector<std::string> fresh = names(dir / "out3");
+  EXPECT_EQ(fresh, (std::vector<std::string>{"a", "a_mp4", "a_mp4_2"}));
+  for (const auto& [folder, video] : {std::pair{"a", "w"}, std::pair{"a_mp4_2", "y"}}) {
+    fs::create_directories(dir / "out3" / folder);
+    WriteFileAtomic(dir / "out3" / folder / kSessionFileName,
+                    nlohmann::json{{"source", {{"path", (dir / video / "a.mp4").string()},
+                                               {"fingerprint", video::FileFingerprint(dir / video / "a.mp4")}}}}
+                        .dump());
+  }
+  EXPECT_EQ(names(dir / "out3"), fresh);
+
   // The input itself, replaced since: its folder stays, to be refused when processed.
   finished("a", dir / "v" / "a.mp4", "1-0000000000000000");
   fs::remove_all(dir / "out" / "a_mp4");

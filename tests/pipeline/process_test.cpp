@@ -745,7 +745,7 @@ TEST(Pipeline, SameRecordingIsCheckedOnThePicture) {
   // unless someone named it (--folder-fps).
   const auto says_rate = [](const dataset::Session& s) {
     return std::any_of(s.warnings.begin(), s.warnings.end(), [](const std::string& w) {
-      return w.find("numbered images carry no times: read as 30 fps, the default (--folder-fps)") != std::string::npos;
+      return w.find("numbered images carry no times: read as 30 fps, the default (egonav process --folder-fps)") != std::string::npos;
     });
   };
   EXPECT_TRUE(says_rate(from_folder)) << ::testing::PrintToString(from_folder.warnings);

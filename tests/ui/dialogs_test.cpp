@@ -368,6 +368,28 @@ TEST(UnsavedDialog, UndoneEditsLeaveNoAutosave) {
   EXPECT_TRUE(fs::exists(AutosavePath(dir / "a.json")));
 }
 
+// A failed autosave is said and tried again after the next interval, also
+// without another edit (the edits had stayed unprotected until one).
+TEST(UnsavedDialog, AFailedAutosaveIsTriedAgain) {
+  egonav::testing::TempDir dir;
+  testing::WriteTestVideo(dir / "walk.avi", 60);
+  dataset::SaveSession(testing::MakeSessionOfVideo(dir / "walk.avi", 60), dir / "a.json");
+  AppState state;
+  state.OpenSession(dir / "a.json");
+  fs::create_directories(AutosavePath(dir / "a.json"));  // a folder where the file goes: the rename fails
+  state.PaintFrames({10, 20}, testing::kStop.Index());
+  state.Tick(state.autosave_interval_s + 1);
+  state.doc->FinishAutosave();
+  state.Tick(0.016);
+  ASSERT_FALSE(state.log.empty());
+  EXPECT_EQ(state.log.back().rfind("autosave failed: ", 0), 0u) << state.log.back();
+  fs::remove_all(AutosavePath(dir / "a.json"));
+  state.Tick(state.autosave_interval_s + 1);
+  state.doc->FinishAutosave();
+  ASSERT_TRUE(fs::is_regular_file(AutosavePath(dir / "a.json")));
+  EXPECT_EQ(RecoverDocument(dir / "a.json").session.FinalAction(15), testing::kStop);
+}
+
 // Opening another session over unsaved edits asks first (the menu, the
 // Files window and a drop had replaced it at once, the edits lost): Cancel
 // keeps it, Save and open saves it, Discard opens without and drops the

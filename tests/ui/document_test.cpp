@@ -123,12 +123,15 @@ TEST(Document, BackgroundAutosaveHoldsTheEditsAndASaveLeavesNone) {
   EXPECT_EQ(recovered.session.FinalAction(20), kStop);
   EXPECT_NE(recovered.session.FinalAction(120), kBackRight) << "the autosave holds the session as it was asked for";
 
-  for (int i = 0; i < 20; ++i) {  // a save racing the write in flight, many times
-    doc.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{200 + i, 210 + i}, kStop));
-    doc.AutosaveInBackground();
-    doc.Save();
-    ASSERT_FALSE(std::filesystem::exists(AutosavePath(doc.path))) << "round " << i;
-  }
+  // A save made while the write is in flight (held there 0.2 s): the
+  // write must not land after the save removed the autosave.
+  doc.FinishAutosave();
+  doc.autosave_writer().before_write = [] { std::this_thread::sleep_for(std::chrono::milliseconds(200)); };
+  doc.Do(std::make_unique<PaintActionCommand>(dataset::FrameRange{200, 210}, kStop));
+  doc.AutosaveInBackground();
+  doc.Save();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // past where a late write would land
+  EXPECT_FALSE(std::filesystem::exists(AutosavePath(doc.path)));
   EXPECT_EQ(doc.TakeAutosaveError(), "");
 }
 

@@ -287,34 +287,40 @@ TEST(Studio, FullUiShowsTheVideoFrameAndKeysLabelTheSelection) {
   EXPECT_EQ(state.doc->session.corrections.size(), corrections);
 
   // Held while playing, it labels every frame played, as one correction:
-  // the playhead moves 3 frames a UI frame, key repeats come every 3 UI
-  // frames, and only the repeats' frames had been painted (a comb of 16
-  // one-frame corrections over a second).
+  // key repeats come every 3 UI frames, and only the repeats' frames had been
+  // painted (a comb of 16 one-frame corrections over a second). Here playback
+  // moves 12 frames a UI frame (4x on a slow frame), more than a step.
   state.view.selection.reset();
-  state.SetFrame(300);
+  state.SetFrame(100);
   state.view.playing = true;
-  studio.Render(40, [&](int i, InputFrame& in) {
-    if (i < 36) in.keys_down = {GLFW_KEY_KP_8};
-    if (i > 0 && i < 36) state.SetFrame(state.view.frame + 3);
+  studio.Render(24, [&](int i, InputFrame& in) {
+    if (i < 22) in.keys_down = {GLFW_KEY_KP_8};
+    if (i > 0 && i <= 20) state.Tick(12 / state.fps());
   });
   state.view.playing = false;
   EXPECT_EQ(state.doc->session.corrections.size(), corrections + 1);
   const dataset::LabelCorrection& held = state.doc->session.corrections.back();
-  EXPECT_EQ(held.range.begin, 300);
-  EXPECT_EQ(held.range.end, 300 + 3 * 35 + 1);
-  for (int64_t f = 300; f <= 300 + 3 * 35; ++f)
+  EXPECT_EQ(held.range.begin, 100);
+  EXPECT_EQ(held.range.end, 100 + 12 * 20 + 1);
+  for (int64_t f = 100; f <= 100 + 12 * 20; ++f)
     ASSERT_EQ(state.doc->session.SourceOf(f), dataset::LabelSource::kManual) << "frame " << f;
   EXPECT_EQ(state.doc->undo.applied(), steps + 1) << "one undo step";
-  // A jump while it is held (a click on the timeline) does not label the frames jumped over.
-  state.Undo();
-  state.SetFrame(100);
-  studio.Render(6, [&](int i, InputFrame& in) {
-    if (i < 5) in.keys_down = {GLFW_KEY_KP_8};
-    if (i == 2) state.SetFrame(200);
-  });
-  EXPECT_EQ(state.doc->session.SourceOf(150), dataset::LabelSource::kAutomatic);
-  EXPECT_EQ(state.doc->session.SourceOf(100), dataset::LabelSource::kManual);
-  EXPECT_EQ(state.doc->session.SourceOf(200), dataset::LabelSource::kManual);
+  // A jump while it is held (a click on the timeline, End, N) does not label
+  // the frames jumped over, paused or playing.
+  for (const bool playing : {false, true}) {
+    state.Undo();
+    state.SetFrame(100);
+    state.view.playing = playing;
+    studio.Render(6, [&](int i, InputFrame& in) {
+      if (i < 5) in.keys_down = {GLFW_KEY_KP_8};
+      if (playing && i > 0) state.Tick(1 / state.fps());
+      if (i == 2) state.SetFrame(200);
+    });
+    state.view.playing = false;
+    EXPECT_EQ(state.doc->session.SourceOf(150), dataset::LabelSource::kAutomatic) << "playing " << playing;
+    EXPECT_EQ(state.doc->session.SourceOf(100), dataset::LabelSource::kManual) << "playing " << playing;
+    EXPECT_EQ(state.doc->session.SourceOf(200), dataset::LabelSource::kManual) << "playing " << playing;
+  }
 }
 
 // The studio over a 120-frame test video at `ui_scale` in a `width` x

@@ -441,6 +441,15 @@ TEST(Script, ReviewNextAfterFixingAnItemGoesToTheOneAfterIt) {
   RunScriptLine(state, "undo", {});
   ASSERT_EQ(q.size(), 3u);
   EXPECT_EQ(state.ReviewIndex(), 2u) << "the position follows the item when items before it come back";
+  // The last item fixed, N goes round to the first, and says so.
+  const ReviewItem last = q[2];
+  RunScriptLine(state, "paint " + std::to_string(last.range.begin) + " " + std::to_string(last.range.end) +
+                           " forward_straight", {});
+  ASSERT_EQ(q.size(), 2u);
+  RunScriptLine(state, "review next", {});
+  EXPECT_EQ(state.ReviewIndex(), 0u);
+  EXPECT_EQ(state.log.back(), "review queue: past the last item, back to the first");
+  RunScriptLine(state, "undo", {});
   // With the queue filtered to the second episode, N stays in it.
   RunScriptLine(state, "split 250", {});
   RunScriptLine(state, "frame 300", {});

@@ -294,6 +294,28 @@ TEST(EpisodesPanel, SplitAtCursorOnlyWhereBothPartsKeepAFrame) {
   EXPECT_EQ(f.state.view.episode, 2u) << "a text edit does not move the selection";
 }
 
+// Of two overlapping episodes, a split of the one chosen goes on with its
+// part under the playhead, not with the other episode there.
+TEST(EpisodesPanel, ASplitOfOneOfTwoOverlappingEpisodesKeepsToIt) {
+  dataset::Session session = testing::MakeSession();
+  session.episodes[0].range = {0, 200};
+  dataset::Episode other = session.episodes[0];
+  other.id = "ep001";
+  other.range = {100, 300};
+  session.episodes.push_back(other);
+  PanelFixture f(session);
+  f.state.SetFrame(150);
+  f.state.SelectEpisode(1);
+  f.Render("Episodes");
+  ASSERT_EQ(f.state.view.episode, 1u);
+  f.state.Do([&] { return SplitEpisode(f.state.doc->session, 1, 150); });
+  f.Render("Episodes");
+  const auto& episodes = f.state.doc->session.episodes;
+  ASSERT_EQ(episodes.size(), 3u);
+  ASSERT_LT(f.state.view.episode, episodes.size());
+  EXPECT_EQ(episodes[f.state.view.episode].range, (dataset::FrameRange{150, 300})) << "not ep000, which holds 150 too";
+}
+
 // With its last episode removed a session exports nothing; the tab offers
 // the way back (it had been blank, with only undo to get out).
 TEST(EpisodesPanel, WithoutEpisodesOffersNewOnes) {

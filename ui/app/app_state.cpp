@@ -529,15 +529,22 @@ double AppState::fps() const { return doc && doc->session.source.fps > 0 ? doc->
 void AppState::Tick(double dt_s) {
   if (doc) {
     doc->DropStaleAutosave();
-    if (const std::string error = doc->TakeAutosaveError(); !error.empty()) Notify("autosave failed: " + error);
+    if (const std::string error = doc->TakeAutosaveError(); !error.empty()) {
+      Notify("autosave failed: " + error);
+      doc->autosaved_revision.reset();  // tried again after the next interval, edits or not
+    }
   }
   // Edits not yet in the autosave: written once they are autosave_interval_s
-  // old, on the writer's thread (the frame does not wait for it).
+  // old, on the writer's thread (the frame does not wait for the writing).
   if (doc && doc->dirty() && !doc->path.empty() && doc->autosaved_revision != doc->undo.revision()) {
     since_autosave_s += dt_s;
     if (since_autosave_s >= autosave_interval_s) {
       since_autosave_s = 0;
-      doc->AutosaveInBackground();
+      try {
+        doc->AutosaveInBackground();
+      } catch (const std::exception& e) {  // no thread, no memory for the copy
+        Notify(std::string("autosave failed: ") + e.what());
+      }
     }
   }
   if (!view.playing || !doc) return;
@@ -546,7 +553,9 @@ void AppState::Tick(double dt_s) {
   if (step > 0) {
     view.play_clock_s -= step / fps();
     const int64_t last = first_frame() + frame_count() - 1;
+    view.played_from = view.frame;
     SetFrame(view.frame + step);
+    view.played_to = view.frame;
     if (view.frame >= last) view.playing = false;
     view.axis.Follow(static_cast<double>(Position(view.frame)));
   }
@@ -569,11 +578,18 @@ void AppState::FollowPlayheadWithEpisode() {
   };
   auto holds = [&](size_t i) { return i < episodes.size() && episodes[i].range.Contains(view.frame); };
   if (!holds(view.episode)) {  // where episodes overlap, the one chosen stays
-    for (size_t i = 0; i < episodes.size(); ++i)
-      if (holds(i)) {
-        SelectEpisode(i);
-        break;
-      }
+    // After an edit, the part of the episode chosen that holds the frame
+    // (a split of one of two overlapping episodes), else the first that does.
+    const dataset::FrameRange before = followed_range_;
+    const auto part_of_chosen = [&](size_t i) {
+      return holds(i) && episodes[i].range.begin >= before.begin && episodes[i].range.end <= before.end;
+    };
+    size_t chosen = episodes.size();
+    for (size_t i = 0; i < episodes.size() && chosen == episodes.size(); ++i)
+      if (part_of_chosen(i)) chosen = i;
+    for (size_t i = 0; i < episodes.size() && chosen == episodes.size(); ++i)
+      if (holds(i)) chosen = i;
+    if (chosen < episodes.size()) SelectEpisode(chosen);
   }
   remember();
 }

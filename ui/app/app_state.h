@@ -54,6 +54,9 @@ struct ViewState {
   // playing, for a third of the CPU; the exact frame comes back when paused.
   bool play_from_proxy = false;
   double play_clock_s = 0;   // accumulated play time not yet turned into frames
+  // The last step of playback: from which frame to which. A key held while
+  // playing labels what playback passed, not what a jump skipped.
+  int64_t played_from = -1, played_to = -1;
   TimeAxis axis;             // shared by the plots and the timeline; in positions (frames - first_frame)
   Tool tool = Tool::kScrub;
   int paint_action = 1;      // motion::Action::Index of the brush (forward_straight)

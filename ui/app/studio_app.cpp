@@ -553,7 +553,10 @@ void StudioApp::ExtendHeldDigitPaint() {
   if (!ImGui::IsKeyDown(GLFW_KEY_0 + held_digit_) && !ImGui::IsKeyDown(GLFW_KEY_KP_0 + held_digit_)) return;
   if (v.frame == held_digit_frame_) return;
   constexpr int64_t kLongestStepFrames = 10;  // Shift+arrow
-  const bool passed = v.playing || std::abs(v.frame - held_digit_frame_) <= kLongestStepFrames;
+  // Playback went on from the frame painted last to this one: at 4x on a slow
+  // UI frame, more than a step. Anything else farther is a jump.
+  const bool played_on = v.played_from == held_digit_frame_ && v.played_to == v.frame;
+  const bool passed = played_on || std::abs(v.frame - held_digit_frame_) <= kLongestStepFrames;
   const int64_t from = passed ? std::min(v.frame, held_digit_frame_) : v.frame;
   const int64_t to = passed ? std::max(v.frame, held_digit_frame_) : v.frame;
   state_.PaintFrames({from, to + 1}, ActionForDigit(held_digit_));

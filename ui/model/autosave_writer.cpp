@@ -19,8 +19,9 @@ AutosaveWriter::~AutosaveWriter() {
 void AutosaveWriter::Submit(dataset::Session session, std::filesystem::path target) {
   {
     std::lock_guard<std::mutex> lock(mu_);
-    waiting_ = Request{std::move(session), std::move(target)};
+    // The thread first: if it cannot start, nothing waits that Wait() would wait for.
     if (!thread_.joinable()) thread_ = std::thread([this] { Run(); });
+    waiting_ = Request{std::move(session), std::move(target)};
   }
   wake_.notify_all();
 }
@@ -46,6 +47,7 @@ void AutosaveWriter::Run() {
     lock.unlock();
     std::string error;
     try {
+      if (before_write) before_write();
       dataset::SaveSession(request.session, request.target);
     } catch (const std::exception& e) {
       error = e.what();

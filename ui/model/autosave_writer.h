@@ -16,6 +16,7 @@
 
 #include <condition_variable>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -43,6 +44,10 @@ class AutosaveWriter {
   void Wait();
   // The last failed write's error since the previous call ("" if none).
   std::string TakeError();
+
+  // Tests: runs on the writer's thread before each write (to hold a write in
+  // flight). Set before the first Submit.
+  std::function<void()> before_write;
 
  private:
   struct Request {

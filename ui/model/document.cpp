@@ -119,10 +119,14 @@ void Document::Autosave() {
   autosaved_revision = undo.revision();
 }
 
+AutosaveWriter& Document::autosave_writer() {
+  if (!autosave_writer_) autosave_writer_ = std::make_unique<AutosaveWriter>();
+  return *autosave_writer_;
+}
+
 void Document::AutosaveInBackground() {
   if (path.empty()) return;
-  if (!autosave_writer_) autosave_writer_ = std::make_unique<AutosaveWriter>();
-  autosave_writer_->Submit(session, AutosavePath(path));
+  autosave_writer().Submit(session, AutosavePath(path));
   autosaved = true;
   autosaved_revision = undo.revision();
 }

@@ -75,6 +75,8 @@ struct Document {
   // late write brings the autosave back.
   void FinishAutosave();
   std::string TakeAutosaveError();
+  // The background autosave's writer (made on first use).
+  AutosaveWriter& autosave_writer();
   // Removes the autosave this document wrote once it holds nothing unsaved.
   void DropStaleAutosave();
 
