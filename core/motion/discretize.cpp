@@ -88,4 +88,17 @@ std::vector<Action> ModeFilter(const std::vector<Action>& actions, int min_run) 
   return out;
 }
 
+std::vector<Action> HoldOverUnmeasured(std::vector<Action> actions, const std::vector<bool>& measured) {
+  if (measured.size() != actions.size())
+    throw Error("hold over unmeasured", "", "the measured flags must be as many as the actions");
+  const auto first = std::find(measured.begin(), measured.end(), true);
+  if (first == measured.end()) return actions;
+  Action held = actions[static_cast<size_t>(first - measured.begin())];
+  for (size_t k = 0; k < actions.size(); ++k) {
+    if (measured[k]) held = actions[k];
+    else actions[k] = held;
+  }
+  return actions;
+}
+
 }  // namespace egonav::motion

@@ -46,7 +46,9 @@ struct ForwardPass {
   std::vector<double> x, p, p_pred;  // filtered mean/variance, predicted variance
 };
 
-ForwardPass Filter(const std::vector<double>& z, double q, double r) {
+ForwardPass Filter(const std::vector<double>& z, double q, double r, const std::vector<bool>& measured) {
+  if (!measured.empty() && measured.size() != z.size())
+    throw Error("kalman filter", "", "the measured flags must be as many as the samples");
   ForwardPass f{std::vector<double>(z.size()), std::vector<double>(z.size()),
                 std::vector<double>(z.size())};
   double x = 0, p = 0;
@@ -57,9 +59,13 @@ ForwardPass Filter(const std::vector<double>& z, double q, double r) {
       f.p_pred[0] = r;
     } else {
       double pp = p + q;  // predict: random walk
-      double gain = pp / (pp + r);
-      x += gain * (z[k] - x);
-      p = (1 - gain) * pp;
+      if (measured.empty() || measured[k]) {
+        double gain = pp / (pp + r);
+        x += gain * (z[k] - x);
+        p = (1 - gain) * pp;
+      } else {
+        p = pp;
+      }
       f.p_pred[k] = pp;
     }
     f.x[k] = x;
@@ -69,14 +75,14 @@ ForwardPass Filter(const std::vector<double>& z, double q, double r) {
 }
 }  // namespace
 
-std::vector<double> KalmanFilter(const std::vector<double>& z, double q, double r) {
+std::vector<double> KalmanFilter(const std::vector<double>& z, double q, double r, const std::vector<bool>& measured) {
   CheckNoise(q, r);
-  return Filter(z, q, r).x;
+  return Filter(z, q, r, measured).x;
 }
 
-std::vector<double> RtsSmoother(const std::vector<double>& z, double q, double r) {
+std::vector<double> RtsSmoother(const std::vector<double>& z, double q, double r, const std::vector<bool>& measured) {
   CheckNoise(q, r);
-  ForwardPass f = Filter(z, q, r);
+  ForwardPass f = Filter(z, q, r, measured);
   std::vector<double> xs = f.x;
   for (size_t k = z.size(); k-- > 1;) {
     // x_{k-1|N} = x_{k-1|k-1} + C (x_{k|N} - x_{k|k-1}), C = P_{k-1|k-1} / P_{k|k-1};

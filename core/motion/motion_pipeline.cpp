@@ -66,9 +66,15 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
   ProjectedSignals p =
       Project(motions, robot_from_cam, options.forward_signal, options.cosine_min_horizontal_norm,
               options.cosine_gaze_tolerance_deg);
+  // Frames VO could not measure at all (failed): the smoother does not take
+  // the values held through them for data, and they keep the label before
+  // them (below). A 2 s failure had held one noisy yaw rate, 0.35 rad/s, and
+  // the smoother had turned it into a turn nobody made.
+  std::vector<bool> measured(motions.size());
+  for (size_t k = 0; k < motions.size(); ++k) measured[k] = motions[k].rotation_valid;
   auto smooth = [&](const std::vector<double>& x) {
-    if (options.smoother == Smoother::kKalman) return KalmanFilter(x, options.kalman_q, options.kalman_r);
-    if (options.smoother == Smoother::kRts) return RtsSmoother(x, options.kalman_q, options.kalman_r);
+    if (options.smoother == Smoother::kKalman) return KalmanFilter(x, options.kalman_q, options.kalman_r, measured);
+    if (options.smoother == Smoother::kRts) return RtsSmoother(x, options.kalman_q, options.kalman_r, measured);
     return x;
   };
   if (options.speed_gate && options.forward_signal == ForwardSignal::kCosine)
@@ -154,7 +160,7 @@ MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& moti
     result.frames[k].discrete.angular = turns[k];
     discrete[k] = result.frames[k].discrete;
   }
-  std::vector<Action> labels = ModeFilter(discrete, options.min_run_frames);
+  std::vector<Action> labels = HoldOverUnmeasured(ModeFilter(discrete, options.min_run_frames), measured);
   for (size_t k = 0; k < n; ++k) result.frames[k].action = labels[k];
   return result;
 }

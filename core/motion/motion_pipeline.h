@@ -136,9 +136,14 @@ std::vector<double> Clip(const std::vector<double>& x, double lo, double hi);
 std::vector<double> MedianFilter(const std::vector<double>& x, int window, bool centered);
 // Random-walk Kalman filter (x_k = x_{k-1} + noise(q), z_k = x_k + noise(r)),
 // causal; starts at x_0 = z_0 with variance r. Steady-state gain ~ sqrt(q/r).
-std::vector<double> KalmanFilter(const std::vector<double>& z, double q, double r);
-// Same model, forward filter then Rauch-Tung-Striebel backward pass: zero lag.
-std::vector<double> RtsSmoother(const std::vector<double>& z, double q, double r);
+// Samples `measured` marks false (VO failed there; empty: all measured) are
+// predicted, not updated: a value held through a gap is not taken for data.
+std::vector<double> KalmanFilter(const std::vector<double>& z, double q, double r,
+                                 const std::vector<bool>& measured = {});
+// Same model, forward filter then Rauch-Tung-Striebel backward pass: zero lag
+// (across a gap it passes from the value before to the value after).
+std::vector<double> RtsSmoother(const std::vector<double>& z, double q, double r,
+                                const std::vector<bool>& measured = {});
 // Thresholds per options (v in the forward-signal unit, w in rad/s; a turn
 // threshold in rad/frame is converted with fps).
 Action Discretize(double v, double w_rad_s, const MotionOptions& options, double fps);
@@ -160,6 +165,10 @@ std::vector<Angular> HoldWalkingTurns(const std::vector<Angular>& turns, const s
 // short runs take the action of the first run that is at least min_run long
 // (if none is, the longest run's).
 std::vector<Action> ModeFilter(const std::vector<Action>& actions, int min_run);
+// Frames `measured` marks false (VO failed) keep the action of the last
+// measured frame before them, leading ones the first after: nothing is
+// labelled from frames nothing was measured on. All unmeasured: unchanged.
+std::vector<Action> HoldOverUnmeasured(std::vector<Action> actions, const std::vector<bool>& measured);
 
 // Checks options and fps (> 0); throws Error for bad ones.
 MotionResult RunMotionPipeline(const std::vector<geometry::RelativeMotion>& motions,

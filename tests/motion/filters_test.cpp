@@ -53,6 +53,29 @@ TEST(Filters, KalmanFirstStepsByHand) {
   EXPECT_DOUBLE_EQ(x[2], 2.625);
 }
 
+// Unmeasured samples (VO failed) are predicted, not updated: the value held
+// through a gap is not data. By hand: k=1 unmeasured keeps x = 0, P = 1 + 1;
+// k=2: Pp = 3, K = 3/4, x = 3/4 * 4 = 3.
+TEST(Filters, UnmeasuredSamplesAreNotData) {
+  const std::vector<bool> measured = {true, false, true};
+  V x = KalmanFilter({0, 100, 4}, 1.0, 1.0, measured);
+  EXPECT_DOUBLE_EQ(x[1], 0.0);
+  EXPECT_DOUBLE_EQ(x[2], 3.0);
+  // The smoother passes across a gap from the value before to the value
+  // after, whatever was held in it.
+  V z(60, 0.0);
+  std::vector<bool> m(60, true);
+  for (int k = 20; k < 40; ++k) z[k] = 5.0, m[k] = false;
+  for (int k = 40; k < 60; ++k) z[k] = 1.0;
+  const V s = RtsSmoother(z, 0.01, 1.0, m);
+  for (int k = 20; k < 40; ++k) {
+    EXPECT_GT(s[k], -0.05) << k;
+    EXPECT_LT(s[k], 1.05) << k << ": the held 5 is not taken for data";
+  }
+  EXPECT_LT(s[21], s[38]) << "it rises towards the value after";
+  EXPECT_THROW(RtsSmoother(z, 0.01, 1.0, std::vector<bool>(3, true)), Error);
+}
+
 TEST(Filters, KalmanWithPublishedNoiseLagsAboutTenFrames) {
   // Step from 0 to 1 at frame 100: R/Q = 100 -> steady gain ~0.095, time
   // constant ~10 frames: 63 % reached after ~10 frames.

@@ -142,6 +142,31 @@ TEST(Pipeline, InvalidStepsHoldTheLastValueAndKeepTheFlag) {
   EXPECT_EQ(r.frames[39].action, (Action{Linear::kForward, Angular::kLeft}));
 }
 
+// VO lost for 2 s while walking straight, the last rotation before it a
+// noisy 0.35 rad/s: the frames keep the label before them, and no turn is
+// made of the value held through the gap (it had labelled 95 frames
+// forward_left on a grey-out of a simulated walk).
+TEST(Pipeline, AFailureKeepsTheLabelBeforeItAndInventsNoTurn) {
+  const Eigen::Matrix3d B = geometry::RobotFromOpticalLevel();
+  std::vector<RelativeMotion> motions;
+  for (int k = 0; k < 300; ++k) {
+    RelativeMotion m = BodyStep(B, Yaw(k == 59 ? 0.35 / 60 : 0.0), Eigen::Vector3d(1, 0, 0), 1.0 / 60);
+    if (k >= 60 && k < 180) {  // failed: nothing measured
+      m.rotation_valid = m.translation_valid = false;
+      m.prev_R_curr.setIdentity();
+    }
+    motions.push_back(m);
+  }
+  MotionOptions o;
+  o.estimate_mounting = false;
+  const MotionResult r = RunMotionPipeline(motions, o, 60);
+  for (int k = 60; k < 180; ++k) {
+    ASSERT_EQ(r.frames[k].action, r.frames[59].action) << "frame " << k;
+    EXPECT_LT(std::abs(r.frames[k].w_filtered), 0.05) << "frame " << k;
+  }
+  EXPECT_EQ(r.frames[59].action, (Action{Linear::kForward, Angular::kStraight}));
+}
+
 }  // namespace
 }  // namespace egonav::motion
 

@@ -1,3 +1,4 @@
+#include <limits>
 // Time plot: min/max decimation and pixels of thresholds, series and cursor.
 #include <cmath>
 
@@ -34,6 +35,24 @@ TEST(Decimate, PartialViewAndColumnsPastTheDataAreInvalid) {
   EXPECT_FLOAT_EQ(env[2].first, 9);
   EXPECT_FALSE(env[3].valid);
   EXPECT_FALSE(env[4].valid);
+}
+
+// NaN samples (VO measured nothing) are gaps: a column of them alone draws
+// nothing, and they do not drag a column's envelope.
+TEST(Decimate, NotMeasuredSamplesAreGaps) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<float> y = {0, 1, nan, nan, nan, nan, 6, nan, 8, 9};
+  auto env = DecimateMinMax(y.data(), y.size(), 0, 10, 5);  // 2 frames per column
+  EXPECT_TRUE(env[0].valid);
+  EXPECT_FLOAT_EQ(env[0].hi, 1);
+  EXPECT_FALSE(env[1].valid);
+  EXPECT_FALSE(env[2].valid);
+  ASSERT_TRUE(env[3].valid);
+  EXPECT_FLOAT_EQ(env[3].first, 6);
+  EXPECT_FLOAT_EQ(env[3].last, 6);
+  EXPECT_FLOAT_EQ(env[3].lo, 6);
+  const PlotSeries series[] = {{"raw", y.data(), y.size(), IM_COL32(120, 120, 130, 255)}};
+  EXPECT_EQ(HoverReadout(series, 3, {}).back().text, "raw       not measured");
 }
 
 TEST(TimeAxis, ZoomKeepsTheFrameUnderTheMouseAndClamps) {

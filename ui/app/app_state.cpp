@@ -1,6 +1,7 @@
 #include "ui/app/app_state.h"
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -49,6 +50,16 @@ fs::path UiScalePath() { return ConfigFolder() / "ui_scale.txt"; }
 std::vector<float> Column(const dataset::Session& s, double motion::FrameSignals::*field) {
   std::vector<float> out(s.frames.size());
   for (size_t k = 0; k < s.frames.size(); ++k) out[k] = static_cast<float>(s.frames[k].signals.*field);
+  return out;
+}
+
+// The same, NaN where VO measured nothing (failed): the plots leave a gap
+// there rather than draw the value held through it as if measured.
+std::vector<float> MeasuredColumn(const dataset::Session& s, double motion::FrameSignals::*field) {
+  std::vector<float> out = Column(s, field);
+  for (size_t k = 0; k < s.frames.size(); ++k)
+    if (!s.frames[k].motion.rotation_valid && s.frames[k].vo.status == vo::FrameStatus::kFailed)
+      out[k] = std::numeric_limits<float>::quiet_NaN();
   return out;
 }
 
@@ -646,13 +657,13 @@ void AppState::Refresh() {
   derived.labels = s.FinalActions();
   derived.sources = s.FinalSources();
   using FS = motion::FrameSignals;
-  derived.v_raw = Column(s, &FS::v_raw);
-  derived.v_clipped = Column(s, &FS::v_clipped);
-  derived.v_median = Column(s, &FS::v_median);
-  derived.v_filtered = Column(s, &FS::v_filtered);
-  derived.w_raw = Column(s, &FS::w_raw);
-  derived.w_clipped = Column(s, &FS::w_clipped);
-  derived.w_median = Column(s, &FS::w_median);
+  derived.v_raw = MeasuredColumn(s, &FS::v_raw);
+  derived.v_clipped = MeasuredColumn(s, &FS::v_clipped);
+  derived.v_median = MeasuredColumn(s, &FS::v_median);
+  derived.v_filtered = Column(s, &FS::v_filtered);  // the smoother's estimate, across gaps too
+  derived.w_raw = MeasuredColumn(s, &FS::w_raw);
+  derived.w_clipped = MeasuredColumn(s, &FS::w_clipped);
+  derived.w_median = MeasuredColumn(s, &FS::w_median);
   derived.w_filtered = Column(s, &FS::w_filtered);
   derived.v_reach = SignalReach(derived.v_clipped, derived.v_filtered);
   derived.w_reach = SignalReach(derived.w_clipped, derived.w_filtered);

@@ -16,18 +16,19 @@ std::vector<ColumnEnvelope> DecimateMinMax(const float* y, size_t n, double x_be
   if (columns <= 0 || n == 0 || x_end <= x_begin) return out;
   const double per_column = (x_end - x_begin) / columns;
   for (int c = 0; c < columns; ++c) {
-    // Frames k with x_begin + c*pc <= k < x_begin + (c+1)*pc.
+    // Frames k with x_begin + c*pc <= k < x_begin + (c+1)*pc; NaN (not measured) left out.
     const double lo_x = x_begin + c * per_column, hi_x = lo_x + per_column;
     int64_t k0 = static_cast<int64_t>(std::ceil(lo_x)), k1 = static_cast<int64_t>(std::ceil(hi_x));
     k0 = std::max<int64_t>(k0, 0);
     k1 = std::min<int64_t>(k1, static_cast<int64_t>(n));
-    if (k0 >= k1) continue;
     ColumnEnvelope& e = out[c];
-    e.valid = true;
-    e.first = y[k0];
-    e.last = y[k1 - 1];
-    e.lo = e.hi = y[k0];
-    for (int64_t k = k0 + 1; k < k1; ++k) {
+    for (int64_t k = k0; k < k1; ++k) {
+      if (std::isnan(y[k])) continue;
+      if (!e.valid) {
+        e.valid = true;
+        e.first = e.lo = e.hi = y[k];
+      }
+      e.last = y[k];
       e.lo = std::min(e.lo, y[k]);
       e.hi = std::max(e.hi, y[k]);
     }
@@ -67,12 +68,22 @@ void DrawSeries(ImDrawList* dl, const PlotSeries& s, const TimeAxis& axis, const
   }
   const int64_t k0 = std::max<int64_t>(0, static_cast<int64_t>(std::floor(axis.begin)));
   const int64_t k1 = std::min<int64_t>(static_cast<int64_t>(s.size), static_cast<int64_t>(std::ceil(axis.end)) + 1);
+  // One polyline per run of measured samples: a NaN (VO measured nothing) is a gap.
   std::vector<ImVec2> points;
   points.reserve(std::max<int64_t>(0, k1 - k0));
-  for (int64_t k = k0; k < k1; ++k)
+  const auto flush = [&] {
+    if (points.size() >= 2)
+      dl->AddPolyline(points.data(), static_cast<int>(points.size()), s.color, 0, Px(s.thickness_px));
+    points.clear();
+  };
+  for (int64_t k = k0; k < k1; ++k) {
+    if (std::isnan(s.y[k])) {
+      flush();
+      continue;
+    }
     points.emplace_back(axis.ToPixel(k, r.x0, width), ClampY(r.YToPixel(s.y[k], o), r.y0, r.y1));
-  if (points.size() >= 2)
-    dl->AddPolyline(points.data(), static_cast<int>(points.size()), s.color, 0, Px(s.thickness_px));
+  }
+  flush();
 }
 
 // The hover read-out in a tooltip, each series' line in its colour.
@@ -112,8 +123,11 @@ std::vector<ReadoutLine> HoverReadout(std::span<const PlotSeries> series, int64_
   std::vector<ReadoutLine> lines = {{buf, IM_COL32(220, 220, 230, 255)}};
   for (const PlotSeries& s : series) {
     if (!s.y || frame < 0 || static_cast<size_t>(frame) >= s.size) continue;
-    std::snprintf(buf, sizeof buf, "%-9s %+.3f%s", s.label.empty() ? "value" : s.label.c_str(), s.y[frame],
-                  o.y_unit.c_str());
+    if (std::isnan(s.y[frame]))
+      std::snprintf(buf, sizeof buf, "%-9s not measured", s.label.empty() ? "value" : s.label.c_str());
+    else
+      std::snprintf(buf, sizeof buf, "%-9s %+.3f%s", s.label.empty() ? "value" : s.label.c_str(), s.y[frame],
+                    o.y_unit.c_str());
     lines.push_back({buf, s.color});
   }
   return lines;
