@@ -78,12 +78,23 @@ Mounting EstimateMounting(const std::vector<geometry::RelativeMotion>& motions, 
       window_start_s = m.t_s;
     }
     if (!(m.dt_s > 0)) continue;
+    if (!m.rotation_valid) {
+      // VO measured nothing here (failed): the window's camera frame is lost,
+      // and directions after it would be summed in the wrong one (a 2 s
+      // failure had tilted the estimate 14 deg). The window starts afresh.
+      sum.setZero();
+      steps = 0;
+      moving_s = 0;
+      window_R_prev.setIdentity();
+      window_start_s = m.t_s;
+      continue;
+    }
     if (m.translation_valid && !m.stationary && m.direction_in_prev.norm() > 0) {
       sum += window_R_prev * m.direction_in_prev.normalized();
       ++steps;
       moving_s += m.dt_s;
     }
-    if (m.rotation_valid) {
+    {
       Eigen::AngleAxisd aa(m.prev_R_curr);
       Eigen::Vector3d omega = aa.axis() * aa.angle();
       scatter_r += omega * omega.transpose();

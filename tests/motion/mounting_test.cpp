@@ -42,6 +42,29 @@ TEST(Mounting, RecoveredFromARealisticWalkWithBobNodAndGaze) {
   ExpectMounting(testing::StandardScenario(), WalkParams{}, 1.0);
 }
 
+// VO failing a third of the time (nothing measured: rotations held): the
+// estimate holds up. (A window across a failure had summed directions in the
+// wrong camera frame: a simulated clip with a 2 s grey-out gave roll -14 deg
+// instead of 0; on this synthetic walk the refit drops such windows anyway.)
+TEST(Mounting, FailuresDoNotTiltTheEstimate) {
+  const double pitch = 0.2, roll = -0.1;
+  WalkParams params;
+  params.mount_pitch_rad = pitch;
+  params.mount_roll_rad = roll;
+  auto walk = testing::GenerateWalk(testing::StandardScenario(), params);
+  std::vector<geometry::RelativeMotion> motions = geometry::RelativeMotionsFromPoses(walk.poses);
+  ASSERT_GT(motions.size(), 600u);
+  for (size_t k = 0; k < motions.size(); ++k) {
+    if (k % 90 < 60) continue;  // failed a third of the time: VO holds the orientation, measures nothing
+    motions[k].rotation_valid = motions[k].translation_valid = false;
+    motions[k].prev_R_curr.setIdentity();
+  }
+  Mounting m = EstimateMounting(motions);
+  ASSERT_TRUE(m.estimated);
+  EXPECT_NEAR(m.pitch_down_rad, pitch, 1.0 * kDeg);
+  EXPECT_NEAR(m.roll_rad, roll, 1.0 * kDeg);
+}
+
 TEST(Mounting, StraightWalkWithSteadyGazeFallsBackOnTheTurnAxis) {
   const Action f{Linear::kForward, Angular::kStraight}, l{Linear::kStop, Angular::kLeft};
   WalkParams p;
