@@ -232,7 +232,7 @@ TEST(Studio, FullUiShowsTheVideoFrameAndKeysLabelTheSelection) {
   doc.session = testing::MakeSession(spec);
   doc.path = dir / "session.json";
   state.SetDocument(std::move(doc));
-  state.view.show_keypoints = state.view.show_matches = state.view.show_horizon = false;
+  state.view.show_keypoints = state.view.show_matches = state.view.show_outliers = state.view.show_horizon = false;
   state.view.show_vo_status = false;
   state.SetFrame(30);
   OffscreenStudio studio(state, 1280, 800);

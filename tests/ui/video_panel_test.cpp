@@ -134,6 +134,15 @@ TEST(VideoPanel, MatchLinesJoinKeypointsToTheirKeyframeMatches) {
     (void)px;
   }
   EXPECT_GE(hits, checked * 8 / 10) << hits << " of " << checked;
+  // Each layer on its own: the outliers alone (they had needed the inlier layer on).
+  ASSERT_GT(ins->pair.matches.size(), inliers) << "the frame has outliers";
+  v.show_matches = false;
+  v.show_outliers = true;
+  f.studio->Render(2, {}, "Video");
+  EXPECT_EQ(g.overlay_lines, ins->pair.matches.size() - inliers);
+  v.show_keypoints = v.show_matches = v.show_outliers = false;
+  f.studio->Render(2, {}, "Video");
+  EXPECT_EQ(g.overlay_lines, 0u);
 }
 
 // The frame index from the thumbnail's untextured corner (video_fixture.h colours).
@@ -395,7 +404,7 @@ void WithExactFramesThatNeverCome(AppState& state, const std::filesystem::path& 
   video::testing::MakeVideo(short_video, 10, 60.0);
   state.frames = std::make_unique<FrameCache>(short_video);
   auto& v = state.view;
-  v.show_keypoints = v.show_matches = v.show_horizon = v.show_vo_status = false;
+  v.show_keypoints = v.show_matches = v.show_outliers = v.show_horizon = v.show_vo_status = false;
 }
 
 // A seek the exact cache has not decoded yet shows the scrub proxy's frame;

@@ -114,7 +114,7 @@ class VideoPanel : public Panel {
     geo.video_y1 = p0.y + h;
     ImGui::SetCursorScreenPos(p0);
 
-    const bool want_inspection = v.show_keypoints || v.show_matches;
+    const bool want_inspection = v.show_keypoints || v.show_matches || v.show_outliers;
     std::shared_ptr<const Inspection> ins;
     if (want_inspection && app.inspections) {
       ins = app.wait_for_frames ? app.inspections->Wait(v.frame, 60.0)
@@ -146,7 +146,7 @@ class VideoPanel : public Panel {
     // (under the text and horizon drawn next).
     // The canvas draws the texture under the overlays: not another video's.
     if (canvas_->available() && (picture || texture_.empty())) {
-      const float dim = v.show_matches && !geometry_.lines.empty() ? 0.8f : 1.0f;
+      const float dim = (v.show_matches || v.show_outliers) && !geometry_.lines.empty() ? 0.8f : 1.0f;
       QueueCanvasDraw(dl, {static_cast<int>(w), static_cast<int>(h), frame_version_, dim}, p0);
       ImGui::Dummy(ImVec2(w, h));
     } else if (picture) {
@@ -267,11 +267,11 @@ class VideoPanel : public Panel {
     ++geometry_.version;
     if (!ins) return;
     const auto& pair = ins->pair;
-    if (m) {
+    if (m || out) {  // each layer on its own: the outliers alone too
       geometry_.lines.reserve(2 * pair.matches.size());
       for (size_t i = 0; i < pair.matches.size(); ++i) {
         const bool inlier = i < pair.inlier.size() && pair.inlier[i];
-        if (!inlier && !out) continue;
+        if (inlier ? !m : !out) continue;
         const auto& match = pair.matches[i];
         const cv::Point2f a = pair.features1.keypoints_px[match.index1], b = pair.features0.keypoints_px[match.index0];
         const uint32_t c = inlier ? theme::kInlier : theme::kOutlier;
