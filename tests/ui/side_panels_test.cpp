@@ -651,6 +651,22 @@ TEST(ReviewPanel, ItemAboutAnEpisodeSelectsIt) {
 
 // The strip's tooltips say in words what each lane shows under the mouse,
 // the VO lane's colour key included; frames trimmed off are said to be.
+// A threshold past its clip limit can never fire and is off the plot: the
+// legend says so (the paper preset's backward -1.50 had read like any other).
+TEST(TimelinePanel, ThresholdsPastTheClipLimitSaySo) {
+  PanelFixture f(testing::MakeSession(), 1280, 800);
+  f.Render("Timeline");
+  ASSERT_FALSE(f.state.geometry.threshold_legend.empty());
+  for (const std::string& entry : f.state.geometry.threshold_legend)
+    EXPECT_EQ(entry.find("never"), std::string::npos) << entry;
+  motion::MotionOptions o = f.state.doc->session.motion;
+  o.backward_threshold = -1.5;
+  f.state.Do(std::make_unique<SetMotionOptionsCommand>(o, "backward threshold"));
+  f.Render("Timeline");
+  EXPECT_EQ(f.state.geometry.threshold_legend[1], "backward -1.50 (past the clip limit: never)");
+  EXPECT_EQ(f.state.geometry.threshold_legend[0].find("never"), std::string::npos);
+}
+
 TEST(TimelineLanes, DescribeWhatIsUnderTheMouse) {
   dataset::Session s = testing::MakeSession();
   s.episodes[0].range = {100, 400};

@@ -115,6 +115,7 @@ struct UiGeometry {
   std::vector<float> episode_rows;                   // the Episodes tab's list, one row per episode
   float instruction_box_x = 0, instruction_box_y = 0;  // centre of the Episodes tab's instruction box (0 when hidden)
   bool episode_not_at_playhead = false;    // the Episodes tab shows an episode the current frame is not in
+  std::vector<std::string> threshold_legend;  // the signal plots' threshold entries, as drawn
   float overlays_button_x = 0, overlays_button_y = 0;  // centre of the video's "overlays" button (0: toggles in a row)
   float timeline_y0 = 0;                               // top of the Timeline window, its title bar
   // The Timeline's content without thumbnails and with the smallest plots,

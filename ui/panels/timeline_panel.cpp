@@ -246,15 +246,22 @@ class TimelinePanel : public Panel {
     ImGui::TextDisabled("thresholds");
     // With their values: the plots' margin has room for them only when the
     // plots are tall (at their smallest, none had shown anywhere).
-    auto entry = [](const char* name, double value, bool both_signs, uint32_t colour) {
-      char text[64];
-      std::snprintf(text, sizeof text, both_signs ? "%s \xC2\xB1%.2f" : "%s %.2f", name, value);  // U+00B1
+    // A threshold past its clip limit can never fire, and is off the plot
+    // (which spans 1.2 x the limit): the legend says so.
+    app.geometry.threshold_legend.clear();
+    auto entry = [&](const char* name, double value, bool both_signs, uint32_t colour, bool past_clip) {
+      char text[96];
+      std::snprintf(text, sizeof text, both_signs ? "%s \xC2\xB1%.2f%s" : "%s %.2f%s", name, value,  // U+00B1
+                    past_clip ? " (past the clip limit: never)" : "");
       LegendEntry(text, colour);
+      app.geometry.threshold_legend.push_back(text);
     };
-    entry("forward", mo.forward_threshold, false, kForward);
-    entry("backward", mo.backward_threshold, false, kBackward);
-    entry("turn", w_thr, true, kTurn);
-    if (in_place_shown) entry("turn in place", w_in_place, true, kTurnInPlace);
+    entry("forward", mo.forward_threshold, false, kForward, mo.forward_threshold >= mo.v_clip_max);
+    entry("backward", mo.backward_threshold, false, kBackward, mo.backward_threshold <= mo.v_clip_min);
+    entry("turn", w_thr, true, kTurn, w_thr >= mo.w_clip_max_rad_s && -w_thr <= mo.w_clip_min_rad_s);
+    if (in_place_shown)
+      entry("turn in place", w_in_place, true, kTurnInPlace,
+            w_in_place >= mo.w_clip_max_rad_s && -w_in_place <= mo.w_clip_min_rad_s);
     int64_t cursor = app.Position(v.frame);
     // The strip (ruler, five lanes, legend) needs ~175 px; the plots share the rest.
     const float plot_h =
