@@ -61,14 +61,17 @@ Mounting EstimateMounting(const std::vector<geometry::RelativeMotion>& motions, 
   int steps = 0;
   double moving_s = 0;
   double window_start_s = motions.empty() ? 0.0 : motions.front().t_s;
-  auto close_window = [&]() {
-    if (steps >= kMinWindowSteps && moving_s >= kMinWindowFill * window_s &&
-        sum.norm() >= kMinWindowCoherence * steps)
-      directions.push_back(sum.normalized());
+  auto start_window = [&]() {
     sum.setZero();
     steps = 0;
     moving_s = 0;
     window_R_prev.setIdentity();
+  };
+  auto close_window = [&]() {
+    if (steps >= kMinWindowSteps && moving_s >= kMinWindowFill * window_s &&
+        sum.norm() >= kMinWindowCoherence * steps)
+      directions.push_back(sum.normalized());
+    start_window();
   };
   Eigen::Matrix3d scatter_r = Eigen::Matrix3d::Zero();
   double total_rotation = 0;
@@ -82,10 +85,7 @@ Mounting EstimateMounting(const std::vector<geometry::RelativeMotion>& motions, 
       // VO measured nothing here (failed): the window's camera frame is lost,
       // and directions after it would be summed in the wrong one (a 2 s
       // failure had tilted the estimate 14 deg). The window starts afresh.
-      sum.setZero();
-      steps = 0;
-      moving_s = 0;
-      window_R_prev.setIdentity();
+      start_window();
       window_start_s = m.t_s;
       continue;
     }
@@ -94,13 +94,11 @@ Mounting EstimateMounting(const std::vector<geometry::RelativeMotion>& motions, 
       ++steps;
       moving_s += m.dt_s;
     }
-    {
-      Eigen::AngleAxisd aa(m.prev_R_curr);
-      Eigen::Vector3d omega = aa.axis() * aa.angle();
-      scatter_r += omega * omega.transpose();
-      total_rotation += aa.angle();
-      window_R_prev = window_R_prev * m.prev_R_curr;
-    }
+    const Eigen::AngleAxisd aa(m.prev_R_curr);
+    const Eigen::Vector3d omega = aa.axis() * aa.angle();
+    scatter_r += omega * omega.transpose();
+    total_rotation += aa.angle();
+    window_R_prev = window_R_prev * m.prev_R_curr;
   }
   close_window();
 

@@ -254,8 +254,6 @@ fs::path CanonicalOrNormal(const fs::path& path) {
   return ec ? path.lexically_normal() : canonical;
 }
 
-// The output folders under `out_root` whose name `wanted` accepts and that
-// hold a session, by the input it was made from (canonical path).
 // A finished output folder under the output root and the video its session
 // was made from (its head's source path and fingerprint).
 struct FinishedOutput {
@@ -263,6 +261,7 @@ struct FinishedOutput {
   fs::path recorded;
   std::string fingerprint;
 };
+// The output folders under `out_root` whose name `wanted` accepts and that hold a session.
 std::vector<FinishedOutput> FinishedOutputs(const fs::path& out_root,
                                             const std::function<bool(const std::string&)>& wanted) {
   std::vector<FinishedOutput> finished;
@@ -278,16 +277,17 @@ std::vector<FinishedOutput> FinishedOutputs(const fs::path& out_root,
   return finished;
 }
 
-// Whether `output` holds the session of another video than `input`, one
-// that is still there: a name to pass by rather than fail on. Not when that
-// video is gone (moved: the input may be it) or has the input's contents (a
-// copy, done already); nor when it is the input itself (replaced since:
-// that is refused, see OtherVideoIn).
+// Whether a session's recorded video is the file `input` names.
 bool SameVideoPath(const fs::path& recorded, const fs::path& input) {
   std::error_code ec;
   return fs::equivalent(recorded, input, ec) || CanonicalOrNormal(recorded) == CanonicalOrNormal(input);
 }
 
+// Whether `output` holds the session of another video than `input`, one
+// that is still there: a name to pass by rather than fail on. Not when that
+// video is gone (moved: the input may be it) or has the input's contents (a
+// copy, done already); nor when it is the input itself (replaced since:
+// that is refused, see OtherVideoIn).
 bool HeldByAnotherVideo(const FinishedOutput& output, const fs::path& input,
                         const std::function<const std::string&()>& input_fingerprint) {
   std::error_code ec;

@@ -1,6 +1,6 @@
-#include <algorithm>
 #include "core/pipeline/evaluate.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <optional>

@@ -32,8 +32,8 @@ class DuplicateKeyCheck {
   bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, const nlohmann::json& parsed) {
     using Event = nlohmann::json::parse_event_t;
     switch (event) {
-      case Event::object_start: open_.push_back({Name(), {}, {}, false}); break;
-      case Event::array_start: open_.push_back({Name(), {}, {}, true}); break;
+      case Event::object_start: open_.push_back({{}, {}, false}); break;
+      case Event::array_start: open_.push_back({{}, {}, true}); break;
       case Event::object_end:
       case Event::array_end:
         if (!open_.empty()) open_.pop_back();
@@ -52,17 +52,22 @@ class DuplicateKeyCheck {
 
  private:
   struct Open {
-    std::string name;  // dotted path of the object or array
-    std::set<std::string> keys;
-    std::string key;  // the key whose value is being read
+    std::set<std::string> keys;  // an object's keys so far
+    std::string key;             // the key whose value is being read
     bool array;
   };
-  // Where the parser is: "motion.kalman_q", "episodes[].tags".
+  // Where the parser is, from the open objects and arrays: "motion.kalman_q", "b[].x".
   std::string Name() const {
-    if (open_.empty()) return "";
-    const Open& inner = open_.back();
-    if (inner.array) return inner.name + "[]";
-    return inner.name.empty() ? inner.key : inner.name + "." + inner.key;
+    std::string name;
+    for (const Open& open : open_) {
+      if (open.array) {
+        name += "[]";
+        continue;
+      }
+      if (!name.empty()) name += '.';
+      name += open.key;
+    }
+    return name;
   }
   const std::string& what_;
   const std::filesystem::path& path_;

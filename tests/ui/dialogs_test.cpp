@@ -40,6 +40,19 @@ void OpenSessionWhoseVideoIsGone(AppState& state, const fs::path& dir) {
   state.OpenSession(dir / "s.json");
 }
 
+// A session of a 60-frame video in `dir`, saved there as `name`, open in `state`.
+void OpenSessionOfVideo(AppState& state, const fs::path& dir, const std::string& name) {
+  testing::WriteTestVideo(dir / "walk.avi", 60);
+  dataset::SaveSession(testing::MakeSessionOfVideo(dir / "walk.avi", 60), dir / name);
+  state.OpenSession(dir / name);
+}
+
+// The autosave interval passed with edits unsaved, and the write it started done.
+void AutosaveNow(AppState& state) {
+  state.Tick(state.autosave_interval_s + 1);
+  state.doc->FinishAutosave();  // written on the autosave thread
+}
+
 // Clicks the dialog's button labelled `label`; fails when it is not shown.
 void ClickDialogButton(OffscreenStudio& studio, AppState& state, const std::string& label) {
   const auto& buttons = state.geometry.modal_buttons;
@@ -312,10 +325,6 @@ TEST(ExportDialog, AnEarlierExportIsReplacedOnlyWhenTheUserSaysSo) {
                                      " (moved?); point to its new location with File > Locate video..., then export");
 }
 
-// An autosave outlives the edits it holds once they are undone: the next
-// start had offered it as a crash's ("did not close cleanly") and restored
-// the undone edits. Back at the saved state it is removed, also when the
-// studio quits (without asking: nothing is unsaved).
 // A logout or `kill` (SIGTERM): no one answers a question; the edits, the
 // text being typed too, go to the autosave that the next start offers back.
 TEST(UnsavedDialog, TerminatedTheEditsAreKeptInTheAutosave) {
@@ -335,17 +344,18 @@ TEST(UnsavedDialog, TerminatedTheEditsAreKeptInTheAutosave) {
   EXPECT_TRUE(dataset::LoadSession(dir / "s.json").corrections.empty()) << "the session file is left as saved";
 }
 
+// An autosave outlives the edits it holds once they are undone: the next
+// start had offered it as a crash's ("did not close cleanly") and restored
+// the undone edits. Back at the saved state it is removed, also when the
+// studio quits (without asking: nothing is unsaved).
 TEST(UnsavedDialog, UndoneEditsLeaveNoAutosave) {
   egonav::testing::TempDir dir;
-  testing::WriteTestVideo(dir / "walk.avi", 60);
-  dataset::SaveSession(testing::MakeSessionOfVideo(dir / "walk.avi", 60), dir / "a.json");
   AppState state;
-  state.OpenSession(dir / "a.json");
+  OpenSessionOfVideo(state, dir.path(), "a.json");
   OffscreenStudio studio(state, 1000, 700);
   studio.Render(2);
   state.PaintFrames({10, 20}, testing::kStop.Index());
-  state.Tick(state.autosave_interval_s + 1);
-  state.doc->FinishAutosave();  // written on the autosave thread
+  AutosaveNow(state);
   ASSERT_TRUE(fs::exists(AutosavePath(dir / "a.json")));
   ASSERT_TRUE(state.doc->Undo());
   EXPECT_FALSE(state.doc->dirty());
@@ -354,8 +364,7 @@ TEST(UnsavedDialog, UndoneEditsLeaveNoAutosave) {
   EXPECT_FALSE(FindRecovery(dir / "a.json").has_value());
 
   state.PaintFrames({10, 20}, testing::kStop.Index());
-  state.Tick(state.autosave_interval_s + 1);
-  state.doc->FinishAutosave();  // written on the autosave thread
+  AutosaveNow(state);
   ASSERT_TRUE(fs::exists(AutosavePath(dir / "a.json")));
   ASSERT_TRUE(state.doc->Undo());
   studio.app().RequestClose();
@@ -372,20 +381,16 @@ TEST(UnsavedDialog, UndoneEditsLeaveNoAutosave) {
 // without another edit (the edits had stayed unprotected until one).
 TEST(UnsavedDialog, AFailedAutosaveIsTriedAgain) {
   egonav::testing::TempDir dir;
-  testing::WriteTestVideo(dir / "walk.avi", 60);
-  dataset::SaveSession(testing::MakeSessionOfVideo(dir / "walk.avi", 60), dir / "a.json");
   AppState state;
-  state.OpenSession(dir / "a.json");
+  OpenSessionOfVideo(state, dir.path(), "a.json");
   fs::create_directories(AutosavePath(dir / "a.json"));  // a folder where the file goes: the rename fails
   state.PaintFrames({10, 20}, testing::kStop.Index());
-  state.Tick(state.autosave_interval_s + 1);
-  state.doc->FinishAutosave();
+  AutosaveNow(state);
   state.Tick(0.016);
   ASSERT_FALSE(state.log.empty());
   EXPECT_EQ(state.log.back().rfind("autosave failed: ", 0), 0u) << state.log.back();
   fs::remove_all(AutosavePath(dir / "a.json"));
-  state.Tick(state.autosave_interval_s + 1);
-  state.doc->FinishAutosave();
+  AutosaveNow(state);
   ASSERT_TRUE(fs::is_regular_file(AutosavePath(dir / "a.json")));
   EXPECT_EQ(RecoverDocument(dir / "a.json").session.FinalAction(15), testing::kStop);
 }

@@ -1,12 +1,12 @@
 #include "ui/app/app_state.h"
 
 #include <algorithm>
-#include <limits>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <malloc.h>
 #include <optional>
 #include <utility>
@@ -584,9 +584,6 @@ void AppState::FollowPlayheadWithEpisode() {
   if (view.frame == followed_frame_ && same_episodes) return;
   followed_frame_ = view.frame;
   followed_count_ = episodes.size();
-  const auto remember = [&] {
-    if (view.episode < episodes.size()) followed_range_ = episodes[view.episode].range;
-  };
   auto holds = [&](size_t i) { return i < episodes.size() && episodes[i].range.Contains(view.frame); };
   if (!holds(view.episode)) {  // where episodes overlap, the one chosen stays
     // After an edit, the part of the episode chosen that holds the frame
@@ -595,14 +592,16 @@ void AppState::FollowPlayheadWithEpisode() {
     const auto part_of_chosen = [&](size_t i) {
       return holds(i) && episodes[i].range.begin >= before.begin && episodes[i].range.end <= before.end;
     };
-    size_t chosen = episodes.size();
-    for (size_t i = 0; i < episodes.size() && chosen == episodes.size(); ++i)
-      if (part_of_chosen(i)) chosen = i;
-    for (size_t i = 0; i < episodes.size() && chosen == episodes.size(); ++i)
-      if (holds(i)) chosen = i;
+    const auto first_where = [&](const auto& pred) {
+      size_t i = 0;
+      while (i < episodes.size() && !pred(i)) ++i;
+      return i;
+    };
+    size_t chosen = first_where(part_of_chosen);
+    if (chosen == episodes.size()) chosen = first_where(holds);
     if (chosen < episodes.size()) SelectEpisode(chosen);
   }
-  remember();
+  if (view.episode < episodes.size()) followed_range_ = episodes[view.episode].range;
 }
 
 void AppState::SelectEpisode(size_t index) {

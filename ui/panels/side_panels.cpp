@@ -978,17 +978,15 @@ class ReviewPanel : public Panel {
     const size_t next = StepReviewQueue(q, app.view.review_item, dir);
     // Past the last item N starts again at the first (P the other way): said,
     // so that going round is not taken for more items.
+    // No item beyond the current one in the queue's order; also where an
+    // item just fixed has left the queue (where it stood still counts).
     if (const std::optional<ReviewItem>& current = app.view.review_item) {
-      const auto at = std::find(q.begin(), q.end(), *current);
       const auto beyond = [&](const ReviewItem& item) {
         return dir > 0 ? ReviewOrder(*current, item) : ReviewOrder(item, *current);
       };
-      // An item just fixed has left the queue: where it stood still counts.
-      const bool wrapped = at != q.end() ? (dir > 0 ? next <= static_cast<size_t>(at - q.begin())
-                                                    : next >= static_cast<size_t>(at - q.begin()))
-                                         : std::none_of(q.begin(), q.end(), beyond);
-      if (wrapped) app.Notify(dir > 0 ? "review queue: past the last item, back to the first" :
-                                        "review queue: before the first item, on to the last");
+      if (std::none_of(q.begin(), q.end(), beyond))
+        app.Notify(dir > 0 ? "review queue: past the last item, back to the first"
+                           : "review queue: before the first item, on to the last");
     }
     Choose(app, q[next]);
   }
