@@ -71,14 +71,19 @@ struct MotionResult {
   std::vector<std::string> warnings;
 };
 
-// Camera mounting pitch/roll from the trajectory. The up direction (camera
-// frame) is the normal of the plane spanned by the directions of travel
-// (people walk on a floor). Directions are first summed over windows of
-// `window_s` seconds in the window's first camera frame, which cancels most of
-// the head bob (two cycles at 2 Hz); windows that are incoherent or only
+// Camera mounting pitch/roll from the trajectory: the camera's mean
+// orientation to gravity over the video. The up direction is the normal of
+// the plane spanned by the directions of travel (people walk on a floor).
+// Directions are summed over windows of `window_s` seconds, which cancels most
+// of the head bob (two cycles at 2 Hz); windows that are incoherent or only
 // partly moving are skipped and windows > ~6 deg off the fitted plane dropped
-// before one refit. Measured on the synthetic walk of tests/motion: within
-// 0.7 deg of the true pitch/roll. When the travel directions do not span a plane (a straight
+// before one refit. Windows are compared in one frame, a segment's first
+// camera (segments end at a VO failure and after 60 s, before chained
+// rotations drift far), and the up found there is averaged over every frame's
+// camera: a window's own first camera would sample the nod and sway of the
+// gait at its rhythm, and tilted the estimate by their phase (hand-held
+// synthetic walks, ORB VO: pitch off by 2.4 deg on average, roll by 2.5, up
+// to 8; now 1.0 and 0.8, up to 2.8). When no segment's directions span a plane (a straight
 // walk with a steady gaze), the dominant rotation axis (turns are about the
 // vertical) made orthogonal to the travel direction is used instead; with no
 // translation at all, the dominant rotation axis alone. The sign is chosen
@@ -87,6 +92,12 @@ struct MotionResult {
 Mounting EstimateMounting(const std::vector<geometry::RelativeMotion>& motions, double window_s = 1.0);
 // Pitch/roll such that RobotFromCamera(pitch, roll) maps `up_in_cam` to robot +z.
 Mounting MountingFromUp(const Eigen::Vector3d& up_in_cam);
+// What EstimateMounting estimates, from exact poses in a z-up world (a sim
+// walk's ground truth): the camera's mean orientation to gravity over the
+// poses given. estimated = false when there are none.
+Mounting MeanMountingOfPoses(const std::vector<geometry::TimedPose>& world_from_cam);
+// Angle between the up directions of two mountings, radians.
+double MountingErrorRad(const Mounting& a, const Mounting& b);
 
 struct ProjectedSignals {
   std::vector<double> v, w;  // raw values; invalid entries are 0 (see HoldInvalid)

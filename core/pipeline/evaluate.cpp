@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <numbers>
 #include <optional>
 
 #include "core/dataset/actions_csv.h"
+#include "core/geometry/tum.h"
+#include "core/motion/motion_pipeline.h"
 #include "core/pipeline/assets.h"
 #include "core/pipeline/export.h"
 #include "core/pipeline/outputs.h"
@@ -21,6 +24,7 @@ struct Labels {
   std::string preset;
   fs::path source_video;  // the session's
   std::vector<std::string> motion_warnings;  // of the preset that labelled them ("forward can never fire")
+  motion::Mounting mounting;
 };
 
 Labels ReadPredicted(const fs::path& path, const std::string& preset) {
@@ -39,6 +43,7 @@ Labels ReadPredicted(const fs::path& path, const std::string& preset) {
     if (w.rfind(dataset::kMotionWarningPrefix, 0) == 0) labels.motion_warnings.push_back(w);
   labels.preset = session.motion.name;
   labels.source_video = session.source.path;
+  labels.mounting = session.mounting;
   std::vector<motion::Action> actions = session.FinalActions();
   for (size_t k = 0; k < session.frames.size(); ++k) labels.by_frame[session.frames[k].index] = actions[k];
   return labels;
@@ -110,6 +115,21 @@ std::vector<dataset::ActionRow> SessionLabelRows(const dataset::Session& session
   return rows;
 }
 
+// A sim walk folder's groundtruth.tum holds a pose per video frame, in order:
+// the mounting of those the session has. nullopt without the file.
+std::optional<MountingCheck> CheckMounting(const Labels& labels, const fs::path& ground_truth) {
+  const fs::path tum = ground_truth / "groundtruth.tum";
+  if (std::error_code ec; !fs::is_regular_file(tum, ec)) return std::nullopt;
+  const std::vector<geometry::TimedPose> poses = geometry::ReadTum(tum);
+  std::vector<geometry::TimedPose> scored;
+  for (const auto& [frame, action] : labels.by_frame)
+    if (frame >= 0 && frame < static_cast<int64_t>(poses.size())) scored.push_back(poses[frame]);
+  if (scored.empty()) return std::nullopt;
+  MountingCheck check{labels.mounting, motion::MeanMountingOfPoses(scored)};
+  check.error_deg = motion::MountingErrorRad(check.session, check.ground_truth) * 180 / std::numbers::pi;
+  return check;
+}
+
 }  // namespace
 
 LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request) {
@@ -163,6 +183,8 @@ LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request
     result.warnings.push_back("the session was made from " + predicted.source_video.string() +
                               ", the ground-truth session from " + truth_session->source.path + ": another video?");
   result.evaluation = motion::EvaluateLabels(pred, gt, request.options);
+  if (!truth_is_session && fs::is_directory(request.ground_truth))
+    result.mounting = CheckMounting(predicted, request.ground_truth);
   result.preset = predicted.preset;
   result.frames_compared = static_cast<int64_t>(gt.size());
   return result;
@@ -173,6 +195,15 @@ nlohmann::json LabelEvalResult::ToJson() const {
   j["preset"] = preset;
   if (!preset_file.empty()) j["preset_file"] = preset_file;
   j["frames_compared"] = frames_compared;
+  if (mounting) {
+    constexpr double kDeg = 180 / std::numbers::pi;
+    j["mounting"] = {{"pitch_down_deg", mounting->session.pitch_down_rad * kDeg},
+                     {"roll_deg", mounting->session.roll_rad * kDeg},
+                     {"estimated", mounting->session.estimated},
+                     {"ground_truth_pitch_down_deg", mounting->ground_truth.pitch_down_rad * kDeg},
+                     {"ground_truth_roll_deg", mounting->ground_truth.roll_rad * kDeg},
+                     {"error_deg", mounting->error_deg}};
+  }
   j["warnings"] = warnings;
   return j;
 }
@@ -196,6 +227,16 @@ std::string LabelEvalResult::ToText() const {
                 e.onset_latency_max_frames ? std::to_string(*e.onset_latency_max_frames).c_str() : "-",
                 static_cast<long long>(e.sign_flips));
   text += buf;
+  if (mounting) {
+    constexpr double kDeg = 180 / std::numbers::pi;
+    std::snprintf(buf, sizeof(buf),
+                  "  camera mounting      pitch %.1f deg down, roll %.1f (%s) against the ground truth's %.1f / %.1f: "
+                  "%.1f deg off\n",
+                  mounting->session.pitch_down_rad * kDeg, mounting->session.roll_rad * kDeg,
+                  mounting->session.estimated ? "estimated" : "given", mounting->ground_truth.pitch_down_rad * kDeg,
+                  mounting->ground_truth.roll_rad * kDeg, mounting->error_deg);
+    text += buf;
+  }
   text += TransitionsText(e.transitions);
   text += "  confusion (rows = ground truth, columns = predicted; F/S/B = forward/stop/backward,\n"
           "  L/-/R = left/straight/right):\n                   ";  // under the names, "backward_straight" the longest

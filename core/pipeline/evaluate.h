@@ -10,6 +10,7 @@
 
 #include "core/motion/label_eval.h"
 #include "core/motion/motion_options.h"
+#include "core/motion/motion_pipeline.h"
 
 namespace egonav::pipeline {
 
@@ -22,8 +23,18 @@ struct LabelEvalRequest {
   motion::LabelEvalOptions options;
 };
 
+// The session's camera mounting against the one the ground-truth poses hold
+// (a sim walk folder's groundtruth.tum, over the frames scored): how far the
+// robot frame, and the studio's horizon, sit off the truth.
+struct MountingCheck {
+  motion::Mounting session;       // as saved, or as the preset's relabelling estimated it
+  motion::Mounting ground_truth;  // motion::MeanMountingOfPoses
+  double error_deg = 0;           // angle between their up directions
+};
+
 struct LabelEvalResult {
   motion::LabelEvaluation evaluation;
+  std::optional<MountingCheck> mounting;  // when the ground truth has poses
   std::string preset;      // preset whose labels were scored (its name)
   std::string preset_file;  // the file LabelEvalRequest::preset named, if it named one (not a bundled name)
   int64_t frames_compared = 0;

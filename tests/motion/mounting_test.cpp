@@ -26,6 +26,22 @@ TEST(Mounting, MountingFromUpInvertsRobotFromCamera) {
     }
 }
 
+// What eval labels scores the estimate against: the poses' mean
+// orientation to gravity, the nod about it averaging out.
+TEST(Mounting, MeanMountingOfPosesIsTheMountUnderTheNod) {
+  WalkParams p;
+  p.mount_pitch_rad = 0.2;
+  p.mount_roll_rad = -0.1;
+  p.nod_amplitude_deg = 4;
+  const Mounting truth = MeanMountingOfPoses(testing::GenerateWalk(testing::StandardScenario(), p).poses);
+  ASSERT_TRUE(truth.estimated);
+  EXPECT_NEAR(truth.pitch_down_rad, 0.2, 0.1 * kDeg);
+  EXPECT_NEAR(truth.roll_rad, -0.1, 0.1 * kDeg);
+  EXPECT_FALSE(MeanMountingOfPoses({}).estimated);
+  EXPECT_NEAR(MountingErrorRad({0.2, 0.0, true}, {0.25, 0.0, true}), 0.05, 1e-9);
+  EXPECT_NEAR(MountingErrorRad({0.0, 0.1, true}, {0.0, -0.1, true}), 0.2, 1e-9);
+}
+
 void ExpectMounting(const std::vector<WalkPhase>& phases, WalkParams params, double tol_deg) {
   for (auto [pitch, roll] : {std::pair{-0.25, 0.05}, {0.2, -0.1}, {0.0, 0.0}}) {
     params.mount_pitch_rad = pitch;
@@ -65,11 +81,21 @@ TEST(Mounting, FailuresDoNotTiltTheEstimate) {
   EXPECT_NEAR(m.roll_rad, roll, 1.0 * kDeg);
 }
 
+// The nod of each step at 2 Hz: every 1 s window starts at one phase of it
+// (stops restart the gait), so directions in each window's first camera were
+// all tilted by that phase's nod, and so was the plane they span.
+TEST(Mounting, TheGaitsNodDoesNotTiltTheEstimate) {
+  WalkParams p;
+  p.nod_amplitude_deg = 4;
+  ExpectMounting(testing::StandardScenario(), p, 0.5);
+}
+
 TEST(Mounting, StraightWalkWithSteadyGazeFallsBackOnTheTurnAxis) {
   const Action f{Linear::kForward, Angular::kStraight}, l{Linear::kStop, Angular::kLeft};
   WalkParams p;
   p.gaze_amplitude_deg = 0;  // travel directions lie on one line: no plane
   p.nod_amplitude_deg = 0;
+  p.camera_ahead_of_neck_m = 0;  // (a camera ahead of the neck travels an arc while turning: a plane)
   ExpectMounting({{f, 6, 0.65, 0}, {l, 2, 0, 0.8}}, p, 1.5);
 }
 

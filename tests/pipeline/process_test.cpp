@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -73,6 +74,17 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
   EXPECT_EQ(eval.evaluation.sign_flips, 0) << eval.ToText();
   EXPECT_TRUE(eval.warnings.empty()) << eval.ToText();
   EXPECT_FALSE(eval.ToJson().contains("preset_file"));
+  // The mounting the labels rest on, against the walk's exact poses.
+  ASSERT_TRUE(eval.mounting.has_value());
+  EXPECT_NEAR(eval.mounting->ground_truth.pitch_down_rad * 180 / std::numbers::pi, 12.0, 1.0)
+      << "the hand-held walker holds the phone 12 deg down, nodding about that";
+  EXPECT_NEAR(eval.mounting->ground_truth.roll_rad, 0.0, 0.01);
+  EXPECT_TRUE(eval.mounting->session.estimated);
+  // 6 s of this walk are little to go on: 6.0 deg measured (8.8 before the
+  // estimate compared windows in one segment's frame).
+  EXPECT_LT(eval.mounting->error_deg, 8.0) << eval.ToText();
+  EXPECT_NEAR(eval.ToJson()["mounting"]["error_deg"].get<double>(), eval.mounting->error_deg, 1e-9);
+  EXPECT_NE(eval.ToText().find("camera mounting"), std::string::npos);
 
   // Relabelled with another preset, the score carries that preset's warnings,
   // as `process` would print them; a preset file is named.
