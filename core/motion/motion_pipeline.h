@@ -81,9 +81,12 @@ struct MotionResult {
 // camera (segments end at a VO failure and after 60 s, before chained
 // rotations drift far), and the up found there is averaged over every frame's
 // camera: a window's own first camera would sample the nod and sway of the
-// gait at its rhythm, and tilted the estimate by their phase (hand-held
-// synthetic walks, ORB VO: pitch off by 2.4 deg on average, roll by 2.5, up
-// to 8; now 1.0 and 0.8, up to 2.8). When no segment's directions span a plane (a straight
+// gait at its rhythm, and tilted the estimate by their phase. The dominant
+// rotation axis of a segment (turns are about the vertical) refines the
+// plane's normal where the two agree within 10 deg. Hand-held synthetic
+// walks, ORB VO (`egonav eval labels` against their poses): 0.94 deg off on
+// average, at most 1.8 (3.5 and 5.8 with per-window frames and no axis).
+// When no segment's directions span a plane (a straight
 // walk with a steady gaze), the dominant rotation axis (turns are about the
 // vertical) made orthogonal to the travel direction is used instead; with no
 // translation at all, the dominant rotation axis alone. The sign is chosen
