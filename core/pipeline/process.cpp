@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/dataset/time_gaps.h"
 #include "core/util/error.h"
 #include "core/util/text.h"
 #include "core/video/content_signature.h"
@@ -146,6 +147,8 @@ void AddSummaryWarnings(dataset::Session& session) {
   if (n > 0 && failed * 5 > n)
     session.warnings.push_back("VO failed on " + std::to_string(failed) + " of " + std::to_string(n) +
                                " frames: labels there are held, not measured");
+  if (std::string gaps = dataset::TimeGapWarning(session, dataset::FindTimeGaps(session)); !gaps.empty())
+    session.warnings.push_back(std::move(gaps));
 }
 
 // The feature log only helps viewers: failing to write it (a full disk) drops

@@ -897,6 +897,30 @@ TEST(Pipeline, VideoWithNoMotionIsAClearError) {
   for (motion::Action a : session.FinalActions()) EXPECT_EQ(a.linear, motion::Linear::kStop);
 }
 
+// A stall while recording: from frame 30 on, every frame is shown 1 s later
+// than the rate says. The session says where, and the other frames' steps
+// are no jump.
+TEST(Pipeline, AJumpInTheFrameTimesIsWarnedAbout) {
+  TempDir dir;
+  const fs::path still = testing::StaticVideo(dir / "still.avi", 60);
+  const fs::path stalled = dir / "stalled.mp4";
+  ASSERT_EQ(std::system(("ffmpeg -loglevel error -y -i '" + still.string() +
+                         "' -vf \"setpts='PTS+gte(N,30)*1/TB'\" -fps_mode passthrough -c:v mjpeg -q:v 3 '" +
+                         stalled.string() + "'")
+                            .c_str()),
+            0);
+  ProcessOptions keep = DefaultOptions();
+  keep.allow_no_motion = true;
+  const auto has_jump = [](const dataset::Session& s) {
+    return std::count_if(s.warnings.begin(), s.warnings.end(), [](const std::string& w) {
+      return w.find("the frame times jump 1 time (the largest 1.03 s without a frame, before frame 30 at 2.00 s)") !=
+             std::string::npos;
+    });
+  };
+  EXPECT_EQ(has_jump(ProcessVideo(stalled, keep)), 1);
+  EXPECT_EQ(has_jump(ProcessVideo(still, keep)), 0);
+}
+
 // A video cut short with little left to see: the error says it was cut short
 // (what the user can act on), not only that nothing moved.
 TEST(Pipeline, TruncatedVideoWithNoMotionLeftSaysItIsTruncated) {

@@ -52,6 +52,25 @@ TEST(Review, StatsCountOnlyTheFramesOfEpisodes) {
   EXPECT_NEAR(second.status_seconds[3], 100 / 60.0, 1e-9);
 }
 
+// A stall while recording: the two frames either side of it, so that N
+// lands where the picture jumps.
+TEST(Review, QueueFindsAJumpInTheFrameTimes) {
+  dataset::Session s = testing::MakeSession();
+  auto gaps = [&] {
+    std::vector<ReviewItem> found;
+    for (const ReviewItem& item : FindReviewItems(s, s.FinalActions(), {}))
+      if (item.kind == ReviewKind::kTimeGap) found.push_back(item);
+    return found;
+  };
+  EXPECT_TRUE(gaps().empty());
+  for (size_t k = 300; k < s.frames.size(); ++k) s.frames[k].t_s += 0.5;
+  const std::vector<ReviewItem> found = gaps();
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].range, (dataset::FrameRange{299, 301}));
+  EXPECT_EQ(found[0].note, "no frame for 0.52 s: frames dropped or clips joined");
+  EXPECT_STREQ(ToString(ReviewKind::kTimeGap), "time_gap");
+}
+
 TEST(Review, QueueFindsVoFailureFlickerAndTurnWithoutRotation) {
   dataset::Session s = testing::MakeSession();
   for (int k = 100; k < 112; ++k) s.frames[k].vo.status = vo::FrameStatus::kFailed;

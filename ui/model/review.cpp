@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "core/dataset/episodes.h"
+#include "core/dataset/time_gaps.h"
 #include "core/util/text.h"
 
 namespace egonav::ui {
@@ -17,6 +18,7 @@ const char* ToString(ReviewKind kind) {
     case ReviewKind::kTurnWithoutRotation: return "turn_without_rotation";
     case ReviewKind::kNoInstruction: return "no_instruction";
     case ReviewKind::kWeakVo: return "weak_vo";
+    case ReviewKind::kTimeGap: return "time_gap";
   }
   return "?";
 }
@@ -88,6 +90,13 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
       items.push_back({ReviewKind::kWeakVo, {s.frames[k].index, s.frames[end - 1].index + 1}, note, ""});
     }
     k = end;
+  }
+  // Jumps in the frame times: the two frames either side, whose step VO
+  // measured as one and whose pictures an export repeats across the jump.
+  for (const dataset::TimeGap& gap : dataset::FindTimeGaps(s)) {
+    if (gap.position >= n) continue;
+    std::snprintf(note, sizeof(note), "no frame for %.2f s: frames dropped or clips joined", gap.gap_s);
+    items.push_back({ReviewKind::kTimeGap, {s.frames[gap.position - 1].index, s.frames[gap.position].index + 1}, note, ""});
   }
   // Flicker: flicker_changes label changes within flicker_window_s, merged
   // while the next follows within window / (changes - 1) (a short run). The

@@ -30,6 +30,7 @@ enum class ReviewKind {
   kTurnWithoutRotation,  // a turn label where the camera barely rotated
   kNoInstruction,        // an episode without its language instruction (the HDF5 and folder exports need one)
   kWeakVo,               // VO kept tracking, but on few of its matches: its motion there is doubtful
+  kTimeGap,              // no frame for a while (dataset::FindTimeGaps): dropped frames or joined clips
 };
 const char* ToString(ReviewKind kind);
 

@@ -892,7 +892,8 @@ class ReviewPanel : public Panel {
     return FilterReviewItems(app.derived.review, filter);
   }
   void DrawFilter(AppState& app) {
-    static constexpr ReviewKind kKinds[] = {ReviewKind::kVoFailure, ReviewKind::kWeakVo, ReviewKind::kLabelFlicker,
+    static constexpr ReviewKind kKinds[] = {ReviewKind::kVoFailure,           ReviewKind::kWeakVo,
+                                            ReviewKind::kTimeGap,             ReviewKind::kLabelFlicker,
                                             ReviewKind::kTurnWithoutRotation, ReviewKind::kNoInstruction};
     ImGui::SetNextItemWidth(Px(190));
     const char* shown = app.view.review_kind_shown < 0 ? "every kind"
