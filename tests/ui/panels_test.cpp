@@ -378,6 +378,25 @@ TEST(Studio, ReviewQueueIsInSightInTheReviewTab) {
   EXPECT_LT(state.geometry.review_rows.front(), state.geometry.timeline_y0) << "above the Timeline, in the tab";
 }
 
+// The VO status rows end the Review tab: under a queue of a few items and
+// the gaze line, in a 1600x1000 window the last of them ("failed") had
+// needed a scroll.
+TEST(Studio, EveryVoStatusIsInSightInTheReviewTab) {
+  AppState state;
+  Document doc;
+  doc.session = testing::MakeSession();
+  doc.session.gaze_off_path_median_deg = 8.7;
+  doc.session.episodes[0].instruction.clear();
+  for (int k = 100; k < 112; ++k) doc.session.frames[k].vo.status = vo::FrameStatus::kFailed;
+  state.SetDocument(std::move(doc));
+  state.view.side_tab = "Review";
+  OffscreenStudio studio(state, 1600, 1000);
+  studio.Render(3);
+  ASSERT_GE(state.geometry.review_rows.size(), 2u);
+  EXPECT_GT(state.geometry.vo_status_rows_y1, 0);
+  EXPECT_LT(state.geometry.vo_status_rows_y1, state.geometry.timeline_y0) << "above the Timeline, in the tab";
+}
+
 // The v and w plots are scaled to what the signals reach: the filtered
 // signal's extreme, or the clipped one's 99th percentile (a few spikes held
 // at the clip limit do not set the scale, more than 1 % do).

@@ -109,6 +109,7 @@ struct UiGeometry {
   std::vector<float> review_rows;          // review queue items, in order
   std::array<float, 9> histogram_bar_x1{};  // right end of each action's bar
   std::array<float, 9> histogram_bar_y{};
+  float vo_status_rows_y1 = 0;  // Review tab: bottom of its VO status rows, screen pixels
   float histogram_bar_x0 = 0;
   float thumbs_x0 = 0, thumbs_y0 = 0, thumbs_y1 = 0;  // thumbnail strip: left end of the axis, rows (0 when hidden)
   float split_button_x = 0, split_button_y = 0;      // centre of the Episodes tab's "split at cursor" (0 when hidden)

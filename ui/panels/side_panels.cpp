@@ -856,14 +856,23 @@ class ReviewPanel : public Panel {
     }
     ImGui::Separator();
     ImGui::TextDisabled("VO status");
+    // Two columns where they fit: in one, the last rows had needed a scroll
+    // in a 1600x1000 window under a queue of a few items.
+    const float status_w = name_w + ImGui::CalcTextSize("00000.0 s").x + Px(16);
+    const float column_x = ImGui::GetCursorPosX() + status_w;
+    const bool two_columns = ImGui::GetContentRegionAvail().x >= 2 * status_w;
     for (int s = 0; s < 5; ++s) {
+      const bool second = two_columns && s % 2 == 1;
+      const float x0 = second ? column_x : 0.0f;
+      if (second) ImGui::SameLine(x0);
       const ImVec2 p = ImGui::GetCursorScreenPos();
       dl->AddRectFilled(ImVec2(p.x, p.y + Px(3)), ImVec2(p.x + Px(9), p.y + fs - Px(2)), VoStatusColor(s), Px(2));
       ImGui::Dummy(ImVec2(Px(10), fs));
       ImGui::SameLine(0, Px(6));
       ImGui::TextUnformatted(vo::ToString(static_cast<vo::FrameStatus>(s)));
-      ImGui::SameLine(name_w);
+      ImGui::SameLine(x0 + name_w);
       ImGui::Text("%6.1f s", st.status_seconds[s]);
+      geo.vo_status_rows_y1 = p.y + fs;
     }
   }
   // The figures of every episode (AppState's), or of the selected one when
