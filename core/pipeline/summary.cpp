@@ -3,8 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 namespace egonav::pipeline {
+
+namespace {
+nlohmann::json MountingJson(const motion::Mounting& m) {
+  constexpr double kDeg = 180 / std::numbers::pi;
+  return {{"pitch_down_deg", m.pitch_down_rad * kDeg}, {"roll_deg", m.roll_rad * kDeg}, {"estimated", m.estimated}};
+}
+}  // namespace
 
 nlohmann::json SessionSummary(const dataset::Session& session) {
   nlohmann::json status = nlohmann::json::object();
@@ -30,6 +38,7 @@ nlohmann::json SessionSummary(const dataset::Session& session) {
           {"action_frames", actions},
           {"episodes", session.episodes.size()},
           {"corrections", session.corrections.size()},
+          {"mounting", MountingJson(session.mounting)},
           {"gaze_off_path_median_deg", std::isfinite(session.gaze_off_path_median_deg)
                                            ? nlohmann::json(session.gaze_off_path_median_deg)
                                            : nlohmann::json(nullptr)},
@@ -61,6 +70,13 @@ std::string FormatSummary(const nlohmann::json& s) {
     out += buf;
   }
   out += "\n";
+  if (s.contains("mounting") && s["mounting"].is_object()) {
+    const nlohmann::json& m = s["mounting"];
+    std::snprintf(buf, sizeof(buf), "  camera mounting: pitch %.1f deg down, roll %+.1f deg (+ = right side down), %s\n",
+                  m["pitch_down_deg"].get<double>(), m["roll_deg"].get<double>(),
+                  m["estimated"].get<bool>() ? "estimated from the trajectory" : "as the preset gives it");
+    out += buf;
+  }
   if (s.contains("gaze_off_path_median_deg") && s["gaze_off_path_median_deg"].is_number()) {
     std::snprintf(buf, sizeof(buf), "  camera off its path while walking: median %.1f deg\n",
                   s["gaze_off_path_median_deg"].get<double>());

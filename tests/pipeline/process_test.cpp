@@ -17,6 +17,7 @@
 #include "core/pipeline/export.h"
 #include "core/pipeline/export_manifest.h"
 #include "core/pipeline/outputs.h"
+#include "core/pipeline/summary.h"
 #include "core/util/atomic_file.h"
 #include "core/util/json_io.h"
 #include "core/video/content_signature.h"
@@ -895,6 +896,22 @@ TEST(Pipeline, VideoWithNoMotionIsAClearError) {
   keep.allow_no_motion = true;
   dataset::Session session = ProcessVideo(video, keep);
   for (motion::Action a : session.FinalActions()) EXPECT_EQ(a.linear, motion::Linear::kStop);
+}
+
+// process prints (and --json gives) the mounting the labels rest on.
+TEST(Pipeline, SummarySaysTheCameraMounting) {
+  dataset::Session session;
+  session.mounting = {0.2, -0.05, true};
+  const nlohmann::json j = SessionSummary(session);
+  EXPECT_NEAR(j["mounting"]["pitch_down_deg"].get<double>(), 11.459, 1e-3);
+  EXPECT_NEAR(j["mounting"]["roll_deg"].get<double>(), -2.865, 1e-3);
+  EXPECT_EQ(j["mounting"]["estimated"], true);
+  EXPECT_NE(FormatSummary(j).find("camera mounting: pitch 11.5 deg down, roll -2.9 deg (+ = right side down), "
+                                  "estimated from the trajectory"),
+            std::string::npos)
+      << FormatSummary(j);
+  session.mounting.estimated = false;
+  EXPECT_NE(FormatSummary(SessionSummary(session)).find("as the preset gives it"), std::string::npos);
 }
 
 // A stall while recording: from frame 30 on, every frame is shown 1 s later

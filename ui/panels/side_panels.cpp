@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <initializer_list>
+#include <numbers>
 #include <optional>
 #include <utility>
 
@@ -817,6 +818,12 @@ class ReviewPanel : public Panel {
     ImGui::Separator();
     if (std::isfinite(app.doc->session.gaze_off_path_median_deg))
       ImGui::TextWrapped("camera off its path while walking: median %.1f deg", app.doc->session.gaze_off_path_median_deg);
+    {  // what the labels and the horizon rest on
+      const motion::Mounting& m = app.doc->session.mounting;
+      constexpr double kDeg = 180 / std::numbers::pi;
+      ImGui::TextWrapped("camera mounting: pitch %.1f deg down, roll %+.1f deg (%s)", m.pitch_down_rad * kDeg,
+                         m.roll_rad * kDeg, m.estimated ? "estimated" : "from the preset");
+    }
     const auto& episodes = app.doc->session.episodes;
     if (episodes.size() > 1 && app.view.episode < episodes.size()) {  // whose figures: all episodes or the selected one
       ImGui::RadioButton("all episodes", &app.view.review_stats_scope, 0);
