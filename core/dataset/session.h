@@ -203,6 +203,14 @@ void ResolveSessionPaths(Session& session, const std::filesystem::path& session_
 // interval.
 void RecomputeAutomaticLabels(Session& session);
 
+// Where the session's camera mounting comes from, for people: "estimated",
+// "from the preset", or "level assumed" (the preset asked for an estimate
+// and the trajectory gave none).
+enum class MountingSource { kEstimated, kPreset, kLevelAssumed };
+MountingSource MountingSourceOf(const Session& session);
+const char* ToString(MountingSource source);  // "estimated", "preset", "level_assumed" (JSON)
+const char* Describe(MountingSource source);  // "estimated from the trajectory", ...
+
 // Everything RecomputeAutomaticLabels writes, so that an edit that relabels
 // can put the session back as it was.
 struct AutomaticLabels {

@@ -125,6 +125,29 @@ std::vector<geometry::RelativeMotion> RelativeMotions(const Session& session) {
   return motions;
 }
 
+MountingSource MountingSourceOf(const Session& session) {
+  if (session.mounting.estimated) return MountingSource::kEstimated;
+  return session.motion.estimate_mounting ? MountingSource::kLevelAssumed : MountingSource::kPreset;
+}
+
+const char* ToString(MountingSource source) {
+  switch (source) {
+    case MountingSource::kEstimated: return "estimated";
+    case MountingSource::kPreset: return "preset";
+    case MountingSource::kLevelAssumed: return "level_assumed";
+  }
+  return "?";
+}
+
+const char* Describe(MountingSource source) {
+  switch (source) {
+    case MountingSource::kEstimated: return "estimated from the trajectory";
+    case MountingSource::kPreset: return "as the preset gives it";
+    case MountingSource::kLevelAssumed: return "not estimated: level assumed";
+  }
+  return "?";
+}
+
 void RecomputeAutomaticLabels(Session& session) {
   if (session.frames.empty()) return;
   double fps = session.source.fps;

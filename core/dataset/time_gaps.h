@@ -1,7 +1,7 @@
 // Jumps in a video's frame times: frames a phone dropped (a stall while
 // recording, a hiccup in a screen capture) or a cut where two clips were
-// joined. Phone video varies its frame interval (60 fps falling to 30 in
-// dim light), which is not a jump; a tenth of a second with no frame is.
+// joined. Phone video varies its frame interval (60 fps falling to 30 or 15
+// in dim light), which is not a jump; a fifth of a second between frames is.
 // Across a jump VO measures one step as long as the jump, and an export at a
 // fixed rate repeats the frames on either side of it: the user should know.
 //
@@ -19,11 +19,11 @@ namespace egonav::dataset {
 // A step between frames longer than this many times the median step and
 // than kMinTimeGapS counts as a jump.
 inline constexpr double kTimeGapMedianFactor = 3.0;
-inline constexpr double kMinTimeGapS = 0.1;
+inline constexpr double kMinTimeGapS = 0.2;
 
 struct TimeGap {
   size_t position = 0;  // into Session::frames: the first frame after the jump
-  double gap_s = 0;     // its time since the frame before, seconds
+  double gap_s = 0;     // its time since the frame before (the step across the jump), seconds
 };
 
 // In frame order (Session::frames); none when there are fewer than 3 frames.

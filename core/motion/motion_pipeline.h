@@ -77,19 +77,21 @@ struct MotionResult {
 // Directions are summed over windows of `window_s` seconds, which cancels most
 // of the head bob (two cycles at 2 Hz); windows that are incoherent or only
 // partly moving are skipped and windows > ~6 deg off the fitted plane dropped
-// before one refit. Windows are compared in one frame, a segment's first
-// camera (segments end at a VO failure and after 60 s, before chained
-// rotations drift far), and the up found there is averaged over every frame's
-// camera: a window's own first camera would sample the nod and sway of the
-// gait at its rhythm, and tilted the estimate by their phase. The dominant
-// rotation axis of a segment (turns are about the vertical) refines the
-// plane's normal where the two agree within 10 deg. Hand-held synthetic
-// walks, ORB VO (`egonav eval labels` against their poses): 0.94 deg off on
-// average, at most 1.8 (3.5 and 5.8 with per-window frames and no axis).
-// When no segment's directions span a plane (a straight
-// walk with a steady gaze), the dominant rotation axis (turns are about the
-// vertical) made orthogonal to the travel direction is used instead; with no
-// translation at all, the dominant rotation axis alone. The sign is chosen
+// before one refit. Every window is taken into the first camera of its
+// segment (segments end at a VO failure and after 60 s, before chained
+// rotations drift far), all segments make one fit, and the up found is
+// averaged over every frame's camera; in each window's own first camera, the
+// gait's nod and sway sampled at its rhythm had tilted the estimate. The
+// dominant rotation axis (turns are about the vertical) refines the plane's
+// normal where the two agree within 10 deg, and replaces it where the plane
+// rests on little (under 6 windows, or directions that hardly fan out).
+// Hand-held synthetic walks, ORB VO (`egonav eval labels` against their
+// poses): 1.0 deg off on average, at most 2.3 (3.7 and 8.8 before).
+// When the directions do not span a plane (a straight
+// walk with a steady gaze), the dominant rotation axis made orthogonal to the
+// travel direction is used instead; with no translation at all, the dominant
+// rotation axis alone, where it could be the vertical (within 60 deg of the
+// camera's -y; a nod's axis is not). The sign is chosen
 // near -y of the optical frame (camera y points down). estimated = false (level)
 // when neither gives a direction.
 Mounting EstimateMounting(const std::vector<geometry::RelativeMotion>& motions, double window_s = 1.0);

@@ -30,8 +30,15 @@ constexpr double kMaxNormalRatio = 0.25;
 // Rotation evidence: total rotation (rad) and dominance of the main axis.
 constexpr double kMinTotalRotationRad = 0.3;
 constexpr double kMinAxisDominance = 2.0;
-// The turns' axis joins the plane's normal within this angle (~10 deg).
+// A turn axis further than this from the camera's -y (60 deg) is no vertical.
+constexpr double kMaxTurnAxisTiltRad = 1.05;
+// The turns' axis joins the plane's normal within this angle (~10 deg);
+// further off, the plane wins if it rests on this many windows whose
+// directions fan out this widely (the second eigenvalue's share; 30 s
+// walks: 19-25 windows, 0.15-0.32).
 constexpr double kMaxAxisDisagreementRad = 0.17;
+constexpr double kMinSpreadOverAxis = 0.05;
+constexpr size_t kMinWindowsOverAxis = 6;
 
 Eigen::Vector3d SignedUp(Eigen::Vector3d up) {
   up.normalize();
@@ -73,23 +80,35 @@ double MountingErrorRad(const Mounting& a, const Mounting& b) {
 
 namespace {
 // A run of frames whose rotations chain without a break, up to kSegmentS
-// seconds: travel directions and camera orientations are compared in the
-// frame of its first camera. Within a run the plane of travel is one plane,
-// where each window's own first camera (its pitch and roll at that instant:
-// a step's nod, a hand's sway, sampled at the gait's rhythm) would tilt each
-// direction differently. Chained rotations drift (ORB VO on the synthetic
-// walks tilts 1-10 deg in 30 s), so runs end after kSegmentS; the plane fit
-// averages the drift within one. On a 3-minute hand-held walk, runs of 30,
-// 60 and 180 s gave 1.0, 0.7 and 0.4 deg of error; runs of 5-10 s hold too
-// few windows for a plane.
+// seconds. Its windows' travel directions and its steps' rotation vectors
+// are taken into its first camera. Those of all segments then make one fit:
+// two segments' first cameras differ by a turn about the vertical, which
+// leaves the up and the plane of travel where they are, and by the pitch and
+// roll of that instant. The up found is then averaged over every frame's
+// camera, through its rotation from its segment's first: the mounting, the
+// camera's mean orientation to gravity. (In each 1 s window's own first
+// camera, a step's nod or a hand's sway sampled at the gait's rhythm had
+// tilted each direction differently, and the estimate with them.) Chained
+// rotations drift (ORB VO on the synthetic walks tilts 1-10 deg in 30 s), so
+// segments end after kSegmentS; the fit averages the drift within one. On a
+// 3-minute hand-held walk, segments of 30, 60 and 180 s gave 1.0, 0.7 and
+// 0.4 deg of error.
 constexpr double kSegmentS = 60.0;
 
-struct Segment {
-  std::vector<Eigen::Vector3d> directions;  // unit travel per window, segment frame
-  Eigen::Matrix3d rotation_scatter = Eigen::Matrix3d::Zero();  // of the steps' rotation vectors, segment frame
+// Evidence of every segment, each part in its segment's first camera.
+struct Evidence {
+  std::vector<Eigen::Vector3d> directions;  // unit travel per window
+  Eigen::Matrix3d rotation_scatter = Eigen::Matrix3d::Zero();  // of the steps' rotation vectors
   double rotation_rad = 0;                                     // the steps' rotation angles added up
-  Eigen::Matrix3d rotation_sum = Eigen::Matrix3d::Zero();      // sum over its frames of segment <- camera k
+  // Sum over all frames of (segment's first camera <- camera k): an up u of
+  // the segments' first cameras is, averaged over the frames' cameras,
+  // orientation_sum^T u.
+  Eigen::Matrix3d orientation_sum = Eigen::Matrix3d::Zero();
 };
+
+double AngleRad(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0));
+}
 
 Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> Scatter(const std::vector<Eigen::Vector3d>& directions) {
   Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
@@ -103,49 +122,52 @@ bool SpansAPlane(const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>& e, size_t
   return count >= 3 && lambda(1) >= kMinPlaneSpread && lambda(0) <= kMaxNormalRatio * lambda(1);
 }
 
-// The normal of the plane the directions span, refitted once without the
-// directions far from it; nullopt when they span no plane.
-std::optional<Eigen::Vector3d> PlaneNormal(const std::vector<Eigen::Vector3d>& directions) {
+struct Plane {
+  Eigen::Vector3d normal;
+  double spread = 0;  // the second eigenvalue's share of the scatter: how widely the directions fan out
+  size_t windows = 0;  // the directions it was fitted to
+};
+
+// The plane the directions span, refitted once without the directions far
+// from it; nullopt when they span none.
+std::optional<Plane> FitPlane(const std::vector<Eigen::Vector3d>& directions) {
   const auto fit = Scatter(directions);
   if (!SpansAPlane(fit, directions.size())) return std::nullopt;
   const Eigen::Vector3d normal = fit.eigenvectors().col(0);
+  const double spread = fit.eigenvalues()(1) / fit.eigenvalues().sum();
   std::vector<Eigen::Vector3d> inliers;
   for (const Eigen::Vector3d& d : directions)
     if (std::abs(d.dot(normal)) <= kMaxPlaneResidual) inliers.push_back(d);
-  if (inliers.size() == directions.size()) return normal;
+  if (inliers.size() == directions.size()) return Plane{normal, spread, directions.size()};
   const auto refit = Scatter(inliers);
-  return SpansAPlane(refit, inliers.size()) ? refit.eigenvectors().col(0) : normal;
+  if (!SpansAPlane(refit, inliers.size())) return Plane{normal, spread, directions.size()};
+  return Plane{refit.eigenvectors().col(0), refit.eigenvalues()(1) / refit.eigenvalues().sum(), inliers.size()};
 }
 
 // The axis the camera turned about most, where one dominates (turns and the
-// gaze's wander are about the vertical; a step's nod and sway are smaller).
-std::optional<Eigen::Vector3d> DominantAxis(const Eigen::Matrix3d& rotation_scatter, double rotation_rad) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> e(rotation_scatter);
-  if (rotation_rad < kMinTotalRotationRad || e.eigenvalues()(2) < kMinAxisDominance * e.eigenvalues()(1))
+// gaze's wander are about the vertical; a step's nod and sway are smaller)
+// and it could be the vertical: within kMaxTurnAxisTiltRad of the camera's
+// -y. (A straight walk whose only rotation is the nod has the camera's x for
+// its axis: taken for the up, it had given a roll of 84 deg.)
+std::optional<Eigen::Vector3d> DominantAxis(const Evidence& evidence) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> e(evidence.rotation_scatter);
+  if (evidence.rotation_rad < kMinTotalRotationRad || e.eigenvalues()(2) < kMinAxisDominance * e.eigenvalues()(1))
     return std::nullopt;
-  return e.eigenvectors().col(2);
+  const Eigen::Vector3d axis = SignedUp(e.eigenvectors().col(2));
+  if (AngleRad(axis, -Eigen::Vector3d::UnitY()) > kMaxTurnAxisTiltRad) return std::nullopt;
+  return axis;
 }
 
-// A direction of the segment frame in each of its frames' cameras, summed
-// (so that segments add up weighted by length), signed as an up; zero for none.
-Eigen::Vector3d SummedInCameras(const Segment& segment, const std::optional<Eigen::Vector3d>& in_segment) {
-  if (!in_segment) return Eigen::Vector3d::Zero();
-  const Eigen::Vector3d up = segment.rotation_sum.transpose() * *in_segment;
-  return up.y() > 0 ? -up : up;  // near -y of the optical frame (y points down)
+// An up of the segments' first cameras, averaged over the frames' cameras.
+Eigen::Vector3d InCameras(const Evidence& evidence, const Eigen::Vector3d& up_in_segments) {
+  return SignedUp(evidence.orientation_sum.transpose() * SignedUp(up_in_segments));
 }
 
-double AngleRad(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0));
-}
 }  // namespace
 
 Mounting EstimateMounting(const std::vector<geometry::RelativeMotion>& motions, double window_s) {
-  // Up, summed over the segments' frames: as the normal of the plane of
-  // travel, and as the axis of the turns.
-  Eigen::Vector3d up_from_travel = Eigen::Vector3d::Zero(), up_from_turns = Eigen::Vector3d::Zero();
-  std::vector<Eigen::Vector3d> all_directions;  // for the fallback on a line of travel
-  Segment segment;
-  Eigen::Matrix3d segment_R_prev = Eigen::Matrix3d::Identity();  // segment start <- camera k-1
+  Evidence evidence;
+  Eigen::Matrix3d segment_R_prev = Eigen::Matrix3d::Identity();  // segment's first camera <- camera k-1
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   int steps = 0;
   double moving_s = 0;
@@ -160,29 +182,23 @@ Mounting EstimateMounting(const std::vector<geometry::RelativeMotion>& motions, 
   auto close_window = [&](double t_s) {
     if (steps >= kMinWindowSteps && moving_s >= kMinWindowFill * window_s &&
         sum.norm() >= kMinWindowCoherence * steps)
-      segment.directions.push_back(sum.normalized());
+      evidence.directions.push_back(sum.normalized());
     start_window(t_s);
   };
-  auto close_segment = [&](double t_s) {
+  auto start_segment = [&](double t_s) {
     close_window(t_s);
-    up_from_travel += SummedInCameras(segment, PlaneNormal(segment.directions));
-    up_from_turns += SummedInCameras(segment, DominantAxis(segment.rotation_scatter, segment.rotation_rad));
-    all_directions.insert(all_directions.end(), segment.directions.begin(), segment.directions.end());
-    segment = {};
     segment_R_prev.setIdentity();
     segment_start_s = t_s;
   };
-  Eigen::Matrix3d scatter_r = Eigen::Matrix3d::Zero();
-  double total_rotation = 0;
   for (const geometry::RelativeMotion& m : motions) {
-    if (m.t_s - segment_start_s >= kSegmentS) close_segment(m.t_s);
+    if (m.t_s - segment_start_s >= kSegmentS) start_segment(m.t_s);
     else if (m.t_s - window_start_s >= window_s) close_window(m.t_s);
     if (!(m.dt_s > 0)) continue;
     if (!m.rotation_valid) {
       // VO measured nothing here (failed): the camera's orientation is lost,
       // and directions after it would be summed in the wrong frame (a 2 s
       // failure had tilted the estimate 14 deg). A segment starts afresh.
-      close_segment(m.t_s);
+      start_segment(m.t_s);
       continue;
     }
     if (m.translation_valid && !m.stationary && m.direction_in_prev.norm() > 0) {
@@ -191,41 +207,40 @@ Mounting EstimateMounting(const std::vector<geometry::RelativeMotion>& motions, 
       moving_s += m.dt_s;
     }
     const Eigen::AngleAxisd aa(m.prev_R_curr);
-    const Eigen::Vector3d omega = aa.axis() * aa.angle();
-    scatter_r += omega * omega.transpose();
-    total_rotation += aa.angle();
-    const Eigen::Vector3d omega_in_segment = segment_R_prev * omega;
-    segment.rotation_scatter += omega_in_segment * omega_in_segment.transpose();
-    segment.rotation_rad += aa.angle();
+    const Eigen::Vector3d omega_in_segment = segment_R_prev * (aa.axis() * aa.angle());
+    evidence.rotation_scatter += omega_in_segment * omega_in_segment.transpose();
+    evidence.rotation_rad += aa.angle();
     segment_R_prev = segment_R_prev * m.prev_R_curr;
-    segment.rotation_sum += segment_R_prev;
+    evidence.orientation_sum += segment_R_prev;
   }
-  close_segment(0.0);  // the last one (the time starts nothing)
-  if (up_from_travel.norm() > 0) {
-    // The turns' axis refines the plane where the two agree (either alone
-    // was 0.8-1.4 deg off on average on the synthetic walks; see the
-    // header); one far off it is some other rotation (a nod, a sway).
-    if (up_from_turns.norm() > 0 && AngleRad(up_from_travel, up_from_turns) <= kMaxAxisDisagreementRad)
-      return MountingFromUp(up_from_travel.normalized() + up_from_turns.normalized());
-    return MountingFromUp(up_from_travel);
-  }
+  close_window(0.0);  // the last one (the time starts nothing)
 
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> rot(scatter_r);
-  const bool rotation_axis_ok = total_rotation >= kMinTotalRotationRad &&
-                                rot.eigenvalues()(2) >= kMinAxisDominance * rot.eigenvalues()(1);
-  const Eigen::Vector3d axis = rot.eigenvectors().col(2);
-  if (all_directions.size() >= 2) {
+  const std::optional<Eigen::Vector3d> axis = DominantAxis(evidence);
+  if (const std::optional<Plane> plane = FitPlane(evidence.directions)) {
+    // The turns' axis refines the plane where the two agree. Where they do
+    // not, the axis is some other rotation (a nod, a sway), unless the plane
+    // rests on little: few windows, or directions that hardly fan out (a
+    // chest camera's first 10 s: 5 windows, 43 deg from a clear turn axis
+    // and 28 deg off the truth; the pipeline test's 6 s walk: 3 windows,
+    // 10 deg off).
+    const Eigen::Vector3d up = SignedUp(plane->normal);
+    if (!axis) return MountingFromUp(InCameras(evidence, up));
+    const Eigen::Vector3d turn_up = SignedUp(*axis);
+    if (AngleRad(up, turn_up) <= kMaxAxisDisagreementRad) return MountingFromUp(InCameras(evidence, up + turn_up));
+    const bool plane_holds = plane->spread >= kMinSpreadOverAxis && plane->windows >= kMinWindowsOverAxis;
+    return MountingFromUp(InCameras(evidence, plane_holds ? up : turn_up));
+  }
+  if (evidence.directions.size() >= 2) {
     // Travel along one line: the up is orthogonal to it; take the rotation
     // axis's component orthogonal to the travel direction.
-    const Eigen::Vector3d travel = Scatter(all_directions).eigenvectors().col(2);
-    if (rotation_axis_ok) {
-      Eigen::Vector3d up = axis - axis.dot(travel) * travel;
-      if (up.norm() > 0.5) return MountingFromUp(SignedUp(up));
+    const Eigen::Vector3d travel = Scatter(evidence.directions).eigenvectors().col(2);
+    if (axis) {
+      const Eigen::Vector3d up = *axis - axis->dot(travel) * travel;
+      if (up.norm() > 0.5) return MountingFromUp(InCameras(evidence, up));
     }
     return {};
   }
-  if (up_from_turns.norm() > 0) return MountingFromUp(up_from_turns);
-  if (rotation_axis_ok) return MountingFromUp(SignedUp(axis));
+  if (axis) return MountingFromUp(InCameras(evidence, *axis));
   return {};
 }
 

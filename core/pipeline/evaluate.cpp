@@ -25,6 +25,7 @@ struct Labels {
   fs::path source_video;  // the session's
   std::vector<std::string> motion_warnings;  // of the preset that labelled them ("forward can never fire")
   motion::Mounting mounting;
+  dataset::MountingSource mounting_source = dataset::MountingSource::kEstimated;
 };
 
 Labels ReadPredicted(const fs::path& path, const std::string& preset) {
@@ -44,6 +45,7 @@ Labels ReadPredicted(const fs::path& path, const std::string& preset) {
   labels.preset = session.motion.name;
   labels.source_video = session.source.path;
   labels.mounting = session.mounting;
+  labels.mounting_source = dataset::MountingSourceOf(session);
   std::vector<motion::Action> actions = session.FinalActions();
   for (size_t k = 0; k < session.frames.size(); ++k) labels.by_frame[session.frames[k].index] = actions[k];
   return labels;
@@ -115,17 +117,27 @@ std::vector<dataset::ActionRow> SessionLabelRows(const dataset::Session& session
   return rows;
 }
 
-// A sim walk folder's groundtruth.tum holds a pose per video frame, in order:
-// the mounting of those the session has. nullopt without the file.
-std::optional<MountingCheck> CheckMounting(const Labels& labels, const fs::path& ground_truth) {
-  const fs::path tum = ground_truth / "groundtruth.tum";
+// A sim walk folder's groundtruth.tum (beside its actions.csv) holds a pose
+// per video frame, in order: the mounting over the frames scored. nullopt
+// without the file; a warning when it does not hold a pose per ground-truth
+// row (another walk's, or not the simulator's).
+std::optional<MountingCheck> CheckMounting(const Labels& labels, const std::vector<int64_t>& scored_frames,
+                                           const fs::path& actions_csv, size_t truth_rows,
+                                           std::vector<std::string>& warnings) {
+  const fs::path tum = actions_csv.parent_path() / "groundtruth.tum";
   if (std::error_code ec; !fs::is_regular_file(tum, ec)) return std::nullopt;
   const std::vector<geometry::TimedPose> poses = geometry::ReadTum(tum);
+  if (poses.size() != truth_rows) {
+    warnings.push_back(tum.string() + " holds " + std::to_string(poses.size()) + " poses for the " +
+                       std::to_string(truth_rows) + " frames of " + actions_csv.string() +
+                       ": the camera mounting is not checked");
+    return std::nullopt;
+  }
   std::vector<geometry::TimedPose> scored;
-  for (const auto& [frame, action] : labels.by_frame)
+  for (int64_t frame : scored_frames)
     if (frame >= 0 && frame < static_cast<int64_t>(poses.size())) scored.push_back(poses[frame]);
   if (scored.empty()) return std::nullopt;
-  MountingCheck check{labels.mounting, motion::MeanMountingOfPoses(scored)};
+  MountingCheck check{labels.mounting, motion::MeanMountingOfPoses(scored), 0.0, labels.mounting_source};
   check.error_deg = motion::MountingErrorRad(check.session, check.ground_truth) * 180 / std::numbers::pi;
   return check;
 }
@@ -151,11 +163,13 @@ LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request
   Labels predicted = ReadPredicted(request.labels, request.preset);
 
   std::vector<motion::Action> pred, gt;
+  std::vector<int64_t> scored_frames;
   for (const dataset::ActionRow& row : gt_rows) {
     auto it = predicted.by_frame.find(row.frame);
     if (it == predicted.by_frame.end()) continue;
     pred.push_back(it->second);
     gt.push_back(row.action);
+    scored_frames.push_back(row.frame);
   }
   if (gt.empty())
     throw Error("eval", request.labels.string(), "no frame in common with " + gt_path.string());
@@ -183,8 +197,8 @@ LabelEvalResult EvaluateLabelsAgainstGroundTruth(const LabelEvalRequest& request
     result.warnings.push_back("the session was made from " + predicted.source_video.string() +
                               ", the ground-truth session from " + truth_session->source.path + ": another video?");
   result.evaluation = motion::EvaluateLabels(pred, gt, request.options);
-  if (!truth_is_session && fs::is_directory(request.ground_truth))
-    result.mounting = CheckMounting(predicted, request.ground_truth);
+  if (!truth_is_session)
+    result.mounting = CheckMounting(predicted, scored_frames, gt_path, gt_rows.size(), result.warnings);
   result.preset = predicted.preset;
   result.frames_compared = static_cast<int64_t>(gt.size());
   return result;
@@ -200,6 +214,7 @@ nlohmann::json LabelEvalResult::ToJson() const {
     j["mounting"] = {{"pitch_down_deg", mounting->session.pitch_down_rad * kDeg},
                      {"roll_deg", mounting->session.roll_rad * kDeg},
                      {"estimated", mounting->session.estimated},
+                     {"source", dataset::ToString(mounting->source)},
                      {"ground_truth_pitch_down_deg", mounting->ground_truth.pitch_down_rad * kDeg},
                      {"ground_truth_roll_deg", mounting->ground_truth.roll_rad * kDeg},
                      {"error_deg", mounting->error_deg}};
@@ -233,7 +248,7 @@ std::string LabelEvalResult::ToText() const {
                   "  camera mounting      pitch %.1f deg down, roll %.1f (%s) against the ground truth's %.1f / %.1f: "
                   "%.1f deg off\n",
                   mounting->session.pitch_down_rad * kDeg, mounting->session.roll_rad * kDeg,
-                  mounting->session.estimated ? "estimated" : "given", mounting->ground_truth.pitch_down_rad * kDeg,
+                  dataset::Describe(mounting->source), mounting->ground_truth.pitch_down_rad * kDeg,
                   mounting->ground_truth.roll_rad * kDeg, mounting->error_deg);
     text += buf;
   }

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/dataset/session.h"
 #include "core/motion/label_eval.h"
 #include "core/motion/motion_options.h"
 #include "core/motion/motion_pipeline.h"
@@ -24,12 +25,13 @@ struct LabelEvalRequest {
 };
 
 // The session's camera mounting against the one the ground-truth poses hold
-// (a sim walk folder's groundtruth.tum, over the frames scored): how far the
-// robot frame, and the studio's horizon, sit off the truth.
+// (a sim walk's groundtruth.tum beside its actions.csv, over the frames
+// scored): how far the robot frame, and the studio's horizon, sit off the truth.
 struct MountingCheck {
   motion::Mounting session;       // as saved, or as the preset's relabelling estimated it
   motion::Mounting ground_truth;  // motion::MeanMountingOfPoses
   double error_deg = 0;           // angle between their up directions
+  dataset::MountingSource source = dataset::MountingSource::kEstimated;  // of the session's
 };
 
 struct LabelEvalResult {

@@ -8,9 +8,20 @@
 namespace egonav::pipeline {
 
 namespace {
-nlohmann::json MountingJson(const motion::Mounting& m) {
+nlohmann::json MountingJson(const dataset::Session& session) {
   constexpr double kDeg = 180 / std::numbers::pi;
-  return {{"pitch_down_deg", m.pitch_down_rad * kDeg}, {"roll_deg", m.roll_rad * kDeg}, {"estimated", m.estimated}};
+  const motion::Mounting& m = session.mounting;
+  return {{"pitch_down_deg", m.pitch_down_rad * kDeg},
+          {"roll_deg", m.roll_rad * kDeg},
+          {"estimated", m.estimated},
+          {"source", dataset::ToString(dataset::MountingSourceOf(session))}};
+}
+
+std::string DescribeMountingSource(const std::string& source) {
+  for (auto s : {dataset::MountingSource::kEstimated, dataset::MountingSource::kPreset,
+                 dataset::MountingSource::kLevelAssumed})
+    if (source == dataset::ToString(s)) return dataset::Describe(s);
+  return source;
 }
 }  // namespace
 
@@ -38,7 +49,7 @@ nlohmann::json SessionSummary(const dataset::Session& session) {
           {"action_frames", actions},
           {"episodes", session.episodes.size()},
           {"corrections", session.corrections.size()},
-          {"mounting", MountingJson(session.mounting)},
+          {"mounting", MountingJson(session)},
           {"gaze_off_path_median_deg", std::isfinite(session.gaze_off_path_median_deg)
                                            ? nlohmann::json(session.gaze_off_path_median_deg)
                                            : nlohmann::json(nullptr)},
@@ -74,7 +85,7 @@ std::string FormatSummary(const nlohmann::json& s) {
     const nlohmann::json& m = s["mounting"];
     std::snprintf(buf, sizeof(buf), "  camera mounting: pitch %.1f deg down, roll %+.1f deg (+ = right side down), %s\n",
                   m["pitch_down_deg"].get<double>(), m["roll_deg"].get<double>(),
-                  m["estimated"].get<bool>() ? "estimated from the trajectory" : "as the preset gives it");
+                  DescribeMountingSource(m["source"].get<std::string>()).c_str());
     out += buf;
   }
   if (s.contains("gaze_off_path_median_deg") && s["gaze_off_path_median_deg"].is_number()) {

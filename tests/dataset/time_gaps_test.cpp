@@ -21,22 +21,26 @@ TEST(TimeGaps, AStallIsFoundWithItsLength) {
   EXPECT_EQ(gaps[0].position, 120u);
   EXPECT_NEAR(gaps[0].gap_s, 0.5 + 1 / 60.0, 3e-4);  // (the fixture jitters its times by 0.1 ms)
   const std::string w = TimeGapWarning(s, gaps);
-  EXPECT_NE(w.find("jump 1 time (the largest 0.52 s without a frame, before frame 120 at 2.50 s)"), std::string::npos)
+  EXPECT_NE(w.find("jump 1 time (the largest a step of 0.52 s between frames, to frame 120 at 2.50 s)"), std::string::npos)
       << w;
 }
 
-// A phone's variable rate (60 fps dropping to 30 in dim light) and a short
-// hiccup below a tenth of a second are no jump; at 5 fps three steps are.
+// A phone's variable rate (60 fps dropping to 30, or 30 to 10, in dim light)
+// and a hiccup under a fifth of a second are no jump; at 2 fps three steps are.
 TEST(TimeGaps, VariableRateIsNoJump) {
   Session s = testing::MakeSession(300, 60.0);
   for (size_t k = 100; k < s.frames.size(); ++k) s.frames[k].t_s = s.frames[99].t_s + (k - 99) / 30.0;
   EXPECT_TRUE(FindTimeGaps(s).empty());
   EXPECT_TRUE(TimeGapWarning(s, {}).empty());
-  EXPECT_TRUE(FindTimeGaps(WithJump(300, 60.0, 50, 0.08)).empty()) << "5 frames dropped: 0.1 s, not more";
-  EXPECT_EQ(FindTimeGaps(WithJump(300, 60.0, 50, 0.09)).size(), 1u);
-  EXPECT_TRUE(FindTimeGaps(WithJump(100, 5.0, 50, 0.35)).empty()) << "0.55 s at 5 fps: under 3 steps";
-  EXPECT_EQ(FindTimeGaps(WithJump(100, 5.0, 50, 0.45)).size(), 1u);
+  Session dim = testing::MakeSession(300, 30.0);
+  for (size_t k = 100; k < dim.frames.size(); ++k) dim.frames[k].t_s = dim.frames[99].t_s + (k - 99) / 9.5;
+  EXPECT_TRUE(FindTimeGaps(dim).empty()) << "30 fps falling to 9.5";
+  EXPECT_TRUE(FindTimeGaps(WithJump(300, 60.0, 50, 0.17)).empty()) << "11 frames dropped: a 0.19 s step";
+  EXPECT_EQ(FindTimeGaps(WithJump(300, 60.0, 50, 0.19)).size(), 1u);
+  EXPECT_TRUE(FindTimeGaps(WithJump(100, 2.0, 50, 0.9)).empty()) << "1.4 s at 2 fps: under 3 steps";
+  EXPECT_EQ(FindTimeGaps(WithJump(100, 2.0, 50, 1.1)).size(), 1u);
   EXPECT_TRUE(FindTimeGaps(testing::MakeSession(2, 60.0)).empty());
+  EXPECT_EQ(FindTimeGaps(WithJump(3, 60.0, 2, 0.5)).size(), 1u) << "three frames: a jump beside one step";
 }
 
 TEST(TimeGaps, EveryJumpIsListedAndTheLargestNamed) {
@@ -45,7 +49,7 @@ TEST(TimeGaps, EveryJumpIsListedAndTheLargestNamed) {
   const std::vector<TimeGap> gaps = FindTimeGaps(s);
   ASSERT_EQ(gaps.size(), 2u);
   EXPECT_EQ(gaps[1].position, 400u);
-  EXPECT_NE(TimeGapWarning(s, gaps).find("jump 2 times (the largest 2.02 s without a frame, before frame 400"),
+  EXPECT_NE(TimeGapWarning(s, gaps).find("jump 2 times (the largest a step of 2.02 s between frames, to frame 400"),
             std::string::npos);
 }
 

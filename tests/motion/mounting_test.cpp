@@ -61,7 +61,7 @@ TEST(Mounting, RecoveredFromARealisticWalkWithBobNodAndGaze) {
 // VO failing a third of the time (nothing measured: rotations held): the
 // estimate holds up. (A window across a failure had summed directions in the
 // wrong camera frame: a simulated clip with a 2 s grey-out gave roll -14 deg
-// instead of 0; on this synthetic walk the refit drops such windows anyway.)
+// instead of 0.)
 TEST(Mounting, FailuresDoNotTiltTheEstimate) {
   const double pitch = 0.2, roll = -0.1;
   WalkParams params;
@@ -81,6 +81,53 @@ TEST(Mounting, FailuresDoNotTiltTheEstimate) {
   EXPECT_NEAR(m.roll_rad, roll, 1.0 * kDeg);
 }
 
+// The nod a failure hides: the chain of rotations after it is off by the
+// tilt VO missed (up to 8 deg here), unless the estimate starts afresh.
+TEST(Mounting, ARotationMissedInAFailureDoesNotTiltTheEstimate) {
+  WalkParams p;
+  p.mount_pitch_rad = 0.2;
+  p.mount_roll_rad = -0.1;
+  p.nod_amplitude_deg = 4;
+  const std::vector<WalkPhase> standard = testing::StandardScenario();
+  const WalkPhase& stand = standard[0];
+  const WalkPhase& walk_8s = standard[1];
+  const WalkPhase& turn_90 = standard[3];
+  const auto walk = testing::GenerateWalk({stand, walk_8s, turn_90, walk_8s, turn_90, walk_8s, stand}, p);
+  std::vector<geometry::RelativeMotion> motions = geometry::RelativeMotionsFromPoses(walk.poses);
+  for (size_t start : {size_t{500}, size_t{1100}}) {  // a quarter cycle of the 2 Hz nod, in the walks
+    for (size_t k = start; k < start + 8; ++k) {
+      motions[k].rotation_valid = motions[k].translation_valid = false;
+      motions[k].prev_R_curr.setIdentity();
+    }
+  }
+  const Mounting m = EstimateMounting(motions);
+  ASSERT_TRUE(m.estimated);
+  EXPECT_NEAR(m.pitch_down_rad, 0.2, 0.5 * kDeg);
+  EXPECT_NEAR(m.roll_rad, -0.1, 0.5 * kDeg);
+}
+
+// Joined mid-stride: the first camera is nodded down 4 deg, and an up found
+// in it must be carried to every frame's camera.
+TEST(Mounting, AWalkJoinedMidStrideIsAveragedOverItsFrames) {
+  WalkParams p;
+  p.mount_pitch_rad = 0.2;
+  p.mount_roll_rad = -0.1;
+  p.nod_amplitude_deg = 4;
+  auto walk = testing::GenerateWalk(testing::StandardScenario(), p);
+  // The first frame of the walk's second second with the nod at a peak.
+  size_t first = 120;
+  auto nod_of = [&](size_t k) {
+    return std::abs(Eigen::AngleAxisd(walk.poses[k].world_from_cam.linear() * walk.poses[k - 1].world_from_cam.linear().transpose()).angle());
+  };
+  for (size_t k = 121; k < 150; ++k)
+    if (nod_of(k) < nod_of(first)) first = k;  // nod rate smallest: at an extreme of the nod
+  walk.poses.erase(walk.poses.begin(), walk.poses.begin() + static_cast<std::ptrdiff_t>(first));
+  const Mounting truth = MeanMountingOfPoses(walk.poses);
+  const Mounting m = EstimateMounting(geometry::RelativeMotionsFromPoses(walk.poses));
+  ASSERT_TRUE(m.estimated);
+  EXPECT_LT(MountingErrorRad(m, truth), 0.5 * kDeg) << "pitch " << m.pitch_down_rad << " roll " << m.roll_rad;
+}
+
 // The nod of each step at 2 Hz: every 1 s window starts at one phase of it
 // (stops restart the gait), so directions in each window's first camera were
 // all tilted by that phase's nod, and so was the plane they span.
@@ -97,6 +144,17 @@ TEST(Mounting, StraightWalkWithSteadyGazeFallsBackOnTheTurnAxis) {
   p.nod_amplitude_deg = 0;
   p.camera_ahead_of_neck_m = 0;  // (a camera ahead of the neck travels an arc while turning: a plane)
   ExpectMounting({{f, 6, 0.65, 0}, {l, 2, 0, 0.8}}, p, 1.5);
+}
+
+// A straight walk with a steady gaze whose only rotation is the step's nod:
+// no plane of travel, and the nod's axis (the camera's x) is no vertical.
+// Level is assumed (with process's warning) rather than a roll of 84 deg.
+TEST(Mounting, ANodIsNoTurnAxis) {
+  WalkParams p;
+  p.gaze_amplitude_deg = 0;
+  p.nod_amplitude_deg = 4;
+  const auto walk = testing::GenerateWalk({testing::StandardScenario()[1]}, p);
+  EXPECT_FALSE(EstimateMounting(geometry::RelativeMotionsFromPoses(walk.poses)).estimated);
 }
 
 TEST(Mounting, PureRotationUsesTheRotationAxis) {

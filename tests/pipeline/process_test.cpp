@@ -81,9 +81,9 @@ TEST(Pipeline, WalkToEpisodesAndLabelAccuracy) {
       << "the hand-held walker holds the phone 12 deg down, nodding about that";
   EXPECT_NEAR(eval.mounting->ground_truth.roll_rad, 0.0, 0.01);
   EXPECT_TRUE(eval.mounting->session.estimated);
-  // 6 s of this walk are little to go on: 6.0 deg measured (8.8 before the
-  // estimate compared windows in one segment's frame).
-  EXPECT_LT(eval.mounting->error_deg, 8.0) << eval.ToText();
+  // 6 s of this walk are little to go on: 2.4 deg measured (8.8 when each
+  // window had its own frame; 10.2 with its 3 windows' plane over the turn's axis).
+  EXPECT_LT(eval.mounting->error_deg, 4.0) << eval.ToText();
   EXPECT_NEAR(eval.ToJson()["mounting"]["error_deg"].get<double>(), eval.mounting->error_deg, 1e-9);
   EXPECT_NE(eval.ToText().find("camera mounting"), std::string::npos);
 
@@ -910,8 +910,11 @@ TEST(Pipeline, SummarySaysTheCameraMounting) {
                                   "estimated from the trajectory"),
             std::string::npos)
       << FormatSummary(j);
-  session.mounting.estimated = false;
+  session.mounting.estimated = false;  // asked for, none found
+  EXPECT_NE(FormatSummary(SessionSummary(session)).find("not estimated: level assumed"), std::string::npos);
+  session.motion.estimate_mounting = false;
   EXPECT_NE(FormatSummary(SessionSummary(session)).find("as the preset gives it"), std::string::npos);
+  EXPECT_EQ(SessionSummary(session)["mounting"]["source"], "preset");
 }
 
 // A stall while recording: from frame 30 on, every frame is shown 1 s later
@@ -930,7 +933,7 @@ TEST(Pipeline, AJumpInTheFrameTimesIsWarnedAbout) {
   keep.allow_no_motion = true;
   const auto has_jump = [](const dataset::Session& s) {
     return std::count_if(s.warnings.begin(), s.warnings.end(), [](const std::string& w) {
-      return w.find("the frame times jump 1 time (the largest 1.03 s without a frame, before frame 30 at 2.00 s)") !=
+      return w.find("the frame times jump 1 time (the largest a step of 1.03 s between frames, to frame 30 at 2.00 s)") !=
              std::string::npos;
     });
   };

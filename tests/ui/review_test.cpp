@@ -67,7 +67,7 @@ TEST(Review, QueueFindsAJumpInTheFrameTimes) {
   const std::vector<ReviewItem> found = gaps();
   ASSERT_EQ(found.size(), 1u);
   EXPECT_EQ(found[0].range, (dataset::FrameRange{299, 301}));
-  EXPECT_EQ(found[0].note, "no frame for 0.52 s: frames dropped or clips joined");
+  EXPECT_EQ(found[0].note, "a step of 0.52 s between frames: frames dropped or clips joined");
   EXPECT_STREQ(ToString(ReviewKind::kTimeGap), "time_gap");
 }
 

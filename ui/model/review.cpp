@@ -95,7 +95,7 @@ std::vector<ReviewItem> FindReviewItems(const dataset::Session& s, const std::ve
   // measured as one and whose pictures an export repeats across the jump.
   for (const dataset::TimeGap& gap : dataset::FindTimeGaps(s)) {
     if (gap.position >= n) continue;
-    std::snprintf(note, sizeof(note), "no frame for %.2f s: frames dropped or clips joined", gap.gap_s);
+    std::snprintf(note, sizeof(note), "a step of %.2f s between frames: frames dropped or clips joined", gap.gap_s);
     items.push_back({ReviewKind::kTimeGap, {s.frames[gap.position - 1].index, s.frames[gap.position].index + 1}, note, ""});
   }
   // Flicker: flicker_changes label changes within flicker_window_s, merged

@@ -822,7 +822,7 @@ class ReviewPanel : public Panel {
       const motion::Mounting& m = app.doc->session.mounting;
       constexpr double kDeg = 180 / std::numbers::pi;
       ImGui::TextWrapped("camera mounting: pitch %.1f deg down, roll %+.1f deg (%s)", m.pitch_down_rad * kDeg,
-                         m.roll_rad * kDeg, m.estimated ? "estimated" : "from the preset");
+                         m.roll_rad * kDeg, dataset::Describe(dataset::MountingSourceOf(app.doc->session)));
     }
     const auto& episodes = app.doc->session.episodes;
     if (episodes.size() > 1 && app.view.episode < episodes.size()) {  // whose figures: all episodes or the selected one
@@ -866,12 +866,12 @@ class ReviewPanel : public Panel {
     // Two columns where they fit: in one, the last rows had needed a scroll
     // in a 1600x1000 window under a queue of a few items.
     const float status_w = name_w + ImGui::CalcTextSize("00000.0 s").x + Px(16);
-    const float column_x = ImGui::GetCursorPosX() + status_w;
+    const float row_x = ImGui::GetCursorPosX();  // the window's padding: where the first column's swatch is
     const bool two_columns = ImGui::GetContentRegionAvail().x >= 2 * status_w;
     for (int s = 0; s < 5; ++s) {
       const bool second = two_columns && s % 2 == 1;
-      const float x0 = second ? column_x : 0.0f;
-      if (second) ImGui::SameLine(x0);
+      const float x0 = second ? status_w : 0.0f;  // the seconds of either column at x0 + name_w
+      if (second) ImGui::SameLine(row_x + x0);
       const ImVec2 p = ImGui::GetCursorScreenPos();
       dl->AddRectFilled(ImVec2(p.x, p.y + Px(3)), ImVec2(p.x + Px(9), p.y + fs - Px(2)), VoStatusColor(s), Px(2));
       ImGui::Dummy(ImVec2(Px(10), fs));
