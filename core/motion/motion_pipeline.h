@@ -84,7 +84,8 @@ struct MotionResult {
 // gait's nod and sway sampled at its rhythm had tilted the estimate. The
 // dominant rotation axis (turns are about the vertical) refines the plane's
 // normal where the two agree within 10 deg, and replaces it where the plane
-// rests on little (under 6 windows, or directions that hardly fan out).
+// rests on little (under 6 windows, or directions that fan out little, as
+// after each of frequent VO failures).
 // Hand-held synthetic walks, ORB VO (`egonav eval labels` against their
 // poses): 1.0 deg off on average, at most 2.3 (3.7 and 8.8 before).
 // When the directions do not span a plane (a straight

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <vector>
 
@@ -32,12 +33,15 @@ constexpr double kMinTotalRotationRad = 0.3;
 constexpr double kMinAxisDominance = 2.0;
 // A turn axis further than this from the camera's -y (60 deg) is no vertical.
 constexpr double kMaxTurnAxisTiltRad = 1.05;
-// The turns' axis joins the plane's normal within this angle (~10 deg);
+// The turns' axis joins the plane's normal within this angle (10 deg);
 // further off, the plane wins if it rests on this many windows whose
-// directions fan out this widely (the second eigenvalue's share; 30 s
-// walks: 19-25 windows, 0.15-0.32).
-constexpr double kMaxAxisDisagreementRad = 0.17;
-constexpr double kMinSpreadOverAxis = 0.05;
+// directions fan out this widely (the second eigenvalue's share; the 30 s
+// synthetic walks: 19-25 windows, 0.11-0.44; after each VO failure turns
+// fan a new segment's directions out less: a chest walk failing every 6 s
+// had 15 windows at 0.07, whose plane won at 0.05 and was 7 deg off where
+// the axis was 1).
+constexpr double kMaxAxisDisagreementRad = 10 * std::numbers::pi / 180;
+constexpr double kMinSpreadOverAxis = 0.15;
 constexpr size_t kMinWindowsOverAxis = 6;
 
 Eigen::Vector3d SignedUp(Eigen::Vector3d up) {

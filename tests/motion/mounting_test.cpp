@@ -146,6 +146,27 @@ TEST(Mounting, StraightWalkWithSteadyGazeFallsBackOnTheTurnAxis) {
   ExpectMounting({{f, 6, 0.65, 0}, {l, 2, 0, 0.8}}, p, 1.5);
 }
 
+// A few seconds of walking either side of a turn on the spot, with VO's
+// directions tilted 12 deg about the camera's x (a short baseline's
+// rotation-translation ambiguity): the plane of 3 windows gives way to the
+// turn's axis.
+TEST(Mounting, AClearTurnAxisOutweighsAPlaneOfFewWindows) {
+  const std::vector<WalkPhase> standard = testing::StandardScenario();
+  WalkParams p;
+  p.mount_pitch_rad = 0.2;
+  p.mount_roll_rad = -0.1;
+  p.gaze_amplitude_deg = 0;
+  const WalkPhase walk_2s{standard[1].intent, 2.0, 0.65, 0}, walk_1_5s{standard[1].intent, 1.5, 0.65, 0};
+  const auto walk = testing::GenerateWalk({standard[0], walk_2s, standard[0], standard[3], walk_1_5s}, p);
+  std::vector<geometry::RelativeMotion> motions = geometry::RelativeMotionsFromPoses(walk.poses);
+  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(12 * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  for (geometry::RelativeMotion& m : motions) m.direction_in_prev = tilt * m.direction_in_prev;
+  const Mounting m = EstimateMounting(motions);
+  ASSERT_TRUE(m.estimated);
+  EXPECT_NEAR(m.pitch_down_rad, 0.2, 1.0 * kDeg);
+  EXPECT_NEAR(m.roll_rad, -0.1, 1.0 * kDeg);
+}
+
 // A straight walk with a steady gaze whose only rotation is the step's nod:
 // no plane of travel, and the nod's axis (the camera's x) is no vertical.
 // Level is assumed (with process's warning) rather than a roll of 84 deg.
