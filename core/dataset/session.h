@@ -30,6 +30,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -210,6 +211,7 @@ enum class MountingSource { kEstimated, kPreset, kLevelAssumed };
 MountingSource MountingSourceOf(const Session& session);
 const char* ToString(MountingSource source);  // "estimated", "preset", "level_assumed" (JSON)
 const char* Describe(MountingSource source);  // "estimated from the trajectory", ...
+std::optional<MountingSource> MountingSourceFromString(std::string_view name);  // ToString's inverse
 
 // Everything RecomputeAutomaticLabels writes, so that an edit that relabels
 // can put the session back as it was.

@@ -1,6 +1,8 @@
 // The two label layers of a session and their combination.
 #include <algorithm>
 #include <numeric>
+#include <optional>
+#include <string_view>
 
 #include "core/dataset/session.h"
 #include "core/util/error.h"
@@ -130,22 +132,31 @@ MountingSource MountingSourceOf(const Session& session) {
   return session.motion.estimate_mounting ? MountingSource::kLevelAssumed : MountingSource::kPreset;
 }
 
-const char* ToString(MountingSource source) {
-  switch (source) {
-    case MountingSource::kEstimated: return "estimated";
-    case MountingSource::kPreset: return "preset";
-    case MountingSource::kLevelAssumed: return "level_assumed";
-  }
-  return "?";
+namespace {
+struct MountingSourceName {
+  MountingSource source;
+  const char* name;         // JSON
+  const char* description;  // for people
+};
+constexpr MountingSourceName kMountingSourceNames[] = {
+    {MountingSource::kEstimated, "estimated", "estimated from the trajectory"},
+    {MountingSource::kPreset, "preset", "as the preset gives it"},
+    {MountingSource::kLevelAssumed, "level_assumed", "not estimated: level assumed"},
+};
+const MountingSourceName& NameOf(MountingSource source) {
+  for (const MountingSourceName& n : kMountingSourceNames)
+    if (n.source == source) return n;
+  return kMountingSourceNames[0];
 }
+}  // namespace
 
-const char* Describe(MountingSource source) {
-  switch (source) {
-    case MountingSource::kEstimated: return "estimated from the trajectory";
-    case MountingSource::kPreset: return "as the preset gives it";
-    case MountingSource::kLevelAssumed: return "not estimated: level assumed";
-  }
-  return "?";
+const char* ToString(MountingSource source) { return NameOf(source).name; }
+const char* Describe(MountingSource source) { return NameOf(source).description; }
+
+std::optional<MountingSource> MountingSourceFromString(std::string_view name) {
+  for (const MountingSourceName& n : kMountingSourceNames)
+    if (name == n.name) return n.source;
+  return std::nullopt;
 }
 
 void RecomputeAutomaticLabels(Session& session) {

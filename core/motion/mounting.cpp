@@ -164,7 +164,7 @@ std::optional<Eigen::Vector3d> DominantAxis(const Evidence& evidence) {
 
 // An up of the segments' first cameras, averaged over the frames' cameras.
 Eigen::Vector3d InCameras(const Evidence& evidence, const Eigen::Vector3d& up_in_segments) {
-  return SignedUp(evidence.orientation_sum.transpose() * SignedUp(up_in_segments));
+  return SignedUp(evidence.orientation_sum.transpose() * up_in_segments);
 }
 
 }  // namespace

@@ -19,6 +19,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+constexpr double kRadToDeg = 180 / std::numbers::pi;
+
 struct Labels {
   std::map<int64_t, motion::Action> by_frame;
   std::string preset;
@@ -138,7 +140,7 @@ std::optional<MountingCheck> CheckMounting(const Labels& labels, const std::vect
     if (frame >= 0 && frame < static_cast<int64_t>(poses.size())) scored.push_back(poses[frame]);
   if (scored.empty()) return std::nullopt;
   MountingCheck check{labels.mounting, motion::MeanMountingOfPoses(scored), 0.0, labels.mounting_source};
-  check.error_deg = motion::MountingErrorRad(check.session, check.ground_truth) * 180 / std::numbers::pi;
+  check.error_deg = motion::MountingErrorRad(check.session, check.ground_truth) * kRadToDeg;
   return check;
 }
 
@@ -210,13 +212,12 @@ nlohmann::json LabelEvalResult::ToJson() const {
   if (!preset_file.empty()) j["preset_file"] = preset_file;
   j["frames_compared"] = frames_compared;
   if (mounting) {
-    constexpr double kDeg = 180 / std::numbers::pi;
-    j["mounting"] = {{"pitch_down_deg", mounting->session.pitch_down_rad * kDeg},
-                     {"roll_deg", mounting->session.roll_rad * kDeg},
+    j["mounting"] = {{"pitch_down_deg", mounting->session.pitch_down_rad * kRadToDeg},
+                     {"roll_deg", mounting->session.roll_rad * kRadToDeg},
                      {"estimated", mounting->session.estimated},
                      {"source", dataset::ToString(mounting->source)},
-                     {"ground_truth_pitch_down_deg", mounting->ground_truth.pitch_down_rad * kDeg},
-                     {"ground_truth_roll_deg", mounting->ground_truth.roll_rad * kDeg},
+                     {"ground_truth_pitch_down_deg", mounting->ground_truth.pitch_down_rad * kRadToDeg},
+                     {"ground_truth_roll_deg", mounting->ground_truth.roll_rad * kRadToDeg},
                      {"error_deg", mounting->error_deg}};
   }
   j["warnings"] = warnings;
@@ -243,13 +244,12 @@ std::string LabelEvalResult::ToText() const {
                 static_cast<long long>(e.sign_flips));
   text += buf;
   if (mounting) {
-    constexpr double kDeg = 180 / std::numbers::pi;
     std::snprintf(buf, sizeof(buf),
                   "  camera mounting      pitch %.1f deg down, roll %.1f (%s) against the ground truth's %.1f / %.1f: "
                   "%.1f deg off\n",
-                  mounting->session.pitch_down_rad * kDeg, mounting->session.roll_rad * kDeg,
-                  dataset::Describe(mounting->source), mounting->ground_truth.pitch_down_rad * kDeg,
-                  mounting->ground_truth.roll_rad * kDeg, mounting->error_deg);
+                  mounting->session.pitch_down_rad * kRadToDeg, mounting->session.roll_rad * kRadToDeg,
+                  dataset::Describe(mounting->source), mounting->ground_truth.pitch_down_rad * kRadToDeg,
+                  mounting->ground_truth.roll_rad * kRadToDeg, mounting->error_deg);
     text += buf;
   }
   text += TransitionsText(e.transitions);

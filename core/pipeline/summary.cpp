@@ -18,10 +18,8 @@ nlohmann::json MountingJson(const dataset::Session& session) {
 }
 
 std::string DescribeMountingSource(const std::string& source) {
-  for (auto s : {dataset::MountingSource::kEstimated, dataset::MountingSource::kPreset,
-                 dataset::MountingSource::kLevelAssumed})
-    if (source == dataset::ToString(s)) return dataset::Describe(s);
-  return source;
+  const std::optional<dataset::MountingSource> known = dataset::MountingSourceFromString(source);
+  return known ? dataset::Describe(*known) : source;
 }
 }  // namespace
 

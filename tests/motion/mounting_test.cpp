@@ -15,6 +15,18 @@ using testing::WalkParams;
 using testing::WalkPhase;
 constexpr double kDeg = std::numbers::pi / 180;
 
+// VO measured nothing at this motion (failed): it holds the orientation.
+void Fail(geometry::RelativeMotion& m) {
+  m.rotation_valid = m.translation_valid = false;
+  m.prev_R_curr.setIdentity();
+}
+
+void ExpectEstimatedNear(const Mounting& m, double pitch_rad, double roll_rad, double tol_deg) {
+  ASSERT_TRUE(m.estimated);
+  EXPECT_NEAR(m.pitch_down_rad, pitch_rad, tol_deg * kDeg);
+  EXPECT_NEAR(m.roll_rad, roll_rad, tol_deg * kDeg);
+}
+
 TEST(Mounting, MountingFromUpInvertsRobotFromCamera) {
   for (double pitch : {-0.5, -0.1, 0.0, 0.2, 0.6})
     for (double roll : {-0.3, 0.0, 0.15}) {
@@ -34,9 +46,7 @@ TEST(Mounting, MeanMountingOfPosesIsTheMountUnderTheNod) {
   p.mount_roll_rad = -0.1;
   p.nod_amplitude_deg = 4;
   const Mounting truth = MeanMountingOfPoses(testing::GenerateWalk(testing::StandardScenario(), p).poses);
-  ASSERT_TRUE(truth.estimated);
-  EXPECT_NEAR(truth.pitch_down_rad, 0.2, 0.1 * kDeg);
-  EXPECT_NEAR(truth.roll_rad, -0.1, 0.1 * kDeg);
+  ExpectEstimatedNear(truth, 0.2, -0.1, 0.1);
   EXPECT_FALSE(MeanMountingOfPoses({}).estimated);
   EXPECT_NEAR(MountingErrorRad({0.2, 0.0, true}, {0.25, 0.0, true}), 0.05, 1e-9);
   EXPECT_NEAR(MountingErrorRad({0.0, 0.1, true}, {0.0, -0.1, true}), 0.2, 1e-9);
@@ -70,15 +80,9 @@ TEST(Mounting, FailuresDoNotTiltTheEstimate) {
   auto walk = testing::GenerateWalk(testing::StandardScenario(), params);
   std::vector<geometry::RelativeMotion> motions = geometry::RelativeMotionsFromPoses(walk.poses);
   ASSERT_GT(motions.size(), 600u);
-  for (size_t k = 0; k < motions.size(); ++k) {
-    if (k % 90 < 60) continue;  // failed a third of the time: VO holds the orientation, measures nothing
-    motions[k].rotation_valid = motions[k].translation_valid = false;
-    motions[k].prev_R_curr.setIdentity();
-  }
-  Mounting m = EstimateMounting(motions);
-  ASSERT_TRUE(m.estimated);
-  EXPECT_NEAR(m.pitch_down_rad, pitch, 1.0 * kDeg);
-  EXPECT_NEAR(m.roll_rad, roll, 1.0 * kDeg);
+  for (size_t k = 0; k < motions.size(); ++k)
+    if (k % 90 >= 60) Fail(motions[k]);  // failed a third of the time
+  ExpectEstimatedNear(EstimateMounting(motions), pitch, roll, 1.0);
 }
 
 // The nod a failure hides: the chain of rotations after it is off by the
@@ -94,16 +98,9 @@ TEST(Mounting, ARotationMissedInAFailureDoesNotTiltTheEstimate) {
   const WalkPhase& turn_90 = standard[3];
   const auto walk = testing::GenerateWalk({stand, walk_8s, turn_90, walk_8s, turn_90, walk_8s, stand}, p);
   std::vector<geometry::RelativeMotion> motions = geometry::RelativeMotionsFromPoses(walk.poses);
-  for (size_t start : {size_t{500}, size_t{1100}}) {  // a quarter cycle of the 2 Hz nod, in the walks
-    for (size_t k = start; k < start + 8; ++k) {
-      motions[k].rotation_valid = motions[k].translation_valid = false;
-      motions[k].prev_R_curr.setIdentity();
-    }
-  }
-  const Mounting m = EstimateMounting(motions);
-  ASSERT_TRUE(m.estimated);
-  EXPECT_NEAR(m.pitch_down_rad, 0.2, 0.5 * kDeg);
-  EXPECT_NEAR(m.roll_rad, -0.1, 0.5 * kDeg);
+  for (size_t start : {size_t{500}, size_t{1100}})  // a quarter cycle of the 2 Hz nod, in the walks
+    for (size_t k = start; k < start + 8; ++k) Fail(motions[k]);
+  ExpectEstimatedNear(EstimateMounting(motions), 0.2, -0.1, 0.5);
 }
 
 // Joined mid-stride: the first camera is nodded down 4 deg, and an up found
@@ -161,10 +158,7 @@ TEST(Mounting, AClearTurnAxisOutweighsAPlaneOfFewWindows) {
   std::vector<geometry::RelativeMotion> motions = geometry::RelativeMotionsFromPoses(walk.poses);
   const Eigen::Matrix3d tilt = Eigen::AngleAxisd(12 * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix();
   for (geometry::RelativeMotion& m : motions) m.direction_in_prev = tilt * m.direction_in_prev;
-  const Mounting m = EstimateMounting(motions);
-  ASSERT_TRUE(m.estimated);
-  EXPECT_NEAR(m.pitch_down_rad, 0.2, 1.0 * kDeg);
-  EXPECT_NEAR(m.roll_rad, -0.1, 1.0 * kDeg);
+  ExpectEstimatedNear(EstimateMounting(motions), 0.2, -0.1, 1.0);
 }
 
 // A straight walk with a steady gaze whose only rotation is the step's nod:
