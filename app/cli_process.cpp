@@ -41,6 +41,8 @@ void AddVoFlags(CLI::App& cmd, pipeline::ProcessOptions& o) {
                  "vo options", "ransac_threshold_px");
   AddOffFlag(cmd, "--no-refine", o.vo.refine_essential,
              "Keep RANSAC's best-sample pose per keyframe interval (no polishing on the inliers)");
+  AddOffFlag(cmd, "--no-track-refine", o.vo.track_refine,
+             "Keep the matched keypoints where the detector put them (no sub-pixel tracking refinement)");
   AddFieldOption(cmd, "--process-width", o.vo.process_width_px,
                  "Frames are shrunk to this width for VO, pixels (0 = the video's own; never enlarged)",
                  "vo options", "process_width_px");

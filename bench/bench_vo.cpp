@@ -69,7 +69,7 @@ struct Args {
   int width = 640, max_keypoints = 0, max_frames = 0, queue = 4, cv_threads = -1, frame_stride = 1;
   float ratio = 0.8f;
   double threshold_px = 1.0, confidence = 0.99999;
-  bool mutual = true, orb_spread = true, refine = true;
+  bool mutual = true, orb_spread = true, refine = true, track_refine = true;
 };
 
 features::ExtractorOptions Extractor(const Args& a, int default_keypoints) {
@@ -99,6 +99,7 @@ int RunVideo(const Args& a) {
   vo_options.process_width_px = a.width;
   vo_options.ransac_method = a.method;
   vo_options.frame_stride = a.frame_stride;
+  vo_options.track_refine = a.track_refine;
   vo::VisualOdometry odometry(vo_options, camera, *extractor, *matcher);
 
   auto start = Clock::now();
@@ -193,6 +194,7 @@ int main(int argc, char** argv) {
   app.add_option("--method", a.method, "ransac | magsac")->check(CLI::IsMember({"ransac", "magsac"}));
   app.add_option("--threshold", a.threshold_px, "epipolar threshold, pixels (relpose)");
   app.add_option("--confidence", a.confidence, "RANSAC confidence (relpose)");
+  app.add_flag("!--no-track-refine", a.track_refine, "VO fits the matches as detected (VoOptions::track_refine)");
   app.add_flag("!--no-refine", a.refine, "keep RANSAC's best-sample pose (relpose; EssentialOptions::refine)");
   CLI11_PARSE(app, argc, argv);
   if (a.cv_threads >= 0) cv::setNumThreads(a.cv_threads);

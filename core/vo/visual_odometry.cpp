@@ -9,6 +9,7 @@
 #include "core/geometry/rotation.h"
 #include "core/util/error.h"
 #include "core/vo/feature_log.h"
+#include "core/vo/match_refinement.h"
 #include "core/vo/speed_chain.h"
 #include "core/vo/two_view.h"
 
@@ -31,6 +32,17 @@ EssentialOptions EssentialOptionsOf(const VoOptions& o, int64_t seed) {
 }
 
 double MeanFocal(const geometry::CameraIntrinsics& c) { return 0.5 * (c.fx + c.fy); }
+
+// `features1` with its matches tracked to sub-pixel (VoOptions::track_refine);
+// nullopt when that is off or an image is missing (features related without one).
+std::optional<features::Features> TrackedMatches(const VoOptions& o, const cv::Mat& gray0, const cv::Mat& gray1,
+                                                 const features::Features& features0,
+                                                 const features::Features& features1,
+                                                 const std::vector<features::Match>& matches) {
+  if (!o.track_refine || gray0.empty() || gray1.empty() || matches.empty()) return std::nullopt;
+  return WithTrackedMatches(gray0, gray1, features0, features1, matches,
+                            {o.track_refine_window_px, o.track_refine_max_shift_px});
+}
 
 // A frame inside the open keyframe interval.
 struct PendingFrame {
@@ -88,6 +100,9 @@ struct VisualOdometry::Impl {
   // when that is measured): Finish relates them to the keyframe once more, as
   // at a gap end, when the video ends inside an interval.
   std::optional<features::Features> last_pending_features;
+  // Images the tracking refinement (VoOptions::track_refine) reads: the
+  // frame being related, the keyframe's, and last_pending_features' frame.
+  cv::Mat current_gray, kf_gray, last_pending_gray;
   int64_t frames_since_measured = 0;
 
   bool any_frame = false;
@@ -106,13 +121,13 @@ struct VisualOdometry::Impl {
       : options(o), camera(cam), extractor(e), matcher(m) {}
 
   // Reports what was measured at `index` (before its features move into the keyframe).
-  void Observe(int64_t index, const features::Features& f, const std::vector<features::Match>& matches,
+  void Observe(int64_t index, const std::vector<cv::Point2f>& keypoints_px, const std::vector<features::Match>& matches,
                const std::vector<uint8_t>& inlier, bool essential) const {
     if (!observer) return;
     MeasuredPair m;
     m.frame = index;
     m.keyframe = has_keyframe ? kf_index : -1;
-    m.keypoints_px = f.keypoints_px;
+    m.keypoints_px = keypoints_px;
     m.matches = matches;
     m.inlier = inlier;
     m.essential = essential;
@@ -127,6 +142,7 @@ struct VisualOdometry::Impl {
 
   void SetKeyframe(int64_t index, double t_s, features::Features features) {
     kf_features = std::move(features);
+    kf_gray = current_gray.clone();
     kf_index = index;
     kf_t_s = t_s;
     world_R_kf = last_world_from_cam.rotation();
@@ -357,6 +373,7 @@ struct VisualOdometry::Impl {
     features::Features f = gray.empty() ? features::Features{} : extractor.Extract(gray);
     timings.extract_s += Since(start);
     last_pending_features.reset();
+    current_gray = gray;
     Relate(index, t_s, std::move(f), false);
   }
 
@@ -375,6 +392,7 @@ struct VisualOdometry::Impl {
     pending.pop_back();
     features::Features f = std::move(*last_pending_features);
     last_pending_features.reset();
+    current_gray = last_pending_gray;
     Relate(last.index, last.t_s, std::move(f), true);
   }
 
@@ -386,9 +404,12 @@ struct VisualOdometry::Impl {
   // rate of image motion), and is not reported to the observer again.
   void Relate(int64_t index, double t_s, features::Features f, bool video_end) {
     auto start = Clock::now();
+    // Set when tracking moved f's matched keypoints: the observer (the
+    // feature log the viewers draw) gets the keypoints as detected.
+    std::vector<cv::Point2f> detected_px;
     const auto observe = [&](const std::vector<features::Match>& matches, const std::vector<uint8_t>& inlier,
                              bool essential) {
-      if (!video_end) Observe(index, f, matches, inlier, essential);
+      if (!video_end) Observe(index, detected_px.empty() ? f.keypoints_px : detected_px, matches, inlier, essential);
     };
     FrameDiagnostics diag;
     diag.keypoints = static_cast<int>(f.size());
@@ -424,6 +445,16 @@ struct VisualOdometry::Impl {
     }
 
     start = Clock::now();
+    // The geometry, and this frame as the next keyframe, use the tracked
+    // positions: a point tracked on from a keyframe stays consistent with the
+    // range the interval before gave it (the scale chain's links). Measured on
+    // the 14 hand-held walks, tracking from the keyframe's detected positions
+    // instead gave as good directions but labels 90.4 % (91.3 here).
+    if (std::optional<features::Features> tracked =
+            TrackedMatches(options, kf_gray, current_gray, kf_features, f, matches)) {
+      detected_px = std::move(f.keypoints_px);
+      f.keypoints_px = std::move(tracked->keypoints_px);
+    }
     Correspondences c = MakeCorrespondences(camera, camera, kf_features, f, matches);
     RotationFit rot = FitRotation(c, camera, options.rotation_threshold_px, options.ransac_confidence,
                                   options.min_inliers, static_cast<uint64_t>(index));
@@ -513,6 +544,7 @@ struct VisualOdometry::Impl {
       kf_ranges = std::move(carried);
     } else {
       last_pending_features = std::move(f);
+      last_pending_gray = current_gray.clone();
     }
     timings.geometry_s += Since(start);
   }
@@ -549,19 +581,21 @@ PairInspection InspectPair(const VoOptions& options, const geometry::CameraIntri
                            const cv::Mat& gray0, const cv::Mat& gray1) {
   options.Check();
   return InspectFeatures(options, camera, matcher, gray0.empty() ? features::Features{} : extractor.Extract(gray0),
-                         gray1.empty() ? features::Features{} : extractor.Extract(gray1));
+                         gray1.empty() ? features::Features{} : extractor.Extract(gray1), gray0, gray1);
 }
 
 PairInspection InspectFeatures(const VoOptions& options, const geometry::CameraIntrinsics& camera,
                                features::FeatureMatcher& matcher, features::Features features0,
-                               features::Features features1) {
+                               features::Features features1, const cv::Mat& gray0, const cv::Mat& gray1) {
   PairInspection out;
   out.features0 = std::move(features0);
   out.features1 = std::move(features1);
   out.matches = matcher.MatchFeatures(out.features0, out.features1);
   out.inlier.assign(out.matches.size(), 0);
   if (static_cast<int>(out.matches.size()) < options.min_matches) return out;
-  Correspondences c = MakeCorrespondences(camera, camera, out.features0, out.features1, out.matches);
+  const std::optional<features::Features> tracked =
+      TrackedMatches(options, gray0, gray1, out.features0, out.features1, out.matches);
+  Correspondences c = MakeCorrespondences(camera, camera, out.features0, tracked ? *tracked : out.features1, out.matches);
   RotationFit rot = FitRotation(c, camera, options.rotation_threshold_px, options.ransac_confidence,
                                 options.min_inliers, 0);
   if (!rot.valid) return out;

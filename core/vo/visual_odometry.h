@@ -20,7 +20,8 @@
 // unit per second along every valid translation direction (as if walking at a
 // constant speed of 1) and stands still where no direction is known.
 // Rotations are chained from the per-frame rotations; a failed frame holds
-// the previous pose. Only the keyframe's and the current frame's features are
+// the previous pose. Only the keyframe's and the current frame's features
+// (and, for the tracking refinement, their images at VO resolution) are
 // kept, so memory does not grow with the video (results are small structs).
 // Each interval's speed proxy (RelativeMotion::parallax_rate_px_s) is
 // final only after Finish(): the scale chain (speed_chain.h) fuses every
@@ -56,6 +57,19 @@ struct VoOptions {
   // per-interval direction error on 10 simulated hand-held walks, median
   // 10.5 -> 7.1 deg, p90 23.7 -> 21.3 deg.
   bool refine_essential = true;
+  // Polish each match's position in the current frame to sub-pixel by
+  // Lucas-Kanade tracking of the keyframe's patch around its keypoint
+  // (match_refinement.h); a track that lands more than
+  // track_refine_max_shift_px from the matched keypoint keeps the keypoint.
+  // ORB's corners sit on whole pixels of their pyramid level. Measured on the
+  // 14 simulated hand-held walks (ORB, default process, session 29): the
+  // keyframe intervals' direction error median 7.3 -> 3.7 deg, p90 23.5 ->
+  // 19.2 deg (SIFT without it: 1.1-1.7 deg median on three of them), labels
+  // 90.9 -> 91.3 % (worst walk 85.4 -> 87.5 %); 0.5 ms per measured frame
+  // (1000 keypoints, 640 px), default process 1080p60 3 % slower.
+  bool track_refine = true;
+  int track_refine_window_px = 11;          // tracked patch side, pixels at VO resolution (odd, 5..63)
+  double track_refine_max_shift_px = 2.0;   // pixels at VO resolution
   double recover_pose_distance = 1e4;    // recoverPose distanceThresh, in baselines (large on purpose)
   double min_parallax_px = 6.0;          // derotated median parallax that makes a keyframe, pixels
   double max_keyframe_gap_s = 0.5;       // longest keyframe interval before declaring no translation
@@ -193,9 +207,13 @@ PairInspection InspectPair(const VoOptions& options, const geometry::CameraIntri
                            features::FeatureExtractor& extractor, features::FeatureMatcher& matcher,
                            const cv::Mat& gray0, const cv::Mat& gray1);
 // The same from features already extracted (a viewer stepping through one
-// keyframe interval extracts the keyframe once).
+// keyframe interval extracts the keyframe once). With the two images the
+// matches are tracked to sub-pixel as VO does (VoOptions::track_refine),
+// from the keyframe's points as detected: VO had tracked those on from the
+// keyframe before, so its inliers can differ at the edges. Without the
+// images the geometry uses the keypoints as detected.
 PairInspection InspectFeatures(const VoOptions& options, const geometry::CameraIntrinsics& camera,
                                features::FeatureMatcher& matcher, features::Features features0,
-                               features::Features features1);
+                               features::Features features1, const cv::Mat& gray0 = {}, const cv::Mat& gray1 = {});
 
 }  // namespace egonav::vo

@@ -32,6 +32,9 @@ constexpr auto kVoFields = [](auto& o, auto&& field) {
   field("ransac_threshold_px", o.ransac_threshold_px);
   field("ransac_confidence", o.ransac_confidence);
   field("refine_essential", o.refine_essential);
+  field("track_refine", o.track_refine);
+  field("track_refine_window_px", o.track_refine_window_px);
+  field("track_refine_max_shift_px", o.track_refine_max_shift_px);
   field("recover_pose_distance", o.recover_pose_distance);
   field("min_parallax_px", o.min_parallax_px);
   field("max_keyframe_gap_s", o.max_keyframe_gap_s);
@@ -72,6 +75,10 @@ void VoOptions::Check() const {
   if (!(ransac_threshold_px > 0) || !std::isfinite(ransac_threshold_px))
     fail("ransac_threshold_px", "must be a finite number > 0 pixels");
   if (!(ransac_confidence > 0 && ransac_confidence < 1)) fail("ransac_confidence", "must be in (0, 1)");
+  if (track_refine_window_px < 5 || track_refine_window_px > 63 || track_refine_window_px % 2 == 0)
+    fail("track_refine_window_px", "must be an odd number of pixels in [5, 63], got " +
+                                       std::to_string(track_refine_window_px));
+  if (!(track_refine_max_shift_px > 0)) fail("track_refine_max_shift_px", "must be > 0 pixels");
   if (!(recover_pose_distance > 0)) fail("recover_pose_distance", "must be > 0");
   if (!(min_parallax_px > 0)) fail("min_parallax_px", "must be > 0 pixels");
   if (!(max_keyframe_gap_s > 0)) fail("max_keyframe_gap_s", "must be > 0 seconds");

@@ -183,14 +183,10 @@ void ExpectLogAgreesWithDiagnostics(const std::vector<VoFrame>& frames, const Fe
 TEST(FeatureLog, VoLogsEveryMeasuredFrameAsItsDiagnosticsCountIt) {
   egonav::testing::TempDir dir;
   const cv::Mat base = Texture();
-  features::ExtractorOptions eo;
-  eo.type = "orb";
-  eo.max_keypoints = 800;
-  auto extractor = features::CreateClassicalExtractor(eo);
-  auto matcher = features::CreateClassicalMatcher({});
+  testing::Pipeline p("orb", 800);
   VoOptions options;
   options.frame_stride = 2;
-  VisualOdometry vo(options, testing::TumCamera(), *extractor, *matcher);
+  VisualOdometry vo(options, testing::TumCamera(), *p.extractor, *p.matcher);
   FeatureLogWriter log(dir / "log.bin");
   vo.SetMeasurementObserver([&](const MeasuredPair& m) { log.Append(m); });
   for (int i = 0; i < 25; ++i) {
@@ -213,12 +209,8 @@ TEST(FeatureLog, VoLogsTheEssentialMatrixInliersOfTranslatingFrames) {
   EGONAV_REQUIRE_SHARED_DATA(data, "tum_fr3_office");
   egonav::testing::TempDir dir;
   auto pairs = ReadRelPosePairs(data / "pairs_with_gt.txt");
-  features::ExtractorOptions eo;
-  eo.type = "sift";
-  eo.max_keypoints = 2000;
-  auto extractor = features::CreateClassicalExtractor(eo);
-  auto matcher = features::CreateClassicalMatcher({});
-  VisualOdometry vo({}, testing::TumCamera(), *extractor, *matcher);
+  testing::Pipeline p("sift", 2000);
+  VisualOdometry vo({}, testing::TumCamera(), *p.extractor, *p.matcher);
   FeatureLogWriter log(dir / "log.bin");
   vo.SetMeasurementObserver([&](const MeasuredPair& m) { log.Append(m); });
   for (int i = 0; i <= 4; ++i) {

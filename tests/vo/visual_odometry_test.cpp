@@ -15,20 +15,10 @@ namespace egonav::vo {
 namespace {
 
 using testing::AngleDeg;
+using testing::Pipeline;
 using testing::Rotated;
 using testing::TumCamera;
 
-struct Pipeline {
-  std::unique_ptr<features::FeatureExtractor> extractor;
-  std::unique_ptr<features::FeatureMatcher> matcher;
-  explicit Pipeline(const std::string& type = "orb", int max_keypoints = 1000) {
-    features::ExtractorOptions eo;
-    eo.type = type;
-    eo.max_keypoints = max_keypoints;
-    extractor = features::CreateClassicalExtractor(eo);
-    matcher = features::CreateClassicalMatcher({});
-  }
-};
 
 cv::Mat LoadTum(const std::filesystem::path& dir, const std::string& name) {
   cv::Mat gray = cv::imread((dir / name).string(), cv::IMREAD_GRAYSCALE);

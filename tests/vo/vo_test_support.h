@@ -3,6 +3,8 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
+#include <string>
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
@@ -10,9 +12,23 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/features/features.h"
 #include "core/geometry/camera.h"
 
 namespace egonav::vo::testing {
+
+// A classical extractor and the default matcher, as VO is given them.
+struct Pipeline {
+  std::unique_ptr<features::FeatureExtractor> extractor;
+  std::unique_ptr<features::FeatureMatcher> matcher;
+  explicit Pipeline(const std::string& type = "orb", int max_keypoints = 1000) {
+    features::ExtractorOptions eo;
+    eo.type = type;
+    eo.max_keypoints = max_keypoints;
+    extractor = features::CreateClassicalExtractor(eo);
+    matcher = features::CreateClassicalMatcher({});
+  }
+};
 
 inline geometry::CameraIntrinsics TumCamera() {
   geometry::CameraIntrinsics c;

@@ -177,6 +177,7 @@ void InspectionCache::Run() {
   int64_t next_index = -1;  // what source->Next() returns next
   int64_t cached_keyframe = -1;
   features::Features keyframe_features;
+  cv::Mat keyframe_gray;  // VO tracks the matches from it (VoOptions::track_refine)
   constexpr int64_t kMaxForwardDecode = 120;
   std::unique_lock lock(mu_);
   while (!stop_) {
@@ -226,7 +227,8 @@ void InspectionCache::Run() {
         }
         next_index = f->index + 1;
         if (f->index == keyframe && cached_keyframe != keyframe) {
-          keyframe_features = extractor->Extract(to_camera_size(f->image));
+          keyframe_gray = to_camera_size(f->image).clone();
+          keyframe_features = extractor->Extract(keyframe_gray);
           cached_keyframe = keyframe;
         }
         if (f->index == frame) gray1 = to_camera_size(f->image);
@@ -235,7 +237,8 @@ void InspectionCache::Run() {
         throw Error("inspect", "frame " + std::to_string(frame), "could not decode the frame pair");
       result->frame = frame;
       result->keyframe = keyframe;
-      result->pair = vo::InspectFeatures(meta_.vo, meta_.camera, *matcher, keyframe_features, extractor->Extract(gray1));
+      result->pair = vo::InspectFeatures(meta_.vo, meta_.camera, *matcher, keyframe_features, extractor->Extract(gray1),
+                                         keyframe_gray, gray1);
       result->compute_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     } catch (const std::exception& e) {
