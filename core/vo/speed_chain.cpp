@@ -1,18 +1,26 @@
 #include "core/vo/speed_chain.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 
 namespace egonav::vo {
 namespace {
 
 // One chain: its normal equations are tridiagonal (each link couples two
-// neighbours), solved by the Thomas algorithm in O(n).
-std::vector<double> SolveChain(const IntervalSpeedEvidence* in, std::size_t n) {
+// neighbours), solved by the Thomas algorithm in O(n). A floor speed is a
+// prior on its interval alone: x_k = log_floor_speed_k - floor_offset.
+std::vector<double> SolveChain(const IntervalSpeedEvidence* in, std::size_t n, double floor_offset) {
   std::vector<double> diag(n), off(n, 0.0), rhs(n), x(n);  // off[i]: coupling of i-1 and i
   for (std::size_t i = 0; i < n; ++i) {
     const double w = 1.0 / (in[i].log_rate_sigma * in[i].log_rate_sigma);
     diag[i] = w;
     rhs[i] = w * in[i].log_rate;
+    if (in[i].has_floor_speed) {
+      const double wf = 1.0 / (in[i].log_floor_speed_sigma * in[i].log_floor_speed_sigma);
+      diag[i] += wf;
+      rhs[i] += wf * (in[i].log_floor_speed - floor_offset);
+    }
     if (i == 0) continue;
     const double ws = 1.0 / (in[i].log_step_sigma * in[i].log_step_sigma);
     diag[i] += ws;
@@ -31,19 +39,49 @@ std::vector<double> SolveChain(const IntervalSpeedEvidence* in, std::size_t n) {
   return x;
 }
 
-}  // namespace
-
-std::vector<double> FuseIntervalSpeeds(const std::vector<IntervalSpeedEvidence>& intervals) {
+// Every chain solved with the floor speeds' offset fixed at `floor_offset`.
+std::vector<double> FuseChains(const std::vector<IntervalSpeedEvidence>& intervals, double floor_offset) {
   std::vector<double> x;
   x.reserve(intervals.size());
   std::size_t begin = 0;
   for (std::size_t k = 1; k <= intervals.size(); ++k) {
     if (k < intervals.size() && intervals[k].linked) continue;
-    const std::vector<double> chain = SolveChain(intervals.data() + begin, k - begin);
+    const std::vector<double> chain = SolveChain(intervals.data() + begin, k - begin, floor_offset);
     x.insert(x.end(), chain.begin(), chain.end());
     begin = k;
   }
   return x;
+}
+
+}  // namespace
+
+std::vector<double> FuseIntervalSpeeds(const std::vector<IntervalSpeedEvidence>& intervals) {
+  std::vector<double> offsets;  // per floor speed, log_floor_speed - log_rate: where c starts
+  for (const IntervalSpeedEvidence& e : intervals)
+    if (e.has_floor_speed) offsets.push_back(e.log_floor_speed - e.log_rate);
+  if (offsets.empty()) return FuseChains(intervals, 0);
+  std::nth_element(offsets.begin(), offsets.begin() + static_cast<long>(offsets.size() / 2), offsets.end());
+  double c = offsets[offsets.size() / 2];
+  // Alternating: the chains for c, then c (a weighted mean) for the chains;
+  // each step lowers the convex cost, which converges in a few dozen.
+  constexpr int kMaxIterations = 200;
+  constexpr double kConverged = 1e-10;
+  std::vector<double> x;
+  for (int it = 0; it < kMaxIterations; ++it) {
+    x = FuseChains(intervals, c);
+    double weight = 0, sum = 0;
+    for (std::size_t k = 0; k < intervals.size(); ++k)
+      if (intervals[k].has_floor_speed) {
+        const double w = 1.0 / (intervals[k].log_floor_speed_sigma * intervals[k].log_floor_speed_sigma);
+        weight += w;
+        sum += w * (intervals[k].log_floor_speed - x[k]);
+      }
+    const double next = sum / weight;
+    const bool done = std::abs(next - c) < kConverged;
+    c = next;
+    if (done) break;
+  }
+  return FuseChains(intervals, c);
 }
 
 }  // namespace egonav::vo

@@ -26,13 +26,23 @@ struct IntervalSpeedEvidence {
   bool linked = false;
   double log_step = 0;
   double log_step_sigma = 1;  // > 0 when linked
+  // The interval's speed from the floor (floor_plane.h): natural log of its
+  // baseline in camera heights over its length. Its unit differs from the
+  // rates' by one factor for the whole video, which the fusion finds.
+  bool has_floor_speed = false;
+  double log_floor_speed = 0;
+  double log_floor_speed_sigma = 1;  // > 0 when has_floor_speed
 };
 
 // The fused log speed of every interval (log px/s, the rates' unit): per
 // chain (a run of linked intervals; the first interval is never linked), x
 // minimises sum ((x_k - log_rate_k) / sigma_k)^2 +
 // sum over links ((x_k - x_{k-1} - log_step_k) / step_sigma_k)^2.
-// An interval linked to neither neighbour keeps its rate.
+// An interval linked to neither neighbour keeps its rate. With floor speeds,
+// x and one offset c (the unit between them, shared by every chain) minimise
+// that plus sum over them ((x_k + c - log_floor_speed_k) / floor_sigma_k)^2,
+// so the floor sets each chain's level relative to the others: a chain that
+// starts after a turn on the spot facing a far wall is not slow for it.
 std::vector<double> FuseIntervalSpeeds(const std::vector<IntervalSpeedEvidence>& intervals);
 
 }  // namespace egonav::vo

@@ -9,6 +9,7 @@
 #include "core/geometry/rotation.h"
 #include "core/util/error.h"
 #include "core/vo/feature_log.h"
+#include "core/vo/floor_plane.h"
 #include "core/vo/match_refinement.h"
 #include "core/vo/speed_chain.h"
 #include "core/vo/two_view.h"
@@ -313,6 +314,25 @@ struct VisualOdometry::Impl {
     return d;
   }
 
+  // The interval's speed in camera heights per second, from the floor under
+  // its closing camera (floor_plane.h), added to its evidence when found.
+  // `u1`: inverse ranges in the closing camera, in this interval's baseline.
+  void AddFloorSpeed(const Correspondences& c, const std::vector<double>& u1, double interval_s,
+                     IntervalSpeedEvidence& evidence) const {
+    // Points in the lower part of the view, where the floor is (and fewer walls).
+    constexpr double kBelowAxis = 0.05;
+    std::vector<Eigen::Vector3d> points;
+    for (size_t i = 0; i < u1.size(); ++i)
+      if (u1[i] > 0 && c.bearing1[i].y() > kBelowAxis) points.push_back(c.bearing1[i] / u1[i]);
+    FloorOptions floor;
+    floor.min_points = options.speed_floor_min_points;
+    const FloorFit fit = FitFloor(points, floor);
+    if (!fit.valid || !(fit.height > 0)) return;
+    evidence.has_floor_speed = true;
+    evidence.log_floor_speed = -std::log(fit.height) - std::log(interval_s);  // baselines of 1 over heights of h
+    evidence.log_floor_speed_sigma = options.speed_floor_sigma;
+  }
+
   // The speed evidence (speed_chain on) of an interval closing now with parallax rate `rate_px_s`:
   // linked to the last rated interval when its motion fits the keyframe's ranges.
   RatedInterval RateInterval(const Correspondences& c, const std::vector<features::Match>& matches,
@@ -500,6 +520,7 @@ struct VisualOdometry::Impl {
         const std::vector<double> u1 = InverseRanges(c, e.R1_from_0, e.t1_from_0, e.inlier,
                                                      options.speed_chain_structure_min_angle_deg * kPi / 180, 1);
         for (size_t i = 0; i < matches.size(); ++i) ranges.inverse_range[matches[i].index1] = u1[i];
+        if (options.speed_floor) AddFloorSpeed(c, u1, interval_s, rated_interval->evidence);
       }
       SetKeyframe(index, t_s, std::move(f));
       kf_ranges = std::move(ranges);

@@ -124,6 +124,22 @@ struct VoOptions {
   // and at least `speed_chain_min_link_sigma`.
   double speed_chain_link_sigma_gain = 3.0;
   double speed_chain_min_link_sigma = 0.05;
+  // Floor speed (core/vo/floor_plane.h): each rated interval whose points
+  // below the view's middle hold a floor plane (at least
+  // speed_floor_min_points on it) also gets its baseline in camera heights,
+  // fused with the chain as a speed of 1-sigma speed_floor_sigma (log
+  // units) up to one unit factor for the whole video. It sets each chain's
+  // level (a chain that begins after a turn on the spot, facing a far wall,
+  // had started slow: walking was called late). Measured on the 14
+  // simulated hand-held walks (session 29): the speed proxy against the true
+  // speed, spread of the log per interval 0.205 -> 0.171 (median absolute
+  // deviation per frame 0.171 -> 0.141), labels 91.3 -> 91.8 % (sigma 0.15 /
+  // 0.25 / 0.6: 91.2 / 91.6 / 91.6 %). On the pipeline test's 6 s walk the
+  // spread grows, 0.074 -> 0.090: few intervals, so the floor's own noise
+  // shows.
+  bool speed_floor = true;
+  double speed_floor_sigma = 0.4;
+  int speed_floor_min_points = 20;
   int min_matches = 25;                  // fewer matches to the keyframe: frame failed
   int min_inliers = 15;                  // fewer inliers: model rejected
   double rotation_threshold_px = 2.0;    // inlier threshold of the rotation-only fit, pixels

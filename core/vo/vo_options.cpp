@@ -51,6 +51,9 @@ constexpr auto kVoFields = [](auto& o, auto&& field) {
   field("speed_chain_slow_rate_sigma", o.speed_chain_slow_rate_sigma);
   field("speed_chain_link_sigma_gain", o.speed_chain_link_sigma_gain);
   field("speed_chain_min_link_sigma", o.speed_chain_min_link_sigma);
+  field("speed_floor", o.speed_floor);
+  field("speed_floor_sigma", o.speed_floor_sigma);
+  field("speed_floor_min_points", o.speed_floor_min_points);
   field("min_matches", o.min_matches);
   field("min_inliers", o.min_inliers);
   field("rotation_threshold_px", o.rotation_threshold_px);
@@ -98,6 +101,8 @@ void VoOptions::Check() const {
   if (!(speed_chain_slow_rate_sigma > 0)) fail("speed_chain_slow_rate_sigma", "must be > 0 (log units)");
   if (!(speed_chain_link_sigma_gain > 0)) fail("speed_chain_link_sigma_gain", "must be > 0");
   if (!(speed_chain_min_link_sigma > 0)) fail("speed_chain_min_link_sigma", "must be > 0 (log units)");
+  if (!(speed_floor_sigma > 0)) fail("speed_floor_sigma", "must be > 0 (log units)");
+  if (speed_floor_min_points < 3) fail("speed_floor_min_points", "must be >= 3 (a plane)");
   if (min_matches < 5) fail("min_matches", "must be >= 5 (the essential matrix needs 5)");
   if (min_inliers < 5) fail("min_inliers", "must be >= 5");
   if (!(rotation_threshold_px > 0)) fail("rotation_threshold_px", "must be > 0 pixels");

@@ -806,13 +806,17 @@ TEST(Pipeline, ScaleChainMakesTheSpeedProxyTrackTheWalkingSpeed) {
   const auto truth = geometry::ReadTum(walk / "groundtruth.tum");
   ProcessOptions options = DefaultOptions();
   ASSERT_TRUE(options.vo.speed_chain);
+  const double with_floor = SpeedProxyLogSpread(ProcessVideo(walk / "video.mp4", options), truth);
+  options.vo.speed_floor = false;
   const double chained = SpeedProxyLogSpread(ProcessVideo(walk / "video.mp4", options), truth);
   options.vo.speed_chain = false;
   const double per_interval = SpeedProxyLogSpread(ProcessVideo(walk / "video.mp4", options), truth);
-  // Measured: 0.074 chained, 0.126 per interval (0.060 / 0.124 before E was
-  // polished on its inliers).
+  // Measured: 0.074 chained, 0.121 per interval (0.060 / 0.124 before E was
+  // polished on its inliers); with the floor speeds 0.090 on this short walk
+  // (0.205 -> 0.171 over the 30 s walks: VoOptions::speed_floor).
   EXPECT_LT(chained, 0.7 * per_interval) << "chained " << chained << ", per interval " << per_interval;
   EXPECT_LT(chained, 0.09);
+  EXPECT_LT(with_floor, 0.8 * per_interval) << "with the floor " << with_floor;
 }
 
 // A run that fails while writing its outputs over an earlier run's (a disk

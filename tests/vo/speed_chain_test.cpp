@@ -66,5 +66,49 @@ TEST(SpeedChain, SeparateChainsAreSolvedApart) {
   EXPECT_NEAR(x[3], 2.5, 1e-6);
 }
 
+IntervalSpeedEvidence WithFloor(IntervalSpeedEvidence e, double log_floor_speed, double sigma) {
+  e.has_floor_speed = true;
+  e.log_floor_speed = log_floor_speed;
+  e.log_floor_speed_sigma = sigma;
+  return e;
+}
+
+// Two chains walking at the same speed, the second facing a far wall after a
+// turn on the spot: its rates are half the first's (log 2 lower). The floor
+// says the speeds are equal, in its own unit (heights/s, an offset of 3 in
+// log from the rates'): the second chain is lifted to the first.
+TEST(SpeedChain, FloorSpeedsLevelChainsThatSawDifferentRanges) {
+  const double far = -std::log(2.0), unit = 3.0;
+  std::vector<IntervalSpeedEvidence> in = {Rate(0, 0.3), Linked(0, 0.3, 0, 0.05), Linked(0, 0.3, 0, 0.05),
+                                           Rate(far, 0.3), Linked(far, 0.3, 0, 0.05), Linked(far, 0.3, 0, 0.05)};
+  const std::vector<double> without = FuseIntervalSpeeds(in);
+  EXPECT_NEAR(without[3] - without[0], far, 1e-9) << "each chain keeps its own rates' level";
+  for (auto& e : in) e = WithFloor(e, unit, 0.1);
+  const std::vector<double> with = FuseIntervalSpeeds(in);
+  ASSERT_EQ(with.size(), in.size());
+  // Each chain's level is its rates' and the floor's, weighted 1/0.3^2 : 1/0.1^2,
+  // so a tenth of the rates' gap is left.
+  EXPECT_NEAR(with[3] - with[0], 0.1 * far, 1e-6);
+  for (size_t k : {1, 2, 4, 5}) EXPECT_NEAR(with[k], with[k < 3 ? 0 : 3], 1e-6) << k;
+  // The rates keep the overall level (the floor's unit is unknown): halfway between the two chains.
+  EXPECT_NEAR(0.5 * (with[0] + with[3]), 0.5 * far, 1e-6);
+}
+
+// A floor speed only on some intervals still carries its chain; the fused
+// value is a least-squares optimum (perturbing the offset found raises the cost).
+TEST(SpeedChain, FloorSpeedsOnSomeIntervalsMoveTheirWholeChain) {
+  std::vector<IntervalSpeedEvidence> in = {Rate(0, 0.3), Linked(0.1, 0.3, 0.1, 0.05), Rate(-1, 0.3),
+                                           Linked(-0.9, 0.3, 0.1, 0.05), Linked(-0.8, 0.3, 0.1, 0.05)};
+  const std::vector<double> without = FuseIntervalSpeeds(in);
+  in[0] = WithFloor(in[0], 5.0, 0.1);
+  in[3] = WithFloor(in[3], 5.1, 0.1);  // the second chain's second interval: a little faster than the first chain's
+  const std::vector<double> x = FuseIntervalSpeeds(in);
+  EXPECT_NEAR(without[3] - without[0], -0.9, 1e-3) << "the rates alone";
+  EXPECT_GT(x[3] - x[0], -0.4) << "most of the way to the floors' +0.1";
+  EXPECT_LT(x[3] - x[0], 0.1);
+  EXPECT_NEAR(x[2], x[3] - 0.1, 0.02) << "its first interval, without a floor, moves with it";
+  EXPECT_NEAR(x[4], x[3] + 0.1, 0.02);
+}
+
 }  // namespace
 }  // namespace egonav::vo
