@@ -25,7 +25,7 @@ struct FloorOptions {
 
 struct FloorFit {
   bool valid = false;  // at least min_points on the plane
-  double height = 0;   // camera centre to the floor, in the points' unit
+  double height = 0;   // camera centre to the floor, in the points' unit (> 0 when valid)
   int points = 0;      // points within the band
   Eigen::Vector3d up = Eigen::Vector3d::Zero();  // the floor's normal in the camera frame (towards the camera)
 };

@@ -1,7 +1,5 @@
 #include "core/vo/speed_chain.h"
 
-#include <algorithm>
-#include <cmath>
 #include <cstddef>
 
 namespace egonav::vo {
@@ -56,32 +54,21 @@ std::vector<double> FuseChains(const std::vector<IntervalSpeedEvidence>& interva
 }  // namespace
 
 std::vector<double> FuseIntervalSpeeds(const std::vector<IntervalSpeedEvidence>& intervals) {
-  std::vector<double> offsets;  // per floor speed, log_floor_speed - log_rate: where c starts
-  for (const IntervalSpeedEvidence& e : intervals)
-    if (e.has_floor_speed) offsets.push_back(e.log_floor_speed - e.log_rate);
-  if (offsets.empty()) return FuseChains(intervals, 0);
-  std::nth_element(offsets.begin(), offsets.begin() + static_cast<long>(offsets.size() / 2), offsets.end());
-  double c = offsets[offsets.size() / 2];
-  // Alternating: the chains for c, then c (a weighted mean) for the chains;
-  // each step lowers the convex cost, which converges in a few dozen.
-  constexpr int kMaxIterations = 200;
-  constexpr double kConverged = 1e-10;
-  std::vector<double> x;
-  for (int it = 0; it < kMaxIterations; ++it) {
-    x = FuseChains(intervals, c);
-    double weight = 0, sum = 0;
+  const std::vector<double> at0 = FuseChains(intervals, 0);
+  // The cost's slope in the offset c, 2 sum w (x_k(c) + c - log_floor_speed_k),
+  // is affine in c (each chain's solution is), so two solves find its zero.
+  const auto slope = [&](const std::vector<double>& x, double c) {
+    double sum = 0;
     for (std::size_t k = 0; k < intervals.size(); ++k)
-      if (intervals[k].has_floor_speed) {
-        const double w = 1.0 / (intervals[k].log_floor_speed_sigma * intervals[k].log_floor_speed_sigma);
-        weight += w;
-        sum += w * (intervals[k].log_floor_speed - x[k]);
-      }
-    const double next = sum / weight;
-    const bool done = std::abs(next - c) < kConverged;
-    c = next;
-    if (done) break;
-  }
-  return FuseChains(intervals, c);
+      if (const IntervalSpeedEvidence& e = intervals[k]; e.has_floor_speed)
+        sum += (x[k] + c - e.log_floor_speed) / (e.log_floor_speed_sigma * e.log_floor_speed_sigma);
+    return sum;
+  };
+  const double g0 = slope(at0, 0);
+  if (g0 == 0) return at0;  // no floor speeds (or already balanced)
+  const double g1 = slope(FuseChains(intervals, 1), 1);
+  // g1 - g0 > 0: a chain's level follows c by less than one (its rates hold it).
+  return FuseChains(intervals, -g0 / (g1 - g0));
 }
 
 }  // namespace egonav::vo

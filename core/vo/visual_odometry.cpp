@@ -327,7 +327,7 @@ struct VisualOdometry::Impl {
     FloorOptions floor;
     floor.min_points = options.speed_floor_min_points;
     const FloorFit fit = FitFloor(points, floor);
-    if (!fit.valid || !(fit.height > 0)) return;
+    if (!fit.valid) return;
     evidence.has_floor_speed = true;
     evidence.log_floor_speed = -std::log(fit.height) - std::log(interval_s);  // baselines of 1 over heights of h
     evidence.log_floor_speed_sigma = options.speed_floor_sigma;

@@ -81,7 +81,7 @@ TEST(RefineByTracking, AMatchFarFromWhereThePatchWentKeepsItsPosition) {
     const double moved = cv::norm(points1[i] - start[i]);
     if (i % 2) {
       // Tracked from 4 px off, LK either lands on the true patch (4 px away) or nowhere near: kept either way.
-      EXPECT_TRUE(moved == 0 || moved <= options.max_shift_px);
+      EXPECT_LE(moved, options.max_shift_px);
       EXPECT_GT(cv::norm(points1[i] - (points0[i] + shift)), 1.5);
     } else {
       EXPECT_LT(cv::norm(points1[i] - (points0[i] + shift)), 0.1);

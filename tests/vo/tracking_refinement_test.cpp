@@ -35,13 +35,10 @@ Eigen::Isometry3d WalkPose(double t_s) {
   return pose;
 }
 
-struct IntervalErrors {
-  std::vector<double> direction_deg;  // per keyframe interval with a direction
-};
-
-// Runs ORB VO over the rendered frames; each interval's direction (keyframe
-// to closing frame, in the keyframe's camera) against the walk's.
-IntervalErrors RunOrb(const std::vector<cv::Mat>& frames, const std::vector<double>& t_s,
+// Runs ORB VO over the rendered frames; per keyframe interval with a
+// direction, its angle (keyframe to closing frame, in the keyframe's camera)
+// to the walk's, degrees.
+std::vector<double> DirectionErrorsDeg(const std::vector<cv::Mat>& frames, const std::vector<double>& t_s,
                       const geometry::CameraIntrinsics& camera, bool track_refine) {
   testing::Pipeline p("orb", 2000);
   VoOptions options;
@@ -49,7 +46,7 @@ IntervalErrors RunOrb(const std::vector<cv::Mat>& frames, const std::vector<doub
   VisualOdometry vo(options, camera, *p.extractor, *p.matcher);
   for (size_t i = 0; i < frames.size(); ++i) vo.AddFrame(static_cast<int64_t>(i), t_s[i], frames[i]);
   const std::vector<VoFrame> out = vo.Finish();
-  IntervalErrors errors;
+  std::vector<double> errors;
   for (size_t i = 1; i + 1 < out.size(); ++i) {
     const bool closes = out[i + 1].diagnostics.keyframe == static_cast<int64_t>(i);
     if (!closes || !out[i].motion.translation_valid) continue;
@@ -58,7 +55,7 @@ IntervalErrors RunOrb(const std::vector<cv::Mat>& frames, const std::vector<doub
                                      (out[i].world_from_cam.translation() - out[kf].world_from_cam.translation());
     const Eigen::Isometry3d a = WalkPose(t_s[kf]), b = WalkPose(t_s[i]);
     const Eigen::Vector3d truth = a.linear().transpose() * (b.translation() - a.translation());
-    errors.direction_deg.push_back(geometry::AngleBetween(measured, truth) * 180 / kPi);
+    errors.push_back(geometry::AngleBetween(measured, truth) * 180 / kPi);
   }
   return errors;
 }
@@ -84,13 +81,13 @@ TEST(TrackingRefinement, SharpensOrbDirectionsOnARenderedWalk) {
     cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
     frames.push_back(gray);
   }
-  const IntervalErrors plain = RunOrb(frames, t_s, camera, false);
-  const IntervalErrors refined = RunOrb(frames, t_s, camera, true);
-  ASSERT_GE(plain.direction_deg.size(), 6u);
-  ASSERT_GE(refined.direction_deg.size(), 6u);
-  const double plain_deg = Median(plain.direction_deg), refined_deg = Median(refined.direction_deg);
+  const std::vector<double> plain = DirectionErrorsDeg(frames, t_s, camera, false);
+  const std::vector<double> refined = DirectionErrorsDeg(frames, t_s, camera, true);
+  ASSERT_GE(plain.size(), 6u);
+  ASSERT_GE(refined.size(), 6u);
+  const double plain_deg = Median(plain), refined_deg = Median(refined);
   std::printf("interval direction error, median: %.2f deg detected positions, %.2f deg tracked (%zu, %zu intervals)\n",
-              plain_deg, refined_deg, plain.direction_deg.size(), refined.direction_deg.size());
+              plain_deg, refined_deg, plain.size(), refined.size());
   EXPECT_LT(refined_deg, 0.75 * plain_deg);
 }
 
